@@ -1,0 +1,26 @@
+/// @file
+/// Small helpers shared by the `talon` subcommands: argument parsing and JSON output.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+#include "talon/core/types.h"
+
+namespace talon::cli {
+
+/// Parses "a,b,c" into exactly @p count finite numbers; throws InputError naming @p what.
+std::vector<double> parseNumbers(const std::string& text, int count, const std::string& what);
+
+/// Parses "x,y,z" into a Vec3; throws InputError naming @p what.
+Vec3 parseVec3(const std::string& text, const std::string& what);
+
+/// A JSON array from an Eigen vector.
+nlohmann::json toJson(const VecX& v);
+
+/// Prints @p value as one line of JSON on stdout.
+void printJson(const nlohmann::json& value);
+
+}  // namespace talon::cli

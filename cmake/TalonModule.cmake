@@ -1,0 +1,25 @@
+# talon_module(NAME DEPS ...): one module = one folder = one library target talon::NAME.
+# Sources are src/NAME/*.cc, public headers include/talon/NAME/*.h.
+function(talon_module name)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cc)
+  add_library(talon_${name} ${sources})
+  add_library(talon::${name} ALIAS talon_${name})
+  target_include_directories(talon_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+  target_link_libraries(talon_${name} PUBLIC ${ARG_DEPS})
+  target_compile_definitions(talon_${name} PUBLIC
+    TALON_VERSION="${PROJECT_VERSION}"
+    TALON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
+
+# talon_test(MODULE FILE LIBS ...): one GoogleTest executable per test file.
+function(talon_test module file)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  get_filename_component(stem ${file} NAME_WE)
+  set(target ${module}_${stem})
+  add_executable(${target} ${file})
+  target_link_libraries(${target} PRIVATE ${ARG_LIBS} talon_test_support GTest::gtest_main)
+  set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()

@@ -1,0 +1,170 @@
+#include "talon/core/config.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "talon/core/error.h"
+
+namespace talon {
+
+YamlReader::YamlReader(YAML::Node node, std::shared_ptr<const std::string> source,
+                       std::string prefix)
+    : node_(std::move(node)), source_(std::move(source)), prefix_(std::move(prefix)) {}
+
+YamlReader YamlReader::fromFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(fmt::format("{}: cannot open file", path));
+  YAML::Node node;
+  try {
+    node = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(fmt::format("{}: malformed YAML: {}", path, e.what()));
+  }
+  if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);
+  if (!node.IsMap()) throw ConfigError(fmt::format("{}: expected a YAML mapping at top level", path));
+  return YamlReader(node, std::make_shared<const std::string>(path), "");
+}
+
+YamlReader YamlReader::fromString(const std::string& text, const std::string& source) {
+  YAML::Node node;
+  try {
+    node = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(fmt::format("{}: malformed YAML: {}", source, e.what()));
+  }
+  if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);
+  if (!node.IsMap())
+    throw ConfigError(fmt::format("{}: expected a YAML mapping at top level", source));
+  return YamlReader(node, std::make_shared<const std::string>(source), "");
+}
+
+std::string YamlReader::where(const std::string& key) const {
+  return fmt::format("{}: {}{}", *source_, prefix_, key);
+}
+
+bool YamlReader::has(const std::string& key) const { return node_[key].IsDefined(); }
+
+YAML::Node YamlReader::get(const std::string& key) {
+  used_.insert(key);
+  return node_[key];
+}
+
+double YamlReader::toNumber(const YAML::Node& node, const std::string& key) const {
+  if (!node.IsScalar()) throw ConfigError(where(key) + ": expected a number");
+  double value = 0.0;
+  try {
+    value = node.as<double>();
+  } catch (const YAML::Exception&) {
+    throw ConfigError(fmt::format("{}: expected a number, got '{}'", where(key), node.Scalar()));
+  }
+  if (!std::isfinite(value)) throw ConfigError(where(key) + ": must be finite");
+  return value;
+}
+
+void YamlReader::read(const std::string& key, double& value) {
+  const YAML::Node node = get(key);
+  if (node.IsDefined()) value = toNumber(node, key);
+}
+
+void YamlReader::read(const std::string& key, int& value) {
+  const YAML::Node node = get(key);
+  if (!node.IsDefined()) return;
+  const double number = toNumber(node, key);
+  if (number != std::floor(number) || std::abs(number) > 2e9)
+    throw ConfigError(fmt::format("{}: expected an integer, got {}", where(key), number));
+  value = static_cast<int>(number);
+}
+
+void YamlReader::read(const std::string& key, bool& value) {
+  const YAML::Node node = get(key);
+  if (!node.IsDefined()) return;
+  try {
+    value = node.as<bool>();
+  } catch (const YAML::Exception&) {
+    throw ConfigError(where(key) + ": expected true or false");
+  }
+}
+
+void YamlReader::read(const std::string& key, std::string& value) {
+  const YAML::Node node = get(key);
+  if (!node.IsDefined()) return;
+  if (!node.IsScalar()) throw ConfigError(where(key) + ": expected a string");
+  value = node.Scalar();
+}
+
+void YamlReader::read(const std::string& key, Vec3& value) {
+  const YAML::Node node = get(key);
+  if (!node.IsDefined()) return;
+  if (!node.IsSequence() || node.size() != 3)
+    throw ConfigError(where(key) + ": expected a sequence of three numbers [x, y, z]");
+  for (std::size_t i = 0; i < 3; ++i) value[static_cast<int>(i)] = toNumber(node[i], key);
+}
+
+void YamlReader::readDegrees(const std::string& key, double& radians) {
+  double degrees = rad2deg(radians);
+  read(key, degrees);
+  radians = deg2rad(degrees);
+}
+
+YamlReader YamlReader::child(const std::string& key) {
+  YAML::Node node = get(key);
+  if (!node.IsDefined() || node.IsNull()) node = YAML::Node(YAML::NodeType::Map);
+  if (!node.IsMap()) throw ConfigError(where(key) + ": expected a mapping");
+  return YamlReader(node, source_, prefix_ + key + ".");
+}
+
+void YamlReader::finish() const {
+  for (const auto& entry : node_) {
+    const std::string key = entry.first.as<std::string>();
+    if (!used_.count(key)) throw ConfigError(where(key) + ": unknown field");
+  }
+}
+
+void FieldCheck::fail(const std::string& field, const std::string& message) const {
+  throw ConfigError(fmt::format("{}: {}{}: {}", source_, prefix_, field, message));
+}
+
+void FieldCheck::finite(const std::string& field, double value) const {
+  if (!std::isfinite(value)) fail(field, "must be finite");
+}
+
+void FieldCheck::finite(const std::string& field, const Vec3& value) const {
+  if (!value.allFinite()) fail(field, "must be finite");
+}
+
+void FieldCheck::positive(const std::string& field, double value) const {
+  finite(field, value);
+  if (!(value > 0.0)) fail(field, fmt::format("must be > 0 (got {})", value));
+}
+
+void FieldCheck::nonNegative(const std::string& field, double value) const {
+  finite(field, value);
+  if (!(value >= 0.0)) fail(field, fmt::format("must be >= 0 (got {})", value));
+}
+
+void FieldCheck::inRange(const std::string& field, double value, double lo, double hi) const {
+  finite(field, value);
+  if (!(value >= lo && value <= hi))
+    fail(field, fmt::format("must be in [{}, {}] (got {})", lo, hi, value));
+}
+
+void FieldCheck::less(const std::string& lo_field, double lo_value, const std::string& hi_field,
+                      double hi_value) const {
+  finite(lo_field, lo_value);
+  finite(hi_field, hi_value);
+  if (!(lo_value < hi_value))
+    fail(lo_field, fmt::format("must be < {}{} (got {} >= {})", prefix_, hi_field, lo_value,
+                               hi_value));
+}
+
+void FieldCheck::require(bool ok, const std::string& field, const std::string& message) const {
+  if (!ok) fail(field, message);
+}
+
+FieldCheck FieldCheck::nested(const std::string& name) const {
+  return FieldCheck(source_, prefix_ + name + ".");
+}
+
+}  // namespace talon

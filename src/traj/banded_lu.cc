@@ -1,0 +1,33 @@
+#include "talon/traj/banded_lu.h"
+
+#include <algorithm>
+
+namespace talon::traj {
+
+void BandedLu::reset(int n, int lower, int upper) {
+  n_ = n;
+  lower_ = lower;
+  upper_ = upper;
+  width_ = lower + upper + 1;
+  band_.assign(static_cast<std::size_t>(n) * width_, 0.0);
+}
+
+void BandedLu::setZero() { std::fill(band_.begin(), band_.end(), 0.0); }
+
+bool BandedLu::factorize() {
+  for (int k = 0; k < n_; ++k) {
+    const double pivot = (*this)(k, k);
+    if (pivot == 0.0) return false;
+    const int row_end = std::min(k + lower_, n_ - 1);
+    const int col_end = std::min(k + upper_, n_ - 1);
+    for (int i = k + 1; i <= row_end; ++i) {
+      double& l = (*this)(i, k);
+      if (l == 0.0) continue;
+      l /= pivot;
+      for (int j = k + 1; j <= col_end; ++j) (*this)(i, j) -= l * (*this)(k, j);
+    }
+  }
+  return true;
+}
+
+}  // namespace talon::traj

@@ -1,0 +1,19 @@
+include(GoogleTest)
+
+add_library(talon_test_support STATIC support/finite_difference.cc)
+target_include_directories(talon_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(talon_test_support PUBLIC talon::core GTest::gtest)
+
+talon_test(core core/config_test.cc LIBS talon::core)
+talon_test(core core/rng_test.cc LIBS talon::core)
+talon_test(robot robot/robot_params_test.cc LIBS talon::robot)
+talon_test(robot robot/delta_arm_test.cc LIBS talon::robot)
+talon_test(robot robot/flatness_test.cc LIBS talon::robot)
+talon_test(robot robot/end_effector_test.cc LIBS talon::robot)
+talon_test(traj traj/banded_lu_test.cc LIBS talon::traj)
+talon_test(traj traj/minco_test.cc LIBS talon::traj)
+talon_test(traj traj/duration_map_test.cc LIBS talon::traj)
+
+talon_test(apps apps/cli_test.cc LIBS talon::core)
+target_compile_definitions(apps_cli_test PRIVATE TALON_BINARY="$<TARGET_FILE:talon>")
+add_dependencies(apps_cli_test talon)

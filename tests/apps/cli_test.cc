@@ -1,0 +1,94 @@
+// End-to-end tests of the `talon` program: output format, round trips and error handling.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+namespace {
+
+struct CliRun {
+  int exit_code;
+  std::string out;  // stdout and stderr together
+};
+
+CliRun run(const std::string& args) {
+  const std::string command = std::string(TALON_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string out;
+  std::array<char, 256> buf{};
+  while (fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), out};
+}
+
+int countLines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += (c == '\n');
+  return n;
+}
+
+TEST(Cli, IkThenFkRoundTrips) {
+  const CliRun ik = run("robot ik --point 0.01,-0.02,-0.15");
+  ASSERT_EQ(ik.exit_code, 0) << ik.out;
+  const auto j = nlohmann::json::parse(ik.out);
+  ASSERT_TRUE(j["feasible"].get<bool>());
+  ASSERT_EQ(j["joints"].size(), 3u);
+  const std::string joints = std::to_string(j["joints"][0].get<double>()) + "," +
+                             std::to_string(j["joints"][1].get<double>()) + "," +
+                             std::to_string(j["joints"][2].get<double>());
+  // std::to_string keeps 6 decimals: the round trip agrees to ~1e-6 rad * 0.3 m/rad.
+  const CliRun fk = run("robot fk --joints " + joints);
+  ASSERT_EQ(fk.exit_code, 0) << fk.out;
+  const auto p = nlohmann::json::parse(fk.out);
+  EXPECT_TRUE(p["feasible"].get<bool>());
+  EXPECT_NEAR(p["point"][0].get<double>(), 0.01, 1e-5);
+  EXPECT_NEAR(p["point"][1].get<double>(), -0.02, 1e-5);
+  EXPECT_NEAR(p["point"][2].get<double>(), -0.15, 1e-5);
+}
+
+TEST(Cli, UnreachablePointIsReportedNotAnError) {
+  const CliRun ik = run("robot ik --point 0,0,-0.5");
+  EXPECT_EQ(ik.exit_code, 0) << ik.out;
+  const auto j = nlohmann::json::parse(ik.out);
+  EXPECT_FALSE(j["feasible"].get<bool>());
+  EXPECT_TRUE(j["joints"].is_null());
+}
+
+TEST(Cli, BadInputGivesOneLineErrorAndNonZeroExit) {
+  const char* bad[] = {"robot ik --point 1,2", "robot ik --point 1,2,abc", "robot ik --point nan,0,-0.1",
+                       "robot ik --point 1,,2", "robot fk --joints inf,0,0", "robot ik",
+                       "robot ik --point 0,0,-0.1 --robot /nonexistent.yaml"};
+  for (const char* args : bad) {
+    const CliRun r = run(args);
+    EXPECT_NE(r.exit_code, 0) << args;
+    EXPECT_EQ(countLines(r.out), 1) << args << ": " << r.out;
+  }
+  const CliRun not_a_number = run("robot ik --point nan,0,-0.1");
+  EXPECT_NE(not_a_number.out.find("--point"), std::string::npos) << not_a_number.out;
+}
+
+TEST(Cli, MalformedRobotFileNamesTheFile) {
+  const std::string path = "/tmp/talon_cli_bad_robot.yaml";
+  std::ofstream(path) << "delta:\n  forearm_m: zero\n";
+  const CliRun r = run("robot ik --point 0,0,-0.1 --robot " + path);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(countLines(r.out), 1) << r.out;
+  EXPECT_NE(r.out.find(path + ": delta.forearm_m"), std::string::npos) << r.out;
+  std::remove(path.c_str());
+}
+
+TEST(Cli, VersionAndHelp) {
+  const CliRun v = run("--version");
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_EQ(v.out.rfind("talon ", 0), 0u) << v.out;
+  for (const char* args : {"--help", "robot --help", "robot ik --help", "robot fk --help"}) {
+    const CliRun h = run(args);
+    EXPECT_EQ(h.exit_code, 0) << args;
+    EXPECT_NE(h.out.find("Usage"), std::string::npos) << args;
+  }
+}
+
+}  // namespace

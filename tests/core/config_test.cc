@@ -1,0 +1,102 @@
+#include "talon/core/config.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "talon/core/error.h"
+
+namespace talon {
+namespace {
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(YamlReader, ReadsFieldsAndKeepsDefaults) {
+  YamlReader r = YamlReader::fromString("a: 1.5\nn: 3\nflag: true\nv: [1, 2, 3]\nangle_deg: 90\n",
+                                        "test.yaml");
+  double a = 0.0, missing = 7.0, angle = 0.0;
+  int n = 0;
+  bool flag = false;
+  Vec3 v = Vec3::Zero();
+  r.read("a", a);
+  r.read("missing", missing);
+  r.read("n", n);
+  r.read("flag", flag);
+  r.read("v", v);
+  r.readDegrees("angle_deg", angle);
+  r.finish();
+  EXPECT_DOUBLE_EQ(a, 1.5);
+  EXPECT_DOUBLE_EQ(missing, 7.0);
+  EXPECT_EQ(n, 3);
+  EXPECT_TRUE(flag);
+  EXPECT_EQ(v, Vec3(1, 2, 3));
+  EXPECT_NEAR(angle, M_PI / 2, 1e-15);
+}
+
+TEST(YamlReader, ErrorsNameFileAndField) {
+  const std::string unknown = errorOf([] {
+    YamlReader r = YamlReader::fromString("outer:\n  typo_m: 1\n", "robot.yaml");
+    YamlReader c = r.child("outer");
+    c.finish();
+  });
+  EXPECT_EQ(unknown, "robot.yaml: outer.typo_m: unknown field");
+
+  const std::string not_number = errorOf([] {
+    YamlReader r = YamlReader::fromString("x: abc\n", "f.yaml");
+    double x = 0;
+    r.read("x", x);
+  });
+  EXPECT_EQ(not_number, "f.yaml: x: expected a number, got 'abc'");
+
+  const std::string nan = errorOf([] {
+    YamlReader r = YamlReader::fromString("x: .nan\n", "f.yaml");
+    double x = 0;
+    r.read("x", x);
+  });
+  EXPECT_EQ(nan, "f.yaml: x: must be finite");
+
+  const std::string vec = errorOf([] {
+    YamlReader r = YamlReader::fromString("v: [1, 2]\n", "f.yaml");
+    Vec3 v;
+    r.read("v", v);
+  });
+  EXPECT_NE(vec.find("f.yaml: v: expected a sequence of three numbers"), std::string::npos);
+
+  const std::string malformed = errorOf([] { YamlReader::fromString("a: [1, 2\n", "bad.yaml"); });
+  EXPECT_EQ(malformed.rfind("bad.yaml: malformed YAML", 0), 0u) << malformed;
+
+  const std::string missing_file = errorOf([] { YamlReader::fromFile("/nonexistent/x.yaml"); });
+  EXPECT_EQ(missing_file, "/nonexistent/x.yaml: cannot open file");
+
+  const std::string not_int = errorOf([] {
+    YamlReader r = YamlReader::fromString("n: 2.5\n", "f.yaml");
+    int n = 0;
+    r.read("n", n);
+  });
+  EXPECT_EQ(not_int, "f.yaml: n: expected an integer, got 2.5");
+}
+
+TEST(FieldCheck, MessagesNameTheField) {
+  const FieldCheck check("robot.yaml", "delta.");
+  EXPECT_EQ(errorOf([&] { check.positive("upper_arm_m", -1.0); }),
+            "robot.yaml: delta.upper_arm_m: must be > 0 (got -1)");
+  EXPECT_EQ(errorOf([&] { check.inRange("x", 5.0, 0.0, 1.0); }),
+            "robot.yaml: delta.x: must be in [0, 1] (got 5)");
+  EXPECT_EQ(errorOf([&] { check.positive("x", std::nan("")); }), "robot.yaml: delta.x: must be finite");
+  EXPECT_EQ(errorOf([&] { check.less("lo", 2.0, "hi", 1.0); }),
+            "robot.yaml: delta.lo: must be < delta.hi (got 2 >= 1)");
+  EXPECT_EQ(errorOf([&] { check.positive("x", 1.0); }), "");
+  EXPECT_EQ(errorOf([&] { check.nested("inner").positive("y", 0.0); }),
+            "robot.yaml: delta.inner.y: must be > 0 (got 0)");
+}
+
+}  // namespace
+}  // namespace talon

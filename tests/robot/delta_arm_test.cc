@@ -1,0 +1,154 @@
+#include "talon/robot/delta_arm.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "finite_difference.h"
+#include "talon/core/rng.h"
+
+namespace talon::robot {
+namespace {
+
+class DeltaArmTest : public ::testing::Test {
+ protected:
+  DeltaArmParams params;
+  DeltaArm arm{params};
+
+  /// A random point of the workspace: FK of random joints within the limits (kept away from
+  /// the limits and the singular boundary by 0.05 rad).
+  Vec3 sampleWorkspacePoint(Rng& rng) {
+    for (;;) {
+      const Vec3 joints(rng.uniform(params.joint_min_rad + 0.05, params.joint_max_rad - 0.05),
+                        rng.uniform(params.joint_min_rad + 0.05, params.joint_max_rad - 0.05),
+                        rng.uniform(params.joint_min_rad + 0.05, params.joint_max_rad - 0.05));
+      const DeltaFkResult fk = arm.forward(joints);
+      if (fk.reachable && arm.margins(fk.p_D_m).head<3>().maxCoeff() < -0.02) return fk.p_D_m;
+    }
+  }
+};
+
+TEST_F(DeltaArmTest, HorizontalArmsMatchClosedForm) {
+  // theta = 0: elbows at radius R_b + L_a in the base plane; the plate hangs at
+  // z = -sqrt(L_f^2 - (R_b + L_a - r_e)^2).
+  const DeltaFkResult fk = arm.forward(Vec3::Zero());
+  ASSERT_TRUE(fk.reachable);
+  const double horizontal = params.base_radius_m + params.upper_arm_m - params.effector_radius_m;
+  const double z = -std::sqrt(params.forearm_m * params.forearm_m - horizontal * horizontal);
+  EXPECT_NEAR(fk.p_D_m.x(), 0.0, 1e-12);
+  EXPECT_NEAR(fk.p_D_m.y(), 0.0, 1e-12);
+  EXPECT_NEAR(fk.p_D_m.z(), z, 1e-12);
+  const DeltaIkResult ik = arm.inverse(fk.p_D_m);
+  EXPECT_TRUE(ik.feasible());
+  EXPECT_NEAR(ik.joints_rad.norm(), 0.0, 1e-9);
+}
+
+TEST_F(DeltaArmTest, SymmetricPointsGiveEqualJointsAndDownIsPositive) {
+  const DeltaIkResult home = arm.inverse(params.home_D_m);
+  const DeltaIkResult low = arm.inverse(Vec3(0, 0, params.grasp_extension_m));
+  ASSERT_TRUE(home.feasible());
+  ASSERT_TRUE(low.feasible());
+  EXPECT_NEAR(home.joints_rad[0], home.joints_rad[1], 1e-12);
+  EXPECT_NEAR(home.joints_rad[0], home.joints_rad[2], 1e-12);
+  EXPECT_GT(low.joints_rad[0], home.joints_rad[0]);  // lower point = arms rotated further down
+  // Moving toward arm 0 (+x) needs less reach from arm 0: it rotates up (smaller angle).
+  const DeltaIkResult toward0 = arm.inverse(params.home_D_m + Vec3(0.02, 0, 0));
+  EXPECT_LT(toward0.joints_rad[0], home.joints_rad[0]);
+}
+
+TEST_F(DeltaArmTest, ForwardOfInverseIsIdentityOverTheWorkspace) {
+  Rng rng(2024);
+  double worst = 0.0;
+  const int samples = 2000;
+  for (int s = 0; s < samples; ++s) {
+    const Vec3 p = sampleWorkspacePoint(rng);
+    const DeltaIkResult ik = arm.inverse(p);
+    ASSERT_TRUE(ik.reachable) << p.transpose();
+    const DeltaFkResult fk = arm.forward(ik.joints_rad);
+    ASSERT_TRUE(fk.reachable);
+    worst = std::max(worst, (fk.p_D_m - p).norm());
+  }
+  EXPECT_LE(worst, 1e-9);
+}
+
+TEST_F(DeltaArmTest, InverseOfForwardIsIdentity) {
+  Rng rng(5);
+  for (int s = 0; s < 500; ++s) {
+    const Vec3 joints(rng.uniform(-0.5, 1.4), rng.uniform(-0.5, 1.4), rng.uniform(-0.5, 1.4));
+    const DeltaFkResult fk = arm.forward(joints);
+    if (!fk.reachable || arm.margins(fk.p_D_m).head<3>().maxCoeff() > -1e-3) continue;
+    const DeltaIkResult ik = arm.inverse(fk.p_D_m);
+    ASSERT_TRUE(ik.reachable);
+    EXPECT_LE((ik.joints_rad - joints).norm(), 1e-9) << joints.transpose();
+  }
+}
+
+TEST_F(DeltaArmTest, OutsideTheWorkspaceIsInfeasible) {
+  const Vec3 outside[] = {Vec3(0, 0, -0.40), Vec3(0.30, 0, -0.10), Vec3(0, 0.25, -0.15),
+                          Vec3(0, 0, -0.01)};
+  for (const Vec3& p : outside) {
+    const DeltaIkResult ik = arm.inverse(p);
+    EXPECT_FALSE(ik.feasible()) << p.transpose();
+    EXPECT_GT(arm.feasibilityMargin(p), 0.0) << p.transpose();
+  }
+  // Reachable but beyond the upper joint limit: a point far below with arms nearly vertical.
+  DeltaArmParams tight = params;
+  tight.joint_max_rad = deg2rad(40.0);
+  const DeltaArm tight_arm(tight);
+  const DeltaIkResult ik = tight_arm.inverse(Vec3(0, 0, params.grasp_extension_m));
+  EXPECT_TRUE(ik.reachable);
+  EXPECT_FALSE(ik.within_limits);
+  EXPECT_FALSE(arm.inverse(Vec3(NAN, 0, -0.1)).feasible());
+  EXPECT_FALSE(arm.forward(Vec3(0, NAN, 0)).reachable);
+  EXPECT_FALSE(arm.forward(Vec3(-1.5, -1.5, -1.5)).within_limits);
+  EXPECT_FALSE(arm.forward(Vec3(3.0, 3.0, 3.0)).feasible());
+}
+
+TEST_F(DeltaArmTest, JointJacobianMatchesFiniteDifferences) {
+  Rng rng(11);
+  for (int s = 0; s < 50; ++s) {
+    const Vec3 p = sampleWorkspacePoint(rng);
+    const Mat3 jac = arm.jointJacobian(p, arm.inverse(p).joints_rad);
+    const MatX fd = test::numericJacobian(
+        [&](const VecX& x) -> VecX { return arm.inverse(Vec3(x)).joints_rad; }, p, 1e-6);
+    EXPECT_LE(test::relativeError(jac, fd), test::kFdRelTol) << p.transpose();
+  }
+}
+
+TEST_F(DeltaArmTest, MarginGradientsMatchFiniteDifferences) {
+  Rng rng(12);
+  for (int s = 0; s < 50; ++s) {
+    // Points in and somewhat beyond the workspace (margins active and inactive).
+    const Vec3 p = sampleWorkspacePoint(rng) + Vec3(rng.uniform(-0.03, 0.03),
+                                                    rng.uniform(-0.03, 0.03),
+                                                    rng.uniform(-0.03, 0.03));
+    if (!arm.inverse(p).reachable) continue;
+    DeltaMarginJacobian jac;
+    arm.margins(p, &jac);
+    const MatX fd = test::numericJacobian(
+        [&](const VecX& x) -> VecX { return arm.margins(Vec3(x)); }, p, 1e-6);
+    EXPECT_LE(test::relativeError(jac, fd), test::kFdRelTol) << p.transpose();
+
+    Vec3 grad;
+    arm.feasibilityMargin(p, &grad);
+    const VecX fd_scalar = test::numericGradient(
+        [&](const VecX& x) { return arm.feasibilityMargin(Vec3(x)); }, p, 1e-6);
+    EXPECT_LE(test::relativeError(grad, fd_scalar), test::kFdRelTol) << p.transpose();
+  }
+}
+
+TEST_F(DeltaArmTest, FeasibilityMarginSignsAgreeWithIk) {
+  Rng rng(13);
+  int agree = 0, total = 0;
+  for (int s = 0; s < 2000; ++s) {
+    const Vec3 p(rng.uniform(-0.15, 0.15), rng.uniform(-0.15, 0.15), rng.uniform(-0.30, -0.02));
+    const DeltaMargins g = arm.margins(p);
+    const bool margins_ok = (g.array() < 0.0).all();
+    ++total;
+    agree += (margins_ok == arm.inverse(p).feasible());
+  }
+  EXPECT_EQ(agree, total);
+}
+
+}  // namespace
+}  // namespace talon::robot
