@@ -18,7 +18,8 @@ void BM_MincoForwardAdjoint(benchmark::State& state) {
   head.col(0) = rng.normalVector(6);
   tail.col(0) = rng.normalVector(6);
   Mat6X waypoints(6, m - 1);
-  for (int i = 0; i + 1 < m; ++i) waypoints.col(i) = rng.normalVector(6);
+  for (int i = 0; i + 1 < m; ++i)
+    waypoints.col(i) = rng.normalVector(6);
   VecX durations = VecX::Constant(m, 0.7);
   traj::MincoS3 minco;
   minco.reset(head, tail, m);
@@ -37,6 +38,22 @@ void BM_MincoForwardAdjoint(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_MincoForwardAdjoint)->Arg(6)->Arg(12);
+void BM_MincoForwardOnly(benchmark::State& state) {
+  const int m = 6;
+  Rng rng(1);
+  Mat63 head = Mat63::Zero(), tail = Mat63::Zero();
+  Mat6X waypoints(6, m - 1);
+  for (int i = 0; i + 1 < m; ++i)
+    waypoints.col(i) = rng.normalVector(6);
+  VecX durations = VecX::Constant(m, 0.7);
+  traj::MincoS3 minco;
+  minco.reset(head, tail, m);
+  for (auto _ : state) {
+    minco.generate(waypoints, durations);
+    benchmark::DoNotOptimize(minco.coefficients().data());
+  }
+}
+BENCHMARK(BM_MincoForwardOnly);
 
 void BM_FlatnessForwardBackward(benchmark::State& state) {
   const robot::FlatnessMap map(1.8, 9.81);
@@ -69,7 +86,8 @@ void BM_DeltaInverseKinematics(benchmark::State& state) {
   Rng rng(3);
   constexpr int kPoints = 256;
   std::vector<Vec3> points(kPoints);
-  for (auto& p : points) p = Vec3(rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), rng.uniform(-0.22, -0.08));
+  for (auto& p : points)
+    p = Vec3(rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), rng.uniform(-0.22, -0.08));
   int i = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(arm.inverse(points[i]));

@@ -22,7 +22,8 @@ std::vector<double> parseNumbers(const std::string& text, int count, const std::
     char* end = nullptr;
     errno = 0;
     const double value = std::strtod(begin, &end);
-    while (end != nullptr && (*end == ' ' || *end == '\t')) ++end;
+    while (end != nullptr && (*end == ' ' || *end == '\t'))
+      ++end;
     if (field.find_first_not_of(" \t") == std::string::npos || end == begin || *end != '\0' ||
         errno == ERANGE)
       throw InputError(fmt::format("{}: '{}' is not a number (expected {} comma-separated numbers)",
@@ -46,10 +47,13 @@ Vec3 parseVec3(const std::string& text, const std::string& what) {
 
 nlohmann::json toJson(const VecX& v) {
   nlohmann::json out = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(v[i]);
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    out.push_back(v[i]);
   return out;
 }
 
-void printJson(const nlohmann::json& value) { std::cout << value.dump() << std::endl; }
+void printJson(const nlohmann::json& value) {
+  std::cout << value.dump() << std::endl;
+}
 
 }  // namespace talon::cli

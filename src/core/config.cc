@@ -23,7 +23,8 @@ YamlReader YamlReader::fromFile(const std::string& path) {
     throw ConfigError(fmt::format("{}: malformed YAML: {}", path, e.what()));
   }
   if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);
-  if (!node.IsMap()) throw ConfigError(fmt::format("{}: expected a YAML mapping at top level", path));
+  if (!node.IsMap())
+    throw ConfigError(fmt::format("{}: expected a YAML mapping at top level", path));
   return YamlReader(node, std::make_shared<const std::string>(path), "");
 }
 
@@ -44,7 +45,9 @@ std::string YamlReader::where(const std::string& key) const {
   return fmt::format("{}: {}{}", *source_, prefix_, key);
 }
 
-bool YamlReader::has(const std::string& key) const { return node_[key].IsDefined(); }
+bool YamlReader::has(const std::string& key) const {
+  return node_[key].IsDefined();
+}
 
 YAML::Node YamlReader::get(const std::string& key) {
   used_.insert(key);
@@ -99,7 +102,8 @@ void YamlReader::read(const std::string& key, Vec3& value) {
   if (!node.IsDefined()) return;
   if (!node.IsSequence() || node.size() != 3)
     throw ConfigError(where(key) + ": expected a sequence of three numbers [x, y, z]");
-  for (std::size_t i = 0; i < 3; ++i) value[static_cast<int>(i)] = toNumber(node[i], key);
+  for (std::size_t i = 0; i < 3; ++i)
+    value[static_cast<int>(i)] = toNumber(node[i], key);
 }
 
 void YamlReader::readDegrees(const std::string& key, double& radians) {
@@ -155,8 +159,8 @@ void FieldCheck::less(const std::string& lo_field, double lo_value, const std::s
   finite(lo_field, lo_value);
   finite(hi_field, hi_value);
   if (!(lo_value < hi_value))
-    fail(lo_field, fmt::format("must be < {}{} (got {} >= {})", prefix_, hi_field, lo_value,
-                               hi_value));
+    fail(lo_field,
+         fmt::format("must be < {}{} (got {} >= {})", prefix_, hi_field, lo_value, hi_value));
 }
 
 void FieldCheck::require(bool ok, const std::string& field, const std::string& message) const {

@@ -4,8 +4,7 @@
 
 namespace talon::detail {
 
-void throwInternal(const char* condition, const char* file, int line,
-                   const std::string& message) {
+void throwInternal(const char* condition, const char* file, int line, const std::string& message) {
   throw InternalError(fmt::format("{}:{}: {} ({})", file, line, message, condition));
 }
 

@@ -30,7 +30,8 @@ double Rng::normal() {
     return cached_normal_;
   }
   double u1 = uniform();
-  while (u1 <= 0.0) u1 = uniform();
+  while (u1 <= 0.0)
+    u1 = uniform();
   const double u2 = uniform();
   const double radius = std::sqrt(-2.0 * std::log(u1));
   const double angle = 2.0 * M_PI * u2;
@@ -44,20 +45,23 @@ std::uint64_t Rng::index(std::uint64_t n) {
   // Rejection sampling for an unbiased draw.
   const std::uint64_t limit = ~std::uint64_t{0} - (~std::uint64_t{0} % n);
   std::uint64_t x = engine_();
-  while (x >= limit) x = engine_();
+  while (x >= limit)
+    x = engine_();
   return x % n;
 }
 
 VecX Rng::uniform(const VecX& lo, const VecX& hi) {
   TALON_DEMAND(lo.size() == hi.size(), "Rng::uniform bounds differ in size");
   VecX out(lo.size());
-  for (Eigen::Index i = 0; i < lo.size(); ++i) out[i] = uniform(lo[i], hi[i]);
+  for (Eigen::Index i = 0; i < lo.size(); ++i)
+    out[i] = uniform(lo[i], hi[i]);
   return out;
 }
 
 VecX Rng::normalVector(int n) {
   VecX out(n);
-  for (int i = 0; i < n; ++i) out[i] = normal();
+  for (int i = 0; i < n; ++i)
+    out[i] = normal();
   return out;
 }
 

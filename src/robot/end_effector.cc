@@ -6,9 +6,8 @@ EndEffectorKinematics::EndEffectorKinematics(const RobotParams& params)
     : flatness_(params.platform.mass_kg, params.platform.gravity_m_s2),
       p_B_D_(params.platform.p_B_D_m) {}
 
-EndEffectorState EndEffectorKinematics::forward(const Vec3& p_b, const Vec3& v_b,
-                                                const Vec3& p_D, const Vec3& v_D,
-                                                const FlatState& flat) const {
+EndEffectorState EndEffectorKinematics::forward(const Vec3& p_b, const Vec3& v_b, const Vec3& p_D,
+                                                const Vec3& v_D, const FlatState& flat) const {
   EndEffectorState s;
   s.r_B = p_B_D_ + p_D;
   s.p_W = flat.R_WB * s.r_B + p_b;
@@ -19,8 +18,8 @@ EndEffectorState EndEffectorKinematics::forward(const Vec3& p_b, const Vec3& v_b
 }
 
 void EndEffectorKinematics::backwardPartial(const FlatState& flat, const EndEffectorState& s,
-                                            const Vec3& grad_p, const Vec3& grad_v,
-                                            const Vec3& v_D, EndEffectorGradient* grad,
+                                            const Vec3& grad_p, const Vec3& grad_v, const Vec3& v_D,
+                                            EndEffectorGradient* grad,
                                             FlatGradient* grad_flat) const {
   const Vec3 w_cross_r = flat.omega_B_rad_s.cross(s.r_B);
   // p_e = R r + p_b.
@@ -37,17 +36,16 @@ void EndEffectorKinematics::backwardPartial(const FlatState& flat, const EndEffe
   grad->p_D = grad_r;
 }
 
-EndEffectorState EndEffectorKinematics::evaluate(const Vec3& p_b, const Vec3& v_b,
-                                                 const Vec3& a_b, const Vec3& j_b,
-                                                 const Vec3& p_D, const Vec3& v_D) const {
+EndEffectorState EndEffectorKinematics::evaluate(const Vec3& p_b, const Vec3& v_b, const Vec3& a_b,
+                                                 const Vec3& j_b, const Vec3& p_D,
+                                                 const Vec3& v_D) const {
   return forward(p_b, v_b, p_D, v_D, flatness_.forward(a_b, j_b));
 }
 
 EndEffectorGradient EndEffectorKinematics::gradient(const Vec3& p_b, const Vec3& v_b,
                                                     const Vec3& a_b, const Vec3& j_b,
                                                     const Vec3& p_D, const Vec3& v_D,
-                                                    const Vec3& grad_p,
-                                                    const Vec3& grad_v) const {
+                                                    const Vec3& grad_p, const Vec3& grad_v) const {
   const FlatState flat = flatness_.forward(a_b, j_b);
   const EndEffectorState s = forward(p_b, v_b, p_D, v_D, flat);
   EndEffectorGradient grad;

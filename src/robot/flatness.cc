@@ -37,7 +37,7 @@ void FlatnessMap::backward(const FlatState& s, const FlatGradient& grad, Vec3* g
   // Partials of x_B and y_B with respect to (a, b, c), one column each.
   Mat3 dx;
   dx << -2.0 * a * inv_s, 0.0, a * a * inv_s2,  //
-      -b * inv_s, -a * inv_s, a * b * inv_s2,     //
+      -b * inv_s, -a * inv_s, a * b * inv_s2,   //
       -1.0, 0.0, 0.0;
   Mat3 dy;
   dy << -b * inv_s, -a * inv_s, a * b * inv_s2,  //

@@ -11,7 +11,8 @@ void RobotParams::validate(const std::string& source) const {
   const FieldCheck p = root.nested("platform");
   p.positive("mass_kg", platform.mass_kg);
   p.positive("gravity_m_s2", platform.gravity_m_s2);
-  for (int i = 0; i < 3; ++i) p.positive("inertia_diag_kg_m2", platform.inertia_diag_kg_m2[i]);
+  for (int i = 0; i < 3; ++i)
+    p.positive("inertia_diag_kg_m2", platform.inertia_diag_kg_m2[i]);
   p.finite("p_B_D_m", platform.p_B_D_m);
   p.positive("collision_radius_m", platform.collision_radius_m);
 
@@ -34,7 +35,8 @@ void RobotParams::validate(const std::string& source) const {
   d.positive("servo_speed_max_rad_s", delta.servo_speed_max_rad_s);
   d.positive("servo_torque_max_nm", delta.servo_torque_max_nm);
   d.finite("home_D_m", delta.home_D_m);
-  d.require(delta.home_D_m.z() < 0.0, "home_D_m", "the end effector must be below the base (z < 0)");
+  d.require(delta.home_D_m.z() < 0.0, "home_D_m",
+            "the end effector must be below the base (z < 0)");
   d.finite("grasp_extension_m", delta.grasp_extension_m);
   d.require(delta.grasp_extension_m < 0.0, "grasp_extension_m", "must be < 0 (below the base)");
 
@@ -100,6 +102,8 @@ RobotParams loadRobotParams(const std::string& path) {
   return params;
 }
 
-std::string defaultRobotPath() { return std::string(TALON_SOURCE_DIR) + "/config/robot.yaml"; }
+std::string defaultRobotPath() {
+  return std::string(TALON_SOURCE_DIR) + "/config/robot.yaml";
+}
 
 }  // namespace talon::robot

@@ -12,7 +12,9 @@ void BandedLu::reset(int n, int lower, int upper) {
   band_.assign(static_cast<std::size_t>(n) * width_, 0.0);
 }
 
-void BandedLu::setZero() { std::fill(band_.begin(), band_.end(), 0.0); }
+void BandedLu::setZero() {
+  std::fill(band_.begin(), band_.end(), 0.0);
+}
 
 bool BandedLu::factorize() {
   for (int k = 0; k < n_; ++k) {
@@ -24,7 +26,8 @@ bool BandedLu::factorize() {
       double& l = (*this)(i, k);
       if (l == 0.0) continue;
       l /= pivot;
-      for (int j = k + 1; j <= col_end; ++j) (*this)(i, j) -= l * (*this)(k, j);
+      for (int j = k + 1; j <= col_end; ++j)
+        (*this)(i, j) -= l * (*this)(k, j);
     }
   }
   return true;

@@ -11,9 +11,11 @@ namespace talon::traj {
 double monomialDerivative(int k, int order, double t) {
   if (order > k) return 0.0;
   double factor = 1.0;
-  for (int m = k; m > k - order; --m) factor *= m;
+  for (int m = k; m > k - order; --m)
+    factor *= m;
   double power = 1.0;
-  for (int m = 0; m < k - order; ++m) power *= t;
+  for (int m = 0; m < k - order; ++m)
+    power *= t;
   return factor * power;
 }
 
@@ -34,8 +36,8 @@ void MincoS3::generate(const Mat6X& waypoints, const VecX& durations) {
                                  pieces_, pieces_ - 1, durations.size(), waypoints.cols()));
   for (int i = 0; i < pieces_; ++i)
     if (!(durations[i] > 0.0) || !std::isfinite(durations[i]))
-      throw InputError(fmt::format("MINCO duration {} must be positive and finite (got {})", i,
-                                   durations[i]));
+      throw InputError(
+          fmt::format("MINCO duration {} must be positive and finite (got {})", i, durations[i]));
   durations_ = durations;
   lu_.setZero();
   coeffs_.setZero();
@@ -45,20 +47,39 @@ void MincoS3::generate(const Mat6X& waypoints, const VecX& durations) {
     lu_(d, d) = monomialDerivative(d, d, 0.0);
     coeffs_.row(d) = head_.col(d).transpose();
   }
-  // Junctions.
+  // Junctions. Row entries are k!/(k-d)! T^(k-d) for the order-d rows; only in-band entries
+  // (k >= d) are written.
+  double pw[6];
   for (int i = 0; i + 1 < pieces_; ++i) {
     const double t = durations_[i];
+    pw[0] = 1.0;
+    for (int k = 1; k < 6; ++k)
+      pw[k] = pw[k - 1] * t;
     const int row = 6 * i + 3;
     const int col = 6 * i;
-    // Only in-band entries are written: the order-d row starts at coefficient k = d.
-    const int orders[6] = {3, 4, 0, 0, 1, 2};
-    for (int r = 0; r < 6; ++r)
-      for (int k = orders[r]; k < 6; ++k) lu_(row + r, col + k) = monomialDerivative(k, orders[r], t);
-    lu_(row + 0, col + 6 + 3) = -monomialDerivative(3, 3, 0.0);
-    lu_(row + 1, col + 6 + 4) = -monomialDerivative(4, 4, 0.0);
-    lu_(row + 3, col + 6 + 0) = -1.0;
-    lu_(row + 4, col + 6 + 1) = -1.0;
-    lu_(row + 5, col + 6 + 2) = -2.0;
+    // jerk continuity
+    lu_(row, col + 3) = 6.0;
+    lu_(row, col + 4) = 24.0 * pw[1];
+    lu_(row, col + 5) = 60.0 * pw[2];
+    lu_(row, col + 9) = -6.0;
+    // snap continuity
+    lu_(row + 1, col + 4) = 24.0;
+    lu_(row + 1, col + 5) = 120.0 * pw[1];
+    lu_(row + 1, col + 10) = -24.0;
+    // position = waypoint, position continuity
+    for (int k = 0; k < 6; ++k) {
+      lu_(row + 2, col + k) = pw[k];
+      lu_(row + 3, col + k) = pw[k];
+    }
+    lu_(row + 3, col + 6) = -1.0;
+    // velocity continuity
+    for (int k = 1; k < 6; ++k)
+      lu_(row + 4, col + k) = k * pw[k - 1];
+    lu_(row + 4, col + 7) = -1.0;
+    // acceleration continuity
+    for (int k = 2; k < 6; ++k)
+      lu_(row + 5, col + k) = k * (k - 1) * pw[k - 2];
+    lu_(row + 5, col + 8) = -2.0;
     coeffs_.row(row + 2) = waypoints.col(i).transpose();
   }
   // Tail: p, v, a of the last piece at T.
@@ -66,7 +87,8 @@ void MincoS3::generate(const Mat6X& waypoints, const VecX& durations) {
   const int row = 6 * pieces_ - 3;
   const int col = 6 * (pieces_ - 1);
   for (int d = 0; d < 3; ++d) {
-    for (int k = d; k < 6; ++k) lu_(row + d, col + k) = monomialDerivative(k, d, t_last);
+    for (int k = d; k < 6; ++k)
+      lu_(row + d, col + k) = monomialDerivative(k, d, t_last);
     coeffs_.row(row + d) = tail_.col(d).transpose();
   }
   const bool ok = lu_.factorize();
@@ -133,9 +155,14 @@ void MincoS3::propagateGradient(const MatX6& grad_c, const VecX& grad_T, Mat6X* 
 }
 
 Vec6 MincoS3::pieceDerivative(int piece, double t, int order) const {
+  // Horner's scheme on the derivative's coefficients k!/(k-order)! c_k.
   Vec6 out = Vec6::Zero();
-  for (int k = order; k < 6; ++k)
-    out += monomialDerivative(k, order, t) * coeffs_.row(6 * piece + k).transpose();
+  for (int k = 5; k >= order; --k) {
+    double factor = 1.0;
+    for (int m = k; m > k - order; --m)
+      factor *= m;
+    out = out * t + factor * coeffs_.row(6 * piece + k).transpose();
+  }
   return out;
 }
 

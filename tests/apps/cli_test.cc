@@ -19,14 +19,16 @@ CliRun run(const std::string& args) {
   FILE* pipe = popen(command.c_str(), "r");
   std::string out;
   std::array<char, 256> buf{};
-  while (fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
+  while (fgets(buf.data(), buf.size(), pipe) != nullptr)
+    out += buf.data();
   const int status = pclose(pipe);
   return {WEXITSTATUS(status), out};
 }
 
 int countLines(const std::string& s) {
   int n = 0;
-  for (char c : s) n += (c == '\n');
+  for (char c : s)
+    n += (c == '\n');
   return n;
 }
 
@@ -58,8 +60,12 @@ TEST(Cli, UnreachablePointIsReportedNotAnError) {
 }
 
 TEST(Cli, BadInputGivesOneLineErrorAndNonZeroExit) {
-  const char* bad[] = {"robot ik --point 1,2", "robot ik --point 1,2,abc", "robot ik --point nan,0,-0.1",
-                       "robot ik --point 1,,2", "robot fk --joints inf,0,0", "robot ik",
+  const char* bad[] = {"robot ik --point 1,2",
+                       "robot ik --point 1,2,abc",
+                       "robot ik --point nan,0,-0.1",
+                       "robot ik --point 1,,2",
+                       "robot fk --joints inf,0,0",
+                       "robot ik",
                        "robot ik --point 0,0,-0.1 --robot /nonexistent.yaml"};
   for (const char* args : bad) {
     const CliRun r = run(args);

@@ -90,7 +90,8 @@ TEST(FieldCheck, MessagesNameTheField) {
             "robot.yaml: delta.upper_arm_m: must be > 0 (got -1)");
   EXPECT_EQ(errorOf([&] { check.inRange("x", 5.0, 0.0, 1.0); }),
             "robot.yaml: delta.x: must be in [0, 1] (got 5)");
-  EXPECT_EQ(errorOf([&] { check.positive("x", std::nan("")); }), "robot.yaml: delta.x: must be finite");
+  EXPECT_EQ(errorOf([&] { check.positive("x", std::nan("")); }),
+            "robot.yaml: delta.x: must be finite");
   EXPECT_EQ(errorOf([&] { check.less("lo", 2.0, "hi", 1.0); }),
             "robot.yaml: delta.lo: must be < delta.hi (got 2 >= 1)");
   EXPECT_EQ(errorOf([&] { check.positive("x", 1.0); }), "");

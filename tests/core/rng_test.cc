@@ -48,8 +48,10 @@ TEST(Rng, MomentsMatchTheDistributions) {
 TEST(Rng, IndexIsUniform) {
   Rng rng(3);
   int counts[5] = {0, 0, 0, 0, 0};
-  for (int i = 0; i < 50000; ++i) ++counts[rng.index(5)];
-  for (int c : counts) EXPECT_NEAR(c, 10000, 500);  // sd ~ 89
+  for (int i = 0; i < 50000; ++i)
+    ++counts[rng.index(5)];
+  for (int c : counts)
+    EXPECT_NEAR(c, 10000, 500);  // sd ~ 89
 }
 
 }  // namespace

@@ -119,14 +119,14 @@ TEST_F(DeltaArmTest, MarginGradientsMatchFiniteDifferences) {
   Rng rng(12);
   for (int s = 0; s < 50; ++s) {
     // Points in and somewhat beyond the workspace (margins active and inactive).
-    const Vec3 p = sampleWorkspacePoint(rng) + Vec3(rng.uniform(-0.03, 0.03),
-                                                    rng.uniform(-0.03, 0.03),
-                                                    rng.uniform(-0.03, 0.03));
+    const Vec3 p =
+        sampleWorkspacePoint(rng) +
+        Vec3(rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03));
     if (!arm.inverse(p).reachable) continue;
     DeltaMarginJacobian jac;
     arm.margins(p, &jac);
-    const MatX fd = test::numericJacobian(
-        [&](const VecX& x) -> VecX { return arm.margins(Vec3(x)); }, p, 1e-6);
+    const MatX fd =
+        test::numericJacobian([&](const VecX& x) -> VecX { return arm.margins(Vec3(x)); }, p, 1e-6);
     EXPECT_LE(test::relativeError(jac, fd), test::kFdRelTol) << p.transpose();
 
     Vec3 grad;

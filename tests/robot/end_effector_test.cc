@@ -28,7 +28,9 @@ TEST(EndEffector, VelocityIsTheTimeDerivativeOfPosition) {
   auto vb = [](double t) { return Vec3(std::cos(t), -std::sin(2 * t), 0.6 * t); };
   auto ab = [](double t) { return Vec3(-std::sin(t), -2 * std::cos(2 * t), 0.6); };
   auto jb = [](double t) { return Vec3(-std::cos(t), 4 * std::sin(2 * t), 0.0); };
-  auto pd = [](double t) { return Vec3(0.02 * std::sin(3 * t), 0.01 * t, -0.12 - 0.05 * std::sin(t)); };
+  auto pd = [](double t) {
+    return Vec3(0.02 * std::sin(3 * t), 0.01 * t, -0.12 - 0.05 * std::sin(t));
+  };
   auto vd = [](double t) { return Vec3(0.06 * std::cos(3 * t), 0.01, -0.05 * std::cos(t)); };
   auto pe = [&](double t) { return ee.evaluate(pb(t), vb(t), ab(t), jb(t), pd(t), vd(t)).p_W; };
   for (double t : {0.1, 0.7, 1.6}) {
@@ -48,8 +50,8 @@ TEST(EndEffector, GradientsMatchFiniteDifferences) {
     const Vec3 w_p = rng.normalVector(3), w_v = rng.normalVector(3);
     VecX x(18);
     x << rng.normalVector(3), rng.normalVector(3) * 2.0, rng.normalVector(3) * 3.0,
-        rng.normalVector(3) * 10.0, Vec3(rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05),
-                                         rng.uniform(-0.2, -0.1)),
+        rng.normalVector(3) * 10.0,
+        Vec3(rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), rng.uniform(-0.2, -0.1)),
         rng.normalVector(3) * 0.3;
     auto loss = [&](const VecX& y) {
       const EndEffectorState s = ee.evaluate(y.segment<3>(0), y.segment<3>(3), y.segment<3>(6),
@@ -66,7 +68,8 @@ TEST(EndEffector, GradientsMatchFiniteDifferences) {
     // Each block on its own (a wrong small block must not hide behind a large one).
     for (int b = 0; b < 6; ++b)
       EXPECT_LE(test::relativeError(analytic.segment<3>(3 * b), fd.segment<3>(3 * b), 1e-6),
-                test::kFdRelTol) << "block " << b;
+                test::kFdRelTol)
+          << "block " << b;
   }
 }
 

@@ -13,7 +13,9 @@ namespace {
 constexpr double kMass = 1.8;
 constexpr double kG = 9.81;
 
-Vec3 vee(const Mat3& m) { return Vec3(m(2, 1), m(0, 2), m(1, 0)); }
+Vec3 vee(const Mat3& m) {
+  return Vec3(m(2, 1), m(0, 2), m(1, 0));
+}
 
 TEST(Flatness, HoverGivesWeightAndIdentity) {
   const FlatnessMap map(kMass, kG);
@@ -61,7 +63,9 @@ TEST(Flatness, AttitudeIsARotationWithoutYaw) {
 TEST(Flatness, BodyRatesMatchTheAttitudeDerivative) {
   // a(t) along a smooth curve with j = a'(t); omega_B must equal vee(R^T dR/dt).
   const FlatnessMap map(kMass, kG);
-  auto acc = [](double t) { return Vec3(3 * std::sin(1.3 * t), -2 * std::cos(0.7 * t), std::sin(t)); };
+  auto acc = [](double t) {
+    return Vec3(3 * std::sin(1.3 * t), -2 * std::cos(0.7 * t), std::sin(t));
+  };
   auto jerk = [](double t) {
     return Vec3(3 * 1.3 * std::cos(1.3 * t), 2 * 0.7 * std::sin(0.7 * t), std::cos(t));
   };
@@ -87,8 +91,8 @@ TEST(Flatness, BackwardMatchesFiniteDifferences) {
     w.omega_B = rng.normalVector(3);
     auto loss = [&](const VecX& x) {
       const FlatState s = map.forward(x.head<3>(), x.tail<3>());
-      return w.thrust_acc * s.thrust_acc_m_s2 + w.z_B.dot(s.z_B) + (w.R_WB.array() * s.R_WB.array()).sum() +
-             w.omega_B.dot(s.omega_B_rad_s);
+      return w.thrust_acc * s.thrust_acc_m_s2 + w.z_B.dot(s.z_B) +
+             (w.R_WB.array() * s.R_WB.array()).sum() + w.omega_B.dot(s.omega_B_rad_s);
     };
     VecX x(6);
     x << rng.uniform(-7, 7), rng.uniform(-7, 7), rng.uniform(-5, 7), rng.uniform(-20, 20),

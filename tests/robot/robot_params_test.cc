@@ -53,7 +53,8 @@ TEST(RobotParams, BadFilesNameFileAndField) {
   EXPECT_THROW(loadRobotParams(limits), ConfigError);
   const std::string malformed = writeTemp("delta: [1, 2\n");
   EXPECT_THROW(loadRobotParams(malformed), ConfigError);
-  for (const auto& f : {negative, typo, limits, malformed}) std::remove(f.c_str());
+  for (const auto& f : {negative, typo, limits, malformed})
+    std::remove(f.c_str());
 }
 
 }  // namespace

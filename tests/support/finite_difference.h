@@ -23,8 +23,7 @@ VecX numericGradient(const std::function<double(const VecX&)>& f, const VecX& x,
                      double h = kFdStep);
 
 /// Central-difference Jacobian (rows = outputs) of a vector function.
-MatX numericJacobian(const std::function<VecX(const VecX&)>& f, const VecX& x,
-                     double h = kFdStep);
+MatX numericJacobian(const std::function<VecX(const VecX&)>& f, const VecX& x, double h = kFdStep);
 
 /// ||a - b|| / max(||a||, ||b||, floor): relative error with an absolute floor for near-zero
 /// gradients.

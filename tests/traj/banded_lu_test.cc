@@ -23,7 +23,8 @@ TEST(BandedLu, SolvesAgainstDenseReference) {
     }
   ASSERT_TRUE(lu.factorize());
   MatX6 b(n, 6);
-  for (int i = 0; i < n; ++i) b.row(i) = rng.normalVector(6).transpose();
+  for (int i = 0; i < n; ++i)
+    b.row(i) = rng.normalVector(6).transpose();
   MatX6 x = b, xt = b;
   lu.solve(x);
   lu.solveTransposed(xt);

@@ -31,8 +31,10 @@ TEST(DurationMap, IsTwiceDifferentiableAtZero) {
   const DurationMap map(1.0);
   const double h = 1e-4;
   // One-sided second differences on each side agree with the value 1 * scale.
-  const double left = (map.toDuration(0.0) - 2 * map.toDuration(-h) + map.toDuration(-2 * h)) / (h * h);
-  const double right = (map.toDuration(2 * h) - 2 * map.toDuration(h) + map.toDuration(0.0)) / (h * h);
+  const double left =
+      (map.toDuration(0.0) - 2 * map.toDuration(-h) + map.toDuration(-2 * h)) / (h * h);
+  const double right =
+      (map.toDuration(2 * h) - 2 * map.toDuration(h) + map.toDuration(0.0)) / (h * h);
   EXPECT_NEAR(left, 1.0, 1e-3);
   EXPECT_NEAR(right, 1.0, 1e-3);
   EXPECT_NEAR(map.derivative(-1e-12), map.derivative(1e-12), 1e-9);

@@ -24,9 +24,11 @@ Problem randomProblem(int pieces, Rng& rng) {
     p.tail.col(c) = rng.normalVector(6) * (c == 0 ? 1.0 : 0.5);
   }
   p.waypoints.resize(6, pieces - 1);
-  for (int i = 0; i + 1 < pieces; ++i) p.waypoints.col(i) = rng.normalVector(6);
+  for (int i = 0; i + 1 < pieces; ++i)
+    p.waypoints.col(i) = rng.normalVector(6);
   p.durations.resize(pieces);
-  for (int i = 0; i < pieces; ++i) p.durations[i] = rng.uniform(0.3, 1.5);
+  for (int i = 0; i < pieces; ++i)
+    p.durations[i] = rng.uniform(0.3, 1.5);
   return p;
 }
 
@@ -54,7 +56,8 @@ TEST_P(MincoPieces, InterpolatesIsC4AndMeetsBoundaries) {
     for (int d = 0; d <= 4; ++d) {
       const Vec6 left = minco.pieceDerivative(i, p.durations[i], d);
       const Vec6 right = minco.pieceDerivative(i + 1, 0.0, d);
-      EXPECT_LE((left - right).norm(), 1e-9 * std::max(1.0, left.norm())) << "junction " << i << " order " << d;
+      EXPECT_LE((left - right).norm(), 1e-9 * std::max(1.0, left.norm()))
+          << "junction " << i << " order " << d;
     }
   }
   // Global-time evaluation agrees with the piecewise one at a junction.
@@ -163,7 +166,8 @@ TEST(Minco, SingleRestToRestPieceIsTheMinimumJerkPolynomial) {
   for (int k = 0; k <= 20; ++k) {
     const double tk = duration * k / 20.0;
     const double s = tk / duration;
-    const Vec6 expected = p0 + (pf - p0) * (10 * std::pow(s, 3) - 15 * std::pow(s, 4) + 6 * std::pow(s, 5));
+    const Vec6 expected =
+        p0 + (pf - p0) * (10 * std::pow(s, 3) - 15 * std::pow(s, 4) + 6 * std::pow(s, 5));
     EXPECT_LE((minco.position(tk) - expected).norm(), 1e-12);
   }
   // Its energy: 720 ||pf - p0||^2 / T^5.
@@ -178,7 +182,8 @@ TEST(Minco, ItIsTheMinimumOfTheJerkEnergy) {
   const MincoS3 minco = build(p);
   Problem split = p;
   split.waypoints.resize(6, 3);
-  split.waypoints << p.waypoints.col(0), minco.pieceDerivative(1, 0.5 * p.durations[1], 0), p.waypoints.col(1);
+  split.waypoints << p.waypoints.col(0), minco.pieceDerivative(1, 0.5 * p.durations[1], 0),
+      p.waypoints.col(1);
   split.durations.resize(4);
   split.durations << p.durations[0], 0.5 * p.durations[1], 0.5 * p.durations[1], p.durations[2];
   const MincoS3 fine = build(split);

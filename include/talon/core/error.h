@@ -40,10 +40,9 @@ namespace detail {
 }  // namespace talon
 
 /// Always-on precondition check; throws talon::InternalError with the condition and location.
-#define TALON_DEMAND(condition, message)                                             \
-  do {                                                                               \
-    if (!(condition)) ::talon::detail::throwInternal(#condition, __FILE__, __LINE__, \
-                                                     (message));                     \
+#define TALON_DEMAND(condition, message)                                                         \
+  do {                                                                                           \
+    if (!(condition)) ::talon::detail::throwInternal(#condition, __FILE__, __LINE__, (message)); \
   } while (0)
 
 #ifdef NDEBUG

@@ -18,19 +18,26 @@ using MatX = Eigen::MatrixXd;
 
 /// A (rows x 3) row-major-friendly matrix, e.g. a stack of 3-vectors.
 using MatX3 = Eigen::Matrix<double, Eigen::Dynamic, 3>;
-/// A (rows x 6) matrix, e.g. MINCO coefficients for D = 6 (one row per coefficient).
-using MatX6 = Eigen::Matrix<double, Eigen::Dynamic, 6>;
+/// A (rows x 6) row-major matrix, e.g. MINCO coefficients for D = 6 (one contiguous row per
+/// coefficient, so that row operations in the banded solve are vectorized).
+using MatX6 = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>;
 /// A (6 x cols) matrix, e.g. whole-body waypoints stored one per column.
 using Mat6X = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 /// A (6 x 3) matrix: [position, velocity, acceleration] of a 6-D point, one column each.
 using Mat63 = Eigen::Matrix<double, 6, 3>;
 
 /// Gravity direction: world z is up, so gravity acts along -e3.
-inline Vec3 e3() { return Vec3::UnitZ(); }
+inline Vec3 e3() {
+  return Vec3::UnitZ();
+}
 
 /// Degrees to radians.
-constexpr double deg2rad(double deg) { return deg * 0.017453292519943295; }
+constexpr double deg2rad(double deg) {
+  return deg * 0.017453292519943295;
+}
 /// Radians to degrees.
-constexpr double rad2deg(double rad) { return rad * 57.29577951308232; }
+constexpr double rad2deg(double rad) {
+  return rad * 57.29577951308232;
+}
 
 }  // namespace talon

@@ -32,8 +32,8 @@ struct DeltaIkResult {
 
 /// Result of delta forward kinematics.
 struct DeltaFkResult {
-  Vec3 p_D_m = Vec3::Zero();  ///< end-effector position in F_D [m]; meaningful only if reachable
-  bool reachable = false;     ///< the three forearm spheres intersect
+  Vec3 p_D_m = Vec3::Zero();   ///< end-effector position in F_D [m]; meaningful only if reachable
+  bool reachable = false;      ///< the three forearm spheres intersect
   bool within_limits = false;  ///< the given joints are within the limits
   /// Reachable and within the joint limits.
   bool feasible() const { return reachable && within_limits; }

@@ -23,12 +23,12 @@ struct EndEffectorState {
 
 /// Gradients of a scalar loss with respect to the platform and arm states.
 struct EndEffectorGradient {
-  Vec3 p_b = Vec3::Zero();   ///< dL / dp_b
-  Vec3 v_b = Vec3::Zero();   ///< dL / dv_b
-  Vec3 a_b = Vec3::Zero();   ///< dL / da_b (through R_B and omega_B)
-  Vec3 j_b = Vec3::Zero();   ///< dL / dj_b (through omega_B)
-  Vec3 p_D = Vec3::Zero();   ///< dL / d ^D p_e
-  Vec3 v_D = Vec3::Zero();   ///< dL / d ^D pdot_e
+  Vec3 p_b = Vec3::Zero();  ///< dL / dp_b
+  Vec3 v_b = Vec3::Zero();  ///< dL / dv_b
+  Vec3 a_b = Vec3::Zero();  ///< dL / da_b (through R_B and omega_B)
+  Vec3 j_b = Vec3::Zero();  ///< dL / dj_b (through omega_B)
+  Vec3 p_D = Vec3::Zero();  ///< dL / d ^D p_e
+  Vec3 v_D = Vec3::Zero();  ///< dL / d ^D pdot_e
 };
 
 /// World-frame end-effector kinematics; immutable, allocation-free.

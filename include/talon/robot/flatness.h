@@ -17,21 +17,21 @@ namespace talon::robot {
 
 /// The flatness map's outputs for one sample, with the intermediates its backward pass needs.
 struct FlatState {
-  double thrust_acc_m_s2 = 0.0;  ///< n = ||a + g e3|| [m/s^2]
-  double thrust_n = 0.0;         ///< collective thrust m n [N]
-  Vec3 z_B = Vec3::UnitZ();      ///< thrust direction (unit, world frame)
-  Mat3 R_WB = Mat3::Identity();  ///< attitude: body to world
+  double thrust_acc_m_s2 = 0.0;       ///< n = ||a + g e3|| [m/s^2]
+  double thrust_n = 0.0;              ///< collective thrust m n [N]
+  Vec3 z_B = Vec3::UnitZ();           ///< thrust direction (unit, world frame)
+  Mat3 R_WB = Mat3::Identity();       ///< attitude: body to world
   Vec3 omega_B_rad_s = Vec3::Zero();  ///< body rates in F_B [rad/s]
-  Vec3 z_B_rate = Vec3::Zero();  ///< d z_B / dt [1/s]
-  Vec3 jerk_W = Vec3::Zero();    ///< the jerk input (kept for the backward pass) [m/s^3]
+  Vec3 z_B_rate = Vec3::Zero();       ///< d z_B / dt [1/s]
+  Vec3 jerk_W = Vec3::Zero();         ///< the jerk input (kept for the backward pass) [m/s^3]
 };
 
 /// Gradient of a scalar loss with respect to the flatness outputs (the backward pass's input).
 /// Fields left at zero contribute nothing.
 struct FlatGradient {
-  double thrust_acc = 0.0;  ///< dL / dn
-  Vec3 z_B = Vec3::Zero();  ///< dL / dz_B
-  Mat3 R_WB = Mat3::Zero();  ///< dL / dR_WB (entrywise)
+  double thrust_acc = 0.0;      ///< dL / dn
+  Vec3 z_B = Vec3::Zero();      ///< dL / dz_B
+  Mat3 R_WB = Mat3::Zero();     ///< dL / dR_WB (entrywise)
   Vec3 omega_B = Vec3::Zero();  ///< dL / domega_B
 };
 
@@ -45,8 +45,7 @@ class FlatnessMap {
   FlatState forward(const Vec3& a_W, const Vec3& j_W) const;
 
   /// Reverse mode: maps dL/d(outputs) at @p state to dL/da (@p grad_a) and dL/dj (@p grad_j).
-  void backward(const FlatState& state, const FlatGradient& grad, Vec3* grad_a,
-                Vec3* grad_j) const;
+  void backward(const FlatState& state, const FlatGradient& grad, Vec3* grad_a, Vec3* grad_j) const;
 
   double massKg() const { return mass_kg_; }
   double gravity() const { return gravity_; }

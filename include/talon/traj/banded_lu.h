@@ -46,12 +46,14 @@ template <class Matrix>
 void BandedLu::solve(Matrix& b) const {
   for (int k = 0; k < n_; ++k) {
     const int end = std::min(k + lower_, n_ - 1);
-    for (int i = k + 1; i <= end; ++i) b.row(i) -= (*this)(i, k) * b.row(k);
+    for (int i = k + 1; i <= end; ++i)
+      b.row(i) -= (*this)(i, k) * b.row(k);
   }
   for (int k = n_ - 1; k >= 0; --k) {
     b.row(k) /= (*this)(k, k);
     const int begin = std::max(0, k - upper_);
-    for (int i = begin; i < k; ++i) b.row(i) -= (*this)(i, k) * b.row(k);
+    for (int i = begin; i < k; ++i)
+      b.row(i) -= (*this)(i, k) * b.row(k);
   }
 }
 
@@ -61,11 +63,13 @@ void BandedLu::solveTransposed(Matrix& b) const {
   for (int k = 0; k < n_; ++k) {
     b.row(k) /= (*this)(k, k);
     const int end = std::min(k + upper_, n_ - 1);
-    for (int j = k + 1; j <= end; ++j) b.row(j) -= (*this)(k, j) * b.row(k);
+    for (int j = k + 1; j <= end; ++j)
+      b.row(j) -= (*this)(k, j) * b.row(k);
   }
   for (int k = n_ - 1; k >= 0; --k) {
     const int begin = std::max(0, k - lower_);
-    for (int j = begin; j < k; ++j) b.row(j) -= (*this)(k, j) * b.row(k);
+    for (int j = begin; j < k; ++j)
+      b.row(j) -= (*this)(k, j) * b.row(k);
   }
 }
 

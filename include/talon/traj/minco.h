@@ -23,8 +23,8 @@ namespace talon::traj {
 /// propagateGradient() reuse its buffers and do not allocate after reset().
 class MincoS3 {
  public:
-  static constexpr int kDim = 6;       ///< D, the dimension of the trajectory
-  static constexpr int kCoeffs = 6;    ///< coefficients per piece (quintic)
+  static constexpr int kDim = 6;     ///< D, the dimension of the trajectory
+  static constexpr int kCoeffs = 6;  ///< coefficients per piece (quintic)
 
   /// Sets the boundary conditions (columns p, v, a; 6 x 3) and the number of pieces M >= 1.
   void reset(const Mat63& head_pva, const Mat63& tail_pva, int pieces);
