@@ -45,14 +45,14 @@ Vec3 parseVec3(const std::string& text, const std::string& what) {
   return Vec3(v[0], v[1], v[2]);
 }
 
-nlohmann::json toJson(const VecX& v) {
-  nlohmann::json out = nlohmann::json::array();
+nlohmann::ordered_json toJson(const VecX& v) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
   for (Eigen::Index i = 0; i < v.size(); ++i)
     out.push_back(v[i]);
   return out;
 }
 
-void printJson(const nlohmann::json& value) {
+void printJson(const nlohmann::ordered_json& value) {
   std::cout << value.dump() << std::endl;
 }
 

@@ -18,9 +18,9 @@ std::vector<double> parseNumbers(const std::string& text, int count, const std::
 Vec3 parseVec3(const std::string& text, const std::string& what);
 
 /// A JSON array from an Eigen vector.
-nlohmann::json toJson(const VecX& v);
+nlohmann::ordered_json toJson(const VecX& v);
 
 /// Prints @p value as one line of JSON on stdout.
-void printJson(const nlohmann::json& value);
+void printJson(const nlohmann::ordered_json& value);
 
 }  // namespace talon::cli

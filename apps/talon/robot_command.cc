@@ -31,7 +31,7 @@ void runIk(const RobotOptions& options) {
   const robot::RobotParams params = robot::loadRobotParams(options.robot_file);
   const robot::DeltaArm arm(params.delta);
   const robot::DeltaIkResult ik = arm.inverse(p_D);
-  nlohmann::json out;
+  nlohmann::ordered_json out;
   if (!ik.reachable) {
     out["joints"] = nullptr;
     out["feasible"] = false;
@@ -49,7 +49,7 @@ void runFk(const RobotOptions& options) {
   const robot::RobotParams params = robot::loadRobotParams(options.robot_file);
   const robot::DeltaArm arm(params.delta);
   const robot::DeltaFkResult fk = arm.forward(joints);
-  nlohmann::json out;
+  nlohmann::ordered_json out;
   if (!fk.reachable) {
     out["point"] = nullptr;
     out["feasible"] = false;
