@@ -56,6 +56,7 @@ class EndEffectorKinematics {
                                const Vec3& p_D, const Vec3& v_D, const Vec3& grad_p,
                                const Vec3& grad_v) const;
 
+  /// The flatness map it uses (mass and gravity of the robot).
   const FlatnessMap& flatness() const { return flatness_; }
 
  private:

@@ -47,7 +47,9 @@ class FlatnessMap {
   /// Reverse mode: maps dL/d(outputs) at @p state to dL/da (@p grad_a) and dL/dj (@p grad_j).
   void backward(const FlatState& state, const FlatGradient& grad, Vec3* grad_a, Vec3* grad_j) const;
 
+  /// The lumped mass [kg].
   double massKg() const { return mass_kg_; }
+  /// Gravity magnitude [m/s^2].
   double gravity() const { return gravity_; }
 
  private:

@@ -61,10 +61,10 @@ struct PlanningLimits {
 
 /// Everything that describes the robot.
 struct RobotParams {
-  PlatformParams platform;
-  RotorParams rotors;
-  DeltaArmParams delta;
-  PlanningLimits limits;
+  PlatformParams platform;  ///< lumped platform (file section `platform`)
+  RotorParams rotors;       ///< rotors and motors (file section `rotors`)
+  DeltaArmParams delta;     ///< delta arm (file section `delta`)
+  PlanningLimits limits;    ///< planning limits (file section `limits`)
 
   /// Throws ConfigError naming @p source and the first offending field.
   void validate(const std::string& source = "<defaults>") const;

@@ -35,6 +35,7 @@ class BandedLu {
   /// Solves A^T X = B in place (B is n x k) after factorize().
   template <class Matrix>
   void solveTransposed(Matrix& b) const;
+  /// The dimension n.
   int size() const { return n_; }
 
  private:

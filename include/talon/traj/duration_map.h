@@ -20,6 +20,7 @@ class DurationMap {
   double toTau(double duration_s) const;
   /// dT/dtau [s].
   double derivative(double tau) const;
+  /// T(0) [s].
   double scale() const { return scale_; }
 
  private:

@@ -35,10 +35,15 @@ class MincoS3 {
 
   /// The coefficients, (6M x 6): row 6i + k holds c_{i,k} (ascending powers of local time).
   const MatX6& coefficients() const { return coeffs_; }
+  /// Number of pieces M.
   int pieces() const { return pieces_; }
+  /// Piece durations T_1..T_M [s].
   const VecX& durations() const { return durations_; }
+  /// Total duration T_sigma [s].
   double totalDuration() const { return durations_.sum(); }
+  /// Head boundary condition, columns p, v, a (6 x 3).
   const Mat63& head() const { return head_; }
+  /// Tail boundary condition, columns p, v, a (6 x 3).
   const Mat63& tail() const { return tail_; }
 
   /// The jerk energy \f$ \sum_i \int_0^{T_i} \|p_i^{(3)}\|^2 dt \f$ in closed form.
@@ -56,10 +61,15 @@ class MincoS3 {
   Vec6 pieceDerivative(int piece, double t, int order) const;
   /// Derivative of order @p order at global time @p t, clamped to [0, totalDuration()].
   Vec6 derivative(double t, int order) const;
+  /// Position [m] at global time @p t [s].
   Vec6 position(double t) const { return derivative(t, 0); }
+  /// Velocity [m/s] at global time @p t [s].
   Vec6 velocity(double t) const { return derivative(t, 1); }
+  /// Acceleration [m/s^2] at global time @p t [s].
   Vec6 acceleration(double t) const { return derivative(t, 2); }
+  /// Jerk [m/s^3] at global time @p t [s].
   Vec6 jerk(double t) const { return derivative(t, 3); }
+  /// Snap [m/s^4] at global time @p t [s].
   Vec6 snap(double t) const { return derivative(t, 4); }
   /// The piece containing global time @p t (clamped) and the local time within it.
   int locate(double t, double* local_t) const;
