@@ -32,6 +32,9 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 talon_module(core DEPS Eigen3::Eigen yaml-cpp fmt::fmt)
 talon_module(robot DEPS talon::core)
 talon_module(traj DEPS talon::core)
+talon_module(scene DEPS talon::core)
+talon_module(opt DEPS talon::robot talon::traj talon::scene)
+talon_module(init DEPS talon::robot talon::scene)
 
 add_subdirectory(apps/talon)
 

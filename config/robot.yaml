@@ -7,7 +7,7 @@ platform:
   gravity_m_s2: 9.81               # gravity magnitude
   inertia_diag_kg_m2: [0.015, 0.015, 0.028]  # body inertia diagonal (simulator)
   p_B_D_m: [0.0, 0.0, -0.04]       # delta-frame origin in the body frame (F_D is 4 cm below F_B)
-  collision_radius_m: 0.25         # platform collision sphere radius (rotor tips + guard)
+  collision_radius_m: 0.22         # platform collision sphere radius (planning; see docs/DECISIONS.md)
 
 rotors:
   arm_length_m: 0.2                # rotor distance from the body centre (X configuration)

@@ -1,2 +1,3 @@
-add_executable(talon main.cc cli_util.cc robot_command.cc)
-target_link_libraries(talon PRIVATE talon::robot talon::traj CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(talon main.cc cli_util.cc planner_setup.cc robot_command.cc bench_command.cc)
+target_link_libraries(talon PRIVATE talon::robot talon::traj talon::scene talon::opt talon::init
+                      CLI11::CLI11 nlohmann_json::nlohmann_json)

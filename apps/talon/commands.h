@@ -9,5 +9,7 @@ namespace talon::cli {
 
 /// `talon robot ik|fk`: delta-arm kinematics of the default (or a given) robot.
 void registerRobotCommands(CLI::App& app);
+/// `talon bench plan`: planner benchmark over sampled conditions.
+void registerBenchCommands(CLI::App& app);
 
 }  // namespace talon::cli

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("talon ") + TALON_VERSION);
   app.require_subcommand(1);
   talon::cli::registerRobotCommands(app);
+  talon::cli::registerBenchCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -88,6 +88,30 @@ Mat3 DeltaArm::jointJacobian(const Vec3& p_D, const Vec3& joints_rad) const {
   return jac;
 }
 
+Vec3 DeltaArm::jointRates(const Vec3& p_D, const Vec3& v_D, const Vec3& joints_rad, Mat3* d_dp,
+                          Mat3* d_dv) const {
+  Vec3 rates;
+  const double la = params_.upper_arm_m;
+  for (int i = 0; i < 3; ++i) {
+    const double c = std::cos(joints_rad[i]), s = std::sin(joints_rad[i]);
+    const Vec3 f = p_D + params_.effector_radius_m * radial_[i] - elbow(i, joints_rad[i]);
+    const Vec3 e1 = la * (-s * radial_[i] - c * e3());  // dE/dtheta
+    const Vec3 e2 = la * (-c * radial_[i] + s * e3());  // d2E/dtheta2
+    const double num = f.dot(v_D);
+    const double den = f.dot(e1);
+    rates[i] = num / den;
+    const Vec3 j_theta = f / den;  // d theta / dp
+    if (d_dv != nullptr) d_dv->row(i) = j_theta.transpose();
+    if (d_dp != nullptr) {
+      // df/dp = I - e1 j_theta^T; d(e1)/dp = e2 j_theta^T.
+      const Vec3 dnum = v_D - v_D.dot(e1) * j_theta;
+      const Vec3 dden = e1 - e1.dot(e1) * j_theta + f.dot(e2) * j_theta;
+      d_dp->row(i) = ((dnum - rates[i] * dden) / den).transpose();
+    }
+  }
+  return rates;
+}
+
 DeltaMargins DeltaArm::margins(const Vec3& p_D, DeltaMarginJacobian* jacobian) const {
   const double la = params_.upper_arm_m;
   const double lf = params_.forearm_m;
@@ -123,6 +147,71 @@ DeltaMargins DeltaArm::margins(const Vec3& p_D, DeltaMarginJacobian* jacobian) c
     jacobian->middleRows<3>(6) = jac;
   }
   return g;
+}
+
+void DeltaArm::analyze(const Vec3& p_D, const Vec3& v_D, ArmSample* out) const {
+  const double la = params_.upper_arm_m;
+  const double lf = params_.forearm_m;
+  const double offset = params_.base_radius_m - params_.effector_radius_m;
+  out->p_D = p_D;
+  out->v_D = v_D;
+  out->reachable = p_D.allFinite();
+  for (int i = 0; i < 3; ++i) {
+    const double x = p_D.dot(radial_[i]) - offset;
+    const double y = p_D.dot(tangential_[i]);
+    const double z = p_D.z();
+    const double k = x * x + y * y + z * z + la * la - lf * lf;
+    const double rho2 = x * x + z * z;
+    const double disc = 4.0 * la * la * rho2 - k * k;
+    if (!(disc >= 0.0)) out->reachable = false;
+    const double denom = std::sqrt(std::max(disc, 0.0)) - 2.0 * la * z;
+    if (!(denom > 0.0)) out->reachable = false;
+    const double t = (k - 2.0 * la * x) / denom;  // tan(theta / 2)
+    const double theta = 2.0 * std::atan(t);
+    const double inv = 1.0 / (1.0 + t * t);
+    const double c = (1.0 - t * t) * inv, s = 2.0 * t * inv;
+    out->joints_rad[i] = theta;
+    out->margins[i] = k * k / (4.0 * la * la * rho2) - 1.0;
+    out->margins[3 + i] = params_.joint_min_rad - theta;
+    out->margins[6 + i] = theta - params_.joint_max_rad;
+    const Vec3 e = shoulder(i) + la * (c * radial_[i] - s * e3());
+    out->forearm[i] = p_D + params_.effector_radius_m * radial_[i] - e;
+    out->elbow_rate[i] = la * (-s * radial_[i] - c * e3());
+    out->elbow_accel[i] = la * (-c * radial_[i] + s * e3());
+    out->denom[i] = out->forearm[i].dot(out->elbow_rate[i]);
+    out->rates_rad_s[i] = out->forearm[i].dot(v_D) / out->denom[i];
+  }
+}
+
+Vec3 DeltaArm::marginGradient(const ArmSample& sample, int k) const {
+  if (k >= 3) {
+    const Vec3 g = jointGradient(sample, k % 3);
+    return k < 6 ? Vec3(-g) : g;
+  }
+  const double la = params_.upper_arm_m;
+  const double offset = params_.base_radius_m - params_.effector_radius_m;
+  const Vec3& p = sample.p_D;
+  const double x = p.dot(radial_[k]) - offset, y = p.dot(tangential_[k]), z = p.z();
+  const double kk = x * x + y * y + z * z + la * la - params_.forearm_m * params_.forearm_m;
+  const double rho2 = x * x + z * z;
+  const double scale = 1.0 / (4.0 * la * la * rho2);
+  const double dg_dk = 2.0 * kk * scale;
+  const double dg_drho2 = -kk * kk * scale / rho2;
+  return (2.0 * x * (dg_dk + dg_drho2)) * radial_[k] + (2.0 * y * dg_dk) * tangential_[k] +
+         (2.0 * z * (dg_dk + dg_drho2)) * e3();
+}
+
+void DeltaArm::rateGradient(const ArmSample& sample, int i, Vec3* d_dp, Vec3* d_dv) const {
+  const Vec3& f = sample.forearm[i];
+  const Vec3& e1 = sample.elbow_rate[i];
+  const Vec3& e2 = sample.elbow_accel[i];
+  const double den = sample.denom[i];
+  const double rate = sample.rates_rad_s[i];
+  const Vec3 j_theta = f / den;
+  const Vec3 dnum = sample.v_D - sample.v_D.dot(e1) * j_theta;
+  const Vec3 dden = e1 - e1.dot(e1) * j_theta + f.dot(e2) * j_theta;
+  *d_dp = (dnum - rate * dden) / den;
+  *d_dv = j_theta;
 }
 
 double DeltaArm::feasibilityMargin(const Vec3& p_D, Vec3* gradient, double sharpness) const {

@@ -115,6 +115,58 @@ TEST_F(DeltaArmTest, JointJacobianMatchesFiniteDifferences) {
   }
 }
 
+TEST_F(DeltaArmTest, JointRatesMatchFiniteDifferences) {
+  Rng rng(14);
+  for (int s = 0; s < 50; ++s) {
+    const Vec3 p = sampleWorkspacePoint(rng);
+    // Away from the parallel singularity (forearm normal to the elbow's motion), where the rates
+    // and their derivatives blow up and finite differences lose their accuracy.
+    if (arm.jointJacobian(p, arm.inverse(p).joints_rad).norm() > 40.0) continue;
+    const Vec3 v = rng.normalVector(3) * 0.5;
+    auto rates = [&](const VecX& x) -> VecX {
+      const Vec3 q = x.head<3>();
+      return arm.jointRates(q, x.tail<3>(), arm.inverse(q).joints_rad);
+    };
+    Mat3 d_dp, d_dv;
+    const Vec3 r = arm.jointRates(p, v, arm.inverse(p).joints_rad, &d_dp, &d_dv);
+    // thetadot is the time derivative of theta along p + v t.
+    const double h = 1e-6;
+    const Vec3 fd_rate =
+        (arm.inverse(p + h * v).joints_rad - arm.inverse(p - h * v).joints_rad) / (2 * h);
+    EXPECT_LE((r - fd_rate).norm(), 1e-7 * std::max(1.0, r.norm()));
+    VecX x(6);
+    x << p, v;
+    const MatX fd = test::numericJacobian(rates, x, 1e-6);
+    EXPECT_LE(test::relativeError(d_dp, fd.leftCols(3)), test::kFdRelTol);
+    EXPECT_LE(test::relativeError(d_dv, fd.rightCols(3)), test::kFdRelTol);
+  }
+}
+
+TEST_F(DeltaArmTest, AnalyzeAgreesWithTheSeparateFunctions) {
+  Rng rng(15);
+  for (int s = 0; s < 100; ++s) {
+    const Vec3 p = sampleWorkspacePoint(rng) + 0.02 * rng.normalVector(3);
+    const Vec3 v = rng.normalVector(3);
+    ArmSample a;
+    arm.analyze(p, v, &a);
+    const DeltaIkResult ik = arm.inverse(p);
+    if (!ik.reachable) continue;
+    DeltaMarginJacobian jac;
+    EXPECT_LE((a.margins - arm.margins(p, &jac)).norm(), 1e-12);
+    EXPECT_LE((a.joints_rad - ik.joints_rad).norm(), 1e-12);
+    Mat3 d_dp, d_dv;
+    EXPECT_LE((a.rates_rad_s - arm.jointRates(p, v, ik.joints_rad, &d_dp, &d_dv)).norm(), 1e-9);
+    for (int k = 0; k < 9; ++k)
+      EXPECT_LE((arm.marginGradient(a, k) - jac.row(k).transpose()).norm(), 1e-9 * (1 + jac.row(k).norm()));
+    for (int i = 0; i < 3; ++i) {
+      Vec3 gp, gv;
+      arm.rateGradient(a, i, &gp, &gv);
+      EXPECT_LE((gp - d_dp.row(i).transpose()).norm(), 1e-9 * (1 + gp.norm()));
+      EXPECT_LE((gv - d_dv.row(i).transpose()).norm(), 1e-9 * (1 + gv.norm()));
+    }
+  }
+}
+
 TEST_F(DeltaArmTest, MarginGradientsMatchFiniteDifferences) {
   Rng rng(12);
   for (int s = 0; s < 50; ++s) {

@@ -41,6 +41,8 @@ class YamlReader {
   bool has(const std::string& key) const;
   /// The sub-mapping at @p key (an empty mapping when absent); marks the key as used.
   YamlReader child(const std::string& key);
+  /// Marks @p key as handled elsewhere (e.g. a list parsed by the caller).
+  void markUsed(const std::string& key) { used_.insert(key); }
   /// Throws ConfigError if the mapping has a key that was never read.
   void finish() const;
 

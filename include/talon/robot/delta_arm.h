@@ -46,6 +46,23 @@ using DeltaMargins = Eigen::Matrix<double, 9, 1>;
 /// Jacobian of DeltaMargins with respect to the point in F_D (9 x 3).
 using DeltaMarginJacobian = Eigen::Matrix<double, 9, 3>;
 
+/// Everything the optimizer needs about the arm at one sample (point and velocity), computed in
+/// one pass with a single IK (cos and sin of the joints from the half-angle tangent, no extra
+/// trigonometry). Gradients are formed on demand from the cached quantities.
+struct ArmSample {
+  Vec3 joints_rad = Vec3::Zero();  ///< IK joint angles [rad] (discriminant clamped at 0)
+  Vec3 rates_rad_s = Vec3::Zero();  ///< joint rates J v [rad/s]
+  DeltaMargins margins = DeltaMargins::Zero();  ///< as DeltaArm::margins()
+  bool reachable = false;          ///< every discriminant >= 0
+  // Cached per arm: forearm vector f = P - E, dE/dtheta, d2E/dtheta2, f . dE/dtheta.
+  Vec3 forearm[3];
+  Vec3 elbow_rate[3];
+  Vec3 elbow_accel[3];
+  double denom[3] = {1.0, 1.0, 1.0};
+  Vec3 p_D = Vec3::Zero();
+  Vec3 v_D = Vec3::Zero();
+};
+
 /// The delta arm's kinematics. Immutable after construction; all methods are const and
 /// allocation-free.
 class DeltaArm {
@@ -62,6 +79,12 @@ class DeltaArm {
   /// Joint-rate Jacobian d theta / d p (3 x 3, [rad/m]) at a point and its IK joint angles.
   Mat3 jointJacobian(const Vec3& p_D, const Vec3& joints_rad) const;
 
+  /// Joint rates thetadot = J(p) v [rad/s] of an end-effector velocity @p v_D [m/s] at @p p_D
+  /// with IK joints @p joints_rad; @p d_dp and @p d_dv (may be null) receive d thetadot / dp
+  /// (which includes the change of J with p) and d thetadot / dv = J.
+  Vec3 jointRates(const Vec3& p_D, const Vec3& v_D, const Vec3& joints_rad, Mat3* d_dp = nullptr,
+                  Mat3* d_dv = nullptr) const;
+
   /// Constraint margins (see DeltaMargins) and, if @p jacobian is non-null, their Jacobian.
   DeltaMargins margins(const Vec3& p_D, DeltaMarginJacobian* jacobian = nullptr) const;
 
@@ -70,6 +93,15 @@ class DeltaArm {
   /// with margin. @p gradient (d/dp, may be null) receives its gradient.
   double feasibilityMargin(const Vec3& p_D, Vec3* gradient = nullptr,
                            double sharpness = 50.0) const;
+
+  /// IK, joint rates and margins of a point @p p_D with velocity @p v_D in one pass.
+  void analyze(const Vec3& p_D, const Vec3& v_D, ArmSample* sample) const;
+  /// d theta_i / dp (row i of the joint Jacobian) of an analyzed sample.
+  Vec3 jointGradient(const ArmSample& sample, int arm) const { return sample.forearm[arm] / sample.denom[arm]; }
+  /// Gradient of margin @p k (see DeltaMargins) of an analyzed sample w.r.t. the point.
+  Vec3 marginGradient(const ArmSample& sample, int k) const;
+  /// Gradients of the rate of joint @p arm w.r.t. the point (@p d_dp) and velocity (@p d_dv).
+  void rateGradient(const ArmSample& sample, int arm, Vec3* d_dp, Vec3* d_dv) const;
 
   /// Shoulder joint position B_i in F_D [m].
   Vec3 shoulder(int arm) const { return params_.base_radius_m * radial_[arm]; }

@@ -20,7 +20,7 @@ struct PlatformParams {
   double gravity_m_s2 = 9.81;  ///< gravity magnitude [m/s^2], > 0
   Vec3 inertia_diag_kg_m2{0.015, 0.015, 0.028};  ///< body inertia diagonal [kg m^2], > 0
   Vec3 p_B_D_m{0.0, 0.0, -0.04};     ///< delta-frame origin in the body frame, ^B p_D [m]
-  double collision_radius_m = 0.25;  ///< radius of the platform's collision sphere [m], > 0
+  double collision_radius_m = 0.22;  ///< radius of the platform's collision sphere [m], > 0
 };
 
 /// The four rotors of the X quadrotor (used by the simulator and the thrust limits).

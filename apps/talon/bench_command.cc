@@ -1,0 +1,121 @@
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "cli_util.h"
+#include "commands.h"
+#include "planner_setup.h"
+#include "talon/core/error.h"
+#include "talon/opt/inspection.h"
+#include "talon/opt/optimizer.h"
+
+namespace talon::cli {
+
+namespace {
+
+struct BenchPlanOptions {
+  PlannerFiles files;
+  int conditions = 100;
+  std::uint64_t seed = 1;
+  std::string init = "heuristic";
+  std::string json;
+};
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
+}
+
+void runBenchPlan(const BenchPlanOptions& o) {
+  if (o.conditions < 1) throw InputError("--conditions must be >= 1");
+  if (o.init != "heuristic") throw InputError("--init: only 'heuristic' is available (got '" + o.init + "')");
+  const PlannerSetup setup = PlannerSetup::load(o.files);
+  opt::WholeBodyProblem problem(setup.robot, setup.scene, setup.optimizer);
+  const init::HeuristicInitializer heuristic(setup.robot, setup.scene, setup.heuristic,
+                                             setup.optimizer.pieces, setup.optimizer.grasp_waypoint);
+  std::vector<double> solve_ms, init_ms, iterations, pos_err, vel_err, dir_err, objective;
+  int passed = 0, usable = 0, usable_and_passed = 0, agree = 0, init_failed = 0;
+  int passed_but_unusable_resampled = 0;
+  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
+  for (int k = 0; k < o.conditions; ++k) {
+    const scene::Condition c = scene::sampleCondition(setup.scene.conditions, o.seed, k);
+    problem.setCondition(c);
+    const init::HeuristicResult h = heuristic.initialize(problem.start(), problem.end());
+    init_ms.push_back(h.init_ms);
+    if (!h.ok) {
+      ++init_failed;
+      continue;
+    }
+    const opt::OptimizationResult r = opt::optimize(problem, h.z);
+    const opt::TrajectoryReport rep = opt::inspect(problem, r.z, 1e-3);
+    solve_ms.push_back(r.solve_ms);
+    iterations.push_back(r.iterations);
+    pos_err.push_back(r.grasp.position_m);
+    vel_err.push_back(r.grasp.velocity_m_s);
+    dir_err.push_back(r.grasp.thrust_direction_deg);
+    objective.push_back(r.objective);
+    passed += r.passed;
+    usable += rep.usable;
+    usable_and_passed += (r.passed && rep.usable);
+    agree += (r.passed == rep.usable);
+    passed_but_unusable_resampled += (r.passed && !rep.usable);
+    runs.push_back({{"index", k}, {"objective", r.objective}, {"iterations", r.iterations},
+                    {"solve_ms", r.solve_ms}, {"init_ms", h.init_ms}, {"passed", r.passed},
+                    {"usable", rep.usable}, {"status", opt::statusName(r.status)},
+                    {"failure", rep.failure}});
+    if ((k + 1) % std::max(1, o.conditions / 20) == 0 || k + 1 == o.conditions)
+      std::cerr << fmt::format("\rbench plan: {}/{} conditions", k + 1, o.conditions) << std::flush;
+  }
+  std::cerr << "\n";
+  const int n = o.conditions;
+  nlohmann::ordered_json out;
+  out["conditions"] = n;
+  out["seed"] = o.seed;
+  out["init"] = o.init;
+  out["init_failures"] = init_failed;
+  out["solve_ms"] = {{"median", percentile(solve_ms, 0.5)}, {"p90", percentile(solve_ms, 0.9)}};
+  out["init_ms"] = {{"median", percentile(init_ms, 0.5)}, {"p90", percentile(init_ms, 0.9)}};
+  out["iterations_median"] = percentile(iterations, 0.5);
+  out["objective_median"] = percentile(objective, 0.5);
+  out["pass_rate"] = static_cast<double>(passed) / n;
+  out["usable_rate"] = static_cast<double>(usable) / n;
+  out["pass_usable_agreement"] = static_cast<double>(agree) / std::max<std::size_t>(1, solve_ms.size());
+  out["passed_but_not_usable_on_1ms_resampling"] = passed_but_unusable_resampled;
+  out["tau_J"] = setup.optimizer.tau_J;
+  auto pct = [&](const std::vector<double>& v) {
+    return nlohmann::ordered_json{{"p50", percentile(v, 0.5)}, {"p90", percentile(v, 0.9)}, {"p99", percentile(v, 0.99)}};
+  };
+  out["grasp_errors"] = {{"position_m", pct(pos_err)}, {"velocity_m_s", pct(vel_err)},
+                         {"thrust_direction_deg", pct(dir_err)}};
+  std::cout << out.dump(2) << std::endl;
+  if (!o.json.empty()) {
+    out["runs"] = runs;
+    std::ofstream f(o.json);
+    if (!f) throw InputError("--json: cannot write " + o.json);
+    f << out.dump(1) << "\n";
+  }
+}
+
+}  // namespace
+
+void registerBenchCommands(CLI::App& app) {
+  CLI::App* bench = app.add_subcommand("bench", "Benchmarks of the planner");
+  bench->require_subcommand(1);
+  auto o = std::make_shared<BenchPlanOptions>();
+  CLI::App* plan = bench->add_subcommand("plan", "Plan N sampled conditions; timing, pass and usable rates");
+  o->files.addOptions(plan);
+  plan->add_option("--conditions", o->conditions, "Number of conditions")->capture_default_str();
+  plan->add_option("--seed", o->seed, "Condition seed")->capture_default_str();
+  plan->add_option("--init", o->init, "Initializer (heuristic)")->capture_default_str();
+  plan->add_option("--json", o->json, "Also write the summary and every run to this file");
+  plan->callback([o] { runBenchPlan(*o); });
+}
+
+}  // namespace talon::cli

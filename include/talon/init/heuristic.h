@@ -1,0 +1,84 @@
+/// @file
+/// Heuristic initialization (`eq:heuristic_initialization`, DESIGN.md section 6): A* on a voxel
+/// grid for the platform from the start through the platform's grasp position to the end,
+/// line-of-sight shortcutting, a safe flight corridor of axis-aligned boxes around the path
+/// segments, waypoints placed along the path (the grasp waypoint with the arm extended over the
+/// object) and durations from a trapezoidal speed profile. It is deliberately coarse: it is the
+/// baseline the learned priors are compared against.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "talon/core/types.h"
+#include "talon/robot/robot_params.h"
+#include "talon/scene/scene.h"
+
+namespace talon {
+class YamlReader;
+}
+
+namespace talon::init {
+
+/// Settings of the heuristic (file: config/optimizer.yaml, section `heuristic`).
+struct HeuristicSettings {
+  double grid_resolution_m = 0.1;  ///< voxel size of the path search [m], > 0
+  double bounds_margin_m = 0.6;    ///< search box = bounding box of the key points + this [m]
+  double speed_m_s = 1.5;          ///< cruise speed of the trapezoidal profile [m/s], > 0
+  double acceleration_m_s2 = 2.0;  ///< acceleration of the trapezoidal profile [m/s^2], > 0
+  int max_expansions = 200000;     ///< A* expansion budget per search, >= 1
+
+  /// Throws ConfigError naming @p source and the field.
+  void validate(const std::string& source = "<defaults>") const;
+};
+/// Reads the settings from a YAML mapping.
+void readHeuristicSettings(YamlReader& reader, HeuristicSettings& settings);
+
+/// An axis-aligned box of the safe flight corridor.
+struct CorridorBox {
+  Vec3 lower_m = Vec3::Zero();  ///< lower corner [m]
+  Vec3 upper_m = Vec3::Zero();  ///< upper corner [m]
+};
+
+/// The heuristic's output.
+struct HeuristicResult {
+  bool ok = false;                 ///< false if no initialization could be built
+  std::string message;             ///< why not, when !ok
+  VecX z;                          ///< [waypoints (6 x (M-1)), durations (M)]
+  std::vector<Vec3> path_W;        ///< shortcut platform path, start -> grasp -> end [m]
+  std::vector<CorridorBox> corridor;  ///< one box per path segment
+  double init_ms = 0.0;            ///< wall time [ms]
+};
+
+/// The heuristic initializer for one robot and scene. Immutable; thread-safe.
+class HeuristicInitializer {
+ public:
+  HeuristicInitializer(const robot::RobotParams& robot, const scene::Scene& scene,
+                       const HeuristicSettings& settings, int pieces = 6, int grasp_waypoint = 3);
+
+  /// Initialization for platform endpoints in the world frame [m].
+  HeuristicResult initialize(const Vec3& start_W, const Vec3& end_W) const;
+
+  /// The platform position at the grasp with a level attitude and the arm at the grasp
+  /// extension: p_des - ^B p_D - (0, 0, grasp_extension) [m].
+  Vec3 graspPlatformPosition() const;
+
+  /// True if a platform at @p p_W would collide (inflated by radius and margin) or be below
+  /// the ground.
+  bool platformBlocked(const Vec3& p_W) const;
+
+ private:
+  bool search(const Vec3& from, const Vec3& to, const Vec3& lower, std::vector<Vec3>* path,
+              std::string* message) const;
+  bool segmentFree(const Vec3& a, const Vec3& b) const;
+  CorridorBox growBox(const Vec3& a, const Vec3& b) const;
+
+  robot::RobotParams robot_;
+  scene::Scene scene_;
+  HeuristicSettings settings_;
+  int pieces_;
+  int grasp_waypoint_;
+  double inflation_m_;
+};
+
+}  // namespace talon::init

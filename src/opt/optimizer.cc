@@ -1,0 +1,116 @@
+#include "talon/opt/optimizer.h"
+
+#include <LBFGS.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace talon::opt {
+
+const char* statusName(SolveStatus status) {
+  switch (status) {
+    case SolveStatus::kConverged: return "converged";
+    case SolveStatus::kIterationLimit: return "iteration_limit";
+    case SolveStatus::kLineSearchFailure: return "line_search_failure";
+    case SolveStatus::kNonFinite: return "non_finite";
+    case SolveStatus::kInvalidInput: return "invalid_input";
+  }
+  return "?";
+}
+
+GraspErrors graspErrors(const WholeBodyProblem& problem, const VecX& z, double* grasp_time_s) {
+  traj::MincoS3 minco;
+  problem.buildTrajectory(z, &minco);
+  const GraspState g = problem.graspState(minco);
+  GraspErrors e;
+  e.position_m = (g.ee.p_W - problem.graspPoint()).norm();
+  e.velocity_m_s = (g.ee.v_W - problem.scene().grasp.v_des_W_m_s).norm();
+  const double c = std::clamp(g.flat.z_B.dot(problem.scene().grasp.o_des_W), -1.0, 1.0);
+  e.thrust_direction_deg = rad2deg(std::acos(c));
+  if (grasp_time_s != nullptr) *grasp_time_s = g.t_g_s;
+  return e;
+}
+
+namespace {
+/// The objective as LBFGSpp sees it; keeps the best point evaluated.
+struct Objective {
+  WholeBodyProblem* problem;
+  int evaluations = 0;
+  int improvements = 0;
+  double best_f = std::numeric_limits<double>::infinity();
+  VecX best_x;
+  bool non_finite = false;
+
+  double operator()(const VecX& x, VecX& grad) {
+    ++evaluations;
+    const double f = problem->evaluate(x, &grad);
+    if (!std::isfinite(f) || !grad.allFinite()) {
+      non_finite = true;
+      grad.setZero();
+      return std::numeric_limits<double>::infinity();
+    }
+    if (f < best_f) {
+      best_f = f;
+      best_x = x;
+      ++improvements;
+    }
+    return f;
+  }
+};
+}  // namespace
+
+OptimizationResult optimize(WholeBodyProblem& problem, const VecX& z0) {
+  const auto start = std::chrono::steady_clock::now();
+  OptimizationResult result;
+  const int m = problem.settings().pieces;
+  result.z = z0;
+  if (z0.size() != problem.numVariables() || !z0.allFinite() ||
+      (z0.tail(m).array() <= 0.0).any()) {
+    result.status = SolveStatus::kInvalidInput;
+    result.message = "initial guess must have " + std::to_string(problem.numVariables()) +
+                     " finite entries with positive durations";
+    result.objective = std::numeric_limits<double>::infinity();
+    return result;
+  }
+  const LbfgsSettings& ls = problem.settings().lbfgs;
+  LBFGSpp::LBFGSParam<double> param;
+  param.m = ls.memory;
+  param.epsilon = 0.0;
+  param.epsilon_rel = ls.g_epsilon;
+  param.past = ls.past;
+  param.delta = ls.delta;
+  param.max_iterations = ls.max_iterations;
+  param.max_linesearch = ls.max_linesearch;
+  param.linesearch = LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_WOLFE;
+  LBFGSpp::LBFGSSolver<double, LBFGSpp::LineSearchBacktracking> solver(param);
+
+  Objective objective{&problem};
+  VecX x = problem.variablesFromZ(z0);
+  double fx = 0.0;
+  try {
+    result.iterations = solver.minimize(objective, x, fx);
+    result.status = result.iterations >= ls.max_iterations ? SolveStatus::kIterationLimit
+                                                           : SolveStatus::kConverged;
+  } catch (const std::exception& e) {
+    // LBFGSpp reports line-search trouble by exceptions; the best point seen is kept.
+    result.status = objective.non_finite ? SolveStatus::kNonFinite : SolveStatus::kLineSearchFailure;
+    result.message = e.what();
+    result.iterations = std::max(1, objective.improvements - 1);
+  }
+  if (objective.best_x.size() == x.size() && objective.best_f <= fx) x = objective.best_x;
+  if (objective.non_finite && result.status == SolveStatus::kConverged)
+    result.status = SolveStatus::kNonFinite;
+
+  result.objective = problem.evaluate(x, nullptr);
+  result.terms = problem.terms();
+  result.z = problem.zFromVariables(x);
+  result.evaluations = objective.evaluations + 1;
+  result.grasp = graspErrors(problem, result.z, &result.grasp_time_s);
+  result.passed = std::isfinite(result.objective) && result.objective <= problem.settings().tau_J;
+  result.solve_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace talon::opt
