@@ -20,7 +20,7 @@ weights:
   ground: 1.0e5
   ee_penetration: 1.0e5
 
-grasp_position_weight: 1.0e6     # lambda_e [1/m^2]
+grasp_position_weight: 1.0e5     # lambda_e [1/m^2]
 grasp_velocity_weight: 1.0e3     # lambda_v [s^2/m^2]
 grasp_orientation_weight: 30.0   # lambda_o [s^4/m^2]
 objective_level: 3               # 0..3: the progressive objectives J^(0)..J^(3)
@@ -31,7 +31,7 @@ object_tolerance_m: 0.005        # extra depth into the object allowed beyond th
 duration_scale_s: 1.0            # T(0) of the duration map
 
 lbfgs:
-  memory: 8
+  memory: 16
   max_iterations: 400
   g_epsilon: 1.0e-5              # ||g|| <= g_epsilon * ||x||
   past: 3

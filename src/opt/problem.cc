@@ -208,31 +208,37 @@ bool WholeBodyProblem::samplePenalty(const Vec6& p, const Vec6& v, const Vec6& a
   const Vec3 p_mid = fs.R_WB * r_mid + p_b;
   const Vec3 p_ee = fs.R_WB * r_ee + p_b;
   Vec3 grad_mid = Vec3::Zero(), grad_ee = Vec3::Zero();
+  // Distances first; a gradient (the surface normal) only where a penalty is active.
   Vec3 n;
   for (std::size_t k = 0; k < obstacles_.size(); ++k) {
     const scene::Primitive& prim = obstacles_[k];
     const bool is_table = k < scene_.tables.size();
-    double d = prim.signedDistance(p_b, &n);
-    if (double s = penalize(Term::kPlatformCollision, lw.platform_collision, r_platform + margin - d, weight, cost)) {
+    if (double s = penalize(Term::kPlatformCollision, lw.platform_collision,
+                            r_platform + margin - prim.signedDistance(p_b), weight, cost)) {
+      prim.signedDistance(p_b, &n);
       g->p_b -= s * n;
       active = true;
     }
-    d = prim.signedDistance(p_mid, &n);
-    if (double s = penalize(Term::kArmCollision, lw.arm_collision, settings_.arm_collision_radius_m + margin - d, weight, cost))
+    if (double s = penalize(Term::kArmCollision, lw.arm_collision,
+                            settings_.arm_collision_radius_m + margin - prim.signedDistance(p_mid), weight, cost)) {
+      prim.signedDistance(p_mid, &n);
       grad_mid -= s * n;
-    d = prim.signedDistance(p_ee, &n);
-    if (is_table) {
-      if (double s = penalize(Term::kEePenetration, lw.ee_penetration, settings_.finger_clearance_m - d, weight, cost))
-        grad_ee -= s * n;
-    } else if (double s = penalize(Term::kArmCollision, lw.arm_collision, margin - d, weight, cost)) {
-      grad_ee -= s * n;
+    }
+    const double d_ee = prim.signedDistance(p_ee);
+    const double s_ee =
+        is_table ? penalize(Term::kEePenetration, lw.ee_penetration, settings_.finger_clearance_m - d_ee, weight, cost)
+                 : penalize(Term::kArmCollision, lw.arm_collision, margin - d_ee, weight, cost);
+    if (s_ee != 0.0) {
+      prim.signedDistance(p_ee, &n);
+      grad_ee -= s_ee * n;
     }
   }
   {
-    const double d = object_.signedDistance(p_ee, &n);
     const double allowed = -(scene_.grasp.depth_m + settings_.object_tolerance_m);
-    if (double s = penalize(Term::kEePenetration, lw.ee_penetration, allowed - d, weight, cost))
+    if (double s = penalize(Term::kEePenetration, lw.ee_penetration, allowed - object_.signedDistance(p_ee), weight, cost)) {
+      object_.signedDistance(p_ee, &n);
       grad_ee -= s * n;
+    }
   }
   const double ground = scene_.ground_z_m;
   if (double s = penalize(Term::kGround, lw.ground, ground + r_platform + margin - p_b.z(), weight, cost)) {

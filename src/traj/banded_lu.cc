@@ -17,17 +17,18 @@ void BandedLu::setZero() {
 }
 
 bool BandedLu::factorize() {
+  double* band = band_.data();
   for (int k = 0; k < n_; ++k) {
-    const double pivot = (*this)(k, k);
+    const double pivot = band[k * width_ + lower_];
     if (pivot == 0.0) return false;
     const int row_end = std::min(k + lower_, n_ - 1);
     const int col_end = std::min(k + upper_, n_ - 1);
+    const double* row_k = band + k * width_ + lower_ - k;  // row_k[j] = A(k, j)
     for (int i = k + 1; i <= row_end; ++i) {
-      double& l = (*this)(i, k);
-      if (l == 0.0) continue;
-      l /= pivot;
-      for (int j = k + 1; j <= col_end; ++j)
-        (*this)(i, j) -= l * (*this)(k, j);
+      double* row_i = band + i * width_ + lower_ - i;  // row_i[j] = A(i, j)
+      if (row_i[k] == 0.0) continue;
+      const double l = (row_i[k] /= pivot);
+      for (int j = k + 1; j <= col_end; ++j) row_i[j] -= l * row_k[j];
     }
   }
   return true;

@@ -35,7 +35,7 @@ struct PenaltyWeights {
 
 /// L-BFGS parameters (LBFGSpp).
 struct LbfgsSettings {
-  int memory = 8;                ///< number of correction pairs, in [3, 64]
+  int memory = 16;               ///< number of correction pairs, in [3, 64]
   int max_iterations = 400;      ///< iteration limit, >= 1
   double g_epsilon = 1e-5;       ///< converged when ||g|| <= g_epsilon * max(1, ||x||), > 0
   int past = 3;                  ///< window for the relative-decrease test, >= 0 (0 = off)
@@ -52,7 +52,7 @@ struct OptimizerSettings {
   double time_weight = 100.0;       ///< rho, weight of the total duration [1/s]
   double hinge_smoothing = 1e-2;    ///< mu of the C^2 hinge [violation units]
   PenaltyWeights weights;           ///< sampled penalty weights
-  double grasp_position_weight = 1e6;    ///< lambda_e [1/m^2]
+  double grasp_position_weight = 1e5;    ///< lambda_e [1/m^2]
   double grasp_velocity_weight = 1e3;    ///< lambda_v [s^2/m^2]
   double grasp_orientation_weight = 30;  ///< lambda_o [s^4/m^2]
   ObjectiveLevel objective = ObjectiveLevel::kJ3;  ///< which progressive objective

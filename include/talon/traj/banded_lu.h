@@ -29,10 +29,10 @@ class BandedLu {
   double operator()(int i, int j) const { return band_[i * width_ + (j - i + lower_)]; }
   /// Factorizes in place. Returns false if a zero pivot is met.
   bool factorize();
-  /// Solves A X = B in place (B is n x k) after factorize().
+  /// Solves A X = B in place (B is n x k, row-major with k fixed) after factorize().
   template <class Matrix>
   void solve(Matrix& b) const;
-  /// Solves A^T X = B in place (B is n x k) after factorize().
+  /// Solves A^T X = B in place (B is n x k, row-major with k fixed) after factorize().
   template <class Matrix>
   void solveTransposed(Matrix& b) const;
   /// The dimension n.
@@ -43,34 +43,62 @@ class BandedLu {
   std::vector<double> band_;
 };
 
+namespace detail {
+/// row_i -= factor * row_k for a row-major matrix with K columns (contiguous rows).
+template <int K>
+inline void axpyRow(double* row_i, const double* row_k, double factor) {
+  for (int c = 0; c < K; ++c) row_i[c] -= factor * row_k[c];
+}
+}  // namespace detail
+
 template <class Matrix>
 void BandedLu::solve(Matrix& b) const {
+  static_assert(Matrix::IsRowMajor && Matrix::ColsAtCompileTime != Eigen::Dynamic,
+                "BandedLu solves row-major matrices with a fixed number of columns");
+  constexpr int kCols = Matrix::ColsAtCompileTime;
+  double* data = b.data();
+  const double* band = band_.data();
   for (int k = 0; k < n_; ++k) {
     const int end = std::min(k + lower_, n_ - 1);
-    for (int i = k + 1; i <= end; ++i)
-      b.row(i) -= (*this)(i, k) * b.row(k);
+    for (int i = k + 1; i <= end; ++i) {
+      const double l = band[i * width_ + (k - i + lower_)];
+      if (l != 0.0) detail::axpyRow<kCols>(data + i * kCols, data + k * kCols, l);
+    }
   }
   for (int k = n_ - 1; k >= 0; --k) {
-    b.row(k) /= (*this)(k, k);
+    const double inv = 1.0 / band[k * width_ + lower_];
+    for (int c = 0; c < kCols; ++c) data[k * kCols + c] *= inv;
     const int begin = std::max(0, k - upper_);
-    for (int i = begin; i < k; ++i)
-      b.row(i) -= (*this)(i, k) * b.row(k);
+    for (int i = begin; i < k; ++i) {
+      const double u = band[i * width_ + (k - i + lower_)];
+      if (u != 0.0) detail::axpyRow<kCols>(data + i * kCols, data + k * kCols, u);
+    }
   }
 }
 
 template <class Matrix>
 void BandedLu::solveTransposed(Matrix& b) const {
+  static_assert(Matrix::IsRowMajor && Matrix::ColsAtCompileTime != Eigen::Dynamic,
+                "BandedLu solves row-major matrices with a fixed number of columns");
+  constexpr int kCols = Matrix::ColsAtCompileTime;
+  double* data = b.data();
+  const double* band = band_.data();
   // A^T = U^T L^T: forward with U^T, then backward with L^T.
   for (int k = 0; k < n_; ++k) {
-    b.row(k) /= (*this)(k, k);
+    const double inv = 1.0 / band[k * width_ + lower_];
+    for (int c = 0; c < kCols; ++c) data[k * kCols + c] *= inv;
     const int end = std::min(k + upper_, n_ - 1);
-    for (int j = k + 1; j <= end; ++j)
-      b.row(j) -= (*this)(k, j) * b.row(k);
+    for (int j = k + 1; j <= end; ++j) {
+      const double u = band[k * width_ + (j - k + lower_)];
+      if (u != 0.0) detail::axpyRow<kCols>(data + j * kCols, data + k * kCols, u);
+    }
   }
   for (int k = n_ - 1; k >= 0; --k) {
     const int begin = std::max(0, k - lower_);
-    for (int j = begin; j < k; ++j)
-      b.row(j) -= (*this)(k, j) * b.row(k);
+    for (int j = begin; j < k; ++j) {
+      const double l = band[k * width_ + (j - k + lower_)];
+      if (l != 0.0) detail::axpyRow<kCols>(data + j * kCols, data + k * kCols, l);
+    }
   }
 }
 
