@@ -180,6 +180,11 @@ void DeltaArm::analyze(const Vec3& p_D, const Vec3& v_D, ArmSample* out) const {
     out->elbow_accel[i] = la * (-c * radial_[i] + s * e3());
     out->denom[i] = out->forearm[i].dot(out->elbow_rate[i]);
     out->rates_rad_s[i] = out->forearm[i].dot(v_D) / out->denom[i];
+    if (!(disc >= 0.0)) {
+      // Out of reach: the joint angle is not defined, only the discriminant margin acts.
+      out->margins[3 + i] = out->margins[6 + i] = -1.0;
+      out->rates_rad_s[i] = 0.0;
+    }
   }
 }
 

@@ -1,6 +1,7 @@
 #include "finite_difference.h"
 
 #include <algorithm>
+#include <limits>
 
 namespace talon::test {
 
@@ -32,6 +33,13 @@ MatX numericJacobian(const std::function<VecX(const VecX&)>& f, const VecX& x, d
 double relativeError(const MatX& a, const MatX& b, double floor) {
   const double scale = std::max({a.norm(), b.norm(), floor});
   return (a - b).norm() / scale;
+}
+
+double bestRelativeError(const std::function<double(const VecX&)>& f, const VecX& x,
+                         const VecX& grad) {
+  double best = std::numeric_limits<double>::infinity();
+  for (double h = 1e-4; h >= 1e-8; h *= 0.1) best = std::min(best, relativeError(grad, numericGradient(f, x, h)));
+  return best;
 }
 
 }  // namespace talon::test

@@ -29,4 +29,11 @@ MatX numericJacobian(const std::function<VecX(const VecX&)>& f, const VecX& x, d
 /// gradients.
 double relativeError(const MatX& a, const MatX& b, double floor = 1e-8);
 
+/// Smallest relative error between @p grad and central differences over the steps
+/// 1e-4 .. 1e-8 (by decades). For strongly curved functions (penalties near the arm's
+/// singularity, where rates blow up) the truncation error of a fixed step can exceed the
+/// tolerance; a correct gradient matches at some step, a wrong one at none.
+double bestRelativeError(const std::function<double(const VecX&)>& f, const VecX& x,
+                         const VecX& grad);
+
 }  // namespace talon::test

@@ -48,7 +48,9 @@ using DeltaMarginJacobian = Eigen::Matrix<double, 9, 3>;
 
 /// Everything the optimizer needs about the arm at one sample (point and velocity), computed in
 /// one pass with a single IK (cos and sin of the joints from the half-angle tangent, no extra
-/// trigonometry). Gradients are formed on demand from the cached quantities.
+/// trigonometry). Gradients are formed on demand from the cached quantities. For an arm that
+/// cannot reach the point (negative discriminant) the joint angle is undefined: its joint-limit
+/// margins are set to -1 and its rate to 0, so that only its discriminant margin acts.
 struct ArmSample {
   Vec3 joints_rad = Vec3::Zero();  ///< IK joint angles [rad] (discriminant clamped at 0)
   Vec3 rates_rad_s = Vec3::Zero();  ///< joint rates J v [rad/s]

@@ -1,0 +1,54 @@
+#include "talon/opt/optimizer.h"
+
+#include <gtest/gtest.h>
+
+#include "talon/init/heuristic.h"
+#include "talon/opt/inspection.h"
+
+namespace talon::opt {
+namespace {
+
+TEST(Optimizer, HeuristicGraspBecomesUsable) {
+  const robot::RobotParams robot;
+  const scene::Scene scene = scene::loadScene(scene::defaultScenePath());
+  const OptimizerSettings settings = loadOptimizerSettings(defaultOptimizerPath());
+  WholeBodyProblem problem(robot, scene, settings);
+  const init::HeuristicInitializer h(robot, scene, init::HeuristicSettings{});
+  for (int k = 0; k < 5; ++k) {
+    problem.setCondition(scene::sampleCondition(scene.conditions, 21, k));
+    const init::HeuristicResult init = h.initialize(problem.start(), problem.end());
+    ASSERT_TRUE(init.ok);
+    const TrajectoryReport before = inspect(problem, init.z);
+    EXPECT_FALSE(before.usable);  // the heuristic alone does not meet the grasp requirements
+    const OptimizationResult r = optimize(problem, init.z);
+    EXPECT_EQ(r.status, SolveStatus::kConverged) << r.message;
+    EXPECT_LT(r.objective, problem.evaluate(problem.variablesFromZ(init.z), nullptr));
+    const TrajectoryReport after = inspect(problem, r.z, 1e-3);
+    EXPECT_TRUE(after.usable) << after.failure;
+    EXPECT_LE(r.grasp.position_m, 0.01);
+    EXPECT_LE(r.grasp.velocity_m_s, 0.1);
+    EXPECT_LE(r.grasp.thrust_direction_deg, 5.0);
+    // The breakdown adds up to the objective.
+    double sum = 0.0;
+    for (double t : r.terms) sum += t;
+    EXPECT_NEAR(sum, r.objective, 1e-9 * r.objective);
+    EXPECT_GT(r.iterations, 0);
+    EXPECT_GE(r.evaluations, r.iterations);
+  }
+}
+
+TEST(Inspection, FlagsATrajectoryThroughTheTable) {
+  const robot::RobotParams robot;
+  const scene::Scene scene = scene::Scene::defaultScene();
+  WholeBodyProblem problem(robot, scene, OptimizerSettings{});
+  problem.setEndpoints(Vec3(-1.5, 0, 0.5), Vec3(1.5, 0, 0.5));  // straight through the table
+  VecX z(36);
+  for (int i = 0; i < 5; ++i) z.segment<6>(6 * i) << Vec3(-1.5 + 0.5 * (i + 1), 0, 0.5), robot.delta.home_D_m;
+  z.tail(6).setConstant(0.8);
+  const TrajectoryReport r = inspect(problem, z);
+  EXPECT_FALSE(r.usable);
+  EXPECT_LT(r.platform_clearance_m, 0.0);
+}
+
+}  // namespace
+}  // namespace talon::opt

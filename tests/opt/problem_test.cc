@@ -1,0 +1,206 @@
+#include "talon/opt/problem.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "finite_difference.h"
+#include "talon/core/rng.h"
+#include "talon/init/heuristic.h"
+#include "talon/opt/optimizer.h"
+
+namespace talon::opt {
+namespace {
+
+TEST(SmoothHinge, IsTwiceContinuouslyDifferentiable) {
+  const double mu = 0.1;
+  double s = 0.0;
+  EXPECT_EQ(smoothHinge(-1.0, mu, &s), 0.0);
+  EXPECT_EQ(s, 0.0);
+  // Value and slope continuous at mu; slope matches finite differences everywhere.
+  double s_lo = 0.0, s_hi = 0.0;
+  EXPECT_NEAR(smoothHinge(mu - 1e-12, mu, &s_lo), smoothHinge(mu + 1e-12, mu, &s_hi), 1e-11);
+  EXPECT_NEAR(s_lo, s_hi, 1e-9);
+  for (double x : {1e-3, 0.03, 0.07, 0.099, 0.2, 1.0}) {
+    double slope = 0.0, dummy = 0.0;
+    smoothHinge(x, mu, &slope);
+    const double h = 1e-7;
+    const double fd = (smoothHinge(x + h, mu, &dummy) - smoothHinge(x - h, mu, &dummy)) / (2 * h);
+    EXPECT_NEAR(slope, fd, 1e-6) << x;
+  }
+  // Curvature is continuous: zero at both ends of the smoothing interval.
+  double a = 0, b = 0;
+  smoothHinge(1e-6, mu, &a);
+  EXPECT_NEAR(a, 0.0, 1e-9);
+  smoothHinge(mu - 1e-6, mu, &a);
+  smoothHinge(mu - 2e-6, mu, &b);
+  EXPECT_NEAR((a - b) / 1e-6, 0.0, 1e-3);
+}
+
+/// A scene with an obstacle so that every collision term can be active.
+scene::Scene testScene() {
+  scene::Scene s = scene::Scene::defaultScene();
+  // Between the start/end boxes and the table, so that paths pass close by.
+  s.obstacles.push_back(scene::Primitive::cylinder(Vec3(-0.5, 0.3, 1.0), 0.08, 2.0, "post"));
+  s.obstacles.push_back(scene::Primitive::sphere(Vec3(0.6, -0.2, 1.2), 0.1, "ball"));
+  return s;
+}
+
+class ProblemGradient : public ::testing::TestWithParam<int> {};
+
+TEST_P(ProblemGradient, TermMatchesFiniteDifferencesWhereActive) {
+  const Term term = static_cast<Term>(GetParam());
+  const robot::RobotParams robot;
+  const scene::Scene scene = testScene();
+  OptimizerSettings all;
+  const init::HeuristicInitializer heuristic(robot, scene, init::HeuristicSettings{});
+
+  // Only this term's weight is kept.
+  OptimizerSettings only = all;
+  only.energy_weight = term == Term::kEnergy ? 1.0 : 0.0;
+  only.time_weight = term == Term::kTime ? all.time_weight : 0.0;
+  PenaltyWeights zero;
+  zero.speed = zero.thrust = zero.tilt = zero.body_rate = zero.arm_feasibility = zero.servo_rate =
+      zero.platform_collision = zero.arm_collision = zero.ground = zero.ee_penetration = 0.0;
+  PenaltyWeights w = zero;
+  switch (term) {
+    case Term::kSpeed: w.speed = all.weights.speed; break;
+    case Term::kThrust: w.thrust = all.weights.thrust; break;
+    case Term::kTilt: w.tilt = all.weights.tilt; break;
+    case Term::kBodyRate: w.body_rate = all.weights.body_rate; break;
+    case Term::kArmFeasibility: w.arm_feasibility = all.weights.arm_feasibility; break;
+    case Term::kServoRate: w.servo_rate = all.weights.servo_rate; break;
+    case Term::kPlatformCollision: w.platform_collision = all.weights.platform_collision; break;
+    case Term::kArmCollision: w.arm_collision = all.weights.arm_collision; break;
+    case Term::kGround: w.ground = all.weights.ground; break;
+    case Term::kEePenetration: w.ee_penetration = all.weights.ee_penetration; break;
+    default: break;
+  }
+  only.weights = w;
+  only.grasp_position_weight = term == Term::kGraspPosition ? all.grasp_position_weight : 0.0;
+  only.grasp_velocity_weight = term == Term::kGraspVelocity ? all.grasp_velocity_weight : 0.0;
+  only.grasp_orientation_weight = term == Term::kGraspOrientation ? all.grasp_orientation_weight : 0.0;
+
+  WholeBodyProblem problem(robot, scene, only);
+  WholeBodyProblem full(robot, scene, all);
+  Rng rng(1000 + GetParam());
+  int checked = 0;
+  for (int trial = 0; trial < 400 && checked < 4; ++trial) {
+    const scene::Condition c = scene::sampleCondition(scene.conditions, 5, trial);
+    problem.setCondition(c);
+    full.setCondition(c);
+    const init::HeuristicResult h = heuristic.initialize(problem.start(), problem.end());
+    if (!h.ok) continue;  // e.g. a start inside the inflated post
+    // Random points around the heuristic, some fast (short durations), some far off.
+    VecX z = h.z;
+    const double spread = rng.uniform(0.0, 0.5);
+    for (int k = 0; k < 30; ++k) z[k] += spread * rng.normal() * (k % 6 < 3 ? 1.0 : 0.15);
+    const double speedup = rng.uniform(0.3, 1.2);
+    for (int k = 30; k < 36; ++k) z[k] *= speedup * std::exp(0.2 * rng.normal());
+    const VecX x = problem.variablesFromZ(z);
+    VecX grad;
+    const double value = problem.evaluate(x, &grad);
+    if (!(problem.terms()[GetParam()] > 0.0)) continue;  // inactive here
+    // The single-term problem's value is that term of the full objective.
+    full.evaluate(x, nullptr);
+    EXPECT_NEAR(value, full.terms()[GetParam()], 1e-9 * std::max(1.0, value));
+    const double err = test::bestRelativeError([&](const VecX& y) { return problem.evaluate(y, nullptr); }, x, grad);
+    EXPECT_LE(err, test::kFdRelTol) << termName(term) << " value " << value << " trial " << trial;
+    ++checked;
+  }
+  EXPECT_GE(checked, 1) << "term " << termName(term) << " never active";
+}
+
+INSTANTIATE_TEST_SUITE_P(Terms, ProblemGradient, ::testing::Range(0, kNumTerms),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return std::string(termName(static_cast<Term>(info.param)));
+                         });
+
+TEST(Problem, TotalGradientMatchesFiniteDifferences) {
+  const robot::RobotParams robot;
+  const scene::Scene scene = testScene();
+  WholeBodyProblem problem(robot, scene, OptimizerSettings{});
+  const init::HeuristicInitializer heuristic(robot, scene, init::HeuristicSettings{});
+  Rng rng(77);
+  for (int trial = 0; trial < 10; ++trial) {
+    problem.setCondition(scene::sampleCondition(scene.conditions, 9, trial));
+    const init::HeuristicResult h = heuristic.initialize(problem.start(), problem.end());
+    ASSERT_TRUE(h.ok) << h.message;
+    VecX z = h.z;
+    for (int k = 0; k < 30; ++k) z[k] += 0.1 * rng.normal() * (k % 6 < 3 ? 1.0 : 0.2);
+    for (int k = 30; k < 36; ++k) z[k] *= std::exp(0.3 * rng.normal());
+    const VecX x = problem.variablesFromZ(z);
+    VecX grad;
+    problem.evaluate(x, &grad);
+    int active_penalties = 0;
+    for (int t = static_cast<int>(Term::kSpeed); t <= static_cast<int>(Term::kEePenetration); ++t)
+      active_penalties += problem.terms()[t] > 0.0;
+    const double err = test::bestRelativeError([&](const VecX& y) { return problem.evaluate(y, nullptr); }, x, grad);
+    EXPECT_LE(err, test::kFdRelTol) << "trial " << trial << ", " << active_penalties << " active penalties";
+  }
+}
+
+TEST(Problem, UnconstrainedCaseIsTheClosedFormMinimumJerk) {
+  // J^(0) with no penalties: energy + rho T of a rest-to-rest flight. The optimum is the single
+  // minimum-jerk quintic with T* = (3600 d^2 / rho)^(1/6) and J* = 1.2 rho T*, whatever the
+  // split into pieces; the arm stays at home.
+  const robot::RobotParams robot;
+  scene::Scene empty = scene::Scene::defaultScene();
+  empty.tables.clear();
+  OptimizerSettings s;
+  s.objective = ObjectiveLevel::kJ0;
+  s.weights = PenaltyWeights{};
+  s.weights.speed = s.weights.thrust = s.weights.tilt = s.weights.body_rate = s.weights.arm_feasibility =
+      s.weights.servo_rate = s.weights.platform_collision = s.weights.arm_collision = s.weights.ground =
+          s.weights.ee_penetration = 0.0;
+  s.lbfgs.delta = 0.0;
+  s.lbfgs.g_epsilon = 1e-12;
+  s.lbfgs.max_iterations = 3000;
+  WholeBodyProblem problem(robot, empty, s);
+  const Vec3 start(0.0, 0.0, 1.5), end(3.0, 1.0, 2.0);
+  problem.setEndpoints(start, end);
+  const double d = (end - start).norm();
+  const double t_star = std::pow(3600.0 * d * d / s.time_weight, 1.0 / 6.0);
+  const double j_star = 1.2 * s.time_weight * t_star;
+
+  // A poor initial guess: waypoints off the line, uneven durations.
+  Rng rng(3);
+  VecX z0(36);
+  for (int i = 0; i < 5; ++i) {
+    const Vec3 p = start + (end - start) * (i + 1) / 6.0 + 0.2 * Vec3(rng.normal(), rng.normal(), rng.normal());
+    z0.segment<6>(6 * i) << p, robot.delta.home_D_m + 0.02 * Vec3(rng.normal(), rng.normal(), rng.normal());
+  }
+  z0.tail(6) << 0.3, 0.9, 0.5, 0.4, 0.8, 0.6;
+  const OptimizationResult r = optimize(problem, z0);
+  EXPECT_NEAR(r.objective, j_star, 1e-6 * j_star) << statusName(r.status) << " " << r.message;
+  traj::MincoS3 minco;
+  problem.buildTrajectory(r.z, &minco);
+  EXPECT_NEAR(minco.totalDuration(), t_star, 1e-3);
+  double worst = 0.0;
+  for (int k = 0; k <= 50; ++k) {
+    const double t = minco.totalDuration() * k / 50.0;
+    const double sn = t / minco.totalDuration();
+    const Vec3 expected = start + (end - start) * (10 * std::pow(sn, 3) - 15 * std::pow(sn, 4) + 6 * std::pow(sn, 5));
+    const Vec6 p = minco.position(t);
+    worst = std::max({worst, (p.head<3>() - expected).norm(), (p.tail<3>() - robot.delta.home_D_m).norm()});
+  }
+  EXPECT_LE(worst, 1e-3);
+}
+
+TEST(Problem, NonFiniteInputIsAStatusNotACrash) {
+  const robot::RobotParams robot;
+  WholeBodyProblem problem(robot, scene::Scene::defaultScene(), OptimizerSettings{});
+  VecX z = VecX::Ones(36);
+  z[4] = NAN;
+  EXPECT_EQ(optimize(problem, z).status, SolveStatus::kInvalidInput);
+  z[4] = 0.0;
+  z[31] = -1.0;
+  EXPECT_EQ(optimize(problem, z).status, SolveStatus::kInvalidInput);
+  EXPECT_EQ(optimize(problem, VecX::Ones(5)).status, SolveStatus::kInvalidInput);
+  VecX x = VecX::Ones(36);
+  x[0] = INFINITY;
+  EXPECT_TRUE(std::isinf(problem.evaluate(x, nullptr)));
+}
+
+}  // namespace
+}  // namespace talon::opt
