@@ -45,6 +45,14 @@ heuristic:
   acceleration_m_s2: 2.0
   max_expansions: 200000
 
-calibration:                     # written by `talon calibrate` (see docs/RESULTS.md)
-  tau_J: 1.0e9
-  tau_iter: 100
+calibration:                     # written by `talon calibrate --write`; see docs/RESULTS.md
+  tau_J: 527.5
+  tau_iter: 97
+  method: >-
+    tau_J maximizes the agreement of (J <= tau_J) with the 1 ms usable check over 900 runs:
+    heuristic-initialized runs on 300 conditions (seed 1000) and 2 perturbed heuristic runs per
+    condition (sigma 0.15 m on platform waypoints, 0.2 sigma on the arm, 30 % log-normal on
+    durations); tau_iter is the 25th percentile of iterations of the usable heuristic runs.
+  agreement: {all_runs: 0.9967, heuristic_runs: 1.0000}
+  command: talon calibrate --conditions 300 --seed 1000 --perturbed 2 --write
+  date: 2026-12-13

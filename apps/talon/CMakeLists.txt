@@ -1,3 +1,4 @@
-add_executable(talon main.cc cli_util.cc planner_setup.cc robot_command.cc bench_command.cc)
+add_executable(talon main.cc cli_util.cc planner_setup.cc robot_command.cc plan_command.cc
+                     trajectory_json.cc bench_command.cc calibrate_command.cc)
 target_link_libraries(talon PRIVATE talon::robot talon::traj talon::scene talon::opt talon::init
                       CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -9,6 +9,10 @@ namespace talon::cli {
 
 /// `talon robot ik|fk`: delta-arm kinematics of the default (or a given) robot.
 void registerRobotCommands(CLI::App& app);
+/// `talon plan`: plan one grasp and write the trajectory file (and a picture).
+void registerPlanCommands(CLI::App& app);
+/// `talon calibrate`: tau_J and tau_iter from heuristic runs and the usable check.
+void registerCalibrateCommands(CLI::App& app);
 /// `talon bench plan`: planner benchmark over sampled conditions.
 void registerBenchCommands(CLI::App& app);
 

@@ -13,7 +13,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("talon ") + TALON_VERSION);
   app.require_subcommand(1);
   talon::cli::registerRobotCommands(app);
+  talon::cli::registerPlanCommands(app);
   talon::cli::registerBenchCommands(app);
+  talon::cli::registerCalibrateCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,85 @@
+#!/usr/bin/python3
+"""Draws a Talon trajectory file (talon plan --out): platform and end-effector paths in x-z and
+x-y views with the tables, the object, the obstacles and the waypoints.
+
+Usage: plot_trajectory.py traj.json out.png
+"""
+import json
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.patches as patches  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def draw_primitive(ax, prim, axes, **style):
+    c = np.array(prim["center_W_m"])
+    h = np.array(prim["half_extents_m"])
+    i, j = axes
+    if prim["type"] == "sphere" or (prim["type"] == "cylinder" and j == 1):
+        ax.add_patch(patches.Circle((c[i], c[j]), h[0], **style))
+    else:
+        ax.add_patch(patches.Rectangle((c[i] - h[i], c[j] - h[j]), 2 * h[i], 2 * h[j], **style))
+
+
+def main():
+    if len(sys.argv) != 3:
+        sys.exit("usage: plot_trajectory.py traj.json out.png")
+    with open(sys.argv[1]) as f:
+        d = json.load(f)
+    s = d["samples"]
+    pb = np.array(s["p_b"])
+    pe = np.array(s["p_e_W"])
+    knots = d["knots"]
+    kb = np.array([k["p_b"] for k in knots])
+    ke = np.array([k["p_e_W"] for k in knots])
+    g = np.array(d["grasp_point_W"])
+    gw = d["grasp_waypoint"]
+
+    fig, axes = plt.subplots(2, 1, figsize=(9, 8))
+    for ax, (i, j, label) in zip(axes, [(0, 2, "z [m]"), (0, 1, "y [m]")]):
+        for t in d["scene"]["tables"]:
+            draw_primitive(ax, t, (i, j), facecolor="#c8b491", edgecolor="#7a6a4f", alpha=0.8)
+        for o in d["scene"]["obstacles"]:
+            draw_primitive(ax, o, (i, j), facecolor="#9aa5b1", edgecolor="#4a5561", alpha=0.8)
+        draw_primitive(ax, d["scene"]["object"], (i, j), facecolor="#d9534f", edgecolor="#8b1e1a")
+        if "init" in d:
+            path = np.array(d["init"]["path_W"])
+            ax.plot(path[:, i], path[:, j], ":", color="0.5", lw=1, label="heuristic path")
+        ax.plot(pb[:, i], pb[:, j], "-", color="#e67e22", lw=2, label="platform")
+        ax.plot(pe[:, i], pe[:, j], "--", color="#f1c40f", lw=2, label="end effector")
+        ax.plot(kb[1:-1, i], kb[1:-1, j], "D", color="#e67e22", ms=6, mec="k", label="platform waypoints")
+        ax.plot(ke[1:-1, i], ke[1:-1, j], "o", color="#f1c40f", ms=6, mec="k", label="end-effector waypoints")
+        ax.plot(ke[gw, i], ke[gw, j], "*", color="#2ecc71", ms=14, mec="k", label="grasp waypoint")
+        ax.plot(g[i], g[j], "+", color="k", ms=12, mew=2, label="desired grasp point")
+        if j == 2:
+            ax.axhline(d["scene"]["ground_z_m"], color="0.3", lw=1)
+        ax.set_ylabel(label)
+        pts = np.vstack([pb, pe])
+        lo, hi = pts.min(axis=0) - 0.15, pts.max(axis=0) + 0.15
+        if j == 2:
+            lo[2] = min(lo[2], d["scene"]["ground_z_m"] - 0.05)
+        ax.set_xlim(lo[i], hi[i])
+        ax.set_ylim(lo[j], hi[j])
+        ax.set_aspect("equal", adjustable="box")
+        ax.grid(alpha=0.3)
+    axes[1].set_xlabel("x [m]")
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="upper center", fontsize=7, ncol=4, bbox_to_anchor=(0.5, 0.94))
+    e = d["grasp_errors"]
+    fig.suptitle(
+        "J = %.1f (%s), %s, %d iterations, %.1f ms\n"
+        "grasp error %.1f mm, %.3f m/s, %.2f deg; duration %.2f s"
+        % (d["objective"], "passed" if d["passed"] else "not passed", d["status"], d["iterations"],
+           d["solve_ms"], 1e3 * e["position_m"], e["velocity_m_s"], e["thrust_direction_deg"],
+           s["t"][-1]),
+        fontsize=9, y=0.995)
+    fig.tight_layout(rect=(0, 0, 1, 0.88))
+    fig.savefig(sys.argv[2], dpi=120)
+
+
+if __name__ == "__main__":
+    main()
