@@ -35,6 +35,7 @@ talon_module(traj DEPS talon::core)
 talon_module(scene DEPS talon::core)
 talon_module(opt DEPS talon::robot talon::traj talon::scene)
 talon_module(init DEPS talon::robot talon::scene)
+talon_module(experiments DEPS talon::opt talon::init)
 
 add_subdirectory(apps/talon)
 

@@ -13,6 +13,8 @@ void registerRobotCommands(CLI::App& app);
 void registerPlanCommands(CLI::App& app);
 /// `talon calibrate`: tau_J and tau_iter from heuristic runs and the usable check.
 void registerCalibrateCommands(CLI::App& app);
+/// `talon experiment landscape`: local solutions under the progressive objectives.
+void registerExperimentCommands(CLI::App& app);
 /// `talon bench plan`: planner benchmark over sampled conditions.
 void registerBenchCommands(CLI::App& app);
 

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   talon::cli::registerPlanCommands(app);
   talon::cli::registerBenchCommands(app);
   talon::cli::registerCalibrateCommands(app);
+  talon::cli::registerExperimentCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
