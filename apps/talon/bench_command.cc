@@ -35,11 +35,13 @@ double percentile(std::vector<double> v, double q) {
 
 void runBenchPlan(const BenchPlanOptions& o) {
   if (o.conditions < 1) throw InputError("--conditions must be >= 1");
-  if (o.init != "heuristic") throw InputError("--init: only 'heuristic' is available (got '" + o.init + "')");
+  if (o.init != "heuristic")
+    throw InputError("--init: only 'heuristic' is available (got '" + o.init + "')");
   const PlannerSetup setup = PlannerSetup::load(o.files);
   opt::WholeBodyProblem problem(setup.robot, setup.scene, setup.optimizer);
   const init::HeuristicInitializer heuristic(setup.robot, setup.scene, setup.heuristic,
-                                             setup.optimizer.pieces, setup.optimizer.grasp_waypoint);
+                                             setup.optimizer.pieces,
+                                             setup.optimizer.grasp_waypoint);
   std::vector<double> solve_ms, init_ms, iterations, pos_err, vel_err, dir_err, objective;
   int passed = 0, usable = 0, usable_and_passed = 0, agree = 0, init_failed = 0;
   int passed_but_unusable_resampled = 0;
@@ -66,9 +68,14 @@ void runBenchPlan(const BenchPlanOptions& o) {
     usable_and_passed += (r.passed && rep.usable);
     agree += (r.passed == rep.usable);
     passed_but_unusable_resampled += (r.passed && !rep.usable);
-    runs.push_back({{"index", k}, {"objective", r.objective}, {"iterations", r.iterations},
-                    {"solve_ms", r.solve_ms}, {"init_ms", h.init_ms}, {"passed", r.passed},
-                    {"usable", rep.usable}, {"status", opt::statusName(r.status)},
+    runs.push_back({{"index", k},
+                    {"objective", r.objective},
+                    {"iterations", r.iterations},
+                    {"solve_ms", r.solve_ms},
+                    {"init_ms", h.init_ms},
+                    {"passed", r.passed},
+                    {"usable", rep.usable},
+                    {"status", opt::statusName(r.status)},
                     {"failure", rep.failure}});
     if ((k + 1) % std::max(1, o.conditions / 20) == 0 || k + 1 == o.conditions)
       std::cerr << fmt::format("\rbench plan: {}/{} conditions", k + 1, o.conditions) << std::flush;
@@ -86,13 +93,16 @@ void runBenchPlan(const BenchPlanOptions& o) {
   out["objective_median"] = percentile(objective, 0.5);
   out["pass_rate"] = static_cast<double>(passed) / n;
   out["usable_rate"] = static_cast<double>(usable) / n;
-  out["pass_usable_agreement"] = static_cast<double>(agree) / std::max<std::size_t>(1, solve_ms.size());
+  out["pass_usable_agreement"] =
+      static_cast<double>(agree) / std::max<std::size_t>(1, solve_ms.size());
   out["passed_but_not_usable_on_1ms_resampling"] = passed_but_unusable_resampled;
   out["tau_J"] = setup.optimizer.tau_J;
   auto pct = [&](const std::vector<double>& v) {
-    return nlohmann::ordered_json{{"p50", percentile(v, 0.5)}, {"p90", percentile(v, 0.9)}, {"p99", percentile(v, 0.99)}};
+    return nlohmann::ordered_json{
+        {"p50", percentile(v, 0.5)}, {"p90", percentile(v, 0.9)}, {"p99", percentile(v, 0.99)}};
   };
-  out["grasp_errors"] = {{"position_m", pct(pos_err)}, {"velocity_m_s", pct(vel_err)},
+  out["grasp_errors"] = {{"position_m", pct(pos_err)},
+                         {"velocity_m_s", pct(vel_err)},
                          {"thrust_direction_deg", pct(dir_err)}};
   std::cout << out.dump(2) << std::endl;
   if (!o.json.empty()) {
@@ -109,7 +119,8 @@ void registerBenchCommands(CLI::App& app) {
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks of the planner");
   bench->require_subcommand(1);
   auto o = std::make_shared<BenchPlanOptions>();
-  CLI::App* plan = bench->add_subcommand("plan", "Plan N sampled conditions; timing, pass and usable rates");
+  CLI::App* plan =
+      bench->add_subcommand("plan", "Plan N sampled conditions; timing, pass and usable rates");
   o->files.addOptions(plan);
   plan->add_option("--conditions", o->conditions, "Number of conditions")->capture_default_str();
   plan->add_option("--seed", o->seed, "Condition seed")->capture_default_str();

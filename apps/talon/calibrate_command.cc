@@ -51,7 +51,8 @@ void runCalibrate(const CalibrateOptions& o) {
   const PlannerSetup setup = PlannerSetup::load(o.files);
   opt::WholeBodyProblem problem(setup.robot, setup.scene, setup.optimizer);
   const init::HeuristicInitializer heuristic(setup.robot, setup.scene, setup.heuristic,
-                                             setup.optimizer.pieces, setup.optimizer.grasp_waypoint);
+                                             setup.optimizer.pieces,
+                                             setup.optimizer.grasp_waypoint);
   std::vector<Run> runs;
   for (int k = 0; k < o.conditions; ++k) {
     problem.setCondition(scene::sampleCondition(setup.scene.conditions, o.seed, k));
@@ -61,8 +62,10 @@ void runCalibrate(const CalibrateOptions& o) {
     for (int p = 0; p <= o.perturbed; ++p) {
       VecX z0 = h.z;
       if (p > 0) {  // a perturbed heuristic: populates the non-usable side of the threshold
-        for (int i = 0; i < 30; ++i) z0[i] += o.sigma_m * rng.normal() * (i % 6 < 3 ? 1.0 : 0.2);
-        for (int i = 30; i < 36; ++i) z0[i] *= std::exp(0.3 * rng.normal());
+        for (int i = 0; i < 30; ++i)
+          z0[i] += o.sigma_m * rng.normal() * (i % 6 < 3 ? 1.0 : 0.2);
+        for (int i = 30; i < 36; ++i)
+          z0[i] *= std::exp(0.3 * rng.normal());
       }
       const opt::OptimizationResult r = opt::optimize(problem, z0);
       const opt::TrajectoryReport rep = opt::inspect(problem, r.z, 1e-3);
@@ -87,7 +90,8 @@ void runCalibrate(const CalibrateOptions& o) {
     }
   }
   const double tau_J = std::round(best_tau * 10.0) / 10.0;
-  const double heuristic_agreement = agreement(runs, tau_J, [](const Run& r) { return r.heuristic; });
+  const double heuristic_agreement =
+      agreement(runs, tau_J, [](const Run& r) { return r.heuristic; });
   std::vector<double> iters;
   int usable_h = 0, n_h = 0;
   for (const Run& r : runs)
@@ -99,42 +103,53 @@ void runCalibrate(const CalibrateOptions& o) {
       }
     }
   std::sort(iters.begin(), iters.end());
-  const int tau_iter = iters.empty() ? setup.optimizer.tau_iter : static_cast<int>(iters[iters.size() / 4]);
+  const int tau_iter =
+      iters.empty() ? setup.optimizer.tau_iter : static_cast<int>(iters[iters.size() / 4]);
   int usable_all = 0;
-  for (const Run& r : runs) usable_all += r.usable;
+  for (const Run& r : runs)
+    usable_all += r.usable;
 
-  nlohmann::ordered_json out{{"tau_J", tau_J},
-                             {"tau_iter", tau_iter},
-                             {"runs", runs.size()},
-                             {"heuristic_runs", n_h},
-                             {"heuristic_usable_rate", static_cast<double>(usable_h) / std::max(1, n_h)},
-                             {"usable_rate_all_runs", static_cast<double>(usable_all) / runs.size()},
-                             {"agreement_all_runs", agreement(runs, tau_J, all)},
-                             {"agreement_heuristic_runs", heuristic_agreement}};
+  nlohmann::ordered_json out{
+      {"tau_J", tau_J},
+      {"tau_iter", tau_iter},
+      {"runs", runs.size()},
+      {"heuristic_runs", n_h},
+      {"heuristic_usable_rate", static_cast<double>(usable_h) / std::max(1, n_h)},
+      {"usable_rate_all_runs", static_cast<double>(usable_all) / runs.size()},
+      {"agreement_all_runs", agreement(runs, tau_J, all)},
+      {"agreement_heuristic_runs", heuristic_agreement}};
   std::cout << out.dump(2) << std::endl;
   if (heuristic_agreement < 0.95)
     std::cerr << "calibrate: warning: agreement on heuristic runs is below 95 %\n";
   if (o.write) {
     std::string text = readFile(o.files.optimizer);
     const std::size_t at = text.find("\ncalibration:");
-    if (at == std::string::npos) throw InputError(o.files.optimizer + ": no calibration section to update");
+    if (at == std::string::npos)
+      throw InputError(o.files.optimizer + ": no calibration section to update");
     char date[32];
     const std::time_t now = std::time(nullptr);
     std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
-    text = text.substr(0, at + 1) + fmt::format(
-        "calibration:                     # written by `talon calibrate --write`; see docs/RESULTS.md\n"
-        "  tau_J: {}\n"
-        "  tau_iter: {}\n"
-        "  method: >-\n"
-        "    tau_J maximizes the agreement of (J <= tau_J) with the 1 ms usable check over {} runs:\n"
-        "    heuristic-initialized runs on {} conditions (seed {}) and {} perturbed heuristic runs per\n"
-        "    condition (sigma {} m on platform waypoints, 0.2 sigma on the arm, 30 % log-normal on\n"
-        "    durations); tau_iter is the 25th percentile of iterations of the usable heuristic runs.\n"
-        "  agreement: {{all_runs: {:.4f}, heuristic_runs: {:.4f}}}\n"
-        "  command: talon calibrate --conditions {} --seed {} --perturbed {} --write\n"
-        "  date: {}\n",
-        tau_J, tau_iter, runs.size(), o.conditions, o.seed, o.perturbed, o.sigma_m,
-        agreement(runs, tau_J, all), heuristic_agreement, o.conditions, o.seed, o.perturbed, date);
+    text = text.substr(0, at + 1) +
+           fmt::format(
+               "calibration:                     # written by `talon calibrate --write`; see "
+               "docs/RESULTS.md\n"
+               "  tau_J: {}\n"
+               "  tau_iter: {}\n"
+               "  method: >-\n"
+               "    tau_J maximizes the agreement of (J <= tau_J) with the 1 ms usable check over "
+               "{} runs:\n"
+               "    heuristic-initialized runs on {} conditions (seed {}) and {} perturbed "
+               "heuristic runs per\n"
+               "    condition (sigma {} m on platform waypoints, 0.2 sigma on the arm, 30 % "
+               "log-normal on\n"
+               "    durations); tau_iter is the 25th percentile of iterations of the usable "
+               "heuristic runs.\n"
+               "  agreement: {{all_runs: {:.4f}, heuristic_runs: {:.4f}}}\n"
+               "  command: talon calibrate --conditions {} --seed {} --perturbed {} --write\n"
+               "  date: {}\n",
+               tau_J, tau_iter, runs.size(), o.conditions, o.seed, o.perturbed, o.sigma_m,
+               agreement(runs, tau_J, all), heuristic_agreement, o.conditions, o.seed, o.perturbed,
+               date);
     writeFileAtomic(o.files.optimizer, text);
     std::cout << "updated " << o.files.optimizer << "\n";
   }
@@ -144,12 +159,16 @@ void runCalibrate(const CalibrateOptions& o) {
 
 void registerCalibrateCommands(CLI::App& app) {
   auto o = std::make_shared<CalibrateOptions>();
-  CLI::App* c = app.add_subcommand("calibrate", "Calibrate tau_J and tau_iter against the usable check");
+  CLI::App* c =
+      app.add_subcommand("calibrate", "Calibrate tau_J and tau_iter against the usable check");
   o->files.addOptions(c);
   c->add_option("--conditions", o->conditions, "Number of conditions")->capture_default_str();
-  c->add_option("--seed", o->seed, "Condition seed (keep it apart from evaluation seeds)")->capture_default_str();
-  c->add_option("--perturbed", o->perturbed, "Perturbed heuristic runs per condition")->capture_default_str();
-  c->add_option("--sigma", o->sigma_m, "Perturbation of the platform waypoints [m]")->capture_default_str();
+  c->add_option("--seed", o->seed, "Condition seed (keep it apart from evaluation seeds)")
+      ->capture_default_str();
+  c->add_option("--perturbed", o->perturbed, "Perturbed heuristic runs per condition")
+      ->capture_default_str();
+  c->add_option("--sigma", o->sigma_m, "Perturbation of the platform waypoints [m]")
+      ->capture_default_str();
   c->add_flag("--write", o->write, "Write tau_J and tau_iter into the optimizer file");
   c->callback([o] { runCalibrate(*o); });
 }

@@ -25,9 +25,12 @@ struct PlanOptions {
 
 void runPlan(const PlanOptions& o) {
   const bool world = !o.start.empty() || !o.end.empty();
-  if (world && !o.condition.empty()) throw InputError("give either --start/--end or --condition, not both");
-  if (!world && o.condition.empty()) throw InputError("give --start X,Y,Z --end X,Y,Z or --condition C1,...,C6");
-  if (world && (o.start.empty() || o.end.empty())) throw InputError("--start and --end go together");
+  if (world && !o.condition.empty())
+    throw InputError("give either --start/--end or --condition, not both");
+  if (!world && o.condition.empty())
+    throw InputError("give --start X,Y,Z --end X,Y,Z or --condition C1,...,C6");
+  if (world && (o.start.empty() || o.end.empty()))
+    throw InputError("--start and --end go together");
   const PlannerSetup setup = PlannerSetup::load(o.files);
   opt::WholeBodyProblem problem(setup.robot, setup.scene, setup.optimizer);
   if (world) {
@@ -41,13 +44,15 @@ void runPlan(const PlanOptions& o) {
   VecX z0;
   double init_ms = 0.0;
   if (o.init == "heuristic") {
-    const init::HeuristicInitializer h(setup.robot, setup.scene, setup.heuristic, setup.optimizer.pieces,
-                                       setup.optimizer.grasp_waypoint);
+    const init::HeuristicInitializer h(setup.robot, setup.scene, setup.heuristic,
+                                       setup.optimizer.pieces, setup.optimizer.grasp_waypoint);
     heuristic = h.initialize(problem.start(), problem.end());
     init_ms = heuristic.init_ms;
     if (!heuristic.ok) {
-      nlohmann::ordered_json j{{"status", "init_failed"}, {"reason", heuristic.message},
-                               {"start_W", toJson(problem.start())}, {"end_W", toJson(problem.end())}};
+      nlohmann::ordered_json j{{"status", "init_failed"},
+                               {"reason", heuristic.message},
+                               {"start_W", toJson(problem.start())},
+                               {"end_W", toJson(problem.end())}};
       writeFileAtomic(o.out, j.dump(1) + "\n");
       throw InputError("initialization failed: " + heuristic.message);
     }
@@ -63,17 +68,22 @@ void runPlan(const PlanOptions& o) {
 
   std::cout << fmt::format(
       "status {}  J {:.2f} (tau_J {:.4g}, {})  usable {}{}\n"
-      "grasp errors: position {:.2f} mm, velocity {:.3f} m/s, thrust direction {:.2f} deg at t_g {:.3f} s\n"
+      "grasp errors: position {:.2f} mm, velocity {:.3f} m/s, thrust direction {:.2f} deg at t_g "
+      "{:.3f} s\n"
       "{} iterations, {} evaluations, solve {:.2f} ms, init {:.2f} ms, duration {:.2f} s -> {}\n",
-      opt::statusName(r.status), r.objective, setup.optimizer.tau_J, r.passed ? "passed" : "not passed",
-      report.usable ? "yes" : "no", report.usable ? "" : " (" + report.failure + ")", 1e3 * r.grasp.position_m,
-      r.grasp.velocity_m_s, r.grasp.thrust_direction_deg, r.grasp_time_s, r.iterations, r.evaluations,
-      r.solve_ms, init_ms, report.duration_s, o.out);
+      opt::statusName(r.status), r.objective, setup.optimizer.tau_J,
+      r.passed ? "passed" : "not passed", report.usable ? "yes" : "no",
+      report.usable ? "" : " (" + report.failure + ")", 1e3 * r.grasp.position_m,
+      r.grasp.velocity_m_s, r.grasp.thrust_direction_deg, r.grasp_time_s, r.iterations,
+      r.evaluations, r.solve_ms, init_ms, report.duration_s, o.out);
   if (!o.plot.empty()) {
-    const std::string command = fmt::format("/usr/bin/python3 '{}/tools/plot_trajectory.py' '{}' '{}'",
-                                            TALON_SOURCE_DIR, o.out, o.plot);
+    const std::string command =
+        fmt::format("/usr/bin/python3 '{}/tools/plot_trajectory.py' '{}' '{}'", TALON_SOURCE_DIR,
+                    o.out, o.plot);
     if (std::system(command.c_str()) != 0)
-      throw InputError("--plot: the plotter failed (needs /usr/bin/python3 with matplotlib: scripts/install-deps.sh)");
+      throw InputError(
+          "--plot: the plotter failed (needs /usr/bin/python3 with matplotlib: "
+          "scripts/install-deps.sh)");
     std::cout << "picture -> " << o.plot << "\n";
   }
 }
@@ -88,7 +98,8 @@ void registerPlanCommands(CLI::App& app) {
   plan->add_option("--end", o->end, "End platform position X,Y,Z, world frame [m]");
   plan->add_option("--condition", o->condition,
                    "Condition c = start and end in the grasp-centred local frame, 6 numbers [m]");
-  plan->add_option("--init", o->init, "Initialization: 'heuristic' or a trajectory JSON file with z")
+  plan->add_option("--init", o->init,
+                   "Initialization: 'heuristic' or a trajectory JSON file with z")
       ->capture_default_str();
   plan->add_option("--out", o->out, "Output trajectory JSON")->required();
   plan->add_option("--plot", o->plot, "Also draw the trajectory (PNG)");

@@ -16,8 +16,8 @@ namespace talon::cli {
 
 /// Paths of the planner's input files, with the repository defaults.
 struct PlannerFiles {
-  std::string robot = robot::defaultRobotPath();      ///< robot file
-  std::string scene = scene::defaultScenePath();      ///< scene file
+  std::string robot = robot::defaultRobotPath();        ///< robot file
+  std::string scene = scene::defaultScenePath();        ///< scene file
   std::string optimizer = opt::defaultOptimizerPath();  ///< optimizer + heuristic file
 
   /// Adds --robot, --scene and --optimizer options to @p app.

@@ -16,12 +16,14 @@ VecX randomInitialization(const opt::WholeBodyProblem& problem, Rng& rng) {
   const Vec3 hi = problem.start().cwiseMax(problem.end()).cwiseMax(grasp_b) + Vec3(0.2, 0.5, 0.4);
   VecX z(7 * m - 6);
   for (int i = 0; i + 1 < m; ++i) {
-    for (int k = 0; k < 3; ++k) z[6 * i + k] = rng.uniform(lo[k], hi[k]);
+    for (int k = 0; k < 3; ++k)
+      z[6 * i + k] = rng.uniform(lo[k], hi[k]);
     z[6 * i + 3] = rng.uniform(-0.06, 0.06);
     z[6 * i + 4] = rng.uniform(-0.06, 0.06);
     z[6 * i + 5] = rng.uniform(-0.22, -0.08);
   }
-  for (int i = 0; i < m; ++i) z[6 * (m - 1) + i] = rng.uniform(0.3, 1.5);
+  for (int i = 0; i < m; ++i)
+    z[6 * (m - 1) + i] = rng.uniform(0.3, 1.5);
   return z;
 }
 
@@ -30,7 +32,8 @@ VecX pathSignature(const opt::WholeBodyProblem& problem, const VecX& z) {
   problem.buildTrajectory(z, &minco);
   constexpr int kPoints = 21;
   VecX sig(6 * kPoints);
-  for (int k = 0; k < kPoints; ++k) sig.segment<6>(6 * k) = minco.position(minco.totalDuration() * k / (kPoints - 1));
+  for (int k = 0; k < kPoints; ++k)
+    sig.segment<6>(6 * k) = minco.position(minco.totalDuration() * k / (kPoints - 1));
   return sig;
 }
 
@@ -61,7 +64,8 @@ std::vector<LocalSolution> clusterSolutions(std::vector<LandscapeRun>* runs, dou
   return solutions;
 }
 
-std::array<LandscapeLevel, 4> runLandscape(const robot::RobotParams& robot, const scene::Scene& scene,
+std::array<LandscapeLevel, 4> runLandscape(const robot::RobotParams& robot,
+                                           const scene::Scene& scene,
                                            const opt::OptimizerSettings& settings,
                                            const scene::Condition& condition,
                                            const LandscapeSettings& landscape,
@@ -94,7 +98,8 @@ std::array<LandscapeLevel, 4> runLandscape(const robot::RobotParams& robot, cons
     level.solutions = clusterSolutions(&level.runs, landscape.cluster_radius_m);
     level.best_objective = level.solutions.empty() ? 0.0 : level.solutions.front().objective;
     for (const LandscapeRun& run : level.runs)
-      level.near_best += run.objective <= (1.0 + landscape.near_best_fraction) * level.best_objective;
+      level.near_best +=
+          run.objective <= (1.0 + landscape.near_best_fraction) * level.best_objective;
   }
   return levels;
 }

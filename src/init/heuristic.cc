@@ -73,7 +73,9 @@ bool HeuristicInitializer::search(const Vec3& from, const Vec3& to, const Vec3& 
     return ((p - lo) / res).array().round().cast<int>();
   };
   auto centre = [&](const Eigen::Vector3i& c) -> Vec3 { return lo + c.cast<double>() * res; };
-  auto key = [&](const Eigen::Vector3i& c) { return (c.z() * dims.y() + c.y()) * dims.x() + c.x(); };
+  auto key = [&](const Eigen::Vector3i& c) {
+    return (c.z() * dims.y() + c.y()) * dims.x() + c.x();
+  };
   const Eigen::Vector3i start = cellOf(from), goal = cellOf(to);
 
   struct Node {
@@ -134,7 +136,8 @@ bool HeuristicInitializer::search(const Vec3& from, const Vec3& to, const Vec3& 
     return false;
   }
   std::vector<Vec3> cells;
-  for (int k = key(goal); k != key(start); k = parent[k]) cells.push_back(centre(cellFromKey(k)));
+  for (int k = key(goal); k != key(start); k = parent[k])
+    cells.push_back(centre(cellFromKey(k)));
   std::reverse(cells.begin(), cells.end());
   // Line-of-sight shortcutting from the exact endpoints.
   std::vector<Vec3> raw;
@@ -146,7 +149,8 @@ bool HeuristicInitializer::search(const Vec3& from, const Vec3& to, const Vec3& 
   std::size_t i = 0;
   while (i + 1 < raw.size()) {
     std::size_t j = raw.size() - 1;
-    while (j > i + 1 && !segmentFree(raw[i], raw[j])) --j;
+    while (j > i + 1 && !segmentFree(raw[i], raw[j]))
+      --j;
     path->push_back(raw[j]);
     i = j;
   }
@@ -161,7 +165,10 @@ CorridorBox HeuristicInitializer::growBox(const Vec3& a, const Vec3& b) const {
     for (int axis = 0; axis < 3; ++axis)
       for (int side = 0; side < 2; ++side) {
         CorridorBox trial = box;
-        if (side == 0) trial.lower_m[axis] -= step; else trial.upper_m[axis] += step;
+        if (side == 0)
+          trial.lower_m[axis] -= step;
+        else
+          trial.upper_m[axis] += step;
         Vec3 probe = 0.5 * (trial.lower_m + trial.upper_m);
         probe[axis] = side == 0 ? trial.lower_m[axis] : trial.upper_m[axis];
         if (!platformBlocked(probe)) box = trial;
@@ -175,12 +182,15 @@ HeuristicResult HeuristicInitializer::initialize(const Vec3& start_W, const Vec3
   auto fail = [&](const std::string& why) {
     result.ok = false;
     result.message = why;
-    result.init_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    result.init_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return result;
   };
   if (!start_W.allFinite() || !end_W.allFinite()) return fail("start or end is not finite");
-  if (platformBlocked(start_W)) return fail("the start is inside an obstacle (inflated by the platform radius)");
-  if (platformBlocked(end_W)) return fail("the end is inside an obstacle (inflated by the platform radius)");
+  if (platformBlocked(start_W))
+    return fail("the start is inside an obstacle (inflated by the platform radius)");
+  if (platformBlocked(end_W))
+    return fail("the end is inside an obstacle (inflated by the platform radius)");
   const Vec3 grasp_b = graspPlatformPosition();
   if (platformBlocked(grasp_b))
     return fail("the grasp point is unreachable: the platform would collide above it");
@@ -198,13 +208,15 @@ HeuristicResult HeuristicInitializer::initialize(const Vec3& start_W, const Vec3
   // Arc-length parametrisation of a polyline.
   auto length = [](const std::vector<Vec3>& p) {
     double l = 0.0;
-    for (std::size_t i = 0; i + 1 < p.size(); ++i) l += (p[i + 1] - p[i]).norm();
+    for (std::size_t i = 0; i + 1 < p.size(); ++i)
+      l += (p[i + 1] - p[i]).norm();
     return l;
   };
   auto pointAt = [](const std::vector<Vec3>& p, double s) {
     for (std::size_t i = 0; i + 1 < p.size(); ++i) {
       const double seg = (p[i + 1] - p[i]).norm();
-      if (s <= seg || i + 2 == p.size()) return Vec3(p[i] + (p[i + 1] - p[i]) * std::clamp(s / std::max(seg, 1e-12), 0.0, 1.0));
+      if (s <= seg || i + 2 == p.size())
+        return Vec3(p[i] + (p[i + 1] - p[i]) * std::clamp(s / std::max(seg, 1e-12), 0.0, 1.0));
       s -= seg;
     }
     return p.back();
@@ -251,12 +263,14 @@ HeuristicResult HeuristicInitializer::initialize(const Vec3& start_W, const Vec3
     return 2.0 * t_acc + t_cruise - std::sqrt(2.0 * rem / a);
   };
   VecX durations(m);
-  for (int k = 0; k < m; ++k) durations[k] = std::max(timeAt(arc[k + 1]) - timeAt(arc[k]), 0.05);
+  for (int k = 0; k < m; ++k)
+    durations[k] = std::max(timeAt(arc[k + 1]) - timeAt(arc[k]), 0.05);
 
   result.z.resize(7 * m - 6);
   result.z << Eigen::Map<const VecX>(waypoints.data(), 6 * (m - 1)), durations;
   result.ok = true;
-  result.init_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  result.init_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }
 

@@ -38,38 +38,49 @@ TrajectoryReport inspect(const WholeBodyProblem& problem, const VecX& z, double 
     r.speed_ratio = std::max(r.speed_ratio, v.head<3>().norm() / lim.speed_max_m_s);
     r.thrust_max_ratio = std::max(r.thrust_max_ratio, fs.thrust_acc_m_s2 / lim.thrust_acc_max_m_s2);
     r.thrust_min_ratio = std::max(r.thrust_min_ratio, lim.thrust_acc_min_m_s2 / fs.thrust_acc_m_s2);
-    r.tilt_ratio = std::max(r.tilt_ratio, std::acos(std::clamp(fs.z_B.z(), -1.0, 1.0)) / lim.tilt_max_rad);
-    r.body_rate_ratio = std::max(r.body_rate_ratio, fs.omega_B_rad_s.head<2>().norm() / lim.body_rate_xy_max_rad_s);
+    r.tilt_ratio =
+        std::max(r.tilt_ratio, std::acos(std::clamp(fs.z_B.z(), -1.0, 1.0)) / lim.tilt_max_rad);
+    r.body_rate_ratio =
+        std::max(r.body_rate_ratio, fs.omega_B_rad_s.head<2>().norm() / lim.body_rate_xy_max_rad_s);
     const robot::DeltaIkResult ik = problem.delta().inverse(p_D);
     r.arm_reachable = r.arm_reachable && ik.reachable;
     for (int k = 0; k < 3; ++k) {
       const double th = ik.joints_rad[k];
-      r.joint_limit_excess = std::max(r.joint_limit_excess,
+      r.joint_limit_excess = std::max(
+          r.joint_limit_excess,
           std::max(robot.delta.joint_min_rad - th, th - robot.delta.joint_max_rad) / range);
     }
     const Vec3 rates = problem.delta().jointRates(p_D, v_D, ik.joints_rad);
-    r.servo_rate_ratio = std::max(r.servo_rate_ratio, rates.cwiseAbs().maxCoeff() / lim.servo_rate_max_rad_s);
+    r.servo_rate_ratio =
+        std::max(r.servo_rate_ratio, rates.cwiseAbs().maxCoeff() / lim.servo_rate_max_rad_s);
     const Vec3 p_mid = fs.R_WB * (robot.platform.p_B_D_m + 0.5 * p_D) + p_b;
     const Vec3 p_ee = fs.R_WB * (robot.platform.p_B_D_m + p_D) + p_b;
-    r.platform_clearance_m = std::min(r.platform_clearance_m, scene.clearance(p_b) - robot.platform.collision_radius_m);
-    r.arm_clearance_m = std::min(r.arm_clearance_m, scene.clearance(p_mid) - settings.arm_collision_radius_m);
+    r.platform_clearance_m =
+        std::min(r.platform_clearance_m, scene.clearance(p_b) - robot.platform.collision_radius_m);
+    r.arm_clearance_m =
+        std::min(r.arm_clearance_m, scene.clearance(p_mid) - settings.arm_collision_radius_m);
     for (const scene::Primitive& table : scene.tables)
-      r.ee_table_clearance_m = std::min(r.ee_table_clearance_m, table.signedDistance(p_ee) - settings.finger_clearance_m);
+      r.ee_table_clearance_m = std::min(r.ee_table_clearance_m,
+                                        table.signedDistance(p_ee) - settings.finger_clearance_m);
     for (const scene::Primitive& obstacle : scene.obstacles)
       r.arm_clearance_m = std::min(r.arm_clearance_m, obstacle.signedDistance(p_ee));
-    r.ee_object_clearance_m = std::min(r.ee_object_clearance_m, object.signedDistance(p_ee) + allowed_depth);
-    r.ground_clearance_m = std::min({r.ground_clearance_m, p_b.z() - scene.ground_z_m - robot.platform.collision_radius_m,
+    r.ee_object_clearance_m =
+        std::min(r.ee_object_clearance_m, object.signedDistance(p_ee) + allowed_depth);
+    r.ground_clearance_m = std::min({r.ground_clearance_m,
+                                     p_b.z() - scene.ground_z_m - robot.platform.collision_radius_m,
                                      p_ee.z() - scene.ground_z_m});
   }
-  r.worst_limit_ratio = std::max({r.speed_ratio, r.thrust_max_ratio, r.thrust_min_ratio, r.tilt_ratio,
-                                  r.body_rate_ratio, r.servo_rate_ratio});
+  r.worst_limit_ratio = std::max({r.speed_ratio, r.thrust_max_ratio, r.thrust_min_ratio,
+                                  r.tilt_ratio, r.body_rate_ratio, r.servo_rate_ratio});
   const double tol = 1.0 + criteria.limit_tolerance;
   auto fail = [&](const std::string& why) {
     if (r.failure.empty()) r.failure = why;
   };
   if (!z.allFinite()) fail("non-finite trajectory");
-  if (r.grasp.position_m > criteria.position_m) fail(fmt::format("grasp position error {:.4f} m", r.grasp.position_m));
-  if (r.grasp.velocity_m_s > criteria.velocity_m_s) fail(fmt::format("grasp velocity error {:.3f} m/s", r.grasp.velocity_m_s));
+  if (r.grasp.position_m > criteria.position_m)
+    fail(fmt::format("grasp position error {:.4f} m", r.grasp.position_m));
+  if (r.grasp.velocity_m_s > criteria.velocity_m_s)
+    fail(fmt::format("grasp velocity error {:.3f} m/s", r.grasp.velocity_m_s));
   if (r.grasp.thrust_direction_deg > criteria.thrust_direction_deg)
     fail(fmt::format("thrust direction error {:.2f} deg", r.grasp.thrust_direction_deg));
   if (r.speed_ratio > tol) fail("speed limit");

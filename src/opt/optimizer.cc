@@ -10,11 +10,16 @@ namespace talon::opt {
 
 const char* statusName(SolveStatus status) {
   switch (status) {
-    case SolveStatus::kConverged: return "converged";
-    case SolveStatus::kIterationLimit: return "iteration_limit";
-    case SolveStatus::kLineSearchFailure: return "line_search_failure";
-    case SolveStatus::kNonFinite: return "non_finite";
-    case SolveStatus::kInvalidInput: return "invalid_input";
+    case SolveStatus::kConverged:
+      return "converged";
+    case SolveStatus::kIterationLimit:
+      return "iteration_limit";
+    case SolveStatus::kLineSearchFailure:
+      return "line_search_failure";
+    case SolveStatus::kNonFinite:
+      return "non_finite";
+    case SolveStatus::kInvalidInput:
+      return "invalid_input";
   }
   return "?";
 }
@@ -65,8 +70,7 @@ OptimizationResult optimize(WholeBodyProblem& problem, const VecX& z0) {
   OptimizationResult result;
   const int m = problem.settings().pieces;
   result.z = z0;
-  if (z0.size() != problem.numVariables() || !z0.allFinite() ||
-      (z0.tail(m).array() <= 0.0).any()) {
+  if (z0.size() != problem.numVariables() || !z0.allFinite() || (z0.tail(m).array() <= 0.0).any()) {
     result.status = SolveStatus::kInvalidInput;
     result.message = "initial guess must have " + std::to_string(problem.numVariables()) +
                      " finite entries with positive durations";
@@ -94,7 +98,8 @@ OptimizationResult optimize(WholeBodyProblem& problem, const VecX& z0) {
                                                            : SolveStatus::kConverged;
   } catch (const std::exception& e) {
     // LBFGSpp reports line-search trouble by exceptions; the best point seen is kept.
-    result.status = objective.non_finite ? SolveStatus::kNonFinite : SolveStatus::kLineSearchFailure;
+    result.status =
+        objective.non_finite ? SolveStatus::kNonFinite : SolveStatus::kLineSearchFailure;
     result.message = e.what();
     result.iterations = std::max(1, objective.improvements - 1);
   }

@@ -9,22 +9,38 @@ namespace talon::opt {
 
 const char* termName(Term term) {
   switch (term) {
-    case Term::kEnergy: return "energy";
-    case Term::kTime: return "time";
-    case Term::kSpeed: return "speed";
-    case Term::kThrust: return "thrust";
-    case Term::kTilt: return "tilt";
-    case Term::kBodyRate: return "body_rate";
-    case Term::kArmFeasibility: return "arm_feasibility";
-    case Term::kServoRate: return "servo_rate";
-    case Term::kPlatformCollision: return "platform_collision";
-    case Term::kArmCollision: return "arm_collision";
-    case Term::kGround: return "ground";
-    case Term::kEePenetration: return "ee_penetration";
-    case Term::kGraspPosition: return "grasp_position";
-    case Term::kGraspVelocity: return "grasp_velocity";
-    case Term::kGraspOrientation: return "grasp_orientation";
-    case Term::kCount: break;
+    case Term::kEnergy:
+      return "energy";
+    case Term::kTime:
+      return "time";
+    case Term::kSpeed:
+      return "speed";
+    case Term::kThrust:
+      return "thrust";
+    case Term::kTilt:
+      return "tilt";
+    case Term::kBodyRate:
+      return "body_rate";
+    case Term::kArmFeasibility:
+      return "arm_feasibility";
+    case Term::kServoRate:
+      return "servo_rate";
+    case Term::kPlatformCollision:
+      return "platform_collision";
+    case Term::kArmCollision:
+      return "arm_collision";
+    case Term::kGround:
+      return "ground";
+    case Term::kEePenetration:
+      return "ee_penetration";
+    case Term::kGraspPosition:
+      return "grasp_position";
+    case Term::kGraspVelocity:
+      return "grasp_velocity";
+    case Term::kGraspOrientation:
+      return "grasp_orientation";
+    case Term::kCount:
+      break;
   }
   return "?";
 }
@@ -75,14 +91,16 @@ void WholeBodyProblem::setEndpoints(const Vec3& start_W, const Vec3& end_W) {
 }
 
 void WholeBodyProblem::setCondition(const scene::Condition& condition) {
-  setEndpoints(scene_.localToWorld(condition.start_local_m), scene_.localToWorld(condition.end_local_m));
+  setEndpoints(scene_.localToWorld(condition.start_local_m),
+               scene_.localToWorld(condition.end_local_m));
 }
 
 VecX WholeBodyProblem::variablesFromZ(const VecX& z) const {
   const int m = settings_.pieces;
   TALON_DEMAND(z.size() == numVariables(), "z has the wrong size");
   VecX x = z;
-  for (int i = 0; i < m; ++i) x[6 * (m - 1) + i] = duration_map_.toTau(z[6 * (m - 1) + i]);
+  for (int i = 0; i < m; ++i)
+    x[6 * (m - 1) + i] = duration_map_.toTau(z[6 * (m - 1) + i]);
   return x;
 }
 
@@ -90,7 +108,8 @@ VecX WholeBodyProblem::zFromVariables(const VecX& x) const {
   const int m = settings_.pieces;
   TALON_DEMAND(x.size() == numVariables(), "x has the wrong size");
   VecX z = x;
-  for (int i = 0; i < m; ++i) z[6 * (m - 1) + i] = duration_map_.toDuration(x[6 * (m - 1) + i]);
+  for (int i = 0; i < m; ++i)
+    z[6 * (m - 1) + i] = duration_map_.toDuration(x[6 * (m - 1) + i]);
   return z;
 }
 
@@ -148,18 +167,22 @@ bool WholeBodyProblem::samplePenalty(const Vec6& p, const Vec6& v, const Vec6& a
   bool flat_active = false;
 
   // Platform speed.
-  if (double s = penalize(Term::kSpeed, lw.speed, v_b.squaredNorm() - lim.speed_max_m_s * lim.speed_max_m_s, weight, cost)) {
+  if (double s =
+          penalize(Term::kSpeed, lw.speed,
+                   v_b.squaredNorm() - lim.speed_max_m_s * lim.speed_max_m_s, weight, cost)) {
     g->v_b += 2.0 * s * v_b;
     active = true;
   }
 
   // Thrust, tilt and body rate through the flatness map.
   const robot::FlatState fs = ee_.flatness().forward(a_b, j_b);
-  if (double s = penalize(Term::kThrust, lw.thrust, fs.thrust_acc_m_s2 - lim.thrust_acc_max_m_s2, weight, cost)) {
+  if (double s = penalize(Term::kThrust, lw.thrust, fs.thrust_acc_m_s2 - lim.thrust_acc_max_m_s2,
+                          weight, cost)) {
     fg.thrust_acc += s;
     flat_active = true;
   }
-  if (double s = penalize(Term::kThrust, lw.thrust, lim.thrust_acc_min_m_s2 - fs.thrust_acc_m_s2, weight, cost)) {
+  if (double s = penalize(Term::kThrust, lw.thrust, lim.thrust_acc_min_m_s2 - fs.thrust_acc_m_s2,
+                          weight, cost)) {
     fg.thrust_acc -= s;
     flat_active = true;
   }
@@ -168,9 +191,10 @@ bool WholeBodyProblem::samplePenalty(const Vec6& p, const Vec6& v, const Vec6& a
     flat_active = true;
   }
   const double wx = fs.omega_B_rad_s.x(), wy = fs.omega_B_rad_s.y();
-  if (double s = penalize(Term::kBodyRate, lw.body_rate,
-                          wx * wx + wy * wy - lim.body_rate_xy_max_rad_s * lim.body_rate_xy_max_rad_s,
-                          weight, cost)) {
+  if (double s =
+          penalize(Term::kBodyRate, lw.body_rate,
+                   wx * wx + wy * wy - lim.body_rate_xy_max_rad_s * lim.body_rate_xy_max_rad_s,
+                   weight, cost)) {
     fg.omega_B.x() += 2.0 * s * wx;
     fg.omega_B.y() += 2.0 * s * wy;
     flat_active = true;
@@ -181,7 +205,8 @@ bool WholeBodyProblem::samplePenalty(const Vec6& p, const Vec6& v, const Vec6& a
   delta_.analyze(p_D, v_D, &arm);
   if (lw.arm_feasibility > 0.0 && arm.margins.maxCoeff() > 0.0) {
     for (int k = 0; k < 9; ++k)
-      if (double s = penalize(Term::kArmFeasibility, lw.arm_feasibility, arm.margins[k], weight, cost)) {
+      if (double s =
+              penalize(Term::kArmFeasibility, lw.arm_feasibility, arm.margins[k], weight, cost)) {
         g->p_D += s * delta_.marginGradient(arm, k);
         active = true;
       }
@@ -220,13 +245,15 @@ bool WholeBodyProblem::samplePenalty(const Vec6& p, const Vec6& v, const Vec6& a
       active = true;
     }
     if (double s = penalize(Term::kArmCollision, lw.arm_collision,
-                            settings_.arm_collision_radius_m + margin - prim.signedDistance(p_mid), weight, cost)) {
+                            settings_.arm_collision_radius_m + margin - prim.signedDistance(p_mid),
+                            weight, cost)) {
       prim.signedDistance(p_mid, &n);
       grad_mid -= s * n;
     }
     const double d_ee = prim.signedDistance(p_ee);
     const double s_ee =
-        is_table ? penalize(Term::kEePenetration, lw.ee_penetration, settings_.finger_clearance_m - d_ee, weight, cost)
+        is_table ? penalize(Term::kEePenetration, lw.ee_penetration,
+                            settings_.finger_clearance_m - d_ee, weight, cost)
                  : penalize(Term::kArmCollision, lw.arm_collision, margin - d_ee, weight, cost);
     if (s_ee != 0.0) {
       prim.signedDistance(p_ee, &n);
@@ -235,13 +262,15 @@ bool WholeBodyProblem::samplePenalty(const Vec6& p, const Vec6& v, const Vec6& a
   }
   {
     const double allowed = -(scene_.grasp.depth_m + settings_.object_tolerance_m);
-    if (double s = penalize(Term::kEePenetration, lw.ee_penetration, allowed - object_.signedDistance(p_ee), weight, cost)) {
+    if (double s = penalize(Term::kEePenetration, lw.ee_penetration,
+                            allowed - object_.signedDistance(p_ee), weight, cost)) {
       object_.signedDistance(p_ee, &n);
       grad_ee -= s * n;
     }
   }
   const double ground = scene_.ground_z_m;
-  if (double s = penalize(Term::kGround, lw.ground, ground + r_platform + margin - p_b.z(), weight, cost)) {
+  if (double s = penalize(Term::kGround, lw.ground, ground + r_platform + margin - p_b.z(), weight,
+                          cost)) {
     g->p_b.z() -= s;
     active = true;
   }
@@ -273,7 +302,8 @@ double WholeBodyProblem::evaluate(const VecX& x, VecX* grad) {
     return std::numeric_limits<double>::infinity();
   }
   waypoints_ = Eigen::Map<const Mat6X>(x.data(), 6, m - 1);
-  for (int i = 0; i < m; ++i) durations_[i] = duration_map_.toDuration(x[nw + i]);
+  for (int i = 0; i < m; ++i)
+    durations_[i] = duration_map_.toDuration(x[nw + i]);
   minco_.generate(waypoints_, durations_);
   const MatX6& c = minco_.coefficients();
 
@@ -305,14 +335,18 @@ double WholeBodyProblem::evaluate(const VecX& x, VecX* grad) {
       const double w = (s == 0 || s == n_samples) ? 0.5 * dt : dt;
       double tp[6];
       tp[0] = 1.0;
-      for (int k = 1; k < 6; ++k) tp[k] = tp[k - 1] * t;
+      for (int k = 1; k < 6; ++k)
+        tp[k] = tp[k - 1] * t;
       const auto c0 = c.row(6 * i), c1 = c.row(6 * i + 1), c2 = c.row(6 * i + 2);
       const auto c3 = c.row(6 * i + 3), c4 = c.row(6 * i + 4), c5 = c.row(6 * i + 5);
-      const Vec6 pos = (c0 + c1 * tp[1] + c2 * tp[2] + c3 * tp[3] + c4 * tp[4] + c5 * tp[5]).transpose();
-      const Vec6 vel = (c1 + 2 * c2 * tp[1] + 3 * c3 * tp[2] + 4 * c4 * tp[3] + 5 * c5 * tp[4]).transpose();
+      const Vec6 pos =
+          (c0 + c1 * tp[1] + c2 * tp[2] + c3 * tp[3] + c4 * tp[4] + c5 * tp[5]).transpose();
+      const Vec6 vel =
+          (c1 + 2 * c2 * tp[1] + 3 * c3 * tp[2] + 4 * c4 * tp[3] + 5 * c5 * tp[4]).transpose();
       const Vec6 acc = (2 * c2 + 6 * c3 * tp[1] + 12 * c4 * tp[2] + 20 * c5 * tp[3]).transpose();
       const Vec6 jer = (6 * c3 + 24 * c4 * tp[1] + 60 * c5 * tp[2]).transpose();
-      SampleGrad g{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+      SampleGrad g{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(),
+                   Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
       double sample_cost = 0.0;
       if (!samplePenalty(pos, vel, acc, jer, w, &sample_cost, &g) && sample_cost == 0.0) continue;
       cost += sample_cost;
@@ -377,7 +411,8 @@ double WholeBodyProblem::evaluate(const VecX& x, VecX* grad) {
     gjerk << gj, Vec3::Zero();
     for (int k = 0; k < 6; ++k) {
       Vec6 row = traj::monomialDerivative(k, 0, t) * gp + traj::monomialDerivative(k, 1, t) * gv +
-                 traj::monomialDerivative(k, 2, t) * gacc + traj::monomialDerivative(k, 3, t) * gjerk;
+                 traj::monomialDerivative(k, 2, t) * gacc +
+                 traj::monomialDerivative(k, 3, t) * gjerk;
       grad_c_.row(6 * piece + k) += row.transpose();
     }
     const Vec6 v = minco_.pieceDerivative(piece, t, 1), a = minco_.pieceDerivative(piece, t, 2);
@@ -389,7 +424,8 @@ double WholeBodyProblem::evaluate(const VecX& x, VecX* grad) {
     minco_.propagateGradient(grad_c_, grad_T_, &grad_q_, &grad_dur_);
     grad->resize(numVariables());
     grad->head(nw) = Eigen::Map<const VecX>(grad_q_.data(), nw);
-    for (int i = 0; i < m; ++i) (*grad)[nw + i] = grad_dur_[i] * duration_map_.derivative(x[nw + i]);
+    for (int i = 0; i < m; ++i)
+      (*grad)[nw + i] = grad_dur_[i] * duration_map_.derivative(x[nw + i]);
   }
   return cost;
 }

@@ -68,7 +68,8 @@ void readOptimizerSettings(YamlReader& r, OptimizerSettings& s) {
   r.read("grasp_orientation_weight", s.grasp_orientation_weight);
   int level = static_cast<int>(s.objective);
   r.read("objective_level", level);
-  if (level < 0 || level > 3) throw ConfigError(r.where("objective_level") + ": must be 0, 1, 2 or 3");
+  if (level < 0 || level > 3)
+    throw ConfigError(r.where("objective_level") + ": must be 0, 1, 2 or 3");
   s.objective = static_cast<ObjectiveLevel>(level);
   r.read("arm_collision_radius_m", s.arm_collision_radius_m);
   r.read("finger_clearance_m", s.finger_clearance_m);
@@ -102,6 +103,8 @@ OptimizerSettings loadOptimizerSettings(const std::string& path) {
   return s;
 }
 
-std::string defaultOptimizerPath() { return std::string(TALON_SOURCE_DIR) + "/config/optimizer.yaml"; }
+std::string defaultOptimizerPath() {
+  return std::string(TALON_SOURCE_DIR) + "/config/optimizer.yaml";
+}
 
 }  // namespace talon::opt

@@ -20,9 +20,12 @@ Primitive Primitive::sphere(const Vec3& center_W_m, double radius_m, std::string
 
 const char* shapeName(Shape shape) {
   switch (shape) {
-    case Shape::kBox: return "box";
-    case Shape::kCylinder: return "cylinder";
-    case Shape::kSphere: return "sphere";
+    case Shape::kBox:
+      return "box";
+    case Shape::kCylinder:
+      return "cylinder";
+    case Shape::kSphere:
+      return "sphere";
   }
   return "?";
 }
@@ -38,7 +41,8 @@ double boxDistance(const Eigen::Matrix<double, N, 1>& d, const Eigen::Matrix<dou
   const double outside_norm = outside.norm();
   if (outside_norm > 0.0) {
     if (grad != nullptr)
-      for (int k = 0; k < N; ++k) (*grad)[k] = (d[k] >= 0.0 ? 1.0 : -1.0) * outside[k] / outside_norm;
+      for (int k = 0; k < N; ++k)
+        (*grad)[k] = (d[k] >= 0.0 ? 1.0 : -1.0) * outside[k] / outside_norm;
     return outside_norm;
   }
   int axis = 0;

@@ -39,16 +39,19 @@ void Scene::validate() const {
   for (std::size_t i = 0; i < tables.size(); ++i) {
     const FieldCheck t = root.nested(fmt::format("tables[{}]", i));
     t.finite("center_W_m", tables[i].center_W_m);
-    for (int k = 0; k < 3; ++k) t.positive("size_m", tables[i].half_extents_m[k]);
+    for (int k = 0; k < 3; ++k)
+      t.positive("size_m", tables[i].half_extents_m[k]);
   }
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
     const FieldCheck o = root.nested(fmt::format("obstacles[{}]", i));
     o.finite("center_W_m", obstacles[i].center_W_m);
-    for (int k = 0; k < 3; ++k) o.positive("size", obstacles[i].half_extents_m[k]);
+    for (int k = 0; k < 3; ++k)
+      o.positive("size", obstacles[i].half_extents_m[k]);
   }
   const FieldCheck o = root.nested("object");
   o.finite("center_W_m", object.center_W_m);
-  for (int k = 0; k < 3; ++k) o.positive("size_m", object.size_m[k]);
+  for (int k = 0; k < 3; ++k)
+    o.positive("size_m", object.size_m[k]);
   o.positive("mass_kg", object.mass_kg);
   o.positive("friction", object.friction);
   const FieldCheck g = root.nested("grasp");
@@ -161,13 +164,17 @@ Vec6 Condition::vector() const {
   return c;
 }
 
-Condition Condition::fromVector(const Vec6& c) { return {c.head<3>(), c.tail<3>()}; }
+Condition Condition::fromVector(const Vec6& c) {
+  return {c.head<3>(), c.tail<3>()};
+}
 
 Condition sampleCondition(const ConditionRanges& ranges, std::uint64_t seed, std::uint64_t index) {
   Rng rng = Rng::forStream(seed, index);
   Condition c;
-  for (int k = 0; k < 3; ++k) c.start_local_m[k] = rng.uniform(ranges.start_min_m[k], ranges.start_max_m[k]);
-  for (int k = 0; k < 3; ++k) c.end_local_m[k] = rng.uniform(ranges.end_min_m[k], ranges.end_max_m[k]);
+  for (int k = 0; k < 3; ++k)
+    c.start_local_m[k] = rng.uniform(ranges.start_min_m[k], ranges.start_max_m[k]);
+  for (int k = 0; k < 3; ++k)
+    c.end_local_m[k] = rng.uniform(ranges.end_min_m[k], ranges.end_max_m[k]);
   return c;
 }
 

@@ -28,7 +28,8 @@ bool BandedLu::factorize() {
       double* row_i = band + i * width_ + lower_ - i;  // row_i[j] = A(i, j)
       if (row_i[k] == 0.0) continue;
       const double l = (row_i[k] /= pivot);
-      for (int j = k + 1; j <= col_end; ++j) row_i[j] -= l * row_k[j];
+      for (int j = k + 1; j <= col_end; ++j)
+        row_i[j] -= l * row_k[j];
     }
   }
   return true;

@@ -107,15 +107,17 @@ TEST(CliPlan, WritesTheTrajectoryFile) {
   ASSERT_EQ(r.exit_code, 0) << r.out;
   std::ifstream in(out);
   const auto j = nlohmann::json::parse(in);
-  for (const char* key : {"condition", "grasp_point_W", "z", "durations", "grasp_time", "objective", "passed",
-                          "terms", "grasp_errors", "status", "iterations", "solve_ms", "init_ms", "samples"})
+  for (const char* key :
+       {"condition", "grasp_point_W", "z", "durations", "grasp_time", "objective", "passed",
+        "terms", "grasp_errors", "status", "iterations", "solve_ms", "init_ms", "samples"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["z"].size(), 36u);
   EXPECT_EQ(j["condition"].size(), 6u);
   EXPECT_TRUE(j["passed"].get<bool>());
   EXPECT_EQ(j["status"], "converged");
   const auto& s = j["samples"];
-  for (const char* key : {"t", "p_b", "v_b", "a_b", "j_b", "ep_D", "ev_D", "p_e_W"}) EXPECT_TRUE(s.contains(key)) << key;
+  for (const char* key : {"t", "p_b", "v_b", "a_b", "j_b", "ep_D", "ev_D", "p_e_W"})
+    EXPECT_TRUE(s.contains(key)) << key;
   // 100 Hz over the whole duration.
   const double duration = j["durations"][0].get<double>() + j["durations"][1].get<double>() +
                           j["durations"][2].get<double>() + j["durations"][3].get<double>() +
@@ -123,19 +125,21 @@ TEST(CliPlan, WritesTheTrajectoryFile) {
   EXPECT_NEAR(s["t"][1].get<double>() - s["t"][0].get<double>(), 0.01, 1e-12);
   EXPECT_NEAR(static_cast<double>(s["t"].size()), std::floor(duration * 100) + 1, 1.0);
   // Re-planning from the written trajectory as initialization converges at once.
-  const CliRun again = run("plan --condition -1.5,0.2,0.5,1.5,-0.3,0.4 --init " + out + " --out " + out + ".2");
+  const CliRun again =
+      run("plan --condition -1.5,0.2,0.5,1.5,-0.3,0.4 --init " + out + " --out " + out + ".2");
   EXPECT_EQ(again.exit_code, 0) << again.out;
   std::remove(out.c_str());
   std::remove((out + ".2").c_str());
 }
 
 TEST(CliPlan, BadInputIsAClearError) {
-  const char* bad[] = {"plan --scene /nonexistent.yaml --condition -1.5,0,0.5,1.5,0,0.5 --out /tmp/x.json",
-                       "plan --start 0,0,0.5 --end 1.5,0,1.3 --out /tmp/x.json",  // start inside the table
-                       "plan --condition nan,0,0.5,1.5,0,0.5 --out /tmp/x.json",
-                       "plan --start 1,2,3 --out /tmp/x.json",
-                       "plan --condition 1,2,3 --out /tmp/x.json",
-                       "plan --condition -1.5,0,0.5,1.5,0,0.5 --init /nonexistent.json --out /tmp/x.json"};
+  const char* bad[] = {
+      "plan --scene /nonexistent.yaml --condition -1.5,0,0.5,1.5,0,0.5 --out /tmp/x.json",
+      "plan --start 0,0,0.5 --end 1.5,0,1.3 --out /tmp/x.json",  // start inside the table
+      "plan --condition nan,0,0.5,1.5,0,0.5 --out /tmp/x.json",
+      "plan --start 1,2,3 --out /tmp/x.json",
+      "plan --condition 1,2,3 --out /tmp/x.json",
+      "plan --condition -1.5,0,0.5,1.5,0,0.5 --init /nonexistent.json --out /tmp/x.json"};
   for (const char* args : bad) {
     const CliRun r = run(args);
     EXPECT_NE(r.exit_code, 0) << args;

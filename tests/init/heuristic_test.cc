@@ -21,7 +21,8 @@ TEST(Heuristic, BuildsACollisionFreeInitialization) {
     EXPECT_EQ(r.path_W.front(), start);
     EXPECT_EQ(r.path_W.back(), end);
     bool through_grasp = false;
-    for (const Vec3& p : r.path_W) through_grasp |= (p - h.graspPlatformPosition()).norm() < 1e-12;
+    for (const Vec3& p : r.path_W)
+      through_grasp |= (p - h.graspPlatformPosition()).norm() < 1e-12;
     EXPECT_TRUE(through_grasp);
     for (std::size_t i = 0; i + 1 < r.path_W.size(); ++i)
       for (int s = 0; s <= 20; ++s)

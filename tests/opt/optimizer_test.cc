@@ -30,7 +30,8 @@ TEST(Optimizer, HeuristicGraspBecomesUsable) {
     EXPECT_LE(r.grasp.thrust_direction_deg, 5.0);
     // The breakdown adds up to the objective.
     double sum = 0.0;
-    for (double t : r.terms) sum += t;
+    for (double t : r.terms)
+      sum += t;
     EXPECT_NEAR(sum, r.objective, 1e-9 * r.objective);
     EXPECT_GT(r.iterations, 0);
     EXPECT_GE(r.evaluations, r.iterations);
@@ -43,7 +44,8 @@ TEST(Inspection, FlagsATrajectoryThroughTheTable) {
   WholeBodyProblem problem(robot, scene, OptimizerSettings{});
   problem.setEndpoints(Vec3(-1.5, 0, 0.5), Vec3(1.5, 0, 0.5));  // straight through the table
   VecX z(36);
-  for (int i = 0; i < 5; ++i) z.segment<6>(6 * i) << Vec3(-1.5 + 0.5 * (i + 1), 0, 0.5), robot.delta.home_D_m;
+  for (int i = 0; i < 5; ++i)
+    z.segment<6>(6 * i) << Vec3(-1.5 + 0.5 * (i + 1), 0, 0.5), robot.delta.home_D_m;
   z.tail(6).setConstant(0.8);
   const TrajectoryReport r = inspect(problem, z);
   EXPECT_FALSE(r.usable);

@@ -64,22 +64,44 @@ TEST_P(ProblemGradient, TermMatchesFiniteDifferencesWhereActive) {
       zero.platform_collision = zero.arm_collision = zero.ground = zero.ee_penetration = 0.0;
   PenaltyWeights w = zero;
   switch (term) {
-    case Term::kSpeed: w.speed = all.weights.speed; break;
-    case Term::kThrust: w.thrust = all.weights.thrust; break;
-    case Term::kTilt: w.tilt = all.weights.tilt; break;
-    case Term::kBodyRate: w.body_rate = all.weights.body_rate; break;
-    case Term::kArmFeasibility: w.arm_feasibility = all.weights.arm_feasibility; break;
-    case Term::kServoRate: w.servo_rate = all.weights.servo_rate; break;
-    case Term::kPlatformCollision: w.platform_collision = all.weights.platform_collision; break;
-    case Term::kArmCollision: w.arm_collision = all.weights.arm_collision; break;
-    case Term::kGround: w.ground = all.weights.ground; break;
-    case Term::kEePenetration: w.ee_penetration = all.weights.ee_penetration; break;
-    default: break;
+    case Term::kSpeed:
+      w.speed = all.weights.speed;
+      break;
+    case Term::kThrust:
+      w.thrust = all.weights.thrust;
+      break;
+    case Term::kTilt:
+      w.tilt = all.weights.tilt;
+      break;
+    case Term::kBodyRate:
+      w.body_rate = all.weights.body_rate;
+      break;
+    case Term::kArmFeasibility:
+      w.arm_feasibility = all.weights.arm_feasibility;
+      break;
+    case Term::kServoRate:
+      w.servo_rate = all.weights.servo_rate;
+      break;
+    case Term::kPlatformCollision:
+      w.platform_collision = all.weights.platform_collision;
+      break;
+    case Term::kArmCollision:
+      w.arm_collision = all.weights.arm_collision;
+      break;
+    case Term::kGround:
+      w.ground = all.weights.ground;
+      break;
+    case Term::kEePenetration:
+      w.ee_penetration = all.weights.ee_penetration;
+      break;
+    default:
+      break;
   }
   only.weights = w;
   only.grasp_position_weight = term == Term::kGraspPosition ? all.grasp_position_weight : 0.0;
   only.grasp_velocity_weight = term == Term::kGraspVelocity ? all.grasp_velocity_weight : 0.0;
-  only.grasp_orientation_weight = term == Term::kGraspOrientation ? all.grasp_orientation_weight : 0.0;
+  only.grasp_orientation_weight =
+      term == Term::kGraspOrientation ? all.grasp_orientation_weight : 0.0;
 
   WholeBodyProblem problem(robot, scene, only);
   WholeBodyProblem full(robot, scene, all);
@@ -94,9 +116,11 @@ TEST_P(ProblemGradient, TermMatchesFiniteDifferencesWhereActive) {
     // Random points around the heuristic, some fast (short durations), some far off.
     VecX z = h.z;
     const double spread = rng.uniform(0.0, 0.5);
-    for (int k = 0; k < 30; ++k) z[k] += spread * rng.normal() * (k % 6 < 3 ? 1.0 : 0.15);
+    for (int k = 0; k < 30; ++k)
+      z[k] += spread * rng.normal() * (k % 6 < 3 ? 1.0 : 0.15);
     const double speedup = rng.uniform(0.3, 1.2);
-    for (int k = 30; k < 36; ++k) z[k] *= speedup * std::exp(0.2 * rng.normal());
+    for (int k = 30; k < 36; ++k)
+      z[k] *= speedup * std::exp(0.2 * rng.normal());
     const VecX x = problem.variablesFromZ(z);
     VecX grad;
     const double value = problem.evaluate(x, &grad);
@@ -104,7 +128,8 @@ TEST_P(ProblemGradient, TermMatchesFiniteDifferencesWhereActive) {
     // The single-term problem's value is that term of the full objective.
     full.evaluate(x, nullptr);
     EXPECT_NEAR(value, full.terms()[GetParam()], 1e-9 * std::max(1.0, value));
-    const double err = test::bestRelativeError([&](const VecX& y) { return problem.evaluate(y, nullptr); }, x, grad);
+    const double err = test::bestRelativeError(
+        [&](const VecX& y) { return problem.evaluate(y, nullptr); }, x, grad);
     EXPECT_LE(err, test::kFdRelTol) << termName(term) << " value " << value << " trial " << trial;
     ++checked;
   }
@@ -127,16 +152,20 @@ TEST(Problem, TotalGradientMatchesFiniteDifferences) {
     const init::HeuristicResult h = heuristic.initialize(problem.start(), problem.end());
     ASSERT_TRUE(h.ok) << h.message;
     VecX z = h.z;
-    for (int k = 0; k < 30; ++k) z[k] += 0.1 * rng.normal() * (k % 6 < 3 ? 1.0 : 0.2);
-    for (int k = 30; k < 36; ++k) z[k] *= std::exp(0.3 * rng.normal());
+    for (int k = 0; k < 30; ++k)
+      z[k] += 0.1 * rng.normal() * (k % 6 < 3 ? 1.0 : 0.2);
+    for (int k = 30; k < 36; ++k)
+      z[k] *= std::exp(0.3 * rng.normal());
     const VecX x = problem.variablesFromZ(z);
     VecX grad;
     problem.evaluate(x, &grad);
     int active_penalties = 0;
     for (int t = static_cast<int>(Term::kSpeed); t <= static_cast<int>(Term::kEePenetration); ++t)
       active_penalties += problem.terms()[t] > 0.0;
-    const double err = test::bestRelativeError([&](const VecX& y) { return problem.evaluate(y, nullptr); }, x, grad);
-    EXPECT_LE(err, test::kFdRelTol) << "trial " << trial << ", " << active_penalties << " active penalties";
+    const double err = test::bestRelativeError(
+        [&](const VecX& y) { return problem.evaluate(y, nullptr); }, x, grad);
+    EXPECT_LE(err, test::kFdRelTol)
+        << "trial " << trial << ", " << active_penalties << " active penalties";
   }
 }
 
@@ -150,9 +179,9 @@ TEST(Problem, UnconstrainedCaseIsTheClosedFormMinimumJerk) {
   OptimizerSettings s;
   s.objective = ObjectiveLevel::kJ0;
   s.weights = PenaltyWeights{};
-  s.weights.speed = s.weights.thrust = s.weights.tilt = s.weights.body_rate = s.weights.arm_feasibility =
-      s.weights.servo_rate = s.weights.platform_collision = s.weights.arm_collision = s.weights.ground =
-          s.weights.ee_penetration = 0.0;
+  s.weights.speed = s.weights.thrust = s.weights.tilt = s.weights.body_rate =
+      s.weights.arm_feasibility = s.weights.servo_rate = s.weights.platform_collision =
+          s.weights.arm_collision = s.weights.ground = s.weights.ee_penetration = 0.0;
   s.lbfgs.delta = 0.0;
   s.lbfgs.g_epsilon = 1e-12;
   s.lbfgs.max_iterations = 3000;
@@ -167,8 +196,10 @@ TEST(Problem, UnconstrainedCaseIsTheClosedFormMinimumJerk) {
   Rng rng(3);
   VecX z0(36);
   for (int i = 0; i < 5; ++i) {
-    const Vec3 p = start + (end - start) * (i + 1) / 6.0 + 0.2 * Vec3(rng.normal(), rng.normal(), rng.normal());
-    z0.segment<6>(6 * i) << p, robot.delta.home_D_m + 0.02 * Vec3(rng.normal(), rng.normal(), rng.normal());
+    const Vec3 p = start + (end - start) * (i + 1) / 6.0 +
+                   0.2 * Vec3(rng.normal(), rng.normal(), rng.normal());
+    z0.segment<6>(6 * i) << p,
+        robot.delta.home_D_m + 0.02 * Vec3(rng.normal(), rng.normal(), rng.normal());
   }
   z0.tail(6) << 0.3, 0.9, 0.5, 0.4, 0.8, 0.6;
   const OptimizationResult r = optimize(problem, z0);
@@ -180,9 +211,11 @@ TEST(Problem, UnconstrainedCaseIsTheClosedFormMinimumJerk) {
   for (int k = 0; k <= 50; ++k) {
     const double t = minco.totalDuration() * k / 50.0;
     const double sn = t / minco.totalDuration();
-    const Vec3 expected = start + (end - start) * (10 * std::pow(sn, 3) - 15 * std::pow(sn, 4) + 6 * std::pow(sn, 5));
+    const Vec3 expected =
+        start + (end - start) * (10 * std::pow(sn, 3) - 15 * std::pow(sn, 4) + 6 * std::pow(sn, 5));
     const Vec6 p = minco.position(t);
-    worst = std::max({worst, (p.head<3>() - expected).norm(), (p.tail<3>() - robot.delta.home_D_m).norm()});
+    worst = std::max(
+        {worst, (p.head<3>() - expected).norm(), (p.tail<3>() - robot.delta.home_D_m).norm()});
   }
   EXPECT_LE(worst, 1e-3);
 }

@@ -157,7 +157,8 @@ TEST_F(DeltaArmTest, AnalyzeAgreesWithTheSeparateFunctions) {
     Mat3 d_dp, d_dv;
     EXPECT_LE((a.rates_rad_s - arm.jointRates(p, v, ik.joints_rad, &d_dp, &d_dv)).norm(), 1e-9);
     for (int k = 0; k < 9; ++k)
-      EXPECT_LE((arm.marginGradient(a, k) - jac.row(k).transpose()).norm(), 1e-9 * (1 + jac.row(k).norm()));
+      EXPECT_LE((arm.marginGradient(a, k) - jac.row(k).transpose()).norm(),
+                1e-9 * (1 + jac.row(k).norm()));
     for (int i = 0; i < 3; ++i) {
       Vec3 gp, gv;
       arm.rateGradient(a, i, &gp, &gv);

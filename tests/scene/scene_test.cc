@@ -39,8 +39,10 @@ TEST(Scene, SamplerStaysInRangeAndIsReproducible) {
     EXPECT_TRUE((c.end_local_m.array() >= s.conditions.end_min_m.array()).all());
     EXPECT_TRUE((c.end_local_m.array() <= s.conditions.end_max_m.array()).all());
   }
-  EXPECT_EQ(sampleCondition(s.conditions, 3, 17).vector(), sampleCondition(s.conditions, 3, 17).vector());
-  EXPECT_NE(sampleCondition(s.conditions, 3, 17).vector(), sampleCondition(s.conditions, 4, 17).vector());
+  EXPECT_EQ(sampleCondition(s.conditions, 3, 17).vector(),
+            sampleCondition(s.conditions, 3, 17).vector());
+  EXPECT_NE(sampleCondition(s.conditions, 3, 17).vector(),
+            sampleCondition(s.conditions, 4, 17).vector());
 }
 
 TEST(Scene, BadFilesNameTheField) {
@@ -52,11 +54,15 @@ TEST(Scene, BadFilesNameTheField) {
     }
     return std::string();
   };
-  EXPECT_NE(message("object:\n  size_m: [0.1, -0.1, 0.1]\n").find("object.size_m: must be > 0"), std::string::npos);
-  EXPECT_NE(message("obstacles:\n  - {type: cone}\n").find("must be box, cylinder or sphere"), std::string::npos);
-  EXPECT_NE(message("grasp:\n  o_des_W: [0, 0, 2]\n").find("grasp.o_des_W: must be a unit vector"), std::string::npos);
+  EXPECT_NE(message("object:\n  size_m: [0.1, -0.1, 0.1]\n").find("object.size_m: must be > 0"),
+            std::string::npos);
+  EXPECT_NE(message("obstacles:\n  - {type: cone}\n").find("must be box, cylinder or sphere"),
+            std::string::npos);
+  EXPECT_NE(message("grasp:\n  o_des_W: [0, 0, 2]\n").find("grasp.o_des_W: must be a unit vector"),
+            std::string::npos);
   EXPECT_NE(message("tablez: []\n").find("tablez: unknown field"), std::string::npos);
-  EXPECT_NE(message("obstacles:\n  - {type: sphere, radius_m: 0.1, colour: red}\n").find("colour: unknown field"),
+  EXPECT_NE(message("obstacles:\n  - {type: sphere, radius_m: 0.1, colour: red}\n")
+                .find("colour: unknown field"),
             std::string::npos);
   EXPECT_THROW(loadScene("/nonexistent/scene.yaml"), ConfigError);
 }
@@ -64,7 +70,8 @@ TEST(Scene, BadFilesNameTheField) {
 TEST(Scene, ObstaclesLoad) {
   const Scene s = loadScene(writeTemp(
       "obstacles:\n  - {type: cylinder, center_W_m: [1, 0, 1], radius_m: 0.1, height_m: 2}\n"
-      "  - {type: sphere, center_W_m: [0, 1, 1], radius_m: 0.2}\n  - {center_W_m: [0, -1, 1], size_m: [0.2, 0.2, 0.2]}\n"));
+      "  - {type: sphere, center_W_m: [0, 1, 1], radius_m: 0.2}\n  - {center_W_m: [0, -1, 1], "
+      "size_m: [0.2, 0.2, 0.2]}\n"));
   ASSERT_EQ(s.obstacles.size(), 3u);
   EXPECT_EQ(s.obstacles[0].shape, Shape::kCylinder);
   EXPECT_EQ(s.obstacles[1].shape, Shape::kSphere);

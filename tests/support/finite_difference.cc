@@ -38,7 +38,8 @@ double relativeError(const MatX& a, const MatX& b, double floor) {
 double bestRelativeError(const std::function<double(const VecX&)>& f, const VecX& x,
                          const VecX& grad) {
   double best = std::numeric_limits<double>::infinity();
-  for (double h = 1e-4; h >= 1e-8; h *= 0.1) best = std::min(best, relativeError(grad, numericGradient(f, x, h)));
+  for (double h = 1e-4; h >= 1e-8; h *= 0.1)
+    best = std::min(best, relativeError(grad, numericGradient(f, x, h)));
   return best;
 }
 

@@ -16,9 +16,9 @@ namespace talon::experiments {
 
 /// Settings of the study.
 struct LandscapeSettings {
-  int initializations = 500;     ///< random initializations per objective, >= 1
-  std::uint64_t seed = 1;        ///< seed of the random initializations
-  double cluster_radius_m = 0.05;  ///< RMS path distance below which two solutions are one [m]
+  int initializations = 500;         ///< random initializations per objective, >= 1
+  std::uint64_t seed = 1;            ///< seed of the random initializations
+  double cluster_radius_m = 0.05;    ///< RMS path distance below which two solutions are one [m]
   double near_best_fraction = 0.02;  ///< "near the best": J <= (1 + this) J_best
 };
 
@@ -46,8 +46,8 @@ struct LandscapeLevel {
   std::vector<LandscapeRun> runs;                        ///< every initialization
   std::vector<LocalSolution> solutions;                  ///< distinct local solutions, best first
   double best_objective = 0.0;                           ///< lowest J over the runs
-  int near_best = 0;      ///< runs with J <= (1 + near_best_fraction) J_best
-  int usable = 0;         ///< runs passing the usable check
+  int near_best = 0;  ///< runs with J <= (1 + near_best_fraction) J_best
+  int usable = 0;     ///< runs passing the usable check
 };
 
 /// A random initialization for @p problem's endpoints: platform waypoints uniform in the box
@@ -64,7 +64,8 @@ std::vector<LocalSolution> clusterSolutions(std::vector<LandscapeRun>* runs, dou
 
 /// Runs the study for @p problem (its endpoints fixed) under J^(0)..J^(3); @p progress (may be
 /// empty) is called with (done, total).
-std::array<LandscapeLevel, 4> runLandscape(const robot::RobotParams& robot, const scene::Scene& scene,
+std::array<LandscapeLevel, 4> runLandscape(const robot::RobotParams& robot,
+                                           const scene::Scene& scene,
                                            const opt::OptimizerSettings& settings,
                                            const scene::Condition& condition,
                                            const LandscapeSettings& landscape,

@@ -42,12 +42,12 @@ struct CorridorBox {
 
 /// The heuristic's output.
 struct HeuristicResult {
-  bool ok = false;                 ///< false if no initialization could be built
-  std::string message;             ///< why not, when !ok
-  VecX z;                          ///< [waypoints (6 x (M-1)), durations (M)]
-  std::vector<Vec3> path_W;        ///< shortcut platform path, start -> grasp -> end [m]
+  bool ok = false;                    ///< false if no initialization could be built
+  std::string message;                ///< why not, when !ok
+  VecX z;                             ///< [waypoints (6 x (M-1)), durations (M)]
+  std::vector<Vec3> path_W;           ///< shortcut platform path, start -> grasp -> end [m]
   std::vector<CorridorBox> corridor;  ///< one box per path segment
-  double init_ms = 0.0;            ///< wall time [ms]
+  double init_ms = 0.0;               ///< wall time [ms]
 };
 
 /// The heuristic initializer for one robot and scene. Immutable; thread-safe.

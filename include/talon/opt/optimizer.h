@@ -1,7 +1,7 @@
 /// @file
-/// The L-BFGS driver (LBFGSpp, backtracking line search with the Wolfe conditions) and the result of
-/// one optimization. Expected outcomes (iteration limit, line-search failure, non-finite
-/// values) are statuses, never exceptions.
+/// The L-BFGS driver (LBFGSpp, backtracking line search with the Wolfe conditions) and the result
+/// of one optimization. Expected outcomes (iteration limit, line-search failure, non-finite values)
+/// are statuses, never exceptions.
 #pragma once
 
 #include <string>
@@ -23,30 +23,31 @@ const char* statusName(SolveStatus status);
 
 /// End-effector errors at the grasp time.
 struct GraspErrors {
-  double position_m = 0.0;             ///< ||p_e(t_g) - p_des|| [m]
-  double velocity_m_s = 0.0;           ///< ||v_e(t_g) - v_des|| [m/s]
-  double thrust_direction_deg = 0.0;   ///< angle between z_B(t_g) and o_des [deg]
+  double position_m = 0.0;            ///< ||p_e(t_g) - p_des|| [m]
+  double velocity_m_s = 0.0;          ///< ||v_e(t_g) - v_des|| [m/s]
+  double thrust_direction_deg = 0.0;  ///< angle between z_B(t_g) and o_des [deg]
 };
 
 /// The result of one optimization.
 struct OptimizationResult {
-  VecX z;                      ///< optimized [waypoints; durations [s]] (36 for M = 6)
-  double objective = 0.0;      ///< J(z*)
-  TermValues terms{};          ///< per-term breakdown of J(z*)
-  GraspErrors grasp;           ///< grasp errors at t_g
-  double grasp_time_s = 0.0;   ///< t_g [s]
-  int iterations = 0;          ///< L-BFGS iterations
-  int evaluations = 0;         ///< objective evaluations
-  double solve_ms = 0.0;       ///< wall time [ms]
+  VecX z;                     ///< optimized [waypoints; durations [s]] (36 for M = 6)
+  double objective = 0.0;     ///< J(z*)
+  TermValues terms{};         ///< per-term breakdown of J(z*)
+  GraspErrors grasp;          ///< grasp errors at t_g
+  double grasp_time_s = 0.0;  ///< t_g [s]
+  int iterations = 0;         ///< L-BFGS iterations
+  int evaluations = 0;        ///< objective evaluations
+  double solve_ms = 0.0;      ///< wall time [ms]
   SolveStatus status = SolveStatus::kInvalidInput;  ///< how it ended
-  std::string message;         ///< detail for non-converged statuses
-  bool passed = false;         ///< J <= tau_J
+  std::string message;                              ///< detail for non-converged statuses
+  bool passed = false;                              ///< J <= tau_J
 };
 
 /// Optimizes @p problem from the initial guess @p z0 (waypoints, durations [s]).
 OptimizationResult optimize(WholeBodyProblem& problem, const VecX& z0);
 
 /// Grasp errors of a trajectory z for @p problem.
-GraspErrors graspErrors(const WholeBodyProblem& problem, const VecX& z, double* grasp_time_s = nullptr);
+GraspErrors graspErrors(const WholeBodyProblem& problem, const VecX& z,
+                        double* grasp_time_s = nullptr);
 
 }  // namespace talon::opt

@@ -26,9 +26,22 @@ namespace talon::opt {
 
 /// The terms of the objective, for the per-term breakdown.
 enum class Term {
-  kEnergy, kTime, kSpeed, kThrust, kTilt, kBodyRate, kArmFeasibility, kServoRate,
-  kPlatformCollision, kArmCollision, kGround, kEePenetration, kGraspPosition, kGraspVelocity,
-  kGraspOrientation, kCount
+  kEnergy,
+  kTime,
+  kSpeed,
+  kThrust,
+  kTilt,
+  kBodyRate,
+  kArmFeasibility,
+  kServoRate,
+  kPlatformCollision,
+  kArmCollision,
+  kGround,
+  kEePenetration,
+  kGraspPosition,
+  kGraspVelocity,
+  kGraspOrientation,
+  kCount
 };
 /// Number of terms.
 constexpr int kNumTerms = static_cast<int>(Term::kCount);
@@ -42,15 +55,15 @@ double smoothHinge(double x, double mu, double* slope);
 
 /// State of the whole body at the grasp time.
 struct GraspState {
-  double t_g_s = 0.0;           ///< grasp time [s]
-  Vec3 p_b = Vec3::Zero();      ///< platform position [m]
-  Vec3 v_b = Vec3::Zero();      ///< platform velocity [m/s]
-  Vec3 a_b = Vec3::Zero();      ///< platform acceleration [m/s^2]
-  Vec3 j_b = Vec3::Zero();      ///< platform jerk [m/s^3]
-  Vec3 p_D = Vec3::Zero();      ///< end effector in F_D [m]
-  Vec3 v_D = Vec3::Zero();      ///< end-effector velocity in F_D [m/s]
-  robot::FlatState flat;        ///< flatness outputs
-  robot::EndEffectorState ee;   ///< world end-effector state
+  double t_g_s = 0.0;          ///< grasp time [s]
+  Vec3 p_b = Vec3::Zero();     ///< platform position [m]
+  Vec3 v_b = Vec3::Zero();     ///< platform velocity [m/s]
+  Vec3 a_b = Vec3::Zero();     ///< platform acceleration [m/s^2]
+  Vec3 j_b = Vec3::Zero();     ///< platform jerk [m/s^3]
+  Vec3 p_D = Vec3::Zero();     ///< end effector in F_D [m]
+  Vec3 v_D = Vec3::Zero();     ///< end-effector velocity in F_D [m/s]
+  robot::FlatState flat;       ///< flatness outputs
+  robot::EndEffectorState ee;  ///< world end-effector state
 };
 
 /// The problem for one scene and one pair of endpoints. Holds a MINCO workspace: evaluate() is

@@ -52,10 +52,10 @@ using DeltaMarginJacobian = Eigen::Matrix<double, 9, 3>;
 /// cannot reach the point (negative discriminant) the joint angle is undefined: its joint-limit
 /// margins are set to -1 and its rate to 0, so that only its discriminant margin acts.
 struct ArmSample {
-  Vec3 joints_rad = Vec3::Zero();  ///< IK joint angles [rad] (discriminant clamped at 0)
+  Vec3 joints_rad = Vec3::Zero();   ///< IK joint angles [rad] (discriminant clamped at 0)
   Vec3 rates_rad_s = Vec3::Zero();  ///< joint rates J v [rad/s]
   DeltaMargins margins = DeltaMargins::Zero();  ///< as DeltaArm::margins()
-  bool reachable = false;          ///< every discriminant >= 0
+  bool reachable = false;                       ///< every discriminant >= 0
   // Cached per arm: forearm vector f = P - E, dE/dtheta, d2E/dtheta2, f . dE/dtheta.
   Vec3 forearm[3];
   Vec3 elbow_rate[3];
@@ -99,7 +99,9 @@ class DeltaArm {
   /// IK, joint rates and margins of a point @p p_D with velocity @p v_D in one pass.
   void analyze(const Vec3& p_D, const Vec3& v_D, ArmSample* sample) const;
   /// d theta_i / dp (row i of the joint Jacobian) of an analyzed sample.
-  Vec3 jointGradient(const ArmSample& sample, int arm) const { return sample.forearm[arm] / sample.denom[arm]; }
+  Vec3 jointGradient(const ArmSample& sample, int arm) const {
+    return sample.forearm[arm] / sample.denom[arm];
+  }
   /// Gradient of margin @p k (see DeltaMargins) of an analyzed sample w.r.t. the point.
   Vec3 marginGradient(const ArmSample& sample, int k) const;
   /// Gradients of the rate of joint @p arm w.r.t. the point (@p d_dp) and velocity (@p d_dv).

@@ -17,10 +17,10 @@ enum class Shape { kBox, kCylinder, kSphere };
 /// One primitive. For a box, `half_extents_m` are the half sizes along x, y, z; for a vertical
 /// cylinder, x is the radius and z the half height; for a sphere, x is the radius.
 struct Primitive {
-  Shape shape = Shape::kBox;       ///< kind of primitive
-  Vec3 center_W_m = Vec3::Zero();  ///< centre in the world frame [m]
+  Shape shape = Shape::kBox;                  ///< kind of primitive
+  Vec3 center_W_m = Vec3::Zero();             ///< centre in the world frame [m]
   Vec3 half_extents_m = Vec3::Constant(0.1);  ///< half sizes, see above [m], > 0
-  std::string name;                ///< for messages and plots
+  std::string name;                           ///< for messages and plots
 
   /// An axis-aligned box of full size @p size_m centred at @p center_W_m.
   static Primitive box(const Vec3& center_W_m, const Vec3& size_m, std::string name = "");
@@ -33,7 +33,9 @@ struct Primitive {
   /// Signed distance of @p p_W [m]; @p gradient (may be null) receives d/dp.
   double signedDistance(const Vec3& p_W, Vec3* gradient = nullptr) const;
   /// Highest z of the primitive [m].
-  double topZ() const { return center_W_m.z() + (shape == Shape::kSphere ? half_extents_m.x() : half_extents_m.z()); }
+  double topZ() const {
+    return center_W_m.z() + (shape == Shape::kSphere ? half_extents_m.x() : half_extents_m.z());
+  }
 };
 
 /// Name of a shape ("box", "cylinder", "sphere").

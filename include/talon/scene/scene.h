@@ -20,10 +20,10 @@ namespace talon::scene {
 
 /// The object to grasp: a free box resting on a table.
 struct ObjectSpec {
-  Vec3 center_W_m{0.0, 0.0, 0.79};   ///< centre in the world frame [m]
-  Vec3 size_m{0.06, 0.06, 0.08};     ///< full size [m], > 0
-  double mass_kg = 0.36;             ///< nominal mass [kg], > 0 (randomized by the simulator)
-  double friction = 0.8;             ///< nominal Coulomb friction, > 0
+  Vec3 center_W_m{0.0, 0.0, 0.79};  ///< centre in the world frame [m]
+  Vec3 size_m{0.06, 0.06, 0.08};    ///< full size [m], > 0
+  double mass_kg = 0.36;            ///< nominal mass [kg], > 0 (randomized by the simulator)
+  double friction = 0.8;            ///< nominal Coulomb friction, > 0
 };
 
 /// The desired grasp.
@@ -45,14 +45,14 @@ struct ConditionRanges {
 
 /// Everything the planner knows about the world.
 struct Scene {
-  std::string name = "grasp";           ///< scene name
-  double ground_z_m = 0.0;              ///< ground height [m]
-  std::vector<Primitive> tables;        ///< supporting surfaces (boxes)
-  ObjectSpec object;                    ///< the object to grasp
-  std::vector<Primitive> obstacles;     ///< other obstacles
-  GraspSpec grasp;                      ///< the desired grasp
-  ConditionRanges conditions;           ///< condition sampler ranges
-  std::string source = "<defaults>";    ///< file it was loaded from
+  std::string name = "grasp";         ///< scene name
+  double ground_z_m = 0.0;            ///< ground height [m]
+  std::vector<Primitive> tables;      ///< supporting surfaces (boxes)
+  ObjectSpec object;                  ///< the object to grasp
+  std::vector<Primitive> obstacles;   ///< other obstacles
+  GraspSpec grasp;                    ///< the desired grasp
+  ConditionRanges conditions;         ///< condition sampler ranges
+  std::string source = "<defaults>";  ///< file it was loaded from
 
   /// The default grasp scene: a 0.6 x 0.6 x 0.75 m table at the origin and the 6 x 6 x 8 cm box.
   static Scene defaultScene();
@@ -60,7 +60,9 @@ struct Scene {
   /// The desired grasp point p_e^des in the world frame [m].
   Vec3 graspPoint() const;
   /// The object as a primitive.
-  Primitive objectPrimitive() const { return Primitive::box(object.center_W_m, object.size_m, "object"); }
+  Primitive objectPrimitive() const {
+    return Primitive::box(object.center_W_m, object.size_m, "object");
+  }
   /// Local (grasp-centred) to world coordinates.
   Vec3 localToWorld(const Vec3& p_local) const { return p_local + graspPoint(); }
   /// World to local coordinates.

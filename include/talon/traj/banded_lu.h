@@ -47,7 +47,8 @@ namespace detail {
 /// row_i -= factor * row_k for a row-major matrix with K columns (contiguous rows).
 template <int K>
 inline void axpyRow(double* row_i, const double* row_k, double factor) {
-  for (int c = 0; c < K; ++c) row_i[c] -= factor * row_k[c];
+  for (int c = 0; c < K; ++c)
+    row_i[c] -= factor * row_k[c];
 }
 }  // namespace detail
 
@@ -67,7 +68,8 @@ void BandedLu::solve(Matrix& b) const {
   }
   for (int k = n_ - 1; k >= 0; --k) {
     const double inv = 1.0 / band[k * width_ + lower_];
-    for (int c = 0; c < kCols; ++c) data[k * kCols + c] *= inv;
+    for (int c = 0; c < kCols; ++c)
+      data[k * kCols + c] *= inv;
     const int begin = std::max(0, k - upper_);
     for (int i = begin; i < k; ++i) {
       const double u = band[i * width_ + (k - i + lower_)];
@@ -86,7 +88,8 @@ void BandedLu::solveTransposed(Matrix& b) const {
   // A^T = U^T L^T: forward with U^T, then backward with L^T.
   for (int k = 0; k < n_; ++k) {
     const double inv = 1.0 / band[k * width_ + lower_];
-    for (int c = 0; c < kCols; ++c) data[k * kCols + c] *= inv;
+    for (int c = 0; c < kCols; ++c)
+      data[k * kCols + c] *= inv;
     const int end = std::min(k + upper_, n_ - 1);
     for (int j = k + 1; j <= end; ++j) {
       const double u = band[k * width_ + (j - k + lower_)];
