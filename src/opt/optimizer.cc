@@ -40,7 +40,7 @@ GraspErrors graspErrors(const WholeBodyProblem& problem, const VecX& z, double* 
 namespace {
 /// The objective as LBFGSpp sees it; keeps the best point evaluated.
 struct Objective {
-  WholeBodyProblem* problem;
+  WholeBodyProblem* problem = nullptr;
   int evaluations = 0;
   int improvements = 0;
   double best_f = std::numeric_limits<double>::infinity();
@@ -89,7 +89,8 @@ OptimizationResult optimize(WholeBodyProblem& problem, const VecX& z0) {
   param.linesearch = LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_WOLFE;
   LBFGSpp::LBFGSSolver<double, LBFGSpp::LineSearchBacktracking> solver(param);
 
-  Objective objective{&problem};
+  Objective objective;
+  objective.problem = &problem;
   VecX x = problem.variablesFromZ(z0);
   double fx = 0.0;
   try {
