@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <cstdlib>
 #include <fstream>
 
 #include "talon/core/error.h"
@@ -9,10 +12,14 @@
 namespace talon::scene {
 namespace {
 
+/// A fresh temporary file (ctest runs test cases of this file in parallel).
 std::string writeTemp(const std::string& text) {
-  const std::string path = "/tmp/talon_scene_test.yaml";
-  std::ofstream(path) << text;
-  return path;
+  char name[] = "/tmp/talon_scene_XXXXXX";
+  const int fd = mkstemp(name);
+  EXPECT_GE(fd, 0);
+  close(fd);
+  std::ofstream(name) << text;
+  return name;
 }
 
 TEST(Scene, DefaultFileMatchesTheIssue) {
