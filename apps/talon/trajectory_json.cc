@@ -63,6 +63,8 @@ nlohmann::ordered_json trajectoryJson(const opt::WholeBodyProblem& problem,
                  {"arm_clearance_m", report.arm_clearance_m},
                  {"ee_table_clearance_m", report.ee_table_clearance_m},
                  {"ee_object_clearance_m", report.ee_object_clearance_m}};
+  j["worst_limit_ratio"] = result.worst_limit_ratio;
+  j["min_clearance_m"] = result.min_clearance_m;
   j["status"] = opt::statusName(result.status);
   j["message"] = result.message;
   j["iterations"] = result.iterations;

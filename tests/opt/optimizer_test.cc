@@ -33,6 +33,8 @@ TEST(Optimizer, HeuristicGraspBecomesUsable) {
     for (double t : r.terms)
       sum += t;
     EXPECT_NEAR(sum, r.objective, 1e-9 * r.objective);
+    EXPECT_LE(r.worst_limit_ratio, 1.02);
+    EXPECT_GE(r.min_clearance_m, 0.0);
     EXPECT_GT(r.iterations, 0);
     EXPECT_GE(r.evaluations, r.iterations);
   }

@@ -35,9 +35,14 @@ struct OptimizationResult {
   TermValues terms{};         ///< per-term breakdown of J(z*)
   GraspErrors grasp;          ///< grasp errors at t_g
   double grasp_time_s = 0.0;  ///< t_g [s]
-  int iterations = 0;         ///< L-BFGS iterations
-  int evaluations = 0;        ///< objective evaluations
-  double solve_ms = 0.0;      ///< wall time [ms]
+  /// Worst constraint violation on the optimizer's own sample grid: the largest value / limit
+  /// ratio of speed, thrust, tilt, body rate and servo rate (<= 1 within the limits) ...
+  double worst_limit_ratio = 0.0;
+  /// ... and the smallest clearance of platform, arm and end effector [m] (< 0 = collision).
+  double min_clearance_m = 0.0;
+  int iterations = 0;                               ///< L-BFGS iterations
+  int evaluations = 0;                              ///< objective evaluations
+  double solve_ms = 0.0;                            ///< wall time [ms]
   SolveStatus status = SolveStatus::kInvalidInput;  ///< how it ended
   std::string message;                              ///< detail for non-converged statuses
   bool passed = false;                              ///< J <= tau_J
