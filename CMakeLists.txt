@@ -25,6 +25,10 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
+find_package(mujoco REQUIRED)
+# Debian's target lists a libqhull_r include directory that does not exist (NOTES-deps.md).
+set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES /usr/include)
+
 include(cmake/TalonModule.cmake)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
@@ -36,6 +40,8 @@ talon_module(scene DEPS talon::core)
 talon_module(opt DEPS talon::robot talon::traj talon::scene)
 talon_module(init DEPS talon::robot talon::scene)
 talon_module(experiments DEPS talon::opt talon::init)
+talon_module(sim DEPS talon::robot talon::scene talon::traj)
+target_link_libraries(talon_sim PRIVATE mujoco::mujoco)
 
 add_subdirectory(apps/talon)
 

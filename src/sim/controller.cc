@@ -1,0 +1,96 @@
+#include "talon/sim/controller.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace talon::sim {
+
+namespace {
+Vec3 vee(const Mat3& m) { return Vec3(m(2, 1), m(0, 2), m(1, 0)); }
+}  // namespace
+
+GeometricController::GeometricController(const ControllerGains& gains, double mass_kg,
+                                         const Vec3& inertia_kg_m2, double gravity_m_s2)
+    : gains_(gains), mass_kg_(mass_kg), inertia_(inertia_kg_m2), gravity_(gravity_m_s2),
+      flatness_(mass_kg, gravity_m_s2) {}
+
+WrenchCommand GeometricController::update(const PlatformState& s, const PlatformReference& ref,
+                                          double dt_s) {
+  const Vec3 e_p = s.p_W - ref.p_W;
+  const Vec3 e_v = s.v_W - ref.v_W;
+  integral_ += e_p * dt_s;
+  Vec3 i_term = gains_.integral.cwiseProduct(integral_);
+  const double limit = gains_.integral_limit_m_s;
+  if (i_term.norm() > limit) {  // anti-windup: clamp the term and the state with it
+    i_term *= limit / i_term.norm();
+    for (int k = 0; k < 3; ++k)
+      if (gains_.integral[k] > 0.0) integral_[k] = i_term[k] / gains_.integral[k];
+  }
+  // Desired acceleration and thrust vector.
+  const Vec3 acc = -gains_.position.cwiseProduct(e_p) - gains_.velocity.cwiseProduct(e_v) - i_term + ref.a_W;
+  const robot::FlatState desired = flatness_.forward(acc, ref.j_W);
+  WrenchCommand cmd;
+  cmd.thrust_n = (mass_kg_ + payload_kg_) * (acc + gravity_ * e3()).dot(s.R_WB.col(2));
+  cmd.thrust_n = std::max(cmd.thrust_n, 0.0);
+  // Attitude on SO(3): e_R = vee(R_d^T R - R^T R_d) / 2 -> body-rate command with feed-forward.
+  const Mat3& R_d = desired.R_WB;
+  const Vec3 e_R = 0.5 * vee(R_d.transpose() * s.R_WB - s.R_WB.transpose() * R_d);
+  const Vec3 omega_ff = s.R_WB.transpose() * R_d * desired.omega_B_rad_s;
+  const Vec3 omega_cmd = -gains_.attitude.cwiseProduct(e_R) + omega_ff;
+  // Body-rate loop with gyroscopic compensation.
+  const Vec3 alpha = -gains_.rate.cwiseProduct(s.omega_B - omega_cmd);
+  const Vec3 j_omega = inertia_.cwiseProduct(s.omega_B);
+  cmd.torque_B = inertia_.cwiseProduct(alpha) + s.omega_B.cross(j_omega);
+  return cmd;
+}
+
+RotorModel::RotorModel(const robot::RotorParams& params) : params_(params) {
+  const double l = params.arm_length_m, k = params.yaw_moment_ratio_m;
+  for (int i = 0; i < 4; ++i) {
+    const Vec3 r = rotorPosition(i);
+    const double spin = (i % 2 == 0) ? -1.0 : 1.0;  // reaction torque sign about +z
+    allocation_.col(i) << 1.0, r.y(), -r.x(), spin * k;
+  }
+  (void)l;
+  allocation_inv_ = allocation_.inverse();
+  speed_min_ = std::sqrt(params.thrust_min_n / params.thrust_coeff);
+  speed_max_ = std::sqrt(params.thrust_max_n / params.thrust_coeff);
+  speed_.fill(speed_min_);
+}
+
+Vec3 RotorModel::rotorPosition(int i) const {
+  const double a = deg2rad(45.0 + 90.0 * i);
+  return params_.arm_length_m * Vec3(std::cos(a), std::sin(a), 0.0);
+}
+
+std::array<double, 4> RotorModel::allocate(const WrenchCommand& c) const {
+  Eigen::Vector4d w;
+  w << c.thrust_n, c.torque_B;
+  const Eigen::Vector4d f = allocation_inv_ * w;
+  std::array<double, 4> out;
+  for (int i = 0; i < 4; ++i) out[i] = std::clamp(f[i], params_.thrust_min_n, params_.thrust_max_n);
+  return out;
+}
+
+std::array<double, 4> RotorModel::step(const std::array<double, 4>& thrust_cmd_n, double dt_s) {
+  const double alpha = 1.0 - std::exp(-dt_s / params_.motor_time_constant_s);
+  std::array<double, 4> thrust;
+  for (int i = 0; i < 4; ++i) {
+    const double target = std::clamp(std::sqrt(std::max(thrust_cmd_n[i], 0.0) / params_.thrust_coeff),
+                                     speed_min_, speed_max_);
+    speed_[i] += alpha * (target - speed_[i]);
+    thrust[i] = params_.thrust_coeff * speed_[i] * speed_[i];
+  }
+  return thrust;
+}
+
+WrenchCommand RotorModel::wrench(const std::array<double, 4>& thrust_n) const {
+  const Eigen::Vector4d w = allocation_ * Eigen::Vector4d(thrust_n[0], thrust_n[1], thrust_n[2], thrust_n[3]);
+  return {w[0], w.tail<3>()};
+}
+
+void RotorModel::setSteady(double thrust_n) {
+  speed_.fill(std::clamp(std::sqrt(std::max(thrust_n, 0.0) / params_.thrust_coeff), speed_min_, speed_max_));
+}
+
+}  // namespace talon::sim
