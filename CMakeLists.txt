@@ -41,7 +41,7 @@ talon_module(opt DEPS talon::robot talon::traj talon::scene)
 talon_module(init DEPS talon::robot talon::scene)
 talon_module(experiments DEPS talon::opt talon::init)
 talon_module(sim DEPS talon::robot talon::scene talon::traj)
-target_link_libraries(talon_sim PRIVATE mujoco::mujoco)
+target_link_libraries(talon_sim PRIVATE mujoco::mujoco OSMesa)
 
 add_subdirectory(apps/talon)
 

@@ -15,6 +15,8 @@ void registerPlanCommands(CLI::App& app);
 void registerCalibrateCommands(CLI::App& app);
 /// `talon experiment landscape`: local solutions under the progressive objectives.
 void registerExperimentCommands(CLI::App& app);
+/// `talon simulate` and `talon sim export-mjcf`: closed-loop rollouts in MuJoCo.
+void registerSimulateCommands(CLI::App& app);
 /// `talon bench plan`: planner benchmark over sampled conditions.
 void registerBenchCommands(CLI::App& app);
 

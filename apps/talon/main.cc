@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   talon::cli::registerBenchCommands(app);
   talon::cli::registerCalibrateCommands(app);
   talon::cli::registerExperimentCommands(app);
+  talon::cli::registerSimulateCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -6,12 +6,17 @@
 namespace talon::sim {
 
 namespace {
-Vec3 vee(const Mat3& m) { return Vec3(m(2, 1), m(0, 2), m(1, 0)); }
+Vec3 vee(const Mat3& m) {
+  return Vec3(m(2, 1), m(0, 2), m(1, 0));
+}
 }  // namespace
 
 GeometricController::GeometricController(const ControllerGains& gains, double mass_kg,
                                          const Vec3& inertia_kg_m2, double gravity_m_s2)
-    : gains_(gains), mass_kg_(mass_kg), inertia_(inertia_kg_m2), gravity_(gravity_m_s2),
+    : gains_(gains),
+      mass_kg_(mass_kg),
+      inertia_(inertia_kg_m2),
+      gravity_(gravity_m_s2),
       flatness_(mass_kg, gravity_m_s2) {}
 
 WrenchCommand GeometricController::update(const PlatformState& s, const PlatformReference& ref,
@@ -27,7 +32,8 @@ WrenchCommand GeometricController::update(const PlatformState& s, const Platform
       if (gains_.integral[k] > 0.0) integral_[k] = i_term[k] / gains_.integral[k];
   }
   // Desired acceleration and thrust vector.
-  const Vec3 acc = -gains_.position.cwiseProduct(e_p) - gains_.velocity.cwiseProduct(e_v) - i_term + ref.a_W;
+  const Vec3 acc =
+      -gains_.position.cwiseProduct(e_p) - gains_.velocity.cwiseProduct(e_v) - i_term + ref.a_W;
   const robot::FlatState desired = flatness_.forward(acc, ref.j_W);
   WrenchCommand cmd;
   cmd.thrust_n = (mass_kg_ + payload_kg_) * (acc + gravity_ * e3()).dot(s.R_WB.col(2));
@@ -68,7 +74,8 @@ std::array<double, 4> RotorModel::allocate(const WrenchCommand& c) const {
   w << c.thrust_n, c.torque_B;
   const Eigen::Vector4d f = allocation_inv_ * w;
   std::array<double, 4> out;
-  for (int i = 0; i < 4; ++i) out[i] = std::clamp(f[i], params_.thrust_min_n, params_.thrust_max_n);
+  for (int i = 0; i < 4; ++i)
+    out[i] = std::clamp(f[i], params_.thrust_min_n, params_.thrust_max_n);
   return out;
 }
 
@@ -76,8 +83,8 @@ std::array<double, 4> RotorModel::step(const std::array<double, 4>& thrust_cmd_n
   const double alpha = 1.0 - std::exp(-dt_s / params_.motor_time_constant_s);
   std::array<double, 4> thrust;
   for (int i = 0; i < 4; ++i) {
-    const double target = std::clamp(std::sqrt(std::max(thrust_cmd_n[i], 0.0) / params_.thrust_coeff),
-                                     speed_min_, speed_max_);
+    const double target = std::clamp(
+        std::sqrt(std::max(thrust_cmd_n[i], 0.0) / params_.thrust_coeff), speed_min_, speed_max_);
     speed_[i] += alpha * (target - speed_[i]);
     thrust[i] = params_.thrust_coeff * speed_[i] * speed_[i];
   }
@@ -85,12 +92,14 @@ std::array<double, 4> RotorModel::step(const std::array<double, 4>& thrust_cmd_n
 }
 
 WrenchCommand RotorModel::wrench(const std::array<double, 4>& thrust_n) const {
-  const Eigen::Vector4d w = allocation_ * Eigen::Vector4d(thrust_n[0], thrust_n[1], thrust_n[2], thrust_n[3]);
+  const Eigen::Vector4d w =
+      allocation_ * Eigen::Vector4d(thrust_n[0], thrust_n[1], thrust_n[2], thrust_n[3]);
   return {w[0], w.tail<3>()};
 }
 
 void RotorModel::setSteady(double thrust_n) {
-  speed_.fill(std::clamp(std::sqrt(std::max(thrust_n, 0.0) / params_.thrust_coeff), speed_min_, speed_max_));
+  speed_.fill(std::clamp(std::sqrt(std::max(thrust_n, 0.0) / params_.thrust_coeff), speed_min_,
+                         speed_max_));
 }
 
 }  // namespace talon::sim

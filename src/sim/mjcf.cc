@@ -9,26 +9,33 @@
 namespace talon::sim {
 
 namespace {
-std::string v3(const Vec3& v) { return fmt::format("{:.9g} {:.9g} {:.9g}", v.x(), v.y(), v.z()); }
+std::string v3(const Vec3& v) {
+  return fmt::format("{:.9g} {:.9g} {:.9g}", v.x(), v.y(), v.z());
+}
 
-std::string primitiveGeom(const scene::Primitive& p, const std::string& name, const std::string& rgba) {
+std::string primitiveGeom(const scene::Primitive& p, const std::string& name,
+                          const std::string& rgba) {
   switch (p.shape) {
     case scene::Shape::kBox:
-      return fmt::format(R"(    <geom name="{}" type="box" pos="{}" size="{}" rgba="{}"/>)", name, v3(p.center_W_m),
-                         v3(p.half_extents_m), rgba) + "\n";
+      return fmt::format(R"(    <geom name="{}" type="box" pos="{}" size="{}" rgba="{}"/>)", name,
+                         v3(p.center_W_m), v3(p.half_extents_m), rgba) +
+             "\n";
     case scene::Shape::kCylinder:
-      return fmt::format(R"(    <geom name="{}" type="cylinder" pos="{}" size="{:.9g} {:.9g}" rgba="{}"/>)", name,
-                         v3(p.center_W_m), p.half_extents_m.x(), p.half_extents_m.z(), rgba) + "\n";
+      return fmt::format(
+                 R"(    <geom name="{}" type="cylinder" pos="{}" size="{:.9g} {:.9g}" rgba="{}"/>)",
+                 name, v3(p.center_W_m), p.half_extents_m.x(), p.half_extents_m.z(), rgba) +
+             "\n";
     case scene::Shape::kSphere:
-      return fmt::format(R"(    <geom name="{}" type="sphere" pos="{}" size="{:.9g}" rgba="{}"/>)", name,
-                         v3(p.center_W_m), p.half_extents_m.x(), rgba) + "\n";
+      return fmt::format(R"(    <geom name="{}" type="sphere" pos="{}" size="{:.9g}" rgba="{}"/>)",
+                         name, v3(p.center_W_m), p.half_extents_m.x(), rgba) +
+             "\n";
   }
   return "";
 }
 }  // namespace
 
-std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene, const SimSettings& settings,
-                      const Vec3& start_W, const ArmMasses& masses) {
+std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene,
+                      const SimSettings& settings, const Vec3& start_W, const ArmMasses& masses) {
   const robot::DeltaArmParams& d = robot.delta;
   const robot::DeltaArm arm(d);
   const Vec3 p_BD = robot.platform.p_B_D_m;
@@ -38,62 +45,88 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
   std::string x;
   x += "<mujoco model=\"talon\">\n";
   x += "  <compiler angle=\"radian\" inertiafromgeom=\"auto\"/>\n";
-  x += fmt::format("  <option timestep=\"{:.9g}\" gravity=\"0 0 {:.9g}\" integrator=\"Euler\" solver=\"Newton\" "
-                   "iterations=\"30\" tolerance=\"1e-8\"/>\n",
-                   settings.timestep_s, -robot.platform.gravity_m_s2);
+  x += fmt::format(
+      "  <option timestep=\"{:.9g}\" gravity=\"0 0 {:.9g}\" integrator=\"Euler\" solver=\"Newton\" "
+      "iterations=\"30\" tolerance=\"1e-8\"/>\n",
+      settings.timestep_s, -robot.platform.gravity_m_s2);
   x += "  <size nconmax=\"200\" njmax=\"600\"/>\n";
   x += "  <visual><global offwidth=\"640\" offheight=\"480\"/></visual>\n";
   x += "  <default>\n"
-       "    <geom condim=\"3\" friction=\"0.5 0.005 0.0001\" solref=\"0.005 1\" solimp=\"0.95 0.99 0.001\"/>\n"
+       "    <geom condim=\"3\" friction=\"0.5 0.005 0.0001\" solref=\"0.005 1\" solimp=\"0.95 0.99 "
+       "0.001\"/>\n"
        "    <equality solref=\"0.005 1\"/>\n"
-       "    <default class=\"link\"><geom contype=\"0\" conaffinity=\"0\" rgba=\"0.3 0.3 0.35 1\"/></default>\n"
+       "    <default class=\"link\"><geom contype=\"0\" conaffinity=\"0\" rgba=\"0.3 0.3 0.35 "
+       "1\"/></default>\n"
        "  </default>\n";
   x += "  <worldbody>\n";
   x += "    <light pos=\"0 0 4\" dir=\"0 0 -1\" directional=\"true\"/>\n";
-  x += fmt::format("    <geom name=\"ground\" type=\"plane\" pos=\"0 0 {:.9g}\" size=\"6 6 0.1\" rgba=\"0.85 0.85 0.8 1\"/>\n",
-                   scene.ground_z_m);
+  x += fmt::format(
+      "    <geom name=\"ground\" type=\"plane\" pos=\"0 0 {:.9g}\" size=\"6 6 0.1\" rgba=\"0.85 "
+      "0.85 0.8 1\"/>\n",
+      scene.ground_z_m);
   for (std::size_t i = 0; i < scene.tables.size(); ++i)
     x += primitiveGeom(scene.tables[i], fmt::format("table{}", i), "0.6 0.45 0.3 1");
   for (std::size_t i = 0; i < scene.obstacles.size(); ++i)
     x += primitiveGeom(scene.obstacles[i], fmt::format("obstacle{}", i), "0.5 0.55 0.6 1");
 
   // The object.
-  x += fmt::format("    <body name=\"object\" pos=\"{}\">\n      <freejoint name=\"object\"/>\n", v3(scene.object.center_W_m));
-  x += fmt::format("      <geom name=\"object\" type=\"box\" size=\"{}\" mass=\"{:.9g}\" friction=\"{:.9g} 0.005 0.0001\" "
-                   "rgba=\"0.85 0.2 0.2 1\"/>\n    </body>\n",
-                   v3(0.5 * scene.object.size_m), scene.object.mass_kg, scene.object.friction);
+  x += fmt::format("    <body name=\"object\" pos=\"{}\">\n      <freejoint name=\"object\"/>\n",
+                   v3(scene.object.center_W_m));
+  x += fmt::format(
+      "      <geom name=\"object\" type=\"box\" size=\"{}\" mass=\"{:.9g}\" friction=\"{:.9g} "
+      "0.005 0.0001\" "
+      "rgba=\"0.85 0.2 0.2 1\"/>\n    </body>\n",
+      v3(0.5 * scene.object.size_m), scene.object.mass_kg, scene.object.friction);
 
   // The platform with its rotors and the delta arm's upper arms and forearm rods.
-  x += fmt::format("    <body name=\"platform\" pos=\"{}\">\n      <freejoint name=\"platform\"/>\n", v3(start_W));
-  x += fmt::format("      <inertial pos=\"0 0 0\" mass=\"{:.9g}\" diaginertia=\"{}\"/>\n", platform_mass, v3(inertia));
-  x += "      <geom name=\"platform_body\" type=\"box\" size=\"0.09 0.09 0.025\" mass=\"0\" rgba=\"0.2 0.2 0.25 1\"/>\n";
+  x +=
+      fmt::format("    <body name=\"platform\" pos=\"{}\">\n      <freejoint name=\"platform\"/>\n",
+                  v3(start_W));
+  x += fmt::format("      <inertial pos=\"0 0 0\" mass=\"{:.9g}\" diaginertia=\"{}\"/>\n",
+                   platform_mass, v3(inertia));
+  x += "      <geom name=\"platform_body\" type=\"box\" size=\"0.09 0.09 0.025\" mass=\"0\" "
+       "rgba=\"0.2 0.2 0.25 1\"/>\n";
   const double l = robot.rotors.arm_length_m;
   for (int i = 0; i < 4; ++i) {
     const double a = deg2rad(45.0 + 90.0 * i);
     const Vec3 r(l * std::cos(a), l * std::sin(a), 0.0);
-    x += fmt::format("      <geom name=\"rotor{}\" type=\"cylinder\" pos=\"{}\" size=\"0.065 0.006\" mass=\"0\" rgba=\"0.1 0.4 0.8 0.6\"/>\n",
-                     i, v3(r));
-    x += fmt::format("      <geom name=\"boom{}\" class=\"link\" type=\"capsule\" fromto=\"0 0 0 {}\" size=\"0.008\" mass=\"0\"/>\n", i, v3(r));
+    x += fmt::format(
+        "      <geom name=\"rotor{}\" type=\"cylinder\" pos=\"{}\" size=\"0.065 0.006\" mass=\"0\" "
+        "rgba=\"0.1 0.4 0.8 0.6\"/>\n",
+        i, v3(r));
+    x += fmt::format(
+        "      <geom name=\"boom{}\" class=\"link\" type=\"capsule\" fromto=\"0 0 0 {}\" "
+        "size=\"0.008\" mass=\"0\"/>\n",
+        i, v3(r));
     x += fmt::format("      <site name=\"rotor{}\" pos=\"{}\" size=\"0.01\"/>\n", i, v3(r));
   }
   for (int i = 0; i < 3; ++i) {
     const double phi = deg2rad(120.0 * i);
     const Vec3 shoulder = p_BD + arm.shoulder(i);
     // Upper-arm frame: x radial, y tangential (the hinge axis: positive = downward), z up.
-    x += fmt::format("      <body name=\"upper{}\" pos=\"{}\" euler=\"0 0 {:.9g}\">\n", i, v3(shoulder), phi);
-    x += fmt::format("        <joint name=\"shoulder{}\" type=\"hinge\" axis=\"0 1 0\" range=\"{:.9g} {:.9g}\" "
-                     "limited=\"true\" armature=\"0.002\" damping=\"0.01\"/>\n",
-                     i, d.joint_min_rad - 0.2, d.joint_max_rad + 0.2);
-    x += fmt::format("        <geom class=\"link\" type=\"capsule\" fromto=\"0 0 0 {:.9g} 0 0\" size=\"0.007\" mass=\"{:.9g}\"/>\n",
-                     d.upper_arm_m, masses.upper_arm);
+    x += fmt::format("      <body name=\"upper{}\" pos=\"{}\" euler=\"0 0 {:.9g}\">\n", i,
+                     v3(shoulder), phi);
+    x += fmt::format(
+        "        <joint name=\"shoulder{}\" type=\"hinge\" axis=\"0 1 0\" range=\"{:.9g} {:.9g}\" "
+        "limited=\"true\" armature=\"0.002\" damping=\"0.01\"/>\n",
+        i, d.joint_min_rad - 0.2, d.joint_max_rad + 0.2);
+    x += fmt::format(
+        "        <geom class=\"link\" type=\"capsule\" fromto=\"0 0 0 {:.9g} 0 0\" size=\"0.007\" "
+        "mass=\"{:.9g}\"/>\n",
+        d.upper_arm_m, masses.upper_arm);
     const Vec3 rod(d.effector_radius_m - d.base_radius_m - d.upper_arm_m, 0.0, fk0.z());
     for (int s = 0; s < 2; ++s) {
       const double y = s == 0 ? kRodHalfSpacing : -kRodHalfSpacing;
-      x += fmt::format("        <body name=\"rod{}{}\" pos=\"{:.9g} {:.9g} 0\">\n", i, s == 0 ? "a" : "b", d.upper_arm_m, y);
-      x += fmt::format("          <joint name=\"elbow{}{}\" type=\"ball\" damping=\"0.0005\" armature=\"0.0001\"/>\n", i,
-                       s == 0 ? "a" : "b");
-      x += fmt::format("          <geom class=\"link\" type=\"capsule\" fromto=\"0 0 0 {}\" size=\"0.003\" mass=\"{:.9g}\"/>\n",
-                       v3(rod), masses.rod);
+      x += fmt::format("        <body name=\"rod{}{}\" pos=\"{:.9g} {:.9g} 0\">\n", i,
+                       s == 0 ? "a" : "b", d.upper_arm_m, y);
+      x += fmt::format(
+          "          <joint name=\"elbow{}{}\" type=\"ball\" damping=\"0.0005\" "
+          "armature=\"0.0001\"/>\n",
+          i, s == 0 ? "a" : "b");
+      x += fmt::format(
+          "          <geom class=\"link\" type=\"capsule\" fromto=\"0 0 0 {}\" size=\"0.003\" "
+          "mass=\"{:.9g}\"/>\n",
+          v3(rod), masses.rod);
       x += "        </body>\n";
     }
     x += "      </body>\n";
@@ -103,19 +136,29 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
   // The end plate and the gripper (fingers close along y).
   const Vec3 plate_W = start_W + p_BD + fk0;
   const double open = settings.gripper_open_m, h = settings.finger_half_height_m;
-  x += fmt::format("    <body name=\"plate\" pos=\"{}\">\n      <freejoint name=\"plate\"/>\n", v3(plate_W));
-  x += fmt::format("      <geom class=\"link\" type=\"cylinder\" size=\"{:.9g} 0.004\" mass=\"{:.9g}\" rgba=\"0.7 0.7 0.7 1\"/>\n",
-                   d.effector_radius_m + 0.01, masses.plate);
-  x += fmt::format("      <geom class=\"link\" type=\"box\" size=\"0.012 {:.9g} 0.004\" pos=\"0 0 0.008\" mass=\"0\"/>\n", open + 0.01);
+  x += fmt::format("    <body name=\"plate\" pos=\"{}\">\n      <freejoint name=\"plate\"/>\n",
+                   v3(plate_W));
+  x += fmt::format(
+      "      <geom class=\"link\" type=\"cylinder\" size=\"{:.9g} 0.004\" mass=\"{:.9g}\" "
+      "rgba=\"0.7 0.7 0.7 1\"/>\n",
+      d.effector_radius_m + 0.01, masses.plate);
+  x += fmt::format(
+      "      <geom class=\"link\" type=\"box\" size=\"0.012 {:.9g} 0.004\" pos=\"0 0 0.008\" "
+      "mass=\"0\"/>\n",
+      open + 0.01);
   for (int s = 0; s < 2; ++s) {
     const double sign = s == 0 ? 1.0 : -1.0;
     const char* name = s == 0 ? "finger_l" : "finger_r";
     x += fmt::format("      <body name=\"{}\" pos=\"0 {:.9g} 0\">\n", name, sign * open);
-    x += fmt::format("        <joint name=\"{}\" type=\"slide\" axis=\"0 {:.9g} 0\" range=\"0 {:.9g}\" limited=\"true\" damping=\"2\"/>\n",
-                     name, -sign, open);
-    x += fmt::format("        <geom name=\"{}\" type=\"box\" pos=\"0 0 {:.9g}\" size=\"0.015 0.004 {:.9g}\" mass=\"{:.9g}\" "
-                     "friction=\"0.5 0.005 0.0001\" rgba=\"0.95 0.75 0.1 1\"/>\n",
-                     name, 0.01 - h, h, masses.finger);
+    x += fmt::format(
+        "        <joint name=\"{}\" type=\"slide\" axis=\"0 {:.9g} 0\" range=\"0 {:.9g}\" "
+        "limited=\"true\" damping=\"2\"/>\n",
+        name, -sign, open);
+    x += fmt::format(
+        "        <geom name=\"{}\" type=\"box\" pos=\"0 0 {:.9g}\" size=\"0.015 0.004 {:.9g}\" "
+        "mass=\"{:.9g}\" "
+        "friction=\"0.5 0.005 0.0001\" rgba=\"0.95 0.75 0.1 1\"/>\n",
+        name, 0.01 - h, h, masses.finger);
     x += "      </body>\n";
   }
   x += "    </body>\n";
@@ -126,7 +169,8 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
   for (int i = 0; i < 3; ++i) {
     const Vec3 rod(d.effector_radius_m - d.base_radius_m - d.upper_arm_m, 0.0, fk0.z());
     for (int s = 0; s < 2; ++s)
-      x += fmt::format("    <connect body1=\"rod{}{}\" body2=\"plate\" anchor=\"{}\"/>\n", i, s == 0 ? "a" : "b", v3(rod));
+      x += fmt::format("    <connect body1=\"rod{}{}\" body2=\"plate\" anchor=\"{}\"/>\n", i,
+                       s == 0 ? "a" : "b", v3(rod));
   }
   x += "  </equality>\n";
   x += "  <contact><exclude body1=\"platform\" body2=\"plate\"/></contact>\n";
@@ -135,13 +179,16 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
   const double kp = settings.servo_kp_nm_rad, kd = settings.servo_kd_nm_s_rad;
   x += "  <actuator>\n";
   for (int i = 0; i < 3; ++i)
-    x += fmt::format("    <general name=\"servo{}\" joint=\"shoulder{}\" gainprm=\"{:.9g}\" biastype=\"affine\" "
-                     "biasprm=\"0 {:.9g} {:.9g}\" forcelimited=\"true\" forcerange=\"{:.9g} {:.9g}\"/>\n",
-                     i, i, kp, -kp, -kd, -d.servo_torque_max_nm, d.servo_torque_max_nm);
+    x += fmt::format(
+        "    <general name=\"servo{}\" joint=\"shoulder{}\" gainprm=\"{:.9g}\" biastype=\"affine\" "
+        "biasprm=\"0 {:.9g} {:.9g}\" forcelimited=\"true\" forcerange=\"{:.9g} {:.9g}\"/>\n",
+        i, i, kp, -kp, -kd, -d.servo_torque_max_nm, d.servo_torque_max_nm);
   for (const char* name : {"finger_l", "finger_r"})
-    x += fmt::format("    <general name=\"{}\" joint=\"{}\" gainprm=\"1000\" biastype=\"affine\" biasprm=\"0 -1000 -10\" "
-                     "forcelimited=\"true\" forcerange=\"{:.9g} {:.9g}\"/>\n",
-                     name, name, -settings.gripper_force_n, settings.gripper_force_n);
+    x += fmt::format(
+        "    <general name=\"{}\" joint=\"{}\" gainprm=\"1000\" biastype=\"affine\" biasprm=\"0 "
+        "-1000 -10\" "
+        "forcelimited=\"true\" forcerange=\"{:.9g} {:.9g}\"/>\n",
+        name, name, -settings.gripper_force_n, settings.gripper_force_n);
   x += "  </actuator>\n</mujoco>\n";
   return x;
 }

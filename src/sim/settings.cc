@@ -27,7 +27,8 @@ void SimSettings::validate(const std::string& source) const {
   c.positive("gripper_open_m", gripper_open_m);
   c.positive("finger_half_height_m", finger_half_height_m);
   c.positive("object_mass_min_kg", object_mass_min_kg);
-  c.require(object_mass_max_kg >= object_mass_min_kg, "object_mass_max_kg", "must be >= object_mass_min_kg");
+  c.require(object_mass_max_kg >= object_mass_min_kg, "object_mass_max_kg",
+            "must be >= object_mass_min_kg");
   c.positive("friction_min", friction_min);
   c.require(friction_max >= friction_min, "friction_max", "must be >= friction_min");
   c.nonNegative("placement_offset_m", placement_offset_m);
@@ -72,6 +73,8 @@ SimSettings loadSimSettings(const std::string& path) {
   return s;
 }
 
-std::string defaultSimPath() { return std::string(TALON_SOURCE_DIR) + "/config/sim.yaml"; }
+std::string defaultSimPath() {
+  return std::string(TALON_SOURCE_DIR) + "/config/sim.yaml";
+}
 
 }  // namespace talon::sim

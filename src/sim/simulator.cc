@@ -18,12 +18,18 @@ namespace talon::sim {
 
 const char* failureName(Failure f) {
   switch (f) {
-    case Failure::kNone: return "none";
-    case Failure::kNoContact: return "no_contact";
-    case Failure::kKnockedOff: return "knocked_off";
-    case Failure::kLostAfterPickup: return "lost_after_pickup";
-    case Failure::kCrash: return "crash";
-    case Failure::kDiverged: return "diverged";
+    case Failure::kNone:
+      return "none";
+    case Failure::kNoContact:
+      return "no_contact";
+    case Failure::kKnockedOff:
+      return "knocked_off";
+    case Failure::kLostAfterPickup:
+      return "lost_after_pickup";
+    case Failure::kCrash:
+      return "crash";
+    case Failure::kDiverged:
+      return "diverged";
   }
   return "?";
 }
@@ -36,7 +42,8 @@ Reference Reference::fromMinco(const traj::MincoS3& minco, double grasp_time_s, 
   const int n = static_cast<int>(std::floor(total * rate_hz + 1e-9)) + 1;
   for (int k = 0; k < n; ++k) {
     const double t = std::min(k / rate_hz, total);
-    const Vec6 p = minco.position(t), v = minco.velocity(t), a = minco.acceleration(t), j = minco.jerk(t);
+    const Vec6 p = minco.position(t), v = minco.velocity(t), a = minco.acceleration(t),
+               j = minco.jerk(t);
     r.p_b.push_back(p.head<3>());
     r.v_b.push_back(v.head<3>());
     r.a_b.push_back(a.head<3>());
@@ -78,7 +85,8 @@ Mat3 quatToRotation(const double* q) {
 }
 }  // namespace
 
-Simulator::Simulator(const robot::RobotParams& robot, const scene::Scene& scene, const SimSettings& settings)
+Simulator::Simulator(const robot::RobotParams& robot, const scene::Scene& scene,
+                     const SimSettings& settings)
     : robot_(robot), scene_(scene), settings_(settings) {
   settings_.validate();
   mjcf_ = buildMjcf(robot, scene, settings, Vec3(0.0, 0.0, kBuildHeight));
@@ -92,7 +100,8 @@ Simulator::Simulator(const robot::RobotParams& robot, const scene::Scene& scene,
   char error[1000] = "";
   model_ = mj_loadXML(name, vfs.get(), error, sizeof error);
   mj_deleteVFS(vfs.get());
-  if (model_ == nullptr) throw InputError(std::string("MuJoCo rejected the generated model: ") + error);
+  if (model_ == nullptr)
+    throw InputError(std::string("MuJoCo rejected the generated model: ") + error);
 }
 
 Simulator::~Simulator() {
@@ -130,7 +139,8 @@ Outcome Simulator::run(const Reference& ref, std::uint64_t seed, std::vector<Log
   const int obj_geom = id(m.get(), mjOBJ_GEOM, "object");
   const double mass_scale = out.scene.object_mass_kg / m->body_mass[obj_body];
   m->body_mass[obj_body] = out.scene.object_mass_kg;
-  for (int k = 0; k < 3; ++k) m->body_inertia[3 * obj_body + k] *= mass_scale;
+  for (int k = 0; k < 3; ++k)
+    m->body_inertia[3 * obj_body + k] *= mass_scale;
   m->geom_friction[3 * obj_geom] = out.scene.friction;
   std::unique_ptr<mjData, DataDeleter> d(mj_makeData(m.get()));
 
@@ -145,8 +155,10 @@ Outcome Simulator::run(const Reference& ref, std::uint64_t seed, std::vector<Log
     shoulder_q[i] = m->jnt_qposadr[id(m.get(), mjOBJ_JOINT, fmt::format("shoulder{}", i).c_str())];
     servo_act[i] = id(m.get(), mjOBJ_ACTUATOR, fmt::format("servo{}", i).c_str());
   }
-  const int finger_act[2] = {id(m.get(), mjOBJ_ACTUATOR, "finger_l"), id(m.get(), mjOBJ_ACTUATOR, "finger_r")};
-  const int finger_geom[2] = {id(m.get(), mjOBJ_GEOM, "finger_l"), id(m.get(), mjOBJ_GEOM, "finger_r")};
+  const int finger_act[2] = {id(m.get(), mjOBJ_ACTUATOR, "finger_l"),
+                             id(m.get(), mjOBJ_ACTUATOR, "finger_r")};
+  const int finger_geom[2] = {id(m.get(), mjOBJ_GEOM, "finger_l"),
+                              id(m.get(), mjOBJ_GEOM, "finger_r")};
   const int finger_q[2] = {m->jnt_qposadr[id(m.get(), mjOBJ_JOINT, "finger_l")],
                            m->jnt_qposadr[id(m.get(), mjOBJ_JOINT, "finger_r")]};
 
@@ -165,15 +177,16 @@ Outcome Simulator::run(const Reference& ref, std::uint64_t seed, std::vector<Log
   const robot::DeltaArm arm(robot_.delta);
   const robot::FlatnessMap flat(robot_.platform.mass_kg, robot_.platform.gravity_m_s2);
   const double hover_thrust = robot_.platform.mass_kg * robot_.platform.gravity_m_s2;
-  GeometricController controller(settings_.gains, robot_.platform.mass_kg, robot_.platform.inertia_diag_kg_m2,
-                                 robot_.platform.gravity_m_s2);
+  GeometricController controller(settings_.gains, robot_.platform.mass_kg,
+                                 robot_.platform.inertia_diag_kg_m2, robot_.platform.gravity_m_s2);
   RotorModel rotors(robot_.rotors);
   rotors.setSteady(0.25 * hover_thrust);
   const double dt = m->opt.timestep;
   const double t_end = ref.duration() + settings_.hover_after_s;
   const double t_close = ref.grasp_time_s - settings_.gripper_lead_s;
   const double servo_step = robot_.delta.servo_speed_max_rad_s * dt;
-  const int log_every = std::max(1, static_cast<int>(std::lround(1.0 / (settings_.reference_rate_hz * dt))));
+  const int log_every =
+      std::max(1, static_cast<int>(std::lround(1.0 / (settings_.reference_rate_hz * dt))));
   const double cos_crash = std::cos(deg2rad(settings_.crash_tilt_deg));
   Vec3 servo_target(d->qpos[shoulder_q[0]], d->qpos[shoulder_q[1]], d->qpos[shoulder_q[2]]);
   double err2_sum = 0.0;
@@ -190,7 +203,8 @@ Outcome Simulator::run(const Reference& ref, std::uint64_t seed, std::vector<Log
     const double w = std::clamp(s - k0, 0.0, 1.0);
     auto lerp = [&](const std::vector<Vec3>& v) { return Vec3((1 - w) * v[k0] + w * v[k0 + 1]); };
     const bool moving = t >= 0.0 && t <= ref.duration();
-    PlatformReference pr{lerp(ref.p_b), moving ? lerp(ref.v_b) : Vec3::Zero(), moving ? lerp(ref.a_b) : Vec3::Zero(),
+    PlatformReference pr{lerp(ref.p_b), moving ? lerp(ref.v_b) : Vec3::Zero(),
+                         moving ? lerp(ref.a_b) : Vec3::Zero(),
                          moving ? lerp(ref.j_b) : Vec3::Zero()};
     const Vec3 p_D_ref = lerp(ref.p_D);
 
@@ -215,21 +229,26 @@ Outcome Simulator::run(const Reference& ref, std::uint64_t seed, std::vector<Log
     const robot::DeltaIkResult ik = arm.inverse(p_D_ref);
     if (ik.reachable) {
       for (int i = 0; i < 3; ++i) {
-        const double goal = std::clamp(ik.joints_rad[i], robot_.delta.joint_min_rad, robot_.delta.joint_max_rad);
+        const double goal =
+            std::clamp(ik.joints_rad[i], robot_.delta.joint_min_rad, robot_.delta.joint_max_rad);
         servo_target[i] += std::clamp(goal - servo_target[i], -servo_step, servo_step);
       }
     }
-    for (int i = 0; i < 3; ++i) d->ctrl[servo_act[i]] = servo_target[i];
+    for (int i = 0; i < 3; ++i)
+      d->ctrl[servo_act[i]] = servo_target[i];
     const bool close = t >= t_close;
-    for (int f = 0; f < 2; ++f) d->ctrl[finger_act[f]] = close ? settings_.gripper_open_m : 0.0;
+    for (int f = 0; f < 2; ++f)
+      d->ctrl[finger_act[f]] = close ? settings_.gripper_open_m : 0.0;
 
     mj_step(m.get(), d.get());
     t_sim += dt;
 
     // Health.
     bool finite = true;
-    for (int k = 0; k < m->nq && finite; ++k) finite = std::isfinite(d->qpos[k]);
-    for (int k = 0; k < m->nv && finite; ++k) finite = std::isfinite(d->qvel[k]);
+    for (int k = 0; k < m->nq && finite; ++k)
+      finite = std::isfinite(d->qpos[k]);
+    for (int k = 0; k < m->nv && finite; ++k)
+      finite = std::isfinite(d->qvel[k]);
     if (!finite || d->warning[mjWARN_BADQACC].number > 0 || ps.p_W.norm() > 100.0) {
       diverged = true;
       out.detail = !finite ? "non-finite state" : "unstable simulation";
@@ -248,17 +267,20 @@ Outcome Simulator::run(const Reference& ref, std::uint64_t seed, std::vector<Log
       const int g1 = con.geom1, g2 = con.geom2;
       const int b1 = m->geom_bodyid[g1], b2 = m->geom_bodyid[g2];
       for (int f = 0; f < 2; ++f)
-        if ((g1 == finger_geom[f] && g2 == obj_geom) || (g2 == finger_geom[f] && g1 == obj_geom)) finger_on[f] = true;
+        if ((g1 == finger_geom[f] && g2 == obj_geom) || (g2 == finger_geom[f] && g1 == obj_geom))
+          finger_on[f] = true;
       if ((b1 == platform_body && b2 == 0) || (b2 == platform_body && b1 == 0)) {
         crashed = true;
-        out.detail = fmt::format("platform hit the {}", mj_id2name(m.get(), mjOBJ_GEOM, b1 == 0 ? g1 : g2));
+        out.detail =
+            fmt::format("platform hit the {}", mj_id2name(m.get(), mjOBJ_GEOM, b1 == 0 ? g1 : g2));
       }
     }
     const bool held = finger_on[0] && finger_on[1];
     // Once the gripper holds the object, the controller feeds forward its nominal mass.
     controller.setPayload(held && close ? scene_.object.mass_kg : 0.0);
     const Vec3 object(d->xpos[3 * obj_body], d->xpos[3 * obj_body + 1], d->xpos[3 * obj_body + 2]);
-    const Vec3 plate(d->xpos[3 * plate_body], d->xpos[3 * plate_body + 1], d->xpos[3 * plate_body + 2]);
+    const Vec3 plate(d->xpos[3 * plate_body], d->xpos[3 * plate_body + 1],
+                     d->xpos[3 * plate_body + 2]);
     const double rise = object.z() - object0.z();
     out.object_lift_max_m = std::max(out.object_lift_max_m, rise);
     if (held && t >= ref.grasp_time_s - settings_.contact_window_before_s &&
@@ -286,10 +308,13 @@ Outcome Simulator::run(const Reference& ref, std::uint64_t seed, std::vector<Log
         row.t = t;
         row.p_ref = pr.p_W;
         row.p = ps.p_W;
-        row.ee_ref_W = flat.forward(pr.a_W, pr.j_W).R_WB * (robot_.platform.p_B_D_m + p_D_ref) + pr.p_W;
+        row.ee_ref_W =
+            flat.forward(pr.a_W, pr.j_W).R_WB * (robot_.platform.p_B_D_m + p_D_ref) + pr.p_W;
         row.ee_W = plate;
         row.object_W = object;
-        for (int i = 0; i < 3; ++i) row.joints[i] = d->qpos[shoulder_q[i]];
+        for (int i = 0; i < 3; ++i)
+          row.joints[i] = d->qpos[shoulder_q[i]];
+        row.R_WB = ps.R_WB;
         row.tilt_deg = rad2deg(std::acos(std::clamp(ps.R_WB(2, 2), -1.0, 1.0)));
         row.thrust_n = produced.thrust_n;
         row.gripper = 0.5 * (d->qpos[finger_q[0]] + d->qpos[finger_q[1]]);
@@ -309,19 +334,28 @@ Outcome Simulator::run(const Reference& ref, std::uint64_t seed, std::vector<Log
     const mjContact& con = d->contact[c];
     if (con.dist > 1e-4) continue;
     for (int f = 0; f < 2; ++f)
-      if ((con.geom1 == finger_geom[f] && con.geom2 == obj_geom) || (con.geom2 == finger_geom[f] && con.geom1 == obj_geom))
+      if ((con.geom1 == finger_geom[f] && con.geom2 == obj_geom) ||
+          (con.geom2 == finger_geom[f] && con.geom1 == obj_geom))
         held_end = true;
   }
-  const Vec3 object_end(d->xpos[3 * obj_body], d->xpos[3 * obj_body + 1], d->xpos[3 * obj_body + 2]);
+  const Vec3 object_end(d->xpos[3 * obj_body], d->xpos[3 * obj_body + 1],
+                        d->xpos[3 * obj_body + 2]);
   out.lift = out.contact && lifted;
-  out.complete = out.lift && held_end && object_end.z() - object0.z() > settings_.lift_height_m && !crashed && !diverged;
+  out.complete = out.lift && held_end && object_end.z() - object0.z() > settings_.lift_height_m &&
+                 !crashed && !diverged;
   const double displaced = (object_end - object0).norm();
-  if (diverged) out.failure = Failure::kDiverged;
-  else if (crashed) out.failure = Failure::kCrash;
-  else if (out.complete) out.failure = Failure::kNone;
-  else if (out.lift) out.failure = Failure::kLostAfterPickup;
-  else if (displaced > 0.02 || ever_contact || out.contact) out.failure = Failure::kKnockedOff;
-  else out.failure = Failure::kNoContact;
+  if (diverged)
+    out.failure = Failure::kDiverged;
+  else if (crashed)
+    out.failure = Failure::kCrash;
+  else if (out.complete)
+    out.failure = Failure::kNone;
+  else if (out.lift)
+    out.failure = Failure::kLostAfterPickup;
+  else if (displaced > 0.02 || ever_contact || out.contact)
+    out.failure = Failure::kKnockedOff;
+  else
+    out.failure = Failure::kNoContact;
   if (out.detail.empty() && out.failure == Failure::kKnockedOff)
     out.detail = fmt::format("object moved {:.3f} m", displaced);
   return out;

@@ -16,10 +16,10 @@ namespace talon::sim {
 
 /// Measured rigid-body state of the platform.
 struct PlatformState {
-  Vec3 p_W = Vec3::Zero();          ///< position [m]
-  Vec3 v_W = Vec3::Zero();          ///< velocity [m/s]
-  Mat3 R_WB = Mat3::Identity();     ///< attitude
-  Vec3 omega_B = Vec3::Zero();      ///< body rates [rad/s]
+  Vec3 p_W = Vec3::Zero();       ///< position [m]
+  Vec3 v_W = Vec3::Zero();       ///< velocity [m/s]
+  Mat3 R_WB = Mat3::Identity();  ///< attitude
+  Vec3 omega_B = Vec3::Zero();   ///< body rates [rad/s]
 };
 
 /// Platform reference at one instant (yaw 0).
@@ -81,7 +81,7 @@ class RotorModel {
 
  private:
   robot::RotorParams params_;
-  Eigen::Matrix4d allocation_;      // [T, tau_x, tau_y, tau_z] = A f
+  Eigen::Matrix4d allocation_;  // [T, tau_x, tau_y, tau_z] = A f
   Eigen::Matrix4d allocation_inv_;
   std::array<double, 4> speed_{};
   double speed_min_, speed_max_;

@@ -31,6 +31,7 @@ constexpr double kRodHalfSpacing = 0.015;
 
 /// The MJCF text. The platform starts at @p start_W (level), the object at its nominal pose.
 std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene,
-                      const SimSettings& settings, const Vec3& start_W, const ArmMasses& masses = {});
+                      const SimSettings& settings, const Vec3& start_W,
+                      const ArmMasses& masses = {});
 
 }  // namespace talon::sim

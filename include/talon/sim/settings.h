@@ -20,26 +20,27 @@ struct ControllerGains {
 
 /// Everything that shapes a rollout.
 struct SimSettings {
-  double timestep_s = 0.002;        ///< physics step [s], > 0
-  double reference_rate_hz = 100.0;  ///< rate at which the trajectory is sampled [Hz]
-  double settle_s = 0.6;            ///< hover at the start before the trajectory begins [s]
-  double hover_after_s = 1.0;       ///< hover at the end after the trajectory [s]
-  ControllerGains gains;            ///< flight controller
-  double servo_kp_nm_rad = 6.0;     ///< servo position gain [N m/rad]
-  double servo_kd_nm_s_rad = 0.05;  ///< servo damping [N m s/rad]
-  double gripper_lead_s = 0.06;     ///< the gripper closes this long before t_g [s]
-  double gripper_force_n = 12.0;    ///< finger squeeze force limit [N]
-  double gripper_open_m = 0.055;    ///< finger pad position from the centre when open [m]
+  double timestep_s = 0.002;           ///< physics step [s], > 0
+  double reference_rate_hz = 100.0;    ///< rate at which the trajectory is sampled [Hz]
+  double settle_s = 0.6;               ///< hover at the start before the trajectory begins [s]
+  double hover_after_s = 1.0;          ///< hover at the end after the trajectory [s]
+  ControllerGains gains;               ///< flight controller
+  double servo_kp_nm_rad = 6.0;        ///< servo position gain [N m/rad]
+  double servo_kd_nm_s_rad = 0.05;     ///< servo damping [N m s/rad]
+  double gripper_lead_s = 0.06;        ///< the gripper closes this long before t_g [s]
+  double gripper_force_n = 6.0;        ///< finger squeeze force limit [N] (small servo gripper)
+  double gripper_open_m = 0.055;       ///< finger pad position from the centre when open [m]
   double finger_half_height_m = 0.02;  ///< finger pad half height [m]
   double object_mass_min_kg = 0.265;   ///< randomized object mass range [kg]
   double object_mass_max_kg = 0.455;
-  double friction_min = 0.6;           ///< randomized object friction range
+  double friction_min = 0.6;  ///< randomized object friction range
   double friction_max = 1.0;
-  double placement_offset_m = 0.004;   ///< randomized object placement offset (uniform, x and y) [m]
-  double contact_window_before_s = 0.15;  ///< contact must happen within [t_g - before, t_g + after]
+  double placement_offset_m = 0.004;  ///< randomized object placement offset (uniform, x and y) [m]
+  double contact_window_before_s =
+      0.15;  ///< contact must happen within [t_g - before, t_g + after]
   double contact_window_after_s = 0.4;
-  double lift_height_m = 0.01;         ///< "lifted": object bottom this far above its start [m]
-  double crash_tilt_deg = 75.0;        ///< attitude beyond which the run is a crash [deg]
+  double lift_height_m = 0.01;   ///< "lifted": object bottom this far above its start [m]
+  double crash_tilt_deg = 75.0;  ///< attitude beyond which the run is a crash [deg]
 
   /// Throws ConfigError naming @p source and the field.
   void validate(const std::string& source = "<defaults>") const;

@@ -23,20 +23,21 @@ namespace talon::sim {
 
 /// The whole-body reference, sampled at a fixed rate (the trajectory file's `samples`).
 struct Reference {
-  double rate_hz = 100.0;   ///< sample rate [Hz]
-  double grasp_time_s = 0;  ///< t_g [s] (trajectory time)
+  double rate_hz = 100.0;                ///< sample rate [Hz]
+  double grasp_time_s = 0;               ///< t_g [s] (trajectory time)
   std::vector<Vec3> p_b, v_b, a_b, j_b;  ///< platform, world frame
   std::vector<Vec3> p_D, v_D;            ///< end effector in F_D
   /// Duration [s].
   double duration() const { return p_b.empty() ? 0.0 : (p_b.size() - 1) / rate_hz; }
   /// Samples a MINCO whole-body trajectory at @p rate_hz.
-  static Reference fromMinco(const traj::MincoS3& minco, double grasp_time_s, double rate_hz = 100.0);
+  static Reference fromMinco(const traj::MincoS3& minco, double grasp_time_s,
+                             double rate_hz = 100.0);
 };
 
 /// The per-scene randomization drawn from the seed.
 struct SceneSample {
-  double object_mass_kg = 0.0;  ///< [kg]
-  double friction = 0.0;        ///< object friction coefficient
+  double object_mass_kg = 0.0;   ///< [kg]
+  double friction = 0.0;         ///< object friction coefficient
   Vec2 offset_m = Vec2::Zero();  ///< object placement offset (x, y) [m]
   /// Draws it from @p seed.
   static SceneSample draw(const SimSettings& settings, std::uint64_t seed);
@@ -49,33 +50,35 @@ const char* failureName(Failure failure);
 
 /// The outcome of one rollout.
 struct Outcome {
-  bool contact = false;    ///< both fingers on the object around t_g
-  bool lift = false;       ///< object raised off the table while held
-  bool complete = false;   ///< still held at the end, no crash, no divergence
-  Failure failure = Failure::kNone;  ///< why not complete
-  std::string detail;      ///< more about the failure
-  SceneSample scene;       ///< the randomization used
-  double touch_time_s = -1.0;        ///< trajectory time of the first two-finger contact [s]
+  bool contact = false;                ///< both fingers on the object around t_g
+  bool lift = false;                   ///< object raised off the table while held
+  bool complete = false;               ///< still held at the end, no crash, no divergence
+  Failure failure = Failure::kNone;    ///< why not complete
+  std::string detail;                  ///< more about the failure
+  SceneSample scene;                   ///< the randomization used
+  double touch_time_s = -1.0;          ///< trajectory time of the first two-finger contact [s]
   double ee_offset_at_touch_m = -1.0;  ///< horizontal end-effector-to-object offset at touch [m]
-  double tracking_rms_m = 0.0;       ///< platform position error, RMS over the trajectory [m]
-  double tracking_max_m = 0.0;       ///< platform position error, max [m]
-  double ee_tracking_max_m = 0.0;    ///< end-effector (world) error, max over the trajectory [m]
-  double peak_thrust_n = 0.0;        ///< peak collective thrust [N]
-  double object_lift_max_m = 0.0;    ///< highest rise of the object [m]
-  double simulated_s = 0.0;          ///< simulated time [s]
+  double tracking_rms_m = 0.0;         ///< platform position error, RMS over the trajectory [m]
+  double tracking_max_m = 0.0;         ///< platform position error, max [m]
+  double ee_tracking_max_m = 0.0;      ///< end-effector (world) error, max over the trajectory [m]
+  double peak_thrust_n = 0.0;          ///< peak collective thrust [N]
+  double object_lift_max_m = 0.0;      ///< highest rise of the object [m]
+  double simulated_s = 0.0;            ///< simulated time [s]
 };
 
 /// One logged instant (at the reference rate).
 struct LogRow {
   double t = 0.0;  ///< trajectory time [s] (negative during the settle phase)
-  Vec3 p_ref = Vec3::Zero(), p = Vec3::Zero();        ///< platform reference and actual [m]
-  Vec3 ee_ref_W = Vec3::Zero(), ee_W = Vec3::Zero();  ///< end effector reference and actual (world) [m]
-  Vec3 object_W = Vec3::Zero();                       ///< object position [m]
-  Vec3 joints = Vec3::Zero();                         ///< servo angles [rad]
-  double tilt_deg = 0.0;                              ///< platform tilt [deg]
-  double thrust_n = 0.0;                              ///< collective thrust [N]
-  double gripper = 0.0;                               ///< finger closure [m] (0 = open)
-  int finger_contacts = 0;                            ///< fingers touching the object (0..2)
+  Vec3 p_ref = Vec3::Zero(), p = Vec3::Zero();  ///< platform reference and actual [m]
+  Vec3 ee_ref_W = Vec3::Zero(),
+       ee_W = Vec3::Zero();      ///< end effector reference and actual (world) [m]
+  Vec3 object_W = Vec3::Zero();  ///< object position [m]
+  Vec3 joints = Vec3::Zero();    ///< servo angles [rad]
+  Mat3 R_WB = Mat3::Identity();  ///< platform attitude
+  double tilt_deg = 0.0;         ///< platform tilt [deg]
+  double thrust_n = 0.0;         ///< collective thrust [N]
+  double gripper = 0.0;          ///< finger closure [m] (0 = open)
+  int finger_contacts = 0;       ///< fingers touching the object (0..2)
 };
 
 /// Called at the reference rate with the model and data (e.g. to render frames).
@@ -86,7 +89,8 @@ using StepObserver = std::function<void(const mjModel_*, const void* data, doubl
 class Simulator {
  public:
   /// Throws talon::InputError if the generated model does not compile.
-  Simulator(const robot::RobotParams& robot, const scene::Scene& scene, const SimSettings& settings);
+  Simulator(const robot::RobotParams& robot, const scene::Scene& scene,
+            const SimSettings& settings);
   ~Simulator();
   Simulator(const Simulator&) = delete;
   Simulator& operator=(const Simulator&) = delete;

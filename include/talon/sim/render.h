@@ -1,0 +1,37 @@
+/// @file
+/// Headless rendering of rollout frames (OSMesa on llvmpipe, NOTES-deps.md): a side view of
+/// the grasp every 0.1 s from 1 s before t_g to 1 s after, written as PPM images
+/// (`frame_<ms>.ppm`, trajectory time in milliseconds); `tools/frames_to_png.py` turns them into
+/// PNGs and a contact sheet of approach, touch and lift.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "talon/sim/simulator.h"
+
+namespace talon::sim {
+
+/// Renders frames while a rollout runs (pass observe() as the StepObserver). One per thread.
+class FrameRenderer {
+ public:
+  /// Frames go to @p directory (created); @p grasp_time_s centres the window.
+  FrameRenderer(const Simulator& simulator, const std::string& directory, double grasp_time_s,
+                int width = 640, int height = 480);
+  ~FrameRenderer();
+  /// Renders a frame if @p t is on the 0.1 s grid inside the window.
+  void observe(const mjModel_* model, const void* data, double t);
+  /// Number of frames written.
+  int written() const { return written_; }
+
+ private:
+  struct Gl;
+  std::unique_ptr<Gl> gl_;
+  std::string directory_;
+  double grasp_time_s_;
+  int width_, height_;
+  int written_ = 0;
+  long last_slot_ = -1000000;
+};
+
+}  // namespace talon::sim
