@@ -15,7 +15,7 @@ gains:                       # cascaded geometric controller
 servo_kp_nm_rad: 6.0         # delta servos: PD position control, torque limited by the robot file
 servo_kd_nm_s_rad: 0.05
 gripper_lead_s: 0.06         # the gripper closes this long before t_g
-gripper_force_n: 6.0         # finger squeeze force limit (small servo gripper)
+gripper_force_n: 4.0         # finger squeeze force limit (small servo gripper; see docs/RESULTS.md)
 gripper_open_m: 0.055        # finger pad position from the centre when open
 finger_half_height_m: 0.02   # pads span [ee - 2 h + 1 cm, ee + 1 cm] vertically
 

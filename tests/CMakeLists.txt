@@ -23,3 +23,6 @@ talon_test(scene scene/scene_test.cc LIBS talon::scene)
 talon_test(opt opt/problem_test.cc LIBS talon::opt talon::init)
 talon_test(opt opt/optimizer_test.cc LIBS talon::opt talon::init)
 talon_test(init init/heuristic_test.cc LIBS talon::init)
+
+talon_test(sim sim/controller_test.cc LIBS talon::sim)
+talon_test(sim sim/simulator_test.cc LIBS talon::sim talon::opt talon::init)

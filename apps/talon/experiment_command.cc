@@ -2,13 +2,16 @@
 
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
+#include <thread>
 
 #include "cli_util.h"
 #include "commands.h"
 #include "planner_setup.h"
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
+#include "talon/experiments/execution.h"
 #include "talon/experiments/landscape.h"
 
 namespace talon::cli {
@@ -126,6 +129,81 @@ void runLandscape(const LandscapeOptions& o) {
   std::cout << "wrote " << o.out << "/landscape.{json,md,png}\n";
 }
 
+struct ExecutionOptions {
+  PlannerFiles files;
+  std::string sim_file = sim::defaultSimPath();
+  int conditions = 200;
+  std::uint64_t seed = 7;
+  int jobs = 0;
+  std::string out = "out/execution";
+};
+
+void runExecutionStudy(const ExecutionOptions& o) {
+  if (o.conditions < 1) throw InputError("--conditions must be >= 1");
+  const PlannerSetup setup = PlannerSetup::load(o.files);
+  const sim::SimSettings sim_settings = sim::loadSimSettings(o.sim_file);
+  const int threads = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const auto runs = experiments::runExecution(
+      setup.robot, setup.scene, setup.optimizer, setup.heuristic, sim_settings, o.conditions,
+      o.seed, threads, [](int d, int n) {
+        if (d % 10 == 0 || d == n)
+          std::cerr << fmt::format("\rexecution: {}/{}", d, n) << std::flush;
+      });
+  std::cerr << "\n";
+  std::filesystem::create_directories(o.out);
+  std::map<std::string, int> reasons;
+  int planned = 0, passed = 0, contact = 0, lift = 0, complete = 0, passed_failed = 0;
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const auto& r : runs) {
+    planned += r.planned;
+    passed += r.passed;
+    contact += r.outcome.contact;
+    lift += r.outcome.lift;
+    complete += r.outcome.complete;
+    if (r.planned) ++reasons[sim::failureName(r.outcome.failure)];
+    passed_failed += (r.passed && !r.outcome.complete);
+    list.push_back({{"index", r.index},
+                    {"planned", r.planned},
+                    {"passed", r.passed},
+                    {"objective", r.objective},
+                    {"contact", r.outcome.contact},
+                    {"lift", r.outcome.lift},
+                    {"complete", r.outcome.complete},
+                    {"failure", sim::failureName(r.outcome.failure)},
+                    {"detail", r.outcome.detail},
+                    {"object_mass_kg", r.outcome.scene.object_mass_kg},
+                    {"friction", r.outcome.scene.friction},
+                    {"ee_offset_at_touch_m", r.outcome.ee_offset_at_touch_m},
+                    {"tracking_rms_m", r.outcome.tracking_rms_m}});
+  }
+  const int n = o.conditions;
+  nlohmann::ordered_json j{{"conditions", n},
+                           {"seed", o.seed},
+                           {"planned", planned},
+                           {"passed", passed},
+                           {"contact_rate", static_cast<double>(contact) / n},
+                           {"lift_rate", static_cast<double>(lift) / n},
+                           {"complete_rate", static_cast<double>(complete) / n},
+                           {"failure_reasons", reasons},
+                           {"passed_but_failed", passed_failed},
+                           {"passed_but_failed_fraction",
+                            passed > 0 ? static_cast<double>(passed_failed) / passed : 0.0},
+                           {"runs", list}};
+  writeFileAtomic(o.out + "/execution.json", j.dump(1) + "\n");
+  std::string md = fmt::format(
+      "Heuristic -> optimizer -> simulator on {} conditions (seed {}):\n\n"
+      "| quantity | value |\n|---|---|\n| planned | {} |\n| pass (J <= tau_J) | {} ({:.1f} %) |\n"
+      "| contact | {:.1f} % |\n| lift | {:.1f} % |\n| complete success | {:.1f} % |\n"
+      "| passing tau_J but failing in execution | {} of {} ({:.2f} %) |\n",
+      n, o.seed, planned, passed, 100.0 * passed / n, 100.0 * contact / n, 100.0 * lift / n,
+      100.0 * complete / n, passed_failed, passed,
+      passed > 0 ? 100.0 * passed_failed / passed : 0.0);
+  for (const auto& [reason, count] : reasons)
+    md += fmt::format("| outcome `{}` | {} |\n", reason, count);
+  writeFileAtomic(o.out + "/execution.md", md);
+  std::cout << md << "wrote " << o.out << "/execution.{json,md}\n";
+}
+
 }  // namespace
 
 void registerExperimentCommands(CLI::App& app) {
@@ -146,6 +224,17 @@ void registerExperimentCommands(CLI::App& app) {
       ->capture_default_str();
   land->add_option("--out", o->out, "Output directory")->capture_default_str();
   land->callback([o] { runLandscape(*o); });
+
+  auto e = std::make_shared<ExecutionOptions>();
+  CLI::App* ex = exp->add_subcommand(
+      "execution", "Plan from the heuristic and fly: success rate and failure reasons");
+  e->files.addOptions(ex);
+  ex->add_option("--sim", e->sim_file, "Simulator settings (YAML)")->capture_default_str();
+  ex->add_option("--conditions", e->conditions, "Number of conditions")->capture_default_str();
+  ex->add_option("--seed", e->seed, "Condition seed")->capture_default_str();
+  ex->add_option("--jobs", e->jobs, "Threads (default: all cores)");
+  ex->add_option("--out", e->out, "Output directory")->capture_default_str();
+  ex->callback([e] { runExecutionStudy(*e); });
 }
 
 }  // namespace talon::cli

@@ -70,9 +70,20 @@ Vec3 RotorModel::rotorPosition(int i) const {
 }
 
 std::array<double, 4> RotorModel::allocate(const WrenchCommand& c) const {
-  Eigen::Vector4d w;
-  w << c.thrust_n, c.torque_B;
-  const Eigen::Vector4d f = allocation_inv_ * w;
+  // Attitude first: the torque part is kept, the collective thrust is cut (or raised) to fit
+  // the rotor limits; only if even that cannot fit are the torques scaled down.
+  const Eigen::Vector4d f_tau =
+      allocation_inv_ * Eigen::Vector4d(0.0, c.torque_B.x(), c.torque_B.y(), c.torque_B.z());
+  const Eigen::Vector4d f_unit = allocation_inv_ * Eigen::Vector4d(1.0, 0.0, 0.0, 0.0);  // 1/4 each
+  double scale = 1.0;
+  const double span = f_tau.maxCoeff() - f_tau.minCoeff();
+  const double room = params_.thrust_max_n - params_.thrust_min_n;
+  if (span > room) scale = room / span;
+  const Eigen::Vector4d tau = scale * f_tau;
+  const double t_lo = (params_.thrust_min_n - tau.minCoeff()) / f_unit[0];
+  const double t_hi = (params_.thrust_max_n - tau.maxCoeff()) / f_unit[0];
+  const double thrust = std::clamp(c.thrust_n, t_lo, std::max(t_lo, t_hi));
+  const Eigen::Vector4d f = thrust * f_unit + tau;
   std::array<double, 4> out;
   for (int i = 0; i < 4; ++i)
     out[i] = std::clamp(f[i], params_.thrust_min_n, params_.thrust_max_n);

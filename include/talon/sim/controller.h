@@ -64,8 +64,8 @@ class GeometricController {
 class RotorModel {
  public:
   explicit RotorModel(const robot::RotorParams& params);
-  /// Per-rotor thrusts [N] realizing @p command (least squares through the inverse
-  /// allocation), clamped to the rotor limits.
+  /// Per-rotor thrusts [N] realizing @p command through the inverse allocation, attitude
+  /// first: at the rotor limits the collective thrust gives way before the torques do.
   std::array<double, 4> allocate(const WrenchCommand& command) const;
   /// Advances the motor speeds toward the commanded thrusts by @p dt_s (exact first-order lag,
   /// speed saturation) and returns the produced thrusts [N].

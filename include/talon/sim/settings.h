@@ -28,7 +28,7 @@ struct SimSettings {
   double servo_kp_nm_rad = 6.0;        ///< servo position gain [N m/rad]
   double servo_kd_nm_s_rad = 0.05;     ///< servo damping [N m s/rad]
   double gripper_lead_s = 0.06;        ///< the gripper closes this long before t_g [s]
-  double gripper_force_n = 6.0;        ///< finger squeeze force limit [N] (small servo gripper)
+  double gripper_force_n = 4.0;        ///< finger squeeze force limit [N] (small servo gripper)
   double gripper_open_m = 0.055;       ///< finger pad position from the centre when open [m]
   double finger_half_height_m = 0.02;  ///< finger pad half height [m]
   double object_mass_min_kg = 0.265;   ///< randomized object mass range [kg]

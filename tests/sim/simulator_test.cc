@@ -1,0 +1,174 @@
+#include "talon/sim/simulator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "talon/init/heuristic.h"
+#include "talon/opt/optimizer.h"
+#include "talon/robot/delta_arm.h"
+
+namespace talon::sim {
+namespace {
+
+class SimulatorTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    scene_ = new scene::Scene(scene::loadScene(scene::defaultScenePath()));
+    simulator_ = new Simulator(robot_, *scene_, loadSimSettings(defaultSimPath()));
+  }
+  static void TearDownTestSuite() {
+    delete simulator_;
+    delete scene_;
+  }
+
+  /// The optimized trajectory of the demo condition.
+  static VecX plannedZ(opt::WholeBodyProblem* problem) {
+    problem->setCondition(
+        scene::Condition::fromVector((Vec6() << -1.5, 0.2, 0.5, 1.5, -0.3, 0.4).finished()));
+    const init::HeuristicInitializer h(robot_, *scene_, init::HeuristicSettings{});
+    const opt::OptimizationResult r =
+        opt::optimize(*problem, h.initialize(problem->start(), problem->end()).z);
+    EXPECT_TRUE(r.passed);
+    return r.z;
+  }
+  static Reference referenceOf(const opt::WholeBodyProblem& problem, const VecX& z) {
+    traj::MincoS3 minco;
+    problem.buildTrajectory(z, &minco);
+    return Reference::fromMinco(minco, problem.graspTime(z));
+  }
+
+  static inline robot::RobotParams robot_;
+  static inline scene::Scene* scene_ = nullptr;
+  static inline Simulator* simulator_ = nullptr;
+};
+
+TEST_F(SimulatorTest, HoverHoldsPositionAndAttitude) {
+  std::vector<LogRow> log;
+  const Outcome o = simulator_->hover(Vec3(-1.0, 0.5, 1.5), 5.0, &log);
+  EXPECT_NE(o.failure, Failure::kCrash);
+  EXPECT_NE(o.failure, Failure::kDiverged);
+  double worst_p = 0.0, worst_tilt = 0.0;
+  for (const LogRow& r : log)
+    if (r.t >= 0.0) {
+      worst_p = std::max(worst_p, (r.p - r.p_ref).norm());
+      worst_tilt = std::max(worst_tilt, r.tilt_deg);
+    }
+  EXPECT_LE(worst_p, 0.02);
+  EXPECT_LE(worst_tilt, 2.0);
+  EXPECT_GE(log.back().t, 5.0 - 1e-9);
+}
+
+TEST_F(SimulatorTest, EndEffectorAgreesWithForwardKinematicsWhileTheArmMoves) {
+  // Hover while the end effector sweeps down to the grasp extension and sideways.
+  Reference r;
+  const Vec3 p(0.8, -0.8, 1.6);
+  for (int k = 0; k <= 300; ++k) {
+    const double s = 0.5 - 0.5 * std::cos(M_PI * k / 150.0);
+    r.p_b.push_back(p);
+    r.v_b.push_back(Vec3::Zero());
+    r.a_b.push_back(Vec3::Zero());
+    r.j_b.push_back(Vec3::Zero());
+    r.p_D.push_back(
+        robot_.delta.home_D_m +
+        s * Vec3(0.03, -0.02, robot_.delta.grasp_extension_m - robot_.delta.home_D_m.z()));
+    r.v_D.push_back(Vec3::Zero());
+  }
+  r.grasp_time_s = 1e9;
+  std::vector<LogRow> log;
+  simulator_->run(r, 0, &log);
+  const robot::DeltaArm arm(robot_.delta);
+  double worst = 0.0, moved = 0.0;
+  for (const LogRow& row : log) {
+    if (row.t < 0.0) continue;
+    const robot::DeltaFkResult fk = arm.forward(row.joints);
+    ASSERT_TRUE(fk.reachable);
+    const Vec3 fk_W = row.R_WB * (robot_.platform.p_B_D_m + fk.p_D_m) + row.p;
+    worst = std::max(worst, (fk_W - row.ee_W).norm());
+    moved = std::max(moved, (row.joints - log.front().joints).norm());
+  }
+  EXPECT_GT(moved, 0.3);  // the arm did move
+  EXPECT_LE(worst, 0.002);
+}
+
+TEST_F(SimulatorTest, PlannedGraspSucceeds) {
+  opt::WholeBodyProblem problem(robot_, *scene_,
+                                opt::loadOptimizerSettings(opt::defaultOptimizerPath()));
+  const VecX z = plannedZ(&problem);
+  const Outcome o = simulator_->run(referenceOf(problem, z), 1);
+  EXPECT_TRUE(o.contact);
+  EXPECT_TRUE(o.lift);
+  EXPECT_TRUE(o.complete) << failureName(o.failure) << " " << o.detail;
+  EXPECT_EQ(o.failure, Failure::kNone);
+  EXPECT_LE(o.ee_offset_at_touch_m, 0.03);
+  // Determinism: the same inputs give the same outcome, field by field.
+  const Outcome again = simulator_->run(referenceOf(problem, z), 1);
+  EXPECT_EQ(again.touch_time_s, o.touch_time_s);
+  EXPECT_EQ(again.tracking_rms_m, o.tracking_rms_m);
+  EXPECT_EQ(again.object_lift_max_m, o.object_lift_max_m);
+}
+
+TEST_F(SimulatorTest, GraspWaypointMovedSidewaysMissesTheObject) {
+  opt::WholeBodyProblem problem(robot_, *scene_,
+                                opt::loadOptimizerSettings(opt::defaultOptimizerPath()));
+  VecX z = plannedZ(&problem);
+  z[6 * 2 + 1] += 0.08;  // platform y of the grasp waypoint w_3
+  const Outcome o = simulator_->run(referenceOf(problem, z), 1);
+  EXPECT_FALSE(o.contact) << failureName(o.failure);
+  EXPECT_FALSE(o.complete);
+}
+
+TEST_F(SimulatorTest, HardAccelerationAfterTheGraspLosesTheObject) {
+  opt::WholeBodyProblem problem(robot_, *scene_,
+                                opt::loadOptimizerSettings(opt::defaultOptimizerPath()));
+  const VecX z = plannedZ(&problem);
+  traj::MincoS3 planned;
+  problem.buildTrajectory(z, &planned);
+  const double t_g = problem.graspTime(z);
+  // The planned grasp, then from t_g + 0.3 s a 1.0 m climb in 0.9 s (~7 m/s^2 peak, beyond
+  // what the fingers' friction can hold for the object's weight).
+  const double t_splice = t_g + 0.3;
+  Mat63 head, tail = Mat63::Zero();
+  for (int d = 0; d < 3; ++d)
+    head.col(d) = planned.derivative(t_splice, d);
+  tail.col(0) = head.col(0) + (Vec6() << 0, 0, 1.0, 0, 0, 0).finished();
+  traj::MincoS3 climb;
+  climb.reset(head, tail, 1);
+  climb.generate(Mat6X(6, 0), VecX::Constant(1, 0.9));
+  Reference r = Reference::fromMinco(planned, t_g);
+  const std::size_t keep = static_cast<std::size_t>(std::round(t_splice * r.rate_hz));
+  for (auto* v : {&r.p_b, &r.v_b, &r.a_b, &r.j_b, &r.p_D, &r.v_D})
+    v->resize(keep);
+  const Reference tail_ref = Reference::fromMinco(climb, 0.0, r.rate_hz);
+  for (std::size_t k = 1; k < tail_ref.p_b.size(); ++k) {
+    r.p_b.push_back(tail_ref.p_b[k]);
+    r.v_b.push_back(tail_ref.v_b[k]);
+    r.a_b.push_back(tail_ref.a_b[k]);
+    r.j_b.push_back(tail_ref.j_b[k]);
+    r.p_D.push_back(tail_ref.p_D[k]);
+    r.v_D.push_back(tail_ref.v_D[k]);
+  }
+  const Outcome o = simulator_->run(r, 1);
+  EXPECT_TRUE(o.contact);
+  EXPECT_TRUE(o.lift);
+  EXPECT_FALSE(o.complete);
+  EXPECT_EQ(o.failure, Failure::kLostAfterPickup) << failureName(o.failure) << " " << o.detail;
+  // The same grasp without the climb keeps the object.
+  EXPECT_TRUE(simulator_->run(referenceOf(problem, z), 1).complete);
+}
+
+TEST_F(SimulatorTest, TrajectoryIntoTheTableIsACrash) {
+  // A straight rest-to-rest flight at table height through the table.
+  traj::MincoS3 minco;
+  Mat63 head = Mat63::Zero(), tail = Mat63::Zero();
+  head.col(0) << -1.5, 0.0, 0.6, robot_.delta.home_D_m;
+  tail.col(0) << 1.5, 0.0, 0.6, robot_.delta.home_D_m;
+  minco.reset(head, tail, 1);
+  minco.generate(Mat6X(6, 0), VecX::Constant(1, 3.0));
+  const Outcome o = simulator_->run(Reference::fromMinco(minco, 1.5), 0);
+  EXPECT_EQ(o.failure, Failure::kCrash) << failureName(o.failure);
+  EXPECT_FALSE(o.complete);
+}
+
+}  // namespace
+}  // namespace talon::sim
