@@ -1,5 +1,7 @@
 # Talon closed-loop simulator (MuJoCo), DESIGN.md section 7. SI units.
-timestep_s: 0.002            # physics step (Euler, Newton solver)
+timestep_s: 0.002            # physics step (Euler, Newton solver, dense Jacobian)
+solver_iterations: 30        # Newton iteration limit (it converges in a few; 5-30 cost the same)
+solver_tolerance: 1.0e-8
 reference_rate_hz: 100.0     # the trajectory is sampled at this rate (linear interpolation between samples)
 settle_s: 0.6                # hover at the start before the trajectory (servos reach home)
 hover_after_s: 1.0           # hover at the end: "complete" is judged after it

@@ -1,6 +1,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <thread>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -11,6 +14,7 @@
 #include "talon/core/error.h"
 #include "talon/opt/inspection.h"
 #include "talon/opt/optimizer.h"
+#include "talon/sim/simulator.h"
 
 namespace talon::cli {
 
@@ -113,6 +117,60 @@ void runBenchPlan(const BenchPlanOptions& o) {
   }
 }
 
+struct BenchSimOptions {
+  PlannerFiles files;
+  std::string sim_file = sim::defaultSimPath();
+  int rollouts = 40;
+  int jobs = 0;
+  std::uint64_t seed = 7;
+};
+
+void runBenchSim(const BenchSimOptions& o) {
+  if (o.rollouts < 1) throw InputError("--rollouts must be >= 1");
+  const PlannerSetup setup = PlannerSetup::load(o.files);
+  const sim::SimSettings settings = sim::loadSimSettings(o.sim_file);
+  const sim::Simulator simulator(setup.robot, setup.scene, settings);
+  // Plan the trajectories first (not timed).
+  opt::WholeBodyProblem problem(setup.robot, setup.scene, setup.optimizer);
+  const init::HeuristicInitializer heuristic(setup.robot, setup.scene, setup.heuristic, setup.optimizer.pieces,
+                                             setup.optimizer.grasp_waypoint);
+  std::vector<sim::Reference> refs;
+  for (int k = 0; k < o.rollouts; ++k) {
+    problem.setCondition(scene::sampleCondition(setup.scene.conditions, o.seed, k));
+    const init::HeuristicResult h = heuristic.initialize(problem.start(), problem.end());
+    if (!h.ok) continue;
+    const opt::OptimizationResult r = opt::optimize(problem, h.z);
+    traj::MincoS3 minco;
+    problem.buildTrajectory(r.z, &minco);
+    refs.push_back(sim::Reference::fromMinco(minco, r.grasp_time_s, settings.reference_rate_hz));
+  }
+  const int threads = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+  std::vector<double> simulated(refs.size(), 0.0);
+  std::atomic<std::size_t> next{0};
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t)
+    pool.emplace_back([&] {
+      for (std::size_t i = next++; i < refs.size(); i = next++) simulated[i] = simulator.run(refs[i], i).simulated_s;
+    });
+  for (auto& t : pool) t.join();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  double sim_total = 0.0;
+  for (double s : simulated) sim_total += s;
+  const double steps = sim_total / settings.timestep_s;
+  nlohmann::ordered_json out{{"rollouts", refs.size()},
+                             {"threads", threads},
+                             {"timestep_s", settings.timestep_s},
+                             {"wall_s", wall},
+                             {"simulated_s", sim_total},
+                             {"mean_rollout_simulated_s", sim_total / refs.size()},
+                             {"rollouts_per_s", refs.size() / wall},
+                             {"four_second_rollouts_per_s", sim_total / 4.0 / wall},
+                             {"real_time_factor", sim_total / wall},
+                             {"us_per_step_per_thread", 1e6 * wall * threads / steps}};
+  std::cout << out.dump(2) << std::endl;
+}
+
 }  // namespace
 
 void registerBenchCommands(CLI::App& app) {
@@ -127,6 +185,15 @@ void registerBenchCommands(CLI::App& app) {
   plan->add_option("--init", o->init, "Initializer (heuristic)")->capture_default_str();
   plan->add_option("--json", o->json, "Also write the summary and every run to this file");
   plan->callback([o] { runBenchPlan(*o); });
+
+  auto so = std::make_shared<BenchSimOptions>();
+  CLI::App* simb = bench->add_subcommand("sim", "Rollout throughput of the simulator on planned trajectories");
+  so->files.addOptions(simb);
+  simb->add_option("--sim", so->sim_file, "Simulator settings (YAML)")->capture_default_str();
+  simb->add_option("--rollouts", so->rollouts, "Number of rollouts")->capture_default_str();
+  simb->add_option("--jobs", so->jobs, "Threads (default: all cores)");
+  simb->add_option("--seed", so->seed, "Condition seed")->capture_default_str();
+  simb->callback([so] { runBenchSim(*so); });
 }
 
 }  // namespace talon::cli

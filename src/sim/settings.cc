@@ -8,6 +8,8 @@ namespace talon::sim {
 void SimSettings::validate(const std::string& source) const {
   const FieldCheck c(source);
   c.inRange("timestep_s", timestep_s, 1e-4, 0.01);
+  c.require(solver_iterations >= 1, "solver_iterations", "must be >= 1");
+  c.positive("solver_tolerance", solver_tolerance);
   c.inRange("reference_rate_hz", reference_rate_hz, 1.0, 1000.0);
   c.nonNegative("settle_s", settle_s);
   c.nonNegative("hover_after_s", hover_after_s);
@@ -42,6 +44,8 @@ SimSettings loadSimSettings(const std::string& path) {
   YamlReader r = YamlReader::fromFile(path);
   SimSettings s;
   r.read("timestep_s", s.timestep_s);
+  r.read("solver_iterations", s.solver_iterations);
+  r.read("solver_tolerance", s.solver_tolerance);
   r.read("reference_rate_hz", s.reference_rate_hz);
   r.read("settle_s", s.settle_s);
   r.read("hover_after_s", s.hover_after_s);
