@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <thread>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <thread>
 
 #include "cli_util.h"
 #include "commands.h"
@@ -132,7 +132,8 @@ void runBenchSim(const BenchSimOptions& o) {
   const sim::Simulator simulator(setup.robot, setup.scene, settings);
   // Plan the trajectories first (not timed).
   opt::WholeBodyProblem problem(setup.robot, setup.scene, setup.optimizer);
-  const init::HeuristicInitializer heuristic(setup.robot, setup.scene, setup.heuristic, setup.optimizer.pieces,
+  const init::HeuristicInitializer heuristic(setup.robot, setup.scene, setup.heuristic,
+                                             setup.optimizer.pieces,
                                              setup.optimizer.grasp_waypoint);
   std::vector<sim::Reference> refs;
   for (int k = 0; k < o.rollouts; ++k) {
@@ -151,12 +152,16 @@ void runBenchSim(const BenchSimOptions& o) {
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t)
     pool.emplace_back([&] {
-      for (std::size_t i = next++; i < refs.size(); i = next++) simulated[i] = simulator.run(refs[i], i).simulated_s;
+      for (std::size_t i = next++; i < refs.size(); i = next++)
+        simulated[i] = simulator.run(refs[i], i).simulated_s;
     });
-  for (auto& t : pool) t.join();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (auto& t : pool)
+    t.join();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   double sim_total = 0.0;
-  for (double s : simulated) sim_total += s;
+  for (double s : simulated)
+    sim_total += s;
   const double steps = sim_total / settings.timestep_s;
   nlohmann::ordered_json out{{"rollouts", refs.size()},
                              {"threads", threads},
@@ -187,7 +192,8 @@ void registerBenchCommands(CLI::App& app) {
   plan->callback([o] { runBenchPlan(*o); });
 
   auto so = std::make_shared<BenchSimOptions>();
-  CLI::App* simb = bench->add_subcommand("sim", "Rollout throughput of the simulator on planned trajectories");
+  CLI::App* simb =
+      bench->add_subcommand("sim", "Rollout throughput of the simulator on planned trajectories");
   so->files.addOptions(simb);
   simb->add_option("--sim", so->sim_file, "Simulator settings (YAML)")->capture_default_str();
   simb->add_option("--rollouts", so->rollouts, "Number of rollouts")->capture_default_str();

@@ -48,8 +48,8 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
   x += fmt::format(
       "  <option timestep=\"{:.9g}\" gravity=\"0 0 {:.9g}\" integrator=\"Euler\" solver=\"Newton\" "
       "iterations=\"{}\" tolerance=\"{:.9g}\"/>\n",
-                   settings.timestep_s, -robot.platform.gravity_m_s2, settings.solver_iterations,
-                   settings.solver_tolerance);
+      settings.timestep_s, -robot.platform.gravity_m_s2, settings.solver_iterations,
+      settings.solver_tolerance);
   x += "  <size nconmax=\"200\" njmax=\"600\"/>\n";
   x += "  <visual><global offwidth=\"640\" offheight=\"480\"/></visual>\n";
   x += "  <default>\n"

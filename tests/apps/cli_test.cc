@@ -3,10 +3,10 @@
 #include <nlohmann/json.hpp>
 
 #include <array>
-#include <cstdlib>
-#include <iterator>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 namespace {
@@ -162,11 +162,13 @@ std::string slurp(const std::string& path) {
 TEST(CliSimulate, OutcomesAreByteIdenticalAcrossRunsAndJobCounts) {
   const std::string dir = "/tmp/talon_cli_sim_test";
   ASSERT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str()), 0);
-  const char* conditions[] = {"-1.5,0.2,0.5,1.5,-0.3,0.4", "-1.2,-0.4,0.3,1.8,0.2,0.6", "-1.9,0.5,0.7,1.1,-0.5,0.3"};
+  const char* conditions[] = {"-1.5,0.2,0.5,1.5,-0.3,0.4", "-1.2,-0.4,0.3,1.8,0.2,0.6",
+                              "-1.9,0.5,0.7,1.1,-0.5,0.3"};
   std::ofstream list1(dir + "/list1.txt"), list2(dir + "/list2.txt");
   for (int k = 0; k < 3; ++k) {
     const std::string traj = dir + "/traj" + std::to_string(k) + ".json";
-    ASSERT_EQ(run(std::string("plan --condition ") + conditions[k] + " --out " + traj).exit_code, 0);
+    ASSERT_EQ(run(std::string("plan --condition ") + conditions[k] + " --out " + traj).exit_code,
+              0);
     for (int seed = 0; seed < 2; ++seed) {
       const std::string tag = std::to_string(k) + "_" + std::to_string(seed);
       list1 << traj << " " << seed << " " << dir << "/a" << tag << ".json\n";
@@ -182,12 +184,14 @@ TEST(CliSimulate, OutcomesAreByteIdenticalAcrossRunsAndJobCounts) {
   for (int k = 0; k < 3; ++k)
     for (int seed = 0; seed < 2; ++seed) {
       const std::string tag = std::to_string(k) + "_" + std::to_string(seed);
-      const std::string a = slurp(dir + "/a" + tag + ".json"), b = slurp(dir + "/b" + tag + ".json");
+      const std::string a = slurp(dir + "/a" + tag + ".json"),
+                        b = slurp(dir + "/b" + tag + ".json");
       EXPECT_FALSE(a.empty());
       EXPECT_EQ(a, b) << tag;
     }
   // A single rollout equals its batch twin.
-  ASSERT_EQ(run("simulate " + dir + "/traj0.json --seed 1 --out " + dir + "/single.json").exit_code, 0);
+  ASSERT_EQ(run("simulate " + dir + "/traj0.json --seed 1 --out " + dir + "/single.json").exit_code,
+            0);
   EXPECT_EQ(slurp(dir + "/single.json"), slurp(dir + "/a0_1.json"));
   // The default grasp succeeds.
   const auto outcome = nlohmann::json::parse(slurp(dir + "/a0_0.json"));
@@ -196,7 +200,8 @@ TEST(CliSimulate, OutcomesAreByteIdenticalAcrossRunsAndJobCounts) {
 
 TEST(CliSimulate, BadInputIsAClearError) {
   const char* bad[] = {"simulate /nonexistent.json --out /tmp/o.json", "simulate --out /tmp/o.json",
-                       "simulate --batch /nonexistent.txt", "sim export-mjcf --out /nonexistent-dir/x.xml"};
+                       "simulate --batch /nonexistent.txt",
+                       "sim export-mjcf --out /nonexistent-dir/x.xml"};
   for (const char* args : bad) {
     const CliRun r = run(args);
     EXPECT_NE(r.exit_code, 0) << args;
@@ -212,7 +217,8 @@ TEST(CliSimulate, ExportsACompilableModel) {
   const std::string path = "/tmp/talon_cli_model.xml";
   ASSERT_EQ(run("sim export-mjcf --out " + path).exit_code, 0);
   const std::string xml = slurp(path);
-  for (const char* needle : {"<connect", "type=\"ball\"", "finger_l", "name=\"object\"", "rotor3", "table0"})
+  for (const char* needle :
+       {"<connect", "type=\"ball\"", "finger_l", "name=\"object\"", "rotor3", "table0"})
     EXPECT_NE(xml.find(needle), std::string::npos) << needle;
 }
 

@@ -21,8 +21,8 @@ struct ControllerGains {
 /// Everything that shapes a rollout.
 struct SimSettings {
   double timestep_s = 0.002;           ///< physics step [s], > 0
-  int solver_iterations = 30;      ///< MuJoCo Newton solver iteration limit, >= 1
-  double solver_tolerance = 1e-8;  ///< MuJoCo solver tolerance, > 0
+  int solver_iterations = 30;          ///< MuJoCo Newton solver iteration limit, >= 1
+  double solver_tolerance = 1e-8;      ///< MuJoCo solver tolerance, > 0
   double reference_rate_hz = 100.0;    ///< rate at which the trajectory is sampled [Hz]
   double settle_s = 0.6;               ///< hover at the start before the trajectory begins [s]
   double hover_after_s = 1.0;          ///< hover at the end after the trajectory [s]
