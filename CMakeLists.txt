@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(talon VERSION 0.1.0 LANGUAGES CXX)
+project(talon VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -25,6 +25,8 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(Torch REQUIRED)
 find_package(mujoco REQUIRED)
 # Debian's target lists a libqhull_r include directory that does not exist (NOTES-deps.md).
 set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES /usr/include)
@@ -40,7 +42,14 @@ talon_module(scene DEPS talon::core)
 talon_module(opt DEPS talon::robot talon::traj talon::scene)
 talon_module(init DEPS talon::robot talon::scene)
 talon_module(sim DEPS talon::robot talon::scene talon::traj)
-talon_module(experiments DEPS talon::opt talon::init talon::sim)
+talon_module(learn DEPS talon::core nlohmann_json::nlohmann_json)
+target_include_directories(talon_learn PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(talon_learn PRIVATE ${HDF5_C_LIBRARIES})
+# LibTorch stays in this one library (one translation unit), used only by training commands.
+add_library(talon_learn_torch src/learn_torch/trainer.cc)
+add_library(talon::learn_torch ALIAS talon_learn_torch)
+target_link_libraries(talon_learn_torch PUBLIC talon::learn PRIVATE ${TORCH_LIBRARIES})
+talon_module(experiments DEPS talon::opt talon::init talon::sim talon::learn)
 target_link_libraries(talon_sim PRIVATE mujoco::mujoco OSMesa)
 
 add_subdirectory(apps/talon)

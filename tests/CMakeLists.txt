@@ -26,3 +26,5 @@ talon_test(init init/heuristic_test.cc LIBS talon::init)
 
 talon_test(sim sim/controller_test.cc LIBS talon::sim)
 talon_test(sim sim/simulator_test.cc LIBS talon::sim talon::opt talon::init)
+
+talon_test(learn learn/learn_test.cc LIBS talon::learn talon::learn_torch)

@@ -1,0 +1,33 @@
+/// @file
+/// Datasets of optimized trajectories in HDF5 (readable from Python with h5py): `c` (N x 6),
+/// `z0` (N x 36, the initialization), `u_star` (N x 36, the optimized trajectory), `J` (N),
+/// `iterations` (N), and string attributes (seed, command, tau_J, ...).
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "talon/core/types.h"
+
+namespace talon::learn {
+
+/// An offline (or replay) dataset.
+struct TrajectoryDataset {
+  MatX c;                                         ///< conditions (N x 6), local frame [m]
+  MatX z0;                                        ///< initializations (N x 36)
+  MatX u_star;                                    ///< optimized trajectories (N x 36)
+  VecX objective;                                 ///< J of each (N)
+  Eigen::VectorXi iterations;                     ///< optimizer iterations (N)
+  std::map<std::string, std::string> attributes;  ///< provenance
+
+  /// Number of rows.
+  int size() const { return static_cast<int>(c.rows()); }
+  /// Writes @p path (to a temporary file, then renamed). Throws InputError.
+  void save(const std::string& path) const;
+  /// Reads @p path; throws InputError naming the file and what is missing or inconsistent.
+  static TrajectoryDataset load(const std::string& path);
+  /// FNV-1a 64-bit hash (hex) of c and u_star: the data hash recorded in models.
+  std::string hash() const;
+};
+
+}  // namespace talon::learn

@@ -1,0 +1,42 @@
+/// @file
+/// Reading and writing the safetensors format (an 8-byte little-endian header length, a JSON
+/// header naming each tensor's dtype, shape and byte range plus a "__metadata__" map of strings,
+/// then the raw little-endian data), readable from Python with the `safetensors` package.
+/// Tensors are stored as F32 (the training precision); only F32 and F64 are read.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "talon/core/types.h"
+
+namespace talon::learn {
+
+/// A named tensor: shape and row-major values.
+struct Tensor {
+  std::vector<long> shape;     ///< sizes, outermost first
+  std::vector<double> values;  ///< row-major
+  /// As a (rows x cols) matrix (2-D tensors) or a column vector (1-D).
+  MatX matrix() const;
+  /// From a matrix (2-D) ...
+  static Tensor fromMatrix(const MatX& m);
+  /// ... or a vector (1-D).
+  static Tensor fromVector(const VecX& v);
+};
+
+/// A safetensors file's content.
+struct SafeTensors {
+  std::map<std::string, Tensor> tensors;        ///< by name
+  std::map<std::string, std::string> metadata;  ///< the "__metadata__" strings
+
+  /// Writes @p path atomically. Throws InputError if it cannot.
+  void save(const std::string& path) const;
+  /// Reads @p path; throws InputError naming the file and what is wrong (truncated, bad
+  /// header, out-of-range offsets, unsupported dtype).
+  static SafeTensors load(const std::string& path);
+  /// The tensor @p name; throws InputError naming @p path if absent.
+  const Tensor& at(const std::string& name, const std::string& path) const;
+};
+
+}  // namespace talon::learn

@@ -1,0 +1,149 @@
+#include "talon/learn/dataset.h"
+
+#include <fmt/format.h>
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include "talon/core/error.h"
+
+namespace talon::learn {
+
+namespace {
+void writeMatrix(hid_t file, const char* name, const MatX& m) {
+  const hsize_t dims[2] = {static_cast<hsize_t>(m.rows()), static_cast<hsize_t>(m.cols())};
+  std::vector<double> rowmajor(m.size());
+  for (Eigen::Index r = 0; r < m.rows(); ++r)
+    for (Eigen::Index c = 0; c < m.cols(); ++c)
+      rowmajor[r * m.cols() + c] = m(r, c);
+  const hid_t space = H5Screate_simple(m.cols() == 1 ? 1 : 2, dims, nullptr);
+  const hid_t set =
+      H5Dcreate2(file, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, rowmajor.data());
+  H5Dclose(set);
+  H5Sclose(space);
+}
+
+MatX readMatrix(hid_t file, const char* name, const std::string& path, int cols) {
+  if (H5Lexists(file, name, H5P_DEFAULT) <= 0)
+    throw InputError(path + ": dataset has no '" + name + "'");
+  const hid_t set = H5Dopen2(file, name, H5P_DEFAULT);
+  const hid_t space = H5Dget_space(set);
+  hsize_t dims[2] = {0, 1};
+  const int rank = H5Sget_simple_extent_dims(space, dims, nullptr);
+  if (rank < 1 || rank > 2 || (cols > 0 && static_cast<int>(rank == 1 ? 1 : dims[1]) != cols)) {
+    H5Sclose(space);
+    H5Dclose(set);
+    throw InputError(fmt::format("{}: '{}' should have {} columns", path, name, cols));
+  }
+  const hsize_t c = rank == 1 ? 1 : dims[1];
+  std::vector<double> data(dims[0] * c);
+  H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+  H5Sclose(space);
+  H5Dclose(set);
+  MatX m(dims[0], c);
+  for (hsize_t r = 0; r < dims[0]; ++r)
+    for (hsize_t k = 0; k < c; ++k)
+      m(r, k) = data[r * c + k];
+  return m;
+}
+
+void writeAttribute(hid_t file, const std::string& key, const std::string& value) {
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, std::max<std::size_t>(1, value.size()));
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t attr = H5Acreate2(file, key.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(attr, type, value.empty() ? " " : value.c_str());
+  H5Aclose(attr);
+  H5Sclose(space);
+  H5Tclose(type);
+}
+
+herr_t collectAttribute(hid_t location, const char* name, const H5A_info_t*, void* out) {
+  auto* attrs = static_cast<std::map<std::string, std::string>*>(out);
+  const hid_t attr = H5Aopen(location, name, H5P_DEFAULT);
+  const hid_t type = H5Aget_type(attr);
+  if (H5Tget_class(type) == H5T_STRING) {
+    const std::size_t n = H5Tget_size(type);
+    std::string value(n, '\0');
+    const hid_t mem = H5Tcopy(H5T_C_S1);
+    H5Tset_size(mem, n);
+    H5Aread(attr, mem, value.data());
+    H5Tclose(mem);
+    value.resize(std::strlen(value.c_str()));
+    (*attrs)[name] = value;
+  }
+  H5Tclose(type);
+  H5Aclose(attr);
+  return 0;
+}
+}  // namespace
+
+void TrajectoryDataset::save(const std::string& path) const {
+  TALON_DEMAND(z0.rows() == c.rows() && u_star.rows() == c.rows() && objective.size() == c.rows() &&
+                   iterations.size() == c.rows(),
+               "dataset columns differ in length");
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (file < 0) throw InputError(path + ": cannot write");
+  writeMatrix(file, "c", c);
+  writeMatrix(file, "z0", z0);
+  writeMatrix(file, "u_star", u_star);
+  writeMatrix(file, "J", objective);
+  writeMatrix(file, "iterations", iterations.cast<double>());
+  for (const auto& [k, v] : attributes)
+    writeAttribute(file, k, v);
+  writeAttribute(file, "data_hash", hash());
+  H5Fclose(file);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw InputError(path + ": cannot write");
+  }
+}
+
+TrajectoryDataset TrajectoryDataset::load(const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(path + ": not an HDF5 dataset (or missing)");
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file < 0) throw InputError(path + ": cannot open");
+  TrajectoryDataset d;
+  try {
+    d.c = readMatrix(file, "c", path, 6);
+    d.z0 = readMatrix(file, "z0", path, 36);
+    d.u_star = readMatrix(file, "u_star", path, 36);
+    d.objective = readMatrix(file, "J", path, 1);
+    d.iterations = readMatrix(file, "iterations", path, 1).col(0).cast<int>();
+    H5Aiterate2(file, H5_INDEX_NAME, H5_ITER_INC, nullptr, collectAttribute, &d.attributes);
+  } catch (...) {
+    H5Fclose(file);
+    throw;
+  }
+  H5Fclose(file);
+  if (d.z0.rows() != d.c.rows() || d.u_star.rows() != d.c.rows() ||
+      d.objective.size() != d.c.rows())
+    throw InputError(path + ": datasets differ in length");
+  return d;
+}
+
+std::string TrajectoryDataset::hash() const {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](const MatX& m) {
+    for (Eigen::Index r = 0; r < m.rows(); ++r)
+      for (Eigen::Index k = 0; k < m.cols(); ++k) {
+        const double v = m(r, k);
+        unsigned char bytes[8];
+        std::memcpy(bytes, &v, 8);
+        for (unsigned char b : bytes)
+          h = (h ^ b) * 1099511628211ull;
+      }
+  };
+  mix(c);
+  mix(u_star);
+  return fmt::format("fnv1a64:{:016x}", h);
+}
+
+}  // namespace talon::learn

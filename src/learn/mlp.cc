@@ -1,0 +1,82 @@
+#include "talon/learn/mlp.h"
+
+#include <fmt/format.h>
+
+#include <sstream>
+
+#include "talon/core/error.h"
+
+namespace talon::learn {
+
+Mlp::Mlp(std::vector<Layer> layers) : layers_(std::move(layers)) {
+  if (layers_.empty()) throw InputError("an MLP needs at least one layer");
+  for (std::size_t i = 0; i < layers_.size(); ++i) {
+    if (layers_[i].bias.size() != layers_[i].weight.rows())
+      throw InputError(fmt::format("MLP layer {}: bias has {} entries for {} outputs", i,
+                                   layers_[i].bias.size(), layers_[i].weight.rows()));
+    if (i > 0 && layers_[i].weight.cols() != layers_[i - 1].weight.rows())
+      throw InputError(fmt::format("MLP layer {} takes {} inputs but layer {} gives {}", i,
+                                   layers_[i].weight.cols(), i - 1, layers_[i - 1].weight.rows()));
+  }
+}
+
+VecX Mlp::forward(const VecX& x) const {
+  VecX h = x;
+  for (std::size_t i = 0; i < layers_.size(); ++i) {
+    h = layers_[i].weight * h + layers_[i].bias;
+    if (i + 1 < layers_.size()) h = h.cwiseMax(0.0);
+  }
+  return h;
+}
+
+VecX Mlp::forward(const VecX& x, MatX* jacobian) const {
+  VecX h = x;
+  MatX jac = MatX::Identity(x.size(), x.size());
+  for (std::size_t i = 0; i < layers_.size(); ++i) {
+    h = layers_[i].weight * h + layers_[i].bias;
+    jac = layers_[i].weight * jac;
+    if (i + 1 < layers_.size()) {
+      for (Eigen::Index k = 0; k < h.size(); ++k)
+        if (h[k] <= 0.0) {
+          h[k] = 0.0;
+          jac.row(k).setZero();
+        }
+    }
+  }
+  *jacobian = jac;
+  return h;
+}
+
+std::string Mlp::architecture() const {
+  std::string s = std::to_string(inputSize());
+  for (const Layer& l : layers_)
+    s += "-" + std::to_string(l.weight.rows());
+  return s;
+}
+
+long Mlp::parameterCount() const {
+  long n = 0;
+  for (const Layer& l : layers_)
+    n += l.weight.size() + l.bias.size();
+  return n;
+}
+
+std::vector<int> parseArchitecture(const std::string& text) {
+  std::vector<int> sizes;
+  std::stringstream ss(text);
+  std::string part;
+  while (std::getline(ss, part, '-')) {
+    try {
+      std::size_t used = 0;
+      const int n = std::stoi(part, &used);
+      if (used != part.size() || n <= 0) throw std::invalid_argument(part);
+      sizes.push_back(n);
+    } catch (const std::exception&) {
+      throw InputError("architecture '" + text + "' is not like 6-256-512-256-36");
+    }
+  }
+  if (sizes.size() < 2) throw InputError("architecture '" + text + "' needs at least two sizes");
+  return sizes;
+}
+
+}  // namespace talon::learn

@@ -1,0 +1,128 @@
+#include "talon/learn/safetensors.h"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <cstring>
+
+#include "talon/core/error.h"
+#include "talon/core/file_io.h"
+
+namespace talon::learn {
+
+MatX Tensor::matrix() const {
+  if (shape.size() == 1) return Eigen::Map<const VecX>(values.data(), shape[0]);
+  TALON_DEMAND(shape.size() == 2, "matrix() needs a 1-D or 2-D tensor");
+  MatX m(shape[0], shape[1]);
+  for (long r = 0; r < shape[0]; ++r)
+    for (long c = 0; c < shape[1]; ++c)
+      m(r, c) = values[r * shape[1] + c];
+  return m;
+}
+
+Tensor Tensor::fromMatrix(const MatX& m) {
+  Tensor t;
+  t.shape = {static_cast<long>(m.rows()), static_cast<long>(m.cols())};
+  t.values.resize(m.size());
+  for (long r = 0; r < m.rows(); ++r)
+    for (long c = 0; c < m.cols(); ++c)
+      t.values[r * m.cols() + c] = m(r, c);
+  return t;
+}
+
+Tensor Tensor::fromVector(const VecX& v) {
+  Tensor t;
+  t.shape = {static_cast<long>(v.size())};
+  t.values.assign(v.data(), v.data() + v.size());
+  return t;
+}
+
+void SafeTensors::save(const std::string& path) const {
+  nlohmann::ordered_json header;
+  header["__metadata__"] = metadata;
+  std::string data;
+  for (const auto& [name, t] : tensors) {
+    const std::size_t begin = data.size();
+    for (double v : t.values) {
+      const float f = static_cast<float>(v);
+      data.append(reinterpret_cast<const char*>(&f), sizeof f);
+    }
+    header[name] = {{"dtype", "F32"}, {"shape", t.shape}, {"data_offsets", {begin, data.size()}}};
+  }
+  std::string text = header.dump();
+  while ((text.size() + 8) % 8 != 0)
+    text += ' ';  // align the data to 8 bytes
+  std::string out(8, '\0');
+  const std::uint64_t n = text.size();
+  for (int i = 0; i < 8; ++i)
+    out[i] = static_cast<char>((n >> (8 * i)) & 0xFF);
+  writeFileAtomic(path, out + text + data);
+}
+
+SafeTensors SafeTensors::load(const std::string& path) {
+  const std::string bytes = readFile(path);
+  auto bad = [&](const std::string& why) {
+    return InputError(path + ": not a valid safetensors model (" + why + ")");
+  };
+  if (bytes.size() < 8) throw bad("file shorter than its 8-byte header length");
+  std::uint64_t n = 0;
+  for (int i = 0; i < 8; ++i)
+    n |= static_cast<std::uint64_t>(static_cast<unsigned char>(bytes[i])) << (8 * i);
+  if (n > bytes.size() - 8) throw bad("header length beyond the end of the file");
+  nlohmann::json header;
+  try {
+    header = nlohmann::json::parse(bytes.substr(8, n));
+  } catch (const nlohmann::json::exception& e) {
+    throw bad(std::string("header is not JSON: ") + e.what());
+  }
+  if (!header.is_object()) throw bad("header is not a JSON object");
+  const std::size_t data0 = 8 + n;
+  SafeTensors st;
+  for (auto it = header.begin(); it != header.end(); ++it) {
+    if (it.key() == "__metadata__") {
+      for (auto m = it->begin(); m != it->end(); ++m) {
+        if (!m->is_string()) throw bad("metadata value '" + m.key() + "' is not a string");
+        st.metadata[m.key()] = m->get<std::string>();
+      }
+      continue;
+    }
+    const auto& t = *it;
+    if (!t.contains("dtype") || !t.contains("shape") || !t.contains("data_offsets"))
+      throw bad("tensor '" + it.key() + "' lacks dtype, shape or data_offsets");
+    const std::string dtype = t["dtype"].get<std::string>();
+    const std::size_t width = dtype == "F32" ? 4 : dtype == "F64" ? 8 : 0;
+    if (width == 0) throw bad("tensor '" + it.key() + "' has unsupported dtype " + dtype);
+    Tensor tensor;
+    long count = 1;
+    for (const auto& s : t["shape"]) {
+      tensor.shape.push_back(s.get<long>());
+      if (tensor.shape.back() < 0) throw bad("negative shape");
+      count *= tensor.shape.back();
+    }
+    const std::size_t begin = t["data_offsets"][0].get<std::size_t>(),
+                      end = t["data_offsets"][1].get<std::size_t>();
+    if (end < begin || data0 + end > bytes.size() || end - begin != count * width)
+      throw bad(fmt::format("tensor '{}' data range [{}, {}) does not fit its shape or the file",
+                            it.key(), begin, end));
+    tensor.values.resize(count);
+    for (long i = 0; i < count; ++i) {
+      if (width == 4) {
+        float f;
+        std::memcpy(&f, bytes.data() + data0 + begin + 4 * i, 4);
+        tensor.values[i] = f;
+      } else {
+        std::memcpy(&tensor.values[i], bytes.data() + data0 + begin + 8 * i, 8);
+      }
+    }
+    st.tensors[it.key()] = std::move(tensor);
+  }
+  return st;
+}
+
+const Tensor& SafeTensors::at(const std::string& name, const std::string& path) const {
+  const auto it = tensors.find(name);
+  if (it == tensors.end()) throw InputError(path + ": model has no tensor '" + name + "'");
+  return it->second;
+}
+
+}  // namespace talon::learn

@@ -1,0 +1,182 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "finite_difference.h"
+#include "talon/core/error.h"
+#include "talon/core/rng.h"
+#include "talon/learn/dataset.h"
+#include "talon/learn/prior.h"
+#include "talon/learn/safetensors.h"
+#include "talon/learn/trainer.h"
+
+namespace talon::learn {
+namespace {
+
+Mlp randomMlp(const std::vector<int>& sizes, Rng& rng) {
+  std::vector<Layer> layers;
+  for (std::size_t i = 0; i + 1 < sizes.size(); ++i) {
+    Layer l;
+    l.weight = MatX(sizes[i + 1], sizes[i]);
+    for (Eigen::Index k = 0; k < l.weight.size(); ++k)
+      l.weight.data()[k] = rng.normal() / std::sqrt(sizes[i]);
+    l.bias = 0.1 * rng.normalVector(sizes[i + 1]);
+    layers.push_back(l);
+  }
+  return Mlp(layers);
+}
+
+/// A known smooth map from c (6) to z (36, positive durations).
+VecX knownMap(const VecX& c) {
+  VecX z(36);
+  for (int k = 0; k < 30; ++k)
+    z[k] = std::sin(0.7 * c[k % 6] + 0.3 * k) + 0.5 * c[(k + 1) % 6] * c[(k + 2) % 6];
+  for (int k = 0; k < 6; ++k)
+    z[30 + k] = std::exp(0.3 * std::cos(c[k] + k));
+  return z;
+}
+
+TEST(Normalization, RoundTrips) {
+  Rng rng(1);
+  MatX c(200, 6), z(200, 36);
+  for (int r = 0; r < 200; ++r) {
+    c.row(r) = rng.normalVector(6).transpose();
+    z.row(r) = knownMap(c.row(r).transpose()).transpose();
+  }
+  const Normalization n = Normalization::fit(c, z);
+  for (int r = 0; r < 20; ++r) {
+    const VecX zr = z.row(r).transpose();
+    EXPECT_LE((n.denormalizeZ(n.normalizeZ(zr)) - zr).norm(), 1e-12);
+  }
+  // Normalized training data has zero mean and unit variance.
+  MatX u(200, 36);
+  for (int r = 0; r < 200; ++r)
+    u.row(r) = n.normalizeZ(z.row(r).transpose()).transpose();
+  EXPECT_LE(u.colwise().mean().norm(), 1e-10);
+  EXPECT_NEAR((u.rowwise() - u.colwise().mean()).array().square().sum() / (199.0 * 36.0), 1.0,
+              1e-10);
+  // Durations are normalized through their logarithm.
+  EXPECT_NEAR(n.u_mean[30], z.col(30).array().log().mean(), 1e-12);
+}
+
+TEST(Mlp, InputGradientMatchesFiniteDifferences) {
+  Rng rng(2);
+  const Mlp mlp = randomMlp({6, 32, 48, 32, 36}, rng);
+  for (int trial = 0; trial < 10; ++trial) {
+    const VecX x = rng.normalVector(6);
+    MatX jac;
+    mlp.forward(x, &jac);
+    const MatX fd = test::numericJacobian([&](const VecX& y) { return mlp.forward(y); }, x, 1e-6);
+    EXPECT_LE(test::relativeError(jac, fd), test::kFdRelTol);
+  }
+  EXPECT_EQ(mlp.architecture(), "6-32-48-32-36");
+}
+
+TEST(Mlp, EigenForwardEqualsLibTorch) {
+  Rng rng(3);
+  const Mlp mlp = randomMlp({6, 256, 512, 256, 36}, rng);
+  EXPECT_EQ(mlp.parameterCount(), 273956);  // the paper's count
+  for (int trial = 0; trial < 5; ++trial) {
+    const VecX x = rng.normalVector(6);
+    const VecX a = mlp.forward(x), b = torchForward(mlp, x);
+    EXPECT_LE((a - b).cwiseAbs().maxCoeff(), 1e-5) << trial;
+  }
+}
+
+TEST(Trainer, FitsAKnownSmoothMap) {
+  Rng rng(4);
+  const int n = 1500;
+  MatX c(n, 6), z(n, 36);
+  for (int r = 0; r < n; ++r) {
+    c.row(r) = rng.uniform(VecX::Constant(6, -1.0), VecX::Constant(6, 1.0)).transpose();
+    z.row(r) = knownMap(c.row(r).transpose()).transpose();
+  }
+  PriorTrainSettings s;
+  s.hidden = {64, 64};
+  s.max_epochs = 150;
+  s.patience = 30;
+  s.learning_rate = 3e-3;
+  s.batch_size = 64;
+  PriorTrainReport report;
+  const TrajectoryPrior prior = trainPrior(c, z, s, &report);
+  // Normalized MSE: the data's variance is 1 per coordinate, so 0.02 means 98 % explained.
+  EXPECT_LT(report.validation_loss, 0.02) << "after " << report.epochs << " epochs";
+  EXPECT_LT(report.validation_curve.back(), report.validation_curve.front());
+  // Fresh points, in physical units.
+  double worst = 0.0;
+  for (int t = 0; t < 50; ++t) {
+    const VecX cx = rng.uniform(VecX::Constant(6, -0.9), VecX::Constant(6, 0.9));
+    worst = std::max(worst, (prior.predict(cx) - knownMap(cx)).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 0.35);
+}
+
+TEST(PriorFile, SavesLoadsAndRefusesCorruptFiles) {
+  Rng rng(5);
+  MatX c(50, 6), z(50, 36);
+  for (int r = 0; r < 50; ++r) {
+    c.row(r) = rng.normalVector(6).transpose();
+    z.row(r) = knownMap(c.row(r).transpose()).transpose();
+  }
+  TrajectoryPrior prior(randomMlp({6, 16, 36}, rng), Normalization::fit(c, z),
+                        {{"data_hash", "x"}, {"seed", "5"}});
+  const std::string path = "/tmp/talon_prior_test.safetensors";
+  prior.save(path);
+  const TrajectoryPrior back = TrajectoryPrior::load(path);
+  const VecX cx = rng.normalVector(6);
+  EXPECT_LE((back.predict(cx) - prior.predict(cx)).norm(),
+            1e-4 * prior.predict(cx).norm());  // F32 storage
+  EXPECT_EQ(back.metadata().at("seed"), "5");
+  EXPECT_EQ(back.metadata().at("architecture"), "6-16-36");
+  auto message = [&](const std::string& bytes) {
+    std::ofstream(path, std::ios::binary) << bytes;
+    try {
+      TrajectoryPrior::load(path);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  prior.save(path);
+  std::ifstream good(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(good)), std::istreambuf_iterator<char>());
+  EXPECT_NE(message(bytes.substr(0, bytes.size() / 2)).find("not a valid safetensors model"),
+            std::string::npos);
+  EXPECT_NE(message("abc").find("shorter than"), std::string::npos);
+  EXPECT_NE(message(std::string(8, '\x10') + "{}").find("header length beyond"), std::string::npos);
+  std::string wrong = bytes;
+  const std::size_t at = wrong.find("6-16-36");
+  ASSERT_NE(at, std::string::npos);
+  wrong.replace(at, 7, "6-17-36");
+  EXPECT_NE(message(wrong).find("architecture"), std::string::npos);
+  EXPECT_THROW(TrajectoryPrior::load("/nonexistent.safetensors"), InputError);
+  std::remove(path.c_str());
+}
+
+TEST(Dataset, Hdf5RoundTrip) {
+  Rng rng(6);
+  TrajectoryDataset d;
+  d.c = MatX::Random(7, 6);
+  d.z0 = MatX::Random(7, 36);
+  d.u_star = MatX::Random(7, 36);
+  d.objective = VecX::Random(7);
+  d.iterations = Eigen::VectorXi::LinSpaced(7, 10, 70);
+  d.attributes["seed"] = "6";
+  const std::string path = "/tmp/talon_dataset_test.h5";
+  d.save(path);
+  const TrajectoryDataset e = TrajectoryDataset::load(path);
+  EXPECT_EQ(e.c, d.c);
+  EXPECT_EQ(e.u_star, d.u_star);
+  EXPECT_EQ(e.iterations, d.iterations);
+  EXPECT_EQ(e.attributes.at("seed"), "6");
+  EXPECT_EQ(e.attributes.at("data_hash"), d.hash());
+  EXPECT_EQ(e.hash(), d.hash());
+  std::ofstream(path) << "not hdf5";
+  EXPECT_THROW(TrajectoryDataset::load(path), InputError);
+  std::remove(path.c_str());
+}
+
+}  // namespace
+}  // namespace talon::learn
