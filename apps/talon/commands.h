@@ -17,6 +17,8 @@ void registerCalibrateCommands(CLI::App& app);
 void registerExperimentCommands(CLI::App& app);
 /// `talon simulate` and `talon sim export-mjcf`: closed-loop rollouts in MuJoCo.
 void registerSimulateCommands(CLI::App& app);
+/// `talon dataset offline`, `talon train prior`, `talon evolve`, `talon eval init`.
+void registerLearnCommands(CLI::App& app);
 /// `talon bench plan`: planner benchmark over sampled conditions.
 void registerBenchCommands(CLI::App& app);
 

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   talon::cli::registerCalibrateCommands(app);
   talon::cli::registerExperimentCommands(app);
   talon::cli::registerSimulateCommands(app);
+  talon::cli::registerLearnCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
@@ -9,6 +10,7 @@
 #include "planner_setup.h"
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
+#include "talon/learn/prior.h"
 #include "trajectory_json.h"
 
 namespace talon::cli {
@@ -19,6 +21,7 @@ struct PlanOptions {
   PlannerFiles files;
   std::string start, end, condition;
   std::string init = "heuristic";
+  std::string prior = std::string(TALON_SOURCE_DIR) + "/models/prior-online.safetensors";
   std::string out;
   std::string plot;
 };
@@ -57,6 +60,12 @@ void runPlan(const PlanOptions& o) {
       throw InputError("initialization failed: " + heuristic.message);
     }
     z0 = heuristic.z;
+  } else if (o.init == "prior") {
+    const auto t0 = std::chrono::steady_clock::now();
+    const learn::TrajectoryPrior prior = learn::TrajectoryPrior::load(o.prior);
+    const scene::Condition c{setup.scene.worldToLocal(problem.start()), setup.scene.worldToLocal(problem.end())};
+    z0 = prior.predict(c.vector());
+    init_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   } else {
     z0 = readZ(o.init, problem.numVariables());
   }
@@ -99,8 +108,9 @@ void registerPlanCommands(CLI::App& app) {
   plan->add_option("--condition", o->condition,
                    "Condition c = start and end in the grasp-centred local frame, 6 numbers [m]");
   plan->add_option("--init", o->init,
-                   "Initialization: 'heuristic' or a trajectory JSON file with z")
+                   "Initialization: 'heuristic', 'prior' or a trajectory JSON file with z")
       ->capture_default_str();
+  plan->add_option("--prior", o->prior, "Prior model for --init prior (safetensors)")->capture_default_str();
   plan->add_option("--out", o->out, "Output trajectory JSON")->required();
   plan->add_option("--plot", o->plot, "Also draw the trajectory (PNG)");
   plan->callback([o] { runPlan(*o); });

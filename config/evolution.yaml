@@ -1,0 +1,15 @@
+# Online Evolution (subsec:online_evolution), DESIGN.md section 8. The paper's scale is
+# selected_target 12000; `talon evolve --selected N` overrides it.
+conditions_per_round: 100     # new conditions per round (the prior is fixed within a round)
+selected_target: 12000        # stop when the replay buffer has received this many targets
+candidates: [8, 6, 4]         # K_t schedule: nominal + K_t - 1 Gaussian samples, start -> end
+sigma: [0.6, 0.4, 0.2]        # sampling std in normalized units (Sigma_t = sigma_t^2 I), start -> end
+schedule_rounds: 20           # rounds over which the schedules go from start to end
+max_calls: 4                  # optimizer calls per elite: 1 + re-optimizations while iterations > tau_iter
+update_steps: 200             # regression steps on the replay buffer per round
+batch_size: 512
+learning_rate: 3.0e-5
+weight_decay: 1.0e-6
+dropout: 0.05
+buffer_capacity: 12000
+seed: 1

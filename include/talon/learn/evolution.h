@@ -1,0 +1,74 @@
+/// @file
+/// Online Evolution (`subsec:online_evolution`): CEM-style evolution of the trajectory prior
+/// with the deployed optimizer as judge. Per round the prior is fixed; for each new condition
+/// the nominal candidate mu = f(c) and K_t - 1 Gaussian samples N(mu, sigma_t^2 I) in
+/// normalized space are optimized; candidates with J <= tau_J form the retained set; the
+/// lowest-J one is the elite and its optimizer input the target; while the elite needs more
+/// than tau_iter iterations the optimizer is restarted from its own result (up to a call
+/// limit) and the first input that meets both targets replaces the target; targets enter a
+/// replay buffer, and the prior takes regression steps on it. A checkpoint after every round
+/// lets a killed run resume and end with the same model.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "talon/init/heuristic.h"
+#include "talon/learn/dataset.h"
+#include "talon/learn/prior.h"
+#include "talon/opt/settings.h"
+#include "talon/robot/robot_params.h"
+#include "talon/scene/scene.h"
+
+namespace talon::learn {
+
+/// Settings of Online Evolution (config/evolution.yaml).
+struct EvolutionSettings {
+  int conditions_per_round = 100;   ///< new conditions per round, >= 1
+  int selected_target = 12000;      ///< stop when the replay buffer holds this many targets
+  std::vector<int> candidates{8, 6, 4};            ///< K_t schedule (start ... end), >= 1
+  std::vector<double> sigma{0.6, 0.4, 0.2};        ///< Sigma_t = sigma_t^2 I schedule (normalized units)
+  int schedule_rounds = 20;         ///< rounds over which the schedules run from start to end
+  int max_calls = 4;                ///< optimizer calls per elite (1 + re-optimizations), >= 1
+  int update_steps = 200;           ///< regression steps per round
+  int batch_size = 512;             ///< replay batch
+  double learning_rate = 3e-5;      ///< Adam
+  double weight_decay = 1e-6;       ///< Adam
+  double dropout = 0.05;            ///< during the updates
+  int buffer_capacity = 12000;      ///< replay buffer size (oldest dropped)
+  std::uint64_t seed = 1;           ///< conditions, samples, updates
+
+  /// K_t of round @p t (0-based), linear through the schedule, rounded.
+  int candidatesAt(int t) const;
+  /// sigma_t of round @p t.
+  double sigmaAt(int t) const;
+  /// Throws ConfigError naming @p source and the field.
+  void validate(const std::string& source = "<defaults>") const;
+};
+/// Loads config/evolution.yaml-style files.
+EvolutionSettings loadEvolutionSettings(const std::string& path);
+/// Path of config/evolution.yaml.
+std::string defaultEvolutionPath();
+
+/// Statistics of one round.
+struct RoundStats {
+  int round = 0;                  ///< 0-based
+  int candidates = 0;             ///< K_t
+  double sigma = 0.0;             ///< sigma_t
+  int selected = 0;               ///< targets added this round
+  double nominal_mean_objective = 0.0;  ///< mean J of the nominal candidates (before the update)
+  double nominal_pass_rate = 0.0;       ///< their pass rate
+  double nominal_mean_iterations = 0.0;  ///< their mean iterations
+  int buffer = 0;                 ///< replay buffer size after the round
+};
+
+/// Runs Online Evolution from @p prior until the buffer holds settings.selected_target targets.
+/// With a non-empty @p checkpoint_dir, a checkpoint is written after every round and an
+/// existing one is resumed. @p report (may be empty) is called after every round.
+TrajectoryPrior evolve(const TrajectoryPrior& prior, const robot::RobotParams& robot, const scene::Scene& scene,
+                       const opt::OptimizerSettings& optimizer, const EvolutionSettings& settings, int threads,
+                       const std::string& checkpoint_dir, std::vector<RoundStats>* history,
+                       const std::function<void(const RoundStats&)>& report = {});
+
+}  // namespace talon::learn
