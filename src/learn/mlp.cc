@@ -18,15 +18,21 @@ Mlp::Mlp(std::vector<Layer> layers) : layers_(std::move(layers)) {
       throw InputError(fmt::format("MLP layer {} takes {} inputs but layer {} gives {}", i,
                                    layers_[i].weight.cols(), i - 1, layers_[i - 1].weight.rows()));
   }
+  for (const Layer& l : layers_) {
+    weight_f_.push_back(l.weight.cast<float>());
+    bias_f_.push_back(l.bias.cast<float>());
+  }
 }
 
 VecX Mlp::forward(const VecX& x) const {
-  VecX h = x;
-  for (std::size_t i = 0; i < layers_.size(); ++i) {
-    h = layers_[i].weight * h + layers_[i].bias;
-    if (i + 1 < layers_.size()) h = h.cwiseMax(0.0);
+  Eigen::VectorXf h = x.cast<float>();
+  for (std::size_t i = 0; i < weight_f_.size(); ++i) {
+    Eigen::VectorXf next = bias_f_[i];
+    next.noalias() += weight_f_[i] * h;
+    if (i + 1 < weight_f_.size()) next = next.cwiseMax(0.0f);
+    h.swap(next);
   }
-  return h;
+  return h.cast<double>();
 }
 
 VecX Mlp::forward(const VecX& x, MatX* jacobian) const {

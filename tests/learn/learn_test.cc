@@ -68,7 +68,11 @@ TEST(Mlp, InputGradientMatchesFiniteDifferences) {
     const VecX x = rng.normalVector(6);
     MatX jac;
     mlp.forward(x, &jac);
-    const MatX fd = test::numericJacobian([&](const VecX& y) { return mlp.forward(y); }, x, 1e-6);
+    // The double-precision path (the one that also gives the Jacobian).
+    MatX unused;
+    const MatX fd = test::numericJacobian([&](const VecX& y) { return mlp.forward(y, &unused); }, x, 1e-6);
+    // The single-precision forward agrees with it to float accuracy.
+    EXPECT_LE((mlp.forward(x) - mlp.forward(x, &unused)).cwiseAbs().maxCoeff(), 1e-5);
     EXPECT_LE(test::relativeError(jac, fd), test::kFdRelTol);
   }
   EXPECT_EQ(mlp.architecture(), "6-32-48-32-36");

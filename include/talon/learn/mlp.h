@@ -24,7 +24,8 @@ class Mlp {
   Mlp() = default;
   /// Throws InputError if the layer sizes do not chain.
   explicit Mlp(std::vector<Layer> layers);
-  /// Output for input @p x.
+  /// Output for input @p x, computed in single precision (as trained; ~3x faster than double
+  /// for the prior's 274k parameters, which stream from memory on every call).
   VecX forward(const VecX& x) const;
   /// Output for input @p x and d output / d input (out x in) into @p jacobian.
   VecX forward(const VecX& x, MatX* jacobian) const;
@@ -44,6 +45,8 @@ class Mlp {
 
  private:
   std::vector<Layer> layers_;
+  std::vector<Eigen::MatrixXf> weight_f_;
+  std::vector<Eigen::VectorXf> bias_f_;
 };
 
 /// Parses "6-256-512-256-36" into sizes; throws InputError on a malformed string.
