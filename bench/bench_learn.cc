@@ -14,8 +14,10 @@ learn::TrajectoryPrior randomPrior() {
   std::vector<learn::Layer> layers;
   for (std::size_t i = 0; i + 1 < sizes.size(); ++i) {
     learn::Layer l{MatX(sizes[i + 1], sizes[i]), VecX(sizes[i + 1])};
-    for (Eigen::Index k = 0; k < l.weight.size(); ++k) l.weight.data()[k] = rng.normal() / std::sqrt(sizes[i]);
-    for (Eigen::Index k = 0; k < l.bias.size(); ++k) l.bias[k] = 0.1 * rng.normal();
+    for (Eigen::Index k = 0; k < l.weight.size(); ++k)
+      l.weight.data()[k] = rng.normal() / std::sqrt(sizes[i]);
+    for (Eigen::Index k = 0; k < l.bias.size(); ++k)
+      l.bias[k] = 0.1 * rng.normal();
     layers.push_back(l);
   }
   learn::Normalization n;
@@ -30,7 +32,8 @@ void BM_PriorInference(benchmark::State& state) {
   const learn::TrajectoryPrior prior = randomPrior();
   Rng rng(2);
   const VecX c = rng.normalVector(6);
-  for (auto _ : state) benchmark::DoNotOptimize(prior.predict(c));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(prior.predict(c));
 }
 BENCHMARK(BM_PriorInference);
 

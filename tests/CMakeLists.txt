@@ -28,3 +28,4 @@ talon_test(sim sim/controller_test.cc LIBS talon::sim)
 talon_test(sim sim/simulator_test.cc LIBS talon::sim talon::opt talon::init)
 
 talon_test(learn learn/learn_test.cc LIBS talon::learn talon::learn_torch)
+talon_test(learn learn/evolution_test.cc LIBS talon::learn talon::learn_torch talon::opt talon::init)

@@ -63,9 +63,11 @@ void runPlan(const PlanOptions& o) {
   } else if (o.init == "prior") {
     const auto t0 = std::chrono::steady_clock::now();
     const learn::TrajectoryPrior prior = learn::TrajectoryPrior::load(o.prior);
-    const scene::Condition c{setup.scene.worldToLocal(problem.start()), setup.scene.worldToLocal(problem.end())};
+    const scene::Condition c{setup.scene.worldToLocal(problem.start()),
+                             setup.scene.worldToLocal(problem.end())};
     z0 = prior.predict(c.vector());
-    init_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    init_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   } else {
     z0 = readZ(o.init, problem.numVariables());
   }
@@ -110,7 +112,8 @@ void registerPlanCommands(CLI::App& app) {
   plan->add_option("--init", o->init,
                    "Initialization: 'heuristic', 'prior' or a trajectory JSON file with z")
       ->capture_default_str();
-  plan->add_option("--prior", o->prior, "Prior model for --init prior (safetensors)")->capture_default_str();
+  plan->add_option("--prior", o->prior, "Prior model for --init prior (safetensors)")
+      ->capture_default_str();
   plan->add_option("--out", o->out, "Output trajectory JSON")->required();
   plan->add_option("--plot", o->plot, "Also draw the trajectory (PNG)");
   plan->callback([o] { runPlan(*o); });

@@ -43,11 +43,9 @@ void SafeTensors::save(const std::string& path) const {
   std::string data;
   for (const auto& [name, t] : tensors) {
     const std::size_t begin = data.size();
-    for (double v : t.values) {
-      const float f = static_cast<float>(v);
-      data.append(reinterpret_cast<const char*>(&f), sizeof f);
-    }
-    header[name] = {{"dtype", "F32"}, {"shape", t.shape}, {"data_offsets", {begin, data.size()}}};
+    for (double v : t.values)
+      data.append(reinterpret_cast<const char*>(&v), sizeof v);
+    header[name] = {{"dtype", "F64"}, {"shape", t.shape}, {"data_offsets", {begin, data.size()}}};
   }
   std::string text = header.dump();
   while ((text.size() + 8) % 8 != 0)

@@ -21,7 +21,8 @@ namespace talon::learn {
 namespace {
 double schedule(const std::vector<double>& values, int t, int rounds) {
   if (values.size() == 1 || rounds <= 1) return values.front();
-  const double s = std::clamp(static_cast<double>(t) / (rounds - 1), 0.0, 1.0) * (values.size() - 1);
+  const double s =
+      std::clamp(static_cast<double>(t) / (rounds - 1), 0.0, 1.0) * (values.size() - 1);
   const std::size_t i = std::min(static_cast<std::size_t>(s), values.size() - 2);
   return values[i] + (s - i) * (values[i + 1] - values[i]);
 }
@@ -32,18 +33,23 @@ int EvolutionSettings::candidatesAt(int t) const {
   return std::max(1, static_cast<int>(std::lround(schedule(k, t, schedule_rounds))));
 }
 
-double EvolutionSettings::sigmaAt(int t) const { return schedule(sigma, t, schedule_rounds); }
+double EvolutionSettings::sigmaAt(int t) const {
+  return schedule(sigma, t, schedule_rounds);
+}
 
 void EvolutionSettings::validate(const std::string& source) const {
   const FieldCheck c(source);
   c.require(conditions_per_round >= 1, "conditions_per_round", "must be >= 1");
   c.require(selected_target >= 1, "selected_target", "must be >= 1");
   c.require(!candidates.empty(), "candidates", "needs at least one value");
-  for (int k : candidates) c.require(k >= 1, "candidates", "every K_t must be >= 1");
+  for (int k : candidates)
+    c.require(k >= 1, "candidates", "every K_t must be >= 1");
   c.require(!sigma.empty(), "sigma", "needs at least one value");
-  for (double s : sigma) c.nonNegative("sigma", s);
+  for (double s : sigma)
+    c.nonNegative("sigma", s);
   c.require(schedule_rounds >= 1, "schedule_rounds", "must be >= 1");
   c.require(max_calls >= 1, "max_calls", "must be >= 1");
+  c.require(tau_iter >= 1, "tau_iter", "must be >= 1");
   c.require(update_steps >= 0, "update_steps", "must be >= 0");
   c.require(batch_size >= 1, "batch_size", "must be >= 1");
   c.positive("learning_rate", learning_rate);
@@ -59,6 +65,7 @@ EvolutionSettings loadEvolutionSettings(const std::string& path) {
   r.read("selected_target", s.selected_target);
   r.read("schedule_rounds", s.schedule_rounds);
   r.read("max_calls", s.max_calls);
+  r.read("tau_iter", s.tau_iter);
   r.read("update_steps", s.update_steps);
   r.read("batch_size", s.batch_size);
   r.read("learning_rate", s.learning_rate);
@@ -79,11 +86,14 @@ EvolutionSettings loadEvolutionSettings(const std::string& path) {
   return s;
 }
 
-std::string defaultEvolutionPath() { return std::string(TALON_SOURCE_DIR) + "/config/evolution.yaml"; }
+std::string defaultEvolutionPath() {
+  return std::string(TALON_SOURCE_DIR) + "/config/evolution.yaml";
+}
 
-TrajectoryPrior evolve(const TrajectoryPrior& start, const robot::RobotParams& robot, const scene::Scene& scene,
-                       const opt::OptimizerSettings& optimizer, const EvolutionSettings& s, int threads,
-                       const std::string& checkpoint_dir, std::vector<RoundStats>* history,
+TrajectoryPrior evolve(const TrajectoryPrior& start, const robot::RobotParams& robot,
+                       const scene::Scene& scene, const opt::OptimizerSettings& optimizer,
+                       const EvolutionSettings& s, int threads, const std::string& checkpoint_dir,
+                       std::vector<RoundStats>* history,
                        const std::function<void(const RoundStats&)>& report) {
   s.validate();
   TrajectoryPrior prior = start;
@@ -100,13 +110,15 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const robot::RobotParams& r
     std::filesystem::create_directories(checkpoint_dir);
     if (std::filesystem::exists(state_path)) {
       const nlohmann::json st = nlohmann::json::parse(readFile(state_path));
-      if (st.value("seed", 0ull) != s.seed) throw InputError(state_path + ": checkpoint of another seed");
+      if (st.value("seed", 0ull) != s.seed)
+        throw InputError(state_path + ": checkpoint of another seed");
       round = st["next_round"].get<int>();
       prior = TrajectoryPrior::load(checkpoint_dir + "/prior.safetensors");
       buffer = TrajectoryDataset::load(checkpoint_dir + "/buffer.h5");
       for (const auto& h : st["history"])
-        done.push_back({h["round"], h["candidates"], h["sigma"], h["selected"], h["nominal_mean_objective"],
-                        h["nominal_pass_rate"], h["nominal_mean_iterations"], h["buffer"]});
+        done.push_back({h["round"], h["candidates"], h["sigma"], h["selected"],
+                        h["nominal_mean_objective"], h["nominal_pass_rate"],
+                        h["nominal_mean_iterations"], h["buffer"]});
     }
   }
   const int m = optimizer.pieces;
@@ -136,7 +148,8 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const robot::RobotParams& r
         problem.setCondition(r.c);
         const VecX c = r.c.vector();
         const VecX mu = prior.predictNormalized(c);
-        Rng rng = Rng::forStream(s.seed ^ 0xC0FFEEull, static_cast<std::uint64_t>(round) * 100003ull + i);
+        Rng rng =
+            Rng::forStream(s.seed ^ 0xC0FFEEull, static_cast<std::uint64_t>(round) * 100003ull + i);
         double best_j = std::numeric_limits<double>::infinity();
         VecX best_input, best_output;
         int best_iter = 0;
@@ -165,7 +178,7 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const robot::RobotParams& r
         r.iterations = best_iter;
         // Re-optimization while the target needs too many iterations.
         VecX from = best_output;
-        for (int call = 1; call < s.max_calls && r.iterations > optimizer.tau_iter; ++call) {
+        for (int call = 1; call < s.max_calls && r.iterations > s.tau_iter; ++call) {
           const opt::OptimizationResult res = opt::optimize(problem, from);
           if (res.passed) {
             r.input = from;
@@ -174,13 +187,15 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const robot::RobotParams& r
             r.iterations = res.iterations;
           }
           from = res.z;
-          if (res.iterations <= optimizer.tau_iter) break;
+          if (res.iterations <= s.tau_iter) break;
         }
       }
     };
     std::vector<std::thread> pool;
-    for (int t = 0; t < std::max(1, threads); ++t) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
+    for (int t = 0; t < std::max(1, threads); ++t)
+      pool.emplace_back(worker);
+    for (auto& t : pool)
+      t.join();
 
     RoundStats stats;
     stats.round = round;
@@ -217,21 +232,26 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const robot::RobotParams& r
     stats.buffer = buffer.size();
     // Regression on the replay buffer: the selected optimizer inputs are the targets.
     if (buffer.size() > 0 && s.update_steps > 0)
-      prior = updatePrior(prior, buffer.c, buffer.z0, s.update_steps, s.batch_size, s.learning_rate, s.weight_decay,
-                          s.dropout, s.seed * 7919ull + round, 2);
+      prior = updatePrior(prior, buffer.c, buffer.z0, s.update_steps, s.batch_size, s.learning_rate,
+                          s.weight_decay, s.dropout, s.seed * 7919ull + round, 2);
     done.push_back(stats);
     ++round;
     if (!checkpoint_dir.empty()) {
-      buffer.attributes["kind"] = "online-evolution replay buffer (z0 = selected input, u_star = its result)";
+      buffer.attributes["kind"] =
+          "online-evolution replay buffer (z0 = selected input, u_star = its result)";
       prior.save(checkpoint_dir + "/prior.safetensors");
       buffer.save(checkpoint_dir + "/buffer.h5");
       nlohmann::json st{{"seed", s.seed}, {"next_round", round}, {"selected", total_selected}};
       st["history"] = nlohmann::json::array();
       for (const RoundStats& h : done)
-        st["history"].push_back({{"round", h.round}, {"candidates", h.candidates}, {"sigma", h.sigma},
-                                 {"selected", h.selected}, {"nominal_mean_objective", h.nominal_mean_objective},
+        st["history"].push_back({{"round", h.round},
+                                 {"candidates", h.candidates},
+                                 {"sigma", h.sigma},
+                                 {"selected", h.selected},
+                                 {"nominal_mean_objective", h.nominal_mean_objective},
                                  {"nominal_pass_rate", h.nominal_pass_rate},
-                                 {"nominal_mean_iterations", h.nominal_mean_iterations}, {"buffer", h.buffer}});
+                                 {"nominal_mean_iterations", h.nominal_mean_iterations},
+                                 {"buffer", h.buffer}});
       writeFileAtomic(state_path, st.dump(1) + "\n");
     }
     if (report) report(stats);

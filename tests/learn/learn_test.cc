@@ -70,7 +70,8 @@ TEST(Mlp, InputGradientMatchesFiniteDifferences) {
     mlp.forward(x, &jac);
     // The double-precision path (the one that also gives the Jacobian).
     MatX unused;
-    const MatX fd = test::numericJacobian([&](const VecX& y) { return mlp.forward(y, &unused); }, x, 1e-6);
+    const MatX fd =
+        test::numericJacobian([&](const VecX& y) { return mlp.forward(y, &unused); }, x, 1e-6);
     // The single-precision forward agrees with it to float accuracy.
     EXPECT_LE((mlp.forward(x) - mlp.forward(x, &unused)).cwiseAbs().maxCoeff(), 1e-5);
     EXPECT_LE(test::relativeError(jac, fd), test::kFdRelTol);

@@ -25,19 +25,20 @@ namespace talon::learn {
 
 /// Settings of Online Evolution (config/evolution.yaml).
 struct EvolutionSettings {
-  int conditions_per_round = 100;   ///< new conditions per round, >= 1
-  int selected_target = 12000;      ///< stop when the replay buffer holds this many targets
-  std::vector<int> candidates{8, 6, 4};            ///< K_t schedule (start ... end), >= 1
-  std::vector<double> sigma{0.6, 0.4, 0.2};        ///< Sigma_t = sigma_t^2 I schedule (normalized units)
-  int schedule_rounds = 20;         ///< rounds over which the schedules run from start to end
-  int max_calls = 4;                ///< optimizer calls per elite (1 + re-optimizations), >= 1
-  int update_steps = 200;           ///< regression steps per round
-  int batch_size = 512;             ///< replay batch
-  double learning_rate = 3e-5;      ///< Adam
-  double weight_decay = 1e-6;       ///< Adam
-  double dropout = 0.05;            ///< during the updates
-  int buffer_capacity = 12000;      ///< replay buffer size (oldest dropped)
-  std::uint64_t seed = 1;           ///< conditions, samples, updates
+  int conditions_per_round = 100;        ///< new conditions per round, >= 1
+  int selected_target = 12000;           ///< stop when the replay buffer holds this many targets
+  std::vector<int> candidates{8, 6, 4};  ///< K_t schedule (start ... end), >= 1
+  std::vector<double> sigma{0.6, 0.4, 0.2};  ///< Sigma_t = sigma_t^2 I schedule (normalized units)
+  int schedule_rounds = 20;     ///< rounds over which the schedules run from start to end
+  int max_calls = 4;            ///< optimizer calls per elite (1 + re-optimizations), >= 1
+  int tau_iter = 10;            ///< tau_iter^target: iteration target of the selected inputs, >= 1
+  int update_steps = 200;       ///< regression steps per round
+  int batch_size = 512;         ///< replay batch
+  double learning_rate = 3e-5;  ///< Adam
+  double weight_decay = 1e-6;   ///< Adam
+  double dropout = 0.05;        ///< during the updates
+  int buffer_capacity = 12000;  ///< replay buffer size (oldest dropped)
+  std::uint64_t seed = 1;       ///< conditions, samples, updates
 
   /// K_t of round @p t (0-based), linear through the schedule, rounded.
   int candidatesAt(int t) const;
@@ -53,21 +54,22 @@ std::string defaultEvolutionPath();
 
 /// Statistics of one round.
 struct RoundStats {
-  int round = 0;                  ///< 0-based
-  int candidates = 0;             ///< K_t
-  double sigma = 0.0;             ///< sigma_t
-  int selected = 0;               ///< targets added this round
-  double nominal_mean_objective = 0.0;  ///< mean J of the nominal candidates (before the update)
-  double nominal_pass_rate = 0.0;       ///< their pass rate
+  int round = 0;                         ///< 0-based
+  int candidates = 0;                    ///< K_t
+  double sigma = 0.0;                    ///< sigma_t
+  int selected = 0;                      ///< targets added this round
+  double nominal_mean_objective = 0.0;   ///< mean J of the nominal candidates (before the update)
+  double nominal_pass_rate = 0.0;        ///< their pass rate
   double nominal_mean_iterations = 0.0;  ///< their mean iterations
-  int buffer = 0;                 ///< replay buffer size after the round
+  int buffer = 0;                        ///< replay buffer size after the round
 };
 
 /// Runs Online Evolution from @p prior until the buffer holds settings.selected_target targets.
 /// With a non-empty @p checkpoint_dir, a checkpoint is written after every round and an
 /// existing one is resumed. @p report (may be empty) is called after every round.
-TrajectoryPrior evolve(const TrajectoryPrior& prior, const robot::RobotParams& robot, const scene::Scene& scene,
-                       const opt::OptimizerSettings& optimizer, const EvolutionSettings& settings, int threads,
+TrajectoryPrior evolve(const TrajectoryPrior& prior, const robot::RobotParams& robot,
+                       const scene::Scene& scene, const opt::OptimizerSettings& optimizer,
+                       const EvolutionSettings& settings, int threads,
                        const std::string& checkpoint_dir, std::vector<RoundStats>* history,
                        const std::function<void(const RoundStats&)>& report = {});
 

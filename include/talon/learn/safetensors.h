@@ -2,7 +2,8 @@
 /// Reading and writing the safetensors format (an 8-byte little-endian header length, a JSON
 /// header naming each tensor's dtype, shape and byte range plus a "__metadata__" map of strings,
 /// then the raw little-endian data), readable from Python with the `safetensors` package.
-/// Tensors are stored as F32 (the training precision); only F32 and F64 are read.
+/// Tensors are stored as F64 (exact: a resumed run must continue from bit-identical weights and
+/// normalization); F32 and F64 are read.
 #pragma once
 
 #include <map>
