@@ -17,6 +17,7 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(TALON_BUILD_TESTS "Build the tests" ON)
+option(TALON_NATIVE "Optimize for this machine's CPU (-march=native); OFF for portable binaries" ON)
 option(TALON_BUILD_BENCHMARKS "Build the benchmarks" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -26,6 +27,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(MPI REQUIRED COMPONENTS CXX)
 find_package(Torch REQUIRED)
 find_package(mujoco REQUIRED)
 # Debian's target lists a libqhull_r include directory that does not exist (NOTES-deps.md).
@@ -34,6 +36,9 @@ set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES /u
 include(cmake/TalonModule.cmake)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(TALON_NATIVE)
+  add_compile_options(-march=native)
+endif()
 
 talon_module(core DEPS Eigen3::Eigen yaml-cpp fmt::fmt)
 talon_module(robot DEPS talon::core)

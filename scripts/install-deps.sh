@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ccache pkg-config
   libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev
   liblbfgspp-dev libmujoco-dev libosmesa6-dev
-  libtorch-dev libhdf5-dev libopenblas0-pthread
+  libtorch-dev libhdf5-dev libopenblas0-pthread libopenmpi-dev openmpi-bin
   python3 python3-numpy python3-matplotlib
   libgtest-dev libgmock-dev libbenchmark-dev
 )

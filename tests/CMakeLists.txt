@@ -14,7 +14,7 @@ talon_test(traj traj/banded_lu_test.cc LIBS talon::traj)
 talon_test(traj traj/minco_test.cc LIBS talon::traj)
 talon_test(traj traj/duration_map_test.cc LIBS talon::traj)
 
-talon_test(apps apps/cli_test.cc LIBS talon::core)
+talon_test(apps apps/cli_test.cc LIBS talon::core talon::learn)
 target_compile_definitions(apps_cli_test PRIVATE TALON_BINARY="$<TARGET_FILE:talon>")
 add_dependencies(apps_cli_test talon)
 

@@ -10,6 +10,7 @@
 
 #include "cli_util.h"
 #include "commands.h"
+#include "mpi_partition.h"
 #include "planner_setup.h"
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
@@ -164,12 +165,15 @@ void runEvolve(const EvolveOptions& o) {
   if (o.selected > 0) s.selected_target = o.selected;
   const learn::TrajectoryPrior offline = learn::TrajectoryPrior::load(o.from);
   const std::string checkpoint = o.checkpoint.empty() ? o.out + ".checkpoint" : o.checkpoint;
+  const learn::Partition partition = processPartition();
+  const bool lead = partition.rank == 0;  // only rank 0 reports and writes
   const auto start = std::chrono::steady_clock::now();
   int selected = 0;
   std::vector<learn::RoundStats> history;
   learn::TrajectoryPrior online = learn::evolve(
       offline, setup.robot, setup.scene, setup.optimizer, s, threadCount(o.jobs), checkpoint,
       &history, [&](const learn::RoundStats& r) {
+        if (!lead) return;
         selected = r.buffer;
         const double el =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -182,9 +186,12 @@ void runEvolve(const EvolveOptions& o) {
                    s.selected_target,
                    selected > 0 ? el / selected * std::max(0, s.selected_target - selected) : 0.0)
             << std::flush;
-      });
+      },
+                    partition);
+  if (!lead) return;
   std::cerr << "\n";
   online.metadata()["kind"] = "online";
+  online.metadata()["processes"] = std::to_string(partition.size);
   online.metadata()["from"] = std::filesystem::path(o.from).filename().string();
   online.metadata()["from_data_hash"] =
       offline.metadata().count("data_hash") ? offline.metadata().at("data_hash") : "";

@@ -94,7 +94,8 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const robot::RobotParams& r
                        const scene::Scene& scene, const opt::OptimizerSettings& optimizer,
                        const EvolutionSettings& s, int threads, const std::string& checkpoint_dir,
                        std::vector<RoundStats>* history,
-                       const std::function<void(const RoundStats&)>& report) {
+                       const std::function<void(const RoundStats&)>& report,
+                       const Partition& partition) {
   s.validate();
   TrajectoryPrior prior = start;
   TrajectoryDataset buffer;  // z0 = selected input u_dagger, u_star = its optimized result
@@ -143,6 +144,7 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const robot::RobotParams& r
     auto worker = [&] {
       opt::WholeBodyProblem problem(robot, scene, optimizer);
       for (int i = next++; i < n; i = next++) {
+        if (i % partition.size != partition.rank) continue;  // another rank's condition
         Result& r = results[i];
         r.c = scene::sampleCondition(scene.conditions, s.seed * 1000003ull + round, i);
         problem.setCondition(r.c);
@@ -196,6 +198,42 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const robot::RobotParams& r
       pool.emplace_back(worker);
     for (auto& t : pool)
       t.join();
+    if (partition.size > 1) {
+      // Pack every result (zeros for other ranks' conditions), sum across ranks, unpack.
+      constexpr int kWidth = 84;
+      std::vector<double> packed(static_cast<std::size_t>(n) * kWidth, 0.0);
+      for (int i = 0; i < n; ++i) {
+        if (i % partition.size != partition.rank) continue;
+        const Result& r = results[i];
+        double* p = packed.data() + static_cast<std::size_t>(i) * kWidth;
+        const VecX c = r.c.vector();
+        for (int k = 0; k < 6; ++k) p[k] = c[k];
+        p[6] = r.selected ? 1.0 : 0.0;
+        for (int k = 0; k < 36 && r.selected; ++k) {
+          p[7 + k] = r.input[k];
+          p[43 + k] = r.output[k];
+        }
+        p[79] = r.objective;
+        p[80] = r.iterations;
+        p[81] = r.nominal_objective;
+        p[82] = r.nominal_passed ? 1.0 : 0.0;
+        p[83] = r.nominal_iterations;
+      }
+      partition.share(&packed);
+      for (int i = 0; i < n; ++i) {
+        const double* p = packed.data() + static_cast<std::size_t>(i) * kWidth;
+        Result& r = results[i];
+        r.c = scene::Condition::fromVector(Eigen::Map<const Vec6>(p));
+        r.selected = p[6] > 0.5;
+        r.input = Eigen::Map<const VecX>(p + 7, 36);
+        r.output = Eigen::Map<const VecX>(p + 43, 36);
+        r.objective = p[79];
+        r.iterations = static_cast<int>(p[80]);
+        r.nominal_objective = p[81];
+        r.nominal_passed = p[82] > 0.5;
+        r.nominal_iterations = static_cast<int>(p[83]);
+      }
+    }
 
     RoundStats stats;
     stats.round = round;
@@ -236,7 +274,7 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const robot::RobotParams& r
                           s.weight_decay, s.dropout, s.seed * 7919ull + round, 2);
     done.push_back(stats);
     ++round;
-    if (!checkpoint_dir.empty()) {
+    if (!checkpoint_dir.empty() && partition.rank == 0) {
       buffer.attributes["kind"] =
           "online-evolution replay buffer (z0 = selected input, u_star = its result)";
       prior.save(checkpoint_dir + "/prior.safetensors");

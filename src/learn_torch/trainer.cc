@@ -1,4 +1,5 @@
 // The only translation unit that includes LibTorch.
+#include <dlfcn.h>
 #include <torch/torch.h>
 
 #include <algorithm>
@@ -12,6 +13,14 @@
 namespace talon::learn {
 
 namespace {
+
+/// Sets OpenBLAS's thread count when LibTorch runs on OpenBLAS (looked up at run time: with
+/// Debian's reference BLAS the symbol is absent and nothing happens). LibTorch's own
+/// set_num_threads does not reach it, and its blocking depends on the thread count.
+void setBlasThreads(int n) {
+  using Setter = void (*)(int);
+  if (auto f = reinterpret_cast<Setter>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) f(n);
+}
 
 torch::Tensor toTensor(const MatX& m) {
   torch::Tensor t = torch::empty({m.rows(), m.cols()}, torch::kFloat32);
@@ -86,6 +95,7 @@ TrajectoryPrior trainPrior(const MatX& conditions, const MatX& z, const PriorTra
                            const std::function<void(int, int)>& progress) {
   if (conditions.rows() < 10) throw InputError("training needs at least 10 rows");
   torch::set_num_threads(std::max(1, s.threads));
+  setBlasThreads(std::max(1, s.threads));
   torch::manual_seed(s.seed);
   const Normalization norm = Normalization::fit(conditions, z);
   MatX x, y;
@@ -159,7 +169,11 @@ TrajectoryPrior trainPrior(const MatX& conditions, const MatX& z, const PriorTra
 TrajectoryPrior updatePrior(const TrajectoryPrior& prior, const MatX& conditions, const MatX& z,
                             int steps, int batch_size, double learning_rate, double weight_decay,
                             double dropout, std::uint64_t seed, int threads) {
-  torch::set_num_threads(std::max(1, threads));
+  // Single-threaded: the update must give the same bits in every process whatever its CPU
+  // binding (MPI ranks are bound to one core; BLAS blocking depends on the thread count).
+  (void)threads;
+  torch::set_num_threads(1);
+  setBlasThreads(1);
   torch::manual_seed(seed);
   std::vector<int> sizes = parseArchitecture(prior.mlp().architecture());
   torch::nn::Sequential net = buildNet(sizes, dropout);

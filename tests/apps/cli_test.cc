@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "talon/learn/prior.h"
+
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -220,6 +222,31 @@ TEST(CliSimulate, ExportsACompilableModel) {
   for (const char* needle :
        {"<connect", "type=\"ball\"", "finger_l", "name=\"object\"", "rotor3", "table0"})
     EXPECT_NE(xml.find(needle), std::string::npos) << needle;
+}
+
+}  // namespace
+
+namespace {
+
+TEST(CliEvolve, MpiRunEqualsTheSingleProcessRun) {
+  const std::string dir = "/tmp/talon_cli_evolve_test";
+  ASSERT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir + "/one " + dir + "/two").c_str()), 0);
+  const std::string prior = std::string(TALON_SOURCE_DIR) + "/models/prior-offline.safetensors";
+  const std::string common = " evolve --from " + prior + " --evolution " + std::string(TALON_SOURCE_DIR) +
+                             "/config/evolution-small.yaml --jobs 1 --out ";
+  const CliRun one = run(common + dir + "/one/prior.safetensors");
+  ASSERT_EQ(one.exit_code, 0) << one.out;
+  const std::string mpirun = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np 2 ";
+  const std::string command = mpirun + TALON_BINARY + common + dir + "/two/prior.safetensors 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  const auto a = talon::learn::TrajectoryPrior::load(dir + "/one/prior.safetensors");
+  const auto b = talon::learn::TrajectoryPrior::load(dir + "/two/prior.safetensors");
+  EXPECT_EQ(b.metadata().at("processes"), "2");
+  ASSERT_EQ(a.mlp().layers().size(), b.mlp().layers().size());
+  for (std::size_t i = 0; i < a.mlp().layers().size(); ++i) {
+    EXPECT_EQ(a.mlp().layers()[i].weight, b.mlp().layers()[i].weight) << "layer " << i;  // bitwise
+    EXPECT_EQ(a.mlp().layers()[i].bias, b.mlp().layers()[i].bias) << "layer " << i;
+  }
 }
 
 }  // namespace

@@ -52,6 +52,19 @@ EvolutionSettings loadEvolutionSettings(const std::string& path);
 /// Path of config/evolution.yaml.
 std::string defaultEvolutionPath();
 
+/// How a round's candidate optimizations are spread over processes (MPI ranks). Condition i
+/// of a round belongs to rank i % size; after the round, `share` must leave every rank with
+/// all conditions' results (each rank passes its own entries filled and the others zero; an
+/// element-wise sum across ranks, e.g. MPI_Allreduce, does it exactly). Every rank then makes
+/// the same deterministic update, so the result equals the single-process one bit for bit.
+/// Only rank 0 writes checkpoints.
+struct Partition {
+  int rank = 0;  ///< this process
+  int size = 1;  ///< number of processes
+  /// Sums @p values element-wise across ranks in place (identity for one process).
+  std::function<void(std::vector<double>* values)> share;
+};
+
 /// Statistics of one round.
 struct RoundStats {
   int round = 0;                         ///< 0-based
@@ -71,6 +84,6 @@ TrajectoryPrior evolve(const TrajectoryPrior& prior, const robot::RobotParams& r
                        const scene::Scene& scene, const opt::OptimizerSettings& optimizer,
                        const EvolutionSettings& settings, int threads,
                        const std::string& checkpoint_dir, std::vector<RoundStats>* history,
-                       const std::function<void(const RoundStats&)>& report = {});
+                       const std::function<void(const RoundStats&)>& report = {}, const Partition& partition = {});
 
 }  // namespace talon::learn

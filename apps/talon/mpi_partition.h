@@ -1,0 +1,14 @@
+/// @file
+/// MPI for `talon evolve`: under `mpirun -np N`, the candidate optimizations of each round are
+/// spread over the ranks (learn::Partition); a single process needs no MPI at all.
+#pragma once
+
+#include "talon/learn/evolution.h"
+
+namespace talon::cli {
+
+/// The partition of this process: MPI-initialized with an MPI_Allreduce share when launched by
+/// mpirun with more than one rank, the single-process partition otherwise.
+learn::Partition processPartition();
+
+}  // namespace talon::cli
