@@ -28,7 +28,7 @@ run "$talon" eval init --methods heuristic,offline,online --conditions 1000 --se
   echo "| offline-dataset.h5 | 5,000 heuristic -> optimizer trajectories passing tau_J (seed 100) | $(grep -o 'fnv1a64:[0-9a-f]*' "$log" | head -1) |"
   echo "| prior-offline.safetensors | Offline Supervised Learning on it (seed 1) | same |"
   echo "| prior-online.safetensors | Online Evolution from the Offline prior, 12,000 selected inputs (config/evolution.yaml) | from the same |"
-  echo "| prior-online.safetensors.checkpoint/ | the evolution's last checkpoint (replay buffer, state) | — |"
+  echo "| prior-online.safetensors.checkpoint/ | the evolution's last checkpoint (replay buffer, state); not committed, made again by the script | — |"
   echo
   echo "Commands and their output:"
   echo

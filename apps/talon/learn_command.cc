@@ -172,7 +172,8 @@ void runEvolve(const EvolveOptions& o) {
   std::vector<learn::RoundStats> history;
   learn::TrajectoryPrior online = learn::evolve(
       offline, setup.robot, setup.scene, setup.optimizer, s, threadCount(o.jobs), checkpoint,
-      &history, [&](const learn::RoundStats& r) {
+      &history,
+      [&](const learn::RoundStats& r) {
         if (!lead) return;
         selected = r.buffer;
         const double el =
@@ -187,7 +188,7 @@ void runEvolve(const EvolveOptions& o) {
                    selected > 0 ? el / selected * std::max(0, s.selected_target - selected) : 0.0)
             << std::flush;
       },
-                    partition);
+      partition);
   if (!lead) return;
   std::cerr << "\n";
   online.metadata()["kind"] = "online";

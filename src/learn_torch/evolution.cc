@@ -207,7 +207,8 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const robot::RobotParams& r
         const Result& r = results[i];
         double* p = packed.data() + static_cast<std::size_t>(i) * kWidth;
         const VecX c = r.c.vector();
-        for (int k = 0; k < 6; ++k) p[k] = c[k];
+        for (int k = 0; k < 6; ++k)
+          p[k] = c[k];
         p[6] = r.selected ? 1.0 : 0.0;
         for (int k = 0; k < 36 && r.selected; ++k) {
           p[7 + k] = r.input[k];

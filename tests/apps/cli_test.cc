@@ -230,13 +230,16 @@ namespace {
 
 TEST(CliEvolve, MpiRunEqualsTheSingleProcessRun) {
   const std::string dir = "/tmp/talon_cli_evolve_test";
-  ASSERT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir + "/one " + dir + "/two").c_str()), 0);
+  ASSERT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir + "/one " + dir + "/two").c_str()),
+            0);
   const std::string prior = std::string(TALON_SOURCE_DIR) + "/models/prior-offline.safetensors";
-  const std::string common = " evolve --from " + prior + " --evolution " + std::string(TALON_SOURCE_DIR) +
+  const std::string common = " evolve --from " + prior + " --evolution " +
+                             std::string(TALON_SOURCE_DIR) +
                              "/config/evolution-small.yaml --jobs 1 --out ";
   const CliRun one = run(common + dir + "/one/prior.safetensors");
   ASSERT_EQ(one.exit_code, 0) << one.out;
-  const std::string mpirun = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np 2 ";
+  const std::string mpirun =
+      "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np 2 ";
   const std::string command = mpirun + TALON_BINARY + common + dir + "/two/prior.safetensors 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   const auto a = talon::learn::TrajectoryPrior::load(dir + "/one/prior.safetensors");

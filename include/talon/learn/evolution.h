@@ -84,6 +84,7 @@ TrajectoryPrior evolve(const TrajectoryPrior& prior, const robot::RobotParams& r
                        const scene::Scene& scene, const opt::OptimizerSettings& optimizer,
                        const EvolutionSettings& settings, int threads,
                        const std::string& checkpoint_dir, std::vector<RoundStats>* history,
-                       const std::function<void(const RoundStats&)>& report = {}, const Partition& partition = {});
+                       const std::function<void(const RoundStats&)>& report = {},
+                       const Partition& partition = {});
 
 }  // namespace talon::learn
