@@ -250,7 +250,7 @@ void runEval(const EvalOptions& o) {
       throw InputError("--methods: unknown method '" + method + "' (heuristic, offline, online)");
     struct Row {
       bool passed = false, usable = false;
-      double j = 0, ms = 0, pos = 0;
+      double j = 0, ms = 0, pos = 0, vel = 0, dir = 0;
       int it = 0;
     };
     std::vector<Row> rows(o.conditions);
@@ -269,9 +269,15 @@ void runEval(const EvalOptions& o) {
           z0 = h.z;
         }
         const opt::OptimizationResult r = opt::optimize(problem, z0);
-        rows[k] = {r.passed,           opt::inspect(problem, r.z, 1e-3).usable,
-                   r.objective,        r.solve_ms,
-                   r.grasp.position_m, r.iterations};
+        Row& row = rows[k];
+        row.passed = r.passed;
+        row.usable = opt::inspect(problem, r.z, 1e-3).usable;
+        row.j = r.objective;
+        row.ms = r.solve_ms;
+        row.pos = r.grasp.position_m;
+        row.vel = r.grasp.velocity_m_s;
+        row.dir = r.grasp.thrust_direction_deg;
+        row.it = r.iterations;
       }
     };
     std::vector<std::thread> pool;
@@ -279,7 +285,7 @@ void runEval(const EvalOptions& o) {
       pool.emplace_back(worker);
     for (auto& t : pool)
       t.join();
-    std::vector<double> js, its, ms, pos;
+    std::vector<double> js, its, ms, pos, vel, dir;
     int passed = 0, usable = 0;
     for (const Row& r : rows) {
       passed += r.passed;
@@ -288,6 +294,8 @@ void runEval(const EvalOptions& o) {
       its.push_back(r.it);
       ms.push_back(r.ms);
       pos.push_back(r.pos);
+      vel.push_back(r.vel);
+      dir.push_back(r.dir);
     }
     const double n = o.conditions;
     out["methods"][method] = {
@@ -299,6 +307,10 @@ void runEval(const EvalOptions& o) {
         {"p90_solve_ms", pct(ms, 0.9)},
         {"grasp_position_error_m",
          {{"p50", pct(pos, 0.5)}, {"p90", pct(pos, 0.9)}, {"p99", pct(pos, 0.99)}}},
+        {"grasp_velocity_error_m_s",
+         {{"p50", pct(vel, 0.5)}, {"p90", pct(vel, 0.9)}, {"p99", pct(vel, 0.99)}}},
+        {"grasp_thrust_direction_error_deg",
+         {{"p50", pct(dir, 0.5)}, {"p90", pct(dir, 0.9)}, {"p99", pct(dir, 0.99)}}},
         {"iterations", its},
         {"objectives", js}};
     md += fmt::format(

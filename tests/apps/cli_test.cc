@@ -253,3 +253,27 @@ TEST(CliEvolve, MpiRunEqualsTheSingleProcessRun) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliPlan, FromTheShippedPriorNeedsFewIterations) {
+  const std::string out = "/tmp/talon_cli_plan_prior.json";
+  const std::string prior = std::string(TALON_SOURCE_DIR) + "/models/prior-online.safetensors";
+  const CliRun r = run("plan --condition -1.3,0.1,0.4,1.6,-0.2,0.5 --init prior --prior " + prior +
+                       " --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  std::ifstream in(out);
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_TRUE(j["passed"].get<bool>());
+  EXPECT_LT(j["iterations"].get<int>(), 40);  // the heuristic needs ~105
+  // A corrupt model file is refused with a one-line message.
+  const std::string bad = "/tmp/talon_cli_bad_prior.safetensors";
+  std::ofstream(bad) << "garbage";
+  const CliRun b = run("plan --condition -1.3,0.1,0.4,1.6,-0.2,0.5 --init prior --prior " + bad +
+                       " --out " + out);
+  EXPECT_NE(b.exit_code, 0);
+  EXPECT_EQ(countLines(b.out), 1) << b.out;
+  EXPECT_NE(b.out.find("not a valid safetensors model"), std::string::npos) << b.out;
+}
+
+}  // namespace
