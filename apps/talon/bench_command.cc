@@ -28,15 +28,6 @@ struct BenchPlanOptions {
   std::string json;
 };
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double pos = q * (v.size() - 1);
-  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
-}
-
 void runBenchPlan(const BenchPlanOptions& o) {
   if (o.conditions < 1) throw InputError("--conditions must be >= 1");
   if (o.init != "heuristic")

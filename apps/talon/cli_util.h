@@ -20,6 +20,10 @@ Vec3 parseVec3(const std::string& text, const std::string& what);
 /// A JSON array from an Eigen vector.
 nlohmann::ordered_json toJson(const VecX& v);
 
+/// The @p q quantile (0..1) of @p values, linearly interpolated between order statistics; NaN
+/// for no values.
+double percentile(std::vector<double> values, double q);
+
 /// Prints @p value as one line of JSON on stdout.
 void printJson(const nlohmann::ordered_json& value);
 

@@ -218,12 +218,6 @@ struct EvalOptions {
   int jobs = 0;
 };
 
-double pct(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * (v.size() - 1) + 0.5)];
-}
-
 void runEval(const EvalOptions& o) {
   const PlannerSetup setup = PlannerSetup::load(o.files);
   std::vector<std::string> methods;
@@ -298,25 +292,31 @@ void runEval(const EvalOptions& o) {
       dir.push_back(r.dir);
     }
     const double n = o.conditions;
-    out["methods"][method] = {
-        {"pass_rate", passed / n},
-        {"usable_rate", usable / n},
-        {"median_objective", pct(js, 0.5)},
-        {"median_iterations", pct(its, 0.5)},
-        {"median_solve_ms", pct(ms, 0.5)},
-        {"p90_solve_ms", pct(ms, 0.9)},
-        {"grasp_position_error_m",
-         {{"p50", pct(pos, 0.5)}, {"p90", pct(pos, 0.9)}, {"p99", pct(pos, 0.99)}}},
-        {"grasp_velocity_error_m_s",
-         {{"p50", pct(vel, 0.5)}, {"p90", pct(vel, 0.9)}, {"p99", pct(vel, 0.99)}}},
-        {"grasp_thrust_direction_error_deg",
-         {{"p50", pct(dir, 0.5)}, {"p90", pct(dir, 0.9)}, {"p99", pct(dir, 0.99)}}},
-        {"iterations", its},
-        {"objectives", js}};
+    out["methods"][method] = {{"pass_rate", passed / n},
+                              {"usable_rate", usable / n},
+                              {"median_objective", percentile(js, 0.5)},
+                              {"median_iterations", percentile(its, 0.5)},
+                              {"median_solve_ms", percentile(ms, 0.5)},
+                              {"p90_solve_ms", percentile(ms, 0.9)},
+                              {"grasp_position_error_m",
+                               {{"p50", percentile(pos, 0.5)},
+                                {"p90", percentile(pos, 0.9)},
+                                {"p99", percentile(pos, 0.99)}}},
+                              {"grasp_velocity_error_m_s",
+                               {{"p50", percentile(vel, 0.5)},
+                                {"p90", percentile(vel, 0.9)},
+                                {"p99", percentile(vel, 0.99)}}},
+                              {"grasp_thrust_direction_error_deg",
+                               {{"p50", percentile(dir, 0.5)},
+                                {"p90", percentile(dir, 0.9)},
+                                {"p99", percentile(dir, 0.99)}}},
+                              {"iterations", its},
+                              {"objectives", js}};
     md += fmt::format(
         "| {} | {:.2f} % | {:.2f} % | {:.1f} | {:.0f} | {:.2f} | {:.2f} | {:.2f} / {:.2f} |\n",
-        method, 100 * passed / n, 100 * usable / n, pct(js, 0.5), pct(its, 0.5), pct(ms, 0.5),
-        pct(ms, 0.9), 1e3 * pct(pos, 0.5), 1e3 * pct(pos, 0.9));
+        method, 100 * passed / n, 100 * usable / n, percentile(js, 0.5), percentile(its, 0.5),
+        percentile(ms, 0.5), percentile(ms, 0.9), 1e3 * percentile(pos, 0.5),
+        1e3 * percentile(pos, 0.9));
     std::cerr << "eval: " << method << " done\n";
   }
   std::filesystem::create_directories(std::filesystem::path(o.out).parent_path().empty()

@@ -88,6 +88,24 @@ Mat3 DeltaArm::jointJacobian(const Vec3& p_D, const Vec3& joints_rad) const {
   return jac;
 }
 
+namespace {
+/// thetadot = (f . v) / (f . e1) and its gradients, with f the forearm vector, e1 = dE/dtheta
+/// and e2 = d2E/dtheta2: df/dp = I - e1 j^T, d(e1)/dp = e2 j^T with j = f / (f . e1).
+double rateWithGradient(const Vec3& f, const Vec3& e1, const Vec3& e2, const Vec3& v, Vec3* d_dp,
+                        Vec3* d_dv) {
+  const double den = f.dot(e1);
+  const double rate = f.dot(v) / den;
+  const Vec3 j_theta = f / den;
+  if (d_dv != nullptr) *d_dv = j_theta;
+  if (d_dp != nullptr) {
+    const Vec3 dnum = v - v.dot(e1) * j_theta;
+    const Vec3 dden = e1 - e1.dot(e1) * j_theta + f.dot(e2) * j_theta;
+    *d_dp = (dnum - rate * dden) / den;
+  }
+  return rate;
+}
+}  // namespace
+
 Vec3 DeltaArm::jointRates(const Vec3& p_D, const Vec3& v_D, const Vec3& joints_rad, Mat3* d_dp,
                           Mat3* d_dv) const {
   Vec3 rates;
@@ -95,58 +113,23 @@ Vec3 DeltaArm::jointRates(const Vec3& p_D, const Vec3& v_D, const Vec3& joints_r
   for (int i = 0; i < 3; ++i) {
     const double c = std::cos(joints_rad[i]), s = std::sin(joints_rad[i]);
     const Vec3 f = p_D + params_.effector_radius_m * radial_[i] - elbow(i, joints_rad[i]);
-    const Vec3 e1 = la * (-s * radial_[i] - c * e3());  // dE/dtheta
-    const Vec3 e2 = la * (-c * radial_[i] + s * e3());  // d2E/dtheta2
-    const double num = f.dot(v_D);
-    const double den = f.dot(e1);
-    rates[i] = num / den;
-    const Vec3 j_theta = f / den;  // d theta / dp
-    if (d_dv != nullptr) d_dv->row(i) = j_theta.transpose();
-    if (d_dp != nullptr) {
-      // df/dp = I - e1 j_theta^T; d(e1)/dp = e2 j_theta^T.
-      const Vec3 dnum = v_D - v_D.dot(e1) * j_theta;
-      const Vec3 dden = e1 - e1.dot(e1) * j_theta + f.dot(e2) * j_theta;
-      d_dp->row(i) = ((dnum - rates[i] * dden) / den).transpose();
-    }
+    Vec3 gp, gv;
+    rates[i] =
+        rateWithGradient(f, la * (-s * radial_[i] - c * e3()), la * (-c * radial_[i] + s * e3()),
+                         v_D, d_dp != nullptr ? &gp : nullptr, d_dv != nullptr ? &gv : nullptr);
+    if (d_dp != nullptr) d_dp->row(i) = gp.transpose();
+    if (d_dv != nullptr) d_dv->row(i) = gv.transpose();
   }
   return rates;
 }
 
 DeltaMargins DeltaArm::margins(const Vec3& p_D, DeltaMarginJacobian* jacobian) const {
-  const double la = params_.upper_arm_m;
-  const double lf = params_.forearm_m;
-  const double offset = params_.base_radius_m - params_.effector_radius_m;
-  DeltaMargins g;
-  for (int i = 0; i < 3; ++i) {
-    const double x = p_D.dot(radial_[i]) - offset;
-    const double y = p_D.dot(tangential_[i]);
-    const double z = p_D.z();
-    const double k = x * x + y * y + z * z + la * la - lf * lf;
-    const double rho2 = x * x + z * z;
-    const double c = k / (2.0 * la * std::sqrt(rho2));
-    g[i] = c * c - 1.0;
-    if (jacobian != nullptr) {
-      // g = K^2 / (4 L_a^2 rho^2) - 1.
-      const double scale = 1.0 / (4.0 * la * la * rho2);
-      const double dg_dk = 2.0 * k * scale;
-      const double dg_drho2 = -k * k * scale / rho2;
-      const double dx = dg_dk * 2.0 * x + dg_drho2 * 2.0 * x;
-      const double dy = dg_dk * 2.0 * y;
-      const double dz = dg_dk * 2.0 * z + dg_drho2 * 2.0 * z;
-      jacobian->row(i) = (dx * radial_[i] + dy * tangential_[i] + dz * e3()).transpose();
-    }
-  }
-  const DeltaIkResult ik = inverse(p_D);
-  for (int i = 0; i < 3; ++i) {
-    g[3 + i] = params_.joint_min_rad - ik.joints_rad[i];
-    g[6 + i] = ik.joints_rad[i] - params_.joint_max_rad;
-  }
-  if (jacobian != nullptr) {
-    const Mat3 jac = jointJacobian(p_D, ik.joints_rad);
-    jacobian->middleRows<3>(3) = -jac;
-    jacobian->middleRows<3>(6) = jac;
-  }
-  return g;
+  ArmSample sample;
+  analyze(p_D, Vec3::Zero(), &sample);
+  if (jacobian != nullptr)
+    for (int k = 0; k < 9; ++k)
+      jacobian->row(k) = marginGradient(sample, k).transpose();
+  return sample.margins;
 }
 
 void DeltaArm::analyze(const Vec3& p_D, const Vec3& v_D, ArmSample* out) const {
@@ -207,16 +190,8 @@ Vec3 DeltaArm::marginGradient(const ArmSample& sample, int k) const {
 }
 
 void DeltaArm::rateGradient(const ArmSample& sample, int i, Vec3* d_dp, Vec3* d_dv) const {
-  const Vec3& f = sample.forearm[i];
-  const Vec3& e1 = sample.elbow_rate[i];
-  const Vec3& e2 = sample.elbow_accel[i];
-  const double den = sample.denom[i];
-  const double rate = sample.rates_rad_s[i];
-  const Vec3 j_theta = f / den;
-  const Vec3 dnum = sample.v_D - sample.v_D.dot(e1) * j_theta;
-  const Vec3 dden = e1 - e1.dot(e1) * j_theta + f.dot(e2) * j_theta;
-  *d_dp = (dnum - rate * dden) / den;
-  *d_dv = j_theta;
+  rateWithGradient(sample.forearm[i], sample.elbow_rate[i], sample.elbow_accel[i], sample.v_D, d_dp,
+                   d_dv);
 }
 
 double DeltaArm::feasibilityMargin(const Vec3& p_D, Vec3* gradient, double sharpness) const {

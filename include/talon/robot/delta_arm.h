@@ -88,6 +88,7 @@ class DeltaArm {
                   Mat3* d_dv = nullptr) const;
 
   /// Constraint margins (see DeltaMargins) and, if @p jacobian is non-null, their Jacobian.
+  /// For an arm that cannot reach the point, its joint-limit margins are -1 (see ArmSample).
   DeltaMargins margins(const Vec3& p_D, DeltaMarginJacobian* jacobian = nullptr) const;
 
   /// A smooth scalar feasibility margin: the log-sum-exp (sharpness @p sharpness) of the nine
