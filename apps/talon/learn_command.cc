@@ -191,6 +191,8 @@ void runEvolve(const EvolveOptions& o) {
       partition);
   if (!lead) return;
   std::cerr << "\n";
+  for (const char* key : {"epochs", "best_epoch", "validation_mse", "data_file"})
+    online.metadata().erase(key);  // the offline training's, not this model's
   online.metadata()["kind"] = "online";
   online.metadata()["processes"] = std::to_string(partition.size);
   online.metadata()["from"] = std::filesystem::path(o.from).filename().string();
