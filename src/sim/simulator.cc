@@ -292,24 +292,26 @@ Outcome Simulator::run(const Reference& ref, std::uint64_t seed, std::vector<Log
     ever_contact = ever_contact || held;
     if (held && out.contact && rise > settings_.lift_height_m) lifted = true;
 
+    // The planned end-effector position (at the reference's attitude), for tracking and logs.
+    const bool logging = steps % log_every == 0;
+    Vec3 ee_plan = Vec3::Zero();
+    if (moving || (logging && log != nullptr))
+      ee_plan = flat.forward(pr.a_W, pr.j_W).R_WB * (robot_.platform.p_B_D_m + p_D_ref) + pr.p_W;
     // Tracking over the trajectory.
     if (moving) {
       const double e = (ps.p_W - pr.p_W).norm();
       err2_sum += e * e;
       ++err_count;
       out.tracking_max_m = std::max(out.tracking_max_m, e);
-      const robot::FlatState fs = flat.forward(pr.a_W, pr.j_W);
-      const Vec3 ee_plan = fs.R_WB * (robot_.platform.p_B_D_m + p_D_ref) + pr.p_W;
       out.ee_tracking_max_m = std::max(out.ee_tracking_max_m, (plate - ee_plan).norm());
     }
-    if (steps % log_every == 0) {
+    if (logging) {
       if (log != nullptr) {
         LogRow row;
         row.t = t;
         row.p_ref = pr.p_W;
         row.p = ps.p_W;
-        row.ee_ref_W =
-            flat.forward(pr.a_W, pr.j_W).R_WB * (robot_.platform.p_B_D_m + p_D_ref) + pr.p_W;
+        row.ee_ref_W = ee_plan;
         row.ee_W = plate;
         row.object_W = object;
         for (int i = 0; i < 3; ++i)
