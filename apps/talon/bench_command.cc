@@ -12,6 +12,7 @@
 #include "commands.h"
 #include "planner_setup.h"
 #include "talon/core/error.h"
+#include "talon/core/parallel.h"
 #include "talon/opt/inspection.h"
 #include "talon/opt/optimizer.h"
 #include "talon/sim/simulator.h"
@@ -136,18 +137,12 @@ void runBenchSim(const BenchSimOptions& o) {
     problem.buildTrajectory(r.z, &minco);
     refs.push_back(sim::Reference::fromMinco(minco, r.grasp_time_s, settings.reference_rate_hz));
   }
-  const int threads = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const int threads = threadCount(o.jobs);
   std::vector<double> simulated(refs.size(), 0.0);
-  std::atomic<std::size_t> next{0};
   const auto start = std::chrono::steady_clock::now();
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t)
-    pool.emplace_back([&] {
-      for (std::size_t i = next++; i < refs.size(); i = next++)
-        simulated[i] = simulator.run(refs[i], i).simulated_s;
-    });
-  for (auto& t : pool)
-    t.join();
+  parallelFor(
+      static_cast<int>(refs.size()), threads, [] { return 0; },
+      [&](int, int i) { simulated[i] = simulator.run(refs[i], i).simulated_s; });
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   double sim_total = 0.0;

@@ -11,6 +11,7 @@
 #include "planner_setup.h"
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
+#include "talon/core/parallel.h"
 #include "talon/experiments/execution.h"
 #include "talon/experiments/landscape.h"
 
@@ -142,7 +143,7 @@ void runExecutionStudy(const ExecutionOptions& o) {
   if (o.conditions < 1) throw InputError("--conditions must be >= 1");
   const PlannerSetup setup = PlannerSetup::load(o.files);
   const sim::SimSettings sim_settings = sim::loadSimSettings(o.sim_file);
-  const int threads = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const int threads = threadCount(o.jobs);
   const auto runs = experiments::runExecution(
       setup.robot, setup.scene, setup.optimizer, setup.heuristic, sim_settings, o.conditions,
       o.seed, threads, [](int d, int n) {

@@ -14,6 +14,7 @@
 #include "planner_setup.h"
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
+#include "talon/core/parallel.h"
 #include "talon/learn/dataset.h"
 #include "talon/learn/evolution.h"
 #include "talon/learn/prior.h"
@@ -24,10 +25,6 @@
 namespace talon::cli {
 
 namespace {
-
-int threadCount(int jobs) {
-  return jobs > 0 ? jobs : std::max(1u, std::thread::hardware_concurrency());
-}
 
 std::string commandLine(const std::string& sub, const std::vector<std::string>& args) {
   std::string s = "talon " + sub;
@@ -58,33 +55,28 @@ void runDataset(const DatasetOptions& o) {
     int it = 0;
   };
   std::vector<Row> rows(o.conditions);
-  std::atomic<int> next{0}, done{0};
+  std::atomic<int> done{0};
   const auto start = std::chrono::steady_clock::now();
-  auto worker = [&] {
-    opt::WholeBodyProblem problem(setup.robot, setup.scene, setup.optimizer);
-    for (int k = next++; k < o.conditions; k = next++) {
-      const scene::Condition c = scene::sampleCondition(setup.scene.conditions, o.seed, k);
-      problem.setCondition(c);
-      const init::HeuristicResult h = heuristic.initialize(problem.start(), problem.end());
-      if (h.ok) {
-        const opt::OptimizationResult r = opt::optimize(problem, h.z);
-        rows[k] = {r.passed, c.vector(), h.z, r.z, r.objective, r.iterations};
-      }
-      const int d = ++done;
-      if (d % 50 == 0 || d == o.conditions) {
-        const double el =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        std::cerr << fmt::format("\rdataset: {}/{} conditions, ETA {:.0f} s ", d, o.conditions,
-                                 el / d * (o.conditions - d))
-                  << std::flush;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threadCount(o.jobs); ++t)
-    pool.emplace_back(worker);
-  for (auto& t : pool)
-    t.join();
+  parallelFor(
+      o.conditions, threadCount(o.jobs),
+      [&] { return opt::WholeBodyProblem(setup.robot, setup.scene, setup.optimizer); },
+      [&](opt::WholeBodyProblem& problem, int k) {
+        const scene::Condition c = scene::sampleCondition(setup.scene.conditions, o.seed, k);
+        problem.setCondition(c);
+        const init::HeuristicResult h = heuristic.initialize(problem.start(), problem.end());
+        if (h.ok) {
+          const opt::OptimizationResult r = opt::optimize(problem, h.z);
+          rows[k] = {r.passed, c.vector(), h.z, r.z, r.objective, r.iterations};
+        }
+        const int d = ++done;
+        if (d % 50 == 0 || d == o.conditions) {
+          const double el =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          std::cerr << fmt::format("\rdataset: {}/{} conditions, ETA {:.0f} s ", d, o.conditions,
+                                   el / d * (o.conditions - d))
+                    << std::flush;
+        }
+      });
   std::cerr << "\n";
   learn::TrajectoryDataset d;
   int kept = 0;
@@ -250,37 +242,31 @@ void runEval(const EvalOptions& o) {
       int it = 0;
     };
     std::vector<Row> rows(o.conditions);
-    std::atomic<int> next{0};
-    auto worker = [&] {
-      opt::WholeBodyProblem problem(setup.robot, setup.scene, setup.optimizer);
-      for (int k = next++; k < o.conditions; k = next++) {
-        const scene::Condition c = scene::sampleCondition(setup.scene.conditions, o.seed, k);
-        problem.setCondition(c);
-        VecX z0;
-        if (prior)
-          z0 = prior->predict(c.vector());
-        else {
-          const init::HeuristicResult h = heuristic.initialize(problem.start(), problem.end());
-          if (!h.ok) continue;
-          z0 = h.z;
-        }
-        const opt::OptimizationResult r = opt::optimize(problem, z0);
-        Row& row = rows[k];
-        row.passed = r.passed;
-        row.usable = opt::inspect(problem, r.z, 1e-3).usable;
-        row.j = r.objective;
-        row.ms = r.solve_ms;
-        row.pos = r.grasp.position_m;
-        row.vel = r.grasp.velocity_m_s;
-        row.dir = r.grasp.thrust_direction_deg;
-        row.it = r.iterations;
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threadCount(o.jobs); ++t)
-      pool.emplace_back(worker);
-    for (auto& t : pool)
-      t.join();
+    parallelFor(
+        o.conditions, threadCount(o.jobs),
+        [&] { return opt::WholeBodyProblem(setup.robot, setup.scene, setup.optimizer); },
+        [&](opt::WholeBodyProblem& problem, int k) {
+          const scene::Condition c = scene::sampleCondition(setup.scene.conditions, o.seed, k);
+          problem.setCondition(c);
+          VecX z0;
+          if (prior)
+            z0 = prior->predict(c.vector());
+          else {
+            const init::HeuristicResult h = heuristic.initialize(problem.start(), problem.end());
+            if (!h.ok) return;
+            z0 = h.z;
+          }
+          const opt::OptimizationResult r = opt::optimize(problem, z0);
+          Row& row = rows[k];
+          row.passed = r.passed;
+          row.usable = opt::inspect(problem, r.z, 1e-3).usable;
+          row.j = r.objective;
+          row.ms = r.solve_ms;
+          row.pos = r.grasp.position_m;
+          row.vel = r.grasp.velocity_m_s;
+          row.dir = r.grasp.thrust_direction_deg;
+          row.it = r.iterations;
+        });
     std::vector<double> js, its, ms, pos, vel, dir;
     int passed = 0, usable = 0;
     for (const Row& r : rows) {

@@ -13,6 +13,7 @@
 #include "planner_setup.h"
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
+#include "talon/core/parallel.h"
 #include "talon/sim/mjcf.h"
 #include "talon/sim/render.h"
 #include "talon/sim/simulator.h"
@@ -156,33 +157,26 @@ void runSimulate(const SimulateOptions& o) {
   if (!o.batch.empty()) {
     if (!o.trajectory.empty()) throw InputError("give a trajectory file or --batch LIST, not both");
     const std::vector<Job> jobs = readBatch(o.batch, o.seed);
-    const int n_threads =
-        std::max(1, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()));
-    std::atomic<std::size_t> next{0};
+    const int n_threads = threadCount(o.jobs);
     std::atomic<int> done{0}, complete{0};
     std::mutex error_mutex;
     std::vector<std::string> errors;
-    auto worker = [&] {
-      for (std::size_t i = next++; i < jobs.size(); i = next++) {
-        try {
-          const sim::Outcome out = simulator.run(readReference(jobs[i].trajectory), jobs[i].seed);
-          writeFileAtomic(jobs[i].out,
-                          outcomeJson(out, jobs[i].trajectory, jobs[i].seed).dump(1) + "\n");
-          complete += out.complete;
-        } catch (const std::exception& e) {
-          std::lock_guard<std::mutex> lock(error_mutex);
-          errors.push_back(e.what());
-        }
-        const int d = ++done;
-        if (d % 10 == 0 || d == static_cast<int>(jobs.size()))
-          std::cerr << fmt::format("\rsimulate: {}/{} rollouts", d, jobs.size()) << std::flush;
-      }
-    };
-    std::vector<std::thread> threads;
-    for (int t = 0; t < n_threads; ++t)
-      threads.emplace_back(worker);
-    for (auto& t : threads)
-      t.join();
+    parallelFor(
+        static_cast<int>(jobs.size()), n_threads, [] { return 0; },
+        [&](int, int i) {
+          try {
+            const sim::Outcome out = simulator.run(readReference(jobs[i].trajectory), jobs[i].seed);
+            writeFileAtomic(jobs[i].out,
+                            outcomeJson(out, jobs[i].trajectory, jobs[i].seed).dump(1) + "\n");
+            complete += out.complete;
+          } catch (const std::exception& e) {
+            std::lock_guard<std::mutex> lock(error_mutex);
+            errors.push_back(e.what());
+          }
+          const int d = ++done;
+          if (d % 10 == 0 || d == static_cast<int>(jobs.size()))
+            std::cerr << fmt::format("\rsimulate: {}/{} rollouts", d, jobs.size()) << std::flush;
+        });
     std::cerr << "\n";
     std::cout << fmt::format("{} rollouts, {} complete, {} errors ({} threads)\n", jobs.size(),
                              complete.load(), errors.size(), n_threads);

@@ -4,6 +4,7 @@
 #include <mutex>
 #include <thread>
 
+#include "talon/core/parallel.h"
 #include "talon/opt/optimizer.h"
 
 namespace talon::experiments {
@@ -18,37 +19,31 @@ std::vector<ExecutionRun> runExecution(const robot::RobotParams& robot, const sc
   const init::HeuristicInitializer init(robot, scene, heuristic, optimizer.pieces,
                                         optimizer.grasp_waypoint);
   std::vector<ExecutionRun> runs(conditions);
-  std::atomic<int> next{0}, done{0};
+  std::atomic<int> done{0};
   std::mutex progress_mutex;
-  auto worker = [&] {
-    opt::WholeBodyProblem problem(robot, scene, optimizer);
-    for (int k = next++; k < conditions; k = next++) {
-      ExecutionRun& run = runs[k];
-      run.index = k;
-      problem.setCondition(scene::sampleCondition(scene.conditions, seed, k));
-      const init::HeuristicResult h = init.initialize(problem.start(), problem.end());
-      run.planned = h.ok;
-      if (h.ok) {
-        const opt::OptimizationResult r = opt::optimize(problem, h.z);
-        run.passed = r.passed;
-        run.objective = r.objective;
-        traj::MincoS3 minco;
-        problem.buildTrajectory(r.z, &minco);
-        run.outcome = simulator.run(
-            sim::Reference::fromMinco(minco, r.grasp_time_s, sim_settings.reference_rate_hz), k);
-      }
-      const int d = ++done;
-      if (progress) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        progress(d, conditions);
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::max(1, threads); ++t)
-    pool.emplace_back(worker);
-  for (auto& t : pool)
-    t.join();
+  parallelFor(
+      conditions, threads, [&] { return opt::WholeBodyProblem(robot, scene, optimizer); },
+      [&](opt::WholeBodyProblem& problem, int k) {
+        ExecutionRun& run = runs[k];
+        run.index = k;
+        problem.setCondition(scene::sampleCondition(scene.conditions, seed, k));
+        const init::HeuristicResult h = init.initialize(problem.start(), problem.end());
+        run.planned = h.ok;
+        if (h.ok) {
+          const opt::OptimizationResult r = opt::optimize(problem, h.z);
+          run.passed = r.passed;
+          run.objective = r.objective;
+          traj::MincoS3 minco;
+          problem.buildTrajectory(r.z, &minco);
+          run.outcome = simulator.run(
+              sim::Reference::fromMinco(minco, r.grasp_time_s, sim_settings.reference_rate_hz), k);
+        }
+        const int d = ++done;
+        if (progress) {
+          std::lock_guard<std::mutex> lock(progress_mutex);
+          progress(d, conditions);
+        }
+      });
   return runs;
 }
 

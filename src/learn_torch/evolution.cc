@@ -12,6 +12,7 @@
 #include "talon/core/config.h"
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
+#include "talon/core/parallel.h"
 #include "talon/core/rng.h"
 #include "talon/learn/trainer.h"
 #include "talon/opt/optimizer.h"
@@ -140,64 +141,57 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const robot::RobotParams& r
       int nominal_iterations = 0;
     };
     std::vector<Result> results(n);
-    std::atomic<int> next{0};
-    auto worker = [&] {
-      opt::WholeBodyProblem problem(robot, scene, optimizer);
-      for (int i = next++; i < n; i = next++) {
-        if (i % partition.size != partition.rank) continue;  // another rank's condition
-        Result& r = results[i];
-        r.c = scene::sampleCondition(scene.conditions, s.seed * 1000003ull + round, i);
-        problem.setCondition(r.c);
-        const VecX c = r.c.vector();
-        const VecX mu = prior.predictNormalized(c);
-        Rng rng =
-            Rng::forStream(s.seed ^ 0xC0FFEEull, static_cast<std::uint64_t>(round) * 100003ull + i);
-        double best_j = std::numeric_limits<double>::infinity();
-        VecX best_input, best_output;
-        int best_iter = 0;
-        for (int j = 0; j < k_t; ++j) {
-          VecX u_hat = mu;
-          if (j > 0) u_hat += sigma_t * rng.normalVector(dim);
-          const VecX input = prior.normalization().denormalizeZ(u_hat);
-          const opt::OptimizationResult res = opt::optimize(problem, input);
-          if (j == 0) {
-            r.nominal_objective = res.objective;
-            r.nominal_passed = res.passed;
-            r.nominal_iterations = res.iterations;
+    parallelFor(
+        n, threads, [&] { return opt::WholeBodyProblem(robot, scene, optimizer); },
+        [&](opt::WholeBodyProblem& problem, int i) {
+          if (i % partition.size != partition.rank) return;  // another rank's condition
+          Result& r = results[i];
+          r.c = scene::sampleCondition(scene.conditions, s.seed * 1000003ull + round, i);
+          problem.setCondition(r.c);
+          const VecX c = r.c.vector();
+          const VecX mu = prior.predictNormalized(c);
+          Rng rng = Rng::forStream(s.seed ^ 0xC0FFEEull,
+                                   static_cast<std::uint64_t>(round) * 100003ull + i);
+          double best_j = std::numeric_limits<double>::infinity();
+          VecX best_input, best_output;
+          int best_iter = 0;
+          for (int j = 0; j < k_t; ++j) {
+            VecX u_hat = mu;
+            if (j > 0) u_hat += sigma_t * rng.normalVector(dim);
+            const VecX input = prior.normalization().denormalizeZ(u_hat);
+            const opt::OptimizationResult res = opt::optimize(problem, input);
+            if (j == 0) {
+              r.nominal_objective = res.objective;
+              r.nominal_passed = res.passed;
+              r.nominal_iterations = res.iterations;
+            }
+            if (res.passed && res.objective < best_j) {
+              best_j = res.objective;
+              best_input = input;
+              best_output = res.z;
+              best_iter = res.iterations;
+            }
           }
-          if (res.passed && res.objective < best_j) {
-            best_j = res.objective;
-            best_input = input;
-            best_output = res.z;
-            best_iter = res.iterations;
+          if (!std::isfinite(best_j)) return;  // empty retained set: no target
+          r.selected = true;
+          r.input = best_input;
+          r.output = best_output;
+          r.objective = best_j;
+          r.iterations = best_iter;
+          // Re-optimization while the target needs too many iterations.
+          VecX from = best_output;
+          for (int call = 1; call < s.max_calls && r.iterations > s.tau_iter; ++call) {
+            const opt::OptimizationResult res = opt::optimize(problem, from);
+            if (res.passed) {
+              r.input = from;
+              r.output = res.z;
+              r.objective = res.objective;
+              r.iterations = res.iterations;
+            }
+            from = res.z;
+            if (res.iterations <= s.tau_iter) break;
           }
-        }
-        if (!std::isfinite(best_j)) continue;  // empty retained set: no target
-        r.selected = true;
-        r.input = best_input;
-        r.output = best_output;
-        r.objective = best_j;
-        r.iterations = best_iter;
-        // Re-optimization while the target needs too many iterations.
-        VecX from = best_output;
-        for (int call = 1; call < s.max_calls && r.iterations > s.tau_iter; ++call) {
-          const opt::OptimizationResult res = opt::optimize(problem, from);
-          if (res.passed) {
-            r.input = from;
-            r.output = res.z;
-            r.objective = res.objective;
-            r.iterations = res.iterations;
-          }
-          from = res.z;
-          if (res.iterations <= s.tau_iter) break;
-        }
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 0; t < std::max(1, threads); ++t)
-      pool.emplace_back(worker);
-    for (auto& t : pool)
-      t.join();
+        });
     if (partition.size > 1) {
       // Pack every result (zeros for other ranks' conditions), sum across ranks, unpack.
       constexpr int kWidth = 84;
