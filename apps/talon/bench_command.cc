@@ -1,12 +1,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <fstream>
 #include <iostream>
 #include <memory>
-#include <thread>
 
 #include "cli_util.h"
 #include "commands.h"

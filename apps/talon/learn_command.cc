@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <thread>
 
 #include "cli_util.h"
 #include "commands.h"
@@ -25,13 +24,6 @@
 namespace talon::cli {
 
 namespace {
-
-std::string commandLine(const std::string& sub, const std::vector<std::string>& args) {
-  std::string s = "talon " + sub;
-  for (const auto& a : args)
-    s += " " + a;
-  return s;
-}
 
 // ---------------------------------------------------------------- dataset offline
 struct DatasetOptions {

@@ -6,7 +6,6 @@
 #include <memory>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "cli_util.h"
 #include "commands.h"

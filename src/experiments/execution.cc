@@ -2,7 +2,6 @@
 
 #include <atomic>
 #include <mutex>
-#include <thread>
 
 #include "talon/core/parallel.h"
 #include "talon/opt/optimizer.h"
