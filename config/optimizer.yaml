@@ -1,5 +1,6 @@
-# Talon whole-body optimizer (DESIGN.md section 5) and heuristic initializer (section 6).
-# Units are in the keys; weights multiply a C^2 hinge of each violation integrated over time.
+# Talon whole-body optimizer (eq:aerial_grasping_problem). Units are in the keys; weights
+# multiply a C^2 hinge of each violation integrated over time. `talon config show optimizer`
+# documents every field with its unit and range.
 
 pieces: 6                    # M: MINCO pieces (5 intermediate whole-body waypoints)
 grasp_waypoint: 3            # t_g = T_1 + T_2 + T_3
@@ -38,21 +39,14 @@ lbfgs:
   delta: 1.0e-4                  # relative decrease over `past` iterations
   max_linesearch: 60
 
-heuristic:
-  grid_resolution_m: 0.1
-  bounds_margin_m: 0.6
-  speed_m_s: 1.5
-  acceleration_m_s2: 2.0
-  max_expansions: 200000
-
 calibration:                     # written by `talon calibrate --write`; see docs/RESULTS.md
   tau_J: 527.5
-  tau_iter: 97
   method: >-
     tau_J maximizes the agreement of (J <= tau_J) with the 1 ms usable check over 900 runs:
     heuristic-initialized runs on 300 conditions (seed 1000) and 2 perturbed heuristic runs per
     condition (sigma 0.15 m on platform waypoints, 0.2 sigma on the arm, 30 % log-normal on
-    durations); tau_iter is the 25th percentile of iterations of the usable heuristic runs.
-  agreement: {all_runs: 0.9967, heuristic_runs: 1.0000}
+    durations).
+  agreement_all_runs: 0.9967
+  agreement_heuristic_runs: 1.0000
   command: talon calibrate --conditions 300 --seed 1000 --perturbed 2 --write
   date: 2026-12-13

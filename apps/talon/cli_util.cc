@@ -6,9 +6,11 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 
 #include "talon/core/error.h"
+#include "talon/core/file_io.h"
 
 namespace talon::cli {
 
@@ -53,17 +55,63 @@ nlohmann::ordered_json toJson(const VecX& v) {
   return out;
 }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double pos = q * (v.size() - 1);
-  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
+scene::Condition parseCondition(const std::string& text, const std::string& what) {
+  const std::vector<double> c = parseNumbers(text, 6, what);
+  return scene::Condition::fromVector(Eigen::Map<const Vec6>(c.data()));
+}
+
+std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> items;
+  std::size_t a = 0;
+  while (a <= text.size()) {
+    const std::size_t b = std::min(text.find(',', a), text.size());
+    if (b > a) items.push_back(text.substr(a, b - a));
+    a = b + 1;
+  }
+  return items;
 }
 
 void printJson(const nlohmann::ordered_json& value) {
   std::cout << value.dump() << std::endl;
+}
+
+void addPlannerOptions(CLI::App* app, planner::PlannerFiles* files) {
+  app->add_option("--scene", files->scene, "Scene file (YAML)")->capture_default_str();
+  app->add_option("--robot", files->robot, "Robot file (YAML)")->capture_default_str();
+  app->add_option("--optimizer", files->optimizer, "Optimizer settings and calibration (YAML)")
+      ->capture_default_str();
+  app->add_option("--heuristic", files->heuristic, "Heuristic initializer settings (YAML)")
+      ->capture_default_str();
+}
+
+void writeOutput(const std::string& path, const std::string& text) {
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  if (!dir.empty()) std::filesystem::create_directories(dir);
+  writeFileAtomic(path, text);
+}
+
+void runPlotter(const std::string& script, const std::vector<std::string>& args) {
+  std::string command = fmt::format("/usr/bin/python3 '{}/tools/{}'", TALON_SOURCE_DIR, script);
+  for (const std::string& a : args)
+    command += " '" + a + "'";
+  if (std::system(command.c_str()) != 0)
+    throw InputError("the plotter " + script +
+                     " failed (needs /usr/bin/python3 with matplotlib: scripts/install-deps.sh)");
+}
+
+void Progress::operator()(int done, int total) {
+  const auto now = std::chrono::steady_clock::now();
+  if (done < total && now - last_ < std::chrono::milliseconds(200)) return;
+  last_ = now;
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  std::cerr << fmt::format("\r{}: {}/{}, ETA {:.0f} s   ", label_, done, total,
+                           done > 0 ? elapsed / done * (total - done) : 0.0)
+            << std::flush;
+  printed_ = true;
+}
+
+Progress::~Progress() {
+  if (printed_) std::cerr << "\n";
 }
 
 }  // namespace talon::cli

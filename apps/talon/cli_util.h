@@ -1,13 +1,17 @@
 /// @file
-/// Small helpers shared by the `talon` subcommands: argument parsing and JSON output.
+/// Small helpers shared by the `talon` subcommands: argument parsing, the planner-file options,
+/// progress lines, plotters and JSON output.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <string>
 #include <vector>
 
 #include "talon/core/types.h"
+#include "talon/planner/pipeline.h"
 
 namespace talon::cli {
 
@@ -17,14 +21,40 @@ std::vector<double> parseNumbers(const std::string& text, int count, const std::
 /// Parses "x,y,z" into a Vec3; throws InputError naming @p what.
 Vec3 parseVec3(const std::string& text, const std::string& what);
 
+/// Parses a 6-number condition.
+scene::Condition parseCondition(const std::string& text, const std::string& what);
+
+/// Splits "a,b,c" into its non-empty items.
+std::vector<std::string> splitList(const std::string& text);
+
 /// A JSON array from an Eigen vector.
 nlohmann::ordered_json toJson(const VecX& v);
 
-/// The @p q quantile (0..1) of @p values, linearly interpolated between order statistics; NaN
-/// for no values.
-double percentile(std::vector<double> values, double q);
-
 /// Prints @p value as one line of JSON on stdout.
 void printJson(const nlohmann::ordered_json& value);
+
+/// Adds --robot, --scene, --optimizer and --heuristic options to @p app.
+void addPlannerOptions(CLI::App* app, planner::PlannerFiles* files);
+
+/// Writes @p text to @p path, creating its directory if needed.
+void writeOutput(const std::string& path, const std::string& text);
+
+/// Runs /usr/bin/python3 tools/@p script with @p args; throws InputError if it fails.
+void runPlotter(const std::string& script, const std::vector<std::string>& args);
+
+/// A progress line on stderr ("label: done/total, ETA s"), redrawn at most every 0.2 s.
+class Progress {
+ public:
+  explicit Progress(std::string label) : label_(std::move(label)) {}
+  ~Progress();
+  /// Reports @p done of @p total.
+  void operator()(int done, int total);
+
+ private:
+  std::string label_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_{};
+  bool printed_ = false;
+};
 
 }  // namespace talon::cli

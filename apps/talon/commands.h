@@ -11,7 +11,7 @@ namespace talon::cli {
 void registerRobotCommands(CLI::App& app);
 /// `talon plan`: plan one grasp and write the trajectory file (and a picture).
 void registerPlanCommands(CLI::App& app);
-/// `talon calibrate`: tau_J and tau_iter from heuristic runs and the usable check.
+/// `talon calibrate`: tau_J from heuristic runs and the usable check.
 void registerCalibrateCommands(CLI::App& app);
 /// `talon experiment landscape`: local solutions under the progressive objectives.
 void registerExperimentCommands(CLI::App& app);
@@ -19,7 +19,9 @@ void registerExperimentCommands(CLI::App& app);
 void registerSimulateCommands(CLI::App& app);
 /// `talon dataset offline`, `talon train prior`, `talon evolve`, `talon eval init`.
 void registerLearnCommands(CLI::App& app);
-/// `talon bench plan`: planner benchmark over sampled conditions.
+/// `talon bench plan|sim`: planner and simulator benchmarks over sampled conditions.
 void registerBenchCommands(CLI::App& app);
+/// `talon config show`: the fields of a settings file.
+void registerConfigCommands(CLI::App& app);
 
 }  // namespace talon::cli

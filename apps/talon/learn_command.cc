@@ -5,21 +5,21 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 
 #include "cli_util.h"
 #include "commands.h"
 #include "mpi_partition.h"
-#include "planner_setup.h"
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
 #include "talon/core/parallel.h"
 #include "talon/learn/dataset.h"
-#include "talon/learn/evolution.h"
+#include "talon/experiments/init_comparison.h"
 #include "talon/learn/prior.h"
-#include "talon/learn/trainer.h"
-#include "talon/opt/inspection.h"
-#include "talon/opt/optimizer.h"
+#include "talon/train/evolution.h"
+#include "talon/train/offline.h"
+#include "talon/train/trainer.h"
 
 namespace talon::cli {
 
@@ -27,7 +27,7 @@ namespace {
 
 // ---------------------------------------------------------------- dataset offline
 struct DatasetOptions {
-  PlannerFiles files;
+  planner::PlannerFiles files;
   int conditions = 5000;
   std::uint64_t seed = 100;
   std::string out;
@@ -36,70 +36,16 @@ struct DatasetOptions {
 
 void runDataset(const DatasetOptions& o) {
   if (o.conditions < 1) throw InputError("--conditions must be >= 1");
-  const PlannerSetup setup = PlannerSetup::load(o.files);
-  const init::HeuristicInitializer heuristic(setup.robot, setup.scene, setup.heuristic,
-                                             setup.optimizer.pieces,
-                                             setup.optimizer.grasp_waypoint);
-  struct Row {
-    bool keep = false;
-    VecX c, z0, z;
-    double j = 0.0;
-    int it = 0;
-  };
-  std::vector<Row> rows(o.conditions);
-  std::atomic<int> done{0};
-  const auto start = std::chrono::steady_clock::now();
-  parallelFor(
-      o.conditions, threadCount(o.jobs),
-      [&] { return opt::WholeBodyProblem(setup.robot, setup.scene, setup.optimizer); },
-      [&](opt::WholeBodyProblem& problem, int k) {
-        const scene::Condition c = scene::sampleCondition(setup.scene.conditions, o.seed, k);
-        problem.setCondition(c);
-        const init::HeuristicResult h = heuristic.initialize(problem.start(), problem.end());
-        if (h.ok) {
-          const opt::OptimizationResult r = opt::optimize(problem, h.z);
-          rows[k] = {r.passed, c.vector(), h.z, r.z, r.objective, r.iterations};
-        }
-        const int d = ++done;
-        if (d % 50 == 0 || d == o.conditions) {
-          const double el =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-          std::cerr << fmt::format("\rdataset: {}/{} conditions, ETA {:.0f} s ", d, o.conditions,
-                                   el / d * (o.conditions - d))
-                    << std::flush;
-        }
-      });
-  std::cerr << "\n";
-  learn::TrajectoryDataset d;
-  int kept = 0;
-  for (const Row& r : rows)
-    kept += r.keep;
-  d.c.resize(kept, 6);
-  d.z0.resize(kept, 36);
-  d.u_star.resize(kept, 36);
-  d.objective.resize(kept);
-  d.iterations.resize(kept);
-  int i = 0;
-  for (const Row& r : rows)
-    if (r.keep) {
-      d.c.row(i) = r.c.transpose();
-      d.z0.row(i) = r.z0.transpose();
-      d.u_star.row(i) = r.z.transpose();
-      d.objective[i] = r.j;
-      d.iterations[i] = r.it;
-      ++i;
-    }
-  d.attributes = {
-      {"kind", "offline: heuristic -> optimizer, kept J <= tau_J"},
-      {"seed", std::to_string(o.seed)},
-      {"conditions", std::to_string(o.conditions)},
-      {"tau_J", fmt::format("{}", setup.optimizer.tau_J)},
-      {"command", fmt::format("talon dataset offline --conditions {} --seed {} --out {}",
-                              o.conditions, o.seed, o.out)},
-      {"project_version", TALON_VERSION}};
+  const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
+  learn::OfflineDatasetStats stats;
+  learn::TrajectoryDataset d = learn::generateOfflineDataset(
+      pipeline, o.conditions, o.seed, threadCount(o.jobs), &stats, Progress("dataset"));
+  d.attributes["command"] = fmt::format("talon dataset offline --conditions {} --seed {} --out {}",
+                                        o.conditions, o.seed, o.out);
   d.save(o.out);
-  std::cout << fmt::format("{} of {} conditions kept (J <= tau_J {}), data hash {} -> {}\n", kept,
-                           o.conditions, setup.optimizer.tau_J, d.hash(), o.out);
+  std::cout << fmt::format("{} of {} conditions kept (J <= tau_J {}), data hash {} -> {}\n",
+                           stats.kept, o.conditions, pipeline.optimizer().calibration.tau_J,
+                           d.hash(), o.out);
 }
 
 // ---------------------------------------------------------------- train prior
@@ -136,7 +82,7 @@ void runTrain(const TrainOptions& o) {
 
 // ---------------------------------------------------------------- evolve
 struct EvolveOptions {
-  PlannerFiles files;
+  planner::PlannerFiles files;
   std::string evolution = learn::defaultEvolutionPath();
   std::string from, out, checkpoint;
   int selected = 0;
@@ -144,7 +90,7 @@ struct EvolveOptions {
 };
 
 void runEvolve(const EvolveOptions& o) {
-  const PlannerSetup setup = PlannerSetup::load(o.files);
+  const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
   learn::EvolutionSettings s = learn::loadEvolutionSettings(o.evolution);
   if (o.selected > 0) s.selected_target = o.selected;
   const learn::TrajectoryPrior offline = learn::TrajectoryPrior::load(o.from);
@@ -155,7 +101,7 @@ void runEvolve(const EvolveOptions& o) {
   int selected = 0;
   std::vector<learn::RoundStats> history;
   learn::TrajectoryPrior online = learn::evolve(
-      offline, setup.robot, setup.scene, setup.optimizer, s, threadCount(o.jobs), checkpoint,
+      offline, pipeline, s, threadCount(o.jobs), checkpoint,
       &history,
       [&](const learn::RoundStats& r) {
         if (!lead) return;
@@ -194,7 +140,7 @@ void runEvolve(const EvolveOptions& o) {
 
 // ---------------------------------------------------------------- eval init
 struct EvalOptions {
-  PlannerFiles files;
+  planner::PlannerFiles files;
   std::string methods = "heuristic,offline,online";
   std::string offline = std::string(TALON_SOURCE_DIR) + "/models/prior-offline.safetensors";
   std::string online = std::string(TALON_SOURCE_DIR) + "/models/prior-online.safetensors";
@@ -205,113 +151,33 @@ struct EvalOptions {
 };
 
 void runEval(const EvalOptions& o) {
-  const PlannerSetup setup = PlannerSetup::load(o.files);
-  std::vector<std::string> methods;
-  for (std::size_t a = 0; a <= o.methods.size();) {
-    const std::size_t b = std::min(o.methods.find(',', a), o.methods.size());
-    methods.push_back(o.methods.substr(a, b - a));
-    a = b + 1;
+  if (o.conditions < 1) throw InputError("--conditions must be >= 1");
+  const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
+  std::vector<std::unique_ptr<planner::Initializer>> owned;
+  std::vector<std::pair<std::string, const planner::Initializer*>> inits;
+  for (const std::string& m : splitList(o.methods)) {
+    if (m == "heuristic")
+      owned.push_back(pipeline.heuristic());
+    else if (m == "offline" || m == "online")
+      owned.push_back(pipeline.prior(m == "offline" ? o.offline : o.online, m));
+    else
+      throw InputError("--methods: unknown method '" + m + "' (heuristic, offline, online)");
+    inits.emplace_back(m, owned.back().get());
   }
-  const init::HeuristicInitializer heuristic(setup.robot, setup.scene, setup.heuristic,
-                                             setup.optimizer.pieces,
-                                             setup.optimizer.grasp_waypoint);
-  nlohmann::ordered_json out{
-      {"conditions", o.conditions}, {"seed", o.seed}, {"tau_J", setup.optimizer.tau_J}};
-  std::string md = fmt::format(
-      "| method | pass (J <= tau_J) | usable | median J | median iterations | median solve [ms] | "
-      "p90 solve [ms] | grasp position error p50 / p90 [mm] "
-      "|\n|---|---|---|---|---|---|---|---|\n");
-  for (const std::string& method : methods) {
-    std::unique_ptr<learn::TrajectoryPrior> prior;
-    if (method == "offline" || method == "online")
-      prior = std::make_unique<learn::TrajectoryPrior>(
-          learn::TrajectoryPrior::load(method == "offline" ? o.offline : o.online));
-    else if (method != "heuristic")
-      throw InputError("--methods: unknown method '" + method + "' (heuristic, offline, online)");
-    struct Row {
-      bool passed = false, usable = false;
-      double j = 0, ms = 0, pos = 0, vel = 0, dir = 0;
-      int it = 0;
-    };
-    std::vector<Row> rows(o.conditions);
-    parallelFor(
-        o.conditions, threadCount(o.jobs),
-        [&] { return opt::WholeBodyProblem(setup.robot, setup.scene, setup.optimizer); },
-        [&](opt::WholeBodyProblem& problem, int k) {
-          const scene::Condition c = scene::sampleCondition(setup.scene.conditions, o.seed, k);
-          problem.setCondition(c);
-          VecX z0;
-          if (prior)
-            z0 = prior->predict(c.vector());
-          else {
-            const init::HeuristicResult h = heuristic.initialize(problem.start(), problem.end());
-            if (!h.ok) return;
-            z0 = h.z;
-          }
-          const opt::OptimizationResult r = opt::optimize(problem, z0);
-          Row& row = rows[k];
-          row.passed = r.passed;
-          row.usable = opt::inspect(problem, r.z, 1e-3).usable;
-          row.j = r.objective;
-          row.ms = r.solve_ms;
-          row.pos = r.grasp.position_m;
-          row.vel = r.grasp.velocity_m_s;
-          row.dir = r.grasp.thrust_direction_deg;
-          row.it = r.iterations;
-        });
-    std::vector<double> js, its, ms, pos, vel, dir;
-    int passed = 0, usable = 0;
-    for (const Row& r : rows) {
-      passed += r.passed;
-      usable += r.usable;
-      js.push_back(r.j);
-      its.push_back(r.it);
-      ms.push_back(r.ms);
-      pos.push_back(r.pos);
-      vel.push_back(r.vel);
-      dir.push_back(r.dir);
-    }
-    const double n = o.conditions;
-    out["methods"][method] = {{"pass_rate", passed / n},
-                              {"usable_rate", usable / n},
-                              {"median_objective", percentile(js, 0.5)},
-                              {"median_iterations", percentile(its, 0.5)},
-                              {"median_solve_ms", percentile(ms, 0.5)},
-                              {"p90_solve_ms", percentile(ms, 0.9)},
-                              {"grasp_position_error_m",
-                               {{"p50", percentile(pos, 0.5)},
-                                {"p90", percentile(pos, 0.9)},
-                                {"p99", percentile(pos, 0.99)}}},
-                              {"grasp_velocity_error_m_s",
-                               {{"p50", percentile(vel, 0.5)},
-                                {"p90", percentile(vel, 0.9)},
-                                {"p99", percentile(vel, 0.99)}}},
-                              {"grasp_thrust_direction_error_deg",
-                               {{"p50", percentile(dir, 0.5)},
-                                {"p90", percentile(dir, 0.9)},
-                                {"p99", percentile(dir, 0.99)}}},
-                              {"iterations", its},
-                              {"objectives", js}};
-    md += fmt::format(
-        "| {} | {:.2f} % | {:.2f} % | {:.1f} | {:.0f} | {:.2f} | {:.2f} | {:.2f} / {:.2f} |\n",
-        method, 100 * passed / n, 100 * usable / n, percentile(js, 0.5), percentile(its, 0.5),
-        percentile(ms, 0.5), percentile(ms, 0.9), 1e3 * percentile(pos, 0.5),
-        1e3 * percentile(pos, 0.9));
-    std::cerr << "eval: " << method << " done\n";
-  }
-  std::filesystem::create_directories(std::filesystem::path(o.out).parent_path().empty()
-                                          ? "."
-                                          : std::filesystem::path(o.out).parent_path());
-  writeFileAtomic(o.out, out.dump(1) + "\n");
-  const std::string md_path = o.out.substr(0, o.out.rfind('.')) + ".md";
-  writeFileAtomic(md_path, md);
+  std::map<std::string, Progress> bars;
+  const experiments::InitComparison c = experiments::compareInitializers(
+      pipeline, inits, o.seed, o.conditions, threadCount(o.jobs),
+      [&](const std::string& m, int d, int n) { bars.try_emplace(m, "eval " + m).first->second(d, n); });
+  const std::string stem = o.out.substr(0, o.out.rfind('.'));
+  const std::string md = experiments::comparisonMarkdown(c);
+  writeOutput(o.out,
+              experiments::comparisonJson(c, o.seed, pipeline.optimizer().calibration.tau_J)
+                      .dump(1) +
+                  "\n");
+  writeOutput(stem + ".md", md);
   std::cout << md;
-  const std::string png = o.out.substr(0, o.out.rfind('.')) + ".png";
-  const std::string command = fmt::format("/usr/bin/python3 '{}/tools/plot_eval_init.py' '{}' '{}'",
-                                          TALON_SOURCE_DIR, o.out, png);
-  if (std::system(command.c_str()) != 0)
-    throw InputError("the eval plotter failed (needs matplotlib)");
-  std::cout << "wrote " << o.out << ", " << md_path << ", " << png << "\n";
+  runPlotter("plot_eval_init.py", {o.out, stem + ".png"});
+  std::cout << "wrote " << o.out << ", " << stem << ".md, " << stem << ".png\n";
 }
 
 }  // namespace
@@ -322,7 +188,7 @@ void registerLearnCommands(CLI::App& app) {
   dataset->require_subcommand(1);
   CLI::App* off = dataset->add_subcommand(
       "offline", "Heuristic -> optimizer on N conditions; keep J <= tau_J (HDF5)");
-  d->files.addOptions(off);
+  addPlannerOptions(off, &d->files);
   off->add_option("--conditions", d->conditions, "Number of conditions")->capture_default_str();
   off->add_option("--seed", d->seed, "Condition seed")->capture_default_str();
   off->add_option("--out", d->out, "Output HDF5 file")->required();
@@ -345,7 +211,7 @@ void registerLearnCommands(CLI::App& app) {
   auto e = std::make_shared<EvolveOptions>();
   CLI::App* evolve =
       app.add_subcommand("evolve", "Online Evolution of the prior with the optimizer as judge");
-  e->files.addOptions(evolve);
+  addPlannerOptions(evolve, &e->files);
   evolve->add_option("--evolution", e->evolution, "Evolution settings (YAML)")
       ->capture_default_str();
   evolve->add_option("--from", e->from, "Starting prior (the Offline model)")->required();
@@ -361,7 +227,7 @@ void registerLearnCommands(CLI::App& app) {
   CLI::App* eval = app.add_subcommand("eval", "Evaluations");
   eval->require_subcommand(1);
   CLI::App* ei = eval->add_subcommand("init", "Compare initializers on the same fresh conditions");
-  v->files.addOptions(ei);
+  addPlannerOptions(ei, &v->files);
   ei->add_option("--methods", v->methods, "Comma-separated: heuristic, offline, online")
       ->capture_default_str();
   ei->add_option("--offline", v->offline, "Offline prior")->capture_default_str();

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   talon::cli::registerExperimentCommands(app);
   talon::cli::registerSimulateCommands(app);
   talon::cli::registerLearnCommands(app);
+  talon::cli::registerConfigCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -3,7 +3,7 @@
 /// spread over the ranks (learn::Partition); a single process needs no MPI at all.
 #pragma once
 
-#include "talon/learn/evolution.h"
+#include "talon/train/evolution.h"
 
 namespace talon::cli {
 

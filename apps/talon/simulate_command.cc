@@ -9,10 +9,10 @@
 
 #include "cli_util.h"
 #include "commands.h"
-#include "planner_setup.h"
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
 #include "talon/core/parallel.h"
+#include "talon/planner/trajectory_file.h"
 #include "talon/sim/mjcf.h"
 #include "talon/sim/render.h"
 #include "talon/sim/simulator.h"
@@ -22,7 +22,7 @@ namespace talon::cli {
 namespace {
 
 struct SimulateOptions {
-  PlannerFiles files;
+  planner::PlannerFiles files;
   std::string sim_file = sim::defaultSimPath();
   std::string trajectory;
   std::uint64_t seed = 0;
@@ -32,47 +32,7 @@ struct SimulateOptions {
   std::string plot;
   std::string batch;
   int jobs = 0;
-  bool scene_given = false;
 };
-
-Vec3 vec3(const nlohmann::json& j, const std::string& what) {
-  if (!j.is_array() || j.size() != 3) throw InputError(what + ": expected [x, y, z]");
-  return Vec3(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
-}
-
-sim::Reference readReference(const std::string& path) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(readFile(path));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path + ": not valid JSON (" + e.what() + ")");
-  }
-  if (!j.contains("samples") || !j.contains("grasp_time"))
-    throw InputError(
-        path +
-        ": not a trajectory file (no \"samples\" or \"grasp_time\"; write it with talon plan)");
-  const auto& s = j["samples"];
-  sim::Reference r;
-  r.rate_hz = s.value("rate_hz", 100.0);
-  r.grasp_time_s = j["grasp_time"].get<double>();
-  const std::size_t n = s["p_b"].size();
-  if (n < 2) throw InputError(path + ": fewer than two samples");
-  for (const char* key : {"p_b", "v_b", "a_b", "j_b", "ep_D", "ev_D"})
-    if (!s.contains(key) || s[key].size() != n)
-      throw InputError(path + ": samples." + key + " missing or of the wrong length");
-  for (std::size_t k = 0; k < n; ++k) {
-    r.p_b.push_back(vec3(s["p_b"][k], path));
-    r.v_b.push_back(vec3(s["v_b"][k], path));
-    r.a_b.push_back(vec3(s["a_b"][k], path));
-    r.j_b.push_back(vec3(s["j_b"][k], path));
-    r.p_D.push_back(vec3(s["ep_D"][k], path));
-    r.v_D.push_back(vec3(s["ev_D"][k], path));
-  }
-  for (std::size_t k = 0; k < n; ++k)
-    if (!r.p_b[k].allFinite() || !r.p_D[k].allFinite())
-      throw InputError(path + ": non-finite samples");
-  return r;
-}
 
 nlohmann::ordered_json outcomeJson(const sim::Outcome& o, const std::string& trajectory,
                                    std::uint64_t seed) {
@@ -149,87 +109,93 @@ std::vector<Job> readBatch(const std::string& path, std::uint64_t default_seed) 
   return jobs;
 }
 
-void runSimulate(const SimulateOptions& o) {
-  const PlannerSetup setup = PlannerSetup::load(o.files);
-  const sim::SimSettings settings = sim::loadSimSettings(o.sim_file);
-  const sim::Simulator simulator(setup.robot, setup.scene, settings);
-  if (!o.batch.empty()) {
-    if (!o.trajectory.empty()) throw InputError("give a trajectory file or --batch LIST, not both");
-    const std::vector<Job> jobs = readBatch(o.batch, o.seed);
-    const int n_threads = threadCount(o.jobs);
-    std::atomic<int> done{0}, complete{0};
-    std::mutex error_mutex;
-    std::vector<std::string> errors;
-    parallelFor(
-        static_cast<int>(jobs.size()), n_threads, [] { return 0; },
-        [&](int, int i) {
-          try {
-            const sim::Outcome out = simulator.run(readReference(jobs[i].trajectory), jobs[i].seed);
-            writeFileAtomic(jobs[i].out,
-                            outcomeJson(out, jobs[i].trajectory, jobs[i].seed).dump(1) + "\n");
-            complete += out.complete;
-          } catch (const std::exception& e) {
-            std::lock_guard<std::mutex> lock(error_mutex);
-            errors.push_back(e.what());
-          }
-          const int d = ++done;
-          if (d % 10 == 0 || d == static_cast<int>(jobs.size()))
-            std::cerr << fmt::format("\rsimulate: {}/{} rollouts", d, jobs.size()) << std::flush;
-        });
-    std::cerr << "\n";
-    std::cout << fmt::format("{} rollouts, {} complete, {} errors ({} threads)\n", jobs.size(),
-                             complete.load(), errors.size(), n_threads);
-    if (!errors.empty())
-      throw InputError(
-          fmt::format("{} trajectories failed to load, first: {}", errors.size(), errors.front()));
-    return;
-  }
+void runBatch(const SimulateOptions& o, const planner::Pipeline& pipeline,
+              const sim::Simulator& simulator) {
+  if (!o.trajectory.empty()) throw InputError("give a trajectory file or --batch LIST, not both");
+  const std::vector<Job> jobs = readBatch(o.batch, o.seed);
+  const int n_threads = threadCount(o.jobs);
+  std::atomic<int> done{0}, complete{0};
+  std::mutex mutex;
+  std::vector<std::string> errors;
+  Progress progress("simulate");
+  parallelFor(
+      static_cast<int>(jobs.size()), n_threads, [] { return 0; },
+      [&](int, int i) {
+        try {
+          const planner::TrajectoryFile f = planner::readTrajectoryFile(jobs[i].trajectory, pipeline);
+          const sim::Outcome out = simulator.run(f.reference, jobs[i].seed);
+          writeFileAtomic(jobs[i].out,
+                          outcomeJson(out, jobs[i].trajectory, jobs[i].seed).dump(1) + "\n");
+          complete += out.complete;
+        } catch (const std::exception& e) {
+          std::lock_guard<std::mutex> lock(mutex);
+          errors.push_back(e.what());
+        }
+        const int d = ++done;
+        std::lock_guard<std::mutex> lock(mutex);
+        progress(d, static_cast<int>(jobs.size()));
+      });
+  std::cout << fmt::format("{} rollouts, {} complete, {} errors ({} threads)\n", jobs.size(),
+                           complete.load(), errors.size(), n_threads);
+  if (!errors.empty())
+    throw InputError(
+        fmt::format("{} trajectories failed to load, first: {}", errors.size(), errors.front()));
+}
+
+void runSingle(const SimulateOptions& o, const planner::Pipeline& pipeline,
+               const sim::Simulator& simulator) {
   if (o.trajectory.empty())
     throw InputError("give a trajectory file (talon plan --out) or --batch LIST");
   if (o.out.empty()) throw InputError("--out is required for a single rollout");
-  const sim::Reference ref = readReference(o.trajectory);
+  const planner::TrajectoryFile f = planner::readTrajectoryFile(o.trajectory, pipeline);
   std::vector<sim::LogRow> log;
   const bool want_log = !o.log.empty() || !o.plot.empty();
   std::unique_ptr<sim::FrameRenderer> renderer;
   sim::StepObserver observer;
   if (!o.frames.empty()) {
-    renderer = std::make_unique<sim::FrameRenderer>(simulator, o.frames, ref.grasp_time_s);
+    renderer = std::make_unique<sim::FrameRenderer>(simulator, o.frames, f.reference.grasp_time_s);
     observer = [&](const mjModel_* m, const void* d, double t) { renderer->observe(m, d, t); };
   }
-  const sim::Outcome out = simulator.run(ref, o.seed, want_log ? &log : nullptr, observer);
+  const sim::Outcome out = simulator.run(f.reference, o.seed, want_log ? &log : nullptr, observer);
   writeFileAtomic(o.out, outcomeJson(out, o.trajectory, o.seed).dump(1) + "\n");
   std::cout << fmt::format(
       "contact {} lift {} complete {}  failure {}{}  (mass {:.3f} kg, friction {:.2f}, touch "
-      "offset {:.1f} mm, "
-      "tracking rms {:.1f} mm) -> {}\n",
+      "offset {:.1f} mm, tracking rms {:.1f} mm) -> {}\n",
       out.contact, out.lift, out.complete, sim::failureName(out.failure),
       out.detail.empty() ? "" : " (" + out.detail + ")", out.scene.object_mass_kg,
       out.scene.friction, 1e3 * out.ee_offset_at_touch_m, 1e3 * out.tracking_rms_m, o.out);
   const std::string log_path = !o.log.empty() ? o.log : o.plot + ".csv";
   if (want_log) writeLog(log_path, log);
   if (!o.plot.empty()) {
-    const std::string command = fmt::format("/usr/bin/python3 '{}/tools/plot_rollout.py' '{}' '{}'",
-                                            TALON_SOURCE_DIR, log_path, o.plot);
-    if (std::system(command.c_str()) != 0)
-      throw InputError("--plot: the plotter failed (needs matplotlib)");
+    runPlotter("plot_rollout.py", {log_path, o.plot});
     std::cout << "plot -> " << o.plot << "\n";
   }
   if (renderer) std::cout << renderer->written() << " frames -> " << o.frames << "\n";
 }
 
+void runSimulate(const SimulateOptions& o) {
+  const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
+  const sim::Simulator simulator(pipeline.robot(), pipeline.scene(),
+                                 sim::loadSimSettings(o.sim_file));
+  if (!o.batch.empty())
+    runBatch(o, pipeline, simulator);
+  else
+    runSingle(o, pipeline, simulator);
+}
+
 struct ExportOptions {
-  PlannerFiles files;
+  planner::PlannerFiles files;
   std::string sim_file = sim::defaultSimPath();
   std::string out;
   std::string start = "0,0,2";
 };
 
 void runExport(const ExportOptions& o) {
-  const PlannerSetup setup = PlannerSetup::load(o.files);
+  const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
   const sim::SimSettings settings = sim::loadSimSettings(o.sim_file);
   const std::string xml =
-      sim::buildMjcf(setup.robot, setup.scene, settings, parseVec3(o.start, "--start"));
-  const sim::Simulator check(setup.robot, setup.scene,
+      sim::buildMjcf(pipeline.robot(), pipeline.scene(), settings, parseVec3(o.start, "--start"));
+  const sim::Simulator check(pipeline.robot(), pipeline.scene(),
                              settings);  // compiles it: errors surface here
   writeFileAtomic(o.out, xml);
   std::cout << "MJCF -> " << o.out << "\n";
@@ -240,7 +206,7 @@ void runExport(const ExportOptions& o) {
 void registerSimulateCommands(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
   CLI::App* s = app.add_subcommand("simulate", "Fly a planned trajectory in the MuJoCo simulator");
-  o->files.addOptions(s);
+  addPlannerOptions(s, &o->files);
   s->add_option("--sim", o->sim_file, "Simulator settings (YAML)")->capture_default_str();
   s->add_option("trajectory", o->trajectory, "Trajectory file written by talon plan");
   s->add_option("--seed", o->seed, "Scene randomization seed")->capture_default_str();
@@ -256,7 +222,7 @@ void registerSimulateCommands(CLI::App& app) {
   CLI::App* simc = app.add_subcommand("sim", "Simulator utilities");
   simc->require_subcommand(1);
   CLI::App* ex = simc->add_subcommand("export-mjcf", "Write the generated MJCF for inspection");
-  e->files.addOptions(ex);
+  addPlannerOptions(ex, &e->files);
   ex->add_option("--sim", e->sim_file, "Simulator settings (YAML)")->capture_default_str();
   ex->add_option("--start", e->start, "Platform position X,Y,Z in the file [m]")
       ->capture_default_str();

@@ -106,6 +106,51 @@ void YamlReader::read(const std::string& key, Vec3& value) {
     value[static_cast<int>(i)] = toNumber(node[i], key);
 }
 
+void YamlReader::read(const std::string& key, std::uint64_t& value) {
+  const YAML::Node node = get(key);
+  if (!node.IsDefined()) return;
+  const double number = toNumber(node, key);
+  if (number != std::floor(number) || number < 0.0 || number > 9.007199254740992e15)
+    throw ConfigError(
+        fmt::format("{}: expected a non-negative integer, got {}", where(key), node.Scalar()));
+  value = static_cast<std::uint64_t>(number);
+}
+
+void YamlReader::read(const std::string& key, std::vector<double>& value) {
+  const YAML::Node node = get(key);
+  if (!node.IsDefined()) return;
+  if (!node.IsSequence() || node.size() == 0)
+    throw ConfigError(where(key) + ": expected a non-empty sequence of numbers");
+  value.clear();
+  for (std::size_t i = 0; i < node.size(); ++i)
+    value.push_back(toNumber(node[i], key));
+}
+
+void YamlReader::read(const std::string& key, std::vector<int>& value) {
+  std::vector<double> numbers;
+  read(key, numbers);
+  if (numbers.empty()) return;
+  value.clear();
+  for (double number : numbers) {
+    if (number != std::floor(number) || std::abs(number) > 2e9)
+      throw ConfigError(fmt::format("{}: expected integers, got {}", where(key), number));
+    value.push_back(static_cast<int>(number));
+  }
+}
+
+std::vector<YamlReader> YamlReader::list(const std::string& key) {
+  const YAML::Node node = get(key);
+  std::vector<YamlReader> out;
+  if (!node.IsDefined() || node.IsNull()) return out;
+  if (!node.IsSequence()) throw ConfigError(where(key) + ": expected a list");
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    if (!node[i].IsMap())
+      throw ConfigError(fmt::format("{}[{}]: expected a mapping", where(key), i));
+    out.push_back(YamlReader(node[i], source_, fmt::format("{}{}[{}].", prefix_, key, i)));
+  }
+  return out;
+}
+
 void YamlReader::readDegrees(const std::string& key, double& radians) {
   double degrees = rad2deg(radians);
   read(key, degrees);

@@ -1,41 +1,39 @@
 #include "talon/experiments/execution.h"
 
+#include <fmt/format.h>
+
 #include <atomic>
+#include <chrono>
+#include <map>
 #include <mutex>
 
 #include "talon/core/parallel.h"
-#include "talon/opt/optimizer.h"
+#include "talon/planner/trajectory_file.h"
 
 namespace talon::experiments {
 
-std::vector<ExecutionRun> runExecution(const robot::RobotParams& robot, const scene::Scene& scene,
-                                       const opt::OptimizerSettings& optimizer,
-                                       const init::HeuristicSettings& heuristic,
-                                       const sim::SimSettings& sim_settings, int conditions,
+std::vector<ExecutionRun> runExecution(const planner::Pipeline& pipeline,
+                                       const planner::Initializer& init,
+                                       const sim::Simulator& simulator, int conditions,
                                        std::uint64_t seed, int threads,
                                        const std::function<void(int, int)>& progress) {
-  const sim::Simulator simulator(robot, scene, sim_settings);
-  const init::HeuristicInitializer init(robot, scene, heuristic, optimizer.pieces,
-                                        optimizer.grasp_waypoint);
   std::vector<ExecutionRun> runs(conditions);
   std::atomic<int> done{0};
   std::mutex progress_mutex;
+  const double rate_hz = simulator.settings().reference_rate_hz;
   parallelFor(
-      conditions, threads, [&] { return opt::WholeBodyProblem(robot, scene, optimizer); },
-      [&](opt::WholeBodyProblem& problem, int k) {
+      conditions, threads, [&] { return pipeline.makeWorkspace(); },
+      [&](opt::WholeBodyProblem& workspace, int k) {
         ExecutionRun& run = runs[k];
         run.index = k;
-        problem.setCondition(scene::sampleCondition(scene.conditions, seed, k));
-        const init::HeuristicResult h = init.initialize(problem.start(), problem.end());
-        run.planned = h.ok;
-        if (h.ok) {
-          const opt::OptimizationResult r = opt::optimize(problem, h.z);
-          run.passed = r.passed;
-          run.objective = r.objective;
-          traj::MincoS3 minco;
-          problem.buildTrajectory(r.z, &minco);
+        const planner::PlanResult plan = pipeline.plan(pipeline.sampleCondition(seed, k), init,
+                                                       workspace, nullptr, {false});
+        run.planned = plan.planned();
+        if (plan.planned()) {
+          run.passed = plan.passed();
+          run.objective = plan.optimization.objective;
           run.outcome = simulator.run(
-              sim::Reference::fromMinco(minco, r.grasp_time_s, sim_settings.reference_rate_hz), k);
+              planner::sampleTrajectory(workspace, plan.optimization.z, rate_hz), k);
         }
         const int d = ++done;
         if (progress) {
@@ -44,6 +42,105 @@ std::vector<ExecutionRun> runExecution(const robot::RobotParams& robot, const sc
         }
       });
   return runs;
+}
+
+namespace {
+struct Counts {
+  int n = 0, planned = 0, passed = 0, contact = 0, lift = 0, complete = 0, passed_failed = 0;
+  std::map<std::string, int> reasons;
+};
+
+Counts count(const std::vector<ExecutionRun>& runs) {
+  Counts c;
+  c.n = static_cast<int>(runs.size());
+  for (const ExecutionRun& r : runs) {
+    c.planned += r.planned;
+    c.passed += r.passed;
+    c.contact += r.outcome.contact;
+    c.lift += r.outcome.lift;
+    c.complete += r.outcome.complete;
+    if (r.planned) ++c.reasons[sim::failureName(r.outcome.failure)];
+    c.passed_failed += (r.passed && !r.outcome.complete);
+  }
+  return c;
+}
+}  // namespace
+
+nlohmann::ordered_json executionJson(const std::vector<ExecutionRun>& runs, std::uint64_t seed) {
+  const Counts c = count(runs);
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const ExecutionRun& r : runs)
+    list.push_back({{"index", r.index},
+                    {"planned", r.planned},
+                    {"passed", r.passed},
+                    {"objective", r.objective},
+                    {"contact", r.outcome.contact},
+                    {"lift", r.outcome.lift},
+                    {"complete", r.outcome.complete},
+                    {"failure", sim::failureName(r.outcome.failure)},
+                    {"detail", r.outcome.detail},
+                    {"object_mass_kg", r.outcome.scene.object_mass_kg},
+                    {"friction", r.outcome.scene.friction},
+                    {"ee_offset_at_touch_m", r.outcome.ee_offset_at_touch_m},
+                    {"tracking_rms_m", r.outcome.tracking_rms_m}});
+  const double n = std::max(1, c.n);
+  return {{"conditions", c.n},
+          {"seed", seed},
+          {"planned", c.planned},
+          {"passed", c.passed},
+          {"contact_rate", c.contact / n},
+          {"lift_rate", c.lift / n},
+          {"complete_rate", c.complete / n},
+          {"failure_reasons", c.reasons},
+          {"passed_but_failed", c.passed_failed},
+          {"passed_but_failed_fraction",
+           c.passed > 0 ? static_cast<double>(c.passed_failed) / c.passed : 0.0},
+          {"runs", list}};
+}
+
+std::string executionMarkdown(const std::vector<ExecutionRun>& runs, std::uint64_t seed) {
+  const Counts c = count(runs);
+  const double n = std::max(1, c.n);
+  std::string md = fmt::format(
+      "Plan -> simulator on {} conditions (seed {}):\n\n"
+      "| quantity | value |\n|---|---|\n| planned | {} |\n| pass (J <= tau_J) | {} ({:.1f} %) |\n"
+      "| contact | {:.1f} % |\n| lift | {:.1f} % |\n| complete success | {:.1f} % |\n"
+      "| passing tau_J but failing in execution | {} of {} ({:.2f} %) |\n",
+      c.n, seed, c.planned, c.passed, 100.0 * c.passed / n, 100.0 * c.contact / n,
+      100.0 * c.lift / n, 100.0 * c.complete / n, c.passed_failed, c.passed,
+      c.passed > 0 ? 100.0 * c.passed_failed / c.passed : 0.0);
+  for (const auto& [reason, k] : c.reasons)
+    md += fmt::format("| outcome `{}` | {} |\n", reason, k);
+  return md;
+}
+
+RolloutThroughput measureRolloutThroughput(const planner::Pipeline& pipeline,
+                                           const sim::Simulator& simulator, int rollouts,
+                                           std::uint64_t seed, int threads) {
+  const std::unique_ptr<planner::Initializer> heuristic = pipeline.heuristic();
+  const double rate_hz = simulator.settings().reference_rate_hz;
+  std::vector<sim::Reference> refs;
+  opt::WholeBodyProblem workspace = pipeline.makeWorkspace();
+  for (int k = 0; k < rollouts; ++k) {
+    const planner::PlanResult plan =
+        pipeline.plan(pipeline.sampleCondition(seed, k), *heuristic, workspace, nullptr, {false});
+    if (plan.planned())
+      refs.push_back(planner::sampleTrajectory(workspace, plan.optimization.z, rate_hz));
+  }
+  RolloutThroughput t;
+  t.rollouts = static_cast<int>(refs.size());
+  t.threads = threads;
+  std::vector<double> simulated(refs.size(), 0.0);
+  const auto start = std::chrono::steady_clock::now();
+  parallelFor(
+      t.rollouts, threads, [] { return 0; },
+      [&](int, int i) { simulated[i] = simulator.run(refs[i], i).simulated_s; });
+  t.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (double s : simulated)
+    t.simulated_s += s;
+  const double steps = t.simulated_s / simulator.settings().timestep_s;
+  t.us_per_step_per_thread = steps > 0 ? 1e6 * t.wall_s * threads / steps : 0.0;
+  return t;
 }
 
 }  // namespace talon::experiments

@@ -3,27 +3,29 @@
 #include <algorithm>
 #include <numeric>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include "talon/core/rng.h"
-#include "talon/opt/inspection.h"
-#include "talon/opt/optimizer.h"
+#include "talon/traj/samples.h"
 
 namespace talon::experiments {
 
 VecX randomInitialization(const opt::WholeBodyProblem& problem, Rng& rng) {
-  const int m = problem.settings().pieces;
+  const traj::ZLayout layout = problem.settings().layout();
   const Vec3 grasp_b = problem.graspPoint() + Vec3(0.0, 0.0, 0.24);
   const Vec3 lo = problem.start().cwiseMin(problem.end()).cwiseMin(grasp_b) - Vec3(0.2, 0.5, 0.2);
   const Vec3 hi = problem.start().cwiseMax(problem.end()).cwiseMax(grasp_b) + Vec3(0.2, 0.5, 0.4);
-  VecX z(7 * m - 6);
-  for (int i = 0; i + 1 < m; ++i) {
+  VecX z(layout.size());
+  for (int i = 0; i < layout.waypoints(); ++i) {
     for (int k = 0; k < 3; ++k)
-      z[6 * i + k] = rng.uniform(lo[k], hi[k]);
-    z[6 * i + 3] = rng.uniform(-0.06, 0.06);
-    z[6 * i + 4] = rng.uniform(-0.06, 0.06);
-    z[6 * i + 5] = rng.uniform(-0.22, -0.08);
+      layout.platform(z, i)[k] = rng.uniform(lo[k], hi[k]);
+    layout.endEffector(z, i)[0] = rng.uniform(-0.06, 0.06);
+    layout.endEffector(z, i)[1] = rng.uniform(-0.06, 0.06);
+    layout.endEffector(z, i)[2] = rng.uniform(-0.22, -0.08);
   }
-  for (int i = 0; i < m; ++i)
-    z[6 * (m - 1) + i] = rng.uniform(0.3, 1.5);
+  for (int i = 0; i < layout.pieces(); ++i)
+    layout.duration(z, i) = rng.uniform(0.3, 1.5);
   return z;
 }
 
@@ -64,9 +66,7 @@ std::vector<LocalSolution> clusterSolutions(std::vector<LandscapeRun>* runs, dou
   return solutions;
 }
 
-std::array<LandscapeLevel, 4> runLandscape(const robot::RobotParams& robot,
-                                           const scene::Scene& scene,
-                                           const opt::OptimizerSettings& settings,
+std::array<LandscapeLevel, 4> runLandscape(const planner::Pipeline& pipeline,
                                            const scene::Condition& condition,
                                            const LandscapeSettings& landscape,
                                            const std::function<void(int, int)>& progress) {
@@ -74,23 +74,29 @@ std::array<LandscapeLevel, 4> runLandscape(const robot::RobotParams& robot,
   const int total = 4 * landscape.initializations;
   int done = 0;
   for (int l = 0; l < 4; ++l) {
-    opt::OptimizerSettings s = settings;
-    s.objective = static_cast<opt::ObjectiveLevel>(l);
-    opt::WholeBodyProblem problem(robot, scene, s);
+    opt::OptimizerSettings s = pipeline.optimizer();
+    s.objective_level = static_cast<opt::ObjectiveLevel>(l);
+    const planner::Pipeline level_pipeline(pipeline.robot(), pipeline.scene(), s,
+                                           pipeline.heuristicSettings());
+    opt::WholeBodyProblem problem = level_pipeline.makeWorkspace();
     problem.setCondition(condition);
     LandscapeLevel& level = levels[l];
-    level.level = s.objective;
+    level.level = s.objective_level;
     // The same initializations for every level.
     Rng rng(landscape.seed);
     for (int k = 0; k < landscape.initializations; ++k) {
       LandscapeRun run;
-      run.z0 = randomInitialization(problem, rng);
-      const opt::OptimizationResult r = opt::optimize(problem, run.z0);
-      run.z = r.z;
-      run.signature = pathSignature(problem, r.z);
-      run.objective = r.objective;
-      run.iterations = r.iterations;
-      run.usable = opt::inspect(problem, r.z, 1e-3).usable;
+      planner::InitResult guess;
+      guess.ok = true;
+      guess.method = "random";
+      guess.z = randomInitialization(problem, rng);
+      const planner::PlanResult r = level_pipeline.planFrom(condition, guess, problem);
+      run.z0 = guess.z;
+      run.z = r.optimization.z;
+      run.signature = pathSignature(problem, run.z);
+      run.objective = r.optimization.objective;
+      run.iterations = r.optimization.iterations;
+      run.usable = r.usable();
       level.usable += run.usable;
       level.runs.push_back(std::move(run));
       if (progress) progress(++done, total);
@@ -102,6 +108,109 @@ std::array<LandscapeLevel, 4> runLandscape(const robot::RobotParams& robot,
           run.objective <= (1.0 + landscape.near_best_fraction) * level.best_objective;
   }
   return levels;
+}
+
+namespace {
+nlohmann::ordered_json pathJson(const opt::WholeBodyProblem& problem, const VecX& z) {
+  traj::MincoS3 minco;
+  problem.buildTrajectory(z, &minco);
+  const traj::SampledTrajectory s =
+      traj::SampledTrajectory::fromMinco(minco, 0.0, 100.0 / minco.totalDuration());
+  nlohmann::ordered_json pb = nlohmann::ordered_json::array(), pe = pb;
+  for (int k = 0; k < s.size(); ++k) {
+    const Vec3 e =
+        problem.endEffector().evaluate(s.p_b[k], s.v_b[k], s.a_b[k], s.j_b[k], s.p_D[k], s.v_D[k]).p_W;
+    pb.push_back({s.p_b[k].x(), s.p_b[k].y(), s.p_b[k].z()});
+    pe.push_back({e.x(), e.y(), e.z()});
+  }
+  return {{"p_b", pb}, {"p_e_W", pe}};
+}
+
+// Local solutions that hold 90 % of the runs.
+int covering90(const LandscapeLevel& level) {
+  std::vector<int> counts;
+  for (const auto& sol : level.solutions)
+    counts.push_back(sol.count);
+  std::sort(counts.rbegin(), counts.rend());
+  int covering = 0, covered = 0;
+  for (int n : counts) {
+    if (covered >= 0.9 * level.runs.size()) break;
+    covered += n;
+    ++covering;
+  }
+  return covering;
+}
+
+double medianObjective(const LandscapeLevel& level) {
+  std::vector<double> js;
+  for (const auto& r : level.runs)
+    js.push_back(r.objective);
+  std::sort(js.begin(), js.end());
+  return js.empty() ? 0.0 : js[js.size() / 2];
+}
+}  // namespace
+
+nlohmann::ordered_json landscapeJson(const planner::Pipeline& pipeline,
+                                     const scene::Condition& condition,
+                                     const LandscapeSettings& settings,
+                                     const std::array<LandscapeLevel, 4>& levels) {
+  nlohmann::ordered_json j;
+  const Vec6 c = condition.vector();
+  j["condition"] = std::vector<double>(c.data(), c.data() + 6);
+  j["initializations"] = settings.initializations;
+  j["seed"] = settings.seed;
+  j["cluster_radius_m"] = settings.cluster_radius_m;
+  j["near_best_fraction"] = settings.near_best_fraction;
+  j["levels"] = nlohmann::ordered_json::array();
+  opt::WholeBodyProblem problem = pipeline.makeWorkspace();
+  problem.setCondition(condition);
+  for (int l = 0; l < 4; ++l) {
+    const LandscapeLevel& level = levels[l];
+    nlohmann::ordered_json runs = nlohmann::ordered_json::array();
+    for (const auto& r : level.runs)
+      runs.push_back({{"objective", r.objective},
+                      {"iterations", r.iterations},
+                      {"cluster", r.cluster},
+                      {"usable", r.usable}});
+    nlohmann::ordered_json sols = nlohmann::ordered_json::array();
+    for (std::size_t k = 0; k < level.solutions.size(); ++k) {
+      const auto& sol = level.solutions[k];
+      nlohmann::ordered_json e{{"objective", sol.objective}, {"count", sol.count}};
+      if (k < 6) e["path"] = pathJson(problem, level.runs[sol.representative].z);
+      sols.push_back(e);
+    }
+    j["levels"].push_back({{"level", l},
+                           {"best_objective", level.best_objective},
+                           {"median_objective", medianObjective(level)},
+                           {"near_best", level.near_best},
+                           {"distinct_solutions", level.solutions.size()},
+                           {"solutions_covering_90_percent", covering90(level)},
+                           {"usable", level.usable},
+                           {"solutions", sols},
+                           {"runs", runs}});
+  }
+  return j;
+}
+
+std::string landscapeMarkdown(const scene::Condition& condition, const LandscapeSettings& settings,
+                              const std::array<LandscapeLevel, 4>& levels) {
+  const Vec6 c = condition.vector();
+  std::string md = fmt::format(
+      "# Landscape under progressive grasp requirements\n\n"
+      "Condition c = [{:g}], {} random initializations per objective (seed {}), the same for "
+      "every\nobjective; local solutions merged below {} m RMS distance of the whole-body path "
+      "(21 normalized times).\n\n"
+      "| objective | best J | median J | runs within {:.0f} % of best | distinct local solutions | "
+      "solutions holding 90 % of runs | usable runs |\n|---|---|---|---|---|---|---|\n",
+      fmt::join(c.data(), c.data() + 6, ","), settings.initializations, settings.seed,
+      settings.cluster_radius_m, 100 * settings.near_best_fraction);
+  for (int l = 0; l < 4; ++l) {
+    const LandscapeLevel& level = levels[l];
+    md += fmt::format("| J^({}) | {:.1f} | {:.1f} | {} / {} | {} | {} | {} |\n", l,
+                      level.best_objective, medianObjective(level), level.near_best,
+                      level.runs.size(), level.solutions.size(), covering90(level), level.usable);
+  }
+  return md;
 }
 
 }  // namespace talon::experiments

@@ -13,36 +13,31 @@
 
 namespace talon::init {
 
+TALON_DEFINE_SCHEMA(HeuristicSettings, TALON_HEURISTIC_FIELDS)
+
 void HeuristicSettings::validate(const std::string& source) const {
-  const FieldCheck c(source, "heuristic.");
-  c.positive("grid_resolution_m", grid_resolution_m);
-  c.nonNegative("bounds_margin_m", bounds_margin_m);
-  c.positive("speed_m_s", speed_m_s);
-  c.positive("acceleration_m_s2", acceleration_m_s2);
-  c.require(max_expansions >= 1, "max_expansions", "must be >= 1");
+  schema().validate(*this, source);
 }
 
-void readHeuristicSettings(YamlReader& r, HeuristicSettings& s) {
-  r.read("grid_resolution_m", s.grid_resolution_m);
-  r.read("bounds_margin_m", s.bounds_margin_m);
-  r.read("speed_m_s", s.speed_m_s);
-  r.read("acceleration_m_s2", s.acceleration_m_s2);
-  r.read("max_expansions", s.max_expansions);
-  r.finish();
+HeuristicSettings loadHeuristicSettings(const std::string& path) {
+  return HeuristicSettings::schema().load(path);
+}
+
+std::string defaultHeuristicPath() {
+  return std::string(TALON_SOURCE_DIR) + "/config/heuristic.yaml";
 }
 
 HeuristicInitializer::HeuristicInitializer(const robot::RobotParams& robot,
                                            const scene::Scene& scene,
-                                           const HeuristicSettings& settings, int pieces,
-                                           int grasp_waypoint)
+                                           const HeuristicSettings& settings,
+                                           const traj::ZLayout& layout)
     : robot_(robot),
       scene_(scene),
       settings_(settings),
-      pieces_(pieces),
-      grasp_waypoint_(grasp_waypoint),
+      layout_(layout),
       inflation_m_(robot.platform.collision_radius_m + robot.limits.collision_margin_m) {
   settings_.validate();
-  TALON_DEMAND(grasp_waypoint >= 1 && grasp_waypoint < pieces, "grasp waypoint out of range");
+  TALON_DEMAND(layout.graspWaypoint() < layout.pieces(), "grasp waypoint out of range");
 }
 
 Vec3 HeuristicInitializer::graspPlatformPosition() const {
@@ -222,11 +217,11 @@ HeuristicResult HeuristicInitializer::initialize(const Vec3& start_W, const Vec3
     return p.back();
   };
   const double l_before = length(before), l_after = length(after);
-  const int m = pieces_;
-  const int g = grasp_waypoint_;
+  const int m = layout_.pieces();
+  const int g = layout_.graspWaypoint();
   const Vec3 home = robot_.delta.home_D_m;
   const Vec3 extended(0.0, 0.0, robot_.delta.grasp_extension_m);
-  Mat6X waypoints(6, m - 1);
+  result.z.resize(layout_.size());
   std::vector<double> arc(m + 1);  // arc length of the platform at each knot
   arc[0] = 0.0;
   for (int k = 1; k < m; ++k) {
@@ -246,7 +241,8 @@ HeuristicResult HeuristicInitializer::initialize(const Vec3& start_W, const Vec3
       p_D = extended + f * (home - extended);
       arc[k] = l_before + f * l_after;
     }
-    waypoints.col(k - 1) << p_b, p_D;
+    layout_.platform(result.z, k - 1) = p_b;
+    layout_.endEffector(result.z, k - 1) = p_D;
   }
   arc[m] = l_before + l_after;
 
@@ -262,12 +258,8 @@ HeuristicResult HeuristicInitializer::initialize(const Vec3& start_W, const Vec3
     const double rem = std::max(total - s, 0.0);
     return 2.0 * t_acc + t_cruise - std::sqrt(2.0 * rem / a);
   };
-  VecX durations(m);
   for (int k = 0; k < m; ++k)
-    durations[k] = std::max(timeAt(arc[k + 1]) - timeAt(arc[k]), 0.05);
-
-  result.z.resize(7 * m - 6);
-  result.z << Eigen::Map<const VecX>(waypoints.data(), 6 * (m - 1)), durations;
+    layout_.duration(result.z, k) = std::max(timeAt(arc[k + 1]) - timeAt(arc[k]), 0.05);
   result.ok = true;
   result.init_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

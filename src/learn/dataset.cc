@@ -82,6 +82,41 @@ herr_t collectAttribute(hid_t location, const char* name, const H5A_info_t*, voi
 }
 }  // namespace
 
+TrajectoryDataset TrajectoryDataset::empty(int z_size) {
+  TrajectoryDataset d;
+  d.c.resize(0, 6);
+  d.z0.resize(0, z_size);
+  d.u_star.resize(0, z_size);
+  d.objective.resize(0);
+  d.iterations.resize(0);
+  return d;
+}
+
+void TrajectoryDataset::append(const VecX& condition, const VecX& initialization,
+                               const VecX& optimized, double j, int iteration_count) {
+  const int row = size();
+  c.conservativeResize(row + 1, Eigen::NoChange);
+  z0.conservativeResize(row + 1, Eigen::NoChange);
+  u_star.conservativeResize(row + 1, Eigen::NoChange);
+  objective.conservativeResize(row + 1);
+  iterations.conservativeResize(row + 1);
+  c.row(row) = condition.transpose();
+  z0.row(row) = initialization.transpose();
+  u_star.row(row) = optimized.transpose();
+  objective[row] = j;
+  iterations[row] = iteration_count;
+}
+
+void TrajectoryDataset::dropOldest(int n) {
+  if (n <= 0) return;
+  auto tail = [&](MatX& m) { m = m.bottomRows(m.rows() - n).eval(); };
+  tail(c);
+  tail(z0);
+  tail(u_star);
+  objective = objective.tail(objective.size() - n).eval();
+  iterations = iterations.tail(iterations.size() - n).eval();
+}
+
 void TrajectoryDataset::save(const std::string& path) const {
   TALON_DEMAND(z0.rows() == c.rows() && u_star.rows() == c.rows() && objective.size() == c.rows() &&
                    iterations.size() == c.rows(),
@@ -113,8 +148,8 @@ TrajectoryDataset TrajectoryDataset::load(const std::string& path) {
   TrajectoryDataset d;
   try {
     d.c = readMatrix(file, "c", path, 6);
-    d.z0 = readMatrix(file, "z0", path, 36);
-    d.u_star = readMatrix(file, "u_star", path, 36);
+    d.z0 = readMatrix(file, "z0", path, 0);  // |z| columns (any layout)
+    d.u_star = readMatrix(file, "u_star", path, static_cast<int>(d.z0.cols()));
     d.objective = readMatrix(file, "J", path, 1);
     d.iterations = readMatrix(file, "iterations", path, 1).col(0).cast<int>();
     H5Aiterate2(file, H5_INDEX_NAME, H5_ITER_INC, nullptr, collectAttribute, &d.attributes);

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <limits>
 
-#include "talon/opt/inspection.h"
 
 namespace talon::opt {
 
@@ -115,17 +114,9 @@ OptimizationResult optimize(WholeBodyProblem& problem, const VecX& z0) {
   result.terms = problem.terms();
   result.z = problem.zFromVariables(x);
   result.evaluations = objective.evaluations + 1;
-  {
-    const TrajectoryReport report = inspect(
-        problem, result.z, result.z.tail(m).minCoeff() / problem.settings().samples_per_piece);
-    result.grasp = report.grasp;
-    result.grasp_time_s = report.grasp_time_s;
-    result.worst_limit_ratio = report.worst_limit_ratio;
-    result.min_clearance_m =
-        std::min({report.platform_clearance_m, report.arm_clearance_m, report.ee_table_clearance_m,
-                  report.ee_object_clearance_m, report.ground_clearance_m});
-  }
-  result.passed = std::isfinite(result.objective) && result.objective <= problem.settings().tau_J;
+  result.grasp = graspErrors(problem, result.z, &result.grasp_time_s);
+  result.passed = std::isfinite(result.objective) &&
+                  result.objective <= problem.settings().calibration.tau_J;
   result.solve_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -124,7 +124,7 @@ void WholeBodyProblem::buildTrajectory(const VecX& z, traj::MincoS3* minco) cons
 
 double WholeBodyProblem::graspTime(const VecX& z) const {
   const int m = settings_.pieces;
-  return z.segment(6 * (m - 1), settings_.grasp_waypoint).sum();
+  return settings_.layout().graspTime(z);
 }
 
 GraspState WholeBodyProblem::graspState(const traj::MincoS3& minco) const {
@@ -370,7 +370,7 @@ double WholeBodyProblem::evaluate(const VecX& x, VecX* grad) {
   }
 
   // Grasp terms at t_g (end of the grasp waypoint's piece).
-  const int level = static_cast<int>(settings_.objective);
+  const int level = static_cast<int>(settings_.objective_level);
   if (level >= 1) {
     const int piece = settings_.grasp_waypoint - 1;
     const double t = durations_[piece];

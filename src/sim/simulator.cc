@@ -34,26 +34,6 @@ const char* failureName(Failure f) {
   return "?";
 }
 
-Reference Reference::fromMinco(const traj::MincoS3& minco, double grasp_time_s, double rate_hz) {
-  Reference r;
-  r.rate_hz = rate_hz;
-  r.grasp_time_s = grasp_time_s;
-  const double total = minco.totalDuration();
-  const int n = static_cast<int>(std::floor(total * rate_hz + 1e-9)) + 1;
-  for (int k = 0; k < n; ++k) {
-    const double t = std::min(k / rate_hz, total);
-    const Vec6 p = minco.position(t), v = minco.velocity(t), a = minco.acceleration(t),
-               j = minco.jerk(t);
-    r.p_b.push_back(p.head<3>());
-    r.v_b.push_back(v.head<3>());
-    r.a_b.push_back(a.head<3>());
-    r.j_b.push_back(j.head<3>());
-    r.p_D.push_back(p.tail<3>());
-    r.v_D.push_back(v.tail<3>());
-  }
-  return r;
-}
-
 SceneSample SceneSample::draw(const SimSettings& s, std::uint64_t seed) {
   Rng rng = Rng::forStream(seed, 0x5CE7E);
   SceneSample out;
@@ -85,6 +65,29 @@ Mat3 quatToRotation(const double* q) {
 }
 }  // namespace
 
+ModelIds ModelIds::resolve(const mjModel* m) {
+  ModelIds ids;
+  ids.object_body = id(m, mjOBJ_BODY, "object");
+  ids.object_geom = id(m, mjOBJ_GEOM, "object");
+  ids.platform_body = id(m, mjOBJ_BODY, "platform");
+  ids.plate_body = id(m, mjOBJ_BODY, "plate");
+  ids.platform_q = m->jnt_qposadr[id(m, mjOBJ_JOINT, "platform")];
+  ids.platform_v = m->jnt_dofadr[id(m, mjOBJ_JOINT, "platform")];
+  ids.plate_q = m->jnt_qposadr[id(m, mjOBJ_JOINT, "plate")];
+  ids.object_q = m->jnt_qposadr[id(m, mjOBJ_JOINT, "object")];
+  for (int i = 0; i < 3; ++i) {
+    ids.shoulder_q[i] = m->jnt_qposadr[id(m, mjOBJ_JOINT, fmt::format("shoulder{}", i).c_str())];
+    ids.servo_act[i] = id(m, mjOBJ_ACTUATOR, fmt::format("servo{}", i).c_str());
+  }
+  const char* fingers[2] = {"finger_l", "finger_r"};
+  for (int f = 0; f < 2; ++f) {
+    ids.finger_act[f] = id(m, mjOBJ_ACTUATOR, fingers[f]);
+    ids.finger_geom[f] = id(m, mjOBJ_GEOM, fingers[f]);
+    ids.finger_q[f] = m->jnt_qposadr[id(m, mjOBJ_JOINT, fingers[f])];
+  }
+  return ids;
+}
+
 Simulator::Simulator(const robot::RobotParams& robot, const scene::Scene& scene,
                      const SimSettings& settings)
     : robot_(robot), scene_(scene), settings_(settings) {
@@ -102,6 +105,7 @@ Simulator::Simulator(const robot::RobotParams& robot, const scene::Scene& scene,
   mj_deleteVFS(vfs.get());
   if (model_ == nullptr)
     throw InputError(std::string("MuJoCo rejected the generated model: ") + error);
+  ids_ = std::make_unique<ModelIds>(ModelIds::resolve(model_));
 }
 
 Simulator::~Simulator() {
@@ -124,243 +128,311 @@ Outcome Simulator::hover(const Vec3& p_W, double seconds, std::vector<LogRow>* l
   return run(r, 0, log);
 }
 
+// ---------------------------------------------------------------------------------------------
+// One rollout, in named phases: prepare (randomized model copy, initial state), then per step
+// control -> physics -> health -> contacts -> labels -> tracking/log; the phase of the
+// trajectory (settle before t = 0, track over the trajectory, hold after it) decides what the
+// controller tracks. finish() turns what was seen into the outcome labels.
+namespace {
+
+/// What touches what at one instant (the one contact rule of the simulator).
+struct Contacts {
+  bool finger_on[2] = {false, false};  ///< each finger pad touching the object
+  std::string platform_hit;            ///< a world geom the platform touches ("" = none)
+  /// Both fingers on the object: the object is held.
+  bool held() const { return finger_on[0] && finger_on[1]; }
+};
+
+Contacts contactsOf(const mjModel* m, const mjData* d, const ModelIds& ids) {
+  Contacts c;
+  for (int k = 0; k < d->ncon; ++k) {
+    const mjContact& con = d->contact[k];
+    if (con.dist > 1e-4) continue;
+    const int g1 = con.geom1, g2 = con.geom2;
+    const int b1 = m->geom_bodyid[g1], b2 = m->geom_bodyid[g2];
+    for (int f = 0; f < 2; ++f)
+      if ((g1 == ids.finger_geom[f] && g2 == ids.object_geom) ||
+          (g2 == ids.finger_geom[f] && g1 == ids.object_geom))
+        c.finger_on[f] = true;
+    if ((b1 == ids.platform_body && b2 == 0) || (b2 == ids.platform_body && b1 == 0))
+      c.platform_hit = mj_id2name(m, mjOBJ_GEOM, b1 == 0 ? g1 : g2);
+  }
+  return c;
+}
+
+Vec3 bodyPosition(const mjData* d, int body) {
+  return Vec3(d->xpos[3 * body], d->xpos[3 * body + 1], d->xpos[3 * body + 2]);
+}
+
+enum class Phase { kSettle, kTrack, kHold };
+
+class Rollout {
+ public:
+  Rollout(const mjModel* base, const ModelIds& ids, const robot::RobotParams& robot,
+          const scene::Scene& scene, const SimSettings& settings, const Reference& ref,
+          std::uint64_t seed)
+      : ids_(ids),
+        robot_(robot),
+        scene_(scene),
+        settings_(settings),
+        ref_(ref),
+        arm_(robot.delta),
+        flat_(robot.platform.mass_kg, robot.platform.gravity_m_s2),
+        controller_(settings.gains, robot.platform.mass_kg, robot.platform.inertia_diag_kg_m2,
+                    robot.platform.gravity_m_s2),
+        rotors_(robot.rotors) {
+    out_.scene = SceneSample::draw(settings, seed);
+    prepare(base);
+  }
+
+  /// Runs to the end (or to a crash or divergence) and labels the outcome.
+  Outcome run(std::vector<LogRow>* log, const StepObserver& observer) {
+    const double t_end = ref_.duration() + settings_.hover_after_s;
+    for (double t_sim = 0.0;; ++steps_) {
+      const double t = t_sim - settings_.settle_s;  // trajectory time
+      if (t > t_end) break;
+      const Phase phase = t < 0.0 ? Phase::kSettle : t <= ref_.duration() ? Phase::kTrack
+                                                                          : Phase::kHold;
+      const Step step = control(t, phase);
+      mj_step(m_.get(), d_.get());
+      t_sim += dt_;
+      if (!healthy(step.platform.p_W)) break;
+      if (step.platform.R_WB(2, 2) < cos_crash_) {
+        crashed_ = true;
+        out_.detail = "platform flipped";
+      }
+      const Contacts contacts = observeContacts(t);
+      record(t, phase, step, contacts, log, observer);
+      if (crashed_) break;
+    }
+    return finish();
+  }
+
+ private:
+  struct Step {
+    PlatformState platform;
+    PlatformReference reference;
+    Vec3 p_D_ref = Vec3::Zero();
+    double thrust_n = 0.0;
+  };
+
+  // Per-run model copy with the scene randomization; platform at the reference start.
+  void prepare(const mjModel* base) {
+    m_.reset(mj_copyModel(nullptr, base));
+    const double mass_scale = out_.scene.object_mass_kg / m_->body_mass[ids_.object_body];
+    m_->body_mass[ids_.object_body] = out_.scene.object_mass_kg;
+    for (int k = 0; k < 3; ++k)
+      m_->body_inertia[3 * ids_.object_body + k] *= mass_scale;
+    m_->geom_friction[3 * ids_.object_geom] = out_.scene.friction;
+    d_.reset(mj_makeData(m_.get()));
+    const Vec3 shift = ref_.p_b.front() - Vec3(0.0, 0.0, kBuildHeight);
+    for (int k = 0; k < 3; ++k) {
+      d_->qpos[ids_.platform_q + k] += shift[k];
+      d_->qpos[ids_.plate_q + k] += shift[k];
+    }
+    d_->qpos[ids_.object_q + 0] += out_.scene.offset_m.x();
+    d_->qpos[ids_.object_q + 1] += out_.scene.offset_m.y();
+    mj_forward(m_.get(), d_.get());
+    object0_ = bodyPosition(d_.get(), ids_.object_body);
+    rotors_.setSteady(0.25 * robot_.platform.mass_kg * robot_.platform.gravity_m_s2);
+    dt_ = m_->opt.timestep;
+    t_close_ = ref_.grasp_time_s - settings_.gripper_lead_s;
+    servo_step_ = robot_.delta.servo_speed_max_rad_s * dt_;
+    log_every_ = std::max(1, static_cast<int>(std::lround(1.0 / (settings_.reference_rate_hz * dt_))));
+    cos_crash_ = std::cos(deg2rad(settings_.crash_tilt_deg));
+    for (int i = 0; i < 3; ++i)
+      servo_target_[i] = d_->qpos[ids_.shoulder_q[i]];
+  }
+
+  // Flight control, servos and gripper for trajectory time t.
+  Step control(double t, Phase phase) {
+    Step s;
+    // Reference: linear interpolation between the samples (held before and after).
+    const double u = std::clamp(t, 0.0, ref_.duration()) * ref_.rate_hz;
+    const std::size_t k0 = std::min(static_cast<std::size_t>(u), ref_.p_b.size() - 2);
+    const double w = std::clamp(u - k0, 0.0, 1.0);
+    auto lerp = [&](const std::vector<Vec3>& v) { return Vec3((1 - w) * v[k0] + w * v[k0 + 1]); };
+    const bool moving = phase == Phase::kTrack;
+    s.reference = {lerp(ref_.p_b), moving ? lerp(ref_.v_b) : Vec3::Zero(),
+                   moving ? lerp(ref_.a_b) : Vec3::Zero(), moving ? lerp(ref_.j_b) : Vec3::Zero()};
+    s.p_D_ref = lerp(ref_.p_D);
+
+    const int jp = ids_.platform_q, jv = ids_.platform_v;
+    s.platform.p_W = Vec3(d_->qpos[jp], d_->qpos[jp + 1], d_->qpos[jp + 2]);
+    s.platform.R_WB = quatToRotation(d_->qpos + jp + 3);
+    s.platform.v_W = Vec3(d_->qvel[jv], d_->qvel[jv + 1], d_->qvel[jv + 2]);
+    s.platform.omega_B = Vec3(d_->qvel[jv + 3], d_->qvel[jv + 4], d_->qvel[jv + 5]);
+    const WrenchCommand cmd = controller_.update(s.platform, s.reference, dt_);
+    const std::array<double, 4> thrust = rotors_.step(rotors_.allocate(cmd), dt_);
+    const WrenchCommand produced = rotors_.wrench(thrust);
+    const Vec3 force_W = s.platform.R_WB * Vec3(0.0, 0.0, produced.thrust_n);
+    const Vec3 torque_W = s.platform.R_WB * produced.torque_B;
+    for (int k = 0; k < 3; ++k) {
+      d_->xfrc_applied[6 * ids_.platform_body + k] = force_W[k];
+      d_->xfrc_applied[6 * ids_.platform_body + 3 + k] = torque_W[k];
+    }
+    s.thrust_n = produced.thrust_n;
+    out_.peak_thrust_n = std::max(out_.peak_thrust_n, produced.thrust_n);
+
+    // Servos: IK of the reference, rate-limited targets.
+    const robot::DeltaIkResult ik = arm_.inverse(s.p_D_ref);
+    if (ik.reachable)
+      for (int i = 0; i < 3; ++i) {
+        const double goal =
+            std::clamp(ik.joints_rad[i], robot_.delta.joint_min_rad, robot_.delta.joint_max_rad);
+        servo_target_[i] += std::clamp(goal - servo_target_[i], -servo_step_, servo_step_);
+      }
+    for (int i = 0; i < 3; ++i)
+      d_->ctrl[ids_.servo_act[i]] = servo_target_[i];
+    closing_ = t >= t_close_;
+    for (int f = 0; f < 2; ++f)
+      d_->ctrl[ids_.finger_act[f]] = closing_ ? settings_.gripper_open_m : 0.0;
+    return s;
+  }
+
+  // Divergence: non-finite state, MuJoCo's bad-acceleration warning or a runaway platform
+  // (@p p_W: its position before the step).
+  bool healthy(const Vec3& p_W) {
+    bool finite = true;
+    for (int k = 0; k < m_->nq && finite; ++k)
+      finite = std::isfinite(d_->qpos[k]);
+    for (int k = 0; k < m_->nv && finite; ++k)
+      finite = std::isfinite(d_->qvel[k]);
+    if (finite && d_->warning[mjWARN_BADQACC].number == 0 && p_W.norm() <= 100.0) return true;
+    diverged_ = true;
+    out_.detail = !finite ? "non-finite state" : "unstable simulation";
+    return false;
+  }
+
+  // Contacts, the payload feed-forward and the contact and lift labels.
+  Contacts observeContacts(double t) {
+    const Contacts c = contactsOf(m_.get(), d_.get(), ids_);
+    if (!c.platform_hit.empty()) {
+      crashed_ = true;
+      out_.detail = "platform hit the " + c.platform_hit;
+    }
+    const bool held = c.held();
+    // Once the gripper holds the object, the controller feeds forward its nominal mass.
+    controller_.setPayload(held && closing_ ? scene_.object.mass_kg : 0.0);
+    const Vec3 object = bodyPosition(d_.get(), ids_.object_body);
+    const double rise = object.z() - object0_.z();
+    out_.object_lift_max_m = std::max(out_.object_lift_max_m, rise);
+    if (held && !out_.contact && t >= ref_.grasp_time_s - settings_.contact_window_before_s &&
+        t <= ref_.grasp_time_s + settings_.contact_window_after_s) {
+      out_.contact = true;
+      out_.touch_time_s = t;
+      out_.ee_offset_at_touch_m =
+          (bodyPosition(d_.get(), ids_.plate_body) - object).head<2>().norm();
+    }
+    ever_held_ = ever_held_ || held;
+    if (held && out_.contact && rise > settings_.lift_height_m) lifted_ = true;
+    return c;
+  }
+
+  // Tracking errors over the trajectory and the log at the reference rate.
+  void record(double t, Phase phase, const Step& s, const Contacts& contacts,
+              std::vector<LogRow>* log, const StepObserver& observer) {
+    const bool moving = phase == Phase::kTrack;
+    const bool logging = steps_ % log_every_ == 0;
+    if (!moving && !(logging && log != nullptr) && !(logging && observer)) return;
+    const Vec3 plate = bodyPosition(d_.get(), ids_.plate_body);
+    // The planned end-effector position (at the reference's attitude).
+    Vec3 ee_plan = Vec3::Zero();
+    if (moving || (logging && log != nullptr))
+      ee_plan = flat_.forward(s.reference.a_W, s.reference.j_W).R_WB *
+                    (robot_.platform.p_B_D_m + s.p_D_ref) +
+                s.reference.p_W;
+    if (moving) {
+      const double e = (s.platform.p_W - s.reference.p_W).norm();
+      err2_sum_ += e * e;
+      ++err_count_;
+      out_.tracking_max_m = std::max(out_.tracking_max_m, e);
+      out_.ee_tracking_max_m = std::max(out_.ee_tracking_max_m, (plate - ee_plan).norm());
+    }
+    if (!logging) return;
+    if (log != nullptr) {
+      LogRow row;
+      row.t = t;
+      row.p_ref = s.reference.p_W;
+      row.p = s.platform.p_W;
+      row.ee_ref_W = ee_plan;
+      row.ee_W = plate;
+      row.object_W = bodyPosition(d_.get(), ids_.object_body);
+      for (int i = 0; i < 3; ++i)
+        row.joints[i] = d_->qpos[ids_.shoulder_q[i]];
+      row.R_WB = s.platform.R_WB;
+      row.tilt_deg = rad2deg(std::acos(std::clamp(s.platform.R_WB(2, 2), -1.0, 1.0)));
+      row.thrust_n = s.thrust_n;
+      row.gripper = 0.5 * (d_->qpos[ids_.finger_q[0]] + d_->qpos[ids_.finger_q[1]]);
+      row.finger_contacts = contacts.finger_on[0] + contacts.finger_on[1];
+      log->push_back(row);
+    }
+    if (observer) observer(m_.get(), d_.get(), t);
+  }
+
+  // The labels at the end of the run (the same contact rule: held = both fingers).
+  Outcome finish() {
+    out_.simulated_s = steps_ * dt_;
+    out_.tracking_rms_m = err_count_ > 0 ? std::sqrt(err2_sum_ / err_count_) : 0.0;
+    const bool held_end = !diverged_ && contactsOf(m_.get(), d_.get(), ids_).held();
+    const Vec3 object_end = bodyPosition(d_.get(), ids_.object_body);
+    out_.lift = out_.contact && lifted_;
+    out_.complete = out_.lift && held_end &&
+                    object_end.z() - object0_.z() > settings_.lift_height_m && !crashed_ &&
+                    !diverged_;
+    const double displaced = (object_end - object0_).norm();
+    if (diverged_)
+      out_.failure = Failure::kDiverged;
+    else if (crashed_)
+      out_.failure = Failure::kCrash;
+    else if (out_.complete)
+      out_.failure = Failure::kNone;
+    else if (out_.lift)
+      out_.failure = Failure::kLostAfterPickup;
+    else if (displaced > 0.02 || ever_held_ || out_.contact)
+      out_.failure = Failure::kKnockedOff;
+    else
+      out_.failure = Failure::kNoContact;
+    if (out_.detail.empty() && out_.failure == Failure::kKnockedOff)
+      out_.detail = fmt::format("object moved {:.3f} m", displaced);
+    return out_;
+  }
+
+  const ModelIds& ids_;
+  const robot::RobotParams& robot_;
+  const scene::Scene& scene_;
+  const SimSettings& settings_;
+  const Reference& ref_;
+  const robot::DeltaArm arm_;
+  const robot::FlatnessMap flat_;
+  GeometricController controller_;
+  RotorModel rotors_;
+  std::unique_ptr<mjModel, ModelDeleter> m_;
+  std::unique_ptr<mjData, DataDeleter> d_;
+  Outcome out_;
+  Vec3 object0_ = Vec3::Zero();
+  Vec3 servo_target_ = Vec3::Zero();
+  double dt_ = 0.0, t_close_ = 0.0, servo_step_ = 0.0, cos_crash_ = 0.0;
+  int log_every_ = 1;
+  int steps_ = 0;
+  bool closing_ = false, crashed_ = false, diverged_ = false, lifted_ = false, ever_held_ = false;
+  double err2_sum_ = 0.0;
+  int err_count_ = 0;
+};
+
+}  // namespace
+
 Outcome Simulator::run(const Reference& ref, std::uint64_t seed, std::vector<LogRow>* log,
                        const StepObserver& observer) const {
-  Outcome out;
-  out.scene = SceneSample::draw(settings_, seed);
   if (ref.p_b.size() < 2) {
+    Outcome out;
+    out.scene = SceneSample::draw(settings_, seed);
     out.failure = Failure::kDiverged;
     out.detail = "empty reference";
     return out;
   }
-  // Per-run model copy with the scene randomization.
-  std::unique_ptr<mjModel, ModelDeleter> m(mj_copyModel(nullptr, model_));
-  const int obj_body = id(m.get(), mjOBJ_BODY, "object");
-  const int obj_geom = id(m.get(), mjOBJ_GEOM, "object");
-  const double mass_scale = out.scene.object_mass_kg / m->body_mass[obj_body];
-  m->body_mass[obj_body] = out.scene.object_mass_kg;
-  for (int k = 0; k < 3; ++k)
-    m->body_inertia[3 * obj_body + k] *= mass_scale;
-  m->geom_friction[3 * obj_geom] = out.scene.friction;
-  std::unique_ptr<mjData, DataDeleter> d(mj_makeData(m.get()));
-
-  const int platform_body = id(m.get(), mjOBJ_BODY, "platform");
-  const int plate_body = id(m.get(), mjOBJ_BODY, "plate");
-  const int jp = m->jnt_qposadr[id(m.get(), mjOBJ_JOINT, "platform")];
-  const int jv = m->jnt_dofadr[id(m.get(), mjOBJ_JOINT, "platform")];
-  const int jplate = m->jnt_qposadr[id(m.get(), mjOBJ_JOINT, "plate")];
-  const int jobj = m->jnt_qposadr[id(m.get(), mjOBJ_JOINT, "object")];
-  int shoulder_q[3], servo_act[3];
-  for (int i = 0; i < 3; ++i) {
-    shoulder_q[i] = m->jnt_qposadr[id(m.get(), mjOBJ_JOINT, fmt::format("shoulder{}", i).c_str())];
-    servo_act[i] = id(m.get(), mjOBJ_ACTUATOR, fmt::format("servo{}", i).c_str());
-  }
-  const int finger_act[2] = {id(m.get(), mjOBJ_ACTUATOR, "finger_l"),
-                             id(m.get(), mjOBJ_ACTUATOR, "finger_r")};
-  const int finger_geom[2] = {id(m.get(), mjOBJ_GEOM, "finger_l"),
-                              id(m.get(), mjOBJ_GEOM, "finger_r")};
-  const int finger_q[2] = {m->jnt_qposadr[id(m.get(), mjOBJ_JOINT, "finger_l")],
-                           m->jnt_qposadr[id(m.get(), mjOBJ_JOINT, "finger_r")]};
-
-  // Initial state: platform level at the reference start, plate below it, object on the table.
-  const Vec3 start = ref.p_b.front();
-  const Vec3 shift = start - Vec3(0.0, 0.0, kBuildHeight);
-  for (int k = 0; k < 3; ++k) {
-    d->qpos[jp + k] += shift[k];
-    d->qpos[jplate + k] += shift[k];
-  }
-  d->qpos[jobj + 0] += out.scene.offset_m.x();
-  d->qpos[jobj + 1] += out.scene.offset_m.y();
-  mj_forward(m.get(), d.get());
-  const Vec3 object0(d->xpos[3 * obj_body], d->xpos[3 * obj_body + 1], d->xpos[3 * obj_body + 2]);
-
-  const robot::DeltaArm arm(robot_.delta);
-  const robot::FlatnessMap flat(robot_.platform.mass_kg, robot_.platform.gravity_m_s2);
-  const double hover_thrust = robot_.platform.mass_kg * robot_.platform.gravity_m_s2;
-  GeometricController controller(settings_.gains, robot_.platform.mass_kg,
-                                 robot_.platform.inertia_diag_kg_m2, robot_.platform.gravity_m_s2);
-  RotorModel rotors(robot_.rotors);
-  rotors.setSteady(0.25 * hover_thrust);
-  const double dt = m->opt.timestep;
-  const double t_end = ref.duration() + settings_.hover_after_s;
-  const double t_close = ref.grasp_time_s - settings_.gripper_lead_s;
-  const double servo_step = robot_.delta.servo_speed_max_rad_s * dt;
-  const int log_every =
-      std::max(1, static_cast<int>(std::lround(1.0 / (settings_.reference_rate_hz * dt))));
-  const double cos_crash = std::cos(deg2rad(settings_.crash_tilt_deg));
-  Vec3 servo_target(d->qpos[shoulder_q[0]], d->qpos[shoulder_q[1]], d->qpos[shoulder_q[2]]);
-  double err2_sum = 0.0;
-  int err_count = 0;
-  bool crashed = false, diverged = false, lifted = false, ever_contact = false;
-  int steps = 0;
-
-  for (double t_sim = 0.0;; ++steps) {
-    const double t = t_sim - settings_.settle_s;  // trajectory time
-    if (t > t_end) break;
-    // Reference: linear interpolation between the 100 Hz samples (held before and after).
-    const double s = std::clamp(t, 0.0, ref.duration()) * ref.rate_hz;
-    const std::size_t k0 = std::min(static_cast<std::size_t>(s), ref.p_b.size() - 2);
-    const double w = std::clamp(s - k0, 0.0, 1.0);
-    auto lerp = [&](const std::vector<Vec3>& v) { return Vec3((1 - w) * v[k0] + w * v[k0 + 1]); };
-    const bool moving = t >= 0.0 && t <= ref.duration();
-    PlatformReference pr{lerp(ref.p_b), moving ? lerp(ref.v_b) : Vec3::Zero(),
-                         moving ? lerp(ref.a_b) : Vec3::Zero(),
-                         moving ? lerp(ref.j_b) : Vec3::Zero()};
-    const Vec3 p_D_ref = lerp(ref.p_D);
-
-    // Platform state and flight control.
-    PlatformState ps;
-    ps.p_W = Vec3(d->qpos[jp], d->qpos[jp + 1], d->qpos[jp + 2]);
-    ps.R_WB = quatToRotation(d->qpos + jp + 3);
-    ps.v_W = Vec3(d->qvel[jv], d->qvel[jv + 1], d->qvel[jv + 2]);
-    ps.omega_B = Vec3(d->qvel[jv + 3], d->qvel[jv + 4], d->qvel[jv + 5]);
-    const WrenchCommand cmd = controller.update(ps, pr, dt);
-    const std::array<double, 4> thrust = rotors.step(rotors.allocate(cmd), dt);
-    const WrenchCommand produced = rotors.wrench(thrust);
-    const Vec3 force_W = ps.R_WB * Vec3(0.0, 0.0, produced.thrust_n);
-    const Vec3 torque_W = ps.R_WB * produced.torque_B;
-    for (int k = 0; k < 3; ++k) {
-      d->xfrc_applied[6 * platform_body + k] = force_W[k];
-      d->xfrc_applied[6 * platform_body + 3 + k] = torque_W[k];
-    }
-    out.peak_thrust_n = std::max(out.peak_thrust_n, produced.thrust_n);
-
-    // Servos: IK of the reference, rate-limited targets.
-    const robot::DeltaIkResult ik = arm.inverse(p_D_ref);
-    if (ik.reachable) {
-      for (int i = 0; i < 3; ++i) {
-        const double goal =
-            std::clamp(ik.joints_rad[i], robot_.delta.joint_min_rad, robot_.delta.joint_max_rad);
-        servo_target[i] += std::clamp(goal - servo_target[i], -servo_step, servo_step);
-      }
-    }
-    for (int i = 0; i < 3; ++i)
-      d->ctrl[servo_act[i]] = servo_target[i];
-    const bool close = t >= t_close;
-    for (int f = 0; f < 2; ++f)
-      d->ctrl[finger_act[f]] = close ? settings_.gripper_open_m : 0.0;
-
-    mj_step(m.get(), d.get());
-    t_sim += dt;
-
-    // Health.
-    bool finite = true;
-    for (int k = 0; k < m->nq && finite; ++k)
-      finite = std::isfinite(d->qpos[k]);
-    for (int k = 0; k < m->nv && finite; ++k)
-      finite = std::isfinite(d->qvel[k]);
-    if (!finite || d->warning[mjWARN_BADQACC].number > 0 || ps.p_W.norm() > 100.0) {
-      diverged = true;
-      out.detail = !finite ? "non-finite state" : "unstable simulation";
-      break;
-    }
-    if (ps.R_WB(2, 2) < cos_crash) {
-      crashed = true;
-      out.detail = "platform flipped";
-    }
-
-    // Contacts.
-    bool finger_on[2] = {false, false};
-    for (int c = 0; c < d->ncon; ++c) {
-      const mjContact& con = d->contact[c];
-      if (con.dist > 1e-4) continue;
-      const int g1 = con.geom1, g2 = con.geom2;
-      const int b1 = m->geom_bodyid[g1], b2 = m->geom_bodyid[g2];
-      for (int f = 0; f < 2; ++f)
-        if ((g1 == finger_geom[f] && g2 == obj_geom) || (g2 == finger_geom[f] && g1 == obj_geom))
-          finger_on[f] = true;
-      if ((b1 == platform_body && b2 == 0) || (b2 == platform_body && b1 == 0)) {
-        crashed = true;
-        out.detail =
-            fmt::format("platform hit the {}", mj_id2name(m.get(), mjOBJ_GEOM, b1 == 0 ? g1 : g2));
-      }
-    }
-    const bool held = finger_on[0] && finger_on[1];
-    // Once the gripper holds the object, the controller feeds forward its nominal mass.
-    controller.setPayload(held && close ? scene_.object.mass_kg : 0.0);
-    const Vec3 object(d->xpos[3 * obj_body], d->xpos[3 * obj_body + 1], d->xpos[3 * obj_body + 2]);
-    const Vec3 plate(d->xpos[3 * plate_body], d->xpos[3 * plate_body + 1],
-                     d->xpos[3 * plate_body + 2]);
-    const double rise = object.z() - object0.z();
-    out.object_lift_max_m = std::max(out.object_lift_max_m, rise);
-    if (held && t >= ref.grasp_time_s - settings_.contact_window_before_s &&
-        t <= ref.grasp_time_s + settings_.contact_window_after_s && !out.contact) {
-      out.contact = true;
-      out.touch_time_s = t;
-      out.ee_offset_at_touch_m = (plate - object).head<2>().norm();
-    }
-    ever_contact = ever_contact || held;
-    if (held && out.contact && rise > settings_.lift_height_m) lifted = true;
-
-    // The planned end-effector position (at the reference's attitude), for tracking and logs.
-    const bool logging = steps % log_every == 0;
-    Vec3 ee_plan = Vec3::Zero();
-    if (moving || (logging && log != nullptr))
-      ee_plan = flat.forward(pr.a_W, pr.j_W).R_WB * (robot_.platform.p_B_D_m + p_D_ref) + pr.p_W;
-    // Tracking over the trajectory.
-    if (moving) {
-      const double e = (ps.p_W - pr.p_W).norm();
-      err2_sum += e * e;
-      ++err_count;
-      out.tracking_max_m = std::max(out.tracking_max_m, e);
-      out.ee_tracking_max_m = std::max(out.ee_tracking_max_m, (plate - ee_plan).norm());
-    }
-    if (logging) {
-      if (log != nullptr) {
-        LogRow row;
-        row.t = t;
-        row.p_ref = pr.p_W;
-        row.p = ps.p_W;
-        row.ee_ref_W = ee_plan;
-        row.ee_W = plate;
-        row.object_W = object;
-        for (int i = 0; i < 3; ++i)
-          row.joints[i] = d->qpos[shoulder_q[i]];
-        row.R_WB = ps.R_WB;
-        row.tilt_deg = rad2deg(std::acos(std::clamp(ps.R_WB(2, 2), -1.0, 1.0)));
-        row.thrust_n = produced.thrust_n;
-        row.gripper = 0.5 * (d->qpos[finger_q[0]] + d->qpos[finger_q[1]]);
-        row.finger_contacts = finger_on[0] + finger_on[1];
-        log->push_back(row);
-      }
-      if (observer) observer(m.get(), d.get(), t);
-    }
-    if (crashed) break;
-  }
-  out.simulated_s = steps * dt;
-  out.tracking_rms_m = err_count > 0 ? std::sqrt(err2_sum / err_count) : 0.0;
-
-  // Labels at the end of the run.
-  bool held_end = false;
-  for (int c = 0; c < d->ncon && !diverged; ++c) {
-    const mjContact& con = d->contact[c];
-    if (con.dist > 1e-4) continue;
-    for (int f = 0; f < 2; ++f)
-      if ((con.geom1 == finger_geom[f] && con.geom2 == obj_geom) ||
-          (con.geom2 == finger_geom[f] && con.geom1 == obj_geom))
-        held_end = true;
-  }
-  const Vec3 object_end(d->xpos[3 * obj_body], d->xpos[3 * obj_body + 1],
-                        d->xpos[3 * obj_body + 2]);
-  out.lift = out.contact && lifted;
-  out.complete = out.lift && held_end && object_end.z() - object0.z() > settings_.lift_height_m &&
-                 !crashed && !diverged;
-  const double displaced = (object_end - object0).norm();
-  if (diverged)
-    out.failure = Failure::kDiverged;
-  else if (crashed)
-    out.failure = Failure::kCrash;
-  else if (out.complete)
-    out.failure = Failure::kNone;
-  else if (out.lift)
-    out.failure = Failure::kLostAfterPickup;
-  else if (displaced > 0.02 || ever_contact || out.contact)
-    out.failure = Failure::kKnockedOff;
-  else
-    out.failure = Failure::kNoContact;
-  if (out.detail.empty() && out.failure == Failure::kKnockedOff)
-    out.detail = fmt::format("object moved {:.3f} m", displaced);
-  return out;
+  Rollout rollout(model_, *ids_, robot_, scene_, settings_, ref, seed);
+  return rollout.run(log, observer);
 }
 
 }  // namespace talon::sim

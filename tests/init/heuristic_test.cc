@@ -9,7 +9,7 @@ TEST(Heuristic, BuildsACollisionFreeInitialization) {
   const robot::RobotParams robot;
   scene::Scene scene = scene::Scene::defaultScene();
   scene.obstacles.push_back(scene::Primitive::cylinder(Vec3(-0.5, 0.0, 1.0), 0.08, 2.0, "post"));
-  const HeuristicInitializer h(robot, scene, HeuristicSettings{});
+  const HeuristicInitializer h(robot, scene, HeuristicSettings{}, traj::ZLayout{});
   for (int k = 0; k < 50; ++k) {
     const scene::Condition c = scene::sampleCondition(scene.conditions, 11, k);
     const Vec3 start = scene.localToWorld(c.start_local_m), end = scene.localToWorld(c.end_local_m);
@@ -42,7 +42,7 @@ TEST(Heuristic, TrapezoidalTimesOnAStraightLine) {
   scene::Scene scene = scene::Scene::defaultScene();
   scene.tables.clear();
   HeuristicSettings settings;
-  const HeuristicInitializer h(robot, scene, settings);
+  const HeuristicInitializer h(robot, scene, settings, traj::ZLayout{});
   const Vec3 grasp = h.graspPlatformPosition();
   const Vec3 start = grasp + Vec3(-1.5, 0, 0), end = grasp + Vec3(1.5, 0, 0);
   const HeuristicResult r = h.initialize(start, end);
@@ -55,7 +55,7 @@ TEST(Heuristic, TrapezoidalTimesOnAStraightLine) {
 TEST(Heuristic, BlockedEndpointsFailWithAReason) {
   const robot::RobotParams robot;
   const scene::Scene scene = scene::Scene::defaultScene();
-  const HeuristicInitializer h(robot, scene, HeuristicSettings{});
+  const HeuristicInitializer h(robot, scene, HeuristicSettings{}, traj::ZLayout{});
   const HeuristicResult inside = h.initialize(Vec3(0.0, 0.0, 0.6), Vec3(1.5, 0, 1.3));
   EXPECT_FALSE(inside.ok);
   EXPECT_NE(inside.message.find("start is inside an obstacle"), std::string::npos);
@@ -64,7 +64,7 @@ TEST(Heuristic, BlockedEndpointsFailWithAReason) {
   // A grasp point under a low ceiling is unreachable for the platform.
   scene::Scene low = scene;
   low.obstacles.push_back(scene::Primitive::box(Vec3(0, 0, 1.05), Vec3(1.0, 1.0, 0.1), "ceiling"));
-  const HeuristicInitializer hl(robot, low, HeuristicSettings{});
+  const HeuristicInitializer hl(robot, low, HeuristicSettings{}, traj::ZLayout{});
   const HeuristicResult r = hl.initialize(Vec3(-1.5, 0, 1.3), Vec3(1.5, 0, 1.3));
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.message.find("grasp point is unreachable"), std::string::npos);

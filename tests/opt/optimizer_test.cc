@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "talon/init/heuristic.h"
 #include "talon/opt/inspection.h"
 
@@ -13,7 +15,7 @@ TEST(Optimizer, HeuristicGraspBecomesUsable) {
   const scene::Scene scene = scene::loadScene(scene::defaultScenePath());
   const OptimizerSettings settings = loadOptimizerSettings(defaultOptimizerPath());
   WholeBodyProblem problem(robot, scene, settings);
-  const init::HeuristicInitializer h(robot, scene, init::HeuristicSettings{});
+  const init::HeuristicInitializer h(robot, scene, init::HeuristicSettings{}, traj::ZLayout{});
   for (int k = 0; k < 5; ++k) {
     problem.setCondition(scene::sampleCondition(scene.conditions, 21, k));
     const init::HeuristicResult init = h.initialize(problem.start(), problem.end());
@@ -33,8 +35,13 @@ TEST(Optimizer, HeuristicGraspBecomesUsable) {
     for (double t : r.terms)
       sum += t;
     EXPECT_NEAR(sum, r.objective, 1e-9 * r.objective);
-    EXPECT_LE(r.worst_limit_ratio, 1.02);
-    EXPECT_GE(r.min_clearance_m, 0.0);
+    // Within the limits and clear of the scene on the optimizer's own sample grid too.
+    const TrajectoryReport grid =
+        inspect(problem, r.z, settings.layout().durations(r.z).minCoeff() / settings.samples_per_piece);
+    EXPECT_LE(grid.worst_limit_ratio, 1.02);
+    EXPECT_GE(std::min({grid.platform_clearance_m, grid.arm_clearance_m, grid.ee_table_clearance_m,
+                        grid.ee_object_clearance_m, grid.ground_clearance_m}),
+              0.0);
     EXPECT_GT(r.iterations, 0);
     EXPECT_GE(r.evaluations, r.iterations);
   }

@@ -53,7 +53,7 @@ TEST_P(ProblemGradient, TermMatchesFiniteDifferencesWhereActive) {
   const robot::RobotParams robot;
   const scene::Scene scene = testScene();
   OptimizerSettings all;
-  const init::HeuristicInitializer heuristic(robot, scene, init::HeuristicSettings{});
+  const init::HeuristicInitializer heuristic(robot, scene, init::HeuristicSettings{}, traj::ZLayout{});
 
   // Only this term's weight is kept.
   OptimizerSettings only = all;
@@ -145,7 +145,7 @@ TEST(Problem, TotalGradientMatchesFiniteDifferences) {
   const robot::RobotParams robot;
   const scene::Scene scene = testScene();
   WholeBodyProblem problem(robot, scene, OptimizerSettings{});
-  const init::HeuristicInitializer heuristic(robot, scene, init::HeuristicSettings{});
+  const init::HeuristicInitializer heuristic(robot, scene, init::HeuristicSettings{}, traj::ZLayout{});
   Rng rng(77);
   for (int trial = 0; trial < 10; ++trial) {
     problem.setCondition(scene::sampleCondition(scene.conditions, 9, trial));
@@ -177,7 +177,7 @@ TEST(Problem, UnconstrainedCaseIsTheClosedFormMinimumJerk) {
   scene::Scene empty = scene::Scene::defaultScene();
   empty.tables.clear();
   OptimizerSettings s;
-  s.objective = ObjectiveLevel::kJ0;
+  s.objective_level = ObjectiveLevel::kJ0;
   s.weights = PenaltyWeights{};
   s.weights.speed = s.weights.thrust = s.weights.tilt = s.weights.body_rate =
       s.weights.arm_feasibility = s.weights.servo_rate = s.weights.platform_collision =

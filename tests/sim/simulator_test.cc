@@ -26,7 +26,7 @@ class SimulatorTest : public ::testing::Test {
   static VecX plannedZ(opt::WholeBodyProblem* problem) {
     problem->setCondition(
         scene::Condition::fromVector((Vec6() << -1.5, 0.2, 0.5, 1.5, -0.3, 0.4).finished()));
-    const init::HeuristicInitializer h(robot_, *scene_, init::HeuristicSettings{});
+    const init::HeuristicInitializer h(robot_, *scene_, init::HeuristicSettings{}, traj::ZLayout{});
     const opt::OptimizationResult r =
         opt::optimize(*problem, h.initialize(problem->start(), problem->end()).z);
     EXPECT_TRUE(r.passed);

@@ -12,7 +12,9 @@
 
 #include <memory>
 #include <set>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "talon/core/types.h"
 
@@ -32,8 +34,16 @@ class YamlReader {
   void read(const std::string& key, int& value);
   void read(const std::string& key, bool& value);
   void read(const std::string& key, std::string& value);
+  /// Reads an optional non-negative integer (seeds).
+  void read(const std::string& key, std::uint64_t& value);
   /// Reads an optional sequence of three numbers.
   void read(const std::string& key, Vec3& value);
+  /// Reads an optional non-empty sequence of numbers / integers.
+  void read(const std::string& key, std::vector<double>& value);
+  void read(const std::string& key, std::vector<int>& value);
+  /// The mappings of an optional list at @p key (empty when absent); marks the key as used.
+  /// Each element's messages name "<key>[i].".
+  std::vector<YamlReader> list(const std::string& key);
   /// Reads an optional angle given in degrees in the file into @p radians.
   void readDegrees(const std::string& key, double& radians);
 

@@ -9,8 +9,13 @@
 #include <functional>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include <string>
+
 #include "talon/core/rng.h"
 #include "talon/opt/problem.h"
+#include "talon/planner/pipeline.h"
 
 namespace talon::experiments {
 
@@ -62,13 +67,20 @@ VecX pathSignature(const opt::WholeBodyProblem& problem, const VecX& z);
 /// Groups solutions whose RMS signature distance is below @p radius_m (greedy, best first).
 std::vector<LocalSolution> clusterSolutions(std::vector<LandscapeRun>* runs, double radius_m);
 
-/// Runs the study for @p problem (its endpoints fixed) under J^(0)..J^(3); @p progress (may be
-/// empty) is called with (done, total).
-std::array<LandscapeLevel, 4> runLandscape(const robot::RobotParams& robot,
-                                           const scene::Scene& scene,
-                                           const opt::OptimizerSettings& settings,
+/// Runs the study for @p condition under J^(0)..J^(3) of @p pipeline's settings; @p progress
+/// (may be empty) is called with (done, total).
+std::array<LandscapeLevel, 4> runLandscape(const planner::Pipeline& pipeline,
                                            const scene::Condition& condition,
                                            const LandscapeSettings& landscape,
                                            const std::function<void(int, int)>& progress = {});
+
+/// The study as JSON (with the paths of the six best solutions of each level, for the figure).
+nlohmann::ordered_json landscapeJson(const planner::Pipeline& pipeline,
+                                     const scene::Condition& condition,
+                                     const LandscapeSettings& settings,
+                                     const std::array<LandscapeLevel, 4>& levels);
+/// The study as a Markdown table.
+std::string landscapeMarkdown(const scene::Condition& condition, const LandscapeSettings& settings,
+                              const std::array<LandscapeLevel, 4>& levels);
 
 }  // namespace talon::experiments

@@ -1,5 +1,5 @@
 /// @file
-/// Heuristic initialization (`eq:heuristic_initialization`, DESIGN.md section 6): A* on a voxel
+/// Heuristic initialization (`eq:heuristic_initialization`): A* on a voxel
 /// grid for the platform from the start through the platform's grasp position to the end,
 /// line-of-sight shortcutting, a safe flight corridor of axis-aligned boxes around the path
 /// segments, waypoints placed along the path (the grasp waypoint with the arm extended over the
@@ -10,29 +10,34 @@
 #include <string>
 #include <vector>
 
+#include "talon/core/schema.h"
 #include "talon/core/types.h"
 #include "talon/robot/robot_params.h"
 #include "talon/scene/scene.h"
-
-namespace talon {
-class YamlReader;
-}
+#include "talon/traj/z_layout.h"
 
 namespace talon::init {
 
-/// Settings of the heuristic (file: config/optimizer.yaml, section `heuristic`).
+/// Settings of the heuristic (config/heuristic.yaml).
+#define TALON_HEURISTIC_FIELDS(X)                                                             \
+  X(double, grid_resolution_m, 0.1, "m", Range::positive(), "voxel size of the path search")   \
+  X(double, bounds_margin_m, 0.6, "m", Range::nonNegative(),                                  \
+    "search box = bounding box of the key points + this")                                     \
+  X(double, speed_m_s, 1.5, "m/s", Range::positive(), "cruise speed of the trapezoidal profile") \
+  X(double, acceleration_m_s2, 2.0, "m/s^2", Range::positive(),                               \
+    "acceleration of the trapezoidal profile")                                                \
+  X(int, max_expansions, 200000, "", Range::atLeast(1), "A* expansion budget per search")
 struct HeuristicSettings {
-  double grid_resolution_m = 0.1;  ///< voxel size of the path search [m], > 0
-  double bounds_margin_m = 0.6;    ///< search box = bounding box of the key points + this [m]
-  double speed_m_s = 1.5;          ///< cruise speed of the trapezoidal profile [m/s], > 0
-  double acceleration_m_s2 = 2.0;  ///< acceleration of the trapezoidal profile [m/s^2], > 0
-  int max_expansions = 200000;     ///< A* expansion budget per search, >= 1
+  TALON_DECLARE_FIELDS(TALON_HEURISTIC_FIELDS)
+  static const Schema<HeuristicSettings>& schema();
 
   /// Throws ConfigError naming @p source and the field.
   void validate(const std::string& source = "<defaults>") const;
 };
-/// Reads the settings from a YAML mapping.
-void readHeuristicSettings(YamlReader& reader, HeuristicSettings& settings);
+/// Loads and validates a heuristic settings file.
+HeuristicSettings loadHeuristicSettings(const std::string& path);
+/// Path of config/heuristic.yaml.
+std::string defaultHeuristicPath();
 
 /// An axis-aligned box of the safe flight corridor.
 struct CorridorBox {
@@ -44,7 +49,7 @@ struct CorridorBox {
 struct HeuristicResult {
   bool ok = false;                    ///< false if no initialization could be built
   std::string message;                ///< why not, when !ok
-  VecX z;                             ///< [waypoints (6 x (M-1)), durations (M)]
+  VecX z;                             ///< z in the layout of the settings (traj::ZLayout)
   std::vector<Vec3> path_W;           ///< shortcut platform path, start -> grasp -> end [m]
   std::vector<CorridorBox> corridor;  ///< one box per path segment
   double init_ms = 0.0;               ///< wall time [ms]
@@ -54,7 +59,7 @@ struct HeuristicResult {
 class HeuristicInitializer {
  public:
   HeuristicInitializer(const robot::RobotParams& robot, const scene::Scene& scene,
-                       const HeuristicSettings& settings, int pieces = 6, int grasp_waypoint = 3);
+                       const HeuristicSettings& settings, const traj::ZLayout& layout);
 
   /// Initialization for platform endpoints in the world frame [m].
   HeuristicResult initialize(const Vec3& start_W, const Vec3& end_W) const;
@@ -76,8 +81,7 @@ class HeuristicInitializer {
   robot::RobotParams robot_;
   scene::Scene scene_;
   HeuristicSettings settings_;
-  int pieces_;
-  int grasp_waypoint_;
+  traj::ZLayout layout_;
   double inflation_m_;
 };
 

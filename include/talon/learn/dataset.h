@@ -1,6 +1,6 @@
 /// @file
 /// Datasets of optimized trajectories in HDF5 (readable from Python with h5py): `c` (N x 6),
-/// `z0` (N x 36, the initialization), `u_star` (N x 36, the optimized trajectory), `J` (N),
+/// `z0` (N x |z|, the initialization), `u_star` (N x |z|, the optimized trajectory), `J` (N),
 /// `iterations` (N), and string attributes (seed, command, tau_J, ...).
 #pragma once
 
@@ -14,14 +14,21 @@ namespace talon::learn {
 /// An offline (or replay) dataset.
 struct TrajectoryDataset {
   MatX c;                                         ///< conditions (N x 6), local frame [m]
-  MatX z0;                                        ///< initializations (N x 36)
-  MatX u_star;                                    ///< optimized trajectories (N x 36)
+  MatX z0;                                        ///< initializations (N x |z|)
+  MatX u_star;                                    ///< optimized trajectories (N x |z|)
   VecX objective;                                 ///< J of each (N)
   Eigen::VectorXi iterations;                     ///< optimizer iterations (N)
   std::map<std::string, std::string> attributes;  ///< provenance
 
+  /// An empty dataset whose z columns have @p z_size entries.
+  static TrajectoryDataset empty(int z_size);
   /// Number of rows.
   int size() const { return static_cast<int>(c.rows()); }
+  /// Appends one row.
+  void append(const VecX& condition, const VecX& initialization, const VecX& optimized,
+              double j, int iteration_count);
+  /// Drops the @p n oldest rows.
+  void dropOldest(int n);
   /// Writes @p path (to a temporary file, then renamed). Throws InputError.
   void save(const std::string& path) const;
   /// Reads @p path; throws InputError naming the file and what is missing or inconsistent.

@@ -30,16 +30,11 @@ struct GraspErrors {
 
 /// The result of one optimization.
 struct OptimizationResult {
-  VecX z;                     ///< optimized [waypoints; durations [s]] (36 for M = 6)
+  VecX z;                     ///< optimized z (traj::ZLayout of the settings)
   double objective = 0.0;     ///< J(z*)
   TermValues terms{};         ///< per-term breakdown of J(z*)
   GraspErrors grasp;          ///< grasp errors at t_g
   double grasp_time_s = 0.0;  ///< t_g [s]
-  /// Worst constraint violation on the optimizer's own sample grid: the largest value / limit
-  /// ratio of speed, thrust, tilt, body rate and servo rate (<= 1 within the limits) ...
-  double worst_limit_ratio = 0.0;
-  /// ... and the smallest clearance of platform, arm and end effector [m] (< 0 = collision).
-  double min_clearance_m = 0.0;
   int iterations = 0;                               ///< L-BFGS iterations
   int evaluations = 0;                              ///< objective evaluations
   double solve_ms = 0.0;                            ///< wall time [ms]

@@ -79,7 +79,7 @@ class WholeBodyProblem {
   void setCondition(const scene::Condition& condition);
 
   /// Number of optimization variables, 6 (M - 1) + M.
-  int numVariables() const { return 7 * settings_.pieces - 6; }
+  int numVariables() const { return settings_.layout().size(); }
   /// J(x); @p grad (may be null) receives dJ/dx. Non-finite inputs give +inf.
   double evaluate(const VecX& x, VecX* grad);
   /// Per-term values of the last evaluate().

@@ -1,12 +1,13 @@
 /// @file
-/// Settings of the whole-body optimizer (DESIGN.md section 5), loaded from config/optimizer.yaml.
+/// Settings of the whole-body optimizer (`eq:aerial_grasping_problem`), loaded from
+/// config/optimizer.yaml.
 #pragma once
 
+#include <limits>
 #include <string>
 
-namespace talon {
-class YamlReader;
-}
+#include "talon/core/schema.h"
+#include "talon/traj/z_layout.h"
 
 namespace talon::opt {
 
@@ -18,63 +19,104 @@ enum class ObjectiveLevel {
   kJ3 = 3,  ///< + thrust direction at t_g (the full objective)
 };
 
-/// Weights of the sampled penalty terms (each multiplies a smoothed hinge of the violation,
-/// integrated over time) [cost / (violation unit * s)].
+// Field lists: X(type, name, default, unit, range, doc); see talon/core/schema.h.
+
+/// Weights of the sampled penalty terms: each multiplies a smoothed hinge of the violation,
+/// integrated over time [cost / (violation unit * s)].
+#define TALON_PENALTY_WEIGHT_FIELDS(X)                                                          \
+  X(double, speed, 1e3, "", Range::nonNegative(), "on ||v_b||^2 - v_max^2 [m^2/s^2]")            \
+  X(double, thrust, 1e3, "", Range::nonNegative(), "on n - n_max and n_min - n [m/s^2]")         \
+  X(double, tilt, 1e4, "", Range::nonNegative(), "on cos(tilt_max) - z_B,z [-]")                 \
+  X(double, body_rate, 1e3, "", Range::nonNegative(),                                           \
+    "on omega_x^2 + omega_y^2 - omega_max^2 [rad^2/s^2]")                                       \
+  X(double, arm_feasibility, 1e4, "", Range::nonNegative(),                                     \
+    "on the delta discriminant [-] and joint-limit [rad] margins")                              \
+  X(double, servo_rate, 1e3, "", Range::nonNegative(), "on thetadot_i^2 - thetadot_max^2")       \
+  X(double, platform_collision, 1e5, "", Range::nonNegative(),                                  \
+    "on (r_platform + margin) - distance [m]")                                                  \
+  X(double, arm_collision, 1e5, "", Range::nonNegative(),                                       \
+    "on (r_arm + margin) - distance of the arm midpoint [m]")                                   \
+  X(double, ground, 1e5, "", Range::nonNegative(),                                              \
+    "on the ground clearance of platform and end effector [m]")                                 \
+  X(double, ee_penetration, 1e5, "", Range::nonNegative(),                                      \
+    "on the end effector into the table or deeper than the grasp into the object [m]")
 struct PenaltyWeights {
-  double speed = 1e3;               ///< ||v_b||^2 - v_max^2 [m^2/s^2]
-  double thrust = 1e3;              ///< n - n_max, n_min - n [m/s^2]
-  double tilt = 1e4;                ///< cos(tilt_max) - z_B,z [-]
-  double body_rate = 1e3;           ///< omega_x^2 + omega_y^2 - omega_max^2 [rad^2/s^2]
-  double arm_feasibility = 1e4;     ///< delta discriminant [-] and joint-limit [rad] margins
-  double servo_rate = 1e3;          ///< thetadot_i^2 - thetadot_max^2 [rad^2/s^2]
-  double platform_collision = 1e5;  ///< (r_platform + margin) - distance [m]
-  double arm_collision = 1e5;       ///< (r_arm + margin) - distance of the arm midpoint [m]
-  double ground = 1e5;              ///< clearance of platform and end effector to the ground [m]
-  double ee_penetration =
-      1e5;  ///< end effector into the table or deeper than the grasp into the object [m]
+  TALON_DECLARE_FIELDS(TALON_PENALTY_WEIGHT_FIELDS)
+  static const Schema<PenaltyWeights>& schema();
 };
 
 /// L-BFGS parameters (LBFGSpp).
+#define TALON_LBFGS_FIELDS(X)                                                                   \
+  X(int, memory, 16, "", Range::closed(3, 64), "number of correction pairs")                    \
+  X(int, max_iterations, 400, "", Range::atLeast(1), "iteration limit")                         \
+  X(double, g_epsilon, 1e-5, "", Range::positive(),                                             \
+    "converged when ||g|| <= g_epsilon * max(1, ||x||)")                                        \
+  X(int, past, 3, "", Range::atLeast(0), "window of the relative-decrease test (0 = off)")      \
+  X(double, delta, 1e-4, "", Range::nonNegative(),                                              \
+    "converged when J fell by less than this (relative) over `past` iterations")                \
+  X(int, max_linesearch, 60, "", Range::atLeast(1), "line-search trials per iteration")
 struct LbfgsSettings {
-  int memory = 16;           ///< number of correction pairs, in [3, 64]
-  int max_iterations = 400;  ///< iteration limit, >= 1
-  double g_epsilon = 1e-5;   ///< converged when ||g|| <= g_epsilon * max(1, ||x||), > 0
-  int past = 3;              ///< window for the relative-decrease test, >= 0 (0 = off)
-  double delta =
-      1e-4;  ///< converged when the objective fell by < delta (relative) over `past` iterations
-  int max_linesearch = 60;  ///< line-search trials per iteration, >= 1
+  TALON_DECLARE_FIELDS(TALON_LBFGS_FIELDS)
+  static const Schema<LbfgsSettings>& schema();
 };
 
-/// Everything that defines the numerical objective and the solver.
-struct OptimizerSettings {
-  int pieces = 6;                 ///< M, number of MINCO pieces (M - 1 waypoints), >= 2
-  int grasp_waypoint = 3;         ///< 1-based index of the grasp waypoint: t_g = T_1 + ... + T_g
-  int samples_per_piece = 16;     ///< N, penalty samples per piece (trapezoidal), >= 2
-  double energy_weight = 1.0;     ///< weight of the jerk energy [-]
-  double time_weight = 100.0;     ///< rho, weight of the total duration [1/s]
-  double hinge_smoothing = 1e-2;  ///< mu of the C^2 hinge [violation units]
-  PenaltyWeights weights;         ///< sampled penalty weights
-  double grasp_position_weight = 1e5;              ///< lambda_e [1/m^2]
-  double grasp_velocity_weight = 1e3;              ///< lambda_v [s^2/m^2]
-  double grasp_orientation_weight = 30;            ///< lambda_o [s^4/m^2]
-  ObjectiveLevel objective = ObjectiveLevel::kJ3;  ///< which progressive objective
-  double arm_collision_radius_m = 0.05;            ///< radius around the arm midpoint [m], >= 0
-  double finger_clearance_m = 0.03;  ///< fingertips below the end-effector point [m], >= 0
-  double object_tolerance_m =
-      0.005;  ///< extra depth allowed into the object beyond the grasp depth [m]
-  double duration_scale_s = 1.0;  ///< T(0) of the duration map [s], > 0
-  LbfgsSettings lbfgs;            ///< solver parameters
-  /// tau_J: an optimized trajectory "passes" when J <= tau_J (calibrated, see the config).
-  double tau_J = 1e9;
-  /// tau_iter: the iteration target of Online Evolution (calibrated, see the config).
-  int tau_iter = 100;
+/// The calibration of the pass test, written by `talon calibrate --write`. tau_J has no
+/// default: a file without it is refused (every plan would pass).
+#define TALON_CALIBRATION_FIELDS(X)                                                             \
+  X(double, tau_J, std::numeric_limits<double>::quiet_NaN(), "", Range::unchecked(),            \
+    "an optimized trajectory passes when J <= tau_J")                                           \
+  X(std::string, method, "", "", Range::unchecked(), "how tau_J was chosen")                   \
+  X(double, agreement_all_runs, 0.0, "", Range::closed(0.0, 1.0),                               \
+    "agreement of (J <= tau_J) with the usable check over all calibration runs")                \
+  X(double, agreement_heuristic_runs, 0.0, "", Range::closed(0.0, 1.0),                         \
+    "the same over the unperturbed heuristic runs")                                             \
+  X(std::string, command, "", "", Range::unchecked(), "the command that produced it")          \
+  X(std::string, date, "", "", Range::unchecked(), "when (UTC)")
+struct Calibration {
+  TALON_DECLARE_FIELDS(TALON_CALIBRATION_FIELDS)
+  static const Schema<Calibration>& schema();
+};
 
+/// Everything that defines the numerical objective and the solver (config/optimizer.yaml).
+#define TALON_OPTIMIZER_FIELDS(X)                                                               \
+  X(int, pieces, 6, "", Range::closed(2, 32), "M, MINCO pieces (M - 1 whole-body waypoints)")    \
+  X(int, grasp_waypoint, 3, "", Range::atLeast(1),                                              \
+    "1-based grasp waypoint g, t_g = T_1 + ... + T_g, <= pieces - 1")                           \
+  X(int, samples_per_piece, 16, "", Range::closed(2, 256), "N, penalty samples per piece")      \
+  X(double, energy_weight, 1.0, "", Range::nonNegative(), "weight of the jerk energy")          \
+  X(double, time_weight, 100.0, "1/s", Range::nonNegative(), "rho, weight of the total duration") \
+  X(double, hinge_smoothing, 1e-2, "", Range::positive(), "mu of the C^2 hinge [violation units]") \
+  X(PenaltyWeights, weights, {}, "", Range::unchecked(), "sampled penalty weights")             \
+  X(double, grasp_position_weight, 1e5, "1/m^2", Range::nonNegative(), "lambda_e")              \
+  X(double, grasp_velocity_weight, 1e3, "s^2/m^2", Range::nonNegative(), "lambda_v")            \
+  X(double, grasp_orientation_weight, 30.0, "s^4/m^2", Range::nonNegative(), "lambda_o")        \
+  X(ObjectiveLevel, objective_level, ObjectiveLevel::kJ3, "", Range::closed(0, 3),             \
+    "which progressive objective J^(0)..J^(3)")                                                 \
+  X(double, arm_collision_radius_m, 0.05, "m", Range::nonNegative(),                            \
+    "clearance radius around the arm midpoint")                                                 \
+  X(double, finger_clearance_m, 0.03, "m", Range::nonNegative(),                                \
+    "fingertips below the end-effector point (kept above tables)")                              \
+  X(double, object_tolerance_m, 0.005, "m", Range::nonNegative(),                               \
+    "extra depth into the object allowed beyond the grasp depth")                               \
+  X(double, duration_scale_s, 1.0, "s", Range::positive(), "T(0) of the duration map")          \
+  X(LbfgsSettings, lbfgs, {}, "", Range::unchecked(), "solver parameters")                      \
+  X(Calibration, calibration, {}, "", Range::unchecked(), "the pass test")
+struct OptimizerSettings {
+  TALON_DECLARE_FIELDS(TALON_OPTIMIZER_FIELDS)
+  static const Schema<OptimizerSettings>& schema();
+
+  /// The layout of z these settings define.
+  traj::ZLayout layout() const { return traj::ZLayout(pieces, grasp_waypoint); }
   /// Throws ConfigError naming @p source and the field.
   void validate(const std::string& source = "<defaults>") const;
 };
 
-/// Reads the settings from a YAML mapping (absent keys keep their defaults).
-void readOptimizerSettings(YamlReader& reader, OptimizerSettings& settings);
+/// The comment at the top of a written optimizer file.
+inline constexpr const char* kOptimizerFileHeader =
+    "Talon whole-body optimizer (eq:aerial_grasping_problem). Units are in the keys and the\n"
+    "comments; weights multiply a C^2 hinge of each violation integrated over time.\n"
+    "`talon config show optimizer` lists every field with its unit and range; the calibration\n"
+    "section is written by `talon calibrate --write` (see docs/RESULTS.md).";
 /// Loads and validates an optimizer file.
 OptimizerSettings loadOptimizerSettings(const std::string& path);
 /// Path of the default optimizer file (config/optimizer.yaml).

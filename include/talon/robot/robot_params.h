@@ -6,65 +6,95 @@
 
 #include <string>
 
+#include "talon/core/schema.h"
 #include "talon/core/types.h"
-
-namespace talon {
-class YamlReader;
-}
 
 namespace talon::robot {
 
+// Field lists: X(type, name, default, unit, range, doc); see talon/core/schema.h.
+
 /// The quadrotor platform, lumped for planning (the simulator splits the arm off).
+#define TALON_PLATFORM_FIELDS(X)                                                              \
+  X(double, mass_kg, 1.8, "kg", Range::positive(),                                            \
+    "total mass: platform, battery, arm, gripper, lumped for planning")                       \
+  X(double, gravity_m_s2, 9.81, "m/s^2", Range::positive(), "gravity magnitude")               \
+  X(Vec3, inertia_diag_kg_m2, (Vec3(0.015, 0.015, 0.028)), "kg m^2", Range::positive(),       \
+    "body inertia diagonal (simulator)")                                                      \
+  X(Vec3, p_B_D_m, (Vec3(0.0, 0.0, -0.04)), "m", Range::finite(),                              \
+    "delta-frame origin in the body frame, ^B p_D")                                           \
+  X(double, collision_radius_m, 0.22, "m", Range::positive(),                                 \
+    "radius of the platform's collision sphere (planning)")
 struct PlatformParams {
-  double mass_kg = 1.8;        ///< total mass: platform, battery, arm, gripper [kg], > 0
-  double gravity_m_s2 = 9.81;  ///< gravity magnitude [m/s^2], > 0
-  Vec3 inertia_diag_kg_m2{0.015, 0.015, 0.028};  ///< body inertia diagonal [kg m^2], > 0
-  Vec3 p_B_D_m{0.0, 0.0, -0.04};     ///< delta-frame origin in the body frame, ^B p_D [m]
-  double collision_radius_m = 0.22;  ///< radius of the platform's collision sphere [m], > 0
+  TALON_DECLARE_FIELDS(TALON_PLATFORM_FIELDS)
+  static const Schema<PlatformParams>& schema();
 };
 
 /// The four rotors of the X quadrotor (used by the simulator and the thrust limits).
+#define TALON_ROTOR_FIELDS(X)                                                                 \
+  X(double, arm_length_m, 0.2, "m", Range::positive(), "rotor distance from the body centre")  \
+  X(double, thrust_min_n, 0.0, "N", Range::nonNegative(), "minimum thrust per rotor")          \
+  X(double, thrust_max_n, 12.0, "N", Range::positive(), "maximum thrust per rotor, > min")     \
+  X(double, thrust_coeff, 1.2e-5, "N s^2/rad^2", Range::positive(), "k_f in f = k_f w^2")      \
+  X(double, motor_time_constant_s, 0.03, "s", Range::positive(), "first-order motor lag")      \
+  X(double, yaw_moment_ratio_m, 0.016, "m", Range::positive(), "rotor drag torque / thrust")
 struct RotorParams {
-  double arm_length_m = 0.2;            ///< rotor distance from the body centre [m], > 0
-  double thrust_min_n = 0.0;            ///< minimum thrust per rotor [N], >= 0
-  double thrust_max_n = 12.0;           ///< maximum thrust per rotor [N], > thrust_min_n
-  double thrust_coeff = 1.2e-5;         ///< k_f in f = k_f w^2 [N s^2/rad^2], > 0
-  double motor_time_constant_s = 0.03;  ///< first-order motor lag [s], > 0
-  double yaw_moment_ratio_m = 0.016;    ///< rotor drag torque / thrust [m], > 0
+  TALON_DECLARE_FIELDS(TALON_ROTOR_FIELDS)
+  static const Schema<RotorParams>& schema();
 };
 
 /// The rotary delta arm. Arm i (i = 0, 1, 2) sits at azimuth 120 deg * i from x_D; joint angle 0
-/// is the upper arm horizontal pointing outward, positive rotates it downward.
+/// is the upper arm horizontal pointing outward, positive rotates it downward. Joint limits are
+/// radians in the struct and degrees in the file.
+#define TALON_DELTA_FIELDS(X)                                                                 \
+  X(double, base_radius_m, 0.08, "m", Range::positive(), "shoulder-joint circle radius R_b")   \
+  X(double, effector_radius_m, 0.025, "m", Range::nonNegative(),                              \
+    "forearm attachment circle on the end plate r_e")                                         \
+  X(double, upper_arm_m, 0.10, "m", Range::positive(), "upper-arm length L_a")                 \
+  X(double, forearm_m, 0.16, "m", Range::positive(), "forearm length L_f")                     \
+  X(double, joint_min_rad, deg2rad(-45.0), "deg", Range::closed(-180.0, 180.0),               \
+    "lower joint limit; 0 = upper arm horizontal, positive = downward")                       \
+  X(double, joint_max_rad, deg2rad(95.0), "deg", Range::closed(-180.0, 180.0),                \
+    "upper joint limit, > lower")                                                             \
+  X(double, servo_speed_max_rad_s, 5.0, "rad/s", Range::positive(),                           \
+    "servo speed limit (DYNAMIXEL XL430 class)")                                              \
+  X(double, servo_torque_max_nm, 1.4, "N m", Range::positive(),                               \
+    "servo stall torque (XL430 class)")                                                       \
+  X(Vec3, home_D_m, (Vec3(0.0, 0.0, -0.10)), "m", Range::finite(),                             \
+    "end-effector home position in F_D (start and end of every trajectory), z < 0")           \
+  X(double, grasp_extension_m, -0.20, "m", Range::finite(), "end-effector z in F_D at the grasp, < 0")
 struct DeltaArmParams {
-  double base_radius_m = 0.08;       ///< shoulder-joint circle radius R_b [m], > 0
-  double effector_radius_m = 0.025;  ///< forearm attachment circle on the end plate r_e [m], >= 0
-  double upper_arm_m = 0.10;         ///< upper-arm length L_a [m], > 0
-  double forearm_m = 0.16;           ///< forearm length L_f [m], > 0
-  double joint_min_rad = deg2rad(-45.0);  ///< lower joint limit [rad] (file: degrees)
-  double joint_max_rad = deg2rad(95.0);   ///< upper joint limit [rad] (file: degrees), > min
-  double servo_speed_max_rad_s = 5.0;     ///< servo speed limit [rad/s], > 0 (XL430 class)
-  double servo_torque_max_nm = 1.4;       ///< servo stall torque [N m], > 0 (XL430 class)
-  Vec3 home_D_m{0.0, 0.0, -0.10};         ///< end-effector home position in F_D [m]
-  double grasp_extension_m = -0.20;       ///< end-effector z in F_D at the grasp [m], < 0
+  TALON_DECLARE_FIELDS(TALON_DELTA_FIELDS)
+  static const Schema<DeltaArmParams>& schema();
 };
 
 /// Default planning limits (the optimizer's constraints).
+#define TALON_LIMIT_FIELDS(X)                                                                 \
+  X(double, speed_max_m_s, 5.0, "m/s", Range::positive(), "platform speed bound")              \
+  X(double, thrust_acc_min_m_s2, 3.0, "m/s^2", Range::nonNegative(),                          \
+    "lower bound on ||a + g e3||")                                                            \
+  X(double, thrust_acc_max_m_s2, 15.0, "m/s^2", Range::positive(),                            \
+    "upper bound on ||a + g e3||, > min")                                                     \
+  X(double, tilt_max_rad, deg2rad(45.0), "deg", Range::closed(1e-3, 89.999),                  \
+    "bound on the angle between z_B and world z")                                             \
+  X(double, body_rate_xy_max_rad_s, 3.0, "rad/s", Range::positive(), "roll/pitch body-rate bound") \
+  X(double, servo_rate_max_rad_s, 5.0, "rad/s", Range::positive(),                            \
+    "delta joint-rate bound used in planning")                                                \
+  X(double, collision_margin_m, 0.03, "m", Range::nonNegative(),                              \
+    "clearance kept from tables, objects and obstacles")
 struct PlanningLimits {
-  double speed_max_m_s = 5.0;           ///< platform speed bound [m/s], > 0
-  double thrust_acc_min_m_s2 = 3.0;     ///< lower bound on ||a + g e3|| [m/s^2], >= 0
-  double thrust_acc_max_m_s2 = 15.0;    ///< upper bound on ||a + g e3|| [m/s^2], > min
-  double tilt_max_rad = deg2rad(45.0);  ///< tilt bound [rad] (file: degrees), in (0, 90 deg)
-  double body_rate_xy_max_rad_s = 3.0;  ///< roll/pitch body-rate bound [rad/s], > 0
-  double servo_rate_max_rad_s = 5.0;    ///< servo-rate bound used in planning [rad/s], > 0
-  double collision_margin_m = 0.03;     ///< clearance kept from the scene [m], >= 0
+  TALON_DECLARE_FIELDS(TALON_LIMIT_FIELDS)
+  static const Schema<PlanningLimits>& schema();
 };
 
-/// Everything that describes the robot.
+/// Everything that describes the robot (config/robot.yaml).
+#define TALON_ROBOT_FIELDS(X)                                                          \
+  X(PlatformParams, platform, {}, "", Range::unchecked(), "lumped platform")            \
+  X(RotorParams, rotors, {}, "", Range::unchecked(), "rotors and motors")               \
+  X(DeltaArmParams, delta, {}, "", Range::unchecked(), "delta arm")                     \
+  X(PlanningLimits, limits, {}, "", Range::unchecked(), "planning limits")
 struct RobotParams {
-  PlatformParams platform;  ///< lumped platform (file section `platform`)
-  RotorParams rotors;       ///< rotors and motors (file section `rotors`)
-  DeltaArmParams delta;     ///< delta arm (file section `delta`)
-  PlanningLimits limits;    ///< planning limits (file section `limits`)
+  TALON_DECLARE_FIELDS(TALON_ROBOT_FIELDS)
+  static const Schema<RobotParams>& schema();
 
   /// Throws ConfigError naming @p source and the first offending field.
   void validate(const std::string& source = "<defaults>") const;
@@ -73,9 +103,6 @@ struct RobotParams {
 /// Loads a robot file (absent fields keep their defaults) and validates it.
 /// Throws ConfigError naming the file and the field.
 RobotParams loadRobotParams(const std::string& path);
-
-/// Reads robot fields from an already-open YAML mapping (no validation).
-void readRobotParams(YamlReader& reader, RobotParams& params);
 
 /// Path of the default robot file shipped in the repository (config/robot.yaml).
 std::string defaultRobotPath();

@@ -15,24 +15,14 @@
 #include "talon/robot/robot_params.h"
 #include "talon/scene/scene.h"
 #include "talon/sim/settings.h"
-#include "talon/traj/minco.h"
+#include "talon/traj/samples.h"
 
 struct mjModel_;
 
 namespace talon::sim {
 
 /// The whole-body reference, sampled at a fixed rate (the trajectory file's `samples`).
-struct Reference {
-  double rate_hz = 100.0;                ///< sample rate [Hz]
-  double grasp_time_s = 0;               ///< t_g [s] (trajectory time)
-  std::vector<Vec3> p_b, v_b, a_b, j_b;  ///< platform, world frame
-  std::vector<Vec3> p_D, v_D;            ///< end effector in F_D
-  /// Duration [s].
-  double duration() const { return p_b.empty() ? 0.0 : (p_b.size() - 1) / rate_hz; }
-  /// Samples a MINCO whole-body trajectory at @p rate_hz.
-  static Reference fromMinco(const traj::MincoS3& minco, double grasp_time_s,
-                             double rate_hz = 100.0);
-};
+using Reference = traj::SampledTrajectory;
 
 /// The per-scene randomization drawn from the seed.
 struct SceneSample {
@@ -81,6 +71,22 @@ struct LogRow {
   int finger_contacts = 0;       ///< fingers touching the object (0..2)
 };
 
+/// Indices into the generated model, resolved from its names once per model (a copy of the
+/// model keeps them).
+struct ModelIds {
+  int object_body = -1, object_geom = -1;  ///< the free box
+  int platform_body = -1, plate_body = -1; ///< platform and delta end plate
+  int platform_q = -1, platform_v = -1;    ///< qpos / qvel address of the platform's free joint
+  int plate_q = -1, object_q = -1;         ///< qpos address of the plate's and object's joints
+  int shoulder_q[3] = {-1, -1, -1};        ///< qpos address of each servo hinge
+  int servo_act[3] = {-1, -1, -1};         ///< servo actuators
+  int finger_act[2] = {-1, -1};            ///< finger actuators (left, right)
+  int finger_geom[2] = {-1, -1};           ///< finger pad geoms
+  int finger_q[2] = {-1, -1};              ///< qpos address of the finger slides
+  /// Resolves every name; throws InternalError if the model lacks one.
+  static ModelIds resolve(const mjModel_* model);
+};
+
 /// Called at the reference rate with the model and data (e.g. to render frames).
 using StepObserver = std::function<void(const mjModel_*, const void* data, double t)>;
 
@@ -110,7 +116,8 @@ class Simulator {
   scene::Scene scene_;
   SimSettings settings_;
   std::string mjcf_;
-  mjModel_* model_ = nullptr;
+  mjModel_* model_ = nullptr;      ///< compiled once, never modified (runs copy it)
+  std::unique_ptr<ModelIds> ids_;  ///< names resolved once
 };
 
 }  // namespace talon::sim

@@ -1,4 +1,4 @@
-#include "talon/learn/evolution.h"
+#include "talon/train/evolution.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 
 #include "talon/core/rng.h"
 #include "talon/init/heuristic.h"
-#include "talon/learn/trainer.h"
+#include "talon/train/trainer.h"
 #include "talon/opt/optimizer.h"
 
 namespace talon::learn {
@@ -15,24 +15,20 @@ namespace {
 class EvolutionTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    scene_ = new scene::Scene(scene::loadScene(scene::defaultScenePath()));
-    optimizer_ =
-        new opt::OptimizerSettings(opt::loadOptimizerSettings(opt::defaultOptimizerPath()));
+    pipeline_ = new planner::Pipeline(planner::Pipeline::load());
     // A deliberately poor prior: trained on optimized trajectories blurred by 0.3 m of noise.
-    const init::HeuristicInitializer h(robot_, *scene_, init::HeuristicSettings{});
-    opt::WholeBodyProblem problem(robot_, *scene_, *optimizer_);
+    const auto heuristic = pipeline_->heuristic();
+    const traj::ZLayout layout = pipeline_->layout();
     const int n = 60;
-    MatX c(n, 6), z(n, 36);
+    MatX c(n, 6), z(n, layout.size());
     Rng rng(5);
     for (int k = 0; k < n; ++k) {
-      const scene::Condition cond = scene::sampleCondition(scene_->conditions, 55, k);
-      problem.setCondition(cond);
-      const opt::OptimizationResult r =
-          opt::optimize(problem, h.initialize(problem.start(), problem.end()).z);
+      const scene::Condition cond = pipeline_->sampleCondition(55, k);
+      const planner::PlanResult r = pipeline_->plan(cond, *heuristic, nullptr, {false});
       c.row(k) = cond.vector().transpose();
-      z.row(k) = r.z.transpose();
-      for (int i = 0; i < 30; ++i)
-        z(k, i) += 0.3 * rng.normal() * (i % 6 < 3 ? 1.0 : 0.1);
+      z.row(k) = r.optimization.z.transpose();
+      for (int i = 0; i < layout.waypointEntries(); ++i)
+        z(k, i) += 0.3 * rng.normal() * (layout.isPlatform(i) ? 1.0 : 0.1);
     }
     PriorTrainSettings s;
     s.hidden = {64, 64};
@@ -43,8 +39,7 @@ class EvolutionTest : public ::testing::Test {
   }
   static void TearDownTestSuite() {
     delete poor_;
-    delete optimizer_;
-    delete scene_;
+    delete pipeline_;
   }
   static EvolutionSettings small() {
     EvolutionSettings s;
@@ -58,9 +53,7 @@ class EvolutionTest : public ::testing::Test {
     s.seed = 3;
     return s;
   }
-  static inline robot::RobotParams robot_;
-  static inline scene::Scene* scene_ = nullptr;
-  static inline opt::OptimizerSettings* optimizer_ = nullptr;
+  static inline planner::Pipeline* pipeline_ = nullptr;
   static inline TrajectoryPrior* poor_ = nullptr;
 };
 
@@ -68,7 +61,7 @@ TEST_F(EvolutionTest, LowersTheObjectiveOfTheNominalCandidates) {
   EvolutionSettings s = small();
   s.selected_target = 12 * 6;
   std::vector<RoundStats> history;
-  evolve(*poor_, robot_, *scene_, *optimizer_, s, 2, "", &history);
+  evolve(*poor_, *pipeline_, s, 2, "", &history);
   ASSERT_GE(history.size(), 6u);
   const double first = history.front().nominal_mean_objective;
   double last = 0.0;
@@ -83,12 +76,12 @@ TEST_F(EvolutionTest, ResumedRunEqualsUninterruptedRun) {
   std::filesystem::remove_all(b);
   EvolutionSettings s = small();
   s.selected_target = 36;
-  const TrajectoryPrior whole = evolve(*poor_, robot_, *scene_, *optimizer_, s, 2, a, nullptr);
+  const TrajectoryPrior whole = evolve(*poor_, *pipeline_, s, 2, a, nullptr);
   EvolutionSettings first = s;
   first.selected_target = 12;  // "killed" after the first round
-  evolve(*poor_, robot_, *scene_, *optimizer_, first, 2, b, nullptr);
+  evolve(*poor_, *pipeline_, first, 2, b, nullptr);
   const TrajectoryPrior resumed =
-      evolve(*poor_, robot_, *scene_, *optimizer_, s, 1, b, nullptr);  // other thread count
+      evolve(*poor_, *pipeline_, s, 1, b, nullptr);  // other thread count
   ASSERT_EQ(whole.mlp().layers().size(), resumed.mlp().layers().size());
   for (std::size_t i = 0; i < whole.mlp().layers().size(); ++i) {
     EXPECT_EQ(whole.mlp().layers()[i].weight, resumed.mlp().layers()[i].weight) << "layer " << i;

@@ -1,0 +1,34 @@
+/// @file
+/// `talon eval init`: the same fresh conditions planned from each named initializer
+/// (heuristic, Offline prior, Online prior), with the planner's statistics per method.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "talon/planner/batch.h"
+
+namespace talon::experiments {
+
+/// `talon eval init`: the same fresh conditions planned from each named initializer.
+struct InitComparison {
+  std::vector<std::string> methods;   ///< in order
+  std::vector<planner::PlanSummary> summaries; ///< one per method
+};
+/// Runs the comparison. @p initializers pairs names with initializers.
+InitComparison compareInitializers(
+    const planner::Pipeline& pipeline,
+    const std::vector<std::pair<std::string, const planner::Initializer*>>& initializers,
+    std::uint64_t seed, int n, int threads,
+    const std::function<void(const std::string&, int, int)>& progress = {});
+/// The comparison as JSON (with per-run objectives and iterations for the figure).
+nlohmann::ordered_json comparisonJson(const InitComparison& comparison, std::uint64_t seed,
+                                      double tau_J);
+/// The comparison as a Markdown table.
+std::string comparisonMarkdown(const InitComparison& comparison);
+
+}  // namespace talon::experiments

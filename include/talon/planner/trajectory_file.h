@@ -1,0 +1,47 @@
+/// @file
+/// The trajectory file (JSON, `"format": "talon-trajectory"`, `"version": 2`): written by
+/// `talon plan`, read by `talon simulate`, `plan --init FILE`, the plotter and the viewer.
+/// The condition and z are the source of truth; the samples (100 Hz), the knots and the scene
+/// geometry are derived from them for other programs. Reading re-derives the samples from z
+/// and refuses a file whose samples disagree (an edited z or edited samples).
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+#include "talon/planner/pipeline.h"
+#include "talon/traj/samples.h"
+
+namespace talon::planner {
+
+/// The schema version this build writes and reads.
+constexpr int kTrajectoryFileVersion = 2;
+
+/// The planned trajectory of @p problem's current endpoints and @p z, sampled at @p rate_hz.
+traj::SampledTrajectory sampleTrajectory(const opt::WholeBodyProblem& problem, const VecX& z,
+                                         double rate_hz = 100.0);
+
+/// The JSON document of a plan. @p problem is the workspace the plan used.
+nlohmann::ordered_json trajectoryJson(const opt::WholeBodyProblem& problem,
+                                      const PlanResult& plan, double sample_rate_hz = 100.0);
+
+/// Writes the file of a plan (atomically).
+void writeTrajectoryFile(const std::string& path, const opt::WholeBodyProblem& problem,
+                         const PlanResult& plan, double sample_rate_hz = 100.0);
+
+/// What a trajectory file holds that matters: the condition and z, and the samples derived
+/// from them (checked on reading).
+struct TrajectoryFile {
+  std::string path;                   ///< where it was read from
+  scene::Condition condition;         ///< local condition
+  VecX z;                             ///< the trajectory
+  traj::SampledTrajectory reference;  ///< samples re-derived from z
+};
+
+/// Reads @p path for @p pipeline: checks format, version, sizes and finiteness, rebuilds the
+/// trajectory from condition + z and compares it with the stored samples. Throws InputError
+/// naming the file and the problem.
+TrajectoryFile readTrajectoryFile(const std::string& path, const Pipeline& pipeline);
+
+}  // namespace talon::planner

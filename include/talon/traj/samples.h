@@ -1,0 +1,32 @@
+/// @file
+/// A whole-body trajectory sampled at a fixed rate: what the simulator tracks and what the
+/// trajectory file stores beside z (`samples`). Derived from the MINCO trajectory, never
+/// edited on its own.
+#pragma once
+
+#include <vector>
+
+#include "talon/core/types.h"
+#include "talon/traj/minco.h"
+
+namespace talon::traj {
+
+/// Samples k = 0 .. floor(T rate) at t_k = min(k / rate, T).
+struct SampledTrajectory {
+  double rate_hz = 100.0;                ///< sample rate [Hz]
+  double grasp_time_s = 0.0;             ///< t_g [s] (trajectory time)
+  std::vector<Vec3> p_b, v_b, a_b, j_b;  ///< platform position, velocity, acceleration, jerk
+  std::vector<Vec3> p_D, v_D;            ///< end-effector position and velocity in F_D
+
+  /// Number of samples.
+  int size() const { return static_cast<int>(p_b.size()); }
+  /// Time of sample k [s].
+  double time(int k) const { return k / rate_hz; }
+  /// Duration [s].
+  double duration() const { return p_b.empty() ? 0.0 : (p_b.size() - 1) / rate_hz; }
+  /// Samples @p minco at @p rate_hz (> 0).
+  static SampledTrajectory fromMinco(const MincoS3& minco, double grasp_time_s,
+                                     double rate_hz = 100.0);
+};
+
+}  // namespace talon::traj

@@ -1,0 +1,242 @@
+#include "talon/planner/trajectory_file.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "talon/core/error.h"
+#include "talon/core/file_io.h"
+
+namespace talon::planner {
+
+namespace {
+using Json = nlohmann::ordered_json;
+
+Json vec(const Vec3& v) {
+  return {v.x(), v.y(), v.z()};
+}
+
+Json vec(const VecX& v) {
+  Json j = Json::array();
+  for (int i = 0; i < v.size(); ++i)
+    j.push_back(v[i]);
+  return j;
+}
+
+Json primitiveJson(const scene::Primitive& p) {
+  return {{"name", p.name},
+          {"type", scene::shapeName(p.shape)},
+          {"center_W_m", vec(p.center_W_m)},
+          {"half_extents_m", vec(p.half_extents_m)}};
+}
+
+Json samplesJson(const opt::WholeBodyProblem& problem, const traj::SampledTrajectory& s) {
+  Json t = Json::array(), pb = t, vb = t, ab = t, jb = t, ep = t, ev = t, pe = t;
+  for (int k = 0; k < s.size(); ++k) {
+    const robot::EndEffectorState ee =
+        problem.endEffector().evaluate(s.p_b[k], s.v_b[k], s.a_b[k], s.j_b[k], s.p_D[k], s.v_D[k]);
+    t.push_back(std::min(s.time(k), s.duration()));
+    pb.push_back(vec(s.p_b[k]));
+    vb.push_back(vec(s.v_b[k]));
+    ab.push_back(vec(s.a_b[k]));
+    jb.push_back(vec(s.j_b[k]));
+    ep.push_back(vec(s.p_D[k]));
+    ev.push_back(vec(s.v_D[k]));
+    pe.push_back(vec(ee.p_W));
+  }
+  return {{"rate_hz", s.rate_hz}, {"t", t},   {"p_b", pb},   {"v_b", vb}, {"a_b", ab},
+          {"j_b", jb},           {"ep_D", ep}, {"ev_D", ev}, {"p_e_W", pe}};
+}
+
+// Knots (start, waypoints, end) with the end effector in the world, for plots.
+Json knotsJson(const opt::WholeBodyProblem& problem, const VecX& z) {
+  traj::MincoS3 minco;
+  problem.buildTrajectory(z, &minco);
+  const traj::ZLayout layout = problem.settings().layout();
+  Json knots = Json::array();
+  double t = 0.0;
+  for (int k = 0; k <= layout.pieces(); ++k) {
+    const Vec6 p = minco.position(t), v = minco.velocity(t), a = minco.acceleration(t),
+               j = minco.jerk(t);
+    const robot::EndEffectorState ee = problem.endEffector().evaluate(
+        p.head<3>(), v.head<3>(), a.head<3>(), j.head<3>(), p.tail<3>(), v.tail<3>());
+    knots.push_back({{"t", t}, {"p_b", vec(Vec3(p.head<3>()))}, {"p_e_W", vec(ee.p_W)}});
+    if (k < layout.pieces()) t += layout.duration(z, k);
+  }
+  return knots;
+}
+
+Json sceneJson(const scene::Scene& scene) {
+  Json g;
+  g["ground_z_m"] = scene.ground_z_m;
+  g["tables"] = Json::array();
+  for (const auto& p : scene.tables)
+    g["tables"].push_back(primitiveJson(p));
+  g["obstacles"] = Json::array();
+  for (const auto& p : scene.obstacles)
+    g["obstacles"].push_back(primitiveJson(p));
+  g["object"] = primitiveJson(scene.objectPrimitive());
+  return g;
+}
+
+Json reportJson(const opt::TrajectoryReport& r) {
+  return {{"speed_ratio", r.speed_ratio},
+          {"thrust_max_ratio", r.thrust_max_ratio},
+          {"thrust_min_ratio", r.thrust_min_ratio},
+          {"tilt_ratio", r.tilt_ratio},
+          {"body_rate_ratio", r.body_rate_ratio},
+          {"servo_rate_ratio", r.servo_rate_ratio},
+          {"joint_limit_excess", r.joint_limit_excess},
+          {"platform_clearance_m", r.platform_clearance_m},
+          {"arm_clearance_m", r.arm_clearance_m},
+          {"ee_table_clearance_m", r.ee_table_clearance_m},
+          {"ee_object_clearance_m", r.ee_object_clearance_m},
+          {"ground_clearance_m", r.ground_clearance_m},
+          {"worst_limit_ratio", r.worst_limit_ratio}};
+}
+
+[[noreturn]] void refuse(const std::string& path, const std::string& what) {
+  throw InputError(path + ": " + what);
+}
+
+const nlohmann::json& member(const nlohmann::json& j, const std::string& path, const char* key) {
+  if (!j.contains(key)) refuse(path, fmt::format("no \"{}\" (write it with talon plan)", key));
+  return j[key];
+}
+
+VecX numbers(const nlohmann::json& j, const std::string& path, const char* key, int size) {
+  if (!j.is_array() || static_cast<int>(j.size()) != size)
+    refuse(path, fmt::format("\"{}\" must be an array of {} numbers", key, size));
+  VecX v(size);
+  for (int i = 0; i < size; ++i) {
+    if (!j[i].is_number()) refuse(path, fmt::format("\"{}\"[{}] is not a number", key, i));
+    v[i] = j[i].get<double>();
+  }
+  if (!v.allFinite()) refuse(path, fmt::format("\"{}\" has non-finite entries", key));
+  return v;
+}
+}  // namespace
+
+traj::SampledTrajectory sampleTrajectory(const opt::WholeBodyProblem& problem, const VecX& z,
+                                         double rate_hz) {
+  traj::MincoS3 minco;
+  problem.buildTrajectory(z, &minco);
+  return traj::SampledTrajectory::fromMinco(minco, problem.graspTime(z), rate_hz);
+}
+
+nlohmann::ordered_json trajectoryJson(const opt::WholeBodyProblem& problem,
+                                      const PlanResult& plan, double sample_rate_hz) {
+  const opt::OptimizationResult& r = plan.optimization;
+  const traj::ZLayout layout = problem.settings().layout();
+  Json j;
+  j["format"] = "talon-trajectory";
+  j["version"] = kTrajectoryFileVersion;
+  j["condition"] = vec(VecX(plan.condition.vector()));
+  j["start_W"] = vec(plan.start_W);
+  j["end_W"] = vec(plan.end_W);
+  j["grasp_point_W"] = vec(problem.graspPoint());
+  j["z"] = vec(r.z);
+  j["pieces"] = layout.pieces();
+  j["durations"] = vec(VecX(layout.durations(r.z)));
+  j["grasp_waypoint"] = layout.graspWaypoint();
+  j["grasp_time"] = r.grasp_time_s;
+  j["objective"] = r.objective;
+  j["tau_J"] = problem.settings().calibration.tau_J;
+  j["passed"] = r.passed;
+  j["usable"] = plan.usable();
+  j["usable_failure"] = plan.inspected ? plan.report.failure : "not inspected";
+  Json terms;
+  for (int t = 0; t < opt::kNumTerms; ++t)
+    terms[opt::termName(static_cast<opt::Term>(t))] = r.terms[t];
+  j["terms"] = terms;
+  j["grasp_errors"] = {{"position_m", r.grasp.position_m},
+                       {"velocity_m_s", r.grasp.velocity_m_s},
+                       {"thrust_direction_deg", r.grasp.thrust_direction_deg}};
+  if (plan.inspected) j["limits"] = reportJson(plan.report);
+  j["status"] = opt::statusName(r.status);
+  j["message"] = r.message;
+  j["iterations"] = r.iterations;
+  j["evaluations"] = r.evaluations;
+  j["timings_ms"] = {{"load", plan.timings.load_ms},
+                     {"init", plan.timings.init_ms},
+                     {"solve", plan.timings.solve_ms},
+                     {"inspect", plan.timings.inspect_ms}};
+  j["solve_ms"] = plan.timings.solve_ms;
+  j["init_ms"] = plan.timings.init_ms;
+  j["samples"] = samplesJson(problem, sampleTrajectory(problem, r.z, sample_rate_hz));
+  j["knots"] = knotsJson(problem, r.z);
+  j["init"] = {{"method", plan.init.method}, {"z0", vec(plan.init.z)}};
+  if (!plan.init.path_W.empty()) {
+    Json path = Json::array();
+    for (const Vec3& p : plan.init.path_W)
+      path.push_back(vec(p));
+    j["init"]["path_W"] = path;
+  }
+  j["scene"] = sceneJson(problem.scene());
+  return j;
+}
+
+void writeTrajectoryFile(const std::string& path, const opt::WholeBodyProblem& problem,
+                         const PlanResult& plan, double sample_rate_hz) {
+  writeFileAtomic(path, trajectoryJson(problem, plan, sample_rate_hz).dump(1) + "\n");
+}
+
+TrajectoryFile readTrajectoryFile(const std::string& path, const Pipeline& pipeline) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(readFile(path));
+  } catch (const nlohmann::json::exception& e) {
+    refuse(path, std::string("not valid JSON (") + e.what() + ")");
+  }
+  if (!j.is_object() || j.value("format", "") != "talon-trajectory")
+    refuse(path, "not a Talon trajectory file (no \"format\": \"talon-trajectory\"; write it "
+                 "with talon plan)");
+  const nlohmann::json& version = member(j, path, "version");
+  if (!version.is_number_integer() || version.get<int>() != kTrajectoryFileVersion)
+    refuse(path, fmt::format("trajectory file version {} (this build reads version {})",
+                             version.dump(), kTrajectoryFileVersion));
+  const traj::ZLayout layout = pipeline.layout();
+  TrajectoryFile f;
+  f.path = path;
+  f.condition =
+      scene::Condition::fromVector(Vec6(numbers(member(j, path, "condition"), path, "condition", 6)));
+  f.z = numbers(member(j, path, "z"), path, "z", layout.size());
+  if ((layout.durations(f.z).array() <= 0.0).any()) refuse(path, "\"z\" has non-positive durations");
+
+  const nlohmann::json& s = member(j, path, "samples");
+  if (!s.is_object()) refuse(path, "\"samples\" must be an object");
+  const nlohmann::json& rate = member(s, path, "rate_hz");
+  if (!rate.is_number() || !(rate.get<double>() > 0.0) || !std::isfinite(rate.get<double>()))
+    refuse(path, "samples.rate_hz must be a positive number");
+
+  opt::WholeBodyProblem problem = pipeline.makeWorkspace();
+  problem.setCondition(f.condition);
+  f.reference = sampleTrajectory(problem, f.z, rate.get<double>());
+
+  // The stored samples must be the ones z gives (to the printed precision).
+  constexpr double kTolerance = 1e-9;
+  const struct {
+    const char* key;
+    const std::vector<Vec3>* derived;
+  } fields[] = {{"p_b", &f.reference.p_b}, {"v_b", &f.reference.v_b},
+                {"a_b", &f.reference.a_b}, {"j_b", &f.reference.j_b},
+                {"ep_D", &f.reference.p_D}, {"ev_D", &f.reference.v_D}};
+  for (const auto& field : fields) {
+    const nlohmann::json& list = member(s, path, field.key);
+    if (!list.is_array() || list.size() != field.derived->size())
+      refuse(path, fmt::format("samples.{} has {} entries, z gives {}: the samples do not belong "
+                               "to this z (edited file?)",
+                               field.key, list.is_array() ? list.size() : 0,
+                               field.derived->size()));
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const Vec3 stored = numbers(list[k], path, field.key, 3);
+      if ((stored - (*field.derived)[k]).cwiseAbs().maxCoeff() > kTolerance)
+        refuse(path, fmt::format("samples.{}[{}] disagrees with the trajectory of \"z\" by {:.3g}: "
+                                 "the file was edited (replan it with talon plan)",
+                                 field.key, k, (stored - (*field.derived)[k]).norm()));
+    }
+  }
+  return f;
+}
+
+}  // namespace talon::planner

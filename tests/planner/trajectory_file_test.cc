@@ -1,0 +1,95 @@
+#include "talon/planner/trajectory_file.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "talon/core/error.h"
+#include "talon/core/file_io.h"
+
+namespace talon::planner {
+namespace {
+
+class TrajectoryFileTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    pipeline_ = new Pipeline(Pipeline::load());
+    workspace_ = new opt::WholeBodyProblem(pipeline_->makeWorkspace());
+    plan_ = new PlanResult(
+        pipeline_->plan(pipeline_->sampleCondition(5, 0), *pipeline_->heuristic(), *workspace_));
+  }
+  static void TearDownTestSuite() {
+    delete plan_;
+    delete workspace_;
+    delete pipeline_;
+  }
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("talon_trajectory_file_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string written() {
+    const std::string path = (dir_ / "t.json").string();
+    writeTrajectoryFile(path, *workspace_, *plan_);
+    return path;
+  }
+  std::string refusal(const nlohmann::json& j) {
+    const std::string path = (dir_ / "edited.json").string();
+    writeFileAtomic(path, j.dump());
+    try {
+      readTrajectoryFile(path, *pipeline_);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  }
+  std::filesystem::path dir_;
+  static inline Pipeline* pipeline_ = nullptr;
+  static inline opt::WholeBodyProblem* workspace_ = nullptr;
+  static inline PlanResult* plan_ = nullptr;
+};
+
+TEST_F(TrajectoryFileTest, RoundTrip) {
+  const TrajectoryFile f = readTrajectoryFile(written(), *pipeline_);
+  EXPECT_EQ((f.z - plan_->optimization.z).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ((f.condition.vector() - plan_->condition.vector()).cwiseAbs().maxCoeff(), 0.0);
+  const traj::SampledTrajectory s = sampleTrajectory(*workspace_, plan_->optimization.z);
+  ASSERT_EQ(f.reference.size(), s.size());
+  EXPECT_GT(s.size(), 100);
+  for (int k = 0; k < s.size(); ++k)
+    EXPECT_EQ((f.reference.p_b[k] - s.p_b[k]).norm(), 0.0);
+  EXPECT_DOUBLE_EQ(f.reference.grasp_time_s, plan_->optimization.grasp_time_s);
+}
+
+// z is the source of truth: a file whose z or samples were edited is refused.
+TEST_F(TrajectoryFileTest, RefusesEditedFiles) {
+  const nlohmann::json j = nlohmann::json::parse(readFile(written()));
+  nlohmann::json z_edited = j;
+  z_edited["z"][0] = z_edited["z"][0].get<double>() + 0.05;
+  EXPECT_NE(refusal(z_edited).find("disagrees with the trajectory of \"z\""), std::string::npos);
+  nlohmann::json sample_edited = j;
+  sample_edited["samples"]["p_b"][10][2] = 3.0;
+  EXPECT_NE(refusal(sample_edited).find("samples.p_b[10] disagrees"), std::string::npos);
+  nlohmann::json shorter = j;
+  shorter["samples"]["v_b"].erase(shorter["samples"]["v_b"].size() - 1);
+  EXPECT_NE(refusal(shorter).find("samples.v_b has"), std::string::npos);
+  nlohmann::json old = j;
+  old["version"] = 1;
+  EXPECT_NE(refusal(old).find("version 1"), std::string::npos);
+  nlohmann::json foreign = j;
+  foreign.erase("format");
+  EXPECT_NE(refusal(foreign).find("not a Talon trajectory file"), std::string::npos);
+  nlohmann::json bad_duration = j;
+  bad_duration["z"][pipeline_->layout().durationOffset()] = -1.0;
+  EXPECT_NE(refusal(bad_duration).find("non-positive durations"), std::string::npos);
+  nlohmann::json text = j;
+  text["z"][3] = "x";
+  EXPECT_NE(refusal(text).find("\"z\"[3] is not a number"), std::string::npos);
+  EXPECT_EQ(refusal(j), "");
+}
+
+}  // namespace
+}  // namespace talon::planner
