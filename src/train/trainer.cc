@@ -8,7 +8,7 @@
 
 #include "talon/core/error.h"
 #include "talon/core/rng.h"
-#include "talon/learn/trainer.h"
+#include "talon/train/trainer.h"
 
 namespace talon::learn {
 

@@ -212,7 +212,7 @@ TEST(CliSimulate, BadInputIsAClearError) {
   const std::string not_traj = "/tmp/talon_cli_not_traj.json";
   std::ofstream(not_traj) << "{\"z\": [1, 2]}";
   const CliRun r = run("simulate " + not_traj + " --out /tmp/o.json");
-  EXPECT_NE(r.out.find("not a trajectory file"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("not a Talon trajectory file"), std::string::npos) << r.out;
 }
 
 TEST(CliSimulate, ExportsACompilableModel) {

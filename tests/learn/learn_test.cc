@@ -10,7 +10,7 @@
 #include "talon/learn/dataset.h"
 #include "talon/learn/prior.h"
 #include "talon/learn/safetensors.h"
-#include "talon/learn/trainer.h"
+#include "talon/train/trainer.h"
 
 namespace talon::learn {
 namespace {

@@ -50,7 +50,7 @@ TEST(Optimizer, HeuristicGraspBecomesUsable) {
 TEST(Inspection, FlagsATrajectoryThroughTheTable) {
   const robot::RobotParams robot;
   const scene::Scene scene = scene::Scene::defaultScene();
-  WholeBodyProblem problem(robot, scene, OptimizerSettings{});
+  WholeBodyProblem problem(robot, scene, loadOptimizerSettings(defaultOptimizerPath()));
   problem.setEndpoints(Vec3(-1.5, 0, 0.5), Vec3(1.5, 0, 0.5));  // straight through the table
   VecX z(36);
   for (int i = 0; i < 5; ++i)

@@ -52,7 +52,7 @@ TEST_P(ProblemGradient, TermMatchesFiniteDifferencesWhereActive) {
   const Term term = static_cast<Term>(GetParam());
   const robot::RobotParams robot;
   const scene::Scene scene = testScene();
-  OptimizerSettings all;
+  OptimizerSettings all = loadOptimizerSettings(defaultOptimizerPath());
   const init::HeuristicInitializer heuristic(robot, scene, init::HeuristicSettings{}, traj::ZLayout{});
 
   // Only this term's weight is kept.
@@ -144,7 +144,7 @@ INSTANTIATE_TEST_SUITE_P(Terms, ProblemGradient, ::testing::Range(0, kNumTerms),
 TEST(Problem, TotalGradientMatchesFiniteDifferences) {
   const robot::RobotParams robot;
   const scene::Scene scene = testScene();
-  WholeBodyProblem problem(robot, scene, OptimizerSettings{});
+  WholeBodyProblem problem(robot, scene, loadOptimizerSettings(defaultOptimizerPath()));
   const init::HeuristicInitializer heuristic(robot, scene, init::HeuristicSettings{}, traj::ZLayout{});
   Rng rng(77);
   for (int trial = 0; trial < 10; ++trial) {
@@ -176,7 +176,7 @@ TEST(Problem, UnconstrainedCaseIsTheClosedFormMinimumJerk) {
   const robot::RobotParams robot;
   scene::Scene empty = scene::Scene::defaultScene();
   empty.tables.clear();
-  OptimizerSettings s;
+  OptimizerSettings s = loadOptimizerSettings(defaultOptimizerPath());
   s.objective_level = ObjectiveLevel::kJ0;
   s.weights = PenaltyWeights{};
   s.weights.speed = s.weights.thrust = s.weights.tilt = s.weights.body_rate =
@@ -222,7 +222,8 @@ TEST(Problem, UnconstrainedCaseIsTheClosedFormMinimumJerk) {
 
 TEST(Problem, NonFiniteInputIsAStatusNotACrash) {
   const robot::RobotParams robot;
-  WholeBodyProblem problem(robot, scene::Scene::defaultScene(), OptimizerSettings{});
+  WholeBodyProblem problem(robot, scene::Scene::defaultScene(),
+                           loadOptimizerSettings(defaultOptimizerPath()));
   VecX z = VecX::Ones(36);
   z[4] = NAN;
   EXPECT_EQ(optimize(problem, z).status, SolveStatus::kInvalidInput);
