@@ -1,4 +1,4 @@
-# Online Evolution (subsec:online_evolution), DESIGN.md section 8. The paper's scale is
+# Online Evolution (subsec:online_evolution). The paper's scale is
 # selected_target 12000; `talon evolve --selected N` overrides it.
 conditions_per_round: 100     # new conditions per round (the prior is fixed within a round)
 selected_target: 12000        # stop when the replay buffer has received this many targets

@@ -1,6 +1,6 @@
 # Talon default robot: a quadrotor with a 3-DoF rotary delta arm and a two-finger gripper.
 # SI units; every key names its unit. Angles in this file are degrees (keys end in _deg).
-# Figures from the paper's authors' base planner and common quadrotor models (DESIGN.md s.4).
+# Figures from the paper's authors' base planner and common quadrotor models.
 
 platform:
   mass_kg: 1.8                     # total mass, platform + battery + arm + gripper, lumped for planning

@@ -1,4 +1,4 @@
-# Talon closed-loop simulator (MuJoCo), DESIGN.md section 7. SI units.
+# Talon closed-loop simulator (MuJoCo). SI units; `talon config show sim` documents every field.
 timestep_s: 0.002            # physics step (Euler, Newton solver, dense Jacobian)
 solver_iterations: 30        # Newton iteration limit (it converges in a few; 5-30 cost the same)
 solver_tolerance: 1.0e-8

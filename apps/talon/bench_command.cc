@@ -28,8 +28,8 @@ void runBenchPlan(const BenchPlanOptions& o) {
   const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
   const std::unique_ptr<planner::Initializer> init = pipeline.initializer(o.init, o.prior);
   // One thread: the times are the ones a single planner sees.
-  const std::vector<planner::PlanResult> plans = planner::planConditions(
-      pipeline, *init, o.seed, o.conditions, 1, {}, Progress("bench plan"));
+  const std::vector<planner::PlanResult> plans =
+      planner::planConditions(pipeline, *init, o.seed, o.conditions, 1, {}, Progress("bench plan"));
   nlohmann::ordered_json out = planner::summaryJson(planner::summarize(plans));
   out["seed"] = o.seed;
   out["init"] = init->name();
@@ -63,7 +63,8 @@ void runBenchSim(const BenchSimOptions& o) {
                                       {"simulated_s", t.simulated_s},
                                       {"mean_rollout_simulated_s", t.simulated_s / t.rollouts},
                                       {"rollouts_per_s", t.rollouts / t.wall_s},
-                                      {"four_second_rollouts_per_s", t.simulated_s / 4.0 / t.wall_s},
+                                      {"four_second_rollouts_per_s",
+                                       t.simulated_s / 4.0 / t.wall_s},
                                       {"real_time_factor", t.simulated_s / t.wall_s},
                                       {"us_per_step_per_thread", t.us_per_step_per_thread}}
                    .dump(2)
@@ -79,11 +80,10 @@ void registerBenchCommands(CLI::App& app) {
   CLI::App* plan =
       bench->add_subcommand("plan", "Plan N sampled conditions; timing, pass and usable rates");
   addPlannerOptions(plan, &o->files);
-  plan->add_option("--conditions", o->conditions, "Number of conditions")->capture_default_str();
-  plan->add_option("--seed", o->seed, "Condition seed")->capture_default_str();
-  plan->add_option("--init", o->init, "Initializer: heuristic, prior or a trajectory file")
-      ->capture_default_str();
-  plan->add_option("--prior", o->prior, "Prior model for --init prior")->capture_default_str();
+  plan->add_option("--conditions", o->conditions, "Number of conditions");
+  plan->add_option("--seed", o->seed, "Condition seed");
+  plan->add_option("--init", o->init, "Initializer: heuristic, prior or a trajectory file");
+  plan->add_option("--prior", o->prior, "Prior model for --init prior");
   plan->add_option("--json", o->json, "Also write the summary and every run to this file");
   plan->callback([o] { runBenchPlan(*o); });
 
@@ -91,10 +91,10 @@ void registerBenchCommands(CLI::App& app) {
   CLI::App* simb =
       bench->add_subcommand("sim", "Rollout throughput of the simulator on planned trajectories");
   addPlannerOptions(simb, &so->files);
-  simb->add_option("--sim", so->sim_file, "Simulator settings (YAML)")->capture_default_str();
-  simb->add_option("--rollouts", so->rollouts, "Number of rollouts")->capture_default_str();
+  simb->add_option("--sim", so->sim_file, "Simulator settings (YAML)");
+  simb->add_option("--rollouts", so->rollouts, "Number of rollouts");
   simb->add_option("--jobs", so->jobs, "Threads (default: all cores)");
-  simb->add_option("--seed", so->seed, "Condition seed")->capture_default_str();
+  simb->add_option("--seed", so->seed, "Condition seed");
   simb->callback([so] { runBenchSim(*so); });
 }
 

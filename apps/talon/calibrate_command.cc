@@ -46,14 +46,10 @@ void registerCalibrateCommands(CLI::App& app) {
   auto o = std::make_shared<CalibrateOptions>();
   CLI::App* c = app.add_subcommand("calibrate", "Calibrate tau_J against the usable check");
   addPlannerOptions(c, &o->files);
-  c->add_option("--conditions", o->settings.conditions, "Number of conditions")
-      ->capture_default_str();
-  c->add_option("--seed", o->settings.seed, "Condition seed (keep it apart from evaluation seeds)")
-      ->capture_default_str();
-  c->add_option("--perturbed", o->settings.perturbed, "Perturbed heuristic runs per condition")
-      ->capture_default_str();
-  c->add_option("--sigma", o->settings.sigma_m, "Perturbation of the platform waypoints [m]")
-      ->capture_default_str();
+  c->add_option("--conditions", o->settings.conditions, "Number of conditions");
+  c->add_option("--seed", o->settings.seed, "Condition seed (keep it apart from evaluation seeds)");
+  c->add_option("--perturbed", o->settings.perturbed, "Perturbed heuristic runs per condition");
+  c->add_option("--sigma", o->settings.sigma_m, "Perturbation of the platform waypoints [m]");
   c->add_option("--jobs", o->jobs, "Threads (default: all cores; results do not depend on it)");
   c->add_flag("--write", o->write, "Write tau_J into the optimizer file's calibration section");
   c->callback([o] { runCalibrate(*o); });

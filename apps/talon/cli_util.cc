@@ -14,40 +14,6 @@
 
 namespace talon::cli {
 
-std::vector<double> parseNumbers(const std::string& text, int count, const std::string& what) {
-  std::vector<double> values;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const std::size_t comma = text.find(',', start);
-    const std::string field =
-        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    const char* begin = field.c_str();
-    char* end = nullptr;
-    errno = 0;
-    const double value = std::strtod(begin, &end);
-    while (end != nullptr && (*end == ' ' || *end == '\t'))
-      ++end;
-    if (field.find_first_not_of(" \t") == std::string::npos || end == begin || *end != '\0' ||
-        errno == ERANGE)
-      throw InputError(fmt::format("{}: '{}' is not a number (expected {} comma-separated numbers)",
-                                   what, field, count));
-    if (!std::isfinite(value))
-      throw InputError(fmt::format("{}: '{}' is not a finite number", what, field));
-    values.push_back(value);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  if (static_cast<int>(values.size()) != count)
-    throw InputError(fmt::format("{}: expected {} comma-separated numbers, got {} ('{}')", what,
-                                 count, values.size(), text));
-  return values;
-}
-
-Vec3 parseVec3(const std::string& text, const std::string& what) {
-  const std::vector<double> v = parseNumbers(text, 3, what);
-  return Vec3(v[0], v[1], v[2]);
-}
-
 nlohmann::ordered_json toJson(const VecX& v) {
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
   for (Eigen::Index i = 0; i < v.size(); ++i)
@@ -76,12 +42,10 @@ void printJson(const nlohmann::ordered_json& value) {
 }
 
 void addPlannerOptions(CLI::App* app, planner::PlannerFiles* files) {
-  app->add_option("--scene", files->scene, "Scene file (YAML)")->capture_default_str();
-  app->add_option("--robot", files->robot, "Robot file (YAML)")->capture_default_str();
-  app->add_option("--optimizer", files->optimizer, "Optimizer settings and calibration (YAML)")
-      ->capture_default_str();
-  app->add_option("--heuristic", files->heuristic, "Heuristic initializer settings (YAML)")
-      ->capture_default_str();
+  app->add_option("--scene", files->scene, "Scene file (YAML)");
+  app->add_option("--robot", files->robot, "Robot file (YAML)");
+  app->add_option("--optimizer", files->optimizer, "Optimizer settings and calibration (YAML)");
+  app->add_option("--heuristic", files->heuristic, "Heuristic initializer settings (YAML)");
 }
 
 void writeOutput(const std::string& path, const std::string& text) {
@@ -97,21 +61,6 @@ void runPlotter(const std::string& script, const std::vector<std::string>& args)
   if (std::system(command.c_str()) != 0)
     throw InputError("the plotter " + script +
                      " failed (needs /usr/bin/python3 with matplotlib: scripts/install-deps.sh)");
-}
-
-void Progress::operator()(int done, int total) {
-  const auto now = std::chrono::steady_clock::now();
-  if (done < total && now - last_ < std::chrono::milliseconds(200)) return;
-  last_ = now;
-  const double elapsed = std::chrono::duration<double>(now - start_).count();
-  std::cerr << fmt::format("\r{}: {}/{}, ETA {:.0f} s   ", label_, done, total,
-                           done > 0 ? elapsed / done * (total - done) : 0.0)
-            << std::flush;
-  printed_ = true;
-}
-
-Progress::~Progress() {
-  if (printed_) std::cerr << "\n";
 }
 
 }  // namespace talon::cli

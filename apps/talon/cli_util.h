@@ -6,20 +6,15 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include <chrono>
 #include <string>
 #include <vector>
 
+#include "talon/core/parse.h"
+#include "talon/core/progress.h"
 #include "talon/core/types.h"
 #include "talon/planner/pipeline.h"
 
 namespace talon::cli {
-
-/// Parses "a,b,c" into exactly @p count finite numbers; throws InputError naming @p what.
-std::vector<double> parseNumbers(const std::string& text, int count, const std::string& what);
-
-/// Parses "x,y,z" into a Vec3; throws InputError naming @p what.
-Vec3 parseVec3(const std::string& text, const std::string& what);
 
 /// Parses a 6-number condition.
 scene::Condition parseCondition(const std::string& text, const std::string& what);
@@ -41,20 +36,5 @@ void writeOutput(const std::string& path, const std::string& text);
 
 /// Runs /usr/bin/python3 tools/@p script with @p args; throws InputError if it fails.
 void runPlotter(const std::string& script, const std::vector<std::string>& args);
-
-/// A progress line on stderr ("label: done/total, ETA s"), redrawn at most every 0.2 s.
-class Progress {
- public:
-  explicit Progress(std::string label) : label_(std::move(label)) {}
-  ~Progress();
-  /// Reports @p done of @p total.
-  void operator()(int done, int total);
-
- private:
-  std::string label_;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-  std::chrono::steady_clock::time_point last_{};
-  bool printed_ = false;
-};
 
 }  // namespace talon::cli

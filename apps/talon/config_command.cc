@@ -23,15 +23,7 @@ struct ConfigOptions {
 
 template <class S>
 void show(const Schema<S>& schema, const std::string& path) {
-  const S settings = schema.load(path);
-  std::cout << "# " << path << "\n";
-  std::cout << fmt::format("{:<40} {:>24} {:>12} {:>14}  {}\n", "field", "value", "unit", "range",
-                           "meaning");
-  for (const FieldRow& row : schema.rows(settings))
-    std::cout << fmt::format("{:<40} {:>24} {:>12} {:>14}  {}{}\n", row.key,
-                             row.value.size() > 24 ? row.value.substr(0, 21) + "..." : row.value,
-                             row.unit, row.range, row.doc,
-                             row.value == row.fallback ? "" : " (default " + row.fallback + ")");
+  std::cout << "# " << path << "\n" << fieldTable(schema.rows(schema.load(path)));
 }
 
 void runShow(const ConfigOptions& o) {

@@ -70,30 +70,25 @@ void registerExperimentCommands(CLI::App& app) {
   CLI::App* land = exp->add_subcommand(
       "landscape", "Local solutions under J^(0)..J^(3) from random initializations");
   addPlannerOptions(land, &o->files);
-  land->add_option("--inits", o->settings.initializations, "Random initializations per objective")
-      ->capture_default_str();
-  land->add_option("--seed", o->settings.seed, "Seed of the initializations")
-      ->capture_default_str();
-  land->add_option("--condition", o->condition, "Condition (local frame), 6 numbers")
-      ->capture_default_str();
+  land->add_option("--inits", o->settings.initializations, "Random initializations per objective");
+  land->add_option("--seed", o->settings.seed, "Seed of the initializations");
+  land->add_option("--condition", o->condition, "Condition (local frame), 6 numbers");
   land->add_option("--cluster-radius", o->settings.cluster_radius_m,
-                   "Merge radius of local solutions [m]")
-      ->capture_default_str();
-  land->add_option("--out", o->out, "Output directory")->capture_default_str();
+                   "Merge radius of local solutions [m]");
+  land->add_option("--out", o->out, "Output directory");
   land->callback([o] { runLandscape(*o); });
 
   auto e = std::make_shared<ExecutionOptions>();
   CLI::App* ex = exp->add_subcommand(
       "execution", "Plan and fly sampled conditions: success rate and failure reasons");
   addPlannerOptions(ex, &e->files);
-  ex->add_option("--sim", e->sim_file, "Simulator settings (YAML)")->capture_default_str();
-  ex->add_option("--init", e->init, "Initializer: heuristic, prior or a trajectory file")
-      ->capture_default_str();
-  ex->add_option("--prior", e->prior, "Prior model for --init prior")->capture_default_str();
-  ex->add_option("--conditions", e->conditions, "Number of conditions")->capture_default_str();
-  ex->add_option("--seed", e->seed, "Condition seed")->capture_default_str();
+  ex->add_option("--sim", e->sim_file, "Simulator settings (YAML)");
+  ex->add_option("--init", e->init, "Initializer: heuristic, prior or a trajectory file");
+  ex->add_option("--prior", e->prior, "Prior model for --init prior");
+  ex->add_option("--conditions", e->conditions, "Number of conditions");
+  ex->add_option("--seed", e->seed, "Condition seed");
   ex->add_option("--jobs", e->jobs, "Threads (default: all cores)");
-  ex->add_option("--out", e->out, "Output directory")->capture_default_str();
+  ex->add_option("--out", e->out, "Output directory");
   ex->callback([e] { runExecutionStudy(*e); });
 }
 

@@ -14,8 +14,8 @@
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
 #include "talon/core/parallel.h"
-#include "talon/learn/dataset.h"
 #include "talon/experiments/init_comparison.h"
+#include "talon/learn/dataset.h"
 #include "talon/learn/prior.h"
 #include "talon/train/evolution.h"
 #include "talon/train/offline.h"
@@ -59,21 +59,11 @@ void runTrain(const TrainOptions& o) {
   if (d.size() < 10)
     throw InputError(o.data + ": needs at least 10 rows, has " + std::to_string(d.size()));
   learn::PriorTrainReport report;
-  learn::TrajectoryPrior prior =
-      learn::trainPrior(d.c, d.u_star, o.settings, &report, [&](int e, int n) {
-        if (e % 10 == 0 || e == n)
-          std::cerr << fmt::format("\rtrain: epoch {}/{} (stops early)", e, n) << std::flush;
-      });
-  std::cerr << "\n";
-  prior.metadata() = {{"kind", "offline"},
-                      {"data_hash", d.hash()},
-                      {"data_file", std::filesystem::path(o.data).filename().string()},
-                      {"seed", std::to_string(o.settings.seed)},
-                      {"epochs", std::to_string(report.epochs)},
-                      {"best_epoch", std::to_string(report.best_epoch)},
-                      {"validation_mse", fmt::format("{:.6g}", report.validation_loss)},
-                      {"command", fmt::format("talon train prior --data {} --out {} --seed {}",
-                                              o.data, o.out, o.settings.seed)}};
+  Progress progress("train: epochs (stops early)");
+  learn::TrajectoryPrior prior = learn::trainPrior(d.c, d.u_star, o.settings, &report, progress);
+  prior.metadata() = learn::offlineMetadata(d, o.data, o.settings, report);
+  prior.metadata()["command"] =
+      fmt::format("talon train prior --data {} --out {} --seed {}", o.data, o.out, o.settings.seed);
   prior.save(o.out);
   std::cout << fmt::format(
       "{} rows, {} epochs (best {}), train MSE {:.4f}, validation MSE {:.4f} -> {}\n", d.size(),
@@ -97,40 +87,21 @@ void runEvolve(const EvolveOptions& o) {
   const std::string checkpoint = o.checkpoint.empty() ? o.out + ".checkpoint" : o.checkpoint;
   const learn::Partition partition = processPartition();
   const bool lead = partition.rank == 0;  // only rank 0 reports and writes
-  const auto start = std::chrono::steady_clock::now();
-  int selected = 0;
   std::vector<learn::RoundStats> history;
+  Progress progress("evolve: selected inputs");
   learn::TrajectoryPrior online = learn::evolve(
-      offline, pipeline, s, threadCount(o.jobs), checkpoint,
-      &history,
+      offline, pipeline, s, threadCount(o.jobs), checkpoint, &history,
       [&](const learn::RoundStats& r) {
-        if (!lead) return;
-        selected = r.buffer;
-        const double el =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        std::cerr
-            << fmt::format(
-                   "\rround {:3d}: K {} sigma {:.2f}, nominal J {:.1f} pass {:.0f} % iter {:.0f}; "
-                   "selected {}/{} ETA {:.0f} s   ",
-                   r.round, r.candidates, r.sigma, r.nominal_mean_objective,
-                   100 * r.nominal_pass_rate, r.nominal_mean_iterations, r.buffer,
-                   s.selected_target,
-                   selected > 0 ? el / selected * std::max(0, s.selected_target - selected) : 0.0)
-            << std::flush;
+        if (lead)
+          progress(std::min(r.buffer, s.selected_target), s.selected_target,
+                   fmt::format("round {}: K {} sigma {:.2f}, nominal J {:.1f} pass {:.0f} % "
+                               "iterations {:.0f}",
+                               r.round, r.candidates, r.sigma, r.nominal_mean_objective,
+                               100 * r.nominal_pass_rate, r.nominal_mean_iterations));
       },
       partition);
   if (!lead) return;
-  std::cerr << "\n";
-  for (const char* key : {"epochs", "best_epoch", "validation_mse", "data_file"})
-    online.metadata().erase(key);  // the offline training's, not this model's
-  online.metadata()["kind"] = "online";
-  online.metadata()["processes"] = std::to_string(partition.size);
-  online.metadata()["from"] = std::filesystem::path(o.from).filename().string();
-  online.metadata()["from_data_hash"] =
-      offline.metadata().count("data_hash") ? offline.metadata().at("data_hash") : "";
-  online.metadata()["selected"] = std::to_string(history.empty() ? 0 : history.back().buffer);
-  online.metadata()["rounds"] = std::to_string(history.size());
-  online.metadata()["seed"] = std::to_string(s.seed);
+  learn::markOnline(&online, offline, o.from, s, history, partition.size);
   online.metadata()["command"] = fmt::format("talon evolve --from {} --selected {} --out {}",
                                              o.from, s.selected_target, o.out);
   online.save(o.out);
@@ -153,27 +124,23 @@ struct EvalOptions {
 void runEval(const EvalOptions& o) {
   if (o.conditions < 1) throw InputError("--conditions must be >= 1");
   const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
-  std::vector<std::unique_ptr<planner::Initializer>> owned;
+  const auto owned =
+      experiments::namedInitializers(pipeline, splitList(o.methods), o.offline, o.online);
   std::vector<std::pair<std::string, const planner::Initializer*>> inits;
-  for (const std::string& m : splitList(o.methods)) {
-    if (m == "heuristic")
-      owned.push_back(pipeline.heuristic());
-    else if (m == "offline" || m == "online")
-      owned.push_back(pipeline.prior(m == "offline" ? o.offline : o.online, m));
-    else
-      throw InputError("--methods: unknown method '" + m + "' (heuristic, offline, online)");
-    inits.emplace_back(m, owned.back().get());
-  }
+  for (const auto& [name, init] : owned)
+    inits.emplace_back(name, init.get());
   std::map<std::string, Progress> bars;
-  const experiments::InitComparison c = experiments::compareInitializers(
-      pipeline, inits, o.seed, o.conditions, threadCount(o.jobs),
-      [&](const std::string& m, int d, int n) { bars.try_emplace(m, "eval " + m).first->second(d, n); });
+  const experiments::InitComparison c =
+      experiments::compareInitializers(pipeline, inits, o.seed, o.conditions, threadCount(o.jobs),
+                                       [&](const std::string& m, int d, int n) {
+                                         bars.try_emplace(m, "eval " + m).first->second(d, n);
+                                       });
   const std::string stem = o.out.substr(0, o.out.rfind('.'));
   const std::string md = experiments::comparisonMarkdown(c);
-  writeOutput(o.out,
-              experiments::comparisonJson(c, o.seed, pipeline.optimizer().calibration.tau_J)
-                      .dump(1) +
-                  "\n");
+  writeOutput(
+      o.out,
+      experiments::comparisonJson(c, o.seed, pipeline.optimizer().calibration.tau_J).dump(1) +
+          "\n");
   writeOutput(stem + ".md", md);
   std::cout << md;
   runPlotter("plot_eval_init.py", {o.out, stem + ".png"});
@@ -189,8 +156,8 @@ void registerLearnCommands(CLI::App& app) {
   CLI::App* off = dataset->add_subcommand(
       "offline", "Heuristic -> optimizer on N conditions; keep J <= tau_J (HDF5)");
   addPlannerOptions(off, &d->files);
-  off->add_option("--conditions", d->conditions, "Number of conditions")->capture_default_str();
-  off->add_option("--seed", d->seed, "Condition seed")->capture_default_str();
+  off->add_option("--conditions", d->conditions, "Number of conditions");
+  off->add_option("--seed", d->seed, "Condition seed");
   off->add_option("--out", d->out, "Output HDF5 file")->required();
   off->add_option("--jobs", d->jobs, "Threads (default: all cores)");
   off->callback([d] { runDataset(*d); });
@@ -202,18 +169,16 @@ void registerLearnCommands(CLI::App& app) {
       "prior", "Offline Supervised Learning of the trajectory prior (LibTorch)");
   prior->add_option("--data", t->data, "Dataset (talon dataset offline)")->required();
   prior->add_option("--out", t->out, "Output model (safetensors)")->required();
-  prior->add_option("--seed", t->settings.seed, "Seed")->capture_default_str();
-  prior->add_option("--epochs", t->settings.max_epochs, "Epoch limit")->capture_default_str();
-  prior->add_option("--patience", t->settings.patience, "Early-stopping patience")
-      ->capture_default_str();
+  prior->add_option("--seed", t->settings.seed, "Seed");
+  prior->add_option("--epochs", t->settings.max_epochs, "Epoch limit");
+  prior->add_option("--patience", t->settings.patience, "Early-stopping patience");
   prior->callback([t] { runTrain(*t); });
 
   auto e = std::make_shared<EvolveOptions>();
   CLI::App* evolve =
       app.add_subcommand("evolve", "Online Evolution of the prior with the optimizer as judge");
   addPlannerOptions(evolve, &e->files);
-  evolve->add_option("--evolution", e->evolution, "Evolution settings (YAML)")
-      ->capture_default_str();
+  evolve->add_option("--evolution", e->evolution, "Evolution settings (YAML)");
   evolve->add_option("--from", e->from, "Starting prior (the Offline model)")->required();
   evolve->add_option("--selected", e->selected,
                      "Selected optimizer inputs to collect (default: the config's)");
@@ -228,15 +193,12 @@ void registerLearnCommands(CLI::App& app) {
   eval->require_subcommand(1);
   CLI::App* ei = eval->add_subcommand("init", "Compare initializers on the same fresh conditions");
   addPlannerOptions(ei, &v->files);
-  ei->add_option("--methods", v->methods, "Comma-separated: heuristic, offline, online")
-      ->capture_default_str();
-  ei->add_option("--offline", v->offline, "Offline prior")->capture_default_str();
-  ei->add_option("--online", v->online, "Online prior")->capture_default_str();
-  ei->add_option("--conditions", v->conditions, "Number of conditions")->capture_default_str();
-  ei->add_option("--seed", v->seed, "Condition seed (disjoint from training)")
-      ->capture_default_str();
-  ei->add_option("--out", v->out, "Output JSON (a .md table and a .png beside it)")
-      ->capture_default_str();
+  ei->add_option("--methods", v->methods, "Comma-separated: heuristic, offline, online");
+  ei->add_option("--offline", v->offline, "Offline prior");
+  ei->add_option("--online", v->online, "Online prior");
+  ei->add_option("--conditions", v->conditions, "Number of conditions");
+  ei->add_option("--seed", v->seed, "Condition seed (disjoint from training)");
+  ei->add_option("--out", v->out, "Output JSON (a .md table and a .png beside it)");
   ei->add_option("--jobs", v->jobs, "Threads (default: all cores)");
   ei->callback([v] { runEval(*v); });
 }

@@ -2,16 +2,22 @@
 /// The `talon` command-line program.
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <exception>
 #include <iostream>
 
 #include "commands.h"
 #include "talon/core/error.h"
+#include "talon/core/progress.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Talon: whole-body aerial grasping planner, learned priors and critic"};
   app.set_version_flag("--version", std::string("talon ") + TALON_VERSION);
   app.require_subcommand(1);
+  app.option_defaults()->always_capture_default();  // --help shows every default
+  app.add_flag_function(
+      "--quiet", [](std::int64_t) { talon::Progress::setQuiet(true); },
+      "No progress lines on stderr");
   talon::cli::registerRobotCommands(app);
   talon::cli::registerPlanCommands(app);
   talon::cli::registerBenchCommands(app);

@@ -72,10 +72,8 @@ void registerPlanCommands(CLI::App& app) {
   plan->add_option("--condition", o->condition,
                    "Condition c = start and end in the grasp-centred local frame, 6 numbers [m]");
   plan->add_option("--init", o->init,
-                   "Initialization: 'heuristic', 'prior' or a trajectory JSON file with z")
-      ->capture_default_str();
-  plan->add_option("--prior", o->prior, "Prior model for --init prior (safetensors)")
-      ->capture_default_str();
+                   "Initialization: 'heuristic', 'prior' or a trajectory JSON file with z");
+  plan->add_option("--prior", o->prior, "Prior model for --init prior (safetensors)");
   plan->add_option("--out", o->out, "Output trajectory JSON")->required();
   plan->add_option("--plot", o->plot, "Also draw the trajectory (PNG)");
   plan->callback([o] { runPlan(*o); });

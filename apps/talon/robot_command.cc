@@ -73,14 +73,14 @@ void registerRobotCommands(CLI::App& app) {
       "ik", "Delta-arm inverse kinematics: end-effector point in F_D [m] -> joint angles [rad]");
   ik->add_option("--point", options->point, "End-effector position X,Y,Z in the delta frame [m]")
       ->required();
-  ik->add_option("--robot", options->robot_file, "Robot file (YAML)")->capture_default_str();
+  ik->add_option("--robot", options->robot_file, "Robot file (YAML)");
   ik->callback([options] { runIk(*options); });
 
   CLI::App* fk = robot->add_subcommand(
       "fk", "Delta-arm forward kinematics: joint angles [rad] -> end-effector point in F_D [m]");
   fk->add_option("--joints", options->joints, "Joint angles A,B,C [rad] (0 = horizontal, + = down)")
       ->required();
-  fk->add_option("--robot", options->robot_file, "Robot file (YAML)")->capture_default_str();
+  fk->add_option("--robot", options->robot_file, "Robot file (YAML)");
   fk->callback([options] { runFk(*options); });
 }
 

@@ -26,14 +26,30 @@ std::string Range::text() const {
 
 namespace detail {
 
-void readValue(YamlReader& r, const std::string& key, double& v) { r.read(key, v); }
-void readValue(YamlReader& r, const std::string& key, int& v) { r.read(key, v); }
-void readValue(YamlReader& r, const std::string& key, bool& v) { r.read(key, v); }
-void readValue(YamlReader& r, const std::string& key, std::string& v) { r.read(key, v); }
-void readValue(YamlReader& r, const std::string& key, Vec3& v) { r.read(key, v); }
-void readValue(YamlReader& r, const std::string& key, std::uint64_t& v) { r.read(key, v); }
-void readValue(YamlReader& r, const std::string& key, std::vector<double>& v) { r.read(key, v); }
-void readValue(YamlReader& r, const std::string& key, std::vector<int>& v) { r.read(key, v); }
+void readValue(YamlReader& r, const std::string& key, double& v) {
+  r.read(key, v);
+}
+void readValue(YamlReader& r, const std::string& key, int& v) {
+  r.read(key, v);
+}
+void readValue(YamlReader& r, const std::string& key, bool& v) {
+  r.read(key, v);
+}
+void readValue(YamlReader& r, const std::string& key, std::string& v) {
+  r.read(key, v);
+}
+void readValue(YamlReader& r, const std::string& key, Vec3& v) {
+  r.read(key, v);
+}
+void readValue(YamlReader& r, const std::string& key, std::uint64_t& v) {
+  r.read(key, v);
+}
+void readValue(YamlReader& r, const std::string& key, std::vector<double>& v) {
+  r.read(key, v);
+}
+void readValue(YamlReader& r, const std::string& key, std::vector<int>& v) {
+  r.read(key, v);
+}
 
 void checkValue(const FieldCheck& c, const std::string& key, const Range& range, double v) {
   c.finite(key, v);
@@ -44,8 +60,7 @@ void checkValue(const FieldCheck& c, const std::string& key, const Range& range,
   checkValue(c, key, range, static_cast<double>(v));
 }
 
-void checkValue(const FieldCheck& c, const std::string& key, const Range& range,
-                std::uint64_t v) {
+void checkValue(const FieldCheck& c, const std::string& key, const Range& range, std::uint64_t v) {
   checkValue(c, key, range, static_cast<double>(v));
 }
 
@@ -60,38 +75,64 @@ void checkValue(const FieldCheck& c, const std::string& key, const Range& range,
                 const std::vector<double>& v) {
   c.require(!v.empty(), key, "needs at least one value");
   for (double x : v)
-    c.require(range.contains(x), key, fmt::format("every entry must be {} (got {})", range.text(), x));
+    c.require(range.contains(x), key,
+              fmt::format("every entry must be {} (got {})", range.text(), x));
 }
 
 void checkValue(const FieldCheck& c, const std::string& key, const Range& range,
                 const std::vector<int>& v) {
   c.require(!v.empty(), key, "needs at least one value");
   for (int x : v)
-    c.require(range.contains(x), key, fmt::format("every entry must be {} (got {})", range.text(), x));
+    c.require(range.contains(x), key,
+              fmt::format("every entry must be {} (got {})", range.text(), x));
 }
 
-std::string valueText(double v) { return fmt::format("{}", v); }
-std::string valueText(int v) { return fmt::format("{}", v); }
-std::string valueText(bool v) { return v ? "true" : "false"; }
-std::string valueText(const std::string& v) { return v; }
-std::string valueText(const Vec3& v) { return fmt::format("[{}, {}, {}]", v.x(), v.y(), v.z()); }
-std::string valueText(std::uint64_t v) { return fmt::format("{}", v); }
-std::string valueText(const std::vector<double>& v) { return fmt::format("[{}]", fmt::join(v, ", ")); }
-std::string valueText(const std::vector<int>& v) { return fmt::format("[{}]", fmt::join(v, ", ")); }
+std::string valueText(double v) {
+  return fmt::format("{}", v);
+}
+std::string valueText(int v) {
+  return fmt::format("{}", v);
+}
+std::string valueText(bool v) {
+  return v ? "true" : "false";
+}
+std::string valueText(const std::string& v) {
+  return v;
+}
+std::string valueText(const Vec3& v) {
+  return fmt::format("[{}, {}, {}]", v.x(), v.y(), v.z());
+}
+std::string valueText(std::uint64_t v) {
+  return fmt::format("{}", v);
+}
+std::string valueText(const std::vector<double>& v) {
+  return fmt::format("[{}]", fmt::join(v, ", "));
+}
+std::string valueText(const std::vector<int>& v) {
+  return fmt::format("[{}]", fmt::join(v, ", "));
+}
 
 void emitValue(YAML::Emitter& e, double v) {
   e << fmt::format("{}", v);
 }
-void emitValue(YAML::Emitter& e, int v) { e << v; }
-void emitValue(YAML::Emitter& e, bool v) { e << v; }
-void emitValue(YAML::Emitter& e, const std::string& v) { e << YAML::DoubleQuoted << v; }
+void emitValue(YAML::Emitter& e, int v) {
+  e << v;
+}
+void emitValue(YAML::Emitter& e, bool v) {
+  e << v;
+}
+void emitValue(YAML::Emitter& e, const std::string& v) {
+  e << YAML::DoubleQuoted << v;
+}
 void emitValue(YAML::Emitter& e, const Vec3& v) {
   e << YAML::Flow << YAML::BeginSeq;
   for (int i = 0; i < 3; ++i)
     emitValue(e, v[i]);
   e << YAML::EndSeq;
 }
-void emitValue(YAML::Emitter& e, std::uint64_t v) { e << v; }
+void emitValue(YAML::Emitter& e, std::uint64_t v) {
+  e << v;
+}
 void emitValue(YAML::Emitter& e, const std::vector<double>& v) {
   e << YAML::Flow << YAML::BeginSeq;
   for (double x : v)
@@ -149,6 +190,20 @@ void collectLeaves(const YAML::Node& node, const std::string& prefix,
   }
 }
 }  // namespace
+
+std::string fieldTable(const std::vector<FieldRow>& rows) {
+  std::string out = fmt::format("{:<40} {:>24} {:>12} {:>14}  {}\n", "field", "value", "unit",
+                                "range", "meaning");
+  for (const FieldRow& row : rows)
+    out += fmt::format(
+        "{:<40} {:>24} {:>12} {:>14}  {}{}\n", row.key,
+        row.value.size() > 24 ? row.value.substr(0, 21) + "..." : row.value, row.unit, row.range,
+        row.doc,
+        row.value == row.fallback
+            ? ""
+            : " (default " + (row.fallback.empty() ? std::string("none") : row.fallback) + ")");
+  return out;
+}
 
 std::vector<std::string> yamlLeafKeys(const std::string& path) {
   YAML::Node root;

@@ -26,14 +26,14 @@ std::vector<ExecutionRun> runExecution(const planner::Pipeline& pipeline,
       [&](opt::WholeBodyProblem& workspace, int k) {
         ExecutionRun& run = runs[k];
         run.index = k;
-        const planner::PlanResult plan = pipeline.plan(pipeline.sampleCondition(seed, k), init,
-                                                       workspace, nullptr, {false});
+        const planner::PlanResult plan =
+            pipeline.plan(pipeline.sampleCondition(seed, k), init, workspace, nullptr, {false});
         run.planned = plan.planned();
         if (plan.planned()) {
           run.passed = plan.passed();
           run.objective = plan.optimization.objective;
-          run.outcome = simulator.run(
-              planner::sampleTrajectory(workspace, plan.optimization.z, rate_hz), k);
+          run.outcome =
+              simulator.run(planner::sampleTrajectory(workspace, plan.optimization.z, rate_hz), k);
         }
         const int d = ++done;
         if (progress) {

@@ -2,9 +2,27 @@
 
 #include <fmt/format.h>
 
+#include "talon/core/error.h"
+
 namespace talon::experiments {
 
 using planner::PlanSummary;
+
+std::vector<std::pair<std::string, std::unique_ptr<planner::Initializer>>> namedInitializers(
+    const planner::Pipeline& pipeline, const std::vector<std::string>& names,
+    const std::string& offline_path, const std::string& online_path) {
+  std::vector<std::pair<std::string, std::unique_ptr<planner::Initializer>>> out;
+  for (const std::string& m : names) {
+    if (m == "heuristic")
+      out.emplace_back(m, pipeline.heuristic());
+    else if (m == "offline" || m == "online")
+      out.emplace_back(m, pipeline.prior(m == "offline" ? offline_path : online_path, m));
+    else
+      throw InputError("--methods: unknown method '" + m + "' (heuristic, offline, online)");
+  }
+  if (out.empty()) throw InputError("--methods: name at least one initializer");
+  return out;
+}
 
 InitComparison compareInitializers(
     const planner::Pipeline& pipeline,

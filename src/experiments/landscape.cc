@@ -118,8 +118,9 @@ nlohmann::ordered_json pathJson(const opt::WholeBodyProblem& problem, const VecX
       traj::SampledTrajectory::fromMinco(minco, 0.0, 100.0 / minco.totalDuration());
   nlohmann::ordered_json pb = nlohmann::ordered_json::array(), pe = pb;
   for (int k = 0; k < s.size(); ++k) {
-    const Vec3 e =
-        problem.endEffector().evaluate(s.p_b[k], s.v_b[k], s.a_b[k], s.j_b[k], s.p_D[k], s.v_D[k]).p_W;
+    const Vec3 e = problem.endEffector()
+                       .evaluate(s.p_b[k], s.v_b[k], s.a_b[k], s.j_b[k], s.p_D[k], s.v_D[k])
+                       .p_W;
     pb.push_back({s.p_b[k].x(), s.p_b[k].y(), s.p_b[k].z()});
     pe.push_back({e.x(), e.y(), e.z()});
   }

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <limits>
 
-
 namespace talon::opt {
 
 const char* statusName(SolveStatus status) {
@@ -115,8 +114,8 @@ OptimizationResult optimize(WholeBodyProblem& problem, const VecX& z0) {
   result.z = problem.zFromVariables(x);
   result.evaluations = objective.evaluations + 1;
   result.grasp = graspErrors(problem, result.z, &result.grasp_time_s);
-  result.passed = std::isfinite(result.objective) &&
-                  result.objective <= problem.settings().calibration.tau_J;
+  result.passed =
+      std::isfinite(result.objective) && result.objective <= problem.settings().calibration.tau_J;
   result.solve_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -123,7 +123,6 @@ void WholeBodyProblem::buildTrajectory(const VecX& z, traj::MincoS3* minco) cons
 }
 
 double WholeBodyProblem::graspTime(const VecX& z) const {
-  const int m = settings_.pieces;
   return settings_.layout().graspTime(z);
 }
 

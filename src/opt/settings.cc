@@ -9,14 +9,18 @@ namespace talon::opt {
 
 TALON_DEFINE_SCHEMA(PenaltyWeights, TALON_PENALTY_WEIGHT_FIELDS)
 TALON_DEFINE_SCHEMA(LbfgsSettings, TALON_LBFGS_FIELDS)
-TALON_DEFINE_SCHEMA(Calibration, TALON_CALIBRATION_FIELDS, schema.relations([](const FieldCheck& c, const S& s) {
+namespace {
+void checkCalibration(const FieldCheck& c, const Calibration& s) {
   c.require(std::isfinite(s.tau_J), "tau_J",
             "missing or not finite: calibrate the pass test (talon calibrate --write)");
   c.positive("tau_J", s.tau_J);
-});)
-TALON_DEFINE_SCHEMA(OptimizerSettings, TALON_OPTIMIZER_FIELDS, schema.relations([](const FieldCheck& c, const S& s) {
+}
+void checkOptimizer(const FieldCheck& c, const OptimizerSettings& s) {
   c.require(s.grasp_waypoint <= s.pieces - 1, "grasp_waypoint", "must be in [1, pieces - 1]");
-});)
+}
+}  // namespace
+TALON_DEFINE_SCHEMA_WITH_RELATIONS(Calibration, TALON_CALIBRATION_FIELDS, checkCalibration)
+TALON_DEFINE_SCHEMA_WITH_RELATIONS(OptimizerSettings, TALON_OPTIMIZER_FIELDS, checkOptimizer)
 
 void OptimizerSettings::validate(const std::string& source) const {
   schema().validate(*this, source);

@@ -10,19 +10,18 @@
 
 namespace talon::planner {
 
-std::vector<PlanResult> planConditions(const Pipeline& pipeline,
-                                                const Initializer& init,
-                                                std::uint64_t seed, int n, int threads,
-                                                const PlanOptions& options,
-                                                const std::function<void(int, int)>& progress) {
+std::vector<PlanResult> planConditions(const Pipeline& pipeline, const Initializer& init,
+                                       std::uint64_t seed, int n, int threads,
+                                       const PlanOptions& options,
+                                       const std::function<void(int, int)>& progress) {
   std::vector<PlanResult> plans(n);
   std::atomic<int> done{0};
   std::mutex progress_mutex;
   parallelFor(
       n, threads, [&] { return pipeline.makeWorkspace(); },
       [&](opt::WholeBodyProblem& workspace, int k) {
-        plans[k] = pipeline.plan(pipeline.sampleCondition(seed, k), init, workspace, nullptr,
-                                 options);
+        plans[k] =
+            pipeline.plan(pipeline.sampleCondition(seed, k), init, workspace, nullptr, options);
         const int d = ++done;
         if (progress) {
           std::lock_guard<std::mutex> lock(progress_mutex);

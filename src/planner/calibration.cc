@@ -111,9 +111,10 @@ CalibrationResult calibrate(const Pipeline& pipeline, const CalibrationSettings&
       out.runs.size(), s.conditions, s.seed, s.perturbed, s.sigma_m);
   out.record.agreement_all_runs = std::round(out.agreement_all * 1e4) / 1e4;
   out.record.agreement_heuristic_runs = std::round(out.agreement_heuristic * 1e4) / 1e4;
-  out.record.command = fmt::format("talon calibrate --conditions {} --seed {} --perturbed {} "
-                                   "--sigma {} --write",
-                                   s.conditions, s.seed, s.perturbed, s.sigma_m);
+  out.record.command = fmt::format(
+      "talon calibrate --conditions {} --seed {} --perturbed {} "
+      "--sigma {} --write",
+      s.conditions, s.seed, s.perturbed, s.sigma_m);
   out.record.date = date;
   return out;
 }

@@ -25,8 +25,7 @@ void checkPrior(const learn::TrajectoryPrior& prior, const traj::ZLayout& layout
         mlp.inputSize(), mlp.outputSize(), layout.size(), layout.pieces()));
   if (prior.normalization().waypoint_entries != layout.waypointEntries())
     throw InputError(fmt::format("{}: normalization has {} waypoint entries, the planner {}", what,
-                                 prior.normalization().waypoint_entries,
-                                 layout.waypointEntries()));
+                                 prior.normalization().waypoint_entries, layout.waypointEntries()));
 }
 }  // namespace
 
@@ -96,8 +95,8 @@ FileInitializer::FileInitializer(const std::string& path, const traj::ZLayout& l
                      ": no \"z\" array (an initialization must hold z, as talon plan writes it)");
   const nlohmann::json& zj = j["z"];
   if (static_cast<int>(zj.size()) != layout.size())
-    throw InputError(fmt::format("{}: \"z\" has {} entries, expected {}", path, zj.size(),
-                                 layout.size()));
+    throw InputError(
+        fmt::format("{}: \"z\" has {} entries, expected {}", path, zj.size(), layout.size()));
   z_.resize(layout.size());
   for (int i = 0; i < layout.size(); ++i) {
     if (!zj[i].is_number()) throw InputError(fmt::format("{}: \"z\"[{}] is not a number", path, i));
@@ -137,8 +136,9 @@ InitResult PerturbedInitializer::perturb(const InitResult& base, Rng& rng) const
   if (!base.ok) return r;
   const double sigma = perturbation_.sigma;
   if (perturbation_.space == Perturbation::Space::kNormalized) {
-    const VecX u_hat = base.u_hat.size() == layout_.size() ? base.u_hat
-                                                            : prior_->normalization().normalizeZ(base.z);
+    const VecX u_hat = base.u_hat.size() == layout_.size()
+                           ? base.u_hat
+                           : prior_->normalization().normalizeZ(base.z);
     r.u_hat = u_hat + sigma * rng.normalVector(layout_.size());
     r.z = prior_->normalization().denormalizeZ(r.u_hat);
   } else {

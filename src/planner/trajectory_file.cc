@@ -44,8 +44,8 @@ Json samplesJson(const opt::WholeBodyProblem& problem, const traj::SampledTrajec
     ev.push_back(vec(s.v_D[k]));
     pe.push_back(vec(ee.p_W));
   }
-  return {{"rate_hz", s.rate_hz}, {"t", t},   {"p_b", pb},   {"v_b", vb}, {"a_b", ab},
-          {"j_b", jb},           {"ep_D", ep}, {"ev_D", ev}, {"p_e_W", pe}};
+  return {{"rate_hz", s.rate_hz}, {"t", t},     {"p_b", pb},  {"v_b", vb}, {"a_b", ab}, {"j_b", jb},
+          {"ep_D", ep},           {"ev_D", ev}, {"p_e_W", pe}};
 }
 
 // Knots (start, waypoints, end) with the end effector in the world, for plots.
@@ -124,8 +124,8 @@ traj::SampledTrajectory sampleTrajectory(const opt::WholeBodyProblem& problem, c
   return traj::SampledTrajectory::fromMinco(minco, problem.graspTime(z), rate_hz);
 }
 
-nlohmann::ordered_json trajectoryJson(const opt::WholeBodyProblem& problem,
-                                      const PlanResult& plan, double sample_rate_hz) {
+nlohmann::ordered_json trajectoryJson(const opt::WholeBodyProblem& problem, const PlanResult& plan,
+                                      double sample_rate_hz) {
   const opt::OptimizationResult& r = plan.optimization;
   const traj::ZLayout layout = problem.settings().layout();
   Json j;
@@ -189,8 +189,9 @@ TrajectoryFile readTrajectoryFile(const std::string& path, const Pipeline& pipel
     refuse(path, std::string("not valid JSON (") + e.what() + ")");
   }
   if (!j.is_object() || j.value("format", "") != "talon-trajectory")
-    refuse(path, "not a Talon trajectory file (no \"format\": \"talon-trajectory\"; write it "
-                 "with talon plan)");
+    refuse(path,
+           "not a Talon trajectory file (no \"format\": \"talon-trajectory\"; write it "
+           "with talon plan)");
   const nlohmann::json& version = member(j, path, "version");
   if (!version.is_number_integer() || version.get<int>() != kTrajectoryFileVersion)
     refuse(path, fmt::format("trajectory file version {} (this build reads version {})",
@@ -198,10 +199,11 @@ TrajectoryFile readTrajectoryFile(const std::string& path, const Pipeline& pipel
   const traj::ZLayout layout = pipeline.layout();
   TrajectoryFile f;
   f.path = path;
-  f.condition =
-      scene::Condition::fromVector(Vec6(numbers(member(j, path, "condition"), path, "condition", 6)));
+  f.condition = scene::Condition::fromVector(
+      Vec6(numbers(member(j, path, "condition"), path, "condition", 6)));
   f.z = numbers(member(j, path, "z"), path, "z", layout.size());
-  if ((layout.durations(f.z).array() <= 0.0).any()) refuse(path, "\"z\" has non-positive durations");
+  if ((layout.durations(f.z).array() <= 0.0).any())
+    refuse(path, "\"z\" has non-positive durations");
 
   const nlohmann::json& s = member(j, path, "samples");
   if (!s.is_object()) refuse(path, "\"samples\" must be an object");
@@ -218,16 +220,15 @@ TrajectoryFile readTrajectoryFile(const std::string& path, const Pipeline& pipel
   const struct {
     const char* key;
     const std::vector<Vec3>* derived;
-  } fields[] = {{"p_b", &f.reference.p_b}, {"v_b", &f.reference.v_b},
-                {"a_b", &f.reference.a_b}, {"j_b", &f.reference.j_b},
-                {"ep_D", &f.reference.p_D}, {"ev_D", &f.reference.v_D}};
+  } fields[] = {{"p_b", &f.reference.p_b}, {"v_b", &f.reference.v_b},  {"a_b", &f.reference.a_b},
+                {"j_b", &f.reference.j_b}, {"ep_D", &f.reference.p_D}, {"ev_D", &f.reference.v_D}};
   for (const auto& field : fields) {
     const nlohmann::json& list = member(s, path, field.key);
     if (!list.is_array() || list.size() != field.derived->size())
-      refuse(path, fmt::format("samples.{} has {} entries, z gives {}: the samples do not belong "
-                               "to this z (edited file?)",
-                               field.key, list.is_array() ? list.size() : 0,
-                               field.derived->size()));
+      refuse(path,
+             fmt::format("samples.{} has {} entries, z gives {}: the samples do not belong "
+                         "to this z (edited file?)",
+                         field.key, list.is_array() ? list.size() : 0, field.derived->size()));
     for (std::size_t k = 0; k < list.size(); ++k) {
       const Vec3 stored = numbers(list[k], path, field.key, 3);
       if ((stored - (*field.derived)[k]).cwiseAbs().maxCoeff() > kTolerance)

@@ -5,19 +5,25 @@
 
 namespace talon::robot {
 
-TALON_DEFINE_SCHEMA(PlatformParams, TALON_PLATFORM_FIELDS)
-TALON_DEFINE_SCHEMA(RotorParams, TALON_ROTOR_FIELDS, schema.relations([](const FieldCheck& c, const S& s) {
+namespace {
+void checkRotors(const FieldCheck& c, const RotorParams& s) {
   c.less("thrust_min_n", s.thrust_min_n, "thrust_max_n", s.thrust_max_n);
-});)
-TALON_DEFINE_SCHEMA(DeltaArmParams, TALON_DELTA_FIELDS, schema.relations([](const FieldCheck& c, const S& s) {
+}
+void checkDelta(const FieldCheck& c, const DeltaArmParams& s) {
   c.less("joint_min_deg", s.joint_min_rad, "joint_max_deg", s.joint_max_rad);
   c.require(s.home_D_m.z() < 0.0, "home_D_m", "the end effector must be below the base (z < 0)");
   c.require(s.grasp_extension_m < 0.0, "grasp_extension_m", "must be < 0 (below the base)");
-});)
-TALON_DEFINE_SCHEMA(PlanningLimits, TALON_LIMIT_FIELDS, schema.relations([](const FieldCheck& c, const S& s) {
+}
+void checkLimits(const FieldCheck& c, const PlanningLimits& s) {
   c.less("thrust_acc_min_m_s2", s.thrust_acc_min_m_s2, "thrust_acc_max_m_s2",
          s.thrust_acc_max_m_s2);
-});)
+}
+}  // namespace
+
+TALON_DEFINE_SCHEMA(PlatformParams, TALON_PLATFORM_FIELDS)
+TALON_DEFINE_SCHEMA_WITH_RELATIONS(RotorParams, TALON_ROTOR_FIELDS, checkRotors)
+TALON_DEFINE_SCHEMA_WITH_RELATIONS(DeltaArmParams, TALON_DELTA_FIELDS, checkDelta)
+TALON_DEFINE_SCHEMA_WITH_RELATIONS(PlanningLimits, TALON_LIMIT_FIELDS, checkLimits)
 TALON_DEFINE_SCHEMA(RobotParams, TALON_ROBOT_FIELDS)
 
 void RobotParams::validate(const std::string& source) const {

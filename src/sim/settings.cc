@@ -6,11 +6,14 @@
 namespace talon::sim {
 
 TALON_DEFINE_SCHEMA(ControllerGains, TALON_GAIN_FIELDS)
-TALON_DEFINE_SCHEMA(SimSettings, TALON_SIM_FIELDS, schema.relations([](const FieldCheck& c, const S& s) {
+namespace {
+void checkSim(const FieldCheck& c, const SimSettings& s) {
   c.require(s.object_mass_max_kg >= s.object_mass_min_kg, "object_mass_max_kg",
             "must be >= object_mass_min_kg");
   c.require(s.friction_max >= s.friction_min, "friction_max", "must be >= friction_min");
-});)
+}
+}  // namespace
+TALON_DEFINE_SCHEMA_WITH_RELATIONS(SimSettings, TALON_SIM_FIELDS, checkSim)
 
 void SimSettings::validate(const std::string& source) const {
   schema().validate(*this, source);

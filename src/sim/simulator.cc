@@ -191,8 +191,9 @@ class Rollout {
     for (double t_sim = 0.0;; ++steps_) {
       const double t = t_sim - settings_.settle_s;  // trajectory time
       if (t > t_end) break;
-      const Phase phase = t < 0.0 ? Phase::kSettle : t <= ref_.duration() ? Phase::kTrack
-                                                                          : Phase::kHold;
+      const Phase phase = t < 0.0                ? Phase::kSettle
+                          : t <= ref_.duration() ? Phase::kTrack
+                                                 : Phase::kHold;
       const Step step = control(t, phase);
       mj_step(m_.get(), d_.get());
       t_sim += dt_;
@@ -238,7 +239,8 @@ class Rollout {
     dt_ = m_->opt.timestep;
     t_close_ = ref_.grasp_time_s - settings_.gripper_lead_s;
     servo_step_ = robot_.delta.servo_speed_max_rad_s * dt_;
-    log_every_ = std::max(1, static_cast<int>(std::lround(1.0 / (settings_.reference_rate_hz * dt_))));
+    log_every_ =
+        std::max(1, static_cast<int>(std::lround(1.0 / (settings_.reference_rate_hz * dt_))));
     cos_crash_ = std::cos(deg2rad(settings_.crash_tilt_deg));
     for (int i = 0; i < 3; ++i)
       servo_target_[i] = d_->qpos[ids_.shoulder_q[i]];

@@ -12,8 +12,8 @@
 #include "talon/core/file_io.h"
 #include "talon/core/parallel.h"
 #include "talon/core/rng.h"
-#include "talon/train/trainer.h"
 #include "talon/opt/optimizer.h"
+#include "talon/train/trainer.h"
 
 namespace talon::learn {
 
@@ -44,6 +44,22 @@ void EvolutionSettings::validate(const std::string& source) const {
 
 EvolutionSettings loadEvolutionSettings(const std::string& path) {
   return EvolutionSettings::schema().load(path);
+}
+
+void markOnline(TrajectoryPrior* online, const TrajectoryPrior& offline,
+                const std::string& from_path, const EvolutionSettings& s,
+                const std::vector<RoundStats>& history, int processes) {
+  auto& meta = online->metadata();
+  for (const char* key : {"epochs", "best_epoch", "validation_mse", "data_file"})
+    meta.erase(key);  // the offline training's, not this model's
+  meta["kind"] = "online";
+  meta["processes"] = std::to_string(processes);
+  meta["from"] = std::filesystem::path(from_path).filename().string();
+  meta["from_data_hash"] =
+      offline.metadata().count("data_hash") ? offline.metadata().at("data_hash") : "";
+  meta["selected"] = std::to_string(history.empty() ? 0 : history.back().buffer);
+  meta["rounds"] = std::to_string(history.size());
+  meta["seed"] = std::to_string(s.seed);
 }
 
 std::string defaultEvolutionPath() {
@@ -140,8 +156,9 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const planner::Pipeline& pi
           VecX from = best_output;
           for (int call = 1; call < s.max_calls && r.iterations > s.tau_iter; ++call) {
             const opt::OptimizationResult res =
-                pipeline.planFrom(r.c, planner::givenGuess(from, "re-optimization"), workspace,
-                                  no_inspection)
+                pipeline
+                    .planFrom(r.c, planner::givenGuess(from, "re-optimization"), workspace,
+                              no_inspection)
                     .optimization;
             if (res.passed) {
               r.input = from;

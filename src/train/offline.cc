@@ -1,18 +1,22 @@
 #include "talon/train/offline.h"
 
+#include "talon/train/trainer.h"
+
 #include <fmt/format.h>
+
+#include <filesystem>
 
 #include "talon/planner/batch.h"
 
 namespace talon::learn {
 
 TrajectoryDataset generateOfflineDataset(const planner::Pipeline& pipeline, int conditions,
-                                                std::uint64_t seed, int threads,
-                                                OfflineDatasetStats* stats,
-                                                const std::function<void(int, int)>& progress) {
+                                         std::uint64_t seed, int threads,
+                                         OfflineDatasetStats* stats,
+                                         const std::function<void(int, int)>& progress) {
   const std::unique_ptr<planner::Initializer> heuristic = pipeline.heuristic();
-  const std::vector<planner::PlanResult> plans = planner::planConditions(
-      pipeline, *heuristic, seed, conditions, threads, {false}, progress);
+  const std::vector<planner::PlanResult> plans =
+      planner::planConditions(pipeline, *heuristic, seed, conditions, threads, {false}, progress);
   TrajectoryDataset d = TrajectoryDataset::empty(pipeline.layout().size());
   OfflineDatasetStats s;
   s.conditions = conditions;
@@ -30,6 +34,19 @@ TrajectoryDataset generateOfflineDataset(const planner::Pipeline& pipeline, int 
                   {"project_version", TALON_VERSION}};
   if (stats != nullptr) *stats = s;
   return d;
+}
+
+std::map<std::string, std::string> offlineMetadata(const TrajectoryDataset& data,
+                                                   const std::string& data_path,
+                                                   const PriorTrainSettings& settings,
+                                                   const PriorTrainReport& report) {
+  return {{"kind", "offline"},
+          {"data_hash", data.hash()},
+          {"data_file", std::filesystem::path(data_path).filename().string()},
+          {"seed", std::to_string(settings.seed)},
+          {"epochs", std::to_string(report.epochs)},
+          {"best_epoch", std::to_string(report.best_epoch)},
+          {"validation_mse", fmt::format("{:.6g}", report.validation_loss)}};
 }
 
 }  // namespace talon::learn

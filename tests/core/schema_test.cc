@@ -47,12 +47,12 @@ std::string difference(std::vector<std::string> file, std::vector<std::string> d
 TEST(Schema, ShippedFilesNameExactlyTheDeclaredFields) {
   EXPECT_EQ(difference(yamlLeafKeys(config("robot.yaml")), robot::RobotParams::schema().keys()),
             "");
-  EXPECT_EQ(difference(yamlLeafKeys(config("optimizer.yaml")),
-                       opt::OptimizerSettings::schema().keys()),
-            "");
-  EXPECT_EQ(difference(yamlLeafKeys(config("heuristic.yaml")),
-                       init::HeuristicSettings::schema().keys()),
-            "");
+  EXPECT_EQ(
+      difference(yamlLeafKeys(config("optimizer.yaml")), opt::OptimizerSettings::schema().keys()),
+      "");
+  EXPECT_EQ(
+      difference(yamlLeafKeys(config("heuristic.yaml")), init::HeuristicSettings::schema().keys()),
+      "");
   EXPECT_EQ(difference(yamlLeafKeys(config("sim.yaml")), sim::SimSettings::schema().keys()), "");
   for (const char* f : {"evolution.yaml", "evolution-small.yaml"})
     EXPECT_EQ(difference(yamlLeafKeys(config(f)), learn::EvolutionSettings::schema().keys()), "")
@@ -103,8 +103,9 @@ TEST(Schema, ValidationNamesTheFieldAndItsRange) {
 
 // Without a calibration every plan would pass; the settings refuse that.
 TEST(Schema, OptimizerSettingsWithoutTauJAreRefused) {
-  EXPECT_NE(errorOf([] { opt::OptimizerSettings{}.validate("opt.yaml"); })
-                .find("calibration.tau_J: missing"),
+  EXPECT_NE(errorOf([] {
+              opt::OptimizerSettings{}.validate("opt.yaml");
+            }).find("calibration.tau_J: missing"),
             std::string::npos);
 }
 
@@ -131,8 +132,8 @@ TEST(Schema, WrittenFilesReadBackEqual) {
 }
 
 TEST(Schema, RowsCarryUnitRangeAndDoc) {
-  const auto rows = opt::OptimizerSettings::schema().rows(
-      opt::loadOptimizerSettings(config("optimizer.yaml")));
+  const auto rows =
+      opt::OptimizerSettings::schema().rows(opt::loadOptimizerSettings(config("optimizer.yaml")));
   const auto it = std::find_if(rows.begin(), rows.end(),
                                [](const FieldRow& r) { return r.key == "time_weight"; });
   ASSERT_NE(it, rows.end());

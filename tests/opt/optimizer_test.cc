@@ -36,8 +36,8 @@ TEST(Optimizer, HeuristicGraspBecomesUsable) {
       sum += t;
     EXPECT_NEAR(sum, r.objective, 1e-9 * r.objective);
     // Within the limits and clear of the scene on the optimizer's own sample grid too.
-    const TrajectoryReport grid =
-        inspect(problem, r.z, settings.layout().durations(r.z).minCoeff() / settings.samples_per_piece);
+    const TrajectoryReport grid = inspect(
+        problem, r.z, settings.layout().durations(r.z).minCoeff() / settings.samples_per_piece);
     EXPECT_LE(grid.worst_limit_ratio, 1.02);
     EXPECT_GE(std::min({grid.platform_clearance_m, grid.arm_clearance_m, grid.ee_table_clearance_m,
                         grid.ee_object_clearance_m, grid.ground_clearance_m}),

@@ -53,7 +53,8 @@ TEST_P(ProblemGradient, TermMatchesFiniteDifferencesWhereActive) {
   const robot::RobotParams robot;
   const scene::Scene scene = testScene();
   OptimizerSettings all = loadOptimizerSettings(defaultOptimizerPath());
-  const init::HeuristicInitializer heuristic(robot, scene, init::HeuristicSettings{}, traj::ZLayout{});
+  const init::HeuristicInitializer heuristic(robot, scene, init::HeuristicSettings{},
+                                             traj::ZLayout{});
 
   // Only this term's weight is kept.
   OptimizerSettings only = all;
@@ -145,7 +146,8 @@ TEST(Problem, TotalGradientMatchesFiniteDifferences) {
   const robot::RobotParams robot;
   const scene::Scene scene = testScene();
   WholeBodyProblem problem(robot, scene, loadOptimizerSettings(defaultOptimizerPath()));
-  const init::HeuristicInitializer heuristic(robot, scene, init::HeuristicSettings{}, traj::ZLayout{});
+  const init::HeuristicInitializer heuristic(robot, scene, init::HeuristicSettings{},
+                                             traj::ZLayout{});
   Rng rng(77);
   for (int trial = 0; trial < 10; ++trial) {
     problem.setCondition(scene::sampleCondition(scene.conditions, 9, trial));

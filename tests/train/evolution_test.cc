@@ -6,8 +6,8 @@
 
 #include "talon/core/rng.h"
 #include "talon/init/heuristic.h"
-#include "talon/train/trainer.h"
 #include "talon/opt/optimizer.h"
+#include "talon/train/trainer.h"
 
 namespace talon::learn {
 namespace {

@@ -10,9 +10,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstdint>
 #include <memory>
 #include <set>
-#include <cstdint>
 #include <string>
 #include <vector>
 

@@ -2,9 +2,11 @@
 /// Settings declared once. A settings struct lists its fields in one X-macro (the pattern of
 /// MuJoCo's mjxmacro.h):
 ///
-///     #define TALON_HEURISTIC_FIELDS(X)                                              \
-///       X(double, speed_m_s, 1.5, "m/s", Range::positive(), "cruise speed")           \
+///     #define TALON_HEURISTIC_FIELDS(X)
+///       X(double, speed_m_s, 1.5, "m/s", Range::positive(), "cruise speed")
 ///       X(int, max_expansions, 200000, "", Range::atLeast(1), "A* expansion budget")
+///
+/// (each line but the last ending in a backslash).
 ///
 /// `TALON_DECLARE_FIELDS(TALON_HEURISTIC_FIELDS)` inside the struct declares the members with
 /// their defaults, and `Schema<S>` built from the same list drives YAML reading (unknown keys
@@ -59,12 +61,12 @@ struct Range {
 
 /// One row of `talon config show`.
 struct FieldRow {
-  std::string key;    ///< dotted key as in the file
-  std::string value;  ///< current value
+  std::string key;       ///< dotted key as in the file
+  std::string value;     ///< current value
   std::string fallback;  ///< the struct default
-  std::string unit;   ///< unit ("" for none)
-  std::string range;  ///< allowed values
-  std::string doc;    ///< one-line description
+  std::string unit;      ///< unit ("" for none)
+  std::string range;     ///< allowed values
+  std::string doc;       ///< one-line description
 };
 
 template <class S>
@@ -87,16 +89,14 @@ void readValue(YamlReader& r, const std::string& key, std::vector<double>& v);
 void readValue(YamlReader& r, const std::string& key, std::vector<int>& v);
 void checkValue(const FieldCheck& c, const std::string& key, const Range& range, double v);
 void checkValue(const FieldCheck& c, const std::string& key, const Range& range, int v);
-void checkValue(const FieldCheck& c, const std::string& key, const Range& range,
-                std::uint64_t v);
+void checkValue(const FieldCheck& c, const std::string& key, const Range& range, std::uint64_t v);
 void checkValue(const FieldCheck& c, const std::string& key, const Range& range, const Vec3& v);
 void checkValue(const FieldCheck& c, const std::string& key, const Range& range,
                 const std::vector<double>& v);
 void checkValue(const FieldCheck& c, const std::string& key, const Range& range,
                 const std::vector<int>& v);
 inline void checkValue(const FieldCheck&, const std::string&, const Range&, bool) {}
-inline void checkValue(const FieldCheck&, const std::string&, const Range&, const std::string&) {
-}
+inline void checkValue(const FieldCheck&, const std::string&, const Range&, const std::string&) {}
 std::string valueText(double v);
 std::string valueText(int v);
 std::string valueText(bool v);
@@ -178,7 +178,8 @@ class Schema {
         if constexpr (std::is_enum_v<T>) {
           detail::checkValue(c, key, range, static_cast<int>(s.*member));
         } else if constexpr (std::is_same_v<T, double>) {
-          if (!range.none) detail::checkValue(c, key, range, degrees ? rad2deg(s.*member) : s.*member);
+          if (!range.none)
+            detail::checkValue(c, key, range, degrees ? rad2deg(s.*member) : s.*member);
         } else if (!range.none) {
           detail::checkValue(c, key, range, s.*member);
         }
@@ -290,6 +291,10 @@ class Schema {
   Relations relations_;
 };
 
+/// A plain-text table of @p rows: field, value, unit, range, meaning (and the default where
+/// the value differs from it).
+std::string fieldTable(const std::vector<FieldRow>& rows);
+
 /// The dotted keys of every leaf of a YAML file (lists of scalars are leaves); for the test
 /// that shipped files name exactly the declared fields.
 std::vector<std::string> yamlLeafKeys(const std::string& path);
@@ -297,8 +302,7 @@ std::vector<std::string> yamlLeafKeys(const std::string& path);
 }  // namespace talon
 
 /// Declares the members of an X-macro field list with their defaults.
-#define TALON_DECLARE_FIELD(type, name, default_value, unit, range, doc) \
-  type name = default_value;
+#define TALON_DECLARE_FIELD(type, name, default_value, unit, range, doc) type name = default_value;
 #define TALON_DECLARE_FIELDS(LIST) LIST(TALON_DECLARE_FIELD)
 
 /// Adds each field of an X-macro list to the schema object `schema` of struct type `S`.
@@ -306,16 +310,17 @@ std::vector<std::string> yamlLeafKeys(const std::string& path);
   schema.field<type>(#name, &S::name, default_value, unit, range, doc);
 #define TALON_SCHEMA_FIELDS(LIST) LIST(TALON_SCHEMA_FIELD)
 
-/// Defines `const Schema<STRUCT>& STRUCT::schema()` from the X-macro field list LIST; the
-/// optional trailing statements may add relations (`schema.relations(...);`).
-#define TALON_DEFINE_SCHEMA(STRUCT, LIST, ...)                 \
-  const ::talon::Schema<STRUCT>& STRUCT::schema() {           \
-    static const ::talon::Schema<STRUCT> instance = [] {      \
-      using S = STRUCT;                                       \
-      ::talon::Schema<S> schema;                              \
-      TALON_SCHEMA_FIELDS(LIST)                               \
-      __VA_ARGS__                                             \
-      return schema;                                          \
-    }();                                                      \
-    return instance;                                          \
+/// Defines `const Schema<STRUCT>& STRUCT::schema()` from the X-macro field list LIST.
+#define TALON_DEFINE_SCHEMA(STRUCT, LIST) TALON_DEFINE_SCHEMA_WITH_RELATIONS(STRUCT, LIST, nullptr)
+/// The same with cross-field rules: RELATIONS is a function (const FieldCheck&, const STRUCT&).
+#define TALON_DEFINE_SCHEMA_WITH_RELATIONS(STRUCT, LIST, RELATIONS) \
+  const ::talon::Schema<STRUCT>& STRUCT::schema() {                 \
+    static const ::talon::Schema<STRUCT> instance = [] {            \
+      using S = STRUCT;                                             \
+      ::talon::Schema<S> schema;                                    \
+      TALON_SCHEMA_FIELDS(LIST)                                     \
+      schema.relations(RELATIONS);                                  \
+      return schema;                                                \
+    }();                                                            \
+    return instance;                                                \
   }

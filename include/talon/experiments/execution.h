@@ -40,11 +40,11 @@ std::string executionMarkdown(const std::vector<ExecutionRun>& runs, std::uint64
 
 /// Rollout throughput of the simulator on planned trajectories.
 struct RolloutThroughput {
-  int rollouts = 0;                    ///< rollouts flown
-  int threads = 0;                     ///< worker threads
-  double wall_s = 0.0;                 ///< wall time of the rollouts (planning not included) [s]
-  double simulated_s = 0.0;            ///< simulated time, all rollouts [s]
-  double us_per_step_per_thread = 0.0; ///< wall time per physics step and thread [us]
+  int rollouts = 0;                     ///< rollouts flown
+  int threads = 0;                      ///< worker threads
+  double wall_s = 0.0;                  ///< wall time of the rollouts (planning not included) [s]
+  double simulated_s = 0.0;             ///< simulated time, all rollouts [s]
+  double us_per_step_per_thread = 0.0;  ///< wall time per physics step and thread [us]
 };
 /// Plans @p rollouts conditions of @p seed from the heuristic (not timed), then flies them on
 /// @p threads threads and times the flights.

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,9 +17,15 @@ namespace talon::experiments {
 
 /// `talon eval init`: the same fresh conditions planned from each named initializer.
 struct InitComparison {
-  std::vector<std::string> methods;   ///< in order
-  std::vector<planner::PlanSummary> summaries; ///< one per method
+  std::vector<std::string> methods;             ///< in order
+  std::vector<planner::PlanSummary> summaries;  ///< one per method
 };
+/// The initializers of `talon eval init` by name: "heuristic", "offline" (the prior at
+/// @p offline_path), "online" (at @p online_path); throws InputError for another name.
+std::vector<std::pair<std::string, std::unique_ptr<planner::Initializer>>> namedInitializers(
+    const planner::Pipeline& pipeline, const std::vector<std::string>& names,
+    const std::string& offline_path, const std::string& online_path);
+
 /// Runs the comparison. @p initializers pairs names with initializers.
 InitComparison compareInitializers(
     const planner::Pipeline& pipeline,

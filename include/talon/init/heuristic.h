@@ -19,13 +19,13 @@
 namespace talon::init {
 
 /// Settings of the heuristic (config/heuristic.yaml).
-#define TALON_HEURISTIC_FIELDS(X)                                                             \
-  X(double, grid_resolution_m, 0.1, "m", Range::positive(), "voxel size of the path search")   \
-  X(double, bounds_margin_m, 0.6, "m", Range::nonNegative(),                                  \
-    "search box = bounding box of the key points + this")                                     \
+#define TALON_HEURISTIC_FIELDS(X)                                                                \
+  X(double, grid_resolution_m, 0.1, "m", Range::positive(), "voxel size of the path search")     \
+  X(double, bounds_margin_m, 0.6, "m", Range::nonNegative(),                                     \
+    "search box = bounding box of the key points + this")                                        \
   X(double, speed_m_s, 1.5, "m/s", Range::positive(), "cruise speed of the trapezoidal profile") \
-  X(double, acceleration_m_s2, 2.0, "m/s^2", Range::positive(),                               \
-    "acceleration of the trapezoidal profile")                                                \
+  X(double, acceleration_m_s2, 2.0, "m/s^2", Range::positive(),                                  \
+    "acceleration of the trapezoidal profile")                                                   \
   X(int, max_expansions, 200000, "", Range::atLeast(1), "A* expansion budget per search")
 struct HeuristicSettings {
   TALON_DECLARE_FIELDS(TALON_HEURISTIC_FIELDS)

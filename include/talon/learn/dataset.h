@@ -25,8 +25,8 @@ struct TrajectoryDataset {
   /// Number of rows.
   int size() const { return static_cast<int>(c.rows()); }
   /// Appends one row.
-  void append(const VecX& condition, const VecX& initialization, const VecX& optimized,
-              double j, int iteration_count);
+  void append(const VecX& condition, const VecX& initialization, const VecX& optimized, double j,
+              int iteration_count);
   /// Drops the @p n oldest rows.
   void dropOldest(int n);
   /// Writes @p path (to a temporary file, then renamed). Throws InputError.

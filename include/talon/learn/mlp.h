@@ -1,6 +1,6 @@
 /// @file
 /// A multilayer perceptron for inference in Eigen, with the Jacobian of its output with
-/// respect to its input (the optimizer never calls LibTorch at run time, DESIGN.md s.2).
+/// respect to its input (the optimizer never calls LibTorch at run time).
 /// Hidden layers use ReLU; the output layer is linear. Dropout is a training-time concept and
 /// is absent here (evaluation mode).
 #pragma once

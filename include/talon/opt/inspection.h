@@ -1,6 +1,6 @@
 /// @file
 /// Re-checks an optimized trajectory on a fine uniform re-sampling (e.g. 1 ms), independent of
-/// the optimizer's sample points, and decides whether it is "usable" (issue 3): end-effector
+/// the optimizer's sample points, and decides whether it is "usable": end-effector
 /// position error at t_g <= 1 cm, velocity error <= 0.1 m/s, thrust-direction error <= 5 deg,
 /// every limit within 2 %, no collision.
 #pragma once

@@ -30,11 +30,11 @@ struct GraspErrors {
 
 /// The result of one optimization.
 struct OptimizationResult {
-  VecX z;                     ///< optimized z (traj::ZLayout of the settings)
-  double objective = 0.0;     ///< J(z*)
-  TermValues terms{};         ///< per-term breakdown of J(z*)
-  GraspErrors grasp;          ///< grasp errors at t_g
-  double grasp_time_s = 0.0;  ///< t_g [s]
+  VecX z;                                           ///< optimized z (traj::ZLayout of the settings)
+  double objective = 0.0;                           ///< J(z*)
+  TermValues terms{};                               ///< per-term breakdown of J(z*)
+  GraspErrors grasp;                                ///< grasp errors at t_g
+  double grasp_time_s = 0.0;                        ///< t_g [s]
   int iterations = 0;                               ///< L-BFGS iterations
   int evaluations = 0;                              ///< objective evaluations
   double solve_ms = 0.0;                            ///< wall time [ms]

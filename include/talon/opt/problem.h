@@ -1,5 +1,5 @@
 /// @file
-/// The whole-body aerial grasping problem (`eq:aerial_grasping_problem`, DESIGN.md section 5):
+/// The whole-body aerial grasping problem (`eq:aerial_grasping_problem`):
 /// \f[ J = w_E \int \|p^{(3)}\|^2 dt + \rho T_\Sigma + \sum_k \lambda_k P_k
 ///       + \lambda_e J_{pe} + \lambda_v J_{ve} + \lambda_o J_{oe} \f]
 /// over x = [w_1 .. w_{M-1}, tau_1 .. tau_M] with T_i = T(tau_i) (the duration map). The

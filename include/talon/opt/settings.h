@@ -23,22 +23,22 @@ enum class ObjectiveLevel {
 
 /// Weights of the sampled penalty terms: each multiplies a smoothed hinge of the violation,
 /// integrated over time [cost / (violation unit * s)].
-#define TALON_PENALTY_WEIGHT_FIELDS(X)                                                          \
-  X(double, speed, 1e3, "", Range::nonNegative(), "on ||v_b||^2 - v_max^2 [m^2/s^2]")            \
-  X(double, thrust, 1e3, "", Range::nonNegative(), "on n - n_max and n_min - n [m/s^2]")         \
-  X(double, tilt, 1e4, "", Range::nonNegative(), "on cos(tilt_max) - z_B,z [-]")                 \
-  X(double, body_rate, 1e3, "", Range::nonNegative(),                                           \
-    "on omega_x^2 + omega_y^2 - omega_max^2 [rad^2/s^2]")                                       \
-  X(double, arm_feasibility, 1e4, "", Range::nonNegative(),                                     \
-    "on the delta discriminant [-] and joint-limit [rad] margins")                              \
-  X(double, servo_rate, 1e3, "", Range::nonNegative(), "on thetadot_i^2 - thetadot_max^2")       \
-  X(double, platform_collision, 1e5, "", Range::nonNegative(),                                  \
-    "on (r_platform + margin) - distance [m]")                                                  \
-  X(double, arm_collision, 1e5, "", Range::nonNegative(),                                       \
-    "on (r_arm + margin) - distance of the arm midpoint [m]")                                   \
-  X(double, ground, 1e5, "", Range::nonNegative(),                                              \
-    "on the ground clearance of platform and end effector [m]")                                 \
-  X(double, ee_penetration, 1e5, "", Range::nonNegative(),                                      \
+#define TALON_PENALTY_WEIGHT_FIELDS(X)                                                     \
+  X(double, speed, 1e3, "", Range::nonNegative(), "on ||v_b||^2 - v_max^2 [m^2/s^2]")      \
+  X(double, thrust, 1e3, "", Range::nonNegative(), "on n - n_max and n_min - n [m/s^2]")   \
+  X(double, tilt, 1e4, "", Range::nonNegative(), "on cos(tilt_max) - z_B,z [-]")           \
+  X(double, body_rate, 1e3, "", Range::nonNegative(),                                      \
+    "on omega_x^2 + omega_y^2 - omega_max^2 [rad^2/s^2]")                                  \
+  X(double, arm_feasibility, 1e4, "", Range::nonNegative(),                                \
+    "on the delta discriminant [-] and joint-limit [rad] margins")                         \
+  X(double, servo_rate, 1e3, "", Range::nonNegative(), "on thetadot_i^2 - thetadot_max^2") \
+  X(double, platform_collision, 1e5, "", Range::nonNegative(),                             \
+    "on (r_platform + margin) - distance [m]")                                             \
+  X(double, arm_collision, 1e5, "", Range::nonNegative(),                                  \
+    "on (r_arm + margin) - distance of the arm midpoint [m]")                              \
+  X(double, ground, 1e5, "", Range::nonNegative(),                                         \
+    "on the ground clearance of platform and end effector [m]")                            \
+  X(double, ee_penetration, 1e5, "", Range::nonNegative(),                                 \
     "on the end effector into the table or deeper than the grasp into the object [m]")
 struct PenaltyWeights {
   TALON_DECLARE_FIELDS(TALON_PENALTY_WEIGHT_FIELDS)
@@ -46,14 +46,14 @@ struct PenaltyWeights {
 };
 
 /// L-BFGS parameters (LBFGSpp).
-#define TALON_LBFGS_FIELDS(X)                                                                   \
-  X(int, memory, 16, "", Range::closed(3, 64), "number of correction pairs")                    \
-  X(int, max_iterations, 400, "", Range::atLeast(1), "iteration limit")                         \
-  X(double, g_epsilon, 1e-5, "", Range::positive(),                                             \
-    "converged when ||g|| <= g_epsilon * max(1, ||x||)")                                        \
-  X(int, past, 3, "", Range::atLeast(0), "window of the relative-decrease test (0 = off)")      \
-  X(double, delta, 1e-4, "", Range::nonNegative(),                                              \
-    "converged when J fell by less than this (relative) over `past` iterations")                \
+#define TALON_LBFGS_FIELDS(X)                                                              \
+  X(int, memory, 16, "", Range::closed(3, 64), "number of correction pairs")               \
+  X(int, max_iterations, 400, "", Range::atLeast(1), "iteration limit")                    \
+  X(double, g_epsilon, 1e-5, "", Range::positive(),                                        \
+    "converged when ||g|| <= g_epsilon * max(1, ||x||)")                                   \
+  X(int, past, 3, "", Range::atLeast(0), "window of the relative-decrease test (0 = off)") \
+  X(double, delta, 1e-4, "", Range::nonNegative(),                                         \
+    "converged when J fell by less than this (relative) over `past` iterations")           \
   X(int, max_linesearch, 60, "", Range::atLeast(1), "line-search trials per iteration")
 struct LbfgsSettings {
   TALON_DECLARE_FIELDS(TALON_LBFGS_FIELDS)
@@ -62,15 +62,15 @@ struct LbfgsSettings {
 
 /// The calibration of the pass test, written by `talon calibrate --write`. tau_J has no
 /// default: a file without it is refused (every plan would pass).
-#define TALON_CALIBRATION_FIELDS(X)                                                             \
-  X(double, tau_J, std::numeric_limits<double>::quiet_NaN(), "", Range::unchecked(),            \
-    "an optimized trajectory passes when J <= tau_J")                                           \
-  X(std::string, method, "", "", Range::unchecked(), "how tau_J was chosen")                   \
-  X(double, agreement_all_runs, 0.0, "", Range::closed(0.0, 1.0),                               \
-    "agreement of (J <= tau_J) with the usable check over all calibration runs")                \
-  X(double, agreement_heuristic_runs, 0.0, "", Range::closed(0.0, 1.0),                         \
-    "the same over the unperturbed heuristic runs")                                             \
-  X(std::string, command, "", "", Range::unchecked(), "the command that produced it")          \
+#define TALON_CALIBRATION_FIELDS(X)                                                   \
+  X(double, tau_J, std::numeric_limits<double>::quiet_NaN(), "", Range::unchecked(),  \
+    "an optimized trajectory passes when J <= tau_J; > 0, required")                  \
+  X(std::string, method, "", "", Range::unchecked(), "how tau_J was chosen")          \
+  X(double, agreement_all_runs, 0.0, "", Range::closed(0.0, 1.0),                     \
+    "agreement of (J <= tau_J) with the usable check over all calibration runs")      \
+  X(double, agreement_heuristic_runs, 0.0, "", Range::closed(0.0, 1.0),               \
+    "the same over the unperturbed heuristic runs")                                   \
+  X(std::string, command, "", "", Range::unchecked(), "the command that produced it") \
   X(std::string, date, "", "", Range::unchecked(), "when (UTC)")
 struct Calibration {
   TALON_DECLARE_FIELDS(TALON_CALIBRATION_FIELDS)
@@ -78,28 +78,28 @@ struct Calibration {
 };
 
 /// Everything that defines the numerical objective and the solver (config/optimizer.yaml).
-#define TALON_OPTIMIZER_FIELDS(X)                                                               \
-  X(int, pieces, 6, "", Range::closed(2, 32), "M, MINCO pieces (M - 1 whole-body waypoints)")    \
-  X(int, grasp_waypoint, 3, "", Range::atLeast(1),                                              \
-    "1-based grasp waypoint g, t_g = T_1 + ... + T_g, <= pieces - 1")                           \
-  X(int, samples_per_piece, 16, "", Range::closed(2, 256), "N, penalty samples per piece")      \
-  X(double, energy_weight, 1.0, "", Range::nonNegative(), "weight of the jerk energy")          \
-  X(double, time_weight, 100.0, "1/s", Range::nonNegative(), "rho, weight of the total duration") \
+#define TALON_OPTIMIZER_FIELDS(X)                                                                  \
+  X(int, pieces, 6, "", Range::closed(2, 32), "M, MINCO pieces (M - 1 whole-body waypoints)")      \
+  X(int, grasp_waypoint, 3, "", Range::atLeast(1),                                                 \
+    "1-based grasp waypoint g, t_g = T_1 + ... + T_g, <= pieces - 1")                              \
+  X(int, samples_per_piece, 16, "", Range::closed(2, 256), "N, penalty samples per piece")         \
+  X(double, energy_weight, 1.0, "", Range::nonNegative(), "weight of the jerk energy")             \
+  X(double, time_weight, 100.0, "1/s", Range::nonNegative(), "rho, weight of the total duration")  \
   X(double, hinge_smoothing, 1e-2, "", Range::positive(), "mu of the C^2 hinge [violation units]") \
-  X(PenaltyWeights, weights, {}, "", Range::unchecked(), "sampled penalty weights")             \
-  X(double, grasp_position_weight, 1e5, "1/m^2", Range::nonNegative(), "lambda_e")              \
-  X(double, grasp_velocity_weight, 1e3, "s^2/m^2", Range::nonNegative(), "lambda_v")            \
-  X(double, grasp_orientation_weight, 30.0, "s^4/m^2", Range::nonNegative(), "lambda_o")        \
-  X(ObjectiveLevel, objective_level, ObjectiveLevel::kJ3, "", Range::closed(0, 3),             \
-    "which progressive objective J^(0)..J^(3)")                                                 \
-  X(double, arm_collision_radius_m, 0.05, "m", Range::nonNegative(),                            \
-    "clearance radius around the arm midpoint")                                                 \
-  X(double, finger_clearance_m, 0.03, "m", Range::nonNegative(),                                \
-    "fingertips below the end-effector point (kept above tables)")                              \
-  X(double, object_tolerance_m, 0.005, "m", Range::nonNegative(),                               \
-    "extra depth into the object allowed beyond the grasp depth")                               \
-  X(double, duration_scale_s, 1.0, "s", Range::positive(), "T(0) of the duration map")          \
-  X(LbfgsSettings, lbfgs, {}, "", Range::unchecked(), "solver parameters")                      \
+  X(PenaltyWeights, weights, {}, "", Range::unchecked(), "sampled penalty weights")                \
+  X(double, grasp_position_weight, 1e5, "1/m^2", Range::nonNegative(), "lambda_e")                 \
+  X(double, grasp_velocity_weight, 1e3, "s^2/m^2", Range::nonNegative(), "lambda_v")               \
+  X(double, grasp_orientation_weight, 30.0, "s^4/m^2", Range::nonNegative(), "lambda_o")           \
+  X(ObjectiveLevel, objective_level, ObjectiveLevel::kJ3, "", Range::closed(0, 3),                 \
+    "which progressive objective J^(0)..J^(3)")                                                    \
+  X(double, arm_collision_radius_m, 0.05, "m", Range::nonNegative(),                               \
+    "clearance radius around the arm midpoint")                                                    \
+  X(double, finger_clearance_m, 0.03, "m", Range::nonNegative(),                                   \
+    "fingertips below the end-effector point (kept above tables)")                                 \
+  X(double, object_tolerance_m, 0.005, "m", Range::nonNegative(),                                  \
+    "extra depth into the object allowed beyond the grasp depth")                                  \
+  X(double, duration_scale_s, 1.0, "s", Range::positive(), "T(0) of the duration map")             \
+  X(LbfgsSettings, lbfgs, {}, "", Range::unchecked(), "solver parameters")                         \
   X(Calibration, calibration, {}, "", Range::unchecked(), "the pass test")
 struct OptimizerSettings {
   TALON_DECLARE_FIELDS(TALON_OPTIMIZER_FIELDS)

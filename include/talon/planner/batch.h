@@ -1,7 +1,7 @@
 /// @file
 /// Planning many sampled conditions with one initializer, and the statistics every report of
-/// the planner uses (`talon bench plan`, `talon eval init`, the offline dataset): pass and usable rates, their
-/// agreement, objective, iterations, stage times and grasp errors.
+/// the planner uses (`talon bench plan`, `talon eval init`, the offline dataset): pass and usable
+/// rates, their agreement, objective, iterations, stage times and grasp errors.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -16,11 +16,10 @@ namespace talon::planner {
 
 /// Plans conditions 0 .. n-1 of @p seed from @p init on @p threads threads (results do not
 /// depend on the thread count); @p progress (may be empty) gets (done, total).
-std::vector<PlanResult> planConditions(const Pipeline& pipeline,
-                                                const Initializer& init,
-                                                std::uint64_t seed, int n, int threads,
-                                                const PlanOptions& options = {},
-                                                const std::function<void(int, int)>& progress = {});
+std::vector<PlanResult> planConditions(const Pipeline& pipeline, const Initializer& init,
+                                       std::uint64_t seed, int n, int threads,
+                                       const PlanOptions& options = {},
+                                       const std::function<void(int, int)>& progress = {});
 
 /// p50 / p90 / p99 of one quantity.
 struct Quantiles {
@@ -40,7 +39,9 @@ struct PlanSummary {
   std::vector<double> objectives, iteration_counts;          ///< per planned run
 
   double passRate() const { return conditions > 0 ? static_cast<double>(passed) / conditions : 0; }
-  double usableRate() const { return conditions > 0 ? static_cast<double>(usable) / conditions : 0; }
+  double usableRate() const {
+    return conditions > 0 ? static_cast<double>(usable) / conditions : 0;
+  }
   /// Agreement of "passed" with "usable" over the planned runs.
   double agreement() const;
 };

@@ -15,11 +15,11 @@ namespace talon::planner {
 
 /// What to calibrate on.
 struct CalibrationSettings {
-  int conditions = 300;      ///< sampled conditions, >= 10
-  int perturbed = 2;         ///< perturbed heuristic runs per condition, >= 0
-  double sigma_m = 0.15;     ///< platform-waypoint perturbation [m] (see Perturbation)
-  std::uint64_t seed = 1000; ///< condition seed (the perturbations use seed + 1)
-  int threads = 1;           ///< worker threads (results do not depend on it)
+  int conditions = 300;       ///< sampled conditions, >= 10
+  int perturbed = 2;          ///< perturbed heuristic runs per condition, >= 0
+  double sigma_m = 0.15;      ///< platform-waypoint perturbation [m] (see Perturbation)
+  std::uint64_t seed = 1000;  ///< condition seed (the perturbations use seed + 1)
+  int threads = 1;            ///< worker threads (results do not depend on it)
 };
 
 /// One calibration run.
@@ -32,15 +32,15 @@ struct CalibrationRun {
 
 /// The outcome.
 struct CalibrationResult {
-  std::vector<CalibrationRun> runs;  ///< every run, condition-major
-  double tau_J = 0.0;                ///< chosen threshold (rounded to 0.1)
-  double agreement_all = 0.0;        ///< agreement of (J <= tau_J) with usable, all runs
-  double agreement_heuristic = 0.0;  ///< the same, heuristic runs
-  int heuristic_runs = 0;            ///< how many heuristic runs
-  double heuristic_usable_rate = 0.0;///< their usable fraction
-  double usable_rate_all = 0.0;      ///< usable fraction of all runs
-  double iterations_p25 = 0.0;       ///< 25th percentile of the usable heuristic runs' iterations
-  opt::Calibration record;           ///< the config section to write
+  std::vector<CalibrationRun> runs;    ///< every run, condition-major
+  double tau_J = 0.0;                  ///< chosen threshold (rounded to 0.1)
+  double agreement_all = 0.0;          ///< agreement of (J <= tau_J) with usable, all runs
+  double agreement_heuristic = 0.0;    ///< the same, heuristic runs
+  int heuristic_runs = 0;              ///< how many heuristic runs
+  double heuristic_usable_rate = 0.0;  ///< their usable fraction
+  double usable_rate_all = 0.0;        ///< usable fraction of all runs
+  double iterations_p25 = 0.0;         ///< 25th percentile of the usable heuristic runs' iterations
+  opt::Calibration record;             ///< the config section to write
 };
 
 /// Runs the calibration; @p progress (may be empty) gets (done, total) conditions.

@@ -2,7 +2,8 @@
 /// Initializers: where the optimizer starts. Each maps a local condition c (start and end
 /// platform positions relative to the grasp point, `eq:local_prior_condition`) to an initial
 /// guess z0 in the layout of the optimizer settings, or says why it cannot.
-///  - HeuristicInitializer: path search + corridor + time allocation (`eq:heuristic_initialization`);
+///  - HeuristicInitializer: path search + corridor + time allocation
+///  (`eq:heuristic_initialization`);
 ///  - PriorInitializer: the trajectory prior f_theta (`eq:trajectory_prior_mapping`), the model
 ///    loaded once at construction;
 ///  - FileInitializer: z of a trajectory file (`talon plan --init FILE`);
@@ -26,13 +27,13 @@ namespace talon::planner {
 
 /// An initial guess, or why there is none.
 struct InitResult {
-  bool ok = false;             ///< false when no guess could be made
-  std::string method;          ///< initializer name ("heuristic", "prior", "file", ...)
-  std::string message;         ///< why not, when !ok
-  VecX z;                      ///< z0 (traj::ZLayout of the settings)
-  VecX u_hat;                  ///< the normalized prediction (prior only; else empty)
-  std::vector<Vec3> path_W;    ///< the heuristic's platform path [m] (heuristic only)
-  double init_ms = 0.0;        ///< wall time of this initialization [ms]
+  bool ok = false;           ///< false when no guess could be made
+  std::string method;        ///< initializer name ("heuristic", "prior", "file", ...)
+  std::string message;       ///< why not, when !ok
+  VecX z;                    ///< z0 (traj::ZLayout of the settings)
+  VecX u_hat;                ///< the normalized prediction (prior only; else empty)
+  std::vector<Vec3> path_W;  ///< the heuristic's platform path [m] (heuristic only)
+  double init_ms = 0.0;      ///< wall time of this initialization [ms]
 };
 
 /// A guess that is already made (e.g. a re-optimization from a previous result).
@@ -103,10 +104,10 @@ struct Perturbation {
                   ///< durations times exp(duration_log_sigma N(0, 1))
     kNormalized,  ///< u_hat + sigma N(0, I) in the prior's normalized space, then N_z^{-1}
   };
-  Space space = Space::kPhysical;  ///< where the noise goes
-  double sigma = 0.15;             ///< [m] (physical) or normalized units
-  double arm_fraction = 0.2;       ///< physical: end-effector sigma / platform sigma
-  double duration_log_sigma = 0.3; ///< physical: std of the log-duration factor
+  Space space = Space::kPhysical;   ///< where the noise goes
+  double sigma = 0.15;              ///< [m] (physical) or normalized units
+  double arm_fraction = 0.2;        ///< physical: end-effector sigma / platform sigma
+  double duration_log_sigma = 0.3;  ///< physical: std of the log-duration factor
 };
 
 /// Gaussian perturbation of another initializer's output (needs the caller's random stream).

@@ -20,10 +20,10 @@ namespace talon::planner {
 
 /// Paths of the pipeline's input files, with the repository defaults.
 struct PlannerFiles {
-  std::string robot = robot::defaultRobotPath();        ///< robot file
-  std::string scene = scene::defaultScenePath();        ///< scene file
-  std::string optimizer = opt::defaultOptimizerPath();  ///< optimizer settings + calibration
-  std::string heuristic = init::defaultHeuristicPath(); ///< heuristic initializer settings
+  std::string robot = robot::defaultRobotPath();         ///< robot file
+  std::string scene = scene::defaultScenePath();         ///< scene file
+  std::string optimizer = opt::defaultOptimizerPath();   ///< optimizer settings + calibration
+  std::string heuristic = init::defaultHeuristicPath();  ///< heuristic initializer settings
 };
 
 /// Wall time of each stage of one plan [ms].
@@ -36,20 +36,20 @@ struct PlanTimings {
 
 /// What a plan does besides optimizing.
 struct PlanOptions {
-  bool inspect = true;          ///< run the fine inspection (the "usable" verdict)
-  double inspect_dt_s = 1e-3;   ///< its sample spacing [s]
+  bool inspect = true;         ///< run the fine inspection (the "usable" verdict)
+  double inspect_dt_s = 1e-3;  ///< its sample spacing [s]
 };
 
 /// The result of one plan.
 struct PlanResult {
-  scene::Condition condition;           ///< the local condition
-  Vec3 start_W = Vec3::Zero();          ///< start platform position, world [m]
-  Vec3 end_W = Vec3::Zero();            ///< end platform position, world [m]
-  InitResult init;                      ///< the initial guess (or why there is none)
-  opt::OptimizationResult optimization; ///< the optimizer's result (when init.ok)
-  opt::TrajectoryReport report;         ///< the inspection (when init.ok and inspected)
-  bool inspected = false;               ///< report is filled
-  PlanTimings timings;                  ///< per stage
+  scene::Condition condition;            ///< the local condition
+  Vec3 start_W = Vec3::Zero();           ///< start platform position, world [m]
+  Vec3 end_W = Vec3::Zero();             ///< end platform position, world [m]
+  InitResult init;                       ///< the initial guess (or why there is none)
+  opt::OptimizationResult optimization;  ///< the optimizer's result (when init.ok)
+  opt::TrajectoryReport report;          ///< the inspection (when init.ok and inspected)
+  bool inspected = false;                ///< report is filled
+  PlanTimings timings;                   ///< per stage
 
   /// An initial guess was made and optimized.
   bool planned() const { return init.ok; }

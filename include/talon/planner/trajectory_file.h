@@ -23,8 +23,8 @@ traj::SampledTrajectory sampleTrajectory(const opt::WholeBodyProblem& problem, c
                                          double rate_hz = 100.0);
 
 /// The JSON document of a plan. @p problem is the workspace the plan used.
-nlohmann::ordered_json trajectoryJson(const opt::WholeBodyProblem& problem,
-                                      const PlanResult& plan, double sample_rate_hz = 100.0);
+nlohmann::ordered_json trajectoryJson(const opt::WholeBodyProblem& problem, const PlanResult& plan,
+                                      double sample_rate_hz = 100.0);
 
 /// Writes the file of a plan (atomically).
 void writeTrajectoryFile(const std::string& path, const opt::WholeBodyProblem& problem,

@@ -14,15 +14,15 @@ namespace talon::robot {
 // Field lists: X(type, name, default, unit, range, doc); see talon/core/schema.h.
 
 /// The quadrotor platform, lumped for planning (the simulator splits the arm off).
-#define TALON_PLATFORM_FIELDS(X)                                                              \
-  X(double, mass_kg, 1.8, "kg", Range::positive(),                                            \
-    "total mass: platform, battery, arm, gripper, lumped for planning")                       \
-  X(double, gravity_m_s2, 9.81, "m/s^2", Range::positive(), "gravity magnitude")               \
-  X(Vec3, inertia_diag_kg_m2, (Vec3(0.015, 0.015, 0.028)), "kg m^2", Range::positive(),       \
-    "body inertia diagonal (simulator)")                                                      \
-  X(Vec3, p_B_D_m, (Vec3(0.0, 0.0, -0.04)), "m", Range::finite(),                              \
-    "delta-frame origin in the body frame, ^B p_D")                                           \
-  X(double, collision_radius_m, 0.22, "m", Range::positive(),                                 \
+#define TALON_PLATFORM_FIELDS(X)                                                        \
+  X(double, mass_kg, 1.8, "kg", Range::positive(),                                      \
+    "total mass: platform, battery, arm, gripper, lumped for planning")                 \
+  X(double, gravity_m_s2, 9.81, "m/s^2", Range::positive(), "gravity magnitude")        \
+  X(Vec3, inertia_diag_kg_m2, (Vec3(0.015, 0.015, 0.028)), "kg m^2", Range::positive(), \
+    "body inertia diagonal (simulator)")                                                \
+  X(Vec3, p_B_D_m, (Vec3(0.0, 0.0, -0.04)), "m", Range::finite(),                       \
+    "delta-frame origin in the body frame, ^B p_D")                                     \
+  X(double, collision_radius_m, 0.22, "m", Range::positive(),                           \
     "radius of the platform's collision sphere (planning)")
 struct PlatformParams {
   TALON_DECLARE_FIELDS(TALON_PLATFORM_FIELDS)
@@ -31,11 +31,11 @@ struct PlatformParams {
 
 /// The four rotors of the X quadrotor (used by the simulator and the thrust limits).
 #define TALON_ROTOR_FIELDS(X)                                                                 \
-  X(double, arm_length_m, 0.2, "m", Range::positive(), "rotor distance from the body centre")  \
-  X(double, thrust_min_n, 0.0, "N", Range::nonNegative(), "minimum thrust per rotor")          \
-  X(double, thrust_max_n, 12.0, "N", Range::positive(), "maximum thrust per rotor, > min")     \
-  X(double, thrust_coeff, 1.2e-5, "N s^2/rad^2", Range::positive(), "k_f in f = k_f w^2")      \
-  X(double, motor_time_constant_s, 0.03, "s", Range::positive(), "first-order motor lag")      \
+  X(double, arm_length_m, 0.2, "m", Range::positive(), "rotor distance from the body centre") \
+  X(double, thrust_min_n, 0.0, "N", Range::nonNegative(), "minimum thrust per rotor")         \
+  X(double, thrust_max_n, 12.0, "N", Range::positive(), "maximum thrust per rotor, > min")    \
+  X(double, thrust_coeff, 1.2e-5, "N s^2/rad^2", Range::positive(), "k_f in f = k_f w^2")     \
+  X(double, motor_time_constant_s, 0.03, "s", Range::positive(), "first-order motor lag")     \
   X(double, yaw_moment_ratio_m, 0.016, "m", Range::positive(), "rotor drag torque / thrust")
 struct RotorParams {
   TALON_DECLARE_FIELDS(TALON_ROTOR_FIELDS)
@@ -45,41 +45,42 @@ struct RotorParams {
 /// The rotary delta arm. Arm i (i = 0, 1, 2) sits at azimuth 120 deg * i from x_D; joint angle 0
 /// is the upper arm horizontal pointing outward, positive rotates it downward. Joint limits are
 /// radians in the struct and degrees in the file.
-#define TALON_DELTA_FIELDS(X)                                                                 \
-  X(double, base_radius_m, 0.08, "m", Range::positive(), "shoulder-joint circle radius R_b")   \
-  X(double, effector_radius_m, 0.025, "m", Range::nonNegative(),                              \
-    "forearm attachment circle on the end plate r_e")                                         \
-  X(double, upper_arm_m, 0.10, "m", Range::positive(), "upper-arm length L_a")                 \
-  X(double, forearm_m, 0.16, "m", Range::positive(), "forearm length L_f")                     \
-  X(double, joint_min_rad, deg2rad(-45.0), "deg", Range::closed(-180.0, 180.0),               \
-    "lower joint limit; 0 = upper arm horizontal, positive = downward")                       \
-  X(double, joint_max_rad, deg2rad(95.0), "deg", Range::closed(-180.0, 180.0),                \
-    "upper joint limit, > lower")                                                             \
-  X(double, servo_speed_max_rad_s, 5.0, "rad/s", Range::positive(),                           \
-    "servo speed limit (DYNAMIXEL XL430 class)")                                              \
-  X(double, servo_torque_max_nm, 1.4, "N m", Range::positive(),                               \
-    "servo stall torque (XL430 class)")                                                       \
-  X(Vec3, home_D_m, (Vec3(0.0, 0.0, -0.10)), "m", Range::finite(),                             \
-    "end-effector home position in F_D (start and end of every trajectory), z < 0")           \
-  X(double, grasp_extension_m, -0.20, "m", Range::finite(), "end-effector z in F_D at the grasp, < 0")
+#define TALON_DELTA_FIELDS(X)                                                                \
+  X(double, base_radius_m, 0.08, "m", Range::positive(), "shoulder-joint circle radius R_b") \
+  X(double, effector_radius_m, 0.025, "m", Range::nonNegative(),                             \
+    "forearm attachment circle on the end plate r_e")                                        \
+  X(double, upper_arm_m, 0.10, "m", Range::positive(), "upper-arm length L_a")               \
+  X(double, forearm_m, 0.16, "m", Range::positive(), "forearm length L_f")                   \
+  X(double, joint_min_rad, deg2rad(-45.0), "deg", Range::closed(-180.0, 180.0),              \
+    "lower joint limit; 0 = upper arm horizontal, positive = downward")                      \
+  X(double, joint_max_rad, deg2rad(95.0), "deg", Range::closed(-180.0, 180.0),               \
+    "upper joint limit, > lower")                                                            \
+  X(double, servo_speed_max_rad_s, 5.0, "rad/s", Range::positive(),                          \
+    "servo speed limit (DYNAMIXEL XL430 class)")                                             \
+  X(double, servo_torque_max_nm, 1.4, "N m", Range::positive(),                              \
+    "servo stall torque (XL430 class)")                                                      \
+  X(Vec3, home_D_m, (Vec3(0.0, 0.0, -0.10)), "m", Range::finite(),                           \
+    "end-effector home position in F_D (start and end of every trajectory), z < 0")          \
+  X(double, grasp_extension_m, -0.20, "m", Range::finite(),                                  \
+    "end-effector z in F_D at the grasp, < 0")
 struct DeltaArmParams {
   TALON_DECLARE_FIELDS(TALON_DELTA_FIELDS)
   static const Schema<DeltaArmParams>& schema();
 };
 
 /// Default planning limits (the optimizer's constraints).
-#define TALON_LIMIT_FIELDS(X)                                                                 \
-  X(double, speed_max_m_s, 5.0, "m/s", Range::positive(), "platform speed bound")              \
-  X(double, thrust_acc_min_m_s2, 3.0, "m/s^2", Range::nonNegative(),                          \
-    "lower bound on ||a + g e3||")                                                            \
-  X(double, thrust_acc_max_m_s2, 15.0, "m/s^2", Range::positive(),                            \
-    "upper bound on ||a + g e3||, > min")                                                     \
-  X(double, tilt_max_rad, deg2rad(45.0), "deg", Range::closed(1e-3, 89.999),                  \
-    "bound on the angle between z_B and world z")                                             \
+#define TALON_LIMIT_FIELDS(X)                                                                      \
+  X(double, speed_max_m_s, 5.0, "m/s", Range::positive(), "platform speed bound")                  \
+  X(double, thrust_acc_min_m_s2, 3.0, "m/s^2", Range::nonNegative(),                               \
+    "lower bound on ||a + g e3||")                                                                 \
+  X(double, thrust_acc_max_m_s2, 15.0, "m/s^2", Range::positive(),                                 \
+    "upper bound on ||a + g e3||, > min")                                                          \
+  X(double, tilt_max_rad, deg2rad(45.0), "deg", Range::closed(1e-3, 89.999),                       \
+    "bound on the angle between z_B and world z")                                                  \
   X(double, body_rate_xy_max_rad_s, 3.0, "rad/s", Range::positive(), "roll/pitch body-rate bound") \
-  X(double, servo_rate_max_rad_s, 5.0, "rad/s", Range::positive(),                            \
-    "delta joint-rate bound used in planning")                                                \
-  X(double, collision_margin_m, 0.03, "m", Range::nonNegative(),                              \
+  X(double, servo_rate_max_rad_s, 5.0, "rad/s", Range::positive(),                                 \
+    "delta joint-rate bound used in planning")                                                     \
+  X(double, collision_margin_m, 0.03, "m", Range::nonNegative(),                                   \
     "clearance kept from tables, objects and obstacles")
 struct PlanningLimits {
   TALON_DECLARE_FIELDS(TALON_LIMIT_FIELDS)
@@ -87,10 +88,10 @@ struct PlanningLimits {
 };
 
 /// Everything that describes the robot (config/robot.yaml).
-#define TALON_ROBOT_FIELDS(X)                                                          \
-  X(PlatformParams, platform, {}, "", Range::unchecked(), "lumped platform")            \
-  X(RotorParams, rotors, {}, "", Range::unchecked(), "rotors and motors")               \
-  X(DeltaArmParams, delta, {}, "", Range::unchecked(), "delta arm")                     \
+#define TALON_ROBOT_FIELDS(X)                                                \
+  X(PlatformParams, platform, {}, "", Range::unchecked(), "lumped platform") \
+  X(RotorParams, rotors, {}, "", Range::unchecked(), "rotors and motors")    \
+  X(DeltaArmParams, delta, {}, "", Range::unchecked(), "delta arm")          \
   X(PlanningLimits, limits, {}, "", Range::unchecked(), "planning limits")
 struct RobotParams {
   TALON_DECLARE_FIELDS(TALON_ROBOT_FIELDS)

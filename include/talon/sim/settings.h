@@ -12,16 +12,16 @@ namespace talon::sim {
 // Field lists: X(type, name, default, unit, range, doc); see talon/core/schema.h.
 
 /// Gains of the cascaded geometric controller (position -> attitude on SO(3) -> body rate).
-#define TALON_GAIN_FIELDS(X)                                                                  \
-  X(Vec3, position, (Vec3(12.0, 12.0, 16.0)), "1/s^2", Range::nonNegative(), "k_p")           \
-  X(Vec3, velocity, (Vec3(7.0, 7.0, 9.0)), "1/s", Range::nonNegative(), "k_v")                \
-  X(Vec3, integral, (Vec3(1.5, 1.5, 3.0)), "1/s^3", Range::nonNegative(),                     \
-    "k_i on the position error (payload, model error)")                                       \
-  X(double, integral_limit_m_s, 0.6, "m/s^2", Range::nonNegative(),                           \
-    "bound of the integral term's acceleration")                                              \
-  X(Vec3, attitude, (Vec3(12.0, 12.0, 6.0)), "1/s", Range::nonNegative(),                     \
-    "k_R: attitude error -> body-rate command")                                               \
-  X(Vec3, rate, (Vec3(20.0, 20.0, 10.0)), "1/s", Range::nonNegative(),                        \
+#define TALON_GAIN_FIELDS(X)                                                        \
+  X(Vec3, position, (Vec3(12.0, 12.0, 16.0)), "1/s^2", Range::nonNegative(), "k_p") \
+  X(Vec3, velocity, (Vec3(7.0, 7.0, 9.0)), "1/s", Range::nonNegative(), "k_v")      \
+  X(Vec3, integral, (Vec3(1.5, 1.5, 3.0)), "1/s^3", Range::nonNegative(),           \
+    "k_i on the position error (payload, model error)")                             \
+  X(double, integral_limit_m_s, 0.6, "m/s^2", Range::nonNegative(),                 \
+    "bound of the integral term's acceleration")                                    \
+  X(Vec3, attitude, (Vec3(12.0, 12.0, 6.0)), "1/s", Range::nonNegative(),           \
+    "k_R: attitude error -> body-rate command")                                     \
+  X(Vec3, rate, (Vec3(20.0, 20.0, 10.0)), "1/s", Range::nonNegative(),              \
     "k_omega: body-rate error -> angular acceleration")
 struct ControllerGains {
   TALON_DECLARE_FIELDS(TALON_GAIN_FIELDS)
@@ -29,36 +29,37 @@ struct ControllerGains {
 };
 
 /// Everything that shapes a rollout (config/sim.yaml).
-#define TALON_SIM_FIELDS(X)                                                                   \
-  X(double, timestep_s, 0.002, "s", Range::closed(1e-4, 0.01), "physics step")                \
-  X(int, solver_iterations, 30, "", Range::atLeast(1), "MuJoCo Newton solver iteration limit") \
-  X(double, solver_tolerance, 1e-8, "", Range::positive(), "MuJoCo solver tolerance")         \
-  X(double, reference_rate_hz, 100.0, "Hz", Range::closed(1.0, 1000.0),                       \
-    "rate at which the trajectory is sampled")                                                \
-  X(double, settle_s, 0.6, "s", Range::nonNegative(),                                         \
-    "hover at the start before the trajectory begins")                                        \
-  X(double, hover_after_s, 1.0, "s", Range::nonNegative(), "hover at the end after the trajectory") \
-  X(ControllerGains, gains, {}, "", Range::unchecked(), "flight controller")                 \
-  X(double, servo_kp_nm_rad, 6.0, "N m/rad", Range::positive(), "servo position gain")        \
-  X(double, servo_kd_nm_s_rad, 0.05, "N m s/rad", Range::nonNegative(), "servo damping")      \
-  X(double, gripper_lead_s, 0.06, "s", Range::nonNegative(),                                  \
-    "the gripper closes this long before t_g")                                                \
-  X(double, gripper_force_n, 4.0, "N", Range::positive(), "finger squeeze force limit")       \
-  X(double, gripper_open_m, 0.055, "m", Range::positive(),                                    \
-    "finger pad position from the centre when open")                                          \
-  X(double, finger_half_height_m, 0.02, "m", Range::positive(), "finger pad half height")     \
-  X(double, object_mass_min_kg, 0.265, "kg", Range::positive(), "randomized object mass, lower") \
-  X(double, object_mass_max_kg, 0.455, "kg", Range::positive(), "randomized object mass, upper") \
-  X(double, friction_min, 0.6, "", Range::positive(), "randomized object friction, lower")    \
-  X(double, friction_max, 1.0, "", Range::positive(), "randomized object friction, upper")    \
-  X(double, placement_offset_m, 0.004, "m", Range::nonNegative(),                             \
-    "randomized object placement offset (uniform, x and y)")                                  \
-  X(double, contact_window_before_s, 0.15, "s", Range::nonNegative(),                         \
-    "contact must happen within [t_g - before, t_g + after]")                                 \
+#define TALON_SIM_FIELDS(X)                                                                        \
+  X(double, timestep_s, 0.002, "s", Range::closed(1e-4, 0.01), "physics step")                     \
+  X(int, solver_iterations, 30, "", Range::atLeast(1), "MuJoCo Newton solver iteration limit")     \
+  X(double, solver_tolerance, 1e-8, "", Range::positive(), "MuJoCo solver tolerance")              \
+  X(double, reference_rate_hz, 100.0, "Hz", Range::closed(1.0, 1000.0),                            \
+    "rate at which the trajectory is sampled")                                                     \
+  X(double, settle_s, 0.6, "s", Range::nonNegative(),                                              \
+    "hover at the start before the trajectory begins")                                             \
+  X(double, hover_after_s, 1.0, "s", Range::nonNegative(),                                         \
+    "hover at the end after the trajectory")                                                       \
+  X(ControllerGains, gains, {}, "", Range::unchecked(), "flight controller")                       \
+  X(double, servo_kp_nm_rad, 6.0, "N m/rad", Range::positive(), "servo position gain")             \
+  X(double, servo_kd_nm_s_rad, 0.05, "N m s/rad", Range::nonNegative(), "servo damping")           \
+  X(double, gripper_lead_s, 0.06, "s", Range::nonNegative(),                                       \
+    "the gripper closes this long before t_g")                                                     \
+  X(double, gripper_force_n, 4.0, "N", Range::positive(), "finger squeeze force limit")            \
+  X(double, gripper_open_m, 0.055, "m", Range::positive(),                                         \
+    "finger pad position from the centre when open")                                               \
+  X(double, finger_half_height_m, 0.02, "m", Range::positive(), "finger pad half height")          \
+  X(double, object_mass_min_kg, 0.265, "kg", Range::positive(), "randomized object mass, lower")   \
+  X(double, object_mass_max_kg, 0.455, "kg", Range::positive(), "randomized object mass, upper")   \
+  X(double, friction_min, 0.6, "", Range::positive(), "randomized object friction, lower")         \
+  X(double, friction_max, 1.0, "", Range::positive(), "randomized object friction, upper")         \
+  X(double, placement_offset_m, 0.004, "m", Range::nonNegative(),                                  \
+    "randomized object placement offset (uniform, x and y)")                                       \
+  X(double, contact_window_before_s, 0.15, "s", Range::nonNegative(),                              \
+    "contact must happen within [t_g - before, t_g + after]")                                      \
   X(double, contact_window_after_s, 0.4, "s", Range::nonNegative(), "see contact_window_before_s") \
-  X(double, lift_height_m, 0.01, "m", Range::positive(),                                      \
-    "lifted: object bottom this far above its start while held")                              \
-  X(double, crash_tilt_deg, 75.0, "deg", Range::closed(10.0, 180.0),                          \
+  X(double, lift_height_m, 0.01, "m", Range::positive(),                                           \
+    "lifted: object bottom this far above its start while held")                                   \
+  X(double, crash_tilt_deg, 75.0, "deg", Range::closed(10.0, 180.0),                               \
     "attitude beyond which the run is a crash")
 struct SimSettings {
   TALON_DECLARE_FIELDS(TALON_SIM_FIELDS)

@@ -74,15 +74,15 @@ struct LogRow {
 /// Indices into the generated model, resolved from its names once per model (a copy of the
 /// model keeps them).
 struct ModelIds {
-  int object_body = -1, object_geom = -1;  ///< the free box
-  int platform_body = -1, plate_body = -1; ///< platform and delta end plate
-  int platform_q = -1, platform_v = -1;    ///< qpos / qvel address of the platform's free joint
-  int plate_q = -1, object_q = -1;         ///< qpos address of the plate's and object's joints
-  int shoulder_q[3] = {-1, -1, -1};        ///< qpos address of each servo hinge
-  int servo_act[3] = {-1, -1, -1};         ///< servo actuators
-  int finger_act[2] = {-1, -1};            ///< finger actuators (left, right)
-  int finger_geom[2] = {-1, -1};           ///< finger pad geoms
-  int finger_q[2] = {-1, -1};              ///< qpos address of the finger slides
+  int object_body = -1, object_geom = -1;   ///< the free box
+  int platform_body = -1, plate_body = -1;  ///< platform and delta end plate
+  int platform_q = -1, platform_v = -1;     ///< qpos / qvel address of the platform's free joint
+  int plate_q = -1, object_q = -1;          ///< qpos address of the plate's and object's joints
+  int shoulder_q[3] = {-1, -1, -1};         ///< qpos address of each servo hinge
+  int servo_act[3] = {-1, -1, -1};          ///< servo actuators
+  int finger_act[2] = {-1, -1};             ///< finger actuators (left, right)
+  int finger_geom[2] = {-1, -1};            ///< finger pad geoms
+  int finger_q[2] = {-1, -1};               ///< qpos address of the finger slides
   /// Resolves every name; throws InternalError if the model lacks one.
   static ModelIds resolve(const mjModel_* model);
 };

@@ -22,26 +22,27 @@
 namespace talon::learn {
 
 /// Settings of Online Evolution (config/evolution.yaml).
-#define TALON_EVOLUTION_FIELDS(X)                                                             \
-  X(int, conditions_per_round, 100, "", Range::atLeast(1),                                    \
-    "new conditions per round (the prior is fixed within a round)")                           \
-  X(int, selected_target, 12000, "", Range::atLeast(1),                                       \
-    "stop when the replay buffer has received this many targets")                             \
-  X(std::vector<int>, candidates, (std::vector<int>{8, 6, 4}), "", Range::atLeast(1),         \
-    "K_t schedule, start -> end: nominal + K_t - 1 Gaussian samples")                         \
+#define TALON_EVOLUTION_FIELDS(X)                                                               \
+  X(int, conditions_per_round, 100, "", Range::atLeast(1),                                      \
+    "new conditions per round (the prior is fixed within a round)")                             \
+  X(int, selected_target, 12000, "", Range::atLeast(1),                                         \
+    "stop when the replay buffer has received this many targets")                               \
+  X(std::vector<int>, candidates, (std::vector<int>{8, 6, 4}), "", Range::atLeast(1),           \
+    "K_t schedule, start -> end: nominal + K_t - 1 Gaussian samples")                           \
   X(std::vector<double>, sigma, (std::vector<double>{0.6, 0.4, 0.2}), "", Range::nonNegative(), \
-    "sampling std in normalized units (Sigma_t = sigma_t^2 I), start -> end")                 \
-  X(int, schedule_rounds, 20, "", Range::atLeast(1),                                          \
-    "rounds over which the schedules go from start to end")                                   \
-  X(int, max_calls, 4, "", Range::atLeast(1),                                                 \
-    "optimizer calls per elite: 1 + re-optimizations while iterations > tau_iter")            \
-  X(int, tau_iter, 10, "", Range::atLeast(1), "tau_iter^target of the selected inputs")       \
-  X(int, update_steps, 200, "", Range::atLeast(0), "regression steps on the replay buffer per round") \
-  X(int, batch_size, 512, "", Range::atLeast(1), "replay batch")                              \
-  X(double, learning_rate, 3e-5, "", Range::positive(), "Adam")                               \
-  X(double, weight_decay, 1e-6, "", Range::nonNegative(), "Adam (L2)")                        \
-  X(double, dropout, 0.05, "", Range::closed(0.0, 0.9), "during the updates")                 \
-  X(int, buffer_capacity, 12000, "", Range::atLeast(1), "replay buffer size (oldest dropped)") \
+    "sampling std in normalized units (Sigma_t = sigma_t^2 I), start -> end")                   \
+  X(int, schedule_rounds, 20, "", Range::atLeast(1),                                            \
+    "rounds over which the schedules go from start to end")                                     \
+  X(int, max_calls, 4, "", Range::atLeast(1),                                                   \
+    "optimizer calls per elite: 1 + re-optimizations while iterations > tau_iter")              \
+  X(int, tau_iter, 10, "", Range::atLeast(1), "tau_iter^target of the selected inputs")         \
+  X(int, update_steps, 200, "", Range::atLeast(0),                                              \
+    "regression steps on the replay buffer per round")                                          \
+  X(int, batch_size, 512, "", Range::atLeast(1), "replay batch")                                \
+  X(double, learning_rate, 3e-5, "", Range::positive(), "Adam")                                 \
+  X(double, weight_decay, 1e-6, "", Range::nonNegative(), "Adam (L2)")                          \
+  X(double, dropout, 0.05, "", Range::closed(0.0, 0.9), "during the updates")                   \
+  X(int, buffer_capacity, 12000, "", Range::atLeast(1), "replay buffer size (oldest dropped)")  \
   X(std::uint64_t, seed, 1, "", Range::nonNegative(), "conditions, samples, updates")
 struct EvolutionSettings {
   TALON_DECLARE_FIELDS(TALON_EVOLUTION_FIELDS)
@@ -92,5 +93,12 @@ TrajectoryPrior evolve(const TrajectoryPrior& prior, const planner::Pipeline& pi
                        const std::string& checkpoint_dir, std::vector<RoundStats>* history,
                        const std::function<void(const RoundStats&)>& report = {},
                        const Partition& partition = {});
+
+/// Replaces the offline training's metadata of @p online (evolved from @p offline, loaded from
+/// @p from_path) by the evolution's: kind, processes, source model and its data hash, selected
+/// inputs, rounds and seed.
+void markOnline(TrajectoryPrior* online, const TrajectoryPrior& offline,
+                const std::string& from_path, const EvolutionSettings& settings,
+                const std::vector<RoundStats>& history, int processes);
 
 }  // namespace talon::learn

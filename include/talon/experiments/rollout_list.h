@@ -1,0 +1,39 @@
+/// @file
+/// `talon simulate --batch LIST`: a text file naming trajectory files to fly, one per line
+/// ("trajectory [seed [outcome]]", '#' comments), flown in parallel; each outcome is written
+/// to its own file (default: TRAJECTORY.outcome.json).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "talon/planner/pipeline.h"
+#include "talon/sim/simulator.h"
+
+namespace talon::experiments {
+
+/// One line of the list.
+struct RolloutJob {
+  std::string trajectory;  ///< trajectory file
+  std::uint64_t seed = 0;  ///< scene randomization seed
+  std::string out;         ///< outcome file
+};
+
+/// Reads a list; lines without a seed get @p default_seed. Throws InputError naming the line.
+std::vector<RolloutJob> readRolloutList(const std::string& path, std::uint64_t default_seed);
+
+/// What flying a list did.
+struct RolloutListResult {
+  int rollouts = 0;                 ///< jobs
+  int complete = 0;                 ///< complete successes
+  std::vector<std::string> errors;  ///< trajectories that could not be read or written
+};
+
+/// Flies every job on @p threads threads and writes its outcome file; @p progress (may be
+/// empty) gets (done, total).
+RolloutListResult flyRolloutList(const planner::Pipeline& pipeline, const sim::Simulator& simulator,
+                                 const std::vector<RolloutJob>& jobs, int threads,
+                                 const std::function<void(int, int)>& progress = {});
+
+}  // namespace talon::experiments
