@@ -68,7 +68,7 @@ void checkValue(const FieldCheck& c, const std::string& key, const Range& range,
   c.finite(key, v);
   for (int i = 0; i < 3; ++i)
     c.require(range.contains(v[i]), key,
-              fmt::format("every entry must be {} (got {})", range.text(), v[i]));
+              fmt::format("must be {} (got {})", range.text(), v[i]));
 }
 
 void checkValue(const FieldCheck& c, const std::string& key, const Range& range,
@@ -76,7 +76,7 @@ void checkValue(const FieldCheck& c, const std::string& key, const Range& range,
   c.require(!v.empty(), key, "needs at least one value");
   for (double x : v)
     c.require(range.contains(x), key,
-              fmt::format("every entry must be {} (got {})", range.text(), x));
+              fmt::format("must be {} (got {})", range.text(), x));
 }
 
 void checkValue(const FieldCheck& c, const std::string& key, const Range& range,
@@ -84,7 +84,7 @@ void checkValue(const FieldCheck& c, const std::string& key, const Range& range,
   c.require(!v.empty(), key, "needs at least one value");
   for (int x : v)
     c.require(range.contains(x), key,
-              fmt::format("every entry must be {} (got {})", range.text(), x));
+              fmt::format("must be {} (got {})", range.text(), x));
 }
 
 std::string valueText(double v) {

@@ -48,23 +48,12 @@ void Scene::validate() const {
     for (int k = 0; k < 3; ++k)
       o.positive("size", obstacles[i].half_extents_m[k]);
   }
-  const FieldCheck o = root.nested("object");
-  o.finite("center_W_m", object.center_W_m);
-  for (int k = 0; k < 3; ++k)
-    o.positive("size_m", object.size_m[k]);
-  o.positive("mass_kg", object.mass_kg);
-  o.positive("friction", object.friction);
+  ObjectSpec::schema().check(root.nested("object"), object);
+  GraspSpec::schema().check(root.nested("grasp"), grasp);
   const FieldCheck g = root.nested("grasp");
-  g.nonNegative("depth_m", grasp.depth_m);
   g.require(grasp.depth_m < object.size_m.z(), "depth_m", "must be less than the object height");
-  g.finite("v_des_W_m_s", grasp.v_des_W_m_s);
-  g.finite("o_des_W", grasp.o_des_W);
   g.require(std::abs(grasp.o_des_W.norm() - 1.0) < 1e-6, "o_des_W", "must be a unit vector");
-  const FieldCheck c = root.nested("conditions");
-  for (int k = 0; k < 3; ++k) {
-    c.less("start_min_m", conditions.start_min_m[k], "start_max_m", conditions.start_max_m[k]);
-    c.less("end_min_m", conditions.end_min_m[k], "end_max_m", conditions.end_max_m[k]);
-  }
+  ConditionRanges::schema().check(root.nested("conditions"), conditions);
   root.require(object.center_W_m.z() - 0.5 * object.size_m.z() >= ground_z_m - 1e-9, "object",
                "the object is below the ground");
 }
@@ -98,20 +87,25 @@ Primitive readPrimitive(YamlReader& r, const std::string& default_shape) {
   return prim;
 }
 
-std::vector<Primitive> readList(const YAML::Node& node, const std::string& source,
-                                const std::string& key, const std::string& default_shape) {
+std::vector<Primitive> readList(YamlReader& reader, const std::string& key,
+                                const std::string& default_shape) {
   std::vector<Primitive> out;
-  if (!node.IsDefined() || node.IsNull()) return out;
-  if (!node.IsSequence()) throw ConfigError(fmt::format("{}: {}: expected a list", source, key));
-  for (std::size_t i = 0; i < node.size(); ++i) {
-    YAML::Emitter e;
-    e << node[i];
-    YamlReader r = YamlReader::fromString(e.c_str(), fmt::format("{}: {}[{}]", source, key, i));
-    out.push_back(readPrimitive(r, default_shape));
-  }
+  for (YamlReader& item : reader.list(key))
+    out.push_back(readPrimitive(item, default_shape));
   return out;
 }
+
+void checkConditions(const FieldCheck& c, const ConditionRanges& r) {
+  for (int k = 0; k < 3; ++k) {
+    c.less("start_min_m", r.start_min_m[k], "start_max_m", r.start_max_m[k]);
+    c.less("end_min_m", r.end_min_m[k], "end_max_m", r.end_max_m[k]);
+  }
+}
 }  // namespace
+
+TALON_DEFINE_SCHEMA(ObjectSpec, TALON_OBJECT_FIELDS)
+TALON_DEFINE_SCHEMA(GraspSpec, TALON_GRASP_FIELDS)
+TALON_DEFINE_SCHEMA_WITH_RELATIONS(ConditionRanges, TALON_CONDITION_FIELDS, checkConditions)
 
 Scene loadScene(const std::string& path) {
   YamlReader reader = YamlReader::fromFile(path);
@@ -119,36 +113,16 @@ Scene loadScene(const std::string& path) {
   s.source = path;
   reader.read("name", s.name);
   reader.read("ground_z_m", s.ground_z_m);
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(fmt::format("{}: malformed YAML: {}", path, e.what()));
-  }
-  reader.markUsed("tables");
-  reader.markUsed("obstacles");
-  s.tables = readList(root["tables"], path, "tables", "box");
+  s.tables = readList(reader, "tables", "box");
   for (const Primitive& t : s.tables)
     if (t.shape != Shape::kBox) throw ConfigError(path + ": tables: every table must be a box");
-  s.obstacles = readList(root["obstacles"], path, "obstacles", "box");
-
+  s.obstacles = readList(reader, "obstacles", "box");
   YamlReader o = reader.child("object");
-  o.read("center_W_m", s.object.center_W_m);
-  o.read("size_m", s.object.size_m);
-  o.read("mass_kg", s.object.mass_kg);
-  o.read("friction", s.object.friction);
-  o.finish();
+  ObjectSpec::schema().read(o, s.object);
   YamlReader g = reader.child("grasp");
-  g.read("depth_m", s.grasp.depth_m);
-  g.read("v_des_W_m_s", s.grasp.v_des_W_m_s);
-  g.read("o_des_W", s.grasp.o_des_W);
-  g.finish();
+  GraspSpec::schema().read(g, s.grasp);
   YamlReader c = reader.child("conditions");
-  c.read("start_min_m", s.conditions.start_min_m);
-  c.read("start_max_m", s.conditions.start_max_m);
-  c.read("end_min_m", s.conditions.end_min_m);
-  c.read("end_max_m", s.conditions.end_max_m);
-  c.finish();
+  ConditionRanges::schema().read(c, s.conditions);
   reader.finish();
   s.validate();
   return s;

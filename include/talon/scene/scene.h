@@ -9,38 +9,47 @@
 #include <vector>
 
 #include "talon/core/rng.h"
+#include "talon/core/schema.h"
 #include "talon/core/types.h"
 #include "talon/scene/primitives.h"
 
-namespace talon {
-class YamlReader;
-}
-
 namespace talon::scene {
 
+// Field lists: X(type, name, default, unit, range, doc); see talon/core/schema.h.
+
 /// The object to grasp: a free box resting on a table.
+#define TALON_OBJECT_FIELDS(X)                                                                \
+  X(Vec3, center_W_m, (Vec3(0.0, 0.0, 0.79)), "m", Range::finite(), "centre in the world frame") \
+  X(Vec3, size_m, (Vec3(0.06, 0.06, 0.08)), "m", Range::positive(), "full size")              \
+  X(double, mass_kg, 0.36, "kg", Range::positive(), "nominal mass (randomized by the simulator)") \
+  X(double, friction, 0.8, "", Range::positive(), "nominal Coulomb friction")
 struct ObjectSpec {
-  Vec3 center_W_m{0.0, 0.0, 0.79};  ///< centre in the world frame [m]
-  Vec3 size_m{0.06, 0.06, 0.08};    ///< full size [m], > 0
-  double mass_kg = 0.36;            ///< nominal mass [kg], > 0 (randomized by the simulator)
-  double friction = 0.8;            ///< nominal Coulomb friction, > 0
+  TALON_DECLARE_FIELDS(TALON_OBJECT_FIELDS)
+  static const Schema<ObjectSpec>& schema();
 };
 
-/// The desired grasp.
+/// The desired grasp. The grasp point is the object's top-face centre minus depth_m (the
+/// midpoint between the finger pads).
+#define TALON_GRASP_FIELDS(X)                                                                 \
+  X(double, depth_m, 0.025, "m", Range::nonNegative(),                                        \
+    "depth of the grasp point below the top face, < object height")                           \
+  X(Vec3, v_des_W_m_s, (Vec3(0.0, 0.0, -0.1)), "m/s", Range::finite(),                        \
+    "desired end-effector velocity at t_g")                                                   \
+  X(Vec3, o_des_W, (Vec3(0.0, 0.0, 1.0)), "", Range::finite(), "desired thrust direction at t_g (unit)")
 struct GraspSpec {
-  /// Depth of the grasp point below the object's top face [m], >= 0: the grasp point is the
-  /// top-face centre minus this depth (the midpoint between the finger pads).
-  double depth_m = 0.025;
-  Vec3 v_des_W_m_s{0.0, 0.0, -0.1};  ///< desired end-effector velocity at t_g [m/s]
-  Vec3 o_des_W{0.0, 0.0, 1.0};       ///< desired thrust direction at t_g (unit)
+  TALON_DECLARE_FIELDS(TALON_GRASP_FIELDS)
+  static const Schema<GraspSpec>& schema();
 };
 
-/// Ranges of the task condition c = [start; end] platform positions in the local frame [m].
+/// Ranges of the task condition c = [start; end] platform positions in the local frame.
+#define TALON_CONDITION_FIELDS(X)                                                             \
+  X(Vec3, start_min_m, (Vec3(-2.0, -0.6, 0.2)), "m", Range::finite(), "lower corner of the start box") \
+  X(Vec3, start_max_m, (Vec3(-1.0, 0.6, 0.8)), "m", Range::finite(), "upper corner of the start box") \
+  X(Vec3, end_min_m, (Vec3(1.0, -0.6, 0.2)), "m", Range::finite(), "lower corner of the end box") \
+  X(Vec3, end_max_m, (Vec3(2.0, 0.6, 0.8)), "m", Range::finite(), "upper corner of the end box")
 struct ConditionRanges {
-  Vec3 start_min_m{-2.0, -0.6, 0.2};  ///< lower corner of the start box (local) [m]
-  Vec3 start_max_m{-1.0, 0.6, 0.8};   ///< upper corner of the start box (local) [m]
-  Vec3 end_min_m{1.0, -0.6, 0.2};     ///< lower corner of the end box (local) [m]
-  Vec3 end_max_m{2.0, 0.6, 0.8};      ///< upper corner of the end box (local) [m]
+  TALON_DECLARE_FIELDS(TALON_CONDITION_FIELDS)
+  static const Schema<ConditionRanges>& schema();
 };
 
 /// Everything the planner knows about the world.
