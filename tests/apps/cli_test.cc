@@ -11,6 +11,8 @@
 #include <iterator>
 #include <string>
 
+#include <unistd.h>
+
 namespace {
 
 struct CliRun {
@@ -277,3 +279,35 @@ TEST(CliPlan, FromTheShippedPriorNeedsFewIterations) {
 }
 
 }  // namespace
+
+TEST(CliConfig, ShowListsEveryFieldWithUnitAndRange) {
+  const CliRun r = run("config show optimizer");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("time_weight"), std::string::npos);
+  EXPECT_NE(r.out.find("1/s"), std::string::npos);
+  EXPECT_NE(r.out.find("lbfgs.memory"), std::string::npos);
+  EXPECT_NE(r.out.find("[3, 64]"), std::string::npos);
+  EXPECT_NE(r.out.find("calibration.tau_J"), std::string::npos);
+  for (const char* which : {"robot", "heuristic", "sim", "evolution"})
+    EXPECT_EQ(run(std::string("config show ") + which).exit_code, 0) << which;
+  const CliRun bad = run("config show nothing");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.out.find("unknown settings 'nothing'"), std::string::npos);
+}
+
+// simulate flies the file's z: a file whose z was edited after planning is refused.
+TEST(CliSimulate, RefusesAFileWhoseZWasEdited) {
+  const std::string dir = ::testing::TempDir() + "talon_cli_edited_" + std::to_string(getpid());
+  std::system(("mkdir -p " + dir).c_str());
+  const CliRun plan = run("plan --condition -1.5,0.1,0.5,1.5,-0.2,0.4 --out " + dir + "/t.json");
+  ASSERT_EQ(plan.exit_code, 0) << plan.out;
+  std::ifstream in(dir + "/t.json");
+  nlohmann::json j = nlohmann::json::parse(in);
+  j["z"][1] = j["z"][1].get<double>() + 0.1;
+  std::ofstream(dir + "/edited.json") << j.dump();
+  const CliRun sim = run("simulate " + dir + "/edited.json --out " + dir + "/o.json");
+  EXPECT_EQ(sim.exit_code, 2);
+  EXPECT_NE(sim.out.find("disagrees with the trajectory of \"z\""), std::string::npos) << sim.out;
+  EXPECT_EQ(run("simulate " + dir + "/t.json --out " + dir + "/o.json").exit_code, 0);
+  std::system(("rm -rf " + dir).c_str());
+}

@@ -5,19 +5,13 @@
 #include <cmath>
 #include <fstream>
 
+#include "error_message.h"
 #include "talon/core/error.h"
 
 namespace talon {
 namespace {
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::configErrorOf;
 
 TEST(YamlReader, ReadsFieldsAndKeepsDefaults) {
   YamlReader r = YamlReader::fromString("a: 1.5\nn: 3\nflag: true\nv: [1, 2, 3]\nangle_deg: 90\n",
@@ -42,41 +36,41 @@ TEST(YamlReader, ReadsFieldsAndKeepsDefaults) {
 }
 
 TEST(YamlReader, ErrorsNameFileAndField) {
-  const std::string unknown = errorOf([] {
+  const std::string unknown = configErrorOf([] {
     YamlReader r = YamlReader::fromString("outer:\n  typo_m: 1\n", "robot.yaml");
     YamlReader c = r.child("outer");
     c.finish();
   });
   EXPECT_EQ(unknown, "robot.yaml: outer.typo_m: unknown field");
 
-  const std::string not_number = errorOf([] {
+  const std::string not_number = configErrorOf([] {
     YamlReader r = YamlReader::fromString("x: abc\n", "f.yaml");
     double x = 0;
     r.read("x", x);
   });
   EXPECT_EQ(not_number, "f.yaml: x: expected a number, got 'abc'");
 
-  const std::string nan = errorOf([] {
+  const std::string nan = configErrorOf([] {
     YamlReader r = YamlReader::fromString("x: .nan\n", "f.yaml");
     double x = 0;
     r.read("x", x);
   });
   EXPECT_EQ(nan, "f.yaml: x: must be finite");
 
-  const std::string vec = errorOf([] {
+  const std::string vec = configErrorOf([] {
     YamlReader r = YamlReader::fromString("v: [1, 2]\n", "f.yaml");
     Vec3 v;
     r.read("v", v);
   });
   EXPECT_NE(vec.find("f.yaml: v: expected a sequence of three numbers"), std::string::npos);
 
-  const std::string malformed = errorOf([] { YamlReader::fromString("a: [1, 2\n", "bad.yaml"); });
+  const std::string malformed = configErrorOf([] { YamlReader::fromString("a: [1, 2\n", "bad.yaml"); });
   EXPECT_EQ(malformed.rfind("bad.yaml: malformed YAML", 0), 0u) << malformed;
 
-  const std::string missing_file = errorOf([] { YamlReader::fromFile("/nonexistent/x.yaml"); });
+  const std::string missing_file = configErrorOf([] { YamlReader::fromFile("/nonexistent/x.yaml"); });
   EXPECT_EQ(missing_file, "/nonexistent/x.yaml: cannot open file");
 
-  const std::string not_int = errorOf([] {
+  const std::string not_int = configErrorOf([] {
     YamlReader r = YamlReader::fromString("n: 2.5\n", "f.yaml");
     int n = 0;
     r.read("n", n);
@@ -86,16 +80,16 @@ TEST(YamlReader, ErrorsNameFileAndField) {
 
 TEST(FieldCheck, MessagesNameTheField) {
   const FieldCheck check("robot.yaml", "delta.");
-  EXPECT_EQ(errorOf([&] { check.positive("upper_arm_m", -1.0); }),
+  EXPECT_EQ(configErrorOf([&] { check.positive("upper_arm_m", -1.0); }),
             "robot.yaml: delta.upper_arm_m: must be > 0 (got -1)");
-  EXPECT_EQ(errorOf([&] { check.inRange("x", 5.0, 0.0, 1.0); }),
+  EXPECT_EQ(configErrorOf([&] { check.inRange("x", 5.0, 0.0, 1.0); }),
             "robot.yaml: delta.x: must be in [0, 1] (got 5)");
-  EXPECT_EQ(errorOf([&] { check.positive("x", std::nan("")); }),
+  EXPECT_EQ(configErrorOf([&] { check.positive("x", std::nan("")); }),
             "robot.yaml: delta.x: must be finite");
-  EXPECT_EQ(errorOf([&] { check.less("lo", 2.0, "hi", 1.0); }),
+  EXPECT_EQ(configErrorOf([&] { check.less("lo", 2.0, "hi", 1.0); }),
             "robot.yaml: delta.lo: must be < delta.hi (got 2 >= 1)");
-  EXPECT_EQ(errorOf([&] { check.positive("x", 1.0); }), "");
-  EXPECT_EQ(errorOf([&] { check.nested("inner").positive("y", 0.0); }),
+  EXPECT_EQ(configErrorOf([&] { check.positive("x", 1.0); }), "");
+  EXPECT_EQ(configErrorOf([&] { check.nested("inner").positive("y", 0.0); }),
             "robot.yaml: delta.inner.y: must be > 0 (got 0)");
 }
 

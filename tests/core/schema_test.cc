@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "error_message.h"
 #include "talon/core/error.h"
 #include "talon/init/heuristic.h"
 #include "talon/opt/settings.h"
@@ -16,14 +17,7 @@
 namespace talon {
 namespace {
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::configErrorOf;
 
 std::string config(const std::string& name) {
   return std::string(TALON_SOURCE_DIR) + "/config/" + name;
@@ -79,31 +73,31 @@ TEST(Schema, ReadsNestedFieldsDegreesAndRefusesUnknownKeys) {
   EXPECT_DOUBLE_EQ(p.rotors.thrust_max_n, 12.0);  // absent: the default
 
   YamlReader typo = YamlReader::fromString("platform: {mass_kgg: 2.5}\n", "robot.yaml");
-  EXPECT_EQ(errorOf([&] { robot::RobotParams::schema().read(typo, p); }),
+  EXPECT_EQ(configErrorOf([&] { robot::RobotParams::schema().read(typo, p); }),
             "robot.yaml: platform.mass_kgg: unknown field");
 }
 
 TEST(Schema, ValidationNamesTheFieldAndItsRange) {
   robot::RobotParams p;
   p.platform.mass_kg = -1.0;
-  EXPECT_EQ(errorOf([&] { p.validate("robot.yaml"); }),
+  EXPECT_EQ(configErrorOf([&] { p.validate("robot.yaml"); }),
             "robot.yaml: platform.mass_kg: must be > 0 (got -1)");
   p = {};
   p.rotors.thrust_min_n = 20.0;
-  EXPECT_NE(errorOf([&] { p.validate("robot.yaml"); }).find("rotors.thrust_min_n: must be <"),
+  EXPECT_NE(configErrorOf([&] { p.validate("robot.yaml"); }).find("rotors.thrust_min_n: must be <"),
             std::string::npos);
   opt::OptimizerSettings o = opt::loadOptimizerSettings(config("optimizer.yaml"));
   o.lbfgs.memory = 2;
-  EXPECT_EQ(errorOf([&] { o.validate("opt.yaml"); }),
+  EXPECT_EQ(configErrorOf([&] { o.validate("opt.yaml"); }),
             "opt.yaml: lbfgs.memory: must be [3, 64] (got 2)");
   o = opt::loadOptimizerSettings(config("optimizer.yaml"));
   o.grasp_waypoint = 6;
-  EXPECT_NE(errorOf([&] { o.validate("opt.yaml"); }).find("grasp_waypoint"), std::string::npos);
+  EXPECT_NE(configErrorOf([&] { o.validate("opt.yaml"); }).find("grasp_waypoint"), std::string::npos);
 }
 
 // Without a calibration every plan would pass; the settings refuse that.
 TEST(Schema, OptimizerSettingsWithoutTauJAreRefused) {
-  EXPECT_NE(errorOf([] {
+  EXPECT_NE(configErrorOf([] {
               opt::OptimizerSettings{}.validate("opt.yaml");
             }).find("calibration.tau_J: missing"),
             std::string::npos);
