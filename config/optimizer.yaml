@@ -1,52 +1,45 @@
-# Talon whole-body optimizer (eq:aerial_grasping_problem). Units are in the keys; weights
-# multiply a C^2 hinge of each violation integrated over time. `talon config show optimizer`
-# documents every field with its unit and range.
-
-pieces: 6                    # M: MINCO pieces (5 intermediate whole-body waypoints)
-grasp_waypoint: 3            # t_g = T_1 + T_2 + T_3
-samples_per_piece: 16        # N: penalty samples per piece (trapezoidal)
-energy_weight: 1.0           # jerk energy
-time_weight: 100.0           # rho [1/s]
-hinge_smoothing: 0.01        # mu of the C^2 hinge
-
-weights:
-  speed: 1.0e3
-  thrust: 1.0e3
-  tilt: 1.0e4
-  body_rate: 1.0e3
-  arm_feasibility: 1.0e4
-  servo_rate: 1.0e3
-  platform_collision: 1.0e5
-  arm_collision: 1.0e5
-  ground: 1.0e5
-  ee_penetration: 1.0e5
-
-grasp_position_weight: 1.0e5     # lambda_e [1/m^2]
-grasp_velocity_weight: 1.0e3     # lambda_v [s^2/m^2]
-grasp_orientation_weight: 30.0   # lambda_o [s^4/m^2]
-objective_level: 3               # 0..3: the progressive objectives J^(0)..J^(3)
-
-arm_collision_radius_m: 0.05     # clearance radius around the arm midpoint
-finger_clearance_m: 0.03         # fingertips below the end-effector point (kept above tables)
-object_tolerance_m: 0.005        # extra depth into the object allowed beyond the grasp depth
-duration_scale_s: 1.0            # T(0) of the duration map
-
-lbfgs:
-  memory: 16
-  max_iterations: 400
-  g_epsilon: 1.0e-5              # ||g|| <= g_epsilon * ||x||
-  past: 3
-  delta: 1.0e-4                  # relative decrease over `past` iterations
-  max_linesearch: 60
-
-calibration:                     # written by `talon calibrate --write`; see docs/RESULTS.md
-  tau_J: 527.5
-  method: >-
-    tau_J maximizes the agreement of (J <= tau_J) with the 1 ms usable check over 900 runs:
-    heuristic-initialized runs on 300 conditions (seed 1000) and 2 perturbed heuristic runs per
-    condition (sigma 0.15 m on platform waypoints, 0.2 sigma on the arm, 30 % log-normal on
-    durations).
-  agreement_all_runs: 0.9967
-  agreement_heuristic_runs: 1.0000
-  command: talon calibrate --conditions 300 --seed 1000 --perturbed 2 --write
-  date: 2026-12-13
+# Talon whole-body optimizer (eq:aerial_grasping_problem). Units are in the keys and the
+# comments; weights multiply a C^2 hinge of each violation integrated over time.
+# `talon config show optimizer` lists every field with its unit and range; the calibration
+# section is written by `talon calibrate --write` (see docs/RESULTS.md).
+pieces: 6  # M, MINCO pieces (M - 1 whole-body waypoints); [2, 32]
+grasp_waypoint: 3  # 1-based grasp waypoint g, t_g = T_1 + ... + T_g, <= pieces - 1; >= 1
+samples_per_piece: 16  # N, penalty samples per piece; [2, 256]
+energy_weight: 1  # weight of the jerk energy; >= 0
+time_weight: 100  # [1/s] rho, weight of the total duration; >= 0
+hinge_smoothing: 0.01  # mu of the C^2 hinge [violation units]; > 0
+weights:  # sampled penalty weights
+  speed: 1000  # on ||v_b||^2 - v_max^2 [m^2/s^2]; >= 0
+  thrust: 1000  # on n - n_max and n_min - n [m/s^2]; >= 0
+  tilt: 10000  # on cos(tilt_max) - z_B,z [-]; >= 0
+  body_rate: 1000  # on omega_x^2 + omega_y^2 - omega_max^2 [rad^2/s^2]; >= 0
+  arm_feasibility: 10000  # on the delta discriminant [-] and joint-limit [rad] margins; >= 0
+  servo_rate: 1000  # on thetadot_i^2 - thetadot_max^2; >= 0
+  platform_collision: 100000  # on (r_platform + margin) - distance [m]; >= 0
+  arm_collision: 100000  # on (r_arm + margin) - distance of the arm midpoint [m]; >= 0
+  ground: 100000  # on the ground clearance of platform and end effector [m]; >= 0
+  ee_penetration: 100000  # on the end effector into the table or deeper than the grasp into the object [m]; >= 0
+grasp_position_weight: 100000  # [1/m^2] lambda_e; >= 0
+grasp_velocity_weight: 1000  # [s^2/m^2] lambda_v; >= 0
+grasp_orientation_weight: 30  # [s^4/m^2] lambda_o; >= 0
+objective_level: 3  # which progressive objective J^(0)..J^(3); [0, 3]
+arm_collision_radius_m: 0.05  # [m] clearance radius around the arm midpoint; >= 0
+finger_clearance_m: 0.03  # [m] fingertips below the end-effector point (kept above tables); >= 0
+finger_margin_m: 0.01  # [m] extra clearance the optimizer keeps between fingertips and table tops; >= 0
+object_tolerance_m: 0.005  # [m] extra depth into the object allowed beyond the grasp depth; >= 0
+duration_scale_s: 1  # [s] T(0) of the duration map; > 0
+lbfgs:  # solver parameters
+  memory: 16  # number of correction pairs; [3, 64]
+  max_iterations: 400  # iteration limit; >= 1
+  g_epsilon: 1e-05  # converged when ||g|| <= g_epsilon * max(1, ||x||); > 0
+  past: 3  # window of the relative-decrease test (0 = off); >= 0
+  delta: 0.0001  # converged when J fell by less than this (relative) over `past` iterations; >= 0
+  max_linesearch: 60  # line-search trials per iteration; >= 1
+calibration:  # the pass test
+  test: "penalties"  # what tau_J bounds: objective (J) or penalties (J minus jerk energy and rho T)
+  tau_J: 22.5  # a trajectory passes when its tested quantity <= tau_J; > 0, required
+  method: "tau_J maximizes the agreement of (J minus jerk energy and rho T <= tau_J) with the 1 ms usable check over 900 runs: heuristic-initialized runs on 300 conditions (seed 1000) and 2 perturbed heuristic runs per condition (sigma 0.15 m on platform waypoints, 0.2 sigma on the arm, 30 % log-normal on durations)."  # how tau_J was chosen
+  agreement_all_runs: 0.9956  # agreement of (J <= tau_J) with the usable check over all calibration runs; [0, 1]
+  agreement_heuristic_runs: 1  # the same over the unperturbed heuristic runs; [0, 1]
+  command: "talon calibrate --conditions 300 --seed 1000 --perturbed 2 --sigma 0.15 --write"  # the command that produced it
+  date: "2026-12-14"  # when (UTC)

@@ -25,7 +25,12 @@ grasp:
   o_des_W: [0.0, 0.0, 1.0]   # desired thrust direction at the grasp (level)
 
 conditions:                  # platform start / end positions relative to the grasp point
-  start_min_m: [-2.0, -0.6, 0.2]
-  start_max_m: [-1.0, 0.6, 0.8]
-  end_min_m: [1.0, -0.6, 0.2]
-  end_max_m: [2.0, 0.6, 0.8]
+  family: local              # the local range a grasp mission meets (scene.h, ConditionRanges)
+  start_distance_min_m: 0.8  # start: horizontal distance behind the grasp point
+  start_distance_max_m: 2.5
+  start_azimuth_deg: 60.0    # within +-60 deg of the approach direction
+  end_distance_min_m: 0.8    # end: horizontal distance from the grasp point
+  end_distance_max_m: 2.5
+  end_azimuth_deg: 180.0     # any direction, turning back after the pickup included
+  height_min_m: -0.4         # both: height relative to the grasp point
+  height_max_m: 1.0

@@ -25,6 +25,11 @@ const char* statusName(SolveStatus status) {
   return "?";
 }
 
+bool passes(const OptimizerSettings& settings, double objective, double penalty_objective) {
+  const double j = settings.calibration.penaltiesOnly() ? penalty_objective : objective;
+  return std::isfinite(objective) && std::isfinite(j) && j <= settings.calibration.tau_J;
+}
+
 GraspErrors graspErrors(const WholeBodyProblem& problem, const VecX& z, double* grasp_time_s) {
   traj::MincoS3 minco;
   problem.buildTrajectory(z, &minco);
@@ -114,8 +119,10 @@ OptimizationResult optimize(WholeBodyProblem& problem, const VecX& z0) {
   result.z = problem.zFromVariables(x);
   result.evaluations = objective.evaluations + 1;
   result.grasp = graspErrors(problem, result.z, &result.grasp_time_s);
-  result.passed =
-      std::isfinite(result.objective) && result.objective <= problem.settings().calibration.tau_J;
+  result.penalty_objective = result.objective -
+                             result.terms[static_cast<int>(Term::kEnergy)] -
+                             result.terms[static_cast<int>(Term::kTime)];
+  result.passed = passes(problem.settings(), result.objective, result.penalty_objective);
   result.solve_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;

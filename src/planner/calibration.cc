@@ -31,6 +31,10 @@ CalibrationResult calibrate(const Pipeline& pipeline, const CalibrationSettings&
   if (s.perturbed < 0) throw InputError("the number of perturbed runs must be >= 0");
   if (!(s.sigma_m >= 0.0) || !std::isfinite(s.sigma_m))
     throw InputError("the perturbation sigma must be a finite number >= 0");
+  const std::string test = s.test.empty() ? pipeline.optimizer().calibration.test : s.test;
+  if (test != "objective" && test != "penalties")
+    throw InputError("the pass test must be 'objective' or 'penalties' (got '" + test + "')");
+  const bool penalties = test == "penalties";
   const std::unique_ptr<Initializer> heuristic = pipeline.heuristic();
   Perturbation perturbation;
   perturbation.space = Perturbation::Space::kPhysical;
@@ -51,7 +55,8 @@ CalibrationResult calibrate(const Pipeline& pipeline, const CalibrationSettings&
             const InitResult guess = p == 0 ? base : perturbed.perturb(base, rng);
             const PlanResult r = pipeline.planFrom(c, guess, workspace);
             per_condition[k].push_back(
-                {r.optimization.objective, r.usable(), p == 0, r.optimization.iterations});
+                {penalties ? r.optimization.penalty_objective : r.optimization.objective,
+                 r.usable(), p == 0, r.optimization.iterations});
           }
         }
         const int d = ++done;
@@ -102,13 +107,15 @@ CalibrationResult calibrate(const Pipeline& pipeline, const CalibrationSettings&
   char date[32];
   const std::time_t now = std::time(nullptr);
   std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
+  out.record.test = test;
   out.record.tau_J = out.tau_J;
   out.record.method = fmt::format(
-      "tau_J maximizes the agreement of (J <= tau_J) with the 1 ms usable check over {} runs: "
+      "tau_J maximizes the agreement of ({} <= tau_J) with the 1 ms usable check over {} runs: "
       "heuristic-initialized runs on {} conditions (seed {}) and {} perturbed heuristic runs per "
       "condition (sigma {} m on platform waypoints, 0.2 sigma on the arm, 30 % log-normal on "
       "durations).",
-      out.runs.size(), s.conditions, s.seed, s.perturbed, s.sigma_m);
+      penalties ? "J minus jerk energy and rho T" : "J", out.runs.size(), s.conditions, s.seed,
+      s.perturbed, s.sigma_m);
   out.record.agreement_all_runs = std::round(out.agreement_all * 1e4) / 1e4;
   out.record.agreement_heuristic_runs = std::round(out.agreement_heuristic * 1e4) / 1e4;
   out.record.command = fmt::format(

@@ -91,8 +91,16 @@ scene::Condition Pipeline::condition(const Vec3& start_W, const Vec3& end_W) con
   return {scene_.worldToLocal(start_W), scene_.worldToLocal(end_W)};
 }
 
-scene::Condition Pipeline::sampleCondition(std::uint64_t seed, std::uint64_t index) const {
-  return scene::sampleCondition(scene_.conditions, seed, index);
+scene::ConditionSampler Pipeline::conditionSampler() const {
+  const double margin = robot_.limits.collision_margin_m;
+  return scene::ConditionSampler(scene_, robot_.platform.collision_radius_m + margin,
+                                 robot_.platform.p_B_D_m + robot_.delta.home_D_m,
+                                 optimizer_.finger_clearance_m + margin);
+}
+
+scene::Condition Pipeline::sampleCondition(std::uint64_t seed, std::uint64_t index,
+                                           int* rejected) const {
+  return conditionSampler().sample(seed, index, rejected);
 }
 
 }  // namespace talon::planner

@@ -96,10 +96,16 @@ std::vector<Primitive> readList(YamlReader& reader, const std::string& key,
 }
 
 void checkConditions(const FieldCheck& c, const ConditionRanges& r) {
+  c.require(r.family == "local" || r.family == "through", "family",
+            "must be 'local' or 'through' (got '" + r.family + "')");
   for (int k = 0; k < 3; ++k) {
     c.less("start_min_m", r.start_min_m[k], "start_max_m", r.start_max_m[k]);
     c.less("end_min_m", r.end_min_m[k], "end_max_m", r.end_max_m[k]);
   }
+  c.less("start_distance_min_m", r.start_distance_min_m, "start_distance_max_m",
+         r.start_distance_max_m);
+  c.less("end_distance_min_m", r.end_distance_min_m, "end_distance_max_m", r.end_distance_max_m);
+  c.less("height_min_m", r.height_min_m, "height_max_m", r.height_max_m);
 }
 }  // namespace
 
@@ -142,14 +148,58 @@ Condition Condition::fromVector(const Vec6& c) {
   return {c.head<3>(), c.tail<3>()};
 }
 
-Condition sampleCondition(const ConditionRanges& ranges, std::uint64_t seed, std::uint64_t index) {
-  Rng rng = Rng::forStream(seed, index);
+Condition drawCondition(const ConditionRanges& r, Rng& rng) {
   Condition c;
-  for (int k = 0; k < 3; ++k)
-    c.start_local_m[k] = rng.uniform(ranges.start_min_m[k], ranges.start_max_m[k]);
-  for (int k = 0; k < 3; ++k)
-    c.end_local_m[k] = rng.uniform(ranges.end_min_m[k], ranges.end_max_m[k]);
+  if (r.through()) {
+    for (int k = 0; k < 3; ++k)
+      c.start_local_m[k] = rng.uniform(r.start_min_m[k], r.start_max_m[k]);
+    for (int k = 0; k < 3; ++k)
+      c.end_local_m[k] = rng.uniform(r.end_min_m[k], r.end_max_m[k]);
+    return c;
+  }
+  // Start behind the grasp point (azimuth measured from -x), end anywhere within +-end_azimuth
+  // of straight ahead (+x).
+  const double ds = rng.uniform(r.start_distance_min_m, r.start_distance_max_m);
+  const double as = deg2rad(rng.uniform(-r.start_azimuth_deg, r.start_azimuth_deg));
+  const double zs = rng.uniform(r.height_min_m, r.height_max_m);
+  const double de = rng.uniform(r.end_distance_min_m, r.end_distance_max_m);
+  const double ae = deg2rad(rng.uniform(-r.end_azimuth_deg, r.end_azimuth_deg));
+  const double ze = rng.uniform(r.height_min_m, r.height_max_m);
+  c.start_local_m = Vec3(-ds * std::cos(as), ds * std::sin(as), zs);
+  c.end_local_m = Vec3(de * std::cos(ae), de * std::sin(ae), ze);
   return c;
+}
+
+ConditionSampler::ConditionSampler(const Scene& scene, double clearance_m, const Vec3& ee_offset_m,
+                                   double ee_clearance_m)
+    : scene_(&scene),
+      clearance_m_(clearance_m),
+      ee_offset_m_(ee_offset_m),
+      ee_clearance_m_(ee_clearance_m) {}
+
+bool ConditionSampler::collides(const Vec3& p_local) const {
+  const Vec3 p = scene_->localToWorld(p_local);
+  const Vec3 ee = p + ee_offset_m_;
+  const Primitive object = scene_->objectPrimitive();
+  if (p.z() - clearance_m_ < scene_->ground_z_m || ee.z() - ee_clearance_m_ < scene_->ground_z_m)
+    return true;
+  if (scene_->clearance(p) < clearance_m_ || scene_->clearance(ee) < ee_clearance_m_) return true;
+  return object.signedDistance(p, nullptr) < clearance_m_ ||
+         object.signedDistance(ee, nullptr) < ee_clearance_m_;
+}
+
+Condition ConditionSampler::sample(std::uint64_t seed, std::uint64_t index, int* rejected) const {
+  Rng rng = Rng::forStream(seed, index);
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    const Condition c = drawCondition(scene_->conditions, rng);
+    if (!collides(c.start_local_m) && !collides(c.end_local_m)) {
+      if (rejected != nullptr) *rejected = attempt;
+      return c;
+    }
+  }
+  throw InputError(scene_->source +
+                   ": conditions: 1000 draws in a row collide with the scene (is the range inside "
+                   "an obstacle?)");
 }
 
 }  // namespace talon::scene

@@ -11,7 +11,8 @@ TEST(Heuristic, BuildsACollisionFreeInitialization) {
   scene.obstacles.push_back(scene::Primitive::cylinder(Vec3(-0.5, 0.0, 1.0), 0.08, 2.0, "post"));
   const HeuristicInitializer h(robot, scene, HeuristicSettings{}, traj::ZLayout{});
   for (int k = 0; k < 50; ++k) {
-    const scene::Condition c = scene::sampleCondition(scene.conditions, 11, k);
+    Rng rng = Rng::forStream(11, k);
+    const scene::Condition c = scene::drawCondition(scene.conditions, rng);
     const Vec3 start = scene.localToWorld(c.start_local_m), end = scene.localToWorld(c.end_local_m);
     const HeuristicResult r = h.initialize(start, end);
     ASSERT_TRUE(r.ok) << r.message;

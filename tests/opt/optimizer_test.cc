@@ -10,6 +10,15 @@
 namespace talon::opt {
 namespace {
 
+// Condition k of seed s of the scene's sampler, with the default robot's clearances.
+scene::Condition sampledCondition(const scene::Scene& scene, std::uint64_t seed, std::uint64_t k) {
+  const robot::RobotParams robot;
+  return scene::ConditionSampler(scene, robot.platform.collision_radius_m + 0.03,
+                                 robot.platform.p_B_D_m + robot.delta.home_D_m, 0.06)
+      .sample(seed, k);
+}
+
+
 TEST(Optimizer, HeuristicGraspBecomesUsable) {
   const robot::RobotParams robot;
   const scene::Scene scene = scene::loadScene(scene::defaultScenePath());
@@ -17,7 +26,7 @@ TEST(Optimizer, HeuristicGraspBecomesUsable) {
   WholeBodyProblem problem(robot, scene, settings);
   const init::HeuristicInitializer h(robot, scene, init::HeuristicSettings{}, traj::ZLayout{});
   for (int k = 0; k < 5; ++k) {
-    problem.setCondition(scene::sampleCondition(scene.conditions, 21, k));
+    problem.setCondition(sampledCondition(scene, 21, k));
     const init::HeuristicResult init = h.initialize(problem.start(), problem.end());
     ASSERT_TRUE(init.ok);
     const TrajectoryReport before = inspect(problem, init.z);

@@ -12,6 +12,15 @@
 namespace talon::opt {
 namespace {
 
+// Condition k of seed s of the scene's sampler, with the default robot's clearances.
+scene::Condition sampledCondition(const scene::Scene& scene, std::uint64_t seed, std::uint64_t k) {
+  const robot::RobotParams robot;
+  return scene::ConditionSampler(scene, robot.platform.collision_radius_m + 0.03,
+                                 robot.platform.p_B_D_m + robot.delta.home_D_m, 0.06)
+      .sample(seed, k);
+}
+
+
 TEST(SmoothHinge, IsTwiceContinuouslyDifferentiable) {
   const double mu = 0.1;
   double s = 0.0;
@@ -109,7 +118,7 @@ TEST_P(ProblemGradient, TermMatchesFiniteDifferencesWhereActive) {
   Rng rng(1000 + GetParam());
   int checked = 0;
   for (int trial = 0; trial < 400 && checked < 4; ++trial) {
-    const scene::Condition c = scene::sampleCondition(scene.conditions, 5, trial);
+    const scene::Condition c = sampledCondition(scene, 5, trial);
     problem.setCondition(c);
     full.setCondition(c);
     const init::HeuristicResult h = heuristic.initialize(problem.start(), problem.end());
@@ -150,7 +159,7 @@ TEST(Problem, TotalGradientMatchesFiniteDifferences) {
                                              traj::ZLayout{});
   Rng rng(77);
   for (int trial = 0; trial < 10; ++trial) {
-    problem.setCondition(scene::sampleCondition(scene.conditions, 9, trial));
+    problem.setCondition(sampledCondition(scene, 9, trial));
     const init::HeuristicResult h = heuristic.initialize(problem.start(), problem.end());
     ASSERT_TRUE(h.ok) << h.message;
     VecX z = h.z;

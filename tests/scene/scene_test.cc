@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 
@@ -31,25 +32,92 @@ TEST(Scene, DefaultFileMatchesTheIssue) {
   // The object rests on the table and the grasp point is depth below its top.
   EXPECT_NEAR(s.object.center_W_m.z() - 0.5 * s.object.size_m.z(), s.tables[0].topZ(), 1e-12);
   EXPECT_NEAR(s.graspPoint().z(), s.object.center_W_m.z() + 0.04 - s.grasp.depth_m, 1e-12);
-  EXPECT_EQ(s.conditions.start_min_m, Vec3(-2.0, -0.6, 0.2));
-  EXPECT_EQ(s.conditions.end_max_m, Vec3(2.0, 0.6, 0.8));
   const Vec3 local(0.3, -0.2, 0.5);
   EXPECT_LE((s.worldToLocal(s.localToWorld(local)) - local).norm(), 1e-15);
 }
 
-TEST(Scene, SamplerStaysInRangeAndIsReproducible) {
-  const Scene s = Scene::defaultScene();
+std::string sceneFile(const std::string& name) {
+  return std::string(TALON_SOURCE_DIR) + "/config/scenes/" + name;
+}
+
+// Clearances of the default robot: platform radius 0.22 + margin 0.03; the end effector at
+// home 0.14 m below the platform, with the finger clearance 0.03 + margin.
+ConditionSampler defaultSampler(const Scene& s) {
+  return ConditionSampler(s, 0.25, Vec3(0.0, 0.0, -0.14), 0.06);
+}
+
+// Independent of the sampler's own check: distances to every primitive and the ground.
+bool clear(const Scene& s, const Vec3& p_local) {
+  const Vec3 p = s.localToWorld(p_local), ee = p + Vec3(0.0, 0.0, -0.14);
+  if (p.z() < s.ground_z_m + 0.25 || ee.z() < s.ground_z_m + 0.06) return false;
+  std::vector<Primitive> all = s.tables;
+  all.insert(all.end(), s.obstacles.begin(), s.obstacles.end());
+  all.push_back(s.objectPrimitive());
+  for (const Primitive& prim : all)
+    if (prim.signedDistance(p) < 0.25 || prim.signedDistance(ee) < 0.06) return false;
+  return true;
+}
+
+TEST(Scene, LocalFamilyCoversTheLocalRange) {
+  const Scene s = loadScene(defaultScenePath());
+  ASSERT_EQ(s.conditions.family, "local");
+  const ConditionSampler sampler = defaultSampler(s);
+  bool end_behind = false, end_ahead = false;
+  for (int k = 0; k < 2000; ++k) {
+    const Condition c = sampler.sample(3, k);
+    const double ds = c.start_local_m.head<2>().norm(), de = c.end_local_m.head<2>().norm();
+    EXPECT_GE(ds, 0.8 - 1e-12);
+    EXPECT_LE(ds, 2.5 + 1e-12);
+    EXPECT_GE(de, 0.8 - 1e-12);
+    EXPECT_LE(de, 2.5 + 1e-12);
+    // Behind the grasp point, within 60 deg of the approach direction (+x).
+    EXPECT_LE(std::atan2(std::abs(c.start_local_m.y()), -c.start_local_m.x()), deg2rad(60.0) + 1e-12);
+    for (const Vec3& p : {c.start_local_m, c.end_local_m}) {
+      EXPECT_GE(p.z(), -0.4 - 1e-12);
+      EXPECT_LE(p.z(), 1.0 + 1e-12);
+    }
+    end_behind = end_behind || c.end_local_m.x() < -1.0;
+    end_ahead = end_ahead || c.end_local_m.x() > 1.0;
+  }
+  EXPECT_TRUE(end_behind && end_ahead);  // the robot may turn back after the pickup
+  EXPECT_EQ(sampler.sample(3, 17).vector(), sampler.sample(3, 17).vector());
+  EXPECT_NE(sampler.sample(3, 17).vector(), sampler.sample(4, 17).vector());
+}
+
+TEST(Scene, ThroughFamilyStaysInItsBoxes) {
+  const Scene s = loadScene(sceneFile("through.yaml"));
+  ASSERT_TRUE(s.conditions.through());
+  const ConditionSampler sampler = defaultSampler(s);
   for (int k = 0; k < 500; ++k) {
-    const Condition c = sampleCondition(s.conditions, 3, k);
+    const Condition c = sampler.sample(3, k);
     EXPECT_TRUE((c.start_local_m.array() >= s.conditions.start_min_m.array()).all());
     EXPECT_TRUE((c.start_local_m.array() <= s.conditions.start_max_m.array()).all());
     EXPECT_TRUE((c.end_local_m.array() >= s.conditions.end_min_m.array()).all());
     EXPECT_TRUE((c.end_local_m.array() <= s.conditions.end_max_m.array()).all());
   }
-  EXPECT_EQ(sampleCondition(s.conditions, 3, 17).vector(),
-            sampleCondition(s.conditions, 3, 17).vector());
-  EXPECT_NE(sampleCondition(s.conditions, 3, 17).vector(),
-            sampleCondition(s.conditions, 4, 17).vector());
+}
+
+// The sampler never returns a colliding condition; in the cluttered scene it has to reject.
+TEST(Scene, SamplerNeverReturnsACollidingCondition) {
+  for (const char* name : {"grasp.yaml", "clutter.yaml"}) {
+    const Scene s = loadScene(sceneFile(name));
+    const ConditionSampler sampler = defaultSampler(s);
+    int rejected_total = 0, colliding = 0;
+    for (int k = 0; k < 10000; ++k) {
+      int rejected = 0;
+      const Condition c = sampler.sample(8, k, &rejected);
+      rejected_total += rejected;
+      colliding += !clear(s, c.start_local_m) || !clear(s, c.end_local_m);
+    }
+    EXPECT_EQ(colliding, 0) << name;
+    if (std::string(name) == "clutter.yaml") EXPECT_GT(rejected_total, 100) << name;
+  }
+}
+
+TEST(Scene, SamplerRefusesARangeInsideAnObstacle) {
+  Scene s = loadScene(defaultScenePath());
+  s.obstacles.push_back(Primitive::box(s.graspPoint(), Vec3(20.0, 20.0, 20.0), "everything"));
+  EXPECT_THROW(defaultSampler(s).sample(1, 0), InputError);
 }
 
 TEST(Scene, BadFilesNameTheField) {

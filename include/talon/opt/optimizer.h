@@ -32,6 +32,8 @@ struct GraspErrors {
 struct OptimizationResult {
   VecX z;                                           ///< optimized z (traj::ZLayout of the settings)
   double objective = 0.0;                           ///< J(z*)
+  /// J(z*) minus its flight-effort part (jerk energy and rho T): the penalties and grasp terms.
+  double penalty_objective = 0.0;
   TermValues terms{};                               ///< per-term breakdown of J(z*)
   GraspErrors grasp;                                ///< grasp errors at t_g
   double grasp_time_s = 0.0;                        ///< t_g [s]
@@ -40,11 +42,14 @@ struct OptimizationResult {
   double solve_ms = 0.0;                            ///< wall time [ms]
   SolveStatus status = SolveStatus::kInvalidInput;  ///< how it ended
   std::string message;                              ///< detail for non-converged statuses
-  bool passed = false;                              ///< J <= tau_J
+  bool passed = false;  ///< the pass test: J (or its penalty part) <= tau_J
 };
 
 /// Optimizes @p problem from the initial guess @p z0 (waypoints, durations [s]).
 OptimizationResult optimize(WholeBodyProblem& problem, const VecX& z0);
+
+/// The pass test of @p settings: (J or its penalty part) <= tau_J.
+bool passes(const OptimizerSettings& settings, double objective, double penalty_objective);
 
 /// Grasp errors of a trajectory z for @p problem.
 GraspErrors graspErrors(const WholeBodyProblem& problem, const VecX& z,

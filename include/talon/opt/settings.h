@@ -63,8 +63,10 @@ struct LbfgsSettings {
 /// The calibration of the pass test, written by `talon calibrate --write`. tau_J has no
 /// default: a file without it is refused (every plan would pass).
 #define TALON_CALIBRATION_FIELDS(X)                                                   \
+  X(std::string, test, "objective", "", Range::unchecked(),                           \
+    "what tau_J bounds: objective (J) or penalties (J minus jerk energy and rho T)")  \
   X(double, tau_J, std::numeric_limits<double>::quiet_NaN(), "", Range::unchecked(),  \
-    "an optimized trajectory passes when J <= tau_J; > 0, required")                  \
+    "a trajectory passes when its tested quantity <= tau_J; > 0, required")           \
   X(std::string, method, "", "", Range::unchecked(), "how tau_J was chosen")          \
   X(double, agreement_all_runs, 0.0, "", Range::closed(0.0, 1.0),                     \
     "agreement of (J <= tau_J) with the usable check over all calibration runs")      \
@@ -75,6 +77,8 @@ struct LbfgsSettings {
 struct Calibration {
   TALON_DECLARE_FIELDS(TALON_CALIBRATION_FIELDS)
   static const Schema<Calibration>& schema();
+  /// True when tau_J bounds the penalty part of J (test: penalties).
+  bool penaltiesOnly() const { return test == "penalties"; }
 };
 
 /// Everything that defines the numerical objective and the solver (config/optimizer.yaml).
@@ -96,6 +100,8 @@ struct Calibration {
     "clearance radius around the arm midpoint")                                                    \
   X(double, finger_clearance_m, 0.03, "m", Range::nonNegative(),                                   \
     "fingertips below the end-effector point (kept above tables)")                                 \
+  X(double, finger_margin_m, 0.01, "m", Range::nonNegative(),                                      \
+    "extra clearance the optimizer keeps between fingertips and table tops")                       \
   X(double, object_tolerance_m, 0.005, "m", Range::nonNegative(),                                  \
     "extra depth into the object allowed beyond the grasp depth")                                  \
   X(double, duration_scale_s, 1.0, "s", Range::positive(), "T(0) of the duration map")             \

@@ -20,11 +20,14 @@ struct CalibrationSettings {
   double sigma_m = 0.15;      ///< platform-waypoint perturbation [m] (see Perturbation)
   std::uint64_t seed = 1000;  ///< condition seed (the perturbations use seed + 1)
   int threads = 1;            ///< worker threads (results do not depend on it)
+  /// What tau_J bounds: "objective" (J) or "penalties" (J minus jerk energy and rho T); empty:
+  /// the optimizer file's current choice.
+  std::string test;
 };
 
 /// One calibration run.
 struct CalibrationRun {
-  double objective = 0.0;  ///< J
+  double objective = 0.0;  ///< the quantity the test bounds (J or its penalty part)
   bool usable = false;     ///< 1 ms inspection verdict
   bool heuristic = false;  ///< unperturbed heuristic initialization
   int iterations = 0;      ///< optimizer iterations

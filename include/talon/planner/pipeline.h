@@ -95,8 +95,13 @@ class Pipeline {
 
   /// The local condition of world start and end positions.
   scene::Condition condition(const Vec3& start_W, const Vec3& end_W) const;
-  /// Condition @p index of the scene's sampler with @p seed.
-  scene::Condition sampleCondition(std::uint64_t seed, std::uint64_t index) const;
+  /// The scene's condition sampler with this robot's clearances: the platform sphere
+  /// (collision radius + margin) and the end effector at home (finger clearance + margin).
+  scene::ConditionSampler conditionSampler() const;
+  /// Condition @p index of the scene's sampler with @p seed (colliding draws rejected; their
+  /// number goes to @p rejected when not null).
+  scene::Condition sampleCondition(std::uint64_t seed, std::uint64_t index,
+                                   int* rejected = nullptr) const;
 
   const robot::RobotParams& robot() const { return robot_; }
   const scene::Scene& scene() const { return scene_; }

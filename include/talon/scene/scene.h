@@ -41,15 +41,38 @@ struct GraspSpec {
   static const Schema<GraspSpec>& schema();
 };
 
-/// Ranges of the task condition c = [start; end] platform positions in the local frame.
+/// The distribution of task conditions c = [start; end] (platform positions in the local frame,
+/// x along the approach). Family "local" (the default, the local range a mission meets): the
+/// start at a horizontal distance uniform in [start_distance_min_m, start_distance_max_m]
+/// behind the grasp point, at an azimuth uniform within +-start_azimuth_deg of the approach
+/// direction (-x of the grasp point); the end at a distance uniform in
+/// [end_distance_min_m, end_distance_max_m] at an azimuth uniform within +-end_azimuth_deg of
+/// straight ahead (180 = any direction, turning back included); both heights uniform in
+/// [height_min_m, height_max_m] relative to the grasp point. Family "through" (the earlier
+/// straight swoop): start and end uniform in the boxes [start_min_m, start_max_m] and
+/// [end_min_m, end_max_m]. Draws whose start or end collides with the scene are rejected (see
+/// ConditionSampler).
 #define TALON_CONDITION_FIELDS(X)                                                             \
-  X(Vec3, start_min_m, (Vec3(-2.0, -0.6, 0.2)), "m", Range::finite(), "lower corner of the start box") \
-  X(Vec3, start_max_m, (Vec3(-1.0, 0.6, 0.8)), "m", Range::finite(), "upper corner of the start box") \
-  X(Vec3, end_min_m, (Vec3(1.0, -0.6, 0.2)), "m", Range::finite(), "lower corner of the end box") \
-  X(Vec3, end_max_m, (Vec3(2.0, 0.6, 0.8)), "m", Range::finite(), "upper corner of the end box")
+  X(std::string, family, "local", "", Range::unchecked(), "local or through")                 \
+  X(double, start_distance_min_m, 0.8, "m", Range::nonNegative(), "local: start distance, lower") \
+  X(double, start_distance_max_m, 2.5, "m", Range::positive(), "local: start distance, upper") \
+  X(double, start_azimuth_deg, 60.0, "deg", Range::closed(0.0, 180.0),                        \
+    "local: start within +- this of the approach direction")                                  \
+  X(double, end_distance_min_m, 0.8, "m", Range::nonNegative(), "local: end distance, lower")  \
+  X(double, end_distance_max_m, 2.5, "m", Range::positive(), "local: end distance, upper")    \
+  X(double, end_azimuth_deg, 180.0, "deg", Range::closed(0.0, 180.0),                         \
+    "local: end within +- this of straight ahead (180: any direction)")                       \
+  X(double, height_min_m, -0.4, "m", Range::finite(), "local: height above the grasp point, lower") \
+  X(double, height_max_m, 1.0, "m", Range::finite(), "local: height above the grasp point, upper") \
+  X(Vec3, start_min_m, (Vec3(-2.0, -0.6, 0.2)), "m", Range::finite(), "through: start box, lower corner") \
+  X(Vec3, start_max_m, (Vec3(-1.0, 0.6, 0.8)), "m", Range::finite(), "through: start box, upper corner") \
+  X(Vec3, end_min_m, (Vec3(1.0, -0.6, 0.2)), "m", Range::finite(), "through: end box, lower corner") \
+  X(Vec3, end_max_m, (Vec3(2.0, 0.6, 0.8)), "m", Range::finite(), "through: end box, upper corner")
 struct ConditionRanges {
   TALON_DECLARE_FIELDS(TALON_CONDITION_FIELDS)
   static const Schema<ConditionRanges>& schema();
+  /// True for the "through" family.
+  bool through() const { return family == "through"; }
 };
 
 /// Everything the planner knows about the world.
@@ -100,8 +123,33 @@ struct Condition {
   static Condition fromVector(const Vec6& c);
 };
 
-/// Draws conditions uniformly from the scene's ranges: condition k of seed s is
-/// Rng::forStream(s, k), so any subset can be regenerated independently.
-Condition sampleCondition(const ConditionRanges& ranges, std::uint64_t seed, std::uint64_t index);
+/// Draws one condition of @p ranges from @p rng (no collision check).
+Condition drawCondition(const ConditionRanges& ranges, Rng& rng);
+
+/// The scene's condition sampler: condition k of seed s is drawn from Rng::forStream(s, k),
+/// redrawn from the same stream while the start or the end collides (so any subset can be
+/// regenerated independently, and the result depends only on the scene file, the clearance
+/// and (s, k)). A platform position collides when a sphere of radius clearance_m around it, or
+/// around the end effector hanging at home below it (ee_offset_m from the platform), meets a
+/// table, an obstacle, the object or the ground.
+class ConditionSampler {
+ public:
+  /// @p clearance_m: platform collision radius + margin [m]; @p ee_offset_m: home end-effector
+  /// position relative to the platform, world frame (level platform) [m]; @p ee_clearance_m:
+  /// clearance kept around it [m].
+  ConditionSampler(const Scene& scene, double clearance_m, const Vec3& ee_offset_m,
+                   double ee_clearance_m);
+  /// Condition @p index of @p seed; @p rejected (may be null) receives the redraws it needed.
+  /// Throws InputError if 1000 draws in a row collide (a range inside the scene's obstacles).
+  Condition sample(std::uint64_t seed, std::uint64_t index, int* rejected = nullptr) const;
+  /// True if a platform at the local position @p p_local collides (see the class comment).
+  bool collides(const Vec3& p_local) const;
+
+ private:
+  const Scene* scene_;
+  double clearance_m_;
+  Vec3 ee_offset_m_;
+  double ee_clearance_m_;
+};
 
 }  // namespace talon::scene
