@@ -24,7 +24,6 @@ grasp_velocity_weight: 1000  # [s^2/m^2] lambda_v; >= 0
 grasp_orientation_weight: 30  # [s^4/m^2] lambda_o; >= 0
 objective_level: 3  # which progressive objective J^(0)..J^(3); [0, 3]
 arm_collision_radius_m: 0.05  # [m] clearance radius around the arm midpoint; >= 0
-finger_clearance_m: 0.03  # [m] fingertips below the end-effector point (kept above tables); >= 0
 finger_margin_m: 0.01  # [m] extra clearance the optimizer keeps between fingertips and table tops; >= 0
 object_tolerance_m: 0.005  # [m] extra depth into the object allowed beyond the grasp depth; >= 0
 duration_scale_s: 1  # [s] T(0) of the duration map; > 0
@@ -37,9 +36,9 @@ lbfgs:  # solver parameters
   max_linesearch: 60  # line-search trials per iteration; >= 1
 calibration:  # the pass test
   test: "penalties"  # what tau_J bounds: objective (J) or penalties (J minus jerk energy and rho T)
-  tau_J: 22.5  # a trajectory passes when its tested quantity <= tau_J; > 0, required
+  tau_J: 22.2  # a trajectory passes when its tested quantity <= tau_J; > 0, required
   method: "tau_J maximizes the agreement of (J minus jerk energy and rho T <= tau_J) with the 1 ms usable check over 900 runs: heuristic-initialized runs on 300 conditions (seed 1000) and 2 perturbed heuristic runs per condition (sigma 0.15 m on platform waypoints, 0.2 sigma on the arm, 30 % log-normal on durations)."  # how tau_J was chosen
-  agreement_all_runs: 0.9956  # agreement of (J <= tau_J) with the usable check over all calibration runs; [0, 1]
-  agreement_heuristic_runs: 1  # the same over the unperturbed heuristic runs; [0, 1]
+  agreement_all_runs: 0.9833  # agreement of (J <= tau_J) with the usable check over all calibration runs; [0, 1]
+  agreement_heuristic_runs: 0.9833  # the same over the unperturbed heuristic runs; [0, 1]
   command: "talon calibrate --conditions 300 --seed 1000 --perturbed 2 --sigma 0.15 --write"  # the command that produced it
   date: "2026-12-14"  # when (UTC)

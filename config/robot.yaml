@@ -26,8 +26,11 @@ delta:
   joint_max_deg: 95.0
   servo_speed_max_rad_s: 5.0       # servo speed limit (DYNAMIXEL XL430 class)
   servo_torque_max_nm: 1.4         # servo stall torque (XL430 class)
-  home_D_m: [0.0, 0.0, -0.10]      # end-effector home position in F_D (start and end of every trajectory)
-  grasp_extension_m: -0.20         # end-effector z in F_D at the grasp
+  tool_z_m: -0.05                  # grasp point (between the finger pads) 5 cm below the end plate;
+                                   # the arm's end-effector point is the grasp point
+  fingertip_below_grasp_m: 0.02    # the finger pads reach 2 cm below the grasp point
+  home_D_m: [0.0, 0.0, -0.15]      # end-effector home position in F_D (start and end of every trajectory)
+  grasp_extension_m: -0.25         # end-effector z in F_D at the grasp
 
 limits:                            # planning limits (the optimizer's constraints)
   speed_max_m_s: 5.0               # platform speed

@@ -17,17 +17,23 @@ gains:                       # cascaded geometric controller
 servo_kp_nm_rad: 6.0         # delta servos: PD position control, torque limited by the robot file
 servo_kd_nm_s_rad: 0.05
 gripper_lead_s: 0.06         # the gripper closes this long before t_g
-gripper_force_n: 4.0         # finger squeeze force limit (small servo gripper; see docs/RESULTS.md)
+gripper_servo_stall_torque_nm: 0.52  # ROBOTIS XL330-M288-T stall torque at 5 V (e-manual)
+gripper_pinion_radius_m: 0.015  # rack and pinion driving both fingers
+gripper_torque_fraction: 0.3    # current limit: 30 % of stall for continuous duty -> 10.4 N squeeze
 gripper_open_m: 0.055        # finger pad position from the centre when open
-finger_half_height_m: 0.02   # pads span [ee - 2 h + 1 cm, ee + 1 cm] vertically
 
 object_mass_min_kg: 0.265    # per-scene randomization (from the scene seed)
 object_mass_max_kg: 0.455
 friction_min: 0.6
 friction_max: 1.0
-placement_offset_m: 0.004
+placement_offset_m: 0.015   # perception error of the object's position, uniform +-1.5 cm in x and y
+object_yaw_deg: 15.0         # perception error of its yaw, uniform +-15 deg
+object_width_min_m: 0.05     # box width and depth, uniform (the height stays the scene's)
+object_width_max_m: 0.07
 
 contact_window_before_s: 0.15  # contact = both fingers on the object within [t_g - before, t_g + after]
 contact_window_after_s: 0.4
-lift_height_m: 0.01          # lift = object raised this far while held
+lift_height_m: 0.02          # lift = object raised 2 cm while held by both fingers
+complete_height_m: 0.05      # complete = raised 5 cm, held by both fingers and clear of the scene at the end
+table_force_limit_n: 30.0    # object-table force above this: pressed in by more than friction can (2 x 1.0 x 10.4 N + 4.5 N weight = 25 N)
 crash_tilt_deg: 75.0

@@ -115,6 +115,8 @@ bool HeuristicInitializer::search(const Vec3& from, const Vec3& to, const Vec3& 
           const Eigen::Vector3i nb = c + Eigen::Vector3i(dx, dy, dz);
           if ((nb.array() < 0).any() || (nb.array() >= dims.array()).any()) continue;
           if (nb != goal && isBlocked(nb)) continue;
+          // The move itself must be free: a diagonal between two free cells can clip a corner.
+          if (nb != goal && !segmentFree(centre(c), centre(nb))) continue;
           const double ng = gc + std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz));
           const int nk = key(nb);
           auto it = g_cost.find(nk);

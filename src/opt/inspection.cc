@@ -61,7 +61,7 @@ TrajectoryReport inspect(const WholeBodyProblem& problem, const VecX& z, double 
         std::min(r.arm_clearance_m, scene.clearance(p_mid) - settings.arm_collision_radius_m);
     for (const scene::Primitive& table : scene.tables)
       r.ee_table_clearance_m = std::min(r.ee_table_clearance_m,
-                                        table.signedDistance(p_ee) - settings.finger_clearance_m);
+                                        table.signedDistance(p_ee) - robot.delta.fingertip_below_grasp_m);
     for (const scene::Primitive& obstacle : scene.obstacles)
       r.arm_clearance_m = std::min(r.arm_clearance_m, obstacle.signedDistance(p_ee));
     r.ee_object_clearance_m =

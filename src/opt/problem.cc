@@ -252,7 +252,7 @@ bool WholeBodyProblem::samplePenalty(const Vec6& p, const Vec6& v, const Vec6& a
     const double d_ee = prim.signedDistance(p_ee);
     const double s_ee =
         is_table ? penalize(Term::kEePenetration, lw.ee_penetration,
-                            settings_.finger_clearance_m + settings_.finger_margin_m - d_ee,
+                            robot_.delta.fingertip_below_grasp_m + settings_.finger_margin_m - d_ee,
                             weight, cost)
                  : penalize(Term::kArmCollision, lw.arm_collision, margin - d_ee, weight, cost);
     if (s_ee != 0.0) {

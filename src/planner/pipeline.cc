@@ -95,7 +95,7 @@ scene::ConditionSampler Pipeline::conditionSampler() const {
   const double margin = robot_.limits.collision_margin_m;
   return scene::ConditionSampler(scene_, robot_.platform.collision_radius_m + margin,
                                  robot_.platform.p_B_D_m + robot_.delta.home_D_m,
-                                 optimizer_.finger_clearance_m + margin);
+                                 robot_.delta.fingertip_below_grasp_m + margin);
 }
 
 scene::Condition Pipeline::sampleCondition(std::uint64_t seed, std::uint64_t index,

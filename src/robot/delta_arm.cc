@@ -5,7 +5,8 @@
 
 namespace talon::robot {
 
-DeltaArm::DeltaArm(const DeltaArmParams& params) : params_(params) {
+DeltaArm::DeltaArm(const DeltaArmParams& params)
+    : params_(params), tool_(0.0, 0.0, params.tool_z_m) {
   for (int i = 0; i < 3; ++i) {
     const double phi = deg2rad(120.0 * i);
     radial_[i] = Vec3(std::cos(phi), std::sin(phi), 0.0);
@@ -27,7 +28,8 @@ struct ArmPlane {
 };
 }  // namespace
 
-DeltaIkResult DeltaArm::inverse(const Vec3& p_D) const {
+DeltaIkResult DeltaArm::inverse(const Vec3& p_grasp) const {
+  const Vec3 p_D = plate(p_grasp);
   const double la = params_.upper_arm_m;
   const double lf = params_.forearm_m;
   const double offset = params_.base_radius_m - params_.effector_radius_m;
@@ -71,12 +73,13 @@ DeltaFkResult DeltaArm::forward(const Vec3& joints_rad) const {
   if (h2 < 0.0) return result;
   double offset = std::sqrt(h2 / n2);
   if (n.z() > 0.0) offset = -offset;  // the lower of the two intersections
-  result.p_D_m = s[0] + q0 + offset * n;
+  result.p_D_m = s[0] + q0 + offset * n + tool_;
   result.reachable = true;
   return result;
 }
 
-Mat3 DeltaArm::jointJacobian(const Vec3& p_D, const Vec3& joints_rad) const {
+Mat3 DeltaArm::jointJacobian(const Vec3& p_grasp, const Vec3& joints_rad) const {
+  const Vec3 p_D = plate(p_grasp);
   Mat3 jac;
   for (int i = 0; i < 3; ++i) {
     const double theta = joints_rad[i];
@@ -106,8 +109,9 @@ double rateWithGradient(const Vec3& f, const Vec3& e1, const Vec3& e2, const Vec
 }
 }  // namespace
 
-Vec3 DeltaArm::jointRates(const Vec3& p_D, const Vec3& v_D, const Vec3& joints_rad, Mat3* d_dp,
-                          Mat3* d_dv) const {
+Vec3 DeltaArm::jointRates(const Vec3& p_grasp, const Vec3& v_D, const Vec3& joints_rad,
+                          Mat3* d_dp, Mat3* d_dv) const {
+  const Vec3 p_D = plate(p_grasp);
   Vec3 rates;
   const double la = params_.upper_arm_m;
   for (int i = 0; i < 3; ++i) {
@@ -132,11 +136,12 @@ DeltaMargins DeltaArm::margins(const Vec3& p_D, DeltaMarginJacobian* jacobian) c
   return sample.margins;
 }
 
-void DeltaArm::analyze(const Vec3& p_D, const Vec3& v_D, ArmSample* out) const {
+void DeltaArm::analyze(const Vec3& p_grasp, const Vec3& v_D, ArmSample* out) const {
   const double la = params_.upper_arm_m;
   const double lf = params_.forearm_m;
   const double offset = params_.base_radius_m - params_.effector_radius_m;
-  out->p_D = p_D;
+  const Vec3 p_D = plate(p_grasp);
+  out->p_D = p_grasp;
   out->v_D = v_D;
   out->reachable = p_D.allFinite();
   for (int i = 0; i < 3; ++i) {
@@ -178,7 +183,7 @@ Vec3 DeltaArm::marginGradient(const ArmSample& sample, int k) const {
   }
   const double la = params_.upper_arm_m;
   const double offset = params_.base_radius_m - params_.effector_radius_m;
-  const Vec3& p = sample.p_D;
+  const Vec3 p = plate(sample.p_D);
   const double x = p.dot(radial_[k]) - offset, y = p.dot(tangential_[k]), z = p.z();
   const double kk = x * x + y * y + z * z + la * la - params_.forearm_m * params_.forearm_m;
   const double rho2 = x * x + z * z;

@@ -40,7 +40,8 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
   const robot::DeltaArm arm(d);
   const Vec3 p_BD = robot.platform.p_B_D_m;
   const double platform_mass = robot.platform.mass_kg - masses.total();
-  const Vec3 fk0 = arm.forward(Vec3::Zero()).p_D_m;  // plate centre at joint angles 0, in F_D
+  const Vec3 fk0 = arm.plate(arm.forward(Vec3::Zero()).p_D_m);  // plate centre at joint angles 0
+
   const Vec3 inertia = robot.platform.inertia_diag_kg_m2;
   std::string x;
   x += "<mujoco model=\"talon\">\n";
@@ -52,11 +53,15 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
       settings.solver_tolerance);
   x += "  <size nconmax=\"200\" njmax=\"600\"/>\n";
   x += "  <visual><global offwidth=\"640\" offheight=\"480\"/></visual>\n";
+  // Collision classes: the world (ground, tables, obstacles) has contype 1, the object 1 with
+  // conaffinity 3, every robot geom contype 2 / conaffinity 1: the robot touches the world and
+  // the object, never itself.
   x += "  <default>\n"
        "    <geom condim=\"3\" friction=\"0.5 0.005 0.0001\" solref=\"0.005 1\" solimp=\"0.95 0.99 "
-       "0.001\"/>\n"
+       "0.001\" contype=\"1\" conaffinity=\"1\"/>\n"
        "    <equality solref=\"0.005 1\"/>\n"
-       "    <default class=\"link\"><geom contype=\"0\" conaffinity=\"0\" rgba=\"0.3 0.3 0.35 "
+       "    <default class=\"robot\"><geom contype=\"2\" conaffinity=\"1\"/></default>\n"
+       "    <default class=\"link\"><geom contype=\"2\" conaffinity=\"1\" rgba=\"0.3 0.3 0.35 "
        "1\"/></default>\n"
        "  </default>\n";
   x += "  <worldbody>\n";
@@ -75,7 +80,7 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
                    v3(scene.object.center_W_m));
   x += fmt::format(
       "      <geom name=\"object\" type=\"box\" size=\"{}\" mass=\"{:.9g}\" friction=\"{:.9g} "
-      "0.005 0.0001\" "
+      "0.005 0.0001\" conaffinity=\"3\" "
       "rgba=\"0.85 0.2 0.2 1\"/>\n    </body>\n",
       v3(0.5 * scene.object.size_m), scene.object.mass_kg, scene.object.friction);
 
@@ -85,14 +90,14 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
                   v3(start_W));
   x += fmt::format("      <inertial pos=\"0 0 0\" mass=\"{:.9g}\" diaginertia=\"{}\"/>\n",
                    platform_mass, v3(inertia));
-  x += "      <geom name=\"platform_body\" type=\"box\" size=\"0.09 0.09 0.025\" mass=\"0\" "
+  x += "      <geom name=\"platform_body\" class=\"robot\" type=\"box\" size=\"0.09 0.09 0.025\" mass=\"0\" "
        "rgba=\"0.2 0.2 0.25 1\"/>\n";
   const double l = robot.rotors.arm_length_m;
   for (int i = 0; i < 4; ++i) {
     const double a = deg2rad(45.0 + 90.0 * i);
     const Vec3 r(l * std::cos(a), l * std::sin(a), 0.0);
     x += fmt::format(
-        "      <geom name=\"rotor{}\" type=\"cylinder\" pos=\"{}\" size=\"0.065 0.006\" mass=\"0\" "
+        "      <geom name=\"rotor{}\" class=\"robot\" type=\"cylinder\" pos=\"{}\" size=\"0.065 0.006\" mass=\"0\" "
         "rgba=\"0.1 0.4 0.8 0.6\"/>\n",
         i, v3(r));
     x += fmt::format(
@@ -136,7 +141,10 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
 
   // The end plate and the gripper (fingers close along y).
   const Vec3 plate_W = start_W + p_BD + fk0;
-  const double open = settings.gripper_open_m, h = settings.finger_half_height_m;
+  const double open = settings.gripper_open_m;
+  // Finger pads from the fingertip (below the grasp point) up to just under the plate.
+  const double pad_bottom = d.tool_z_m - d.fingertip_below_grasp_m, pad_top = -0.006;
+  const double h = 0.5 * (pad_top - pad_bottom), pad_centre = 0.5 * (pad_top + pad_bottom);
   x += fmt::format("    <body name=\"plate\" pos=\"{}\">\n      <freejoint name=\"plate\"/>\n",
                    v3(plate_W));
   x += fmt::format(
@@ -156,10 +164,10 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
         "limited=\"true\" damping=\"2\"/>\n",
         name, -sign, open);
     x += fmt::format(
-        "        <geom name=\"{}\" type=\"box\" pos=\"0 0 {:.9g}\" size=\"0.015 0.004 {:.9g}\" "
+        "        <geom name=\"{}\" class=\"robot\" type=\"box\" pos=\"0 0 {:.9g}\" size=\"0.015 0.004 {:.9g}\" "
         "mass=\"{:.9g}\" "
         "friction=\"0.5 0.005 0.0001\" rgba=\"0.95 0.75 0.1 1\"/>\n",
-        name, 0.01 - h, h, masses.finger);
+        name, pad_centre, h, masses.finger);
     x += "      </body>\n";
   }
   x += "    </body>\n";
@@ -189,7 +197,7 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
         "    <general name=\"{}\" joint=\"{}\" gainprm=\"1000\" biastype=\"affine\" biasprm=\"0 "
         "-1000 -10\" "
         "forcelimited=\"true\" forcerange=\"{:.9g} {:.9g}\"/>\n",
-        name, name, -settings.gripper_force_n, settings.gripper_force_n);
+        name, name, -settings.gripperForceN(), settings.gripperForceN());
   x += "  </actuator>\n</mujoco>\n";
   return x;
 }

@@ -26,6 +26,10 @@ const char* failureName(Failure f) {
       return "knocked_off";
     case Failure::kLostAfterPickup:
       return "lost_after_pickup";
+    case Failure::kPressed:
+      return "pressed_into_table";
+    case Failure::kRobotCollision:
+      return "robot_collision";
     case Failure::kCrash:
       return "crash";
     case Failure::kDiverged:
@@ -41,6 +45,8 @@ SceneSample SceneSample::draw(const SimSettings& s, std::uint64_t seed) {
   out.friction = rng.uniform(s.friction_min, s.friction_max);
   out.offset_m = Vec2(rng.uniform(-s.placement_offset_m, s.placement_offset_m),
                       rng.uniform(-s.placement_offset_m, s.placement_offset_m));
+  out.yaw_rad = deg2rad(rng.uniform(-s.object_yaw_deg, s.object_yaw_deg));
+  out.width_m = rng.uniform(s.object_width_min_m, s.object_width_max_m);
   return out;
 }
 
@@ -135,33 +141,63 @@ Outcome Simulator::hover(const Vec3& p_W, double seconds, std::vector<LogRow>* l
 // controller tracks. finish() turns what was seen into the outcome labels.
 namespace {
 
-/// What touches what at one instant (the one contact rule of the simulator).
+/// What touches what at one instant (the one contact rule of the simulator): the fingers may
+/// touch the object; any other robot contact, with the object or the scene, is a collision.
 struct Contacts {
   bool finger_on[2] = {false, false};  ///< each finger pad touching the object
-  std::string platform_hit;            ///< a world geom the platform touches ("" = none)
+  std::string robot_hit;               ///< "<robot body> hit the <geom>" ("" = none)
+  bool object_on_scene = false;        ///< the object touches a table, an obstacle or the ground
+  double object_table_force_n = 0.0;   ///< normal force between object and scene [N]
   /// Both fingers on the object: the object is held.
   bool held() const { return finger_on[0] && finger_on[1]; }
 };
+
+std::string geomName(const mjModel* m, int g) {
+  const char* name = mj_id2name(m, mjOBJ_GEOM, g);
+  return name != nullptr ? name : mj_id2name(m, mjOBJ_BODY, m->geom_bodyid[g]);
+}
 
 Contacts contactsOf(const mjModel* m, const mjData* d, const ModelIds& ids) {
   Contacts c;
   for (int k = 0; k < d->ncon; ++k) {
     const mjContact& con = d->contact[k];
     if (con.dist > 1e-4) continue;
-    const int g1 = con.geom1, g2 = con.geom2;
-    const int b1 = m->geom_bodyid[g1], b2 = m->geom_bodyid[g2];
-    for (int f = 0; f < 2; ++f)
-      if ((g1 == ids.finger_geom[f] && g2 == ids.object_geom) ||
-          (g2 == ids.finger_geom[f] && g1 == ids.object_geom))
-        c.finger_on[f] = true;
-    if ((b1 == ids.platform_body && b2 == 0) || (b2 == ids.platform_body && b1 == 0))
-      c.platform_hit = mj_id2name(m, mjOBJ_GEOM, b1 == 0 ? g1 : g2);
+    int g1 = con.geom1, g2 = con.geom2;
+    int b1 = m->geom_bodyid[g1], b2 = m->geom_bodyid[g2];
+    const bool world1 = b1 == 0, world2 = b2 == 0;
+    const bool object1 = b1 == ids.object_body, object2 = b2 == ids.object_body;
+    if ((world1 || object1) && !(world2 || object2)) {  // robot geom first
+      std::swap(g1, g2);
+      std::swap(b1, b2);
+    }
+    const bool robot1 = !(b1 == 0 || b1 == ids.object_body);
+    const bool other_object = m->geom_bodyid[g2] == ids.object_body;
+    if (robot1) {
+      const bool finger = g1 == ids.finger_geom[0] || g1 == ids.finger_geom[1];
+      if (finger && other_object) {
+        c.finger_on[g1 == ids.finger_geom[0] ? 0 : 1] = true;
+      } else if (c.robot_hit.empty()) {
+        c.robot_hit = fmt::format("{} hit the {}", mj_id2name(m, mjOBJ_BODY, b1),
+                                  other_object ? "object" : geomName(m, g2));
+      }
+    } else if (world1 != world2) {  // the object on the scene
+      c.object_on_scene = true;
+      mjtNum force[6];
+      mj_contactForce(m, d, k, force);
+      c.object_table_force_n += std::abs(force[0]);
+    }
   }
   return c;
 }
 
 Vec3 bodyPosition(const mjData* d, int body) {
   return Vec3(d->xpos[3 * body], d->xpos[3 * body + 1], d->xpos[3 * body + 2]);
+}
+
+// The grasp point of the gripper: the plate's origin plus its orientation times the tool offset.
+Vec3 toolPosition(const mjData* d, int plate_body, const Vec3& tool_D) {
+  const Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> R(d->xmat + 9 * plate_body);
+  return bodyPosition(d, plate_body) + R * tool_D;
 }
 
 enum class Phase { kSettle, kTrack, kHold };
@@ -204,7 +240,7 @@ class Rollout {
       }
       const Contacts contacts = observeContacts(t);
       record(t, phase, step, contacts, log, observer);
-      if (crashed_) break;
+      if (crashed_ || collided_) break;
     }
     return finish();
   }
@@ -225,6 +261,8 @@ class Rollout {
     for (int k = 0; k < 3; ++k)
       m_->body_inertia[3 * ids_.object_body + k] *= mass_scale;
     m_->geom_friction[3 * ids_.object_geom] = out_.scene.friction;
+    m_->geom_size[3 * ids_.object_geom] = m_->geom_size[3 * ids_.object_geom + 1] =
+        0.5 * out_.scene.width_m;
     d_.reset(mj_makeData(m_.get()));
     const Vec3 shift = ref_.p_b.front() - Vec3(0.0, 0.0, kBuildHeight);
     for (int k = 0; k < 3; ++k) {
@@ -233,6 +271,9 @@ class Rollout {
     }
     d_->qpos[ids_.object_q + 0] += out_.scene.offset_m.x();
     d_->qpos[ids_.object_q + 1] += out_.scene.offset_m.y();
+    d_->qpos[ids_.object_q + 3] = std::cos(0.5 * out_.scene.yaw_rad);
+    d_->qpos[ids_.object_q + 4] = d_->qpos[ids_.object_q + 5] = 0.0;
+    d_->qpos[ids_.object_q + 6] = std::sin(0.5 * out_.scene.yaw_rad);
     mj_forward(m_.get(), d_.get());
     object0_ = bodyPosition(d_.get(), ids_.object_body);
     rotors_.setSteady(0.25 * robot_.platform.mass_kg * robot_.platform.gravity_m_s2);
@@ -292,6 +333,9 @@ class Rollout {
     return s;
   }
 
+  // The measured end-effector (grasp) point.
+  Vec3 tool() const { return toolPosition(d_.get(), ids_.plate_body, arm_.tool()); }
+
   // Divergence: non-finite state, MuJoCo's bad-acceleration warning or a runaway platform
   // (@p p_W: its position before the step).
   bool healthy(const Vec3& p_W) {
@@ -309,9 +353,16 @@ class Rollout {
   // Contacts, the payload feed-forward and the contact and lift labels.
   Contacts observeContacts(double t) {
     const Contacts c = contactsOf(m_.get(), d_.get(), ids_);
-    if (!c.platform_hit.empty()) {
-      crashed_ = true;
-      out_.detail = "platform hit the " + c.platform_hit;
+    if (!c.robot_hit.empty() && !collided_) {
+      collided_ = true;
+      out_.detail = c.robot_hit;
+    }
+    // Pressing counts while the gripper holds the object (a dropped box's impact does not).
+    if (c.held()) out_.table_force_max_n = std::max(out_.table_force_max_n, c.object_table_force_n);
+    if (c.held() && c.object_table_force_n > settings_.table_force_limit_n && !pressed_) {
+      pressed_ = true;
+      if (out_.detail.empty())
+        out_.detail = fmt::format("object pressed into the table with {:.1f} N", c.object_table_force_n);
     }
     const bool held = c.held();
     // Once the gripper holds the object, the controller feeds forward its nominal mass.
@@ -323,8 +374,7 @@ class Rollout {
         t <= ref_.grasp_time_s + settings_.contact_window_after_s) {
       out_.contact = true;
       out_.touch_time_s = t;
-      out_.ee_offset_at_touch_m =
-          (bodyPosition(d_.get(), ids_.plate_body) - object).head<2>().norm();
+      out_.ee_offset_at_touch_m = (tool() - object).head<2>().norm();
     }
     ever_held_ = ever_held_ || held;
     if (held && out_.contact && rise > settings_.lift_height_m) lifted_ = true;
@@ -337,7 +387,7 @@ class Rollout {
     const bool moving = phase == Phase::kTrack;
     const bool logging = steps_ % log_every_ == 0;
     if (!moving && !(logging && log != nullptr) && !(logging && observer)) return;
-    const Vec3 plate = bodyPosition(d_.get(), ids_.plate_body);
+    const Vec3 plate = tool();
     // The planned end-effector position (at the reference's attitude).
     Vec3 ee_plan = Vec3::Zero();
     if (moving || (logging && log != nullptr))
@@ -376,17 +426,21 @@ class Rollout {
   Outcome finish() {
     out_.simulated_s = steps_ * dt_;
     out_.tracking_rms_m = err_count_ > 0 ? std::sqrt(err2_sum_ / err_count_) : 0.0;
-    const bool held_end = !diverged_ && contactsOf(m_.get(), d_.get(), ids_).held();
+    const Contacts end = contactsOf(m_.get(), d_.get(), ids_);
+    const bool held_end = !diverged_ && end.held() && !end.object_on_scene;
     const Vec3 object_end = bodyPosition(d_.get(), ids_.object_body);
     out_.lift = out_.contact && lifted_;
-    out_.complete = out_.lift && held_end &&
-                    object_end.z() - object0_.z() > settings_.lift_height_m && !crashed_ &&
-                    !diverged_;
+    out_.complete = out_.lift && held_end && out_.object_lift_max_m >= settings_.complete_height_m &&
+                    !crashed_ && !diverged_ && !collided_ && !pressed_;
     const double displaced = (object_end - object0_).norm();
     if (diverged_)
       out_.failure = Failure::kDiverged;
     else if (crashed_)
       out_.failure = Failure::kCrash;
+    else if (collided_)
+      out_.failure = Failure::kRobotCollision;
+    else if (pressed_)
+      out_.failure = Failure::kPressed;
     else if (out_.complete)
       out_.failure = Failure::kNone;
     else if (out_.lift)
@@ -418,6 +472,7 @@ class Rollout {
   int log_every_ = 1;
   int steps_ = 0;
   bool closing_ = false, crashed_ = false, diverged_ = false, lifted_ = false, ever_held_ = false;
+  bool collided_ = false, pressed_ = false;
   double err2_sum_ = 0.0;
   int err_count_ = 0;
 };

@@ -139,3 +139,25 @@ TEST(Schema, RowsCarryUnitRangeAndDoc) {
 
 }  // namespace
 }  // namespace talon
+
+namespace talon {
+namespace {
+// The grip force follows from the gripper servo's specification; the randomization ranges
+// are the stated perception errors.
+TEST(Schema, SimulatorPhysicsComeFromTheFile) {
+  const sim::SimSettings s =
+      sim::loadSimSettings(std::string(TALON_SOURCE_DIR) + "/config/sim.yaml");
+  EXPECT_NEAR(s.gripperForceN(), 0.52 * 0.3 / 0.015, 1e-12);
+  EXPECT_GE(s.placement_offset_m, 0.015);
+  EXPECT_GE(s.object_yaw_deg, 15.0);
+  EXPECT_DOUBLE_EQ(s.complete_height_m, 0.05);
+  const auto rows = sim::SimSettings::schema().rows(s);
+  for (const char* key : {"gripper_servo_stall_torque_nm", "placement_offset_m", "object_yaw_deg"}) {
+    const auto it = std::find_if(rows.begin(), rows.end(),
+                                 [&](const FieldRow& r) { return r.key == key; });
+    ASSERT_NE(it, rows.end()) << key;
+    EXPECT_FALSE(it->unit.empty()) << key;
+  }
+}
+}  // namespace
+}  // namespace talon

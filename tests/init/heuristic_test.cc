@@ -11,8 +11,10 @@ TEST(Heuristic, BuildsACollisionFreeInitialization) {
   scene.obstacles.push_back(scene::Primitive::cylinder(Vec3(-0.5, 0.0, 1.0), 0.08, 2.0, "post"));
   const HeuristicInitializer h(robot, scene, HeuristicSettings{}, traj::ZLayout{});
   for (int k = 0; k < 50; ++k) {
-    Rng rng = Rng::forStream(11, k);
-    const scene::Condition c = scene::drawCondition(scene.conditions, rng);
+    const scene::Condition c =
+        scene::ConditionSampler(scene, robot.platform.collision_radius_m + 0.03,
+                                robot.platform.p_B_D_m + robot.delta.home_D_m, 0.06)
+            .sample(11, k);
     const Vec3 start = scene.localToWorld(c.start_local_m), end = scene.localToWorld(c.end_local_m);
     const HeuristicResult r = h.initialize(start, end);
     ASSERT_TRUE(r.ok) << r.message;

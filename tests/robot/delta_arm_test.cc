@@ -10,9 +10,16 @@
 namespace talon::robot {
 namespace {
 
+// The closed-form checks are of the arm's own geometry: the end plate's centre (tool offset 0).
+DeltaArmParams plateParams() {
+  DeltaArmParams p;
+  p.tool_z_m = 0.0;
+  return p;
+}
+
 class DeltaArmTest : public ::testing::Test {
  protected:
-  DeltaArmParams params;
+  DeltaArmParams params = plateParams();
   DeltaArm arm{params};
 
   /// A random point of the workspace: FK of random joints within the limits (kept away from
@@ -201,6 +208,32 @@ TEST_F(DeltaArmTest, FeasibilityMarginSignsAgreeWithIk) {
     agree += (margins_ok == arm.inverse(p).feasible());
   }
   EXPECT_EQ(agree, total);
+}
+
+}  // namespace
+}  // namespace talon::robot
+
+namespace talon::robot {
+namespace {
+
+// With a tool offset the arm's point is the grasp point: a pure translation of the plate.
+TEST(DeltaArmTool, GraspPointIsThePlateTranslatedByTheToolOffset) {
+  const DeltaArm plate(plateParams());
+  const DeltaArm tool(DeltaArmParams{});
+  const Vec3 t = tool.tool();
+  ASSERT_LT(t.z(), 0.0);
+  Rng rng(4);
+  for (int k = 0; k < 200; ++k) {
+    const Vec3 joints(rng.uniform(0.0, 1.0), rng.uniform(0.0, 1.0), rng.uniform(0.0, 1.0));
+    const DeltaFkResult a = plate.forward(joints), b = tool.forward(joints);
+    ASSERT_TRUE(a.reachable && b.reachable);
+    EXPECT_LE((b.p_D_m - (a.p_D_m + t)).norm(), 1e-15);
+    EXPECT_LE((tool.inverse(b.p_D_m).joints_rad - joints).norm(), 1e-9);
+    const Vec3 v(0.1, -0.2, 0.3);
+    EXPECT_LE((tool.jointRates(b.p_D_m, v, joints) - plate.jointRates(a.p_D_m, v, joints)).norm(),
+              1e-12);
+    EXPECT_NEAR(tool.feasibilityMargin(b.p_D_m), plate.feasibilityMargin(a.p_D_m), 1e-12);
+  }
 }
 
 }  // namespace

@@ -157,7 +157,7 @@ TEST_F(SimulatorTest, HardAccelerationAfterTheGraspLosesTheObject) {
   EXPECT_TRUE(simulator_->run(referenceOf(problem, z), 1).complete);
 }
 
-TEST_F(SimulatorTest, TrajectoryIntoTheTableIsACrash) {
+TEST_F(SimulatorTest, TrajectoryIntoTheTableIsARobotCollision) {
   // A straight rest-to-rest flight at table height through the table.
   traj::MincoS3 minco;
   Mat63 head = Mat63::Zero(), tail = Mat63::Zero();
@@ -166,8 +166,43 @@ TEST_F(SimulatorTest, TrajectoryIntoTheTableIsACrash) {
   minco.reset(head, tail, 1);
   minco.generate(Mat6X(6, 0), VecX::Constant(1, 3.0));
   const Outcome o = simulator_->run(Reference::fromMinco(minco, 1.5), 0);
-  EXPECT_EQ(o.failure, Failure::kCrash) << failureName(o.failure);
+  EXPECT_EQ(o.failure, Failure::kRobotCollision) << failureName(o.failure);
+  EXPECT_NE(o.detail.find("hit the table"), std::string::npos) << o.detail;
   EXPECT_FALSE(o.complete);
+}
+
+// The planned grasp moved 5 cm down: the optimizer's terms catch it (the pass test fails) and
+// the simulator does too (the gripper hits the table or the box: robot_collision, not complete).
+TEST_F(SimulatorTest, GraspMovedIntoTheTableIsCaughtByOptimizerAndSimulator) {
+  opt::WholeBodyProblem problem(robot_, *scene_,
+                                opt::loadOptimizerSettings(opt::defaultOptimizerPath()));
+  VecX z = plannedZ(&problem);
+  const traj::ZLayout layout = problem.settings().layout();
+  for (int i = 0; i < layout.waypoints(); ++i) {
+    // Lower the whole path near the grasp by 5 cm (the grasp waypoint and its neighbours).
+    if (std::abs(i + 1 - layout.graspWaypoint()) <= 1) layout.platform(z, i).z() -= 0.05;
+  }
+  const double j = problem.evaluate(problem.variablesFromZ(z), nullptr);
+  const opt::TermValues terms = problem.terms();
+  const double penalties = j - terms[static_cast<int>(opt::Term::kEnergy)] -
+                           terms[static_cast<int>(opt::Term::kTime)];
+  EXPECT_FALSE(opt::passes(problem.settings(), j, penalties)) << "penalties " << penalties;
+  const Outcome o = simulator_->run(referenceOf(problem, z), 1);
+  EXPECT_FALSE(o.complete);
+  EXPECT_EQ(o.failure, Failure::kRobotCollision) << failureName(o.failure) << " " << o.detail;
+}
+
+// One finger on the object is not a grasp: a grasp point moved sideways by the object's
+// half-width leaves one pad touching.
+TEST_F(SimulatorTest, OneFingerTouchingIsNotComplete) {
+  opt::WholeBodyProblem problem(robot_, *scene_,
+                                opt::loadOptimizerSettings(opt::defaultOptimizerPath()));
+  VecX z = plannedZ(&problem);
+  const traj::ZLayout layout = problem.settings().layout();
+  layout.platform(z, layout.graspWaypoint() - 1).y() += 0.045;
+  const Outcome o = simulator_->run(referenceOf(problem, z), 1);
+  EXPECT_FALSE(o.complete) << o.detail;
+  EXPECT_FALSE(o.lift && o.contact && o.failure == Failure::kNone);
 }
 
 }  // namespace

@@ -98,8 +98,6 @@ struct Calibration {
     "which progressive objective J^(0)..J^(3)")                                                    \
   X(double, arm_collision_radius_m, 0.05, "m", Range::nonNegative(),                               \
     "clearance radius around the arm midpoint")                                                    \
-  X(double, finger_clearance_m, 0.03, "m", Range::nonNegative(),                                   \
-    "fingertips below the end-effector point (kept above tables)")                                 \
   X(double, finger_margin_m, 0.01, "m", Range::nonNegative(),                                      \
     "extra clearance the optimizer keeps between fingertips and table tops")                       \
   X(double, object_tolerance_m, 0.005, "m", Range::nonNegative(),                                  \

@@ -12,6 +12,10 @@
 /// \f$ K = x^2 + y^2 + z^2 + L_a^2 - L_f^2 \f$. It has a solution iff the discriminant
 /// \f$ \Delta = 4 L_a^2 (x^2 + z^2) - K^2 \ge 0 \f$; the elbow-out branch is
 /// \f$ \theta = 2\arctan\big((K - 2 L_a x) / (\sqrt{\Delta} - 2 L_a z)\big) \f$.
+///
+/// p is the end plate's centre. The arm's end-effector point, the one every function here
+/// takes and returns as p_D, is the grasp point between the finger pads, p_D = p + t with
+/// t = (0, 0, tool_z_m) (the plate stays parallel to the base, so t is constant in F_D).
 #pragma once
 
 #include <Eigen/Core>
@@ -112,6 +116,10 @@ class DeltaArm {
   Vec3 shoulder(int arm) const { return params_.base_radius_m * radial_[arm]; }
   /// Elbow position E_i in F_D for joint angle @p theta_rad [m].
   Vec3 elbow(int arm, double theta_rad) const;
+  /// The end plate's centre for an end-effector (grasp) point @p p_D, both in F_D [m].
+  Vec3 plate(const Vec3& p_D) const { return p_D - tool_; }
+  /// The grasp point relative to the end plate, t = (0, 0, tool_z_m) in F_D [m].
+  const Vec3& tool() const { return tool_; }
   /// Unit radial direction u_i of arm @p arm in F_D.
   const Vec3& radial(int arm) const { return radial_[arm]; }
   /// The parameters.
@@ -121,6 +129,7 @@ class DeltaArm {
   DeltaArmParams params_;
   Vec3 radial_[3];
   Vec3 tangential_[3];
+  Vec3 tool_ = Vec3::Zero();
 };
 
 }  // namespace talon::robot

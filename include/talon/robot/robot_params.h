@@ -59,9 +59,14 @@ struct RotorParams {
     "servo speed limit (DYNAMIXEL XL430 class)")                                             \
   X(double, servo_torque_max_nm, 1.4, "N m", Range::positive(),                              \
     "servo stall torque (XL430 class)")                                                      \
-  X(Vec3, home_D_m, (Vec3(0.0, 0.0, -0.10)), "m", Range::finite(),                           \
+  X(double, tool_z_m, -0.05, "m", Range::closed(-0.2, 0.0),                                  \
+    "grasp point (between the finger pads) below the end plate, in F_D; the arm's end-effector " \
+    "point is the grasp point")                                                               \
+  X(double, fingertip_below_grasp_m, 0.02, "m", Range::nonNegative(),                          \
+    "how far the finger pads reach below the grasp point")                                    \
+  X(Vec3, home_D_m, (Vec3(0.0, 0.0, -0.15)), "m", Range::finite(),                           \
     "end-effector home position in F_D (start and end of every trajectory), z < 0")          \
-  X(double, grasp_extension_m, -0.20, "m", Range::finite(),                                  \
+  X(double, grasp_extension_m, -0.25, "m", Range::finite(),                                  \
     "end-effector z in F_D at the grasp, < 0")
 struct DeltaArmParams {
   TALON_DECLARE_FIELDS(TALON_DELTA_FIELDS)

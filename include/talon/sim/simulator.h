@@ -29,12 +29,23 @@ struct SceneSample {
   double object_mass_kg = 0.0;   ///< [kg]
   double friction = 0.0;         ///< object friction coefficient
   Vec2 offset_m = Vec2::Zero();  ///< object placement offset (x, y) [m]
+  double yaw_rad = 0.0;          ///< object yaw [rad]
+  double width_m = 0.06;         ///< object width and depth [m]
   /// Draws it from @p seed.
   static SceneSample draw(const SimSettings& settings, std::uint64_t seed);
 };
 
 /// Why a rollout failed.
-enum class Failure { kNone, kNoContact, kKnockedOff, kLostAfterPickup, kCrash, kDiverged };
+enum class Failure {
+  kNone,
+  kNoContact,        ///< the fingers never held the object in the contact window
+  kKnockedOff,       ///< touched or moved the object without holding it
+  kLostAfterPickup,  ///< lifted, then dropped or not held at the end
+  kPressed,          ///< pressed the object into the table beyond the force limit
+  kRobotCollision,   ///< a robot part other than the fingers touched the object, or any part the scene
+  kCrash,            ///< the platform flipped
+  kDiverged,         ///< the simulation became unstable
+};
 /// Snake-case name ("none", "no_contact", ...).
 const char* failureName(Failure failure);
 
@@ -42,7 +53,8 @@ const char* failureName(Failure failure);
 struct Outcome {
   bool contact = false;                ///< both fingers on the object around t_g
   bool lift = false;                   ///< object raised off the table while held
-  bool complete = false;               ///< still held at the end, no crash, no divergence
+  bool complete = false;  ///< lifted >= complete height, held by both fingers and clear of the scene
+                          ///< at the end, no collision, crash or divergence
   Failure failure = Failure::kNone;    ///< why not complete
   std::string detail;                  ///< more about the failure
   SceneSample scene;                   ///< the randomization used
@@ -53,6 +65,7 @@ struct Outcome {
   double ee_tracking_max_m = 0.0;      ///< end-effector (world) error, max over the trajectory [m]
   double peak_thrust_n = 0.0;          ///< peak collective thrust [N]
   double object_lift_max_m = 0.0;      ///< highest rise of the object [m]
+  double table_force_max_n = 0.0;      ///< largest object-table contact force [N]
   double simulated_s = 0.0;            ///< simulated time [s]
 };
 
