@@ -119,6 +119,8 @@ struct EvalOptions {
   std::uint64_t seed = 900;
   std::string out = "out/eval_init.json";
   int jobs = 0;
+  bool fly = false;
+  std::string sim_file = sim::defaultSimPath();
 };
 
 void runEval(const EvalOptions& o) {
@@ -129,12 +131,15 @@ void runEval(const EvalOptions& o) {
   std::vector<std::pair<std::string, const planner::Initializer*>> inits;
   for (const auto& [name, init] : owned)
     inits.emplace_back(name, init.get());
+  std::unique_ptr<sim::Simulator> simulator;
+  if (o.fly)
+    simulator = std::make_unique<sim::Simulator>(pipeline.robot(), pipeline.scene(),
+                                                 sim::loadSimSettings(o.sim_file));
   std::map<std::string, Progress> bars;
-  const experiments::InitComparison c =
-      experiments::compareInitializers(pipeline, inits, o.seed, o.conditions, threadCount(o.jobs),
-                                       [&](const std::string& m, int d, int n) {
-                                         bars.try_emplace(m, "eval " + m).first->second(d, n);
-                                       });
+  const experiments::InitComparison c = experiments::compareInitializers(
+      pipeline, inits, o.seed, o.conditions, threadCount(o.jobs),
+      [&](const std::string& m, int d, int n) { bars.try_emplace(m, "eval " + m).first->second(d, n); },
+      simulator.get());
   const std::string stem = o.out.substr(0, o.out.rfind('.'));
   const std::string md = experiments::comparisonMarkdown(c);
   writeOutput(
@@ -200,6 +205,8 @@ void registerLearnCommands(CLI::App& app) {
   ei->add_option("--seed", v->seed, "Condition seed (disjoint from training)");
   ei->add_option("--out", v->out, "Output JSON (a .md table and a .png beside it)");
   ei->add_option("--jobs", v->jobs, "Threads (default: all cores)");
+  ei->add_flag("--fly", v->fly, "Also fly every plan in the simulator (contact, lift, complete)");
+  ei->add_option("--sim", v->sim_file, "Simulator settings for --fly (YAML)");
   ei->callback([v] { runEval(*v); });
 }
 

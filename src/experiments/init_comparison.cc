@@ -2,7 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <atomic>
+#include <map>
+#include <mutex>
+
 #include "talon/core/error.h"
+#include "talon/core/parallel.h"
+#include "talon/core/statistics.h"
+#include "talon/planner/trajectory_file.h"
 
 namespace talon::experiments {
 
@@ -28,17 +35,74 @@ InitComparison compareInitializers(
     const planner::Pipeline& pipeline,
     const std::vector<std::pair<std::string, const planner::Initializer*>>& initializers,
     std::uint64_t seed, int n, int threads,
-    const std::function<void(const std::string&, int, int)>& progress) {
+    const std::function<void(const std::string&, int, int)>& progress,
+    const sim::Simulator* simulator) {
   InitComparison c;
   for (const auto& [name, init] : initializers) {
     c.methods.push_back(name);
-    c.summaries.push_back(planner::summarize(planner::planConditions(
+    const std::vector<planner::PlanResult> plans = planner::planConditions(
         pipeline, *init, seed, n, threads, {}, [&, name = name](int d, int total) {
-          if (progress) progress(name, d, total);
-        })));
+          if (progress) progress(name, simulator != nullptr ? d / 4 : d, total);
+        });
+    c.summaries.push_back(planner::summarize(plans));
+    if (simulator == nullptr) continue;
+    std::vector<sim::Outcome> outcomes(n);
+    std::atomic<int> done{0};
+    std::mutex mutex;
+    const double rate_hz = simulator->settings().reference_rate_hz;
+    parallelFor(
+        n, threads, [&] { return pipeline.makeWorkspace(); },
+        [&](opt::WholeBodyProblem& workspace, int k) {
+          if (plans[k].planned()) {
+            workspace.setCondition(plans[k].condition);
+            outcomes[k] = simulator->run(
+                planner::sampleTrajectory(workspace, plans[k].optimization.z, rate_hz), k);
+          } else {
+            outcomes[k].failure = sim::Failure::kNoContact;
+            outcomes[k].detail = "no initialization";
+          }
+          const int d = ++done;
+          std::lock_guard<std::mutex> lock(mutex);
+          if (progress) progress(name, n / 4 + d * 3 / 4, n);
+        });
+    c.outcomes.push_back(std::move(outcomes));
   }
   return c;
 }
+
+namespace {
+struct ExecutionCounts {
+  int n = 0, contact = 0, lift = 0, complete = 0;
+  std::map<std::string, int> failures;
+};
+
+ExecutionCounts countOutcomes(const std::vector<sim::Outcome>& outcomes) {
+  ExecutionCounts e;
+  e.n = static_cast<int>(outcomes.size());
+  for (const sim::Outcome& o : outcomes) {
+    e.contact += o.contact;
+    e.lift += o.lift;
+    e.complete += o.complete;
+    if (!o.complete) ++e.failures[sim::failureName(o.failure)];
+  }
+  return e;
+}
+
+nlohmann::ordered_json rateJson(int k, int n) {
+  const Interval w = wilson(k, n);
+  return {{"rate", n > 0 ? static_cast<double>(k) / n : 0.0}, {"wilson95", {w.lo, w.hi}}};
+}
+
+std::string rateText(int k, int n) {
+  const Interval w = wilson(k, n);
+  return fmt::format("{:.2f} % [{:.2f}, {:.2f}]", 100.0 * k / std::max(1, n), 100 * w.lo,
+                     100 * w.hi);
+}
+
+// The paper's numbers (Q1, 5,000 scenes): pass and complete success.
+const std::map<std::string, std::pair<double, double>> kPaperQ1 = {
+    {"heuristic", {84.50, 83.04}}, {"offline", {93.16, 89.84}}, {"online", {97.76, 96.26}}};
+}  // namespace
 
 nlohmann::ordered_json comparisonJson(const InitComparison& c, std::uint64_t seed, double tau_J) {
   nlohmann::ordered_json out{{"conditions", c.summaries.empty() ? 0 : c.summaries[0].conditions},
@@ -48,6 +112,14 @@ nlohmann::ordered_json comparisonJson(const InitComparison& c, std::uint64_t see
     nlohmann::ordered_json m = planner::summaryJson(c.summaries[i]);
     m["iterations"] = c.summaries[i].iteration_counts;
     m["objectives"] = c.summaries[i].objectives;
+    if (i < c.outcomes.size()) {
+      const ExecutionCounts e = countOutcomes(c.outcomes[i]);
+      m["execution"] = {{"contact", rateJson(e.contact, e.n)},
+                        {"lift", rateJson(e.lift, e.n)},
+                        {"complete", rateJson(e.complete, e.n)},
+                        {"failures", e.failures}};
+      m["pass"] = rateJson(c.summaries[i].passed, c.summaries[i].conditions);
+    }
     out["methods"][c.methods[i]] = m;
   }
   return out;
@@ -65,6 +137,26 @@ std::string comparisonMarkdown(const InitComparison& c) {
         c.methods[i], 100 * s.passRate(), 100 * s.usableRate(), s.init_failures, s.objective.p50,
         s.iterations.p50, s.solve_ms.p50, s.solve_ms.p90, 1e3 * s.position_m.p50,
         1e3 * s.position_m.p90);
+  }
+  if (c.outcomes.empty()) return md;
+  md +=
+      "\nClosed loop (the Q1 table's first columns; 95 % Wilson intervals; paper: 5,000 scenes):\n\n"
+      "| method | pass | contact | lift | complete | paper pass / complete | failures |\n"
+      "|---|---|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < c.methods.size() && i < c.outcomes.size(); ++i) {
+    const ExecutionCounts e = countOutcomes(c.outcomes[i]);
+    std::string failures;
+    for (const auto& [reason, k] : e.failures)
+      failures += fmt::format("{}{} {}", failures.empty() ? "" : ", ", reason, k);
+    const auto paper = kPaperQ1.find(c.methods[i]);
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", c.methods[i],
+                      rateText(c.summaries[i].passed, c.summaries[i].conditions),
+                      rateText(e.contact, e.n), rateText(e.lift, e.n), rateText(e.complete, e.n),
+                      paper == kPaperQ1.end()
+                          ? std::string("-")
+                          : fmt::format("{:.2f} / {:.2f} %", paper->second.first,
+                                        paper->second.second),
+                      failures.empty() ? "-" : failures);
   }
   return md;
 }

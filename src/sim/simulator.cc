@@ -357,12 +357,15 @@ class Rollout {
       collided_ = true;
       out_.detail = c.robot_hit;
     }
-    // Pressing counts while the gripper holds the object (a dropped box's impact does not).
-    if (c.held()) out_.table_force_max_n = std::max(out_.table_force_max_n, c.object_table_force_n);
-    if (c.held() && c.object_table_force_n > settings_.table_force_limit_n && !pressed_) {
+    // Pressing counts while the gripper holds the object (a dropped box's impact does not), as
+    // a force sustained over the filter time (single-step contact-solver spikes do not).
+    const double alpha = dt_ / (settings_.table_force_filter_s + dt_);
+    pressing_n_ = c.held() ? pressing_n_ + alpha * (c.object_table_force_n - pressing_n_) : 0.0;
+    out_.table_force_max_n = std::max(out_.table_force_max_n, pressing_n_);
+    if (pressing_n_ > settings_.table_force_limit_n && !pressed_) {
       pressed_ = true;
       if (out_.detail.empty())
-        out_.detail = fmt::format("object pressed into the table with {:.1f} N", c.object_table_force_n);
+        out_.detail = fmt::format("object pressed into the table with {:.1f} N", pressing_n_);
     }
     const bool held = c.held();
     // Once the gripper holds the object, the controller feeds forward its nominal mass.
@@ -473,6 +476,7 @@ class Rollout {
   int steps_ = 0;
   bool closing_ = false, crashed_ = false, diverged_ = false, lifted_ = false, ever_held_ = false;
   bool collided_ = false, pressed_ = false;
+  double pressing_n_ = 0.0;  // filtered object-table force while held [N]
   double err2_sum_ = 0.0;
   int err_count_ = 0;
 };

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "talon/planner/batch.h"
+#include "talon/sim/simulator.h"
 
 namespace talon::experiments {
 
@@ -19,6 +20,9 @@ namespace talon::experiments {
 struct InitComparison {
   std::vector<std::string> methods;             ///< in order
   std::vector<planner::PlanSummary> summaries;  ///< one per method
+  /// Closed-loop outcomes per method and condition (empty when not flown); the randomization
+  /// seed of condition k is k for every method, so the scenes are paired.
+  std::vector<std::vector<sim::Outcome>> outcomes;
 };
 /// The initializers of `talon eval init` by name: "heuristic", "offline" (the prior at
 /// @p offline_path), "online" (at @p online_path); throws InputError for another name.
@@ -31,7 +35,8 @@ InitComparison compareInitializers(
     const planner::Pipeline& pipeline,
     const std::vector<std::pair<std::string, const planner::Initializer*>>& initializers,
     std::uint64_t seed, int n, int threads,
-    const std::function<void(const std::string&, int, int)>& progress = {});
+    const std::function<void(const std::string&, int, int)>& progress = {},
+    const sim::Simulator* simulator = nullptr);
 /// The comparison as JSON (with per-run objectives and iterations for the figure).
 nlohmann::ordered_json comparisonJson(const InitComparison& comparison, std::uint64_t seed,
                                       double tau_J);

@@ -69,6 +69,8 @@ struct ControllerGains {
     "lift: the object rose this far above its start while held by both fingers")                   \
   X(double, complete_height_m, 0.05, "m", Range::positive(),                                       \
     "complete: the held object rose this far and is held, clear of the scene, at the end")         \
+  X(double, table_force_filter_s, 0.05, "s", Range::positive(),                                  \
+    "time constant over which the pressing force is averaged")                                    \
   X(double, table_force_limit_n, 30.0, "N", Range::positive(),                                     \
     "object-table contact force above which the gripper pressed the object into the table")       \
   X(double, crash_tilt_deg, 75.0, "deg", Range::closed(10.0, 180.0),                               \

@@ -65,7 +65,7 @@ struct Outcome {
   double ee_tracking_max_m = 0.0;      ///< end-effector (world) error, max over the trajectory [m]
   double peak_thrust_n = 0.0;          ///< peak collective thrust [N]
   double object_lift_max_m = 0.0;      ///< highest rise of the object [m]
-  double table_force_max_n = 0.0;      ///< largest object-table contact force [N]
+  double table_force_max_n = 0.0;      ///< largest filtered object-table force while held [N]
   double simulated_s = 0.0;            ///< simulated time [s]
 };
 
