@@ -4,7 +4,7 @@
 # section is written by `talon calibrate --write` (see docs/RESULTS.md).
 pieces: 6  # M, MINCO pieces (M - 1 whole-body waypoints); [2, 32]
 grasp_waypoint: 3  # 1-based grasp waypoint g, t_g = T_1 + ... + T_g, <= pieces - 1; >= 1
-samples_per_piece: 16  # N, penalty samples per piece; [2, 256]
+samples_per_piece: 24  # N, penalty samples per piece; [2, 256]
 energy_weight: 1  # weight of the jerk energy; >= 0
 time_weight: 100  # [1/s] rho, weight of the total duration; >= 0
 hinge_smoothing: 0.01  # mu of the C^2 hinge [violation units]; > 0
@@ -36,9 +36,9 @@ lbfgs:  # solver parameters
   max_linesearch: 60  # line-search trials per iteration; >= 1
 calibration:  # the pass test
   test: "penalties"  # what tau_J bounds: objective (J) or penalties (J minus jerk energy and rho T)
-  tau_J: 22.2  # a trajectory passes when its tested quantity <= tau_J; > 0, required
+  tau_J: 22.9  # a trajectory passes when its tested quantity <= tau_J; > 0, required
   method: "tau_J maximizes the agreement of (J minus jerk energy and rho T <= tau_J) with the 1 ms usable check over 900 runs: heuristic-initialized runs on 300 conditions (seed 1000) and 2 perturbed heuristic runs per condition (sigma 0.15 m on platform waypoints, 0.2 sigma on the arm, 30 % log-normal on durations)."  # how tau_J was chosen
-  agreement_all_runs: 0.9833  # agreement of (J <= tau_J) with the usable check over all calibration runs; [0, 1]
-  agreement_heuristic_runs: 0.9833  # the same over the unperturbed heuristic runs; [0, 1]
+  agreement_all_runs: 0.9978  # agreement of (J <= tau_J) with the usable check over all calibration runs; [0, 1]
+  agreement_heuristic_runs: 1  # the same over the unperturbed heuristic runs; [0, 1]
   command: "talon calibrate --conditions 300 --seed 1000 --perturbed 2 --sigma 0.15 --write"  # the command that produced it
   date: "2026-12-14"  # when (UTC)
