@@ -36,9 +36,9 @@ lbfgs:  # solver parameters
   max_linesearch: 60  # line-search trials per iteration; >= 1
 calibration:  # the pass test
   test: "penalties"  # what tau_J bounds: objective (J) or penalties (J minus jerk energy and rho T)
-  tau_J: 22.9  # a trajectory passes when its tested quantity <= tau_J; > 0, required
+  tau_J: 24.3  # a trajectory passes when its tested quantity <= tau_J; > 0, required
   method: "tau_J maximizes the agreement of (J minus jerk energy and rho T <= tau_J) with the 1 ms usable check over 900 runs: heuristic-initialized runs on 300 conditions (seed 1000) and 2 perturbed heuristic runs per condition (sigma 0.15 m on platform waypoints, 0.2 sigma on the arm, 30 % log-normal on durations)."  # how tau_J was chosen
-  agreement_all_runs: 0.9978  # agreement of (J <= tau_J) with the usable check over all calibration runs; [0, 1]
-  agreement_heuristic_runs: 1  # the same over the unperturbed heuristic runs; [0, 1]
+  agreement_all_runs: 0.9878  # agreement of (J <= tau_J) with the usable check over all calibration runs; [0, 1]
+  agreement_heuristic_runs: 0.9967  # the same over the unperturbed heuristic runs; [0, 1]
   command: "talon calibrate --conditions 300 --seed 1000 --perturbed 2 --sigma 0.15 --write"  # the command that produced it
   date: "2026-12-14"  # when (UTC)

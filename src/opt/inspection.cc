@@ -59,9 +59,16 @@ TrajectoryReport inspect(const WholeBodyProblem& problem, const VecX& z, double 
         std::min(r.platform_clearance_m, scene.clearance(p_b) - robot.platform.collision_radius_m);
     r.arm_clearance_m =
         std::min(r.arm_clearance_m, scene.clearance(p_mid) - settings.arm_collision_radius_m);
+    // Before t_g the fingertips, after it the carried object's bottom must clear the tables
+    // (less the grasp's downward follow-through, UsableCriteria::carried_tolerance_m).
+    const double below_grasp =
+        t > r.grasp_time_s ? std::max(robot.delta.fingertip_below_grasp_m,
+                                      scene.object.size_m.z() - scene.grasp.depth_m -
+                                          criteria.carried_tolerance_m)
+                           : robot.delta.fingertip_below_grasp_m;
     for (const scene::Primitive& table : scene.tables)
-      r.ee_table_clearance_m = std::min(r.ee_table_clearance_m,
-                                        table.signedDistance(p_ee) - robot.delta.fingertip_below_grasp_m);
+      r.ee_table_clearance_m =
+          std::min(r.ee_table_clearance_m, table.signedDistance(p_ee) - below_grasp);
     for (const scene::Primitive& obstacle : scene.obstacles)
       r.arm_clearance_m = std::min(r.arm_clearance_m, obstacle.signedDistance(p_ee));
     r.ee_object_clearance_m =

@@ -69,6 +69,7 @@ WholeBodyProblem::WholeBodyProblem(const robot::RobotParams& robot, const scene:
       duration_map_(settings.duration_scale_s),
       grasp_point_W_(scene.graspPoint()),
       object_(scene.objectPrimitive()),
+      carried_clearance_m_(scene.object.size_m.z() - scene.grasp.depth_m),
       cos_tilt_max_(std::cos(robot.limits.tilt_max_rad)) {
   settings_.validate();
   obstacles_ = scene.tables;
@@ -156,7 +157,7 @@ double WholeBodyProblem::penalize(Term term, double lambda, double violation, do
 }
 
 bool WholeBodyProblem::samplePenalty(const Vec6& p, const Vec6& v, const Vec6& a, const Vec6& j,
-                                     double weight, double* cost, SampleGrad* g) {
+                                     double weight, bool carrying, double* cost, SampleGrad* g) {
   const PenaltyWeights& lw = settings_.weights;
   const robot::PlanningLimits& lim = robot_.limits;
   const Vec3 p_b = p.head<3>(), v_b = v.head<3>(), a_b = a.head<3>(), j_b = j.head<3>();
@@ -251,10 +252,14 @@ bool WholeBodyProblem::samplePenalty(const Vec6& p, const Vec6& v, const Vec6& a
     }
     const double d_ee = prim.signedDistance(p_ee);
     const double s_ee =
-        is_table ? penalize(Term::kEePenetration, lw.ee_penetration,
-                            robot_.delta.fingertip_below_grasp_m + settings_.finger_margin_m - d_ee,
-                            weight, cost)
-                 : penalize(Term::kArmCollision, lw.arm_collision, margin - d_ee, weight, cost);
+        is_table
+            ? penalize(
+                  Term::kEePenetration, lw.ee_penetration,
+                  (carrying ? carried_clearance_m_
+                            : robot_.delta.fingertip_below_grasp_m + settings_.finger_margin_m) -
+                      d_ee,
+                  weight, cost)
+            : penalize(Term::kArmCollision, lw.arm_collision, margin - d_ee, weight, cost);
     if (s_ee != 0.0) {
       prim.signedDistance(p_ee, &n);
       grad_ee -= s_ee * n;
@@ -348,7 +353,11 @@ double WholeBodyProblem::evaluate(const VecX& x, VecX* grad) {
       SampleGrad g{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(),
                    Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
       double sample_cost = 0.0;
-      if (!samplePenalty(pos, vel, acc, jer, w, &sample_cost, &g) && sample_cost == 0.0) continue;
+      // After t_g (pieces g+1 .. M) the gripper carries the object: its bottom must clear the
+      // tables (the grasp instant itself, s == 0 of piece g+1, is where it leaves them).
+      const bool carrying = i >= settings_.grasp_waypoint;
+      if (!samplePenalty(pos, vel, acc, jer, w, carrying, &sample_cost, &g) && sample_cost == 0.0)
+        continue;
       cost += sample_cost;
       Vec6 gp, gv, ga, gj;
       gp << g.p_b, g.p_D;

@@ -18,6 +18,9 @@ struct UsableCriteria {
   double velocity_m_s = 0.1;          ///< end-effector velocity error at t_g [m/s]
   double thrust_direction_deg = 5.0;  ///< thrust-direction error at t_g [deg]
   double limit_tolerance = 0.02;      ///< every limit may be exceeded by this fraction
+  /// After t_g the carried object's bottom may dip this far below the table top while the
+  /// grasp's downward velocity reverses (the pads slide down the box; it rests on the table) [m].
+  double carried_tolerance_m = 0.01;
 };
 
 /// What the re-sampling found. Ratios are value / limit (<= 1 within the limit); clearances

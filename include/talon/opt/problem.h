@@ -113,7 +113,7 @@ class WholeBodyProblem {
   /// Weighted penalty cost of one sample; adds weighted gradients into @p g. Returns true if
   /// any penalty was active.
   bool samplePenalty(const Vec6& p, const Vec6& v, const Vec6& a, const Vec6& j, double weight,
-                     double* cost, SampleGrad* g);
+                     bool carrying, double* cost, SampleGrad* g);
   /// Adds a hinge penalty; returns its slope (0 if inactive).
   double penalize(Term term, double lambda, double violation, double weight, double* cost);
 
@@ -128,6 +128,9 @@ class WholeBodyProblem {
   Vec3 grasp_point_W_ = Vec3::Zero();
   std::vector<scene::Primitive> obstacles_;  // tables and obstacles
   scene::Primitive object_;
+  /// Clearance the grasp point keeps from table tops while it carries the object (after t_g):
+  /// the object's bottom, its height minus the grasp depth below its top [m].
+  double carried_clearance_m_ = 0.0;
   double cos_tilt_max_;
 
   // Workspace.
