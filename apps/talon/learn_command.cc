@@ -138,7 +138,9 @@ void runEval(const EvalOptions& o) {
   std::map<std::string, Progress> bars;
   const experiments::InitComparison c = experiments::compareInitializers(
       pipeline, inits, o.seed, o.conditions, threadCount(o.jobs),
-      [&](const std::string& m, int d, int n) { bars.try_emplace(m, "eval " + m).first->second(d, n); },
+      [&](const std::string& m, int d, int n) {
+        bars.try_emplace(m, "eval " + m).first->second(d, n);
+      },
       simulator.get());
   const std::string stem = o.out.substr(0, o.out.rfind('.'));
   const std::string md = experiments::comparisonMarkdown(c);

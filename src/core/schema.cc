@@ -67,24 +67,21 @@ void checkValue(const FieldCheck& c, const std::string& key, const Range& range,
 void checkValue(const FieldCheck& c, const std::string& key, const Range& range, const Vec3& v) {
   c.finite(key, v);
   for (int i = 0; i < 3; ++i)
-    c.require(range.contains(v[i]), key,
-              fmt::format("must be {} (got {})", range.text(), v[i]));
+    c.require(range.contains(v[i]), key, fmt::format("must be {} (got {})", range.text(), v[i]));
 }
 
 void checkValue(const FieldCheck& c, const std::string& key, const Range& range,
                 const std::vector<double>& v) {
   c.require(!v.empty(), key, "needs at least one value");
   for (double x : v)
-    c.require(range.contains(x), key,
-              fmt::format("must be {} (got {})", range.text(), x));
+    c.require(range.contains(x), key, fmt::format("must be {} (got {})", range.text(), x));
 }
 
 void checkValue(const FieldCheck& c, const std::string& key, const Range& range,
                 const std::vector<int>& v) {
   c.require(!v.empty(), key, "needs at least one value");
   for (int x : v)
-    c.require(range.contains(x), key,
-              fmt::format("must be {} (got {})", range.text(), x));
+    c.require(range.contains(x), key, fmt::format("must be {} (got {})", range.text(), x));
 }
 
 std::string valueText(double v) {

@@ -140,7 +140,8 @@ std::string comparisonMarkdown(const InitComparison& c) {
   }
   if (c.outcomes.empty()) return md;
   md +=
-      "\nClosed loop (the Q1 table's first columns; 95 % Wilson intervals; paper: 5,000 scenes):\n\n"
+      "\nClosed loop (the Q1 table's first columns; 95 % Wilson intervals; paper: 5,000 "
+      "scenes):\n\n"
       "| method | pass | contact | lift | complete | paper pass / complete | failures |\n"
       "|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < c.methods.size() && i < c.outcomes.size(); ++i) {
@@ -149,14 +150,14 @@ std::string comparisonMarkdown(const InitComparison& c) {
     for (const auto& [reason, k] : e.failures)
       failures += fmt::format("{}{} {}", failures.empty() ? "" : ", ", reason, k);
     const auto paper = kPaperQ1.find(c.methods[i]);
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", c.methods[i],
-                      rateText(c.summaries[i].passed, c.summaries[i].conditions),
-                      rateText(e.contact, e.n), rateText(e.lift, e.n), rateText(e.complete, e.n),
-                      paper == kPaperQ1.end()
-                          ? std::string("-")
-                          : fmt::format("{:.2f} / {:.2f} %", paper->second.first,
-                                        paper->second.second),
-                      failures.empty() ? "-" : failures);
+    md += fmt::format(
+        "| {} | {} | {} | {} | {} | {} | {} |\n", c.methods[i],
+        rateText(c.summaries[i].passed, c.summaries[i].conditions), rateText(e.contact, e.n),
+        rateText(e.lift, e.n), rateText(e.complete, e.n),
+        paper == kPaperQ1.end()
+            ? std::string("-")
+            : fmt::format("{:.2f} / {:.2f} %", paper->second.first, paper->second.second),
+        failures.empty() ? "-" : failures);
   }
   return md;
 }

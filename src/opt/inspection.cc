@@ -62,10 +62,10 @@ TrajectoryReport inspect(const WholeBodyProblem& problem, const VecX& z, double 
     // Before t_g the fingertips, after it the carried object's bottom must clear the tables
     // (less the grasp's downward follow-through, UsableCriteria::carried_tolerance_m).
     const double below_grasp =
-        t > r.grasp_time_s ? std::max(robot.delta.fingertip_below_grasp_m,
-                                      scene.object.size_m.z() - scene.grasp.depth_m -
-                                          criteria.carried_tolerance_m)
-                           : robot.delta.fingertip_below_grasp_m;
+        t > r.grasp_time_s
+            ? std::max(robot.delta.fingertip_below_grasp_m,
+                       scene.object.size_m.z() - scene.grasp.depth_m - criteria.carried_tolerance_m)
+            : robot.delta.fingertip_below_grasp_m;
     for (const scene::Primitive& table : scene.tables)
       r.ee_table_clearance_m =
           std::min(r.ee_table_clearance_m, table.signedDistance(p_ee) - below_grasp);

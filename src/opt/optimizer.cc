@@ -119,8 +119,7 @@ OptimizationResult optimize(WholeBodyProblem& problem, const VecX& z0) {
   result.z = problem.zFromVariables(x);
   result.evaluations = objective.evaluations + 1;
   result.grasp = graspErrors(problem, result.z, &result.grasp_time_s);
-  result.penalty_objective = result.objective -
-                             result.terms[static_cast<int>(Term::kEnergy)] -
+  result.penalty_objective = result.objective - result.terms[static_cast<int>(Term::kEnergy)] -
                              result.terms[static_cast<int>(Term::kTime)];
   result.passed = passes(problem.settings(), result.objective, result.penalty_objective);
   result.solve_ms =

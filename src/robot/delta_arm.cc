@@ -109,8 +109,8 @@ double rateWithGradient(const Vec3& f, const Vec3& e1, const Vec3& e2, const Vec
 }
 }  // namespace
 
-Vec3 DeltaArm::jointRates(const Vec3& p_grasp, const Vec3& v_D, const Vec3& joints_rad,
-                          Mat3* d_dp, Mat3* d_dv) const {
+Vec3 DeltaArm::jointRates(const Vec3& p_grasp, const Vec3& v_D, const Vec3& joints_rad, Mat3* d_dp,
+                          Mat3* d_dv) const {
   const Vec3 p_D = plate(p_grasp);
   Vec3 rates;
   const double la = params_.upper_arm_m;

@@ -90,14 +90,16 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
                   v3(start_W));
   x += fmt::format("      <inertial pos=\"0 0 0\" mass=\"{:.9g}\" diaginertia=\"{}\"/>\n",
                    platform_mass, v3(inertia));
-  x += "      <geom name=\"platform_body\" class=\"robot\" type=\"box\" size=\"0.09 0.09 0.025\" mass=\"0\" "
+  x += "      <geom name=\"platform_body\" class=\"robot\" type=\"box\" size=\"0.09 0.09 0.025\" "
+       "mass=\"0\" "
        "rgba=\"0.2 0.2 0.25 1\"/>\n";
   const double l = robot.rotors.arm_length_m;
   for (int i = 0; i < 4; ++i) {
     const double a = deg2rad(45.0 + 90.0 * i);
     const Vec3 r(l * std::cos(a), l * std::sin(a), 0.0);
     x += fmt::format(
-        "      <geom name=\"rotor{}\" class=\"robot\" type=\"cylinder\" pos=\"{}\" size=\"0.065 0.006\" mass=\"0\" "
+        "      <geom name=\"rotor{}\" class=\"robot\" type=\"cylinder\" pos=\"{}\" size=\"0.065 "
+        "0.006\" mass=\"0\" "
         "rgba=\"0.1 0.4 0.8 0.6\"/>\n",
         i, v3(r));
     x += fmt::format(
@@ -164,7 +166,8 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
         "limited=\"true\" damping=\"2\"/>\n",
         name, -sign, open);
     x += fmt::format(
-        "        <geom name=\"{}\" class=\"robot\" type=\"box\" pos=\"0 0 {:.9g}\" size=\"0.015 0.004 {:.9g}\" "
+        "        <geom name=\"{}\" class=\"robot\" type=\"box\" pos=\"0 0 {:.9g}\" size=\"0.015 "
+        "0.004 {:.9g}\" "
         "mass=\"{:.9g}\" "
         "friction=\"0.5 0.005 0.0001\" rgba=\"0.95 0.75 0.1 1\"/>\n",
         name, pad_centre, h, masses.finger);

@@ -433,8 +433,9 @@ class Rollout {
     const bool held_end = !diverged_ && end.held() && !end.object_on_scene;
     const Vec3 object_end = bodyPosition(d_.get(), ids_.object_body);
     out_.lift = out_.contact && lifted_;
-    out_.complete = out_.lift && held_end && out_.object_lift_max_m >= settings_.complete_height_m &&
-                    !crashed_ && !diverged_ && !collided_ && !pressed_;
+    out_.complete = out_.lift && held_end &&
+                    out_.object_lift_max_m >= settings_.complete_height_m && !crashed_ &&
+                    !diverged_ && !collided_ && !pressed_;
     const double displaced = (object_end - object0_).norm();
     if (diverged_)
       out_.failure = Failure::kDiverged;

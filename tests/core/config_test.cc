@@ -64,10 +64,12 @@ TEST(YamlReader, ErrorsNameFileAndField) {
   });
   EXPECT_NE(vec.find("f.yaml: v: expected a sequence of three numbers"), std::string::npos);
 
-  const std::string malformed = configErrorOf([] { YamlReader::fromString("a: [1, 2\n", "bad.yaml"); });
+  const std::string malformed =
+      configErrorOf([] { YamlReader::fromString("a: [1, 2\n", "bad.yaml"); });
   EXPECT_EQ(malformed.rfind("bad.yaml: malformed YAML", 0), 0u) << malformed;
 
-  const std::string missing_file = configErrorOf([] { YamlReader::fromFile("/nonexistent/x.yaml"); });
+  const std::string missing_file =
+      configErrorOf([] { YamlReader::fromFile("/nonexistent/x.yaml"); });
   EXPECT_EQ(missing_file, "/nonexistent/x.yaml: cannot open file");
 
   const std::string not_int = configErrorOf([] {

@@ -92,7 +92,8 @@ TEST(Schema, ValidationNamesTheFieldAndItsRange) {
             "opt.yaml: lbfgs.memory: must be [3, 64] (got 2)");
   o = opt::loadOptimizerSettings(config("optimizer.yaml"));
   o.grasp_waypoint = 6;
-  EXPECT_NE(configErrorOf([&] { o.validate("opt.yaml"); }).find("grasp_waypoint"), std::string::npos);
+  EXPECT_NE(configErrorOf([&] { o.validate("opt.yaml"); }).find("grasp_waypoint"),
+            std::string::npos);
 }
 
 // Without a calibration every plan would pass; the settings refuse that.
@@ -152,9 +153,10 @@ TEST(Schema, SimulatorPhysicsComeFromTheFile) {
   EXPECT_GE(s.object_yaw_deg, 15.0);
   EXPECT_DOUBLE_EQ(s.complete_height_m, 0.05);
   const auto rows = sim::SimSettings::schema().rows(s);
-  for (const char* key : {"gripper_servo_stall_torque_nm", "placement_offset_m", "object_yaw_deg"}) {
-    const auto it = std::find_if(rows.begin(), rows.end(),
-                                 [&](const FieldRow& r) { return r.key == key; });
+  for (const char* key :
+       {"gripper_servo_stall_torque_nm", "placement_offset_m", "object_yaw_deg"}) {
+    const auto it =
+        std::find_if(rows.begin(), rows.end(), [&](const FieldRow& r) { return r.key == key; });
     ASSERT_NE(it, rows.end()) << key;
     EXPECT_FALSE(it->unit.empty()) << key;
   }

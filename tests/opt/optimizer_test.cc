@@ -18,7 +18,6 @@ scene::Condition sampledCondition(const scene::Scene& scene, std::uint64_t seed,
       .sample(seed, k);
 }
 
-
 TEST(Optimizer, HeuristicGraspBecomesUsable) {
   const robot::RobotParams robot;
   const scene::Scene scene = scene::loadScene(scene::defaultScenePath());

@@ -20,7 +20,6 @@ scene::Condition sampledCondition(const scene::Scene& scene, std::uint64_t seed,
       .sample(seed, k);
 }
 
-
 TEST(SmoothHinge, IsTwiceContinuouslyDifferentiable) {
   const double mu = 0.1;
   double s = 0.0;

@@ -71,7 +71,8 @@ TEST(Scene, LocalFamilyCoversTheLocalRange) {
     EXPECT_GE(de, 0.8 - 1e-12);
     EXPECT_LE(de, 2.5 + 1e-12);
     // Behind the grasp point, within 60 deg of the approach direction (+x).
-    EXPECT_LE(std::atan2(std::abs(c.start_local_m.y()), -c.start_local_m.x()), deg2rad(60.0) + 1e-12);
+    EXPECT_LE(std::atan2(std::abs(c.start_local_m.y()), -c.start_local_m.x()),
+              deg2rad(60.0) + 1e-12);
     for (const Vec3& p : {c.start_local_m, c.end_local_m}) {
       EXPECT_GE(p.z(), -0.4 - 1e-12);
       EXPECT_LE(p.z(), 1.0 + 1e-12);
@@ -110,7 +111,9 @@ TEST(Scene, SamplerNeverReturnsACollidingCondition) {
       colliding += !clear(s, c.start_local_m) || !clear(s, c.end_local_m);
     }
     EXPECT_EQ(colliding, 0) << name;
-    if (std::string(name) == "clutter.yaml") EXPECT_GT(rejected_total, 100) << name;
+    if (std::string(name) == "clutter.yaml") {
+      EXPECT_GT(rejected_total, 100) << name;
+    }
   }
 }
 

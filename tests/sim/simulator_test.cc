@@ -184,8 +184,8 @@ TEST_F(SimulatorTest, GraspMovedIntoTheTableIsCaughtByOptimizerAndSimulator) {
   }
   const double j = problem.evaluate(problem.variablesFromZ(z), nullptr);
   const opt::TermValues terms = problem.terms();
-  const double penalties = j - terms[static_cast<int>(opt::Term::kEnergy)] -
-                           terms[static_cast<int>(opt::Term::kTime)];
+  const double penalties =
+      j - terms[static_cast<int>(opt::Term::kEnergy)] - terms[static_cast<int>(opt::Term::kTime)];
   EXPECT_FALSE(opt::passes(problem.settings(), j, penalties)) << "penalties " << penalties;
   const Outcome o = simulator_->run(referenceOf(problem, z), 1);
   EXPECT_FALSE(o.complete);

@@ -30,8 +30,8 @@ struct GraspErrors {
 
 /// The result of one optimization.
 struct OptimizationResult {
-  VecX z;                                           ///< optimized z (traj::ZLayout of the settings)
-  double objective = 0.0;                           ///< J(z*)
+  VecX z;                  ///< optimized z (traj::ZLayout of the settings)
+  double objective = 0.0;  ///< J(z*)
   /// J(z*) minus its flight-effort part (jerk energy and rho T): the penalties and grasp terms.
   double penalty_objective = 0.0;
   TermValues terms{};                               ///< per-term breakdown of J(z*)

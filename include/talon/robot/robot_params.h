@@ -45,28 +45,28 @@ struct RotorParams {
 /// The rotary delta arm. Arm i (i = 0, 1, 2) sits at azimuth 120 deg * i from x_D; joint angle 0
 /// is the upper arm horizontal pointing outward, positive rotates it downward. Joint limits are
 /// radians in the struct and degrees in the file.
-#define TALON_DELTA_FIELDS(X)                                                                \
-  X(double, base_radius_m, 0.08, "m", Range::positive(), "shoulder-joint circle radius R_b") \
-  X(double, effector_radius_m, 0.025, "m", Range::nonNegative(),                             \
-    "forearm attachment circle on the end plate r_e")                                        \
-  X(double, upper_arm_m, 0.10, "m", Range::positive(), "upper-arm length L_a")               \
-  X(double, forearm_m, 0.16, "m", Range::positive(), "forearm length L_f")                   \
-  X(double, joint_min_rad, deg2rad(-45.0), "deg", Range::closed(-180.0, 180.0),              \
-    "lower joint limit; 0 = upper arm horizontal, positive = downward")                      \
-  X(double, joint_max_rad, deg2rad(95.0), "deg", Range::closed(-180.0, 180.0),               \
-    "upper joint limit, > lower")                                                            \
-  X(double, servo_speed_max_rad_s, 5.0, "rad/s", Range::positive(),                          \
-    "servo speed limit (DYNAMIXEL XL430 class)")                                             \
-  X(double, servo_torque_max_nm, 1.4, "N m", Range::positive(),                              \
-    "servo stall torque (XL430 class)")                                                      \
-  X(double, tool_z_m, -0.05, "m", Range::closed(-0.2, 0.0),                                  \
+#define TALON_DELTA_FIELDS(X)                                                                    \
+  X(double, base_radius_m, 0.08, "m", Range::positive(), "shoulder-joint circle radius R_b")     \
+  X(double, effector_radius_m, 0.025, "m", Range::nonNegative(),                                 \
+    "forearm attachment circle on the end plate r_e")                                            \
+  X(double, upper_arm_m, 0.10, "m", Range::positive(), "upper-arm length L_a")                   \
+  X(double, forearm_m, 0.16, "m", Range::positive(), "forearm length L_f")                       \
+  X(double, joint_min_rad, deg2rad(-45.0), "deg", Range::closed(-180.0, 180.0),                  \
+    "lower joint limit; 0 = upper arm horizontal, positive = downward")                          \
+  X(double, joint_max_rad, deg2rad(95.0), "deg", Range::closed(-180.0, 180.0),                   \
+    "upper joint limit, > lower")                                                                \
+  X(double, servo_speed_max_rad_s, 5.0, "rad/s", Range::positive(),                              \
+    "servo speed limit (DYNAMIXEL XL430 class)")                                                 \
+  X(double, servo_torque_max_nm, 1.4, "N m", Range::positive(),                                  \
+    "servo stall torque (XL430 class)")                                                          \
+  X(double, tool_z_m, -0.05, "m", Range::closed(-0.2, 0.0),                                      \
     "grasp point (between the finger pads) below the end plate, in F_D; the arm's end-effector " \
-    "point is the grasp point")                                                               \
-  X(double, fingertip_below_grasp_m, 0.02, "m", Range::nonNegative(),                          \
-    "how far the finger pads reach below the grasp point")                                    \
-  X(Vec3, home_D_m, (Vec3(0.0, 0.0, -0.15)), "m", Range::finite(),                           \
-    "end-effector home position in F_D (start and end of every trajectory), z < 0")          \
-  X(double, grasp_extension_m, -0.25, "m", Range::finite(),                                  \
+    "point is the grasp point")                                                                  \
+  X(double, fingertip_below_grasp_m, 0.02, "m", Range::nonNegative(),                            \
+    "how far the finger pads reach below the grasp point")                                       \
+  X(Vec3, home_D_m, (Vec3(0.0, 0.0, -0.15)), "m", Range::finite(),                               \
+    "end-effector home position in F_D (start and end of every trajectory), z < 0")              \
+  X(double, grasp_extension_m, -0.25, "m", Range::finite(),                                      \
     "end-effector z in F_D at the grasp, < 0")
 struct DeltaArmParams {
   TALON_DECLARE_FIELDS(TALON_DELTA_FIELDS)

@@ -18,9 +18,9 @@ namespace talon::scene {
 // Field lists: X(type, name, default, unit, range, doc); see talon/core/schema.h.
 
 /// The object to grasp: a free box resting on a table.
-#define TALON_OBJECT_FIELDS(X)                                                                \
-  X(Vec3, center_W_m, (Vec3(0.0, 0.0, 0.79)), "m", Range::finite(), "centre in the world frame") \
-  X(Vec3, size_m, (Vec3(0.06, 0.06, 0.08)), "m", Range::positive(), "full size")              \
+#define TALON_OBJECT_FIELDS(X)                                                                    \
+  X(Vec3, center_W_m, (Vec3(0.0, 0.0, 0.79)), "m", Range::finite(), "centre in the world frame")  \
+  X(Vec3, size_m, (Vec3(0.06, 0.06, 0.08)), "m", Range::positive(), "full size")                  \
   X(double, mass_kg, 0.36, "kg", Range::positive(), "nominal mass (randomized by the simulator)") \
   X(double, friction, 0.8, "", Range::positive(), "nominal Coulomb friction")
 struct ObjectSpec {
@@ -30,12 +30,13 @@ struct ObjectSpec {
 
 /// The desired grasp. The grasp point is the object's top-face centre minus depth_m (the
 /// midpoint between the finger pads).
-#define TALON_GRASP_FIELDS(X)                                                                 \
-  X(double, depth_m, 0.025, "m", Range::nonNegative(),                                        \
-    "depth of the grasp point below the top face, < object height")                           \
-  X(Vec3, v_des_W_m_s, (Vec3(0.0, 0.0, -0.1)), "m/s", Range::finite(),                        \
-    "desired end-effector velocity at t_g")                                                   \
-  X(Vec3, o_des_W, (Vec3(0.0, 0.0, 1.0)), "", Range::finite(), "desired thrust direction at t_g (unit)")
+#define TALON_GRASP_FIELDS(X)                                          \
+  X(double, depth_m, 0.025, "m", Range::nonNegative(),                 \
+    "depth of the grasp point below the top face, < object height")    \
+  X(Vec3, v_des_W_m_s, (Vec3(0.0, 0.0, -0.1)), "m/s", Range::finite(), \
+    "desired end-effector velocity at t_g")                            \
+  X(Vec3, o_des_W, (Vec3(0.0, 0.0, 1.0)), "", Range::finite(),         \
+    "desired thrust direction at t_g (unit)")
 struct GraspSpec {
   TALON_DECLARE_FIELDS(TALON_GRASP_FIELDS)
   static const Schema<GraspSpec>& schema();
@@ -52,21 +53,25 @@ struct GraspSpec {
 /// straight swoop): start and end uniform in the boxes [start_min_m, start_max_m] and
 /// [end_min_m, end_max_m]. Draws whose start or end collides with the scene are rejected (see
 /// ConditionSampler).
-#define TALON_CONDITION_FIELDS(X)                                                             \
-  X(std::string, family, "local", "", Range::unchecked(), "local or through")                 \
-  X(double, start_distance_min_m, 0.8, "m", Range::nonNegative(), "local: start distance, lower") \
-  X(double, start_distance_max_m, 2.5, "m", Range::positive(), "local: start distance, upper") \
-  X(double, start_azimuth_deg, 60.0, "deg", Range::closed(0.0, 180.0),                        \
-    "local: start within +- this of the approach direction")                                  \
-  X(double, end_distance_min_m, 0.8, "m", Range::nonNegative(), "local: end distance, lower")  \
-  X(double, end_distance_max_m, 2.5, "m", Range::positive(), "local: end distance, upper")    \
-  X(double, end_azimuth_deg, 180.0, "deg", Range::closed(0.0, 180.0),                         \
-    "local: end within +- this of straight ahead (180: any direction)")                       \
-  X(double, height_min_m, -0.4, "m", Range::finite(), "local: height above the grasp point, lower") \
+#define TALON_CONDITION_FIELDS(X)                                                                  \
+  X(std::string, family, "local", "", Range::unchecked(), "local or through")                      \
+  X(double, start_distance_min_m, 0.8, "m", Range::nonNegative(), "local: start distance, lower")  \
+  X(double, start_distance_max_m, 2.5, "m", Range::positive(), "local: start distance, upper")     \
+  X(double, start_azimuth_deg, 60.0, "deg", Range::closed(0.0, 180.0),                             \
+    "local: start within +- this of the approach direction")                                       \
+  X(double, end_distance_min_m, 0.8, "m", Range::nonNegative(), "local: end distance, lower")      \
+  X(double, end_distance_max_m, 2.5, "m", Range::positive(), "local: end distance, upper")         \
+  X(double, end_azimuth_deg, 180.0, "deg", Range::closed(0.0, 180.0),                              \
+    "local: end within +- this of straight ahead (180: any direction)")                            \
+  X(double, height_min_m, -0.4, "m", Range::finite(),                                              \
+    "local: height above the grasp point, lower")                                                  \
   X(double, height_max_m, 1.0, "m", Range::finite(), "local: height above the grasp point, upper") \
-  X(Vec3, start_min_m, (Vec3(-2.0, -0.6, 0.2)), "m", Range::finite(), "through: start box, lower corner") \
-  X(Vec3, start_max_m, (Vec3(-1.0, 0.6, 0.8)), "m", Range::finite(), "through: start box, upper corner") \
-  X(Vec3, end_min_m, (Vec3(1.0, -0.6, 0.2)), "m", Range::finite(), "through: end box, lower corner") \
+  X(Vec3, start_min_m, (Vec3(-2.0, -0.6, 0.2)), "m", Range::finite(),                              \
+    "through: start box, lower corner")                                                            \
+  X(Vec3, start_max_m, (Vec3(-1.0, 0.6, 0.8)), "m", Range::finite(),                               \
+    "through: start box, upper corner")                                                            \
+  X(Vec3, end_min_m, (Vec3(1.0, -0.6, 0.2)), "m", Range::finite(),                                 \
+    "through: end box, lower corner")                                                              \
   X(Vec3, end_max_m, (Vec3(2.0, 0.6, 0.8)), "m", Range::finite(), "through: end box, upper corner")
 struct ConditionRanges {
   TALON_DECLARE_FIELDS(TALON_CONDITION_FIELDS)

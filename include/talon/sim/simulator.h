@@ -42,7 +42,8 @@ enum class Failure {
   kKnockedOff,       ///< touched or moved the object without holding it
   kLostAfterPickup,  ///< lifted, then dropped or not held at the end
   kPressed,          ///< pressed the object into the table beyond the force limit
-  kRobotCollision,   ///< a robot part other than the fingers touched the object, or any part the scene
+  kRobotCollision,   ///< a robot part other than the fingers touched the object, or any part the
+                     ///< scene
   kCrash,            ///< the platform flipped
   kDiverged,         ///< the simulation became unstable
 };
@@ -51,10 +52,10 @@ const char* failureName(Failure failure);
 
 /// The outcome of one rollout.
 struct Outcome {
-  bool contact = false;                ///< both fingers on the object around t_g
-  bool lift = false;                   ///< object raised off the table while held
-  bool complete = false;  ///< lifted >= complete height, held by both fingers and clear of the scene
-                          ///< at the end, no collision, crash or divergence
+  bool contact = false;   ///< both fingers on the object around t_g
+  bool lift = false;      ///< object raised off the table while held
+  bool complete = false;  ///< lifted >= complete height, held by both fingers and clear of the
+                          ///< scene at the end, no collision, crash or divergence
   Failure failure = Failure::kNone;    ///< why not complete
   std::string detail;                  ///< more about the failure
   SceneSample scene;                   ///< the randomization used
