@@ -44,17 +44,20 @@ void runPlan(const PlanOptions& o) {
 
   const opt::OptimizationResult& r = plan.optimization;
   std::cout << fmt::format(
-      "status {}  J {:.2f} (tau_J {:.4g}, {})  usable {}{}\n"
+      "status {}  J {:.2f} ({}tau_J {:.4g}, {})  usable {}{}\n"
       "grasp errors: position {:.2f} mm, velocity {:.3f} m/s, thrust direction {:.2f} deg at t_g "
       "{:.3f} s\n"
       "{} iterations, {} evaluations; init {:.2f} ms, solve {:.2f} ms, inspect {:.2f} ms; "
       "duration {:.2f} s -> {}\n",
-      opt::statusName(r.status), r.objective, pipeline.optimizer().calibration.tau_J,
-      r.passed ? "passed" : "not passed", plan.usable() ? "yes" : "no",
-      plan.usable() ? "" : " (" + plan.report.failure + ")", 1e3 * r.grasp.position_m,
-      r.grasp.velocity_m_s, r.grasp.thrust_direction_deg, r.grasp_time_s, r.iterations,
-      r.evaluations, plan.timings.init_ms, plan.timings.solve_ms, plan.timings.inspect_ms,
-      plan.report.duration_s, o.out);
+      opt::statusName(r.status), r.objective,
+      pipeline.optimizer().calibration.penaltiesOnly()
+          ? fmt::format("penalty part {:.2f} vs ", r.penalty_objective)
+          : std::string(),
+      pipeline.optimizer().calibration.tau_J, r.passed ? "passed" : "not passed",
+      plan.usable() ? "yes" : "no", plan.usable() ? "" : " (" + plan.report.failure + ")",
+      1e3 * r.grasp.position_m, r.grasp.velocity_m_s, r.grasp.thrust_direction_deg, r.grasp_time_s,
+      r.iterations, r.evaluations, plan.timings.init_ms, plan.timings.solve_ms,
+      plan.timings.inspect_ms, plan.report.duration_s, o.out);
   if (!o.plot.empty()) {
     runPlotter("plot_trajectory.py", {o.out, o.plot});
     std::cout << "picture -> " << o.plot << "\n";

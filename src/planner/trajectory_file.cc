@@ -141,6 +141,8 @@ nlohmann::ordered_json trajectoryJson(const opt::WholeBodyProblem& problem, cons
   j["grasp_waypoint"] = layout.graspWaypoint();
   j["grasp_time"] = r.grasp_time_s;
   j["objective"] = r.objective;
+  j["penalty_objective"] = r.penalty_objective;
+  j["pass_test"] = problem.settings().calibration.test;
   j["tau_J"] = problem.settings().calibration.tau_J;
   j["passed"] = r.passed;
   j["usable"] = plan.usable();
