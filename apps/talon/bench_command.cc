@@ -25,6 +25,7 @@ struct BenchPlanOptions {
 
 void runBenchPlan(const BenchPlanOptions& o) {
   if (o.conditions < 1) throw InputError("--conditions must be >= 1");
+  checkOutputs({o.json}, true);
   const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
   const std::unique_ptr<planner::Initializer> init = pipeline.initializer(o.init, o.prior);
   // One thread: the times are the ones a single planner sees.

@@ -18,6 +18,8 @@ struct CalibrateOptions {
 };
 
 void runCalibrate(CalibrateOptions o) {
+  planner::checkCalibrationSettings(o.settings);
+  if (o.write) checkOutputs({o.files.optimizer});
   const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
   o.settings.threads = threadCount(o.jobs);
   const planner::CalibrationResult r =

@@ -1,6 +1,8 @@
 #include "cli_util.h"
 
 #include <fmt/format.h>
+#include <spawn.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -11,6 +13,8 @@
 
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
+
+extern char** environ;
 
 namespace talon::cli {
 
@@ -49,18 +53,34 @@ void addPlannerOptions(CLI::App* app, planner::PlannerFiles* files) {
 }
 
 void writeOutput(const std::string& path, const std::string& text) {
-  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  if (!dir.empty()) std::filesystem::create_directories(dir);
+  checkWritable(path, true);
   writeFileAtomic(path, text);
 }
 
 void runPlotter(const std::string& script, const std::vector<std::string>& args) {
-  std::string command = fmt::format("/usr/bin/python3 '{}/tools/{}'", TALON_SOURCE_DIR, script);
-  for (const std::string& a : args)
-    command += " '" + a + "'";
-  if (std::system(command.c_str()) != 0)
+  std::vector<std::string> argv_text = {"/usr/bin/python3",
+                                        std::string(TALON_SOURCE_DIR) + "/tools/" + script};
+  argv_text.insert(argv_text.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_text)
+    argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::cout.flush();
+  pid_t pid = 0;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0)
+    throw InputError("cannot start /usr/bin/python3 for the plotter " + script +
+                     " (scripts/install-deps.sh installs it)");
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) throw InputError("the plotter " + script + " could not be waited for");
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw InputError("the plotter " + script +
                      " failed (needs /usr/bin/python3 with matplotlib: scripts/install-deps.sh)");
+}
+
+void checkOutputs(const std::vector<std::string>& paths, bool create_directories) {
+  for (const std::string& p : paths)
+    if (!p.empty()) checkWritable(p, create_directories);
 }
 
 }  // namespace talon::cli

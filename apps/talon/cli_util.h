@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -34,7 +35,19 @@ void addPlannerOptions(CLI::App* app, planner::PlannerFiles* files);
 /// Writes @p text to @p path, creating its directory if needed.
 void writeOutput(const std::string& path, const std::string& text);
 
-/// Runs /usr/bin/python3 tools/@p script with @p args; throws InputError if it fails.
+/// Runs /usr/bin/python3 tools/@p script with @p args as its argv (no shell: any file name is
+/// passed as it is); throws InputError if it fails.
 void runPlotter(const std::string& script, const std::vector<std::string>& args);
+
+/// Thrown when a command did its work but the result did not pass (a plan that is not usable):
+/// the program prints it and exits with 1 (README: exit codes).
+class NotPassed : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Checks, before any work, that each non-empty path in @p paths can be written (see
+/// talon::checkWritable); @p create_directories creates their folders first.
+void checkOutputs(const std::vector<std::string>& paths, bool create_directories = false);
 
 }  // namespace talon::cli

@@ -23,6 +23,8 @@ struct LandscapeOptions {
 
 void runLandscape(const LandscapeOptions& o) {
   if (o.settings.initializations < 1) throw InputError("--inits must be >= 1");
+  checkOutputs({o.out + "/landscape.json", o.out + "/landscape.md", o.out + "/landscape.png"},
+               true);
   const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
   const scene::Condition c = parseCondition(o.condition, "--condition");
   const auto levels =
@@ -49,6 +51,7 @@ struct ExecutionOptions {
 
 void runExecutionStudy(const ExecutionOptions& o) {
   if (o.conditions < 1) throw InputError("--conditions must be >= 1");
+  checkOutputs({o.out + "/execution.json", o.out + "/execution.md"}, true);
   const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
   const sim::Simulator simulator(pipeline.robot(), pipeline.scene(),
                                  sim::loadSimSettings(o.sim_file));

@@ -36,6 +36,7 @@ struct DatasetOptions {
 
 void runDataset(const DatasetOptions& o) {
   if (o.conditions < 1) throw InputError("--conditions must be >= 1");
+  checkOutputs({o.out});
   const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
   learn::OfflineDatasetStats stats;
   learn::TrajectoryDataset d = learn::generateOfflineDataset(
@@ -55,6 +56,8 @@ struct TrainOptions {
 };
 
 void runTrain(const TrainOptions& o) {
+  learn::checkTrainSettings(o.settings);
+  checkOutputs({o.out});
   const learn::TrajectoryDataset d = learn::TrajectoryDataset::load(o.data);
   if (d.size() < 10)
     throw InputError(o.data + ": needs at least 10 rows, has " + std::to_string(d.size()));
@@ -77,9 +80,12 @@ struct EvolveOptions {
   std::string from, out, checkpoint;
   int selected = 0;
   int jobs = 0;
+  bool restart = false;
 };
 
 void runEvolve(const EvolveOptions& o) {
+  if (o.selected < 0) throw InputError("--selected must be >= 1 (or absent: the config's)");
+  checkOutputs({o.out});
   const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
   learn::EvolutionSettings s = learn::loadEvolutionSettings(o.evolution);
   if (o.selected > 0) s.selected_target = o.selected;
@@ -93,20 +99,20 @@ void runEvolve(const EvolveOptions& o) {
       offline, pipeline, s, threadCount(o.jobs), checkpoint, &history,
       [&](const learn::RoundStats& r) {
         if (lead)
-          progress(std::min(r.buffer, s.selected_target), s.selected_target,
+          progress(std::min(r.total_selected, s.selected_target), s.selected_target,
                    fmt::format("round {}: K {} sigma {:.2f}, nominal J {:.1f} pass {:.0f} % "
                                "iterations {:.0f}",
                                r.round, r.candidates, r.sigma, r.nominal_mean_objective,
                                100 * r.nominal_pass_rate, r.nominal_mean_iterations));
       },
-      partition);
+      partition, o.restart);
   if (!lead) return;
   learn::markOnline(&online, offline, o.from, s, history, partition.size);
   online.metadata()["command"] = fmt::format("talon evolve --from {} --selected {} --out {}",
                                              o.from, s.selected_target, o.out);
   online.save(o.out);
   std::cout << fmt::format("{} rounds, {} selected inputs -> {}\n", history.size(),
-                           history.empty() ? 0 : history.back().buffer, o.out);
+                           history.empty() ? 0 : history.back().total_selected, o.out);
 }
 
 // ---------------------------------------------------------------- eval init
@@ -125,6 +131,8 @@ struct EvalOptions {
 
 void runEval(const EvalOptions& o) {
   if (o.conditions < 1) throw InputError("--conditions must be >= 1");
+  const std::string stem = o.out.substr(0, o.out.rfind('.'));
+  checkOutputs({o.out, stem + ".md", stem + ".png"}, true);
   const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
   const auto owned =
       experiments::namedInitializers(pipeline, splitList(o.methods), o.offline, o.online);
@@ -142,7 +150,6 @@ void runEval(const EvalOptions& o) {
         bars.try_emplace(m, "eval " + m).first->second(d, n);
       },
       simulator.get());
-  const std::string stem = o.out.substr(0, o.out.rfind('.'));
   const std::string md = experiments::comparisonMarkdown(c);
   writeOutput(
       o.out,
@@ -193,6 +200,9 @@ void registerLearnCommands(CLI::App& app) {
   evolve->add_option("--checkpoint", e->checkpoint,
                      "Checkpoint directory (default: OUT.checkpoint); resumed if present");
   evolve->add_option("--jobs", e->jobs, "Threads (default: all cores)");
+  evolve->add_flag("--restart", e->restart,
+                   "Discard an existing checkpoint and start over (a checkpoint of other inputs "
+                   "is refused otherwise)");
   evolve->callback([e] { runEvolve(*e); });
 
   auto v = std::make_shared<EvalOptions>();

@@ -7,8 +7,44 @@
 #include <iostream>
 
 #include "commands.h"
+#include "cli_util.h"
 #include "talon/core/error.h"
+#include "talon/core/parse.h"
 #include "talon/core/progress.h"
+
+namespace {
+
+// Every numeric option of every command is read strictly (one place for all of them): plain
+// decimal, finite, no "0x10", "3x", "nan" or "-1" for a seed. CLI11's own conversion would
+// accept some of these (strtoull wraps "-1" to 2^64 - 1).
+CLI::Validator strictNumber(const std::string& type) {
+  return CLI::Validator(
+      [type](std::string& text) -> std::string {
+        try {
+          if (type == "UINT")
+            talon::parseUnsigned(text, "value");
+          else if (type == "INT")
+            talon::parseInteger(text, "value", INT32_MIN, INT32_MAX);
+          else
+            talon::parseReal(text, "value");
+        } catch (const talon::InputError& e) {
+          return e.what();
+        }
+        return std::string();
+      },
+      "", "strict " + type);
+}
+
+void makeNumbersStrict(CLI::App* app) {
+  for (CLI::Option* option : app->get_options({})) {
+    const std::string type = option->get_type_name();
+    if (type == "UINT" || type == "INT" || type == "FLOAT") option->check(strictNumber(type));
+  }
+  for (CLI::App* sub : app->get_subcommands({}))
+    makeNumbersStrict(sub);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Talon: whole-body aerial grasping planner, learned priors and critic"};
@@ -26,16 +62,20 @@ int main(int argc, char** argv) {
   talon::cli::registerSimulateCommands(app);
   talon::cli::registerLearnCommands(app);
   talon::cli::registerConfigCommands(app);
+  makeNumbersStrict(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // --help and --version print and exit 0; real parse errors get one line.
     if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
     std::cerr << "talon: error: " << e.what() << " (see --help)" << std::endl;
-    return e.get_exit_code();
+    return 2;  // bad input, like every other input error (README: exit codes)
   } catch (const talon::InputError& e) {
     std::cerr << "talon: error: " << e.what() << std::endl;
     return 2;
+  } catch (const talon::cli::NotPassed& e) {
+    std::cerr << "talon: " << e.what() << std::endl;
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "talon: internal error: " << e.what() << std::endl;
     return 3;

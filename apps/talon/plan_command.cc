@@ -34,12 +34,15 @@ scene::Condition chosenCondition(const PlanOptions& o, const planner::Pipeline& 
 }
 
 void runPlan(const PlanOptions& o) {
+  checkOutputs({o.out, o.plot});
   const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
   const scene::Condition c = chosenCondition(o, pipeline);
   const std::unique_ptr<planner::Initializer> init = pipeline.initializer(o.init, o.prior);
   opt::WholeBodyProblem workspace = pipeline.makeWorkspace();
   const planner::PlanResult plan = pipeline.plan(c, *init, workspace);
   if (!plan.planned()) throw InputError("initialization failed: " + plan.init.message);
+  if (plan.optimization.status == opt::SolveStatus::kInvalidInput)
+    throw InputError("the initialization cannot be optimized: " + plan.optimization.message);
   planner::writeTrajectoryFile(o.out, workspace, plan);
 
   const opt::OptimizationResult& r = plan.optimization;
@@ -62,6 +65,9 @@ void runPlan(const PlanOptions& o) {
     runPlotter("plot_trajectory.py", {o.out, o.plot});
     std::cout << "picture -> " << o.plot << "\n";
   }
+  if (!plan.usable())
+    throw NotPassed(fmt::format("the plan is not usable ({}); written for inspection to {}",
+                                plan.report.failure, o.out));
 }
 
 }  // namespace

@@ -55,6 +55,9 @@ void runSingle(const SimulateOptions& o, const planner::Pipeline& pipeline,
   if (o.trajectory.empty())
     throw InputError("give a trajectory file (talon plan --out) or --batch LIST");
   if (o.out.empty()) throw InputError("--out is required for a single rollout");
+  const std::string log_path = !o.log.empty() ? o.log : o.plot.empty() ? "" : o.plot + ".csv";
+  checkOutputs({o.out, log_path, o.plot});
+  if (!o.frames.empty()) checkWritable(o.frames + "/frame.png", true);
   const planner::TrajectoryFile f = planner::readTrajectoryFile(o.trajectory, pipeline);
   std::vector<sim::LogRow> log;
   const bool want_log = !o.log.empty() || !o.plot.empty();
@@ -72,7 +75,6 @@ void runSingle(const SimulateOptions& o, const planner::Pipeline& pipeline,
       out.contact, out.lift, out.complete, sim::failureName(out.failure),
       out.detail.empty() ? "" : " (" + out.detail + ")", out.scene.object_mass_kg,
       out.scene.friction, 1e3 * out.ee_offset_at_touch_m, 1e3 * out.tracking_rms_m, o.out);
-  const std::string log_path = !o.log.empty() ? o.log : o.plot + ".csv";
   if (want_log) writeFileAtomic(log_path, sim::logCsv(log));
   if (!o.plot.empty()) {
     runPlotter("plot_rollout.py", {log_path, o.plot});
@@ -99,6 +101,7 @@ struct ExportOptions {
 };
 
 void runExport(const ExportOptions& o) {
+  checkOutputs({o.out});
   const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
   const sim::SimSettings settings = sim::loadSimSettings(o.sim_file);
   const std::string xml =

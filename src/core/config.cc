@@ -6,6 +6,8 @@
 #include <fstream>
 
 #include "talon/core/error.h"
+#include "talon/core/file_io.h"
+#include "talon/core/parse.h"
 
 namespace talon {
 
@@ -13,22 +15,29 @@ YamlReader::YamlReader(YAML::Node node, std::shared_ptr<const std::string> sourc
                        std::string prefix)
     : node_(std::move(node)), source_(std::move(source)), prefix_(std::move(prefix)) {}
 
-YamlReader YamlReader::fromFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(fmt::format("{}: cannot open file", path));
-  YAML::Node node;
-  try {
-    node = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(fmt::format("{}: malformed YAML: {}", path, e.what()));
+namespace {
+// yaml-cpp keeps the first of two equal keys; a second one is almost always an edit that the
+// user expects to win, so it is refused (at any depth), with its line.
+void refuseDuplicateKeys(const YAML::Node& node, const std::string& source, int depth = 0) {
+  if (depth > 64) throw ConfigError(source + ": YAML nested deeper than 64 levels");
+  if (node.IsMap()) {
+    std::set<std::string> keys;
+    for (const auto& entry : node) {
+      if (!entry.first.IsScalar())
+        throw ConfigError(fmt::format("{}: line {}: a mapping key must be a plain name", source,
+                                      entry.first.Mark().line + 1));
+      if (!keys.insert(entry.first.Scalar()).second)
+        throw ConfigError(fmt::format("{}: line {}: duplicate key '{}'", source,
+                                      entry.first.Mark().line + 1, entry.first.Scalar()));
+      refuseDuplicateKeys(entry.second, source, depth + 1);
+    }
+  } else if (node.IsSequence()) {
+    for (const auto& item : node)
+      refuseDuplicateKeys(item, source, depth + 1);
   }
-  if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);
-  if (!node.IsMap())
-    throw ConfigError(fmt::format("{}: expected a YAML mapping at top level", path));
-  return YamlReader(node, std::make_shared<const std::string>(path), "");
 }
 
-YamlReader YamlReader::fromString(const std::string& text, const std::string& source) {
+YAML::Node parseMapping(const std::string& text, const std::string& source) {
   YAML::Node node;
   try {
     node = YAML::Load(text);
@@ -38,7 +47,25 @@ YamlReader YamlReader::fromString(const std::string& text, const std::string& so
   if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);
   if (!node.IsMap())
     throw ConfigError(fmt::format("{}: expected a YAML mapping at top level", source));
-  return YamlReader(node, std::make_shared<const std::string>(source), "");
+  refuseDuplicateKeys(node, source);
+  return node;
+}
+}  // namespace
+
+YamlReader YamlReader::fromFile(const std::string& path) {
+  std::string text;
+  try {
+    text = readFile(path);
+  } catch (const InputError& e) {
+    throw ConfigError(e.what());
+  }
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw ConfigError(path + ": file is empty (expected a YAML mapping of settings)");
+  return YamlReader(parseMapping(text, path), std::make_shared<const std::string>(path), "");
+}
+
+YamlReader YamlReader::fromString(const std::string& text, const std::string& source) {
+  return YamlReader(parseMapping(text, source), std::make_shared<const std::string>(source), "");
 }
 
 std::string YamlReader::where(const std::string& key) const {
@@ -56,14 +83,15 @@ YAML::Node YamlReader::get(const std::string& key) {
 
 double YamlReader::toNumber(const YAML::Node& node, const std::string& key) const {
   if (!node.IsScalar()) throw ConfigError(where(key) + ": expected a number");
-  double value = 0.0;
+  // Plain decimal only: yaml-cpp would also read 0x10, .inf and .nan.
+  if (!isDecimalNumber(node.Scalar()))
+    throw ConfigError(
+        fmt::format("{}: expected a finite decimal number, got '{}'", where(key), node.Scalar()));
   try {
-    value = node.as<double>();
-  } catch (const YAML::Exception&) {
-    throw ConfigError(fmt::format("{}: expected a number, got '{}'", where(key), node.Scalar()));
+    return parseReal(node.Scalar(), where(key));
+  } catch (const InputError& e) {
+    throw ConfigError(e.what());
   }
-  if (!std::isfinite(value)) throw ConfigError(where(key) + ": must be finite");
-  return value;
 }
 
 void YamlReader::read(const std::string& key, double& value) {

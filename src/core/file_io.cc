@@ -1,37 +1,119 @@
 #include "talon/core/file_io.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "talon/core/error.h"
 
 namespace talon {
 
-void writeFileAtomic(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path + ": cannot write (" + std::strerror(errno) + ")");
-    out << content;
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw InputError(path + ": write failed");
-    }
+namespace {
+std::string why() { return std::strerror(errno); }
+
+// Refuses an existing target that is not a regular file (lstat: a symlink is not followed).
+void checkTarget(const std::string& path) {
+  if (path.empty()) throw InputError("empty output path");
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) != 0) return;  // absent: fine
+  const char* kind = S_ISLNK(st.st_mode)    ? "a symbolic link"
+                     : S_ISDIR(st.st_mode)  ? "a directory"
+                     : S_ISFIFO(st.st_mode) ? "a FIFO"
+                     : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device"
+                     : S_ISSOCK(st.st_mode)                        ? "a socket"
+                                                                   : nullptr;
+  if (kind != nullptr)
+    throw InputError(path + ": is " + kind + ", not a regular file; refusing to replace it");
+}
+
+std::string directoryOf(const std::string& path) {
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  return dir.empty() ? "." : dir;
+}
+}  // namespace
+
+void atomicWriteFaultPoint() {
+  static std::atomic<long> writes{0};
+  static const long kill_at = [] {
+    const char* v = std::getenv("TALON_KILL_AT_WRITE");
+    return v == nullptr ? 0L : std::strtol(v, nullptr, 10);
+  }();
+  if (kill_at > 0 && ++writes == kill_at) ::raise(SIGKILL);
+}
+
+std::string temporaryFileFor(const std::string& path) {
+  checkTarget(path);
+  std::vector<char> name(path.begin(), path.end());
+  for (char c : std::string(".tmp.XXXXXX"))
+    name.push_back(c);
+  name.push_back('\0');
+  const int fd = ::mkstemp(name.data());
+  if (fd < 0) throw InputError(path + ": cannot write (" + why() + ")");
+  ::close(fd);
+  return std::string(name.data());
+}
+
+void commitTemporaryFile(const std::string& temporary, const std::string& path) {
+  atomicWriteFaultPoint();
+  try {
+    checkTarget(path);  // it may have appeared since
+  } catch (...) {
+    std::remove(temporary.c_str());
+    throw;
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    std::remove(tmp.c_str());
-    throw InputError(path + ": cannot write (" + why + ")");
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    const std::string reason = why();
+    std::remove(temporary.c_str());
+    throw InputError(path + ": cannot write (" + reason + ")");
   }
 }
 
+void writeFileAtomic(const std::string& path, const std::string& content) {
+  const std::string tmp = temporaryFileFor(path);
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (out) out << content;
+    if (out) out.flush();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw InputError(path + ": write failed (disk full or not writable)");
+    }
+  }
+  commitTemporaryFile(tmp, path);
+}
+
+void checkWritable(const std::string& path, bool create_directory) {
+  checkTarget(path);
+  const std::string dir = directoryOf(path);
+  if (create_directory) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw InputError(path + ": cannot create its directory " + dir + " (" + ec.message() + ")");
+  }
+  struct stat st {};
+  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+    throw InputError(path + ": directory " + dir + " does not exist");
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw InputError(path + ": directory " + dir + " is not writable");
+  if (::access(path.c_str(), F_OK) == 0 && ::access(path.c_str(), W_OK) != 0)
+    throw InputError(path + ": exists and is not writable");
+}
+
 std::string readFile(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) throw InputError(path + ": cannot open file (" + why() + ")");
+  if (S_ISDIR(st.st_mode)) throw InputError(path + ": is a directory, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open file");
   std::ostringstream ss;

@@ -10,6 +10,79 @@
 
 namespace talon {
 
+namespace {
+std::string trimmed(const std::string& text) {
+  const std::size_t a = text.find_first_not_of(" \t");
+  if (a == std::string::npos) return "";
+  const std::size_t b = text.find_last_not_of(" \t");
+  return text.substr(a, b - a + 1);
+}
+
+bool digit(char c) { return c >= '0' && c <= '9'; }
+
+// Scans [sign] digits ['.' digits] [('e'|'E') [sign] digits] over the whole of @p s.
+bool scanDecimal(const std::string& s, bool allow_fraction) {
+  std::size_t i = 0;
+  if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+  std::size_t digits = 0;
+  while (i < s.size() && digit(s[i]))
+    ++i, ++digits;
+  if (allow_fraction && i < s.size() && s[i] == '.') {
+    ++i;
+    while (i < s.size() && digit(s[i]))
+      ++i, ++digits;
+  }
+  if (digits == 0) return false;
+  if (allow_fraction && i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
+    ++i;
+    if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+    std::size_t exponent = 0;
+    while (i < s.size() && digit(s[i]))
+      ++i, ++exponent;
+    if (exponent == 0) return false;
+  }
+  return i == s.size();
+}
+}  // namespace
+
+bool isDecimalNumber(const std::string& text) { return scanDecimal(trimmed(text), true); }
+
+bool isDecimalInteger(const std::string& text) { return scanDecimal(trimmed(text), false); }
+
+double parseReal(const std::string& text, const std::string& what) {
+  const std::string s = trimmed(text);
+  if (!scanDecimal(s, true))
+    throw InputError(fmt::format("{}: '{}' is not a decimal number", what, text));
+  errno = 0;
+  const double value = std::strtod(s.c_str(), nullptr);
+  if (errno == ERANGE || !std::isfinite(value))
+    throw InputError(fmt::format("{}: '{}' is out of the range of finite numbers", what, text));
+  return value;
+}
+
+std::int64_t parseInteger(const std::string& text, const std::string& what, std::int64_t lo,
+                          std::int64_t hi) {
+  const std::string s = trimmed(text);
+  if (!scanDecimal(s, false))
+    throw InputError(fmt::format("{}: '{}' is not a decimal integer", what, text));
+  errno = 0;
+  const long long value = std::strtoll(s.c_str(), nullptr, 10);
+  if (errno == ERANGE || value < lo || value > hi)
+    throw InputError(fmt::format("{}: {} is out of range [{}, {}]", what, text, lo, hi));
+  return value;
+}
+
+std::uint64_t parseUnsigned(const std::string& text, const std::string& what) {
+  const std::string s = trimmed(text);
+  if (!scanDecimal(s, false) || s[0] == '-')
+    throw InputError(fmt::format("{}: '{}' is not a non-negative decimal integer", what, text));
+  errno = 0;
+  const unsigned long long value = std::strtoull(s.c_str(), nullptr, 10);
+  if (errno == ERANGE)
+    throw InputError(fmt::format("{}: {} is out of range [0, 2^64)", what, text));
+  return value;
+}
+
 std::vector<double> parseNumbers(const std::string& text, int count, const std::string& what) {
   std::vector<double> values;
   std::size_t start = 0;
@@ -17,25 +90,19 @@ std::vector<double> parseNumbers(const std::string& text, int count, const std::
     const std::size_t comma = text.find(',', start);
     const std::string field =
         text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    const char* begin = field.c_str();
-    char* end = nullptr;
-    errno = 0;
-    const double value = std::strtod(begin, &end);
-    while (end != nullptr && (*end == ' ' || *end == '\t'))
-      ++end;
-    if (field.find_first_not_of(" \t") == std::string::npos || end == begin || *end != '\0' ||
-        errno == ERANGE)
-      throw InputError(fmt::format("{}: '{}' is not a number (expected {} comma-separated numbers)",
-                                   what, field, count));
-    if (!std::isfinite(value))
-      throw InputError(fmt::format("{}: '{}' is not a finite number", what, field));
-    values.push_back(value);
+    if (!isDecimalNumber(field))
+      throw InputError(
+          fmt::format("{}: '{}' is not a decimal number (expected {} comma-separated numbers)",
+                      what, field, count));
+    values.push_back(parseReal(field, what));
     if (comma == std::string::npos) break;
     start = comma + 1;
+    if (static_cast<int>(values.size()) > count) break;
   }
   if (static_cast<int>(values.size()) != count)
-    throw InputError(fmt::format("{}: expected {} comma-separated numbers, got {} ('{}')", what,
-                                 count, values.size(), text));
+    throw InputError(fmt::format("{}: expected {} comma-separated numbers, got {}{}", what,
+                                 count, values.size() > static_cast<std::size_t>(count) ? "more" : std::to_string(values.size()),
+                                 text.size() <= 200 ? " ('" + text + "')" : ""));
   return values;
 }
 

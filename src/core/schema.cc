@@ -51,30 +51,42 @@ void readValue(YamlReader& r, const std::string& key, std::vector<int>& v) {
   r.read(key, v);
 }
 
-void checkValue(const FieldCheck& c, const std::string& key, const Range& range, double v) {
+namespace {
+// No setting of a robot, a scene or a solver is meaningfully beyond 1e9 in its SI unit; larger
+// values (1e308 masses) only turn the arithmetic into inf/NaN, so every number is capped.
+constexpr double kMagnitudeCap = 1e9;
+
+void checkNumber(const FieldCheck& c, const std::string& key, const Range& range, double v) {
   c.finite(key, v);
+  c.require(std::abs(v) <= kMagnitudeCap || range.none, key,
+            fmt::format("is implausibly large (|{}| > {})", v, kMagnitudeCap));
   c.require(range.contains(v), key, fmt::format("must be {} (got {})", range.text(), v));
+}
+}  // namespace
+
+void checkValue(const FieldCheck& c, const std::string& key, const Range& range, double v) {
+  checkNumber(c, key, range, v);
 }
 
 void checkValue(const FieldCheck& c, const std::string& key, const Range& range, int v) {
-  checkValue(c, key, range, static_cast<double>(v));
+  checkNumber(c, key, range, static_cast<double>(v));
 }
 
 void checkValue(const FieldCheck& c, const std::string& key, const Range& range, std::uint64_t v) {
-  checkValue(c, key, range, static_cast<double>(v));
+  c.require(range.contains(static_cast<double>(v)), key,
+            fmt::format("must be {} (got {})", range.text(), v));
 }
 
 void checkValue(const FieldCheck& c, const std::string& key, const Range& range, const Vec3& v) {
-  c.finite(key, v);
   for (int i = 0; i < 3; ++i)
-    c.require(range.contains(v[i]), key, fmt::format("must be {} (got {})", range.text(), v[i]));
+    checkNumber(c, key, range, v[i]);
 }
 
 void checkValue(const FieldCheck& c, const std::string& key, const Range& range,
                 const std::vector<double>& v) {
   c.require(!v.empty(), key, "needs at least one value");
   for (double x : v)
-    c.require(range.contains(x), key, fmt::format("must be {} (got {})", range.text(), x));
+    checkNumber(c, key, range, x);
 }
 
 void checkValue(const FieldCheck& c, const std::string& key, const Range& range,

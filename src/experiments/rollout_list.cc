@@ -4,11 +4,13 @@
 
 #include <atomic>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
 #include "talon/core/parallel.h"
+#include "talon/core/parse.h"
 #include "talon/planner/trajectory_file.h"
 #include "talon/sim/report.h"
 
@@ -17,6 +19,7 @@ namespace talon::experiments {
 std::vector<RolloutJob> readRolloutList(const std::string& path, std::uint64_t default_seed) {
   std::istringstream in(readFile(path));
   std::vector<RolloutJob> jobs;
+  std::set<std::string> outputs;
   std::string line;
   int number = 0;
   while (std::getline(in, line)) {
@@ -27,15 +30,16 @@ std::vector<RolloutJob> readRolloutList(const std::string& path, std::uint64_t d
     job.seed = default_seed;
     ls >> job.trajectory;
     std::string seed_text;
-    if (ls >> seed_text) {
-      try {
-        job.seed = std::stoull(seed_text);
-      } catch (const std::exception&) {
-        throw InputError(
-            fmt::format("{}:{}: seed '{}' is not a non-negative integer", path, number, seed_text));
-      }
-    }
+    if (ls >> seed_text) job.seed = parseUnsigned(seed_text, fmt::format("{}:{}: seed", path, number));
     if (!(ls >> job.out)) job.out = job.trajectory + ".outcome.json";
+    std::string extra;
+    if (ls >> extra)
+      throw InputError(fmt::format("{}:{}: unexpected '{}' (a line is 'trajectory [seed [outcome]]')",
+                                   path, number, extra));
+    if (!outputs.insert(job.out).second)
+      throw InputError(fmt::format("{}:{}: outcome file {} is already written by an earlier line",
+                                   path, number, job.out));
+    checkWritable(job.out);
     jobs.push_back(job);
   }
   if (jobs.empty()) throw InputError(path + ": no trajectories listed");

@@ -4,11 +4,14 @@
 #include <hdf5.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <vector>
 
+#include "talon/core/checksum.h"
 #include "talon/core/error.h"
+#include "talon/core/file_io.h"
 
 namespace talon::learn {
 
@@ -31,7 +34,12 @@ MatX readMatrix(hid_t file, const char* name, const std::string& path, int cols)
   if (H5Lexists(file, name, H5P_DEFAULT) <= 0)
     throw InputError(path + ": dataset has no '" + name + "'");
   const hid_t set = H5Dopen2(file, name, H5P_DEFAULT);
+  if (set < 0) throw InputError(path + ": '" + std::string(name) + "' cannot be opened");
   const hid_t space = H5Dget_space(set);
+  if (space < 0) {
+    H5Dclose(set);
+    throw InputError(path + ": '" + std::string(name) + "' has no readable shape");
+  }
   hsize_t dims[2] = {0, 1};
   const int rank = H5Sget_simple_extent_dims(space, dims, nullptr);
   if (rank < 1 || rank > 2 || (cols > 0 && static_cast<int>(rank == 1 ? 1 : dims[1]) != cols)) {
@@ -40,10 +48,19 @@ MatX readMatrix(hid_t file, const char* name, const std::string& path, int cols)
     throw InputError(fmt::format("{}: '{}' should have {} columns", path, name, cols));
   }
   const hsize_t c = rank == 1 ? 1 : dims[1];
+  if (dims[0] > 100000000ull || c > 10000 || dims[0] * c > 200000000ull) {
+    H5Sclose(space);
+    H5Dclose(set);
+    throw InputError(fmt::format("{}: '{}' is {} x {}, larger than any Talon dataset", path,
+                                 name, dims[0], c));
+  }
   std::vector<double> data(dims[0] * c);
-  H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
+  const herr_t read = data.empty() ? 0
+                                   : H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL,
+                                             H5P_DEFAULT, data.data());
   H5Sclose(space);
   H5Dclose(set);
+  if (read < 0) throw InputError(fmt::format("{}: '{}' cannot be read (corrupt file?)", path, name));
   MatX m(dims[0], c);
   for (hsize_t r = 0; r < dims[0]; ++r)
     for (hsize_t k = 0; k < c; ++k)
@@ -65,20 +82,26 @@ void writeAttribute(hid_t file, const std::string& key, const std::string& value
 herr_t collectAttribute(hid_t location, const char* name, const H5A_info_t*, void* out) {
   auto* attrs = static_cast<std::map<std::string, std::string>*>(out);
   const hid_t attr = H5Aopen(location, name, H5P_DEFAULT);
+  if (attr < 0) return -1;
   const hid_t type = H5Aget_type(attr);
-  if (H5Tget_class(type) == H5T_STRING) {
+  herr_t status = type < 0 ? -1 : 0;
+  if (status == 0 && H5Tget_class(type) == H5T_STRING && !H5Tis_variable_str(type)) {
     const std::size_t n = H5Tget_size(type);
-    std::string value(n, '\0');
-    const hid_t mem = H5Tcopy(H5T_C_S1);
-    H5Tset_size(mem, n);
-    H5Aread(attr, mem, value.data());
-    H5Tclose(mem);
-    value.resize(std::strlen(value.c_str()));
-    (*attrs)[name] = value;
+    if (n == 0 || n > (1u << 20)) {
+      status = -1;
+    } else {
+      std::string value(n + 1, '\0');
+      const hid_t mem = H5Tcopy(H5T_C_S1);
+      H5Tset_size(mem, n);
+      if (H5Aread(attr, mem, value.data()) < 0) status = -1;
+      H5Tclose(mem);
+      value.resize(std::strlen(value.c_str()));
+      (*attrs)[name] = value;
+    }
   }
-  H5Tclose(type);
+  if (type >= 0) H5Tclose(type);
   H5Aclose(attr);
-  return 0;
+  return status;
 }
 }  // namespace
 
@@ -121,23 +144,27 @@ void TrajectoryDataset::save(const std::string& path) const {
   TALON_DEMAND(z0.rows() == c.rows() && u_star.rows() == c.rows() && objective.size() == c.rows() &&
                    iterations.size() == c.rows(),
                "dataset columns differ in length");
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  const std::string tmp = temporaryFileFor(path);
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file < 0) throw InputError(path + ": cannot write");
+  if (file < 0) {
+    std::remove(tmp.c_str());
+    throw InputError(path + ": cannot write");
+  }
   writeMatrix(file, "c", c);
   writeMatrix(file, "z0", z0);
   writeMatrix(file, "u_star", u_star);
   writeMatrix(file, "J", objective);
   writeMatrix(file, "iterations", iterations.cast<double>());
   for (const auto& [k, v] : attributes)
-    writeAttribute(file, k, v);
+    if (k != "data_hash" && k != "checksum") writeAttribute(file, k, v);
   writeAttribute(file, "data_hash", hash());
-  H5Fclose(file);
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+  writeAttribute(file, "checksum", checksum());
+  if (H5Fclose(file) < 0) {
     std::remove(tmp.c_str());
-    throw InputError(path + ": cannot write");
+    throw InputError(path + ": write failed (disk full?)");
   }
+  commitTemporaryFile(tmp, path);
 }
 
 TrajectoryDataset TrajectoryDataset::load(const std::string& path) {
@@ -159,26 +186,72 @@ TrajectoryDataset TrajectoryDataset::load(const std::string& path) {
   }
   H5Fclose(file);
   if (d.z0.rows() != d.c.rows() || d.u_star.rows() != d.c.rows() ||
-      d.objective.size() != d.c.rows())
+      d.objective.size() != d.c.rows() || d.iterations.size() != d.c.rows())
     throw InputError(path + ": datasets differ in length");
+  const auto stored = d.attributes.find("checksum");
+  if (stored == d.attributes.end())
+    throw InputError(path + ": dataset has no checksum attribute (written by an older Talon? "
+                            "regenerate it with talon dataset offline)");
+  if (stored->second != d.checksum())
+    throw InputError(fmt::format("{}: checksum mismatch (stored {}, content {}): the file is "
+                                 "corrupt",
+                                 path, stored->second, d.checksum()));
+  const auto data_hash = d.attributes.find("data_hash");
+  if (data_hash != d.attributes.end() && data_hash->second != d.hash())
+    throw InputError(fmt::format("{}: data_hash attribute {} does not match the rows ({})", path,
+                                 data_hash->second, d.hash()));
+  const std::string bad = d.problem();
+  if (!bad.empty()) throw InputError(path + ": " + bad);
   return d;
 }
 
-std::string TrajectoryDataset::hash() const {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&](const MatX& m) {
+std::string TrajectoryDataset::problem() const {
+  auto nonFinite = [](const MatX& m) -> Eigen::Index {
     for (Eigen::Index r = 0; r < m.rows(); ++r)
-      for (Eigen::Index k = 0; k < m.cols(); ++k) {
-        const double v = m(r, k);
-        unsigned char bytes[8];
-        std::memcpy(bytes, &v, 8);
-        for (unsigned char b : bytes)
-          h = (h ^ b) * 1099511628211ull;
-      }
+      if (!m.row(r).allFinite()) return r;
+    return -1;
   };
-  mix(c);
-  mix(u_star);
-  return fmt::format("fnv1a64:{:016x}", h);
+  for (const auto& [name, m] : {std::pair<const char*, const MatX*>{"c", &c}, {"z0", &z0},
+                                {"u_star", &u_star}}) {
+    const Eigen::Index r = nonFinite(*m);
+    if (r >= 0) return fmt::format("row {} of '{}' has non-finite values", r, name);
+  }
+  for (Eigen::Index r = 0; r < objective.size(); ++r)
+    if (!std::isfinite(objective[r])) return fmt::format("row {} of 'J' is not finite", r);
+  if (z0.cols() != u_star.cols()) return "'z0' and 'u_star' differ in width";
+  return "";
+}
+
+namespace {
+void mixRows(Checksum* sum, const MatX& m) {
+  for (Eigen::Index r = 0; r < m.rows(); ++r)
+    for (Eigen::Index k = 0; k < m.cols(); ++k)
+      sum->add(m(r, k));
+}
+}  // namespace
+
+std::string TrajectoryDataset::hash() const {
+  Checksum sum;
+  mixRows(&sum, c);
+  mixRows(&sum, u_star);
+  return sum.hex();
+}
+
+std::string TrajectoryDataset::checksum() const {
+  Checksum sum;
+  for (const MatX* m : {&c, &z0, &u_star}) {
+    sum.add(static_cast<double>(m->rows()));
+    sum.add(static_cast<double>(m->cols()));
+    mixRows(&sum, *m);
+  }
+  mixRows(&sum, objective);
+  mixRows(&sum, iterations.cast<double>());
+  for (const auto& [k, v] : attributes)
+    if (k != "checksum" && k != "data_hash") {
+      sum.add(k);
+      sum.add(v);
+    }
+  return sum.hex();
 }
 
 }  // namespace talon::learn

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "talon/core/error.h"
+#include "talon/core/parse.h"
 
 namespace talon::learn {
 
@@ -72,15 +73,13 @@ std::vector<int> parseArchitecture(const std::string& text) {
   std::stringstream ss(text);
   std::string part;
   while (std::getline(ss, part, '-')) {
-    try {
-      std::size_t used = 0;
-      const int n = std::stoi(part, &used);
-      if (used != part.size() || n <= 0) throw std::invalid_argument(part);
-      sizes.push_back(n);
-    } catch (const std::exception&) {
-      throw InputError("architecture '" + text + "' is not like 6-256-512-256-36");
-    }
+    if (!isDecimalInteger(part) || part.find_first_of("+- ") != std::string::npos ||
+        part.size() > 7 || std::stol(part) <= 0 || std::stol(part) > 65536)
+      throw InputError("architecture '" + text +
+                       "' is not like 6-256-512-256-36 (sizes 1 to 65536)");
+    sizes.push_back(std::stoi(part));
   }
+  if (sizes.size() > 64) throw InputError("architecture '" + text + "' has more than 64 layers");
   if (sizes.size() < 2) throw InputError("architecture '" + text + "' needs at least two sizes");
   return sizes;
 }

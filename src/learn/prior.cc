@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "talon/core/error.h"
+#include "talon/core/parse.h"
 #include "talon/learn/safetensors.h"
 
 namespace talon::learn {
@@ -50,6 +51,9 @@ TrajectoryPrior TrajectoryPrior::load(const std::string& path) {
   if (meta("format") != "talon-prior-1")
     throw InputError(path + ": not a Talon trajectory prior (format '" + meta("format") + "')");
   const std::vector<int> sizes = parseArchitecture(meta("architecture"));
+  if (sizes.size() < 2 || sizes.front() != 6)
+    throw InputError(fmt::format("{}: architecture {} does not map the 6 condition numbers", path,
+                                 meta("architecture")));
   std::vector<Layer> layers;
   for (std::size_t i = 0; i + 1 < sizes.size(); ++i) {
     Layer l;
@@ -60,10 +64,14 @@ TrajectoryPrior TrajectoryPrior::load(const std::string& path) {
       throw InputError(fmt::format("{}: layer {} is {}x{}, the architecture {} says {}x{}", path, i,
                                    l.weight.rows(), l.weight.cols(), meta("architecture"),
                                    sizes[i + 1], sizes[i]));
+    if (!l.weight.allFinite() || !l.bias.allFinite())
+      throw InputError(fmt::format("{}: layer {} has non-finite weights", path, i));
     layers.push_back(std::move(l));
   }
   Normalization n;
-  n.waypoint_entries = std::stoi(meta("waypoint_entries"));
+  n.waypoint_entries = static_cast<int>(parseInteger(meta("waypoint_entries"),
+                                                     path + ": metadata waypoint_entries", 0,
+                                                     sizes.back()));
   n.c_mean = st.at("norm.c_mean", path).matrix();
   n.c_std = st.at("norm.c_std", path).matrix();
   n.u_mean = st.at("norm.u_mean", path).matrix();
@@ -71,7 +79,10 @@ TrajectoryPrior TrajectoryPrior::load(const std::string& path) {
   if (n.c_mean.size() != sizes.front() || n.c_std.size() != sizes.front() ||
       n.u_mean.size() != sizes.back() || n.u_std.size() != sizes.back())
     throw InputError(path + ": normalization sizes do not match the architecture");
-  if (!n.c_std.allFinite() || (n.c_std.array() <= 0.0).any() || (n.u_std.array() <= 0.0).any())
+  if (!n.c_mean.allFinite() || !n.u_mean.allFinite() || !n.c_std.allFinite() ||
+      !n.u_std.allFinite())
+    throw InputError(path + ": normalization has non-finite values");
+  if ((n.c_std.array() <= 0.0).any() || (n.u_std.array() <= 0.0).any())
     throw InputError(path + ": normalization has non-positive standard deviations");
   TrajectoryPrior prior(Mlp(std::move(layers)), n, st.metadata);
   return prior;

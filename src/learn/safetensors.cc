@@ -5,6 +5,7 @@
 
 #include <cstring>
 
+#include "talon/core/checksum.h"
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
 
@@ -37,9 +38,27 @@ Tensor Tensor::fromVector(const VecX& v) {
   return t;
 }
 
+std::string SafeTensors::checksum() const {
+  Checksum sum;
+  for (const auto& [name, t] : tensors) {
+    sum.add(name);
+    for (long n : t.shape)
+      sum.add(static_cast<double>(n));
+    for (double v : t.values)
+      sum.add(v);
+  }
+  for (const auto& [k, v] : metadata)
+    if (k != "checksum") {
+      sum.add(k);
+      sum.add(v);
+    }
+  return sum.hex();
+}
+
 void SafeTensors::save(const std::string& path) const {
   nlohmann::ordered_json header;
   header["__metadata__"] = metadata;
+  header["__metadata__"]["checksum"] = checksum();
   std::string data;
   for (const auto& [name, t] : tensors) {
     const std::size_t begin = data.size();
@@ -76,8 +95,30 @@ SafeTensors SafeTensors::load(const std::string& path) {
   if (!header.is_object()) throw bad("header is not a JSON object");
   const std::size_t data0 = 8 + n;
   SafeTensors st;
+  try {
+    st.parseHeader(header, bytes, data0, path);
+  } catch (const nlohmann::json::exception& e) {
+    throw bad(std::string("header has a field of the wrong type: ") + e.what());
+  }
+  const auto stored = st.metadata.find("checksum");
+  if (stored == st.metadata.end())
+    throw bad("no checksum in its metadata (written by an older Talon? retrain it)");
+  if (stored->second != st.checksum())
+    throw InputError(fmt::format("{}: checksum mismatch (stored {}, content {}): the file is "
+                                 "corrupt",
+                                 path, stored->second, st.checksum()));
+  return st;
+}
+
+void SafeTensors::parseHeader(const nlohmann::json& header, const std::string& bytes,
+                              std::size_t data0, const std::string& path) {
+  auto bad = [&](const std::string& why) {
+    return InputError(path + ": not a valid safetensors model (" + why + ")");
+  };
+  SafeTensors& st = *this;
   for (auto it = header.begin(); it != header.end(); ++it) {
     if (it.key() == "__metadata__") {
+      if (!it->is_object()) throw bad("__metadata__ is not an object");
       for (auto m = it->begin(); m != it->end(); ++m) {
         if (!m->is_string()) throw bad("metadata value '" + m.key() + "' is not a string");
         st.metadata[m.key()] = m->get<std::string>();
@@ -85,6 +126,7 @@ SafeTensors SafeTensors::load(const std::string& path) {
       continue;
     }
     const auto& t = *it;
+    if (!t.is_object()) throw bad("tensor '" + it.key() + "' is not an object");
     if (!t.contains("dtype") || !t.contains("shape") || !t.contains("data_offsets"))
       throw bad("tensor '" + it.key() + "' lacks dtype, shape or data_offsets");
     const std::string dtype = t["dtype"].get<std::string>();
@@ -92,14 +134,22 @@ SafeTensors SafeTensors::load(const std::string& path) {
     if (width == 0) throw bad("tensor '" + it.key() + "' has unsupported dtype " + dtype);
     Tensor tensor;
     long count = 1;
+    if (!t["shape"].is_array() || t["shape"].size() > 2)
+      throw bad("tensor '" + it.key() + "' shape is not a list of at most 2 sizes");
     for (const auto& s : t["shape"]) {
       tensor.shape.push_back(s.get<long>());
-      if (tensor.shape.back() < 0) throw bad("negative shape");
+      if (tensor.shape.back() < 0 || tensor.shape.back() > (1L << 24))
+        throw bad("tensor '" + it.key() + "' has a negative or huge size");
       count *= tensor.shape.back();
     }
+    if (tensor.shape.empty()) throw bad("tensor '" + it.key() + "' has no shape");
+    if (!t["data_offsets"].is_array() || t["data_offsets"].size() != 2)
+      throw bad("tensor '" + it.key() + "' data_offsets is not [begin, end]");
     const std::size_t begin = t["data_offsets"][0].get<std::size_t>(),
                       end = t["data_offsets"][1].get<std::size_t>();
-    if (end < begin || data0 + end > bytes.size() || end - begin != count * width)
+    const std::size_t available = bytes.size() - data0;
+    if (end < begin || end > available ||
+        end - begin != static_cast<std::size_t>(count) * width)
       throw bad(fmt::format("tensor '{}' data range [{}, {}) does not fit its shape or the file",
                             it.key(), begin, end));
     tensor.values.resize(count);
@@ -114,7 +164,6 @@ SafeTensors SafeTensors::load(const std::string& path) {
     }
     st.tensors[it.key()] = std::move(tensor);
   }
-  return st;
 }
 
 const Tensor& SafeTensors::at(const std::string& name, const std::string& path) const {

@@ -11,6 +11,15 @@ namespace talon::opt {
 TrajectoryReport inspect(const WholeBodyProblem& problem, const VecX& z, double dt_s,
                          const UsableCriteria& criteria) {
   TrajectoryReport r;
+  // A z the optimizer would refuse (1e6 s pieces, NaN) is not inspected: the loop below is
+  // bounded by max_duration_s / dt_s.
+  const std::string bad = guessProblem(problem.settings(), z);
+  if (!bad.empty() || !(dt_s >= 1e-4)) {
+    r.usable = false;
+    r.failure = bad.empty() ? fmt::format("inspection step {} s below 1e-4 s", dt_s)
+                            : "invalid trajectory: " + bad;
+    return r;
+  }
   traj::MincoS3 minco;
   problem.buildTrajectory(z, &minco);
   r.grasp = graspErrors(problem, z, &r.grasp_time_s);
@@ -33,6 +42,11 @@ TrajectoryReport inspect(const WholeBodyProblem& problem, const VecX& z, double 
     const double t = std::min(s * dt_s, r.duration_s);
     const Vec6 p = minco.position(t), v = minco.velocity(t);
     const Vec6 a = minco.acceleration(t), j = minco.jerk(t);
+    if (!p.allFinite() || !v.allFinite() || !a.allFinite() || !j.allFinite()) {
+      r.usable = false;
+      r.failure = fmt::format("non-finite state at t = {:.3f} s", t);
+      return r;
+    }
     const Vec3 p_b = p.head<3>(), p_D = p.tail<3>(), v_D = v.tail<3>();
     const robot::FlatState fs = flat.forward(a.head<3>(), j.head<3>());
     r.speed_ratio = std::max(r.speed_ratio, v.head<3>().norm() / lim.speed_max_m_s);

@@ -1,5 +1,7 @@
 #include "talon/opt/optimizer.h"
 
+#include <fmt/format.h>
+
 #include <LBFGS.h>
 
 #include <algorithm>
@@ -21,6 +23,8 @@ const char* statusName(SolveStatus status) {
       return "non_finite";
     case SolveStatus::kInvalidInput:
       return "invalid_input";
+    case SolveStatus::kTimeBudget:
+      return "time_budget";
   }
   return "?";
 }
@@ -43,10 +47,34 @@ GraspErrors graspErrors(const WholeBodyProblem& problem, const VecX& z, double* 
   return e;
 }
 
+std::string guessProblem(const OptimizerSettings& settings, const VecX& z) {
+  const traj::ZLayout layout = settings.layout();
+  if (z.size() != layout.size())
+    return fmt::format("z has {} entries, the optimizer needs {} ({} pieces)", z.size(),
+                       layout.size(), layout.pieces());
+  if (!z.allFinite()) return "z has non-finite entries";
+  const VecX waypoints = z.head(layout.waypointEntries());
+  if (waypoints.size() > 0 && waypoints.cwiseAbs().maxCoeff() > settings.max_waypoint_m)
+    return fmt::format("a waypoint coordinate is {:.3g} m, beyond max_waypoint_m {} m",
+                       waypoints.cwiseAbs().maxCoeff(), settings.max_waypoint_m);
+  const VecX durations = z.tail(layout.pieces());
+  if (durations.minCoeff() < kMinPieceDuration)
+    return fmt::format("a piece duration is {:.3g} s, below the minimum {} s",
+                       durations.minCoeff(), kMinPieceDuration);
+  if (durations.sum() > settings.max_duration_s)
+    return fmt::format("the total duration is {:.4g} s, beyond max_duration_s {} s",
+                       durations.sum(), settings.max_duration_s);
+  return "";
+}
+
 namespace {
+/// Thrown out of the objective when the wall-time budget runs out.
+struct BudgetExhausted {};
+
 /// The objective as LBFGSpp sees it; keeps the best point evaluated.
 struct Objective {
   WholeBodyProblem* problem = nullptr;
+  std::chrono::steady_clock::time_point deadline;
   int evaluations = 0;
   int improvements = 0;
   double best_f = std::numeric_limits<double>::infinity();
@@ -54,6 +82,7 @@ struct Objective {
   bool non_finite = false;
 
   double operator()(const VecX& x, VecX& grad) {
+    if (std::chrono::steady_clock::now() > deadline) throw BudgetExhausted{};
     ++evaluations;
     const double f = problem->evaluate(x, &grad);
     if (!std::isfinite(f) || !grad.allFinite()) {
@@ -74,13 +103,13 @@ struct Objective {
 OptimizationResult optimize(WholeBodyProblem& problem, const VecX& z0) {
   const auto start = std::chrono::steady_clock::now();
   OptimizationResult result;
-  const int m = problem.settings().pieces;
   result.z = z0;
-  if (z0.size() != problem.numVariables() || !z0.allFinite() || (z0.tail(m).array() <= 0.0).any()) {
+  const std::string problem_text = guessProblem(problem.settings(), z0);
+  if (!problem_text.empty()) {
     result.status = SolveStatus::kInvalidInput;
-    result.message = "initial guess must have " + std::to_string(problem.numVariables()) +
-                     " finite entries with positive durations";
+    result.message = "unusable initial guess: " + problem_text;
     result.objective = std::numeric_limits<double>::infinity();
+    result.penalty_objective = std::numeric_limits<double>::infinity();
     return result;
   }
   const LbfgsSettings& ls = problem.settings().lbfgs;
@@ -97,12 +126,19 @@ OptimizationResult optimize(WholeBodyProblem& problem, const VecX& z0) {
 
   Objective objective;
   objective.problem = &problem;
+  objective.deadline =
+      start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                  std::chrono::duration<double>(ls.max_solve_s));
   VecX x = problem.variablesFromZ(z0);
   double fx = 0.0;
   try {
     result.iterations = solver.minimize(objective, x, fx);
     result.status = result.iterations >= ls.max_iterations ? SolveStatus::kIterationLimit
                                                            : SolveStatus::kConverged;
+  } catch (const BudgetExhausted&) {
+    result.status = SolveStatus::kTimeBudget;
+    result.message = fmt::format("the wall-time budget of {} s ran out", ls.max_solve_s);
+    result.iterations = std::max(1, objective.improvements - 1);
   } catch (const std::exception& e) {
     // LBFGSpp reports line-search trouble by exceptions; the best point seen is kept.
     result.status =
@@ -115,6 +151,7 @@ OptimizationResult optimize(WholeBodyProblem& problem, const VecX& z0) {
     result.status = SolveStatus::kNonFinite;
 
   result.objective = problem.evaluate(x, nullptr);
+  if (!std::isfinite(result.objective)) result.status = SolveStatus::kNonFinite;
   result.terms = problem.terms();
   result.z = problem.zFromVariables(x);
   result.evaluations = objective.evaluations + 1;

@@ -8,11 +8,21 @@
 #include <ctime>
 #include <mutex>
 
+#include "talon/core/config.h"
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
 #include "talon/core/parallel.h"
 
 namespace talon::planner {
+
+void checkCalibrationSettings(const CalibrationSettings& s) {
+  const FieldCheck c("calibration options");
+  c.require(s.conditions >= 10, "conditions (--conditions)", "must be >= 10");
+  c.require(s.perturbed >= 0, "perturbed (--perturbed)", "must be >= 0");
+  c.inRange("sigma_m (--sigma)", s.sigma_m, 0.0, 10.0);
+  c.require(s.test.empty() || s.test == "objective" || s.test == "penalties", "test (--test)",
+            "must be 'objective' or 'penalties'");
+}
 
 double calibrationAgreement(const std::vector<CalibrationRun>& runs, double tau,
                             bool heuristic_only) {
@@ -27,10 +37,7 @@ double calibrationAgreement(const std::vector<CalibrationRun>& runs, double tau,
 
 CalibrationResult calibrate(const Pipeline& pipeline, const CalibrationSettings& s,
                             const std::function<void(int, int)>& progress) {
-  if (s.conditions < 10) throw InputError("calibration needs at least 10 conditions");
-  if (s.perturbed < 0) throw InputError("the number of perturbed runs must be >= 0");
-  if (!(s.sigma_m >= 0.0) || !std::isfinite(s.sigma_m))
-    throw InputError("the perturbation sigma must be a finite number >= 0");
+  checkCalibrationSettings(s);
   const std::string test = s.test.empty() ? pipeline.optimizer().calibration.test : s.test;
   if (test != "objective" && test != "penalties")
     throw InputError("the pass test must be 'objective' or 'penalties' (got '" + test + "')");

@@ -1,5 +1,7 @@
 #include "talon/planner/pipeline.h"
 
+#include <fmt/format.h>
+
 #include <chrono>
 
 namespace talon::planner {
@@ -55,6 +57,13 @@ PlanResult Pipeline::planFrom(const scene::Condition& condition, const InitResul
   r.init = guess;
   r.timings.init_ms = guess.init_ms;
   if (!guess.ok) return r;
+  // The same endpoint rule for every initializer (the heuristic also checks it itself).
+  const std::string bad = conditionProblem(condition);
+  if (!bad.empty()) {
+    r.init.ok = false;
+    r.init.message = bad;
+    return r;
+  }
   workspace.setCondition(condition);
   r.optimization = opt::optimize(workspace, guess.z);
   r.timings.solve_ms = r.optimization.solve_ms;
@@ -85,6 +94,22 @@ std::unique_ptr<Initializer> Pipeline::initializer(const std::string& which,
   if (which == "heuristic") return heuristic();
   if (which == "prior") return prior(prior_path);
   return fromFile(which);
+}
+
+std::string Pipeline::conditionProblem(const scene::Condition& c) const {
+  const Vec6 v = c.vector();
+  if (!v.allFinite()) return "the condition has non-finite entries";
+  if (v.cwiseAbs().maxCoeff() > optimizer_.max_waypoint_m)
+    return fmt::format("a condition coordinate is {:.3g} m, beyond max_waypoint_m {} m",
+                       v.cwiseAbs().maxCoeff(), optimizer_.max_waypoint_m);
+  const scene::ConditionSampler sampler = conditionSampler();
+  if (sampler.collides(c.start_local_m))
+    return "the start is inside an obstacle or too close to the ground or the table (platform "
+           "radius + margin)";
+  if (sampler.collides(c.end_local_m))
+    return "the end is inside an obstacle or too close to the ground or the table (platform "
+           "radius + margin)";
+  return "";
 }
 
 scene::Condition Pipeline::condition(const Vec3& start_W, const Vec3& end_W) const {

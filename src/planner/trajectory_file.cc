@@ -190,7 +190,8 @@ TrajectoryFile readTrajectoryFile(const std::string& path, const Pipeline& pipel
   } catch (const nlohmann::json::exception& e) {
     refuse(path, std::string("not valid JSON (") + e.what() + ")");
   }
-  if (!j.is_object() || j.value("format", "") != "talon-trajectory")
+  if (!j.is_object() || !j.contains("format") || !j["format"].is_string() ||
+      j["format"].get<std::string>() != "talon-trajectory")
     refuse(path,
            "not a Talon trajectory file (no \"format\": \"talon-trajectory\"; write it "
            "with talon plan)");
@@ -204,14 +205,19 @@ TrajectoryFile readTrajectoryFile(const std::string& path, const Pipeline& pipel
   f.condition = scene::Condition::fromVector(
       Vec6(numbers(member(j, path, "condition"), path, "condition", 6)));
   f.z = numbers(member(j, path, "z"), path, "z", layout.size());
-  if ((layout.durations(f.z).array() <= 0.0).any())
-    refuse(path, "\"z\" has non-positive durations");
+  const std::string bad_z = opt::guessProblem(pipeline.optimizer(), f.z);
+  if (!bad_z.empty()) refuse(path, "\"z\": " + bad_z);
+  const std::string bad_c = pipeline.conditionProblem(f.condition);
+  if (!bad_c.empty()) refuse(path, "\"condition\": " + bad_c);
 
   const nlohmann::json& s = member(j, path, "samples");
   if (!s.is_object()) refuse(path, "\"samples\" must be an object");
   const nlohmann::json& rate = member(s, path, "rate_hz");
-  if (!rate.is_number() || !(rate.get<double>() > 0.0) || !std::isfinite(rate.get<double>()))
-    refuse(path, "samples.rate_hz must be a positive number");
+  // The simulator's reference-rate range (sim settings reference_rate_hz).
+  if (!rate.is_number() || !(rate.get<double>() >= kMinSampleRateHz) ||
+      !(rate.get<double>() <= kMaxSampleRateHz))
+    refuse(path, fmt::format("samples.rate_hz must be a number in [{}, {}] Hz (got {})",
+                             kMinSampleRateHz, kMaxSampleRateHz, rate.dump()));
 
   opt::WholeBodyProblem problem = pipeline.makeWorkspace();
   problem.setCondition(f.condition);

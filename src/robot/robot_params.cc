@@ -1,5 +1,7 @@
 #include "talon/robot/robot_params.h"
 
+#include <fmt/format.h>
+
 #include "talon/core/config.h"
 #include "talon/core/error.h"
 
@@ -18,13 +20,24 @@ void checkLimits(const FieldCheck& c, const PlanningLimits& s) {
   c.less("thrust_acc_min_m_s2", s.thrust_acc_min_m_s2, "thrust_acc_max_m_s2",
          s.thrust_acc_max_m_s2);
 }
+// The rotors must lift the robot, and the planner's thrust bound must be one they can give.
+void checkRobot(const FieldCheck& c, const RobotParams& s) {
+  const double full_thrust_acc = 4.0 * s.rotors.thrust_max_n / s.platform.mass_kg;
+  c.require(full_thrust_acc > s.platform.gravity_m_s2, "rotors.thrust_max_n",
+            fmt::format("four rotors of {} N cannot lift {} kg (need > {:.3g} N each)",
+                        s.rotors.thrust_max_n, s.platform.mass_kg,
+                        s.platform.mass_kg * s.platform.gravity_m_s2 / 4.0));
+  c.require(s.limits.thrust_acc_max_m_s2 <= full_thrust_acc, "limits.thrust_acc_max_m_s2",
+            fmt::format("must be <= 4 thrust_max_n / mass_kg = {:.3g} m/s^2 (got {})",
+                        full_thrust_acc, s.limits.thrust_acc_max_m_s2));
+}
 }  // namespace
 
 TALON_DEFINE_SCHEMA(PlatformParams, TALON_PLATFORM_FIELDS)
 TALON_DEFINE_SCHEMA_WITH_RELATIONS(RotorParams, TALON_ROTOR_FIELDS, checkRotors)
 TALON_DEFINE_SCHEMA_WITH_RELATIONS(DeltaArmParams, TALON_DELTA_FIELDS, checkDelta)
 TALON_DEFINE_SCHEMA_WITH_RELATIONS(PlanningLimits, TALON_LIMIT_FIELDS, checkLimits)
-TALON_DEFINE_SCHEMA(RobotParams, TALON_ROBOT_FIELDS)
+TALON_DEFINE_SCHEMA_WITH_RELATIONS(RobotParams, TALON_ROBOT_FIELDS, checkRobot)
 
 void RobotParams::validate(const std::string& source) const {
   schema().validate(*this, source);

@@ -4,6 +4,7 @@
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -34,6 +35,8 @@ const char* failureName(Failure f) {
       return "crash";
     case Failure::kDiverged:
       return "diverged";
+    case Failure::kTimeBudget:
+      return "time_budget";
   }
   return "?";
 }
@@ -224,9 +227,18 @@ class Rollout {
   /// Runs to the end (or to a crash or divergence) and labels the outcome.
   Outcome run(std::vector<LogRow>* log, const StepObserver& observer) {
     const double t_end = ref_.duration() + settings_.hover_after_s;
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                              std::chrono::duration<double>(settings_.max_wall_s));
     for (double t_sim = 0.0;; ++steps_) {
       const double t = t_sim - settings_.settle_s;  // trajectory time
       if (t > t_end) break;
+      if (steps_ % 256 == 0 && std::chrono::steady_clock::now() > deadline) {
+        timed_out_ = true;
+        out_.detail = fmt::format("wall-time budget {} s ran out at t = {:.2f} s",
+                                  settings_.max_wall_s, t);
+        break;
+      }
       const Phase phase = t < 0.0                ? Phase::kSettle
                           : t <= ref_.duration() ? Phase::kTrack
                                                  : Phase::kHold;
@@ -435,9 +447,11 @@ class Rollout {
     out_.lift = out_.contact && lifted_;
     out_.complete = out_.lift && held_end &&
                     out_.object_lift_max_m >= settings_.complete_height_m && !crashed_ &&
-                    !diverged_ && !collided_ && !pressed_;
+                    !diverged_ && !collided_ && !pressed_ && !timed_out_;
     const double displaced = (object_end - object0_).norm();
-    if (diverged_)
+    if (timed_out_)
+      out_.failure = Failure::kTimeBudget;
+    else if (diverged_)
       out_.failure = Failure::kDiverged;
     else if (crashed_)
       out_.failure = Failure::kCrash;
@@ -477,6 +491,7 @@ class Rollout {
   int steps_ = 0;
   bool closing_ = false, crashed_ = false, diverged_ = false, lifted_ = false, ever_held_ = false;
   bool collided_ = false, pressed_ = false;
+  bool timed_out_ = false;  // the wall-time budget ran out
   double pressing_n_ = 0.0;  // filtered object-table force while held [N]
   double err2_sum_ = 0.0;
   int err_count_ = 0;
@@ -484,15 +499,33 @@ class Rollout {
 
 }  // namespace
 
+std::string referenceProblem(const Reference& ref, const SimSettings& settings) {
+  if (!(ref.rate_hz >= 1.0 && ref.rate_hz <= 1000.0))
+    return fmt::format("reference rate {} Hz outside [1, 1000] Hz", ref.rate_hz);
+  if (ref.p_b.size() < 2) return "the reference has fewer than 2 samples";
+  const std::size_t n = ref.p_b.size();
+  if (ref.v_b.size() != n || ref.a_b.size() != n || ref.j_b.size() != n || ref.p_D.size() != n ||
+      ref.v_D.size() != n)
+    return "the reference's sample lists differ in length";
+  if (!(ref.duration() <= settings.max_reference_s))
+    return fmt::format("the reference lasts {:.4g} s, beyond max_reference_s {} s",
+                       ref.duration(), settings.max_reference_s);
+  if (!(ref.grasp_time_s >= 0.0 && ref.grasp_time_s <= ref.duration()))
+    return fmt::format("grasp time {} s outside the trajectory [0, {:.3f}] s", ref.grasp_time_s,
+                       ref.duration());
+  constexpr double kFar = 1e3;  // [m], [m/s], ...: beyond any flight in a room
+  for (const std::vector<Vec3>* list :
+       {&ref.p_b, &ref.v_b, &ref.a_b, &ref.j_b, &ref.p_D, &ref.v_D})
+    for (const Vec3& x : *list)
+      if (!x.allFinite() || x.cwiseAbs().maxCoeff() > kFar)
+        return "the reference has non-finite or far-away (> 1e3) samples";
+  return "";
+}
+
 Outcome Simulator::run(const Reference& ref, std::uint64_t seed, std::vector<LogRow>* log,
                        const StepObserver& observer) const {
-  if (ref.p_b.size() < 2) {
-    Outcome out;
-    out.scene = SceneSample::draw(settings_, seed);
-    out.failure = Failure::kDiverged;
-    out.detail = "empty reference";
-    return out;
-  }
+  const std::string bad = referenceProblem(ref, settings_);
+  if (!bad.empty()) throw InputError("cannot fly this reference: " + bad);
   Rollout rollout(model_, *ids_, robot_, scene_, settings_, ref, seed);
   return rollout.run(log, observer);
 }

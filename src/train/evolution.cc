@@ -6,7 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
+#include <set>
 
+#include "talon/core/checksum.h"
 #include "talon/core/config.h"
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
@@ -57,9 +60,140 @@ void markOnline(TrajectoryPrior* online, const TrajectoryPrior& offline,
   meta["from"] = std::filesystem::path(from_path).filename().string();
   meta["from_data_hash"] =
       offline.metadata().count("data_hash") ? offline.metadata().at("data_hash") : "";
-  meta["selected"] = std::to_string(history.empty() ? 0 : history.back().buffer);
+  meta["selected"] = std::to_string(history.empty() ? 0 : history.back().total_selected);
   meta["rounds"] = std::to_string(history.size());
   meta["seed"] = std::to_string(s.seed);
+}
+
+namespace {
+
+/// What a checkpoint's state depends on: the starting model, the evolution settings (seed and
+/// target included) and the planner's robot and optimizer. A resume with other inputs is
+/// refused.
+std::string evolutionInputs(const TrajectoryPrior& start, const planner::Pipeline& pipeline,
+                            const EvolutionSettings& s) {
+  Checksum sum;
+  sum.add(EvolutionSettings::schema().yaml(s, ""));
+  sum.add(opt::OptimizerSettings::schema().yaml(pipeline.optimizer(), ""));
+  sum.add(robot::RobotParams::schema().yaml(pipeline.robot(), ""));
+  for (const auto& layer : start.mlp().layers()) {
+    for (Eigen::Index i = 0; i < layer.weight.size(); ++i)
+      sum.add(layer.weight.data()[i]);
+    for (Eigen::Index i = 0; i < layer.bias.size(); ++i)
+      sum.add(layer.bias[i]);
+  }
+  const Normalization& n = start.normalization();
+  for (const VecX* v : {&n.c_mean, &n.c_std, &n.u_mean, &n.u_std})
+    for (Eigen::Index i = 0; i < v->size(); ++i)
+      sum.add((*v)[i]);
+  return sum.hex();
+}
+
+nlohmann::json historyJson(const std::vector<RoundStats>& history) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const RoundStats& h : history)
+    out.push_back({{"round", h.round},
+                   {"candidates", h.candidates},
+                   {"sigma", h.sigma},
+                   {"selected", h.selected},
+                   {"nominal_mean_objective", h.nominal_mean_objective},
+                   {"nominal_pass_rate", h.nominal_pass_rate},
+                   {"nominal_mean_iterations", h.nominal_mean_iterations},
+                   {"buffer", h.buffer},
+                   {"total_selected", h.total_selected}});
+  return out;
+}
+
+// The files of round r: new names every round, so the state the manifest names is never
+// overwritten before the next manifest replaces it.
+std::string priorFile(int round) { return fmt::format("prior-{:06d}.safetensors", round); }
+std::string bufferFile(int round) { return fmt::format("buffer-{:06d}.h5", round); }
+
+// Removes every file of the folder the manifest does not name (older rounds, temporaries of
+// an interrupted write).
+void removeStrays(const std::string& dir, const std::set<std::string>& keep) {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    const bool ours = name.rfind("prior-", 0) == 0 || name.rfind("buffer-", 0) == 0 ||
+                      name.rfind("state.json.tmp.", 0) == 0;
+    if (ours && !keep.count(name)) std::filesystem::remove(entry.path(), ec);
+  }
+}
+
+}  // namespace
+
+void writeCheckpoint(const std::string& dir, const std::string& inputs, const Checkpoint& state,
+                     const TrajectoryPrior& prior, TrajectoryDataset* buffer) {
+  const int round = state.next_round;
+  buffer->attributes["kind"] =
+      "online-evolution replay buffer (z0 = selected input, u_star = its result)";
+  prior.save(dir + "/" + priorFile(round));
+  buffer->save(dir + "/" + bufferFile(round));
+  const nlohmann::json manifest{{"format", "talon-evolution-checkpoint"},
+                                {"version", 2},
+                                {"inputs", inputs},
+                                {"next_round", round},
+                                {"selected", state.selected},
+                                {"prior", priorFile(round)},
+                                {"buffer", bufferFile(round)},
+                                {"buffer_checksum", buffer->checksum()},
+                                {"history", historyJson(state.history)}};
+  writeFileAtomic(dir + "/state.json", manifest.dump(1) + "\n");  // the commit point
+  removeStrays(dir, {priorFile(round), bufferFile(round)});
+}
+
+std::optional<Checkpoint> readCheckpoint(const std::string& dir, const std::string& inputs,
+                                         bool start_over, TrajectoryPrior* prior,
+                                         TrajectoryDataset* buffer) {
+  const std::string state_path = dir + "/state.json";
+  std::error_code ec;
+  if (start_over) {
+    std::filesystem::remove(state_path, ec);
+    removeStrays(dir, {});
+  }
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw InputError(dir + ": cannot create the checkpoint folder (" + ec.message() + ")");
+  if (!std::filesystem::exists(state_path)) {
+    removeStrays(dir, {});
+    return std::nullopt;
+  }
+  const auto refuse = [&](const std::string& why) {
+    return InputError(state_path + ": " + why +
+                      " (remove the folder or pass --restart to start over)");
+  };
+  Checkpoint state;
+  std::string prior_name, buffer_name, buffer_checksum;
+  try {
+    const nlohmann::json st = nlohmann::json::parse(readFile(state_path));
+    if (st.value("format", "") != "talon-evolution-checkpoint" || st.value("version", 0) != 2)
+      throw refuse("not a checkpoint of this Talon version");
+    if (st.at("inputs").get<std::string>() != inputs)
+      throw refuse("checkpoint of another run (other starting model, evolution settings, target, "
+                   "seed, robot or optimizer)");
+    state.next_round = st.at("next_round").get<int>();
+    state.selected = st.at("selected").get<int>();
+    prior_name = st.at("prior").get<std::string>();
+    buffer_name = st.at("buffer").get<std::string>();
+    buffer_checksum = st.at("buffer_checksum").get<std::string>();
+    for (const auto& h : st.at("history"))
+      state.history.push_back({h.at("round"), h.at("candidates"), h.at("sigma"), h.at("selected"),
+                               h.at("nominal_mean_objective"), h.at("nominal_pass_rate"),
+                               h.at("nominal_mean_iterations"), h.at("buffer"),
+                               h.at("total_selected")});
+  } catch (const nlohmann::json::exception& e) {
+    throw refuse(std::string("corrupt manifest: ") + e.what());
+  }
+  if (state.next_round < 1 || state.selected < 0 ||
+      static_cast<int>(state.history.size()) != state.next_round ||
+      prior_name != priorFile(state.next_round) || buffer_name != bufferFile(state.next_round))
+    throw refuse("inconsistent manifest");
+  *prior = TrajectoryPrior::load(dir + "/" + prior_name);
+  *buffer = TrajectoryDataset::load(dir + "/" + buffer_name);
+  if (buffer->checksum() != buffer_checksum)
+    throw refuse("the replay buffer is not the one the manifest names");
+  removeStrays(dir, {prior_name, buffer_name});
+  return state;
 }
 
 std::string defaultEvolutionPath() {
@@ -70,7 +204,7 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const planner::Pipeline& pi
                        const EvolutionSettings& s, int threads, const std::string& checkpoint_dir,
                        std::vector<RoundStats>* history,
                        const std::function<void(const RoundStats&)>& report,
-                       const Partition& partition) {
+                       const Partition& partition, bool start_over) {
   s.validate();
   const traj::ZLayout layout = pipeline.layout();
   const int dim = layout.size();
@@ -78,25 +212,19 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const planner::Pipeline& pi
   // z0 = selected input u_dagger, u_star = its optimized result.
   TrajectoryDataset buffer = TrajectoryDataset::empty(dim);
   int round = 0;
+  int total_selected = 0;
   std::vector<RoundStats> done;
-  const std::string state_path = checkpoint_dir + "/state.json";
+  const std::string inputs = evolutionInputs(start, pipeline, s);
   if (!checkpoint_dir.empty()) {
-    std::filesystem::create_directories(checkpoint_dir);
-    if (std::filesystem::exists(state_path)) {
-      const nlohmann::json st = nlohmann::json::parse(readFile(state_path));
-      if (st.value("seed", 0ull) != s.seed)
-        throw InputError(state_path + ": checkpoint of another seed");
-      round = st["next_round"].get<int>();
-      prior = TrajectoryPrior::load(checkpoint_dir + "/prior.safetensors");
-      buffer = TrajectoryDataset::load(checkpoint_dir + "/buffer.h5");
-      for (const auto& h : st["history"])
-        done.push_back({h["round"], h["candidates"], h["sigma"], h["selected"],
-                        h["nominal_mean_objective"], h["nominal_pass_rate"],
-                        h["nominal_mean_iterations"], h["buffer"]});
+    const std::optional<Checkpoint> resumed =
+        readCheckpoint(checkpoint_dir, inputs, start_over, &prior, &buffer);
+    if (resumed) {
+      round = resumed->next_round;
+      total_selected = resumed->selected;
+      done = resumed->history;
     }
   }
   const planner::PlanOptions no_inspection{false};
-  int total_selected = buffer.size();
   while (total_selected < s.selected_target) {
     const int k_t = s.candidatesAt(round);
     const double sigma_t = s.sigmaAt(round);
@@ -223,6 +351,7 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const planner::Pipeline& pi
       buffer.append(r.c.vector(), r.input, r.output, r.objective, r.iterations);
     }
     total_selected += stats.selected;
+    stats.total_selected = total_selected;
     buffer.dropOldest(buffer.size() - s.buffer_capacity);
     stats.buffer = buffer.size();
     // Regression on the replay buffer: the selected optimizer inputs are the targets.
@@ -231,24 +360,8 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const planner::Pipeline& pi
                           s.weight_decay, s.dropout, s.seed * 7919ull + round, 2);
     done.push_back(stats);
     ++round;
-    if (!checkpoint_dir.empty() && partition.rank == 0) {
-      buffer.attributes["kind"] =
-          "online-evolution replay buffer (z0 = selected input, u_star = its result)";
-      prior.save(checkpoint_dir + "/prior.safetensors");
-      buffer.save(checkpoint_dir + "/buffer.h5");
-      nlohmann::json st{{"seed", s.seed}, {"next_round", round}, {"selected", total_selected}};
-      st["history"] = nlohmann::json::array();
-      for (const RoundStats& h : done)
-        st["history"].push_back({{"round", h.round},
-                                 {"candidates", h.candidates},
-                                 {"sigma", h.sigma},
-                                 {"selected", h.selected},
-                                 {"nominal_mean_objective", h.nominal_mean_objective},
-                                 {"nominal_pass_rate", h.nominal_pass_rate},
-                                 {"nominal_mean_iterations", h.nominal_mean_iterations},
-                                 {"buffer", h.buffer}});
-      writeFileAtomic(state_path, st.dump(1) + "\n");
-    }
+    if (!checkpoint_dir.empty() && partition.rank == 0)
+      writeCheckpoint(checkpoint_dir, inputs, {round, total_selected, done}, prior, &buffer);
     if (report) report(stats);
   }
   if (history != nullptr) *history = done;

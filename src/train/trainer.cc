@@ -3,9 +3,11 @@
 #include <torch/torch.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <numeric>
 
+#include "talon/core/config.h"
 #include "talon/core/error.h"
 #include "talon/core/rng.h"
 #include "talon/train/trainer.h"
@@ -90,10 +92,29 @@ void normalizedRows(const Normalization& n, const MatX& c, const MatX& z, MatX* 
 
 }  // namespace
 
+void checkTrainSettings(const PriorTrainSettings& s) {
+  const FieldCheck c("training settings");
+  c.require(s.max_epochs >= 1, "max_epochs (--epochs)", "must be >= 1");
+  c.require(s.patience >= 1, "patience (--patience)", "must be >= 1");
+  c.require(s.batch_size >= 1, "batch_size", "must be >= 1");
+  c.inRange("learning_rate", s.learning_rate, 1e-9, 1.0);
+  c.inRange("weight_decay", s.weight_decay, 0.0, 1.0);
+  c.inRange("dropout", s.dropout, 0.0, 0.9);
+  c.inRange("validation_fraction", s.validation_fraction, 0.0, 0.5);
+  c.require(!s.hidden.empty(), "hidden", "needs at least one hidden layer");
+  for (int h : s.hidden)
+    c.require(h >= 1 && h <= 65536, "hidden", "sizes must be in [1, 65536]");
+}
+
 TrajectoryPrior trainPrior(const MatX& conditions, const MatX& z, const PriorTrainSettings& s,
                            PriorTrainReport* report,
                            const std::function<void(int, int)>& progress) {
   if (conditions.rows() < 10) throw InputError("training needs at least 10 rows");
+  checkTrainSettings(s);
+  if (conditions.rows() != z.rows() || conditions.cols() != 6)
+    throw InputError("training rows: conditions must be N x 6 and match z's N");
+  if (!conditions.allFinite() || !z.allFinite())
+    throw InputError("training rows have non-finite values");
   torch::set_num_threads(std::max(1, s.threads));
   setBlasThreads(std::max(1, s.threads));
   torch::manual_seed(s.seed);
@@ -162,6 +183,9 @@ TrajectoryPrior trainPrior(const MatX& conditions, const MatX& z, const PriorTra
     if (progress) progress(epoch, s.max_epochs);
     if (epoch - rep.best_epoch >= s.patience) break;
   }
+  if (!std::isfinite(best) || rep.best_epoch == 0)
+    throw InputError("training diverged: the validation loss never became finite (check the data "
+                     "and the learning rate)");
   if (report != nullptr) *report = rep;
   return TrajectoryPrior(best_mlp, norm);
 }

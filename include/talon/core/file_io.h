@@ -1,16 +1,36 @@
 /// @file
-/// File helpers: atomic writes (a crash or a kill never leaves a half-written result).
+/// File helpers: atomic writes (a crash or a kill never leaves a half-written result), output
+/// checks made before the work starts, and the fault hook the interruption tests use.
 #pragma once
 
 #include <string>
 
 namespace talon {
 
-/// Writes @p content to @p path atomically: to "<path>.tmp.<pid>" first, then renamed over
-/// @p path. Throws InputError naming the path if it cannot be written.
+/// Writes @p content to @p path atomically: to a unique temporary file next to it first, then
+/// renamed over @p path. An existing @p path that is not a regular file (a symlink, a FIFO, a
+/// device, a directory) is refused, never replaced. Throws InputError naming the path.
 void writeFileAtomic(const std::string& path, const std::string& content);
 
-/// Reads a whole file; throws InputError naming the path if it cannot be read.
+/// For writers that make the file themselves (HDF5): a new unique temporary file name next to
+/// @p path (the file is created empty), after the same checks as writeFileAtomic.
+std::string temporaryFileFor(const std::string& path);
+/// Renames the finished @p temporary over @p path (the atomic step); removes @p temporary and
+/// throws InputError if it cannot.
+void commitTemporaryFile(const std::string& temporary, const std::string& path);
+
+/// Checks, before any work, that @p path can be written by writeFileAtomic: it is absent or a
+/// writable regular file, and its directory exists and is writable. With @p create_directory
+/// the directory is created first. Throws InputError naming the path and the reason.
+void checkWritable(const std::string& path, bool create_directory = false);
+
+/// Reads a whole file; throws InputError naming the path if it cannot be read (missing, a
+/// directory, unreadable).
 std::string readFile(const std::string& path);
+
+/// Test hook: when the environment variable TALON_KILL_AT_WRITE is N > 0, the process kills
+/// itself with SIGKILL at its N-th atomic write, after the temporary file is written and
+/// before it is renamed (the worst moment). Called by every atomic write.
+void atomicWriteFaultPoint();
 
 }  // namespace talon

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <exception>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -18,25 +20,35 @@ inline int threadCount(int jobs) {
 }
 
 /// Calls body(state, i) for every i in [0, n) on @p threads threads, where each thread's
-/// `state` is made once by make_state(). Returns when all are done.
+/// `state` is made once by make_state(). Returns when all are done. The first exception thrown
+/// by a body stops the remaining work and is rethrown here (never std::terminate).
 template <class MakeState, class Body>
 void parallelFor(int n, int threads, MakeState make_state, Body body) {
   std::atomic<int> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
   auto worker = [&] {
-    auto state = make_state();
-    for (int i = next++; i < n; i = next++)
-      body(state, i);
+    try {
+      auto state = make_state();
+      for (int i = next++; i < n; i = next++)
+        body(state, i);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+      next = n;
+    }
   };
   const int count = std::clamp(threads, 1, std::max(1, n));
   if (count == 1) {
     worker();
-    return;
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < count; ++t)
+      pool.emplace_back(worker);
+    for (auto& t : pool)
+      t.join();
   }
-  std::vector<std::thread> pool;
-  for (int t = 0; t < count; ++t)
-    pool.emplace_back(worker);
-  for (auto& t : pool)
-    t.join();
+  if (failure) std::rethrow_exception(failure);
 }
 
 }  // namespace talon

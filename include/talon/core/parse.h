@@ -1,14 +1,30 @@
 /// @file
-/// Parsing of numbers given on a command line or in a list file: every entry must be a whole,
-/// finite decimal number; the message names what was being read.
+/// Strict parsing of numbers given on a command line, in a list file or in file metadata: a
+/// number is plain decimal ("-1.5", "2e-3"; no hexadecimal, no "inf"/"nan", no trailing
+/// characters), finite, and in range; every message names what was being read.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "talon/core/types.h"
 
 namespace talon {
+
+/// True when @p text is a plain decimal number: optional sign, digits with an optional
+/// fraction, an optional exponent; surrounding blanks allowed.
+bool isDecimalNumber(const std::string& text);
+/// True when @p text is a plain decimal integer (optional sign, digits).
+bool isDecimalInteger(const std::string& text);
+
+/// One finite decimal number; throws InputError naming @p what.
+double parseReal(const std::string& text, const std::string& what);
+/// One decimal integer in [@p lo, @p hi]; throws InputError naming @p what.
+std::int64_t parseInteger(const std::string& text, const std::string& what,
+                          std::int64_t lo = INT64_MIN, std::int64_t hi = INT64_MAX);
+/// One non-negative decimal integer (seeds); a minus sign is refused; throws InputError.
+std::uint64_t parseUnsigned(const std::string& text, const std::string& what);
 
 /// Parses "a,b,c" into exactly @p count finite numbers; throws InputError naming @p what.
 std::vector<double> parseNumbers(const std::string& text, int count, const std::string& what);

@@ -47,6 +47,8 @@ struct Range {
   static Range atLeast(double lo) { return {lo, std::numeric_limits<double>::infinity()}; }
   /// [lo, hi].
   static Range closed(double lo, double hi) { return {lo, hi}; }
+  /// (lo, hi].
+  static Range leftOpen(double lo, double hi) { return {lo, hi, true}; }
   /// Not a number (strings, nested structs).
   static Range unchecked() {
     Range r;

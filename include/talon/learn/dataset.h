@@ -31,8 +31,13 @@ struct TrajectoryDataset {
   void dropOldest(int n);
   /// Writes @p path (to a temporary file, then renamed). Throws InputError.
   void save(const std::string& path) const;
-  /// Reads @p path; throws InputError naming the file and what is missing or inconsistent.
+  /// Reads @p path; throws InputError naming the file and what is missing or inconsistent: a
+  /// checksum that does not match the content, non-finite rows, unequal lengths.
   static TrajectoryDataset load(const std::string& path);
+  /// What makes the rows unusable for training ("" when nothing): non-finite values.
+  std::string problem() const;
+  /// Checksum of every array and attribute (the "checksum" attribute, checked on load).
+  std::string checksum() const;
   /// FNV-1a 64-bit hash (hex) of c and u_star: the data hash recorded in models.
   std::string hash() const;
 };

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "talon/core/types.h"
 
 namespace talon::learn {
@@ -36,8 +38,15 @@ struct SafeTensors {
   /// Reads @p path; throws InputError naming the file and what is wrong (truncated, bad
   /// header, out-of-range offsets, unsupported dtype).
   static SafeTensors load(const std::string& path);
+  /// Checksum of the tensors (names, shapes, values) and the metadata other than "checksum";
+  /// save() stores it in the metadata, load() refuses a file whose content does not match.
+  std::string checksum() const;
   /// The tensor @p name; throws InputError naming @p path if absent.
   const Tensor& at(const std::string& name, const std::string& path) const;
+
+ private:
+  void parseHeader(const nlohmann::json& header, const std::string& bytes, std::size_t data0,
+                   const std::string& path);
 };
 
 }  // namespace talon::learn

@@ -16,10 +16,20 @@ enum class SolveStatus {
   kIterationLimit,     ///< stopped at the iteration limit
   kLineSearchFailure,  ///< the line search could not make progress (best point kept)
   kNonFinite,          ///< the objective or gradient became non-finite
-  kInvalidInput,       ///< the initial guess was unusable (wrong size, non-finite, T <= 0)
+  kInvalidInput,       ///< the initial guess was unusable (see guessProblem)
+  kTimeBudget,         ///< the wall-time budget lbfgs.max_solve_s ran out (best point kept)
 };
 /// Snake-case name of a status.
 const char* statusName(SolveStatus status);
+
+/// Shortest piece duration accepted from a guess [s]: shorter pieces make the MINCO system
+/// numerically singular (its entries scale with T^-5).
+inline constexpr double kMinPieceDuration = 1e-3;
+
+/// Why @p z cannot start an optimization with @p settings ("" when it can): wrong size,
+/// non-finite entries, |waypoint coordinate| > max_waypoint_m, a piece shorter than
+/// kMinPieceDuration, or a total duration > max_duration_s.
+std::string guessProblem(const OptimizerSettings& settings, const VecX& z);
 
 /// End-effector errors at the grasp time.
 struct GraspErrors {

@@ -54,7 +54,10 @@ struct PenaltyWeights {
   X(int, past, 3, "", Range::atLeast(0), "window of the relative-decrease test (0 = off)") \
   X(double, delta, 1e-4, "", Range::nonNegative(),                                         \
     "converged when J fell by less than this (relative) over `past` iterations")           \
-  X(int, max_linesearch, 60, "", Range::atLeast(1), "line-search trials per iteration")
+  X(int, max_linesearch, 60, "", Range::atLeast(1), "line-search trials per iteration")    \
+  X(double, max_solve_s, 2.0, "s", Range::leftOpen(0.0, 3600.0),                           \
+    "wall-time budget of one solve; when it runs out the best point is returned (status "  \
+    "time_budget)")
 struct LbfgsSettings {
   TALON_DECLARE_FIELDS(TALON_LBFGS_FIELDS)
   static const Schema<LbfgsSettings>& schema();
@@ -103,6 +106,10 @@ struct Calibration {
   X(double, object_tolerance_m, 0.005, "m", Range::nonNegative(),                                  \
     "extra depth into the object allowed beyond the grasp depth")                                  \
   X(double, duration_scale_s, 1.0, "s", Range::positive(), "T(0) of the duration map")             \
+  X(double, max_duration_s, 60.0, "s", Range::leftOpen(0.0, 600.0),                                \
+    "longest total duration accepted from an initial guess or a trajectory file")                  \
+  X(double, max_waypoint_m, 1000.0, "m", Range::leftOpen(0.0, 1e6),                                \
+    "largest |coordinate| of a waypoint accepted from an initial guess")                           \
   X(LbfgsSettings, lbfgs, {}, "", Range::unchecked(), "solver parameters")                         \
   X(Calibration, calibration, {}, "", Range::unchecked(), "the pass test")
 struct OptimizerSettings {

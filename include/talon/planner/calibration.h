@@ -25,6 +25,10 @@ struct CalibrationSettings {
   std::string test;
 };
 
+/// Throws ConfigError naming the field when @p s is out of range (conditions < 10, negative
+/// perturbed runs, sigma not finite or outside [0, 10] m, unknown test).
+void checkCalibrationSettings(const CalibrationSettings& s);
+
 /// One calibration run.
 struct CalibrationRun {
   double objective = 0.0;  ///< the quantity the test bounds (J or its penalty part)

@@ -93,6 +93,9 @@ class Pipeline {
   std::unique_ptr<Initializer> initializer(const std::string& which,
                                            const std::string& prior_path) const;
 
+  /// Why @p c cannot be planned ("" when it can): non-finite or far-away coordinates, or a
+  /// start or end the condition sampler would reject (inside an obstacle, too low).
+  std::string conditionProblem(const scene::Condition& c) const;
   /// The local condition of world start and end positions.
   scene::Condition condition(const Vec3& start_W, const Vec3& end_W) const;
   /// The scene's condition sampler with this robot's clearances: the platform sphere

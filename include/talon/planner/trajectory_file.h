@@ -15,6 +15,10 @@
 
 namespace talon::planner {
 
+/// The sample rates a trajectory file may hold [Hz] (the simulator's reference-rate range).
+inline constexpr double kMinSampleRateHz = 1.0;
+inline constexpr double kMaxSampleRateHz = 1000.0;
+
 /// The schema version this build writes and reads.
 constexpr int kTrajectoryFileVersion = 2;
 

@@ -35,10 +35,14 @@ struct ControllerGains {
   X(double, solver_tolerance, 1e-8, "", Range::positive(), "MuJoCo solver tolerance")              \
   X(double, reference_rate_hz, 100.0, "Hz", Range::closed(1.0, 1000.0),                            \
     "rate at which the trajectory is sampled")                                                     \
-  X(double, settle_s, 0.6, "s", Range::nonNegative(),                                              \
+  X(double, settle_s, 0.6, "s", Range::closed(0.0, 10.0),                                              \
     "hover at the start before the trajectory begins")                                             \
-  X(double, hover_after_s, 1.0, "s", Range::nonNegative(),                                         \
+  X(double, hover_after_s, 1.0, "s", Range::closed(0.0, 10.0),                                         \
     "hover at the end after the trajectory")                                                       \
+  X(double, max_reference_s, 60.0, "s", Range::leftOpen(0.0, 600.0),                               \
+    "longest reference trajectory a rollout accepts")                                             \
+  X(double, max_wall_s, 120.0, "s", Range::leftOpen(0.0, 3600.0),                                  \
+    "wall-time budget of one rollout; when it runs out the rollout ends as time_budget")          \
   X(ControllerGains, gains, {}, "", Range::unchecked(), "flight controller")                       \
   X(double, servo_kp_nm_rad, 6.0, "N m/rad", Range::positive(), "servo position gain")             \
   X(double, servo_kd_nm_s_rad, 0.05, "N m s/rad", Range::nonNegative(), "servo damping")           \
@@ -52,8 +56,8 @@ struct ControllerGains {
     "servo current limit as a fraction of stall (continuous duty)")                                \
   X(double, gripper_open_m, 0.055, "m", Range::positive(),                                         \
     "finger pad position from the centre when open")                                               \
-  X(double, object_mass_min_kg, 0.265, "kg", Range::positive(), "randomized object mass, lower")   \
-  X(double, object_mass_max_kg, 0.455, "kg", Range::positive(), "randomized object mass, upper")   \
+  X(double, object_mass_min_kg, 0.265, "kg", Range::leftOpen(0.0, 10.0), "randomized object mass, lower")   \
+  X(double, object_mass_max_kg, 0.455, "kg", Range::leftOpen(0.0, 10.0), "randomized object mass, upper")   \
   X(double, friction_min, 0.6, "", Range::positive(), "randomized object friction, lower")         \
   X(double, friction_max, 1.0, "", Range::positive(), "randomized object friction, upper")         \
   X(double, placement_offset_m, 0.015, "m", Range::nonNegative(),                                  \
@@ -64,9 +68,9 @@ struct ControllerGains {
     "randomized box width and depth, lower")                                                       \
   X(double, object_width_max_m, 0.07, "m", Range::positive(),                                      \
     "randomized box width and depth, upper")                                                       \
-  X(double, contact_window_before_s, 0.15, "s", Range::nonNegative(),                              \
+  X(double, contact_window_before_s, 0.15, "s", Range::closed(0.0, 5.0),                              \
     "contact must happen within [t_g - before, t_g + after]")                                      \
-  X(double, contact_window_after_s, 0.4, "s", Range::nonNegative(), "see contact_window_before_s") \
+  X(double, contact_window_after_s, 0.4, "s", Range::closed(0.0, 5.0), "see contact_window_before_s") \
   X(double, lift_height_m, 0.02, "m", Range::positive(),                                           \
     "lift: the object rose this far above its start while held by both fingers")                   \
   X(double, complete_height_m, 0.05, "m", Range::positive(),                                       \

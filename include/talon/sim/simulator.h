@@ -46,7 +46,13 @@ enum class Failure {
                      ///< scene
   kCrash,            ///< the platform flipped
   kDiverged,         ///< the simulation became unstable
+  kTimeBudget,       ///< the wall-time budget max_wall_s ran out
 };
+
+/// Why @p ref cannot be flown with @p settings ("" when it can): a rate outside [1, 1000] Hz,
+/// fewer than 2 samples, a duration beyond max_reference_s, a grasp time outside the
+/// trajectory, non-finite or far-away (> 1 km) samples.
+std::string referenceProblem(const Reference& ref, const SimSettings& settings);
 /// Snake-case name ("none", "no_contact", ...).
 const char* failureName(Failure failure);
 

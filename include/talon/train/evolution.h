@@ -11,6 +11,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -83,16 +84,37 @@ struct RoundStats {
   double nominal_pass_rate = 0.0;        ///< their pass rate
   double nominal_mean_iterations = 0.0;  ///< their mean iterations
   int buffer = 0;                        ///< replay buffer size after the round
+  int total_selected = 0;                ///< targets selected in all rounds so far
 };
 
-/// Runs Online Evolution from @p prior until the buffer holds settings.selected_target targets.
+/// The state of an evolution between rounds (what a checkpoint's manifest records).
+struct Checkpoint {
+  int next_round = 0;               ///< rounds done
+  int selected = 0;                 ///< targets selected so far (not the capped buffer size)
+  std::vector<RoundStats> history;  ///< one entry per round done
+};
+
+/// Writes the checkpoint of @p state into @p dir: the prior and the replay buffer under new
+/// per-round names, then the manifest state.json (atomically, the commit point) naming them
+/// with @p inputs (the run's fingerprint), then removes the files of earlier rounds. A kill at
+/// any moment leaves the previous or the new consistent state.
+void writeCheckpoint(const std::string& dir, const std::string& inputs, const Checkpoint& state,
+                     const TrajectoryPrior& prior, TrajectoryDataset* buffer);
+/// Reads the checkpoint in @p dir (none: std::nullopt; @p start_over discards it); refuses one
+/// whose fingerprint is not @p inputs or whose files do not match the manifest.
+std::optional<Checkpoint> readCheckpoint(const std::string& dir, const std::string& inputs,
+                                         bool start_over, TrajectoryPrior* prior,
+                                         TrajectoryDataset* buffer);
+
+/// Runs Online Evolution from @p prior until settings.selected_target targets were selected.
 /// With a non-empty @p checkpoint_dir, a checkpoint is written after every round and an
-/// existing one is resumed. @p report (may be empty) is called after every round.
+/// existing one of the same run is resumed (a resumed run gives the uninterrupted result bit
+/// for bit); @p start_over discards it. @p report (may be empty) is called after every round.
 TrajectoryPrior evolve(const TrajectoryPrior& prior, const planner::Pipeline& pipeline,
                        const EvolutionSettings& settings, int threads,
                        const std::string& checkpoint_dir, std::vector<RoundStats>* history,
                        const std::function<void(const RoundStats&)>& report = {},
-                       const Partition& partition = {});
+                       const Partition& partition = {}, bool start_over = false);
 
 /// Replaces the offline training's metadata of @p online (evolved from @p offline, loaded from
 /// @p from_path) by the evolution's: kind, processes, source model and its data hash, selected

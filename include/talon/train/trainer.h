@@ -36,6 +36,9 @@ struct PriorTrainReport {
   std::vector<double> train_curve, validation_curve;  ///< per epoch
 };
 
+/// Throws ConfigError naming the field when @p s cannot train (0 epochs, NaN rates, ...).
+void checkTrainSettings(const PriorTrainSettings& s);
+
 /// Trains a prior from scratch on (c, z) rows; @p progress (may be empty) gets (epoch, max).
 TrajectoryPrior trainPrior(const MatX& conditions, const MatX& z,
                            const PriorTrainSettings& settings, PriorTrainReport* report,
