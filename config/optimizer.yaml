@@ -27,6 +27,8 @@ arm_collision_radius_m: 0.05  # [m] clearance radius around the arm midpoint; >=
 finger_margin_m: 0.01  # [m] extra clearance the optimizer keeps between fingertips and table tops; >= 0
 object_tolerance_m: 0.005  # [m] extra depth into the object allowed beyond the grasp depth; >= 0
 duration_scale_s: 1  # [s] T(0) of the duration map; > 0
+max_duration_s: 60  # [s] longest total duration accepted from an initial guess or a trajectory file; (0, 600]
+max_waypoint_m: 1000  # [m] largest |coordinate| of a waypoint accepted from an initial guess; (0, 1e+06]
 lbfgs:  # solver parameters
   memory: 16  # number of correction pairs; [3, 64]
   max_iterations: 400  # iteration limit; >= 1
@@ -34,6 +36,7 @@ lbfgs:  # solver parameters
   past: 3  # window of the relative-decrease test (0 = off); >= 0
   delta: 0.0001  # converged when J fell by less than this (relative) over `past` iterations; >= 0
   max_linesearch: 60  # line-search trials per iteration; >= 1
+  max_solve_s: 2  # [s] wall-time budget of one solve; when it runs out the best point is returned (status time_budget); (0, 3600]
 calibration:  # the pass test
   test: "penalties"  # what tau_J bounds: objective (J) or penalties (J minus jerk energy and rho T)
   tau_J: 24.3  # a trajectory passes when its tested quantity <= tau_J; > 0, required

@@ -5,6 +5,8 @@ solver_tolerance: 1.0e-8
 reference_rate_hz: 100.0     # the trajectory is sampled at this rate (linear interpolation between samples)
 settle_s: 0.6                # hover at the start before the trajectory (servos reach home)
 hover_after_s: 1.0           # hover at the end: "complete" is judged after it
+max_reference_s: 60.0        # longest reference a rollout accepts [s]
+max_wall_s: 120.0            # wall-time budget of one rollout [s]; then it ends as time_budget
 
 gains:                       # cascaded geometric controller
   position: [12.0, 12.0, 16.0]   # 1/s^2

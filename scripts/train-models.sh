@@ -5,7 +5,7 @@
 # Usage: scripts/train-models.sh
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
-talon="$repo/build/bin/talon"
+talon="${TALON:-$repo/build/bin/talon}"  # TALON=path: another build of the same commit
 cd "$repo"
 export OPENBLAS_NUM_THREADS=1
 log=$(mktemp)

@@ -1,8 +1,11 @@
 include(GoogleTest)
 
-add_library(talon_test_support STATIC support/finite_difference.cc)
+add_library(talon_test_support STATIC support/finite_difference.cc support/temp_dir.cc
+            support/cli_run.cc)
 target_include_directories(talon_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(talon_test_support PUBLIC talon::core GTest::gtest)
+# The CLI-run helper needs the program's path (the CLI tests depend on the talon target).
+target_compile_definitions(talon_test_support PRIVATE TALON_BINARY="$<TARGET_FILE:talon>")
 
 talon_test(core core/config_test.cc LIBS talon::core)
 talon_test(core core/rng_test.cc LIBS talon::core)
@@ -15,8 +18,9 @@ talon_test(traj traj/minco_test.cc LIBS talon::traj)
 talon_test(traj traj/duration_map_test.cc LIBS talon::traj)
 
 talon_test(apps apps/cli_test.cc LIBS talon::core talon::learn talon::planner)
-target_compile_definitions(apps_cli_test PRIVATE TALON_BINARY="$<TARGET_FILE:talon>")
 add_dependencies(apps_cli_test talon)
+talon_test(apps apps/hostile_input_test.cc LIBS talon::core talon::learn talon::planner)
+add_dependencies(apps_hostile_input_test talon)
 
 talon_test(scene scene/primitives_test.cc LIBS talon::scene)
 talon_test(scene scene/scene_test.cc LIBS talon::scene)

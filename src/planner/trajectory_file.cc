@@ -225,6 +225,15 @@ TrajectoryFile readTrajectoryFile(const std::string& path, const Pipeline& pipel
 
   // The stored samples must be the ones z gives (to the printed precision).
   constexpr double kTolerance = 1e-9;
+  const nlohmann::json& grasp_time = member(j, path, "grasp_time");
+  if (!grasp_time.is_number() ||
+      !(std::abs(grasp_time.get<double>() - f.reference.grasp_time_s) <= kTolerance))
+    refuse(path, fmt::format("\"grasp_time\" {} is not the grasp time of \"z\" ({:.6f} s): the "
+                             "file was edited (replan it with talon plan)",
+                             grasp_time.dump(), f.reference.grasp_time_s));
+  const VecX durations = numbers(member(j, path, "durations"), path, "durations", layout.pieces());
+  if (!((durations - layout.durations(f.z)).cwiseAbs().maxCoeff() <= kTolerance))
+    refuse(path, "\"durations\" are not the durations of \"z\": the file was edited");
   const struct {
     const char* key;
     const std::vector<Vec3>* derived;

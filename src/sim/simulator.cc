@@ -510,9 +510,9 @@ std::string referenceProblem(const Reference& ref, const SimSettings& settings) 
   if (!(ref.duration() <= settings.max_reference_s))
     return fmt::format("the reference lasts {:.4g} s, beyond max_reference_s {} s",
                        ref.duration(), settings.max_reference_s);
-  if (!(ref.grasp_time_s >= 0.0 && ref.grasp_time_s <= ref.duration()))
-    return fmt::format("grasp time {} s outside the trajectory [0, {:.3f}] s", ref.grasp_time_s,
-                       ref.duration());
+  // A grasp time after the end means "never close the gripper" (hover tests).
+  if (!(ref.grasp_time_s >= 0.0) || !std::isfinite(ref.grasp_time_s))
+    return fmt::format("grasp time {} s is negative or not finite", ref.grasp_time_s);
   constexpr double kFar = 1e3;  // [m], [m/s], ...: beyond any flight in a room
   for (const std::vector<Vec3>* list :
        {&ref.p_b, &ref.v_b, &ref.a_b, &ref.j_b, &ref.p_D, &ref.v_D})

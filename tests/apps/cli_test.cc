@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "talon/learn/prior.h"
+#include "cli_run.h"
 
 #include <array>
 #include <cstdio>
@@ -15,28 +16,12 @@
 
 namespace {
 
-struct CliRun {
-  int exit_code;
-  std::string out;  // stdout and stderr together
-};
+using talon::test::CliRun;
+using talon::test::countLines;
+using talon::test::inTemp;
+using talon::test::TempDir;
 
-CliRun run(const std::string& args) {
-  const std::string command = std::string(TALON_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  std::array<char, 256> buf{};
-  while (fgets(buf.data(), buf.size(), pipe) != nullptr)
-    out += buf.data();
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
-
-int countLines(const std::string& s) {
-  int n = 0;
-  for (char c : s)
-    n += (c == '\n');
-  return n;
-}
+CliRun run(const std::string& args) { return talon::test::runTalon(args); }
 
 TEST(Cli, IkThenFkRoundTrips) {
   const CliRun ik = run("robot ik --point 0.01,-0.02,-0.15");
@@ -83,13 +68,13 @@ TEST(Cli, BadInputGivesOneLineErrorAndNonZeroExit) {
 }
 
 TEST(Cli, MalformedRobotFileNamesTheFile) {
-  const std::string path = "/tmp/talon_cli_bad_robot.yaml";
+  const TempDir tmp;
+  const std::string path = tmp.file("bad_robot.yaml");
   std::ofstream(path) << "delta:\n  forearm_m: zero\n";
   const CliRun r = run("robot ik --point 0,0,-0.1 --robot " + path);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(countLines(r.out), 1) << r.out;
   EXPECT_NE(r.out.find(path + ": delta.forearm_m"), std::string::npos) << r.out;
-  std::remove(path.c_str());
 }
 
 TEST(Cli, VersionAndHelp) {
@@ -108,7 +93,8 @@ TEST(Cli, VersionAndHelp) {
 namespace {
 
 TEST(CliPlan, WritesTheTrajectoryFile) {
-  const std::string out = "/tmp/talon_cli_plan_test.json";
+  const TempDir tmp;
+  const std::string out = tmp.file("plan.json");
   const CliRun r = run("plan --condition -1.5,0.2,0.5,1.5,-0.3,0.4 --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.out;
   std::ifstream in(out);
@@ -134,24 +120,23 @@ TEST(CliPlan, WritesTheTrajectoryFile) {
   const CliRun again =
       run("plan --condition -1.5,0.2,0.5,1.5,-0.3,0.4 --init " + out + " --out " + out + ".2");
   EXPECT_EQ(again.exit_code, 0) << again.out;
-  std::remove(out.c_str());
-  std::remove((out + ".2").c_str());
 }
 
 TEST(CliPlan, BadInputIsAClearError) {
   const char* bad[] = {
-      "plan --scene /nonexistent.yaml --condition -1.5,0,0.5,1.5,0,0.5 --out /tmp/x.json",
-      "plan --start 0,0,0.5 --end 1.5,0,1.3 --out /tmp/x.json",  // start inside the table
-      "plan --condition nan,0,0.5,1.5,0,0.5 --out /tmp/x.json",
-      "plan --start 1,2,3 --out /tmp/x.json",
-      "plan --condition 1,2,3 --out /tmp/x.json",
-      "plan --condition -1.5,0,0.5,1.5,0,0.5 --init /nonexistent.json --out /tmp/x.json"};
+      "plan --scene /nonexistent.yaml --condition -1.5,0,0.5,1.5,0,0.5 --out @/x.json",
+      "plan --start 0,0,0.5 --end 1.5,0,1.3 --out @/x.json",  // start inside the table
+      "plan --condition nan,0,0.5,1.5,0,0.5 --out @/x.json",
+      "plan --start 1,2,3 --out @/x.json",
+      "plan --condition 1,2,3 --out @/x.json",
+      "plan --condition -1.5,0,0.5,1.5,0,0.5 --init /nonexistent.json --out @/x.json"};
+  const TempDir tmp;
   for (const char* args : bad) {
-    const CliRun r = run(args);
+    const CliRun r = run(inTemp(args, tmp));
     EXPECT_NE(r.exit_code, 0) << args;
     EXPECT_EQ(countLines(r.out), 1) << args << ": " << r.out;
   }
-  EXPECT_NE(run(bad[1]).out.find("start is inside an obstacle"), std::string::npos);
+  EXPECT_NE(run(inTemp(bad[1], tmp)).out.find("start is inside an obstacle"), std::string::npos);
 }
 
 }  // namespace
@@ -164,8 +149,8 @@ std::string slurp(const std::string& path) {
 }
 
 TEST(CliSimulate, OutcomesAreByteIdenticalAcrossRunsAndJobCounts) {
-  const std::string dir = "/tmp/talon_cli_sim_test";
-  ASSERT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str()), 0);
+  const TempDir tmp;
+  const std::string dir = tmp.path();
   const char* conditions[] = {"-1.5,0.2,0.5,1.5,-0.3,0.4", "-1.2,-0.4,0.3,1.8,0.2,0.6",
                               "-1.9,0.5,0.7,1.1,-0.5,0.3"};
   std::ofstream list1(dir + "/list1.txt"), list2(dir + "/list2.txt");
@@ -203,22 +188,23 @@ TEST(CliSimulate, OutcomesAreByteIdenticalAcrossRunsAndJobCounts) {
 }
 
 TEST(CliSimulate, BadInputIsAClearError) {
-  const char* bad[] = {"simulate /nonexistent.json --out /tmp/o.json", "simulate --out /tmp/o.json",
+  const char* bad[] = {"simulate /nonexistent.json --out @/o.json", "simulate --out @/o.json",
                        "simulate --batch /nonexistent.txt",
                        "sim export-mjcf --out /nonexistent-dir/x.xml"};
+  const TempDir tmp;
   for (const char* args : bad) {
-    const CliRun r = run(args);
+    const CliRun r = run(inTemp(args, tmp));
     EXPECT_NE(r.exit_code, 0) << args;
     EXPECT_EQ(countLines(r.out), 1) << args << ": " << r.out;
   }
-  const std::string not_traj = "/tmp/talon_cli_not_traj.json";
-  std::ofstream(not_traj) << "{\"z\": [1, 2]}";
-  const CliRun r = run("simulate " + not_traj + " --out /tmp/o.json");
+  const std::string not_traj = tmp.write("not_traj.json", "{\"z\": [1, 2]}");
+  const CliRun r = run("simulate " + not_traj + " --out " + tmp.file("o.json"));
   EXPECT_NE(r.out.find("not a Talon trajectory file"), std::string::npos) << r.out;
 }
 
 TEST(CliSimulate, ExportsACompilableModel) {
-  const std::string path = "/tmp/talon_cli_model.xml";
+  const TempDir tmp;
+  const std::string path = tmp.file("model.xml");
   ASSERT_EQ(run("sim export-mjcf --out " + path).exit_code, 0);
   const std::string xml = slurp(path);
   for (const char* needle :
@@ -231,9 +217,9 @@ TEST(CliSimulate, ExportsACompilableModel) {
 namespace {
 
 TEST(CliEvolve, MpiRunEqualsTheSingleProcessRun) {
-  const std::string dir = "/tmp/talon_cli_evolve_test";
-  ASSERT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir + "/one " + dir + "/two").c_str()),
-            0);
+  const TempDir tmp;
+  const std::string dir = tmp.path();
+  ASSERT_EQ(std::system(("mkdir -p " + dir + "/one " + dir + "/two").c_str()), 0);
   const std::string prior = std::string(TALON_SOURCE_DIR) + "/models/prior-offline.safetensors";
   const std::string common = " evolve --from " + prior + " --evolution " +
                              std::string(TALON_SOURCE_DIR) +
@@ -242,7 +228,7 @@ TEST(CliEvolve, MpiRunEqualsTheSingleProcessRun) {
   ASSERT_EQ(one.exit_code, 0) << one.out;
   const std::string mpirun =
       "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np 2 ";
-  const std::string command = mpirun + TALON_BINARY + common + dir + "/two/prior.safetensors 2>&1";
+  const std::string command = mpirun + talon::test::talonBinary() + common + dir + "/two/prior.safetensors 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   const auto a = talon::learn::TrajectoryPrior::load(dir + "/one/prior.safetensors");
   const auto b = talon::learn::TrajectoryPrior::load(dir + "/two/prior.safetensors");
@@ -259,7 +245,8 @@ TEST(CliEvolve, MpiRunEqualsTheSingleProcessRun) {
 namespace {
 
 TEST(CliPlan, FromTheShippedPriorNeedsFewIterations) {
-  const std::string out = "/tmp/talon_cli_plan_prior.json";
+  const TempDir tmp;
+  const std::string out = tmp.file("plan_prior.json");
   const std::string prior = std::string(TALON_SOURCE_DIR) + "/models/prior-online.safetensors";
   const CliRun r = run("plan --condition -1.3,0.1,0.4,1.6,-0.2,0.5 --init prior --prior " + prior +
                        " --out " + out);
@@ -269,8 +256,7 @@ TEST(CliPlan, FromTheShippedPriorNeedsFewIterations) {
   EXPECT_TRUE(j["passed"].get<bool>());
   EXPECT_LT(j["iterations"].get<int>(), 40);  // the heuristic needs ~105
   // A corrupt model file is refused with a one-line message.
-  const std::string bad = "/tmp/talon_cli_bad_prior.safetensors";
-  std::ofstream(bad) << "garbage";
+  const std::string bad = tmp.write("bad_prior.safetensors", "garbage");
   const CliRun b = run("plan --condition -1.3,0.1,0.4,1.6,-0.2,0.5 --init prior --prior " + bad +
                        " --out " + out);
   EXPECT_NE(b.exit_code, 0);
@@ -297,8 +283,8 @@ TEST(CliConfig, ShowListsEveryFieldWithUnitAndRange) {
 
 // simulate flies the file's z: a file whose z was edited after planning is refused.
 TEST(CliSimulate, RefusesAFileWhoseZWasEdited) {
-  const std::string dir = ::testing::TempDir() + "talon_cli_edited_" + std::to_string(getpid());
-  std::system(("mkdir -p " + dir).c_str());
+  const TempDir tmp;
+  const std::string dir = tmp.path();
   const CliRun plan = run("plan --condition -1.5,0.1,0.5,1.5,-0.2,0.4 --out " + dir + "/t.json");
   ASSERT_EQ(plan.exit_code, 0) << plan.out;
   std::ifstream in(dir + "/t.json");
@@ -309,5 +295,4 @@ TEST(CliSimulate, RefusesAFileWhoseZWasEdited) {
   EXPECT_EQ(sim.exit_code, 2);
   EXPECT_NE(sim.out.find("disagrees with the trajectory of \"z\""), std::string::npos) << sim.out;
   EXPECT_EQ(run("simulate " + dir + "/t.json --out " + dir + "/o.json").exit_code, 0);
-  std::system(("rm -rf " + dir).c_str());
 }

@@ -48,14 +48,14 @@ TEST(YamlReader, ErrorsNameFileAndField) {
     double x = 0;
     r.read("x", x);
   });
-  EXPECT_EQ(not_number, "f.yaml: x: expected a number, got 'abc'");
+  EXPECT_EQ(not_number, "f.yaml: x: expected a finite decimal number, got 'abc'");
 
   const std::string nan = configErrorOf([] {
     YamlReader r = YamlReader::fromString("x: .nan\n", "f.yaml");
     double x = 0;
     r.read("x", x);
   });
-  EXPECT_EQ(nan, "f.yaml: x: must be finite");
+  EXPECT_EQ(nan, "f.yaml: x: expected a finite decimal number, got '.nan'");
 
   const std::string vec = configErrorOf([] {
     YamlReader r = YamlReader::fromString("v: [1, 2]\n", "f.yaml");
@@ -70,7 +70,7 @@ TEST(YamlReader, ErrorsNameFileAndField) {
 
   const std::string missing_file =
       configErrorOf([] { YamlReader::fromFile("/nonexistent/x.yaml"); });
-  EXPECT_EQ(missing_file, "/nonexistent/x.yaml: cannot open file");
+  EXPECT_EQ(missing_file, "/nonexistent/x.yaml: cannot open file (No such file or directory)");
 
   const std::string not_int = configErrorOf([] {
     YamlReader r = YamlReader::fromString("n: 2.5\n", "f.yaml");

@@ -81,7 +81,7 @@ TEST(Schema, ValidationNamesTheFieldAndItsRange) {
   robot::RobotParams p;
   p.platform.mass_kg = -1.0;
   EXPECT_EQ(configErrorOf([&] { p.validate("robot.yaml"); }),
-            "robot.yaml: platform.mass_kg: must be > 0 (got -1)");
+            "robot.yaml: platform.mass_kg: must be (0, 100] (got -1)");
   p = {};
   p.rotors.thrust_min_n = 20.0;
   EXPECT_NE(configErrorOf([&] { p.validate("robot.yaml"); }).find("rotors.thrust_min_n: must be <"),

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "temp_dir.h"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -127,7 +129,8 @@ TEST(PriorFile, SavesLoadsAndRefusesCorruptFiles) {
   }
   TrajectoryPrior prior(randomMlp({6, 16, 36}, rng), Normalization::fit(c, z),
                         {{"data_hash", "x"}, {"seed", "5"}});
-  const std::string path = "/tmp/talon_prior_test.safetensors";
+  const test::TempDir tmp;
+  const std::string path = tmp.file("prior.safetensors");
   prior.save(path);
   const TrajectoryPrior back = TrajectoryPrior::load(path);
   const VecX cx = rng.normalVector(6);
@@ -155,7 +158,7 @@ TEST(PriorFile, SavesLoadsAndRefusesCorruptFiles) {
   const std::size_t at = wrong.find("6-16-36");
   ASSERT_NE(at, std::string::npos);
   wrong.replace(at, 7, "6-17-36");
-  EXPECT_NE(message(wrong).find("architecture"), std::string::npos);
+  EXPECT_NE(message(wrong).find("checksum mismatch"), std::string::npos);
   EXPECT_THROW(TrajectoryPrior::load("/nonexistent.safetensors"), InputError);
   std::remove(path.c_str());
 }
@@ -169,7 +172,8 @@ TEST(Dataset, Hdf5RoundTrip) {
   d.objective = VecX::Random(7);
   d.iterations = Eigen::VectorXi::LinSpaced(7, 10, 70);
   d.attributes["seed"] = "6";
-  const std::string path = "/tmp/talon_dataset_test.h5";
+  const test::TempDir tmp;
+  const std::string path = tmp.file("dataset.h5");
   d.save(path);
   const TrajectoryDataset e = TrajectoryDataset::load(path);
   EXPECT_EQ(e.c, d.c);

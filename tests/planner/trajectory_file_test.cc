@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+
+#include "temp_dir.h"
+
 #include <filesystem>
 #include <fstream>
 
@@ -25,12 +29,10 @@ class TrajectoryFileTest : public ::testing::Test {
     delete pipeline_;
   }
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("talon_trajectory_file_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(dir_);
+    tmp_ = std::make_unique<test::TempDir>();
+    dir_ = tmp_->path();
   }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
+  void TearDown() override { tmp_.reset(); }
   std::string written() {
     const std::string path = (dir_ / "t.json").string();
     writeTrajectoryFile(path, *workspace_, *plan_);
@@ -46,6 +48,7 @@ class TrajectoryFileTest : public ::testing::Test {
     }
     return "";
   }
+  std::unique_ptr<test::TempDir> tmp_;
   std::filesystem::path dir_;
   static inline Pipeline* pipeline_ = nullptr;
   static inline opt::WholeBodyProblem* workspace_ = nullptr;
@@ -84,7 +87,7 @@ TEST_F(TrajectoryFileTest, RefusesEditedFiles) {
   EXPECT_NE(refusal(foreign).find("not a Talon trajectory file"), std::string::npos);
   nlohmann::json bad_duration = j;
   bad_duration["z"][pipeline_->layout().durationOffset()] = -1.0;
-  EXPECT_NE(refusal(bad_duration).find("non-positive durations"), std::string::npos);
+  EXPECT_NE(refusal(bad_duration).find("below the minimum"), std::string::npos);
   nlohmann::json text = j;
   text["z"][3] = "x";
   EXPECT_NE(refusal(text).find("\"z\"[3] is not a number"), std::string::npos);

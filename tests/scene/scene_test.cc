@@ -9,18 +9,16 @@
 #include <fstream>
 
 #include "talon/core/error.h"
+#include "temp_dir.h"
 
 namespace talon::scene {
 namespace {
 
 /// A fresh temporary file (ctest runs test cases of this file in parallel).
 std::string writeTemp(const std::string& text) {
-  char name[] = "/tmp/talon_scene_XXXXXX";
-  const int fd = mkstemp(name);
-  EXPECT_GE(fd, 0);
-  close(fd);
-  std::ofstream(name) << text;
-  return name;
+  static const test::TempDir dir;  // unique per process, removed at exit
+  static int count = 0;
+  return dir.write("f" + std::to_string(count++) + ".yaml", text);
 }
 
 TEST(Scene, DefaultFileMatchesTheIssue) {

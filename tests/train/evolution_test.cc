@@ -4,10 +4,13 @@
 
 #include <filesystem>
 
+#include "talon/core/error.h"
+
 #include "talon/core/rng.h"
 #include "talon/init/heuristic.h"
 #include "talon/opt/optimizer.h"
 #include "talon/train/trainer.h"
+#include "temp_dir.h"
 
 namespace talon::learn {
 namespace {
@@ -70,25 +73,92 @@ TEST_F(EvolutionTest, LowersTheObjectiveOfTheNominalCandidates) {
   EXPECT_LT(last, first) << "nominal mean J " << first << " -> " << last;
 }
 
+// Stops a run from the report callback (called after the round's checkpoint is written).
+struct Interrupted {};
+
+void expectSameWeights(const TrajectoryPrior& a, const TrajectoryPrior& b) {
+  ASSERT_EQ(a.mlp().layers().size(), b.mlp().layers().size());
+  for (std::size_t i = 0; i < a.mlp().layers().size(); ++i) {
+    EXPECT_EQ(a.mlp().layers()[i].weight, b.mlp().layers()[i].weight) << "layer " << i;  // bitwise
+    EXPECT_EQ(a.mlp().layers()[i].bias, b.mlp().layers()[i].bias) << "layer " << i;
+  }
+}
+
+// A run stopped after round @p rounds in @p dir.
+void interruptedRun(const TrajectoryPrior& start, const planner::Pipeline& pipeline,
+                    const EvolutionSettings& s, const std::string& dir, int rounds) {
+  int seen = 0;
+  EXPECT_THROW(evolve(start, pipeline, s, 2, dir, nullptr,
+                      [&](const RoundStats&) {
+                        if (++seen == rounds) throw Interrupted{};
+                      }),
+               Interrupted);
+}
+
 TEST_F(EvolutionTest, ResumedRunEqualsUninterruptedRun) {
-  const std::string a = "/tmp/talon_evolve_test_a", b = "/tmp/talon_evolve_test_b";
-  std::filesystem::remove_all(a);
-  std::filesystem::remove_all(b);
+  const test::TempDir a, b;
   EvolutionSettings s = small();
   s.selected_target = 36;
-  const TrajectoryPrior whole = evolve(*poor_, *pipeline_, s, 2, a, nullptr);
-  EvolutionSettings first = s;
-  first.selected_target = 12;  // "killed" after the first round
-  evolve(*poor_, *pipeline_, first, 2, b, nullptr);
+  std::vector<RoundStats> whole_history, resumed_history;
+  const TrajectoryPrior whole = evolve(*poor_, *pipeline_, s, 2, a.path(), &whole_history);
+  interruptedRun(*poor_, *pipeline_, s, b.path(), 1);
   const TrajectoryPrior resumed =
-      evolve(*poor_, *pipeline_, s, 1, b, nullptr);  // other thread count
-  ASSERT_EQ(whole.mlp().layers().size(), resumed.mlp().layers().size());
-  for (std::size_t i = 0; i < whole.mlp().layers().size(); ++i) {
-    EXPECT_EQ(whole.mlp().layers()[i].weight, resumed.mlp().layers()[i].weight) << "layer " << i;
-    EXPECT_EQ(whole.mlp().layers()[i].bias, resumed.mlp().layers()[i].bias) << "layer " << i;
+      evolve(*poor_, *pipeline_, s, 1, b.path(), &resumed_history);  // other thread count
+  expectSameWeights(whole, resumed);
+  EXPECT_EQ(whole_history.size(), resumed_history.size());
+  // Only the manifest and the last round's two files remain.
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(b.path()))
+    files += entry.is_regular_file();
+  EXPECT_EQ(files, 3);
+}
+
+// With a buffer smaller than one round's selections, progress is the number selected, not the
+// buffer size: the resumed run does as many rounds as the uninterrupted one.
+TEST_F(EvolutionTest, CappedBufferResumesToTheSameRoundCount) {
+  const test::TempDir a, b;
+  EvolutionSettings s = small();
+  s.selected_target = 30;
+  s.buffer_capacity = 5;
+  s.update_steps = 5;
+  std::vector<RoundStats> whole_history, resumed_history;
+  const TrajectoryPrior whole = evolve(*poor_, *pipeline_, s, 2, a.path(), &whole_history);
+  ASSERT_GE(whole_history.size(), 3u);
+  interruptedRun(*poor_, *pipeline_, s, b.path(), 2);
+  const TrajectoryPrior resumed = evolve(*poor_, *pipeline_, s, 2, b.path(), &resumed_history);
+  EXPECT_EQ(resumed_history.size(), whole_history.size());
+  EXPECT_EQ(resumed_history.back().total_selected, whole_history.back().total_selected);
+  expectSameWeights(whole, resumed);
+}
+
+// A checkpoint made with another target, seed or starting model is refused, unless the run is
+// asked to start over.
+TEST_F(EvolutionTest, RefusesACheckpointOfOtherInputs) {
+  const test::TempDir dir;
+  EvolutionSettings s = small();
+  s.selected_target = 24;
+  s.update_steps = 5;
+  interruptedRun(*poor_, *pipeline_, s, dir.path(), 1);
+  EvolutionSettings other_target = s;
+  other_target.selected_target = 36;
+  EvolutionSettings other_seed = s;
+  other_seed.seed = 4;
+  for (const EvolutionSettings& o : {other_target, other_seed}) {
+    try {
+      evolve(*poor_, *pipeline_, o, 2, dir.path(), nullptr);
+      ADD_FAILURE() << "a checkpoint of other settings was resumed";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("checkpoint of another run"), std::string::npos)
+          << e.what();
+    }
   }
-  std::filesystem::remove_all(a);
-  std::filesystem::remove_all(b);
+  TrajectoryPrior other_model = *poor_;
+  other_model.metadata()["seed"] = "x";  // metadata only: same weights, same inputs
+  EXPECT_NO_THROW(interruptedRun(other_model, *pipeline_, s, dir.path(), 1));
+  // Start over: the old checkpoint is discarded.
+  std::vector<RoundStats> history;
+  evolve(*poor_, *pipeline_, other_target, 2, dir.path(), &history, {}, {}, true);
+  EXPECT_EQ(history.front().round, 0);
 }
 
 }  // namespace

@@ -1,0 +1,430 @@
+// The `talon` program under hostile input (issue 10): every case gets one clear line and a
+// documented exit code (0 ok, 1 planned but not usable, 2 bad input, 3 internal error), never a
+// crash, a hang (each run has a time limit), a silently accepted corrupt file, or a write to
+// the wrong place. docs/RELIABILITY.md lists these probes.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <csignal>
+#include <functional>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+
+#include "cli_run.h"
+#include "talon/learn/dataset.h"
+#include "talon/learn/prior.h"
+#include "talon/learn/safetensors.h"
+
+namespace {
+
+using talon::test::CliRun;
+using talon::test::countLines;
+using talon::test::inTemp;
+using talon::test::TempDir;
+using talon::VecX;
+
+const std::string kSource = TALON_SOURCE_DIR;
+const std::string kCondition = "-1.5,0.2,0.5,1.5,-0.3,0.4";
+const std::string kOffline = kSource + "/models/prior-offline.safetensors";
+
+CliRun run(const std::string& args, int timeout_s = 120) {
+  return talon::test::runTalon(args, timeout_s);
+}
+
+// An input error: exit 2, one line, naming @p needle.
+void expectInputError(const CliRun& r, const std::string& needle, const std::string& what) {
+  EXPECT_EQ(r.exit_code, 2) << what << ": " << r.out;
+  EXPECT_EQ(countLines(r.out), 1) << what << ": " << r.out;
+  EXPECT_NE(r.out.find(needle), std::string::npos) << what << ": expected '" << needle << "' in "
+                                                   << r.out;
+}
+
+nlohmann::json readJson(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+void writeJson(const std::string& path, const nlohmann::json& j) { std::ofstream(path) << j.dump(); }
+
+// A trajectory file planned once for the whole suite.
+class Planned : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir;
+    const CliRun r = run("plan --condition " + kCondition + " --out " + dir_->file("t.json"));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static std::string planned() { return dir_->file("t.json"); }
+  static nlohmann::json plannedJson() { return readJson(planned()); }
+  static inline TempDir* dir_ = nullptr;
+};
+
+// ------------------------------------------------------------------ models
+
+// The shipped Offline prior, re-saved (so with a valid checksum) after @p edit.
+std::string editedModel(const TempDir& tmp, const std::string& name,
+                        const std::function<void(talon::learn::SafeTensors*)>& edit) {
+  talon::learn::SafeTensors st = talon::learn::SafeTensors::load(kOffline);
+  edit(&st);
+  const std::string path = tmp.file(name);
+  st.save(path);
+  return path;
+}
+
+std::string planWithPrior(const std::string& model, const std::string& out) {
+  return "plan --condition " + kCondition + " --init prior --prior " + model + " --out " + out;
+}
+
+TEST(HostileModel, NegativeOrTextWaypointEntriesAreRefusedNotACrash) {
+  const TempDir tmp;
+  for (const char* value : {"-5", "abc", "1e3", "99999"}) {
+    const std::string model = editedModel(tmp, std::string("m") + value + ".safetensors",
+                                          [&](talon::learn::SafeTensors* st) {
+                                            st->metadata["waypoint_entries"] = value;
+                                          });
+    const CliRun r = run(planWithPrior(model, tmp.file("o.json")));
+    expectInputError(r, "waypoint_entries", value);
+    EXPECT_FALSE(std::filesystem::exists(tmp.file("o.json")));
+  }
+}
+
+TEST(HostileModel, AFlippedByteIsDetected) {
+  const TempDir tmp;
+  std::ifstream in(kOffline, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  bytes[bytes.size() - 1000] ^= 0x10;  // inside the weights
+  const std::string model = tmp.write("flipped.safetensors", bytes);
+  expectInputError(run(planWithPrior(model, tmp.file("o.json"))), "checksum mismatch",
+                   "flipped byte");
+  bytes = bytes.substr(0, bytes.size() / 3);
+  expectInputError(run(planWithPrior(tmp.write("cut.safetensors", bytes), tmp.file("o.json"))),
+                   "not a valid safetensors model", "truncated");
+}
+
+TEST(HostileModel, NonFiniteWeightsOrNormalizationAreRefused) {
+  const TempDir tmp;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::string weights = editedModel(tmp, "w.safetensors", [&](auto* st) {
+    st->tensors.at("layers.1.weight").values[3] = nan;
+  });
+  expectInputError(run(planWithPrior(weights, tmp.file("o.json"))), "non-finite weights",
+                   "NaN weight");
+  const std::string norm = editedModel(tmp, "n.safetensors", [&](auto* st) {
+    st->tensors.at("norm.u_mean").values[0] = inf;
+  });
+  expectInputError(run(planWithPrior(norm, tmp.file("o.json"))), "non-finite", "inf mean");
+}
+
+TEST(HostileModel, WrongShapesAreRefused) {
+  const TempDir tmp;
+  // 5 inputs: drop one column of the first layer and one normalization entry.
+  const std::string five = editedModel(tmp, "five.safetensors", [](auto* st) {
+    auto& w = st->tensors.at("layers.0.weight");
+    const long rows = w.shape[0];
+    std::vector<double> v;
+    for (long r = 0; r < rows; ++r)
+      for (long c = 0; c < 5; ++c)
+        v.push_back(w.values[r * 6 + c]);
+    w.shape = {rows, 5};
+    w.values = v;
+    for (const char* n : {"norm.c_mean", "norm.c_std"}) {
+      st->tensors.at(n).shape = {5};
+      st->tensors.at(n).values.resize(5);
+    }
+    std::string a = st->metadata.at("architecture");
+    st->metadata["architecture"] = "5" + a.substr(a.find('-'));
+  });
+  expectInputError(run(planWithPrior(five, tmp.file("o.json"))), "6 condition numbers",
+                   "5 inputs");
+  // 100 outputs: a last layer with 100 rows.
+  const std::string hundred = editedModel(tmp, "hundred.safetensors", [](auto* st) {
+    int last = 0;
+    while (st->tensors.count("layers." + std::to_string(last + 1) + ".weight"))
+      ++last;
+    auto& w = st->tensors.at("layers." + std::to_string(last) + ".weight");
+    w.values.resize(100 * w.shape[1], 0.1);
+    w.shape[0] = 100;
+    auto& b = st->tensors.at("layers." + std::to_string(last) + ".bias");
+    b.values.resize(100, 0.0);
+    b.shape = {100};
+    for (const char* n : {"norm.u_mean", "norm.u_std"}) {
+      st->tensors.at(n).values.resize(100, 1.0);
+      st->tensors.at(n).shape = {100};
+    }
+    std::string a = st->metadata.at("architecture");
+    st->metadata["architecture"] = a.substr(0, a.rfind('-')) + "-100";
+  });
+  expectInputError(run(planWithPrior(hundred, tmp.file("o.json"))), "the planner needs 6 -> 36",
+                   "100 outputs");
+}
+
+// ------------------------------------------------------------------ datasets and training
+
+talon::learn::TrajectoryDataset smallDataset(int rows) {
+  talon::learn::TrajectoryDataset d = talon::learn::TrajectoryDataset::empty(36);
+  for (int r = 0; r < rows; ++r) {
+    VecX z = VecX::Constant(36, 0.1 * r);
+    z.tail(6).setConstant(0.5);
+    d.append(VecX::Constant(6, 0.01 * r), z, z, 10.0, 20);
+  }
+  return d;
+}
+
+TEST(HostileDataset, NanRowsEpochsZeroAndCorruptionAreRefused) {
+  const TempDir tmp;
+  talon::learn::TrajectoryDataset d = smallDataset(20);
+  d.u_star(4, 7) = std::numeric_limits<double>::quiet_NaN();
+  d.save(tmp.file("nan.h5"));
+  const std::string train = "train prior --out " + tmp.file("m.safetensors") + " --data ";
+  expectInputError(run(train + tmp.file("nan.h5")), "non-finite", "NaN row");
+  smallDataset(20).save(tmp.file("good.h5"));
+  expectInputError(run(train + tmp.file("good.h5") + " --epochs 0"), "max_epochs", "--epochs 0");
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("m.safetensors")));
+  // A flipped byte in the data, and a truncated file.
+  std::ifstream in(tmp.file("good.h5"), std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t at = bytes.rfind(std::string("\x9a\x99\x99\x99\x99\x99\xb9\x3f", 8));  // 0.1
+  ASSERT_NE(at, std::string::npos);
+  bytes[at + 3] ^= 0x01;
+  tmp.write("flipped.h5", bytes);
+  const CliRun flipped = run(train + tmp.file("flipped.h5"));
+  EXPECT_EQ(flipped.exit_code, 2) << flipped.out;
+  EXPECT_NE(flipped.out.find("mismatch"), std::string::npos) << flipped.out;
+  tmp.write("cut.h5", bytes.substr(0, bytes.size() / 2));
+  EXPECT_EQ(run(train + tmp.file("cut.h5")).exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("m.safetensors")));
+}
+
+// ------------------------------------------------------------------ configuration files
+
+TEST(HostileConfig, EmptyDuplicateAndImplausibleFilesAreRefused) {
+  const TempDir tmp;
+  const std::string plan = "plan --condition " + kCondition + " --out " + tmp.file("o.json");
+  expectInputError(run(plan + " --scene " + tmp.write("empty.yaml", "")), "file is empty",
+                   "empty scene");
+  expectInputError(run(plan + " --scene " + tmp.path()), "is a directory", "directory as scene");
+  expectInputError(
+      run(plan + " --robot " + tmp.write("dup.yaml", "platform:\n  mass_kg: 1.8\n  mass_kg: 3\n")),
+      "duplicate key 'mass_kg'", "duplicate key");
+  expectInputError(run(plan + " --robot " + tmp.write("weak.yaml", "rotors:\n  thrust_max_n: 1\n")),
+                   "cannot lift", "weak rotors");
+  expectInputError(run(plan + " --robot " + tmp.write("heavy.yaml", "platform:\n  mass_kg: 1e308\n")),
+                   "platform.mass_kg", "1e308 kg");
+  expectInputError(run(plan + " --robot " + tmp.write("hex.yaml", "platform:\n  mass_kg: 0x10\n")),
+                   "decimal number", "hex in YAML");
+  // An optimizer file without its calibration has no pass test.
+  std::ifstream in(kSource + "/config/optimizer.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text = text.substr(0, text.find("calibration:"));
+  expectInputError(run(plan + " --optimizer " + tmp.write("uncal.yaml", text)), "tau_J",
+                   "no calibration");
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("o.json")));
+}
+
+TEST_F(Planned, SimulatorSettingsThatWouldHangAreRefused) {
+  const TempDir tmp;
+  const std::string sim = tmp.write("settle.yaml", "settle_s: 1e6\n");
+  expectInputError(run("simulate " + planned() + " --sim " + sim + " --out " + tmp.file("o.json"),
+                       60),
+                   "settle_s", "settle_s 1e6");
+  const std::string mass = tmp.write("mass.yaml", "object_mass_max_kg: 1e308\n");
+  expectInputError(run("simulate " + planned() + " --sim " + mass + " --out " + tmp.file("o.json")),
+                   "object_mass_max_kg", "object mass 1e308");
+}
+
+// ------------------------------------------------------------------ trajectory files
+
+TEST_F(Planned, TrajectoryFilesThatWouldHangOrLieAreRefused) {
+  const TempDir tmp;
+  const std::string out = " --out " + tmp.file("o.json");
+  for (const double rate : {0.0, 1e-4, -5.0, 1e9}) {
+    nlohmann::json j = plannedJson();
+    j["samples"]["rate_hz"] = rate;
+    writeJson(tmp.file("rate.json"), j);
+    expectInputError(run("simulate " + tmp.file("rate.json") + out, 60), "rate_hz",
+                     "rate " + std::to_string(rate));
+  }
+  nlohmann::json grasp = plannedJson();
+  grasp["grasp_time"] = -1.0;
+  writeJson(tmp.file("grasp.json"), grasp);
+  expectInputError(run("simulate " + tmp.file("grasp.json") + out), "grasp_time",
+                   "negative grasp time");
+  nlohmann::json huge = plannedJson();
+  huge["z"][0] = 1e308;
+  writeJson(tmp.file("huge.json"), huge);
+  expectInputError(run("simulate " + tmp.file("huge.json") + out), "max_waypoint_m",
+                   "1e308 state");
+  nlohmann::json types = plannedJson();
+  types["format"] = 5;
+  writeJson(tmp.file("types.json"), types);
+  expectInputError(run("simulate " + tmp.file("types.json") + out), "not a Talon trajectory",
+                   "format of the wrong type");
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("o.json")));
+}
+
+TEST_F(Planned, InitialGuessesThatWouldHangOrGiveNanAreRefused) {
+  const TempDir tmp;
+  const std::string plan = "plan --condition " + kCondition + " --out " + tmp.file("o.json");
+  auto guess = [&](const std::string& name, int index, double value) {
+    nlohmann::json j = plannedJson();
+    j["z"][index] = value;
+    writeJson(tmp.file(name), j);
+    return tmp.file(name);
+  };
+  const int duration = 30;  // the first duration entry (6 pieces x 5 waypoint entries before)
+  expectInputError(run(plan + " --init " + guess("long.json", duration, 1e6), 60), "max_duration_s",
+                   "1e6 s piece");
+  expectInputError(run(plan + " --init " + guess("huge.json", 0, 1e200)), "max_waypoint_m",
+                   "1e200 waypoint");
+  expectInputError(run(plan + " --init " + guess("tiny.json", duration, 1e-9)), "minimum",
+                   "singular MINCO");
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("o.json")));
+}
+
+TEST(HostileCondition, APriorPlanChecksTheEndpointsLikeTheHeuristic) {
+  const TempDir tmp;
+  const CliRun r = run("plan --start 0,0,-2 --end 1.5,0,1.3 --init prior --prior " + kOffline +
+                       " --out " + tmp.file("o.json"));
+  expectInputError(r, "start is inside an obstacle", "start below the ground");
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("o.json")));
+}
+
+// ------------------------------------------------------------------ numbers on the command line
+
+TEST(HostileNumbers, EveryNumericOptionIsStrict) {
+  const TempDir tmp;
+  const char* bad[] = {
+      "plan --condition 0x10,0,0.5,1.5,0,0.5 --out @/o.json",
+      "plan --condition -1.5,0,0.5,1.5,0,0.5e --out @/o.json",
+      "simulate @/t.json --seed -1 --out @/o.json",
+      "simulate @/t.json --seed 3x --out @/o.json",
+      "simulate @/t.json --seed 0x10 --out @/o.json",
+      "evolve --from x --selected -5 --out @/m.safetensors",
+      "calibrate --sigma nan",
+      "calibrate --sigma -1 --write",
+      "calibrate --conditions 1e3",
+      "dataset offline --conditions 10 --jobs abc --out @/d.h5",
+      "robot ik --point 1e999,0,0",
+  };
+  for (const char* args : bad) {
+    const CliRun r = run(inTemp(args, tmp));
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.out;
+    EXPECT_EQ(countLines(r.out), 1) << args << ": " << r.out;
+  }
+  // The option parser's own errors share the exit code.
+  EXPECT_EQ(run("plan --no-such-option").exit_code, 2);
+  EXPECT_EQ(run("no-such-command").exit_code, 2);
+}
+
+// ------------------------------------------------------------------ files and processes
+
+TEST_F(Planned, SpecialFilesAreNeverReplaced) {
+  const TempDir tmp;
+  const std::string target = tmp.write("target.txt", "keep me");
+  ASSERT_EQ(symlink(target.c_str(), tmp.file("link.json").c_str()), 0);
+  ASSERT_EQ(mkfifo(tmp.file("fifo.json").c_str(), 0600), 0);
+  for (const char* name : {"link.json", "fifo.json"}) {
+    const CliRun r =
+        run("simulate " + planned() + " --out " + tmp.file(name), 60);  // a FIFO must not block
+    expectInputError(r, "not a regular file", name);
+  }
+  struct stat st {};
+  ASSERT_EQ(lstat(tmp.file("link.json").c_str(), &st), 0);
+  EXPECT_TRUE(S_ISLNK(st.st_mode));
+  ASSERT_EQ(lstat(tmp.file("fifo.json").c_str(), &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode));
+  EXPECT_EQ(tmp.read("target.txt"), "keep me");
+  expectInputError(run("plan --condition " + kCondition + " --out /dev/null"), "a device",
+                   "/dev/null");
+  ASSERT_EQ(stat("/dev/null", &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode));
+}
+
+TEST_F(Planned, OutputsAreCheckedBeforeTheWork) {
+  const TempDir tmp;
+  const CliRun dataset = run("dataset offline --conditions 400 --out " + tmp.file("nosuch/d.h5"), 20);
+  expectInputError(dataset, "does not exist", "dataset into a missing folder");
+  const CliRun log = run("simulate " + planned() + " --out " + tmp.file("o.json") + " --log " +
+                         tmp.file("nosuch/l.csv"));
+  expectInputError(log, "nosuch", "log into a missing folder");
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("o.json")));
+  // A failed initialization writes nothing.
+  const CliRun init = run("plan --start 0,0,0.5 --end 1.5,0,1.3 --out " + tmp.file("p.json"));
+  EXPECT_EQ(init.exit_code, 2) << init.out;
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("p.json")));
+}
+
+TEST_F(Planned, PlotFileNamesAreNotShellCode) {
+  const TempDir tmp;
+  const std::string quoted = tmp.file("it's a plot.png");
+  const CliRun r = run("plan --condition " + kCondition + " --out " + tmp.file("o.json") +
+                       " --plot \"" + quoted + "\"");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(quoted)) << r.out;
+  const std::string crafted = tmp.file("x'; touch " + tmp.file("PWNED") + "; echo '.png");
+  run("plan --condition " + kCondition + " --out " + tmp.file("o2.json") + " --plot \"" + crafted +
+      "\"");
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("PWNED")));
+}
+
+TEST_F(Planned, ABatchRefusesTwoLinesWithOneOutcomeFile) {
+  const TempDir tmp;
+  const std::string list =
+      tmp.write("list.txt", planned() + " 1 " + tmp.file("o.json") + "\n" + planned() + " 2 " +
+                                tmp.file("o.json") + "\n");
+  expectInputError(run("simulate --batch " + list), "already written by an earlier line",
+                   "duplicate outcome");
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("o.json")));
+}
+
+TEST_F(Planned, ANotUsablePlanExitsWithOne) {
+  // A robot whose speed bound the trajectory must break: the plan is written, not usable.
+  const TempDir tmp;
+  const std::string slow = tmp.write("slow.yaml", "limits:\n  speed_max_m_s: 0.2\n");
+  const CliRun r = run("plan --condition " + kCondition + " --robot " + slow + " --out " +
+                       tmp.file("o.json"));
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("not usable"), std::string::npos) << r.out;
+  ASSERT_TRUE(std::filesystem::exists(tmp.file("o.json")));
+  EXPECT_FALSE(readJson(tmp.file("o.json"))["usable"].get<bool>());
+}
+
+// ------------------------------------------------------------------ interrupted evolution
+
+// Kills `evolve` (small configuration) with SIGKILL at each of its atomic writes in turn
+// (TALON_KILL_AT_WRITE) and resumes it: every resumed model equals the uninterrupted one.
+TEST(FaultInjection, EvolveKilledAtEveryWriteResumesToTheSameModel) {
+  const TempDir tmp;
+  const std::string common = "evolve --from " + kOffline + " --evolution " + kSource +
+                             "/config/evolution-small.yaml --jobs 2 --out ";
+  const CliRun whole = run(common + tmp.file("whole.safetensors"), 300);
+  ASSERT_EQ(whole.exit_code, 0) << whole.out;
+  const talon::learn::SafeTensors reference =
+      talon::learn::SafeTensors::load(tmp.file("whole.safetensors"));
+  int kills = 0;
+  for (int n = 1; n <= 20; ++n) {
+    const std::string out = tmp.file("k" + std::to_string(n) + ".safetensors");
+    const CliRun killed =
+        talon::test::runTalon(common + out, 300, "TALON_KILL_AT_WRITE=" + std::to_string(n));
+    if (killed.exit_code == 0) break;  // the run finished before its N-th write
+    ASSERT_EQ(killed.exit_code, 128 + SIGKILL) << "write " << n << ": " << killed.out;
+    ASSERT_FALSE(std::filesystem::exists(out));
+    ++kills;
+    const CliRun resumed = run(common + out, 300);
+    ASSERT_EQ(resumed.exit_code, 0) << "kill at write " << n << ": " << resumed.out;
+    const talon::learn::SafeTensors model = talon::learn::SafeTensors::load(out);
+    for (const auto& [name, tensor] : reference.tensors)
+      EXPECT_EQ(model.tensors.at(name).values, tensor.values)
+          << "kill at write " << n << ", tensor " << name;
+  }
+  EXPECT_GE(kills, 6);  // two rounds x (prior, buffer, manifest) at least
+}
+
+}  // namespace

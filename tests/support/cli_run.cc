@@ -1,0 +1,39 @@
+#include "cli_run.h"
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+
+namespace talon::test {
+
+std::string talonBinary() { return TALON_BINARY; }
+
+CliRun runTalon(const std::string& args, int timeout_s, const std::string& environment) {
+  const std::string command = (environment.empty() ? "" : "env " + environment + " ") +
+                              "timeout -s KILL " + std::to_string(timeout_s) + " " +
+                              talonBinary() + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string out;
+  std::array<char, 256> buf{};
+  while (pipe != nullptr && fgets(buf.data(), buf.size(), pipe) != nullptr)
+    out += buf.data();
+  const int status = pipe != nullptr ? pclose(pipe) : -1;
+  if (WIFEXITED(status)) return {WEXITSTATUS(status), out};
+  return {128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0), out};
+}
+
+std::string inTemp(std::string args, const TempDir& tmp) {
+  for (std::size_t at = args.find("@/"); at != std::string::npos; at = args.find("@/", at))
+    args.replace(at, 2, tmp.path() + "/");
+  return args;
+}
+
+int countLines(const std::string& s) {
+  int n = 0;
+  for (char c : s)
+    n += (c == '\n');
+  return n;
+}
+
+}  // namespace talon::test
