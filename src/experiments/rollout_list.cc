@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <atomic>
+#include <filesystem>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -36,7 +37,7 @@ std::vector<RolloutJob> readRolloutList(const std::string& path, std::uint64_t d
     if (ls >> extra)
       throw InputError(fmt::format("{}:{}: unexpected '{}' (a line is 'trajectory [seed [outcome]]')",
                                    path, number, extra));
-    if (!outputs.insert(job.out).second)
+    if (!outputs.insert(std::filesystem::absolute(job.out).lexically_normal().string()).second)
       throw InputError(fmt::format("{}:{}: outcome file {} is already written by an earlier line",
                                    path, number, job.out));
     checkWritable(job.out);

@@ -4,10 +4,16 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 
 namespace talon::test {
 
-std::string talonBinary() { return TALON_BINARY; }
+// TALON_TEST_BINARY runs the suite against another build (e.g. an older commit, to see the
+// hostile-input tests fail there).
+std::string talonBinary() {
+  const char* other = std::getenv("TALON_TEST_BINARY");
+  return other != nullptr && *other != '\0' ? other : TALON_BINARY;
+}
 
 CliRun runTalon(const std::string& args, int timeout_s, const std::string& environment) {
   const std::string command = (environment.empty() ? "" : "env " + environment + " ") +
