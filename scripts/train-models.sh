@@ -33,7 +33,7 @@ run "$talon" eval init --methods heuristic,offline,online --conditions 1000 --se
   echo "Commands and their output:"
   echo
   echo '```'
-  tr '\r' '\n' < "$log" | grep -v '^round ' | sed 's#'"$repo"'/##g'
+  tr '\r' '\n' < "$log" | grep -v '^round ' | sed -e 's#^\$ '"$talon"' #$ build/bin/talon #' -e 's#'"$repo"'/##g'
   echo '```'
 } > models/MODELS.md
 rm -f "$log"
