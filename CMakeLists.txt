@@ -26,6 +26,18 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
+# --- Sanitizer and fuzzing builds (cmake/TalonSanitizers.cmake) --------------------------------
+# TALON_SANITIZE: everything with ASan + UBSan (scripts/test.sh --sanitize, build-sanitize/).
+# TALON_FUZZ: only the parser libraries and the libFuzzer harnesses of fuzz/, with clang
+# (scripts/fuzz.sh, build-fuzz/); configured there, so this file stops here in that build.
+option(TALON_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(TALON_FUZZ "Build only the libFuzzer harnesses (clang; no LibTorch, MPI, tests)" OFF)
+include(cmake/TalonSanitizers.cmake)
+if(TALON_FUZZ_CONFIGURED)
+  return()
+endif()
+# --- end of the sanitizer and fuzzing block ----------------------------------------------------
+
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(MPI REQUIRED COMPONENTS CXX)
 find_package(Torch REQUIRED)

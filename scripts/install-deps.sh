@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages Talon needs. Idempotent: packages already present are skipped,
-# and apt-get is not touched at all when nothing is missing. Runs as root (or through sudo).
+# Installs the Debian 12 packages Talon needs (with --fuzz: also those of scripts/fuzz.sh).
+# Idempotent: packages already present are skipped, and apt-get is not touched at all when
+# nothing is missing. Runs as root (or through sudo).
 set -euo pipefail
 
 packages=(
@@ -11,6 +12,11 @@ packages=(
   python3 python3-numpy python3-matplotlib
   libgtest-dev libgmock-dev libbenchmark-dev
 )
+# `install-deps.sh --fuzz` (scripts/fuzz.sh) adds clang 16 with libFuzzer (and llvm-16 for the
+# symbolizer) for the harnesses in fuzz/; the test command does not need them.
+if [ "${1:-}" = "--fuzz" ]; then
+  packages+=(clang-16 libclang-rt-16-dev libfuzzer-16-dev llvm-16)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

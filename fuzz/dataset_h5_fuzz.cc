@@ -1,0 +1,42 @@
+// HDF5 datasets (models/offline-dataset.h5, the evolution replay buffer):
+// talon::learn::TrajectoryDataset::load. What loads must be consistent: one row per sample in
+// every array, 6 condition columns, z0 and u_star of the same width; its hash is computed. An
+// input refused only for its checksum attribute is loaded again with it corrected.
+#include <hdf5.h>
+
+#include <cstddef>
+#include <cstdint>
+
+#include "fuzz_input.h"
+#include "talon/core/error.h"
+#include "talon/learn/dataset.h"
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  // HDF5 prints its error stack for every refused file; the loader reports through InputError.
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  return 0;
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  std::string bytes(reinterpret_cast<const char*>(data), size);
+  // A second try with the checksum attribute made to match, to reach the checks behind it.
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const std::string path = talon::fuzz::writeInput(
+        reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), "dataset.h5");
+    try {
+      const talon::learn::TrajectoryDataset d = talon::learn::TrajectoryDataset::load(path);
+      const auto n = d.c.rows();
+      talon::fuzz::require(d.c.cols() == 6, "dataset loaded with c not N x 6");
+      talon::fuzz::require(d.z0.rows() == n && d.u_star.rows() == n && d.objective.size() == n &&
+                               d.iterations.size() == n,
+                           "dataset loaded with arrays of different lengths");
+      talon::fuzz::require(d.z0.cols() == d.u_star.cols(),
+                           "dataset loaded with z0, u_star widths differ");
+      (void)d.hash();
+      return 0;
+    } catch (const talon::InputError& e) {
+      if (attempt > 0 || !talon::fuzz::fixChecksum(&bytes, e.what())) return 0;
+    }
+  }
+  return 0;
+}
