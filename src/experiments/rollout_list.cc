@@ -29,7 +29,7 @@ std::vector<RolloutJob> readRolloutList(const std::string& path, std::uint64_t d
     std::istringstream ls(line);
     RolloutJob job;
     job.seed = default_seed;
-    ls >> job.trajectory;
+    if (!(ls >> job.trajectory) || job.trajectory[0] == '#') continue;  // blank or comment
     std::string seed_text;
     if (ls >> seed_text) job.seed = parseUnsigned(seed_text, fmt::format("{}:{}: seed", path, number));
     if (!(ls >> job.out)) job.out = job.trajectory + ".outcome.json";

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <vector>
 
 #include "talon/core/checksum.h"
@@ -103,6 +104,48 @@ herr_t collectAttribute(hid_t location, const char* name, const H5A_info_t*, voi
   H5Aclose(attr);
   return status;
 }
+
+// The HDF5 user block (bytes HDF5 itself skips) holds "talon-dataset <checksum>\n" over every
+// byte after it: a file is checked whole before libhdf5 parses any of it (h5py reads such
+// files unchanged).
+constexpr hsize_t kUserBlockBytes = 512;
+constexpr const char* kSealTag = "talon-dataset ";
+
+bool sealFile(const std::string& path) {
+  std::string bytes;
+  try {
+    bytes = readFile(path);
+  } catch (const InputError&) {
+    return false;
+  }
+  if (bytes.size() <= kUserBlockBytes) return false;
+  Checksum sum;
+  sum.add(bytes.data() + kUserBlockBytes, bytes.size() - kUserBlockBytes);
+  std::string seal = std::string(kSealTag) + sum.hex() + "\n";
+  seal.resize(kUserBlockBytes, '\0');
+  std::fstream out(path, std::ios::binary | std::ios::in | std::ios::out);
+  out.seekp(0);
+  out.write(seal.data(), static_cast<std::streamsize>(seal.size()));
+  out.flush();
+  return static_cast<bool>(out);
+}
+
+void checkSeal(const std::string& path) {
+  const std::string bytes = readFile(path);
+  const std::string tag(kSealTag);
+  if (bytes.size() <= kUserBlockBytes || bytes.compare(0, tag.size(), tag) != 0)
+    throw InputError(path + ": not a Talon dataset (no file checksum in its first 512 bytes; "
+                            "written by an older Talon? regenerate it with talon dataset offline)");
+  Checksum sum;
+  sum.add(bytes.data() + kUserBlockBytes, bytes.size() - kUserBlockBytes);
+  const std::size_t end = bytes.find('\n', tag.size());
+  const std::string stored =
+      end == std::string::npos || end > 128 ? "" : bytes.substr(tag.size(), end - tag.size());
+  if (stored != sum.hex())
+    throw InputError(fmt::format("{}: file checksum mismatch (stored '{}', content {}): the file "
+                                 "is corrupt or truncated",
+                                 path, stored.substr(0, 40), sum.hex()));
+}
 }  // namespace
 
 TrajectoryDataset TrajectoryDataset::empty(int z_size) {
@@ -146,7 +189,10 @@ void TrajectoryDataset::save(const std::string& path) const {
                "dataset columns differ in length");
   const std::string tmp = temporaryFileFor(path);
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t create = H5Pcreate(H5P_FILE_CREATE);
+  H5Pset_userblock(create, kUserBlockBytes);  // reserved for the file checksum, see sealFile
+  const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, create, H5P_DEFAULT);
+  H5Pclose(create);
   if (file < 0) {
     std::remove(tmp.c_str());
     throw InputError(path + ": cannot write");
@@ -160,7 +206,7 @@ void TrajectoryDataset::save(const std::string& path) const {
     if (k != "data_hash" && k != "checksum") writeAttribute(file, k, v);
   writeAttribute(file, "data_hash", hash());
   writeAttribute(file, "checksum", checksum());
-  if (H5Fclose(file) < 0) {
+  if (H5Fclose(file) < 0 || !sealFile(tmp)) {
     std::remove(tmp.c_str());
     throw InputError(path + ": write failed (disk full?)");
   }
@@ -169,6 +215,7 @@ void TrajectoryDataset::save(const std::string& path) const {
 
 TrajectoryDataset TrajectoryDataset::load(const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  checkSeal(path);  // libhdf5 is not robust to corrupt files: they never reach it
   if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(path + ": not an HDF5 dataset (or missing)");
   const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (file < 0) throw InputError(path + ": cannot open");
