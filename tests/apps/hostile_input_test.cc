@@ -384,6 +384,17 @@ TEST_F(Planned, ABatchRefusesTwoLinesWithOneOutcomeFile) {
   EXPECT_FALSE(std::filesystem::exists(tmp.file("o.json")));
 }
 
+// Fuzzer finding: a line of blanks made a job without a trajectory.
+TEST_F(Planned, ABatchSkipsBlankLines) {
+  const TempDir tmp;
+  const std::string list =
+      tmp.write("list.txt", " \n\t\n# comment\n  " + planned() + " 1 " + tmp.file("o.json") + "\n");
+  const CliRun r = run("simulate --batch " + list);
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("1 rollouts"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(tmp.file("o.json")));
+}
+
 TEST_F(Planned, ANotUsablePlanExitsWithOne) {
   // A robot whose speed bound the trajectory must break: the plan is written, not usable.
   const TempDir tmp;
