@@ -1,8 +1,18 @@
 #!/usr/bin/env bash
 # The test command: installs the dependencies, configures, builds and runs every test.
 # Usage: scripts/test.sh            (from anywhere; builds into <repo>/build)
+#        scripts/test.sh --sanitize (the same suite built with AddressSanitizer and
+#                                    UndefinedBehaviorSanitizer into <repo>/build-sanitize;
+#                                    any sanitizer report fails its test)
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
+if [ $# -gt 0 ]; then
+  if [ "$1" = "--sanitize" ] && [ $# -eq 1 ]; then
+    exec "$repo/scripts/sanitize.sh"
+  fi
+  echo "usage: scripts/test.sh [--sanitize]" >&2
+  exit 2
+fi
 "$repo/scripts/install-deps.sh"
 jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S "$repo" -B "$repo/build" -DCMAKE_BUILD_TYPE=Release
