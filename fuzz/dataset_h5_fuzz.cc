@@ -17,10 +17,13 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   return 0;
 }
 
+// Loads per input: the input, then after each corrected checksum (file seal, attribute, seal).
+constexpr int kAttempts = 4;
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string bytes(reinterpret_cast<const char*>(data), size);
-  // A second try with the checksum attribute made to match, to reach the checks behind it.
-  for (int attempt = 0; attempt < 2; ++attempt) {
+  // Further tries with the file seal and the checksum attribute made to match.
+  for (int attempt = 0; attempt < kAttempts; ++attempt) {
     const std::string path = talon::fuzz::writeInput(
         reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), "dataset.h5");
     try {
@@ -35,7 +38,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       (void)d.hash();
       return 0;
     } catch (const talon::InputError& e) {
-      if (attempt > 0 || !talon::fuzz::fixChecksum(&bytes, e.what())) return 0;
+      if (!talon::fuzz::fixChecksum(&bytes, e.what())) return 0;
     }
   }
   return 0;

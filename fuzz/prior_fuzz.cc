@@ -22,10 +22,13 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   return 0;
 }
 
+// Loads per input: the input, then after each corrected checksum (file seal, attribute, seal).
+constexpr int kAttempts = 4;
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string bytes(reinterpret_cast<const char*>(data), size);
-  // A second try with the checksum made to match, to reach the model checks behind it.
-  for (int attempt = 0; attempt < 2; ++attempt) {
+  // Further tries with the checksum made to match, to reach the model checks behind it.
+  for (int attempt = 0; attempt < kAttempts; ++attempt) {
     const std::string path = talon::fuzz::writeInput(
         reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), "prior.safetensors");
     try {
@@ -36,7 +39,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                            "prior gave a z of the wrong size");
       return 0;
     } catch (const talon::InputError& e) {
-      if (attempt > 0 || !talon::fuzz::fixChecksum(&bytes, e.what())) return 0;
+      if (!talon::fuzz::fixChecksum(&bytes, e.what())) return 0;
     }
   }
   return 0;

@@ -77,8 +77,10 @@ bool fixChecksum(std::string* bytes, const std::string& message) {
   const std::size_t c0 = s1 + content_tag.size();
   const std::size_t c1 = message.find(')', c0);
   if (c1 == std::string::npos) return false;
-  const std::string stored = message.substr(s0, s1 - s0);
+  std::string stored = message.substr(s0, s1 - s0);
   const std::string content = message.substr(c0, c1 - c0);
+  if (stored.size() >= 2 && stored.front() == '\'' && stored.back() == '\'')
+    stored = stored.substr(1, stored.size() - 2);  // "stored 'X'" (the file seal of datasets)
   if (stored.empty() || stored.size() != content.size() || stored == content) return false;
   bool replaced = false;
   for (std::size_t at = bytes->find(stored); at != std::string::npos;

@@ -20,9 +20,11 @@ namespace talon::fuzz {
 std::string writeInput(const std::uint8_t* data, std::size_t size, const std::string& name);
 
 /// Checksums stop a fuzzer at the door: almost every mutation of a model or dataset is refused
-/// as corrupt. When @p message is Talon's "checksum mismatch (stored X, content Y)" and X (the
-/// same length as Y) occurs in @p bytes, replaces it by Y there and returns true, so that the
-/// caller can load the input again and reach the checks behind the checksum.
+/// as corrupt. When @p message is Talon's "checksum mismatch (stored X, content Y)" (X may be
+/// quoted) and X, of the same length as Y, occurs in @p bytes, replaces it by Y there and
+/// returns true, so that the caller can load the input again and reach the checks behind it.
+/// Callers allow a few rounds: datasets have a file seal and a checksum attribute, and fixing
+/// the attribute changes the sealed bytes.
 bool fixChecksum(std::string* bytes, const std::string& message);
 
 /// The process folder (created on first use).

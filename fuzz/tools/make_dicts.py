@@ -88,7 +88,7 @@ def main():
     write("safetensors", st_tokens, "keys of the shipped model's safetensors header")
     write("prior", st_tokens, "keys of the shipped model's safetensors header")
 
-    write("dataset_h5", ["\x89HDF\r\n\x1a\n", "TREE", "HEAP", "SNOD", "OHDR", "OCHK", "FRHP",
+    write("dataset_h5", ["talon-dataset fnv1a64:", "\x89HDF\r\n\x1a\n", "TREE", "HEAP", "SNOD", "OHDR", "OCHK", "FRHP",
                          "FSHD", "BTHD", "GCOL", "c", "z0", "u_star", "J", "iterations",
                          "seed", "command", "tau_J", "checksum", "data_hash",
                          "\x00\x00\x00\x00\x00\x00\x00\x00",
