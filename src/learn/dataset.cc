@@ -31,6 +31,24 @@ void writeMatrix(hid_t file, const char* name, const MatX& m) {
   H5Sclose(space);
 }
 
+std::string storageProblem(hid_t set, hsize_t values) {
+  std::string problem;
+  const hid_t type = H5Dget_type(set);
+  if (type < 0 || H5Tget_class(type) != H5T_FLOAT || H5Tget_size(type) != 8)
+    problem = "is not an array of 8-byte floats";
+  if (type >= 0) H5Tclose(type);
+  if (!problem.empty()) return problem;
+  const hid_t create = H5Dget_create_plist(set);
+  if (create < 0) return "has no readable storage properties";
+  if (H5Pget_layout(create) != H5D_CONTIGUOUS || H5Pget_nfilters(create) != 0)
+    problem = "is not stored contiguously without filters (not written by Talon)";
+  H5Pclose(create);
+  if (!problem.empty()) return problem;
+  if (values > 0 && H5Dget_storage_size(set) != values * 8)
+    return "has storage of another size than its shape";
+  return "";
+}
+
 MatX readMatrix(hid_t file, const char* name, const std::string& path, int cols) {
   if (H5Lexists(file, name, H5P_DEFAULT) <= 0)
     throw InputError(path + ": dataset has no '" + name + "'");
@@ -49,6 +67,14 @@ MatX readMatrix(hid_t file, const char* name, const std::string& path, int cols)
     throw InputError(fmt::format("{}: '{}' should have {} columns", path, name, cols));
   }
   const hsize_t c = rank == 1 ? 1 : dims[1];
+  // Only what save() writes: contiguous, unfiltered IEEE doubles whose storage holds exactly
+  // the array (libhdf5 allocates what a crafted chunked or odd-typed dataset claims).
+  const std::string layout_problem = storageProblem(set, dims[0] * c);
+  if (!layout_problem.empty()) {
+    H5Sclose(space);
+    H5Dclose(set);
+    throw InputError(fmt::format("{}: '{}' {}", path, name, layout_problem));
+  }
   if (dims[0] > 100000000ull || c > 10000 || dims[0] * c > 200000000ull) {
     H5Sclose(space);
     H5Dclose(set);
