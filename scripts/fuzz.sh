@@ -4,14 +4,14 @@
 #   --seconds N  run time of each harness (default 600)
 #   --no-build   use build-fuzz/ as it is
 #   harness      names as in fuzz/ without _fuzz.cc (default: all), e.g. scene_yaml prior
-# Installs clang 16 + libFuzzer + llvm-symbolizer if missing (scripts/install-deps.sh --fuzz), builds
+# Installs clang 16, libFuzzer and llvm-symbolizer if missing (install-deps.sh --fuzz), builds
 # <repo>/build-fuzz (CMake TALON_FUZZ=ON: clang-16, -fsanitize=fuzzer,address,undefined, no
 # LibTorch), then runs each harness with -max_total_time=N -timeout=10 -rss_limit_mb=2048 on
 # its seed corpus fuzz/corpus/<harness>/ (read only) plus a working corpus
 # build-fuzz/corpus/<harness>/ (kept between runs). Crash, timeout, leak and out-of-memory
-# inputs go to build-fuzz/findings/<harness>/, logs to build-fuzz/logs/<harness>.log. Prints
-# per harness the executions, the final coverage and whether anything was found; exits 1 if
-# any harness found something (or failed to run).
+# inputs go to build-fuzz/findings/<harness>/, logs to build-fuzz/logs/<harness>-<run>.log.
+# Prints per harness the executions, the final coverage and whether anything was found; exits
+# 1 if any harness found something (or failed to run).
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 build="$repo/build-fuzz"
@@ -26,7 +26,7 @@ while [ $# -gt 0 ]; do
       shift 2
       ;;
     --no-build) do_build=0; shift ;;
-    -h | --help) sed -n '2,15p' "$0"; exit 0 ;;
+    -h | --help) sed -n '2,14p' "$0"; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
     *) harnesses+=("$1"); shift ;;
   esac
@@ -76,9 +76,11 @@ mkdir -p "$build/findings" "$build/logs" "$build/corpus"
 # Seeds besides the committed fuzz/corpus/<harness>/: the shipped files as they are now, and
 # inputs written by Talon's own writers in the current formats (fuzz/tools/make_seeds.cc:
 # small priors and safetensors files, datasets, trajectory files of a real plan).
-staged="$build/seeds"
-rm -rf "$staged"
+# Per run (runs may share build-fuzz/, e.g. two at once on the two cores): seeds and logs.
+run_id="$(date +%Y%m%dT%H%M%S)-$$"
+staged="$build/seeds-$run_id"
 mkdir -p "$staged"
+trap 'rm -rf "$staged"' EXIT
 stage() {  # stage HARNESS FILE...
   local h=$1
   shift
@@ -92,8 +94,8 @@ stage sim_yaml "$repo/config/sim.yaml"
 stage heuristic_yaml "$repo/config/heuristic.yaml"
 stage evolution_yaml "$repo"/config/evolution*.yaml
 if [ -x "$build/fuzz/fuzz_make_seeds" ]; then
-  "$build/fuzz/fuzz_make_seeds" "$staged" >"$build/logs/make_seeds.log" 2>&1 ||
-    echo "fuzz.sh: warning: fuzz_make_seeds failed (see $build/logs/make_seeds.log)" >&2
+  "$build/fuzz/fuzz_make_seeds" "$staged" >"$build/logs/make_seeds-$run_id.log" 2>&1 ||
+    echo "fuzz.sh: warning: fuzz_make_seeds failed (see $build/logs/make_seeds-$run_id.log)" >&2
 fi
 scratch_base=${TMPDIR:-}
 if [ -z "$scratch_base" ]; then
@@ -106,7 +108,7 @@ for h in "${harnesses[@]}"; do
   seeds="$repo/fuzz/corpus/$h"
   work="$build/corpus/$h"
   findings="$build/findings/$h"
-  log="$build/logs/$h.log"
+  log="$build/logs/$h-$run_id.log"
   mkdir -p "$work" "$findings"
   if [ ! -x "$bin" ]; then
     summary+=("$(printf '%-16s %s' "$h" "NOT BUILT ($bin)")")
@@ -131,7 +133,7 @@ for h in "${harnesses[@]}"; do
   after=$(find "$findings" -type f | wc -l)
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
-  last=$(grep -E '^#[0-9]+' "$log" | tail -1 || true)
+  last=$(grep -aE '^#[0-9]+' "$log" | tail -1 || true)
   cov=$(sed -n 's/.* cov: \([0-9]*\).*/\1/p' <<<"$last")
   ft=$(sed -n 's/.* ft: \([0-9]*\).*/\1/p' <<<"$last")
   corp=$(sed -n 's/.* corp: \([0-9]*\/[0-9]*[a-zA-Z]*\).*/\1/p' <<<"$last")
