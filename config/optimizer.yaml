@@ -36,7 +36,7 @@ lbfgs:  # solver parameters
   past: 3  # window of the relative-decrease test (0 = off); >= 0
   delta: 0.0001  # converged when J fell by less than this (relative) over `past` iterations; >= 0
   max_linesearch: 60  # line-search trials per iteration; >= 1
-  max_solve_s: 2  # [s] wall-time budget of one solve; when it runs out the best point is returned (status time_budget); (0, 3600]
+  max_solve_s: 20  # [s] wall-time budget of one solve; when it runs out the best point is returned (status time_budget); (0, 3600]
 calibration:  # the pass test
   test: "penalties"  # what tau_J bounds: objective (J) or penalties (J minus jerk energy and rho T)
   tau_J: 24.3  # a trajectory passes when its tested quantity <= tau_J; > 0, required

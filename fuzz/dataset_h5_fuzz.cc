@@ -6,14 +6,24 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
+#include <string>
 
 #include "fuzz_input.h"
 #include "talon/core/error.h"
 #include "talon/learn/dataset.h"
 
+// TALON_FUZZ_FORGE=1: also re-seal each mutated file so that it reaches libhdf5. A file that is
+// corrupt (flipped, truncated) but not forged stops at the seal; a forged one tests libhdf5's
+// own robustness to crafted files, which it does not have (docs/RELIABILITY.md). The default,
+// and the recorded 10-minute run, is the corrupt-file threat.
+bool forge = false;
+
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   // HDF5 prints its error stack for every refused file; the loader reports through InputError.
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const char* v = std::getenv("TALON_FUZZ_FORGE");
+  forge = v != nullptr && std::string(v) == "1";
   return 0;
 }
 
@@ -38,7 +48,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       (void)d.hash();
       return 0;
     } catch (const talon::InputError& e) {
-      if (!talon::fuzz::fixChecksum(&bytes, e.what())) return 0;
+      if (!forge || !talon::fuzz::fixChecksum(&bytes, e.what())) return 0;
     }
   }
   return 0;

@@ -37,6 +37,15 @@ void checkTarget(const std::string& path) {
     throw InputError(path + ": is " + kind + ", not a regular file; refusing to replace it");
 }
 
+mode_t processUmask() {
+  static const mode_t mask = [] {
+    const mode_t m = ::umask(0);  // read it once, before any thread starts writing
+    ::umask(m);
+    return m;
+  }();
+  return mask;
+}
+
 std::string directoryOf(const std::string& path) {
   const std::string dir = std::filesystem::path(path).parent_path().string();
   return dir.empty() ? "." : dir;
@@ -60,6 +69,10 @@ std::string temporaryFileFor(const std::string& path) {
   name.push_back('\0');
   const int fd = ::mkstemp(name.data());
   if (fd < 0) throw InputError(path + ": cannot write (" + why() + ")");
+  // mkstemp makes 0600; the result gets the mode a plain create would (0666 minus the umask),
+  // or the mode of the file it replaces.
+  struct stat old {};
+  ::fchmod(fd, ::stat(path.c_str(), &old) == 0 ? (old.st_mode & 07777) : (0666 & ~processUmask()));
   ::close(fd);
   return std::string(name.data());
 }

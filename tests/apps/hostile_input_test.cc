@@ -4,9 +4,13 @@
 // the wrong place. docs/RELIABILITY.md lists these probes.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <sys/socket.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <functional>
@@ -341,10 +345,42 @@ TEST_F(Planned, SpecialFilesAreNeverReplaced) {
   ASSERT_EQ(lstat(tmp.file("fifo.json").c_str(), &st), 0);
   EXPECT_TRUE(S_ISFIFO(st.st_mode));
   EXPECT_EQ(tmp.read("target.txt"), "keep me");
-  expectInputError(run("plan --condition " + kCondition + " --out /dev/null"), "a device",
-                   "/dev/null");
-  ASSERT_EQ(stat("/dev/null", &st), 0);
-  EXPECT_TRUE(S_ISCHR(st.st_mode));
+  // A socket, and (as root, as in CI) a device node made in the temporary folder with the
+  // numbers of /dev/null: never the real /dev/null, which a regressed or older binary would
+  // replace.
+  const int sock = socket(AF_UNIX, SOCK_STREAM, 0);
+  ASSERT_GE(sock, 0);
+  sockaddr_un address{};
+  address.sun_family = AF_UNIX;
+  const std::string sock_path = tmp.file("sock.json");
+  ASSERT_LT(sock_path.size(), sizeof(address.sun_path));
+  std::copy(sock_path.begin(), sock_path.end(), address.sun_path);
+  ASSERT_EQ(bind(sock, reinterpret_cast<sockaddr*>(&address), sizeof(address)), 0);
+  expectInputError(run("simulate " + planned() + " --out " + sock_path), "a socket", "socket");
+  close(sock);
+  if (geteuid() == 0) {
+    ASSERT_EQ(mknod(tmp.file("null.json").c_str(), S_IFCHR | 0666, makedev(1, 3)), 0);
+    expectInputError(run("simulate " + planned() + " --out " + tmp.file("null.json")), "a device",
+                     "device node");
+    ASSERT_EQ(lstat(tmp.file("null.json").c_str(), &st), 0);
+    EXPECT_TRUE(S_ISCHR(st.st_mode));
+  }
+}
+
+// Atomic writes keep the usual modes: 0666 minus the umask for a new file (mkstemp's 0600 is
+// not passed on), the old mode for a replaced one.
+TEST_F(Planned, OutputsGetTheUsualFileMode) {
+  const TempDir tmp;
+  const mode_t mask = umask(0);
+  umask(mask);
+  ASSERT_EQ(run("simulate " + planned() + " --out " + tmp.file("o.json")).exit_code, 0);
+  struct stat st {};
+  ASSERT_EQ(stat(tmp.file("o.json").c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0666 & ~mask);
+  ASSERT_EQ(chmod(tmp.file("o.json").c_str(), 0640), 0);
+  ASSERT_EQ(run("simulate " + planned() + " --out " + tmp.file("o.json")).exit_code, 0);
+  ASSERT_EQ(stat(tmp.file("o.json").c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0640u);
 }
 
 TEST_F(Planned, OutputsAreCheckedBeforeTheWork) {
