@@ -6,8 +6,8 @@
 #include <exception>
 #include <iostream>
 
-#include "commands.h"
 #include "cli_util.h"
+#include "commands.h"
 #include "talon/core/error.h"
 #include "talon/core/parse.h"
 #include "talon/core/progress.h"

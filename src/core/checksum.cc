@@ -16,6 +16,8 @@ void Checksum::add(std::string_view text) {
   add(text.data(), text.size());
 }
 
-std::string Checksum::hex() const { return fmt::format("fnv1a64:{:016x}", h_); }
+std::string Checksum::hex() const {
+  return fmt::format("fnv1a64:{:016x}", h_);
+}
 
 }  // namespace talon

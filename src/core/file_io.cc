@@ -20,19 +20,21 @@
 namespace talon {
 
 namespace {
-std::string why() { return std::strerror(errno); }
+std::string why() {
+  return std::strerror(errno);
+}
 
 // Refuses an existing target that is not a regular file (lstat: a symlink is not followed).
 void checkTarget(const std::string& path) {
   if (path.empty()) throw InputError("empty output path");
   struct stat st {};
   if (::lstat(path.c_str(), &st) != 0) return;  // absent: fine
-  const char* kind = S_ISLNK(st.st_mode)    ? "a symbolic link"
-                     : S_ISDIR(st.st_mode)  ? "a directory"
-                     : S_ISFIFO(st.st_mode) ? "a FIFO"
+  const char* kind = S_ISLNK(st.st_mode)                          ? "a symbolic link"
+                     : S_ISDIR(st.st_mode)                        ? "a directory"
+                     : S_ISFIFO(st.st_mode)                       ? "a FIFO"
                      : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device"
-                     : S_ISSOCK(st.st_mode)                        ? "a socket"
-                                                                   : nullptr;
+                     : S_ISSOCK(st.st_mode)                       ? "a socket"
+                                                                  : nullptr;
   if (kind != nullptr)
     throw InputError(path + ": is " + kind + ", not a regular file; refusing to replace it");
 }
@@ -112,7 +114,8 @@ void checkWritable(const std::string& path, bool create_directory) {
   if (create_directory) {
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
-    if (ec) throw InputError(path + ": cannot create its directory " + dir + " (" + ec.message() + ")");
+    if (ec)
+      throw InputError(path + ": cannot create its directory " + dir + " (" + ec.message() + ")");
   }
   struct stat st {};
   if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))

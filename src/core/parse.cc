@@ -18,7 +18,9 @@ std::string trimmed(const std::string& text) {
   return text.substr(a, b - a + 1);
 }
 
-bool digit(char c) { return c >= '0' && c <= '9'; }
+bool digit(char c) {
+  return c >= '0' && c <= '9';
+}
 
 // Scans [sign] digits ['.' digits] [('e'|'E') [sign] digits] over the whole of @p s.
 bool scanDecimal(const std::string& s, bool allow_fraction) {
@@ -45,9 +47,13 @@ bool scanDecimal(const std::string& s, bool allow_fraction) {
 }
 }  // namespace
 
-bool isDecimalNumber(const std::string& text) { return scanDecimal(trimmed(text), true); }
+bool isDecimalNumber(const std::string& text) {
+  return scanDecimal(trimmed(text), true);
+}
 
-bool isDecimalInteger(const std::string& text) { return scanDecimal(trimmed(text), false); }
+bool isDecimalInteger(const std::string& text) {
+  return scanDecimal(trimmed(text), false);
+}
 
 double parseReal(const std::string& text, const std::string& what) {
   const std::string s = trimmed(text);
@@ -100,9 +106,10 @@ std::vector<double> parseNumbers(const std::string& text, int count, const std::
     if (static_cast<int>(values.size()) > count) break;
   }
   if (static_cast<int>(values.size()) != count)
-    throw InputError(fmt::format("{}: expected {} comma-separated numbers, got {}{}", what,
-                                 count, values.size() > static_cast<std::size_t>(count) ? "more" : std::to_string(values.size()),
-                                 text.size() <= 200 ? " ('" + text + "')" : ""));
+    throw InputError(fmt::format(
+        "{}: expected {} comma-separated numbers, got {}{}", what, count,
+        values.size() > static_cast<std::size_t>(count) ? "more" : std::to_string(values.size()),
+        text.size() <= 200 ? " ('" + text + "')" : ""));
   return values;
 }
 

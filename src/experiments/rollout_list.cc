@@ -31,12 +31,13 @@ std::vector<RolloutJob> readRolloutList(const std::string& path, std::uint64_t d
     job.seed = default_seed;
     if (!(ls >> job.trajectory) || job.trajectory[0] == '#') continue;  // blank or comment
     std::string seed_text;
-    if (ls >> seed_text) job.seed = parseUnsigned(seed_text, fmt::format("{}:{}: seed", path, number));
+    if (ls >> seed_text)
+      job.seed = parseUnsigned(seed_text, fmt::format("{}:{}: seed", path, number));
     if (!(ls >> job.out)) job.out = job.trajectory + ".outcome.json";
     std::string extra;
     if (ls >> extra)
-      throw InputError(fmt::format("{}:{}: unexpected '{}' (a line is 'trajectory [seed [outcome]]')",
-                                   path, number, extra));
+      throw InputError(fmt::format(
+          "{}:{}: unexpected '{}' (a line is 'trajectory [seed [outcome]]')", path, number, extra));
     if (!outputs.insert(std::filesystem::absolute(job.out).lexically_normal().string()).second)
       throw InputError(fmt::format("{}:{}: outcome file {} is already written by an earlier line",
                                    path, number, job.out));

@@ -78,16 +78,17 @@ MatX readMatrix(hid_t file, const char* name, const std::string& path, int cols)
   if (dims[0] > 100000000ull || c > 10000 || dims[0] * c > 200000000ull) {
     H5Sclose(space);
     H5Dclose(set);
-    throw InputError(fmt::format("{}: '{}' is {} x {}, larger than any Talon dataset", path,
-                                 name, dims[0], c));
+    throw InputError(
+        fmt::format("{}: '{}' is {} x {}, larger than any Talon dataset", path, name, dims[0], c));
   }
   std::vector<double> data(dims[0] * c);
-  const herr_t read = data.empty() ? 0
-                                   : H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL,
-                                             H5P_DEFAULT, data.data());
+  const herr_t read =
+      data.empty() ? 0
+                   : H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data());
   H5Sclose(space);
   H5Dclose(set);
-  if (read < 0) throw InputError(fmt::format("{}: '{}' cannot be read (corrupt file?)", path, name));
+  if (read < 0)
+    throw InputError(fmt::format("{}: '{}' cannot be read (corrupt file?)", path, name));
   MatX m(dims[0], c);
   for (hsize_t r = 0; r < dims[0]; ++r)
     for (hsize_t k = 0; k < c; ++k)
@@ -160,17 +161,19 @@ void checkSeal(const std::string& path) {
   const std::string bytes = readFile(path);
   const std::string tag(kSealTag);
   if (bytes.size() <= kUserBlockBytes || bytes.compare(0, tag.size(), tag) != 0)
-    throw InputError(path + ": not a Talon dataset (no file checksum in its first 512 bytes; "
-                            "written by an older Talon? regenerate it with talon dataset offline)");
+    throw InputError(path +
+                     ": not a Talon dataset (no file checksum in its first 512 bytes; "
+                     "written by an older Talon? regenerate it with talon dataset offline)");
   Checksum sum;
   sum.add(bytes.data() + kUserBlockBytes, bytes.size() - kUserBlockBytes);
   const std::size_t end = bytes.find('\n', tag.size());
   const std::string stored =
       end == std::string::npos || end > 128 ? "" : bytes.substr(tag.size(), end - tag.size());
   if (stored != sum.hex())
-    throw InputError(fmt::format("{}: file checksum mismatch (stored '{}', content {}): the file "
-                                 "is corrupt or truncated",
-                                 path, stored.substr(0, 40), sum.hex()));
+    throw InputError(
+        fmt::format("{}: file checksum mismatch (stored '{}', content {}): the file "
+                    "is corrupt or truncated",
+                    path, stored.substr(0, 40), sum.hex()));
 }
 }  // namespace
 
@@ -263,12 +266,14 @@ TrajectoryDataset TrajectoryDataset::load(const std::string& path) {
     throw InputError(path + ": datasets differ in length");
   const auto stored = d.attributes.find("checksum");
   if (stored == d.attributes.end())
-    throw InputError(path + ": dataset has no checksum attribute (written by an older Talon? "
-                            "regenerate it with talon dataset offline)");
+    throw InputError(path +
+                     ": dataset has no checksum attribute (written by an older Talon? "
+                     "regenerate it with talon dataset offline)");
   if (stored->second != d.checksum())
-    throw InputError(fmt::format("{}: checksum mismatch (stored {}, content {}): the file is "
-                                 "corrupt",
-                                 path, stored->second, d.checksum()));
+    throw InputError(
+        fmt::format("{}: checksum mismatch (stored {}, content {}): the file is "
+                    "corrupt",
+                    path, stored->second, d.checksum()));
   const auto data_hash = d.attributes.find("data_hash");
   if (data_hash != d.attributes.end() && data_hash->second != d.hash())
     throw InputError(fmt::format("{}: data_hash attribute {} does not match the rows ({})", path,
@@ -284,8 +289,8 @@ std::string TrajectoryDataset::problem() const {
       if (!m.row(r).allFinite()) return r;
     return -1;
   };
-  for (const auto& [name, m] : {std::pair<const char*, const MatX*>{"c", &c}, {"z0", &z0},
-                                {"u_star", &u_star}}) {
+  for (const auto& [name, m] :
+       {std::pair<const char*, const MatX*>{"c", &c}, {"z0", &z0}, {"u_star", &u_star}}) {
     const Eigen::Index r = nonFinite(*m);
     if (r >= 0) return fmt::format("row {} of '{}' has non-finite values", r, name);
   }

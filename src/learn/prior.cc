@@ -69,9 +69,8 @@ TrajectoryPrior TrajectoryPrior::load(const std::string& path) {
     layers.push_back(std::move(l));
   }
   Normalization n;
-  n.waypoint_entries = static_cast<int>(parseInteger(meta("waypoint_entries"),
-                                                     path + ": metadata waypoint_entries", 0,
-                                                     sizes.back()));
+  n.waypoint_entries = static_cast<int>(parseInteger(
+      meta("waypoint_entries"), path + ": metadata waypoint_entries", 0, sizes.back()));
   n.c_mean = st.at("norm.c_mean", path).matrix();
   n.c_std = st.at("norm.c_std", path).matrix();
   n.u_mean = st.at("norm.u_mean", path).matrix();

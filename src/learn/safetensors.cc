@@ -104,9 +104,10 @@ SafeTensors SafeTensors::load(const std::string& path) {
   if (stored == st.metadata.end())
     throw bad("no checksum in its metadata (written by an older Talon? retrain it)");
   if (stored->second != st.checksum())
-    throw InputError(fmt::format("{}: checksum mismatch (stored {}, content {}): the file is "
-                                 "corrupt",
-                                 path, stored->second, st.checksum()));
+    throw InputError(
+        fmt::format("{}: checksum mismatch (stored {}, content {}): the file is "
+                    "corrupt",
+                    path, stored->second, st.checksum()));
   return st;
 }
 
@@ -148,8 +149,7 @@ void SafeTensors::parseHeader(const nlohmann::json& header, const std::string& b
     const std::size_t begin = t["data_offsets"][0].get<std::size_t>(),
                       end = t["data_offsets"][1].get<std::size_t>();
     const std::size_t available = bytes.size() - data0;
-    if (end < begin || end > available ||
-        end - begin != static_cast<std::size_t>(count) * width)
+    if (end < begin || end > available || end - begin != static_cast<std::size_t>(count) * width)
       throw bad(fmt::format("tensor '{}' data range [{}, {}) does not fit its shape or the file",
                             it.key(), begin, end));
     tensor.values.resize(count);

@@ -59,8 +59,8 @@ std::string guessProblem(const OptimizerSettings& settings, const VecX& z) {
                        waypoints.cwiseAbs().maxCoeff(), settings.max_waypoint_m);
   const VecX durations = z.tail(layout.pieces());
   if (durations.minCoeff() < kMinPieceDuration)
-    return fmt::format("a piece duration is {:.3g} s, below the minimum {} s",
-                       durations.minCoeff(), kMinPieceDuration);
+    return fmt::format("a piece duration is {:.3g} s, below the minimum {} s", durations.minCoeff(),
+                       kMinPieceDuration);
   if (durations.sum() > settings.max_duration_s)
     return fmt::format("the total duration is {:.4g} s, beyond max_duration_s {} s",
                        durations.sum(), settings.max_duration_s);
@@ -126,9 +126,8 @@ OptimizationResult optimize(WholeBodyProblem& problem, const VecX& z0) {
 
   Objective objective;
   objective.problem = &problem;
-  objective.deadline =
-      start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                  std::chrono::duration<double>(ls.max_solve_s));
+  objective.deadline = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                   std::chrono::duration<double>(ls.max_solve_s));
   VecX x = problem.variablesFromZ(z0);
   double fx = 0.0;
   try {

@@ -235,8 +235,8 @@ class Rollout {
       if (t > t_end) break;
       if (steps_ % 256 == 0 && std::chrono::steady_clock::now() > deadline) {
         timed_out_ = true;
-        out_.detail = fmt::format("wall-time budget {} s ran out at t = {:.2f} s",
-                                  settings_.max_wall_s, t);
+        out_.detail =
+            fmt::format("wall-time budget {} s ran out at t = {:.2f} s", settings_.max_wall_s, t);
         break;
       }
       const Phase phase = t < 0.0                ? Phase::kSettle
@@ -491,7 +491,7 @@ class Rollout {
   int steps_ = 0;
   bool closing_ = false, crashed_ = false, diverged_ = false, lifted_ = false, ever_held_ = false;
   bool collided_ = false, pressed_ = false;
-  bool timed_out_ = false;  // the wall-time budget ran out
+  bool timed_out_ = false;   // the wall-time budget ran out
   double pressing_n_ = 0.0;  // filtered object-table force while held [N]
   double err2_sum_ = 0.0;
   int err_count_ = 0;
@@ -508,14 +508,13 @@ std::string referenceProblem(const Reference& ref, const SimSettings& settings) 
       ref.v_D.size() != n)
     return "the reference's sample lists differ in length";
   if (!(ref.duration() <= settings.max_reference_s))
-    return fmt::format("the reference lasts {:.4g} s, beyond max_reference_s {} s",
-                       ref.duration(), settings.max_reference_s);
+    return fmt::format("the reference lasts {:.4g} s, beyond max_reference_s {} s", ref.duration(),
+                       settings.max_reference_s);
   // A grasp time after the end means "never close the gripper" (hover tests).
   if (!(ref.grasp_time_s >= 0.0) || !std::isfinite(ref.grasp_time_s))
     return fmt::format("grasp time {} s is negative or not finite", ref.grasp_time_s);
   constexpr double kFar = 1e3;  // [m], [m/s], ...: beyond any flight in a room
-  for (const std::vector<Vec3>* list :
-       {&ref.p_b, &ref.v_b, &ref.a_b, &ref.j_b, &ref.p_D, &ref.v_D})
+  for (const std::vector<Vec3>* list : {&ref.p_b, &ref.v_b, &ref.a_b, &ref.j_b, &ref.p_D, &ref.v_D})
     for (const Vec3& x : *list)
       if (!x.allFinite() || x.cwiseAbs().maxCoeff() > kFar)
         return "the reference has non-finite or far-away (> 1e3) samples";

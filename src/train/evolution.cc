@@ -106,8 +106,12 @@ nlohmann::json historyJson(const std::vector<RoundStats>& history) {
 
 // The files of round r: new names every round, so the state the manifest names is never
 // overwritten before the next manifest replaces it.
-std::string priorFile(int round) { return fmt::format("prior-{:06d}.safetensors", round); }
-std::string bufferFile(int round) { return fmt::format("buffer-{:06d}.h5", round); }
+std::string priorFile(int round) {
+  return fmt::format("prior-{:06d}.safetensors", round);
+}
+std::string bufferFile(int round) {
+  return fmt::format("buffer-{:06d}.h5", round);
+}
 
 // Removes every file of the folder the manifest does not name (older rounds, temporaries of
 // an interrupted write).
@@ -169,8 +173,9 @@ std::optional<Checkpoint> readCheckpoint(const std::string& dir, const std::stri
     if (st.value("format", "") != "talon-evolution-checkpoint" || st.value("version", 0) != 2)
       throw refuse("not a checkpoint of this Talon version");
     if (st.at("inputs").get<std::string>() != inputs)
-      throw refuse("checkpoint of another run (other starting model, evolution settings, target, "
-                   "seed, robot or optimizer)");
+      throw refuse(
+          "checkpoint of another run (other starting model, evolution settings, target, "
+          "seed, robot or optimizer)");
     state.next_round = st.at("next_round").get<int>();
     state.selected = st.at("selected").get<int>();
     prior_name = st.at("prior").get<std::string>();

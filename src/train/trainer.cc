@@ -184,8 +184,9 @@ TrajectoryPrior trainPrior(const MatX& conditions, const MatX& z, const PriorTra
     if (epoch - rep.best_epoch >= s.patience) break;
   }
   if (!std::isfinite(best) || rep.best_epoch == 0)
-    throw InputError("training diverged: the validation loss never became finite (check the data "
-                     "and the learning rate)");
+    throw InputError(
+        "training diverged: the validation loss never became finite (check the data "
+        "and the learning rate)");
   if (report != nullptr) *report = rep;
   return TrajectoryPrior(best_mlp, norm);
 }

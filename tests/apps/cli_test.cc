@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "talon/learn/prior.h"
 #include "cli_run.h"
+#include "talon/learn/prior.h"
 
 #include <array>
 #include <cstdio>
@@ -21,7 +21,9 @@ using talon::test::countLines;
 using talon::test::inTemp;
 using talon::test::TempDir;
 
-CliRun run(const std::string& args) { return talon::test::runTalon(args); }
+CliRun run(const std::string& args) {
+  return talon::test::runTalon(args);
+}
 
 TEST(Cli, IkThenFkRoundTrips) {
   const CliRun ik = run("robot ik --point 0.01,-0.02,-0.15");
@@ -228,7 +230,8 @@ TEST(CliEvolve, MpiRunEqualsTheSingleProcessRun) {
   ASSERT_EQ(one.exit_code, 0) << one.out;
   const std::string mpirun =
       "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun --oversubscribe -np 2 ";
-  const std::string command = mpirun + talon::test::talonBinary() + common + dir + "/two/prior.safetensors 2>&1";
+  const std::string command =
+      mpirun + talon::test::talonBinary() + common + dir + "/two/prior.safetensors 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   const auto a = talon::learn::TrajectoryPrior::load(dir + "/one/prior.safetensors");
   const auto b = talon::learn::TrajectoryPrior::load(dir + "/two/prior.safetensors");

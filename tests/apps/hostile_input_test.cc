@@ -3,19 +3,19 @@
 // crash, a hang (each run has a time limit), a silently accepted corrupt file, or a write to
 // the wrong place. docs/RELIABILITY.md lists these probes.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
 #include <sys/un.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <csignal>
-#include <functional>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <string>
 
@@ -26,11 +26,11 @@
 
 namespace {
 
+using talon::VecX;
 using talon::test::CliRun;
 using talon::test::countLines;
 using talon::test::inTemp;
 using talon::test::TempDir;
-using talon::VecX;
 
 const std::string kSource = TALON_SOURCE_DIR;
 const std::string kCondition = "-1.5,0.2,0.5,1.5,-0.3,0.4";
@@ -44,8 +44,8 @@ CliRun run(const std::string& args, int timeout_s = 120) {
 void expectInputError(const CliRun& r, const std::string& needle, const std::string& what) {
   EXPECT_EQ(r.exit_code, 2) << what << ": " << r.out;
   EXPECT_EQ(countLines(r.out), 1) << what << ": " << r.out;
-  EXPECT_NE(r.out.find(needle), std::string::npos) << what << ": expected '" << needle << "' in "
-                                                   << r.out;
+  EXPECT_NE(r.out.find(needle), std::string::npos)
+      << what << ": expected '" << needle << "' in " << r.out;
 }
 
 nlohmann::json readJson(const std::string& path) {
@@ -53,7 +53,9 @@ nlohmann::json readJson(const std::string& path) {
   return nlohmann::json::parse(in);
 }
 
-void writeJson(const std::string& path, const nlohmann::json& j) { std::ofstream(path) << j.dump(); }
+void writeJson(const std::string& path, const nlohmann::json& j) {
+  std::ofstream(path) << j.dump();
+}
 
 // A trajectory file planned once for the whole suite.
 class Planned : public ::testing::Test {
@@ -88,10 +90,9 @@ std::string planWithPrior(const std::string& model, const std::string& out) {
 TEST(HostileModel, NegativeOrTextWaypointEntriesAreRefusedNotACrash) {
   const TempDir tmp;
   for (const char* value : {"-5", "abc", "1e3", "99999"}) {
-    const std::string model = editedModel(tmp, std::string("m") + value + ".safetensors",
-                                          [&](talon::learn::SafeTensors* st) {
-                                            st->metadata["waypoint_entries"] = value;
-                                          });
+    const std::string model = editedModel(
+        tmp, std::string("m") + value + ".safetensors",
+        [&](talon::learn::SafeTensors* st) { st->metadata["waypoint_entries"] = value; });
     const CliRun r = run(planWithPrior(model, tmp.file("o.json")));
     expectInputError(r, "waypoint_entries", value);
     EXPECT_FALSE(std::filesystem::exists(tmp.file("o.json")));
@@ -115,14 +116,12 @@ TEST(HostileModel, NonFiniteWeightsOrNormalizationAreRefused) {
   const TempDir tmp;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  const std::string weights = editedModel(tmp, "w.safetensors", [&](auto* st) {
-    st->tensors.at("layers.1.weight").values[3] = nan;
-  });
+  const std::string weights = editedModel(
+      tmp, "w.safetensors", [&](auto* st) { st->tensors.at("layers.1.weight").values[3] = nan; });
   expectInputError(run(planWithPrior(weights, tmp.file("o.json"))), "non-finite weights",
                    "NaN weight");
-  const std::string norm = editedModel(tmp, "n.safetensors", [&](auto* st) {
-    st->tensors.at("norm.u_mean").values[0] = inf;
-  });
+  const std::string norm = editedModel(
+      tmp, "n.safetensors", [&](auto* st) { st->tensors.at("norm.u_mean").values[0] = inf; });
   expectInputError(run(planWithPrior(norm, tmp.file("o.json"))), "non-finite", "inf mean");
 }
 
@@ -145,8 +144,7 @@ TEST(HostileModel, WrongShapesAreRefused) {
     std::string a = st->metadata.at("architecture");
     st->metadata["architecture"] = "5" + a.substr(a.find('-'));
   });
-  expectInputError(run(planWithPrior(five, tmp.file("o.json"))), "6 condition numbers",
-                   "5 inputs");
+  expectInputError(run(planWithPrior(five, tmp.file("o.json"))), "6 condition numbers", "5 inputs");
   // 100 outputs: a last layer with 100 rows.
   const std::string hundred = editedModel(tmp, "hundred.safetensors", [](auto* st) {
     int last = 0;
@@ -219,8 +217,9 @@ TEST(HostileConfig, EmptyDuplicateAndImplausibleFilesAreRefused) {
       "duplicate key 'mass_kg'", "duplicate key");
   expectInputError(run(plan + " --robot " + tmp.write("weak.yaml", "rotors:\n  thrust_max_n: 1\n")),
                    "cannot lift", "weak rotors");
-  expectInputError(run(plan + " --robot " + tmp.write("heavy.yaml", "platform:\n  mass_kg: 1e308\n")),
-                   "platform.mass_kg", "1e308 kg");
+  expectInputError(
+      run(plan + " --robot " + tmp.write("heavy.yaml", "platform:\n  mass_kg: 1e308\n")),
+      "platform.mass_kg", "1e308 kg");
   expectInputError(run(plan + " --robot " + tmp.write("hex.yaml", "platform:\n  mass_kg: 0x10\n")),
                    "decimal number", "hex in YAML");
   // An optimizer file without its calibration has no pass test.
@@ -235,9 +234,9 @@ TEST(HostileConfig, EmptyDuplicateAndImplausibleFilesAreRefused) {
 TEST_F(Planned, SimulatorSettingsThatWouldHangAreRefused) {
   const TempDir tmp;
   const std::string sim = tmp.write("settle.yaml", "settle_s: 1e6\n");
-  expectInputError(run("simulate " + planned() + " --sim " + sim + " --out " + tmp.file("o.json"),
-                       60),
-                   "settle_s", "settle_s 1e6");
+  expectInputError(
+      run("simulate " + planned() + " --sim " + sim + " --out " + tmp.file("o.json"), 60),
+      "settle_s", "settle_s 1e6");
   const std::string mass = tmp.write("mass.yaml", "object_mass_max_kg: 1e308\n");
   expectInputError(run("simulate " + planned() + " --sim " + mass + " --out " + tmp.file("o.json")),
                    "object_mass_max_kg", "object mass 1e308");
@@ -263,8 +262,7 @@ TEST_F(Planned, TrajectoryFilesThatWouldHangOrLieAreRefused) {
   nlohmann::json huge = plannedJson();
   huge["z"][0] = 1e308;
   writeJson(tmp.file("huge.json"), huge);
-  expectInputError(run("simulate " + tmp.file("huge.json") + out), "max_waypoint_m",
-                   "1e308 state");
+  expectInputError(run("simulate " + tmp.file("huge.json") + out), "max_waypoint_m", "1e308 state");
   nlohmann::json types = plannedJson();
   types["format"] = 5;
   writeJson(tmp.file("types.json"), types);
@@ -385,7 +383,8 @@ TEST_F(Planned, OutputsGetTheUsualFileMode) {
 
 TEST_F(Planned, OutputsAreCheckedBeforeTheWork) {
   const TempDir tmp;
-  const CliRun dataset = run("dataset offline --conditions 400 --out " + tmp.file("nosuch/d.h5"), 20);
+  const CliRun dataset =
+      run("dataset offline --conditions 400 --out " + tmp.file("nosuch/d.h5"), 20);
   expectInputError(dataset, "does not exist", "dataset into a missing folder");
   const CliRun log = run("simulate " + planned() + " --out " + tmp.file("o.json") + " --log " +
                          tmp.file("nosuch/l.csv"));
@@ -412,9 +411,8 @@ TEST_F(Planned, PlotFileNamesAreNotShellCode) {
 
 TEST_F(Planned, ABatchRefusesTwoLinesWithOneOutcomeFile) {
   const TempDir tmp;
-  const std::string list =
-      tmp.write("list.txt", planned() + " 1 " + tmp.file("o.json") + "\n" + planned() + " 2 " +
-                                tmp.file("o.json") + "\n");
+  const std::string list = tmp.write("list.txt", planned() + " 1 " + tmp.file("o.json") + "\n" +
+                                                     planned() + " 2 " + tmp.file("o.json") + "\n");
   expectInputError(run("simulate --batch " + list), "already written by an earlier line",
                    "duplicate outcome");
   EXPECT_FALSE(std::filesystem::exists(tmp.file("o.json")));
@@ -435,8 +433,8 @@ TEST_F(Planned, ANotUsablePlanExitsWithOne) {
   // A robot whose speed bound the trajectory must break: the plan is written, not usable.
   const TempDir tmp;
   const std::string slow = tmp.write("slow.yaml", "limits:\n  speed_max_m_s: 0.2\n");
-  const CliRun r = run("plan --condition " + kCondition + " --robot " + slow + " --out " +
-                       tmp.file("o.json"));
+  const CliRun r =
+      run("plan --condition " + kCondition + " --robot " + slow + " --out " + tmp.file("o.json"));
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_NE(r.out.find("not usable"), std::string::npos) << r.out;
   ASSERT_TRUE(std::filesystem::exists(tmp.file("o.json")));

@@ -17,8 +17,8 @@ std::string talonBinary() {
 
 CliRun runTalon(const std::string& args, int timeout_s, const std::string& environment) {
   const std::string command = (environment.empty() ? "" : "env " + environment + " ") +
-                              "timeout -s KILL " + std::to_string(timeout_s) + " " +
-                              talonBinary() + " " + args + " 2>&1";
+                              "timeout -s KILL " + std::to_string(timeout_s) + " " + talonBinary() +
+                              " " + args + " 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   std::string out;
   std::array<char, 256> buf{};

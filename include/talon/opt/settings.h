@@ -55,7 +55,7 @@ struct PenaltyWeights {
   X(double, delta, 1e-4, "", Range::nonNegative(),                                         \
     "converged when J fell by less than this (relative) over `past` iterations")           \
   X(int, max_linesearch, 60, "", Range::atLeast(1), "line-search trials per iteration")    \
-  X(double, max_solve_s, 20.0, "s", Range::leftOpen(0.0, 3600.0),                           \
+  X(double, max_solve_s, 20.0, "s", Range::leftOpen(0.0, 3600.0),                          \
     "wall-time budget of one solve; when it runs out the best point is returned (status "  \
     "time_budget)")
 struct LbfgsSettings {

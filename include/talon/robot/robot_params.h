@@ -14,15 +14,15 @@ namespace talon::robot {
 // Field lists: X(type, name, default, unit, range, doc); see talon/core/schema.h.
 
 /// The quadrotor platform, lumped for planning (the simulator splits the arm off).
-#define TALON_PLATFORM_FIELDS(X)                                                        \
-  X(double, mass_kg, 1.8, "kg", Range::leftOpen(0.0, 100.0),                                      \
-    "total mass: platform, battery, arm, gripper, lumped for planning")                 \
-  X(double, gravity_m_s2, 9.81, "m/s^2", Range::leftOpen(0.0, 100.0), "gravity magnitude")        \
+#define TALON_PLATFORM_FIELDS(X)                                                                 \
+  X(double, mass_kg, 1.8, "kg", Range::leftOpen(0.0, 100.0),                                     \
+    "total mass: platform, battery, arm, gripper, lumped for planning")                          \
+  X(double, gravity_m_s2, 9.81, "m/s^2", Range::leftOpen(0.0, 100.0), "gravity magnitude")       \
   X(Vec3, inertia_diag_kg_m2, (Vec3(0.015, 0.015, 0.028)), "kg m^2", Range::leftOpen(0.0, 10.0), \
-    "body inertia diagonal (simulator)")                                                \
-  X(Vec3, p_B_D_m, (Vec3(0.0, 0.0, -0.04)), "m", Range::finite(),                       \
-    "delta-frame origin in the body frame, ^B p_D")                                     \
-  X(double, collision_radius_m, 0.22, "m", Range::leftOpen(0.0, 5.0),                           \
+    "body inertia diagonal (simulator)")                                                         \
+  X(Vec3, p_B_D_m, (Vec3(0.0, 0.0, -0.04)), "m", Range::finite(),                                \
+    "delta-frame origin in the body frame, ^B p_D")                                              \
+  X(double, collision_radius_m, 0.22, "m", Range::leftOpen(0.0, 5.0),                            \
     "radius of the platform's collision sphere (planning)")
 struct PlatformParams {
   TALON_DECLARE_FIELDS(TALON_PLATFORM_FIELDS)
@@ -30,12 +30,13 @@ struct PlatformParams {
 };
 
 /// The four rotors of the X quadrotor (used by the simulator and the thrust limits).
-#define TALON_ROTOR_FIELDS(X)                                                                 \
-  X(double, arm_length_m, 0.2, "m", Range::leftOpen(0.0, 5.0), "rotor distance from the body centre") \
-  X(double, thrust_min_n, 0.0, "N", Range::nonNegative(), "minimum thrust per rotor")         \
-  X(double, thrust_max_n, 12.0, "N", Range::leftOpen(0.0, 1e4), "maximum thrust per rotor, > min")    \
-  X(double, thrust_coeff, 1.2e-5, "N s^2/rad^2", Range::positive(), "k_f in f = k_f w^2")     \
-  X(double, motor_time_constant_s, 0.03, "s", Range::positive(), "first-order motor lag")     \
+#define TALON_ROTOR_FIELDS(X)                                                                      \
+  X(double, arm_length_m, 0.2, "m", Range::leftOpen(0.0, 5.0),                                     \
+    "rotor distance from the body centre")                                                         \
+  X(double, thrust_min_n, 0.0, "N", Range::nonNegative(), "minimum thrust per rotor")              \
+  X(double, thrust_max_n, 12.0, "N", Range::leftOpen(0.0, 1e4), "maximum thrust per rotor, > min") \
+  X(double, thrust_coeff, 1.2e-5, "N s^2/rad^2", Range::positive(), "k_f in f = k_f w^2")          \
+  X(double, motor_time_constant_s, 0.03, "s", Range::positive(), "first-order motor lag")          \
   X(double, yaw_moment_ratio_m, 0.016, "m", Range::positive(), "rotor drag torque / thrust")
 struct RotorParams {
   TALON_DECLARE_FIELDS(TALON_ROTOR_FIELDS)

@@ -50,7 +50,8 @@ enum class Failure {
 };
 
 /// Why @p ref cannot be flown with @p settings ("" when it can): a rate outside [1, 1000] Hz,
-/// fewer than 2 samples, a duration beyond max_reference_s, a negative grasp time, non-finite or far-away (> 1 km) samples.
+/// fewer than 2 samples, a duration beyond max_reference_s, a negative grasp time, non-finite or
+/// far-away (> 1 km) samples.
 std::string referenceProblem(const Reference& ref, const SimSettings& settings);
 /// Snake-case name ("none", "no_contact", ...).
 const char* failureName(Failure failure);
