@@ -73,11 +73,14 @@ std::vector<int> parseArchitecture(const std::string& text) {
   std::stringstream ss(text);
   std::string part;
   while (std::getline(ss, part, '-')) {
-    if (!isDecimalInteger(part) || part.find_first_of("+- ") != std::string::npos ||
-        part.size() > 7 || std::stol(part) <= 0 || std::stol(part) > 65536)
-      throw InputError("architecture '" + text +
-                       "' is not like 6-256-512-256-36 (sizes 1 to 65536)");
-    sizes.push_back(std::stoi(part));
+    const std::string bad =
+        "architecture '" + text + "' is not like 6-256-512-256-36 (sizes 1 to 65536)";
+    if (part.find_first_of("+- \t") != std::string::npos) throw InputError(bad);
+    try {
+      sizes.push_back(static_cast<int>(parseInteger(part, "architecture", 1, 65536)));
+    } catch (const InputError&) {
+      throw InputError(bad);
+    }
   }
   if (sizes.size() > 64) throw InputError("architecture '" + text + "' has more than 64 layers");
   if (sizes.size() < 2) throw InputError("architecture '" + text + "' needs at least two sizes");
