@@ -66,7 +66,10 @@ talon_module(planner DEPS talon::opt talon::init talon::learn nlohmann_json::nlo
 # Training: LibTorch stays in this library (trainer.cc is its one translation unit with torch).
 talon_module(train DEPS talon::learn talon::planner)
 target_link_libraries(talon_train PRIVATE ${TORCH_LIBRARIES})
-talon_module(experiments DEPS talon::planner talon::sim talon::learn)
+# The critic at run time (features, ensemble, score; Eigen only) and its training (LibTorch, in
+# train/) and the deployed planner that uses it.
+talon_module(critic DEPS talon::opt talon::learn)
+talon_module(experiments DEPS talon::planner talon::sim talon::learn talon::critic)
 target_link_libraries(talon_sim PRIVATE mujoco::mujoco OSMesa)
 
 add_subdirectory(apps/talon)

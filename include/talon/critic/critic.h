@@ -1,0 +1,112 @@
+/// @file
+/// The Execution-Aware Critic at run time (Eigen; LibTorch only trains it): an ensemble of K
+/// networks h_phi (`eq:eac_logits`), each Linear -> LayerNorm -> SiLU per hidden layer and a
+/// linear head of three logits (contact, lift, complete), on standardized features Psi. The
+/// conservative logits l~_h = mu_h - beta sigma_h (`eq:eac_conservative_logit`; mean and
+/// population standard deviation over the members), the energy
+/// \f$ E = \sum_h w_h T\,\mathrm{softplus}((m_h - \tilde\ell_h)/T) \f$ (`eq:eac_energy`) and the
+/// score s = -E (`eq:eac_score`), each with its gradient with respect to the features.
+/// Stored as safetensors with its feature settings, standardization, tau_EAC and provenance.
+#pragma once
+
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "talon/core/types.h"
+#include "talon/critic/settings.h"
+
+namespace talon::critic {
+
+/// The three execution checks.
+constexpr int kHeads = 3;
+/// "contact", "lift", "complete".
+const char* headName(int h);
+
+/// One layer: y = W x + b, then (hidden layers) LayerNorm with gain and bias, then SiLU.
+struct CriticLayer {
+  MatX weight;      ///< (out x in)
+  VecX bias;        ///< (out)
+  VecX norm_gain;   ///< LayerNorm weight (out); empty for the output layer
+  VecX norm_bias;   ///< LayerNorm bias (out); empty for the output layer
+};
+
+/// One ensemble member (evaluation mode: dropout is absent).
+class CriticNet {
+ public:
+  /// LayerNorm's epsilon (LibTorch's default).
+  static constexpr double kNormEps = 1e-5;
+  CriticNet() = default;
+  /// Throws InputError if the sizes do not chain or the output is not three logits.
+  explicit CriticNet(std::vector<CriticLayer> layers);
+  /// Logits for standardized features @p x.
+  Vec3 forward(const VecX& x) const;
+  /// Logits, and into @p grad_in the input gradient (d logits / d x)^T @p grad_logits.
+  Vec3 forwardBackward(const VecX& x, const Vec3& grad_logits, VecX* grad_in) const;
+  const std::vector<CriticLayer>& layers() const { return layers_; }
+  int inputSize() const { return layers_.empty() ? 0 : static_cast<int>(layers_[0].weight.cols()); }
+  /// "90-64-32-3".
+  std::string architecture() const;
+  /// Trainable parameters (8,195 for 90-64-32-3).
+  long parameterCount() const;
+
+ private:
+  std::vector<CriticLayer> layers_;
+};
+
+/// The critic's verdict on one feature vector.
+struct CriticEvaluation {
+  std::vector<Vec3> logits;          ///< per member
+  Vec3 mean = Vec3::Zero();          ///< mu_h
+  Vec3 spread = Vec3::Zero();        ///< sigma_h
+  Vec3 conservative = Vec3::Zero();  ///< l~_h
+  double energy = 0.0;               ///< E_EAC
+  double score = 0.0;                ///< s = -E
+  VecX energy_gradient;              ///< dE/dPsi (when requested)
+  /// sigmoid(l~_h): the conservative probability of check @p h.
+  double probability(int h) const;
+};
+
+/// The ensemble with its feature standardization.
+class Critic {
+ public:
+  Critic() = default;
+  Critic(std::vector<CriticNet> members, VecX feature_mean, VecX feature_std,
+         FeatureSettings features, std::map<std::string, std::string> metadata = {});
+
+  /// Evaluates features @p psi with @p score settings; @p gradient: also dE/dPsi.
+  CriticEvaluation evaluate(const VecX& psi, const ScoreSettings& score, bool gradient) const;
+  /// Per-member logits of features @p psi (K x 3).
+  MatX memberLogits(const VecX& psi) const;
+  /// tau_EAC to use under @p score: the calibrated one (metadata "tau_eac") or score.tau.
+  double threshold(const ScoreSettings& score) const;
+
+  /// Saves to safetensors (metadata: format, architecture, members, feature settings).
+  void save(const std::string& path) const;
+  /// Loads and checks a critic file; throws InputError naming the file and the problem.
+  static Critic load(const std::string& path);
+
+  const std::vector<CriticNet>& members() const { return members_; }
+  const VecX& featureMean() const { return mean_; }
+  const VecX& featureStd() const { return std_; }
+  /// The feature times the critic was trained with (the deployed map uses these).
+  const FeatureSettings& features() const { return features_; }
+  int inputSize() const { return static_cast<int>(mean_.size()); }
+  std::map<std::string, std::string>& metadata() { return metadata_; }
+  const std::map<std::string, std::string>& metadata() const { return metadata_; }
+
+ private:
+  std::vector<CriticNet> members_;
+  VecX mean_, std_;
+  FeatureSettings features_;
+  std::map<std::string, std::string> metadata_;
+};
+
+/// E and dE/dl~ for conservative logits @p l (the energy of `eq:eac_energy`).
+double conservativeEnergy(const Vec3& l, const ScoreSettings& s, Vec3* grad = nullptr);
+
+/// Path of the shipped critic, models/critic.safetensors.
+std::string defaultCriticModelPath();
+
+}  // namespace talon::critic

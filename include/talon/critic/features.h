@@ -1,0 +1,67 @@
+/// @file
+/// The critic's fixed feature map (`eq:eac_feature`):
+/// \f[ \xi = \Psi(c, u^\star) = [c;\; u^\star;\; \eta;\; \varphi(t_{pre});\; \varphi(t_g);\;
+///     \varphi(t_{post})] \in R^{90}, \f]
+/// with c the condition (6, local frame), u* = z* (36: waypoints and durations),
+/// eta = [log T, t_g / T, b_g] (`eq:eac_temporal_features`; b_g = distance of the planned
+/// world end-effector position at t_g to the desired grasp point) and the 15-dimensional
+/// descriptor phi(t) = [p_b (local frame), v_b, a_b, ^D p_e, ^D v_e] (DESIGN.md section 8) at
+/// t_pre = t_g - pre_offset_s, t_g and t_post = t_g + post_offset_s (clamped to [0, T]).
+///
+/// Derivatives: every entry but c is a smooth function of z (except where t_pre or t_post is
+/// clamped); the vector-Jacobian product (dL/dPsi)^T dPsi/dz costs one MINCO adjoint solve, the
+/// full Jacobian one solve per row of eta and phi.
+#pragma once
+
+#include "talon/core/types.h"
+#include "talon/critic/settings.h"
+#include "talon/opt/problem.h"
+#include "talon/traj/minco.h"
+
+namespace talon::critic {
+
+/// Offsets of the blocks of Psi for a decision vector of @p z_size entries.
+struct FeatureLayout {
+  static constexpr int kCondition = 6;   ///< c
+  static constexpr int kEta = 3;         ///< log T, t_g / T, b_g
+  static constexpr int kDescriptor = 15;  ///< phi(t)
+  int z_size = 36;                       ///< |z|
+  int z() const { return kCondition; }                         ///< first entry of u*
+  int eta() const { return kCondition + z_size; }              ///< first entry of eta
+  int phi(int k) const { return eta() + kEta + kDescriptor * k; }  ///< phi_pre, phi_g, phi_post
+  int size() const { return phi(3); }                          ///< 6 + |z| + 48 (90 for |z| 36)
+};
+
+/// Names of the 15 descriptor entries ("p_b.x", ..., "v_D.z").
+const char* descriptorName(int k);
+/// Name of feature @p k of @p layout ("c.start.x", "z.12", "eta.log_T", "pre.v_b.z", ...).
+std::string featureName(const FeatureLayout& layout, int k);
+
+/// The feature map. Stateless apart from its settings; the caller owns the MINCO workspace.
+class FeatureMap {
+ public:
+  FeatureMap(const FeatureSettings& settings, const traj::ZLayout& layout)
+      : settings_(settings), layout_(layout), features_{layout.size()} {}
+
+  /// Psi(c, z) for the condition already set in @p problem (c = its endpoints in the local
+  /// frame); builds the trajectory into @p minco. @p jacobian (may be null) receives dPsi/dz
+  /// (size() x |z|). Throws InputError for a z the trajectory cannot be built from.
+  VecX compute(const opt::WholeBodyProblem& problem, const VecX& z, traj::MincoS3* minco,
+               MatX* jacobian = nullptr) const;
+  /// (dL/dPsi)^T dPsi/dz for the trajectory of z last built into @p minco by compute() (one
+  /// adjoint solve; @p minco keeps the trajectory).
+  VecX pullback(const opt::WholeBodyProblem& problem, const VecX& z, traj::MincoS3* minco,
+                const VecX& grad_features) const;
+
+  /// Number of features.
+  int size() const { return features_.size(); }
+  const FeatureLayout& layout() const { return features_; }
+  const FeatureSettings& settings() const { return settings_; }
+
+ private:
+  FeatureSettings settings_;
+  traj::ZLayout layout_;
+  FeatureLayout features_;
+};
+
+}  // namespace talon::critic

@@ -1,0 +1,273 @@
+#include "talon/critic/critic.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "talon/core/error.h"
+#include "talon/core/parse.h"
+#include "talon/learn/mlp.h"
+#include "talon/learn/safetensors.h"
+
+namespace talon::critic {
+
+namespace {
+double sigmoid(double x) {
+  return x >= 0.0 ? 1.0 / (1.0 + std::exp(-x)) : std::exp(x) / (1.0 + std::exp(x));
+}
+double softplus(double x) {
+  return x > 30.0 ? x : std::log1p(std::exp(x));
+}
+}  // namespace
+
+const char* headName(int h) {
+  static const char* kNames[kHeads] = {"contact", "lift", "complete"};
+  TALON_DEMAND(h >= 0 && h < kHeads, "headName: index out of range");
+  return kNames[h];
+}
+
+double CriticEvaluation::probability(int h) const {
+  return sigmoid(conservative[h]);
+}
+
+CriticNet::CriticNet(std::vector<CriticLayer> layers) : layers_(std::move(layers)) {
+  if (layers_.empty()) throw InputError("critic network: no layers");
+  for (std::size_t i = 0; i < layers_.size(); ++i) {
+    const CriticLayer& l = layers_[i];
+    const bool hidden = i + 1 < layers_.size();
+    if (l.bias.size() != l.weight.rows() ||
+        (i > 0 && l.weight.cols() != layers_[i - 1].weight.rows()))
+      throw InputError(fmt::format("critic network: layer {} sizes do not chain", i));
+    if (hidden && (l.norm_gain.size() != l.weight.rows() || l.norm_bias.size() != l.weight.rows()))
+      throw InputError(fmt::format("critic network: layer {} lacks its LayerNorm", i));
+    if (!hidden && (l.norm_gain.size() != 0 || l.weight.rows() != kHeads))
+      throw InputError("critic network: the output layer must be linear with 3 logits");
+  }
+}
+
+std::string CriticNet::architecture() const {
+  std::string s = std::to_string(inputSize());
+  for (const CriticLayer& l : layers_)
+    s += "-" + std::to_string(l.weight.rows());
+  return s;
+}
+
+long CriticNet::parameterCount() const {
+  long n = 0;
+  for (const CriticLayer& l : layers_)
+    n += l.weight.size() + l.bias.size() + l.norm_gain.size() + l.norm_bias.size();
+  return n;
+}
+
+Vec3 CriticNet::forward(const VecX& x) const {
+  VecX h = x;
+  for (std::size_t i = 0; i + 1 < layers_.size(); ++i) {
+    const CriticLayer& l = layers_[i];
+    VecX a = l.weight * h + l.bias;
+    const double mean = a.mean();
+    const double inv = 1.0 / std::sqrt((a.array() - mean).square().mean() + kNormEps);
+    a = ((a.array() - mean) * inv * l.norm_gain.array() + l.norm_bias.array()).matrix();
+    h = a.array() / (1.0 + (-a.array()).exp());
+  }
+  return layers_.back().weight * h + layers_.back().bias;
+}
+
+Vec3 CriticNet::forwardBackward(const VecX& x, const Vec3& grad_logits, VecX* grad_in) const {
+  const std::size_t n = layers_.size();
+  // Forward, keeping per hidden layer the normalized pre-activation, 1/sigma and the output
+  // of LayerNorm (the SiLU input).
+  std::vector<VecX> xhat(n - 1), act_in(n - 1);
+  std::vector<double> inv(n - 1);
+  VecX h = x;
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    const CriticLayer& l = layers_[i];
+    const VecX a = l.weight * h + l.bias;
+    const double mean = a.mean();
+    inv[i] = 1.0 / std::sqrt((a.array() - mean).square().mean() + kNormEps);
+    xhat[i] = (a.array() - mean) * inv[i];
+    act_in[i] = (xhat[i].array() * l.norm_gain.array() + l.norm_bias.array()).matrix();
+    h = act_in[i].array() / (1.0 + (-act_in[i].array()).exp());
+  }
+  const Vec3 logits = layers_.back().weight * h + layers_.back().bias;
+  // Backward.
+  VecX g = layers_.back().weight.transpose() * grad_logits;
+  for (std::size_t i = n - 1; i-- > 0;) {
+    const CriticLayer& l = layers_[i];
+    const Eigen::ArrayXd s = 1.0 / (1.0 + (-act_in[i].array()).exp());
+    const Eigen::ArrayXd dact = s * (1.0 + act_in[i].array() * (1.0 - s));  // SiLU'
+    const Eigen::ArrayXd gx = g.array() * dact * l.norm_gain.array();       // d/d xhat
+    const VecX ga = (inv[i] * (gx - gx.mean() - xhat[i].array() * (gx * xhat[i].array()).mean()))
+                        .matrix();
+    g = l.weight.transpose() * ga;
+  }
+  *grad_in = g;
+  return logits;
+}
+
+Critic::Critic(std::vector<CriticNet> members, VecX feature_mean, VecX feature_std,
+               FeatureSettings features, std::map<std::string, std::string> metadata)
+    : members_(std::move(members)),
+      mean_(std::move(feature_mean)),
+      std_(std::move(feature_std)),
+      features_(features),
+      metadata_(std::move(metadata)) {
+  if (members_.empty()) throw InputError("critic: no ensemble members");
+  for (const CriticNet& m : members_)
+    if (m.inputSize() != mean_.size() || std_.size() != mean_.size())
+      throw InputError("critic: member input sizes and the standardization differ");
+  if ((std_.array() <= 0.0).any() || !std_.allFinite() || !mean_.allFinite())
+    throw InputError("critic: the feature standardization has non-positive or non-finite entries");
+}
+
+double conservativeEnergy(const Vec3& l, const ScoreSettings& s, Vec3* grad) {
+  double e = 0.0;
+  for (int h = 0; h < kHeads; ++h) {
+    const double u = (s.margins[h] - l[h]) / s.temperature;
+    e += s.weights[h] * s.temperature * softplus(u);
+    if (grad != nullptr) (*grad)[h] = -s.weights[h] * sigmoid(u);
+  }
+  return e;
+}
+
+CriticEvaluation Critic::evaluate(const VecX& psi, const ScoreSettings& score,
+                                  bool gradient) const {
+  TALON_DEMAND(psi.size() == mean_.size(), "Critic::evaluate: feature size differs");
+  CriticEvaluation r;
+  const VecX x = (psi - mean_).cwiseQuotient(std_);
+  const int k = static_cast<int>(members_.size());
+  r.logits.resize(k);
+  for (int i = 0; i < k; ++i)
+    r.logits[i] = members_[i].forward(x);
+  for (const Vec3& l : r.logits)
+    r.mean += l / k;
+  for (const Vec3& l : r.logits)
+    r.spread += (l - r.mean).cwiseAbs2() / k;
+  r.spread = r.spread.cwiseSqrt();
+  r.conservative = r.mean - score.beta * r.spread;
+  Vec3 de_dl = Vec3::Zero();
+  r.energy = conservativeEnergy(r.conservative, score, gradient ? &de_dl : nullptr);
+  r.score = -r.energy;
+  if (!gradient) return r;
+  // dE/dl_ih = dE/dl~_h (1/K - beta (l_ih - mu_h) / (K sigma_h)).
+  VecX gx = VecX::Zero(x.size()), gi;
+  for (int i = 0; i < k; ++i) {
+    Vec3 g;
+    for (int h = 0; h < kHeads; ++h) {
+      const double dsigma = r.spread[h] > 1e-12 ? (r.logits[i][h] - r.mean[h]) / (k * r.spread[h])
+                                                : 0.0;
+      g[h] = de_dl[h] * (1.0 / k - score.beta * dsigma);
+    }
+    members_[i].forwardBackward(x, g, &gi);
+    gx += gi;
+  }
+  r.energy_gradient = gx.cwiseQuotient(std_);
+  return r;
+}
+
+MatX Critic::memberLogits(const VecX& psi) const {
+  const VecX x = (psi - mean_).cwiseQuotient(std_);
+  MatX out(members_.size(), kHeads);
+  for (std::size_t i = 0; i < members_.size(); ++i)
+    out.row(i) = members_[i].forward(x).transpose();
+  return out;
+}
+
+double Critic::threshold(const ScoreSettings& score) const {
+  if (!score.calibrated_tau) return score.tau;
+  const auto it = metadata_.find("tau_eac");
+  if (it == metadata_.end())
+    throw InputError("critic: the model has no calibrated tau_eac (set score.calibrated_tau: false)");
+  return parseReal(it->second, "critic metadata tau_eac");
+}
+
+void Critic::save(const std::string& path) const {
+  learn::SafeTensors st;
+  st.metadata = metadata_;
+  st.metadata["format"] = "talon-critic-1";
+  st.metadata["architecture"] = members_.front().architecture();
+  st.metadata["members"] = std::to_string(members_.size());
+  st.metadata["activation"] = "layernorm-silu";
+  st.metadata["project_version"] = TALON_VERSION;
+  st.metadata["pre_offset_s"] = fmt::format("{:.17g}", features_.pre_offset_s);
+  st.metadata["post_offset_s"] = fmt::format("{:.17g}", features_.post_offset_s);
+  for (std::size_t m = 0; m < members_.size(); ++m)
+    for (std::size_t i = 0; i < members_[m].layers().size(); ++i) {
+      const CriticLayer& l = members_[m].layers()[i];
+      const std::string p = fmt::format("members.{}.layers.{}.", m, i);
+      st.tensors[p + "weight"] = learn::Tensor::fromMatrix(l.weight);
+      st.tensors[p + "bias"] = learn::Tensor::fromVector(l.bias);
+      if (l.norm_gain.size() > 0) {
+        st.tensors[p + "norm_weight"] = learn::Tensor::fromVector(l.norm_gain);
+        st.tensors[p + "norm_bias"] = learn::Tensor::fromVector(l.norm_bias);
+      }
+    }
+  st.tensors["features.mean"] = learn::Tensor::fromVector(mean_);
+  st.tensors["features.std"] = learn::Tensor::fromVector(std_);
+  st.save(path);
+}
+
+Critic Critic::load(const std::string& path) {
+  const learn::SafeTensors st = learn::SafeTensors::load(path);
+  auto meta = [&](const std::string& key) {
+    const auto it = st.metadata.find(key);
+    if (it == st.metadata.end()) throw InputError(path + ": critic metadata lacks '" + key + "'");
+    return it->second;
+  };
+  if (meta("format") != "talon-critic-1")
+    throw InputError(path + ": not a Talon critic (format '" + meta("format") + "')");
+  const std::vector<int> sizes = learn::parseArchitecture(meta("architecture"));
+  if (sizes.size() < 3 || sizes.back() != kHeads)
+    throw InputError(
+        fmt::format("{}: architecture {} is not a critic (>= 1 hidden layer, 3 logits)", path,
+                    meta("architecture")));
+  const int members =
+      static_cast<int>(parseInteger(meta("members"), path + ": metadata members", 1, 64));
+  std::vector<CriticNet> nets;
+  for (int m = 0; m < members; ++m) {
+    std::vector<CriticLayer> layers;
+    for (std::size_t i = 0; i + 1 < sizes.size(); ++i) {
+      const std::string p = fmt::format("members.{}.layers.{}.", m, i);
+      CriticLayer l;
+      l.weight = st.at(p + "weight", path).matrix();
+      l.bias = st.at(p + "bias", path).matrix();
+      if (i + 2 < sizes.size()) {
+        l.norm_gain = st.at(p + "norm_weight", path).matrix();
+        l.norm_bias = st.at(p + "norm_bias", path).matrix();
+      }
+      if (l.weight.rows() != sizes[i + 1] || l.weight.cols() != sizes[i])
+        throw InputError(fmt::format("{}: member {} layer {} is {}x{}, the architecture says {}x{}",
+                                     path, m, i, l.weight.rows(), l.weight.cols(), sizes[i + 1],
+                                     sizes[i]));
+      if (!l.weight.allFinite() || !l.bias.allFinite() || !l.norm_gain.allFinite() ||
+          !l.norm_bias.allFinite())
+        throw InputError(fmt::format("{}: member {} layer {} has non-finite weights", path, m, i));
+      layers.push_back(std::move(l));
+    }
+    try {
+      nets.emplace_back(std::move(layers));
+    } catch (const InputError& e) {
+      throw InputError(path + ": " + e.what());
+    }
+  }
+  FeatureSettings f;
+  f.pre_offset_s = parseReal(meta("pre_offset_s"), path + ": metadata pre_offset_s");
+  f.post_offset_s = parseReal(meta("post_offset_s"), path + ": metadata post_offset_s");
+  FeatureSettings::schema().validate(f, path + " (feature settings)");  // ConfigError
+  const VecX mean = st.at("features.mean", path).matrix();
+  const VecX std = st.at("features.std", path).matrix();
+  if (mean.size() != sizes.front() || std.size() != sizes.front())
+    throw InputError(path + ": feature standardization sizes do not match the architecture");
+  if (st.metadata.count("tau_eac") > 0)
+    parseReal(st.metadata.at("tau_eac"), path + ": metadata tau_eac");
+  try {
+    return Critic(std::move(nets), mean, std, f, st.metadata);
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what());
+  }
+}
+
+std::string defaultCriticModelPath() {
+  return std::string(TALON_SOURCE_DIR) + "/models/critic.safetensors";
+}
+
+}  // namespace talon::critic

@@ -1,0 +1,33 @@
+#include "talon/critic/settings.h"
+
+#include "talon/core/config.h"
+
+namespace talon::critic {
+
+TALON_DEFINE_SCHEMA(FeatureSettings, TALON_CRITIC_FEATURE_FIELDS)
+TALON_DEFINE_SCHEMA(ScoreSettings, TALON_CRITIC_SCORE_FIELDS)
+TALON_DEFINE_SCHEMA(DeploySettings, TALON_CRITIC_DEPLOY_FIELDS)
+TALON_DEFINE_SCHEMA(LabelSettings, TALON_CRITIC_LABEL_FIELDS)
+namespace {
+void checkTrain(const FieldCheck& c, const TrainSettings& s) {
+  c.require(s.validation_fraction + s.calibration_fraction + s.test_fraction <= 0.9,
+            "test_fraction", "validation + calibration + test fractions must leave >= 10 % to train");
+  c.require(!s.hidden.empty(), "hidden", "needs at least one hidden layer");
+}
+}  // namespace
+TALON_DEFINE_SCHEMA_WITH_RELATIONS(TrainSettings, TALON_CRITIC_TRAIN_FIELDS, checkTrain)
+TALON_DEFINE_SCHEMA(CriticSettings, TALON_CRITIC_FIELDS)
+
+void CriticSettings::validate(const std::string& source) const {
+  schema().validate(*this, source);
+}
+
+CriticSettings loadCriticSettings(const std::string& path) {
+  return CriticSettings::schema().load(path);
+}
+
+std::string defaultCriticPath() {
+  return std::string(TALON_SOURCE_DIR) + "/config/critic.yaml";
+}
+
+}  // namespace talon::critic

@@ -1,0 +1,196 @@
+#include "talon/critic/critic.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "finite_difference.h"
+#include "talon/core/error.h"
+#include "talon/core/rng.h"
+#include "talon/critic/features.h"
+#include "talon/planner/pipeline.h"
+#include "temp_dir.h"
+
+namespace talon::critic {
+namespace {
+
+class CriticTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    pipeline_ = new planner::Pipeline(planner::Pipeline::load());
+    problem_ = new opt::WholeBodyProblem(pipeline_->makeWorkspace());
+    const auto heuristic = pipeline_->heuristic();
+    condition_ = pipeline_->sampleCondition(5, 2);
+    const planner::PlanResult r = pipeline_->plan(condition_, *heuristic, nullptr, {false});
+    ASSERT_TRUE(r.planned());
+    z_ = new VecX(r.optimization.z);
+    problem_->setCondition(condition_);
+  }
+  static void TearDownTestSuite() {
+    delete z_;
+    delete problem_;
+    delete pipeline_;
+  }
+  // A critic with random weights (LayerNorm gains and biases too) and standardization.
+  static Critic randomCritic(int members, std::uint64_t seed) {
+    Rng rng(seed);
+    const int in = FeatureLayout{pipeline_->layout().size()}.size();
+    const std::vector<int> sizes = {in, 64, 32, 3};
+    std::vector<CriticNet> nets;
+    for (int m = 0; m < members; ++m) {
+      std::vector<CriticLayer> layers;
+      for (std::size_t i = 0; i + 1 < sizes.size(); ++i) {
+        CriticLayer l;
+        l.weight = MatX::NullaryExpr(sizes[i + 1], sizes[i], [&] { return rng.normal() * 0.3; });
+        l.bias = VecX::NullaryExpr(sizes[i + 1], [&] { return rng.normal() * 0.1; });
+        if (i + 2 < sizes.size()) {
+          l.norm_gain = VecX::NullaryExpr(sizes[i + 1], [&] { return 1.0 + 0.2 * rng.normal(); });
+          l.norm_bias = VecX::NullaryExpr(sizes[i + 1], [&] { return 0.1 * rng.normal(); });
+        }
+        layers.push_back(l);
+      }
+      nets.emplace_back(layers);
+    }
+    VecX mean = VecX::NullaryExpr(in, [&] { return rng.normal(); });
+    VecX std = VecX::NullaryExpr(in, [&] { return 0.5 + rng.uniform(); });
+    return Critic(nets, mean, std, FeatureSettings{});
+  }
+  static inline planner::Pipeline* pipeline_ = nullptr;
+  static inline opt::WholeBodyProblem* problem_ = nullptr;
+  static inline scene::Condition condition_;
+  static inline VecX* z_ = nullptr;
+};
+
+// Psi has the paper's 90 entries in the documented order: c, z*, eta, phi_pre, phi_g, phi_post.
+TEST_F(CriticTest, FeaturesAreTheNinetyDocumentedEntries) {
+  const FeatureMap map(FeatureSettings{}, pipeline_->layout());
+  ASSERT_EQ(map.size(), 90);
+  traj::MincoS3 minco;
+  const VecX psi = map.compute(*problem_, *z_, &minco);
+  const FeatureLayout& f = map.layout();
+  EXPECT_LT((psi.head<6>() - condition_.vector()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ((psi.segment(f.z(), 36) - *z_).cwiseAbs().maxCoeff(), 0.0);
+  const double total = z_->tail(6).sum(), t_g = z_->segment(30, 3).sum();
+  EXPECT_NEAR(psi[f.eta()], std::log(total), 1e-12);
+  EXPECT_NEAR(psi[f.eta() + 1], t_g / total, 1e-12);
+  // An optimized trajectory ends near the grasp point (J_pe is small) ...
+  EXPECT_LT(psi[f.eta() + 2], 0.05);
+  EXPECT_GE(psi[f.eta() + 2], 0.0);
+  // ... and phi_g's platform position (local frame) is the grasp-time platform position.
+  const opt::GraspState g = problem_->graspState(minco);
+  EXPECT_LT((psi.segment<3>(f.phi(1)) - pipeline_->scene().worldToLocal(g.p_b)).norm(), 1e-12);
+  EXPECT_LT((psi.segment<3>(f.phi(1) + 3) - g.v_b).norm(), 1e-12);
+  EXPECT_LT((psi.segment<3>(f.phi(1) + 9) - g.p_D).norm(), 1e-12);
+  // phi_pre is 0.15 s earlier: its position is about p_b - 0.15 v_b.
+  const Vec3 pre = psi.segment<3>(f.phi(0)), at = psi.segment<3>(f.phi(1));
+  EXPECT_LT((pre - (at - 0.15 * g.v_b)).norm(), 0.05);
+  EXPECT_EQ(featureName(f, 0), "c.start.x");
+  EXPECT_EQ(featureName(f, f.eta() + 2), "eta.grasp_distance");
+  EXPECT_EQ(featureName(f, f.phi(2) + 14), "post.v_D.z");
+}
+
+// The analytic Jacobian dPsi/dz matches central differences (all 90 rows), and the
+// vector-Jacobian product equals J^T g.
+TEST_F(CriticTest, FeatureJacobianMatchesFiniteDifferences) {
+  for (const double pre : {0.15, 0.4}) {
+    FeatureSettings s;
+    s.pre_offset_s = pre;
+    const FeatureMap map(s, pipeline_->layout());
+    traj::MincoS3 minco;
+    MatX jac;
+    map.compute(*problem_, *z_, &minco, &jac);
+    const MatX fd = test::numericJacobian(
+        [&](const VecX& z) {
+          traj::MincoS3 m;
+          return map.compute(*problem_, z, &m);
+        },
+        *z_, 1e-6);
+    EXPECT_LT(test::relativeError(jac, fd), 1e-6) << "pre " << pre;
+    for (int r = 0; r < jac.rows(); ++r)
+      EXPECT_LT((jac.row(r) - fd.row(r)).norm(), 1e-5 * std::max(1.0, fd.row(r).norm()))
+          << featureName(map.layout(), r);
+    Rng rng(3);
+    const VecX g = VecX::NullaryExpr(map.size(), [&] { return rng.normal(); });
+    map.compute(*problem_, *z_, &minco);
+    EXPECT_LT((map.pullback(*problem_, *z_, &minco, g) - jac.transpose() * g).norm(),
+              1e-9 * (jac.transpose() * g).norm());
+  }
+}
+
+// The energy on hand-computed logits: softplus(0) = log 2 per head at the margin; far above
+// the margins the energy vanishes; the gradient is -w sigmoid((m - l) / T).
+TEST(CriticEnergy, MatchesHandComputedValues) {
+  ScoreSettings s;
+  s.margins = Vec3(0.0, 0.0, 0.0);
+  s.weights = Vec3(1.0, 1.0, 1.0);
+  s.temperature = 1.0;
+  Vec3 g;
+  EXPECT_NEAR(conservativeEnergy(Vec3::Zero(), s, &g), 3.0 * std::log(2.0), 1e-12);
+  EXPECT_NEAR(g[0], -0.5, 1e-12);
+  s.weights = Vec3(0.25, 0.5, 2.0);
+  s.margins = Vec3(1.0, -1.0, 2.0);
+  s.temperature = 0.5;
+  const Vec3 l(0.0, 0.0, 3.0);
+  // 0.25*0.5*softplus(2) + 0.5*0.5*softplus(-2) + 2*0.5*softplus(-2)
+  const double sp2 = std::log1p(std::exp(2.0)), spm2 = std::log1p(std::exp(-2.0));
+  EXPECT_NEAR(conservativeEnergy(l, s, &g), 0.125 * sp2 + 0.25 * spm2 + 1.0 * spm2, 1e-12);
+  EXPECT_NEAR(g[2], -2.0 / (1.0 + std::exp(2.0)), 1e-12);
+  EXPECT_LT(conservativeEnergy(Vec3(40, 40, 40), s), 1e-15);
+}
+
+// The ensemble: mean, population spread and conservative logits as documented; the energy's
+// gradient w.r.t. the features and, through Psi, w.r.t. z match central differences.
+TEST_F(CriticTest, EnergyGradientMatchesFiniteDifferences) {
+  const Critic critic = randomCritic(3, 7);
+  const FeatureMap map(critic.features(), pipeline_->layout());
+  traj::MincoS3 minco;
+  const VecX psi = map.compute(*problem_, *z_, &minco);
+  ScoreSettings s;
+  s.beta = 0.7;
+  s.margins = Vec3(0.5, 0.2, 1.0);
+  const CriticEvaluation e = critic.evaluate(psi, s, true);
+  const MatX logits = critic.memberLogits(psi);
+  const Vec3 mu = logits.colwise().mean().transpose();
+  EXPECT_LT((e.mean - mu).norm(), 1e-12);
+  const Vec3 sd = ((logits.rowwise() - mu.transpose()).array().square().colwise().mean())
+                      .sqrt()
+                      .transpose();
+  EXPECT_LT((e.spread - sd).norm(), 1e-12);
+  EXPECT_LT((e.conservative - (mu - 0.7 * sd)).norm(), 1e-12);
+  EXPECT_DOUBLE_EQ(e.score, -e.energy);
+  auto energyOf = [&](const VecX& x) { return critic.evaluate(x, s, false).energy; };
+  EXPECT_LT(test::relativeError(e.energy_gradient, test::numericGradient(energyOf, psi)), 1e-6);
+  // Through the feature map into z (what the EAC grasping cost needs).
+  const VecX dz = map.pullback(*problem_, *z_, &minco, e.energy_gradient);
+  auto energyOfZ = [&](const VecX& z) {
+    traj::MincoS3 m;
+    return critic.evaluate(map.compute(*problem_, z, &m), s, false).energy;
+  };
+  EXPECT_LT(test::bestRelativeError(energyOfZ, *z_, dz), 1e-6);
+}
+
+// Save and load round-trip exactly; a file with a flipped byte or the wrong kind is refused.
+TEST_F(CriticTest, SavesLoadsAndRefusesCorruptFiles) {
+  test::TempDir tmp;
+  Critic critic = randomCritic(3, 9);
+  critic.metadata()["tau_eac"] = "-0.75";
+  const std::string path = tmp.file("critic.safetensors");
+  critic.save(path);
+  const Critic back = Critic::load(path);
+  const VecX psi = VecX::Constant(critic.inputSize(), 0.3);
+  ScoreSettings s;
+  EXPECT_EQ(back.evaluate(psi, s, false).score, critic.evaluate(psi, s, false).score);
+  EXPECT_EQ(back.threshold(s), -0.75);
+  EXPECT_EQ(back.members().front().parameterCount(), 8195);  // the paper's count
+  EXPECT_EQ(back.members().front().architecture(), "90-64-32-3");
+  std::string bytes = tmp.read("critic.safetensors");
+  bytes[bytes.size() - 20] ^= 0x10;
+  const std::string bad = tmp.write("bad.safetensors", bytes);
+  EXPECT_THROW(Critic::load(bad), InputError);
+  EXPECT_THROW(Critic::load(std::string(TALON_SOURCE_DIR) + "/models/prior-online.safetensors"),
+               InputError);
+}
+
+}  // namespace
+}  // namespace talon::critic
