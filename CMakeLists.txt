@@ -69,7 +69,8 @@ target_link_libraries(talon_train PRIVATE ${TORCH_LIBRARIES})
 # The critic at run time (features, ensemble, score; Eigen only) and its training (LibTorch, in
 # train/) and the deployed planner that uses it.
 talon_module(critic DEPS talon::opt talon::learn)
-talon_module(experiments DEPS talon::planner talon::sim talon::learn talon::critic)
+talon_module(deploy DEPS talon::planner talon::critic)
+talon_module(experiments DEPS talon::planner talon::sim talon::learn talon::critic talon::deploy)
 target_link_libraries(talon_sim PRIVATE mujoco::mujoco OSMesa)
 
 add_subdirectory(apps/talon)

@@ -33,7 +33,9 @@ talon_test(sim sim/simulator_test.cc LIBS talon::sim talon::opt talon::init)
 
 talon_test(learn learn/learn_test.cc LIBS talon::learn talon::train)
 talon_test(train train/evolution_test.cc LIBS talon::train)
-talon_test(core core/schema_test.cc LIBS talon::core talon::robot talon::opt talon::init talon::sim talon::train)
+talon_test(core core/schema_test.cc LIBS talon::core talon::robot talon::opt talon::init talon::sim talon::train
+           talon::critic)
 talon_test(planner planner/pipeline_test.cc LIBS talon::planner)
 talon_test(planner planner/trajectory_file_test.cc LIBS talon::planner)
 talon_test(critic critic/critic_test.cc LIBS talon::critic talon::planner)
+talon_test(experiments experiments/critic_labels_test.cc LIBS talon::experiments)

@@ -55,21 +55,41 @@ void runBenchSim(const BenchSimOptions& o) {
   const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
   const sim::Simulator simulator(pipeline.robot(), pipeline.scene(),
                                  sim::loadSimSettings(o.sim_file));
+  // Full rollouts, then the same trajectories as label collection flies them (stopped once
+  // decided): the speed-up and whether every label agrees.
   const experiments::RolloutThroughput t = experiments::measureRolloutThroughput(
       pipeline, simulator, o.rollouts, o.seed, threadCount(o.jobs));
-  std::cout << nlohmann::ordered_json{{"rollouts", t.rollouts},
-                                      {"threads", t.threads},
-                                      {"timestep_s", simulator.settings().timestep_s},
-                                      {"wall_s", t.wall_s},
-                                      {"simulated_s", t.simulated_s},
-                                      {"mean_rollout_simulated_s", t.simulated_s / t.rollouts},
-                                      {"rollouts_per_s", t.rollouts / t.wall_s},
-                                      {"four_second_rollouts_per_s",
-                                       t.simulated_s / 4.0 / t.wall_s},
-                                      {"real_time_factor", t.simulated_s / t.wall_s},
-                                      {"us_per_step_per_thread", t.us_per_step_per_thread}}
+  const experiments::RolloutThroughput d = experiments::measureRolloutThroughput(
+      pipeline, simulator, o.rollouts, o.seed, threadCount(o.jobs), sim::RunOptions{true});
+  int agree = 0;
+  for (std::size_t i = 0; i < t.outcomes.size(); ++i)
+    agree += t.outcomes[i].contact == d.outcomes[i].contact &&
+             t.outcomes[i].lift == d.outcomes[i].lift &&
+             t.outcomes[i].complete == d.outcomes[i].complete;
+  std::cout << nlohmann::ordered_json{
+      {"rollouts", t.rollouts},
+      {"threads", t.threads},
+      {"timestep_s", simulator.settings().timestep_s},
+      {"wall_s", t.wall_s},
+      {"simulated_s", t.simulated_s},
+      {"mean_rollout_simulated_s", t.simulated_s / t.rollouts},
+      {"rollouts_per_s", t.rollouts / t.wall_s},
+      {"four_second_rollouts_per_s", t.simulated_s / 4.0 / t.wall_s},
+      {"real_time_factor", t.simulated_s / t.wall_s},
+      {"us_per_step_per_thread", t.us_per_step_per_thread},
+      {"label_collection",
+       {{"wall_s", d.wall_s},
+        {"simulated_s", d.simulated_s},
+        {"stopped_early", d.stopped_early},
+        {"rollouts_per_s", d.rollouts / d.wall_s},
+        {"four_second_rollouts_per_s_equivalent", t.simulated_s / 4.0 / d.wall_s},
+        {"speedup", t.wall_s / d.wall_s},
+        {"labels_agree", agree}}}}
                    .dump(2)
             << std::endl;
+  if (agree != t.rollouts)
+    throw InternalError(fmt::format("{} of {} rollouts changed their labels when stopped early",
+                                    t.rollouts - agree, t.rollouts));
 }
 
 }  // namespace

@@ -21,6 +21,8 @@ void registerSimulateCommands(CLI::App& app);
 void registerLearnCommands(CLI::App& app);
 /// `talon bench plan|sim`: planner and simulator benchmarks over sampled conditions.
 void registerBenchCommands(CLI::App& app);
+/// `talon dataset critic` (after registerLearnCommands: it adds to `dataset`).
+void registerCriticCommands(CLI::App& app);
 /// `talon config show`: the fields of a settings file.
 void registerConfigCommands(CLI::App& app);
 

@@ -6,6 +6,7 @@
 #include "cli_util.h"
 #include "commands.h"
 #include "talon/core/error.h"
+#include "talon/critic/settings.h"
 #include "talon/init/heuristic.h"
 #include "talon/opt/settings.h"
 #include "talon/robot/robot_params.h"
@@ -38,9 +39,11 @@ void runShow(const ConfigOptions& o) {
     show(sim::SimSettings::schema(), path(sim::defaultSimPath()));
   else if (o.which == "evolution")
     show(learn::EvolutionSettings::schema(), path(learn::defaultEvolutionPath()));
+  else if (o.which == "critic")
+    show(critic::CriticSettings::schema(), path(critic::defaultCriticPath()));
   else
     throw InputError("config show: unknown settings '" + o.which +
-                     "' (robot, optimizer, heuristic, sim, evolution)");
+                     "' (robot, optimizer, heuristic, sim, evolution, critic)");
 }
 
 }  // namespace
@@ -51,7 +54,7 @@ void registerConfigCommands(CLI::App& app) {
   config->require_subcommand(1);
   CLI::App* show_cmd = config->add_subcommand(
       "show", "Every field of a settings file with its value, unit, range and meaning");
-  show_cmd->add_option("which", o->which, "robot, optimizer, heuristic, sim or evolution")
+  show_cmd->add_option("which", o->which, "robot, optimizer, heuristic, sim, evolution or critic")
       ->required();
   show_cmd->add_option("--file", o->file, "The file (default: the shipped one)");
   show_cmd->callback([o] { runShow(*o); });

@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
   talon::cli::registerExperimentCommands(app);
   talon::cli::registerSimulateCommands(app);
   talon::cli::registerLearnCommands(app);
+  talon::cli::registerCriticCommands(app);
   talon::cli::registerConfigCommands(app);
   makeNumbersStrict(&app);
   try {

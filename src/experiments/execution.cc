@@ -116,7 +116,8 @@ std::string executionMarkdown(const std::vector<ExecutionRun>& runs, std::uint64
 
 RolloutThroughput measureRolloutThroughput(const planner::Pipeline& pipeline,
                                            const sim::Simulator& simulator, int rollouts,
-                                           std::uint64_t seed, int threads) {
+                                           std::uint64_t seed, int threads,
+                                           const sim::RunOptions& options) {
   const std::unique_ptr<planner::Initializer> heuristic = pipeline.heuristic();
   const double rate_hz = simulator.settings().reference_rate_hz;
   std::vector<sim::Reference> refs;
@@ -130,14 +131,16 @@ RolloutThroughput measureRolloutThroughput(const planner::Pipeline& pipeline,
   RolloutThroughput t;
   t.rollouts = static_cast<int>(refs.size());
   t.threads = threads;
-  std::vector<double> simulated(refs.size(), 0.0);
+  t.outcomes.resize(refs.size());
   const auto start = std::chrono::steady_clock::now();
   parallelFor(
       t.rollouts, threads, [] { return 0; },
-      [&](int, int i) { simulated[i] = simulator.run(refs[i], i).simulated_s; });
+      [&](int, int i) { t.outcomes[i] = simulator.run(refs[i], i, options); });
   t.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  for (double s : simulated)
-    t.simulated_s += s;
+  for (const sim::Outcome& o : t.outcomes) {
+    t.simulated_s += o.simulated_s;
+    t.stopped_early += o.stopped_early;
+  }
   const double steps = t.simulated_s / simulator.settings().timestep_s;
   t.us_per_step_per_thread = steps > 0 ? 1e6 * t.wall_s * threads / steps : 0.0;
   return t;

@@ -209,7 +209,7 @@ class Rollout {
  public:
   Rollout(const mjModel* base, const ModelIds& ids, const robot::RobotParams& robot,
           const scene::Scene& scene, const SimSettings& settings, const Reference& ref,
-          std::uint64_t seed)
+          std::uint64_t seed, const RunOptions& options = {})
       : ids_(ids),
         robot_(robot),
         scene_(scene),
@@ -219,7 +219,8 @@ class Rollout {
         flat_(robot.platform.mass_kg, robot.platform.gravity_m_s2),
         controller_(settings.gains, robot.platform.mass_kg, robot.platform.inertia_diag_kg_m2,
                     robot.platform.gravity_m_s2),
-        rotors_(robot.rotors) {
+        rotors_(robot.rotors),
+        options_(options) {
     out_.scene = SceneSample::draw(settings, seed);
     prepare(base);
   }
@@ -253,6 +254,10 @@ class Rollout {
       const Contacts contacts = observeContacts(t);
       record(t, phase, step, contacts, log, observer);
       if (crashed_ || collided_) break;
+      if (options_.stop_when_decided && decided(t, contacts)) {
+        out_.stopped_early = true;
+        break;
+      }
     }
     return finish();
   }
@@ -297,6 +302,13 @@ class Rollout {
     cos_crash_ = std::cos(deg2rad(settings_.crash_tilt_deg));
     for (int i = 0; i < 3; ++i)
       servo_target_[i] = d_->qpos[ids_.shoulder_q[i]];
+    // Every robot part lies within reach_ of the platform centre: the rotors (collision
+    // radius) or the arm down to the plate, fingers and rods (tool offset + 0.12 m).
+    double arm = 0.0;
+    for (const Vec3& p_D : ref_.p_D)
+      arm = std::max(arm, (robot_.platform.p_B_D_m + p_D).norm());
+    reach_ = std::max(robot_.platform.collision_radius_m, arm + 0.12);
+    object_last_ = object0_;
   }
 
   // Flight control, servos and gripper for trajectory time t.
@@ -396,6 +408,33 @@ class Rollout {
     return c;
   }
 
+  // The labels can no longer change (RunOptions::stop_when_decided). After the contact window
+  // the contact label is final, so without contact nothing can change. With contact, the
+  // object is out of play when it is not held, lies still on the scene, and the robot (every
+  // part within reach_ of the platform centre) stays farther from it than reach_ plus a
+  // tracking margin for the rest of the reference: it can be neither held nor lifted again, so
+  // lift is final and complete false. (Closed fingers alone do not decide it: the object can
+  // push force-limited fingers apart.)
+  bool decided(double t, const Contacts& contacts) {
+    if (t <= ref_.grasp_time_s + settings_.contact_window_after_s) return false;
+    if (!out_.contact) return true;
+    if (contacts.held() || !contacts.object_on_scene || steps_ % 25 != 0) return false;
+    const Vec3 object = bodyPosition(d_.get(), ids_.object_body);
+    const bool still = (object - object_last_).norm() < 0.002;  // over 25 steps (50 ms)
+    object_last_ = object;
+    if (!still) return false;
+    constexpr double kTrackingMargin = 0.2;  // [m], above the largest tracking error seen
+    const double clear = reach_ + kTrackingMargin + 0.5 * std::sqrt(2.0) * out_.scene.width_m;
+    const Vec3 p(d_->qpos[ids_.platform_q], d_->qpos[ids_.platform_q + 1],
+                 d_->qpos[ids_.platform_q + 2]);
+    if ((p - object).norm() <= clear) return false;
+    const std::size_t from = std::min(ref_.p_b.size() - 1,
+                                      static_cast<std::size_t>(std::max(0.0, t) * ref_.rate_hz));
+    for (std::size_t k = from; k < ref_.p_b.size(); ++k)
+      if ((ref_.p_b[k] - object).norm() <= clear) return false;
+    return true;
+  }
+
   // Tracking errors over the trajectory and the log at the reference rate.
   void record(double t, Phase phase, const Step& s, const Contacts& contacts,
               std::vector<LogRow>* log, const StepObserver& observer) {
@@ -481,10 +520,13 @@ class Rollout {
   const robot::FlatnessMap flat_;
   GeometricController controller_;
   RotorModel rotors_;
+  RunOptions options_;
   std::unique_ptr<mjModel, ModelDeleter> m_;
   std::unique_ptr<mjData, DataDeleter> d_;
   Outcome out_;
   Vec3 object0_ = Vec3::Zero();
+  Vec3 object_last_ = Vec3::Zero();  // object position at the last decided() check
+  double reach_ = 0.0;               // robot parts within this of the platform centre [m]
   Vec3 servo_target_ = Vec3::Zero();
   double dt_ = 0.0, t_close_ = 0.0, servo_step_ = 0.0, cos_crash_ = 0.0;
   int log_every_ = 1;
@@ -527,6 +569,13 @@ Outcome Simulator::run(const Reference& ref, std::uint64_t seed, std::vector<Log
   if (!bad.empty()) throw InputError("cannot fly this reference: " + bad);
   Rollout rollout(model_, *ids_, robot_, scene_, settings_, ref, seed);
   return rollout.run(log, observer);
+}
+
+Outcome Simulator::run(const Reference& ref, std::uint64_t seed, const RunOptions& options) const {
+  const std::string bad = referenceProblem(ref, settings_);
+  if (!bad.empty()) throw InputError("cannot fly this reference: " + bad);
+  Rollout rollout(model_, *ids_, robot_, scene_, settings_, ref, seed, options);
+  return rollout.run(nullptr, {});
 }
 
 }  // namespace talon::sim

@@ -8,6 +8,7 @@
 
 #include "error_message.h"
 #include "talon/core/error.h"
+#include "talon/critic/settings.h"
 #include "talon/init/heuristic.h"
 #include "talon/opt/settings.h"
 #include "talon/robot/robot_params.h"
@@ -48,6 +49,9 @@ TEST(Schema, ShippedFilesNameExactlyTheDeclaredFields) {
       difference(yamlLeafKeys(config("heuristic.yaml")), init::HeuristicSettings::schema().keys()),
       "");
   EXPECT_EQ(difference(yamlLeafKeys(config("sim.yaml")), sim::SimSettings::schema().keys()), "");
+  EXPECT_EQ(
+      difference(yamlLeafKeys(config("critic.yaml")), critic::CriticSettings::schema().keys()),
+      "");
   for (const char* f : {"evolution.yaml", "evolution-small.yaml"})
     EXPECT_EQ(difference(yamlLeafKeys(config(f)), learn::EvolutionSettings::schema().keys()), "")
         << f;
@@ -59,6 +63,7 @@ TEST(Schema, ShippedFilesLoadAndValidate) {
   EXPECT_NO_THROW(init::loadHeuristicSettings(config("heuristic.yaml")));
   EXPECT_NO_THROW(sim::loadSimSettings(config("sim.yaml")));
   EXPECT_NO_THROW(learn::loadEvolutionSettings(config("evolution.yaml")));
+  EXPECT_NO_THROW(critic::loadCriticSettings(config("critic.yaml")));
 }
 
 TEST(Schema, ReadsNestedFieldsDegreesAndRefusesUnknownKeys) {

@@ -45,11 +45,14 @@ struct RolloutThroughput {
   double wall_s = 0.0;                  ///< wall time of the rollouts (planning not included) [s]
   double simulated_s = 0.0;             ///< simulated time, all rollouts [s]
   double us_per_step_per_thread = 0.0;  ///< wall time per physics step and thread [us]
+  int stopped_early = 0;                ///< rollouts that ended once decided
+  std::vector<sim::Outcome> outcomes;   ///< per rollout, in order
 };
 /// Plans @p rollouts conditions of @p seed from the heuristic (not timed), then flies them on
 /// @p threads threads and times the flights.
 RolloutThroughput measureRolloutThroughput(const planner::Pipeline& pipeline,
                                            const sim::Simulator& simulator, int rollouts,
-                                           std::uint64_t seed, int threads);
+                                           std::uint64_t seed, int threads,
+                                           const sim::RunOptions& options = {});
 
 }  // namespace talon::experiments

@@ -74,6 +74,17 @@ struct Outcome {
   double object_lift_max_m = 0.0;      ///< highest rise of the object [m]
   double table_force_max_n = 0.0;      ///< largest filtered object-table force while held [N]
   double simulated_s = 0.0;            ///< simulated time [s]
+  bool stopped_early = false;          ///< ended once decided (RunOptions::stop_when_decided)
+};
+
+/// How a rollout runs.
+struct RunOptions {
+  /// End the rollout as soon as its labels cannot change any more (label collection): the
+  /// contact window passed without contact, or the gripper has closed past the object without
+  /// holding it (its fingers never reopen, so it can neither hold nor lift it again). The
+  /// labels contact / lift / complete are those of the full rollout; the failure reason is the
+  /// one at the stop (a full rollout may still add, say, a later collision with the table).
+  bool stop_when_decided = false;
 };
 
 /// One logged instant (at the reference rate).
@@ -124,6 +135,8 @@ class Simulator {
   /// Flies @p reference with the randomization of @p seed.
   Outcome run(const Reference& reference, std::uint64_t seed, std::vector<LogRow>* log = nullptr,
               const StepObserver& observer = {}) const;
+  /// The same with @p options (no log).
+  Outcome run(const Reference& reference, std::uint64_t seed, const RunOptions& options) const;
   /// Hovers at @p p_W for @p seconds (tests, benchmarks).
   Outcome hover(const Vec3& p_W, double seconds, std::vector<LogRow>* log = nullptr) const;
 

@@ -1,0 +1,116 @@
+/// @file
+/// The deployed planner (`subsec:deployment_generation`): the Online prior predicts the nominal
+/// initialization, the optimizer refines it, and the critic accepts the result when it passes
+/// (J <= tau_J) and its score reaches tau_EAC; otherwise the next initialization is the
+/// prediction plus the next of a fixed set of perturbations (drawn once from the deploy seed in
+/// the prior's normalized space, the same for every condition), up to max_calls optimizer
+/// calls. If none is accepted, planning is unsuccessful (the attempts are still returned).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "talon/critic/critic.h"
+#include "talon/critic/features.h"
+#include "talon/planner/pipeline.h"
+
+namespace talon::deploy {
+
+/// The fixed perturbations delta_1 .. delta_{max_calls - 1} of @p s in normalized units for a
+/// prior output of @p dim entries (the nominal prediction is call 0, unperturbed).
+std::vector<VecX> fixedPerturbations(const critic::DeploySettings& s, int dim);
+
+/// The deployed planner's initializations: call 0 is the Online prediction, call k the
+/// prediction plus the fixed perturbation delta_k (normalized space). Needs no critic (label
+/// collection uses it to fly exactly the candidates deployment would try).
+class DeployInitializer {
+ public:
+  DeployInitializer(learn::TrajectoryPrior prior, const critic::DeploySettings& s,
+                    const traj::ZLayout& layout);
+  /// The initialization of call @p call (0 .. calls() - 1) for @p condition.
+  planner::InitResult initialization(const scene::Condition& condition, int call) const;
+  /// max_calls.
+  int calls() const { return static_cast<int>(perturbations_.size()) + 1; }
+  const learn::TrajectoryPrior& prior() const { return prior_; }
+
+ private:
+  learn::TrajectoryPrior prior_;
+  std::vector<VecX> perturbations_;
+};
+
+/// One optimizer call of the deployed planner.
+struct Attempt {
+  int call = 0;                 ///< 0 = nominal, k = perturbation k
+  planner::PlanResult plan;     ///< initialization and optimization
+  VecX features;                ///< Psi(c, z*) (when planned)
+  critic::CriticEvaluation critic;  ///< the critic's verdict (when planned)
+  bool accepted = false;        ///< passed and s >= tau_EAC
+  std::string rejection;        ///< why not ("" when accepted)
+  double critic_ms = 0.0;       ///< features + ensemble [ms]
+};
+
+/// Wall time of one deployed plan per stage [ms].
+struct DeployTimings {
+  double prior_ms = 0.0;   ///< the prediction (once)
+  double solve_ms = 0.0;   ///< all optimizer calls
+  double critic_ms = 0.0;  ///< all critic evaluations
+  double total_ms = 0.0;   ///< the whole plan
+};
+
+/// The result of one deployed plan.
+struct DeployResult {
+  std::vector<Attempt> attempts;  ///< in call order
+  int accepted = -1;              ///< index of the accepted attempt (-1: none)
+  double tau = 0.0;               ///< tau_EAC used
+  DeployTimings timings;
+  /// A trajectory was accepted.
+  bool ok() const { return accepted >= 0; }
+  /// Optimizer calls used.
+  int calls() const { return static_cast<int>(attempts.size()); }
+  /// The accepted attempt (ok() only).
+  const Attempt& chosen() const { return attempts.at(accepted); }
+};
+
+/// What a deployed plan does besides the rule.
+struct DeployOptions {
+  bool inspect = false;  ///< run the 1 ms inspection of each candidate
+  bool all_calls = false;  ///< make all max_calls attempts even after acceptance (studies)
+};
+
+/// The deployed planner. Immutable and thread-safe; each thread plans with its own workspace.
+class DeployedPlanner {
+ public:
+  DeployedPlanner(const planner::Pipeline& pipeline, learn::TrajectoryPrior prior,
+                  critic::Critic critic, const critic::CriticSettings& settings);
+  /// Loads the prior and critic files (InputError naming the file).
+  static DeployedPlanner load(const planner::Pipeline& pipeline, const std::string& prior_path,
+                              const std::string& critic_path, const std::string& settings_path);
+
+  /// Plans @p condition in @p workspace.
+  DeployResult plan(const scene::Condition& condition, opt::WholeBodyProblem& workspace,
+                    const DeployOptions& options = {}) const;
+  /// The initialization of call @p call for @p condition (0 = the prediction).
+  planner::InitResult initialization(const scene::Condition& condition, int call) const {
+    return inits_.initialization(condition, call);
+  }
+  /// Features and critic verdict of an optimized z for the condition set in @p workspace.
+  critic::CriticEvaluation judge(const opt::WholeBodyProblem& workspace, const VecX& z,
+                                 VecX* features = nullptr, bool gradient = false) const;
+
+  const critic::Critic& critic() const { return critic_; }
+  const learn::TrajectoryPrior& prior() const { return inits_.prior(); }
+  const critic::CriticSettings& settings() const { return settings_; }
+  const critic::FeatureMap& features() const { return features_; }
+  double tau() const { return tau_; }
+  int maxCalls() const { return settings_.deploy.max_calls; }
+
+ private:
+  const planner::Pipeline& pipeline_;
+  DeployInitializer inits_;
+  critic::Critic critic_;
+  critic::CriticSettings settings_;
+  critic::FeatureMap features_;
+  double tau_ = 0.0;
+};
+
+}  // namespace talon::deploy
