@@ -11,9 +11,12 @@
 #include "mpi_partition.h"
 #include "talon/core/error.h"
 #include "talon/core/parallel.h"
+#include "talon/critic/critic.h"
+#include "talon/critic/evaluation.h"
 #include "talon/critic/settings.h"
 #include "talon/experiments/critic_labels.h"
 #include "talon/sim/settings.h"
+#include "talon/train/critic_trainer.h"
 
 namespace talon::cli {
 
@@ -97,6 +100,185 @@ void runLabels(const LabelOptions& o) {
       d.hash(), o.out);
 }
 
+// ---------------------------------------------------------------- train critic
+struct CriticTrainOptions {
+  std::string data, out;
+  std::string critic_file = critic::defaultCriticPath();
+  std::string report;
+  std::uint64_t seed = 0;
+  bool seed_given = false;
+  int epochs = 0;
+};
+
+// Rows of @p d that were optimized and flown (the critic judges optimized trajectories).
+std::vector<int> flownRows(const experiments::LabelDataset& d) {
+  std::vector<int> rows;
+  for (int i = 0; i < d.size(); ++i)
+    if (d.planned(i) > 0.5 && d.failure(i) >= 0) rows.push_back(i);
+  return rows;
+}
+
+template <class M>
+M pick(const M& m, const std::vector<int>& rows) {
+  M out(rows.size(), m.cols());
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    out.row(i) = m.row(rows[i]);
+  return out;
+}
+
+// The deployment call of each row (-1: not one of the deployed planner's candidates).
+VecX deployCall(const experiments::LabelDataset& d) {
+  VecX call(d.size());
+  for (int i = 0; i < d.size(); ++i) {
+    const auto source = static_cast<experiments::CandidateSource>(std::lround(d.source(i)));
+    call[i] = source == experiments::CandidateSource::kOnline ? 0.0
+              : source == experiments::CandidateSource::kDeployPerturbation ? d.variant(i)
+                                                                              : -1.0;
+  }
+  return call;
+}
+
+// Held-out quality of @p c on rows @p rows of @p d: AUC and reliability of each head, the
+// same-scene ranking accuracy of the score, as JSON.
+nlohmann::ordered_json quality(const critic::Critic& c, const critic::ScoreSettings& score,
+                               const experiments::LabelDataset& d, const std::vector<int>& rows) {
+  const int n = static_cast<int>(rows.size());
+  MatX mean(n, critic::kHeads);
+  VecX s(n), scene(n);
+  for (int i = 0; i < n; ++i) {
+    const critic::CriticEvaluation e = c.evaluate(d.features.row(rows[i]).transpose(), score, false);
+    mean.row(i) = e.mean.transpose();
+    s[i] = e.score;
+    scene[i] = d.scene(rows[i]);
+  }
+  const MatX y = pick(d.labels, rows);
+  nlohmann::ordered_json heads = nlohmann::ordered_json::object();
+  for (int h = 0; h < critic::kHeads; ++h) {
+    const VecX p = mean.col(h).unaryExpr([](double l) { return 1.0 / (1.0 + std::exp(-l)); });
+    const auto bins = critic::reliability(p, y.col(h), 10);
+    nlohmann::ordered_json jb = nlohmann::ordered_json::array();
+    for (const auto& b : bins)
+      jb.push_back({{"lo", b.lo}, {"hi", b.hi}, {"count", b.count}, {"predicted", b.predicted},
+                    {"observed", b.observed}});
+    heads[critic::headName(h)] = {{"auc", critic::rocAuc(mean.col(h), y.col(h))},
+                                  {"positive_rate", y.col(h).mean()},
+                                  {"ece", critic::expectedCalibrationError(bins)},
+                                  {"reliability", jb}};
+  }
+  const critic::PairRanking pr = critic::pairRanking(s, y.col(2), scene);
+  return {{"rows", n},
+          {"heads", heads},
+          {"score_auc_complete", critic::rocAuc(s, y.col(2))},
+          {"pairs", pr.pairs},
+          {"pair_ranking_accuracy", pr.accuracy}};
+}
+
+void runTrainCritic(const CriticTrainOptions& o) {
+  const std::string report = o.report.empty() ? o.out + ".quality.json" : o.report;
+  const std::string stem = report.substr(0, report.rfind('.'));
+  checkOutputs({o.out, report, stem + ".png"}, true);
+  critic::CriticSettings settings = critic::loadCriticSettings(o.critic_file);
+  if (o.seed_given) settings.train.seed = o.seed;
+  if (o.epochs > 0) settings.train.max_epochs = o.epochs;
+  const experiments::LabelDataset d = experiments::LabelDataset::load(o.data);
+  const std::vector<int> rows = flownRows(d);
+  if (rows.size() < 50)
+    throw InputError(fmt::format("{}: {} flown candidates; the critic needs at least 50", o.data,
+                                 rows.size()));
+  const critic::TrainSettings& t = settings.train;
+  VecX scene_all = d.scene.col(0);
+  const critic::SceneSplit split =
+      critic::splitByScene(pick(d.scene, rows).col(0), t.validation_fraction,
+                           t.calibration_fraction, t.test_fraction, t.seed);
+  auto global = [&](const std::vector<int>& local) {
+    std::vector<int> g;
+    for (int i : local)
+      g.push_back(rows[i]);
+    return g;
+  };
+  const std::vector<int> train = global(split.train), val = global(split.validation),
+                         cal = global(split.calibration), test = global(split.test);
+  std::vector<critic::CriticMemberReport> members;
+  Progress progress("train critic: member epochs (stop early)");
+  // The model records the feature times its features were computed with: the label file's.
+  critic::FeatureSettings features;
+  for (auto [key, field] : {std::pair<const char*, double*>{"pre_offset_s", &features.pre_offset_s},
+                            {"post_offset_s", &features.post_offset_s}}) {
+    const auto it = d.attributes.find(key);
+    if (it == d.attributes.end())
+      throw InputError(o.data + ": label file lacks the attribute " + key);
+    *field = parseReal(it->second, o.data + ": attribute " + key);
+  }
+  critic::Critic c = critic::trainCritic(
+      d.features, d.labels, scene_all, train, val, t, features, &members,
+      [&](int m, int epoch, int max) { progress(m * max + epoch, t.models * max); });
+  // tau_EAC on the calibration split: replay of the deployment rule.
+  VecX cs(cal.size());
+  for (std::size_t i = 0; i < cal.size(); ++i)
+    cs[i] = c.evaluate(d.features.row(cal[i]).transpose(), settings.score, false).score;
+  const VecX call = deployCall(d);
+  const critic::DeployReplay tau = critic::calibrateTau(
+      cs, pick(d.passed, cal).col(0), pick(d.labels, cal).col(2), pick(d.scene, cal).col(0),
+      pick(MatX(call), cal).col(0), settings.deploy.max_calls);
+  const critic::DeployReplay nominal = critic::replayDeployment(
+      -1e300, cs, pick(d.passed, cal).col(0), pick(d.labels, cal).col(2),
+      pick(d.scene, cal).col(0), pick(MatX(call), cal).col(0), settings.deploy.max_calls);
+  const nlohmann::ordered_json q = quality(c, settings.score, d, test);
+  auto& meta = c.metadata();
+  meta["tau_eac"] = fmt::format("{:.17g}", tau.tau);
+  meta["tau_rule"] =
+      "maximizes the complete rate of the deployment rule replayed on the calibration scenes; "
+      "ties: the lowest";
+  meta["calibration_complete_rate"] = fmt::format("{:.6f}", tau.complete_rate);
+  meta["calibration_mean_calls"] = fmt::format("{:.4f}", tau.mean_calls);
+  meta["data_file"] = o.data;
+  meta["data_hash"] = d.hash();
+  meta["seed"] = std::to_string(t.seed);
+  meta["split_rows"] = fmt::format("train {}, validation {}, calibration {}, test {}", train.size(),
+                                   val.size(), cal.size(), test.size());
+  meta["test_auc_complete"] = fmt::format("{:.4f}", q["heads"]["complete"]["auc"].get<double>());
+  meta["command"] = fmt::format("talon train critic --data {} --out {}", o.data, o.out);
+  for (std::size_t m = 0; m < members.size(); ++m)
+    meta[fmt::format("member{}_epochs", m)] =
+        fmt::format("{} (best {}, validation loss {:.4f})", members[m].epochs,
+                    members[m].best_epoch, members[m].validation_loss);
+  c.save(o.out);
+  nlohmann::ordered_json curves = nlohmann::ordered_json::array();
+  for (const auto& m : members)
+    curves.push_back({{"epochs", m.epochs},
+                      {"best_epoch", m.best_epoch},
+                      {"train", m.train_curve},
+                      {"validation", m.validation_curve}});
+  const nlohmann::ordered_json out = {
+      {"model", o.out},
+      {"data", o.data},
+      {"data_hash", d.hash()},
+      {"split",
+       {{"train", train.size()}, {"validation", val.size()}, {"calibration", cal.size()},
+        {"test", test.size()}}},
+      {"tau_eac", tau.tau},
+      {"calibration",
+       {{"scenes", tau.scenes},
+        {"complete_rate", tau.complete_rate},
+        {"mean_calls", tau.mean_calls},
+        {"unaccepted", tau.unaccepted},
+        {"online_nominal_complete_rate", nominal.complete_rate}}},
+      {"test", q},
+      {"members", curves}};
+  writeOutput(report, out.dump(1) + "\n");
+  runPlotter("plot_critic_quality.py", {report, stem + ".png"});
+  std::cout << fmt::format(
+      "{} flown candidates ({} train / {} validation / {} calibration / {} test rows); test AUC "
+      "contact {:.3f}, lift {:.3f}, complete {:.3f}; same-scene ranking {:.3f} over {} pairs; "
+      "tau_EAC {:.4f} (calibration: {:.1f} % complete at {:.2f} calls vs {:.1f} % for the "
+      "nominal) -> {}, {}\n",
+      rows.size(), train.size(), val.size(), cal.size(), test.size(),
+      q["heads"]["contact"]["auc"].get<double>(), q["heads"]["lift"]["auc"].get<double>(),
+      q["heads"]["complete"]["auc"].get<double>(), q["pair_ranking_accuracy"].get<double>(),
+      q["pairs"].get<long>(), tau.tau, 100 * tau.complete_rate, tau.mean_calls,
+      100 * nominal.complete_rate, o.out, report);
+}
+
 }  // namespace
 
 void registerCriticCommands(CLI::App& app) {
@@ -122,6 +304,21 @@ void registerCriticCommands(CLI::App& app) {
   labels->add_flag("--merge-only", l->merge_only,
                    "Only join the finished chunks (after ranks ran as separate jobs)");
   labels->callback([l] { runLabels(*l); });
+
+  auto t = std::make_shared<CriticTrainOptions>();
+  CLI::App* train = app.get_subcommand("train")->add_subcommand(
+      "critic",
+      "Train the Execution-Aware Critic ensemble on a label file; calibrate tau_EAC; report the "
+      "held-out quality (LibTorch)");
+  train->add_option("--data", t->data, "Labels (talon dataset critic)")->required();
+  train->add_option("--out", t->out, "Output model (safetensors)")->required();
+  train->add_option("--critic-config", t->critic_file, "Critic settings (YAML)");
+  train->add_option("--report", t->report,
+                    "Quality report JSON (default: OUT.quality.json; a .png beside it)");
+  train->add_option("--seed", t->seed, "Seed (default: the config's)")
+      ->each([t](const std::string&) { t->seed_given = true; });
+  train->add_option("--epochs", t->epochs, "Epoch limit (default: the config's)");
+  train->callback([t] { runTrainCritic(*t); });
 }
 
 }  // namespace talon::cli

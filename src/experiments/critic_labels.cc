@@ -422,6 +422,8 @@ LabelDataset mergeLabels(const planner::Pipeline& pipeline, const sim::Simulator
                     {"draw_names", "object_mass_kg,friction,offset_x_m,offset_y_m,yaw_rad,width_m"},
                     {"sim_seed", "(seed << 32) | scene, stored as [high 32 bits, low 32 bits]"},
                     {"feature_names", names},
+                    {"pre_offset_s", fmt::format("{:.17g}", job.settings.features.pre_offset_s)},
+                    {"post_offset_s", fmt::format("{:.17g}", job.settings.features.post_offset_s)},
                     {"offline_prior", job.offline_prior},
                     {"online_prior", job.online_prior},
                     {"project_version", TALON_VERSION}};

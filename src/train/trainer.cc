@@ -5,26 +5,27 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
 
 #include "talon/core/config.h"
 #include "talon/core/error.h"
 #include "talon/core/rng.h"
+#include "talon/train/critic_trainer.h"
 #include "talon/train/trainer.h"
 
 namespace talon::learn {
 
-namespace {
-
+// Tensor helpers, also used by the critic's training below (same translation unit).
 /// Sets OpenBLAS's thread count when LibTorch runs on OpenBLAS (looked up at run time: with
 /// Debian's reference BLAS the symbol is absent and nothing happens). LibTorch's own
 /// set_num_threads does not reach it, and its blocking depends on the thread count.
-void setBlasThreads(int n) {
+static void setBlasThreads(int n) {
   using Setter = void (*)(int);
   if (auto f = reinterpret_cast<Setter>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) f(n);
 }
 
-torch::Tensor toTensor(const MatX& m) {
+static torch::Tensor toTensor(const MatX& m) {
   torch::Tensor t = torch::empty({m.rows(), m.cols()}, torch::kFloat32);
   auto a = t.accessor<float, 2>();
   for (Eigen::Index r = 0; r < m.rows(); ++r)
@@ -33,7 +34,7 @@ torch::Tensor toTensor(const MatX& m) {
   return t;
 }
 
-MatX toMatrix(const torch::Tensor& t) {
+static MatX toMatrix(const torch::Tensor& t) {
   const torch::Tensor c = t.contiguous().to(torch::kFloat64);
   MatX m(c.size(0), c.dim() == 2 ? c.size(1) : 1);
   const double* p = c.data_ptr<double>();
@@ -42,6 +43,8 @@ MatX toMatrix(const torch::Tensor& t) {
       m(r, k) = p[r * m.cols() + k];
   return m;
 }
+
+namespace {
 
 torch::nn::Sequential buildNet(const std::vector<int>& sizes, double dropout) {
   torch::nn::Sequential net;
@@ -236,3 +239,256 @@ VecX torchForward(const Mlp& mlp, const VecX& x) {
 }
 
 }  // namespace talon::learn
+
+// ------------------------------------------------------------------ the critic
+namespace talon::critic {
+
+namespace {
+using learn::setBlasThreads;
+using learn::toMatrix;
+using learn::toTensor;
+
+// One member: (Linear -> LayerNorm -> SiLU -> Dropout) per hidden layer, then Linear(3).
+struct CriticModule {
+  torch::nn::Sequential net;
+  std::vector<torch::nn::Linear> linear;
+  std::vector<torch::nn::LayerNorm> norm;
+};
+
+CriticModule buildCritic(const std::vector<int>& sizes, double dropout) {
+  CriticModule m;
+  for (std::size_t i = 0; i + 1 < sizes.size(); ++i) {
+    m.linear.emplace_back(sizes[i], sizes[i + 1]);
+    m.net->push_back(m.linear.back());
+    if (i + 2 < sizes.size()) {
+      m.norm.emplace_back(torch::nn::LayerNormOptions({sizes[i + 1]}).eps(CriticNet::kNormEps));
+      m.net->push_back(m.norm.back());
+      m.net->push_back(torch::nn::SiLU());
+      if (dropout > 0.0) m.net->push_back(torch::nn::Dropout(dropout));
+    }
+  }
+  return m;
+}
+
+CriticNet exportCritic(const CriticModule& m) {
+  std::vector<CriticLayer> layers;
+  for (std::size_t i = 0; i < m.linear.size(); ++i) {
+    CriticLayer l;
+    l.weight = toMatrix(m.linear[i]->weight.detach());
+    l.bias = toMatrix(m.linear[i]->bias.detach().unsqueeze(1)).col(0);
+    if (i < m.norm.size()) {
+      l.norm_gain = toMatrix(m.norm[i]->weight.detach().unsqueeze(1)).col(0);
+      l.norm_bias = toMatrix(m.norm[i]->bias.detach().unsqueeze(1)).col(0);
+    }
+    layers.push_back(std::move(l));
+  }
+  return CriticNet(std::move(layers));
+}
+
+void importCritic(const CriticNet& net, CriticModule& m) {
+  torch::NoGradGuard guard;
+  for (std::size_t i = 0; i < m.linear.size(); ++i) {
+    const CriticLayer& l = net.layers()[i];
+    m.linear[i]->weight.copy_(toTensor(l.weight));
+    m.linear[i]->bias.copy_(toTensor(l.bias).squeeze(1));
+    if (i < m.norm.size()) {
+      m.norm[i]->weight.copy_(toTensor(l.norm_gain).squeeze(1));
+      m.norm[i]->bias.copy_(toTensor(l.norm_bias).squeeze(1));
+    }
+  }
+}
+
+struct LossTensors {
+  torch::Tensor bce, pair, monotonic, total;
+};
+
+LossTensors lossOf(const torch::Tensor& logits, const torch::Tensor& labels,
+                   const torch::Tensor& pos, const torch::Tensor& neg, const TrainSettings& s) {
+  LossTensors l;
+  // Mean over rows for each head, summed over the three heads.
+  l.bce = 3.0 * torch::binary_cross_entropy_with_logits(logits, labels);
+  const torch::Tensor complete = logits.select(1, 2);
+  l.pair = pos.numel() > 0 ? torch::nn::functional::softplus(
+                                 -(complete.index_select(0, pos) - complete.index_select(0, neg)))
+                                 .mean()
+                           : torch::zeros({}, logits.options());
+  l.monotonic = (torch::relu(logits.select(1, 1) - logits.select(1, 0)) +
+                 torch::relu(logits.select(1, 2) - logits.select(1, 1)))
+                    .mean();
+  l.total = l.bce + s.pair_weight * l.pair + s.monotonic_weight * l.monotonic;
+  return l;
+}
+
+torch::Tensor longTensor(const std::vector<long>& v) {
+  return torch::tensor(v, torch::kLong);
+}
+
+// Rows of whole scenes grouped into mini-batches of about batch_size rows, with the
+// (complete, failed) pairs of each scene as batch-local row indices.
+struct Batch {
+  std::vector<long> rows, pos, neg;
+};
+std::vector<Batch> sceneBatches(const std::vector<std::vector<int>>& scenes, const VecX& complete,
+                                int batch_size, const std::vector<int>& order) {
+  std::vector<Batch> batches(1);
+  for (int k : order) {
+    Batch& b = batches.back();
+    const long base = static_cast<long>(b.rows.size());
+    const std::vector<int>& rows = scenes[k];
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      for (std::size_t j = 0; j < rows.size(); ++j)
+        if (complete[rows[i]] > 0.5 && complete[rows[j]] < 0.5) {
+          b.pos.push_back(base + static_cast<long>(i));
+          b.neg.push_back(base + static_cast<long>(j));
+        }
+    b.rows.insert(b.rows.end(), rows.begin(), rows.end());
+    if (static_cast<int>(b.rows.size()) >= batch_size) batches.emplace_back();
+  }
+  if (batches.back().rows.empty()) batches.pop_back();
+  return batches;
+}
+
+std::vector<std::vector<int>> groupByScene(const VecX& scene, const std::vector<int>& rows) {
+  std::map<long, std::vector<int>> m;
+  for (int r : rows)
+    m[std::lround(scene[r])].push_back(r);
+  std::vector<std::vector<int>> out;
+  for (auto& [id, v] : m)
+    out.push_back(std::move(v));
+  return out;
+}
+}  // namespace
+
+CriticLoss criticLoss(const MatX& logits, const MatX& labels,
+                      const std::vector<std::pair<int, int>>& pairs, const TrainSettings& s) {
+  std::vector<long> pos, neg;
+  for (const auto& [p, n] : pairs) {
+    pos.push_back(p);
+    neg.push_back(n);
+  }
+  torch::NoGradGuard guard;
+  const LossTensors l = lossOf(toTensor(logits).to(torch::kFloat64),
+                               toTensor(labels).to(torch::kFloat64), longTensor(pos),
+                               longTensor(neg), s);
+  return {l.bce.item<double>(), l.pair.item<double>(), l.monotonic.item<double>(),
+          l.total.item<double>()};
+}
+
+Critic trainCritic(const MatX& features, const MatX& labels, const VecX& scene,
+                   const std::vector<int>& train, const std::vector<int>& validation,
+                   const TrainSettings& s, const FeatureSettings& feature_settings,
+                   std::vector<CriticMemberReport>* report,
+                   const std::function<void(int, int, int)>& progress) {
+  TrainSettings::schema().validate(s, "critic training settings");
+  if (train.size() < 10) throw InputError("critic training needs at least 10 training rows");
+  if (features.rows() != labels.rows() || labels.cols() != kHeads ||
+      scene.size() != features.rows())
+    throw InputError("critic training: features, labels and scenes differ in length");
+  if (!features.allFinite() || !labels.allFinite())
+    throw InputError("critic training rows have non-finite values");
+  torch::set_num_threads(2);
+  setBlasThreads(2);
+  // Standardization from the training rows (a constant feature keeps std 1).
+  const int dim = static_cast<int>(features.cols());
+  VecX mean = VecX::Zero(dim), sd = VecX::Zero(dim);
+  for (int r : train)
+    mean += features.row(r).transpose();
+  mean /= static_cast<double>(train.size());
+  for (int r : train)
+    sd += (features.row(r).transpose() - mean).cwiseAbs2();
+  sd = (sd / static_cast<double>(train.size())).cwiseSqrt();
+  for (int k = 0; k < dim; ++k)
+    if (!(sd[k] > 1e-9)) sd[k] = 1.0;
+  MatX x(features.rows(), dim);
+  for (Eigen::Index r = 0; r < features.rows(); ++r)
+    x.row(r) = (features.row(r).transpose() - mean).cwiseQuotient(sd).transpose();
+  const torch::Tensor X = toTensor(x), Y = toTensor(labels);
+  const VecX complete = labels.col(2);
+  const std::vector<std::vector<int>> train_scenes = groupByScene(scene, train);
+  const std::vector<int> val_rows = validation.empty() ? train : validation;
+  std::vector<int> all_val(groupByScene(scene, val_rows).size());
+  std::iota(all_val.begin(), all_val.end(), 0);
+  const std::vector<Batch> val_batch = sceneBatches(
+      groupByScene(scene, val_rows), complete, std::numeric_limits<int>::max(), all_val);
+  const Batch& vb = val_batch.front();
+  const torch::Tensor vrows = longTensor(vb.rows), vpos = longTensor(vb.pos),
+                      vneg = longTensor(vb.neg);
+  std::vector<int> sizes{dim};
+  sizes.insert(sizes.end(), s.hidden.begin(), s.hidden.end());
+  sizes.push_back(kHeads);
+  std::vector<CriticNet> members;
+  std::vector<CriticMemberReport> reports;
+  for (int m = 0; m < s.models; ++m) {
+    const std::uint64_t seed = s.seed + 1000003ull * m;
+    torch::manual_seed(seed);
+    Rng rng(seed);
+    CriticModule net = buildCritic(sizes, s.dropout);
+    torch::optim::AdamW opt(
+        net.net->parameters(),
+        torch::optim::AdamWOptions(s.learning_rate).weight_decay(s.weight_decay));
+    CriticMemberReport rep;
+    double best = std::numeric_limits<double>::infinity();
+    CriticNet best_net = exportCritic(net);
+    std::vector<int> order(train_scenes.size());
+    std::iota(order.begin(), order.end(), 0);
+    for (int epoch = 1; epoch <= s.max_epochs; ++epoch) {
+      for (int i = static_cast<int>(order.size()) - 1; i > 0; --i)
+        std::swap(order[i], order[rng.index(i + 1)]);
+      net.net->train();
+      double sum = 0.0;
+      long seen = 0;
+      for (const Batch& b : sceneBatches(train_scenes, complete, s.batch_size, order)) {
+        const torch::Tensor rows = longTensor(b.rows);
+        opt.zero_grad();
+        const LossTensors l = lossOf(net.net->forward(X.index_select(0, rows)),
+                                     Y.index_select(0, rows), longTensor(b.pos),
+                                     longTensor(b.neg), s);
+        l.total.backward();
+        torch::nn::utils::clip_grad_norm_(net.net->parameters(), s.clip_norm);
+        opt.step();
+        sum += l.total.item<double>() * static_cast<double>(b.rows.size());
+        seen += static_cast<long>(b.rows.size());
+      }
+      net.net->eval();
+      double val;
+      {
+        torch::NoGradGuard guard;
+        val = lossOf(net.net->forward(X.index_select(0, vrows)), Y.index_select(0, vrows), vpos,
+                     vneg, s)
+                  .total.item<double>();
+      }
+      rep.train_curve.push_back(sum / std::max<long>(1, seen));
+      rep.validation_curve.push_back(val);
+      rep.epochs = epoch;
+      if (val < best) {
+        best = val;
+        best_net = exportCritic(net);
+        rep.best_epoch = epoch;
+        rep.train_loss = rep.train_curve.back();
+        rep.validation_loss = val;
+      }
+      if (progress) progress(m, epoch, s.max_epochs);
+      if (epoch - rep.best_epoch >= s.patience) break;
+    }
+    if (!std::isfinite(best) || rep.best_epoch == 0)
+      throw InputError("critic training diverged: the validation loss never became finite");
+    members.push_back(std::move(best_net));
+    reports.push_back(std::move(rep));
+  }
+  if (report != nullptr) *report = std::move(reports);
+  return Critic(std::move(members), mean, sd, feature_settings);
+}
+
+Vec3 torchCriticForward(const CriticNet& net, const VecX& x) {
+  std::vector<int> sizes{net.inputSize()};
+  for (const CriticLayer& l : net.layers())
+    sizes.push_back(static_cast<int>(l.weight.rows()));
+  CriticModule m = buildCritic(sizes, 0.0);
+  importCritic(net, m);
+  m.net->eval();
+  torch::NoGradGuard guard;
+  MatX row = x.transpose();
+  return toMatrix(m.net->forward(toTensor(row))).row(0).transpose();
+}
+
+}  // namespace talon::critic
