@@ -64,7 +64,7 @@ target_include_directories(talon_learn PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(talon_learn PRIVATE ${HDF5_C_LIBRARIES})
 talon_module(planner DEPS talon::opt talon::init talon::learn nlohmann_json::nlohmann_json)
 # Training: LibTorch stays in this library (trainer.cc is its one translation unit with torch).
-talon_module(train DEPS talon::learn talon::planner)
+talon_module(train DEPS talon::learn talon::planner talon::critic)
 target_link_libraries(talon_train PRIVATE ${TORCH_LIBRARIES})
 # The critic at run time (features, ensemble, score; Eigen only) and its training (LibTorch, in
 # train/) and the deployed planner that uses it.

@@ -33,6 +33,7 @@ talon_test(sim sim/simulator_test.cc LIBS talon::sim talon::opt talon::init)
 
 talon_test(learn learn/learn_test.cc LIBS talon::learn talon::train)
 talon_test(train train/evolution_test.cc LIBS talon::train)
+talon_test(train train/critic_trainer_test.cc LIBS talon::train talon::critic)
 talon_test(core core/schema_test.cc LIBS talon::core talon::robot talon::opt talon::init talon::sim talon::train
            talon::critic)
 talon_test(planner planner/pipeline_test.cc LIBS talon::planner)
