@@ -14,7 +14,9 @@
 #include "talon/critic/critic.h"
 #include "talon/critic/evaluation.h"
 #include "talon/critic/settings.h"
+#include "talon/deploy/deployed_planner.h"
 #include "talon/experiments/critic_labels.h"
+#include "talon/experiments/selection.h"
 #include "talon/sim/settings.h"
 #include "talon/train/critic_trainer.h"
 
@@ -279,6 +281,45 @@ void runTrainCritic(const CriticTrainOptions& o) {
       100 * nominal.complete_rate, o.out, report);
 }
 
+// ---------------------------------------------------------------- eval select
+struct SelectOptions {
+  planner::PlannerFiles files;
+  std::string sim_file = sim::defaultSimPath();
+  std::string critic_file = critic::defaultCriticPath();
+  std::string online = modelPath("prior-online.safetensors");
+  std::string critic = critic::defaultCriticModelPath();
+  int conditions = 2000;
+  std::uint64_t seed = 900;
+  std::string out = "out/q2/eval_select.json";
+  int jobs = 0;
+};
+
+void runSelect(const SelectOptions& o) {
+  if (o.conditions < 1) throw InputError("--conditions must be >= 1");
+  const std::string stem = o.out.substr(0, o.out.rfind('.'));
+  checkOutputs({o.out, stem + ".md", stem + ".png"}, true);
+  const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
+  const deploy::DeployedPlanner planner =
+      deploy::DeployedPlanner::load(pipeline, o.online, o.critic, o.critic_file);
+  const sim::Simulator simulator(pipeline.robot(), pipeline.scene(),
+                                 sim::loadSimSettings(o.sim_file));
+  Progress progress(fmt::format("eval select ({} candidates per scene, flown): scenes",
+                                planner.maxCalls()));
+  const auto scenes = experiments::runSelection(pipeline, planner, simulator, o.conditions, o.seed,
+                                                threadCount(o.jobs), progress);
+  nlohmann::ordered_json j = experiments::selectionJson(scenes, o.seed, planner.tau());
+  j["critic"] = o.critic;
+  j["online"] = o.online;
+  j["command"] = fmt::format("talon eval select --conditions {} --seed {} --out {}", o.conditions,
+                             o.seed, o.out);
+  const std::string md = experiments::selectionMarkdown(j);
+  writeOutput(o.out, j.dump(1) + "\n");
+  writeOutput(stem + ".md", md);
+  std::cout << md;
+  runPlotter("plot_eval_select.py", {o.out, stem + ".png"});
+  std::cout << "wrote " << o.out << ", " << stem << ".md, " << stem << ".png\n";
+}
+
 }  // namespace
 
 void registerCriticCommands(CLI::App& app) {
@@ -319,6 +360,22 @@ void registerCriticCommands(CLI::App& app) {
       ->each([t](const std::string&) { t->seed_given = true; });
   train->add_option("--epochs", t->epochs, "Epoch limit (default: the config's)");
   train->callback([t] { runTrainCritic(*t); });
+
+  auto v = std::make_shared<SelectOptions>();
+  CLI::App* select = app.get_subcommand("eval")->add_subcommand(
+      "select",
+      "Q2: Online mean, Cost-first K4, EAC fixed K4, EAC deployed and Oracle K4 on the same "
+      "flown candidates; the Q1 EAC column");
+  addPlannerOptions(select, &v->files);
+  select->add_option("--sim", v->sim_file, "Simulator settings (YAML)");
+  select->add_option("--critic-config", v->critic_file, "Critic settings (YAML)");
+  select->add_option("--online", v->online, "Online prior");
+  select->add_option("--critic", v->critic, "Critic model");
+  select->add_option("--conditions", v->conditions, "Number of scenes");
+  select->add_option("--seed", v->seed, "Condition seed (disjoint from the labels')");
+  select->add_option("--out", v->out, "Output JSON (a .md table and a .png beside it)");
+  select->add_option("--jobs", v->jobs, "Threads (default: all cores)");
+  select->callback([v] { runSelect(*v); });
 }
 
 }  // namespace talon::cli

@@ -6,6 +6,8 @@
 #include "cli_util.h"
 #include "commands.h"
 #include "talon/core/error.h"
+#include "talon/critic/critic.h"
+#include "talon/deploy/deployed_planner.h"
 #include "talon/planner/trajectory_file.h"
 
 namespace talon::cli {
@@ -19,7 +21,54 @@ struct PlanOptions {
   std::string prior = std::string(TALON_SOURCE_DIR) + "/models/prior-online.safetensors";
   std::string out;
   std::string plot;
+  bool deploy = false;
+  std::string critic = critic::defaultCriticModelPath();
+  std::string critic_file = critic::defaultCriticPath();
 };
+
+// The deployed planner (--deploy): prior -> optimize -> critic accept or retry; the accepted
+// (or, when none is, the last) attempt is written with the deployment report.
+void runDeployedPlan(const PlanOptions& o, const planner::Pipeline& pipeline,
+                     const scene::Condition& c) {
+  if (o.init != "heuristic" && o.init != "prior")
+    throw InputError("--deploy starts from the Online prior; --init does not apply");
+  const deploy::DeployedPlanner planner =
+      deploy::DeployedPlanner::load(pipeline, o.prior, o.critic, o.critic_file);
+  opt::WholeBodyProblem workspace = pipeline.makeWorkspace();
+  const deploy::DeployResult r = planner.plan(c, workspace);
+  const deploy::Attempt& shown = r.ok() ? r.chosen() : r.attempts.back();
+  if (!shown.plan.planned()) throw InputError("no attempt could be planned: " + shown.rejection);
+  planner::PlanResult plan = shown.plan;
+  workspace.setCondition(c);
+  plan.report = opt::inspect(workspace, plan.optimization.z, 1e-3);
+  plan.inspected = true;
+  planner::writeTrajectoryFile(o.out, workspace, plan, 100.0,
+                               {{"deployment", deploy::deploymentJson(r)}});
+  for (const deploy::Attempt& a : r.attempts)
+    std::cout << fmt::format("call {} ({}): {}\n", a.call, a.plan.init.method,
+                             a.accepted ? fmt::format("accepted, J {:.1f}, score {:.3f} >= tau_EAC "
+                                                      "{:.3f}, p_complete {:.2f}",
+                                                      a.plan.optimization.objective,
+                                                      a.critic.score, r.tau,
+                                                      a.critic.probability(2))
+                                        : "rejected: " + a.rejection);
+  std::cout << fmt::format(
+      "{} after {} call(s); prior {:.3f} ms, optimizer {:.2f} ms, critic {:.3f} ms, total {:.2f} "
+      "ms; usable {} -> {}\n",
+      r.ok() ? "accepted" : "NOT accepted", r.calls(), r.timings.prior_ms, r.timings.solve_ms,
+      r.timings.critic_ms, r.timings.total_ms, plan.usable() ? "yes" : "no", o.out);
+  if (!o.plot.empty()) {
+    runPlotter("plot_trajectory.py", {o.out, o.plot});
+    std::cout << "picture -> " << o.plot << "\n";
+  }
+  if (!r.ok())
+    throw NotPassed(fmt::format("no trajectory reached tau_EAC in {} calls; the last is written "
+                                "for inspection to {}",
+                                r.calls(), o.out));
+  if (!plan.usable())
+    throw NotPassed(fmt::format("the plan is not usable ({}); written for inspection to {}",
+                                plan.report.failure, o.out));
+}
 
 scene::Condition chosenCondition(const PlanOptions& o, const planner::Pipeline& pipeline) {
   const bool world = !o.start.empty() || !o.end.empty();
@@ -37,6 +86,7 @@ void runPlan(const PlanOptions& o) {
   checkOutputs({o.out, o.plot});
   const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
   const scene::Condition c = chosenCondition(o, pipeline);
+  if (o.deploy) return runDeployedPlan(o, pipeline, c);
   const std::unique_ptr<planner::Initializer> init = pipeline.initializer(o.init, o.prior);
   opt::WholeBodyProblem workspace = pipeline.makeWorkspace();
   const planner::PlanResult plan = pipeline.plan(c, *init, workspace);
@@ -85,6 +135,11 @@ void registerPlanCommands(CLI::App& app) {
   plan->add_option("--prior", o->prior, "Prior model for --init prior (safetensors)");
   plan->add_option("--out", o->out, "Output trajectory JSON")->required();
   plan->add_option("--plot", o->plot, "Also draw the trajectory (PNG)");
+  plan->add_flag("--deploy", o->deploy,
+                 "The deployed planner: Online prior -> optimizer -> critic accept, or retry "
+                 "from the fixed perturbations (<= 4 calls)");
+  plan->add_option("--critic", o->critic, "Critic model for --deploy (safetensors)");
+  plan->add_option("--critic-config", o->critic_file, "Critic settings for --deploy (YAML)");
   plan->callback([o] { runPlan(*o); });
 }
 

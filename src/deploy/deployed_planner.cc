@@ -124,4 +124,37 @@ DeployResult DeployedPlanner::plan(const scene::Condition& condition,
   return result;
 }
 
+nlohmann::ordered_json deploymentJson(const DeployResult& r) {
+  nlohmann::ordered_json attempts = nlohmann::ordered_json::array();
+  for (const Attempt& a : r.attempts) {
+    nlohmann::ordered_json j = {{"call", a.call},
+                                {"init", a.plan.init.method},
+                                {"planned", a.plan.planned()},
+                                {"accepted", a.accepted},
+                                {"rejection", a.rejection}};
+    if (a.plan.planned()) {
+      j["objective"] = a.plan.optimization.objective;
+      j["passed"] = a.plan.passed();
+      j["iterations"] = a.plan.optimization.iterations;
+      j["score"] = a.critic.score;
+      j["p_conservative"] = {{"contact", a.critic.probability(0)},
+                             {"lift", a.critic.probability(1)},
+                             {"complete", a.critic.probability(2)}};
+      j["solve_ms"] = a.plan.timings.solve_ms;
+      j["critic_ms"] = a.critic_ms;
+    }
+    attempts.push_back(j);
+  }
+  return {{"accepted", r.ok()},
+          {"accepted_call", r.accepted},
+          {"calls", r.calls()},
+          {"tau_eac", r.tau},
+          {"timings_ms",
+           {{"prior", r.timings.prior_ms},
+            {"solve", r.timings.solve_ms},
+            {"critic", r.timings.critic_ms},
+            {"total", r.timings.total_ms}}},
+          {"attempts", attempts}};
+}
+
 }  // namespace talon::deploy

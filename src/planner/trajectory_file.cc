@@ -179,8 +179,12 @@ nlohmann::ordered_json trajectoryJson(const opt::WholeBodyProblem& problem, cons
 }
 
 void writeTrajectoryFile(const std::string& path, const opt::WholeBodyProblem& problem,
-                         const PlanResult& plan, double sample_rate_hz) {
-  writeFileAtomic(path, trajectoryJson(problem, plan, sample_rate_hz).dump(1) + "\n");
+                         const PlanResult& plan, double sample_rate_hz,
+                         const nlohmann::ordered_json& extra) {
+  nlohmann::ordered_json j = trajectoryJson(problem, plan, sample_rate_hz);
+  for (const auto& [key, value] : extra.items())
+    j[key] = value;
+  writeFileAtomic(path, j.dump(1) + "\n");
 }
 
 TrajectoryFile readTrajectoryFile(const std::string& path, const Pipeline& pipeline) {

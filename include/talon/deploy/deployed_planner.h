@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "talon/critic/critic.h"
 #include "talon/critic/features.h"
 #include "talon/planner/pipeline.h"
@@ -112,5 +114,9 @@ class DeployedPlanner {
   critic::FeatureMap features_;
   double tau_ = 0.0;
 };
+
+/// The report of a deployed plan: calls used, time per stage, and per attempt its
+/// initialization, J, score, conservative probabilities and why it was rejected.
+nlohmann::ordered_json deploymentJson(const DeployResult& r);
 
 }  // namespace talon::deploy

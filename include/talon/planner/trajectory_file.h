@@ -30,9 +30,11 @@ traj::SampledTrajectory sampleTrajectory(const opt::WholeBodyProblem& problem, c
 nlohmann::ordered_json trajectoryJson(const opt::WholeBodyProblem& problem, const PlanResult& plan,
                                       double sample_rate_hz = 100.0);
 
-/// Writes the file of a plan (atomically).
+/// Writes the file of a plan (atomically); the entries of @p extra (an object, e.g. the
+/// deployed planner's report under "deployment") are added to the document.
 void writeTrajectoryFile(const std::string& path, const opt::WholeBodyProblem& problem,
-                         const PlanResult& plan, double sample_rate_hz = 100.0);
+                         const PlanResult& plan, double sample_rate_hz = 100.0,
+                         const nlohmann::ordered_json& extra = nlohmann::ordered_json::object());
 
 /// What a trajectory file holds that matters: the condition and z, and the samples derived
 /// from them (checked on reading).

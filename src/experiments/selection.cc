@@ -1,0 +1,239 @@
+#include "talon/experiments/selection.h"
+
+#include <fmt/format.h>
+
+#include <atomic>
+#include <mutex>
+
+#include "talon/core/parallel.h"
+#include "talon/core/statistics.h"
+#include "talon/planner/trajectory_file.h"
+
+namespace talon::experiments {
+
+std::vector<SelectionScene> runSelection(const planner::Pipeline& pipeline,
+                                         const deploy::DeployedPlanner& planner,
+                                         const sim::Simulator& simulator, int scenes,
+                                         std::uint64_t seed, int threads,
+                                         const std::function<void(int, int)>& progress) {
+  std::vector<SelectionScene> out(scenes);
+  std::atomic<int> done{0};
+  std::mutex m;
+  const double rate = simulator.settings().reference_rate_hz;
+  parallelFor(
+      scenes, threads, [&] { return pipeline.makeWorkspace(); },
+      [&](opt::WholeBodyProblem& ws, int k) {
+        const scene::Condition c = pipeline.sampleCondition(seed, k);
+        const deploy::DeployResult r = planner.plan(c, ws, {false, true});
+        SelectionScene& s = out[k];
+        s.index = k;
+        s.deployed = r.accepted;
+        s.prior_ms = r.timings.prior_ms;
+        for (const deploy::Attempt& a : r.attempts) {
+          SelectionCandidate cand;
+          cand.planned = a.plan.planned();
+          if (cand.planned) {
+            cand.passed = a.plan.passed();
+            cand.objective = a.plan.optimization.objective;
+            cand.score = a.critic.score;
+            cand.solve_ms = a.plan.timings.solve_ms;
+            cand.critic_ms = a.critic_ms;
+            ws.setCondition(c);
+            try {
+              cand.outcome = simulator.run(
+                  planner::sampleTrajectory(ws, a.plan.optimization.z, rate), k,
+                  sim::RunOptions{true});
+            } catch (const InputError&) {
+              cand.outcome.failure = sim::Failure::kDiverged;  // a reference it cannot fly
+            }
+          }
+          s.candidates.push_back(cand);
+        }
+        const int d = ++done;
+        if (progress) {
+          std::lock_guard<std::mutex> lock(m);
+          progress(d, scenes);
+        }
+      });
+  return out;
+}
+
+namespace {
+struct Rule {
+  const char* name;
+  double paper;  // complete [%], the paper's table
+  double paper_calls;
+};
+constexpr Rule kRules[] = {{"Online mean", 95.74, 1.0},
+                           {"Cost-first K4", 98.64, 4.0},
+                           {"EAC fixed K4", 99.34, 4.0},
+                           {"EAC deployed", 99.18, 1.13},
+                           {"Oracle K4", 99.60, 4.0}};
+
+// The candidate rule r executes in scene s (-1: none) and its calls.
+int chosen(int rule, const SelectionScene& s, int* calls) {
+  const auto& c = s.candidates;
+  const int n = static_cast<int>(c.size());
+  *calls = n;
+  int best = -1;
+  switch (rule) {
+    case 0:
+      *calls = 1;
+      return c[0].planned ? 0 : -1;
+    case 1:
+      for (int i = 0; i < n; ++i)
+        if (c[i].planned && (best < 0 || c[i].objective < c[best].objective)) best = i;
+      return best;
+    case 2: {
+      bool any_passed = false;
+      for (const auto& x : c)
+        any_passed = any_passed || x.passed;
+      for (int i = 0; i < n; ++i)
+        if (c[i].planned && (c[i].passed || !any_passed) &&
+            (best < 0 || c[i].score > c[best].score))
+          best = i;
+      return best;
+    }
+    case 3:
+      *calls = s.deployed >= 0 ? s.deployed + 1 : n;
+      return s.deployed;
+    default:
+      for (int i = 0; i < n; ++i)
+        if (c[i].outcome.complete) return i;
+      return c[0].planned ? 0 : -1;
+  }
+}
+
+double planningMs(int rule, const SelectionScene& s, int calls) {
+  double ms = s.prior_ms;
+  for (int i = 0; i < calls && i < static_cast<int>(s.candidates.size()); ++i)
+    ms += s.candidates[i].solve_ms + (rule >= 2 ? s.candidates[i].critic_ms : 0.0);
+  return ms;
+}
+}  // namespace
+
+nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes,
+                                     std::uint64_t seed, double tau) {
+  const int n = static_cast<int>(scenes.size());
+  nlohmann::ordered_json rules = nlohmann::ordered_json::array();
+  std::vector<std::vector<int>> pick(5, std::vector<int>(n, -1));
+  for (int r = 0; r < 5; ++r) {
+    int complete = 0;
+    double calls_sum = 0.0;
+    std::vector<double> ms;
+    for (int k = 0; k < n; ++k) {
+      int calls = 0;
+      pick[r][k] = chosen(r, scenes[k], &calls);
+      if (pick[r][k] >= 0) complete += scenes[k].candidates[pick[r][k]].outcome.complete;
+      calls_sum += calls;
+      ms.push_back(planningMs(r, scenes[k], calls));
+    }
+    const Interval ci = wilson(complete, n);
+    double mean_ms = 0.0;
+    for (double v : ms)
+      mean_ms += v / std::max(1, n);
+    rules.push_back({{"rule", kRules[r].name},
+                     {"complete", static_cast<double>(complete) / std::max(1, n)},
+                     {"complete_ci", {ci.lo, ci.hi}},
+                     {"mean_calls", calls_sum / std::max(1, n)},
+                     {"mean_planning_ms", mean_ms},
+                     {"p90_planning_ms", percentile(ms, 0.9)},
+                     {"paper_complete_percent", kRules[r].paper},
+                     {"paper_calls", kRules[r].paper_calls}});
+  }
+  // Q1: EAC deployed against Online, scene by scene.
+  int pass = 0, contact = 0, lift = 0, complete = 0, recovered = 0, harmed = 0;
+  int rec_analytical = 0, rec_physical = 0;
+  int online_analytical = 0, online_physical = 0, eac_analytical = 0, eac_rejected = 0,
+      eac_physical = 0;
+  for (int k = 0; k < n; ++k) {
+    const SelectionScene& s = scenes[k];
+    const SelectionCandidate& o = s.candidates[0];
+    const bool online_ok = o.planned && o.outcome.complete;
+    if (!online_ok) (o.passed ? online_physical : online_analytical) += 1;
+    const int e = pick[3][k];
+    const bool eac_ok = e >= 0 && s.candidates[e].outcome.complete;
+    if (e >= 0) {
+      const sim::Outcome& x = s.candidates[e].outcome;
+      pass += s.candidates[e].passed;
+      contact += x.contact;
+      lift += x.lift;
+      complete += x.complete;
+      if (!x.complete) ++eac_physical;
+    } else {
+      bool any_passed = false;
+      for (const auto& c : s.candidates)
+        any_passed = any_passed || c.passed;
+      (any_passed ? eac_rejected : eac_analytical) += 1;
+    }
+    if (!online_ok && eac_ok) {
+      ++recovered;
+      (o.passed ? rec_physical : rec_analytical) += 1;
+    }
+    harmed += online_ok && !eac_ok;
+  }
+  const double d = std::max(1, n);
+  auto rate = [&](int x) {
+    const Interval ci = wilson(x, n);
+    return nlohmann::ordered_json{{"rate", x / d}, {"ci", {ci.lo, ci.hi}}};
+  };
+  return {{"scenes", n},
+          {"seed", seed},
+          {"tau_eac", tau},
+          {"rules", rules},
+          {"eac_deployed",
+           {{"pass", rate(pass)},
+            {"contact", rate(contact)},
+            {"lift", rate(lift)},
+            {"complete", rate(complete)},
+            {"recovered_vs_online", recovered},
+            {"recovered_online_analytical", rec_analytical},
+            {"recovered_online_physical", rec_physical},
+            {"harmed_vs_online", harmed},
+            {"online_failures", {{"analytical", online_analytical}, {"physical", online_physical}}},
+            {"eac_failures",
+             {{"analytical", eac_analytical},
+              {"rejected_all", eac_rejected},
+              {"physical", eac_physical}}},
+            {"paper",
+             {{"complete_percent", 99.06},
+              {"online_complete_percent", 96.26},
+              {"recovered", 149},
+              {"harmed", 9},
+              {"mean_calls", 1.1258}}}}}};
+}
+
+std::string selectionMarkdown(const nlohmann::ordered_json& j) {
+  std::string md = fmt::format(
+      "Candidate coverage and selection on {} fresh scenes (seed {}, simulator seed = scene "
+      "index), tau_EAC = {:.4f}:\n\n"
+      "| rule | complete | 95 % interval | mean calls | mean / p90 planning [ms] | paper complete "
+      "/ calls |\n|---|---|---|---|---|---|\n",
+      j["scenes"].get<int>(), j["seed"].get<std::uint64_t>(), j["tau_eac"].get<double>());
+  for (const auto& r : j["rules"])
+    md += fmt::format("| {} | {:.2f} % | [{:.2f}, {:.2f}] | {:.3f} | {:.2f} / {:.2f} | {:.2f} % / "
+                      "{:.2f} |\n",
+                      r["rule"].get<std::string>(), 100 * r["complete"].get<double>(),
+                      100 * r["complete_ci"][0].get<double>(),
+                      100 * r["complete_ci"][1].get<double>(), r["mean_calls"].get<double>(),
+                      r["mean_planning_ms"].get<double>(), r["p90_planning_ms"].get<double>(),
+                      r["paper_complete_percent"].get<double>(), r["paper_calls"].get<double>());
+  const auto& e = j["eac_deployed"];
+  auto pct = [&](const char* k) {
+    return fmt::format("{:.2f} % [{:.2f}, {:.2f}]", 100 * e[k]["rate"].get<double>(),
+                       100 * e[k]["ci"][0].get<double>(), 100 * e[k]["ci"][1].get<double>());
+  };
+  md += fmt::format(
+      "\nEAC deployed (Q1 column): pass {}, contact {}, lift {}, complete {}; against Online: {} "
+      "recovered ({} from an Online analytical failure, {} from a physical one), {} harmed. "
+      "Failures left: Online {} analytical + {} physical; EAC {} analytical + {} with no "
+      "candidate reaching tau_EAC + {} physical.\n",
+      pct("pass"), pct("contact"), pct("lift"), pct("complete"), e["recovered_vs_online"].get<int>(),
+      e["recovered_online_analytical"].get<int>(), e["recovered_online_physical"].get<int>(),
+      e["harmed_vs_online"].get<int>(), e["online_failures"]["analytical"].get<int>(),
+      e["online_failures"]["physical"].get<int>(), e["eac_failures"]["analytical"].get<int>(),
+      e["eac_failures"]["rejected_all"].get<int>(), e["eac_failures"]["physical"].get<int>());
+  return md;
+}
+
+}  // namespace talon::experiments
