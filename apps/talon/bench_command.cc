@@ -7,6 +7,9 @@
 #include "commands.h"
 #include "talon/core/error.h"
 #include "talon/core/parallel.h"
+#include "talon/core/statistics.h"
+#include "talon/critic/critic.h"
+#include "talon/deploy/deployed_planner.h"
 #include "talon/experiments/execution.h"
 #include "talon/planner/batch.h"
 
@@ -92,6 +95,55 @@ void runBenchSim(const BenchSimOptions& o) {
                                     t.rollouts - agree, t.rollouts));
 }
 
+struct BenchDeployOptions {
+  planner::PlannerFiles files;
+  std::string online = std::string(TALON_SOURCE_DIR) + "/models/prior-online.safetensors";
+  std::string critic = critic::defaultCriticModelPath();
+  std::string critic_file = critic::defaultCriticPath();
+  int conditions = 500;
+  std::uint64_t seed = 7;
+};
+
+// The deployed planner on one thread, one condition after the other: time per plan (prior,
+// optimizer calls, critic), calls and acceptance.
+void runBenchDeploy(const BenchDeployOptions& o) {
+  if (o.conditions < 1) throw InputError("--conditions must be >= 1");
+  const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
+  const deploy::DeployedPlanner planner =
+      deploy::DeployedPlanner::load(pipeline, o.online, o.critic, o.critic_file);
+  opt::WholeBodyProblem ws = pipeline.makeWorkspace();
+  std::vector<double> total, solve, critic_ms, prior;
+  int calls = 0, accepted = 0;
+  Progress progress("bench deploy: plans");
+  for (int k = 0; k < o.conditions; ++k) {
+    const deploy::DeployResult r = planner.plan(pipeline.sampleCondition(o.seed, k), ws);
+    total.push_back(r.timings.total_ms);
+    solve.push_back(r.timings.solve_ms);
+    critic_ms.push_back(r.timings.critic_ms);
+    prior.push_back(r.timings.prior_ms);
+    calls += r.calls();
+    accepted += r.ok();
+    progress(k + 1, o.conditions);
+  }
+  auto stats = [](const std::vector<double>& v) {
+    return nlohmann::ordered_json{{"median", percentile(v, 0.5)},
+                                  {"p90", percentile(v, 0.9)},
+                                  {"max", percentile(v, 1.0)}};
+  };
+  std::cout << nlohmann::ordered_json{{"conditions", o.conditions},
+                                      {"seed", o.seed},
+                                      {"threads", 1},
+                                      {"tau_eac", planner.tau()},
+                                      {"accepted", static_cast<double>(accepted) / o.conditions},
+                                      {"mean_calls", static_cast<double>(calls) / o.conditions},
+                                      {"total_ms", stats(total)},
+                                      {"solve_ms", stats(solve)},
+                                      {"critic_ms", stats(critic_ms)},
+                                      {"prior_ms", stats(prior)}}
+                   .dump(2)
+            << std::endl;
+}
+
 }  // namespace
 
 void registerBenchCommands(CLI::App& app) {
@@ -117,6 +169,17 @@ void registerBenchCommands(CLI::App& app) {
   simb->add_option("--jobs", so->jobs, "Threads (default: all cores)");
   simb->add_option("--seed", so->seed, "Condition seed");
   simb->callback([so] { runBenchSim(*so); });
+
+  auto dopt = std::make_shared<BenchDeployOptions>();
+  CLI::App* dep = bench->add_subcommand(
+      "deploy", "The deployed planner on one thread: planning time per stage, calls, acceptance");
+  addPlannerOptions(dep, &dopt->files);
+  dep->add_option("--online", dopt->online, "Online prior");
+  dep->add_option("--critic", dopt->critic, "Critic model");
+  dep->add_option("--critic-config", dopt->critic_file, "Critic settings (YAML)");
+  dep->add_option("--conditions", dopt->conditions, "Number of conditions");
+  dep->add_option("--seed", dopt->seed, "Condition seed");
+  dep->callback([dopt] { runBenchDeploy(*dopt); });
 }
 
 }  // namespace talon::cli

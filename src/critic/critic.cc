@@ -72,35 +72,44 @@ Vec3 CriticNet::forward(const VecX& x) const {
   return layers_.back().weight * h + layers_.back().bias;
 }
 
-Vec3 CriticNet::forwardBackward(const VecX& x, const Vec3& grad_logits, VecX* grad_in) const {
+Vec3 CriticNet::forward(const VecX& x, Cache* cache) const {
   const std::size_t n = layers_.size();
-  // Forward, keeping per hidden layer the normalized pre-activation, 1/sigma and the output
-  // of LayerNorm (the SiLU input).
-  std::vector<VecX> xhat(n - 1), act_in(n - 1);
-  std::vector<double> inv(n - 1);
+  cache->xhat.resize(n - 1);
+  cache->act_in.resize(n - 1);
+  cache->inv.resize(n - 1);
   VecX h = x;
   for (std::size_t i = 0; i + 1 < n; ++i) {
     const CriticLayer& l = layers_[i];
-    const VecX a = l.weight * h + l.bias;
+    VecX& a = cache->act_in[i];
+    a.noalias() = l.weight * h;
+    a += l.bias;
     const double mean = a.mean();
-    inv[i] = 1.0 / std::sqrt((a.array() - mean).square().mean() + kNormEps);
-    xhat[i] = (a.array() - mean) * inv[i];
-    act_in[i] = (xhat[i].array() * l.norm_gain.array() + l.norm_bias.array()).matrix();
-    h = act_in[i].array() / (1.0 + (-act_in[i].array()).exp());
+    cache->inv[i] = 1.0 / std::sqrt((a.array() - mean).square().mean() + kNormEps);
+    cache->xhat[i] = (a.array() - mean) * cache->inv[i];
+    a = (cache->xhat[i].array() * l.norm_gain.array() + l.norm_bias.array()).matrix();
+    h = a.array() / (1.0 + (-a.array()).exp());
   }
-  const Vec3 logits = layers_.back().weight * h + layers_.back().bias;
-  // Backward.
+  return layers_.back().weight * h + layers_.back().bias;
+}
+
+VecX CriticNet::backward(const Cache& cache, const Vec3& grad_logits) const {
   VecX g = layers_.back().weight.transpose() * grad_logits;
-  for (std::size_t i = n - 1; i-- > 0;) {
+  for (std::size_t i = layers_.size() - 1; i-- > 0;) {
     const CriticLayer& l = layers_[i];
-    const Eigen::ArrayXd s = 1.0 / (1.0 + (-act_in[i].array()).exp());
-    const Eigen::ArrayXd dact = s * (1.0 + act_in[i].array() * (1.0 - s));  // SiLU'
-    const Eigen::ArrayXd gx = g.array() * dact * l.norm_gain.array();       // d/d xhat
-    const VecX ga = (inv[i] * (gx - gx.mean() - xhat[i].array() * (gx * xhat[i].array()).mean()))
-                        .matrix();
-    g = l.weight.transpose() * ga;
+    const Eigen::ArrayXd& a = cache.act_in[i].array();
+    const Eigen::ArrayXd s = 1.0 / (1.0 + (-a).exp());
+    const Eigen::ArrayXd gx = g.array() * s * (1.0 + a * (1.0 - s)) * l.norm_gain.array();
+    const Eigen::ArrayXd& xh = cache.xhat[i].array();
+    const VecX ga = (cache.inv[i] * (gx - gx.mean() - xh * (gx * xh).mean())).matrix();
+    g.noalias() = l.weight.transpose() * ga;
   }
-  *grad_in = g;
+  return g;
+}
+
+Vec3 CriticNet::forwardBackward(const VecX& x, const Vec3& grad_logits, VecX* grad_in) const {
+  Cache cache;
+  const Vec3 logits = forward(x, &cache);
+  *grad_in = backward(cache, grad_logits);
   return logits;
 }
 
@@ -136,8 +145,9 @@ CriticEvaluation Critic::evaluate(const VecX& psi, const ScoreSettings& score,
   const VecX x = (psi - mean_).cwiseQuotient(std_);
   const int k = static_cast<int>(members_.size());
   r.logits.resize(k);
+  std::vector<CriticNet::Cache> caches(gradient ? k : 0);
   for (int i = 0; i < k; ++i)
-    r.logits[i] = members_[i].forward(x);
+    r.logits[i] = gradient ? members_[i].forward(x, &caches[i]) : members_[i].forward(x);
   for (const Vec3& l : r.logits)
     r.mean += l / k;
   for (const Vec3& l : r.logits)
@@ -149,7 +159,7 @@ CriticEvaluation Critic::evaluate(const VecX& psi, const ScoreSettings& score,
   r.score = -r.energy;
   if (!gradient) return r;
   // dE/dl_ih = dE/dl~_h (1/K - beta (l_ih - mu_h) / (K sigma_h)).
-  VecX gx = VecX::Zero(x.size()), gi;
+  VecX gx = VecX::Zero(x.size());
   for (int i = 0; i < k; ++i) {
     Vec3 g;
     for (int h = 0; h < kHeads; ++h) {
@@ -157,8 +167,7 @@ CriticEvaluation Critic::evaluate(const VecX& psi, const ScoreSettings& score,
                                                 : 0.0;
       g[h] = de_dl[h] * (1.0 / k - score.beta * dsigma);
     }
-    members_[i].forwardBackward(x, g, &gi);
-    gx += gi;
+    gx += members_[i].backward(caches[i], g);
   }
   r.energy_gradient = gx.cwiseQuotient(std_);
   return r;

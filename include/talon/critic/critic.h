@@ -42,6 +42,15 @@ class CriticNet {
   explicit CriticNet(std::vector<CriticLayer> layers);
   /// Logits for standardized features @p x.
   Vec3 forward(const VecX& x) const;
+  /// What the backward pass needs from the forward pass (per hidden layer).
+  struct Cache {
+    std::vector<VecX> xhat, act_in;  ///< normalized pre-activation, SiLU input
+    std::vector<double> inv;         ///< 1 / sigma of LayerNorm
+  };
+  /// Logits, keeping the activations in @p cache for backward().
+  Vec3 forward(const VecX& x, Cache* cache) const;
+  /// (d logits / d x)^T @p grad_logits at the forward pass of @p cache.
+  VecX backward(const Cache& cache, const Vec3& grad_logits) const;
   /// Logits, and into @p grad_in the input gradient (d logits / d x)^T @p grad_logits.
   Vec3 forwardBackward(const VecX& x, const Vec3& grad_logits, VecX* grad_in) const;
   const std::vector<CriticLayer>& layers() const { return layers_; }

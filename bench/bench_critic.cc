@@ -1,0 +1,73 @@
+// Benchmarks of the critic at run time: the ensemble of three 90-64-32-3 members (score only,
+// and score with dE/dPsi), and the feature map Psi with its one-solve pullback to dE/dz.
+// Run: build/bin/talon_bench_critic
+#include <benchmark/benchmark.h>
+
+#include "talon/core/rng.h"
+#include "talon/critic/critic.h"
+#include "talon/critic/features.h"
+#include "talon/planner/pipeline.h"
+
+namespace {
+
+using namespace talon;
+
+critic::Critic randomCritic() {
+  Rng rng(1);
+  const std::vector<int> sizes{90, 64, 32, 3};
+  std::vector<critic::CriticNet> nets;
+  for (int m = 0; m < 3; ++m) {
+    std::vector<critic::CriticLayer> layers;
+    for (std::size_t i = 0; i + 1 < sizes.size(); ++i) {
+      critic::CriticLayer l;
+      l.weight = MatX::NullaryExpr(sizes[i + 1], sizes[i], [&] { return 0.2 * rng.normal(); });
+      l.bias = VecX::NullaryExpr(sizes[i + 1], [&] { return 0.1 * rng.normal(); });
+      if (i + 2 < sizes.size()) {
+        l.norm_gain = VecX::Ones(sizes[i + 1]);
+        l.norm_bias = VecX::Zero(sizes[i + 1]);
+      }
+      layers.push_back(l);
+    }
+    nets.emplace_back(layers);
+  }
+  return critic::Critic(nets, VecX::Zero(90), VecX::Ones(90), critic::FeatureSettings{});
+}
+
+void BM_CriticScore(benchmark::State& state) {
+  const critic::Critic c = randomCritic();
+  Rng rng(2);
+  const VecX psi = rng.normalVector(90);
+  const critic::ScoreSettings s;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(c.evaluate(psi, s, false).score);
+}
+BENCHMARK(BM_CriticScore);
+
+void BM_CriticScoreWithInputGradient(benchmark::State& state) {
+  const critic::Critic c = randomCritic();
+  Rng rng(2);
+  const VecX psi = rng.normalVector(90);
+  const critic::ScoreSettings s;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(c.evaluate(psi, s, true).energy_gradient.data());
+}
+BENCHMARK(BM_CriticScoreWithInputGradient);
+
+// Psi(c, z) of a planned trajectory and the pullback of a feature gradient to dE/dz.
+void BM_FeaturesAndPullback(benchmark::State& state) {
+  const planner::Pipeline pipeline = planner::Pipeline::load();
+  opt::WholeBodyProblem ws = pipeline.makeWorkspace();
+  const scene::Condition c = pipeline.sampleCondition(7, 0);
+  const planner::PlanResult plan = pipeline.plan(c, *pipeline.heuristic(), ws, nullptr, {false});
+  const critic::FeatureMap map(critic::FeatureSettings{}, pipeline.layout());
+  traj::MincoS3 minco;
+  Rng rng(3);
+  const VecX g = rng.normalVector(map.size());
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(map.compute(ws, plan.optimization.z, &minco).data());
+    benchmark::DoNotOptimize(map.pullback(ws, plan.optimization.z, &minco, g).data());
+  }
+}
+BENCHMARK(BM_FeaturesAndPullback);
+
+}  // namespace
