@@ -14,6 +14,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
+def num(x):
+    """A number for the title, "n/a" where the report has none (one class absent)."""
+    return "n/a" if x is None else f"{x:.3f}"
+
+
 def main():
     with open(sys.argv[1]) as f:
         d = json.load(f)
@@ -32,7 +37,7 @@ def main():
         a.set_ylim(0, 1)
         a.set_xlabel("predicted probability")
         a.set_ylabel("observed frequency")
-        a.set_title(f"{name}: AUC {h['auc']:.3f}, ECE {h['ece']:.3f}")
+        a.set_title(f"{name}: AUC {num(h['auc'])}, ECE {num(h['ece'])}")
         a.grid(alpha=0.3)
         a.legend(loc="upper left", fontsize=8)
     for k, m in enumerate(d["members"]):
@@ -44,7 +49,7 @@ def main():
     ax[3].grid(alpha=0.3)
     ax[3].legend(fontsize=7)
     fig.suptitle(f"Critic on {d['test']['rows']} held-out candidates "
-                 f"(same-scene ranking accuracy {d['test']['pair_ranking_accuracy']:.3f})")
+                 f"(same-scene ranking accuracy {num(d['test']['pair_ranking_accuracy'])})")
     fig.tight_layout()
     fig.savefig(sys.argv[2], dpi=110)
 

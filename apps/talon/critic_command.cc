@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <filesystem>
+#include <limits>
 #include <iostream>
 #include <memory>
 
@@ -36,7 +37,7 @@ struct LabelOptions {
   std::string offline = modelPath("prior-offline.safetensors");
   std::string online = modelPath("prior-online.safetensors");
   std::string scale;
-  int scenes = 0;
+  int scenes = -1;  // -1: not given
   std::uint64_t seed = 300;
   std::string out, parts;
   int jobs = 0;
@@ -44,11 +45,12 @@ struct LabelOptions {
 };
 
 void runLabels(const LabelOptions& o) {
-  if (!o.scale.empty() && o.scenes > 0)
-    throw InputError("give --scale or --scenes, not both");
+  if (!o.scale.empty() && o.scenes != -1) throw InputError("give --scale or --scenes, not both");
+  if (o.scenes != -1 && o.scenes < 1) throw InputError("--scenes must be >= 1");
   checkOutputs({o.out});
   experiments::LabelJob job;
-  job.scenes = o.scenes > 0 ? o.scenes : experiments::labelScale(o.scale.empty() ? "small" : o.scale).scenes;
+  job.scenes = o.scenes > 0 ? o.scenes
+                            : experiments::labelScale(o.scale.empty() ? "small" : o.scale).scenes;
   job.seed = o.seed;
   job.offline_prior = o.offline;
   job.online_prior = o.online;
@@ -175,6 +177,11 @@ nlohmann::ordered_json quality(const critic::Critic& c, const critic::ScoreSetti
           {"pair_ranking_accuracy", pr.accuracy}};
 }
 
+// A JSON number, NaN for null (an AUC without both classes is written as null).
+double number(const nlohmann::ordered_json& j) {
+  return j.is_number() ? j.get<double>() : std::numeric_limits<double>::quiet_NaN();
+}
+
 void runTrainCritic(const CriticTrainOptions& o) {
   const std::string report = o.report.empty() ? o.out + ".quality.json" : o.report;
   const std::string stem = report.substr(0, report.rfind('.'));
@@ -238,7 +245,7 @@ void runTrainCritic(const CriticTrainOptions& o) {
   meta["seed"] = std::to_string(t.seed);
   meta["split_rows"] = fmt::format("train {}, validation {}, calibration {}, test {}", train.size(),
                                    val.size(), cal.size(), test.size());
-  meta["test_auc_complete"] = fmt::format("{:.4f}", q["heads"]["complete"]["auc"].get<double>());
+  meta["test_auc_complete"] = fmt::format("{:.4f}", number(q["heads"]["complete"]["auc"]));
   meta["command"] = fmt::format("talon train critic --data {} --out {}", o.data, o.out);
   for (std::size_t m = 0; m < members.size(); ++m)
     meta[fmt::format("member{}_epochs", m)] =
@@ -275,8 +282,8 @@ void runTrainCritic(const CriticTrainOptions& o) {
       "tau_EAC {:.4f} (calibration: {:.1f} % complete at {:.2f} calls vs {:.1f} % for the "
       "nominal) -> {}, {}\n",
       rows.size(), train.size(), val.size(), cal.size(), test.size(),
-      q["heads"]["contact"]["auc"].get<double>(), q["heads"]["lift"]["auc"].get<double>(),
-      q["heads"]["complete"]["auc"].get<double>(), q["pair_ranking_accuracy"].get<double>(),
+      number(q["heads"]["contact"]["auc"]), number(q["heads"]["lift"]["auc"]),
+      number(q["heads"]["complete"]["auc"]), number(q["pair_ranking_accuracy"]),
       q["pairs"].get<long>(), tau.tau, 100 * tau.complete_rate, tau.mean_calls,
       100 * nominal.complete_rate, o.out, report);
 }
@@ -335,7 +342,8 @@ void registerCriticCommands(CLI::App& app) {
   labels->add_option("--offline", l->offline, "Offline prior");
   labels->add_option("--online", l->online, "Online prior");
   labels->add_option("--scale", l->scale, "small (3,000 scenes, < 1 h here) or paper (28,454)");
-  labels->add_option("--scenes", l->scenes, "Number of scenes (instead of --scale)");
+  labels->add_option("--scenes", l->scenes, "Number of scenes (instead of --scale)")
+      ->check(CLI::Range(1, 100000000));
   labels->add_option("--seed", l->seed, "Condition seed (disjoint from the evaluation's 900)");
   labels->add_option("--out", l->out, "Output HDF5 file")->required();
   labels->add_option("--parts", l->parts,

@@ -23,9 +23,13 @@ SceneSplit splitByScene(const VecX& scene, double validation, double calibration
   for (int i = static_cast<int>(ids.size()) - 1; i > 0; --i)
     std::swap(ids[i], ids[rng.index(i + 1)]);
   const int n = static_cast<int>(ids.size());
-  const int n_test = static_cast<int>(std::floor(test * n));
-  const int n_cal = static_cast<int>(std::floor(calibration * n));
-  const int n_val = static_cast<int>(std::floor(validation * n));
+  // A split with a positive fraction gets at least one scene when there are enough to leave
+  // the training split some.
+  auto count = [&](double f) {
+    const int k = static_cast<int>(std::floor(f * n));
+    return f > 0.0 && k == 0 && n >= 4 ? 1 : k;
+  };
+  const int n_test = count(test), n_cal = count(calibration), n_val = count(validation);
   SceneSplit s;
   for (int k = 0; k < n; ++k) {
     std::vector<int>* to = k < n_test                   ? &s.test
