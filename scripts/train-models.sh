@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Rebuilds the shipped models in models/ with the project's own pipeline and records the
 # commands and data hashes in models/MODELS.md. Scale: the paper's (5,000 offline
-# trajectories, 12,000 selected inputs); about 6 minutes on 2 cores.
+# trajectories, 12,000 selected inputs); about 6 minutes on 2 cores, then the critic
+# (scripts/train-critic.sh, about 30 minutes more).
 # Usage: scripts/train-models.sh
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
@@ -38,3 +39,5 @@ run "$talon" eval init --methods heuristic,offline,online --conditions 1000 --se
 } > models/MODELS.md
 rm -f "$log"
 echo "wrote models/MODELS.md"
+# The critic depends on the priors: rebuild it (and its section of MODELS.md) from them.
+TALON="$talon" "$repo/scripts/train-critic.sh"

@@ -69,25 +69,26 @@ void runBenchSim(const BenchSimOptions& o) {
     agree += t.outcomes[i].contact == d.outcomes[i].contact &&
              t.outcomes[i].lift == d.outcomes[i].lift &&
              t.outcomes[i].complete == d.outcomes[i].complete;
-  std::cout << nlohmann::ordered_json{
-      {"rollouts", t.rollouts},
-      {"threads", t.threads},
-      {"timestep_s", simulator.settings().timestep_s},
-      {"wall_s", t.wall_s},
-      {"simulated_s", t.simulated_s},
-      {"mean_rollout_simulated_s", t.simulated_s / t.rollouts},
-      {"rollouts_per_s", t.rollouts / t.wall_s},
-      {"four_second_rollouts_per_s", t.simulated_s / 4.0 / t.wall_s},
-      {"real_time_factor", t.simulated_s / t.wall_s},
-      {"us_per_step_per_thread", t.us_per_step_per_thread},
-      {"label_collection",
-       {{"wall_s", d.wall_s},
-        {"simulated_s", d.simulated_s},
-        {"stopped_early", d.stopped_early},
-        {"rollouts_per_s", d.rollouts / d.wall_s},
-        {"four_second_rollouts_per_s_equivalent", t.simulated_s / 4.0 / d.wall_s},
-        {"speedup", t.wall_s / d.wall_s},
-        {"labels_agree", agree}}}}
+  std::cout << nlohmann::ordered_json{{"rollouts", t.rollouts},
+                                      {"threads", t.threads},
+                                      {"timestep_s", simulator.settings().timestep_s},
+                                      {"wall_s", t.wall_s},
+                                      {"simulated_s", t.simulated_s},
+                                      {"mean_rollout_simulated_s", t.simulated_s / t.rollouts},
+                                      {"rollouts_per_s", t.rollouts / t.wall_s},
+                                      {"four_second_rollouts_per_s",
+                                       t.simulated_s / 4.0 / t.wall_s},
+                                      {"real_time_factor", t.simulated_s / t.wall_s},
+                                      {"us_per_step_per_thread", t.us_per_step_per_thread},
+                                      {"label_collection",
+                                       {{"wall_s", d.wall_s},
+                                        {"simulated_s", d.simulated_s},
+                                        {"stopped_early", d.stopped_early},
+                                        {"rollouts_per_s", d.rollouts / d.wall_s},
+                                        {"four_second_rollouts_per_s_equivalent",
+                                         t.simulated_s / 4.0 / d.wall_s},
+                                        {"speedup", t.wall_s / d.wall_s},
+                                        {"labels_agree", agree}}}}
                    .dump(2)
             << std::endl;
   if (agree != t.rollouts)
@@ -126,9 +127,8 @@ void runBenchDeploy(const BenchDeployOptions& o) {
     progress(k + 1, o.conditions);
   }
   auto stats = [](const std::vector<double>& v) {
-    return nlohmann::ordered_json{{"median", percentile(v, 0.5)},
-                                  {"p90", percentile(v, 0.9)},
-                                  {"max", percentile(v, 1.0)}};
+    return nlohmann::ordered_json{
+        {"median", percentile(v, 0.5)}, {"p90", percentile(v, 0.9)}, {"max", percentile(v, 1.0)}};
   };
   std::cout << nlohmann::ordered_json{{"conditions", o.conditions},
                                       {"seed", o.seed},

@@ -3,8 +3,8 @@
 #include <fmt/format.h>
 
 #include <filesystem>
-#include <limits>
 #include <iostream>
+#include <limits>
 #include <memory>
 
 #include "cli_util.h"
@@ -49,8 +49,8 @@ void runLabels(const LabelOptions& o) {
   if (o.scenes != -1 && o.scenes < 1) throw InputError("--scenes must be >= 1");
   checkOutputs({o.out});
   experiments::LabelJob job;
-  job.scenes = o.scenes > 0 ? o.scenes
-                            : experiments::labelScale(o.scale.empty() ? "small" : o.scale).scenes;
+  job.scenes =
+      o.scenes > 0 ? o.scenes : experiments::labelScale(o.scale.empty() ? "small" : o.scale).scenes;
   job.seed = o.seed;
   job.offline_prior = o.offline;
   job.online_prior = o.online;
@@ -88,8 +88,8 @@ void runLabels(const LabelOptions& o) {
   }
   if (!lead) return;
   experiments::LabelDataset d = experiments::mergeLabels(pipeline, simulator, job);
-  d.attributes["command"] =
-      fmt::format("talon dataset critic --scenes {} --seed {} --out {}", job.scenes, job.seed, o.out);
+  d.attributes["command"] = fmt::format("talon dataset critic --scenes {} --seed {} --out {}",
+                                        job.scenes, job.seed, o.out);
   d.save(o.out);
   int flown = 0, complete = 0, passed = 0;
   for (int i = 0; i < d.size(); ++i) {
@@ -135,9 +135,9 @@ VecX deployCall(const experiments::LabelDataset& d) {
   VecX call(d.size());
   for (int i = 0; i < d.size(); ++i) {
     const auto source = static_cast<experiments::CandidateSource>(std::lround(d.source(i)));
-    call[i] = source == experiments::CandidateSource::kOnline ? 0.0
+    call[i] = source == experiments::CandidateSource::kOnline               ? 0.0
               : source == experiments::CandidateSource::kDeployPerturbation ? d.variant(i)
-                                                                              : -1.0;
+                                                                            : -1.0;
   }
   return call;
 }
@@ -150,7 +150,8 @@ nlohmann::ordered_json quality(const critic::Critic& c, const critic::ScoreSetti
   MatX mean(n, critic::kHeads);
   VecX s(n), scene(n);
   for (int i = 0; i < n; ++i) {
-    const critic::CriticEvaluation e = c.evaluate(d.features.row(rows[i]).transpose(), score, false);
+    const critic::CriticEvaluation e =
+        c.evaluate(d.features.row(rows[i]).transpose(), score, false);
     mean.row(i) = e.mean.transpose();
     s[i] = e.score;
     scene[i] = d.scene(rows[i]);
@@ -162,7 +163,10 @@ nlohmann::ordered_json quality(const critic::Critic& c, const critic::ScoreSetti
     const auto bins = critic::reliability(p, y.col(h), 10);
     nlohmann::ordered_json jb = nlohmann::ordered_json::array();
     for (const auto& b : bins)
-      jb.push_back({{"lo", b.lo}, {"hi", b.hi}, {"count", b.count}, {"predicted", b.predicted},
+      jb.push_back({{"lo", b.lo},
+                    {"hi", b.hi},
+                    {"count", b.count},
+                    {"predicted", b.predicted},
                     {"observed", b.observed}});
     heads[critic::headName(h)] = {{"auc", critic::rocAuc(mean.col(h), y.col(h))},
                                   {"positive_rate", y.col(h).mean()},
@@ -192,8 +196,8 @@ void runTrainCritic(const CriticTrainOptions& o) {
   const experiments::LabelDataset d = experiments::LabelDataset::load(o.data);
   const std::vector<int> rows = flownRows(d);
   if (rows.size() < 50)
-    throw InputError(fmt::format("{}: {} flown candidates; the critic needs at least 50", o.data,
-                                 rows.size()));
+    throw InputError(
+        fmt::format("{}: {} flown candidates; the critic needs at least 50", o.data, rows.size()));
   const critic::TrainSettings& t = settings.train;
   VecX scene_all = d.scene.col(0);
   const critic::SceneSplit split =
@@ -230,8 +234,8 @@ void runTrainCritic(const CriticTrainOptions& o) {
       cs, pick(d.passed, cal).col(0), pick(d.labels, cal).col(2), pick(d.scene, cal).col(0),
       pick(MatX(call), cal).col(0), settings.deploy.max_calls);
   const critic::DeployReplay nominal = critic::replayDeployment(
-      -1e300, cs, pick(d.passed, cal).col(0), pick(d.labels, cal).col(2),
-      pick(d.scene, cal).col(0), pick(MatX(call), cal).col(0), settings.deploy.max_calls);
+      -1e300, cs, pick(d.passed, cal).col(0), pick(d.labels, cal).col(2), pick(d.scene, cal).col(0),
+      pick(MatX(call), cal).col(0), settings.deploy.max_calls);
   const nlohmann::ordered_json q = quality(c, settings.score, d, test);
   auto& meta = c.metadata();
   meta["tau_eac"] = fmt::format("{:.17g}", tau.tau);
@@ -258,22 +262,23 @@ void runTrainCritic(const CriticTrainOptions& o) {
                       {"best_epoch", m.best_epoch},
                       {"train", m.train_curve},
                       {"validation", m.validation_curve}});
-  const nlohmann::ordered_json out = {
-      {"model", o.out},
-      {"data", o.data},
-      {"data_hash", d.hash()},
-      {"split",
-       {{"train", train.size()}, {"validation", val.size()}, {"calibration", cal.size()},
-        {"test", test.size()}}},
-      {"tau_eac", tau.tau},
-      {"calibration",
-       {{"scenes", tau.scenes},
-        {"complete_rate", tau.complete_rate},
-        {"mean_calls", tau.mean_calls},
-        {"unaccepted", tau.unaccepted},
-        {"online_nominal_complete_rate", nominal.complete_rate}}},
-      {"test", q},
-      {"members", curves}};
+  const nlohmann::ordered_json out = {{"model", o.out},
+                                      {"data", o.data},
+                                      {"data_hash", d.hash()},
+                                      {"split",
+                                       {{"train", train.size()},
+                                        {"validation", val.size()},
+                                        {"calibration", cal.size()},
+                                        {"test", test.size()}}},
+                                      {"tau_eac", tau.tau},
+                                      {"calibration",
+                                       {{"scenes", tau.scenes},
+                                        {"complete_rate", tau.complete_rate},
+                                        {"mean_calls", tau.mean_calls},
+                                        {"unaccepted", tau.unaccepted},
+                                        {"online_nominal_complete_rate", nominal.complete_rate}}},
+                                      {"test", q},
+                                      {"members", curves}};
   writeOutput(report, out.dump(1) + "\n");
   runPlotter("plot_critic_quality.py", {report, stem + ".png"});
   std::cout << fmt::format(
@@ -310,8 +315,8 @@ void runSelect(const SelectOptions& o) {
       deploy::DeployedPlanner::load(pipeline, o.online, o.critic, o.critic_file);
   const sim::Simulator simulator(pipeline.robot(), pipeline.scene(),
                                  sim::loadSimSettings(o.sim_file));
-  Progress progress(fmt::format("eval select ({} candidates per scene, flown): scenes",
-                                planner.maxCalls()));
+  Progress progress(
+      fmt::format("eval select ({} candidates per scene, flown): scenes", planner.maxCalls()));
   const auto scenes = experiments::runSelection(pipeline, planner, simulator, o.conditions, o.seed,
                                                 threadCount(o.jobs), progress);
   nlohmann::ordered_json j = experiments::selectionJson(scenes, o.seed, planner.tau());

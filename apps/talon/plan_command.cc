@@ -48,9 +48,8 @@ void runDeployedPlan(const PlanOptions& o, const planner::Pipeline& pipeline,
     std::cout << fmt::format("call {} ({}): {}\n", a.call, a.plan.init.method,
                              a.accepted ? fmt::format("accepted, J {:.1f}, score {:.3f} >= tau_EAC "
                                                       "{:.3f}, p_complete {:.2f}",
-                                                      a.plan.optimization.objective,
-                                                      a.critic.score, r.tau,
-                                                      a.critic.probability(2))
+                                                      a.plan.optimization.objective, a.critic.score,
+                                                      r.tau, a.critic.probability(2))
                                         : "rejected: " + a.rejection);
   std::cout << fmt::format(
       "{} after {} call(s); prior {:.3f} ms, optimizer {:.2f} ms, critic {:.3f} ms, total {:.2f} "
@@ -62,9 +61,10 @@ void runDeployedPlan(const PlanOptions& o, const planner::Pipeline& pipeline,
     std::cout << "picture -> " << o.plot << "\n";
   }
   if (!r.ok())
-    throw NotPassed(fmt::format("no trajectory reached tau_EAC in {} calls; the last is written "
-                                "for inspection to {}",
-                                r.calls(), o.out));
+    throw NotPassed(
+        fmt::format("no trajectory reached tau_EAC in {} calls; the last is written "
+                    "for inspection to {}",
+                    r.calls(), o.out));
   if (!plan.usable())
     throw NotPassed(fmt::format("the plan is not usable ({}); written for inspection to {}",
                                 plan.report.failure, o.out));

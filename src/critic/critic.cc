@@ -163,8 +163,8 @@ CriticEvaluation Critic::evaluate(const VecX& psi, const ScoreSettings& score,
   for (int i = 0; i < k; ++i) {
     Vec3 g;
     for (int h = 0; h < kHeads; ++h) {
-      const double dsigma = r.spread[h] > 1e-12 ? (r.logits[i][h] - r.mean[h]) / (k * r.spread[h])
-                                                : 0.0;
+      const double dsigma =
+          r.spread[h] > 1e-12 ? (r.logits[i][h] - r.mean[h]) / (k * r.spread[h]) : 0.0;
       g[h] = de_dl[h] * (1.0 / k - score.beta * dsigma);
     }
     gx += members_[i].backward(caches[i], g);
@@ -185,7 +185,8 @@ double Critic::threshold(const ScoreSettings& score) const {
   if (!score.calibrated_tau) return score.tau;
   const auto it = metadata_.find("tau_eac");
   if (it == metadata_.end())
-    throw InputError("critic: the model has no calibrated tau_eac (set score.calibrated_tau: false)");
+    throw InputError(
+        "critic: the model has no calibrated tau_eac (set score.calibrated_tau: false)");
   return parseReal(it->second, "critic metadata tau_eac");
 }
 

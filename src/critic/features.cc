@@ -94,11 +94,11 @@ std::string featureName(const FeatureLayout& layout, int k) {
   return fmt::format("{}.{}", kPhi[block], descriptorName(k - layout.phi(block)));
 }
 
-VecX FeatureMap::compute(const opt::WholeBodyProblem& problem, const VecX& z,
-                         traj::MincoS3* minco, MatX* jacobian) const {
+VecX FeatureMap::compute(const opt::WholeBodyProblem& problem, const VecX& z, traj::MincoS3* minco,
+                         MatX* jacobian) const {
   if (z.size() != layout_.size())
-    throw InputError(fmt::format("features: z has {} entries, the layout {}", z.size(),
-                                 layout_.size()));
+    throw InputError(
+        fmt::format("features: z has {} entries, the layout {}", z.size(), layout_.size()));
   problem.buildTrajectory(z, minco);
   const FeatureLayout& f = features_;
   const int grasp = layout_.graspWaypoint();
@@ -139,8 +139,8 @@ VecX FeatureMap::compute(const opt::WholeBodyProblem& problem, const VecX& z,
   return psi;
 }
 
-VecX FeatureMap::pullback(const opt::WholeBodyProblem& problem, const VecX& z,
-                          traj::MincoS3* minco, const VecX& g) const {
+VecX FeatureMap::pullback(const opt::WholeBodyProblem& problem, const VecX& z, traj::MincoS3* minco,
+                          const VecX& g) const {
   const FeatureLayout& f = features_;
   TALON_DEMAND(g.size() == f.size() && minco->pieces() == layout_.pieces(),
                "FeatureMap::pullback: sizes do not match (call compute() first)");
@@ -154,8 +154,8 @@ VecX FeatureMap::pullback(const opt::WholeBodyProblem& problem, const VecX& z,
   const double total = d.sum();
   const double t_g = d.head(grasp).sum();
   for (int k = 0; k < m; ++k)
-    grad_T[k] += g[f.eta()] / total + g[f.eta() + 1] * ((k < grasp ? total : 0.0) - t_g) /
-                                          (total * total);
+    grad_T[k] +=
+        g[f.eta()] / total + g[f.eta() + 1] * ((k < grasp ? total : 0.0) - t_g) / (total * total);
   // eta: b_g through the world end-effector position at t_g.
   if (g[f.eta() + 2] != 0.0) {
     const TimePoint p = timePoint(*minco, grasp, 0.0);
@@ -164,14 +164,14 @@ VecX FeatureMap::pullback(const opt::WholeBodyProblem& problem, const VecX& z,
     const Vec6 a = minco->pieceDerivative(p.piece, p.tau, 2);
     const Vec6 j = minco->pieceDerivative(p.piece, p.tau, 3);
     const robot::EndEffectorKinematics& ee = problem.endEffector();
-    const robot::EndEffectorState s = ee.evaluate(x.head<3>(), v.head<3>(), a.head<3>(),
-                                                  j.head<3>(), x.tail<3>(), v.tail<3>());
+    const robot::EndEffectorState s =
+        ee.evaluate(x.head<3>(), v.head<3>(), a.head<3>(), j.head<3>(), x.tail<3>(), v.tail<3>());
     const Vec3 dp = s.p_W - problem.graspPoint();
     const double b = dp.norm();
     if (b > 1e-12) {
       const robot::EndEffectorGradient eg =
-          ee.gradient(x.head<3>(), v.head<3>(), a.head<3>(), j.head<3>(), x.tail<3>(),
-                      v.tail<3>(), g[f.eta() + 2] * dp / b, Vec3::Zero());
+          ee.gradient(x.head<3>(), v.head<3>(), a.head<3>(), j.head<3>(), x.tail<3>(), v.tail<3>(),
+                      g[f.eta() + 2] * dp / b, Vec3::Zero());
       std::array<Vec6, 4> gk;
       gk[0] << eg.p_b, eg.p_D;
       gk[1] << eg.v_b, eg.v_D;

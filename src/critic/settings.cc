@@ -11,7 +11,8 @@ TALON_DEFINE_SCHEMA(LabelSettings, TALON_CRITIC_LABEL_FIELDS)
 namespace {
 void checkTrain(const FieldCheck& c, const TrainSettings& s) {
   c.require(s.validation_fraction + s.calibration_fraction + s.test_fraction <= 0.9,
-            "test_fraction", "validation + calibration + test fractions must leave >= 10 % to train");
+            "test_fraction",
+            "validation + calibration + test fractions must leave >= 10 % to train");
   c.require(!s.hidden.empty(), "hidden", "needs at least one hidden layer");
 }
 }  // namespace

@@ -23,8 +23,8 @@ std::vector<VecX> fixedPerturbations(const critic::DeploySettings& s, int dim) {
   return out;
 }
 
-DeployInitializer::DeployInitializer(learn::TrajectoryPrior prior,
-                                     const critic::DeploySettings& s, const traj::ZLayout& layout)
+DeployInitializer::DeployInitializer(learn::TrajectoryPrior prior, const critic::DeploySettings& s,
+                                     const traj::ZLayout& layout)
     : prior_(std::move(prior)), perturbations_(fixedPerturbations(s, layout.size())) {
   if (prior_.mlp().outputSize() != layout.size())
     throw InputError(fmt::format("prior predicts {} entries, this planner's layout has {}",
@@ -46,8 +46,7 @@ DeployedPlanner::DeployedPlanner(const planner::Pipeline& pipeline, learn::Traje
 }
 
 DeployedPlanner DeployedPlanner::load(const planner::Pipeline& pipeline,
-                                      const std::string& prior_path,
-                                      const std::string& critic_path,
+                                      const std::string& prior_path, const std::string& critic_path,
                                       const std::string& settings_path) {
   return DeployedPlanner(pipeline, learn::TrajectoryPrior::load(prior_path),
                          critic::Critic::load(critic_path),
@@ -108,9 +107,8 @@ DeployResult DeployedPlanner::plan(const scene::Condition& condition,
       if (!a.plan.passed())
         a.rejection = fmt::format("J = {:.1f} above tau_J", a.plan.optimization.objective);
       else if (!(a.critic.score >= tau_))
-        a.rejection =
-            fmt::format("score {:.3f} below tau_EAC {:.3f} (p_complete {:.2f})", a.critic.score,
-                        tau_, a.critic.probability(2));
+        a.rejection = fmt::format("score {:.3f} below tau_EAC {:.3f} (p_complete {:.2f})",
+                                  a.critic.score, tau_, a.critic.probability(2));
       else
         a.accepted = true;
     }

@@ -33,15 +33,22 @@ struct ColumnSpec {
   int width;  // > 0 fixed; 0 = |z|; -1 = features
 };
 const std::vector<ColumnSpec>& columns() {
-  static const std::vector<ColumnSpec> kColumns = {
-      {"scene", &LabelDataset::scene, 1},       {"source", &LabelDataset::source, 1},
-      {"variant", &LabelDataset::variant, 1},   {"c", &LabelDataset::c, 6},
-      {"z0", &LabelDataset::z0, 0},             {"z_star", &LabelDataset::z_star, 0},
-      {"features", &LabelDataset::features, -1}, {"J", &LabelDataset::objective, 1},
-      {"iterations", &LabelDataset::iterations, 1}, {"planned", &LabelDataset::planned, 1},
-      {"passed", &LabelDataset::passed, 1},     {"usable", &LabelDataset::usable, 1},
-      {"labels", &LabelDataset::labels, 3},     {"failure", &LabelDataset::failure, 1},
-      {"draw", &LabelDataset::draw, 6},         {"sim_seed", &LabelDataset::sim_seed, 2}};
+  static const std::vector<ColumnSpec> kColumns = {{"scene", &LabelDataset::scene, 1},
+                                                   {"source", &LabelDataset::source, 1},
+                                                   {"variant", &LabelDataset::variant, 1},
+                                                   {"c", &LabelDataset::c, 6},
+                                                   {"z0", &LabelDataset::z0, 0},
+                                                   {"z_star", &LabelDataset::z_star, 0},
+                                                   {"features", &LabelDataset::features, -1},
+                                                   {"J", &LabelDataset::objective, 1},
+                                                   {"iterations", &LabelDataset::iterations, 1},
+                                                   {"planned", &LabelDataset::planned, 1},
+                                                   {"passed", &LabelDataset::passed, 1},
+                                                   {"usable", &LabelDataset::usable, 1},
+                                                   {"labels", &LabelDataset::labels, 3},
+                                                   {"failure", &LabelDataset::failure, 1},
+                                                   {"draw", &LabelDataset::draw, 6},
+                                                   {"sim_seed", &LabelDataset::sim_seed, 2}};
   return kColumns;
 }
 
@@ -112,7 +119,8 @@ class SceneLabeller {
       for (int j = 0; j < job_.settings.labels.per_scale; ++j) {
         planner::InitResult r = nominal;
         r.method = fmt::format("online+gaussian{}", scales[k]);
-        r.u_hat = nominal.u_hat + scales[k] * rng.normalVector(static_cast<int>(nominal.u_hat.size()));
+        r.u_hat =
+            nominal.u_hat + scales[k] * rng.normalVector(static_cast<int>(nominal.u_hat.size()));
         r.z = deploy_.prior().normalization().denormalizeZ(r.u_hat);
         r.ok = r.z.allFinite();
         pool.push_back({CandidateSource::kGaussian, static_cast<int>(k), r});
@@ -165,9 +173,8 @@ class SceneLabeller {
         // the simulator refuses the reference (too long, far away): not flown, all labels 0
       }
     }
-    if (!d.objective.allFinite()) d.objective = d.objective.unaryExpr([](double v) {
-      return std::isfinite(v) ? v : 1e300;
-    });
+    if (!d.objective.allFinite())
+      d.objective = d.objective.unaryExpr([](double v) { return std::isfinite(v) ? v : 1e300; });
     return d;
   }
 
@@ -274,12 +281,14 @@ LabelDataset LabelDataset::load(const std::string& path) {
   const Eigen::Index n = d.scene.rows();
   for (const ColumnSpec& col : columns())
     if ((d.*(col.member)).rows() != n) throw InputError(path + ": columns differ in length");
-  if (d.z0.cols() != d.z_star.cols()) throw InputError(path + ": 'z0' and 'z_star' differ in width");
+  if (d.z0.cols() != d.z_star.cols())
+    throw InputError(path + ": 'z0' and 'z_star' differ in width");
   const auto stored = d.attributes.find("checksum");
   if (stored == d.attributes.end()) throw InputError(path + ": no checksum attribute");
   if (stored->second != d.checksum())
-    throw InputError(fmt::format("{}: checksum mismatch (stored {}, content {}): the file is corrupt",
-                                 path, stored->second, d.checksum()));
+    throw InputError(
+        fmt::format("{}: checksum mismatch (stored {}, content {}): the file is corrupt", path,
+                    stored->second, d.checksum()));
   for (const ColumnSpec& col : columns())
     if (!(d.*(col.member)).allFinite())
       throw InputError(fmt::format("{}: '{}' has non-finite values", path, col.name));
@@ -362,8 +371,8 @@ int collectLabels(const planner::Pipeline& pipeline, const sim::Simulator& simul
             progress(done + d, my_scenes);
           }
         });
-    LabelDataset chunk = LabelDataset::empty(pipeline.layout().size(),
-                                             critic::FeatureLayout{pipeline.layout().size()}.size());
+    LabelDataset chunk = LabelDataset::empty(
+        pipeline.layout().size(), critic::FeatureLayout{pipeline.layout().size()}.size());
     for (const LabelDataset& r : rows)
       chunk.append(r);
     chunk.attributes = {{"fingerprint", fp},

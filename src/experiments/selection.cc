@@ -40,9 +40,9 @@ std::vector<SelectionScene> runSelection(const planner::Pipeline& pipeline,
             cand.critic_ms = a.critic_ms;
             ws.setCondition(c);
             try {
-              cand.outcome = simulator.run(
-                  planner::sampleTrajectory(ws, a.plan.optimization.z, rate), k,
-                  sim::RunOptions{true});
+              cand.outcome =
+                  simulator.run(planner::sampleTrajectory(ws, a.plan.optimization.z, rate), k,
+                                sim::RunOptions{true});
             } catch (const InputError&) {
               cand.outcome.failure = sim::Failure::kDiverged;  // a reference it cannot fly
             }
@@ -112,8 +112,8 @@ double planningMs(int rule, const SelectionScene& s, int calls) {
 }
 }  // namespace
 
-nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes,
-                                     std::uint64_t seed, double tau) {
+nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes, std::uint64_t seed,
+                                     double tau) {
   const int n = static_cast<int>(scenes.size());
   nlohmann::ordered_json rules = nlohmann::ordered_json::array();
   std::vector<std::vector<int>> pick(5, std::vector<int>(n, -1));
@@ -211,13 +211,14 @@ std::string selectionMarkdown(const nlohmann::ordered_json& j) {
       "/ calls |\n|---|---|---|---|---|---|\n",
       j["scenes"].get<int>(), j["seed"].get<std::uint64_t>(), j["tau_eac"].get<double>());
   for (const auto& r : j["rules"])
-    md += fmt::format("| {} | {:.2f} % | [{:.2f}, {:.2f}] | {:.3f} | {:.2f} / {:.2f} | {:.2f} % / "
-                      "{:.2f} |\n",
-                      r["rule"].get<std::string>(), 100 * r["complete"].get<double>(),
-                      100 * r["complete_ci"][0].get<double>(),
-                      100 * r["complete_ci"][1].get<double>(), r["mean_calls"].get<double>(),
-                      r["mean_planning_ms"].get<double>(), r["p90_planning_ms"].get<double>(),
-                      r["paper_complete_percent"].get<double>(), r["paper_calls"].get<double>());
+    md += fmt::format(
+        "| {} | {:.2f} % | [{:.2f}, {:.2f}] | {:.3f} | {:.2f} / {:.2f} | {:.2f} % / "
+        "{:.2f} |\n",
+        r["rule"].get<std::string>(), 100 * r["complete"].get<double>(),
+        100 * r["complete_ci"][0].get<double>(), 100 * r["complete_ci"][1].get<double>(),
+        r["mean_calls"].get<double>(), r["mean_planning_ms"].get<double>(),
+        r["p90_planning_ms"].get<double>(), r["paper_complete_percent"].get<double>(),
+        r["paper_calls"].get<double>());
   const auto& e = j["eac_deployed"];
   auto pct = [&](const char* k) {
     return fmt::format("{:.2f} % [{:.2f}, {:.2f}]", 100 * e[k]["rate"].get<double>(),
@@ -228,11 +229,12 @@ std::string selectionMarkdown(const nlohmann::ordered_json& j) {
       "recovered ({} from an Online analytical failure, {} from a physical one), {} harmed. "
       "Failures left: Online {} analytical + {} physical; EAC {} analytical + {} with no "
       "candidate reaching tau_EAC + {} physical.\n",
-      pct("pass"), pct("contact"), pct("lift"), pct("complete"), e["recovered_vs_online"].get<int>(),
-      e["recovered_online_analytical"].get<int>(), e["recovered_online_physical"].get<int>(),
-      e["harmed_vs_online"].get<int>(), e["online_failures"]["analytical"].get<int>(),
-      e["online_failures"]["physical"].get<int>(), e["eac_failures"]["analytical"].get<int>(),
-      e["eac_failures"]["rejected_all"].get<int>(), e["eac_failures"]["physical"].get<int>());
+      pct("pass"), pct("contact"), pct("lift"), pct("complete"),
+      e["recovered_vs_online"].get<int>(), e["recovered_online_analytical"].get<int>(),
+      e["recovered_online_physical"].get<int>(), e["harmed_vs_online"].get<int>(),
+      e["online_failures"]["analytical"].get<int>(), e["online_failures"]["physical"].get<int>(),
+      e["eac_failures"]["analytical"].get<int>(), e["eac_failures"]["rejected_all"].get<int>(),
+      e["eac_failures"]["physical"].get<int>());
   return md;
 }
 

@@ -62,7 +62,10 @@ void TrajectoryDataset::save(const std::string& path) const {
   attrs["data_hash"] = hash();
   attrs["checksum"] = checksum();
   hdf5::write(path, kSealTag,
-              {{"c", &c}, {"z0", &z0}, {"u_star", &u_star}, {"J", &objective_m},
+              {{"c", &c},
+               {"z0", &z0},
+               {"u_star", &u_star},
+               {"J", &objective_m},
                {"iterations", &iterations_m}},
               attrs);
 }

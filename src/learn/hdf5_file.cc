@@ -26,8 +26,8 @@ void writeMatrix(hid_t file, const std::string& name, const MatX& m) {
     for (Eigen::Index c = 0; c < m.cols(); ++c)
       rowmajor[r * m.cols() + c] = m(r, c);
   const hid_t space = H5Screate_simple(m.cols() == 1 ? 1 : 2, dims, nullptr);
-  const hid_t set = H5Dcreate2(file, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT,
-                               H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t set =
+      H5Dcreate2(file, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, rowmajor.data());
   H5Dclose(set);
   H5Sclose(space);

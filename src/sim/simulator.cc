@@ -428,8 +428,8 @@ class Rollout {
     const Vec3 p(d_->qpos[ids_.platform_q], d_->qpos[ids_.platform_q + 1],
                  d_->qpos[ids_.platform_q + 2]);
     if ((p - object).norm() <= clear) return false;
-    const std::size_t from = std::min(ref_.p_b.size() - 1,
-                                      static_cast<std::size_t>(std::max(0.0, t) * ref_.rate_hz));
+    const std::size_t from =
+        std::min(ref_.p_b.size() - 1, static_cast<std::size_t>(std::max(0.0, t) * ref_.rate_hz));
     for (std::size_t k = from; k < ref_.p_b.size(); ++k)
       if ((ref_.p_b[k] - object).norm() <= clear) return false;
     return true;

@@ -367,9 +367,9 @@ CriticLoss criticLoss(const MatX& logits, const MatX& labels,
     neg.push_back(n);
   }
   torch::NoGradGuard guard;
-  const LossTensors l = lossOf(toTensor(logits).to(torch::kFloat64),
-                               toTensor(labels).to(torch::kFloat64), longTensor(pos),
-                               longTensor(neg), s);
+  const LossTensors l =
+      lossOf(toTensor(logits).to(torch::kFloat64), toTensor(labels).to(torch::kFloat64),
+             longTensor(pos), longTensor(neg), s);
   return {l.bce.item<double>(), l.pair.item<double>(), l.monotonic.item<double>(),
           l.total.item<double>()};
 }
@@ -408,8 +408,8 @@ Critic trainCritic(const MatX& features, const MatX& labels, const VecX& scene,
   const std::vector<int> val_rows = validation.empty() ? train : validation;
   std::vector<int> all_val(groupByScene(scene, val_rows).size());
   std::iota(all_val.begin(), all_val.end(), 0);
-  const std::vector<Batch> val_batch = sceneBatches(
-      groupByScene(scene, val_rows), complete, std::numeric_limits<int>::max(), all_val);
+  const std::vector<Batch> val_batch = sceneBatches(groupByScene(scene, val_rows), complete,
+                                                    std::numeric_limits<int>::max(), all_val);
   const Batch& vb = val_batch.front();
   const torch::Tensor vrows = longTensor(vb.rows), vpos = longTensor(vb.pos),
                       vneg = longTensor(vb.neg);
@@ -440,9 +440,9 @@ Critic trainCritic(const MatX& features, const MatX& labels, const VecX& scene,
       for (const Batch& b : sceneBatches(train_scenes, complete, s.batch_size, order)) {
         const torch::Tensor rows = longTensor(b.rows);
         opt.zero_grad();
-        const LossTensors l = lossOf(net.net->forward(X.index_select(0, rows)),
-                                     Y.index_select(0, rows), longTensor(b.pos),
-                                     longTensor(b.neg), s);
+        const LossTensors l =
+            lossOf(net.net->forward(X.index_select(0, rows)), Y.index_select(0, rows),
+                   longTensor(b.pos), longTensor(b.neg), s);
         l.total.backward();
         torch::nn::utils::clip_grad_norm_(net.net->parameters(), s.clip_norm);
         opt.step();

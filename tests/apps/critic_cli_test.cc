@@ -21,16 +21,16 @@ const std::string kSource = TALON_SOURCE_DIR;
 // A small collection: 4 scenes in chunks of 2 (critic-small config of the test).
 std::string labels(const TempDir& tmp, const std::string& out, int scenes = 4) {
   return "--quiet dataset critic --scenes " + std::to_string(scenes) +
-         " --seed 5 --jobs 2 --critic-config " +
-         tmp.file("critic.yaml") + " --out " + out;
+         " --seed 5 --jobs 2 --critic-config " + tmp.file("critic.yaml") + " --out " + out;
 }
 
 TempDir& fixture() {
   static TempDir tmp;
   static bool made = false;
   if (!made) {
-    tmp.write("critic.yaml", "labels: {scenes_per_chunk: 2, gaussian_scales: [0.5]}\n"
-                             "train: {max_epochs: 3, patience: 2}\n");
+    tmp.write("critic.yaml",
+              "labels: {scenes_per_chunk: 2, gaussian_scales: [0.5]}\n"
+              "train: {max_epochs: 3, patience: 2}\n");
     made = true;
   }
   return tmp;
@@ -47,7 +47,8 @@ TEST(CriticCli, LabelCollectionKilledAtEveryWriteResumesToTheSameDataset) {
   int kills = 0;
   for (int n = 1; n <= 5; ++n) {
     const std::string out = tmp.file("k" + std::to_string(n) + ".h5");
-    const CliRun killed = runTalon(labels(tmp, out), 300, "TALON_KILL_AT_WRITE=" + std::to_string(n));
+    const CliRun killed =
+        runTalon(labels(tmp, out), 300, "TALON_KILL_AT_WRITE=" + std::to_string(n));
     if (killed.exit_code == 0) break;
     ASSERT_EQ(killed.exit_code, 128 + SIGKILL) << "write " << n << ": " << killed.out;
     ASSERT_FALSE(std::filesystem::exists(out));
@@ -68,16 +69,16 @@ TEST(CriticCli, TrainDeploySelectAndRefusals) {
   TempDir& tmp = fixture();
   const std::string data = tmp.file("train.h5");
   ASSERT_EQ(runTalon(labels(tmp, data, 8), 300).exit_code, 0);  // 56 candidates
-  const CliRun train = runTalon("--quiet train critic --data " + data + " --out " +
-                                    tmp.file("c.safetensors") + " --critic-config " +
-                                    tmp.file("critic.yaml"),
-                                300);
+  const CliRun train =
+      runTalon("--quiet train critic --data " + data + " --out " + tmp.file("c.safetensors") +
+                   " --critic-config " + tmp.file("critic.yaml"),
+               300);
   ASSERT_EQ(train.exit_code, 0) << train.out;
   EXPECT_TRUE(std::filesystem::exists(tmp.file("c.safetensors.quality.png")));
-  const CliRun plan = runTalon("plan --deploy --critic " + tmp.file("c.safetensors") +
-                                   " --start -1.5,0.2,0.9 --end 1.5,-0.3,0.8 --out " +
-                                   tmp.file("d.json"),
-                               120);
+  const CliRun plan =
+      runTalon("plan --deploy --critic " + tmp.file("c.safetensors") +
+                   " --start -1.5,0.2,0.9 --end 1.5,-0.3,0.8 --out " + tmp.file("d.json"),
+               120);
   EXPECT_TRUE(plan.exit_code == 0 || plan.exit_code == 1) << plan.out;
   EXPECT_NE(plan.out.find("call 0 (online)"), std::string::npos) << plan.out;
   EXPECT_TRUE(std::filesystem::exists(tmp.file("d.json")));
@@ -96,14 +97,15 @@ TEST(CriticCli, TrainDeploySelectAndRefusals) {
   EXPECT_NE(bad.out.find("checksum mismatch"), std::string::npos) << bad.out;
   const CliRun wrong = runTalon("plan --deploy --critic " + kSource +
                                 "/models/prior-online.safetensors --condition -1.5,0.2,0.5,1.5,"
-                                "-0.3,0.4 --out " + tmp.file("w.json"));
+                                "-0.3,0.4 --out " +
+                                tmp.file("w.json"));
   EXPECT_EQ(wrong.exit_code, 2) << wrong.out;
   EXPECT_NE(wrong.out.find("not a Talon critic"), std::string::npos) << wrong.out;
-  for (const std::string& args : {"dataset critic --scale huge --out " + tmp.file("a.h5"),
-                                  "dataset critic --scenes 0 --out " + tmp.file("a.h5"),
-                                  "dataset critic --scenes 3 --seed 99999999999 --out " +
-                                      tmp.file("a.h5"),
-                                  "eval select --conditions 0 --out " + tmp.file("a.json")}) {
+  for (const std::string& args :
+       {"dataset critic --scale huge --out " + tmp.file("a.h5"),
+        "dataset critic --scenes 0 --out " + tmp.file("a.h5"),
+        "dataset critic --scenes 3 --seed 99999999999 --out " + tmp.file("a.h5"),
+        "eval select --conditions 0 --out " + tmp.file("a.json")}) {
     const CliRun r = runTalon("--quiet " + args, 60);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.out;
   }

@@ -50,8 +50,7 @@ TEST(Schema, ShippedFilesNameExactlyTheDeclaredFields) {
       "");
   EXPECT_EQ(difference(yamlLeafKeys(config("sim.yaml")), sim::SimSettings::schema().keys()), "");
   EXPECT_EQ(
-      difference(yamlLeafKeys(config("critic.yaml")), critic::CriticSettings::schema().keys()),
-      "");
+      difference(yamlLeafKeys(config("critic.yaml")), critic::CriticSettings::schema().keys()), "");
   for (const char* f : {"evolution.yaml", "evolution-small.yaml"})
     EXPECT_EQ(difference(yamlLeafKeys(config(f)), learn::EvolutionSettings::schema().keys()), "")
         << f;

@@ -153,9 +153,8 @@ TEST_F(CriticTest, EnergyGradientMatchesFiniteDifferences) {
   const MatX logits = critic.memberLogits(psi);
   const Vec3 mu = logits.colwise().mean().transpose();
   EXPECT_LT((e.mean - mu).norm(), 1e-12);
-  const Vec3 sd = ((logits.rowwise() - mu.transpose()).array().square().colwise().mean())
-                      .sqrt()
-                      .transpose();
+  const Vec3 sd =
+      ((logits.rowwise() - mu.transpose()).array().square().colwise().mean()).sqrt().transpose();
   EXPECT_LT((e.spread - sd).norm(), 1e-12);
   EXPECT_LT((e.conservative - (mu - 0.7 * sd)).norm(), 1e-12);
   EXPECT_DOUBLE_EQ(e.score, -e.energy);

@@ -54,9 +54,9 @@ TEST_F(CriticLabelsTest, EarlyStopKeepsTheLabelsOfTheFullRollout) {
       [&](opt::WholeBodyProblem& ws, int k) {
         Rng rng = Rng::forStream(77, k);
         const scene::Condition c = pipeline_->sampleCondition(77, k / 2);
-        const planner::PlanResult plan =
-            k % 2 == 0 ? pipeline_->plan(c, *heuristic, ws, nullptr, {false})
-                       : pipeline_->plan(c, perturbed, ws, &rng, {false});
+        const planner::PlanResult plan = k % 2 == 0
+                                             ? pipeline_->plan(c, *heuristic, ws, nullptr, {false})
+                                             : pipeline_->plan(c, perturbed, ws, &rng, {false});
         ASSERT_TRUE(plan.planned());
         const sim::Reference ref = planner::sampleTrajectory(ws, plan.optimization.z, 100.0);
         full[k] = simulator_->run(ref, k);

@@ -11,8 +11,12 @@
 namespace talon::critic {
 namespace {
 
-double softplus(double x) { return std::log1p(std::exp(x)); }
-double bce(double l, double y) { return softplus(l) - y * l; }
+double softplus(double x) {
+  return std::log1p(std::exp(x));
+}
+double bce(double l, double y) {
+  return softplus(l) - y * l;
+}
 
 // Each term of eq:eac_training_loss on logits small enough to compute by hand.
 TEST(CriticLoss, MatchesHandComputedTerms) {
@@ -64,8 +68,8 @@ TEST(CriticTraining, LearnsAKnownTaskAndExportsToEigen) {
   s.patience = 10;
   s.learning_rate = 3e-3;
   std::vector<CriticMemberReport> rep;
-  const Critic c = trainCritic(x, y, scene, split.train, split.validation, s, FeatureSettings{},
-                               &rep);
+  const Critic c =
+      trainCritic(x, y, scene, split.train, split.validation, s, FeatureSettings{}, &rep);
   ASSERT_EQ(c.members().size(), 3u);
   ASSERT_EQ(rep.size(), 3u);
   EXPECT_LT(rep[0].validation_loss, rep[0].validation_curve.front());
@@ -81,7 +85,8 @@ TEST(CriticTraining, LearnsAKnownTaskAndExportsToEigen) {
   }
   EXPECT_GT(rocAuc(score, label), 0.95);
   EXPECT_GT(pairRanking(score, label, sc).accuracy, 0.9);
-  const VecX xs = (x.row(split.test[0]).transpose() - c.featureMean()).cwiseQuotient(c.featureStd());
+  const VecX xs =
+      (x.row(split.test[0]).transpose() - c.featureMean()).cwiseQuotient(c.featureStd());
   EXPECT_LT((torchCriticForward(c.members()[1], xs) - c.members()[1].forward(xs)).norm(), 1e-4);
   EXPECT_EQ(c.featureStd()[5], 1.0);
 }

@@ -26,10 +26,10 @@ const char* headName(int h);
 
 /// One layer: y = W x + b, then (hidden layers) LayerNorm with gain and bias, then SiLU.
 struct CriticLayer {
-  MatX weight;      ///< (out x in)
-  VecX bias;        ///< (out)
-  VecX norm_gain;   ///< LayerNorm weight (out); empty for the output layer
-  VecX norm_bias;   ///< LayerNorm bias (out); empty for the output layer
+  MatX weight;     ///< (out x in)
+  VecX bias;       ///< (out)
+  VecX norm_gain;  ///< LayerNorm weight (out); empty for the output layer
+  VecX norm_bias;  ///< LayerNorm bias (out); empty for the output layer
 };
 
 /// One ensemble member (evaluation mode: dropout is absent).

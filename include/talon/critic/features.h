@@ -22,14 +22,14 @@ namespace talon::critic {
 
 /// Offsets of the blocks of Psi for a decision vector of @p z_size entries.
 struct FeatureLayout {
-  static constexpr int kCondition = 6;   ///< c
-  static constexpr int kEta = 3;         ///< log T, t_g / T, b_g
-  static constexpr int kDescriptor = 15;  ///< phi(t)
-  int z_size = 36;                       ///< |z|
-  int z() const { return kCondition; }                         ///< first entry of u*
-  int eta() const { return kCondition + z_size; }              ///< first entry of eta
+  static constexpr int kCondition = 6;                             ///< c
+  static constexpr int kEta = 3;                                   ///< log T, t_g / T, b_g
+  static constexpr int kDescriptor = 15;                           ///< phi(t)
+  int z_size = 36;                                                 ///< |z|
+  int z() const { return kCondition; }                             ///< first entry of u*
+  int eta() const { return kCondition + z_size; }                  ///< first entry of eta
   int phi(int k) const { return eta() + kEta + kDescriptor * k; }  ///< phi_pre, phi_g, phi_post
-  int size() const { return phi(3); }                          ///< 6 + |z| + 48 (90 for |z| 36)
+  int size() const { return phi(3); }                              ///< 6 + |z| + 48 (90 for |z| 36)
 };
 
 /// Names of the 15 descriptor entries ("p_b.x", ..., "v_D.z").

@@ -15,11 +15,11 @@ namespace talon::critic {
 // Field lists: X(type, name, default, unit, range, doc); see talon/core/schema.h.
 
 /// The times of the local descriptors phi (`eq:eac_local_features`).
-#define TALON_CRITIC_FEATURE_FIELDS(X)                                                        \
-  X(double, pre_offset_s, 0.15, "s", Range::closed(0.0, 5.0),                                 \
-    "t_pre = t_g - this (clamped to 0): the approach as the contact window opens (0.15 s "    \
-    "before t_g in sim.yaml) and the gripper closes (0.06 s lead)")                           \
-  X(double, post_offset_s, 0.3, "s", Range::closed(0.0, 5.0),                                 \
+#define TALON_CRITIC_FEATURE_FIELDS(X)                                                           \
+  X(double, pre_offset_s, 0.15, "s", Range::closed(0.0, 5.0),                                    \
+    "t_pre = t_g - this (clamped to 0): the approach as the contact window opens (0.15 s "       \
+    "before t_g in sim.yaml) and the gripper closes (0.06 s lead)")                              \
+  X(double, post_offset_s, 0.3, "s", Range::closed(0.0, 5.0),                                    \
     "t_post = t_g + this (clamped to T): the departure while the fingers hold and lift, inside " \
     "the 0.4 s contact window after t_g")
 struct FeatureSettings {
@@ -28,17 +28,17 @@ struct FeatureSettings {
 };
 
 /// The conservative energy and score (`eq:eac_conservative_logit`, `eq:eac_energy`).
-#define TALON_CRITIC_SCORE_FIELDS(X)                                                          \
-  X(double, beta, 1.0, "", Range::closed(0.0, 10.0),                                          \
-    "conservative logit mu - beta sigma over the ensemble")                                   \
-  X(Vec3, margins, (Vec3(0.0, 0.0, 0.0)), "", Range::closed(-20.0, 20.0),                     \
-    "target logit m_h of contact, lift, complete (0 = probability 0.5)")                      \
-  X(Vec3, weights, (Vec3(0.25, 0.25, 1.0)), "", Range::closed(0.0, 100.0),                    \
-    "w_h of contact, lift, complete (complete is the task; the others shape the energy)")     \
+#define TALON_CRITIC_SCORE_FIELDS(X)                                                           \
+  X(double, beta, 1.0, "", Range::closed(0.0, 10.0),                                           \
+    "conservative logit mu - beta sigma over the ensemble")                                    \
+  X(Vec3, margins, (Vec3(0.0, 0.0, 0.0)), "", Range::closed(-20.0, 20.0),                      \
+    "target logit m_h of contact, lift, complete (0 = probability 0.5)")                       \
+  X(Vec3, weights, (Vec3(0.25, 0.25, 1.0)), "", Range::closed(0.0, 100.0),                     \
+    "w_h of contact, lift, complete (complete is the task; the others shape the energy)")      \
   X(double, temperature, 1.0, "", Range::leftOpen(0.0, 100.0), "T, smoothness of the penalty") \
-  X(bool, calibrated_tau, true, "", Range::unchecked(),                                       \
-    "accept with the model's tau_EAC (calibrated by talon train critic); false: use `tau`")   \
-  X(double, tau, -1.0, "", Range::closed(-1e3, 0.0),                                          \
+  X(bool, calibrated_tau, true, "", Range::unchecked(),                                        \
+    "accept with the model's tau_EAC (calibrated by talon train critic); false: use `tau`")    \
+  X(double, tau, -1.0, "", Range::closed(-1e3, 0.0),                                           \
     "tau_EAC when calibrated_tau is false: accept when s >= tau")
 struct ScoreSettings {
   TALON_DECLARE_FIELDS(TALON_CRITIC_SCORE_FIELDS)
@@ -46,13 +46,13 @@ struct ScoreSettings {
 };
 
 /// The deployed planner (`subsec:deployment_generation`).
-#define TALON_CRITIC_DEPLOY_FIELDS(X)                                                         \
-  X(int, max_calls, 4, "", Range::closed(1, 64),                                              \
-    "optimizer calls, the nominal prediction included")                                       \
-  X(double, perturbation_sigma, 0.3, "", Range::closed(0.0, 5.0),                             \
-    "std of the fixed perturbations (normalized prior units) added to the prediction")        \
-  X(std::uint64_t, perturbation_seed, 11, "", Range::nonNegative(),                           \
-    "the fixed perturbations delta_k ~ N(0, sigma^2 I) are drawn once from this seed, the "   \
+#define TALON_CRITIC_DEPLOY_FIELDS(X)                                                       \
+  X(int, max_calls, 4, "", Range::closed(1, 64),                                            \
+    "optimizer calls, the nominal prediction included")                                     \
+  X(double, perturbation_sigma, 0.3, "", Range::closed(0.0, 5.0),                           \
+    "std of the fixed perturbations (normalized prior units) added to the prediction")      \
+  X(std::uint64_t, perturbation_seed, 11, "", Range::nonNegative(),                         \
+    "the fixed perturbations delta_k ~ N(0, sigma^2 I) are drawn once from this seed, the " \
     "same for every condition")
 struct DeploySettings {
   TALON_DECLARE_FIELDS(TALON_CRITIC_DEPLOY_FIELDS)
@@ -60,13 +60,13 @@ struct DeploySettings {
 };
 
 /// The label collection's candidate pool per scene.
-#define TALON_CRITIC_LABEL_FIELDS(X)                                                           \
-  X(std::vector<double>, gaussian_scales, (std::vector<double>{0.2, 0.5}), "",                 \
-    Range::closed(0.0, 5.0),                                                                   \
+#define TALON_CRITIC_LABEL_FIELDS(X)                                                          \
+  X(std::vector<double>, gaussian_scales, (std::vector<double>{0.2, 0.5}), "",                \
+    Range::closed(0.0, 5.0),                                                                  \
     "std (normalized units) of the random perturbations of the Online prediction, one scale " \
-    "per entry")                                                                               \
-  X(int, per_scale, 1, "", Range::closed(0, 64), "random candidates per scale")                \
-  X(int, scenes_per_chunk, 25, "", Range::closed(1, 100000),                                   \
+    "per entry")                                                                              \
+  X(int, per_scale, 1, "", Range::closed(0, 64), "random candidates per scale")               \
+  X(int, scenes_per_chunk, 25, "", Range::closed(1, 100000),                                  \
     "scenes per checkpointed chunk (a kill loses at most one chunk's work)")
 struct LabelSettings {
   TALON_DECLARE_FIELDS(TALON_CRITIC_LABEL_FIELDS)
@@ -74,21 +74,21 @@ struct LabelSettings {
 };
 
 /// Training of the ensemble (`eq:eac_training_loss`, section "Training").
-#define TALON_CRITIC_TRAIN_FIELDS(X)                                                          \
-  X(int, models, 3, "", Range::closed(1, 16), "ensemble members")                             \
-  X(std::vector<int>, hidden, (std::vector<int>{64, 32}), "", Range::closed(1, 4096),         \
-    "hidden layer sizes (90-64-32-3)")                                                        \
-  X(double, dropout, 0.1, "", Range::closed(0.0, 0.9), "after each hidden layer")             \
-  X(double, learning_rate, 3e-4, "", Range::leftOpen(0.0, 1.0), "AdamW")                      \
-  X(double, weight_decay, 1e-5, "", Range::closed(0.0, 1.0), "AdamW")                         \
-  X(int, batch_size, 2048, "", Range::closed(1, 1000000), "mini-batch")                       \
-  X(int, max_epochs, 50, "", Range::closed(1, 100000), "epoch limit")                         \
-  X(int, patience, 8, "", Range::closed(1, 100000), "early stopping on the validation loss")  \
-  X(double, clip_norm, 5.0, "", Range::leftOpen(0.0, 1e6), "gradient norm clip")              \
-  X(double, pair_weight, 1.0, "", Range::closed(0.0, 100.0), "Bradley-Terry term")            \
-  X(double, monotonic_weight, 0.1, "", Range::closed(0.0, 100.0), "monotonicity regularizer") \
-  X(double, validation_fraction, 0.1, "", Range::closed(0.0, 0.5), "scenes held out")         \
-  X(double, calibration_fraction, 0.1, "", Range::closed(0.0, 0.5), "scenes for tau_EAC")     \
+#define TALON_CRITIC_TRAIN_FIELDS(X)                                                           \
+  X(int, models, 3, "", Range::closed(1, 16), "ensemble members")                              \
+  X(std::vector<int>, hidden, (std::vector<int>{64, 32}), "", Range::closed(1, 4096),          \
+    "hidden layer sizes (90-64-32-3)")                                                         \
+  X(double, dropout, 0.1, "", Range::closed(0.0, 0.9), "after each hidden layer")              \
+  X(double, learning_rate, 3e-4, "", Range::leftOpen(0.0, 1.0), "AdamW")                       \
+  X(double, weight_decay, 1e-5, "", Range::closed(0.0, 1.0), "AdamW")                          \
+  X(int, batch_size, 2048, "", Range::closed(1, 1000000), "mini-batch")                        \
+  X(int, max_epochs, 50, "", Range::closed(1, 100000), "epoch limit")                          \
+  X(int, patience, 8, "", Range::closed(1, 100000), "early stopping on the validation loss")   \
+  X(double, clip_norm, 5.0, "", Range::leftOpen(0.0, 1e6), "gradient norm clip")               \
+  X(double, pair_weight, 1.0, "", Range::closed(0.0, 100.0), "Bradley-Terry term")             \
+  X(double, monotonic_weight, 0.1, "", Range::closed(0.0, 100.0), "monotonicity regularizer")  \
+  X(double, validation_fraction, 0.1, "", Range::closed(0.0, 0.5), "scenes held out")          \
+  X(double, calibration_fraction, 0.1, "", Range::closed(0.0, 0.5), "scenes for tau_EAC")      \
   X(double, test_fraction, 0.1, "", Range::closed(0.0, 0.5), "scenes for the held-out report") \
   X(std::uint64_t, seed, 1, "", Range::nonNegative(), "splits, initialization, shuffling")
 struct TrainSettings {
@@ -97,11 +97,11 @@ struct TrainSettings {
 };
 
 /// Everything in config/critic.yaml.
-#define TALON_CRITIC_FIELDS(X)                                                     \
-  X(FeatureSettings, features, {}, "", Range::unchecked(), "feature map Psi")      \
-  X(ScoreSettings, score, {}, "", Range::unchecked(), "energy, score, tau_EAC")    \
-  X(DeploySettings, deploy, {}, "", Range::unchecked(), "deployed planner")        \
-  X(LabelSettings, labels, {}, "", Range::unchecked(), "label collection")         \
+#define TALON_CRITIC_FIELDS(X)                                                  \
+  X(FeatureSettings, features, {}, "", Range::unchecked(), "feature map Psi")   \
+  X(ScoreSettings, score, {}, "", Range::unchecked(), "energy, score, tau_EAC") \
+  X(DeploySettings, deploy, {}, "", Range::unchecked(), "deployed planner")     \
+  X(LabelSettings, labels, {}, "", Range::unchecked(), "label collection")      \
   X(TrainSettings, train, {}, "", Range::unchecked(), "training of the ensemble")
 struct CriticSettings {
   TALON_DECLARE_FIELDS(TALON_CRITIC_FIELDS)

@@ -42,13 +42,13 @@ class DeployInitializer {
 
 /// One optimizer call of the deployed planner.
 struct Attempt {
-  int call = 0;                 ///< 0 = nominal, k = perturbation k
-  planner::PlanResult plan;     ///< initialization and optimization
-  VecX features;                ///< Psi(c, z*) (when planned)
+  int call = 0;                     ///< 0 = nominal, k = perturbation k
+  planner::PlanResult plan;         ///< initialization and optimization
+  VecX features;                    ///< Psi(c, z*) (when planned)
   critic::CriticEvaluation critic;  ///< the critic's verdict (when planned)
-  bool accepted = false;        ///< passed and s >= tau_EAC
-  std::string rejection;        ///< why not ("" when accepted)
-  double critic_ms = 0.0;       ///< features + ensemble [ms]
+  bool accepted = false;            ///< passed and s >= tau_EAC
+  std::string rejection;            ///< why not ("" when accepted)
+  double critic_ms = 0.0;           ///< features + ensemble [ms]
 };
 
 /// Wall time of one deployed plan per stage [ms].
@@ -75,7 +75,7 @@ struct DeployResult {
 
 /// What a deployed plan does besides the rule.
 struct DeployOptions {
-  bool inspect = false;  ///< run the 1 ms inspection of each candidate
+  bool inspect = false;    ///< run the 1 ms inspection of each candidate
   bool all_calls = false;  ///< make all max_calls attempts even after acceptance (studies)
 };
 

@@ -27,8 +27,13 @@
 namespace talon::experiments {
 
 /// Where a candidate's initialization came from.
-enum class CandidateSource { kHeuristic = 0, kOffline = 1, kOnline = 2, kDeployPerturbation = 3,
-                             kGaussian = 4 };
+enum class CandidateSource {
+  kHeuristic = 0,
+  kOffline = 1,
+  kOnline = 2,
+  kDeployPerturbation = 3,
+  kGaussian = 4
+};
 /// "heuristic", "offline", "online", "deploy_perturbation", "gaussian".
 const char* candidateSourceName(CandidateSource s);
 
@@ -79,14 +84,14 @@ LabelScale labelScale(const std::string& name);
 
 /// Inputs of a label collection.
 struct LabelJob {
-  int scenes = 0;                  ///< scenes 0 .. scenes - 1
-  std::uint64_t seed = 0;          ///< condition seed (and simulator seeds)
-  std::string offline_prior;       ///< Offline model path
-  std::string online_prior;        ///< Online model path
+  int scenes = 0;                   ///< scenes 0 .. scenes - 1
+  std::uint64_t seed = 0;           ///< condition seed (and simulator seeds)
+  std::string offline_prior;        ///< Offline model path
+  std::string online_prior;         ///< Online model path
   critic::CriticSettings settings;  ///< candidate pool, deploy perturbations, feature times
-  std::string parts;               ///< folder of the chunk files
+  std::string parts;                ///< folder of the chunk files
   int threads = 1;
-  int rank = 0, ranks = 1;         ///< MPI partition of the chunks
+  int rank = 0, ranks = 1;  ///< MPI partition of the chunks
 };
 
 /// Candidates per scene of @p settings (1 + 2 + (max_calls - 1) + scales x per_scale).

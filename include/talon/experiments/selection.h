@@ -50,8 +50,8 @@ std::vector<SelectionScene> runSelection(const planner::Pipeline& pipeline,
 /// The Q2 table (per rule: complete with its 95 % interval, mean calls, mean and p90 planning
 /// time) and the Q1 EAC-deployed column (pass, contact, lift, complete, recovered and harmed
 /// scenes against Online, analytical / rejected / physical failures) as JSON.
-nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes,
-                                     std::uint64_t seed, double tau);
+nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes, std::uint64_t seed,
+                                     double tau);
 /// The same as Markdown tables beside the paper's numbers.
 std::string selectionMarkdown(const nlohmann::ordered_json& j);
 

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Rebuilds the shipped critic, models/critic.safetensors, with the project's own pipeline:
+# label collection at the `small` scale (3,000 scenes x 8 candidates, flown; about 30 min on
+# 2 cores, resumable: run it again after an interruption) and the ensemble training with the
+# tau_EAC calibration; records the commands, the data hash and the held-out quality in the
+# "Critic" section of models/MODELS.md. The labels stay in out/critic/ (36 MB, not committed;
+# the command makes them again, identically).
+# Usage: scripts/train-critic.sh        (TALON=path: another build of the same commit)
+set -euo pipefail
+repo=$(cd "$(dirname "$0")/.." && pwd)
+talon="${TALON:-$repo/build/bin/talon}"
+cd "$repo"
+export OPENBLAS_NUM_THREADS=1
+mkdir -p out/critic
+log=$(mktemp)
+run() { echo "\$ $*" | tee -a "$log"; "$@" 2>/dev/null | tee -a "$log"; }
+run "$talon" dataset critic --scale small --seed 300 --out out/critic/labels-small.h5
+run "$talon" train critic --data out/critic/labels-small.h5 --out models/critic.safetensors \
+  --report out/critic/quality.json
+cp out/critic/quality.png docs/figures/critic_quality.png
+section=$(mktemp)
+{
+  echo "## Critic"
+  echo
+  echo "Produced by \`scripts/train-critic.sh\` on $(date -u +%Y-%m-%d) with talon $("$talon" --version | cut -d' ' -f2)"
+  echo "from the shipped priors above. The data hash is FNV-1a 64 over the label file's scene, c,"
+  echo "z_star and labels columns (\`talon::experiments::LabelDataset::hash\`), also in the model's"
+  echo "metadata; the label file itself (out/critic/labels-small.h5) is not committed."
+  echo
+  echo "| file | what | data hash |"
+  echo "|---|---|---|"
+  echo "| critic.safetensors | EAC ensemble, 3 x 90-64-32-3, tau_EAC calibrated (config/critic.yaml) | $(grep -o 'fnv1a64:[0-9a-f]*' "$log" | head -1) |"
+  echo
+  echo "Commands and their output:"
+  echo
+  echo '```'
+  tr '\r' '\n' < "$log" | sed -e 's#^\$ '"$talon"' #$ build/bin/talon #' -e 's#'"$repo"'/##g'
+  echo '```'
+} > "$section"
+# Replace the Critic section (from its heading to the end) of MODELS.md.
+awk '/^## Critic$/ {exit} {print}' models/MODELS.md > "$log.models"
+cat "$log.models" "$section" > models/MODELS.md
+rm -f "$log" "$log.models" "$section"
+echo "wrote models/critic.safetensors and the Critic section of models/MODELS.md"
