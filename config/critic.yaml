@@ -15,7 +15,8 @@ score:
   tau: -1.0             # used only when calibrated_tau is false
 deploy:
   max_calls: 4              # the paper's four optimization attempts, nominal included
-  perturbation_sigma: 0.3   # the fixed perturbations (normalized prior units) ...
+  perturbation_sigma: 0.8   # the fixed perturbations (normalized prior units): chosen on validation
+                            # scenes (seed 500) from 0.3 / 0.8 / 1.5, docs/RESULTS.md ...
   perturbation_seed: 11     # ... drawn once from this seed, the same for every condition
 labels:
   gaussian_scales: [0.2, 0.5]   # random perturbations of the Online prediction, per scene

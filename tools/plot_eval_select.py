@@ -33,12 +33,12 @@ def main():
     ax[0].set_title(f"Candidate coverage and selection ({d['scenes']} scenes)")
     ax[0].legend()
     ax[0].grid(axis="y", alpha=0.3)
-    for r in rules:
+    for i, r in enumerate(rules):
         ax[1].scatter(r["p90_planning_ms"], 100 * r["complete"], s=40)
         ax[1].annotate(f"{r['rule']} ({r['mean_calls']:.2f} calls)",
                        (r["p90_planning_ms"], 100 * r["complete"]), fontsize=8,
-                       textcoords="offset points", xytext=(4, 4))
-    ax[1].set_xlabel("p90 planning time [ms] (one thread)")
+                       textcoords="offset points", xytext=(4, 4 - 12 * (i % 2)))
+    ax[1].set_xlabel("p90 planning time per plan [ms] (one thread each)")
     ax[1].set_ylabel("complete success [%]")
     ax[1].grid(alpha=0.3)
     fig.tight_layout()

@@ -128,6 +128,13 @@ nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes, 
       calls_sum += calls;
       ms.push_back(planningMs(r, scenes[k], calls));
     }
+    int recovered = 0, harmed = 0;  // against the Online nominal, scene by scene
+    for (int k = 0; r > 0 && k < n; ++k) {
+      const bool base = pick[0][k] >= 0 && scenes[k].candidates[pick[0][k]].outcome.complete;
+      const bool mine = pick[r][k] >= 0 && scenes[k].candidates[pick[r][k]].outcome.complete;
+      recovered += !base && mine;
+      harmed += base && !mine;
+    }
     const Interval ci = wilson(complete, n);
     double mean_ms = 0.0;
     for (double v : ms)
@@ -138,6 +145,8 @@ nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes, 
                      {"mean_calls", calls_sum / std::max(1, n)},
                      {"mean_planning_ms", mean_ms},
                      {"p90_planning_ms", percentile(ms, 0.9)},
+                     {"recovered_vs_online", recovered},
+                     {"harmed_vs_online", harmed},
                      {"paper_complete_percent", kRules[r].paper},
                      {"paper_calls", kRules[r].paper_calls}});
   }
@@ -172,6 +181,18 @@ nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes, 
     }
     harmed += online_ok && !eac_ok;
   }
+  nlohmann::ordered_json per_scene = nlohmann::ordered_json::array();
+  for (const SelectionScene& s : scenes) {
+    nlohmann::ordered_json cands = nlohmann::ordered_json::array();
+    for (const SelectionCandidate& c : s.candidates)
+      cands.push_back({{"planned", c.planned},
+                       {"passed", c.passed},
+                       {"objective", c.objective},
+                       {"score", c.score},
+                       {"complete", c.outcome.complete},
+                       {"failure", sim::failureName(c.outcome.failure)}});
+    per_scene.push_back({{"index", s.index}, {"deployed", s.deployed}, {"candidates", cands}});
+  }
   const double d = std::max(1, n);
   auto rate = [&](int x) {
     const Interval ci = wilson(x, n);
@@ -200,15 +221,16 @@ nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes, 
               {"online_complete_percent", 96.26},
               {"recovered", 149},
               {"harmed", 9},
-              {"mean_calls", 1.1258}}}}}};
+              {"mean_calls", 1.1258}}}}},
+          {"per_scene", per_scene}};
 }
 
 std::string selectionMarkdown(const nlohmann::ordered_json& j) {
   std::string md = fmt::format(
       "Candidate coverage and selection on {} fresh scenes (seed {}, simulator seed = scene "
       "index), tau_EAC = {:.4f}:\n\n"
-      "| rule | complete | 95 % interval | mean calls | mean / p90 planning [ms] | paper complete "
-      "/ calls |\n|---|---|---|---|---|---|\n",
+      "| rule | complete | 95 % interval | recovered / harmed vs Online | mean calls | mean / p90 "
+      "planning [ms] | paper complete / calls |\n|---|---|---|---|---|---|---|\n",
       j["scenes"].get<int>(), j["seed"].get<std::uint64_t>(), j["tau_eac"].get<double>());
   for (const auto& r : j["rules"])
     md += fmt::format(

@@ -49,7 +49,7 @@ struct ScoreSettings {
 #define TALON_CRITIC_DEPLOY_FIELDS(X)                                                       \
   X(int, max_calls, 4, "", Range::closed(1, 64),                                            \
     "optimizer calls, the nominal prediction included")                                     \
-  X(double, perturbation_sigma, 0.3, "", Range::closed(0.0, 5.0),                           \
+  X(double, perturbation_sigma, 0.8, "", Range::closed(0.0, 5.0),                           \
     "std of the fixed perturbations (normalized prior units) added to the prediction")      \
   X(std::uint64_t, perturbation_seed, 11, "", Range::nonNegative(),                         \
     "the fixed perturbations delta_k ~ N(0, sigma^2 I) are drawn once from this seed, the " \
