@@ -234,10 +234,11 @@ std::string selectionMarkdown(const nlohmann::ordered_json& j) {
       j["scenes"].get<int>(), j["seed"].get<std::uint64_t>(), j["tau_eac"].get<double>());
   for (const auto& r : j["rules"])
     md += fmt::format(
-        "| {} | {:.2f} % | [{:.2f}, {:.2f}] | {:.3f} | {:.2f} / {:.2f} | {:.2f} % / "
+        "| {} | {:.2f} % | [{:.2f}, {:.2f}] | {} / {} | {:.3f} | {:.2f} / {:.2f} | {:.2f} % / "
         "{:.2f} |\n",
         r["rule"].get<std::string>(), 100 * r["complete"].get<double>(),
         100 * r["complete_ci"][0].get<double>(), 100 * r["complete_ci"][1].get<double>(),
+        r["recovered_vs_online"].get<int>(), r["harmed_vs_online"].get<int>(),
         r["mean_calls"].get<double>(), r["mean_planning_ms"].get<double>(),
         r["p90_planning_ms"].get<double>(), r["paper_complete_percent"].get<double>(),
         r["paper_calls"].get<double>());

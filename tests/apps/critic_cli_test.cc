@@ -3,6 +3,7 @@
 // of bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <csignal>
 #include <filesystem>
 
@@ -86,7 +87,10 @@ TEST(CriticCli, TrainDeploySelectAndRefusals) {
                                      tmp.file("c.safetensors") + " --out " + tmp.file("s.json"),
                                  300);
   ASSERT_EQ(select.exit_code, 0) << select.out;
-  EXPECT_NE(select.out.find("| EAC deployed |"), std::string::npos) << select.out;
+  const std::size_t row = select.out.find("| EAC deployed |");
+  ASSERT_NE(row, std::string::npos) << select.out;
+  const std::string line = select.out.substr(row, select.out.find('\n', row) - row);
+  EXPECT_EQ(std::count(line.begin(), line.end(), '|'), 8) << line;  // the header's 7 columns
 
   std::string bytes = tmp.read("train.h5");
   bytes[bytes.size() / 3] ^= 0x20;
