@@ -371,7 +371,8 @@ void registerCriticCommands(CLI::App& app) {
                     "Quality report JSON (default: OUT.quality.json; a .png beside it)");
   train->add_option("--seed", t->seed, "Seed (default: the config's)")
       ->each([t](const std::string&) { t->seed_given = true; });
-  train->add_option("--epochs", t->epochs, "Epoch limit (default: the config's)");
+  train->add_option("--epochs", t->epochs, "Epoch limit (default: the config's)")
+      ->check(CLI::Range(1, 100000));
   train->callback([t] { runTrainCritic(*t); });
 
   auto v = std::make_shared<SelectOptions>();

@@ -323,7 +323,11 @@ int collectLabels(const planner::Pipeline& pipeline, const sim::Simulator& simul
   const learn::TrajectoryPrior offline = learn::TrajectoryPrior::load(job.offline_prior);
   const learn::TrajectoryPrior online = learn::TrajectoryPrior::load(job.online_prior);
   const std::string fp = fingerprint(pipeline, simulator, job, offline, online);
-  std::filesystem::create_directories(job.parts);
+  std::error_code ec;
+  std::filesystem::create_directories(job.parts, ec);
+  if (ec || !std::filesystem::is_directory(job.parts))
+    throw InputError(fmt::format("parts folder {}: cannot be created or is not a folder ({})",
+                                 job.parts, ec ? ec.message() : "a file of that name exists"));
   const int per_chunk = job.settings.labels.scenes_per_chunk;
   const int chunks = (job.scenes + per_chunk - 1) / per_chunk;
   const SceneLabeller labeller(pipeline, simulator, job, offline, online);
