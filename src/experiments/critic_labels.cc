@@ -173,6 +173,8 @@ class SceneLabeller {
         // the simulator refuses the reference (too long, far away): not flown, all labels 0
       }
     }
+    // A solve that ended on a non-finite J (a guess outside every constraint) is stored as
+    // 1e300: the file holds finite numbers only, and such a row never passes tau_J.
     if (!d.objective.allFinite())
       d.objective = d.objective.unaryExpr([](double v) { return std::isfinite(v) ? v : 1e300; });
     return d;
