@@ -190,8 +190,13 @@ nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes, 
                        {"objective", c.objective},
                        {"score", c.score},
                        {"complete", c.outcome.complete},
-                       {"failure", sim::failureName(c.outcome.failure)}});
-    per_scene.push_back({{"index", s.index}, {"deployed", s.deployed}, {"candidates", cands}});
+                       {"failure", sim::failureName(c.outcome.failure)},
+                       {"solve_ms", c.solve_ms},
+                       {"critic_ms", c.critic_ms}});
+    per_scene.push_back({{"index", s.index},
+                         {"deployed", s.deployed},
+                         {"prior_ms", s.prior_ms},
+                         {"candidates", cands}});
   }
   const double d = std::max(1, n);
   auto rate = [&](int x) {
