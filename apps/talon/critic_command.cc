@@ -79,8 +79,9 @@ void runLabels(const LabelOptions& o) {
     const int computed = experiments::collectLabels(
         pipeline, simulator, job, [&](int done, int total) { progress(done, total); });
     if (lead || partition.size > 1)
-      std::cerr << fmt::format("rank {}: {} chunk(s) collected now, the others were finished\n",
-                               partition.rank, computed);
+      std::cerr << fmt::format(
+          "rank {}: {} chunk(s) collected now (chunks finished earlier kept)\n", partition.rank,
+          computed);
     if (partition.size > 1) {  // the merge waits for every rank's chunks
       std::vector<double> barrier{0.0};
       partition.share(&barrier);
