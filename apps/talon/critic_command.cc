@@ -46,7 +46,6 @@ struct LabelOptions {
 
 void runLabels(const LabelOptions& o) {
   if (!o.scale.empty() && o.scenes != -1) throw InputError("give --scale or --scenes, not both");
-  if (o.scenes != -1 && o.scenes < 1) throw InputError("--scenes must be >= 1");
   checkOutputs({o.out});
   experiments::LabelJob job;
   job.scenes =
@@ -129,18 +128,6 @@ M pick(const M& m, const std::vector<int>& rows) {
   for (std::size_t i = 0; i < rows.size(); ++i)
     out.row(i) = m.row(rows[i]);
   return out;
-}
-
-// The deployment call of each row (-1: not one of the deployed planner's candidates).
-VecX deployCall(const experiments::LabelDataset& d) {
-  VecX call(d.size());
-  for (int i = 0; i < d.size(); ++i) {
-    const auto source = static_cast<experiments::CandidateSource>(std::lround(d.source(i)));
-    call[i] = source == experiments::CandidateSource::kOnline               ? 0.0
-              : source == experiments::CandidateSource::kDeployPerturbation ? d.variant(i)
-                                                                            : -1.0;
-  }
-  return call;
 }
 
 // Held-out quality of @p c on rows @p rows of @p d: AUC and reliability of each head, the
@@ -230,13 +217,12 @@ void runTrainCritic(const CriticTrainOptions& o) {
   VecX cs(cal.size());
   for (std::size_t i = 0; i < cal.size(); ++i)
     cs[i] = c.evaluate(d.features.row(cal[i]).transpose(), settings.score, false).score;
-  const VecX call = deployCall(d);
-  const critic::DeployReplay tau = critic::calibrateTau(
-      cs, pick(d.passed, cal).col(0), pick(d.labels, cal).col(2), pick(d.scene, cal).col(0),
-      pick(MatX(call), cal).col(0), settings.deploy.max_calls);
-  const critic::DeployReplay nominal = critic::replayDeployment(
-      -1e300, cs, pick(d.passed, cal).col(0), pick(d.labels, cal).col(2), pick(d.scene, cal).col(0),
-      pick(MatX(call), cal).col(0), settings.deploy.max_calls);
+  const VecX passed = pick(d.passed, cal).col(0), complete = pick(d.labels, cal).col(2),
+             scene = pick(d.scene, cal).col(0), call = pick(MatX(d.deployCalls()), cal).col(0);
+  const int calls = settings.deploy.max_calls;
+  const critic::DeployReplay tau = critic::calibrateTau(cs, passed, complete, scene, call, calls);
+  const critic::DeployReplay nominal =
+      critic::replayDeployment(-1e300, cs, passed, complete, scene, call, calls);
   const nlohmann::ordered_json q = quality(c, settings.score, d, test);
   auto& meta = c.metadata();
   meta["tau_eac"] = fmt::format("{:.17g}", tau.tau);

@@ -60,16 +60,8 @@ long CriticNet::parameterCount() const {
 }
 
 Vec3 CriticNet::forward(const VecX& x) const {
-  VecX h = x;
-  for (std::size_t i = 0; i + 1 < layers_.size(); ++i) {
-    const CriticLayer& l = layers_[i];
-    VecX a = l.weight * h + l.bias;
-    const double mean = a.mean();
-    const double inv = 1.0 / std::sqrt((a.array() - mean).square().mean() + kNormEps);
-    a = ((a.array() - mean) * inv * l.norm_gain.array() + l.norm_bias.array()).matrix();
-    h = a.array() / (1.0 + (-a.array()).exp());
-  }
-  return layers_.back().weight * h + layers_.back().bias;
+  Cache unused;
+  return forward(x, &unused);
 }
 
 Vec3 CriticNet::forward(const VecX& x, Cache* cache) const {
@@ -106,13 +98,6 @@ VecX CriticNet::backward(const Cache& cache, const Vec3& grad_logits) const {
   return g;
 }
 
-Vec3 CriticNet::forwardBackward(const VecX& x, const Vec3& grad_logits, VecX* grad_in) const {
-  Cache cache;
-  const Vec3 logits = forward(x, &cache);
-  *grad_in = backward(cache, grad_logits);
-  return logits;
-}
-
 Critic::Critic(std::vector<CriticNet> members, VecX feature_mean, VecX feature_std,
                FeatureSettings features, std::map<std::string, std::string> metadata)
     : members_(std::move(members)),
@@ -145,9 +130,9 @@ CriticEvaluation Critic::evaluate(const VecX& psi, const ScoreSettings& score,
   const VecX x = (psi - mean_).cwiseQuotient(std_);
   const int k = static_cast<int>(members_.size());
   r.logits.resize(k);
-  std::vector<CriticNet::Cache> caches(gradient ? k : 0);
+  std::vector<CriticNet::Cache> caches(k);
   for (int i = 0; i < k; ++i)
-    r.logits[i] = gradient ? members_[i].forward(x, &caches[i]) : members_[i].forward(x);
+    r.logits[i] = members_[i].forward(x, &caches[i]);
   for (const Vec3& l : r.logits)
     r.mean += l / k;
   for (const Vec3& l : r.logits)

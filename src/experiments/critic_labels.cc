@@ -239,9 +239,7 @@ std::string LabelDataset::checksum() const {
     sum.add(col.name);
     sum.add(static_cast<double>(m.rows()));
     sum.add(static_cast<double>(m.cols()));
-    for (Eigen::Index r = 0; r < m.rows(); ++r)
-      for (Eigen::Index k = 0; k < m.cols(); ++k)
-        sum.add(m(r, k));
+    sum.addRowMajor(m);
   }
   for (const auto& [k, v] : attributes)
     if (k != "checksum" && k != "data_hash") {
@@ -254,10 +252,19 @@ std::string LabelDataset::checksum() const {
 std::string LabelDataset::hash() const {
   Checksum sum;
   for (const MatX* m : {&c, &z_star, &labels, &scene})
-    for (Eigen::Index r = 0; r < m->rows(); ++r)
-      for (Eigen::Index k = 0; k < m->cols(); ++k)
-        sum.add((*m)(r, k));
+    sum.addRowMajor(*m);
   return sum.hex();
+}
+
+VecX LabelDataset::deployCalls() const {
+  VecX call(size());
+  for (int i = 0; i < size(); ++i) {
+    const auto s = static_cast<CandidateSource>(std::lround(source(i)));
+    call[i] = s == CandidateSource::kOnline               ? 0.0
+              : s == CandidateSource::kDeployPerturbation ? variant(i)
+                                                          : -1.0;
+  }
+  return call;
 }
 
 void LabelDataset::save(const std::string& path) const {

@@ -118,18 +118,10 @@ std::string TrajectoryDataset::problem() const {
   return "";
 }
 
-namespace {
-void mixRows(Checksum* sum, const MatX& m) {
-  for (Eigen::Index r = 0; r < m.rows(); ++r)
-    for (Eigen::Index k = 0; k < m.cols(); ++k)
-      sum->add(m(r, k));
-}
-}  // namespace
-
 std::string TrajectoryDataset::hash() const {
   Checksum sum;
-  mixRows(&sum, c);
-  mixRows(&sum, u_star);
+  sum.addRowMajor(c);
+  sum.addRowMajor(u_star);
   return sum.hex();
 }
 
@@ -138,10 +130,10 @@ std::string TrajectoryDataset::checksum() const {
   for (const MatX* m : {&c, &z0, &u_star}) {
     sum.add(static_cast<double>(m->rows()));
     sum.add(static_cast<double>(m->cols()));
-    mixRows(&sum, *m);
+    sum.addRowMajor(*m);
   }
-  mixRows(&sum, objective);
-  mixRows(&sum, iterations.cast<double>());
+  sum.addRowMajor(objective);
+  sum.addRowMajor(iterations.cast<double>());
   for (const auto& [k, v] : attributes)
     if (k != "checksum" && k != "data_hash") {
       sum.add(k);

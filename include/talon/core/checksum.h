@@ -7,6 +7,8 @@
 #include <string>
 #include <string_view>
 
+#include "talon/core/types.h"
+
 namespace talon {
 
 /// Incremental FNV-1a 64.
@@ -18,6 +20,12 @@ class Checksum {
   void add(std::string_view text);
   /// Mixes one double's 8 bytes.
   void add(double value) { add(&value, sizeof value); }
+  /// Mixes every entry of @p m as a double, row by row (shape not included).
+  void addRowMajor(const MatX& m) {
+    for (Eigen::Index r = 0; r < m.rows(); ++r)
+      for (Eigen::Index k = 0; k < m.cols(); ++k)
+        add(m(r, k));
+  }
   /// "fnv1a64:%016x".
   std::string hex() const;
 

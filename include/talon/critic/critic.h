@@ -51,8 +51,6 @@ class CriticNet {
   Vec3 forward(const VecX& x, Cache* cache) const;
   /// (d logits / d x)^T @p grad_logits at the forward pass of @p cache.
   VecX backward(const Cache& cache, const Vec3& grad_logits) const;
-  /// Logits, and into @p grad_in the input gradient (d logits / d x)^T @p grad_logits.
-  Vec3 forwardBackward(const VecX& x, const Vec3& grad_logits, VecX* grad_in) const;
   const std::vector<CriticLayer>& layers() const { return layers_; }
   int inputSize() const { return layers_.empty() ? 0 : static_cast<int>(layers_[0].weight.cols()); }
   /// "90-64-32-3".

@@ -71,6 +71,9 @@ struct LabelDataset {
   std::string checksum() const;
   /// Hash of the rows (the data hash recorded in critic models).
   std::string hash() const;
+  /// The deployed planner's call of each row: 0 for the Online prediction, k for the fixed
+  /// perturbation delta_k, -1 for the other candidates.
+  VecX deployCalls() const;
 };
 
 /// The scale presets of `talon dataset critic --scale`.
