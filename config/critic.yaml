@@ -18,6 +18,13 @@ deploy:
   perturbation_sigma: 0.8   # the fixed perturbations (normalized prior units): chosen on validation
                             # scenes (seed 500) from 0.3 / 0.8 / 1.5, docs/RESULTS.md ...
   perturbation_seed: 11     # ... drawn once from this seed, the same for every condition
+cost:
+  # EAC as the optimizer's grasping cost (eq:eac_grasping_cost, `talon plan --grasp-cost eac`,
+  # `talon eval grasp-cost`): lambda_eac E_EAC + lambda_support J_support replace the prescribed
+  # position / velocity / orientation terms; the other terms are unchanged.
+  lambda_eac: 100.0       # see docs/RESULTS.md (Q5) for how it was chosen
+  lambda_support: 100.0   # keeps the standardized features inside the training data's support
+  support_sigmas: 6.0     # the paper's six standard deviations
 labels:
   gaussian_scales: [0.2, 0.5]   # random perturbations of the Online prediction, per scene
   per_scale: 1

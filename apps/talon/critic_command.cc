@@ -14,9 +14,11 @@
 #include "talon/core/parallel.h"
 #include "talon/critic/critic.h"
 #include "talon/critic/evaluation.h"
+#include "talon/critic/grasp_cost.h"
 #include "talon/critic/settings.h"
 #include "talon/deploy/deployed_planner.h"
 #include "talon/experiments/critic_labels.h"
+#include "talon/experiments/grasp_cost.h"
 #include "talon/experiments/selection.h"
 #include "talon/sim/settings.h"
 #include "talon/train/critic_trainer.h"
@@ -319,6 +321,45 @@ void runSelect(const SelectOptions& o) {
   std::cout << "wrote " << o.out << ", " << stem << ".md, " << stem << ".png\n";
 }
 
+// ---------------------------------------------------------------- eval grasp-cost
+struct GraspCostOptions {
+  planner::PlannerFiles files;
+  std::string sim_file = sim::defaultSimPath();
+  std::string critic_file = critic::defaultCriticPath();
+  std::string online = modelPath("prior-online.safetensors");
+  std::string critic = critic::defaultCriticModelPath();
+  int conditions = 2000;
+  std::uint64_t seed = 1100;
+  std::string out = "out/q5/eval_grasp_cost.json";
+  int jobs = 0;
+};
+
+void runGraspCostEval(const GraspCostOptions& o) {
+  const std::string stem = o.out.substr(0, o.out.rfind('.'));
+  checkOutputs({o.out, stem + ".md", stem + ".png"}, true);
+  const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
+  const auto init = pipeline.prior(o.online, "online");
+  const auto cost = critic::loadEacGraspCost(o.critic, o.critic_file, pipeline.layout());
+  const critic::ScoreSettings score = critic::loadCriticSettings(o.critic_file).score;
+  const sim::Simulator simulator(pipeline.robot(), pipeline.scene(),
+                                 sim::loadSimSettings(o.sim_file));
+  Progress progress("eval grasp-cost (PVO and EAC cost from the Online prediction, flown): scenes");
+  const auto scenes = experiments::runGraspCost(pipeline, *init, cost, score, simulator,
+                                                o.conditions, o.seed, threadCount(o.jobs),
+                                                progress);
+  nlohmann::ordered_json j = experiments::graspCostJson(scenes, *cost, score, o.seed);
+  j["critic"] = o.critic;
+  j["online"] = o.online;
+  j["command"] = fmt::format("talon eval grasp-cost --conditions {} --seed {} --out {}",
+                             o.conditions, o.seed, o.out);
+  const std::string md = experiments::graspCostMarkdown(j);
+  writeOutput(o.out, j.dump(1) + "\n");
+  writeOutput(stem + ".md", md);
+  std::cout << md;
+  runPlotter("plot_eval_grasp_cost.py", {o.out, stem + ".png"});
+  std::cout << "wrote " << o.out << ", " << stem << ".md, " << stem << ".png\n";
+}
+
 }  // namespace
 
 void registerCriticCommands(CLI::App& app) {
@@ -377,6 +418,23 @@ void registerCriticCommands(CLI::App& app) {
   select->add_option("--out", v->out, "Output JSON (a .md table and a .png beside it)");
   select->add_option("--jobs", v->jobs, "Threads (default: all cores)");
   select->callback([v] { runSelect(*v); });
+
+  auto g = std::make_shared<GraspCostOptions>();
+  CLI::App* gc = app.get_subcommand("eval")->add_subcommand(
+      "grasp-cost",
+      "Q5: the prescribed PVO grasping cost vs the frozen critic's energy as the cost, from the "
+      "same Online initializations, flown; recoveries, harms and feature contributions");
+  addPlannerOptions(gc, &g->files);
+  gc->add_option("--sim", g->sim_file, "Simulator settings (YAML)");
+  gc->add_option("--critic-config", g->critic_file, "Critic settings (YAML; score and cost)");
+  gc->add_option("--online", g->online, "Online prior");
+  gc->add_option("--critic", g->critic, "Critic model");
+  gc->add_option("--conditions", g->conditions, "Number of scenes")
+      ->check(CLI::Range(1, 100000000));
+  gc->add_option("--seed", g->seed, "Condition seed (disjoint from the labels' and Q1/Q2's)");
+  gc->add_option("--out", g->out, "Output JSON (a .md table and a .png beside it)");
+  gc->add_option("--jobs", g->jobs, "Threads (default: all cores)");
+  gc->callback([g] { runGraspCostEval(*g); });
 }
 
 }  // namespace talon::cli

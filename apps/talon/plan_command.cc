@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "talon/core/error.h"
 #include "talon/critic/critic.h"
+#include "talon/critic/grasp_cost.h"
 #include "talon/deploy/deployed_planner.h"
 #include "talon/planner/trajectory_file.h"
 
@@ -22,9 +23,18 @@ struct PlanOptions {
   std::string out;
   std::string plot;
   bool deploy = false;
+  std::string grasp_cost = "pvo";
   std::string critic = critic::defaultCriticModelPath();
   std::string critic_file = critic::defaultCriticPath();
 };
+
+// A workspace with the chosen grasp cost (--grasp-cost).
+opt::WholeBodyProblem makeWorkspace(const PlanOptions& o, const planner::Pipeline& pipeline) {
+  opt::WholeBodyProblem workspace = pipeline.makeWorkspace();
+  if (critic::parseGraspCost(o.grasp_cost) == critic::GraspCostKind::kEac)
+    workspace.setGraspCost(critic::loadEacGraspCost(o.critic, o.critic_file, pipeline.layout()));
+  return workspace;
+}
 
 // The deployed planner (--deploy): prior -> optimize -> critic accept or retry; the accepted
 // (or, when none is, the last) attempt is written with the deployment report.
@@ -34,7 +44,7 @@ void runDeployedPlan(const PlanOptions& o, const planner::Pipeline& pipeline,
     throw InputError("--deploy starts from the Online prior; --init does not apply");
   const deploy::DeployedPlanner planner =
       deploy::DeployedPlanner::load(pipeline, o.prior, o.critic, o.critic_file);
-  opt::WholeBodyProblem workspace = pipeline.makeWorkspace();
+  opt::WholeBodyProblem workspace = makeWorkspace(o, pipeline);
   const deploy::DeployResult r = planner.plan(c, workspace);
   const deploy::Attempt& shown = r.ok() ? r.chosen() : r.attempts.back();
   if (!shown.plan.planned()) throw InputError("no attempt could be planned: " + shown.rejection);
@@ -88,7 +98,7 @@ void runPlan(const PlanOptions& o) {
   const scene::Condition c = chosenCondition(o, pipeline);
   if (o.deploy) return runDeployedPlan(o, pipeline, c);
   const std::unique_ptr<planner::Initializer> init = pipeline.initializer(o.init, o.prior);
-  opt::WholeBodyProblem workspace = pipeline.makeWorkspace();
+  opt::WholeBodyProblem workspace = makeWorkspace(o, pipeline);
   const planner::PlanResult plan = pipeline.plan(c, *init, workspace);
   if (!plan.planned()) throw InputError("initialization failed: " + plan.init.message);
   if (plan.optimization.status == opt::SolveStatus::kInvalidInput)
@@ -111,6 +121,12 @@ void runPlan(const PlanOptions& o) {
       1e3 * r.grasp.position_m, r.grasp.velocity_m_s, r.grasp.thrust_direction_deg, r.grasp_time_s,
       r.iterations, r.evaluations, plan.timings.init_ms, plan.timings.solve_ms,
       plan.timings.inspect_ms, plan.report.duration_s, o.out);
+  if (workspace.graspCost() != nullptr)
+    std::cout << fmt::format(
+        "grasp cost eac: lambda_EAC E_EAC {:.3f}, support {:.3f} (the pass test is the prescribed "
+        "objective's at z*)\n",
+        r.terms[static_cast<int>(opt::Term::kGraspLearned)],
+        r.terms[static_cast<int>(opt::Term::kSupport)]);
   if (!o.plot.empty()) {
     runPlotter("plot_trajectory.py", {o.out, o.plot});
     std::cout << "picture -> " << o.plot << "\n";
@@ -138,8 +154,14 @@ void registerPlanCommands(CLI::App& app) {
   plan->add_flag("--deploy", o->deploy,
                  "The deployed planner: Online prior -> optimizer -> critic accept, or retry "
                  "from the fixed perturbations (<= 4 calls)");
-  plan->add_option("--critic", o->critic, "Critic model for --deploy (safetensors)");
-  plan->add_option("--critic-config", o->critic_file, "Critic settings for --deploy (YAML)");
+  plan->add_option("--grasp-cost", o->grasp_cost,
+                   "Grasping cost: 'pvo' (the prescribed position, velocity, orientation terms) "
+                   "or 'eac' (the frozen critic's energy, eq:eac_grasping_cost)")
+      ->check(CLI::IsMember({"pvo", "eac"}));
+  plan->add_option("--critic", o->critic,
+                   "Critic model for --deploy and --grasp-cost eac (safetensors)");
+  plan->add_option("--critic-config", o->critic_file,
+                   "Critic settings for --deploy and --grasp-cost eac (YAML)");
   plan->callback([o] { runPlan(*o); });
 }
 

@@ -100,6 +100,26 @@ VecX FeatureMap::compute(const opt::WholeBodyProblem& problem, const VecX& z, tr
     throw InputError(
         fmt::format("features: z has {} entries, the layout {}", z.size(), layout_.size()));
   problem.buildTrajectory(z, minco);
+  VecX psi = ofBuilt(problem, z, *minco);
+  if (jacobian != nullptr) {
+    const FeatureLayout& f = features_;
+    jacobian->setZero(f.size(), z.size());
+    jacobian->block(f.z(), 0, z.size(), z.size()).setIdentity();
+    VecX unit = VecX::Zero(f.size());
+    for (int row = f.eta(); row < f.size(); ++row) {
+      unit.setZero();
+      unit[row] = 1.0;
+      jacobian->row(row) = pullback(problem, z, minco, unit).transpose();
+    }
+  }
+  return psi;
+}
+
+VecX FeatureMap::ofBuilt(const opt::WholeBodyProblem& problem, const VecX& z,
+                         const traj::MincoS3& built) const {
+  TALON_DEMAND(z.size() == layout_.size() && built.pieces() == layout_.pieces(),
+               "FeatureMap::ofBuilt: sizes do not match");
+  const traj::MincoS3* minco = &built;
   const FeatureLayout& f = features_;
   const int grasp = layout_.graspWaypoint();
   const scene::Scene& scene = problem.scene();
@@ -126,35 +146,43 @@ VecX FeatureMap::compute(const opt::WholeBodyProblem& problem, const VecX& z, tr
   for (int k = 0; k < 3; ++k)
     descriptor(*minco, timePoint(*minco, grasp, offsets[k]), origin,
                psi.segment(f.phi(k), FeatureLayout::kDescriptor));
-  if (jacobian != nullptr) {
-    jacobian->setZero(f.size(), z.size());
-    jacobian->block(f.z(), 0, z.size(), z.size()).setIdentity();
-    VecX unit = VecX::Zero(f.size());
-    for (int row = f.eta(); row < f.size(); ++row) {
-      unit.setZero();
-      unit[row] = 1.0;
-      jacobian->row(row) = pullback(problem, z, minco, unit).transpose();
-    }
-  }
   return psi;
 }
 
 VecX FeatureMap::pullback(const opt::WholeBodyProblem& problem, const VecX& z, traj::MincoS3* minco,
                           const VecX& g) const {
-  const FeatureLayout& f = features_;
-  TALON_DEMAND(g.size() == f.size() && minco->pieces() == layout_.pieces(),
+  TALON_DEMAND(g.size() == features_.size() && minco->pieces() == layout_.pieces() &&
+                   z.size() == layout_.size(),
                "FeatureMap::pullback: sizes do not match (call compute() first)");
   const int m = layout_.pieces();
-  const int grasp = layout_.graspWaypoint();
-  VecX grad_z = g.segment(f.z(), z.size());
+  VecX grad_z = VecX::Zero(z.size());
   MatX6 grad_c = MatX6::Zero(traj::MincoS3::kCoeffs * m, traj::MincoS3::kDim);
   VecX grad_T = VecX::Zero(m);
+  accumulate(problem, *minco, g, &grad_c, &grad_T, &grad_z);
+  Mat6X grad_q(traj::MincoS3::kDim, m - 1);
+  VecX grad_d(m);
+  minco->propagateGradient(grad_c, grad_T, &grad_q, &grad_d);
+  grad_z.head(layout_.waypointEntries()) += Eigen::Map<const VecX>(grad_q.data(), grad_q.size());
+  grad_z.tail(m) += grad_d;
+  return grad_z;
+}
+
+void FeatureMap::accumulate(const opt::WholeBodyProblem& problem, const traj::MincoS3& built,
+                            const VecX& g, MatX6* grad_c, VecX* grad_T, VecX* grad_z) const {
+  const FeatureLayout& f = features_;
+  const int m = layout_.pieces();
+  TALON_DEMAND(g.size() == f.size() && built.pieces() == m && grad_z->size() == layout_.size() &&
+                   grad_c->rows() == traj::MincoS3::kCoeffs * m && grad_T->size() == m,
+               "FeatureMap::accumulate: sizes do not match");
+  const traj::MincoS3* minco = &built;
+  const int grasp = layout_.graspWaypoint();
+  *grad_z += g.segment(f.z(), layout_.size());
   // eta: log T and t_g / T depend on the durations directly.
   const VecX& d = minco->durations();
   const double total = d.sum();
   const double t_g = d.head(grasp).sum();
   for (int k = 0; k < m; ++k)
-    grad_T[k] +=
+    (*grad_T)[k] +=
         g[f.eta()] / total + g[f.eta() + 1] * ((k < grasp ? total : 0.0) - t_g) / (total * total);
   // eta: b_g through the world end-effector position at t_g.
   if (g[f.eta() + 2] != 0.0) {
@@ -177,7 +205,7 @@ VecX FeatureMap::pullback(const opt::WholeBodyProblem& problem, const VecX& z, t
       gk[1] << eg.v_b, eg.v_D;
       gk[2] << eg.a_b, Vec3::Zero();
       gk[3] << eg.j_b, Vec3::Zero();
-      addPointGradient(*minco, p, gk, &grad_c, &grad_T);
+      addPointGradient(*minco, p, gk, grad_c, grad_T);
     }
   }
   // phi at the three times.
@@ -190,14 +218,8 @@ VecX FeatureMap::pullback(const opt::WholeBodyProblem& problem, const VecX& z, t
     gk[1] << gp.segment<3>(3), gp.segment<3>(12);
     gk[2] << gp.segment<3>(6), Vec3::Zero();
     gk[3].setZero();
-    addPointGradient(*minco, timePoint(*minco, grasp, offsets[k]), gk, &grad_c, &grad_T);
+    addPointGradient(*minco, timePoint(*minco, grasp, offsets[k]), gk, grad_c, grad_T);
   }
-  Mat6X grad_q(traj::MincoS3::kDim, m - 1);
-  VecX grad_d(m);
-  minco->propagateGradient(grad_c, grad_T, &grad_q, &grad_d);
-  grad_z.head(layout_.waypointEntries()) += Eigen::Map<const VecX>(grad_q.data(), grad_q.size());
-  grad_z.tail(m) += grad_d;
-  return grad_z;
 }
 
 }  // namespace talon::critic

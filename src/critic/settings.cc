@@ -7,6 +7,7 @@ namespace talon::critic {
 TALON_DEFINE_SCHEMA(FeatureSettings, TALON_CRITIC_FEATURE_FIELDS)
 TALON_DEFINE_SCHEMA(ScoreSettings, TALON_CRITIC_SCORE_FIELDS)
 TALON_DEFINE_SCHEMA(DeploySettings, TALON_CRITIC_DEPLOY_FIELDS)
+TALON_DEFINE_SCHEMA(CostSettings, TALON_CRITIC_COST_FIELDS)
 TALON_DEFINE_SCHEMA(LabelSettings, TALON_CRITIC_LABEL_FIELDS)
 namespace {
 void checkTrain(const FieldCheck& c, const TrainSettings& s) {

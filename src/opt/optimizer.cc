@@ -157,7 +157,18 @@ OptimizationResult optimize(WholeBodyProblem& problem, const VecX& z0) {
   result.grasp = graspErrors(problem, result.z, &result.grasp_time_s);
   result.penalty_objective = result.objective - result.terms[static_cast<int>(Term::kEnergy)] -
                              result.terms[static_cast<int>(Term::kTime)];
-  result.passed = passes(problem.settings(), result.objective, result.penalty_objective);
+  if (problem.graspCost() != nullptr) {
+    // A learned grasp cost: the pass test checks the prescribed requirements at z*
+    // (`eq:pvo_grasping_cost`), the same test the prescribed formulation meets.
+    const double prescribed = problem.evaluatePrescribed(x);
+    const TermValues& t = problem.terms();
+    result.penalty_objective = prescribed - t[static_cast<int>(Term::kEnergy)] -
+                               t[static_cast<int>(Term::kTime)];
+    result.passed = std::isfinite(prescribed) &&
+                    passes(problem.settings(), prescribed, result.penalty_objective);
+  } else {
+    result.passed = passes(problem.settings(), result.objective, result.penalty_objective);
+  }
   result.solve_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;

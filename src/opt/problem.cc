@@ -39,6 +39,10 @@ const char* termName(Term term) {
       return "grasp_velocity";
     case Term::kGraspOrientation:
       return "grasp_orientation";
+    case Term::kGraspLearned:
+      return "grasp_learned";
+    case Term::kSupport:
+      return "support";
     case Term::kCount:
       break;
   }
@@ -378,9 +382,24 @@ double WholeBodyProblem::evaluate(const VecX& x, VecX* grad) {
     }
   }
 
-  // Grasp terms at t_g (end of the grasp waypoint's piece).
+  // Grasp terms: a learned grasp cost, or the prescribed terms at t_g (end of the grasp
+  // waypoint's piece).
   const int level = static_cast<int>(settings_.objective_level);
-  if (level >= 1) {
+  VecX grad_z_direct;
+  if (grasp_cost_ != nullptr && !prescribed_only_) {
+    const VecX z = zFromVariables(x);
+    GraspCost::Value value;
+    if (grad != nullptr) {
+      grad_z_direct = VecX::Zero(z.size());
+      const GraspCost::Gradient g{&grad_c_, &grad_T_, &grad_z_direct};
+      value = grasp_cost_->evaluate(*this, minco_, z, &g);
+    } else {
+      value = grasp_cost_->evaluate(*this, minco_, z, nullptr);
+    }
+    terms_[static_cast<int>(Term::kGraspLearned)] = value.grasp;
+    terms_[static_cast<int>(Term::kSupport)] = value.support;
+    cost += value.grasp + value.support;
+  } else if (level >= 1) {
     const int piece = settings_.grasp_waypoint - 1;
     const double t = durations_[piece];
     const GraspState gs = graspState(minco_);
@@ -433,10 +452,27 @@ double WholeBodyProblem::evaluate(const VecX& x, VecX* grad) {
     minco_.propagateGradient(grad_c_, grad_T_, &grad_q_, &grad_dur_);
     grad->resize(numVariables());
     grad->head(nw) = Eigen::Map<const VecX>(grad_q_.data(), nw);
+    if (grad_z_direct.size() > 0) {
+      grad->head(nw) += grad_z_direct.head(nw);
+      grad_dur_ += grad_z_direct.tail(m);
+    }
     for (int i = 0; i < m; ++i)
       (*grad)[nw + i] = grad_dur_[i] * duration_map_.derivative(x[nw + i]);
   }
   return cost;
+}
+
+double WholeBodyProblem::evaluatePrescribed(const VecX& x) {
+  prescribed_only_ = true;
+  double j = 0.0;
+  try {
+    j = evaluate(x, nullptr);
+  } catch (...) {
+    prescribed_only_ = false;
+    throw;
+  }
+  prescribed_only_ = false;
+  return j;
 }
 
 }  // namespace talon::opt

@@ -9,6 +9,8 @@
 #include "talon/core/error.h"
 #include "talon/core/rng.h"
 #include "talon/critic/features.h"
+#include "talon/critic/grasp_cost.h"
+#include "talon/opt/optimizer.h"
 #include "talon/planner/pipeline.h"
 #include "temp_dir.h"
 
@@ -167,6 +169,89 @@ TEST_F(CriticTest, EnergyGradientMatchesFiniteDifferences) {
     return critic.evaluate(map.compute(*problem_, z, &m), s, false).energy;
   };
   EXPECT_LT(test::bestRelativeError(energyOfZ, *z_, dz), 1e-6);
+}
+
+// EAC as the grasping cost (eq:eac_grasping_cost): the prescribed grasp terms are gone, the
+// learned and support terms are lambda E and lambda_s sum max(0, |xi^| - n)^2 of the features,
+// and the gradient of the whole objective (one adjoint solve for all terms) matches central
+// differences at points where the support penalty is active and where it is not.
+TEST_F(CriticTest, EacGraspCostGradientMatchesFiniteDifferences) {
+  auto critic = std::make_shared<const Critic>(randomCritic(3, 11));
+  ScoreSettings score;
+  score.beta = 0.5;
+  for (const double sigmas : {1.0, 50.0}) {
+    CostSettings cs;
+    cs.lambda_eac = 40.0;
+    cs.lambda_support = 3.0;
+    cs.support_sigmas = sigmas;
+    auto cost = std::make_shared<EacGraspCost>(critic, score, cs, pipeline_->layout());
+    opt::WholeBodyProblem plain = pipeline_->makeWorkspace();
+    opt::WholeBodyProblem learned = pipeline_->makeWorkspace();
+    plain.setCondition(condition_);
+    learned.setCondition(condition_);
+    learned.setGraspCost(cost);
+    Rng rng(21);
+    for (int trial = 0; trial < 3; ++trial) {
+      VecX z = *z_;
+      for (int k = 0; k < 30; ++k)
+        z[k] += 0.02 * trial * rng.normal();  // near the optimum (no hinge at its kink)
+      const VecX x = learned.variablesFromZ(z);
+      VecX grad;
+      const double j = learned.evaluate(x, &grad);
+      const opt::TermValues t = learned.terms();
+      EXPECT_EQ(t[static_cast<int>(opt::Term::kGraspPosition)], 0.0);
+      EXPECT_EQ(t[static_cast<int>(opt::Term::kGraspOrientation)], 0.0);
+      // The learned term by hand.
+      traj::MincoS3 minco;
+      const VecX psi = cost->featureMap().compute(learned, z, &minco);
+      const double energy = critic->evaluate(psi, score, false).energy;
+      EXPECT_NEAR(t[static_cast<int>(opt::Term::kGraspLearned)], 40.0 * energy, 1e-9 * energy);
+      double support = 0.0;
+      for (int k = FeatureLayout::kCondition; k < psi.size(); ++k) {
+        const double e = std::abs((psi[k] - critic->featureMean()[k]) / critic->featureStd()[k]);
+        if (e > sigmas) support += 3.0 * (e - sigmas) * (e - sigmas);
+      }
+      EXPECT_NEAR(t[static_cast<int>(opt::Term::kSupport)], support, 1e-9 * (1.0 + support));
+      if (sigmas < 10.0) EXPECT_GT(support, 0.0);
+      if (sigmas > 10.0) EXPECT_EQ(support, 0.0);
+      // The generic part is the prescribed objective without its grasp terms.
+      const double prescribed = plain.evaluate(x, nullptr);
+      const opt::TermValues& p = plain.terms();
+      const double grasp = p[static_cast<int>(opt::Term::kGraspPosition)] +
+                           p[static_cast<int>(opt::Term::kGraspVelocity)] +
+                           p[static_cast<int>(opt::Term::kGraspOrientation)];
+      EXPECT_NEAR(j, prescribed - grasp + t[static_cast<int>(opt::Term::kGraspLearned)] + support,
+                  1e-9 * std::abs(j));
+      EXPECT_NEAR(learned.evaluatePrescribed(x), prescribed, 1e-12 * std::abs(prescribed));
+      const double err = test::bestRelativeError(
+          [&](const VecX& y) { return learned.evaluate(y, nullptr); }, x, grad);
+      EXPECT_LE(err, test::kFdRelTol) << "sigmas " << sigmas << " trial " << trial;
+    }
+  }
+}
+
+// Optimizing with the learned grasp cost lowers J_EAC from the start, reports the learned terms,
+// and takes its pass test from the prescribed objective at z* (the same requirements).
+TEST_F(CriticTest, OptimizerWithEacGraspCostUsesThePrescribedPassTest) {
+  auto critic = std::make_shared<const Critic>(randomCritic(3, 13));
+  auto cost =
+      std::make_shared<EacGraspCost>(critic, ScoreSettings{}, CostSettings{}, pipeline_->layout());
+  opt::WholeBodyProblem problem = pipeline_->makeWorkspace();
+  problem.setCondition(condition_);
+  problem.setGraspCost(cost);
+  const double start = problem.evaluate(problem.variablesFromZ(*z_), nullptr);
+  const opt::OptimizationResult r = opt::optimize(problem, *z_);
+  EXPECT_LT(r.objective, start);
+  EXPECT_GT(r.terms[static_cast<int>(opt::Term::kGraspLearned)], 0.0);
+  EXPECT_EQ(r.terms[static_cast<int>(opt::Term::kGraspPosition)], 0.0);
+  const double prescribed = problem.evaluatePrescribed(problem.variablesFromZ(r.z));
+  const opt::TermValues& t = problem.terms();
+  const double penalties =
+      prescribed - t[static_cast<int>(opt::Term::kEnergy)] - t[static_cast<int>(opt::Term::kTime)];
+  EXPECT_NEAR(r.penalty_objective, penalties, 1e-9 * std::abs(penalties));
+  EXPECT_EQ(r.passed, opt::passes(problem.settings(), prescribed, penalties));
+  EXPECT_THROW(parseGraspCost("pvx"), InputError);
+  EXPECT_EQ(parseGraspCost("eac"), GraspCostKind::kEac);
 }
 
 // Save and load round-trip exactly; a file with a flipped byte or the wrong kind is refused.

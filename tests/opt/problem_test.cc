@@ -146,7 +146,7 @@ TEST_P(ProblemGradient, TermMatchesFiniteDifferencesWhereActive) {
   EXPECT_GE(checked, 1) << "term " << termName(term) << " never active";
 }
 
-INSTANTIATE_TEST_SUITE_P(Terms, ProblemGradient, ::testing::Range(0, kNumTerms),
+INSTANTIATE_TEST_SUITE_P(Terms, ProblemGradient, ::testing::Range(0, kNumPrescribedTerms),
                          [](const ::testing::TestParamInfo<int>& info) {
                            return std::string(termName(static_cast<Term>(info.param)));
                          });

@@ -48,10 +48,19 @@ class FeatureMap {
   /// (size() x |z|). Throws InputError for a z the trajectory cannot be built from.
   VecX compute(const opt::WholeBodyProblem& problem, const VecX& z, traj::MincoS3* minco,
                MatX* jacobian = nullptr) const;
+  /// Psi(c, z) of the trajectory of z already built into @p minco (the optimizer's own).
+  VecX ofBuilt(const opt::WholeBodyProblem& problem, const VecX& z,
+               const traj::MincoS3& minco) const;
   /// (dL/dPsi)^T dPsi/dz for the trajectory of z last built into @p minco by compute() (one
   /// adjoint solve; @p minco keeps the trajectory).
   VecX pullback(const opt::WholeBodyProblem& problem, const VecX& z, traj::MincoS3* minco,
                 const VecX& grad_features) const;
+  /// The same before the adjoint solve: adds (dL/dPsi)^T dPsi/d(coefficients) into @p grad_c,
+  /// the explicit d/d(durations) into @p grad_T and the direct d/dz (the u* block) into
+  /// @p grad_z, for the trajectory built into @p minco. A caller with gradients of its own on
+  /// the same trajectory (the optimizer) propagates them all in one solve.
+  void accumulate(const opt::WholeBodyProblem& problem, const traj::MincoS3& minco,
+                  const VecX& grad_features, MatX6* grad_c, VecX* grad_T, VecX* grad_z) const;
 
   /// Number of features.
   int size() const { return features_.size(); }

@@ -59,6 +59,20 @@ struct DeploySettings {
   static const Schema<DeploySettings>& schema();
 };
 
+/// EAC as the optimizer's grasping cost (`eq:eac_grasping_cost`): lambda_EAC E_EAC(Psi) +
+/// lambda_support J_support in place of the prescribed position, velocity and orientation terms.
+#define TALON_CRITIC_COST_FIELDS(X)                                                             \
+  X(double, lambda_eac, 100.0, "", Range::closed(0.0, 1e6), "lambda_EAC, weight of the energy") \
+  X(double, lambda_support, 100.0, "", Range::closed(0.0, 1e8),                                 \
+    "lambda_support, weight of the support penalty")                                            \
+  X(double, support_sigmas, 6.0, "", Range::leftOpen(0.0, 100.0),                               \
+    "J_support = sum_k max(0, |standardized Psi_k| - support_sigmas)^2 over the features "      \
+    "that depend on z")
+struct CostSettings {
+  TALON_DECLARE_FIELDS(TALON_CRITIC_COST_FIELDS)
+  static const Schema<CostSettings>& schema();
+};
+
 /// The label collection's candidate pool per scene.
 #define TALON_CRITIC_LABEL_FIELDS(X)                                                          \
   X(std::vector<double>, gaussian_scales, (std::vector<double>{0.2, 0.5}), "",                \
@@ -101,6 +115,7 @@ struct TrainSettings {
   X(FeatureSettings, features, {}, "", Range::unchecked(), "feature map Psi")   \
   X(ScoreSettings, score, {}, "", Range::unchecked(), "energy, score, tau_EAC") \
   X(DeploySettings, deploy, {}, "", Range::unchecked(), "deployed planner")     \
+  X(CostSettings, cost, {}, "", Range::unchecked(), "EAC as grasping cost")     \
   X(LabelSettings, labels, {}, "", Range::unchecked(), "label collection")      \
   X(TrainSettings, train, {}, "", Range::unchecked(), "training of the ensemble")
 struct CriticSettings {

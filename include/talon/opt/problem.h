@@ -11,6 +11,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <string>
 
 #include "talon/core/types.h"
@@ -41,10 +42,15 @@ enum class Term {
   kGraspPosition,
   kGraspVelocity,
   kGraspOrientation,
+  kGraspLearned,  ///< lambda_EAC E_EAC (a learned grasp cost replacing the three above)
+  kSupport,       ///< lambda_support J_support of the learned grasp cost
   kCount
 };
 /// Number of terms.
 constexpr int kNumTerms = static_cast<int>(Term::kCount);
+/// Number of terms of the prescribed objective (`eq:aerial_grasping_problem`), energy through
+/// grasp orientation.
+constexpr int kNumPrescribedTerms = static_cast<int>(Term::kGraspLearned);
 /// Per-term values (weighted, as they enter J).
 using TermValues = std::array<double, kNumTerms>;
 /// Snake-case name of a term ("energy", "grasp_position", ...).
@@ -66,6 +72,32 @@ struct GraspState {
   robot::EndEffectorState ee;  ///< world end-effector state
 };
 
+class WholeBodyProblem;
+
+/// A grasping cost that replaces the prescribed position, velocity and orientation terms
+/// (`eq:eac_grasping_cost`; the critic module provides the learned one). It sees the trajectory
+/// the problem has built and adds its gradient at the level of the MINCO coefficients and
+/// durations (so one adjoint solve serves every term) plus any direct dependence on z.
+class GraspCost {
+ public:
+  virtual ~GraspCost() = default;
+  /// Where the gradient goes; every pointer is set together or the struct is not passed.
+  struct Gradient {
+    MatX6* coefficients;  ///< d cost / d MINCO coefficients (added to)
+    VecX* durations;      ///< d cost / d durations, explicit part (added to)
+    VecX* z;              ///< d cost / d z, direct part (waypoints, durations; added to)
+  };
+  /// The two weighted parts of the cost, as they enter J.
+  struct Value {
+    double grasp = 0.0;    ///< Term::kGraspLearned
+    double support = 0.0;  ///< Term::kSupport
+  };
+  /// Cost of the trajectory of @p z, already built into @p minco by @p problem. Thread-safe
+  /// (the problem is per thread, the cost may be shared).
+  virtual Value evaluate(const WholeBodyProblem& problem, const traj::MincoS3& minco,
+                         const VecX& z, const Gradient* gradient) const = 0;
+};
+
 /// The problem for one scene and one pair of endpoints. Holds a MINCO workspace: evaluate() is
 /// not thread-safe, use one problem per thread.
 class WholeBodyProblem {
@@ -84,6 +116,15 @@ class WholeBodyProblem {
   double evaluate(const VecX& x, VecX* grad);
   /// Per-term values of the last evaluate().
   const TermValues& terms() const { return terms_; }
+  /// The prescribed objective J_PVO(x) (`eq:pvo_grasping_cost`) whatever grasp cost is
+  /// installed; terms() then holds its breakdown. The pass test of a learned grasp cost's
+  /// result uses it: both formulations must meet the same requirements.
+  double evaluatePrescribed(const VecX& x);
+
+  /// Replaces the prescribed grasp terms by @p cost (nullptr restores them).
+  void setGraspCost(std::shared_ptr<const GraspCost> cost) { grasp_cost_ = std::move(cost); }
+  /// The installed grasp cost (nullptr: the prescribed terms).
+  const GraspCost* graspCost() const { return grasp_cost_.get(); }
 
   /// x (waypoints, tau) from z (waypoints, durations [s]).
   VecX variablesFromZ(const VecX& z) const;
@@ -142,6 +183,8 @@ class WholeBodyProblem {
   Mat6X grad_q_;
   VecX grad_dur_;
   TermValues terms_{};
+  std::shared_ptr<const GraspCost> grasp_cost_;
+  bool prescribed_only_ = false;  // evaluatePrescribed() in progress
 };
 
 }  // namespace talon::opt

@@ -1,0 +1,67 @@
+#include "talon/critic/grasp_cost.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "talon/core/error.h"
+
+namespace talon::critic {
+
+EacGraspCost::EacGraspCost(std::shared_ptr<const Critic> critic, const ScoreSettings& score,
+                           const CostSettings& cost, const traj::ZLayout& layout)
+    : critic_(std::move(critic)),
+      score_(score),
+      cost_(cost),
+      map_(critic_ != nullptr ? critic_->features() : FeatureSettings{}, layout) {
+  if (critic_ == nullptr) throw InputError("EAC grasp cost: no critic");
+  if (critic_->inputSize() != map_.size())
+    throw InputError(fmt::format("EAC grasp cost: the critic takes {} features, the layout gives {}",
+                                 critic_->inputSize(), map_.size()));
+}
+
+opt::GraspCost::Value EacGraspCost::evaluate(const opt::WholeBodyProblem& problem,
+                                             const traj::MincoS3& minco, const VecX& z,
+                                             const Gradient* gradient) const {
+  const VecX psi = map_.ofBuilt(problem, z, minco);
+  const CriticEvaluation e = critic_->evaluate(psi, score_, gradient != nullptr);
+  Value v;
+  v.grasp = cost_.lambda_eac * e.energy;
+  // The support penalty on the standardized features that move with z.
+  const VecX& mean = critic_->featureMean();
+  const VecX& sd = critic_->featureStd();
+  const int first = FeatureLayout::kCondition;
+  VecX g;
+  if (gradient != nullptr) g = cost_.lambda_eac * e.energy_gradient;
+  for (int k = first; k < psi.size(); ++k) {
+    const double s = (psi[k] - mean[k]) / sd[k];
+    const double excess = std::abs(s) - cost_.support_sigmas;
+    if (excess <= 0.0) continue;
+    v.support += cost_.lambda_support * excess * excess;
+    if (gradient != nullptr)
+      g[k] += cost_.lambda_support * 2.0 * excess * (s > 0.0 ? 1.0 : -1.0) / sd[k];
+  }
+  if (gradient != nullptr)
+    map_.accumulate(problem, minco, g, gradient->coefficients, gradient->durations, gradient->z);
+  return v;
+}
+
+std::shared_ptr<const EacGraspCost> loadEacGraspCost(const std::string& critic_path,
+                                                     const std::string& settings_path,
+                                                     const traj::ZLayout& layout) {
+  const CriticSettings settings = loadCriticSettings(settings_path);
+  return std::make_shared<const EacGraspCost>(std::make_shared<const Critic>(Critic::load(critic_path)),
+                                              settings.score, settings.cost, layout);
+}
+
+GraspCostKind parseGraspCost(const std::string& name) {
+  if (name == "pvo") return GraspCostKind::kPvo;
+  if (name == "eac") return GraspCostKind::kEac;
+  throw InputError(fmt::format("unknown grasp cost '{}' (pvo or eac)", name));
+}
+
+const char* graspCostName(GraspCostKind kind) {
+  return kind == GraspCostKind::kEac ? "eac" : "pvo";
+}
+
+}  // namespace talon::critic
