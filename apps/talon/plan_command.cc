@@ -123,8 +123,8 @@ void runPlan(const PlanOptions& o) {
       plan.timings.inspect_ms, plan.report.duration_s, o.out);
   if (workspace.graspCost() != nullptr)
     std::cout << fmt::format(
-        "grasp cost eac: lambda_EAC E_EAC {:.3f}, support {:.3f} (the pass test is the prescribed "
-        "objective's at z*)\n",
+        "grasp cost eac: lambda_EAC E_EAC {:.3f}, support {:.3f} (the pass test bounds the generic "
+        "penalties)\n",
         r.terms[static_cast<int>(opt::Term::kGraspLearned)],
         r.terms[static_cast<int>(opt::Term::kSupport)]);
   if (!o.plot.empty()) {

@@ -33,6 +33,7 @@ GraspCostRun runOne(const planner::Pipeline& pipeline, const planner::InitResult
   r.passed = plan.passed();
   r.solve_ms = plan.timings.solve_ms;
   r.iterations = plan.optimization.iterations;
+  r.grasp = plan.optimization.grasp;
   ws.setCondition(c);
   traj::MincoS3 minco;
   r.features = cost.featureMap().compute(ws, plan.optimization.z, &minco);
@@ -131,7 +132,7 @@ double median(std::vector<double> v) { return v.empty() ? 0.0 : percentile(std::
 nlohmann::ordered_json runSummary(const std::vector<GraspCostScene>& scenes, bool eac) {
   const int n = static_cast<int>(scenes.size());
   int passed = 0, contact = 0, lift = 0, complete = 0, passed_complete = 0;
-  std::vector<double> ms, it;
+  std::vector<double> ms, it, pos, vel, tilt;
   std::map<std::string, int> failures;
   for (const GraspCostScene& s : scenes) {
     const GraspCostRun& r = eac ? s.eac : s.pvo;
@@ -143,6 +144,9 @@ nlohmann::ordered_json runSummary(const std::vector<GraspCostScene>& scenes, boo
     if (r.planned) {
       ms.push_back(r.solve_ms);
       it.push_back(r.iterations);
+      pos.push_back(1e3 * r.grasp.position_m);
+      vel.push_back(r.grasp.velocity_m_s);
+      tilt.push_back(r.grasp.thrust_direction_deg);
     }
     if (!r.outcome.complete) ++failures[sim::failureName(r.outcome.failure)];
   }
@@ -161,6 +165,10 @@ nlohmann::ordered_json runSummary(const std::vector<GraspCostScene>& scenes, boo
           {"passed_and_complete", rate(passed_complete)},
           {"median_solve_ms", median(ms)},
           {"median_iterations", median(it)},
+          {"median_grasp_errors",
+           {{"position_mm", median(pos)},
+            {"velocity_m_s", median(vel)},
+            {"thrust_direction_deg", median(tilt)}}},
           {"failures", f}};
 }
 }  // namespace
@@ -262,23 +270,30 @@ std::string graspCostMarkdown(const nlohmann::ordered_json& j) {
     return fmt::format("{:.2f} % [{:.2f}, {:.2f}]", 100 * r["rate"].get<double>(),
                        100 * r["ci"][0].get<double>(), 100 * r["ci"][1].get<double>());
   };
+  auto errors = [](const nlohmann::ordered_json& r) {
+    const auto& g = r["median_grasp_errors"];
+    return fmt::format("{:.1f}, {:.3f}, {:.2f}", g["position_mm"].get<double>(),
+                       g["velocity_m_s"].get<double>(), g["thrust_direction_deg"].get<double>());
+  };
   const auto& p = j["pvo"];
   const auto& e = j["eac"];
   std::string md = fmt::format(
       "PVO vs EAC grasping cost from the same Online initialization on {} fresh scenes (seed {}, "
       "simulator seed = scene index; lambda_EAC {}, lambda_support {}, support {} sigma):\n\n"
-      "| cost | complete | passes the prescribed requirements | passed and complete | median "
-      "solve [ms] | median iterations | paper complete / ms / iterations |\n"
-      "|---|---|---|---|---|---|---|\n"
-      "| PVO | {} | {} | {} | {:.2f} | {:.0f} | 96.86 % / 49.79 / 137 |\n"
-      "| EAC cost | {} | {} | {} | {:.2f} | {:.0f} | 98.96 % / 36.42 / 113 |\n\n"
+      "| cost | complete | passes (generic requirements) | passed and complete | median "
+      "solve [ms] | median iterations | median grasp errors (mm, m/s, deg) | paper complete / ms / "
+      "iterations |\n"
+      "|---|---|---|---|---|---|---|---|\n"
+      "| PVO | {} | {} | {} | {:.2f} | {:.0f} | {} | 96.86 % / 49.79 / 137 |\n"
+      "| EAC cost | {} | {} | {} | {:.2f} | {:.0f} | {} | 98.96 % / 36.42 / 113 |\n\n"
       "Paired: {} recovered, {} harmed (paper 124 / 19).\n",
       j["scenes"].get<int>(), j["seed"].get<std::uint64_t>(), j["cost"]["lambda_eac"].get<double>(),
       j["cost"]["lambda_support"].get<double>(), j["cost"]["support_sigmas"].get<double>(),
       pct(p["complete"]), pct(p["pass"]), pct(p["passed_and_complete"]),
-      p["median_solve_ms"].get<double>(), p["median_iterations"].get<double>(), pct(e["complete"]),
-      pct(e["pass"]), pct(e["passed_and_complete"]), e["median_solve_ms"].get<double>(),
-      e["median_iterations"].get<double>(), j["recovered"].get<int>(), j["harmed"].get<int>());
+      p["median_solve_ms"].get<double>(), p["median_iterations"].get<double>(), errors(p),
+      pct(e["complete"]), pct(e["pass"]), pct(e["passed_and_complete"]),
+      e["median_solve_ms"].get<double>(), e["median_iterations"].get<double>(), errors(e),
+      j["recovered"].get<int>(), j["harmed"].get<int>());
   md += "\nFailures (PVO / EAC cost): ";
   std::map<std::string, std::pair<int, int>> f;
   for (const auto& [k, v] : p["failures"].items())

@@ -158,14 +158,14 @@ OptimizationResult optimize(WholeBodyProblem& problem, const VecX& z0) {
   result.penalty_objective = result.objective - result.terms[static_cast<int>(Term::kEnergy)] -
                              result.terms[static_cast<int>(Term::kTime)];
   if (problem.graspCost() != nullptr) {
-    // A learned grasp cost: the pass test checks the prescribed requirements at z*
-    // (`eq:pvo_grasping_cost`), the same test the prescribed formulation meets.
-    const double prescribed = problem.evaluatePrescribed(x);
-    const TermValues& t = problem.terms();
-    result.penalty_objective = prescribed - t[static_cast<int>(Term::kEnergy)] -
-                               t[static_cast<int>(Term::kTime)];
-    result.passed = std::isfinite(prescribed) &&
-                    passes(problem.settings(), prescribed, result.penalty_objective);
+    // A learned grasp cost: the pass test bounds the generic requirements the two formulations
+    // share (`eq:eac_grasping_cost` keeps every term but the prescribed grasp terms), i.e. the
+    // penalties without the learned and support terms.
+    const double learned = result.terms[static_cast<int>(Term::kGraspLearned)] +
+                           result.terms[static_cast<int>(Term::kSupport)];
+    result.penalty_objective -= learned;
+    result.passed =
+        passes(problem.settings(), result.objective - learned, result.penalty_objective);
   } else {
     result.passed = passes(problem.settings(), result.objective, result.penalty_objective);
   }

@@ -386,7 +386,7 @@ double WholeBodyProblem::evaluate(const VecX& x, VecX* grad) {
   // waypoint's piece).
   const int level = static_cast<int>(settings_.objective_level);
   VecX grad_z_direct;
-  if (grasp_cost_ != nullptr && !prescribed_only_) {
+  if (grasp_cost_ != nullptr) {
     const VecX z = zFromVariables(x);
     GraspCost::Value value;
     if (grad != nullptr) {
@@ -460,19 +460,6 @@ double WholeBodyProblem::evaluate(const VecX& x, VecX* grad) {
       (*grad)[nw + i] = grad_dur_[i] * duration_map_.derivative(x[nw + i]);
   }
   return cost;
-}
-
-double WholeBodyProblem::evaluatePrescribed(const VecX& x) {
-  prescribed_only_ = true;
-  double j = 0.0;
-  try {
-    j = evaluate(x, nullptr);
-  } catch (...) {
-    prescribed_only_ = false;
-    throw;
-  }
-  prescribed_only_ = false;
-  return j;
 }
 
 }  // namespace talon::opt

@@ -142,7 +142,7 @@ nlohmann::ordered_json trajectoryJson(const opt::WholeBodyProblem& problem, cons
   j["grasp_time"] = r.grasp_time_s;
   j["objective"] = r.objective;
   // The prescribed P/V/O grasp terms or a learned grasp cost (`eq:eac_grasping_cost`; its pass
-  // test is the prescribed objective's at z*).
+  // test bounds the generic penalties).
   j["grasp_cost"] = problem.graspCost() != nullptr ? "learned" : "prescribed";
   j["penalty_objective"] = r.penalty_objective;
   j["pass_test"] = problem.settings().calibration.test;

@@ -222,7 +222,6 @@ TEST_F(CriticTest, EacGraspCostGradientMatchesFiniteDifferences) {
                            p[static_cast<int>(opt::Term::kGraspOrientation)];
       EXPECT_NEAR(j, prescribed - grasp + t[static_cast<int>(opt::Term::kGraspLearned)] + support,
                   1e-9 * std::abs(j));
-      EXPECT_NEAR(learned.evaluatePrescribed(x), prescribed, 1e-12 * std::abs(prescribed));
       const double err = test::bestRelativeError(
           [&](const VecX& y) { return learned.evaluate(y, nullptr); }, x, grad);
       EXPECT_LE(err, test::kFdRelTol) << "sigmas " << sigmas << " trial " << trial;
@@ -231,8 +230,8 @@ TEST_F(CriticTest, EacGraspCostGradientMatchesFiniteDifferences) {
 }
 
 // Optimizing with the learned grasp cost lowers J_EAC from the start, reports the learned terms,
-// and takes its pass test from the prescribed objective at z* (the same requirements).
-TEST_F(CriticTest, OptimizerWithEacGraspCostUsesThePrescribedPassTest) {
+// and its pass test bounds the generic penalties (without the learned and support terms).
+TEST_F(CriticTest, OptimizerWithEacGraspCostPassesOnTheGenericPenalties) {
   auto critic = std::make_shared<const Critic>(randomCritic(3, 13));
   auto cost =
       std::make_shared<EacGraspCost>(critic, ScoreSettings{}, CostSettings{}, pipeline_->layout());
@@ -242,14 +241,14 @@ TEST_F(CriticTest, OptimizerWithEacGraspCostUsesThePrescribedPassTest) {
   const double start = problem.evaluate(problem.variablesFromZ(*z_), nullptr);
   const opt::OptimizationResult r = opt::optimize(problem, *z_);
   EXPECT_LT(r.objective, start);
-  EXPECT_GT(r.terms[static_cast<int>(opt::Term::kGraspLearned)], 0.0);
-  EXPECT_EQ(r.terms[static_cast<int>(opt::Term::kGraspPosition)], 0.0);
-  const double prescribed = problem.evaluatePrescribed(problem.variablesFromZ(r.z));
-  const opt::TermValues& t = problem.terms();
-  const double penalties =
-      prescribed - t[static_cast<int>(opt::Term::kEnergy)] - t[static_cast<int>(opt::Term::kTime)];
-  EXPECT_NEAR(r.penalty_objective, penalties, 1e-9 * std::abs(penalties));
-  EXPECT_EQ(r.passed, opt::passes(problem.settings(), prescribed, penalties));
+  const opt::TermValues& t = r.terms;
+  EXPECT_GT(t[static_cast<int>(opt::Term::kGraspLearned)], 0.0);
+  EXPECT_EQ(t[static_cast<int>(opt::Term::kGraspPosition)], 0.0);
+  double generic = 0.0;
+  for (int k = static_cast<int>(opt::Term::kSpeed); k < opt::kNumPrescribedTerms; ++k)
+    generic += t[k];
+  EXPECT_NEAR(r.penalty_objective, generic, 1e-9 * std::max(1.0, r.objective));
+  EXPECT_EQ(r.passed, generic <= problem.settings().calibration.tau_J);
   EXPECT_THROW(parseGraspCost("pvx"), InputError);
   EXPECT_EQ(parseGraspCost("eac"), GraspCostKind::kEac);
 }

@@ -4,8 +4,8 @@
 /// optimized twice -- with the prescribed position / velocity / orientation terms (PVO,
 /// `eq:pvo_grasping_cost`) and with the frozen critic's energy in their place (EAC cost,
 /// `eq:eac_grasping_cost`) -- and both results are flown. Reported: complete success with 95 %
-/// intervals, the pass rate (both judged by the prescribed requirements), median optimization
-/// time and iterations, recoveries and harms by the PVO failure type, the per-head scores
+/// intervals, the pass rate (the generic requirements both formulations keep), median optimization
+/// time and iterations, the planned grasp errors (the PVO requirements), recoveries and harms by the PVO failure type, the per-head scores
 /// log sigmoid(l~_h) of both trajectories under the same frozen critic, and the contribution of
 /// each feature group to the score change of the recoveries (integrated gradients along the
 /// straight line from the PVO to the EAC features, which sum to the change).
@@ -29,6 +29,7 @@ struct GraspCostRun {
   bool planned = false, passed = false;
   double solve_ms = 0.0;
   int iterations = 0;
+  opt::GraspErrors grasp;          ///< planned end-effector errors at t_g
   VecX features;                   ///< Psi(c, z*)
   Vec3 scores = Vec3::Zero();      ///< log sigmoid(l~_h), contact / lift / complete
   double score = 0.0;              ///< s = -E

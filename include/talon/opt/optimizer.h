@@ -43,8 +43,8 @@ struct OptimizationResult {
   VecX z;                  ///< optimized z (traj::ZLayout of the settings)
   double objective = 0.0;  ///< J(z*)
   /// J(z*) minus its flight-effort part (jerk energy and rho T): the penalties and grasp terms.
-  /// Under a learned grasp cost: the prescribed objective's (J_PVO) penalty part at z*, the
-  /// quantity its pass test checks.
+  /// Under a learned grasp cost: the generic penalties only (without the learned and support
+  /// terms), the requirements both grasp formulations share.
   double penalty_objective = 0.0;
   TermValues terms{};                               ///< per-term breakdown of J(z*)
   GraspErrors grasp;                                ///< grasp errors at t_g

@@ -116,11 +116,6 @@ class WholeBodyProblem {
   double evaluate(const VecX& x, VecX* grad);
   /// Per-term values of the last evaluate().
   const TermValues& terms() const { return terms_; }
-  /// The prescribed objective J_PVO(x) (`eq:pvo_grasping_cost`) whatever grasp cost is
-  /// installed; terms() then holds its breakdown. The pass test of a learned grasp cost's
-  /// result uses it: both formulations must meet the same requirements.
-  double evaluatePrescribed(const VecX& x);
-
   /// Replaces the prescribed grasp terms by @p cost (nullptr restores them).
   void setGraspCost(std::shared_ptr<const GraspCost> cost) { grasp_cost_ = std::move(cost); }
   /// The installed grasp cost (nullptr: the prescribed terms).
@@ -184,7 +179,6 @@ class WholeBodyProblem {
   VecX grad_dur_;
   TermValues terms_{};
   std::shared_ptr<const GraspCost> grasp_cost_;
-  bool prescribed_only_ = false;  // evaluatePrescribed() in progress
 };
 
 }  // namespace talon::opt
