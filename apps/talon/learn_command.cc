@@ -14,6 +14,7 @@
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
 #include "talon/core/parallel.h"
+#include "talon/experiments/consistency.h"
 #include "talon/experiments/init_comparison.h"
 #include "talon/learn/dataset.h"
 #include "talon/learn/prior.h"
@@ -161,6 +162,45 @@ void runEval(const EvalOptions& o) {
   std::cout << "wrote " << o.out << ", " << stem << ".md, " << stem << ".png\n";
 }
 
+// ---------------------------------------------------------------- eval consistency
+struct ConsistencyCommandOptions {
+  planner::PlannerFiles files;
+  std::string methods = "heuristic,offline,online";
+  std::string offline = std::string(TALON_SOURCE_DIR) + "/models/prior-offline.safetensors";
+  std::string online = std::string(TALON_SOURCE_DIR) + "/models/prior-online.safetensors";
+  experiments::ConsistencyOptions study;
+  std::string out = "out/q4/eval_consistency.json";
+  int jobs = 0;
+};
+
+void runConsistencyCommand(ConsistencyCommandOptions o) {
+  const std::string stem = o.out.substr(0, o.out.rfind('.'));
+  checkOutputs({o.out, stem + ".md", stem + ".png"}, true);
+  const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
+  const auto owned =
+      experiments::namedInitializers(pipeline, splitList(o.methods), o.offline, o.online);
+  std::vector<std::pair<std::string, const planner::Initializer*>> inits;
+  for (const auto& [name, init] : owned)
+    inits.emplace_back(name, init.get());
+  o.study.threads = threadCount(o.jobs);
+  std::map<std::string, Progress> bars;
+  nlohmann::ordered_json j = experiments::runConsistency(
+      pipeline, inits, o.study, [&](const std::string& stage, int d, int n) {
+        bars.try_emplace(stage, "eval consistency " + stage).first->second(d, n);
+      });
+  j["command"] = fmt::format(
+      "talon eval consistency --methods {} --sensitivity-conditions {} --development {} "
+      "--evaluation {} --seed {} --out {}",
+      o.methods, o.study.sensitivity_conditions, o.study.development, o.study.evaluation,
+      o.study.seed, o.out);
+  const std::string md = experiments::consistencyMarkdown(j);
+  writeOutput(o.out, j.dump(1) + "\n");
+  writeOutput(stem + ".md", md);
+  std::cout << md;
+  runPlotter("plot_eval_consistency.py", {o.out, stem + ".png"});
+  std::cout << "wrote " << o.out << ", " << stem << ".md, " << stem << ".png\n";
+}
+
 }  // namespace
 
 void registerLearnCommands(CLI::App& app) {
@@ -220,6 +260,30 @@ void registerLearnCommands(CLI::App& app) {
   ei->add_flag("--fly", v->fly, "Also fly every plan in the simulator (contact, lift, complete)");
   ei->add_option("--sim", v->sim_file, "Simulator settings for --fly (YAML)");
   ei->callback([v] { runEval(*v); });
+
+  auto q = std::make_shared<ConsistencyCommandOptions>();
+  CLI::App* ec = eval->add_subcommand(
+      "consistency",
+      "Q4: sensitivity to initialization perturbations, spread under nearby conditions, and the "
+      "constant vs quadratic model of the aligned end-effector paths (no simulator)");
+  addPlannerOptions(ec, &q->files);
+  ec->add_option("--methods", q->methods, "Comma-separated: heuristic, offline, online");
+  ec->add_option("--offline", q->offline, "Offline prior");
+  ec->add_option("--online", q->online, "Online prior");
+  ec->add_option("--sensitivity-conditions", q->study.sensitivity_conditions,
+                 "Conditions of the perturbation study (averaged)")
+      ->check(CLI::Range(1, 100000));
+  ec->add_option("--nearby", q->study.nearby_samples, "Conditions near the base one")
+      ->check(CLI::Range(2, 100000));
+  ec->add_option("--development", q->study.development,
+                 "Conditions the constant and quadratic models are fitted on")
+      ->check(CLI::Range(30, 1000000));
+  ec->add_option("--evaluation", q->study.evaluation, "Fresh conditions they are evaluated on")
+      ->check(CLI::Range(1, 1000000));
+  ec->add_option("--seed", q->study.seed, "Condition seed (evaluation: seed + 1)");
+  ec->add_option("--out", q->out, "Output JSON (a .md table and a .png beside it)");
+  ec->add_option("--jobs", q->jobs, "Threads (default: all cores)");
+  ec->callback([q] { runConsistencyCommand(*q); });
 }
 
 }  // namespace talon::cli
