@@ -22,7 +22,10 @@ cost:
   # EAC as the optimizer's grasping cost (eq:eac_grasping_cost, `talon plan --grasp-cost eac`,
   # `talon eval grasp-cost`): lambda_eac E_EAC + lambda_support J_support replace the prescribed
   # position / velocity / orientation terms; the other terms are unchanged.
-  lambda_eac: 100.0       # see docs/RESULTS.md (Q5) for how it was chosen
+  lambda_eac: 10000.0     # chosen on validation scenes (seed 500, 400 scenes) from 10 ... 1e5:
+                          # complete 47.3 / 50.0 / 46.3 / 36.5 % at 1e3 / 1e4 / 3e4 / 1e5
+                          # (PVO 48.8 %); smaller weights leave the grasp to the generic terms
+                          # (8.5 % at 10), docs/RESULTS.md Q5
   lambda_support: 100.0   # keeps the standardized features inside the training data's support
   support_sigmas: 6.0     # the paper's six standard deviations
 labels:

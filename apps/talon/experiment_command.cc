@@ -9,6 +9,7 @@
 #include "talon/core/parallel.h"
 #include "talon/experiments/execution.h"
 #include "talon/experiments/landscape.h"
+#include "talon/experiments/waypoint_count.h"
 
 namespace talon::cli {
 
@@ -64,6 +65,35 @@ void runExecutionStudy(const ExecutionOptions& o) {
   std::cout << md << "wrote " << o.out << "/execution.{json,md}\n";
 }
 
+struct WaypointOptions {
+  planner::PlannerFiles files;
+  std::uint64_t seed = 1400;
+  int conditions = 3;
+  std::string counts = "3,5,7";
+  std::string out = "out/waypoints";
+};
+
+void runWaypoints(const WaypointOptions& o) {
+  checkOutputs({o.out + "/waypoints.json", o.out + "/waypoints.md", o.out + "/waypoints.png"},
+               true);
+  const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
+  std::vector<scene::Condition> conditions;
+  for (int k = 0; k < o.conditions; ++k)
+    conditions.push_back(pipeline.sampleCondition(o.seed, k));
+  std::vector<int> counts;
+  for (const std::string& c : splitList(o.counts))
+    counts.push_back(static_cast<int>(parseReal(c, "--counts")));
+  nlohmann::ordered_json j = experiments::runWaypointCount(pipeline, conditions, counts);
+  j["command"] = fmt::format("talon experiment waypoints --seed {} --conditions {} --counts {} --out {}",
+                             o.seed, o.conditions, o.counts, o.out);
+  const std::string md = experiments::waypointCountMarkdown(j);
+  writeOutput(o.out + "/waypoints.json", j.dump(1) + "\n");
+  writeOutput(o.out + "/waypoints.md", md);
+  std::cout << md;
+  runPlotter("plot_waypoints.py", {o.out + "/waypoints.json", o.out + "/waypoints.png"});
+  std::cout << "wrote " << o.out << "/waypoints.{json,md,png}\n";
+}
+
 }  // namespace
 
 void registerExperimentCommands(CLI::App& app) {
@@ -93,6 +123,18 @@ void registerExperimentCommands(CLI::App& app) {
   ex->add_option("--jobs", e->jobs, "Threads (default: all cores)");
   ex->add_option("--out", e->out, "Output directory");
   ex->callback([e] { runExecutionStudy(*e); });
+
+  auto w = std::make_shared<WaypointOptions>();
+  CLI::App* wp = exp->add_subcommand(
+      "waypoints", "Waypoint count: 3 / 5 / 7 intermediate waypoints on the same boundary "
+                   "configurations (faded where J exceeds tau_J)");
+  addPlannerOptions(wp, &w->files);
+  wp->add_option("--seed", w->seed, "Seed of the boundary configurations");
+  wp->add_option("--conditions", w->conditions, "Number of boundary configurations")
+      ->check(CLI::Range(1, 100));
+  wp->add_option("--counts", w->counts, "Comma-separated odd counts of intermediate waypoints");
+  wp->add_option("--out", w->out, "Output directory");
+  wp->callback([w] { runWaypoints(*w); });
 }
 
 }  // namespace talon::cli

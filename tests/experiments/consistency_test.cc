@@ -1,5 +1,8 @@
 #include "talon/experiments/consistency.h"
 
+#include "talon/core/error.h"
+#include "talon/experiments/waypoint_count.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -72,6 +75,23 @@ TEST(Consistency, RunsTheThreeStudies) {
   EXPECT_GT(a["pc1_explained"].get<double>(), 0.0);
   EXPECT_LE(a["pc1_explained"].get<double>(), 1.0);
   EXPECT_NE(consistencyMarkdown(j).find("| heuristic |"), std::string::npos);
+}
+
+// The waypoint-count study plans with M = n + 1 pieces and the grasp at the middle waypoint; the
+// end effector reaches the grasp point with each count; even counts are refused.
+TEST(WaypointCount, PlansEachCountWithTheGraspInTheMiddle) {
+  const planner::Pipeline pipeline = planner::Pipeline::load();
+  const std::vector<scene::Condition> c = {pipeline.sampleCondition(1400, 0)};
+  const auto j = runWaypointCount(pipeline, c, {3, 7});
+  ASSERT_EQ(j["runs"].size(), 2u);
+  EXPECT_EQ(j["runs"][0]["pieces"].get<int>(), 4);
+  EXPECT_EQ(j["runs"][1]["pieces"].get<int>(), 8);
+  for (const auto& r : j["runs"]) {
+    ASSERT_TRUE(r["planned"].get<bool>());
+    EXPECT_LT(r["grasp_position_mm"].get<double>(), 10.0);
+    EXPECT_GT(r["end_effector_W"].size(), 10u);
+  }
+  EXPECT_THROW(runWaypointCount(pipeline, c, {4}), InputError);
 }
 
 }  // namespace
