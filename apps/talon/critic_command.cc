@@ -18,6 +18,7 @@
 #include "talon/critic/settings.h"
 #include "talon/deploy/deployed_planner.h"
 #include "talon/experiments/critic_labels.h"
+#include "talon/experiments/feedback.h"
 #include "talon/experiments/grasp_cost.h"
 #include "talon/experiments/selection.h"
 #include "talon/sim/settings.h"
@@ -360,6 +361,53 @@ void runGraspCostEval(const GraspCostOptions& o) {
   std::cout << "wrote " << o.out << ", " << stem << ".md, " << stem << ".png\n";
 }
 
+// ---------------------------------------------------------------- eval feedback
+struct FeedbackOptions {
+  planner::PlannerFiles files;
+  std::string sim_file = sim::defaultSimPath();
+  std::string critic_file = critic::defaultCriticPath();
+  std::string online = modelPath("prior-online.safetensors");
+  std::string gsd = modelPath("prior-gsd.safetensors");
+  std::string rir = modelPath("prior-rir.safetensors");
+  std::string egje = modelPath("prior-egje.safetensors");
+  std::string critic = critic::defaultCriticModelPath();
+  int conditions = 2000;
+  std::uint64_t seed = 900;
+  std::string out = "out/q3/eval_feedback.json";
+  int jobs = 0;
+};
+
+void runFeedbackEval(const FeedbackOptions& o) {
+  const std::string stem = o.out.substr(0, o.out.rfind('.'));
+  checkOutputs({o.out, stem + ".md", stem + ".png"}, true);
+  const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
+  std::vector<std::unique_ptr<planner::PriorInitializer>> owned;
+  std::vector<std::pair<std::string, const planner::Initializer*>> designs;
+  for (const auto& [name, path] : std::vector<std::pair<std::string, std::string>>{
+           {"online", o.online}, {"gsd", o.gsd}, {"rir", o.rir}, {"egje", o.egje}}) {
+    owned.push_back(pipeline.prior(path, name));
+    designs.emplace_back(name, owned.back().get());
+  }
+  const deploy::DeployedPlanner eac =
+      deploy::DeployedPlanner::load(pipeline, o.online, o.critic, o.critic_file);
+  const sim::Simulator simulator(pipeline.robot(), pipeline.scene(),
+                                 sim::loadSimSettings(o.sim_file));
+  Progress progress("eval feedback (Online, GSD, RIR, EGJE, EAC deployed; flown): scenes");
+  const auto scenes = experiments::runFeedback(pipeline, designs, &eac, simulator, o.conditions,
+                                               o.seed, threadCount(o.jobs), progress);
+  nlohmann::ordered_json j = experiments::feedbackJson(scenes, o.seed);
+  j["models"] = {{"online", o.online}, {"gsd", o.gsd}, {"rir", o.rir}, {"egje", o.egje},
+                 {"critic", o.critic}};
+  j["command"] = fmt::format("talon eval feedback --conditions {} --seed {} --out {}", o.conditions,
+                             o.seed, o.out);
+  const std::string md = experiments::feedbackMarkdown(j);
+  writeOutput(o.out, j.dump(1) + "\n");
+  writeOutput(stem + ".md", md);
+  std::cout << md;
+  runPlotter("plot_eval_feedback.py", {o.out, stem + ".png"});
+  std::cout << "wrote " << o.out << ", " << stem << ".md, " << stem << ".png\n";
+}
+
 }  // namespace
 
 void registerCriticCommands(CLI::App& app) {
@@ -435,6 +483,26 @@ void registerCriticCommands(CLI::App& app) {
   gc->add_option("--out", g->out, "Output JSON (a .md table and a .png beside it)");
   gc->add_option("--jobs", g->jobs, "Threads (default: all cores)");
   gc->callback([g] { runGraspCostEval(*g); });
+
+  auto f = std::make_shared<FeedbackOptions>();
+  CLI::App* fb = app.get_subcommand("eval")->add_subcommand(
+      "feedback",
+      "Q3: execution feedback in the prior (GSD, RIR, EGJE; one call each) vs after optimization "
+      "(EAC deployed), paired against Online on the same flown scenes");
+  addPlannerOptions(fb, &f->files);
+  fb->add_option("--sim", f->sim_file, "Simulator settings (YAML)");
+  fb->add_option("--critic-config", f->critic_file, "Critic settings (YAML)");
+  fb->add_option("--online", f->online, "Online prior (the reference)");
+  fb->add_option("--gsd", f->gsd, "GSD prior (talon evolve --gate execution)");
+  fb->add_option("--rir", f->rir, "RIR prior (talon evolve --gate execution --recovery-only)");
+  fb->add_option("--egje", f->egje, "EGJE prior (talon evolve --gate execution from Offline)");
+  fb->add_option("--critic", f->critic, "Critic model");
+  fb->add_option("--conditions", f->conditions, "Number of scenes")
+      ->check(CLI::Range(1, 100000000));
+  fb->add_option("--seed", f->seed, "Condition seed (Q1 and Q2 use 900: the same scenes)");
+  fb->add_option("--out", f->out, "Output JSON (a .md table and a .png beside it)");
+  fb->add_option("--jobs", f->jobs, "Threads (default: all cores)");
+  fb->callback([f] { runFeedbackEval(*f); });
 }
 
 }  // namespace talon::cli

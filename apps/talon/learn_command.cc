@@ -19,6 +19,9 @@
 #include "talon/learn/dataset.h"
 #include "talon/learn/prior.h"
 #include "talon/train/evolution.h"
+#include "talon/planner/trajectory_file.h"
+#include "talon/sim/simulator.h"
+#include "talon/sim/settings.h"
 #include "talon/train/offline.h"
 #include "talon/train/trainer.h"
 
@@ -82,7 +85,40 @@ struct EvolveOptions {
   int selected = 0;
   int jobs = 0;
   bool restart = false;
+  std::string gate = "none";  // none | execution
+  bool recovery_only = false;
+  std::string sim_file = sim::defaultSimPath();
 };
+
+// The execution gate of the Q3 designs: the optimized trajectory is flown (scene seed from the
+// candidate's stream, disjoint from the evaluation scenes 0..N) and must complete.
+learn::ExecutionGate executionGate(const EvolveOptions& o, const planner::Pipeline& pipeline,
+                                   std::shared_ptr<const sim::Simulator>* simulator) {
+  learn::ExecutionGate gate;
+  if (o.gate == "none") {
+    if (o.recovery_only) throw InputError("--recovery-only needs --gate execution");
+    return gate;
+  }
+  *simulator = std::make_shared<const sim::Simulator>(pipeline.robot(), pipeline.scene(),
+                                                      sim::loadSimSettings(o.sim_file));
+  gate.name = "execution";
+  gate.recovery_only = o.recovery_only;
+  const sim::Simulator* sim = simulator->get();
+  const double rate = sim->settings().reference_rate_hz;
+  gate.accept = [&pipeline, sim, rate](const scene::Condition& c, const VecX& z,
+                                       std::uint64_t stream) {
+    opt::WholeBodyProblem ws = pipeline.makeWorkspace();
+    ws.setCondition(c);
+    try {
+      return sim->run(planner::sampleTrajectory(ws, z, rate), (0x5EEDull << 40) | stream,
+                      sim::RunOptions{true})
+          .complete;
+    } catch (const InputError&) {
+      return false;  // a reference the simulator cannot fly
+    }
+  };
+  return gate;
+}
 
 void runEvolve(const EvolveOptions& o) {
   if (o.selected < 0) throw InputError("--selected must be >= 1 (or absent: the config's)");
@@ -94,6 +130,8 @@ void runEvolve(const EvolveOptions& o) {
   const std::string checkpoint = o.checkpoint.empty() ? o.out + ".checkpoint" : o.checkpoint;
   const learn::Partition partition = processPartition();
   const bool lead = partition.rank == 0;  // only rank 0 reports and writes
+  std::shared_ptr<const sim::Simulator> simulator;
+  const learn::ExecutionGate gate = executionGate(o, pipeline, &simulator);
   std::vector<learn::RoundStats> history;
   Progress progress("evolve: selected inputs");
   learn::TrajectoryPrior online = learn::evolve(
@@ -104,13 +142,22 @@ void runEvolve(const EvolveOptions& o) {
                    fmt::format("round {}: K {} sigma {:.2f}, nominal J {:.1f} pass {:.0f} % "
                                "iterations {:.0f}",
                                r.round, r.candidates, r.sigma, r.nominal_mean_objective,
-                               100 * r.nominal_pass_rate, r.nominal_mean_iterations));
+                               100 * r.nominal_pass_rate, r.nominal_mean_iterations) +
+                       (gate.active() ? fmt::format(", {} flights", r.gate_calls) : ""));
       },
-      partition, o.restart);
+      partition, o.restart, gate);
   if (!lead) return;
   learn::markOnline(&online, offline, o.from, s, history, partition.size);
-  online.metadata()["command"] = fmt::format("talon evolve --from {} --selected {} --out {}",
-                                             o.from, s.selected_target, o.out);
+  if (gate.active()) {
+    online.metadata()["execution_gate"] = gate.recovery_only ? "execution, recovery only" : "execution";
+    online.metadata()["evolution_file"] = o.evolution;
+  }
+  online.metadata()["command"] = fmt::format(
+      "talon evolve --from {} --selected {}{}{} --out {}", o.from, s.selected_target,
+      o.evolution == learn::defaultEvolutionPath() ? "" : " --evolution " + o.evolution,
+      gate.active() ? (gate.recovery_only ? " --gate execution --recovery-only" : " --gate execution")
+                    : "",
+      o.out);
   online.save(o.out);
   std::cout << fmt::format("{} rounds, {} selected inputs -> {}\n", history.size(),
                            history.empty() ? 0 : history.back().total_selected, o.out);
@@ -243,6 +290,14 @@ void registerLearnCommands(CLI::App& app) {
   evolve->add_flag("--restart", e->restart,
                    "Discard an existing checkpoint and start over (a checkpoint of other inputs "
                    "is refused otherwise)");
+  evolve->add_option("--gate", e->gate,
+                     "Execution feedback (Q3): 'execution' flies the retained candidates in order "
+                     "of J and keeps the first that completes (GSD, EGJE)")
+      ->check(CLI::IsMember({"none", "execution"}));
+  evolve->add_flag("--recovery-only", e->recovery_only,
+                   "With --gate execution: targets only for conditions whose passing nominal "
+                   "fails, from a successful alternative (RIR)");
+  evolve->add_option("--sim", e->sim_file, "Simulator settings for --gate (YAML)");
   evolve->callback([e] { runEvolve(*e); });
 
   auto v = std::make_shared<EvalOptions>();

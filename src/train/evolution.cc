@@ -71,9 +71,10 @@ namespace {
 /// target included) and the planner's robot and optimizer. A resume with other inputs is
 /// refused.
 std::string evolutionInputs(const TrajectoryPrior& start, const planner::Pipeline& pipeline,
-                            const EvolutionSettings& s) {
+                            const EvolutionSettings& s, const ExecutionGate& gate) {
   Checksum sum;
   sum.add(EvolutionSettings::schema().yaml(s, ""));
+  if (gate.active()) sum.add(gate.name + (gate.recovery_only ? "/recovery" : ""));
   sum.add(opt::OptimizerSettings::schema().yaml(pipeline.optimizer(), ""));
   sum.add(robot::RobotParams::schema().yaml(pipeline.robot(), ""));
   for (const auto& layer : start.mlp().layers()) {
@@ -209,7 +210,7 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const planner::Pipeline& pi
                        const EvolutionSettings& s, int threads, const std::string& checkpoint_dir,
                        std::vector<RoundStats>* history,
                        const std::function<void(const RoundStats&)>& report,
-                       const Partition& partition, bool start_over) {
+                       const Partition& partition, bool start_over, const ExecutionGate& gate) {
   s.validate();
   const traj::ZLayout layout = pipeline.layout();
   const int dim = layout.size();
@@ -219,7 +220,7 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const planner::Pipeline& pi
   int round = 0;
   int total_selected = 0;
   std::vector<RoundStats> done;
-  const std::string inputs = evolutionInputs(start, pipeline, s);
+  const std::string inputs = evolutionInputs(start, pipeline, s, gate);
   if (!checkpoint_dir.empty()) {
     const std::optional<Checkpoint> resumed =
         readCheckpoint(checkpoint_dir, inputs, start_over, &prior, &buffer);
@@ -230,6 +231,9 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const planner::Pipeline& pi
     }
   }
   const planner::PlanOptions no_inspection{false};
+  // Rounds in a row without a target (a gate that accepts nothing would never end the run).
+  constexpr int kMaxIdleRounds = 20;
+  int idle_rounds = 0;
   while (total_selected < s.selected_target) {
     const int k_t = s.candidatesAt(round);
     const double sigma_t = s.sigmaAt(round);
@@ -249,6 +253,8 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const planner::Pipeline& pi
       double nominal_objective = 0.0;
       bool nominal_passed = false;
       int nominal_iterations = 0;
+      int gate_calls = 0;
+      bool nominal_accepted = false;
     };
     std::vector<Result> results(n);
     parallelFor(
@@ -260,9 +266,12 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const planner::Pipeline& pi
           const planner::InitResult mu = nominal.initialize(r.c);
           Rng rng = Rng::forStream(s.seed ^ 0xC0FFEEull,
                                    static_cast<std::uint64_t>(round) * 100003ull + i);
-          double best_j = std::numeric_limits<double>::infinity();
-          VecX best_input, best_output;
-          int best_iter = 0;
+          struct Retained {
+            double objective;
+            int iterations, index;
+            VecX input, output;
+          };
+          std::vector<Retained> retained;
           for (int j = 0; j < k_t; ++j) {
             const planner::InitResult guess = j == 0 ? mu : sampler.perturb(mu, rng);
             const opt::OptimizationResult res =
@@ -272,14 +281,41 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const planner::Pipeline& pi
               r.nominal_passed = res.passed;
               r.nominal_iterations = res.iterations;
             }
-            if (res.passed && res.objective < best_j) {
-              best_j = res.objective;
-              best_input = guess.z;
-              best_output = res.z;
-              best_iter = res.iterations;
+            if (res.passed) retained.push_back({res.objective, res.iterations, j, guess.z, res.z});
+          }
+          // The elite: the lowest J (the earliest among equal J), or with a gate the lowest J
+          // it accepts.
+          std::stable_sort(retained.begin(), retained.end(),
+                           [](const Retained& a, const Retained& b) { return a.objective < b.objective; });
+          auto stream = [&](int j) {
+            return (static_cast<std::uint64_t>(round) * 100003ull + i) * 64ull + j;
+          };
+          const Retained* elite = retained.empty() ? nullptr : &retained.front();
+          if (gate.active()) {
+            elite = nullptr;
+            if (gate.recovery_only) {
+              if (!r.nominal_passed) return;
+              const auto nominal = std::find_if(retained.begin(), retained.end(),
+                                                [](const Retained& x) { return x.index == 0; });
+              ++r.gate_calls;
+              r.nominal_accepted = gate.accept(r.c, nominal->output, stream(0));
+              if (r.nominal_accepted) return;  // nothing to recover
+            }
+            for (const Retained& x : retained) {
+              if (gate.recovery_only && x.index == 0) continue;
+              ++r.gate_calls;
+              const bool ok = gate.accept(r.c, x.output, stream(x.index));
+              if (x.index == 0) r.nominal_accepted = ok;
+              if (ok) {
+                elite = &x;
+                break;
+              }
             }
           }
-          if (!std::isfinite(best_j)) return;  // empty retained set: no target
+          if (elite == nullptr) return;  // empty retained set (or none accepted): no target
+          const double best_j = elite->objective;
+          const VecX best_input = elite->input, best_output = elite->output;
+          const int best_iter = elite->iterations;
           r.selected = true;
           r.input = best_input;
           r.output = best_output;
@@ -305,7 +341,7 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const planner::Pipeline& pi
         });
     if (partition.size > 1) {
       // Pack every result (zeros for other ranks' conditions), sum across ranks, unpack.
-      const int width = 6 + 1 + 2 * dim + 5;
+      const int width = 6 + 1 + 2 * dim + 7;
       std::vector<double> packed(static_cast<std::size_t>(n) * width, 0.0);
       for (int i = 0; i < n; ++i) {
         if (i % partition.size != partition.rank) continue;
@@ -325,6 +361,8 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const planner::Pipeline& pi
         tail[2] = r.nominal_objective;
         tail[3] = r.nominal_passed ? 1.0 : 0.0;
         tail[4] = r.nominal_iterations;
+        tail[5] = r.gate_calls;
+        tail[6] = r.nominal_accepted ? 1.0 : 0.0;
       }
       partition.share(&packed);
       for (int i = 0; i < n; ++i) {
@@ -340,6 +378,8 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const planner::Pipeline& pi
         r.nominal_objective = tail[2];
         r.nominal_passed = tail[3] > 0.5;
         r.nominal_iterations = static_cast<int>(tail[4]);
+        r.gate_calls = static_cast<int>(tail[5]);
+        r.nominal_accepted = tail[6] > 0.5;
       }
     }
 
@@ -347,7 +387,11 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const planner::Pipeline& pi
     stats.round = round;
     stats.candidates = k_t;
     stats.sigma = sigma_t;
+    int nominal_passed = 0, nominal_accepted = 0;
     for (const Result& r : results) {
+      stats.gate_calls += r.gate_calls;
+      nominal_passed += r.nominal_passed;
+      nominal_accepted += r.nominal_passed && r.nominal_accepted;
       stats.nominal_mean_objective += r.nominal_objective / n;
       stats.nominal_pass_rate += static_cast<double>(r.nominal_passed) / n;
       stats.nominal_mean_iterations += static_cast<double>(r.nominal_iterations) / n;
@@ -355,6 +399,13 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const planner::Pipeline& pi
       ++stats.selected;
       buffer.append(r.c.vector(), r.input, r.output, r.objective, r.iterations);
     }
+    stats.gate_nominal_rate =
+        nominal_passed > 0 ? static_cast<double>(nominal_accepted) / nominal_passed : 0.0;
+    idle_rounds = stats.selected > 0 ? 0 : idle_rounds + 1;
+    if (idle_rounds >= kMaxIdleRounds)
+      throw InputError(fmt::format(
+          "evolution: no target selected in {} rounds in a row (round {}){}", kMaxIdleRounds,
+          round, gate.active() ? "; the execution gate accepts nothing" : ""));
     total_selected += stats.selected;
     stats.total_selected = total_selected;
     buffer.dropOldest(buffer.size() - s.buffer_capacity);

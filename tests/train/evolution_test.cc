@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <filesystem>
 
 #include "talon/core/error.h"
@@ -93,6 +94,55 @@ void interruptedRun(const TrajectoryPrior& start, const planner::Pipeline& pipel
                         if (++seen == rounds) throw Interrupted{};
                       }),
                Interrupted);
+}
+
+// The execution gate: one that accepts everything is asked once per condition with a retained
+// candidate and leaves the evolution unchanged bit for bit; one that accepts nothing ends the run
+// with an error instead of looping; in recovery mode only conditions whose passing nominal is
+// rejected give targets, from an alternative (never the nominal).
+TEST_F(EvolutionTest, ExecutionGateSelectsTheLowestAcceptedCandidate) {
+  EvolutionSettings s = small();
+  s.selected_target = 24;
+  std::vector<RoundStats> plain_history, gated_history;
+  const TrajectoryPrior plain = evolve(*poor_, *pipeline_, s, 2, "", &plain_history);
+  ExecutionGate all;
+  all.name = "all";
+  all.accept = [](const scene::Condition&, const VecX&, std::uint64_t) { return true; };
+  const TrajectoryPrior gated = evolve(*poor_, *pipeline_, s, 2, "", &gated_history, {}, {},
+                                       false, all);
+  expectSameWeights(plain, gated);
+  ASSERT_EQ(plain_history.size(), gated_history.size());
+  for (const RoundStats& r : gated_history)
+    EXPECT_EQ(r.gate_calls, r.selected);
+
+  ExecutionGate none = all;
+  none.accept = [](const scene::Condition&, const VecX&, std::uint64_t) { return false; };
+  EXPECT_THROW(evolve(*poor_, *pipeline_, s, 2, "", nullptr, {}, {}, false, none), InputError);
+
+  // Recovery: the nominal (stream % 64 == 0) is always rejected, alternatives accepted.
+  ExecutionGate recover = all;
+  recover.recovery_only = true;
+  std::atomic<int> nominal_asked{0}, alternative_asked{0};
+  recover.accept = [&](const scene::Condition&, const VecX&, std::uint64_t stream) {
+    if (stream % 64 == 0) {
+      ++nominal_asked;
+      return false;
+    }
+    ++alternative_asked;
+    return true;
+  };
+  std::vector<RoundStats> rec_history;
+  evolve(*poor_, *pipeline_, s, 2, "", &rec_history, {}, {}, false, recover);
+  int selected = 0, calls = 0;
+  for (const RoundStats& r : rec_history) {
+    selected += r.selected;
+    calls += r.gate_calls;
+    EXPECT_EQ(r.gate_nominal_rate, 0.0);
+  }
+  EXPECT_GE(selected, 24);
+  EXPECT_EQ(alternative_asked.load(), selected);  // the first alternative asked is accepted
+  EXPECT_EQ(calls, nominal_asked.load() + alternative_asked.load());
+  EXPECT_GE(nominal_asked.load(), selected);
 }
 
 TEST_F(EvolutionTest, ResumedRunEqualsUninterruptedRun) {

@@ -74,6 +74,22 @@ struct Partition {
   std::function<void(std::vector<double>* values)> share;
 };
 
+/// Execution feedback inside the evolution (the Q3 alternatives to the critic,
+/// `subsec:execution_feedback_placement`). Without it (empty accept) the elite is the lowest-J
+/// retained candidate, as in Online Evolution. With it, retained candidates are offered to
+/// accept() in order of increasing J and the first accepted one is the elite (none: no target):
+/// GSD and EGJE require the optimized trajectory to succeed when flown. With recovery_only, a
+/// condition yields a target only when its nominal candidate passes tau_J but is not accepted,
+/// and the target is the first accepted alternative (RIR).
+struct ExecutionGate {
+  std::string name;  ///< enters the checkpoint fingerprint ("" without a gate)
+  /// Whether the optimized trajectory @p z_star of condition @p c succeeds; @p stream is a
+  /// deterministic per-candidate number (for the simulator seed). Thread-safe.
+  std::function<bool(const scene::Condition& c, const VecX& z_star, std::uint64_t stream)> accept;
+  bool recovery_only = false;  ///< RIR: only conditions whose passing nominal fails
+  bool active() const { return static_cast<bool>(accept); }
+};
+
 /// Statistics of one round.
 struct RoundStats {
   int round = 0;                         ///< 0-based
@@ -85,6 +101,8 @@ struct RoundStats {
   double nominal_mean_iterations = 0.0;  ///< their mean iterations
   int buffer = 0;                        ///< replay buffer size after the round
   int total_selected = 0;                ///< targets selected in all rounds so far
+  int gate_calls = 0;                    ///< ExecutionGate::accept calls this round
+  double gate_nominal_rate = 0.0;        ///< accepted nominal candidates / passed ones
 };
 
 /// The state of an evolution between rounds (what a checkpoint's manifest records).
@@ -114,7 +132,8 @@ TrajectoryPrior evolve(const TrajectoryPrior& prior, const planner::Pipeline& pi
                        const EvolutionSettings& settings, int threads,
                        const std::string& checkpoint_dir, std::vector<RoundStats>* history,
                        const std::function<void(const RoundStats&)>& report = {},
-                       const Partition& partition = {}, bool start_over = false);
+                       const Partition& partition = {}, bool start_over = false,
+                       const ExecutionGate& gate = {});
 
 /// Replaces the offline training's metadata of @p online (evolved from @p offline, loaded from
 /// @p from_path) by the evolution's: kind, processes, source model and its data hash, selected
