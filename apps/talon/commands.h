@@ -23,6 +23,8 @@ void registerLearnCommands(CLI::App& app);
 void registerBenchCommands(CLI::App& app);
 /// `talon dataset critic` (after registerLearnCommands: it adds to `dataset`).
 void registerCriticCommands(CLI::App& app);
+/// `talon reproduce`: every experiment from the shipped models, resumable.
+void registerReproduceCommands(CLI::App& app);
 /// `talon config show`: the fields of a settings file.
 void registerConfigCommands(CLI::App& app);
 

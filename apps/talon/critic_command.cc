@@ -345,9 +345,8 @@ void runGraspCostEval(const GraspCostOptions& o) {
   const sim::Simulator simulator(pipeline.robot(), pipeline.scene(),
                                  sim::loadSimSettings(o.sim_file));
   Progress progress("eval grasp-cost (PVO and EAC cost from the Online prediction, flown): scenes");
-  const auto scenes = experiments::runGraspCost(pipeline, *init, cost, score, simulator,
-                                                o.conditions, o.seed, threadCount(o.jobs),
-                                                progress);
+  const auto scenes = experiments::runGraspCost(
+      pipeline, *init, cost, score, simulator, o.conditions, o.seed, threadCount(o.jobs), progress);
   nlohmann::ordered_json j = experiments::graspCostJson(scenes, *cost, score, o.seed);
   j["critic"] = o.critic;
   j["online"] = o.online;
@@ -396,8 +395,8 @@ void runFeedbackEval(const FeedbackOptions& o) {
   const auto scenes = experiments::runFeedback(pipeline, designs, &eac, simulator, o.conditions,
                                                o.seed, threadCount(o.jobs), progress);
   nlohmann::ordered_json j = experiments::feedbackJson(scenes, o.seed);
-  j["models"] = {{"online", o.online}, {"gsd", o.gsd}, {"rir", o.rir}, {"egje", o.egje},
-                 {"critic", o.critic}};
+  j["models"] = {
+      {"online", o.online}, {"gsd", o.gsd}, {"rir", o.rir}, {"egje", o.egje}, {"critic", o.critic}};
   j["command"] = fmt::format("talon eval feedback --conditions {} --seed {} --out {}", o.conditions,
                              o.seed, o.out);
   const std::string md = experiments::feedbackMarkdown(j);

@@ -84,8 +84,9 @@ void runWaypoints(const WaypointOptions& o) {
   for (const std::string& c : splitList(o.counts))
     counts.push_back(static_cast<int>(parseReal(c, "--counts")));
   nlohmann::ordered_json j = experiments::runWaypointCount(pipeline, conditions, counts);
-  j["command"] = fmt::format("talon experiment waypoints --seed {} --conditions {} --counts {} --out {}",
-                             o.seed, o.conditions, o.counts, o.out);
+  j["command"] =
+      fmt::format("talon experiment waypoints --seed {} --conditions {} --counts {} --out {}",
+                  o.seed, o.conditions, o.counts, o.out);
   const std::string md = experiments::waypointCountMarkdown(j);
   writeOutput(o.out + "/waypoints.json", j.dump(1) + "\n");
   writeOutput(o.out + "/waypoints.md", md);
@@ -125,9 +126,10 @@ void registerExperimentCommands(CLI::App& app) {
   ex->callback([e] { runExecutionStudy(*e); });
 
   auto w = std::make_shared<WaypointOptions>();
-  CLI::App* wp = exp->add_subcommand(
-      "waypoints", "Waypoint count: 3 / 5 / 7 intermediate waypoints on the same boundary "
-                   "configurations (faded where J exceeds tau_J)");
+  CLI::App* wp =
+      exp->add_subcommand("waypoints",
+                          "Waypoint count: 3 / 5 / 7 intermediate waypoints on the same boundary "
+                          "configurations (faded where J exceeds tau_J)");
   addPlannerOptions(wp, &w->files);
   wp->add_option("--seed", w->seed, "Seed of the boundary configurations");
   wp->add_option("--conditions", w->conditions, "Number of boundary configurations")

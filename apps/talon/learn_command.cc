@@ -18,10 +18,10 @@
 #include "talon/experiments/init_comparison.h"
 #include "talon/learn/dataset.h"
 #include "talon/learn/prior.h"
-#include "talon/train/evolution.h"
 #include "talon/planner/trajectory_file.h"
-#include "talon/sim/simulator.h"
 #include "talon/sim/settings.h"
+#include "talon/sim/simulator.h"
+#include "talon/train/evolution.h"
 #include "talon/train/offline.h"
 #include "talon/train/trainer.h"
 
@@ -110,8 +110,9 @@ learn::ExecutionGate executionGate(const EvolveOptions& o, const planner::Pipeli
     opt::WholeBodyProblem ws = pipeline.makeWorkspace();
     ws.setCondition(c);
     try {
-      return sim->run(planner::sampleTrajectory(ws, z, rate), (0x5EEDull << 40) | stream,
-                      sim::RunOptions{true})
+      return sim
+          ->run(planner::sampleTrajectory(ws, z, rate), (0x5EEDull << 40) | stream,
+                sim::RunOptions{true})
           .complete;
     } catch (const InputError&) {
       return false;  // a reference the simulator cannot fly
@@ -149,14 +150,16 @@ void runEvolve(const EvolveOptions& o) {
   if (!lead) return;
   learn::markOnline(&online, offline, o.from, s, history, partition.size);
   if (gate.active()) {
-    online.metadata()["execution_gate"] = gate.recovery_only ? "execution, recovery only" : "execution";
+    online.metadata()["execution_gate"] =
+        gate.recovery_only ? "execution, recovery only" : "execution";
     online.metadata()["evolution_file"] = o.evolution;
   }
   online.metadata()["command"] = fmt::format(
       "talon evolve --from {} --selected {}{}{} --out {}", o.from, s.selected_target,
       o.evolution == learn::defaultEvolutionPath() ? "" : " --evolution " + o.evolution,
-      gate.active() ? (gate.recovery_only ? " --gate execution --recovery-only" : " --gate execution")
-                    : "",
+      gate.active()
+          ? (gate.recovery_only ? " --gate execution --recovery-only" : " --gate execution")
+          : "",
       o.out);
   online.save(o.out);
   std::cout << fmt::format("{} rounds, {} selected inputs -> {}\n", history.size(),
@@ -290,9 +293,10 @@ void registerLearnCommands(CLI::App& app) {
   evolve->add_flag("--restart", e->restart,
                    "Discard an existing checkpoint and start over (a checkpoint of other inputs "
                    "is refused otherwise)");
-  evolve->add_option("--gate", e->gate,
-                     "Execution feedback (Q3): 'execution' flies the retained candidates in order "
-                     "of J and keeps the first that completes (GSD, EGJE)")
+  evolve
+      ->add_option("--gate", e->gate,
+                   "Execution feedback (Q3): 'execution' flies the retained candidates in order "
+                   "of J and keeps the first that completes (GSD, EGJE)")
       ->check(CLI::IsMember({"none", "execution"}));
   evolve->add_flag("--recovery-only", e->recovery_only,
                    "With --gate execution: targets only for conditions whose passing nominal "

@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
   talon::cli::registerSimulateCommands(app);
   talon::cli::registerLearnCommands(app);
   talon::cli::registerCriticCommands(app);
+  talon::cli::registerReproduceCommands(app);
   talon::cli::registerConfigCommands(app);
   makeNumbersStrict(&app);
   try {

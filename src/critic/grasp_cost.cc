@@ -16,8 +16,9 @@ EacGraspCost::EacGraspCost(std::shared_ptr<const Critic> critic, const ScoreSett
       map_(critic_ != nullptr ? critic_->features() : FeatureSettings{}, layout) {
   if (critic_ == nullptr) throw InputError("EAC grasp cost: no critic");
   if (critic_->inputSize() != map_.size())
-    throw InputError(fmt::format("EAC grasp cost: the critic takes {} features, the layout gives {}",
-                                 critic_->inputSize(), map_.size()));
+    throw InputError(
+        fmt::format("EAC grasp cost: the critic takes {} features, the layout gives {}",
+                    critic_->inputSize(), map_.size()));
 }
 
 opt::GraspCost::Value EacGraspCost::evaluate(const opt::WholeBodyProblem& problem,
@@ -50,8 +51,9 @@ std::shared_ptr<const EacGraspCost> loadEacGraspCost(const std::string& critic_p
                                                      const std::string& settings_path,
                                                      const traj::ZLayout& layout) {
   const CriticSettings settings = loadCriticSettings(settings_path);
-  return std::make_shared<const EacGraspCost>(std::make_shared<const Critic>(Critic::load(critic_path)),
-                                              settings.score, settings.cost, layout);
+  return std::make_shared<const EacGraspCost>(
+      std::make_shared<const Critic>(Critic::load(critic_path)), settings.score, settings.cost,
+      layout);
 }
 
 GraspCostKind parseGraspCost(const std::string& name) {

@@ -65,7 +65,8 @@ std::vector<Vec3> endEffectorPath(const opt::WholeBodyProblem& ws, const VecX& z
   const traj::SampledTrajectory s = planner::sampleTrajectory(ws, z, rate_hz);
   std::vector<Vec3> out(s.size());
   for (int k = 0; k < s.size(); ++k)
-    out[k] = ws.endEffector().evaluate(s.p_b[k], s.v_b[k], s.a_b[k], s.j_b[k], s.p_D[k], s.v_D[k]).p_W;
+    out[k] =
+        ws.endEffector().evaluate(s.p_b[k], s.v_b[k], s.a_b[k], s.j_b[k], s.p_D[k], s.v_D[k]).p_W;
   return out;
 }
 
@@ -179,7 +180,8 @@ Json nearby(const planner::Pipeline& pipeline, const planner::Initializer& init,
   const scene::Condition base = pipeline.sampleCondition(o.seed + 7, 0);
   std::vector<scene::Condition> conds;
   Rng rng(o.seed + 11);
-  for (int tries = 0; static_cast<int>(conds.size()) < o.nearby_samples && tries < 100 * o.nearby_samples;
+  for (int tries = 0;
+       static_cast<int>(conds.size()) < o.nearby_samples && tries < 100 * o.nearby_samples;
        ++tries) {
     Vec6 v = base.vector();
     for (int k = 0; k < 6; ++k)
@@ -233,8 +235,9 @@ Json nearby(const planner::Pipeline& pipeline, const planner::Initializer& init,
   for (int i : ok)
     if (i != medoid) to_medoid.push_back(discreteFrechet(paths[i], m));
   return {{"conditions", static_cast<int>(ok.size())},
-          {"base_condition", {base.vector()[0], base.vector()[1], base.vector()[2],
-                              base.vector()[3], base.vector()[4], base.vector()[5]}},
+          {"base_condition",
+           {base.vector()[0], base.vector()[1], base.vector()[2], base.vector()[3],
+            base.vector()[4], base.vector()[5]}},
           {"medoid_W", pathJson(m)},
           {"normal_p10_m", p10},
           {"normal_p90_m", p90},
@@ -287,7 +290,8 @@ Canonical canonical(const opt::WholeBodyProblem& ws, const VecX& z, int samples)
   c.len_post = length(post);
   if (c.len_pre < 1e-6 || c.len_post < 1e-6) return c;
   c.shape.resize(2 * kPartSamples * 3);
-  const std::vector<Vec3> a = equalArcSamples(pre, kPartSamples), b = equalArcSamples(post, kPartSamples);
+  const std::vector<Vec3> a = equalArcSamples(pre, kPartSamples),
+                          b = equalArcSamples(post, kPartSamples);
   for (int k = 0; k < kPartSamples; ++k) {
     c.shape.segment<3>(3 * k) = c.R.transpose() * (a[k] - c.origin) / c.len_pre;
     c.shape.segment<3>(3 * (kPartSamples + k)) = c.R.transpose() * (b[k] - c.origin) / c.len_post;
@@ -330,8 +334,8 @@ Json acrossConditions(const planner::Pipeline& pipeline, const planner::Initiali
       nd + ne, o.threads, [&] { return pipeline.makeWorkspace(); },
       [&](opt::WholeBodyProblem& ws, int k) {
         const bool is_dev = k < nd;
-        const scene::Condition c =
-            is_dev ? pipeline.sampleCondition(o.seed, 1000 + k) : pipeline.sampleCondition(o.seed + 1, k - nd);
+        const scene::Condition c = is_dev ? pipeline.sampleCondition(o.seed, 1000 + k)
+                                          : pipeline.sampleCondition(o.seed + 1, k - nd);
         (is_dev ? cdev[k] : ceva[k - nd]) = c.vector();
         const planner::InitResult g = init.initialize(c);
         if (g.ok) {
@@ -368,7 +372,8 @@ Json acrossConditions(const planner::Pipeline& pipeline, const planner::Initiali
   for (int r = 0; r < n; ++r)
     F.row(r) = quadraticFeatures(cdev[di[r]]).transpose();
   const VecX f_mean = F.colwise().mean().transpose();
-  VecX f_std = ((F.rowwise() - f_mean.transpose()).array().square().colwise().mean()).sqrt().transpose();
+  VecX f_std =
+      ((F.rowwise() - f_mean.transpose()).array().square().colwise().mean()).sqrt().transpose();
   f_std = f_std.cwiseMax(1e-9);
   const MatX Fs = (F.rowwise() - f_mean.transpose()).array().rowwise() / f_std.transpose().array();
   const MatX A = Fs.transpose() * Fs + o.ridge * n * MatX::Identity(27, 27);
@@ -393,10 +398,10 @@ Json acrossConditions(const planner::Pipeline& pipeline, const planner::Initiali
   Json examples = Json::array();  // (d): five development examples with their reconstruction
   for (int e = 0; e < 5 && e < n; ++e) {
     const int k = di[e * (n / 5)];
-    examples.push_back({{"optimized_W", pathJson(dev[k].world)},
-                        {"quadratic_W",
-                         pathJson(reconstruct(dev[k], mean_shape, pc, predictQuadratic(cdev[k]),
-                                              o.samples))}});
+    examples.push_back(
+        {{"optimized_W", pathJson(dev[k].world)},
+         {"quadratic_W",
+          pathJson(reconstruct(dev[k], mean_shape, pc, predictQuadratic(cdev[k]), o.samples))}});
   }
   auto med = [](const std::vector<double>& v) { return v.empty() ? 0.0 : percentile(v, 0.5); };
   return {{"development", n},
@@ -418,11 +423,13 @@ Json acrossConditions(const planner::Pipeline& pipeline, const planner::Initiali
 nlohmann::ordered_json runConsistency(
     const planner::Pipeline& pipeline,
     const std::vector<std::pair<std::string, const planner::Initializer*>>& methods,
-    const ConsistencyOptions& o, const std::function<void(const std::string&, int, int)>& progress) {
+    const ConsistencyOptions& o,
+    const std::function<void(const std::string&, int, int)>& progress) {
   if (o.samples < 2 || o.sensitivity_conditions < 1 || o.nearby_samples < 2 || o.development < 30 ||
       o.evaluation < 1)
-    throw InputError("consistency: need >= 2 samples, >= 1 sensitivity condition, >= 2 nearby "
-                     "conditions, >= 30 development and >= 1 evaluation conditions");
+    throw InputError(
+        "consistency: need >= 2 samples, >= 1 sensitivity condition, >= 2 nearby "
+        "conditions, >= 30 development and >= 1 evaluation conditions");
   Json out = Json::object();
   out["samples"] = o.samples;
   out["seed"] = o.seed;
@@ -444,10 +451,10 @@ nlohmann::ordered_json runConsistency(
     per[name] = r;
   }
   out["methods"] = per;
-  out["paper"] = {{"median_paired_reduction_m",
-                   {{"heuristic", 0.0046}, {"offline", 0.237}, {"online", 0.358}}},
-                  {"quadratic_online_below_offline_m", 0.064},
-                  {"quadratic_online_below_heuristic_m", 0.471}};
+  out["paper"] = {
+      {"median_paired_reduction_m", {{"heuristic", 0.0046}, {"offline", 0.237}, {"online", 0.358}}},
+      {"quadratic_online_below_offline_m", 0.064},
+      {"quadratic_online_below_heuristic_m", 0.471}};
   return out;
 }
 
@@ -473,12 +480,13 @@ std::string consistencyMarkdown(const nlohmann::ordered_json& j) {
     auto num3 = [](const nlohmann::ordered_json& x, const char* k) {
       return x.contains(k) ? fmt::format("{:.3f}", x[k].get<double>()) : std::string("-");
     };
-    md += fmt::format("| {} | {} | {} | {} | {} | {} / {} | {} ({:.3f}) | {} / {} |\n", name,
-                      num(s, "max_position_response_m", 1e3), num(s, "max_duration_response_m", 1e3),
-                      num(nb, "median_band_width_m", 1e3), num(nb, "median_frechet_to_medoid_m", 1e3),
-                      num3(a, "median_frechet_constant_m"), num3(a, "median_frechet_quadratic_m"),
-                      num3(a, "median_paired_reduction_m"), paper, num3(a, "median_timing_constant_s"),
-                      num3(a, "median_timing_quadratic_s"));
+    md +=
+        fmt::format("| {} | {} | {} | {} | {} | {} / {} | {} ({:.3f}) | {} / {} |\n", name,
+                    num(s, "max_position_response_m", 1e3), num(s, "max_duration_response_m", 1e3),
+                    num(nb, "median_band_width_m", 1e3), num(nb, "median_frechet_to_medoid_m", 1e3),
+                    num3(a, "median_frechet_constant_m"), num3(a, "median_frechet_quadratic_m"),
+                    num3(a, "median_paired_reduction_m"), paper,
+                    num3(a, "median_timing_constant_s"), num3(a, "median_timing_quadratic_s"));
   }
   return md;
 }

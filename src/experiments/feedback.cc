@@ -14,8 +14,8 @@
 namespace talon::experiments {
 
 namespace {
-FeedbackRun fly(const planner::PlanResult& plan, int calls, const sim::Simulator& simulator,
-                int k, opt::WholeBodyProblem& ws) {
+FeedbackRun fly(const planner::PlanResult& plan, int calls, const sim::Simulator& simulator, int k,
+                opt::WholeBodyProblem& ws) {
   FeedbackRun r;
   r.calls = calls;
   r.planned = plan.planned() && plan.optimization.status != opt::SolveStatus::kInvalidInput;
@@ -56,8 +56,8 @@ FeedbackScenes runFeedback(
       [&](opt::WholeBodyProblem& ws, int k) {
         const scene::Condition c = pipeline.sampleCondition(seed, k);
         for (std::size_t d = 0; d < designs.size(); ++d)
-          out.runs[d][k] = fly(pipeline.plan(c, *designs[d].second, ws, nullptr, {false}), 1,
-                               simulator, k, ws);
+          out.runs[d][k] =
+              fly(pipeline.plan(c, *designs[d].second, ws, nullptr, {false}), 1, simulator, k, ws);
         if (eac != nullptr) {
           const deploy::DeployResult r = eac->plan(c, ws, {false, false});
           FeedbackRun run;
@@ -116,17 +116,16 @@ nlohmann::ordered_json feedbackJson(const FeedbackScenes& s, std::uint64_t seed)
     nlohmann::ordered_json f = nlohmann::ordered_json::object();
     for (const auto& [k, v] : failures)
       f[k] = v;
-    nlohmann::ordered_json row = {
-        {"design", s.designs[d]},
-        {"complete", static_cast<double>(complete) / std::max(1, n)},
-        {"complete_ci", {ci.lo, ci.hi}},
-        {"delta_pp", 100.0 * (complete - ref_complete) / std::max(1, n)},
-        {"pass", static_cast<double>(passed) / std::max(1, n)},
-        {"mean_calls", calls / std::max(1, n)},
-        {"recovered_analytical", rec_a},
-        {"recovered_physical", rec_p},
-        {"harmed", harmed},
-        {"failures", f}};
+    nlohmann::ordered_json row = {{"design", s.designs[d]},
+                                  {"complete", static_cast<double>(complete) / std::max(1, n)},
+                                  {"complete_ci", {ci.lo, ci.hi}},
+                                  {"delta_pp", 100.0 * (complete - ref_complete) / std::max(1, n)},
+                                  {"pass", static_cast<double>(passed) / std::max(1, n)},
+                                  {"mean_calls", calls / std::max(1, n)},
+                                  {"recovered_analytical", rec_a},
+                                  {"recovered_physical", rec_p},
+                                  {"harmed", harmed},
+                                  {"failures", f}};
     for (const PaperRow& p : kPaper)
       if (s.designs[d] == p.name)
         row["paper"] = {{"success_percent", p.success},
@@ -153,14 +152,16 @@ std::string feedbackMarkdown(const nlohmann::ordered_json& j) {
   for (const auto& r : j["designs"]) {
     std::string paper = "-";
     if (r.contains("paper"))
-      paper = fmt::format("{:.2f} % / {:+.2f} / {:.2f}", r["paper"]["success_percent"].get<double>(),
-                          r["paper"]["delta_pp"].get<double>(), r["paper"]["mean_calls"].get<double>());
-    md += fmt::format("| {} | {:.2f} % | [{:.2f}, {:.2f}] | {:+.2f} | {:.2f} | {} + {} | {} | {} |\n",
-                      r["design"].get<std::string>(), 100 * r["complete"].get<double>(),
-                      100 * r["complete_ci"][0].get<double>(),
-                      100 * r["complete_ci"][1].get<double>(), r["delta_pp"].get<double>(),
-                      r["mean_calls"].get<double>(), r["recovered_analytical"].get<int>(),
-                      r["recovered_physical"].get<int>(), r["harmed"].get<int>(), paper);
+      paper =
+          fmt::format("{:.2f} % / {:+.2f} / {:.2f}", r["paper"]["success_percent"].get<double>(),
+                      r["paper"]["delta_pp"].get<double>(), r["paper"]["mean_calls"].get<double>());
+    md +=
+        fmt::format("| {} | {:.2f} % | [{:.2f}, {:.2f}] | {:+.2f} | {:.2f} | {} + {} | {} | {} |\n",
+                    r["design"].get<std::string>(), 100 * r["complete"].get<double>(),
+                    100 * r["complete_ci"][0].get<double>(),
+                    100 * r["complete_ci"][1].get<double>(), r["delta_pp"].get<double>(),
+                    r["mean_calls"].get<double>(), r["recovered_analytical"].get<int>(),
+                    r["recovered_physical"].get<int>(), r["harmed"].get<int>(), paper);
   }
   return md;
 }

@@ -16,7 +16,9 @@
 namespace talon::experiments {
 
 namespace {
-double logSigmoid(double x) { return x >= 0.0 ? -std::log1p(std::exp(-x)) : x - std::log1p(std::exp(x)); }
+double logSigmoid(double x) {
+  return x >= 0.0 ? -std::log1p(std::exp(-x)) : x - std::log1p(std::exp(x));
+}
 
 GraspCostRun runOne(const planner::Pipeline& pipeline, const planner::InitResult& guess,
                     const scene::Condition& c, const critic::EacGraspCost& cost,
@@ -42,9 +44,9 @@ GraspCostRun runOne(const planner::Pipeline& pipeline, const planner::InitResult
     r.scores[h] = logSigmoid(e.conservative[h]);
   r.score = e.score;
   try {
-    r.outcome = simulator.run(planner::sampleTrajectory(ws, plan.optimization.z,
-                                                        simulator.settings().reference_rate_hz),
-                              k, sim::RunOptions{true});
+    r.outcome = simulator.run(
+        planner::sampleTrajectory(ws, plan.optimization.z, simulator.settings().reference_rate_hz),
+        k, sim::RunOptions{true});
   } catch (const InputError&) {
     r.outcome.failure = sim::Failure::kDiverged;  // a reference it cannot fly
   }
@@ -127,7 +129,9 @@ VecX scoreAttribution(const critic::Critic& critic, const critic::ScoreSettings&
 namespace {
 constexpr double kPaperPvo = 96.86, kPaperEac = 98.96;
 
-double median(std::vector<double> v) { return v.empty() ? 0.0 : percentile(std::move(v), 0.5); }
+double median(std::vector<double> v) {
+  return v.empty() ? 0.0 : percentile(std::move(v), 0.5);
+}
 
 nlohmann::ordered_json runSummary(const std::vector<GraspCostScene>& scenes, bool eac) {
   const int n = static_cast<int>(scenes.size());
@@ -152,8 +156,8 @@ nlohmann::ordered_json runSummary(const std::vector<GraspCostScene>& scenes, boo
   }
   auto rate = [&](int x) {
     const Interval ci = wilson(x, n);
-    return nlohmann::ordered_json{
-        {"rate", static_cast<double>(x) / std::max(1, n)}, {"ci", {ci.lo, ci.hi}}};
+    return nlohmann::ordered_json{{"rate", static_cast<double>(x) / std::max(1, n)},
+                                  {"ci", {ci.lo, ci.hi}}};
   };
   nlohmann::ordered_json f = nlohmann::ordered_json::object();
   for (const auto& [k, v] : failures)
@@ -305,27 +309,27 @@ std::string graspCostMarkdown(const nlohmann::ordered_json& j) {
     md += fmt::format("{}{} {} / {}", first ? "" : ", ", k, v.first, v.second);
     first = false;
   }
-  md += ".\n\nScores log sigmoid(l~) under the same frozen critic, PVO -> EAC cost (contact, lift, "
-        "complete), and the largest feature-group contributions to the score change:\n\n"
-        "| class | scenes | contact | lift | complete | score change | top contributions |\n"
-        "|---|---|---|---|---|---|---|\n";
+  md +=
+      ".\n\nScores log sigmoid(l~) under the same frozen critic, PVO -> EAC cost (contact, lift, "
+      "complete), and the largest feature-group contributions to the score change:\n\n"
+      "| class | scenes | contact | lift | complete | score change | top contributions |\n"
+      "|---|---|---|---|---|---|---|\n";
   for (const auto& c : j["classes"]) {
     std::vector<std::pair<double, std::string>> top;
     for (const auto& [k, v] : c["mean_contribution"].items())
       top.emplace_back(v.get<double>(), k);
-    std::sort(top.begin(), top.end(), [](const auto& a, const auto& b) {
-      return std::abs(a.first) > std::abs(b.first);
-    });
+    std::sort(top.begin(), top.end(),
+              [](const auto& a, const auto& b) { return std::abs(a.first) > std::abs(b.first); });
     std::string t;
     for (std::size_t i = 0; i < top.size() && i < 3; ++i)
       t += fmt::format("{}{} {:+.2f}", i ? ", " : "", top[i].second, top[i].first);
-    md += fmt::format("| {} | {} | {:.3f} -> {:.3f} | {:.3f} -> {:.3f} | {:.3f} -> {:.3f} | {:+.3f} | "
-                      "{} |\n",
-                      c["class"].get<std::string>(), c["scenes"].get<int>(),
-                      c["pvo_scores"][0].get<double>(), c["eac_scores"][0].get<double>(),
-                      c["pvo_scores"][1].get<double>(), c["eac_scores"][1].get<double>(),
-                      c["pvo_scores"][2].get<double>(), c["eac_scores"][2].get<double>(),
-                      c["mean_score_change"].get<double>(), t);
+    md += fmt::format(
+        "| {} | {} | {:.3f} -> {:.3f} | {:.3f} -> {:.3f} | {:.3f} -> {:.3f} | {:+.3f} | "
+        "{} |\n",
+        c["class"].get<std::string>(), c["scenes"].get<int>(), c["pvo_scores"][0].get<double>(),
+        c["eac_scores"][0].get<double>(), c["pvo_scores"][1].get<double>(),
+        c["eac_scores"][1].get<double>(), c["pvo_scores"][2].get<double>(),
+        c["eac_scores"][2].get<double>(), c["mean_score_change"].get<double>(), t);
   }
   return md;
 }

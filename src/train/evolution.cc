@@ -285,8 +285,9 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const planner::Pipeline& pi
           }
           // The elite: the lowest J (the earliest among equal J), or with a gate the lowest J
           // it accepts.
-          std::stable_sort(retained.begin(), retained.end(),
-                           [](const Retained& a, const Retained& b) { return a.objective < b.objective; });
+          std::stable_sort(
+              retained.begin(), retained.end(),
+              [](const Retained& a, const Retained& b) { return a.objective < b.objective; });
           auto stream = [&](int j) {
             return (static_cast<std::uint64_t>(round) * 100003ull + i) * 64ull + j;
           };
@@ -404,8 +405,8 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const planner::Pipeline& pi
     idle_rounds = stats.selected > 0 ? 0 : idle_rounds + 1;
     if (idle_rounds >= kMaxIdleRounds)
       throw InputError(fmt::format(
-          "evolution: no target selected in {} rounds in a row (round {}){}", kMaxIdleRounds,
-          round, gate.active() ? "; the execution gate accepts nothing" : ""));
+          "evolution: no target selected in {} rounds in a row (round {}){}", kMaxIdleRounds, round,
+          gate.active() ? "; the execution gate accepts nothing" : ""));
     total_selected += stats.selected;
     stats.total_selected = total_selected;
     buffer.dropOldest(buffer.size() - s.buffer_capacity);

@@ -11,7 +11,9 @@
 namespace talon::experiments {
 namespace {
 
-std::string model(const char* name) { return std::string(TALON_SOURCE_DIR) + "/models/" + name; }
+std::string model(const char* name) {
+  return std::string(TALON_SOURCE_DIR) + "/models/" + name;
+}
 
 // Integrated gradients are complete: the contributions sum to the score change (up to the
 // midpoint rule's error, which shrinks with the steps).
@@ -55,7 +57,7 @@ TEST(GraspCostExperiment, FeatureGroupsCoverTheMovingFeatures) {
     used.insert(group_of[k]);
   }
   EXPECT_EQ(used.size(), 20u);
-  EXPECT_EQ(names[group_of[f.z() + 3]], "arm waypoints");      // waypoint 1, ^D p_e.x
+  EXPECT_EQ(names[group_of[f.z() + 3]], "arm waypoints");       // waypoint 1, ^D p_e.x
   EXPECT_EQ(names[group_of[f.z() + 30]], "segment durations");  // T_1
   EXPECT_EQ(names[group_of[f.phi(0) + 4]], "pre: platform velocity");
   EXPECT_EQ(names[group_of[f.phi(2) + 14]], "post: arm velocity");

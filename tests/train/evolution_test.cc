@@ -108,8 +108,8 @@ TEST_F(EvolutionTest, ExecutionGateSelectsTheLowestAcceptedCandidate) {
   ExecutionGate all;
   all.name = "all";
   all.accept = [](const scene::Condition&, const VecX&, std::uint64_t) { return true; };
-  const TrajectoryPrior gated = evolve(*poor_, *pipeline_, s, 2, "", &gated_history, {}, {},
-                                       false, all);
+  const TrajectoryPrior gated =
+      evolve(*poor_, *pipeline_, s, 2, "", &gated_history, {}, {}, false, all);
   expectSameWeights(plain, gated);
   ASSERT_EQ(plain_history.size(), gated_history.size());
   for (const RoundStats& r : gated_history)

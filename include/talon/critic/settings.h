@@ -61,12 +61,12 @@ struct DeploySettings {
 
 /// EAC as the optimizer's grasping cost (`eq:eac_grasping_cost`): lambda_EAC E_EAC(Psi) +
 /// lambda_support J_support in place of the prescribed position, velocity and orientation terms.
-#define TALON_CRITIC_COST_FIELDS(X)                                                             \
+#define TALON_CRITIC_COST_FIELDS(X)                                                           \
   X(double, lambda_eac, 1e4, "", Range::closed(0.0, 1e8), "lambda_EAC, weight of the energy") \
-  X(double, lambda_support, 100.0, "", Range::closed(0.0, 1e8),                                 \
-    "lambda_support, weight of the support penalty")                                            \
-  X(double, support_sigmas, 6.0, "", Range::leftOpen(0.0, 100.0),                               \
-    "J_support = sum_k max(0, |standardized Psi_k| - support_sigmas)^2 over the features "      \
+  X(double, lambda_support, 100.0, "", Range::closed(0.0, 1e8),                               \
+    "lambda_support, weight of the support penalty")                                          \
+  X(double, support_sigmas, 6.0, "", Range::leftOpen(0.0, 100.0),                             \
+    "J_support = sum_k max(0, |standardized Psi_k| - support_sigmas)^2 over the features "    \
     "that depend on z")
 struct CostSettings {
   TALON_DECLARE_FIELDS(TALON_CRITIC_COST_FIELDS)

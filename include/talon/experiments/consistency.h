@@ -36,16 +36,16 @@ std::vector<Vec3> endEffectorPath(const opt::WholeBodyProblem& ws, const VecX& z
 
 /// What the three studies run.
 struct ConsistencyOptions {
-  int samples = 65;                 ///< equal-arc samples per path
-  int sensitivity_conditions = 8;   ///< conditions of study (a), averaged
+  int samples = 65;                ///< equal-arc samples per path
+  int sensitivity_conditions = 8;  ///< conditions of study (a), averaged
   std::vector<double> position_deltas_m = {-0.02, -0.01, -0.005, 0.005, 0.01, 0.02};
   std::vector<double> duration_deltas = {-0.2, -0.1, -0.05, 0.05, 0.1, 0.2};
-  int nearby_samples = 32;          ///< conditions of study (c)
+  int nearby_samples = 32;            ///< conditions of study (c)
   double nearby_half_width_m = 0.05;  ///< start and end move in a cube of this half width
-  int development = 200;            ///< conditions the models of (d-f) are fitted on
-  int evaluation = 48;              ///< fresh conditions they are evaluated on
-  double ridge = 1e-2;              ///< L2 weight of the quadratic model (standardized inputs)
-  std::uint64_t seed = 1300;        ///< (a) and development: seed; evaluation: seed + 1
+  int development = 200;              ///< conditions the models of (d-f) are fitted on
+  int evaluation = 48;                ///< fresh conditions they are evaluated on
+  double ridge = 1e-2;                ///< L2 weight of the quadratic model (standardized inputs)
+  std::uint64_t seed = 1300;          ///< (a) and development: seed; evaluation: seed + 1
   int threads = 1;
 };
 

@@ -5,10 +5,11 @@
 /// `eq:pvo_grasping_cost`) and with the frozen critic's energy in their place (EAC cost,
 /// `eq:eac_grasping_cost`) -- and both results are flown. Reported: complete success with 95 %
 /// intervals, the pass rate (the generic requirements both formulations keep), median optimization
-/// time and iterations, the planned grasp errors (the PVO requirements), recoveries and harms by the PVO failure type, the per-head scores
-/// log sigmoid(l~_h) of both trajectories under the same frozen critic, and the contribution of
-/// each feature group to the score change of the recoveries (integrated gradients along the
-/// straight line from the PVO to the EAC features, which sum to the change).
+/// time and iterations, the planned grasp errors (the PVO requirements), recoveries and harms by
+/// the PVO failure type, the per-head scores log sigmoid(l~_h) of both trajectories under the same
+/// frozen critic, and the contribution of each feature group to the score change of the recoveries
+/// (integrated gradients along the straight line from the PVO to the EAC features, which sum to the
+/// change).
 #pragma once
 
 #include <functional>
@@ -29,10 +30,10 @@ struct GraspCostRun {
   bool planned = false, passed = false;
   double solve_ms = 0.0;
   int iterations = 0;
-  opt::GraspErrors grasp;          ///< planned end-effector errors at t_g
-  VecX features;                   ///< Psi(c, z*)
-  Vec3 scores = Vec3::Zero();      ///< log sigmoid(l~_h), contact / lift / complete
-  double score = 0.0;              ///< s = -E
+  opt::GraspErrors grasp;      ///< planned end-effector errors at t_g
+  VecX features;               ///< Psi(c, z*)
+  Vec3 scores = Vec3::Zero();  ///< log sigmoid(l~_h), contact / lift / complete
+  double score = 0.0;          ///< s = -E
   sim::Outcome outcome;
 };
 

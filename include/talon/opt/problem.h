@@ -94,8 +94,8 @@ class GraspCost {
   };
   /// Cost of the trajectory of @p z, already built into @p minco by @p problem. Thread-safe
   /// (the problem is per thread, the cost may be shared).
-  virtual Value evaluate(const WholeBodyProblem& problem, const traj::MincoS3& minco,
-                         const VecX& z, const Gradient* gradient) const = 0;
+  virtual Value evaluate(const WholeBodyProblem& problem, const traj::MincoS3& minco, const VecX& z,
+                         const Gradient* gradient) const = 0;
 };
 
 /// The problem for one scene and one pair of endpoints. Holds a MINCO workspace: evaluate() is

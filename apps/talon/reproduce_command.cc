@@ -1,0 +1,296 @@
+// `talon reproduce`: every experiment of the paper from the shipped models, one after another,
+// each by this same program's own subcommand (so a table here is the table of the command that
+// the docs name), resumable: an experiment whose outputs were finished with the same command
+// and the same models and settings is skipped.
+#include <fmt/format.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "cli_util.h"
+#include "commands.h"
+#include "talon/core/checksum.h"
+#include "talon/core/error.h"
+#include "talon/core/file_io.h"
+
+namespace talon::cli {
+
+namespace {
+namespace fs = std::filesystem;
+
+struct ReproduceOptions {
+  std::string scale = "small";
+  std::string out = "out/reproduce-small";
+  int jobs = 0;
+  std::string update_doc;  // docs/RESULTS.md: replace its generated block
+  bool list = false;
+  std::string only;  // comma-separated experiment names (default: all)
+};
+
+struct Experiment {
+  std::string name;               // folder under OUT
+  std::string title;              // section title
+  std::vector<std::string> argv;  // talon subcommand and options
+  std::string report;             // its Markdown table (relative to OUT)
+  std::string figure;             // its PNG (relative to OUT)
+};
+
+std::vector<Experiment> experimentsFor(const std::string& scale, const std::string& out, int jobs) {
+  const int n = scale == "paper" ? 5000 : 2000;  // scenes per experiment (paper: 5,000)
+  const std::string scenes = std::to_string(n);
+  const std::vector<std::string> threads =
+      jobs > 0 ? std::vector<std::string>{"--jobs", std::to_string(jobs)}
+               : std::vector<std::string>{};
+  auto with = [&](std::vector<std::string> a, bool threaded) {
+    if (threaded) a.insert(a.end(), threads.begin(), threads.end());
+    return a;
+  };
+  const std::string d = out + "/";
+  return {
+      {"landscape", "Local solutions under the progressive objectives (landscape figure)",
+       with({"experiment", "landscape", "--out", d + "landscape"}, false), "landscape/landscape.md",
+       "landscape/landscape.png"},
+      {"q1", "Q1: planning and execution (Heuristic / Offline / Online)",
+       with({"eval", "init", "--fly", "--conditions", scenes, "--seed", "900", "--out",
+             d + "q1/eval_init.json"},
+            true),
+       "q1/eval_init.md", "q1/eval_init.png"},
+      {"q2", "Q2: candidate coverage and EAC selection (and the Q1 EAC column)",
+       with({"eval", "select", "--conditions", scenes, "--seed", "900", "--out",
+             d + "q2/eval_select.json"},
+            true),
+       "q2/eval_select.md", "q2/eval_select.png"},
+      {"q3", "Q3: where execution feedback is introduced (GSD / RIR / EGJE / EAC)",
+       with({"eval", "feedback", "--conditions", scenes, "--seed", "900", "--out",
+             d + "q3/eval_feedback.json"},
+            true),
+       "q3/eval_feedback.md", "q3/eval_feedback.png"},
+      {"q4", "Q4: trajectory consistency (48 fresh conditions)",
+       with({"eval", "consistency", "--development", scale == "paper" ? "500" : "200",
+             "--evaluation", "48", "--out", d + "q4/eval_consistency.json"},
+            true),
+       "q4/eval_consistency.md", "q4/eval_consistency.png"},
+      {"q5", "Q5: EAC as the grasping cost (PVO vs EAC cost)",
+       with({"eval", "grasp-cost", "--conditions", scenes, "--seed", "1100", "--out",
+             d + "q5/eval_grasp_cost.json"},
+            true),
+       "q5/eval_grasp_cost.md", "q5/eval_grasp_cost.png"},
+      {"waypoints", "Waypoint count (3 / 5 / 7 intermediate waypoints)",
+       with({"experiment", "waypoints", "--out", d + "waypoints"}, false), "waypoints/waypoints.md",
+       "waypoints/waypoints.png"},
+  };
+}
+
+// What the experiments read: the shipped models (models/*.safetensors; not the training
+// checkpoints in their sub-folders) and every settings file (config/, recursively).
+std::string inputsHash() {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(fs::path(TALON_SOURCE_DIR) / "models"))
+    if (e.is_regular_file() && e.path().extension() == ".safetensors") files.push_back(e.path());
+  for (const auto& e : fs::recursive_directory_iterator(fs::path(TALON_SOURCE_DIR) / "config"))
+    if (e.is_regular_file() && e.path().extension() == ".yaml") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  Checksum sum;
+  for (const fs::path& f : files) {
+    sum.add(fs::relative(f, TALON_SOURCE_DIR).string());
+    sum.add(readFile(f.string()));
+  }
+  return sum.hex();
+}
+
+std::string joined(const std::vector<std::string>& argv) {
+  std::string s = "talon";
+  for (const std::string& a : argv)
+    s += " " + a;
+  return s;
+}
+
+// Runs this program with @p argv and waits; the child dies with this process (a killed
+// reproduce leaves no orphan writing its outputs). Returns the exit code.
+int runSelf(const std::vector<std::string>& argv) {
+  std::vector<std::string> text = {"/proc/self/exe"};
+  text.insert(text.end(), argv.begin(), argv.end());
+  std::vector<char*> args;
+  for (std::string& a : text)
+    args.push_back(a.data());
+  args.push_back(nullptr);
+  std::cout.flush();
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) throw InputError("reproduce: cannot start a subcommand (fork failed)");
+  if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(127);
+    execv("/proc/self/exe", args.data());
+    _exit(127);
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) throw InputError("reproduce: a subcommand could not be waited for");
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::string today() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d", std::gmtime(&t));
+  return buf;
+}
+
+// The Markdown of every finished experiment, figures linked relative to @p figures_prefix.
+std::string resultsMarkdown(const ReproduceOptions& o, const std::vector<Experiment>& ex,
+                            const std::vector<double>& wall, const std::string& figures_prefix) {
+  double total = 0.0;
+  for (double w : wall)
+    total += w;
+  std::string md = fmt::format(
+      "## `talon reproduce --scale {}` ({})\n\n"
+      "Every table and figure below is written by the command named under it, from the shipped "
+      "models; the wall time is that of the run that produced it on this machine "
+      "(experiments: {:.1f} min in all).\n",
+      o.scale, today(), total / 60.0);
+  for (std::size_t i = 0; i < ex.size(); ++i) {
+    const fs::path report = fs::path(o.out) / ex[i].report;
+    md += fmt::format("\n### {}\n\n```sh\n{}\n```\n\nWall time {:.1f} min.\n\n", ex[i].title,
+                      joined(ex[i].argv), wall[i] / 60.0);
+    md += fs::exists(report) ? readFile(report.string()) : std::string("(no report)\n");
+    md += fmt::format("\n![{}]({}{})\n", ex[i].name, figures_prefix,
+                      figures_prefix.empty() ? ex[i].figure : ex[i].name + ".png");
+  }
+  return md;
+}
+
+constexpr const char* kBegin =
+    "<!-- talon reproduce: begin (generated; edit the commands, not this) -->";
+constexpr const char* kEnd = "<!-- talon reproduce: end -->";
+
+void updateDoc(const ReproduceOptions& o, const std::vector<Experiment>& ex,
+               const std::vector<double>& wall) {
+  const fs::path doc = o.update_doc;
+  const fs::path figures = doc.parent_path() / "figures" / ("reproduce-" + o.scale);
+  fs::create_directories(figures);
+  for (const Experiment& e : ex) {
+    const fs::path png = fs::path(o.out) / e.figure;
+    if (fs::exists(png))
+      fs::copy_file(png, figures / (e.name + ".png"), fs::copy_options::overwrite_existing);
+  }
+  const std::string block = std::string(kBegin) + "\n" +
+                            resultsMarkdown(o, ex, wall, "figures/reproduce-" + o.scale + "/") +
+                            kEnd + "\n";
+  std::string text = fs::exists(doc) ? readFile(doc.string()) : std::string("# Results\n\n");
+  const std::size_t a = text.find(kBegin), b = text.find(kEnd);
+  if (a != std::string::npos && b != std::string::npos && b > a) {
+    text.replace(a, b + std::string(kEnd).size() + 1 - a, block);
+  } else {
+    // After the title line: the newest results first.
+    const std::size_t nl = text.find('\n');
+    text.insert(nl == std::string::npos ? text.size() : nl + 1, "\n" + block);
+  }
+  writeFileAtomic(doc.string(), text);
+}
+
+void runReproduce(const ReproduceOptions& o) {
+  if (o.scale != "small" && o.scale != "paper") throw InputError("--scale must be small or paper");
+  std::vector<Experiment> ex = experimentsFor(o.scale, o.out, o.jobs);
+  if (!o.only.empty()) {
+    std::vector<Experiment> chosen;
+    for (const std::string& name : splitList(o.only)) {
+      const auto it =
+          std::find_if(ex.begin(), ex.end(), [&](const Experiment& e) { return e.name == name; });
+      if (it == ex.end()) {
+        std::string names;
+        for (const Experiment& e : ex)
+          names += (names.empty() ? "" : ", ") + e.name;
+        throw InputError(fmt::format("--only: no experiment '{}' ({})", name, names));
+      }
+      chosen.push_back(*it);
+    }
+    ex = chosen;
+  }
+  if (o.list) {
+    for (const Experiment& e : ex)
+      std::cout << e.name << ": " << joined(e.argv) << "\n";
+    return;
+  }
+  checkOutputs({o.out + "/RESULTS.md"}, true);
+  if (!o.update_doc.empty()) checkOutputs({o.update_doc});
+  const std::string inputs = inputsHash();
+  std::vector<double> wall(ex.size(), 0.0);
+  const auto start = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i < ex.size(); ++i) {
+    const Experiment& e = ex[i];
+    const fs::path done = fs::path(o.out) / e.name / "done.json";
+    const std::string command = joined(e.argv);
+    if (fs::exists(done)) {
+      try {
+        const nlohmann::json j = nlohmann::json::parse(readFile(done.string()));
+        if (j.at("command").get<std::string>() == command &&
+            j.at("inputs").get<std::string>() == inputs) {
+          wall[i] = j.at("wall_s").get<double>();
+          std::cout << fmt::format("[{}/{}] {}: done before ({:.1f} min), skipped\n", i + 1,
+                                   ex.size(), e.name, wall[i] / 60.0);
+          continue;
+        }
+        std::cout << fmt::format("[{}/{}] {}: finished with other inputs or options, rerun\n",
+                                 i + 1, ex.size(), e.name);
+      } catch (const std::exception&) {
+        std::cout << fmt::format("[{}/{}] {}: unreadable done.json, rerun\n", i + 1, ex.size(),
+                                 e.name);
+      }
+      fs::remove(done);
+    }
+    std::cout << fmt::format("[{}/{}] {}: {}\n", i + 1, ex.size(), e.name, command);
+    fs::create_directories(done.parent_path());
+    const auto t0 = std::chrono::steady_clock::now();
+    const int rc = runSelf(e.argv);
+    wall[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (rc != 0)
+      throw InputError(
+          fmt::format("reproduce: {} failed (exit {}); rerun to resume from it", e.name, rc));
+    writeFileAtomic(
+        done.string(),
+        nlohmann::ordered_json{
+            {"command", command}, {"inputs", inputs}, {"wall_s", wall[i]}, {"date", today()}}
+                .dump(1) +
+            "\n");
+  }
+  writeOutput(o.out + "/RESULTS.md", resultsMarkdown(o, ex, wall, ""));
+  if (!o.update_doc.empty()) updateDoc(o, ex, wall);
+  std::cout << fmt::format(
+      "all {} experiments done ({:.1f} min this run) -> {}/RESULTS.md{}\n", ex.size(),
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 60.0, o.out,
+      o.update_doc.empty() ? "" : ", " + o.update_doc);
+}
+}  // namespace
+
+void registerReproduceCommands(CLI::App& app) {
+  auto o = std::make_shared<ReproduceOptions>();
+  CLI::App* r = app.add_subcommand(
+      "reproduce",
+      "Every experiment of the paper (landscape, Q1-Q5, waypoint count) from the shipped models; "
+      "resumable (finished experiments are skipped)");
+  r->add_option("--scale", o->scale, "small (2,000 scenes per experiment) or paper (5,000)")
+      ->check(CLI::IsMember({"small", "paper"}));
+  r->add_option("--out", o->out, "Output directory (default: out/reproduce-SCALE)");
+  r->add_option("--jobs", o->jobs, "Threads per experiment (default: all cores)");
+  r->add_option("--update-doc", o->update_doc,
+                "Also replace the generated block of this Markdown file (docs/RESULTS.md) and "
+                "copy the figures beside it");
+  r->add_flag("--list", o->list, "Only print the commands");
+  r->add_option("--only", o->only, "Comma-separated experiments to run (default: all; see --list)");
+  r->callback([o, r] {
+    ReproduceOptions opts = *o;
+    if (r->count("--out") == 0) opts.out = "out/reproduce-" + opts.scale;
+    runReproduce(opts);
+  });
+}
+
+}  // namespace talon::cli

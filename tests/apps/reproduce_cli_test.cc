@@ -1,0 +1,97 @@
+// End-to-end checks of issue 12's commands: the EAC grasping cost planned and flown, the Q4 and
+// Q5 evaluations on a few scenes, and `talon reproduce` skipping finished experiments.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "cli_run.h"
+#include "temp_dir.h"
+
+namespace {
+
+using talon::test::CliRun;
+using talon::test::runTalon;
+using talon::test::TempDir;
+
+int count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (std::size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1))
+    ++n;
+  return n;
+}
+
+TEST(ReproduceCli, EacGraspCostPlansTheDefaultConditionAndIsFlown) {
+  TempDir tmp;
+  const CliRun plan = runTalon(
+      "plan --grasp-cost eac --init prior --condition "
+      "-1.5,0.2,0.5,1.5,-0.3,0.4 --out " +
+          tmp.file("eac.json"),
+      120);
+  EXPECT_TRUE(plan.exit_code == 0 || plan.exit_code == 1) << plan.out;  // 1: not usable
+  EXPECT_NE(plan.out.find("grasp cost eac: lambda_EAC E_EAC"), std::string::npos) << plan.out;
+  const std::string file = tmp.read("eac.json");
+  EXPECT_NE(file.find("\"grasp_cost\": \"learned\""), std::string::npos);
+  EXPECT_NE(file.find("\"grasp_learned\""), std::string::npos);
+  const CliRun fly =
+      runTalon("simulate " + tmp.file("eac.json") + " --out " + tmp.file("o.json"), 120);
+  EXPECT_TRUE(fly.exit_code == 0 || fly.exit_code == 1) << fly.out;  // 1: not complete
+  EXPECT_NE(fly.out.find("contact "), std::string::npos) << fly.out;
+  const CliRun bad = runTalon("plan --grasp-cost xyz --condition -1.5,0.2,0.5,1.5,-0.3,0.4 --out " +
+                              tmp.file("x.json"));
+  EXPECT_EQ(bad.exit_code, 2) << bad.out;
+}
+
+TEST(ReproduceCli, GraspCostAndConsistencyEvaluationsOnAFewScenes) {
+  TempDir tmp;
+  const CliRun q5 =
+      runTalon("--quiet eval grasp-cost --conditions 3 --jobs 2 --out " + tmp.file("q5.json"), 300);
+  ASSERT_EQ(q5.exit_code, 0) << q5.out;
+  EXPECT_NE(q5.out.find("| EAC cost |"), std::string::npos) << q5.out;
+  EXPECT_TRUE(std::filesystem::exists(tmp.file("q5.png")));
+  const CliRun q4 = runTalon(
+      "--quiet eval consistency --sensitivity-conditions 1 --nearby 3 "
+      "--development 30 --evaluation 2 --jobs 2 --out " +
+          tmp.file("q4.json"),
+      300);
+  ASSERT_EQ(q4.exit_code, 0) << q4.out;
+  EXPECT_EQ(count(q4.out, "| online |"), 1) << q4.out;
+  EXPECT_TRUE(std::filesystem::exists(tmp.file("q4.png")));
+  const CliRun no_gate =
+      runTalon("evolve --from x --out " + tmp.file("e.safetensors") + " --recovery-only");
+  EXPECT_EQ(no_gate.exit_code, 2) << no_gate.out;
+}
+
+TEST(ReproduceCli, SkipsFinishedExperimentsAndRerunsChangedOnes) {
+  TempDir tmp;
+  const std::string args = "reproduce --only waypoints --out " + tmp.file("r") + " --update-doc " +
+                           tmp.file("doc/RESULTS.md");
+  std::filesystem::create_directories(tmp.file("doc"));
+  tmp.write("doc/RESULTS.md", "# Results\n\nhand-written text\n");
+  const CliRun first = runTalon(args, 300);
+  ASSERT_EQ(first.exit_code, 0) << first.out;
+  EXPECT_NE(first.out.find("[1/1] waypoints: talon experiment waypoints"), std::string::npos);
+  const std::string results = tmp.read("r/RESULTS.md");
+  EXPECT_NE(results.find("Waypoint count"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(tmp.file("doc/figures/reproduce-small/waypoints.png")));
+  const auto stamp = std::filesystem::last_write_time(tmp.file("r/waypoints/waypoints.json"));
+  const CliRun second = runTalon(args, 300);
+  ASSERT_EQ(second.exit_code, 0) << second.out;
+  EXPECT_NE(second.out.find("done before"), std::string::npos) << second.out;
+  EXPECT_EQ(std::filesystem::last_write_time(tmp.file("r/waypoints/waypoints.json")), stamp);
+  const std::string doc = tmp.read("doc/RESULTS.md");
+  EXPECT_EQ(count(doc, "<!-- talon reproduce: begin"), 1) << doc;  // replaced, not appended
+  EXPECT_NE(doc.find("hand-written text"), std::string::npos);
+  // A damaged record is not trusted: the experiment runs again.
+  tmp.write("r/waypoints/done.json", "{\"command\": ");
+  const CliRun third = runTalon(args, 300);
+  ASSERT_EQ(third.exit_code, 0) << third.out;
+  EXPECT_NE(third.out.find("unreadable done.json, rerun"), std::string::npos) << third.out;
+  const CliRun unknown = runTalon("reproduce --only q9 --out " + tmp.file("r"));
+  EXPECT_EQ(unknown.exit_code, 2) << unknown.out;
+  EXPECT_NE(unknown.out.find("no experiment 'q9'"), std::string::npos) << unknown.out;
+  const CliRun scale = runTalon("reproduce --scale huge --list");
+  EXPECT_EQ(scale.exit_code, 2) << scale.out;
+}
+
+}  // namespace
