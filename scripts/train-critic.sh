@@ -37,8 +37,7 @@ section=$(mktemp)
   tr '\r' '\n' < "$log" | sed -e 's#^\$ '"$talon"' #$ build/bin/talon #' -e 's#'"$repo"'/##g'
   echo '```'
 } > "$section"
-# Replace the Critic section (from its heading to the end) of MODELS.md.
-awk '/^## Critic$/ {exit} {print}' models/MODELS.md > "$log.models"
-cat "$log.models" "$section" > models/MODELS.md
-rm -f "$log" "$log.models" "$section"
+# Replace the Critic section of MODELS.md (up to the next section).
+"$repo/scripts/replace-section.sh" models/MODELS.md "Critic" "$section"
+rm -f "$log" "$section"
 echo "wrote models/critic.safetensors and the Critic section of models/MODELS.md"

@@ -39,5 +39,7 @@ run "$talon" eval init --methods heuristic,offline,online --conditions 1000 --se
 } > models/MODELS.md
 rm -f "$log"
 echo "wrote models/MODELS.md"
-# The critic depends on the priors: rebuild it (and its section of MODELS.md) from them.
+# The critic and the Q3 priors depend on the priors: rebuild them (and their sections of
+# MODELS.md) from them.
 TALON="$talon" "$repo/scripts/train-critic.sh"
+TALON="$talon" "$repo/scripts/train-feedback.sh"

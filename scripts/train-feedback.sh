@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Rebuilds the priors of the Q3 experiment (where execution feedback is introduced; paper
+# subsec:execution_feedback_placement) with the project's own pipeline, from the shipped Offline
+# and Online priors: Online Evolution with the execution gate (`talon evolve --gate execution`,
+# every elite flown in the simulator and kept only when it completes).
+#   GSD  : from the Online prior, config/feedback/gsd.yaml (3,000 selected inputs)
+#   RIR  : from the Online prior, recovery only, config/feedback/rir.yaml (1,000)
+#   EGJE : from the Offline prior, config/evolution.yaml (12,000, as Online Evolution)
+# About an hour on 2 cores; each run resumes from its checkpoint after an interruption.
+# Records the commands and their output in the "Q3 priors" section of models/MODELS.md.
+# Usage: scripts/train-feedback.sh        (TALON=path: another build of the same commit)
+set -euo pipefail
+repo=$(cd "$(dirname "$0")/.." && pwd)
+talon="${TALON:-$repo/build/bin/talon}"
+cd "$repo"
+export OPENBLAS_NUM_THREADS=1
+log=$(mktemp)
+run() { echo "\$ $*" | tee -a "$log"; "$@" 2>/dev/null | tee -a "$log"; }
+run "$talon" evolve --from models/prior-online.safetensors --evolution config/feedback/gsd.yaml \
+  --gate execution --out models/prior-gsd.safetensors
+run "$talon" evolve --from models/prior-online.safetensors --evolution config/feedback/rir.yaml \
+  --gate execution --recovery-only --out models/prior-rir.safetensors
+run "$talon" evolve --from models/prior-offline.safetensors --selected 12000 --gate execution \
+  --out models/prior-egje.safetensors
+section=$(mktemp)
+{
+  echo "## Q3 priors"
+  echo
+  echo "Produced by \`scripts/train-feedback.sh\` on $(date -u +%Y-%m-%d) with talon $("$talon" --version | cut -d' ' -f2)"
+  echo "from the shipped priors above (their data hash, fnv1a64 of the offline dataset, is carried in"
+  echo "each model's metadata with the source model and the gate). \`talon eval feedback\` compares them."
+  echo
+  echo "| file | what |"
+  echo "|---|---|"
+  echo "| prior-gsd.safetensors | GSD: Online prior + gated evolution on fresh conditions (seed 2), K 4, sigma 0.2, 3,000 selected |"
+  echo "| prior-rir.safetensors | RIR: Online prior finetuned on recovered conditions (seed 3), K 8, sigma 0.5, 1,000 selected |"
+  echo "| prior-egje.safetensors | EGJE: Offline prior + gated Online Evolution (config/evolution.yaml), 12,000 selected |"
+  echo
+  echo "Commands and their output:"
+  echo
+  echo '```'
+  tr '\r' '\n' < "$log" | grep -v '^round ' | sed -e 's#^\$ '"$talon"' #$ build/bin/talon #' -e 's#'"$repo"'/##g'
+  echo '```'
+} > "$section"
+"$repo/scripts/replace-section.sh" models/MODELS.md "Q3 priors" "$section"
+rm -f "$log" "$section"
+echo "wrote models/prior-{gsd,rir,egje}.safetensors and the Q3 priors section of models/MODELS.md"
