@@ -1,11 +1,14 @@
 // Benchmarks of the critic at run time: the ensemble of three 90-64-32-3 members (score only,
-// and score with dE/dPsi), and the feature map Psi with its one-solve pullback to dE/dz.
+// and score with dE/dPsi), the feature map Psi with its one-solve pullback to dE/dz, and one
+// evaluation of the optimizer's objective with its gradient under the prescribed (PVO) and the
+// learned (EAC, the shipped critic) grasping cost.
 // Run: build/bin/talon_bench_critic
 #include <benchmark/benchmark.h>
 
 #include "talon/core/rng.h"
 #include "talon/critic/critic.h"
 #include "talon/critic/features.h"
+#include "talon/critic/grasp_cost.h"
 #include "talon/planner/pipeline.h"
 
 namespace {
@@ -69,5 +72,23 @@ void BM_FeaturesAndPullback(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_FeaturesAndPullback);
+
+// J and dJ/dx at an optimized point; arg 0: PVO terms, 1: the EAC grasping cost.
+void BM_ObjectiveWithGradient(benchmark::State& state) {
+  const planner::Pipeline pipeline = planner::Pipeline::load();
+  opt::WholeBodyProblem ws = pipeline.makeWorkspace();
+  const scene::Condition c = pipeline.sampleCondition(7, 0);
+  const planner::PlanResult plan = pipeline.plan(c, *pipeline.heuristic(), ws, nullptr, {false});
+  ws.setCondition(c);
+  if (state.range(0) == 1)
+    ws.setGraspCost(critic::loadEacGraspCost(critic::defaultCriticModelPath(),
+                                             critic::defaultCriticPath(), pipeline.layout()));
+  const VecX x = ws.variablesFromZ(plan.optimization.z);
+  VecX grad;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(ws.evaluate(x, &grad));
+  state.SetLabel(state.range(0) == 1 ? "eac" : "pvo");
+}
+BENCHMARK(BM_ObjectiveWithGradient)->Arg(0)->Arg(1);
 
 }  // namespace
