@@ -135,7 +135,8 @@ double median(std::vector<double> v) {
 
 nlohmann::ordered_json runSummary(const std::vector<GraspCostScene>& scenes, bool eac) {
   const int n = static_cast<int>(scenes.size());
-  int passed = 0, contact = 0, lift = 0, complete = 0, passed_complete = 0;
+  int passed = 0, contact = 0, lift = 0, complete = 0, passed_complete = 0, planned = 0;
+  double predicted = 0.0;  // mean conservative p(complete) of the critic
   std::vector<double> ms, it, pos, vel, tilt;
   std::map<std::string, int> failures;
   for (const GraspCostScene& s : scenes) {
@@ -146,6 +147,8 @@ nlohmann::ordered_json runSummary(const std::vector<GraspCostScene>& scenes, boo
     complete += r.outcome.complete;
     passed_complete += r.passed && r.outcome.complete;
     if (r.planned) {
+      ++planned;
+      predicted += std::exp(r.scores[2]);
       ms.push_back(r.solve_ms);
       it.push_back(r.iterations);
       pos.push_back(1e3 * r.grasp.position_m);
@@ -167,6 +170,7 @@ nlohmann::ordered_json runSummary(const std::vector<GraspCostScene>& scenes, boo
           {"lift", rate(lift)},
           {"complete", rate(complete)},
           {"passed_and_complete", rate(passed_complete)},
+          {"critic_predicted_complete", planned > 0 ? predicted / planned : 0.0},
           {"median_solve_ms", median(ms)},
           {"median_iterations", median(it)},
           {"median_grasp_errors",
@@ -298,6 +302,12 @@ std::string graspCostMarkdown(const nlohmann::ordered_json& j) {
       pct(e["complete"]), pct(e["pass"]), pct(e["passed_and_complete"]),
       e["median_solve_ms"].get<double>(), e["median_iterations"].get<double>(), errors(e),
       j["recovered"].get<int>(), j["harmed"].get<int>());
+  md += fmt::format(
+      "The frozen critic's mean conservative p(complete) of the trajectories against their flown "
+      "complete rate: PVO {:.1f} % predicted / {:.1f} % flown, EAC cost {:.1f} % / {:.1f} %.\n",
+      100 * p["critic_predicted_complete"].get<double>(), 100 * p["complete"]["rate"].get<double>(),
+      100 * e["critic_predicted_complete"].get<double>(),
+      100 * e["complete"]["rate"].get<double>());
   md += "\nFailures (PVO / EAC cost): ";
   std::map<std::string, std::pair<int, int>> f;
   for (const auto& [k, v] : p["failures"].items())
