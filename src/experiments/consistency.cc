@@ -148,7 +148,8 @@ Json sensitivity(const planner::Pipeline& pipeline, const planner::Initializer& 
     return c > 0 ? s / c : std::numeric_limits<double>::quiet_NaN();
   };
   Json grid = Json::array();  // [waypoint][coordinate][delta]
-  double max_pos = 0.0, max_dur = 0.0;
+  double max_pos = 0.0, max_dur = 0.0, sum_pos = 0.0, sum_dur = 0.0;
+  int n_pos = 0, n_dur = 0;
   for (int wp = 0; wp < w; ++wp) {
     Json rows = Json::array();
     for (int coord = 0; coord < 6; ++coord) {
@@ -156,7 +157,11 @@ Json sensitivity(const planner::Pipeline& pipeline, const planner::Initializer& 
       for (int d = 0; d < np; ++d) {
         const double m = mean(wp * 6 * np + coord * np + d);
         v.push_back(m);
-        if (std::isfinite(m)) max_pos = std::max(max_pos, m);
+        if (std::isfinite(m)) {
+          max_pos = std::max(max_pos, m);
+          sum_pos += m;
+          ++n_pos;
+        }
       }
       rows.push_back(v);
     }
@@ -166,12 +171,18 @@ Json sensitivity(const planner::Pipeline& pipeline, const planner::Initializer& 
   for (int d = 0; d < nd; ++d) {
     const double m = mean(w * 6 * np + d);
     dur.push_back(m);
-    if (std::isfinite(m)) max_dur = std::max(max_dur, m);
+    if (std::isfinite(m)) {
+      max_dur = std::max(max_dur, m);
+      sum_dur += m;
+      ++n_dur;
+    }
   }
   return {{"waypoint_grid_m", grid},
           {"duration_m", dur},
           {"max_position_response_m", max_pos},
-          {"max_duration_response_m", max_dur}};
+          {"max_duration_response_m", max_dur},
+          {"mean_position_response_m", n_pos > 0 ? sum_pos / n_pos : 0.0},
+          {"mean_duration_response_m", n_dur > 0 ? sum_dur / n_dur : 0.0}};
 }
 
 // ---- (c)
@@ -462,8 +473,9 @@ std::string consistencyMarkdown(const nlohmann::ordered_json& j) {
   std::string md = fmt::format(
       "Trajectory consistency (world end-effector paths, discrete Frechet over {} equal-arc "
       "samples, seed {}):\n\n"
-      "| method | (b) max response, waypoints +-20 mm [mm] | (b) max response, durations +-20 % "
-      "[mm] | (c) median 10-90 % band [mm] | (c) median Frechet to medoid [mm] | (e) constant / "
+      "| method | (a) mean / (b) max response, waypoints [mm] | (a) mean / (b) max response, "
+      "durations [mm] | (c) median 10-90 % band [mm] | (c) median Frechet to medoid [mm] | (e) "
+      "constant / "
       "quadratic median error [m] | (e) median paired reduction [m] (paper) | (f) timing error "
       "constant / quadratic [s] |\n|---|---|---|---|---|---|---|---|\n",
       j["samples"].get<int>(), j["seed"].get<std::uint64_t>());
@@ -480,13 +492,14 @@ std::string consistencyMarkdown(const nlohmann::ordered_json& j) {
     auto num3 = [](const nlohmann::ordered_json& x, const char* k) {
       return x.contains(k) ? fmt::format("{:.3f}", x[k].get<double>()) : std::string("-");
     };
-    md +=
-        fmt::format("| {} | {} | {} | {} | {} | {} / {} | {} ({:.3f}) | {} / {} |\n", name,
-                    num(s, "max_position_response_m", 1e3), num(s, "max_duration_response_m", 1e3),
-                    num(nb, "median_band_width_m", 1e3), num(nb, "median_frechet_to_medoid_m", 1e3),
-                    num3(a, "median_frechet_constant_m"), num3(a, "median_frechet_quadratic_m"),
-                    num3(a, "median_paired_reduction_m"), paper,
-                    num3(a, "median_timing_constant_s"), num3(a, "median_timing_quadratic_s"));
+    md += fmt::format(
+        "| {} | {} / {} | {} / {} | {} | {} | {} / {} | {} ({:.3f}) | {} / {} |\n", name,
+        num(s, "mean_position_response_m", 1e3), num(s, "max_position_response_m", 1e3),
+        num(s, "mean_duration_response_m", 1e3), num(s, "max_duration_response_m", 1e3),
+        num(nb, "median_band_width_m", 1e3), num(nb, "median_frechet_to_medoid_m", 1e3),
+        num3(a, "median_frechet_constant_m"), num3(a, "median_frechet_quadratic_m"),
+        num3(a, "median_paired_reduction_m"), paper, num3(a, "median_timing_constant_s"),
+        num3(a, "median_timing_quadratic_s"));
   }
   return md;
 }
