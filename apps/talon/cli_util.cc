@@ -78,6 +78,64 @@ void runPlotter(const std::string& script, const std::vector<std::string>& args)
                      " failed (needs /usr/bin/python3 with matplotlib: scripts/install-deps.sh)");
 }
 
+namespace {
+std::string& invocationText() {
+  static std::string text = "talon";
+  return text;
+}
+bool& quietFlag() {
+  static bool quiet = false;
+  return quiet;
+}
+std::string shellQuoted(const std::string& a) {
+  if (!a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                        "0123456789-_./,=:+@%") == std::string::npos)
+    return a;
+  std::string q = "'";
+  for (char c : a)
+    q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+}  // namespace
+
+void setInvocation(int argc, char** argv) {
+  std::string text = "talon";
+  for (int i = 1; i < argc; ++i) {
+    text += " " + shellQuoted(argv[i]);
+    if (std::string(argv[i]) == "--quiet") quietFlag() = true;
+  }
+  invocationText() = text;
+}
+
+const std::string& invocation() {
+  return invocationText();
+}
+
+bool quietInvocation() {
+  return quietFlag();
+}
+
+void refuseOverwritingInputs(const std::string& out, const std::vector<std::string>& inputs) {
+  std::error_code ec;
+  const std::filesystem::path o = std::filesystem::weakly_canonical(out, ec);
+  for (const std::string& in : inputs) {
+    if (in.empty()) continue;
+    std::error_code ec2;
+    if (!ec && std::filesystem::weakly_canonical(in, ec2) == o && !ec2)
+      throw InputError("--out " + out + " is an input of this command (" + in + ")");
+  }
+}
+
+std::string jsonOutputStem(const std::string& out, const std::vector<std::string>& inputs) {
+  const std::string name = std::filesystem::path(out).filename().string();
+  if (name.size() <= 5 || name.substr(name.size() - 5) != ".json")
+    throw InputError("--out " + out +
+                     ": name a .json file (the .md table and the .png figure are written beside "
+                     "it under the same name)");
+  refuseOverwritingInputs(out, inputs);
+  return out.substr(0, out.size() - 5);
+}
+
 void checkOutputs(const std::vector<std::string>& paths, bool create_directories) {
   for (const std::string& p : paths)
     if (!p.empty()) checkWritable(p, create_directories);

@@ -29,6 +29,20 @@ nlohmann::ordered_json toJson(const VecX& v);
 /// Prints @p value as one line of JSON on stdout.
 void printJson(const nlohmann::ordered_json& value);
 
+/// Records the program's command line (main() calls it first).
+void setInvocation(int argc, char** argv);
+/// The command line as given, "talon ..." with shell quoting where needed: what the results
+/// record as their command, every option included.
+const std::string& invocation();
+/// Whether the program runs with --quiet.
+bool quietInvocation();
+
+/// Checks that an output @p out ends in ".json" (its .md and .png siblings are named from its
+/// stem) and is none of @p inputs; returns the stem.
+std::string jsonOutputStem(const std::string& out, const std::vector<std::string>& inputs = {});
+/// Throws InputError if @p out names the same file as one of @p inputs.
+void refuseOverwritingInputs(const std::string& out, const std::vector<std::string>& inputs);
+
 /// Adds --robot, --scene, --optimizer and --heuristic options to @p app.
 void addPlannerOptions(CLI::App* app, planner::PlannerFiles* files);
 

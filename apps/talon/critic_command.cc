@@ -298,7 +298,7 @@ struct SelectOptions {
 
 void runSelect(const SelectOptions& o) {
   if (o.conditions < 1) throw InputError("--conditions must be >= 1");
-  const std::string stem = o.out.substr(0, o.out.rfind('.'));
+  const std::string stem = jsonOutputStem(o.out, {o.online, o.critic, o.critic_file, o.sim_file});
   checkOutputs({o.out, stem + ".md", stem + ".png"}, true);
   const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
   const deploy::DeployedPlanner planner =
@@ -312,8 +312,7 @@ void runSelect(const SelectOptions& o) {
   nlohmann::ordered_json j = experiments::selectionJson(scenes, o.seed, planner.tau());
   j["critic"] = o.critic;
   j["online"] = o.online;
-  j["command"] = fmt::format("talon eval select --conditions {} --seed {} --out {}", o.conditions,
-                             o.seed, o.out);
+  j["command"] = invocation();
   const std::string md = experiments::selectionMarkdown(j);
   writeOutput(o.out, j.dump(1) + "\n");
   writeOutput(stem + ".md", md);
@@ -336,7 +335,7 @@ struct GraspCostOptions {
 };
 
 void runGraspCostEval(const GraspCostOptions& o) {
-  const std::string stem = o.out.substr(0, o.out.rfind('.'));
+  const std::string stem = jsonOutputStem(o.out, {o.online, o.critic, o.critic_file, o.sim_file});
   checkOutputs({o.out, stem + ".md", stem + ".png"}, true);
   const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
   const auto init = pipeline.prior(o.online, "online");
@@ -350,8 +349,7 @@ void runGraspCostEval(const GraspCostOptions& o) {
   nlohmann::ordered_json j = experiments::graspCostJson(scenes, *cost, score, o.seed);
   j["critic"] = o.critic;
   j["online"] = o.online;
-  j["command"] = fmt::format("talon eval grasp-cost --conditions {} --seed {} --out {}",
-                             o.conditions, o.seed, o.out);
+  j["command"] = invocation();
   const std::string md = experiments::graspCostMarkdown(j);
   writeOutput(o.out, j.dump(1) + "\n");
   writeOutput(stem + ".md", md);
@@ -377,7 +375,8 @@ struct FeedbackOptions {
 };
 
 void runFeedbackEval(const FeedbackOptions& o) {
-  const std::string stem = o.out.substr(0, o.out.rfind('.'));
+  const std::string stem =
+      jsonOutputStem(o.out, {o.online, o.gsd, o.rir, o.egje, o.critic, o.critic_file, o.sim_file});
   checkOutputs({o.out, stem + ".md", stem + ".png"}, true);
   const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
   std::vector<std::unique_ptr<planner::PriorInitializer>> owned;
@@ -397,8 +396,7 @@ void runFeedbackEval(const FeedbackOptions& o) {
   nlohmann::ordered_json j = experiments::feedbackJson(scenes, o.seed);
   j["models"] = {
       {"online", o.online}, {"gsd", o.gsd}, {"rir", o.rir}, {"egje", o.egje}, {"critic", o.critic}};
-  j["command"] = fmt::format("talon eval feedback --conditions {} --seed {} --out {}", o.conditions,
-                             o.seed, o.out);
+  j["command"] = invocation();
   const std::string md = experiments::feedbackMarkdown(j);
   writeOutput(o.out, j.dump(1) + "\n");
   writeOutput(stem + ".md", md);
@@ -476,8 +474,7 @@ void registerCriticCommands(CLI::App& app) {
   gc->add_option("--critic-config", g->critic_file, "Critic settings (YAML; score and cost)");
   gc->add_option("--online", g->online, "Online prior");
   gc->add_option("--critic", g->critic, "Critic model");
-  gc->add_option("--conditions", g->conditions, "Number of scenes")
-      ->check(CLI::Range(1, 100000000));
+  gc->add_option("--conditions", g->conditions, "Number of scenes")->check(CLI::Range(1, 200000));
   gc->add_option("--seed", g->seed, "Condition seed (disjoint from the labels' and Q1/Q2's)");
   gc->add_option("--out", g->out, "Output JSON (a .md table and a .png beside it)");
   gc->add_option("--jobs", g->jobs, "Threads (default: all cores)");
@@ -496,8 +493,7 @@ void registerCriticCommands(CLI::App& app) {
   fb->add_option("--rir", f->rir, "RIR prior (talon evolve --gate execution --recovery-only)");
   fb->add_option("--egje", f->egje, "EGJE prior (talon evolve --gate execution from Offline)");
   fb->add_option("--critic", f->critic, "Critic model");
-  fb->add_option("--conditions", f->conditions, "Number of scenes")
-      ->check(CLI::Range(1, 100000000));
+  fb->add_option("--conditions", f->conditions, "Number of scenes")->check(CLI::Range(1, 200000));
   fb->add_option("--seed", f->seed, "Condition seed (Q1 and Q2 use 900: the same scenes)");
   fb->add_option("--out", f->out, "Output JSON (a .md table and a .png beside it)");
   fb->add_option("--jobs", f->jobs, "Threads (default: all cores)");

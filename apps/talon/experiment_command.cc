@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
@@ -74,19 +75,24 @@ struct WaypointOptions {
 };
 
 void runWaypoints(const WaypointOptions& o) {
-  checkOutputs({o.out + "/waypoints.json", o.out + "/waypoints.md", o.out + "/waypoints.png"},
-               true);
   const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
   std::vector<scene::Condition> conditions;
   for (int k = 0; k < o.conditions; ++k)
     conditions.push_back(pipeline.sampleCondition(o.seed, k));
+  if (o.counts.front() == ',' || o.counts.back() == ',' || o.counts.find(",,") != std::string::npos)
+    throw InputError("--counts: an empty entry in '" + o.counts + "'");
   std::vector<int> counts;
-  for (const std::string& c : splitList(o.counts))
-    counts.push_back(static_cast<int>(parseReal(c, "--counts")));
+  for (const std::string& c : splitList(o.counts)) {
+    const int n = static_cast<int>(parseInteger(c, "--counts", 1, 31));
+    if (std::find(counts.begin(), counts.end(), n) != counts.end())
+      throw InputError("--counts: " + c + " is given twice");
+    counts.push_back(n);
+  }
+  if (counts.empty()) throw InputError("--counts: name at least one count of waypoints");
+  checkOutputs({o.out + "/waypoints.json", o.out + "/waypoints.md", o.out + "/waypoints.png"},
+               true);
   nlohmann::ordered_json j = experiments::runWaypointCount(pipeline, conditions, counts);
-  j["command"] =
-      fmt::format("talon experiment waypoints --seed {} --conditions {} --counts {} --out {}",
-                  o.seed, o.conditions, o.counts, o.out);
+  j["command"] = invocation();
   const std::string md = experiments::waypointCountMarkdown(j);
   writeOutput(o.out + "/waypoints.json", j.dump(1) + "\n");
   writeOutput(o.out + "/waypoints.md", md);

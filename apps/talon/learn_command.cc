@@ -11,6 +11,7 @@
 #include "cli_util.h"
 #include "commands.h"
 #include "mpi_partition.h"
+#include "talon/core/checksum.h"
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
 #include "talon/core/parallel.h"
@@ -101,7 +102,12 @@ learn::ExecutionGate executionGate(const EvolveOptions& o, const planner::Pipeli
   }
   *simulator = std::make_shared<const sim::Simulator>(pipeline.robot(), pipeline.scene(),
                                                       sim::loadSimSettings(o.sim_file));
-  gate.name = "execution";
+  // The checkpoint of a gated run depends on how candidates are flown: the simulator settings
+  // and the scene file enter its fingerprint with the gate's name.
+  Checksum flown;
+  flown.add(readFile(o.sim_file));
+  flown.add(readFile(o.files.scene));
+  gate.name = "execution " + flown.hex();
   gate.recovery_only = o.recovery_only;
   const sim::Simulator* sim = simulator->get();
   const double rate = sim->settings().reference_rate_hz;
@@ -124,6 +130,7 @@ learn::ExecutionGate executionGate(const EvolveOptions& o, const planner::Pipeli
 void runEvolve(const EvolveOptions& o) {
   if (o.selected < 0) throw InputError("--selected must be >= 1 (or absent: the config's)");
   checkOutputs({o.out});
+  refuseOverwritingInputs(o.out, {o.from, o.evolution, o.sim_file});
   const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
   learn::EvolutionSettings s = learn::loadEvolutionSettings(o.evolution);
   if (o.selected > 0) s.selected_target = o.selected;
@@ -182,7 +189,7 @@ struct EvalOptions {
 
 void runEval(const EvalOptions& o) {
   if (o.conditions < 1) throw InputError("--conditions must be >= 1");
-  const std::string stem = o.out.substr(0, o.out.rfind('.'));
+  const std::string stem = jsonOutputStem(o.out, {o.offline, o.online, o.sim_file});
   checkOutputs({o.out, stem + ".md", stem + ".png"}, true);
   const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
   const auto owned =
@@ -224,7 +231,7 @@ struct ConsistencyCommandOptions {
 };
 
 void runConsistencyCommand(ConsistencyCommandOptions o) {
-  const std::string stem = o.out.substr(0, o.out.rfind('.'));
+  const std::string stem = jsonOutputStem(o.out, {o.offline, o.online});
   checkOutputs({o.out, stem + ".md", stem + ".png"}, true);
   const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
   const auto owned =
@@ -238,11 +245,7 @@ void runConsistencyCommand(ConsistencyCommandOptions o) {
       pipeline, inits, o.study, [&](const std::string& stage, int d, int n) {
         bars.try_emplace(stage, "eval consistency " + stage).first->second(d, n);
       });
-  j["command"] = fmt::format(
-      "talon eval consistency --methods {} --sensitivity-conditions {} --development {} "
-      "--evaluation {} --seed {} --out {}",
-      o.methods, o.study.sensitivity_conditions, o.study.development, o.study.evaluation,
-      o.study.seed, o.out);
+  j["command"] = invocation();
   const std::string md = experiments::consistencyMarkdown(j);
   writeOutput(o.out, j.dump(1) + "\n");
   writeOutput(stem + ".md", md);

@@ -44,9 +44,28 @@ void makeNumbersStrict(CLI::App* app) {
     makeNumbersStrict(sub);
 }
 
+// Options every command shares, checked in one place: an output path is never empty (an empty
+// folder would put files at the filesystem root), a thread count is 0 (all cores) .. 1024.
+void checkCommonOptions(CLI::App* app) {
+  for (CLI::Option* option : app->get_options({})) {
+    const std::string name = option->get_name();
+    if (name == "--out" || name == "--update-doc" || name == "--only" || name == "--counts" ||
+        name == "--checkpoint" || name == "--parts")
+      option->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            return text.empty() ? std::string("empty value") : std::string();
+          },
+          "", "non-empty"));
+    if (name == "--jobs") option->check(CLI::Range(0, 1024));
+  }
+  for (CLI::App* sub : app->get_subcommands({}))
+    checkCommonOptions(sub);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  talon::cli::setInvocation(argc, argv);
   CLI::App app{"Talon: whole-body aerial grasping planner, learned priors and critic"};
   app.set_version_flag("--version", std::string("talon ") + TALON_VERSION);
   app.require_subcommand(1);
@@ -65,6 +84,7 @@ int main(int argc, char** argv) {
   talon::cli::registerReproduceCommands(app);
   talon::cli::registerConfigCommands(app);
   makeNumbersStrict(&app);
+  checkCommonOptions(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

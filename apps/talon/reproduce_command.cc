@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 
 #include "cli_util.h"
 #include "commands.h"
@@ -108,15 +109,46 @@ std::string inputsHash() {
 
 std::string joined(const std::vector<std::string>& argv) {
   std::string s = "talon";
-  for (const std::string& a : argv)
-    s += " " + a;
+  for (const std::string& a : argv) {
+    const bool plain = !a.empty() && a.find_first_not_of(
+                                         "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMN"
+                                         "OPQRSTUVWXYZ0123456789-_./,=:+@%") == std::string::npos;
+    s += " " + (plain ? a : "'" + a + "'");
+  }
   return s;
+}
+
+// The record of a finished experiment, if it is still valid: same command, same inputs, and
+// its outputs present. Returns its wall time, or a negative number with the reason in @p why.
+double finishedBefore(const std::string& out, const Experiment& e, const std::string& inputs,
+                      std::string* why) {
+  const fs::path done = fs::path(out) / e.name / "done.json";
+  *why = "";
+  if (!fs::exists(done)) return -1.0;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(readFile(done.string()));
+    if (j.at("command").get<std::string>() != joined(e.argv) ||
+        j.at("inputs").get<std::string>() != inputs) {
+      *why = "finished with other inputs or options, rerun";
+      return -1.0;
+    }
+    for (const std::string& f : {e.report, e.figure})
+      if (!fs::exists(fs::path(out) / f)) {
+        *why = f + " is missing, rerun";
+        return -1.0;
+      }
+    return j.at("wall_s").get<double>();
+  } catch (const std::exception&) {
+    *why = "unreadable done.json, rerun";
+    return -1.0;
+  }
 }
 
 // Runs this program with @p argv and waits; the child dies with this process (a killed
 // reproduce leaves no orphan writing its outputs). Returns the exit code.
 int runSelf(const std::vector<std::string>& argv) {
   std::vector<std::string> text = {"/proc/self/exe"};
+  if (quietInvocation()) text.push_back("--quiet");
   text.insert(text.end(), argv.begin(), argv.end());
   std::vector<char*> args;
   for (std::string& a : text)
@@ -199,8 +231,10 @@ void updateDoc(const ReproduceOptions& o, const std::vector<Experiment>& ex,
 
 void runReproduce(const ReproduceOptions& o) {
   if (o.scale != "small" && o.scale != "paper") throw InputError("--scale must be small or paper");
-  std::vector<Experiment> ex = experimentsFor(o.scale, o.out, o.jobs);
+  const std::vector<Experiment> all = experimentsFor(o.scale, o.out, o.jobs);
+  std::vector<Experiment> ex = all;
   if (!o.only.empty()) {
+    if (splitList(o.only).empty()) throw InputError("--only: name at least one experiment");
     std::vector<Experiment> chosen;
     for (const std::string& name : splitList(o.only)) {
       const auto it =
@@ -221,7 +255,11 @@ void runReproduce(const ReproduceOptions& o) {
     return;
   }
   checkOutputs({o.out + "/RESULTS.md"}, true);
-  if (!o.update_doc.empty()) checkOutputs({o.update_doc});
+  if (!o.update_doc.empty()) {
+    if (fs::path(o.update_doc).extension() != ".md")
+      throw InputError("--update-doc " + o.update_doc + ": name a Markdown (.md) file");
+    checkOutputs({o.update_doc});
+  }
   const std::string inputs = inputsHash();
   std::vector<double> wall(ex.size(), 0.0);
   const auto start = std::chrono::steady_clock::now();
@@ -229,32 +267,30 @@ void runReproduce(const ReproduceOptions& o) {
     const Experiment& e = ex[i];
     const fs::path done = fs::path(o.out) / e.name / "done.json";
     const std::string command = joined(e.argv);
-    if (fs::exists(done)) {
-      try {
-        const nlohmann::json j = nlohmann::json::parse(readFile(done.string()));
-        if (j.at("command").get<std::string>() == command &&
-            j.at("inputs").get<std::string>() == inputs) {
-          wall[i] = j.at("wall_s").get<double>();
-          std::cout << fmt::format("[{}/{}] {}: done before ({:.1f} min), skipped\n", i + 1,
-                                   ex.size(), e.name, wall[i] / 60.0);
-          continue;
-        }
-        std::cout << fmt::format("[{}/{}] {}: finished with other inputs or options, rerun\n",
-                                 i + 1, ex.size(), e.name);
-      } catch (const std::exception&) {
-        std::cout << fmt::format("[{}/{}] {}: unreadable done.json, rerun\n", i + 1, ex.size(),
-                                 e.name);
-      }
-      fs::remove(done);
+    std::string why;
+    const double before = finishedBefore(o.out, e, inputs, &why);
+    if (before >= 0.0) {
+      wall[i] = before;
+      std::cout << fmt::format("[{}/{}] {}: done before ({:.1f} min), skipped\n", i + 1, ex.size(),
+                               e.name, wall[i] / 60.0);
+      continue;
     }
+    if (!why.empty()) std::cout << fmt::format("[{}/{}] {}: {}\n", i + 1, ex.size(), e.name, why);
+    fs::remove(done);
     std::cout << fmt::format("[{}/{}] {}: {}\n", i + 1, ex.size(), e.name, command);
     fs::create_directories(done.parent_path());
     const auto t0 = std::chrono::steady_clock::now();
     const int rc = runSelf(e.argv);
     wall[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (rc == 1)
+      throw NotPassed(fmt::format(
+          "reproduce: {} did its work but its result did not pass (exit 1); rerun to resume",
+          e.name));
+    if (rc == 2) throw InputError(fmt::format("reproduce: {} refused its input (exit 2)", e.name));
     if (rc != 0)
-      throw InputError(
-          fmt::format("reproduce: {} failed (exit {}); rerun to resume from it", e.name, rc));
+      throw std::runtime_error(
+          fmt::format("reproduce: {} failed (exit {}{}); rerun to resume from it", e.name, rc,
+                      rc > 128 ? fmt::format(", signal {}", rc - 128) : std::string()));
     writeFileAtomic(
         done.string(),
         nlohmann::ordered_json{
@@ -262,8 +298,20 @@ void runReproduce(const ReproduceOptions& o) {
                 .dump(1) +
             "\n");
   }
-  writeOutput(o.out + "/RESULTS.md", resultsMarkdown(o, ex, wall, ""));
-  if (!o.update_doc.empty()) updateDoc(o, ex, wall);
+  // The results of every experiment finished in OUT (this run's and earlier ones'), in order:
+  // a run with --only does not drop the others from the report.
+  std::vector<Experiment> finished;
+  std::vector<double> finished_wall;
+  for (const Experiment& e : all) {
+    std::string why;
+    const double w = finishedBefore(o.out, e, inputs, &why);
+    if (w >= 0.0) {
+      finished.push_back(e);
+      finished_wall.push_back(w);
+    }
+  }
+  writeOutput(o.out + "/RESULTS.md", resultsMarkdown(o, finished, finished_wall, ""));
+  if (!o.update_doc.empty()) updateDoc(o, finished, finished_wall);
   std::cout << fmt::format(
       "all {} experiments done ({:.1f} min this run) -> {}/RESULTS.md{}\n", ex.size(),
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 60.0, o.out,

@@ -130,6 +130,8 @@ std::string readFile(const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) throw InputError(path + ": cannot open file (" + why() + ")");
   if (S_ISDIR(st.st_mode)) throw InputError(path + ": is a directory, not a file");
+  if (!S_ISREG(st.st_mode))
+    throw InputError(path + ": not a regular file (a FIFO, device or socket)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open file");
   std::ostringstream ss;

@@ -1,6 +1,7 @@
 #include "talon/critic/critic.h"
 
 #include <fmt/format.h>
+#include <algorithm>
 
 #include <cmath>
 
@@ -10,6 +11,11 @@
 #include "talon/learn/safetensors.h"
 
 namespace talon::critic {
+
+namespace {
+/// Largest weight magnitude a critic file may hold.
+constexpr double kMaxWeight = 1e6;
+}  // namespace
 
 namespace {
 double sigmoid(double x) {
@@ -236,6 +242,16 @@ Critic Critic::load(const std::string& path) {
       if (!l.weight.allFinite() || !l.bias.allFinite() || !l.norm_gain.allFinite() ||
           !l.norm_bias.allFinite())
         throw InputError(fmt::format("{}: member {} layer {} has non-finite weights", path, m, i));
+      // Trained weights are O(1); beyond this bound the logits overflow to inf.
+      const double largest =
+          std::max({l.weight.cwiseAbs().maxCoeff(), l.bias.cwiseAbs().maxCoeff(),
+                    l.norm_gain.size() ? l.norm_gain.cwiseAbs().maxCoeff() : 0.0,
+                    l.norm_bias.size() ? l.norm_bias.cwiseAbs().maxCoeff() : 0.0});
+      if (largest > kMaxWeight)
+        throw InputError(
+            fmt::format("{}: member {} layer {} has a weight of magnitude {:.3g} (> {:g}: "
+                        "not a trained critic)",
+                        path, m, i, largest, kMaxWeight));
       layers.push_back(std::move(l));
     }
     try {

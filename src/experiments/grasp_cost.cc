@@ -28,8 +28,7 @@ GraspCostRun runOne(const planner::Pipeline& pipeline, const planner::InitResult
   const planner::PlanResult plan = pipeline.planFrom(c, guess, ws, {false});
   r.planned = plan.planned() && plan.optimization.status != opt::SolveStatus::kInvalidInput;
   if (!r.planned) {
-    r.outcome.failure = sim::Failure::kNoContact;
-    r.outcome.detail = "not planned";
+    r.outcome.detail = plan.init.ok ? plan.optimization.message : plan.init.message;
     return r;
   }
   r.passed = plan.passed();
@@ -155,7 +154,8 @@ nlohmann::ordered_json runSummary(const std::vector<GraspCostScene>& scenes, boo
       vel.push_back(r.grasp.velocity_m_s);
       tilt.push_back(r.grasp.thrust_direction_deg);
     }
-    if (!r.outcome.complete) ++failures[sim::failureName(r.outcome.failure)];
+    if (!r.outcome.complete)
+      ++failures[r.planned ? sim::failureName(r.outcome.failure) : "not planned"];
   }
   auto rate = [&](int x) {
     const Interval ci = wilson(x, n);
@@ -241,13 +241,15 @@ nlohmann::ordered_json graspCostJson(const std::vector<GraspCostScene>& scenes,
   nlohmann::ordered_json per_scene = nlohmann::ordered_json::array();
   for (const GraspCostScene& s : scenes) {
     auto rec = [](const GraspCostRun& r) {
-      return nlohmann::ordered_json{{"passed", r.passed},
-                                    {"complete", r.outcome.complete},
-                                    {"failure", sim::failureName(r.outcome.failure)},
-                                    {"solve_ms", r.solve_ms},
-                                    {"iterations", r.iterations},
-                                    {"score", r.score},
-                                    {"scores", {r.scores[0], r.scores[1], r.scores[2]}}};
+      return nlohmann::ordered_json{
+          {"passed", r.passed},
+          {"complete", r.outcome.complete},
+          {"planned", r.planned},
+          {"failure", r.planned ? sim::failureName(r.outcome.failure) : "not planned"},
+          {"solve_ms", r.solve_ms},
+          {"iterations", r.iterations},
+          {"score", r.score},
+          {"scores", {r.scores[0], r.scores[1], r.scores[2]}}};
     };
     per_scene.push_back({{"index", s.index}, {"pvo", rec(s.pvo)}, {"eac", rec(s.eac)}});
   }

@@ -1,6 +1,7 @@
 #include "talon/learn/prior.h"
 
 #include <fmt/format.h>
+#include <algorithm>
 
 #include "talon/core/error.h"
 #include "talon/core/parse.h"
@@ -66,6 +67,14 @@ TrajectoryPrior TrajectoryPrior::load(const std::string& path) {
                                    sizes[i + 1], sizes[i]));
     if (!l.weight.allFinite() || !l.bias.allFinite())
       throw InputError(fmt::format("{}: layer {} has non-finite weights", path, i));
+    // Trained weights are O(1); beyond this bound the prediction overflows to inf.
+    constexpr double kMaxWeight = 1e6;
+    const double largest = std::max(l.weight.size() ? l.weight.cwiseAbs().maxCoeff() : 0.0,
+                                    l.bias.size() ? l.bias.cwiseAbs().maxCoeff() : 0.0);
+    if (largest > kMaxWeight)
+      throw InputError(
+          fmt::format("{}: layer {} has a weight of magnitude {:.3g} (> {:g}: not a trained prior)",
+                      path, i, largest, kMaxWeight));
     layers.push_back(std::move(l));
   }
   Normalization n;

@@ -1,6 +1,7 @@
 // End-to-end checks of issue 12's commands: the EAC grasping cost planned and flown, the Q4 and
 // Q5 evaluations on a few scenes, and `talon reproduce` skipping finished experiments.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -37,6 +38,14 @@ TEST(ReproduceCli, EacGraspCostPlansTheDefaultConditionAndIsFlown) {
       runTalon("simulate " + tmp.file("eac.json") + " --out " + tmp.file("o.json"), 120);
   EXPECT_TRUE(fly.exit_code == 0 || fly.exit_code == 1) << fly.out;  // 1: not complete
   EXPECT_NE(fly.out.find("contact "), std::string::npos) << fly.out;
+  // A FIFO as a settings file is refused at once (reading it would block).
+  ASSERT_EQ(::mkfifo(tmp.file("fifo.yaml").c_str(), 0600), 0);
+  const CliRun fifo =
+      runTalon("plan --grasp-cost eac --critic-config " + tmp.file("fifo.yaml") +
+                   " --condition -1.5,0.2,0.5,1.5,-0.3,0.4 --out " + tmp.file("f.json"),
+               20);
+  EXPECT_EQ(fifo.exit_code, 2) << fifo.out;
+  EXPECT_NE(fifo.out.find("not a regular file"), std::string::npos) << fifo.out;
   const CliRun bad = runTalon("plan --grasp-cost xyz --condition -1.5,0.2,0.5,1.5,-0.3,0.4 --out " +
                               tmp.file("x.json"));
   EXPECT_EQ(bad.exit_code, 2) << bad.out;
@@ -60,6 +69,22 @@ TEST(ReproduceCli, GraspCostAndConsistencyEvaluationsOnAFewScenes) {
   const CliRun no_gate =
       runTalon("evolve --from x --out " + tmp.file("e.safetensors") + " --recovery-only");
   EXPECT_EQ(no_gate.exit_code, 2) << no_gate.out;
+  // Refused before any work: outputs that would collide with their .md / .png siblings or with
+  // an input, empty outputs, bad waypoint counts, thread counts out of range.
+  const std::string model = std::string(TALON_SOURCE_DIR) + "/models/prior-online.safetensors";
+  for (const std::string& bad : std::vector<std::string>{
+           "eval grasp-cost --conditions 1 --out " + tmp.file("q5.png"),
+           "eval grasp-cost --conditions 1 --out ''", "eval consistency --out " + tmp.file("q4.md"),
+           "eval feedback --conditions 1 --out " + tmp.file("x"),
+           "eval grasp-cost --conditions 1 --jobs 100000 --out " + tmp.file("a.json"),
+           "evolve --from " + model + " --out " + model, "experiment waypoints --out ''",
+           "experiment waypoints --counts 3,,5 --out " + tmp.file("w"),
+           "experiment waypoints --counts 3.5 --out " + tmp.file("w"),
+           "experiment waypoints --counts 3,3 --out " + tmp.file("w")}) {
+    const CliRun r = runTalon("--quiet " + bad, 60);
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("w")));
 }
 
 TEST(ReproduceCli, SkipsFinishedExperimentsAndRerunsChangedOnes) {
@@ -87,6 +112,21 @@ TEST(ReproduceCli, SkipsFinishedExperimentsAndRerunsChangedOnes) {
   const CliRun third = runTalon(args, 300);
   ASSERT_EQ(third.exit_code, 0) << third.out;
   EXPECT_NE(third.out.find("unreadable done.json, rerun"), std::string::npos) << third.out;
+  // A missing output is not trusted either.
+  std::filesystem::remove(tmp.file("r/waypoints/waypoints.png"));
+  const CliRun fourth = runTalon(args, 300);
+  ASSERT_EQ(fourth.exit_code, 0) << fourth.out;
+  EXPECT_NE(fourth.out.find("waypoints/waypoints.png is missing, rerun"), std::string::npos)
+      << fourth.out;
+  for (const std::string& bad :
+       std::vector<std::string>{"reproduce --only , --out " + tmp.file("r"),
+                                "reproduce --only '' --out " + tmp.file("r"),
+                                "reproduce --out '' --list", "reproduce --jobs -5 --list",
+                                "reproduce --only waypoints --out " + tmp.file("r") +
+                                    " --update-doc " + tmp.file("r/waypoints/waypoints.json")}) {
+    const CliRun r = runTalon(bad);
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.out;
+  }
   const CliRun unknown = runTalon("reproduce --only q9 --out " + tmp.file("r"));
   EXPECT_EQ(unknown.exit_code, 2) << unknown.out;
   EXPECT_NE(unknown.out.find("no experiment 'q9'"), std::string::npos) << unknown.out;

@@ -273,6 +273,19 @@ TEST_F(CriticTest, SavesLoadsAndRefusesCorruptFiles) {
   EXPECT_THROW(Critic::load(bad), InputError);
   EXPECT_THROW(Critic::load(std::string(TALON_SOURCE_DIR) + "/models/prior-online.safetensors"),
                InputError);
+  // A correctly sealed file whose weights are finite but absurd (the logits would overflow).
+  std::vector<CriticNet> members = critic.members();
+  std::vector<CriticLayer> layers = members[1].layers();
+  layers.back().bias[2] = 1e300;
+  members[1] = CriticNet(layers);
+  const Critic huge(members, critic.featureMean(), critic.featureStd(), critic.features());
+  huge.save(tmp.file("huge.safetensors"));
+  try {
+    Critic::load(tmp.file("huge.safetensors"));
+    ADD_FAILURE() << "a critic with a 1e300 weight was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("member 1 layer 2"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
