@@ -136,6 +136,16 @@ std::string jsonOutputStem(const std::string& out, const std::vector<std::string
   return out.substr(0, out.size() - 5);
 }
 
+void writeEvaluation(const std::string& out, const nlohmann::ordered_json& j, const std::string& md,
+                     const std::string& plotter) {
+  const std::string stem = jsonOutputStem(out);
+  writeOutput(out, j.dump(1) + "\n");
+  writeOutput(stem + ".md", md);
+  std::cout << md;
+  runPlotter(plotter, {out, stem + ".png"});
+  std::cout << "wrote " << out << ", " << stem << ".md, " << stem << ".png\n";
+}
+
 void checkOutputs(const std::vector<std::string>& paths, bool create_directories) {
   for (const std::string& p : paths)
     if (!p.empty()) checkWritable(p, create_directories);

@@ -40,6 +40,10 @@ bool quietInvocation();
 /// Checks that an output @p out ends in ".json" (its .md and .png siblings are named from its
 /// stem) and is none of @p inputs; returns the stem.
 std::string jsonOutputStem(const std::string& out, const std::vector<std::string>& inputs = {});
+/// Writes an evaluation's results: @p j to @p out (a .json, see jsonOutputStem), @p md beside it
+/// (.md) and on stdout, and the figure of tools/@p plotter beside it (.png).
+void writeEvaluation(const std::string& out, const nlohmann::ordered_json& j, const std::string& md,
+                     const std::string& plotter);
 /// Throws InputError if @p out names the same file as one of @p inputs.
 void refuseOverwritingInputs(const std::string& out, const std::vector<std::string>& inputs);
 

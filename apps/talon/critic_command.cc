@@ -284,7 +284,9 @@ void runTrainCritic(const CriticTrainOptions& o) {
 }
 
 // ---------------------------------------------------------------- eval select
-struct SelectOptions {
+// The options of the evaluations that plan with the Online prior and the critic and fly the
+// results (eval select, grasp-cost, feedback).
+struct CriticEvalOptions {
   planner::PlannerFiles files;
   std::string sim_file = sim::defaultSimPath();
   std::string critic_file = critic::defaultCriticPath();
@@ -292,8 +294,24 @@ struct SelectOptions {
   std::string critic = critic::defaultCriticModelPath();
   int conditions = 2000;
   std::uint64_t seed = 900;
-  std::string out = "out/q2/eval_select.json";
+  std::string out;
   int jobs = 0;
+};
+
+void addCriticEvalOptions(CLI::App* app, CriticEvalOptions* o, const std::string& seed_doc) {
+  addPlannerOptions(app, &o->files);
+  app->add_option("--sim", o->sim_file, "Simulator settings (YAML)");
+  app->add_option("--critic-config", o->critic_file, "Critic settings (YAML)");
+  app->add_option("--online", o->online, "Online prior");
+  app->add_option("--critic", o->critic, "Critic model");
+  app->add_option("--conditions", o->conditions, "Number of scenes")->check(CLI::Range(1, 200000));
+  app->add_option("--seed", o->seed, seed_doc);
+  app->add_option("--out", o->out, "Output JSON (a .md table and a .png beside it)");
+  app->add_option("--jobs", o->jobs, "Threads (default: all cores)");
+}
+
+struct SelectOptions : CriticEvalOptions {
+  SelectOptions() { out = "out/q2/eval_select.json"; }
 };
 
 void runSelect(const SelectOptions& o) {
@@ -313,25 +331,15 @@ void runSelect(const SelectOptions& o) {
   j["critic"] = o.critic;
   j["online"] = o.online;
   j["command"] = invocation();
-  const std::string md = experiments::selectionMarkdown(j);
-  writeOutput(o.out, j.dump(1) + "\n");
-  writeOutput(stem + ".md", md);
-  std::cout << md;
-  runPlotter("plot_eval_select.py", {o.out, stem + ".png"});
-  std::cout << "wrote " << o.out << ", " << stem << ".md, " << stem << ".png\n";
+  writeEvaluation(o.out, j, experiments::selectionMarkdown(j), "plot_eval_select.py");
 }
 
 // ---------------------------------------------------------------- eval grasp-cost
-struct GraspCostOptions {
-  planner::PlannerFiles files;
-  std::string sim_file = sim::defaultSimPath();
-  std::string critic_file = critic::defaultCriticPath();
-  std::string online = modelPath("prior-online.safetensors");
-  std::string critic = critic::defaultCriticModelPath();
-  int conditions = 2000;
-  std::uint64_t seed = 1100;
-  std::string out = "out/q5/eval_grasp_cost.json";
-  int jobs = 0;
+struct GraspCostOptions : CriticEvalOptions {
+  GraspCostOptions() {
+    seed = 1100;
+    out = "out/q5/eval_grasp_cost.json";
+  }
 };
 
 void runGraspCostEval(const GraspCostOptions& o) {
@@ -350,28 +358,15 @@ void runGraspCostEval(const GraspCostOptions& o) {
   j["critic"] = o.critic;
   j["online"] = o.online;
   j["command"] = invocation();
-  const std::string md = experiments::graspCostMarkdown(j);
-  writeOutput(o.out, j.dump(1) + "\n");
-  writeOutput(stem + ".md", md);
-  std::cout << md;
-  runPlotter("plot_eval_grasp_cost.py", {o.out, stem + ".png"});
-  std::cout << "wrote " << o.out << ", " << stem << ".md, " << stem << ".png\n";
+  writeEvaluation(o.out, j, experiments::graspCostMarkdown(j), "plot_eval_grasp_cost.py");
 }
 
 // ---------------------------------------------------------------- eval feedback
-struct FeedbackOptions {
-  planner::PlannerFiles files;
-  std::string sim_file = sim::defaultSimPath();
-  std::string critic_file = critic::defaultCriticPath();
-  std::string online = modelPath("prior-online.safetensors");
+struct FeedbackOptions : CriticEvalOptions {
   std::string gsd = modelPath("prior-gsd.safetensors");
   std::string rir = modelPath("prior-rir.safetensors");
   std::string egje = modelPath("prior-egje.safetensors");
-  std::string critic = critic::defaultCriticModelPath();
-  int conditions = 2000;
-  std::uint64_t seed = 900;
-  std::string out = "out/q3/eval_feedback.json";
-  int jobs = 0;
+  FeedbackOptions() { out = "out/q3/eval_feedback.json"; }
 };
 
 void runFeedbackEval(const FeedbackOptions& o) {
@@ -397,12 +392,7 @@ void runFeedbackEval(const FeedbackOptions& o) {
   j["models"] = {
       {"online", o.online}, {"gsd", o.gsd}, {"rir", o.rir}, {"egje", o.egje}, {"critic", o.critic}};
   j["command"] = invocation();
-  const std::string md = experiments::feedbackMarkdown(j);
-  writeOutput(o.out, j.dump(1) + "\n");
-  writeOutput(stem + ".md", md);
-  std::cout << md;
-  runPlotter("plot_eval_feedback.py", {o.out, stem + ".png"});
-  std::cout << "wrote " << o.out << ", " << stem << ".md, " << stem << ".png\n";
+  writeEvaluation(o.out, j, experiments::feedbackMarkdown(j), "plot_eval_feedback.py");
 }
 
 }  // namespace
@@ -453,15 +443,7 @@ void registerCriticCommands(CLI::App& app) {
       "select",
       "Q2: Online mean, Cost-first K4, EAC fixed K4, EAC deployed and Oracle K4 on the same "
       "flown candidates; the Q1 EAC column");
-  addPlannerOptions(select, &v->files);
-  select->add_option("--sim", v->sim_file, "Simulator settings (YAML)");
-  select->add_option("--critic-config", v->critic_file, "Critic settings (YAML)");
-  select->add_option("--online", v->online, "Online prior");
-  select->add_option("--critic", v->critic, "Critic model");
-  select->add_option("--conditions", v->conditions, "Number of scenes");
-  select->add_option("--seed", v->seed, "Condition seed (disjoint from the labels')");
-  select->add_option("--out", v->out, "Output JSON (a .md table and a .png beside it)");
-  select->add_option("--jobs", v->jobs, "Threads (default: all cores)");
+  addCriticEvalOptions(select, v.get(), "Condition seed (disjoint from the labels')");
   select->callback([v] { runSelect(*v); });
 
   auto g = std::make_shared<GraspCostOptions>();
@@ -469,15 +451,7 @@ void registerCriticCommands(CLI::App& app) {
       "grasp-cost",
       "Q5: the prescribed PVO grasping cost vs the frozen critic's energy as the cost, from the "
       "same Online initializations, flown; recoveries, harms and feature contributions");
-  addPlannerOptions(gc, &g->files);
-  gc->add_option("--sim", g->sim_file, "Simulator settings (YAML)");
-  gc->add_option("--critic-config", g->critic_file, "Critic settings (YAML; score and cost)");
-  gc->add_option("--online", g->online, "Online prior");
-  gc->add_option("--critic", g->critic, "Critic model");
-  gc->add_option("--conditions", g->conditions, "Number of scenes")->check(CLI::Range(1, 200000));
-  gc->add_option("--seed", g->seed, "Condition seed (disjoint from the labels' and Q1/Q2's)");
-  gc->add_option("--out", g->out, "Output JSON (a .md table and a .png beside it)");
-  gc->add_option("--jobs", g->jobs, "Threads (default: all cores)");
+  addCriticEvalOptions(gc, g.get(), "Condition seed (disjoint from the labels' and Q1/Q2's)");
   gc->callback([g] { runGraspCostEval(*g); });
 
   auto f = std::make_shared<FeedbackOptions>();
@@ -485,18 +459,10 @@ void registerCriticCommands(CLI::App& app) {
       "feedback",
       "Q3: execution feedback in the prior (GSD, RIR, EGJE; one call each) vs after optimization "
       "(EAC deployed), paired against Online on the same flown scenes");
-  addPlannerOptions(fb, &f->files);
-  fb->add_option("--sim", f->sim_file, "Simulator settings (YAML)");
-  fb->add_option("--critic-config", f->critic_file, "Critic settings (YAML)");
-  fb->add_option("--online", f->online, "Online prior (the reference)");
+  addCriticEvalOptions(fb, f.get(), "Condition seed (Q1 and Q2 use 900: the same scenes)");
   fb->add_option("--gsd", f->gsd, "GSD prior (talon evolve --gate execution)");
   fb->add_option("--rir", f->rir, "RIR prior (talon evolve --gate execution --recovery-only)");
   fb->add_option("--egje", f->egje, "EGJE prior (talon evolve --gate execution from Offline)");
-  fb->add_option("--critic", f->critic, "Critic model");
-  fb->add_option("--conditions", f->conditions, "Number of scenes")->check(CLI::Range(1, 200000));
-  fb->add_option("--seed", f->seed, "Condition seed (Q1 and Q2 use 900: the same scenes)");
-  fb->add_option("--out", f->out, "Output JSON (a .md table and a .png beside it)");
-  fb->add_option("--jobs", f->jobs, "Threads (default: all cores)");
   fb->callback([f] { runFeedbackEval(*f); });
 }
 

@@ -194,9 +194,7 @@ void runEval(const EvalOptions& o) {
   const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
   const auto owned =
       experiments::namedInitializers(pipeline, splitList(o.methods), o.offline, o.online);
-  std::vector<std::pair<std::string, const planner::Initializer*>> inits;
-  for (const auto& [name, init] : owned)
-    inits.emplace_back(name, init.get());
+  const auto inits = experiments::initializerViews(owned);
   std::unique_ptr<sim::Simulator> simulator;
   if (o.fly)
     simulator = std::make_unique<sim::Simulator>(pipeline.robot(), pipeline.scene(),
@@ -209,14 +207,9 @@ void runEval(const EvalOptions& o) {
       },
       simulator.get());
   const std::string md = experiments::comparisonMarkdown(c);
-  writeOutput(
-      o.out,
-      experiments::comparisonJson(c, o.seed, pipeline.optimizer().calibration.tau_J).dump(1) +
-          "\n");
-  writeOutput(stem + ".md", md);
-  std::cout << md;
-  runPlotter("plot_eval_init.py", {o.out, stem + ".png"});
-  std::cout << "wrote " << o.out << ", " << stem << ".md, " << stem << ".png\n";
+  writeEvaluation(o.out,
+                  experiments::comparisonJson(c, o.seed, pipeline.optimizer().calibration.tau_J),
+                  md, "plot_eval_init.py");
 }
 
 // ---------------------------------------------------------------- eval consistency
@@ -236,9 +229,7 @@ void runConsistencyCommand(ConsistencyCommandOptions o) {
   const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
   const auto owned =
       experiments::namedInitializers(pipeline, splitList(o.methods), o.offline, o.online);
-  std::vector<std::pair<std::string, const planner::Initializer*>> inits;
-  for (const auto& [name, init] : owned)
-    inits.emplace_back(name, init.get());
+  const auto inits = experiments::initializerViews(owned);
   o.study.threads = threadCount(o.jobs);
   std::map<std::string, Progress> bars;
   nlohmann::ordered_json j = experiments::runConsistency(
@@ -246,12 +237,7 @@ void runConsistencyCommand(ConsistencyCommandOptions o) {
         bars.try_emplace(stage, "eval consistency " + stage).first->second(d, n);
       });
   j["command"] = invocation();
-  const std::string md = experiments::consistencyMarkdown(j);
-  writeOutput(o.out, j.dump(1) + "\n");
-  writeOutput(stem + ".md", md);
-  std::cout << md;
-  runPlotter("plot_eval_consistency.py", {o.out, stem + ".png"});
-  std::cout << "wrote " << o.out << ", " << stem << ".md, " << stem << ".png\n";
+  writeEvaluation(o.out, j, experiments::consistencyMarkdown(j), "plot_eval_consistency.py");
 }
 
 }  // namespace

@@ -31,6 +31,14 @@ std::vector<std::pair<std::string, std::unique_ptr<planner::Initializer>>> named
   return out;
 }
 
+std::vector<std::pair<std::string, const planner::Initializer*>> initializerViews(
+    const std::vector<std::pair<std::string, std::unique_ptr<planner::Initializer>>>& owned) {
+  std::vector<std::pair<std::string, const planner::Initializer*>> out;
+  for (const auto& [name, init] : owned)
+    out.emplace_back(name, init.get());
+  return out;
+}
+
 InitComparison compareInitializers(
     const planner::Pipeline& pipeline,
     const std::vector<std::pair<std::string, const planner::Initializer*>>& initializers,

@@ -29,6 +29,9 @@ struct InitComparison {
 std::vector<std::pair<std::string, std::unique_ptr<planner::Initializer>>> namedInitializers(
     const planner::Pipeline& pipeline, const std::vector<std::string>& names,
     const std::string& offline_path, const std::string& online_path);
+/// Non-owning (name, initializer) pairs of @p owned, in order.
+std::vector<std::pair<std::string, const planner::Initializer*>> initializerViews(
+    const std::vector<std::pair<std::string, std::unique_ptr<planner::Initializer>>>& owned);
 
 /// Runs the comparison. @p initializers pairs names with initializers.
 InitComparison compareInitializers(
