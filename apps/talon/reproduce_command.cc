@@ -37,11 +37,12 @@ struct ReproduceOptions {
 };
 
 struct Experiment {
-  std::string name;               // folder under OUT
-  std::string title;              // section title
-  std::vector<std::string> argv;  // talon subcommand and options
-  std::string report;             // its Markdown table (relative to OUT)
-  std::string figure;             // its PNG (relative to OUT)
+  std::string name;                 // folder under OUT
+  std::string title;                // section title
+  std::vector<std::string> argv;    // talon subcommand and options
+  std::string report;               // its Markdown table (relative to OUT)
+  std::string figure;               // its PNG (relative to OUT)
+  std::vector<std::string> models;  // the shipped models it reads (models/NAME)
 };
 
 std::vector<Experiment> experimentsFor(const std::string& scale, const std::string& out, int jobs) {
@@ -56,53 +57,75 @@ std::vector<Experiment> experimentsFor(const std::string& scale, const std::stri
   };
   const std::string d = out + "/";
   return {
-      {"landscape", "Local solutions under the progressive objectives (landscape figure)",
-       with({"experiment", "landscape", "--out", d + "landscape"}, false), "landscape/landscape.md",
-       "landscape/landscape.png"},
-      {"q1", "Q1: planning and execution (Heuristic / Offline / Online)",
+      {"landscape",
+       "Local solutions under the progressive objectives (landscape figure)",
+       with({"experiment", "landscape", "--out", d + "landscape"}, false),
+       "landscape/landscape.md",
+       "landscape/landscape.png",
+       {}},
+      {"q1",
+       "Q1: planning and execution (Heuristic / Offline / Online)",
        with({"eval", "init", "--fly", "--conditions", scenes, "--seed", "900", "--out",
              d + "q1/eval_init.json"},
             true),
-       "q1/eval_init.md", "q1/eval_init.png"},
-      {"q2", "Q2: candidate coverage and EAC selection (and the Q1 EAC column)",
+       "q1/eval_init.md",
+       "q1/eval_init.png",
+       {"prior-offline.safetensors", "prior-online.safetensors"}},
+      {"q2",
+       "Q2: candidate coverage and EAC selection (and the Q1 EAC column)",
        with({"eval", "select", "--conditions", scenes, "--seed", "900", "--out",
              d + "q2/eval_select.json"},
             true),
-       "q2/eval_select.md", "q2/eval_select.png"},
-      {"q3", "Q3: where execution feedback is introduced (GSD / RIR / EGJE / EAC)",
+       "q2/eval_select.md",
+       "q2/eval_select.png",
+       {"prior-online.safetensors", "critic.safetensors"}},
+      {"q3",
+       "Q3: where execution feedback is introduced (GSD / RIR / EGJE / EAC)",
        with({"eval", "feedback", "--conditions", scenes, "--seed", "900", "--out",
              d + "q3/eval_feedback.json"},
             true),
-       "q3/eval_feedback.md", "q3/eval_feedback.png"},
-      {"q4", "Q4: trajectory consistency (48 fresh conditions)",
+       "q3/eval_feedback.md",
+       "q3/eval_feedback.png",
+       {"prior-online.safetensors", "prior-gsd.safetensors", "prior-rir.safetensors",
+        "prior-egje.safetensors", "critic.safetensors"}},
+      {"q4",
+       "Q4: trajectory consistency (48 fresh conditions)",
        with({"eval", "consistency", "--development", scale == "paper" ? "500" : "200",
              "--evaluation", "48", "--out", d + "q4/eval_consistency.json"},
             true),
-       "q4/eval_consistency.md", "q4/eval_consistency.png"},
-      {"q5", "Q5: EAC as the grasping cost (PVO vs EAC cost)",
+       "q4/eval_consistency.md",
+       "q4/eval_consistency.png",
+       {"prior-offline.safetensors", "prior-online.safetensors"}},
+      {"q5",
+       "Q5: EAC as the grasping cost (PVO vs EAC cost)",
        with({"eval", "grasp-cost", "--conditions", scenes, "--seed", "1100", "--out",
              d + "q5/eval_grasp_cost.json"},
             true),
-       "q5/eval_grasp_cost.md", "q5/eval_grasp_cost.png"},
-      {"waypoints", "Waypoint count (3 / 5 / 7 intermediate waypoints)",
-       with({"experiment", "waypoints", "--out", d + "waypoints"}, false), "waypoints/waypoints.md",
-       "waypoints/waypoints.png"},
+       "q5/eval_grasp_cost.md",
+       "q5/eval_grasp_cost.png",
+       {"prior-online.safetensors", "critic.safetensors"}},
+      {"waypoints",
+       "Waypoint count (3 / 5 / 7 intermediate waypoints)",
+       with({"experiment", "waypoints", "--out", d + "waypoints"}, false),
+       "waypoints/waypoints.md",
+       "waypoints/waypoints.png",
+       {}},
   };
 }
 
-// What the experiments read: the shipped models (models/*.safetensors; not the training
-// checkpoints in their sub-folders) and every settings file (config/, recursively).
-std::string inputsHash() {
+// What an experiment reads: the shipped models it names and every settings file (config/,
+// recursively). Retraining one model reruns only the experiments that use it.
+std::string inputsHash(const Experiment& e) {
   std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(fs::path(TALON_SOURCE_DIR) / "models"))
-    if (e.is_regular_file() && e.path().extension() == ".safetensors") files.push_back(e.path());
-  for (const auto& e : fs::recursive_directory_iterator(fs::path(TALON_SOURCE_DIR) / "config"))
-    if (e.is_regular_file() && e.path().extension() == ".yaml") files.push_back(e.path());
+  for (const std::string& m : e.models)
+    files.push_back(fs::path(TALON_SOURCE_DIR) / "models" / m);
+  for (const auto& f : fs::recursive_directory_iterator(fs::path(TALON_SOURCE_DIR) / "config"))
+    if (f.is_regular_file() && f.path().extension() == ".yaml") files.push_back(f.path());
   std::sort(files.begin(), files.end());
   Checksum sum;
   for (const fs::path& f : files) {
     sum.add(fs::relative(f, TALON_SOURCE_DIR).string());
-    sum.add(readFile(f.string()));
+    sum.add(fs::exists(f) ? readFile(f.string()) : std::string("(absent)"));
   }
   return sum.hex();
 }
@@ -120,8 +143,8 @@ std::string joined(const std::vector<std::string>& argv) {
 
 // The record of a finished experiment, if it is still valid: same command, same inputs, and
 // its outputs present. Returns its wall time, or a negative number with the reason in @p why.
-double finishedBefore(const std::string& out, const Experiment& e, const std::string& inputs,
-                      std::string* why) {
+double finishedBefore(const std::string& out, const Experiment& e, std::string* why) {
+  const std::string inputs = inputsHash(e);
   const fs::path done = fs::path(out) / e.name / "done.json";
   *why = "";
   if (!fs::exists(done)) return -1.0;
@@ -260,7 +283,6 @@ void runReproduce(const ReproduceOptions& o) {
       throw InputError("--update-doc " + o.update_doc + ": name a Markdown (.md) file");
     checkOutputs({o.update_doc});
   }
-  const std::string inputs = inputsHash();
   std::vector<double> wall(ex.size(), 0.0);
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < ex.size(); ++i) {
@@ -268,7 +290,7 @@ void runReproduce(const ReproduceOptions& o) {
     const fs::path done = fs::path(o.out) / e.name / "done.json";
     const std::string command = joined(e.argv);
     std::string why;
-    const double before = finishedBefore(o.out, e, inputs, &why);
+    const double before = finishedBefore(o.out, e, &why);
     if (before >= 0.0) {
       wall[i] = before;
       std::cout << fmt::format("[{}/{}] {}: done before ({:.1f} min), skipped\n", i + 1, ex.size(),
@@ -294,7 +316,7 @@ void runReproduce(const ReproduceOptions& o) {
     writeFileAtomic(
         done.string(),
         nlohmann::ordered_json{
-            {"command", command}, {"inputs", inputs}, {"wall_s", wall[i]}, {"date", today()}}
+            {"command", command}, {"inputs", inputsHash(e)}, {"wall_s", wall[i]}, {"date", today()}}
                 .dump(1) +
             "\n");
   }
@@ -304,7 +326,7 @@ void runReproduce(const ReproduceOptions& o) {
   std::vector<double> finished_wall;
   for (const Experiment& e : all) {
     std::string why;
-    const double w = finishedBefore(o.out, e, inputs, &why);
+    const double w = finishedBefore(o.out, e, &why);
     if (w >= 0.0) {
       finished.push_back(e);
       finished_wall.push_back(w);
