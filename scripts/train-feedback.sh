@@ -5,8 +5,8 @@
 # every elite flown in the simulator and kept only when it completes).
 #   GSD  : from the Online prior, config/feedback/gsd.yaml (3,000 selected inputs)
 #   RIR  : from the Online prior, recovery only, config/feedback/rir.yaml (500)
-#   EGJE : from the Offline prior, config/evolution.yaml, 6,000 selected (half of Online
-#          Evolution's 12,000: a gated round flies ~250 candidates, ~12 s here)
+#   EGJE : from the Offline prior, config/evolution.yaml, 3,000 selected (a quarter of Online
+#          Evolution's 12,000: a gated round from the Offline prior takes ~30 s here)
 # About an hour on 2 cores; each run resumes from its checkpoint after an interruption.
 # Records the commands and their output in the "Q3 priors" section of models/MODELS.md.
 # Usage: scripts/train-feedback.sh        (TALON=path: another build of the same commit)
@@ -21,7 +21,7 @@ run "$talon" evolve --from models/prior-online.safetensors --evolution config/fe
   --gate execution --out models/prior-gsd.safetensors
 run "$talon" evolve --from models/prior-online.safetensors --evolution config/feedback/rir.yaml \
   --gate execution --recovery-only --out models/prior-rir.safetensors
-run "$talon" evolve --from models/prior-offline.safetensors --selected 6000 --gate execution \
+run "$talon" evolve --from models/prior-offline.safetensors --selected 3000 --gate execution \
   --out models/prior-egje.safetensors
 section=$(mktemp)
 {
@@ -35,7 +35,7 @@ section=$(mktemp)
   echo "|---|---|"
   echo "| prior-gsd.safetensors | GSD: Online prior + gated evolution on fresh conditions (seed 2), K 4, sigma 0.2, 3,000 selected |"
   echo "| prior-rir.safetensors | RIR: Online prior finetuned on recovered conditions (seed 3), K 8, sigma 0.5, 500 selected |"
-  echo "| prior-egje.safetensors | EGJE: Offline prior + gated Online Evolution (config/evolution.yaml), 6,000 selected |"
+  echo "| prior-egje.safetensors | EGJE: Offline prior + gated Online Evolution (config/evolution.yaml), 3,000 selected (Online Evolution: 12,000) |"
   echo
   echo "Commands and their output:"
   echo
