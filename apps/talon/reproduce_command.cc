@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <iostream>
@@ -18,6 +19,7 @@
 
 #include "cli_util.h"
 #include "commands.h"
+#include "mpi_partition.h"
 #include "talon/core/checksum.h"
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
@@ -184,6 +186,9 @@ int runSelf(const std::vector<std::string>& argv) {
   if (pid == 0) {
     prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (getppid() != parent) _exit(127);
+    // Under mpirun the experiments are spread over the ranks; each runs as a plain process.
+    unsetenv("OMPI_COMM_WORLD_SIZE");
+    unsetenv("PMI_SIZE");
     execv("/proc/self/exe", args.data());
     _exit(127);
   }
@@ -285,7 +290,11 @@ void runReproduce(const ReproduceOptions& o) {
   }
   std::vector<double> wall(ex.size(), 0.0);
   const auto start = std::chrono::steady_clock::now();
+  // mpirun -np N: experiment i belongs to rank i % N; rank 0 reports when all are done.
+  const learn::Partition partition = processPartition();
+  std::string failure;
   for (std::size_t i = 0; i < ex.size(); ++i) {
+    if (static_cast<int>(i) % partition.size != partition.rank) continue;
     const Experiment& e = ex[i];
     const fs::path done = fs::path(o.out) / e.name / "done.json";
     const std::string command = joined(e.argv);
@@ -304,6 +313,11 @@ void runReproduce(const ReproduceOptions& o) {
     const auto t0 = std::chrono::steady_clock::now();
     const int rc = runSelf(e.argv);
     wall[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (rc != 0 && partition.size > 1) {
+      failure = fmt::format("reproduce: {} failed (exit {}) on rank {}; rerun to resume from it",
+                            e.name, rc, partition.rank);
+      break;
+    }
     if (rc == 1)
       throw NotPassed(fmt::format(
           "reproduce: {} did its work but its result did not pass (exit 1); rerun to resume",
@@ -319,6 +333,14 @@ void runReproduce(const ReproduceOptions& o) {
             {"command", command}, {"inputs", inputsHash(e)}, {"wall_s", wall[i]}, {"date", today()}}
                 .dump(1) +
             "\n");
+  }
+  if (partition.size > 1) {
+    std::vector<double> failed = {failure.empty() ? 0.0 : 1.0};
+    partition.share(&failed);  // also the barrier: every rank's experiments are done
+    if (!failure.empty()) throw std::runtime_error(failure);
+    if (failed[0] > 0.0)
+      throw std::runtime_error("reproduce: an experiment failed on another rank");
+    if (partition.rank != 0) return;
   }
   // The results of every experiment finished in OUT (this run's and earlier ones'), in order:
   // a run with --only does not drop the others from the report.
