@@ -31,11 +31,12 @@ section=$(mktemp)
   echo "from the shipped priors above (their data hash, fnv1a64 of the offline dataset, is carried in"
   echo "each model's metadata with the source model and the gate). \`talon eval feedback\` compares them."
   echo
-  echo "| file | what |"
-  echo "|---|---|"
-  echo "| prior-gsd.safetensors | GSD: Online prior + gated evolution on fresh conditions (seed 2), K 4, sigma 0.2, 3,000 selected |"
-  echo "| prior-rir.safetensors | RIR: Online prior finetuned on recovered conditions (seed 3), K 8, sigma 0.5, 500 selected |"
-  echo "| prior-egje.safetensors | EGJE: Offline prior + gated Online Evolution (config/evolution.yaml), 3,000 selected (Online Evolution: 12,000) |"
+  hash() { grep -ao 'fnv1a64:[0-9a-f]*' "models/$1" | head -1; }
+  echo "| file | what | data hash |"
+  echo "|---|---|---|"
+  echo "| prior-gsd.safetensors | GSD: Online prior + gated evolution on fresh conditions (seed 2), K 4, sigma 0.2, 3,000 selected | $(hash prior-gsd.safetensors) |"
+  echo "| prior-rir.safetensors | RIR: Online prior finetuned on recovered conditions (seed 3), K 8, sigma 0.5, 500 selected | $(hash prior-rir.safetensors) |"
+  echo "| prior-egje.safetensors | EGJE: Offline prior + gated Online Evolution (config/evolution.yaml), 3,000 selected (Online Evolution: 12,000) | $(hash prior-egje.safetensors) |"
   echo
   echo "Commands and their output:"
   echo
