@@ -31,7 +31,7 @@ section=$(mktemp)
   echo "from the shipped priors above (their data hash, fnv1a64 of the offline dataset, is carried in"
   echo "each model's metadata with the source model and the gate). \`talon eval feedback\` compares them."
   echo
-  hash() { grep -ao 'fnv1a64:[0-9a-f]*' "models/$1" | head -1; }
+  hash() { grep -ao '"data_hash": *"fnv1a64:[0-9a-f]*' "models/$1" | grep -o 'fnv1a64:[0-9a-f]*' | head -1; }
   echo "| file | what | data hash |"
   echo "|---|---|---|"
   echo "| prior-gsd.safetensors | GSD: Online prior + gated evolution on fresh conditions (seed 2), K 4, sigma 0.2, 3,000 selected | $(hash prior-gsd.safetensors) |"
