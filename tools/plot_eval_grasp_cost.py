@@ -52,7 +52,9 @@ def main():
             delta = [c["eac_scores"][h] - c["pvo_scores"][h] for c in classes]
             ax[2].bar(cx + (h - 1) * w, delta, w, label=name)
         ax[2].set_xticks(cx)
-        ax[2].set_xticklabels([f"{c['class']}\n({c['scenes']})" for c in classes], fontsize=7)
+        ax[2].set_xticklabels(
+            [c["class"].replace("recovered from ", "rec. ").replace("_", " ") +
+             f"\n({c['scenes']})" for c in classes], fontsize=7, rotation=20)
         ax[2].set_ylabel("score change EAC - PVO (log sigmoid of l~)")
         ax[2].set_title("(b) per-head score change")
         ax[2].legend(fontsize=8)

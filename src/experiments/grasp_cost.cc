@@ -305,7 +305,7 @@ std::string graspCostMarkdown(const nlohmann::ordered_json& j) {
       e["median_solve_ms"].get<double>(), e["median_iterations"].get<double>(), errors(e),
       j["recovered"].get<int>(), j["harmed"].get<int>());
   md += fmt::format(
-      "The frozen critic's mean conservative p(complete) of the trajectories against their flown "
+      "\nThe frozen critic's mean conservative p(complete) of the trajectories against their flown "
       "complete rate: PVO {:.1f} % predicted / {:.1f} % flown, EAC cost {:.1f} % / {:.1f} %.\n",
       100 * p["critic_predicted_complete"].get<double>(), 100 * p["complete"]["rate"].get<double>(),
       100 * e["critic_predicted_complete"].get<double>(),
