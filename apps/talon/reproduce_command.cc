@@ -205,6 +205,20 @@ std::string today() {
   return buf;
 }
 
+// A report's own headings one level below the experiment's section ("# X" -> "#### X").
+std::string demoted(const std::string& md) {
+  std::string out;
+  std::size_t a = 0;
+  while (a < md.size()) {
+    std::size_t b = md.find('\n', a);
+    if (b == std::string::npos) b = md.size();
+    const std::string line = md.substr(a, b - a);
+    out += (line.rfind("#", 0) == 0 ? "###" + line : line) + "\n";
+    a = b + 1;
+  }
+  return out;
+}
+
 // The Markdown of every finished experiment, figures linked relative to @p figures_prefix.
 std::string resultsMarkdown(const ReproduceOptions& o, const std::vector<Experiment>& ex,
                             const std::vector<double>& wall, const std::string& figures_prefix) {
@@ -221,7 +235,7 @@ std::string resultsMarkdown(const ReproduceOptions& o, const std::vector<Experim
     const fs::path report = fs::path(o.out) / ex[i].report;
     md += fmt::format("\n### {}\n\n```sh\n{}\n```\n\nWall time {:.1f} min.\n\n", ex[i].title,
                       joined(ex[i].argv), wall[i] / 60.0);
-    md += fs::exists(report) ? readFile(report.string()) : std::string("(no report)\n");
+    md += fs::exists(report) ? demoted(readFile(report.string())) : std::string("(no report)\n");
     md += fmt::format("\n![{}]({}{})\n", ex[i].name, figures_prefix,
                       figures_prefix.empty() ? ex[i].figure : ex[i].name + ".png");
   }
