@@ -87,6 +87,8 @@ bool& quietFlag() {
   static bool quiet = false;
   return quiet;
 }
+}  // namespace
+
 std::string shellQuoted(const std::string& a) {
   if (!a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
                                         "0123456789-_./,=:+@%") == std::string::npos)
@@ -96,7 +98,6 @@ std::string shellQuoted(const std::string& a) {
     q += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return q + "'";
 }
-}  // namespace
 
 void setInvocation(int argc, char** argv) {
   std::string text = "talon";

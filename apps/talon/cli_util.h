@@ -29,6 +29,8 @@ nlohmann::ordered_json toJson(const VecX& v);
 /// Prints @p value as one line of JSON on stdout.
 void printJson(const nlohmann::ordered_json& value);
 
+/// @p arg quoted for a POSIX shell when it holds anything but [A-Za-z0-9-_./,=:+@%].
+std::string shellQuoted(const std::string& arg);
 /// Records the program's command line (main() calls it first).
 void setInvocation(int argc, char** argv);
 /// The command line as given, "talon ..." with shell quoting where needed: what the results

@@ -16,6 +16,7 @@
 #include "talon/core/file_io.h"
 #include "talon/core/parallel.h"
 #include "talon/experiments/consistency.h"
+#include "talon/experiments/execution.h"
 #include "talon/experiments/init_comparison.h"
 #include "talon/learn/dataset.h"
 #include "talon/learn/prior.h"
@@ -110,19 +111,10 @@ learn::ExecutionGate executionGate(const EvolveOptions& o, const planner::Pipeli
   gate.name = "execution " + flown.hex();
   gate.recovery_only = o.recovery_only;
   const sim::Simulator* sim = simulator->get();
-  const double rate = sim->settings().reference_rate_hz;
-  gate.accept = [&pipeline, sim, rate](const scene::Condition& c, const VecX& z,
-                                       std::uint64_t stream) {
+  gate.accept = [&pipeline, sim](const scene::Condition& c, const VecX& z, std::uint64_t stream) {
     opt::WholeBodyProblem ws = pipeline.makeWorkspace();
     ws.setCondition(c);
-    try {
-      return sim
-          ->run(planner::sampleTrajectory(ws, z, rate), (0x5EEDull << 40) | stream,
-                sim::RunOptions{true})
-          .complete;
-    } catch (const InputError&) {
-      return false;  // a reference the simulator cannot fly
-    }
+    return experiments::flyDecided(*sim, ws, z, (0x5EEDull << 40) | stream).complete;
   };
   return gate;
 }

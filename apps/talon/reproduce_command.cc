@@ -134,12 +134,8 @@ std::string inputsHash(const Experiment& e) {
 
 std::string joined(const std::vector<std::string>& argv) {
   std::string s = "talon";
-  for (const std::string& a : argv) {
-    const bool plain = !a.empty() && a.find_first_not_of(
-                                         "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMN"
-                                         "OPQRSTUVWXYZ0123456789-_./,=:+@%") == std::string::npos;
-    s += " " + (plain ? a : "'" + a + "'");
-  }
+  for (const std::string& a : argv)
+    s += " " + shellQuoted(a);
   return s;
 }
 

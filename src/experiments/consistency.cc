@@ -62,12 +62,7 @@ double discreteFrechet(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
 }
 
 std::vector<Vec3> endEffectorPath(const opt::WholeBodyProblem& ws, const VecX& z, double rate_hz) {
-  const traj::SampledTrajectory s = planner::sampleTrajectory(ws, z, rate_hz);
-  std::vector<Vec3> out(s.size());
-  for (int k = 0; k < s.size(); ++k)
-    out[k] =
-        ws.endEffector().evaluate(s.p_b[k], s.v_b[k], s.a_b[k], s.j_b[k], s.p_D[k], s.v_D[k]).p_W;
-  return out;
+  return planner::endEffectorPositions(ws, planner::sampleTrajectory(ws, z, rate_hz));
 }
 
 namespace {
@@ -87,13 +82,6 @@ VecX optimized(const planner::Pipeline& pipeline, const scene::Condition& c, con
 
 std::vector<Vec3> samplesOf(const opt::WholeBodyProblem& ws, const VecX& z, int n) {
   return equalArcSamples(endEffectorPath(ws, z), n);
-}
-
-Json pathJson(const std::vector<Vec3>& p) {
-  Json a = Json::array();
-  for (const Vec3& x : p)
-    a.push_back({x.x(), x.y(), x.z()});
-  return a;
 }
 
 // ---- (a, b)
@@ -249,7 +237,7 @@ Json nearby(const planner::Pipeline& pipeline, const planner::Initializer& init,
           {"base_condition",
            {base.vector()[0], base.vector()[1], base.vector()[2], base.vector()[3],
             base.vector()[4], base.vector()[5]}},
-          {"medoid_W", pathJson(m)},
+          {"medoid_W", planner::pointsJson(m)},
           {"normal_p10_m", p10},
           {"normal_p90_m", p90},
           {"median_band_width_m", percentile(widths, 0.5)},
@@ -278,12 +266,10 @@ Mat3 headingRotation(const opt::WholeBodyProblem& ws) {
 Canonical canonical(const opt::WholeBodyProblem& ws, const VecX& z, int samples) {
   Canonical c;
   const traj::SampledTrajectory s = planner::sampleTrajectory(ws, z, 200.0);
+  const std::vector<Vec3> path = planner::endEffectorPositions(ws, s);
   std::vector<Vec3> pre, post;
-  for (int k = 0; k < s.size(); ++k) {
-    const Vec3 p =
-        ws.endEffector().evaluate(s.p_b[k], s.v_b[k], s.a_b[k], s.j_b[k], s.p_D[k], s.v_D[k]).p_W;
-    (s.time(k) <= s.grasp_time_s ? pre : post).push_back(p);
-  }
+  for (int k = 0; k < s.size(); ++k)
+    (s.time(k) <= s.grasp_time_s ? pre : post).push_back(path[k]);
   if (pre.size() < 2 || post.empty()) return c;
   post.insert(post.begin(), pre.back());
   std::vector<Vec3> all = pre;
@@ -410,9 +396,9 @@ Json acrossConditions(const planner::Pipeline& pipeline, const planner::Initiali
   for (int e = 0; e < 5 && e < n; ++e) {
     const int k = di[e * (n / 5)];
     examples.push_back(
-        {{"optimized_W", pathJson(dev[k].world)},
-         {"quadratic_W",
-          pathJson(reconstruct(dev[k], mean_shape, pc, predictQuadratic(cdev[k]), o.samples))}});
+        {{"optimized_W", planner::pointsJson(dev[k].world)},
+         {"quadratic_W", planner::pointsJson(reconstruct(dev[k], mean_shape, pc,
+                                                         predictQuadratic(cdev[k]), o.samples))}});
   }
   auto med = [](const std::vector<double>& v) { return v.empty() ? 0.0 : percentile(v, 0.5); };
   return {{"development", n},

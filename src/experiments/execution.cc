@@ -44,6 +44,19 @@ std::vector<ExecutionRun> runExecution(const planner::Pipeline& pipeline,
   return runs;
 }
 
+sim::Outcome flyDecided(const sim::Simulator& simulator, const opt::WholeBodyProblem& workspace,
+                        const VecX& z, std::uint64_t seed) {
+  try {
+    return simulator.run(
+        planner::sampleTrajectory(workspace, z, simulator.settings().reference_rate_hz), seed,
+        sim::RunOptions{true});
+  } catch (const InputError&) {
+    sim::Outcome o;
+    o.failure = sim::Failure::kDiverged;  // a reference it cannot fly
+    return o;
+  }
+}
+
 namespace {
 struct Counts {
   int n = 0, planned = 0, passed = 0, contact = 0, lift = 0, complete = 0, passed_failed = 0;

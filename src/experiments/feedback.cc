@@ -9,6 +9,7 @@
 #include "talon/core/error.h"
 #include "talon/core/parallel.h"
 #include "talon/core/statistics.h"
+#include "talon/experiments/execution.h"
 #include "talon/planner/trajectory_file.h"
 
 namespace talon::experiments {
@@ -25,15 +26,9 @@ FeedbackRun fly(const planner::PlanResult& plan, int calls, const sim::Simulator
   }
   r.passed = plan.passed();
   ws.setCondition(plan.condition);
-  try {
-    const sim::Outcome o = simulator.run(
-        planner::sampleTrajectory(ws, plan.optimization.z, simulator.settings().reference_rate_hz),
-        k, sim::RunOptions{true});
-    r.complete = o.complete;
-    r.failure = sim::failureName(o.failure);
-  } catch (const InputError&) {
-    r.failure = sim::failureName(sim::Failure::kDiverged);
-  }
+  const sim::Outcome o = flyDecided(simulator, ws, plan.optimization.z, k);
+  r.complete = o.complete;
+  r.failure = sim::failureName(o.failure);
   return r;
 }
 }  // namespace

@@ -11,6 +11,7 @@
 #include "talon/core/error.h"
 #include "talon/core/parallel.h"
 #include "talon/core/statistics.h"
+#include "talon/experiments/execution.h"
 #include "talon/planner/trajectory_file.h"
 
 namespace talon::experiments {
@@ -42,13 +43,7 @@ GraspCostRun runOne(const planner::Pipeline& pipeline, const planner::InitResult
   for (int h = 0; h < critic::kHeads; ++h)
     r.scores[h] = logSigmoid(e.conservative[h]);
   r.score = e.score;
-  try {
-    r.outcome = simulator.run(
-        planner::sampleTrajectory(ws, plan.optimization.z, simulator.settings().reference_rate_hz),
-        k, sim::RunOptions{true});
-  } catch (const InputError&) {
-    r.outcome.failure = sim::Failure::kDiverged;  // a reference it cannot fly
-  }
+  r.outcome = flyDecided(simulator, ws, plan.optimization.z, k);
   return r;
 }
 }  // namespace

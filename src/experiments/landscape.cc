@@ -7,6 +7,7 @@
 #include <fmt/ranges.h>
 
 #include "talon/core/rng.h"
+#include "talon/planner/trajectory_file.h"
 #include "talon/traj/samples.h"
 
 namespace talon::experiments {
@@ -116,15 +117,8 @@ nlohmann::ordered_json pathJson(const opt::WholeBodyProblem& problem, const VecX
   problem.buildTrajectory(z, &minco);
   const traj::SampledTrajectory s =
       traj::SampledTrajectory::fromMinco(minco, 0.0, 100.0 / minco.totalDuration());
-  nlohmann::ordered_json pb = nlohmann::ordered_json::array(), pe = pb;
-  for (int k = 0; k < s.size(); ++k) {
-    const Vec3 e = problem.endEffector()
-                       .evaluate(s.p_b[k], s.v_b[k], s.a_b[k], s.j_b[k], s.p_D[k], s.v_D[k])
-                       .p_W;
-    pb.push_back({s.p_b[k].x(), s.p_b[k].y(), s.p_b[k].z()});
-    pe.push_back({e.x(), e.y(), e.z()});
-  }
-  return {{"p_b", pb}, {"p_e_W", pe}};
+  return {{"p_b", planner::pointsJson(s.p_b)},
+          {"p_e_W", planner::pointsJson(planner::endEffectorPositions(problem, s))}};
 }
 
 // Local solutions that hold 90 % of the runs.

@@ -7,6 +7,7 @@
 
 #include "talon/core/parallel.h"
 #include "talon/core/statistics.h"
+#include "talon/experiments/execution.h"
 #include "talon/planner/trajectory_file.h"
 
 namespace talon::experiments {
@@ -19,7 +20,6 @@ std::vector<SelectionScene> runSelection(const planner::Pipeline& pipeline,
   std::vector<SelectionScene> out(scenes);
   std::atomic<int> done{0};
   std::mutex m;
-  const double rate = simulator.settings().reference_rate_hz;
   parallelFor(
       scenes, threads, [&] { return pipeline.makeWorkspace(); },
       [&](opt::WholeBodyProblem& ws, int k) {
@@ -39,13 +39,7 @@ std::vector<SelectionScene> runSelection(const planner::Pipeline& pipeline,
             cand.solve_ms = a.plan.timings.solve_ms;
             cand.critic_ms = a.critic_ms;
             ws.setCondition(c);
-            try {
-              cand.outcome =
-                  simulator.run(planner::sampleTrajectory(ws, a.plan.optimization.z, rate), k,
-                                sim::RunOptions{true});
-            } catch (const InputError&) {
-              cand.outcome.failure = sim::Failure::kDiverged;  // a reference it cannot fly
-            }
+            cand.outcome = flyDecided(simulator, ws, a.plan.optimization.z, k);
           }
           s.candidates.push_back(cand);
         }

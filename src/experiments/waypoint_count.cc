@@ -7,15 +7,6 @@
 
 namespace talon::experiments {
 
-namespace {
-nlohmann::ordered_json points(const std::vector<Vec3>& p) {
-  nlohmann::ordered_json a = nlohmann::ordered_json::array();
-  for (const Vec3& x : p)
-    a.push_back({x.x(), x.y(), x.z()});
-  return a;
-}
-}  // namespace
-
 nlohmann::ordered_json runWaypointCount(const planner::Pipeline& pipeline,
                                         const std::vector<scene::Condition>& conditions,
                                         const std::vector<int>& counts) {
@@ -40,11 +31,6 @@ nlohmann::ordered_json runWaypointCount(const planner::Pipeline& pipeline,
         const opt::OptimizationResult& o = r.optimization;
         ws.setCondition(conditions[i]);
         const traj::SampledTrajectory t = planner::sampleTrajectory(ws, o.z, 50.0);
-        std::vector<Vec3> ee(t.size());
-        for (int k = 0; k < t.size(); ++k)
-          ee[k] = ws.endEffector()
-                      .evaluate(t.p_b[k], t.v_b[k], t.a_b[k], t.j_b[k], t.p_D[k], t.v_D[k])
-                      .p_W;
         row["passed"] = o.passed;
         row["objective"] = o.objective;
         row["penalty_objective"] = o.penalty_objective;
@@ -52,8 +38,8 @@ nlohmann::ordered_json runWaypointCount(const planner::Pipeline& pipeline,
         row["solve_ms"] = o.solve_ms;
         row["duration_s"] = t.duration();
         row["grasp_position_mm"] = 1e3 * o.grasp.position_m;
-        row["platform_W"] = points(t.p_b);
-        row["end_effector_W"] = points(ee);
+        row["platform_W"] = planner::pointsJson(t.p_b);
+        row["end_effector_W"] = planner::pointsJson(planner::endEffectorPositions(ws, t));
       }
       rows.push_back(row);
     }

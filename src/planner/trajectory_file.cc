@@ -31,10 +31,8 @@ Json primitiveJson(const scene::Primitive& p) {
 }
 
 Json samplesJson(const opt::WholeBodyProblem& problem, const traj::SampledTrajectory& s) {
-  Json t = Json::array(), pb = t, vb = t, ab = t, jb = t, ep = t, ev = t, pe = t;
+  Json t = Json::array(), pb = t, vb = t, ab = t, jb = t, ep = t, ev = t;
   for (int k = 0; k < s.size(); ++k) {
-    const robot::EndEffectorState ee =
-        problem.endEffector().evaluate(s.p_b[k], s.v_b[k], s.a_b[k], s.j_b[k], s.p_D[k], s.v_D[k]);
     t.push_back(std::min(s.time(k), s.duration()));
     pb.push_back(vec(s.p_b[k]));
     vb.push_back(vec(s.v_b[k]));
@@ -42,10 +40,16 @@ Json samplesJson(const opt::WholeBodyProblem& problem, const traj::SampledTrajec
     jb.push_back(vec(s.j_b[k]));
     ep.push_back(vec(s.p_D[k]));
     ev.push_back(vec(s.v_D[k]));
-    pe.push_back(vec(ee.p_W));
   }
-  return {{"rate_hz", s.rate_hz}, {"t", t},     {"p_b", pb},  {"v_b", vb}, {"a_b", ab}, {"j_b", jb},
-          {"ep_D", ep},           {"ev_D", ev}, {"p_e_W", pe}};
+  return {{"rate_hz", s.rate_hz},
+          {"t", t},
+          {"p_b", pb},
+          {"v_b", vb},
+          {"a_b", ab},
+          {"j_b", jb},
+          {"ep_D", ep},
+          {"ev_D", ev},
+          {"p_e_W", pointsJson(endEffectorPositions(problem, s))}};
 }
 
 // Knots (start, waypoints, end) with the end effector in the world, for plots.
@@ -116,6 +120,23 @@ VecX numbers(const nlohmann::json& j, const std::string& path, const char* key, 
   return v;
 }
 }  // namespace
+
+std::vector<Vec3> endEffectorPositions(const opt::WholeBodyProblem& problem,
+                                       const traj::SampledTrajectory& s) {
+  std::vector<Vec3> out(s.size());
+  for (int k = 0; k < s.size(); ++k)
+    out[k] = problem.endEffector()
+                 .evaluate(s.p_b[k], s.v_b[k], s.a_b[k], s.j_b[k], s.p_D[k], s.v_D[k])
+                 .p_W;
+  return out;
+}
+
+nlohmann::ordered_json pointsJson(const std::vector<Vec3>& points) {
+  Json a = Json::array();
+  for (const Vec3& p : points)
+    a.push_back(vec(p));
+  return a;
+}
 
 traj::SampledTrajectory sampleTrajectory(const opt::WholeBodyProblem& problem, const VecX& z,
                                          double rate_hz) {

@@ -26,6 +26,12 @@ constexpr int kTrajectoryFileVersion = 2;
 traj::SampledTrajectory sampleTrajectory(const opt::WholeBodyProblem& problem, const VecX& z,
                                          double rate_hz = 100.0);
 
+/// The world end-effector position of every sample of @p s (flatness attitude and arm).
+std::vector<Vec3> endEffectorPositions(const opt::WholeBodyProblem& problem,
+                                       const traj::SampledTrajectory& s);
+/// A JSON array of [x, y, z] points.
+nlohmann::ordered_json pointsJson(const std::vector<Vec3>& points);
+
 /// The JSON document of a plan. @p problem is the workspace the plan used.
 nlohmann::ordered_json trajectoryJson(const opt::WholeBodyProblem& problem, const PlanResult& plan,
                                       double sample_rate_hz = 100.0);
