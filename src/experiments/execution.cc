@@ -2,10 +2,8 @@
 
 #include <fmt/format.h>
 
-#include <atomic>
 #include <chrono>
 #include <map>
-#include <mutex>
 
 #include "talon/core/parallel.h"
 #include "talon/planner/trajectory_file.h"
@@ -18,8 +16,7 @@ std::vector<ExecutionRun> runExecution(const planner::Pipeline& pipeline,
                                        std::uint64_t seed, int threads,
                                        const std::function<void(int, int)>& progress) {
   std::vector<ExecutionRun> runs(conditions);
-  std::atomic<int> done{0};
-  std::mutex progress_mutex;
+  ProgressTicker ticker(conditions, progress);
   const double rate_hz = simulator.settings().reference_rate_hz;
   parallelFor(
       conditions, threads, [&] { return pipeline.makeWorkspace(); },
@@ -35,11 +32,7 @@ std::vector<ExecutionRun> runExecution(const planner::Pipeline& pipeline,
           run.outcome =
               simulator.run(planner::sampleTrajectory(workspace, plan.optimization.z, rate_hz), k);
         }
-        const int d = ++done;
-        if (progress) {
-          std::lock_guard<std::mutex> lock(progress_mutex);
-          progress(d, conditions);
-        }
+        ticker.tick();
       });
   return runs;
 }

@@ -2,9 +2,7 @@
 
 #include <fmt/format.h>
 
-#include <atomic>
 #include <map>
-#include <mutex>
 
 #include "talon/core/error.h"
 #include "talon/core/parallel.h"
@@ -44,8 +42,7 @@ FeedbackScenes runFeedback(
     out.designs.push_back(d.first);
   if (eac != nullptr) out.designs.push_back("EAC deployed");
   out.runs.assign(out.designs.size(), std::vector<FeedbackRun>(scenes));
-  std::atomic<int> done{0};
-  std::mutex m;
+  ProgressTicker ticker(scenes, progress);
   parallelFor(
       scenes, threads, [&] { return pipeline.makeWorkspace(); },
       [&](opt::WholeBodyProblem& ws, int k) {
@@ -65,11 +62,7 @@ FeedbackScenes runFeedback(
           }
           out.runs.back()[k] = run;
         }
-        const int n = ++done;
-        if (progress) {
-          std::lock_guard<std::mutex> lock(m);
-          progress(n, scenes);
-        }
+        ticker.tick();
       });
   return out;
 }

@@ -3,10 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <map>
-#include <mutex>
 
 #include "talon/core/error.h"
 #include "talon/core/parallel.h"
@@ -57,8 +55,7 @@ std::vector<GraspCostScene> runGraspCost(const planner::Pipeline& pipeline,
                                          const std::function<void(int, int)>& progress) {
   TALON_DEMAND(cost != nullptr, "runGraspCost: no EAC cost");
   std::vector<GraspCostScene> out(scenes);
-  std::atomic<int> done{0};
-  std::mutex m;
+  ProgressTicker ticker(scenes, progress);
   parallelFor(
       scenes, threads, [&] { return pipeline.makeWorkspace(); },
       [&](opt::WholeBodyProblem& ws, int k) {
@@ -71,11 +68,7 @@ std::vector<GraspCostScene> runGraspCost(const planner::Pipeline& pipeline,
         ws.setGraspCost(cost);
         s.eac = runOne(pipeline, guess, c, *cost, score, simulator, k, ws);
         ws.setGraspCost(nullptr);
-        const int d = ++done;
-        if (progress) {
-          std::lock_guard<std::mutex> lock(m);
-          progress(d, scenes);
-        }
+        ticker.tick();
       });
   return out;
 }

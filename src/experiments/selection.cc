@@ -2,9 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <atomic>
-#include <mutex>
-
 #include "talon/core/parallel.h"
 #include "talon/core/statistics.h"
 #include "talon/experiments/execution.h"
@@ -18,8 +15,7 @@ std::vector<SelectionScene> runSelection(const planner::Pipeline& pipeline,
                                          std::uint64_t seed, int threads,
                                          const std::function<void(int, int)>& progress) {
   std::vector<SelectionScene> out(scenes);
-  std::atomic<int> done{0};
-  std::mutex m;
+  ProgressTicker ticker(scenes, progress);
   parallelFor(
       scenes, threads, [&] { return pipeline.makeWorkspace(); },
       [&](opt::WholeBodyProblem& ws, int k) {
@@ -43,11 +39,7 @@ std::vector<SelectionScene> runSelection(const planner::Pipeline& pipeline,
           }
           s.candidates.push_back(cand);
         }
-        const int d = ++done;
-        if (progress) {
-          std::lock_guard<std::mutex> lock(m);
-          progress(d, scenes);
-        }
+        ticker.tick();
       });
   return out;
 }

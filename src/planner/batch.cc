@@ -2,9 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <atomic>
-#include <mutex>
-
 #include "talon/core/parallel.h"
 #include "talon/core/statistics.h"
 
@@ -15,18 +12,13 @@ std::vector<PlanResult> planConditions(const Pipeline& pipeline, const Initializ
                                        const PlanOptions& options,
                                        const std::function<void(int, int)>& progress) {
   std::vector<PlanResult> plans(n);
-  std::atomic<int> done{0};
-  std::mutex progress_mutex;
+  ProgressTicker ticker(n, progress);
   parallelFor(
       n, threads, [&] { return pipeline.makeWorkspace(); },
       [&](opt::WholeBodyProblem& workspace, int k) {
         plans[k] =
             pipeline.plan(pipeline.sampleCondition(seed, k), init, workspace, nullptr, options);
-        const int d = ++done;
-        if (progress) {
-          std::lock_guard<std::mutex> lock(progress_mutex);
-          progress(d, n);
-        }
+        ticker.tick();
       });
   return plans;
 }

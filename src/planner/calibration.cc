@@ -3,10 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <ctime>
-#include <mutex>
 
 #include "talon/core/config.h"
 #include "talon/core/error.h"
@@ -49,8 +47,7 @@ CalibrationResult calibrate(const Pipeline& pipeline, const CalibrationSettings&
   const PerturbedInitializer perturbed(*heuristic, perturbation, pipeline.layout());
 
   std::vector<std::vector<CalibrationRun>> per_condition(s.conditions);
-  std::atomic<int> done{0};
-  std::mutex progress_mutex;
+  ProgressTicker ticker(s.conditions, progress);
   parallelFor(
       s.conditions, s.threads, [&] { return pipeline.makeWorkspace(); },
       [&](opt::WholeBodyProblem& workspace, int k) {
@@ -66,11 +63,7 @@ CalibrationResult calibrate(const Pipeline& pipeline, const CalibrationSettings&
                  r.usable(), p == 0, r.optimization.iterations});
           }
         }
-        const int d = ++done;
-        if (progress) {
-          std::lock_guard<std::mutex> lock(progress_mutex);
-          progress(d, s.conditions);
-        }
+        ticker.tick();
       });
   CalibrationResult out;
   for (const auto& runs : per_condition)

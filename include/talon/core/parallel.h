@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <functional>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -18,6 +19,27 @@ namespace talon {
 inline int threadCount(int jobs) {
   return jobs > 0 ? jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
+
+/// Counts the finished items of a parallelFor and reports (done, total) to a progress callback
+/// (may be empty), one call at a time.
+class ProgressTicker {
+ public:
+  ProgressTicker(int total, std::function<void(int, int)> progress)
+      : total_(total), progress_(std::move(progress)) {}
+  /// One more item is done (thread-safe).
+  void tick() {
+    const int d = ++done_;
+    if (!progress_) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    progress_(d, total_);
+  }
+
+ private:
+  int total_;
+  std::function<void(int, int)> progress_;
+  std::atomic<int> done_{0};
+  std::mutex mutex_;
+};
 
 /// Calls body(state, i) for every i in [0, n) on @p threads threads, where each thread's
 /// `state` is made once by make_state(). Returns when all are done. The first exception thrown
