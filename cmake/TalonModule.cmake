@@ -6,7 +6,8 @@ function(talon_module name)
   add_library(talon_${name} ${sources})
   add_library(talon::${name} ALIAS talon_${name})
   target_include_directories(talon_${name} PUBLIC
-    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+  set_target_properties(talon_${name} PROPERTIES EXPORT_NAME ${name})
   target_link_libraries(talon_${name} PUBLIC ${ARG_DEPS})
   target_compile_definitions(talon_${name} PUBLIC
     TALON_VERSION="${PROJECT_VERSION}"

@@ -1,15 +1,40 @@
 #!/usr/bin/env bash
-# The main job: installs the dependencies, builds Talon and plans a grasp on the default scene
-# with the shipped defaults, writing the trajectory and its picture to out/.
+# The main job: installs the dependencies, builds Talon and shows the whole system on the
+# default scene with the shipped models: the deployed planner (Online prior -> whole-body
+# optimizer -> Execution-Aware Critic, retrying from fixed perturbations) plans the grasp, the
+# MuJoCo simulator flies it in closed loop, and the results are written to out/demo/:
+#   trajectory.json  the plan (talon plan --deploy)      trajectory.png  its picture
+#   outcome.json     the rollout's outcome                rollout.png     tracking, gripper, object
+#   log.csv          the rollout log (100 Hz)             frames/         rendered frames + contact sheet
+#   view.html        the 3-D viewer page (open it in a browser; works offline)
 # Usage: scripts/demo.sh            (from anywhere)
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 "$repo/scripts/install-deps.sh"
 jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S "$repo" -B "$repo/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$repo/build" -j "$jobs" --target talon
-mkdir -p "$repo/out"
+cmake --build "$repo/build" -j "$jobs" --target talon talon_viewer_bundle
+talon="$repo/build/bin/talon"
+out="$repo/out/demo"
+mkdir -p "$out"
 # Start 1.5 m before the grasp point (left, 0.5 m above it), end 1.5 m past it.
-"$repo/build/bin/talon" plan --scene "$repo/config/scenes/grasp.yaml" \
+echo "== plan: the deployed planner on config/scenes/grasp.yaml"
+"$talon" plan --deploy --scene "$repo/config/scenes/grasp.yaml" \
   --condition -1.5,0.2,0.5,1.5,-0.3,0.4 \
-  --out "$repo/out/demo_trajectory.json" --plot "$repo/out/demo_trajectory.png"
+  --out "$out/trajectory.json" --plot "$out/trajectory.png"
+echo "== fly: the MuJoCo closed loop (scene randomization seed 3)"
+rm -rf "$out/frames"
+"$talon" simulate "$out/trajectory.json" --seed 3 --out "$out/outcome.json" --log "$out/log.csv" \
+  --plot "$out/rollout.png" --frames "$out/frames"
+/usr/bin/python3 "$repo/tools/frames_to_png.py" "$out/frames"
+echo "== view: the 3-D page"
+"$talon" view "$out/trajectory.json" --rollout "$out/log.csv" --outcome "$out/outcome.json" \
+  --title "Talon demo: deployed plan, flown in MuJoCo (seed 3)" --out "$out/view.html"
+cat <<DONE
+
+Written to $out/:
+  trajectory.json, trajectory.png   the deployed plan and its picture
+  outcome.json, log.csv, rollout.png the closed-loop rollout
+  frames/rollout.png                 approach, touch and lift, rendered
+  view.html                          open in a browser: scene, robot, planned and flown paths
+DONE

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages Talon needs (with --fuzz: also those of scripts/fuzz.sh).
+# Installs the Debian 12 packages Talon needs; with --test also those the test command needs
+# (pytest, Chromium for the viewer test), with --fuzz those of scripts/fuzz.sh.
 # Idempotent: packages already present are skipped, and apt-get is not touched at all when
 # nothing is missing. Runs as root (or through sudo).
 set -euo pipefail
@@ -9,14 +10,23 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev
   liblbfgspp-dev libmujoco-dev libosmesa6-dev
   libtorch-dev libhdf5-dev libopenblas0-pthread libopenmpi-dev openmpi-bin
-  python3 python3-numpy python3-matplotlib
+  python3 python3-numpy python3-matplotlib python3-pil python3-dev pybind11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 # `install-deps.sh --fuzz` (scripts/fuzz.sh) adds clang 16 with libFuzzer (and llvm-16 for the
 # symbolizer) for the harnesses in fuzz/; the test command does not need them.
-if [ "${1:-}" = "--fuzz" ]; then
-  packages+=(clang-16 libclang-rt-16-dev libfuzzer-16-dev llvm-16)
+# The viewer's three.js bundle is built with npm (web/): Debian's nodejs and npm unless a
+# Node.js with npm is already installed (e.g. from NodeSource, whose nodejs bundles npm).
+if ! command -v npm >/dev/null 2>&1; then
+  packages+=(nodejs npm)
 fi
+for flag in "$@"; do
+  case "$flag" in
+    --test) packages+=(python3-pytest chromium) ;;
+    --fuzz) packages+=(clang-16 libclang-rt-16-dev libfuzzer-16-dev llvm-16) ;;
+    *) echo "usage: install-deps.sh [--test] [--fuzz]" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

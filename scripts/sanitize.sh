@@ -5,11 +5,14 @@
 # LeakSanitizer or UndefinedBehaviorSanitizer report makes the process exit non-zero, so its
 # test fails. The only suppressions are for the uninstrumented third-party libraries
 # (tools/sanitizers/*.supp, each entry commented); Talon's own code is never suppressed.
+# Not here: the Python module (an instrumented extension needs libasan preloaded into python)
+# and the install test (its consumer links without the sanitizer runtime); the main suite has
+# both.
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 build="$repo/build-sanitize"
 supp="$repo/tools/sanitizers"
-"$repo/scripts/install-deps.sh"
+"$repo/scripts/install-deps.sh" --test
 jobs=$(nproc 2>/dev/null || echo 2)
 
 # The same options for the build (gtest_discover_tests runs every test program to list its
@@ -39,7 +42,7 @@ fi
 start=$(date +%s)
 cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
-  -DTALON_SANITIZE=ON -DTALON_BUILD_BENCHMARKS=OFF
+  -DTALON_SANITIZE=ON -DTALON_BUILD_BENCHMARKS=OFF -DTALON_BUILD_PYTHON=OFF
 cmake --build "$build" -j "$jobs"
 built=$(date +%s)
 cd "$build"

@@ -13,9 +13,9 @@ if [ $# -gt 0 ]; then
   echo "usage: scripts/test.sh [--sanitize]" >&2
   exit 2
 fi
-"$repo/scripts/install-deps.sh"
+"$repo/scripts/install-deps.sh" --test
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S "$repo" -B "$repo/build" -DCMAKE_BUILD_TYPE=Release
+cmake -S "$repo" -B "$repo/build" -DCMAKE_BUILD_TYPE=Release -DTALON_WERROR=ON
 cmake --build "$repo/build" -j "$jobs"
 cd "$repo/build"
 ctest --output-on-failure -j "$jobs"

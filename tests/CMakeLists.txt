@@ -47,3 +47,31 @@ add_dependencies(apps_critic_cli_test talon)
 talon_test(apps apps/reproduce_cli_test.cc LIBS talon::core)
 add_dependencies(apps_reproduce_cli_test talon)
 talon_test(deploy deploy/deployed_planner_test.cc LIBS talon::deploy)
+
+# The Python module's pytest suite (python/, examples/plan_and_fly.py), one CTest entry.
+if(TALON_BUILD_PYTHON)
+  add_test(NAME python_pytest
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_pytest PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${TALON_PYTHON_DIR};MPLBACKEND=Agg;TALON_BIN=${CMAKE_BINARY_DIR}/bin/talon"
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+    TIMEOUT 900)
+endif()
+
+# cmake --install into a fresh prefix, a find_package(talon) consumer built against it and
+# planning one grasp, the installed program and Python module (tests/install/consumer_test.sh).
+if(NOT TALON_SANITIZE)
+  add_test(NAME install_consumer
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.sh ${CMAKE_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(install_consumer PROPERTIES TIMEOUT 900)
+endif()
+
+# The viewer: its data and page (GoogleTest) and the page in headless Chromium.
+talon_test(view view/viewer_test.cc LIBS talon::view)
+if(TALON_VIEWER_BUNDLE)
+  add_test(NAME viewer_chromium
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer_test.sh $<TARGET_FILE:talon>)
+  set_tests_properties(viewer_chromium PROPERTIES TIMEOUT 600)
+endif()

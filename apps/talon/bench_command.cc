@@ -11,6 +11,7 @@
 #include "talon/critic/critic.h"
 #include "talon/deploy/deployed_planner.h"
 #include "talon/experiments/execution.h"
+#include "talon/learn/prior.h"
 #include "talon/planner/batch.h"
 
 namespace talon::cli {
@@ -22,7 +23,7 @@ struct BenchPlanOptions {
   int conditions = 100;
   std::uint64_t seed = 1;
   std::string init = "heuristic";
-  std::string prior = std::string(TALON_SOURCE_DIR) + "/models/prior-online.safetensors";
+  std::string prior = learn::defaultOnlinePriorPath();
   std::string json;
 };
 
@@ -98,7 +99,7 @@ void runBenchSim(const BenchSimOptions& o) {
 
 struct BenchDeployOptions {
   planner::PlannerFiles files;
-  std::string online = std::string(TALON_SOURCE_DIR) + "/models/prior-online.safetensors";
+  std::string online = learn::defaultOnlinePriorPath();
   std::string critic = critic::defaultCriticModelPath();
   std::string critic_file = critic::defaultCriticPath();
   int conditions = 500;

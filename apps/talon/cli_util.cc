@@ -13,6 +13,7 @@
 
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
+#include "talon/core/paths.h"
 
 extern char** environ;
 
@@ -58,8 +59,7 @@ void writeOutput(const std::string& path, const std::string& text) {
 }
 
 void runPlotter(const std::string& script, const std::vector<std::string>& args) {
-  std::vector<std::string> argv_text = {"/usr/bin/python3",
-                                        std::string(TALON_SOURCE_DIR) + "/tools/" + script};
+  std::vector<std::string> argv_text = {"/usr/bin/python3", dataPath("tools/" + script)};
   argv_text.insert(argv_text.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (std::string& a : argv_text)

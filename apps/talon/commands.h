@@ -27,5 +27,7 @@ void registerCriticCommands(CLI::App& app);
 void registerReproduceCommands(CLI::App& app);
 /// `talon config show`: the fields of a settings file.
 void registerConfigCommands(CLI::App& app);
+/// `talon view`: the browser viewer page.
+void registerViewCommands(CLI::App& app);
 
 }  // namespace talon::cli

@@ -12,6 +12,7 @@
 #include "mpi_partition.h"
 #include "talon/core/error.h"
 #include "talon/core/parallel.h"
+#include "talon/core/paths.h"
 #include "talon/critic/critic.h"
 #include "talon/critic/evaluation.h"
 #include "talon/critic/grasp_cost.h"
@@ -29,7 +30,7 @@ namespace talon::cli {
 namespace {
 
 std::string modelPath(const std::string& name) {
-  return std::string(TALON_SOURCE_DIR) + "/models/" + name;
+  return dataPath("models/" + name);
 }
 
 // ---------------------------------------------------------------- dataset critic

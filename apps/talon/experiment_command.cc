@@ -11,6 +11,7 @@
 #include "talon/experiments/execution.h"
 #include "talon/experiments/landscape.h"
 #include "talon/experiments/waypoint_count.h"
+#include "talon/learn/prior.h"
 
 namespace talon::cli {
 
@@ -44,7 +45,7 @@ struct ExecutionOptions {
   planner::PlannerFiles files;
   std::string sim_file = sim::defaultSimPath();
   std::string init = "heuristic";
-  std::string prior = std::string(TALON_SOURCE_DIR) + "/models/prior-online.safetensors";
+  std::string prior = learn::defaultOnlinePriorPath();
   int conditions = 200;
   std::uint64_t seed = 7;
   int jobs = 0;
@@ -91,7 +92,8 @@ void runWaypoints(const WaypointOptions& o) {
   if (counts.empty()) throw InputError("--counts: name at least one count of waypoints");
   checkOutputs({o.out + "/waypoints.json", o.out + "/waypoints.md", o.out + "/waypoints.png"},
                true);
-  nlohmann::ordered_json j = experiments::runWaypointCount(pipeline, conditions, counts);
+  nlohmann::ordered_json j = experiments::runWaypointCount(pipeline, conditions, counts,
+                                                           Progress("waypoints: optimizations"));
   j["command"] = invocation();
   const std::string md = experiments::waypointCountMarkdown(j);
   writeOutput(o.out + "/waypoints.json", j.dump(1) + "\n");

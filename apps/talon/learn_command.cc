@@ -169,8 +169,8 @@ void runEvolve(const EvolveOptions& o) {
 struct EvalOptions {
   planner::PlannerFiles files;
   std::string methods = "heuristic,offline,online";
-  std::string offline = std::string(TALON_SOURCE_DIR) + "/models/prior-offline.safetensors";
-  std::string online = std::string(TALON_SOURCE_DIR) + "/models/prior-online.safetensors";
+  std::string offline = learn::defaultOfflinePriorPath();
+  std::string online = learn::defaultOnlinePriorPath();
   int conditions = 1000;
   std::uint64_t seed = 900;
   std::string out = "out/eval_init.json";
@@ -208,8 +208,8 @@ void runEval(const EvalOptions& o) {
 struct ConsistencyCommandOptions {
   planner::PlannerFiles files;
   std::string methods = "heuristic,offline,online";
-  std::string offline = std::string(TALON_SOURCE_DIR) + "/models/prior-offline.safetensors";
-  std::string online = std::string(TALON_SOURCE_DIR) + "/models/prior-online.safetensors";
+  std::string offline = learn::defaultOfflinePriorPath();
+  std::string online = learn::defaultOnlinePriorPath();
   experiments::ConsistencyOptions study;
   std::string out = "out/q4/eval_consistency.json";
   int jobs = 0;

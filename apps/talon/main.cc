@@ -83,6 +83,7 @@ int main(int argc, char** argv) {
   talon::cli::registerCriticCommands(app);
   talon::cli::registerReproduceCommands(app);
   talon::cli::registerConfigCommands(app);
+  talon::cli::registerViewCommands(app);
   makeNumbersStrict(&app);
   checkCommonOptions(&app);
   try {

@@ -7,8 +7,8 @@
 #include "commands.h"
 #include "talon/core/error.h"
 #include "talon/critic/critic.h"
-#include "talon/critic/grasp_cost.h"
 #include "talon/deploy/deployed_planner.h"
+#include "talon/learn/prior.h"
 #include "talon/planner/trajectory_file.h"
 
 namespace talon::cli {
@@ -19,7 +19,7 @@ struct PlanOptions {
   planner::PlannerFiles files;
   std::string start, end, condition;
   std::string init = "heuristic";
-  std::string prior = std::string(TALON_SOURCE_DIR) + "/models/prior-online.safetensors";
+  std::string prior = learn::defaultOnlinePriorPath();
   std::string out;
   std::string plot;
   bool deploy = false;
@@ -30,10 +30,7 @@ struct PlanOptions {
 
 // A workspace with the chosen grasp cost (--grasp-cost).
 opt::WholeBodyProblem makeWorkspace(const PlanOptions& o, const planner::Pipeline& pipeline) {
-  opt::WholeBodyProblem workspace = pipeline.makeWorkspace();
-  if (critic::parseGraspCost(o.grasp_cost) == critic::GraspCostKind::kEac)
-    workspace.setGraspCost(critic::loadEacGraspCost(o.critic, o.critic_file, pipeline.layout()));
-  return workspace;
+  return deploy::makeWorkspace(pipeline, o.grasp_cost, o.critic, o.critic_file);
 }
 
 // The deployed planner (--deploy): prior -> optimize -> critic accept or retry; the accepted
@@ -46,12 +43,7 @@ void runDeployedPlan(const PlanOptions& o, const planner::Pipeline& pipeline,
       deploy::DeployedPlanner::load(pipeline, o.prior, o.critic, o.critic_file);
   opt::WholeBodyProblem workspace = makeWorkspace(o, pipeline);
   const deploy::DeployResult r = planner.plan(c, workspace);
-  const deploy::Attempt& shown = r.ok() ? r.chosen() : r.attempts.back();
-  if (!shown.plan.planned()) throw InputError("no attempt could be planned: " + shown.rejection);
-  planner::PlanResult plan = shown.plan;
-  workspace.setCondition(c);
-  plan.report = opt::inspect(workspace, plan.optimization.z, 1e-3);
-  plan.inspected = true;
+  const planner::PlanResult plan = deploy::deliveredPlan(r, c, workspace);
   planner::writeTrajectoryFile(o.out, workspace, plan, 100.0,
                                {{"deployment", deploy::deploymentJson(r)}});
   for (const deploy::Attempt& a : r.attempts)

@@ -23,6 +23,7 @@
 #include "talon/core/checksum.h"
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
+#include "talon/core/paths.h"
 
 namespace talon::cli {
 
@@ -120,13 +121,13 @@ std::vector<Experiment> experimentsFor(const std::string& scale, const std::stri
 std::string inputsHash(const Experiment& e) {
   std::vector<fs::path> files;
   for (const std::string& m : e.models)
-    files.push_back(fs::path(TALON_SOURCE_DIR) / "models" / m);
-  for (const auto& f : fs::recursive_directory_iterator(fs::path(TALON_SOURCE_DIR) / "config"))
+    files.push_back(fs::path(dataRoot()) / "models" / m);
+  for (const auto& f : fs::recursive_directory_iterator(fs::path(dataRoot()) / "config"))
     if (f.is_regular_file() && f.path().extension() == ".yaml") files.push_back(f.path());
   std::sort(files.begin(), files.end());
   Checksum sum;
   for (const fs::path& f : files) {
-    sum.add(fs::relative(f, TALON_SOURCE_DIR).string());
+    sum.add(fs::relative(f, dataRoot()).string());
     sum.add(fs::exists(f) ? readFile(f.string()) : std::string("(absent)"));
   }
   return sum.hex();

@@ -2,13 +2,28 @@
 
 #include <fmt/format.h>
 
+#include <unistd.h>
+
 #include <atomic>
+#include <cstdlib>
 #include <iostream>
 
 namespace talon {
 
 namespace {
 std::atomic<bool> quiet_progress{false};
+
+// Progress is for a person at a terminal: it is drawn when stderr is one, or when
+// TALON_PROGRESS=1 asks for it (e.g. a job whose log is watched with tail -f). Output captured
+// by a test, a pipe or a log file gets none unless asked.
+bool progressWanted() {
+  static const bool wanted = [] {
+    const char* env = std::getenv("TALON_PROGRESS");
+    if (env != nullptr && *env != '\0') return std::string(env) == "1";
+    return isatty(STDERR_FILENO) == 1;
+  }();
+  return wanted;
+}
 }  // namespace
 
 void Progress::setQuiet(bool quiet) {
@@ -16,7 +31,7 @@ void Progress::setQuiet(bool quiet) {
 }
 
 void Progress::operator()(int done, int total, const std::string& detail) {
-  if (quiet_progress) return;
+  if (quiet_progress || !progressWanted()) return;
   const auto now = std::chrono::steady_clock::now();
   if (done < total && now - last_ < std::chrono::milliseconds(200)) return;
   last_ = now;

@@ -7,6 +7,7 @@
 
 #include "talon/core/error.h"
 #include "talon/core/parse.h"
+#include "talon/core/paths.h"
 #include "talon/learn/mlp.h"
 #include "talon/learn/safetensors.h"
 
@@ -278,7 +279,7 @@ Critic Critic::load(const std::string& path) {
 }
 
 std::string defaultCriticModelPath() {
-  return std::string(TALON_SOURCE_DIR) + "/models/critic.safetensors";
+  return dataPath("models/critic.safetensors");
 }
 
 }  // namespace talon::critic

@@ -1,6 +1,7 @@
 #include "talon/critic/settings.h"
 
 #include "talon/core/config.h"
+#include "talon/core/paths.h"
 
 namespace talon::critic {
 
@@ -29,7 +30,7 @@ CriticSettings loadCriticSettings(const std::string& path) {
 }
 
 std::string defaultCriticPath() {
-  return std::string(TALON_SOURCE_DIR) + "/config/critic.yaml";
+  return dataPath("config/critic.yaml");
 }
 
 }  // namespace talon::critic

@@ -6,6 +6,7 @@
 
 #include "talon/core/error.h"
 #include "talon/core/rng.h"
+#include "talon/critic/grasp_cost.h"
 
 namespace talon::deploy {
 
@@ -153,6 +154,27 @@ nlohmann::ordered_json deploymentJson(const DeployResult& r) {
             {"critic", r.timings.critic_ms},
             {"total", r.timings.total_ms}}},
           {"attempts", attempts}};
+}
+
+planner::PlanResult deliveredPlan(const DeployResult& r, const scene::Condition& condition,
+                                  opt::WholeBodyProblem& workspace) {
+  if (r.attempts.empty()) throw InputError("the deployed planner made no attempt");
+  const Attempt& shown = r.ok() ? r.chosen() : r.attempts.back();
+  if (!shown.plan.planned()) throw InputError("no attempt could be planned: " + shown.rejection);
+  planner::PlanResult plan = shown.plan;
+  workspace.setCondition(condition);
+  plan.report = opt::inspect(workspace, plan.optimization.z, 1e-3);
+  plan.inspected = true;
+  return plan;
+}
+
+opt::WholeBodyProblem makeWorkspace(const planner::Pipeline& pipeline,
+                                    const std::string& grasp_cost, const std::string& critic_path,
+                                    const std::string& settings_path) {
+  opt::WholeBodyProblem workspace = pipeline.makeWorkspace();
+  if (critic::parseGraspCost(grasp_cost) == critic::GraspCostKind::kEac)
+    workspace.setGraspCost(critic::loadEacGraspCost(critic_path, settings_path, pipeline.layout()));
+  return workspace;
 }
 
 }  // namespace talon::deploy

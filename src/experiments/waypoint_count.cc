@@ -9,8 +9,11 @@ namespace talon::experiments {
 
 nlohmann::ordered_json runWaypointCount(const planner::Pipeline& pipeline,
                                         const std::vector<scene::Condition>& conditions,
-                                        const std::vector<int>& counts) {
+                                        const std::vector<int>& counts,
+                                        const std::function<void(int, int)>& progress) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  const int total = static_cast<int>(counts.size() * conditions.size());
+  int done = 0;
   for (const int n : counts) {
     if (n < 1 || n % 2 == 0 || n > 31)
       throw InputError(fmt::format("waypoint count {}: use an odd number in [1, 31]", n));
@@ -23,6 +26,7 @@ nlohmann::ordered_json runWaypointCount(const planner::Pipeline& pipeline,
     opt::WholeBodyProblem ws = p.makeWorkspace();
     for (std::size_t i = 0; i < conditions.size(); ++i) {
       const planner::PlanResult r = p.plan(conditions[i], *heuristic, ws, nullptr, {false});
+      if (progress) progress(++done, total);
       nlohmann::ordered_json row = {{"condition", i},
                                     {"intermediate_waypoints", n},
                                     {"pieces", n + 1},

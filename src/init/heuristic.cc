@@ -10,6 +10,7 @@
 
 #include "talon/core/config.h"
 #include "talon/core/error.h"
+#include "talon/core/paths.h"
 
 namespace talon::init {
 
@@ -24,7 +25,7 @@ HeuristicSettings loadHeuristicSettings(const std::string& path) {
 }
 
 std::string defaultHeuristicPath() {
-  return std::string(TALON_SOURCE_DIR) + "/config/heuristic.yaml";
+  return dataPath("config/heuristic.yaml");
 }
 
 HeuristicInitializer::HeuristicInitializer(const robot::RobotParams& robot,

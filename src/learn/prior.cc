@@ -5,6 +5,7 @@
 
 #include "talon/core/error.h"
 #include "talon/core/parse.h"
+#include "talon/core/paths.h"
 #include "talon/learn/safetensors.h"
 
 namespace talon::learn {
@@ -94,6 +95,14 @@ TrajectoryPrior TrajectoryPrior::load(const std::string& path) {
     throw InputError(path + ": normalization has non-positive standard deviations");
   TrajectoryPrior prior(Mlp(std::move(layers)), n, st.metadata);
   return prior;
+}
+
+std::string defaultOnlinePriorPath() {
+  return dataPath("models/prior-online.safetensors");
+}
+
+std::string defaultOfflinePriorPath() {
+  return dataPath("models/prior-offline.safetensors");
 }
 
 }  // namespace talon::learn

@@ -4,6 +4,7 @@
 
 #include "talon/core/config.h"
 #include "talon/core/error.h"
+#include "talon/core/paths.h"
 
 namespace talon::opt {
 
@@ -33,7 +34,7 @@ OptimizerSettings loadOptimizerSettings(const std::string& path) {
 }
 
 std::string defaultOptimizerPath() {
-  return std::string(TALON_SOURCE_DIR) + "/config/optimizer.yaml";
+  return dataPath("config/optimizer.yaml");
 }
 
 }  // namespace talon::opt

@@ -70,19 +70,6 @@ Json knotsJson(const opt::WholeBodyProblem& problem, const VecX& z) {
   return knots;
 }
 
-Json sceneJson(const scene::Scene& scene) {
-  Json g;
-  g["ground_z_m"] = scene.ground_z_m;
-  g["tables"] = Json::array();
-  for (const auto& p : scene.tables)
-    g["tables"].push_back(primitiveJson(p));
-  g["obstacles"] = Json::array();
-  for (const auto& p : scene.obstacles)
-    g["obstacles"].push_back(primitiveJson(p));
-  g["object"] = primitiveJson(scene.objectPrimitive());
-  return g;
-}
-
 Json reportJson(const opt::TrajectoryReport& r) {
   return {{"speed_ratio", r.speed_ratio},
           {"thrust_max_ratio", r.thrust_max_ratio},
@@ -129,6 +116,19 @@ std::vector<Vec3> endEffectorPositions(const opt::WholeBodyProblem& problem,
                  .evaluate(s.p_b[k], s.v_b[k], s.a_b[k], s.j_b[k], s.p_D[k], s.v_D[k])
                  .p_W;
   return out;
+}
+
+nlohmann::ordered_json sceneJson(const scene::Scene& scene) {
+  Json g;
+  g["ground_z_m"] = scene.ground_z_m;
+  g["tables"] = Json::array();
+  for (const auto& p : scene.tables)
+    g["tables"].push_back(primitiveJson(p));
+  g["obstacles"] = Json::array();
+  for (const auto& p : scene.obstacles)
+    g["obstacles"].push_back(primitiveJson(p));
+  g["object"] = primitiveJson(scene.objectPrimitive());
+  return g;
 }
 
 nlohmann::ordered_json pointsJson(const std::vector<Vec3>& points) {

@@ -4,6 +4,7 @@
 
 #include "talon/core/config.h"
 #include "talon/core/error.h"
+#include "talon/core/paths.h"
 
 namespace talon::robot {
 
@@ -48,7 +49,7 @@ RobotParams loadRobotParams(const std::string& path) {
 }
 
 std::string defaultRobotPath() {
-  return std::string(TALON_SOURCE_DIR) + "/config/robot.yaml";
+  return dataPath("config/robot.yaml");
 }
 
 }  // namespace talon::robot

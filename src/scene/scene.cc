@@ -6,6 +6,7 @@
 
 #include "talon/core/config.h"
 #include "talon/core/error.h"
+#include "talon/core/paths.h"
 
 namespace talon::scene {
 
@@ -135,7 +136,7 @@ Scene loadScene(const std::string& path) {
 }
 
 std::string defaultScenePath() {
-  return std::string(TALON_SOURCE_DIR) + "/config/scenes/grasp.yaml";
+  return dataPath("config/scenes/grasp.yaml");
 }
 
 Vec6 Condition::vector() const {

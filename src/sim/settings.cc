@@ -2,6 +2,7 @@
 
 #include "talon/core/config.h"
 #include "talon/core/error.h"
+#include "talon/core/paths.h"
 
 namespace talon::sim {
 
@@ -28,7 +29,7 @@ SimSettings loadSimSettings(const std::string& path) {
 }
 
 std::string defaultSimPath() {
-  return std::string(TALON_SOURCE_DIR) + "/config/sim.yaml";
+  return dataPath("config/sim.yaml");
 }
 
 }  // namespace talon::sim

@@ -14,6 +14,7 @@
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
 #include "talon/core/parallel.h"
+#include "talon/core/paths.h"
 #include "talon/core/rng.h"
 #include "talon/opt/optimizer.h"
 #include "talon/train/trainer.h"
@@ -203,7 +204,7 @@ std::optional<Checkpoint> readCheckpoint(const std::string& dir, const std::stri
 }
 
 std::string defaultEvolutionPath() {
-  return std::string(TALON_SOURCE_DIR) + "/config/evolution.yaml";
+  return dataPath("config/evolution.yaml");
 }
 
 TrajectoryPrior evolve(const TrajectoryPrior& start, const planner::Pipeline& pipeline,

@@ -299,3 +299,23 @@ TEST(CliSimulate, RefusesAFileWhoseZWasEdited) {
   EXPECT_NE(sim.out.find("disagrees with the trajectory of \"z\""), std::string::npos) << sim.out;
   EXPECT_EQ(run("simulate " + dir + "/t.json --out " + dir + "/o.json").exit_code, 0);
 }
+
+namespace talon::test {
+namespace {
+
+// Progress is drawn for a terminal or on request, never into captured output by default.
+TEST(Cli, ProgressOnlyForATerminalOrOnRequest) {
+  const std::string args = "bench plan --conditions 20 --seed 3";
+  const CliRun plain = runTalon(args, 120);
+  ASSERT_EQ(plain.exit_code, 0) << plain.out;
+  EXPECT_EQ(plain.out.find("ETA"), std::string::npos) << plain.out;
+  const CliRun asked = runTalon(args, 120, "TALON_PROGRESS=1");
+  ASSERT_EQ(asked.exit_code, 0) << asked.out;
+  EXPECT_NE(asked.out.find("bench plan: 20/20, ETA 0 s"), std::string::npos) << asked.out;
+  const CliRun quiet = runTalon("--quiet " + args, 120, "TALON_PROGRESS=1");
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.out;
+  EXPECT_EQ(quiet.out.find("ETA"), std::string::npos) << quiet.out;
+}
+
+}  // namespace
+}  // namespace talon::test

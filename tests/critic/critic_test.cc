@@ -212,8 +212,12 @@ TEST_F(CriticTest, EacGraspCostGradientMatchesFiniteDifferences) {
         if (e > sigmas) support += 3.0 * (e - sigmas) * (e - sigmas);
       }
       EXPECT_NEAR(t[static_cast<int>(opt::Term::kSupport)], support, 1e-9 * (1.0 + support));
-      if (sigmas < 10.0) EXPECT_GT(support, 0.0);
-      if (sigmas > 10.0) EXPECT_EQ(support, 0.0);
+      if (sigmas < 10.0) {
+        EXPECT_GT(support, 0.0);
+      }
+      if (sigmas > 10.0) {
+        EXPECT_EQ(support, 0.0);
+      }
       // The generic part is the prescribed objective without its grasp terms.
       const double prescribed = plain.evaluate(x, nullptr);
       const opt::TermValues& p = plain.terms();

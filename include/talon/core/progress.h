@@ -1,6 +1,7 @@
 /// @file
 /// Progress of long work on stderr: "label: done/total, ETA s; detail", redrawn in place at
-/// most every 0.2 s. Silenced process-wide by Progress::setQuiet (`talon --quiet`).
+/// most every 0.2 s. Drawn only when stderr is a terminal or TALON_PROGRESS=1 (TALON_PROGRESS=0
+/// never); silenced process-wide by Progress::setQuiet (`talon --quiet`).
 #pragma once
 
 #include <chrono>

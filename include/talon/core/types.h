@@ -3,8 +3,24 @@
 /// for everything whose size depends on the problem (number of pieces, samples).
 #pragma once
 
+// GCC 12 reports false -Wmaybe-uninitialized / -Wuninitialized / -Warray-bounds inside its own
+// AVX-512 intrinsics (avx512fintrin.h, GCC bug 105593) wherever Eigen's packets are inlined
+// under -march=native. The diagnostics are located in the intrinsics header, so ignoring them
+// for the lines included here silences only third-party code: project code keeps every warning.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Warray-bounds"
+#endif
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 namespace talon {
 

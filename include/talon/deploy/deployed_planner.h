@@ -115,6 +115,18 @@ class DeployedPlanner {
   double tau_ = 0.0;
 };
 
+/// The plan a deployed result hands on (to the trajectory file, the simulator, Python): the
+/// accepted attempt or, when none is accepted, the last one (for inspection), inspected at 1 ms.
+/// Sets @p condition in @p workspace. Throws InputError when no attempt could be planned.
+planner::PlanResult deliveredPlan(const DeployResult& r, const scene::Condition& condition,
+                                  opt::WholeBodyProblem& workspace);
+
+/// A planning workspace of @p pipeline with the grasping cost @p grasp_cost: "pvo" (the
+/// prescribed terms) or "eac" (loads the critic model and settings files, eq:eac_grasping_cost).
+opt::WholeBodyProblem makeWorkspace(const planner::Pipeline& pipeline,
+                                    const std::string& grasp_cost, const std::string& critic_path,
+                                    const std::string& settings_path);
+
 /// The report of a deployed plan: calls used, time per stage, and per attempt its
 /// initialization, J, score, conservative probabilities and why it was rejected.
 nlohmann::ordered_json deploymentJson(const DeployResult& r);

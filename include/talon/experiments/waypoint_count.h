@@ -6,6 +6,7 @@
 /// the ones that do not).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -18,7 +19,8 @@ namespace talon::experiments {
 /// Plans every condition with every count of intermediate waypoints (odd, >= 1).
 nlohmann::ordered_json runWaypointCount(const planner::Pipeline& pipeline,
                                         const std::vector<scene::Condition>& conditions,
-                                        const std::vector<int>& intermediate_waypoints);
+                                        const std::vector<int>& intermediate_waypoints,
+                                        const std::function<void(int, int)>& progress = {});
 /// The table as Markdown.
 std::string waypointCountMarkdown(const nlohmann::ordered_json& j);
 

@@ -42,4 +42,9 @@ class TrajectoryPrior {
   std::map<std::string, std::string> metadata_;
 };
 
+/// Path of the shipped Online (evolved) prior, models/prior-online.safetensors.
+std::string defaultOnlinePriorPath();
+/// Path of the shipped Offline prior, models/prior-offline.safetensors.
+std::string defaultOfflinePriorPath();
+
 }  // namespace talon::learn

@@ -29,6 +29,8 @@ traj::SampledTrajectory sampleTrajectory(const opt::WholeBodyProblem& problem, c
 /// The world end-effector position of every sample of @p s (flatness attitude and arm).
 std::vector<Vec3> endEffectorPositions(const opt::WholeBodyProblem& problem,
                                        const traj::SampledTrajectory& s);
+/// The scene geometry of a trajectory file (`"scene"`): ground, tables, obstacles, object.
+nlohmann::ordered_json sceneJson(const scene::Scene& scene);
 /// A JSON array of [x, y, z] points.
 nlohmann::ordered_json pointsJson(const std::vector<Vec3>& points);
 

@@ -18,8 +18,6 @@
 /// t = (0, 0, tool_z_m) (the plate stays parallel to the base, so t is constant in F_D).
 #pragma once
 
-#include <Eigen/Core>
-
 #include "talon/core/types.h"
 #include "talon/robot/robot_params.h"
 

@@ -16,7 +16,13 @@ namespace talon::sim {
 nlohmann::ordered_json outcomeJson(const Outcome& outcome, const std::string& trajectory,
                                    std::uint64_t seed);
 
-/// The log as CSV, one row per logged instant, with a header line.
+/// The log as CSV, one row per logged instant, with a header line (kLogCsvHeader).
 std::string logCsv(const std::vector<LogRow>& log);
+/// The header line of logCsv (without the newline).
+extern const char* const kLogCsvHeader;
+/// Reads a log written by logCsv (`talon simulate --log`): the header must be this build's, every
+/// row complete and finite, times increasing, the attitude a unit quaternion. Throws InputError
+/// naming @p path and the line.
+std::vector<LogRow> readLogCsv(const std::string& path);
 
 }  // namespace talon::sim

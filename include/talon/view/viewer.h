@@ -1,0 +1,68 @@
+/// @file
+/// The browser viewer (`talon view`): one self-contained HTML page per trajectory. The page is
+/// web/template.html with the three.js bundle (web/, bundled at build time) and the data of
+/// this file inlined, so it opens offline. The data is computed here, from the library's own
+/// kinematics: per sample the platform pose (flatness for the plan, the logged attitude for a
+/// rollout), the delta arm's shoulders, elbows and plate joints (IK for the plan, FK of the
+/// logged servo angles for a rollout) and the end effector.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "talon/planner/trajectory_file.h"
+#include "talon/sim/settings.h"
+#include "talon/sim/simulator.h"
+
+namespace talon::view {
+
+/// The platform pose, arm joint angles and gripper closure of one instant.
+struct RobotPose {
+  double t = 0.0;                  ///< trajectory time [s]
+  Vec3 p_W = Vec3::Zero();         ///< platform position [m]
+  Mat3 R_WB = Mat3::Identity();    ///< attitude
+  Vec3 joints_rad = Vec3::Zero();  ///< servo angles [rad]
+  double gripper = 0.0;            ///< closure, 0 = open .. 1 = closed on the object
+  std::optional<Vec3> object_W;    ///< the object (rollouts; else it stays on the table)
+};
+
+/// The poses of a planned trajectory at its sample rate: attitude from flatness, joints from IK
+/// of the end-effector samples, the gripper closing over gripper_lead_s before t_g.
+std::vector<RobotPose> plannedPoses(const planner::Pipeline& pipeline,
+                                    const planner::TrajectoryFile& file,
+                                    const sim::SimSettings& sim);
+/// The poses of a rollout log (sim::readLogCsv).
+std::vector<RobotPose> flownPoses(const scene::Scene& scene, const std::vector<sim::LogRow>& log,
+                                  const sim::SimSettings& sim);
+
+/// One track of the page: per pose the platform, quaternion, shoulders, elbows, plate joints
+/// and end effector in the world frame (FK of the joint angles), plus gripper and object.
+nlohmann::ordered_json trackJson(const robot::RobotParams& robot,
+                                 const std::vector<RobotPose>& poses);
+
+/// Everything the page shows (`"format": "talon-view"`).
+struct ViewInput {
+  std::string title;
+  const planner::TrajectoryFile* trajectory = nullptr;  ///< the plan (required)
+  const std::vector<sim::LogRow>* rollout = nullptr;    ///< a flown log (optional)
+  const nlohmann::json* outcome = nullptr;              ///< its outcome file (optional)
+};
+nlohmann::ordered_json viewData(const planner::Pipeline& pipeline, const sim::SimSettings& sim,
+                                const ViewInput& input);
+
+/// The page: @p template_html with its marker lines replaced by the data and the script, each
+/// escaped so that neither can close its script element. Throws InputError when a marker is
+/// missing.
+std::string viewPage(const std::string& template_html, const std::string& bundle_js,
+                     const nlohmann::ordered_json& data);
+
+/// The template and bundle files: dataPath("web/...") of an installed tree, else the build
+/// tree's (TALON_VIEWER_BUNDLE / TALON_VIEWER_TEMPLATE). Throws InputError naming the missing
+/// file (e.g. a build without npm).
+std::string viewerTemplatePath();
+std::string viewerBundlePath();
+
+}  // namespace talon::view

@@ -1,0 +1,756 @@
+/// @file
+/// The Python module `talon` (pybind11, numpy in and out). It wraps the library's own pieces and
+/// re-writes none of them: planning is planner::Pipeline (and deploy::DeployedPlanner with
+/// deploy=True), the file is planner::writeTrajectoryFile, a rollout is sim::Simulator::run.
+/// The GIL is released while C++ plans, simulates or predicts, so a Python thread pool plans
+/// and flies in parallel; every object here is safe to share between threads.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <fmt/format.h>
+
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "talon/core/error.h"
+#include "talon/core/file_io.h"
+#include "talon/core/paths.h"
+#include "talon/core/rng.h"
+#include "talon/critic/critic.h"
+#include "talon/critic/features.h"
+#include "talon/critic/grasp_cost.h"
+#include "talon/critic/settings.h"
+#include "talon/deploy/deployed_planner.h"
+#include "talon/learn/prior.h"
+#include "talon/planner/pipeline.h"
+#include "talon/planner/trajectory_file.h"
+#include "talon/sim/report.h"
+#include "talon/sim/settings.h"
+#include "talon/sim/simulator.h"
+
+namespace py = pybind11;
+
+namespace talon::python {
+
+namespace {
+
+using Array = py::array_t<double>;
+
+/// A JSON document as Python objects (dicts, lists, numbers).
+py::object toPython(const nlohmann::ordered_json& j) {
+  return py::module_::import("json").attr("loads")(j.dump());
+}
+
+/// An (n x 3) array of points.
+Array pointsArray(const std::vector<Vec3>& points) {
+  Array a({static_cast<py::ssize_t>(points.size()), py::ssize_t{3}});
+  auto m = a.mutable_unchecked<2>();
+  for (py::ssize_t i = 0; i < static_cast<py::ssize_t>(points.size()); ++i)
+    for (int k = 0; k < 3; ++k)
+      m(i, k) = points[i][k];
+  return a;
+}
+
+Array numbersArray(const std::vector<double>& values) {
+  Array a(static_cast<py::ssize_t>(values.size()));
+  auto m = a.mutable_unchecked<1>();
+  for (py::ssize_t i = 0; i < static_cast<py::ssize_t>(values.size()); ++i)
+    m(i) = values[i];
+  return a;
+}
+
+scene::Condition toCondition(const Vec6& c) {
+  return scene::Condition::fromVector(c);
+}
+
+/// The files a Planner is built from (the repository defaults unless given).
+struct Files {
+  planner::PlannerFiles planner;
+  std::string prior = learn::defaultOnlinePriorPath();
+  std::string critic = critic::defaultCriticModelPath();
+  std::string critic_config = critic::defaultCriticPath();
+  std::string sim = sim::defaultSimPath();
+};
+
+/// The loaded pipeline with what it loads on first use (the prior, the deployed planner, the
+/// simulator) and a pool of workspaces per grasping cost. Shared by every result it makes.
+class Planner : public std::enable_shared_from_this<Planner> {
+ public:
+  explicit Planner(Files files)
+      : files_(std::move(files)), pipeline_(planner::Pipeline::load(files_.planner)) {}
+
+  const planner::Pipeline& pipeline() const { return pipeline_; }
+  const Files& files() const { return files_; }
+
+  const planner::PriorInitializer& prior() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!prior_) prior_ = pipeline_.prior(files_.prior);
+    return *prior_;
+  }
+  const deploy::DeployedPlanner& deployed() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!deployed_)
+      deployed_ = std::make_unique<deploy::DeployedPlanner>(deploy::DeployedPlanner::load(
+          pipeline_, files_.prior, files_.critic, files_.critic_config));
+    return *deployed_;
+  }
+  const sim::Simulator& simulator() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!simulator_)
+      simulator_ = std::make_unique<sim::Simulator>(pipeline_.robot(), pipeline_.scene(),
+                                                    sim::loadSimSettings(files_.sim));
+    return *simulator_;
+  }
+
+  /// A workspace with grasping cost @p grasp_cost, from the pool or new.
+  std::unique_ptr<opt::WholeBodyProblem> takeWorkspace(const std::string& grasp_cost) const {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (auto it = pool_.begin(); it != pool_.end(); ++it)
+        if (it->first == grasp_cost) {
+          std::unique_ptr<opt::WholeBodyProblem> w = std::move(it->second);
+          pool_.erase(it);
+          return w;
+        }
+    }
+    return std::make_unique<opt::WholeBodyProblem>(
+        deploy::makeWorkspace(pipeline_, grasp_cost, files_.critic, files_.critic_config));
+  }
+  void giveBack(const std::string& grasp_cost, std::unique_ptr<opt::WholeBodyProblem> w) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pool_.emplace_back(grasp_cost, std::move(w));
+  }
+
+ private:
+  Files files_;
+  planner::Pipeline pipeline_;
+  mutable std::mutex mutex_;
+  mutable std::unique_ptr<planner::PriorInitializer> prior_;
+  mutable std::unique_ptr<deploy::DeployedPlanner> deployed_;
+  mutable std::unique_ptr<sim::Simulator> simulator_;
+  mutable std::vector<std::pair<std::string, std::unique_ptr<opt::WholeBodyProblem>>> pool_;
+};
+
+/// A workspace borrowed from a Planner's pool for one scope.
+class Borrowed {
+ public:
+  Borrowed(const Planner& planner, std::string grasp_cost)
+      : planner_(planner), kind_(std::move(grasp_cost)), w_(planner.takeWorkspace(kind_)) {}
+  ~Borrowed() { planner_.giveBack(kind_, std::move(w_)); }
+  Borrowed(const Borrowed&) = delete;
+  Borrowed& operator=(const Borrowed&) = delete;
+  opt::WholeBodyProblem& operator*() { return *w_; }
+
+ private:
+  const Planner& planner_;
+  std::string kind_;
+  std::unique_ptr<opt::WholeBodyProblem> w_;
+};
+
+/// One plan, with the sampled trajectory it flies.
+struct PlanOutput {
+  std::shared_ptr<const Planner> planner;
+  std::string grasp_cost;
+  planner::PlanResult plan;
+  nlohmann::ordered_json extra = nlohmann::ordered_json::object();  ///< "deployment" report
+  bool deployed = false;
+  bool accepted = false;  ///< deployed: the critic accepted a trajectory
+  traj::SampledTrajectory reference;
+  std::vector<Vec3> ee_W;
+
+  bool planned() const { return plan.planned() && plan.optimization.z.size() > 0; }
+  void requirePlanned(const char* what) const {
+    if (!planned())
+      throw InputError(std::string(what) + ": the plan has no trajectory (" +
+                       (plan.init.message.empty() ? plan.optimization.message : plan.init.message) +
+                       ")");
+  }
+};
+
+PlanOutput plan(const std::shared_ptr<const Planner>& self, const Vec6& condition_vector,
+                const py::object& init, bool deploy, const std::string& grasp_cost) {
+  const planner::Pipeline& pipeline = self->pipeline();
+  const scene::Condition c = toCondition(condition_vector);
+  if (const std::string why = pipeline.conditionProblem(c); !why.empty())
+    throw InputError("condition: " + why);
+  critic::parseGraspCost(grasp_cost);  // refuses unknown names before any work
+
+  // The initialization: a name, a trajectory file, or z0 itself.
+  std::string init_name;
+  VecX z0;
+  if (py::isinstance<py::str>(init)) {
+    init_name = init.cast<std::string>();
+    if (init_name.empty()) throw InputError("init: give 'prior', 'heuristic', a file or z0");
+  } else {
+    z0 = init.cast<VecX>();
+    if (z0.size() != pipeline.layout().size())
+      throw InputError(fmt::format("init: z0 has {} entries, this planner's layout needs {}",
+                                   z0.size(), pipeline.layout().size()));
+    if (!z0.allFinite()) throw InputError("init: z0 has non-finite entries");
+  }
+  if (deploy && !(init_name == "prior"))
+    throw InputError("deploy=True starts from the Online prior: use init='prior'");
+
+  PlanOutput out;
+  out.planner = self;
+  out.grasp_cost = grasp_cost;
+  out.deployed = deploy;
+  {
+    py::gil_scoped_release release;
+    Borrowed workspace(*self, grasp_cost);
+    if (deploy) {
+      const deploy::DeployResult r = self->deployed().plan(c, *workspace);
+      out.plan = deploy::deliveredPlan(r, c, *workspace);
+      out.accepted = r.ok();
+      out.extra["deployment"] = deploy::deploymentJson(r);
+    } else if (init_name.empty()) {
+      out.plan = pipeline.planFrom(c, planner::givenGuess(z0, "given"), *workspace);
+    } else if (init_name == "prior") {
+      out.plan = pipeline.plan(c, self->prior(), *workspace);
+    } else {
+      out.plan =
+          pipeline.plan(c, *pipeline.initializer(init_name, self->files().prior), *workspace);
+    }
+    if (out.planned()) {
+      (*workspace).setCondition(c);
+      out.reference = planner::sampleTrajectory(*workspace, out.plan.optimization.z);
+      out.ee_W = planner::endEffectorPositions(*workspace, out.reference);
+    }
+  }
+  return out;
+}
+
+py::dict timingsDict(const PlanOutput& p) {
+  py::dict d;
+  d["load_ms"] = p.plan.timings.load_ms;
+  d["init_ms"] = p.plan.timings.init_ms;
+  d["solve_ms"] = p.plan.timings.solve_ms;
+  d["inspect_ms"] = p.plan.timings.inspect_ms;
+  if (p.deployed) {
+    const auto& t = p.extra["deployment"];
+    if (t.contains("timings_ms"))
+      for (const auto& [k, v] : t["timings_ms"].items())
+        d[py::str("deploy_" + k + "_ms")] = v.get<double>();
+  }
+  return d;
+}
+
+py::dict termsDict(const opt::TermValues& terms) {
+  py::dict d;
+  for (int k = 0; k < opt::kNumTerms; ++k)
+    d[opt::termName(static_cast<opt::Term>(k))] = terms[k];
+  return d;
+}
+
+/// A rollout: the outcome and the log as arrays.
+struct Rollout {
+  sim::Outcome outcome;
+  std::vector<sim::LogRow> log;
+  std::uint64_t seed = 0;
+  std::string trajectory;
+};
+
+Array logColumn(const Rollout& r, double (*get)(const sim::LogRow&)) {
+  std::vector<double> v;
+  v.reserve(r.log.size());
+  for (const auto& row : r.log)
+    v.push_back(get(row));
+  return numbersArray(v);
+}
+Array logPoints(const Rollout& r, Vec3 (*get)(const sim::LogRow&)) {
+  std::vector<Vec3> v;
+  v.reserve(r.log.size());
+  for (const auto& row : r.log)
+    v.push_back(get(row));
+  return pointsArray(v);
+}
+
+Rollout fly(const Planner& planner, const sim::Simulator& simulator, const py::object& trajectory,
+            std::uint64_t seed, bool log) {
+  Rollout r;
+  r.seed = seed;
+  traj::SampledTrajectory file_reference;
+  const traj::SampledTrajectory* reference = nullptr;
+  if (py::isinstance<py::str>(trajectory)) {
+    r.trajectory = trajectory.cast<std::string>();
+    py::gil_scoped_release release;
+    file_reference = planner::readTrajectoryFile(r.trajectory, planner.pipeline()).reference;
+    reference = &file_reference;
+  } else {
+    const PlanOutput& p = trajectory.cast<const PlanOutput&>();
+    p.requirePlanned("simulate");
+    reference = &p.reference;
+    r.trajectory = "<python>";
+  }
+  py::gil_scoped_release release;
+  r.outcome = simulator.run(*reference, seed, log ? &r.log : nullptr);
+  return r;
+}
+
+/// A trajectory's planner: the one that made a result, else the given one or a default.
+std::shared_ptr<const Planner> plannerOf(const py::object& trajectory, const py::object& given) {
+  if (!given.is_none()) return given.cast<std::shared_ptr<Planner>>();
+  if (py::isinstance<PlanOutput>(trajectory)) return trajectory.cast<const PlanOutput&>().planner;
+  return std::make_shared<const Planner>(Files{});
+}
+
+/// The critic with its settings and feature map for a planner's layout.
+class CriticHandle {
+ public:
+  CriticHandle(const std::string& path, const std::string& settings_path)
+      : critic_(critic::Critic::load(path)), settings_(critic::loadCriticSettings(settings_path)) {
+    settings_.validate(settings_path);
+  }
+  const critic::Critic& critic() const { return critic_; }
+  const critic::CriticSettings& settings() const { return settings_; }
+  double tau() const { return critic_.threshold(settings_.score); }
+
+ private:
+  critic::Critic critic_;
+  critic::CriticSettings settings_;
+};
+
+py::dict evaluationDict(const critic::CriticEvaluation& e, double tau) {
+  py::dict d;
+  d["score"] = e.score;
+  d["energy"] = e.energy;
+  d["tau"] = tau;
+  d["accepted_score"] = e.score >= tau;
+  d["p_contact"] = e.probability(0);
+  d["p_lift"] = e.probability(1);
+  d["p_complete"] = e.probability(2);
+  d["mean_logits"] = VecX(e.mean);
+  d["spread_logits"] = VecX(e.spread);
+  d["conservative_logits"] = VecX(e.conservative);
+  return d;
+}
+
+}  // namespace
+
+void defineModule(py::module_& m) {
+  m.doc() =
+      "Talon: whole-body aerial grasping (planner, prior, critic, MuJoCo simulator). "
+      "See help(talon.Planner), help(talon.simulate).";
+  m.attr("__version__") = TALON_VERSION;
+  m.attr("source_dir") = TALON_SOURCE_DIR;
+  m.attr("data_dir") = dataRoot();
+
+  // Bad input (a file, a field, a condition) is a ValueError subclass naming the problem.
+  py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
+
+  py::class_<Planner, std::shared_ptr<Planner>>(m, "Planner", R"doc(
+The planning pipeline: robot, scene, optimizer and heuristic files (the repository's defaults
+unless given), plus the prior, critic and simulator files it loads on first use.
+
+    planner = talon.Planner()                       # defaults
+    planner = talon.Planner(scene="config/scenes/grasp.yaml")
+    r = planner.plan(c, init="prior")               # c: 6 numbers (start, end; local frame)
+    r = planner.plan(c, deploy=True)                # prior -> optimizer -> critic, retries
+)doc")
+      .def(py::init([](const std::string& robot, const std::string& scene,
+                       const std::string& optimizer, const std::string& heuristic,
+                       const std::string& prior, const std::string& critic,
+                       const std::string& critic_config, const std::string& sim) {
+             Files f;
+             if (!robot.empty()) f.planner.robot = robot;
+             if (!scene.empty()) f.planner.scene = scene;
+             if (!optimizer.empty()) f.planner.optimizer = optimizer;
+             if (!heuristic.empty()) f.planner.heuristic = heuristic;
+             if (!prior.empty()) f.prior = prior;
+             if (!critic.empty()) f.critic = critic;
+             if (!critic_config.empty()) f.critic_config = critic_config;
+             if (!sim.empty()) f.sim = sim;
+             return std::make_shared<Planner>(std::move(f));
+           }),
+           py::arg("robot") = "", py::arg("scene") = "", py::arg("optimizer") = "",
+           py::arg("heuristic") = "", py::arg("prior") = "", py::arg("critic") = "",
+           py::arg("critic_config") = "", py::arg("sim") = "")
+      .def(
+          "plan",
+          [](const std::shared_ptr<Planner>& self, const Vec6& condition, const py::object& init,
+             bool deploy, const std::string& grasp_cost) {
+            return plan(self, condition, init, deploy, grasp_cost);
+          },
+          py::arg("condition"), py::arg("init") = "prior", py::arg("deploy") = false,
+          py::arg("grasp_cost") = "pvo", R"doc(
+Plans one grasp. condition: the 6-vector c = [start; end] platform positions relative to the
+grasp point [m]. init: 'prior' (the Online prior), 'heuristic', a trajectory file path, or z0
+itself (a numpy vector of the layout's size). deploy=True: the deployed planner (the prior's
+prediction, the optimizer, the critic's accept-or-retry rule; needs init='prior').
+grasp_cost: 'pvo' or 'eac'. The GIL is released while planning.)doc")
+      .def(
+          "condition",
+          [](const Planner& self, const Vec3& start_W, const Vec3& end_W) -> Vec6 {
+            return self.pipeline().condition(start_W, end_W).vector();
+          },
+          py::arg("start_W"), py::arg("end_W"),
+          "The local condition of world start and end platform positions [m].")
+      .def(
+          "condition_problem",
+          [](const Planner& self, const Vec6& c) {
+            return self.pipeline().conditionProblem(toCondition(c));
+          },
+          py::arg("condition"), "Why a condition cannot be planned ('' when it can).")
+      .def(
+          "sample_conditions",
+          [](const Planner& self, std::uint64_t seed, int count, std::uint64_t first) {
+            if (count < 0 || count > 10000000) throw InputError("count must be in [0, 1e7]");
+            MatX c(count, 6);
+            {
+              py::gil_scoped_release release;
+              for (int k = 0; k < count; ++k)
+                c.row(k) = self.pipeline().sampleCondition(seed, first + k).vector().transpose();
+            }
+            return c;
+          },
+          py::arg("seed"), py::arg("count"), py::arg("first") = 0,
+          "Conditions first .. first+count-1 of the scene's sampler with seed (count x 6).")
+      .def_property_readonly(
+          "scene",
+          [](const Planner& self) { return toPython(planner::sceneJson(self.pipeline().scene())); })
+      .def_property_readonly(
+          "grasp_point",
+          [](const Planner& self) -> Vec3 { return self.pipeline().scene().graspPoint(); })
+      .def_property_readonly(
+          "tau_J",
+          [](const Planner& self) { return self.pipeline().optimizer().calibration.tau_J; })
+      .def_property_readonly("z_size",
+                             [](const Planner& self) { return self.pipeline().layout().size(); })
+      .def_property_readonly("pieces",
+                             [](const Planner& self) { return self.pipeline().layout().pieces(); })
+      .def_property_readonly("files",
+                             [](const Planner& self) {
+                               py::dict d;
+                               const Files& f = self.files();
+                               d["robot"] = f.planner.robot;
+                               d["scene"] = f.planner.scene;
+                               d["optimizer"] = f.planner.optimizer;
+                               d["heuristic"] = f.planner.heuristic;
+                               d["prior"] = f.prior;
+                               d["critic"] = f.critic;
+                               d["critic_config"] = f.critic_config;
+                               d["sim"] = f.sim;
+                               return d;
+                             })
+      .def("__repr__", [](const Planner& self) {
+        return fmt::format("talon.Planner(scene='{}', z_size={})", self.files().planner.scene,
+                           self.pipeline().layout().size());
+      });
+
+  py::class_<PlanOutput>(m, "PlanResult",
+                         "One plan: z, J, status, timings, the sampled trajectory.")
+      .def_property_readonly("planned", &PlanOutput::planned,
+                             "An initial guess was made and optimized.")
+      .def_property_readonly(
+          "passed", [](const PlanOutput& p) { return p.plan.passed(); },
+          "J (or its penalty part) <= tau_J.")
+      .def_property_readonly(
+          "usable", [](const PlanOutput& p) { return p.plan.usable(); },
+          "The 1 ms inspection found it within every limit.")
+      .def_property_readonly(
+          "failure", [](const PlanOutput& p) { return p.plan.report.failure; },
+          "Why it is not usable ('' when it is).")
+      .def_property_readonly(
+          "accepted",
+          [](const PlanOutput& p) -> py::object {
+            if (!p.deployed) return py::none();
+            return py::bool_(p.accepted);
+          },
+          "deploy=True: the critic accepted a trajectory (None otherwise).")
+      .def_property_readonly("status",
+                             [](const PlanOutput& p) -> std::string {
+                               if (!p.plan.planned()) return "init_failed";
+                               return opt::statusName(p.plan.optimization.status);
+                             })
+      .def_property_readonly("message",
+                             [](const PlanOutput& p) {
+                               return p.plan.planned() ? p.plan.optimization.message
+                                                       : p.plan.init.message;
+                             })
+      .def_property_readonly(
+          "method", [](const PlanOutput& p) { return p.plan.init.method; },
+          "The initializer that made z0.")
+      .def_property_readonly("grasp_cost", [](const PlanOutput& p) { return p.grasp_cost; })
+      .def_property_readonly("condition",
+                             [](const PlanOutput& p) -> Vec6 { return p.plan.condition.vector(); })
+      .def_property_readonly(
+          "z", [](const PlanOutput& p) -> VecX { return p.plan.optimization.z; },
+          "The optimized z (waypoints [m], then durations [s]).")
+      .def_property_readonly(
+          "z0", [](const PlanOutput& p) -> VecX { return p.plan.init.z; }, "The initialization.")
+      .def_property_readonly("J", [](const PlanOutput& p) { return p.plan.optimization.objective; })
+      .def_property_readonly(
+          "penalty_J", [](const PlanOutput& p) { return p.plan.optimization.penalty_objective; })
+      .def_property_readonly(
+          "terms", [](const PlanOutput& p) { return termsDict(p.plan.optimization.terms); })
+      .def_property_readonly("iterations",
+                             [](const PlanOutput& p) { return p.plan.optimization.iterations; })
+      .def_property_readonly("grasp_errors",
+                             [](const PlanOutput& p) {
+                               py::dict d;
+                               d["position_m"] = p.plan.optimization.grasp.position_m;
+                               d["velocity_m_s"] = p.plan.optimization.grasp.velocity_m_s;
+                               d["thrust_direction_deg"] =
+                                   p.plan.optimization.grasp.thrust_direction_deg;
+                               return d;
+                             })
+      .def_property_readonly("timings", &timingsDict, "Wall time per stage [ms].")
+      .def_property_readonly(
+          "deployment",
+          [](const PlanOutput& p) -> py::object {
+            if (!p.deployed) return py::none();
+            return toPython(p.extra["deployment"]);
+          },
+          "deploy=True: calls, timings and each attempt's verdict.")
+      .def_property_readonly("grasp_time",
+                             [](const PlanOutput& p) { return p.reference.grasp_time_s; })
+      .def_property_readonly("duration", [](const PlanOutput& p) { return p.reference.duration(); })
+      .def_property_readonly(
+          "t",
+          [](const PlanOutput& p) {
+            std::vector<double> t(p.reference.size());
+            for (int k = 0; k < p.reference.size(); ++k)
+              t[k] = p.reference.time(k);
+            return numbersArray(t);
+          },
+          "Sample times (100 Hz) [s].")
+      .def_property_readonly(
+          "platform", [](const PlanOutput& p) { return pointsArray(p.reference.p_b); },
+          "Platform position per sample (N x 3) [m].")
+      .def_property_readonly("velocity",
+                             [](const PlanOutput& p) { return pointsArray(p.reference.v_b); })
+      .def_property_readonly("acceleration",
+                             [](const PlanOutput& p) { return pointsArray(p.reference.a_b); })
+      .def_property_readonly(
+          "ee", [](const PlanOutput& p) { return pointsArray(p.ee_W); },
+          "End-effector position per sample, world (N x 3) [m].")
+      .def_property_readonly(
+          "ee_D", [](const PlanOutput& p) { return pointsArray(p.reference.p_D); },
+          "End-effector position in the delta frame (N x 3) [m].")
+      .def(
+          "save",
+          [](const PlanOutput& p, const std::string& path) {
+            p.requirePlanned("save");
+            if (path.empty()) throw InputError("save: empty path");
+            py::gil_scoped_release release;
+            Borrowed workspace(*p.planner, p.grasp_cost);
+            (*workspace).setCondition(p.plan.condition);
+            planner::writeTrajectoryFile(path, *workspace, p.plan, 100.0, p.extra);
+          },
+          py::arg("path"), "Writes the trajectory file (what talon plan --out writes).")
+      .def("__repr__", [](const PlanOutput& p) {
+        if (!p.planned()) return fmt::format("talon.PlanResult(status='init_failed')");
+        return fmt::format(
+            "talon.PlanResult(status='{}', J={:.2f}, passed={}, usable={}{})",
+            opt::statusName(p.plan.optimization.status), p.plan.optimization.objective,
+            p.plan.passed() ? "True" : "False", p.plan.usable() ? "True" : "False",
+            p.deployed ? fmt::format(", accepted={}", p.accepted ? "True" : "False") : "");
+      });
+
+  py::class_<Rollout>(m, "Rollout", "A closed-loop rollout: the outcome and the log (100 Hz).")
+      .def_property_readonly("complete", [](const Rollout& r) { return r.outcome.complete; })
+      .def_property_readonly("contact", [](const Rollout& r) { return r.outcome.contact; })
+      .def_property_readonly("lift", [](const Rollout& r) { return r.outcome.lift; })
+      .def_property_readonly("failure",
+                             [](const Rollout& r) { return sim::failureName(r.outcome.failure); })
+      .def_property_readonly("detail", [](const Rollout& r) { return r.outcome.detail; })
+      .def_property_readonly("seed", [](const Rollout& r) { return r.seed; })
+      .def_property_readonly(
+          "outcome",
+          [](const Rollout& r) {
+            return toPython(sim::outcomeJson(r.outcome, r.trajectory, r.seed));
+          },
+          "Every outcome field (as talon simulate --out writes it).")
+      .def_property_readonly(
+          "t",
+          [](const Rollout& r) { return logColumn(r, [](const sim::LogRow& w) { return w.t; }); })
+      .def_property_readonly(
+          "p",
+          [](const Rollout& r) { return logPoints(r, [](const sim::LogRow& w) { return w.p; }); })
+      .def_property_readonly("p_ref",
+                             [](const Rollout& r) {
+                               return logPoints(r, [](const sim::LogRow& w) { return w.p_ref; });
+                             })
+      .def_property_readonly("ee",
+                             [](const Rollout& r) {
+                               return logPoints(r, [](const sim::LogRow& w) { return w.ee_W; });
+                             })
+      .def_property_readonly("ee_ref",
+                             [](const Rollout& r) {
+                               return logPoints(r, [](const sim::LogRow& w) { return w.ee_ref_W; });
+                             })
+      .def_property_readonly("object",
+                             [](const Rollout& r) {
+                               return logPoints(r, [](const sim::LogRow& w) { return w.object_W; });
+                             })
+      .def_property_readonly("joints",
+                             [](const Rollout& r) {
+                               return logPoints(r, [](const sim::LogRow& w) { return w.joints; });
+                             })
+      .def_property_readonly("tilt_deg",
+                             [](const Rollout& r) {
+                               return logColumn(r, [](const sim::LogRow& w) { return w.tilt_deg; });
+                             })
+      .def_property_readonly("thrust_n",
+                             [](const Rollout& r) {
+                               return logColumn(r, [](const sim::LogRow& w) { return w.thrust_n; });
+                             })
+      .def_property_readonly("gripper",
+                             [](const Rollout& r) {
+                               return logColumn(r, [](const sim::LogRow& w) { return w.gripper; });
+                             })
+      .def_property_readonly(
+          "finger_contacts",
+          [](const Rollout& r) {
+            return logColumn(r, [](const sim::LogRow& w) { return double(w.finger_contacts); });
+          })
+      .def(
+          "save_log",
+          [](const Rollout& r, const std::string& path) {
+            if (path.empty()) throw InputError("save_log: empty path");
+            writeFileAtomic(path, sim::logCsv(r.log));
+          },
+          py::arg("path"), "Writes the log CSV (what talon simulate --log writes).")
+      .def("__repr__", [](const Rollout& r) {
+        return fmt::format("talon.Rollout(complete={}, failure='{}', seed={})",
+                           r.outcome.complete ? "True" : "False",
+                           sim::failureName(r.outcome.failure), r.seed);
+      });
+
+  m.def(
+      "simulate",
+      [](const py::object& trajectory, std::uint64_t seed, const py::object& planner, bool log) {
+        const std::shared_ptr<const Planner> p = plannerOf(trajectory, planner);
+        return fly(*p, p->simulator(), trajectory, seed, log);
+      },
+      py::arg("trajectory"), py::arg("seed") = 0, py::arg("planner") = py::none(),
+      py::arg("log") = true, R"doc(
+Flies a trajectory in the MuJoCo simulator: a PlanResult, or the path of a trajectory file
+(checked as talon simulate checks it). seed draws the object's mass, friction and placement.
+The GIL is released during the rollout.)doc");
+
+  py::class_<learn::TrajectoryPrior>(m, "Prior", "The trajectory prior f_theta (an MLP c -> z0).")
+      .def(py::init([](const std::string& path) { return learn::TrajectoryPrior::load(path); }),
+           py::arg("path") = learn::defaultOnlinePriorPath())
+      .def(
+          "predict",
+          [](const learn::TrajectoryPrior& prior, const py::array_t<double>& c) -> py::object {
+            const py::buffer_info b = c.request();
+            if (b.ndim == 1) {
+              if (b.shape[0] != 6) throw InputError("predict: a condition has 6 entries");
+              const Vec6 v = c.cast<Vec6>();
+              if (!v.allFinite()) throw InputError("predict: non-finite condition");
+              py::gil_scoped_release release;
+              VecX z = prior.predict(v);
+              py::gil_scoped_acquire acquire;
+              return py::cast(z);
+            }
+            if (b.ndim != 2 || b.shape[1] != 6)
+              throw InputError("predict: give one condition (6,) or a batch (n, 6)");
+            const MatX cs = c.cast<MatX>();
+            if (!cs.allFinite()) throw InputError("predict: non-finite condition");
+            MatX z;
+            {
+              py::gil_scoped_release release;
+              for (int i = 0; i < cs.rows(); ++i) {
+                const VecX zi = prior.predict(VecX(cs.row(i).transpose()));
+                if (i == 0) z.resize(cs.rows(), zi.size());
+                z.row(i) = zi.transpose();
+              }
+            }
+            return py::cast(z);
+          },
+          py::arg("condition"), "z0 = f(c) for one condition (6,) or a batch (n, 6).")
+      .def_property_readonly("metadata",
+                             [](const learn::TrajectoryPrior& p) { return p.metadata(); });
+
+  py::class_<CriticHandle>(m, "Critic", "The Execution-Aware Critic (ensemble and score).")
+      .def(py::init<const std::string&, const std::string&>(),
+           py::arg("path") = critic::defaultCriticModelPath(),
+           py::arg("settings") = critic::defaultCriticPath())
+      .def_property_readonly("tau", &CriticHandle::tau, "tau_EAC, the acceptance threshold.")
+      .def_property_readonly("feature_size",
+                             [](const CriticHandle& h) { return h.critic().inputSize(); })
+      .def(
+          "score_features",
+          [](const CriticHandle& h, const VecX& psi, bool gradient) {
+            if (psi.size() != h.critic().inputSize())
+              throw InputError(fmt::format("score_features: {} features, the critic takes {}",
+                                           psi.size(), h.critic().inputSize()));
+            if (!psi.allFinite()) throw InputError("score_features: non-finite features");
+            const critic::CriticEvaluation e =
+                h.critic().evaluate(psi, h.settings().score, gradient);
+            py::dict d = evaluationDict(e, h.tau());
+            if (gradient) d["score_gradient"] = VecX(-e.energy_gradient);
+            return d;
+          },
+          py::arg("features"), py::arg("gradient") = false,
+          "The verdict on features Psi; gradient=True adds d score / d Psi.")
+      .def(
+          "score",
+          [](const CriticHandle& h, const py::object& trajectory, const py::object& planner_arg,
+             bool gradient, const py::object& condition, const py::object& z) {
+            const std::shared_ptr<const Planner> p = plannerOf(trajectory, planner_arg);
+            Vec6 c;
+            VecX zz;
+            if (!trajectory.is_none() && (!condition.is_none() || !z.is_none()))
+              throw InputError("score: give a trajectory or condition and z, not both");
+            if (trajectory.is_none()) {
+              if (condition.is_none() || z.is_none())
+                throw InputError("score: give a trajectory, or condition and z");
+              c = condition.cast<Vec6>();
+              zz = z.cast<VecX>();
+            } else if (py::isinstance<py::str>(trajectory)) {
+              const planner::TrajectoryFile f =
+                  planner::readTrajectoryFile(trajectory.cast<std::string>(), p->pipeline());
+              c = f.condition.vector();
+              zz = f.z;
+            } else {
+              const PlanOutput& r = trajectory.cast<const PlanOutput&>();
+              r.requirePlanned("score");
+              c = r.plan.condition.vector();
+              zz = r.plan.optimization.z;
+            }
+            if (const std::string why = p->pipeline().conditionProblem(toCondition(c));
+                !why.empty())
+              throw InputError("score: condition: " + why);
+            if (zz.size() != p->pipeline().layout().size() || !zz.allFinite())
+              throw InputError(fmt::format("score: z must have {} finite entries",
+                                           p->pipeline().layout().size()));
+            critic::CriticEvaluation e;
+            VecX psi, grad_z;
+            {
+              py::gil_scoped_release release;
+              const critic::FeatureMap features(h.critic().features(), p->pipeline().layout());
+              if (features.size() != h.critic().inputSize())
+                throw InputError(fmt::format("the critic takes {} features, the planner gives {}",
+                                             h.critic().inputSize(), features.size()));
+              Borrowed workspace(*p, "pvo");
+              (*workspace).setCondition(toCondition(c));
+              traj::MincoS3 minco;
+              MatX jacobian;
+              psi = features.compute(*workspace, zz, &minco, gradient ? &jacobian : nullptr);
+              e = h.critic().evaluate(psi, h.settings().score, gradient);
+              if (gradient) grad_z = -(jacobian.transpose() * e.energy_gradient);
+            }
+            py::dict d = evaluationDict(e, h.tau());
+            d["features"] = psi;
+            if (gradient) d["score_gradient_z"] = grad_z;
+            return d;
+          },
+          py::arg("trajectory") = py::none(), py::arg("planner") = py::none(),
+          py::arg("gradient") = false, py::arg("condition") = py::none(), py::arg("z") = py::none(),
+          R"doc(The critic's verdict on a PlanResult, a trajectory file, or condition and z (with
+planner): score, energy, conservative probabilities, the features; gradient=True adds
+d score / d z.)doc");
+}
+
+}  // namespace talon::python
+
+PYBIND11_MODULE(_talon, m) {
+  talon::python::defineModule(m);
+}

@@ -1,0 +1,186 @@
+#include "talon/view/viewer.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "talon/core/error.h"
+#include "talon/core/file_io.h"
+#include "talon/core/paths.h"
+#include "talon/robot/delta_arm.h"
+#include "talon/robot/flatness.h"
+
+namespace talon::view {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json vec(const Vec3& v) {
+  return Json::array({v.x(), v.y(), v.z()});
+}
+
+/// Replaces the line holding @p marker with @p content; throws if it is not there once.
+std::string replaceMarker(const std::string& page, const std::string& marker,
+                          const std::string& content) {
+  const std::size_t at = page.find(marker);
+  if (at == std::string::npos || page.find(marker, at + 1) != std::string::npos)
+    throw InputError("viewer template: needs exactly one line '" + marker + "'");
+  return page.substr(0, at) + content + page.substr(at + marker.size());
+}
+
+/// @p text with every "</" written as "<\/", so it cannot end its <script> element (the same
+/// characters in JSON strings and JavaScript string literals).
+std::string scriptSafe(const std::string& text) {
+  std::string out;
+  out.reserve(text.size() + 64);
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    out += text[i];
+    if (text[i] == '<' && i + 1 < text.size() && text[i + 1] == '/') out += '\\';
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<RobotPose> plannedPoses(const planner::Pipeline& pipeline,
+                                    const planner::TrajectoryFile& file,
+                                    const sim::SimSettings& sim) {
+  const robot::RobotParams& robot = pipeline.robot();
+  const robot::FlatnessMap flatness(robot.platform.mass_kg, robot.platform.gravity_m_s2);
+  const robot::DeltaArm arm(robot.delta);
+  const traj::SampledTrajectory& s = file.reference;
+  const double t_close = s.grasp_time_s - sim.gripper_lead_s;
+  std::vector<RobotPose> poses(s.size());
+  for (int k = 0; k < s.size(); ++k) {
+    RobotPose& p = poses[k];
+    p.t = s.time(k);
+    p.p_W = s.p_b[k];
+    p.R_WB = flatness.forward(s.a_b[k], s.j_b[k]).R_WB;
+    p.joints_rad = arm.inverse(s.p_D[k]).joints_rad;
+    p.gripper = sim.gripper_lead_s > 0.0
+                    ? std::clamp((p.t - t_close) / sim.gripper_lead_s, 0.0, 1.0)
+                    : (p.t >= s.grasp_time_s ? 1.0 : 0.0);
+  }
+  return poses;
+}
+
+std::vector<RobotPose> flownPoses(const scene::Scene& scene, const std::vector<sim::LogRow>& log,
+                                  const sim::SimSettings& sim) {
+  // Closure is the finger travel from open; 1 is the pads on the object's faces.
+  const double travel = std::max(sim.gripper_open_m - 0.5 * scene.object.size_m.x(), 1e-6);
+  std::vector<RobotPose> poses(log.size());
+  for (std::size_t k = 0; k < log.size(); ++k) {
+    RobotPose& p = poses[k];
+    p.t = log[k].t;
+    p.p_W = log[k].p;
+    p.R_WB = log[k].R_WB;
+    p.joints_rad = log[k].joints;
+    p.gripper = std::clamp(log[k].gripper / travel, 0.0, 1.0);
+    p.object_W = log[k].object_W;
+  }
+  return poses;
+}
+
+Json trackJson(const robot::RobotParams& robot, const std::vector<RobotPose>& poses) {
+  const robot::DeltaArm arm(robot.delta);
+  const Vec3 p_B_D = robot.platform.p_B_D_m;
+  const Vec3 tool(0.0, 0.0, robot.delta.tool_z_m);
+  Json t = Json::array(), platform = Json::array(), quat = Json::array(), shoulders = Json::array(),
+       elbows = Json::array(), wrists = Json::array(), ee = Json::array(), gripper = Json::array(),
+       object = Json::array();
+  bool has_object = !poses.empty() && poses.front().object_W.has_value();
+  for (const RobotPose& p : poses) {
+    const auto world = [&](const Vec3& x_D) -> Vec3 { return p.p_W + p.R_WB * (p_B_D + x_D); };
+    const robot::DeltaFkResult fk = arm.forward(p.joints_rad);
+    // An unreachable pose (a logged instant past a crash) keeps the home point for the plate.
+    const Vec3 ee_D = fk.reachable ? fk.p_D_m : robot.delta.home_D_m;
+    const Vec3 plate_D = ee_D - tool;
+    Json s = Json::array(), e = Json::array(), w = Json::array();
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 b = arm.shoulder(i);
+      const Vec3 u = b.normalized();
+      s.push_back(vec(world(b)));
+      e.push_back(vec(world(arm.elbow(i, p.joints_rad[i]))));
+      w.push_back(vec(world(plate_D + robot.delta.effector_radius_m * u)));
+    }
+    const Eigen::Quaterniond q(p.R_WB);
+    t.push_back(p.t);
+    platform.push_back(vec(p.p_W));
+    quat.push_back(Json::array({q.w(), q.x(), q.y(), q.z()}));
+    shoulders.push_back(s);
+    elbows.push_back(e);
+    wrists.push_back(w);
+    ee.push_back(vec(world(ee_D)));
+    gripper.push_back(p.gripper);
+    if (has_object) object.push_back(vec(*p.object_W));
+  }
+  Json j = {{"t", t},           {"platform", platform}, {"quat", quat}, {"shoulders", shoulders},
+            {"elbows", elbows}, {"wrists", wrists},     {"ee", ee},     {"gripper", gripper}};
+  if (has_object) j["object"] = object;
+  return j;
+}
+
+Json viewData(const planner::Pipeline& pipeline, const sim::SimSettings& sim,
+              const ViewInput& input) {
+  TALON_DEMAND(input.trajectory != nullptr, "viewData: no trajectory");
+  const robot::RobotParams& robot = pipeline.robot();
+  Json j;
+  j["format"] = "talon-view";
+  j["version"] = 1;
+  j["title"] = input.title;
+  j["grasp_time"] = input.trajectory->reference.grasp_time_s;
+  j["scene"] = planner::sceneJson(pipeline.scene());
+  j["robot"] = {{"arm_length_m", robot.rotors.arm_length_m},
+                {"rotor_radius_m", 0.5 * robot.rotors.arm_length_m},
+                {"body_radius_m", robot.delta.base_radius_m},
+                {"plate_radius_m", robot.delta.effector_radius_m},
+                {"finger_length_m", robot.delta.fingertip_below_grasp_m + 0.02},
+                {"finger_open_m", sim.gripper_open_m},
+                {"finger_closed_m", 0.5 * pipeline.scene().object.size_m.x()}};
+  j["planned"] = trackJson(robot, plannedPoses(pipeline, *input.trajectory, sim));
+  j["flown"] = input.rollout != nullptr
+                   ? trackJson(robot, flownPoses(pipeline.scene(), *input.rollout, sim))
+                   : Json();
+  if (input.outcome != nullptr) {
+    Json o;
+    for (const char* key : {"contact", "lift", "complete", "failure", "detail"})
+      if (input.outcome->contains(key)) o[key] = (*input.outcome)[key];
+    j["outcome"] = o;
+  } else {
+    j["outcome"] = Json();
+  }
+  return j;
+}
+
+std::string viewPage(const std::string& template_html, const std::string& bundle_js,
+                     const nlohmann::ordered_json& data) {
+  std::string page = replaceMarker(template_html, "<!-- TALON_VIEWER_DATA -->",
+                                   "<script id=\"talon-data\" type=\"application/json\">" +
+                                       scriptSafe(data.dump()) + "</script>");
+  return replaceMarker(page, "<!-- TALON_VIEWER_SCRIPT -->",
+                       "<script>" + scriptSafe(bundle_js) + "</script>");
+}
+
+namespace {
+std::string firstExisting(const std::string& installed, const char* built, const char* what) {
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(installed, ec)) return installed;
+  if (built[0] != '\0' && std::filesystem::is_regular_file(built, ec)) return built;
+  throw InputError(fmt::format(
+      "the viewer's {} is missing ({}{}{}): build Talon with npm available (web/CMakeLists.txt)",
+      what, installed, built[0] != '\0' ? " or " : "", built));
+}
+}  // namespace
+
+std::string viewerTemplatePath() {
+  return firstExisting(dataPath("web/template.html"), TALON_VIEWER_TEMPLATE, "page template");
+}
+
+std::string viewerBundlePath() {
+  return firstExisting(dataPath("web/viewer.bundle.js"), TALON_VIEWER_BUNDLE, "three.js bundle");
+}
+
+}  // namespace talon::view

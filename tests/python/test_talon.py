@@ -1,0 +1,239 @@
+"""Tests of the Python module `talon` (run by ctest as python_pytest, PYTHONPATH=build/python)."""
+
+import concurrent.futures
+import json
+import math
+import os
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import talon
+
+# The README's default condition: start 1.5 m before the grasp point, end 1.5 m past it.
+DEFAULT_C = np.array([-1.5, 0.2, 0.5, 1.5, -0.3, 0.4])
+REPO = talon.source_dir
+
+
+@pytest.fixture(scope="module")
+def planner():
+    return talon.Planner()
+
+
+@pytest.fixture(scope="module")
+def heuristic_plan(planner):
+    return planner.plan(DEFAULT_C, init="heuristic")
+
+
+def test_heuristic_plan_arrays_and_endpoints(planner, heuristic_plan):
+    r = heuristic_plan
+    assert r.planned and r.passed and r.usable, r
+    assert r.status in ("converged", "max_iterations")
+    assert r.method == "heuristic"
+    assert r.z.shape == (planner.z_size,) and r.z0.shape == (planner.z_size,)
+    n = r.t.shape[0]
+    assert n == int(math.floor(r.duration * 100 + 1e-9)) + 1
+    assert r.platform.shape == (n, 3) and r.ee.shape == (n, 3) and r.ee_D.shape == (n, 3)
+    # The platform starts and ends at the condition's positions (local frame + grasp point).
+    g = planner.grasp_point
+    np.testing.assert_allclose(r.platform[0], g + DEFAULT_C[:3], atol=1e-9)
+    np.testing.assert_allclose(r.platform[-1], g + DEFAULT_C[3:], atol=1e-9)
+    np.testing.assert_allclose(r.condition, DEFAULT_C, atol=1e-12)
+    # At t_g the end effector is at the grasp point (the grasp position error it reports).
+    k = int(round(r.grasp_time * 100))
+    ee_tg = r.ee[k] + (r.grasp_time - r.t[k]) * np.gradient(r.ee, r.t, axis=0)[k]
+    assert np.linalg.norm(ee_tg - g) < r.grasp_errors["position_m"] + 5e-3
+    assert r.grasp_errors["position_m"] < 0.01
+    # J is the sum of its terms.
+    assert abs(sum(r.terms.values()) - r.J) < 1e-6 * max(1.0, abs(r.J))
+    assert r.J > 0 and r.iterations > 0
+    assert set(r.timings) >= {"init_ms", "solve_ms", "inspect_ms"}
+
+
+def test_plan_matches_cli_trajectory_file(planner, heuristic_plan, tmp_path):
+    """The module writes the same file as talon plan: same z and samples for the same input."""
+    out = tmp_path / "py.json"
+    heuristic_plan.save(str(out))
+    cli = tmp_path / "cli.json"
+    subprocess.run([os.environ.get("TALON_BIN", os.path.join(REPO, "build", "bin", "talon")), "plan", "--condition",
+                    ",".join(str(v) for v in DEFAULT_C), "--out", str(cli)],
+                   check=True, capture_output=True)
+    a, b = json.loads(out.read_text()), json.loads(cli.read_text())
+    assert a["format"] == "talon-trajectory"
+    np.testing.assert_allclose(a["z"], b["z"], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(a["samples"]["p_b"], b["samples"]["p_b"], atol=1e-12)
+    np.testing.assert_allclose(a["samples"]["p_b"], heuristic_plan.platform, atol=1e-12)
+
+
+def test_reoptimizing_from_the_optimum_stays_there(planner, heuristic_plan):
+    r = planner.plan(DEFAULT_C, init=heuristic_plan.z)
+    assert r.method == "given" and r.passed
+    np.testing.assert_allclose(r.z0, heuristic_plan.z, atol=0)
+    assert r.J <= heuristic_plan.J + 1e-6 * heuristic_plan.J
+    assert r.iterations < heuristic_plan.iterations
+
+
+def test_prior_predict_is_the_plan_initialization(planner):
+    prior = talon.Prior()
+    r = planner.plan(DEFAULT_C, init="prior")
+    np.testing.assert_allclose(prior.predict(DEFAULT_C), r.z0, atol=1e-12)
+    batch = prior.predict(np.stack([DEFAULT_C, DEFAULT_C * 0.9]))
+    assert batch.shape == (2, planner.z_size)
+    np.testing.assert_allclose(batch[0], r.z0, atol=1e-12)
+    assert "data_hash" in prior.metadata
+
+
+def test_deployed_plan_reports_its_calls(planner):
+    r = planner.plan(DEFAULT_C, deploy=True)
+    d = r.deployment
+    assert r.accepted is True and r.passed
+    assert 1 <= d["calls"] <= 4
+    assert len(d["attempts"]) == d["calls"]
+    assert r.timings["deploy_total_ms"] > 0
+    # The accepted trajectory's critic score, recomputed by talon.Critic, is the report's.
+    critic = talon.Critic()
+    s = critic.score(r)
+    accepted = [a for a in d["attempts"] if a["accepted"]][0]
+    assert abs(s["score"] - accepted["score"]) < 1e-9
+    assert s["score"] >= critic.tau
+    assert planner.plan(DEFAULT_C, init="heuristic").accepted is None
+
+
+def test_simulate_result_and_file_agree(planner, heuristic_plan, tmp_path):
+    path = tmp_path / "t.json"
+    heuristic_plan.save(str(path))
+    a = talon.simulate(heuristic_plan, seed=3)
+    b = talon.simulate(str(path), seed=3, planner=planner)
+    assert a.complete and a.contact and a.lift and a.failure == "none", a.detail
+    assert a.outcome["metrics"] == b.outcome["metrics"]
+    np.testing.assert_array_equal(a.p, b.p)
+    n = a.t.shape[0]
+    assert a.p.shape == (n, 3) and a.object.shape == (n, 3) and a.gripper.shape == (n,)
+    assert np.all(np.diff(a.t) > 0)
+    # The object ends lifted, held by both fingers.
+    assert a.object[-1, 2] > a.object[0, 2] + 0.02
+    assert a.finger_contacts[-1] == 2
+    log = tmp_path / "log.csv"
+    a.save_log(str(log))
+    assert log.read_text().splitlines()[0].startswith("t,p_ref_x")
+
+
+def test_critic_gradients_match_finite_differences(planner, heuristic_plan):
+    critic = talon.Critic()
+    base = critic.score(heuristic_plan, gradient=True)
+    g = base["score_gradient_z"]
+    rng = np.random.default_rng(5)
+    d = rng.standard_normal(g.shape[0])
+    d /= np.linalg.norm(d)
+    eps = 1e-5
+    sp = critic.score(planner=planner, condition=DEFAULT_C, z=heuristic_plan.z + eps * d)["score"]
+    sm = critic.score(planner=planner, condition=DEFAULT_C, z=heuristic_plan.z - eps * d)["score"]
+    fd = (sp - sm) / (2 * eps)
+    assert abs(fd - g @ d) < 1e-4 * max(1.0, abs(fd)), (fd, g @ d)
+    psi = base["features"]
+    f = critic.score_features(psi, gradient=True)
+    assert abs(f["score"] - base["score"]) < 1e-12
+    e = rng.standard_normal(psi.shape[0])
+    fp = critic.score_features(psi + eps * e)["score"]
+    fm = critic.score_features(psi - eps * e)["score"]
+    assert abs((fp - fm) / (2 * eps) - f["score_gradient"] @ e) < 1e-5 * max(1.0, abs(fp))
+
+
+def test_bad_input_raises_input_error(planner, heuristic_plan, tmp_path):
+    with pytest.raises(talon.InputError, match="condition"):
+        planner.plan(np.array([np.nan, 0, 0.5, 1.5, 0, 0.4]), init="heuristic")
+    with pytest.raises(talon.InputError, match="condition"):
+        planner.plan(np.array([1e9, 0, 0.5, 1.5, 0, 0.4]), init="heuristic")
+    with pytest.raises(talon.InputError, match="entries"):
+        planner.plan(DEFAULT_C, init=np.zeros(3))
+    with pytest.raises(talon.InputError, match="non-finite"):
+        planner.plan(DEFAULT_C, init=np.full(planner.z_size, np.inf))
+    with pytest.raises(talon.InputError):
+        planner.plan(DEFAULT_C, init=str(tmp_path / "missing.json"))
+    with pytest.raises(talon.InputError, match="grasp"):
+        planner.plan(DEFAULT_C, init="heuristic", grasp_cost="nonsense")
+    with pytest.raises(talon.InputError, match="prior"):
+        planner.plan(DEFAULT_C, init="heuristic", deploy=True)
+    with pytest.raises(talon.InputError):
+        talon.Planner(scene=str(tmp_path / "no-such-scene.yaml"))
+    with pytest.raises(talon.InputError):
+        talon.Prior(str(tmp_path / "missing.safetensors"))
+    with pytest.raises(TypeError):
+        planner.plan(np.zeros(5), init="heuristic")
+    # A truncated and a bit-flipped trajectory file are refused, never flown.
+    good = tmp_path / "good.json"
+    heuristic_plan.save(str(good))
+    text = good.read_bytes()
+    (tmp_path / "cut.json").write_bytes(text[: len(text) // 2])
+    with pytest.raises(talon.InputError):
+        talon.simulate(str(tmp_path / "cut.json"), planner=planner)
+    flipped = text.replace(b'"z": [\n  -0.', b'"z": [\n  -1.', 1)
+    assert flipped != text
+    (tmp_path / "flip.json").write_bytes(flipped)
+    with pytest.raises(talon.InputError):
+        talon.simulate(str(tmp_path / "flip.json"), planner=planner)
+    with pytest.raises(talon.InputError):
+        heuristic_plan.save("")
+
+
+def test_sampled_conditions_are_deterministic_and_plannable(planner):
+    a = planner.sample_conditions(seed=11, count=5)
+    b = planner.sample_conditions(seed=11, count=5)
+    np.testing.assert_array_equal(a, b)
+    assert a.shape == (5, 6)
+    np.testing.assert_array_equal(planner.sample_conditions(seed=11, count=2, first=3), a[3:])
+    assert all(planner.condition_problem(c) == "" for c in a)
+    assert not np.array_equal(a, planner.sample_conditions(seed=12, count=5))
+    g = planner.grasp_point
+    np.testing.assert_allclose(planner.condition(g + DEFAULT_C[:3], g + DEFAULT_C[3:]), DEFAULT_C,
+                               atol=1e-12)
+
+
+def test_thread_pool_plans_as_serial(planner):
+    conditions = planner.sample_conditions(seed=21, count=6)
+    serial = [planner.plan(c, init="prior").z for c in conditions]
+    with concurrent.futures.ThreadPoolExecutor(max_workers=3) as pool:
+        parallel = list(pool.map(lambda c: planner.plan(c, init="prior").z, conditions))
+    for s, p in zip(serial, parallel):
+        np.testing.assert_array_equal(s, p)
+
+
+def test_simulation_releases_the_gil(heuristic_plan):
+    """The main thread keeps running Python while another thread is inside the simulator.
+
+    With the GIL held for a rollout (~0.2 s or more), the main thread could not take a single
+    step strictly inside the call's window; released, it takes many 1 ms steps there.
+    """
+    window = {}
+
+    def worker():
+        window["start"] = time.monotonic()
+        talon.simulate(heuristic_plan, seed=1, log=False)
+        window["end"] = time.monotonic()
+
+    steps = []
+    t = threading.Thread(target=worker)
+    t.start()
+    while t.is_alive():
+        steps.append(time.monotonic())
+        time.sleep(0.001)
+    t.join()
+    start, end = window["start"] + 0.02, window["end"] - 0.02
+    assert end - start > 0.05, "the rollout was too short to tell"
+    inside = sum(1 for s in steps if start < s < end)
+    assert inside >= 10, (inside, end - start)
+
+
+def test_example_script_runs(tmp_path):
+    out = tmp_path / "example"
+    env = dict(os.environ)
+    r = subprocess.run([sys.executable, os.path.join(REPO, "examples", "plan_and_fly.py"),
+                        "--out", str(out)], capture_output=True, text=True, env=env, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert (out / "plan_and_fly.png").stat().st_size > 10000
+    assert (out / "trajectory.json").exists()
+    assert "complete" in r.stdout

@@ -1,0 +1,165 @@
+#include "talon/view/viewer.h"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "temp_dir.h"
+
+#include "talon/core/error.h"
+#include "talon/core/file_io.h"
+#include "talon/sim/report.h"
+
+namespace talon::view {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Vec3 point(const Json& j) {
+  return Vec3(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
+}
+
+class ViewerTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    pipeline_ = new planner::Pipeline(planner::Pipeline::load());
+    opt::WholeBodyProblem workspace = pipeline_->makeWorkspace();
+    Vec6 c;
+    c << -1.5, 0.2, 0.5, 1.5, -0.3, 0.4;
+    const planner::PlanResult plan =
+        pipeline_->plan(scene::Condition::fromVector(c), *pipeline_->heuristic(), workspace);
+    tmp_ = new test::TempDir();
+    const std::string path = tmp_->file("t.json");
+    planner::writeTrajectoryFile(path, workspace, plan);
+    file_ = new planner::TrajectoryFile(planner::readTrajectoryFile(path, *pipeline_));
+    sim_ = new sim::SimSettings(sim::loadSimSettings(sim::defaultSimPath()));
+    const sim::Simulator simulator(pipeline_->robot(), pipeline_->scene(), *sim_);
+    log_ = new std::vector<sim::LogRow>();
+    simulator.run(file_->reference, 3, log_);
+  }
+  static void TearDownTestSuite() {
+    delete log_;
+    delete sim_;
+    delete file_;
+    delete tmp_;
+    delete pipeline_;
+  }
+  static planner::Pipeline* pipeline_;
+  static test::TempDir* tmp_;
+  static planner::TrajectoryFile* file_;
+  static sim::SimSettings* sim_;
+  static std::vector<sim::LogRow>* log_;
+};
+planner::Pipeline* ViewerTest::pipeline_ = nullptr;
+test::TempDir* ViewerTest::tmp_ = nullptr;
+planner::TrajectoryFile* ViewerTest::file_ = nullptr;
+sim::SimSettings* ViewerTest::sim_ = nullptr;
+std::vector<sim::LogRow>* ViewerTest::log_ = nullptr;
+
+// Every drawn link has its physical length in every sample, and the drawn end effector is the
+// trajectory's: the IK (plan) and FK (drawing) of the arm agree with the robot file.
+void expectRigidArm(const Json& track, const robot::RobotParams& robot) {
+  const double la = robot.delta.upper_arm_m, lf = robot.delta.forearm_m;
+  const std::size_t n = track["t"].size();
+  ASSERT_GT(n, 10u);
+  for (std::size_t k = 0; k < n; ++k)
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 s = point(track["shoulders"][k][i]), e = point(track["elbows"][k][i]),
+                 w = point(track["wrists"][k][i]);
+      ASSERT_NEAR((e - s).norm(), la, 1e-9) << "sample " << k << " arm " << i;
+      ASSERT_NEAR((w - e).norm(), lf, 1e-6) << "sample " << k << " arm " << i;
+    }
+}
+
+TEST_F(ViewerTest, PlannedTrackIsTheTrajectoryWithARigidArm) {
+  const Json track = trackJson(pipeline_->robot(), plannedPoses(*pipeline_, *file_, *sim_));
+  expectRigidArm(track, pipeline_->robot());
+  const traj::SampledTrajectory& s = file_->reference;
+  ASSERT_EQ(track["t"].size(), static_cast<std::size_t>(s.size()));
+  // The drawn end effector is the planned one (world frame, flatness attitude) at every sample.
+  opt::WholeBodyProblem workspace = pipeline_->makeWorkspace();
+  workspace.setCondition(file_->condition);
+  const std::vector<Vec3> ee = planner::endEffectorPositions(workspace, s);
+  for (int k = 0; k < s.size(); ++k) {
+    ASSERT_LT((point(track["ee"][k]) - ee[k]).norm(), 1e-6) << "sample " << k;
+    ASSERT_LT((point(track["platform"][k]) - s.p_b[k]).norm(), 1e-12);
+  }
+  // The gripper is open at the start and closed from t_g on.
+  const int kg = static_cast<int>(std::ceil(s.grasp_time_s * s.rate_hz));
+  EXPECT_EQ(track["gripper"][0].get<double>(), 0.0);
+  EXPECT_EQ(track["gripper"][kg].get<double>(), 1.0);
+  EXPECT_FALSE(track.contains("object"));
+}
+
+TEST_F(ViewerTest, FlownTrackFollowsTheLogThroughItsCsv) {
+  // Through the file, as `talon view --rollout` reads it.
+  const std::string path = tmp_->file("log.csv");
+  writeFileAtomic(path, sim::logCsv(*log_));
+  const std::vector<sim::LogRow> read = sim::readLogCsv(path);
+  ASSERT_EQ(read.size(), log_->size());
+  for (std::size_t k = 0; k < read.size(); ++k) {
+    ASSERT_LT((read[k].p - (*log_)[k].p).norm(), 2e-6);
+    ASSERT_LT((read[k].R_WB - (*log_)[k].R_WB).norm(), 1e-6);
+    ASSERT_EQ(read[k].finger_contacts, (*log_)[k].finger_contacts);
+  }
+  const Json track = trackJson(pipeline_->robot(), flownPoses(pipeline_->scene(), read, *sim_));
+  expectRigidArm(track, pipeline_->robot());
+  ASSERT_EQ(track["object"].size(), read.size());
+  // The drawn end effector is the simulator's (FK of the logged servo angles), to the
+  // simulator's own kinematic chain: within a few millimetres.
+  double worst = 0.0;
+  for (std::size_t k = 0; k < read.size(); ++k)
+    worst = std::max(worst, (point(track["ee"][k]) - read[k].ee_W).norm());
+  EXPECT_LT(worst, 5e-3);
+  // The rollout completes: the gripper ends closed on the object, lifted.
+  EXPECT_GT(track["gripper"].back().get<double>(), 0.5);
+  EXPECT_GT(point(track["object"].back()).z(), point(track["object"][0]).z() + 0.02);
+}
+
+TEST_F(ViewerTest, LogReaderRefusesDamagedFiles) {
+  const std::string good = sim::logCsv(*log_);
+  const auto refused = [&](const std::string& name, const std::string& text) {
+    const std::string path = tmp_->write(name, text);
+    EXPECT_THROW(sim::readLogCsv(path), InputError) << name;
+  };
+  refused("empty.csv", "");
+  refused("header.csv", std::string(sim::kLogCsvHeader) + "\n");
+  refused("truncated.csv", good.substr(0, good.size() / 2 - 7));
+  std::string old_header = good;
+  old_header.replace(old_header.find(",qw,qx,qy,qz"), 12, "");
+  refused("old.csv", old_header);
+  std::string nan = good;
+  nan.replace(nan.find('\n') + 1, 6, "nan,0.");
+  refused("nan.csv", nan);
+  std::string big = good;
+  big.replace(big.find('\n') + 1, 6, "1e300,");
+  refused("huge.csv", big);
+  std::string flipped = good;  // one quaternion entry changed: no longer a rotation
+  const std::size_t last_row = flipped.rfind('\n', flipped.size() - 2) + 1;
+  flipped[flipped.rfind(',') - 3 + (last_row > 0 ? 0 : 0)] = '9';
+  refused("flipped.csv", flipped);
+  std::string reversed = good;  // time going backwards
+  const std::size_t second = reversed.find('\n', reversed.find('\n') + 1) + 1;
+  reversed.replace(second, 1, "9");
+  refused("reversed.csv", reversed);
+}
+
+TEST(ViewPage, InlinesDataAndScriptSoNeitherCanCloseItsElement) {
+  const std::string tpl =
+      "<html><body>\n<!-- TALON_VIEWER_DATA -->\n<!-- TALON_VIEWER_SCRIPT -->\n</body></html>";
+  const Json data = {{"title", "</script><script>alert(1)</script>"}};
+  const std::string page = viewPage(tpl, "var s = '</script>';", data);
+  // Only the two closing tags the page itself writes remain.
+  std::size_t closes = 0;
+  for (std::size_t at = page.find("</script>"); at != std::string::npos;
+       at = page.find("</script>", at + 1))
+    ++closes;
+  EXPECT_EQ(closes, 2u);
+  EXPECT_NE(page.find("<\\/script><script>alert(1)<\\/script>"), std::string::npos);
+  EXPECT_NE(page.find("var s = '<\\/script>';"), std::string::npos);
+  EXPECT_THROW(viewPage("<html></html>", "", data), InputError);
+  EXPECT_THROW(viewPage(tpl + tpl, "", data), InputError);
+}
+
+}  // namespace
+}  // namespace talon::view
