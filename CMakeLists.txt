@@ -64,6 +64,13 @@ if(TALON_NATIVE)
 endif()
 
 talon_module(core DEPS Eigen3::Eigen yaml-cpp fmt::fmt)
+# Eigen's fixed-size types change layout with the vector width (-march=native gives AVX-512
+# alignment), so code that shares them with the libraries must be compiled the same way: the
+# flag is part of the installed interface (a consumer builds for this CPU; TALON_NATIVE=OFF
+# gives portable libraries).
+if(TALON_NATIVE)
+  target_compile_options(talon_core INTERFACE $<INSTALL_INTERFACE:-march=native>)
+endif()
 # The data root of an installed tree (core/paths.h), the last place dataRoot() looks.
 target_compile_definitions(talon_core PRIVATE
   TALON_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}/talon")

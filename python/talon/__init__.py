@@ -12,7 +12,18 @@ release the GIL: a concurrent.futures.ThreadPoolExecutor plans and flies in para
 Bad input raises talon.InputError (a ValueError) naming the file or the field.
 """
 
-from ._talon import (  # noqa: F401
+import os as _os
+
+# An installed module (PREFIX/lib/python3/dist-packages/talon) reads the configs and models
+# installed beside it in PREFIX/share/talon, unless TALON_DATA_DIR says otherwise; from a build
+# tree it reads the source tree's (talon::dataRoot in core/paths.h).
+_installed = _os.path.normpath(_os.path.join(_os.path.dirname(__file__), *[_os.pardir] * 4,
+                                             "share", "talon"))
+if not _os.environ.get("TALON_DATA_DIR") and _os.path.isfile(
+        _os.path.join(_installed, "config", "robot.yaml")):
+    _os.environ["TALON_DATA_DIR"] = _installed
+
+from ._talon import (  # noqa: F401, E402
     Critic,
     InputError,
     Planner,
@@ -20,6 +31,7 @@ from ._talon import (  # noqa: F401
     Prior,
     Rollout,
     __version__,
+    data_dir,
     simulate,
     source_dir,
 )

@@ -26,7 +26,8 @@ grep -q "data root $prefix/share/talon" <<<"$out"
 # The program of the installed tree reads the installed data (not the source tree's).
 "$prefix/bin/talon" plan --condition -1.5,0.2,0.5,1.5,-0.3,0.4 --out "$work/t.json" >"$work/plan.log"
 grep -q '"format": "talon-trajectory"' "$work/t.json"
-"$prefix/bin/talon" config show robot | grep -q "$prefix/share/talon/config/robot.yaml" || {
+"$prefix/bin/talon" config show robot >"$work/config.txt"
+grep -q "$prefix/share/talon/config/robot.yaml" "$work/config.txt" || {
   echo "installed talon does not read $prefix/share/talon"; exit 1; }
 
 if [ -d "$prefix/lib/python3/dist-packages/talon" ]; then

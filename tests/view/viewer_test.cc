@@ -134,9 +134,12 @@ TEST_F(ViewerTest, LogReaderRefusesDamagedFiles) {
   std::string big = good;
   big.replace(big.find('\n') + 1, 6, "1e300,");
   refused("huge.csv", big);
-  std::string flipped = good;  // one quaternion entry changed: no longer a rotation
+  std::string flipped = good;  // the last row's qw changed: no longer a rotation
   const std::size_t last_row = flipped.rfind('\n', flipped.size() - 2) + 1;
-  flipped[flipped.rfind(',') - 3 + (last_row > 0 ? 0 : 0)] = '9';
+  std::size_t qw = last_row;
+  for (int comma = 0; comma < 23; ++comma)
+    qw = flipped.find(',', qw) + 1;
+  flipped.replace(qw, flipped.find(',', qw) - qw, "0.5000000");
   refused("flipped.csv", flipped);
   std::string reversed = good;  // time going backwards
   const std::size_t second = reversed.find('\n', reversed.find('\n') + 1) + 1;
