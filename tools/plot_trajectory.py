@@ -46,7 +46,7 @@ def main():
         for o in d["scene"]["obstacles"]:
             draw_primitive(ax, o, (i, j), facecolor="#9aa5b1", edgecolor="#4a5561", alpha=0.8)
         draw_primitive(ax, d["scene"]["object"], (i, j), facecolor="#d9534f", edgecolor="#8b1e1a")
-        if "init" in d:
+        if "path_W" in d.get("init", {}):  # the heuristic's search path (prior inits have none)
             path = np.array(d["init"]["path_W"])
             ax.plot(path[:, i], path[:, j], ":", color="0.5", lw=1, label="heuristic path")
         ax.plot(pb[:, i], pb[:, j], "-", color="#e67e22", lw=2, label="platform")
