@@ -7,13 +7,14 @@
 #   outcome.json     the rollout's outcome                rollout.png     tracking, gripper, object
 #   log.csv          the rollout log (100 Hz)             frames/         rendered frames + contact sheet
 #   view.html        the 3-D viewer page (open it in a browser; works offline)
+# It also builds the Python module (build/python; examples/plan_and_fly.py, README "Python").
 # Usage: scripts/demo.sh            (from anywhere)
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 "$repo/scripts/install-deps.sh"
 jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S "$repo" -B "$repo/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$repo/build" -j "$jobs" --target talon talon_viewer_bundle
+cmake --build "$repo/build" -j "$jobs" --target talon talon_viewer_bundle talon_python
 talon="$repo/build/bin/talon"
 out="$repo/out/demo"
 mkdir -p "$out"

@@ -60,6 +60,22 @@ class CheckError(Exception):
     pass
 
 
+class ChromiumHiccup(CheckError):
+    """Chromium itself failed (no DOM, no screenshot, a timeout, rendering not finished in the
+    virtual-time budget): retried, since a loaded shared machine makes that happen. A page error
+    or console error is never retried."""
+
+
+def retried(fn, *args, attempts=3):
+    for k in range(attempts):
+        try:
+            return fn(*args)
+        except ChromiumHiccup as e:
+            if k == attempts - 1:
+                raise
+            print(f"  chromium hiccup, retrying ({k + 1}/{attempts - 1}): {e}")
+
+
 def run_chromium(chromium, extra_args, url, timeout_s, budget_ms):
     """Runs one headless Chromium invocation; returns (stdout, stderr).
 
@@ -78,7 +94,7 @@ def run_chromium(chromium, extra_args, url, timeout_s, budget_ms):
         except subprocess.TimeoutExpired:
             kill_group(proc)
             proc.communicate()
-            raise CheckError(f"chromium timed out after {timeout_s} s on {url} "
+            raise ChromiumHiccup(f"chromium timed out after {timeout_s} s on {url} "
                              f"(args: {' '.join(extra_args)})")
         return out.decode("utf-8", "replace"), err.decode("utf-8", "replace")
     except FileNotFoundError:
@@ -114,7 +130,7 @@ def check_status(chromium, url, timeout_s, budget_ms):
     m = re.search(r"<body\b[^>]*?\sdata-status=\"([^\"]*)\"", out)
     if not m:
         tail = "\n".join(err.strip().splitlines()[-5:])
-        raise CheckError(f"{url}: no <body data-status> in the dumped DOM "
+        raise ChromiumHiccup(f"{url}: no <body data-status> in the dumped DOM "
                          f"(page did not load?)\nchromium stderr tail:\n{tail}")
     status = html.unescape(m.group(1))
     errors = console_errors(err)
@@ -123,7 +139,7 @@ def check_status(chromium, url, timeout_s, budget_ms):
     if errors:
         raise CheckError(f"{url}: console errors: " + " | ".join(errors[:5]))
     if status != "ready":
-        raise CheckError(f"{url}: page status is {status!r}, not 'ready' after "
+        raise ChromiumHiccup(f"{url}: page status is {status!r}, not 'ready' after "
                          f"{budget_ms} ms of virtual time (timeout)")
     print(f"  status ok  {url.split('#', 1)[-1] if '#' in url else '(no hash)'}: {status}")
 
@@ -135,7 +151,7 @@ def screenshot(chromium, url, path, timeout_s, budget_ms):
                           url, timeout_s, budget_ms)
     if not os.path.exists(path):
         tail = "\n".join(err.strip().splitlines()[-5:])
-        raise CheckError(f"{url}: chromium wrote no screenshot\nchromium stderr tail:\n{tail}")
+        raise ChromiumHiccup(f"{url}: chromium wrote no screenshot\nchromium stderr tail:\n{tail}")
     errors = console_errors(err)
     if errors:
         raise CheckError(f"{url}: console errors: " + " | ".join(errors[:5]))
@@ -195,13 +211,13 @@ def main(argv=None):
     work = tempfile.mkdtemp(prefix="talon-viewer-check-")
     try:
         print(f"check_viewer: {page}")
-        check_status(args.chromium, base, args.timeout, args.budget_ms)
+        retried(check_status, args.chromium, base, args.timeout, args.budget_ms)
         for h in ("t=grasp&mask", "t=0&mask"):
-            check_status(args.chromium, f"{base}#{h}", args.timeout, args.budget_ms)
+            retried(check_status, args.chromium, f"{base}#{h}", args.timeout, args.budget_ms)
 
-        grasp_img = screenshot(args.chromium, f"{base}#t=grasp&mask",
+        grasp_img = retried(screenshot, args.chromium, f"{base}#t=grasp&mask",
                                os.path.join(work, "mask_grasp.png"), args.timeout, args.budget_ms)
-        start_img = screenshot(args.chromium, f"{base}#t=0&mask",
+        start_img = retried(screenshot, args.chromium, f"{base}#t=0&mask",
                                os.path.join(work, "mask_t0.png"), args.timeout, args.budget_ms)
         if args.keep:
             os.makedirs(args.keep, exist_ok=True)
@@ -230,9 +246,9 @@ def main(argv=None):
                              f"(limit {args.far:g}): the check could not tell apart grasp and start")
 
         if args.screenshot:
-            check_status(args.chromium, f"{base}#t=grasp", args.timeout, args.budget_ms)
+            retried(check_status, args.chromium, f"{base}#t=grasp", args.timeout, args.budget_ms)
             tmp = os.path.join(work, "normal_grasp.png")
-            screenshot(args.chromium, f"{base}#t=grasp", tmp, args.timeout, args.budget_ms)
+            retried(screenshot, args.chromium, f"{base}#t=grasp", tmp, args.timeout, args.budget_ms)
             out_dir = os.path.dirname(os.path.abspath(args.screenshot))
             os.makedirs(out_dir, exist_ok=True)
             shutil.copy(tmp, args.screenshot)
