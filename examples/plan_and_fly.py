@@ -28,7 +28,12 @@ parser.add_argument("--out", default="out/example", help="output folder")
 parser.add_argument("--seed", type=int, default=3, help="scene randomization seed")
 parser.add_argument("--batch", type=int, default=8, help="sampled conditions for the pool demo")
 args = parser.parse_args()
-os.makedirs(args.out, exist_ok=True)
+if args.seed < 0 or args.batch < 0:
+    parser.error("--seed and --batch must be >= 0")
+try:
+    os.makedirs(args.out, exist_ok=True)
+except OSError as e:
+    parser.error(f"--out {args.out!r}: {e.strerror}")
 
 # %% Load the planner (robot, scene, optimizer, heuristic; prior and critic on first use)
 planner = talon.Planner()

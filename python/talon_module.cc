@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -191,6 +192,8 @@ PlanOutput plan(const std::shared_ptr<const Planner>& self, const Vec6& conditio
       throw InputError(fmt::format("init: z0 has {} entries, this planner's layout needs {}",
                                    z0.size(), pipeline.layout().size()));
     if (!z0.allFinite()) throw InputError("init: z0 has non-finite entries");
+    if (const std::string why = opt::guessProblem(pipeline.optimizer(), z0); !why.empty())
+      throw InputError("init: z0 cannot be optimized: " + why);
   }
   if (deploy && !(init_name == "prior"))
     throw InputError("deploy=True starts from the Online prior: use init='prior'");
@@ -215,6 +218,8 @@ PlanOutput plan(const std::shared_ptr<const Planner>& self, const Vec6& conditio
       out.plan =
           pipeline.plan(c, *pipeline.initializer(init_name, self->files().prior), *workspace);
     }
+    if (out.plan.planned() && out.plan.optimization.status == opt::SolveStatus::kInvalidInput)
+      throw InputError("the initialization cannot be optimized: " + out.plan.optimization.message);
     if (out.planned()) {
       (*workspace).setCondition(c);
       out.reference = planner::sampleTrajectory(*workspace, out.plan.optimization.z);
@@ -293,10 +298,22 @@ Rollout fly(const Planner& planner, const sim::Simulator& simulator, const py::o
 
 /// A trajectory's planner: the one that made a result, else the given one or a default.
 std::shared_ptr<const Planner> plannerOf(const py::object& trajectory, const py::object& given) {
+  if (py::isinstance<PlanOutput>(trajectory)) {
+    const std::shared_ptr<const Planner>& own = trajectory.cast<const PlanOutput&>().planner;
+    if (!given.is_none() && given.cast<std::shared_ptr<Planner>>() != own)
+      throw InputError(
+          "planner: this PlanResult was planned by another Planner (its robot and scene); "
+          "leave planner out to use its own");
+    return own;
+  }
   if (!given.is_none()) return given.cast<std::shared_ptr<Planner>>();
-  if (py::isinstance<PlanOutput>(trajectory)) return trajectory.cast<const PlanOutput&>().planner;
   return std::make_shared<const Planner>(Files{});
 }
+
+/// Features beyond this are no trajectory's (they are metres, seconds, m/s and degrees).
+constexpr double kMaxFeature = 1e6;
+/// Conditions beyond this are refused, as the planner refuses them (max_waypoint_m's default).
+constexpr double kMaxConditionM = 1e3;
 
 /// The critic with its settings and feature map for a planner's layout.
 class CriticHandle {
@@ -339,8 +356,23 @@ void defineModule(py::module_& m) {
   m.attr("source_dir") = TALON_SOURCE_DIR;
   m.attr("data_dir") = dataRoot();
 
-  // Bad input (a file, a field, a condition) is a ValueError subclass naming the problem.
-  py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
+  // Bad input (a file, a field, a condition) is a ValueError subclass naming the problem. The
+  // message may quote a damaged file's bytes: invalid UTF-8 is replaced, never lost. An argument
+  // of the wrong type is a TypeError.
+  static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      PyObject* text =
+          PyUnicode_DecodeUTF8(what.data(), static_cast<py::ssize_t>(what.size()), "replace");
+      PyErr_SetObject(input_error.ptr(), text);
+      Py_XDECREF(text);
+    } catch (const py::cast_error& e) {
+      PyErr_SetString(PyExc_TypeError, e.what());
+    }
+  });
 
   py::class_<Planner, std::shared_ptr<Planner>>(m, "Planner", R"doc(
 The planning pipeline: robot, scene, optimizer and heuristic files (the repository's defaults
@@ -399,6 +431,9 @@ grasp_cost: 'pvo' or 'eac'. The GIL is released while planning.)doc")
           "sample_conditions",
           [](const Planner& self, std::uint64_t seed, int count, std::uint64_t first) {
             if (count < 0 || count > 10000000) throw InputError("count must be in [0, 1e7]");
+            if (first >
+                std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(count))
+              throw InputError("first + count is beyond the last condition index");
             MatX c(count, 6);
             {
               py::gil_scoped_release release;
@@ -643,7 +678,9 @@ The GIL is released during the rollout.)doc");
             if (b.ndim == 1) {
               if (b.shape[0] != 6) throw InputError("predict: a condition has 6 entries");
               const Vec6 v = c.cast<Vec6>();
-              if (!v.allFinite()) throw InputError("predict: non-finite condition");
+              if (!v.allFinite() || v.cwiseAbs().maxCoeff() > kMaxConditionM)
+                throw InputError(fmt::format(
+                    "predict: conditions must be finite and within +-{:g} m", kMaxConditionM));
               py::gil_scoped_release release;
               VecX z = prior.predict(v);
               py::gil_scoped_acquire acquire;
@@ -652,8 +689,10 @@ The GIL is released during the rollout.)doc");
             if (b.ndim != 2 || b.shape[1] != 6)
               throw InputError("predict: give one condition (6,) or a batch (n, 6)");
             const MatX cs = c.cast<MatX>();
-            if (!cs.allFinite()) throw InputError("predict: non-finite condition");
-            MatX z;
+            if (!cs.allFinite() || (cs.size() > 0 && cs.cwiseAbs().maxCoeff() > kMaxConditionM))
+              throw InputError(fmt::format("predict: conditions must be finite and within +-{:g} m",
+                                           kMaxConditionM));
+            MatX z(0, prior.predict(VecX::Zero(6)).size());
             {
               py::gil_scoped_release release;
               for (int i = 0; i < cs.rows(); ++i) {
@@ -681,7 +720,9 @@ The GIL is released during the rollout.)doc");
             if (psi.size() != h.critic().inputSize())
               throw InputError(fmt::format("score_features: {} features, the critic takes {}",
                                            psi.size(), h.critic().inputSize()));
-            if (!psi.allFinite()) throw InputError("score_features: non-finite features");
+            if (!psi.allFinite() || psi.cwiseAbs().maxCoeff() > kMaxFeature)
+              throw InputError(fmt::format(
+                  "score_features: features must be finite and within +-{:g}", kMaxFeature));
             const critic::CriticEvaluation e =
                 h.critic().evaluate(psi, h.settings().score, gradient);
             py::dict d = evaluationDict(e, h.tau());
@@ -718,9 +759,9 @@ The GIL is released during the rollout.)doc");
             if (const std::string why = p->pipeline().conditionProblem(toCondition(c));
                 !why.empty())
               throw InputError("score: condition: " + why);
-            if (zz.size() != p->pipeline().layout().size() || !zz.allFinite())
-              throw InputError(fmt::format("score: z must have {} finite entries",
-                                           p->pipeline().layout().size()));
+            if (const std::string why = opt::guessProblem(p->pipeline().optimizer(), zz);
+                !why.empty())
+              throw InputError("score: z: " + why);
             critic::CriticEvaluation e;
             VecX psi, grad_z;
             {

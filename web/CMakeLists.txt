@@ -30,7 +30,7 @@ add_custom_command(
   OUTPUT "${_viewer_modules_stamp}"
   COMMAND "${CMAKE_COMMAND}" -E copy_if_different
           "${_viewer_src}/package.json" "${_viewer_src}/package-lock.json" "${_viewer_bin}"
-  COMMAND "${TALON_NPM_EXECUTABLE}" ci --no-audit --no-fund
+  COMMAND "${TALON_NPM_EXECUTABLE}" ci --no-audit --no-fund --loglevel=error
   COMMAND "${CMAKE_COMMAND}" -E touch "${_viewer_modules_stamp}"
   DEPENDS "${_viewer_src}/package.json" "${_viewer_src}/package-lock.json"
   WORKING_DIRECTORY "${_viewer_bin}"

@@ -124,6 +124,9 @@ void refuseOverwritingInputs(const std::string& out, const std::vector<std::stri
     std::error_code ec2;
     if (!ec && std::filesystem::weakly_canonical(in, ec2) == o && !ec2)
       throw InputError("--out " + out + " is an input of this command (" + in + ")");
+    std::error_code ec3;  // the same file under another name (a hard link)
+    if (std::filesystem::exists(out, ec3) && std::filesystem::equivalent(out, in, ec3) && !ec3)
+      throw InputError("--out " + out + " is an input of this command (" + in + ", the same file)");
   }
 }
 

@@ -33,7 +33,11 @@ void runView(const ViewOptions& o) {
   // z, or a log that is not this build's, is refused, never drawn.
   const planner::TrajectoryFile trajectory = planner::readTrajectoryFile(o.trajectory, pipeline);
   std::vector<sim::LogRow> log;
-  if (!o.rollout.empty()) log = sim::readLogCsv(o.rollout);
+  if (!o.rollout.empty()) {
+    log = sim::readLogCsv(o.rollout);
+    if (const std::string why = view::rolloutMismatch(trajectory.reference, log); !why.empty())
+      throw InputError(o.rollout + ": not a rollout of " + o.trajectory + ": " + why);
+  }
   nlohmann::json outcome;
   if (!o.outcome.empty()) {
     try {
@@ -41,7 +45,13 @@ void runView(const ViewOptions& o) {
     } catch (const nlohmann::json::exception& e) {
       throw InputError(o.outcome + ": not JSON (" + e.what() + ")");
     }
-    if (!outcome.is_object() || !outcome.contains("complete"))
+    const auto typed = [&](const char* key, bool boolean) {
+      return outcome.contains(key) &&
+             (boolean ? outcome[key].is_boolean() : outcome[key].is_string());
+    };
+    if (!outcome.is_object() || !typed("complete", true) || !typed("contact", true) ||
+        !typed("lift", true) || !typed("failure", false) ||
+        (outcome.contains("detail") && !typed("detail", false)))
       throw InputError(o.outcome + ": not an outcome file (talon simulate --out writes one)");
   }
   view::ViewInput input;

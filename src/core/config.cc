@@ -37,13 +37,18 @@ void refuseDuplicateKeys(const YAML::Node& node, const std::string& source, int 
   }
 }
 
-YAML::Node parseMapping(const std::string& text, const std::string& source) {
+YAML::Node parseMapping(const std::string& text, const std::string& source,
+                        bool allow_empty = true) {
   YAML::Node node;
   try {
     node = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(fmt::format("{}: malformed YAML: {}", source, e.what()));
   }
+  // A file of only comments, "~" or "---" holds no settings: a truncated or wrong file, not a
+  // request for the defaults (an explicit "{}" is one).
+  if (node.IsNull() && !allow_empty)
+    throw ConfigError(source + ": holds no settings (expected a YAML mapping of settings)");
   if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);
   if (!node.IsMap())
     throw ConfigError(fmt::format("{}: expected a YAML mapping at top level", source));
@@ -61,7 +66,7 @@ YamlReader YamlReader::fromFile(const std::string& path) {
   }
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw ConfigError(path + ": file is empty (expected a YAML mapping of settings)");
-  return YamlReader(parseMapping(text, path), std::make_shared<const std::string>(path), "");
+  return YamlReader(parseMapping(text, path, false), std::make_shared<const std::string>(path), "");
 }
 
 YamlReader YamlReader::fromString(const std::string& text, const std::string& source) {

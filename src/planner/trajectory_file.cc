@@ -237,6 +237,11 @@ TrajectoryFile readTrajectoryFile(const std::string& path, const Pipeline& pipel
   if (!bad_z.empty()) refuse(path, "\"z\": " + bad_z);
   const std::string bad_c = pipeline.conditionProblem(f.condition);
   if (!bad_c.empty()) refuse(path, "\"condition\": " + bad_c);
+  // The condition is local to the scene's grasp point: a file planned in another scene is
+  // another trajectory here (and would be flown or drawn among the wrong obstacles).
+  if (member(j, path, "scene") != nlohmann::json::parse(sceneJson(pipeline.scene()).dump()))
+    refuse(path, "planned in another scene than " + pipeline.scene().source +
+                     " (its \"scene\" differs): give that scene with --scene");
 
   const nlohmann::json& s = member(j, path, "samples");
   if (!s.is_object()) refuse(path, "\"samples\" must be an object");

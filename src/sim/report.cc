@@ -62,6 +62,8 @@ std::string logCsv(const std::vector<LogRow>& log) {
 
 std::vector<LogRow> readLogCsv(const std::string& path) {
   constexpr int kColumns = 27;
+  // 2,000 s at 100 Hz: beyond any rollout (max_reference_s plus the settle and hold phases).
+  constexpr std::size_t kMaxLogRows = 200000;
   const std::string text = readFile(path);
   std::vector<LogRow> log;
   std::istringstream in(text);
@@ -80,6 +82,8 @@ std::vector<LogRow> readLogCsv(const std::string& path) {
       continue;
     }
     if (line.empty()) continue;
+    if (log.size() >= kMaxLogRows)
+      refuse(fmt::format("more than {} rows: longer than any rollout", kMaxLogRows));
     double v[kColumns];
     int n = 0;
     std::size_t start = 0;

@@ -31,8 +31,22 @@ std::string replaceMarker(const std::string& page, const std::string& marker,
   return page.substr(0, at) + content + page.substr(at + marker.size());
 }
 
+/// @p json with every '<' written as \u003c (a '<' can only stand in a JSON string, where the
+/// escape means the same): no "</script" or "<!--" can end or derail its <script> element.
+std::string jsonScriptSafe(const std::string& json) {
+  std::string out;
+  out.reserve(json.size() + 64);
+  for (const char ch : json) {
+    if (ch == '<')
+      out += "\\u003c";
+    else
+      out += ch;
+  }
+  return out;
+}
+
 /// @p text with every "</" written as "<\/", so it cannot end its <script> element (the same
-/// characters in JSON strings and JavaScript string literals).
+/// characters in JavaScript string literals).
 std::string scriptSafe(const std::string& text) {
   std::string out;
   out.reserve(text.size() + 64);
@@ -146,8 +160,10 @@ Json viewData(const planner::Pipeline& pipeline, const sim::SimSettings& sim,
                    : Json();
   if (input.outcome != nullptr) {
     Json o;
-    for (const char* key : {"contact", "lift", "complete", "failure", "detail"})
-      if (input.outcome->contains(key)) o[key] = (*input.outcome)[key];
+    for (const char* key : {"contact", "lift", "complete"})
+      if (input.outcome->contains(key)) o[key] = (*input.outcome)[key].get<bool>();
+    for (const char* key : {"failure", "detail"})
+      if (input.outcome->contains(key)) o[key] = (*input.outcome)[key].get<std::string>();
     j["outcome"] = o;
   } else {
     j["outcome"] = Json();
@@ -155,11 +171,43 @@ Json viewData(const planner::Pipeline& pipeline, const sim::SimSettings& sim,
   return j;
 }
 
+std::string rolloutMismatch(const traj::SampledTrajectory& reference,
+                            const std::vector<sim::LogRow>& log) {
+  const double tolerance = 1e-5;  // the log keeps 6 decimals [m]
+  int compared = 0;
+  for (const sim::LogRow& row : log) {
+    if (row.t < 0.0) continue;  // the settle phase holds the start
+    const long k = std::lround(row.t * reference.rate_hz);
+    if (k >= reference.size()) {
+      if (row.t > reference.duration() + 60.0)
+        return fmt::format("the log runs to t = {:.2f} s, the trajectory lasts {:.2f} s", row.t,
+                           reference.duration());
+      continue;  // the hold after the end
+    }
+    if (std::abs(k / reference.rate_hz - row.t) > 1e-6) continue;
+    const double d = (row.p_ref - reference.p_b[k]).cwiseAbs().maxCoeff();
+    if (d > tolerance)
+      return fmt::format(
+          "its platform reference at t = {:.2f} s is {:.3f} m from this trajectory's (a rollout of "
+          "another trajectory?)",
+          row.t, d);
+    ++compared;
+  }
+  if (compared == 0) return "it has no instant of this trajectory's duration";
+  return "";
+}
+
 std::string viewPage(const std::string& template_html, const std::string& bundle_js,
                      const nlohmann::ordered_json& data) {
-  std::string page = replaceMarker(template_html, "<!-- TALON_VIEWER_DATA -->",
-                                   "<script id=\"talon-data\" type=\"application/json\">" +
-                                       scriptSafe(data.dump()) + "</script>");
+  // The bundle is code: a "<!--" in it (then "<script") would put the HTML parser into a state
+  // no escape of "</" helps with; the build's bundle has none, and another is refused.
+  if (bundle_js.find("<!--") != std::string::npos)
+    throw InputError("viewer bundle: contains '<!--', which cannot be inlined into a page safely");
+  // Invalid UTF-8 (a title or a file name) is replaced, not an error.
+  const std::string json = data.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  std::string page = replaceMarker(
+      template_html, "<!-- TALON_VIEWER_DATA -->",
+      "<script id=\"talon-data\" type=\"application/json\">" + jsonScriptSafe(json) + "</script>");
   return replaceMarker(page, "<!-- TALON_VIEWER_SCRIPT -->",
                        "<script>" + scriptSafe(bundle_js) + "</script>");
 }

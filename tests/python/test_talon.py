@@ -237,3 +237,55 @@ def test_example_script_runs(tmp_path):
     assert (out / "plan_and_fly.png").stat().st_size > 10000
     assert (out / "trajectory.json").exists()
     assert "complete" in r.stdout
+
+
+def test_hostile_inputs_found_by_the_probe(planner, heuristic_plan, tmp_path):
+    # An initial guess the optimizer cannot use is refused before any sampling (it grew memory
+    # without bound: 1e5 s pieces sampled at 100 Hz).
+    z = heuristic_plan.z.copy()
+    z[-planner.pieces:] = 1e5
+    with pytest.raises(talon.InputError, match="cannot be optimized"):
+        planner.plan(DEFAULT_C, init=z)
+    saved = tmp_path / "long.json"
+    heuristic_plan.save(str(saved))
+    doc = json.loads(saved.read_text())
+    doc["z"][-1] = 1e5
+    saved.write_text(json.dumps(doc))
+    with pytest.raises(talon.InputError):
+        planner.plan(DEFAULT_C, init=str(saved))
+    # A damaged file's message survives its bytes and names the file.
+    garbage = tmp_path / "g.yaml"
+    garbage.write_bytes(bytes(range(256)) * 8)
+    with pytest.raises(talon.InputError) as e:
+        talon.Planner(robot=str(garbage))
+    assert "g.yaml" in str(e.value)
+    # A file of comments only is no robot.
+    comments = tmp_path / "c.yaml"
+    comments.write_text("# nothing here\n")
+    with pytest.raises(talon.InputError, match="no settings"):
+        talon.Planner(robot=str(comments))
+    # A result belongs to its planner; a file to its scene.
+    other = talon.Planner(scene=os.path.join(REPO, "config", "scenes", "clutter.yaml"))
+    with pytest.raises(talon.InputError, match="another Planner"):
+        talon.simulate(heuristic_plan, planner=other)
+    with pytest.raises(talon.InputError, match="another scene"):
+        talon.simulate(_saved(heuristic_plan, tmp_path), planner=other)
+    # Absurd features, z and conditions are refused, never scored or predicted.
+    critic = talon.Critic()
+    with pytest.raises(talon.InputError):
+        critic.score_features(np.full(critic.feature_size, 1e154))
+    with pytest.raises(talon.InputError):
+        critic.score(planner=planner, condition=DEFAULT_C, z=np.full(planner.z_size, 1e200))
+    with pytest.raises(talon.InputError):
+        talon.Prior().predict(np.full(6, 1e100))
+    assert talon.Prior().predict(np.zeros((0, 6))).shape == (0, planner.z_size)
+    with pytest.raises(TypeError):
+        planner.plan(DEFAULT_C, init=None)
+    with pytest.raises(talon.InputError):
+        planner.sample_conditions(seed=1, count=3, first=2**64 - 2)
+
+
+def _saved(plan, tmp_path):
+    path = tmp_path / "planned.json"
+    plan.save(str(path))
+    return str(path)

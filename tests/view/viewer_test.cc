@@ -150,18 +150,43 @@ TEST_F(ViewerTest, LogReaderRefusesDamagedFiles) {
 TEST(ViewPage, InlinesDataAndScriptSoNeitherCanCloseItsElement) {
   const std::string tpl =
       "<html><body>\n<!-- TALON_VIEWER_DATA -->\n<!-- TALON_VIEWER_SCRIPT -->\n</body></html>";
-  const Json data = {{"title", "</script><script>alert(1)</script>"}};
+  // A title that would close the data element, one that would put the HTML parser into its
+  // double-escaped state ("<!--<script"), and invalid UTF-8 (a file name).
+  const Json data = {{"title", "</script><script>alert(1)</script> <!--<script> bad\xff"}};
   const std::string page = viewPage(tpl, "var s = '</script>';", data);
-  // Only the two closing tags the page itself writes remain.
+  // Only the two closing tags the page itself writes remain, and no '<' of the data.
   std::size_t closes = 0;
   for (std::size_t at = page.find("</script>"); at != std::string::npos;
        at = page.find("</script>", at + 1))
     ++closes;
   EXPECT_EQ(closes, 2u);
-  EXPECT_NE(page.find("<\\/script><script>alert(1)<\\/script>"), std::string::npos);
+  EXPECT_EQ(page.find("<!--<script"), std::string::npos);
+  EXPECT_NE(
+      page.find("\\u003c/script>\\u003cscript>alert(1)\\u003c/script> \\u003c!--\\u003cscript>"),
+      std::string::npos)
+      << page;
+  EXPECT_NE(page.find("bad\xEF\xBF\xBD"), std::string::npos);  // U+FFFD for the bad byte
   EXPECT_NE(page.find("var s = '<\\/script>';"), std::string::npos);
+  // The JSON still parses to the same title (the escapes mean the same characters).
+  const std::size_t from = page.find('>', page.find("talon-data")) + 1;
+  const Json back = Json::parse(page.substr(from, page.find("</script>", from) - from));
+  EXPECT_EQ(back["title"].get<std::string>().substr(0, 9), "</script>");
   EXPECT_THROW(viewPage("<html></html>", "", data), InputError);
   EXPECT_THROW(viewPage(tpl + tpl, "", data), InputError);
+  EXPECT_THROW(viewPage(tpl, "var a = 1; <!-- x", data), InputError);
+}
+
+TEST_F(ViewerTest, ARolloutOfAnotherTrajectoryIsRefused) {
+  EXPECT_EQ(rolloutMismatch(file_->reference, *log_), "");
+  // The same log against a trajectory shifted by 2 cm: another plan.
+  traj::SampledTrajectory other = file_->reference;
+  for (Vec3& p : other.p_b)
+    p.x() += 0.02;
+  EXPECT_NE(rolloutMismatch(other, *log_).find("another trajectory"), std::string::npos);
+  std::vector<sim::LogRow> settle_only;
+  for (const sim::LogRow& r : *log_)
+    if (r.t < 0.0) settle_only.push_back(r);
+  EXPECT_NE(rolloutMismatch(file_->reference, settle_only), "");
 }
 
 }  // namespace

@@ -40,6 +40,19 @@ refused bad-log "$work/t.json" --rollout "$work/bad.csv"
 refused missing-log "$work/t.json" --rollout "$work/none.csv"
 echo "{" >"$work/bad.json"
 refused bad-outcome "$work/t.json" --outcome "$work/bad.json"
+echo '{"complete": null, "contact": true, "lift": true, "failure": "none"}' >"$work/null.json"
+refused untyped-outcome "$work/t.json" --outcome "$work/null.json"
+/usr/bin/python3 -c "print('{\"complete\":' + '[' * 100000 + ']' * 100000 + '}')" >"$work/deep.json"
+refused deep-outcome "$work/t.json" --outcome "$work/deep.json"
+# A plan of another scene, and the log of another trajectory.
+"$talon" plan --scene "$here/../../config/scenes/clutter.yaml" \
+  --condition -1.5,0.2,0.5,1.5,-0.3,0.4 --out "$work/clutter.json" >"$work/clutter.log" || true
+test -f "$work/clutter.json"
+refused other-scene "$work/clutter.json"
+"$talon" plan --condition 1.2,-0.8,0.6,-1.4,0.5,0.5 --out "$work/other.json" >"$work/other.log"
+"$talon" simulate "$work/other.json" --seed 2 --out "$work/oo.json" --log "$work/ol.csv" \
+  >"$work/osim.log"
+refused other-rollout "$work/t.json" --rollout "$work/ol.csv"
 cp "$work/log.csv" "$work/log.before"
 set +e
 "$talon" view "$work/t.json" --rollout "$work/log.csv" --out "$work/log.csv" >"$work/ow.out" 2>&1

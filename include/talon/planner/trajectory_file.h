@@ -53,7 +53,8 @@ struct TrajectoryFile {
   traj::SampledTrajectory reference;  ///< samples re-derived from z
 };
 
-/// Reads @p path for @p pipeline: checks format, version, sizes and finiteness, rebuilds the
+/// Reads @p path for @p pipeline: checks format, version, sizes and finiteness, that it was
+/// planned in the pipeline's scene (its "scene" geometry is the pipeline's), rebuilds the
 /// trajectory from condition + z and compares it with the stored samples. Throws InputError
 /// naming the file and the problem.
 TrajectoryFile readTrajectoryFile(const std::string& path, const Pipeline& pipeline);

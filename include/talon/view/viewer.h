@@ -53,9 +53,16 @@ struct ViewInput {
 nlohmann::ordered_json viewData(const planner::Pipeline& pipeline, const sim::SimSettings& sim,
                                 const ViewInput& input);
 
+/// Why @p log is not a rollout of @p reference ("" when it is): its platform reference must be
+/// the trajectory's samples at every logged instant within the trajectory (to the log's 6
+/// decimals), and it must not run more than a minute past the end.
+std::string rolloutMismatch(const traj::SampledTrajectory& reference,
+                            const std::vector<sim::LogRow>& log);
+
 /// The page: @p template_html with its marker lines replaced by the data and the script, each
-/// escaped so that neither can close its script element. Throws InputError when a marker is
-/// missing.
+/// escaped so that neither can close its script element (every '<' of the JSON is \u003c;
+/// invalid UTF-8 is replaced). Throws InputError when a marker is missing or the bundle holds
+/// "<!--".
 std::string viewPage(const std::string& template_html, const std::string& bundle_js,
                      const nlohmann::ordered_json& data);
 
