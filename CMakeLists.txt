@@ -25,6 +25,9 @@ option(TALON_BUILD_BENCHMARKS "Build the benchmarks" ON)
 # The test command (scripts/test.sh) turns this on: a warning in project code fails the build.
 # Third-party headers are SYSTEM includes (imported targets), so only Talon's code is held to it.
 option(TALON_BUILD_PYTHON "Build the Python module talon (pybind11)" ON)
+# The viewer's bundle needs npm and the npm registry at build time (once per lock change); OFF
+# for an offline build (`talon view` then says the bundle is missing).
+option(TALON_BUILD_VIEWER "Bundle the browser viewer (three.js from npm)" ON)
 option(TALON_WERROR "Treat warnings in project code as errors" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -105,7 +108,10 @@ endif()
 
 add_subdirectory(apps/talon)
 
-set(TALON_INSTALL_PYTHONDIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)
+# Debian's site directory for local installs, whatever CMAKE_INSTALL_LIBDIR is (on Debian with
+# the prefix /usr that is lib/x86_64-linux-gnu, outside sys.path).
+set(TALON_INSTALL_PYTHONDIR lib/python3/dist-packages)
+set(TALON_INSTALL_DATA ${CMAKE_INSTALL_DATADIR}/talon)
 if(TALON_BUILD_PYTHON)
   # Debian's interpreter, whose numpy, matplotlib and pytest the module and its tests use (a
   # pyenv or venv python3 first on PATH would otherwise be found).
@@ -120,7 +126,6 @@ endif()
 # configs, the shipped models, the plot tools and the viewer's page files under share/talon, and
 # the Python module under lib/python3/dist-packages.
 include(CMakePackageConfigHelpers)
-set(TALON_INSTALL_DATA ${CMAKE_INSTALL_DATADIR}/talon)
 set(TALON_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/talon)
 set(talon_exported core robot traj scene opt init sim learn planner critic deploy view experiments)
 foreach(m IN LISTS talon_exported)
@@ -133,6 +138,8 @@ configure_package_config_file(cmake/talonConfig.cmake.in
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/talonConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/talonConfig.cmake ${CMAKE_BINARY_DIR}/talonConfigVersion.cmake
+        DESTINATION ${TALON_INSTALL_CMAKEDIR})
+install(FILES cmake/talon_data_root.cc.in RENAME talon_data_root.cc
         DESTINATION ${TALON_INSTALL_CMAKEDIR})
 install(DIRECTORY include/talon DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS talon RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -11,7 +11,9 @@ function(talon_module name)
   target_link_libraries(talon_${name} PUBLIC ${ARG_DEPS})
   target_compile_definitions(talon_${name} PUBLIC
     TALON_VERSION="${PROJECT_VERSION}"
-    TALON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    $<BUILD_INTERFACE:TALON_SOURCE_DIR="${PROJECT_SOURCE_DIR}">)
+  # (Only the build tree knows the source tree: installed users find the data through
+  # talon::dataRoot(), core/paths.h.)
 endfunction()
 
 # talon_test(MODULE FILE LIBS ...): one GoogleTest executable per test file.

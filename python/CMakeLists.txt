@@ -12,7 +12,14 @@ set_target_properties(talon_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/talon)
 target_link_libraries(talon_python PRIVATE talon::planner talon::deploy talon::critic talon::sim
                       talon::learn)
-configure_file(talon/__init__.py ${CMAKE_BINARY_DIR}/python/talon/__init__.py COPYONLY)
+# __init__.py knows where its data is: the source tree here, the installed share/talon (as a
+# path relative to the installed module) in the install tree.
+set(TALON_PY_DATA_DIR_EXPR "r'${PROJECT_SOURCE_DIR}'")
+configure_file(talon/__init__.py.in ${CMAKE_BINARY_DIR}/python/talon/__init__.py @ONLY)
+file(RELATIVE_PATH talon_py_to_data /${TALON_INSTALL_PYTHONDIR}/talon /${TALON_INSTALL_DATA})
+set(TALON_PY_DATA_DIR_EXPR "_os.path.join(_os.path.dirname(__file__), r'${talon_py_to_data}')")
+configure_file(talon/__init__.py.in ${CMAKE_BINARY_DIR}/python-install/talon/__init__.py @ONLY)
 
 install(TARGETS talon_python LIBRARY DESTINATION ${TALON_INSTALL_PYTHONDIR}/talon)
-install(FILES talon/__init__.py DESTINATION ${TALON_INSTALL_PYTHONDIR}/talon)
+install(FILES ${CMAKE_BINARY_DIR}/python-install/talon/__init__.py
+        DESTINATION ${TALON_INSTALL_PYTHONDIR}/talon)

@@ -218,8 +218,7 @@ PlanOutput plan(const std::shared_ptr<const Planner>& self, const Vec6& conditio
       out.plan =
           pipeline.plan(c, *pipeline.initializer(init_name, self->files().prior), *workspace);
     }
-    if (out.plan.planned() && out.plan.optimization.status == opt::SolveStatus::kInvalidInput)
-      throw InputError("the initialization cannot be optimized: " + out.plan.optimization.message);
+    planner::refuseUnoptimizable(out.plan);
     if (out.planned()) {
       (*workspace).setCondition(c);
       out.reference = planner::sampleTrajectory(*workspace, out.plan.optimization.z);
@@ -307,13 +306,21 @@ std::shared_ptr<const Planner> plannerOf(const py::object& trajectory, const py:
     return own;
   }
   if (!given.is_none()) return given.cast<std::shared_ptr<Planner>>();
-  return std::make_shared<const Planner>(Files{});
+  // A file without planner=: the default files' planner, loaded once per process (outside the
+  // GIL; the lock keeps a second thread from loading it twice).
+  static std::mutex m;
+  static std::shared_ptr<const Planner> defaults;
+  py::gil_scoped_release release;
+  std::lock_guard<std::mutex> lock(m);
+  if (!defaults) defaults = std::make_shared<const Planner>(Files{});
+  return defaults;
 }
 
 /// Features beyond this are no trajectory's (they are metres, seconds, m/s and degrees).
 constexpr double kMaxFeature = 1e6;
-/// Conditions beyond this are refused, as the planner refuses them (max_waypoint_m's default).
-constexpr double kMaxConditionM = 1e3;
+/// Conditions beyond this are refused, as the planner refuses them (max_waypoint_m of the
+/// default optimizer settings; a Prior has no planner of its own).
+const double kMaxConditionM = opt::OptimizerSettings{}.max_waypoint_m;
 
 /// The critic with its settings and feature map for a planner's layout.
 class CriticHandle {
@@ -660,7 +667,12 @@ grasp_cost: 'pvo' or 'eac'. The GIL is released while planning.)doc")
       "simulate",
       [](const py::object& trajectory, std::uint64_t seed, const py::object& planner, bool log) {
         const std::shared_ptr<const Planner> p = plannerOf(trajectory, planner);
-        return fly(*p, p->simulator(), trajectory, seed, log);
+        const sim::Simulator* simulator = nullptr;
+        {
+          py::gil_scoped_release release;  // the first call compiles the MuJoCo model
+          simulator = &p->simulator();
+        }
+        return fly(*p, *simulator, trajectory, seed, log);
       },
       py::arg("trajectory"), py::arg("seed") = 0, py::arg("planner") = py::none(),
       py::arg("log") = true, R"doc(

@@ -64,7 +64,9 @@ endif()
 if(NOT TALON_SANITIZE)
   add_test(NAME install_consumer
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.sh ${CMAKE_BINARY_DIR}
-                   ${PROJECT_SOURCE_DIR})
+                   ${PROJECT_SOURCE_DIR} $<$<BOOL:${TALON_BUILD_PYTHON}>:python>)
+  # It hides the build tree's viewer bundle for one run: not beside the viewer test.
+  set_tests_properties(install_consumer PROPERTIES RESOURCE_LOCK viewer_bundle)
   set_tests_properties(install_consumer PROPERTIES TIMEOUT 900)
 endif()
 
@@ -73,5 +75,5 @@ talon_test(view view/viewer_test.cc LIBS talon::view)
 if(TALON_VIEWER_BUNDLE)
   add_test(NAME viewer_chromium
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer_test.sh $<TARGET_FILE:talon>)
-  set_tests_properties(viewer_chromium PROPERTIES TIMEOUT 600)
+  set_tests_properties(viewer_chromium PROPERTIES TIMEOUT 600 RESOURCE_LOCK viewer_bundle)
 endif()

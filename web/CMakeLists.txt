@@ -13,6 +13,11 @@
 
 set(TALON_VIEWER_TEMPLATE "${CMAKE_CURRENT_SOURCE_DIR}/template.html" PARENT_SCOPE)
 
+if(NOT TALON_BUILD_VIEWER)
+  set(TALON_VIEWER_BUNDLE "" PARENT_SCOPE)
+  return()
+endif()
+
 find_program(TALON_NPM_EXECUTABLE npm)
 if(NOT TALON_NPM_EXECUTABLE)
   message(WARNING "npm not found: the browser viewer bundle will not be built "

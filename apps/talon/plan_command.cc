@@ -93,8 +93,7 @@ void runPlan(const PlanOptions& o) {
   opt::WholeBodyProblem workspace = makeWorkspace(o, pipeline);
   const planner::PlanResult plan = pipeline.plan(c, *init, workspace);
   if (!plan.planned()) throw InputError("initialization failed: " + plan.init.message);
-  if (plan.optimization.status == opt::SolveStatus::kInvalidInput)
-    throw InputError("the initialization cannot be optimized: " + plan.optimization.message);
+  planner::refuseUnoptimizable(plan);
   planner::writeTrajectoryFile(o.out, workspace, plan);
 
   const opt::OptimizationResult& r = plan.optimization;

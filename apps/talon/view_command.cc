@@ -38,22 +38,8 @@ void runView(const ViewOptions& o) {
     if (const std::string why = view::rolloutMismatch(trajectory.reference, log); !why.empty())
       throw InputError(o.rollout + ": not a rollout of " + o.trajectory + ": " + why);
   }
-  nlohmann::json outcome;
-  if (!o.outcome.empty()) {
-    try {
-      outcome = nlohmann::json::parse(readFile(o.outcome));
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(o.outcome + ": not JSON (" + e.what() + ")");
-    }
-    const auto typed = [&](const char* key, bool boolean) {
-      return outcome.contains(key) &&
-             (boolean ? outcome[key].is_boolean() : outcome[key].is_string());
-    };
-    if (!outcome.is_object() || !typed("complete", true) || !typed("contact", true) ||
-        !typed("lift", true) || !typed("failure", false) ||
-        (outcome.contains("detail") && !typed("detail", false)))
-      throw InputError(o.outcome + ": not an outcome file (talon simulate --out writes one)");
-  }
+  const nlohmann::json outcome =
+      o.outcome.empty() ? nlohmann::json() : sim::readOutcomeFile(o.outcome);
   view::ViewInput input;
   input.title = !o.title.empty() ? o.title : o.trajectory;
   input.trajectory = &trajectory;

@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <mutex>
 #include <system_error>
 
 namespace talon {
@@ -15,8 +16,21 @@ bool holdsData(const fs::path& root) {
   return fs::is_regular_file(root / "config" / "robot.yaml", ec);
 }
 
+std::mutex& registryMutex() {
+  static std::mutex m;
+  return m;
+}
+std::string& registered() {
+  static std::string root;
+  return root;
+}
+
 std::string findRoot() {
   if (const char* env = std::getenv("TALON_DATA_DIR"); env != nullptr && *env != '\0') return env;
+  {
+    std::lock_guard<std::mutex> lock(registryMutex());
+    if (!registered().empty()) return registered();
+  }
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
@@ -32,6 +46,12 @@ std::string findRoot() {
 }
 
 }  // namespace
+
+bool registerInstalledDataRoot(const std::string& root) {
+  std::lock_guard<std::mutex> lock(registryMutex());
+  registered() = root;
+  return true;
+}
 
 std::string dataRoot() {
   static const std::string root = findRoot();  // the environment and the tree do not move

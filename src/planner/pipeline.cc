@@ -128,4 +128,9 @@ scene::Condition Pipeline::sampleCondition(std::uint64_t seed, std::uint64_t ind
   return conditionSampler().sample(seed, index, rejected);
 }
 
+void refuseUnoptimizable(const PlanResult& plan) {
+  if (plan.planned() && plan.optimization.status == opt::SolveStatus::kInvalidInput)
+    throw InputError("the initialization cannot be optimized: " + plan.optimization.message);
+}
+
 }  // namespace talon::planner

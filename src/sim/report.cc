@@ -37,6 +37,23 @@ nlohmann::ordered_json outcomeJson(const Outcome& o, const std::string& trajecto
             {"simulated_s", o.simulated_s}}}};
 }
 
+nlohmann::json readOutcomeFile(const std::string& path) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(readFile(path));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": not JSON (" + e.what() + ")");
+  }
+  const auto typed = [&](const char* key, bool boolean) {
+    return j.contains(key) && (boolean ? j[key].is_boolean() : j[key].is_string());
+  };
+  if (!j.is_object() || !typed("complete", true) || !typed("contact", true) ||
+      !typed("lift", true) || !typed("failure", false) ||
+      (j.contains("detail") && !typed("detail", false)))
+    throw InputError(path + ": not an outcome file (talon simulate --out writes one)");
+  return j;
+}
+
 const char* const kLogCsvHeader =
     "t,p_ref_x,p_ref_y,p_ref_z,p_x,p_y,p_z,ee_ref_x,ee_ref_y,ee_ref_z,ee_x,ee_y,ee_z,object_x,"
     "object_y,object_z,joint0,joint1,joint2,tilt_deg,thrust_n,gripper_m,finger_contacts,qw,qx,qy,"

@@ -128,12 +128,25 @@ TEST_F(ViewerTest, LogReaderRefusesDamagedFiles) {
   std::string old_header = good;
   old_header.replace(old_header.find(",qw,qx,qy,qz"), 12, "");
   refused("old.csv", old_header);
-  std::string nan = good;
-  nan.replace(nan.find('\n') + 1, 6, "nan,0.");
-  refused("nan.csv", nan);
-  std::string big = good;
-  big.replace(big.find('\n') + 1, 6, "1e300,");
-  refused("huge.csv", big);
+  // The first row's time cell, replaced whole: a number out of range, one that is not finite.
+  const std::size_t row = good.find('\n') + 1;
+  const std::size_t cell = good.find(',', row) - row;
+  const auto withTime = [&](const std::string& t) {
+    std::string text = good;
+    text.replace(row, cell, t);
+    return text;
+  };
+  const auto message = [&](const std::string& name, const std::string& text) {
+    try {
+      sim::readLogCsv(tmp_->write(name, text));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(message("huge.csv", withTime("1e300")).find("out of range"), std::string::npos);
+  EXPECT_NE(message("inf.csv", withTime("1e999")).find("not finite"), std::string::npos);
+  EXPECT_NE(message("word.csv", withTime("nan")).find("not a decimal number"), std::string::npos);
   std::string flipped = good;  // the last row's qw changed: no longer a rotation
   const std::size_t last_row = flipped.rfind('\n', flipped.size() - 2) + 1;
   std::size_t qw = last_row;

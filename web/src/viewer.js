@@ -84,14 +84,24 @@ const MASK = {
 
 // ---------------------------------------------------------------- options
 
+// decodeURIComponent, or null for a malformed escape (a hash like "#t=%" is ignored, not fatal).
+function decodePart(text) {
+  try {
+    return decodeURIComponent(text).trim();
+  } catch (e) {
+    return null;
+  }
+}
+
 function parseHash(hash) {
   const opts = { t: null, mask: false, play: false };
   const text = (hash || '').replace(/^#/, '');
   for (const part of text.split('&')) {
     if (!part) continue;
     const eq = part.indexOf('=');
-    const key = decodeURIComponent(eq < 0 ? part : part.slice(0, eq)).trim();
-    const value = eq < 0 ? '' : decodeURIComponent(part.slice(eq + 1)).trim();
+    const key = decodePart(eq < 0 ? part : part.slice(0, eq));
+    const value = eq < 0 ? '' : decodePart(part.slice(eq + 1));
+    if (key === null || value === null) continue;
     if (key === 'mask') opts.mask = value === '' || value === '1' || value === 'true';
     else if (key === 'play') opts.play = value === '' || value === '1' || value === 'true';
     else if (key === 't') {

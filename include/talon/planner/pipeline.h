@@ -59,6 +59,11 @@ struct PlanResult {
   bool usable() const { return inspected && report.usable; }
 };
 
+/// Throws InputError when @p plan's initial guess was made but could not be optimized (the
+/// optimizer's status invalid_input: a z0 of the wrong shape, range or durations), the refusal
+/// of `talon plan --init` and of the Python module.
+void refuseUnoptimizable(const PlanResult& plan);
+
 /// The pipeline. Immutable after construction and thread-safe; each thread plans with its own
 /// workspace (makeWorkspace()).
 class Pipeline {

@@ -16,6 +16,11 @@ namespace talon::sim {
 nlohmann::ordered_json outcomeJson(const Outcome& outcome, const std::string& trajectory,
                                    std::uint64_t seed);
 
+/// Reads an outcome file (`talon simulate --out`): a JSON object whose contact, lift and
+/// complete are booleans and failure (and detail, when present) strings. Throws InputError
+/// naming @p path otherwise.
+nlohmann::json readOutcomeFile(const std::string& path);
+
 /// The log as CSV, one row per logged instant, with a header line (kLogCsvHeader).
 std::string logCsv(const std::vector<LogRow>& log);
 /// The header line of logCsv (without the newline).
