@@ -273,25 +273,39 @@ Array logPoints(const Rollout& r, Vec3 (*get)(const sim::LogRow&)) {
   return pointsArray(v);
 }
 
+/// A trajectory argument, a PlanResult or the path of a trajectory file (read and checked as
+/// talon simulate reads it), as its condition, z and 100 Hz reference.
+struct TrajectoryArg {
+  scene::Condition condition;
+  VecX z;
+  traj::SampledTrajectory reference;
+  std::string name;  ///< the file, or "<python>"
+};
+
+TrajectoryArg trajectoryArg(const Planner& planner, const py::object& trajectory,
+                            const char* what) {
+  if (py::isinstance<py::str>(trajectory)) {
+    const std::string path = trajectory.cast<std::string>();
+    planner::TrajectoryFile f;
+    {
+      py::gil_scoped_release release;
+      f = planner::readTrajectoryFile(path, planner.pipeline());
+    }
+    return {f.condition, f.z, std::move(f.reference), path};
+  }
+  const PlanOutput& p = trajectory.cast<const PlanOutput&>();
+  p.requirePlanned(what);
+  return {p.plan.condition, p.plan.optimization.z, p.reference, "<python>"};
+}
+
 Rollout fly(const Planner& planner, const sim::Simulator& simulator, const py::object& trajectory,
             std::uint64_t seed, bool log) {
+  const TrajectoryArg t = trajectoryArg(planner, trajectory, "simulate");
   Rollout r;
   r.seed = seed;
-  traj::SampledTrajectory file_reference;
-  const traj::SampledTrajectory* reference = nullptr;
-  if (py::isinstance<py::str>(trajectory)) {
-    r.trajectory = trajectory.cast<std::string>();
-    py::gil_scoped_release release;
-    file_reference = planner::readTrajectoryFile(r.trajectory, planner.pipeline()).reference;
-    reference = &file_reference;
-  } else {
-    const PlanOutput& p = trajectory.cast<const PlanOutput&>();
-    p.requirePlanned("simulate");
-    reference = &p.reference;
-    r.trajectory = "<python>";
-  }
+  r.trajectory = t.name;
   py::gil_scoped_release release;
-  r.outcome = simulator.run(*reference, seed, log ? &r.log : nullptr);
+  r.outcome = simulator.run(t.reference, seed, log ? &r.log : nullptr);
   return r;
 }
 
@@ -757,16 +771,10 @@ The GIL is released during the rollout.)doc");
                 throw InputError("score: give a trajectory, or condition and z");
               c = condition.cast<Vec6>();
               zz = z.cast<VecX>();
-            } else if (py::isinstance<py::str>(trajectory)) {
-              const planner::TrajectoryFile f =
-                  planner::readTrajectoryFile(trajectory.cast<std::string>(), p->pipeline());
-              c = f.condition.vector();
-              zz = f.z;
             } else {
-              const PlanOutput& r = trajectory.cast<const PlanOutput&>();
-              r.requirePlanned("score");
-              c = r.plan.condition.vector();
-              zz = r.plan.optimization.z;
+              const TrajectoryArg t = trajectoryArg(*p, trajectory, "score");
+              c = t.condition.vector();
+              zz = t.z;
             }
             if (const std::string why = p->pipeline().conditionProblem(toCondition(c));
                 !why.empty())
