@@ -59,6 +59,11 @@ include(cmake/TalonModule.cmake)
 include(GNUInstallDirs)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# No floating-point contraction: GCC fuses a * b + c into one FMA wherever inlining lets it, so
+# results would depend on how the code is split into functions (a refactor would change plans
+# in their last bits, and through L-BFGS in their first). Off, every result is a function of the
+# source's arithmetic alone (docs/DECISIONS.md, "Reproducible arithmetic").
+add_compile_options(-ffp-contract=off)
 if(TALON_WERROR)
   add_compile_options(-Werror)
 endif()

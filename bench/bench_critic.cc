@@ -59,34 +59,37 @@ BENCHMARK(BM_CriticScoreWithInputGradient);
 // Psi(c, z) of a planned trajectory and the pullback of a feature gradient to dE/dz.
 void BM_FeaturesAndPullback(benchmark::State& state) {
   const planner::Pipeline pipeline = planner::Pipeline::load();
-  opt::WholeBodyProblem ws = pipeline.makeWorkspace();
   const scene::Condition c = pipeline.sampleCondition(7, 0);
-  const planner::PlanResult plan = pipeline.plan(c, *pipeline.heuristic(), ws, nullptr, {false});
-  const critic::FeatureMap map(critic::FeatureSettings{}, pipeline.layout());
+  const planner::PlanResult plan = pipeline.plan(c, *pipeline.heuristic(), nullptr, {false});
+  const critic::FeatureMap map(critic::FeatureSettings{}, pipeline.layout(), pipeline.robot(),
+                               pipeline.scene());
   traj::MincoS3 minco;
   Rng rng(3);
   const VecX g = rng.normalVector(map.size());
   for (auto _ : state) {
-    benchmark::DoNotOptimize(map.compute(ws, plan.optimization.z, &minco).data());
-    benchmark::DoNotOptimize(map.pullback(ws, plan.optimization.z, &minco, g).data());
+    pipeline.model().buildTrajectory(c, plan.optimization.z, &minco);
+    benchmark::DoNotOptimize(map.compute(c, plan.optimization.z, &minco).data());
+    benchmark::DoNotOptimize(map.pullback(plan.optimization.z, &minco, g).data());
   }
 }
 BENCHMARK(BM_FeaturesAndPullback);
 
 // J and dJ/dx at an optimized point; arg 0: PVO terms, 1: the EAC grasping cost.
 void BM_ObjectiveWithGradient(benchmark::State& state) {
-  const planner::Pipeline pipeline = planner::Pipeline::load();
-  opt::WholeBodyProblem ws = pipeline.makeWorkspace();
-  const scene::Condition c = pipeline.sampleCondition(7, 0);
-  const planner::PlanResult plan = pipeline.plan(c, *pipeline.heuristic(), ws, nullptr, {false});
-  ws.setCondition(c);
-  if (state.range(0) == 1)
-    ws.setGraspCost(critic::loadEacGraspCost(critic::defaultCriticModelPath(),
-                                             critic::defaultCriticPath(), pipeline.layout()));
-  const VecX x = ws.variablesFromZ(plan.optimization.z);
+  const planner::Pipeline base = planner::Pipeline::load();
+  const scene::Condition c = base.sampleCondition(7, 0);
+  const planner::PlanResult plan = base.plan(c, *base.heuristic(), nullptr, {false});
+  const planner::Pipeline pipeline =
+      state.range(0) == 1 ? base.withGraspCost(critic::loadEacGraspCost(
+                                critic::defaultCriticModelPath(), critic::defaultCriticPath(),
+                                base.layout(), base.robot(), base.scene()))
+                          : base;
+  const opt::ProblemModel& model = pipeline.model();
+  opt::Workspace ws = pipeline.makeWorkspace();
+  const VecX x = model.variablesFromZ(plan.optimization.z);
   VecX grad;
   for (auto _ : state)
-    benchmark::DoNotOptimize(ws.evaluate(x, &grad));
+    benchmark::DoNotOptimize(model.evaluate(c, x, &grad, ws));
   state.SetLabel(state.range(0) == 1 ? "eac" : "pvo");
 }
 BENCHMARK(BM_ObjectiveWithGradient)->Arg(0)->Arg(1);

@@ -77,8 +77,9 @@ struct Files {
   std::string sim = sim::defaultSimPath();
 };
 
-/// The loaded pipeline with what it loads on first use (the prior, the deployed planner, the
-/// simulator) and a pool of workspaces per grasping cost. Shared by every result it makes.
+/// The loaded pipeline with what it loads on first use (the prior, the learned-cost pipeline,
+/// the deployed planners, the simulator) and a pool of workspaces. Shared by every result it
+/// makes.
 class Planner : public std::enable_shared_from_this<Planner> {
  public:
   explicit Planner(Files files)
@@ -87,17 +88,28 @@ class Planner : public std::enable_shared_from_this<Planner> {
   const planner::Pipeline& pipeline() const { return pipeline_; }
   const Files& files() const { return files_; }
 
+  /// The pipeline of grasping cost @p grasp_cost ("pvo" or "eac").
+  const planner::Pipeline& pipeline(const std::string& grasp_cost) const {
+    if (critic::parseGraspCost(grasp_cost) == critic::GraspCostKind::kPvo) return pipeline_;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!learned_)
+      learned_ = std::make_unique<planner::Pipeline>(
+          deploy::withGraspCost(pipeline_, grasp_cost, files_.critic, files_.critic_config));
+    return *learned_;
+  }
   const planner::PriorInitializer& prior() const {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!prior_) prior_ = pipeline_.prior(files_.prior);
     return *prior_;
   }
-  const deploy::DeployedPlanner& deployed() const {
+  const deploy::DeployedPlanner& deployed(const std::string& grasp_cost) const {
+    const planner::Pipeline& p = pipeline(grasp_cost);
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!deployed_)
-      deployed_ = std::make_unique<deploy::DeployedPlanner>(deploy::DeployedPlanner::load(
-          pipeline_, files_.prior, files_.critic, files_.critic_config));
-    return *deployed_;
+    std::unique_ptr<deploy::DeployedPlanner>& d = deployed_[&p == &pipeline_ ? 0 : 1];
+    if (!d)
+      d = std::make_unique<deploy::DeployedPlanner>(
+          deploy::DeployedPlanner::load(p, files_.prior, files_.critic, files_.critic_config));
+    return *d;
   }
   const sim::Simulator& simulator() const {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -107,49 +119,46 @@ class Planner : public std::enable_shared_from_this<Planner> {
     return *simulator_;
   }
 
-  /// A workspace with grasping cost @p grasp_cost, from the pool or new.
-  std::unique_ptr<opt::WholeBodyProblem> takeWorkspace(const std::string& grasp_cost) const {
+  /// A workspace from the pool or new.
+  std::unique_ptr<opt::Workspace> takeWorkspace() const {
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      for (auto it = pool_.begin(); it != pool_.end(); ++it)
-        if (it->first == grasp_cost) {
-          std::unique_ptr<opt::WholeBodyProblem> w = std::move(it->second);
-          pool_.erase(it);
-          return w;
-        }
+      if (!pool_.empty()) {
+        std::unique_ptr<opt::Workspace> w = std::move(pool_.back());
+        pool_.pop_back();
+        return w;
+      }
     }
-    return std::make_unique<opt::WholeBodyProblem>(
-        deploy::makeWorkspace(pipeline_, grasp_cost, files_.critic, files_.critic_config));
+    return std::make_unique<opt::Workspace>(pipeline_.makeWorkspace());
   }
-  void giveBack(const std::string& grasp_cost, std::unique_ptr<opt::WholeBodyProblem> w) const {
+  void giveBack(std::unique_ptr<opt::Workspace> w) const {
     std::lock_guard<std::mutex> lock(mutex_);
-    pool_.emplace_back(grasp_cost, std::move(w));
+    pool_.push_back(std::move(w));
   }
 
  private:
   Files files_;
   planner::Pipeline pipeline_;
   mutable std::mutex mutex_;
+  mutable std::unique_ptr<planner::Pipeline> learned_;
   mutable std::unique_ptr<planner::PriorInitializer> prior_;
-  mutable std::unique_ptr<deploy::DeployedPlanner> deployed_;
+  mutable std::unique_ptr<deploy::DeployedPlanner> deployed_[2];
   mutable std::unique_ptr<sim::Simulator> simulator_;
-  mutable std::vector<std::pair<std::string, std::unique_ptr<opt::WholeBodyProblem>>> pool_;
+  mutable std::vector<std::unique_ptr<opt::Workspace>> pool_;
 };
 
 /// A workspace borrowed from a Planner's pool for one scope.
 class Borrowed {
  public:
-  Borrowed(const Planner& planner, std::string grasp_cost)
-      : planner_(planner), kind_(std::move(grasp_cost)), w_(planner.takeWorkspace(kind_)) {}
-  ~Borrowed() { planner_.giveBack(kind_, std::move(w_)); }
+  explicit Borrowed(const Planner& planner) : planner_(planner), w_(planner.takeWorkspace()) {}
+  ~Borrowed() { planner_.giveBack(std::move(w_)); }
   Borrowed(const Borrowed&) = delete;
   Borrowed& operator=(const Borrowed&) = delete;
-  opt::WholeBodyProblem& operator*() { return *w_; }
+  opt::Workspace& operator*() { return *w_; }
 
  private:
   const Planner& planner_;
-  std::string kind_;
-  std::unique_ptr<opt::WholeBodyProblem> w_;
+  std::unique_ptr<opt::Workspace> w_;
 };
 
 /// One plan, with the sampled trajectory it flies.
@@ -204,25 +213,25 @@ PlanOutput plan(const std::shared_ptr<const Planner>& self, const Vec6& conditio
   out.deployed = deploy;
   {
     py::gil_scoped_release release;
-    Borrowed workspace(*self, grasp_cost);
+    Borrowed workspace(*self);
+    const planner::Pipeline& chosen = self->pipeline(grasp_cost);
     if (deploy) {
-      const deploy::DeployResult r = self->deployed().plan(c, *workspace);
-      out.plan = deploy::deliveredPlan(r, c, *workspace);
+      const deploy::DeployedPlanner& deployed = self->deployed(grasp_cost);
+      const deploy::DeployResult r = deployed.plan(c, *workspace);
+      out.plan = deployed.delivered(r);
       out.accepted = r.ok();
       out.extra["deployment"] = deploy::deploymentJson(r);
     } else if (init_name.empty()) {
-      out.plan = pipeline.planFrom(c, planner::givenGuess(z0, "given"), *workspace);
+      out.plan = chosen.planFrom(c, planner::givenGuess(z0, "given"), *workspace);
     } else if (init_name == "prior") {
-      out.plan = pipeline.plan(c, self->prior(), *workspace);
+      out.plan = chosen.plan(c, self->prior(), *workspace);
     } else {
-      out.plan =
-          pipeline.plan(c, *pipeline.initializer(init_name, self->files().prior), *workspace);
+      out.plan = chosen.plan(c, *chosen.initializer(init_name, self->files().prior), *workspace);
     }
     planner::refuseUnoptimizable(out.plan);
     if (out.planned()) {
-      (*workspace).setCondition(c);
-      out.reference = planner::sampleTrajectory(*workspace, out.plan.optimization.z);
-      out.ee_W = planner::endEffectorPositions(*workspace, out.reference);
+      out.reference = chosen.model().sampleTrajectory(c, out.plan.optimization.z, 100.0);
+      out.ee_W = chosen.model().endEffectorPositions(out.reference);
     }
   }
   return out;
@@ -593,9 +602,8 @@ grasp_cost: 'pvo' or 'eac'. The GIL is released while planning.)doc")
             p.requirePlanned("save");
             if (path.empty()) throw InputError("save: empty path");
             py::gil_scoped_release release;
-            Borrowed workspace(*p.planner, p.grasp_cost);
-            (*workspace).setCondition(p.plan.condition);
-            planner::writeTrajectoryFile(path, *workspace, p.plan, 100.0, p.extra);
+            planner::writeTrajectoryFile(path, p.planner->pipeline(p.grasp_cost), p.plan, 100.0,
+                                         p.extra);
           },
           py::arg("path"), "Writes the trajectory file (what talon plan --out writes).")
       .def("__repr__", [](const PlanOutput& p) {
@@ -786,15 +794,16 @@ The GIL is released during the rollout.)doc");
             VecX psi, grad_z;
             {
               py::gil_scoped_release release;
-              const critic::FeatureMap features(h.critic().features(), p->pipeline().layout());
+              const planner::Pipeline& pipeline = p->pipeline();
+              const critic::FeatureMap features(h.critic().features(), pipeline.layout(),
+                                                pipeline.robot(), pipeline.scene());
               if (features.size() != h.critic().inputSize())
                 throw InputError(fmt::format("the critic takes {} features, the planner gives {}",
                                              h.critic().inputSize(), features.size()));
-              Borrowed workspace(*p, "pvo");
-              (*workspace).setCondition(toCondition(c));
               traj::MincoS3 minco;
               MatX jacobian;
-              psi = features.compute(*workspace, zz, &minco, gradient ? &jacobian : nullptr);
+              pipeline.model().buildTrajectory(toCondition(c), zz, &minco);
+              psi = features.compute(toCondition(c), zz, &minco, gradient ? &jacobian : nullptr);
               e = h.critic().evaluate(psi, h.settings().score, gradient);
               if (gradient) grad_z = -(jacobian.transpose() * e.energy_gradient);
             }

@@ -113,7 +113,7 @@ void runBenchDeploy(const BenchDeployOptions& o) {
   const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
   const deploy::DeployedPlanner planner =
       deploy::DeployedPlanner::load(pipeline, o.online, o.critic, o.critic_file);
-  opt::WholeBodyProblem ws = pipeline.makeWorkspace();
+  opt::Workspace ws = pipeline.makeWorkspace();
   std::vector<double> total, solve, critic_ms, prior;
   int calls = 0, accepted = 0;
   Progress progress("bench deploy: plans");

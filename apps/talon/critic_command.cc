@@ -348,7 +348,8 @@ void runGraspCostEval(const GraspCostOptions& o) {
   checkOutputs({o.out, stem + ".md", stem + ".png"}, true);
   const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
   const auto init = pipeline.prior(o.online, "online");
-  const auto cost = critic::loadEacGraspCost(o.critic, o.critic_file, pipeline.layout());
+  const auto cost = critic::loadEacGraspCost(o.critic, o.critic_file, pipeline.layout(),
+                                             pipeline.robot(), pipeline.scene());
   const critic::ScoreSettings score = critic::loadCriticSettings(o.critic_file).score;
   const sim::Simulator simulator(pipeline.robot(), pipeline.scene(),
                                  sim::loadSimSettings(o.sim_file));

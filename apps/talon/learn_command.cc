@@ -112,9 +112,7 @@ learn::ExecutionGate executionGate(const EvolveOptions& o, const planner::Pipeli
   gate.recovery_only = o.recovery_only;
   const sim::Simulator* sim = simulator->get();
   gate.accept = [&pipeline, sim](const scene::Condition& c, const VecX& z, std::uint64_t stream) {
-    opt::WholeBodyProblem ws = pipeline.makeWorkspace();
-    ws.setCondition(c);
-    return experiments::flyDecided(*sim, ws, z, (0x5EEDull << 40) | stream).complete;
+    return experiments::flyDecided(*sim, pipeline, c, z, (0x5EEDull << 40) | stream).complete;
   };
   return gate;
 }

@@ -28,11 +28,6 @@ struct PlanOptions {
   std::string critic_file = critic::defaultCriticPath();
 };
 
-// A workspace with the chosen grasp cost (--grasp-cost).
-opt::WholeBodyProblem makeWorkspace(const PlanOptions& o, const planner::Pipeline& pipeline) {
-  return deploy::makeWorkspace(pipeline, o.grasp_cost, o.critic, o.critic_file);
-}
-
 // The deployed planner (--deploy): prior -> optimize -> critic accept or retry; the accepted
 // (or, when none is, the last) attempt is written with the deployment report.
 void runDeployedPlan(const PlanOptions& o, const planner::Pipeline& pipeline,
@@ -41,10 +36,10 @@ void runDeployedPlan(const PlanOptions& o, const planner::Pipeline& pipeline,
     throw InputError("--deploy starts from the Online prior; --init does not apply");
   const deploy::DeployedPlanner planner =
       deploy::DeployedPlanner::load(pipeline, o.prior, o.critic, o.critic_file);
-  opt::WholeBodyProblem workspace = makeWorkspace(o, pipeline);
+  opt::Workspace workspace = pipeline.makeWorkspace();
   const deploy::DeployResult r = planner.plan(c, workspace);
-  const planner::PlanResult plan = deploy::deliveredPlan(r, c, workspace);
-  planner::writeTrajectoryFile(o.out, workspace, plan, 100.0,
+  const planner::PlanResult plan = planner.delivered(r);
+  planner::writeTrajectoryFile(o.out, pipeline, plan, 100.0,
                                {{"deployment", deploy::deploymentJson(r)}});
   for (const deploy::Attempt& a : r.attempts)
     std::cout << fmt::format("call {} ({}): {}\n", a.call, a.plan.init.method,
@@ -86,15 +81,15 @@ scene::Condition chosenCondition(const PlanOptions& o, const planner::Pipeline& 
 
 void runPlan(const PlanOptions& o) {
   checkOutputs({o.out, o.plot});
-  const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
+  const planner::Pipeline pipeline = deploy::withGraspCost(planner::Pipeline::load(o.files),
+                                                           o.grasp_cost, o.critic, o.critic_file);
   const scene::Condition c = chosenCondition(o, pipeline);
   if (o.deploy) return runDeployedPlan(o, pipeline, c);
   const std::unique_ptr<planner::Initializer> init = pipeline.initializer(o.init, o.prior);
-  opt::WholeBodyProblem workspace = makeWorkspace(o, pipeline);
-  const planner::PlanResult plan = pipeline.plan(c, *init, workspace);
+  const planner::PlanResult plan = pipeline.plan(c, *init);
   if (!plan.planned()) throw InputError("initialization failed: " + plan.init.message);
   planner::refuseUnoptimizable(plan);
-  planner::writeTrajectoryFile(o.out, workspace, plan);
+  planner::writeTrajectoryFile(o.out, pipeline, plan);
 
   const opt::OptimizationResult& r = plan.optimization;
   std::cout << fmt::format(
@@ -112,7 +107,7 @@ void runPlan(const PlanOptions& o) {
       1e3 * r.grasp.position_m, r.grasp.velocity_m_s, r.grasp.thrust_direction_deg, r.grasp_time_s,
       r.iterations, r.evaluations, plan.timings.init_ms, plan.timings.solve_ms,
       plan.timings.inspect_ms, plan.report.duration_s, o.out);
-  if (workspace.graspCost() != nullptr)
+  if (pipeline.model().graspCost() != nullptr)
     std::cout << fmt::format(
         "grasp cost eac: lambda_EAC E_EAC {:.3f}, support {:.3f} (the pass test bounds the generic "
         "penalties)\n",

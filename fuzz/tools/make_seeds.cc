@@ -80,14 +80,13 @@ int main(int argc, char** argv) {
     st.save((out / "safetensors" / "plain.safetensors").string());
 
     // A real plan from the heuristic: trajectory files at 100 Hz and 10 Hz, and datasets.
-    opt::WholeBodyProblem workspace = pipeline.makeWorkspace();
     const scene::Condition c = scene::Condition::fromVector(Vec6(-1.5, 0.2, 0.5, 1.5, -0.3, 0.4));
-    const planner::PlanResult plan = pipeline.plan(c, *pipeline.heuristic(), workspace);
+    const planner::PlanResult plan = pipeline.plan(c, *pipeline.heuristic());
     if (!plan.planned()) throw std::runtime_error("the seed plan failed: " + plan.init.message);
     // Low sample rates keep the files small (a 100 Hz file of ~230 KB runs ~20 inputs/s).
-    planner::writeTrajectoryFile((out / "trajectory_json" / "plan-10hz.json").string(), workspace,
+    planner::writeTrajectoryFile((out / "trajectory_json" / "plan-10hz.json").string(), pipeline,
                                  plan, 10.0);
-    planner::writeTrajectoryFile((out / "trajectory_json" / "plan-2hz.json").string(), workspace,
+    planner::writeTrajectoryFile((out / "trajectory_json" / "plan-2hz.json").string(), pipeline,
                                  plan, 2.0);
 
     learn::TrajectoryDataset d = learn::TrajectoryDataset::empty(z);

@@ -105,6 +105,13 @@ std::string valueText(int v) {
 std::string valueText(bool v) {
   return v ? "true" : "false";
 }
+std::string choiceList(const char* const* names, std::size_t count) {
+  std::string out;
+  for (std::size_t i = 0; i < count; ++i)
+    out += (i == 0 ? "" : i + 1 == count ? " or " : ", ") + std::string(names[i]);
+  return out;
+}
+
 std::string valueText(const std::string& v) {
   return v;
 }

@@ -94,13 +94,20 @@ std::string featureName(const FeatureLayout& layout, int k) {
   return fmt::format("{}.{}", kPhi[block], descriptorName(k - layout.phi(block)));
 }
 
-VecX FeatureMap::compute(const opt::WholeBodyProblem& problem, const VecX& z, traj::MincoS3* minco,
+FeatureMap::FeatureMap(const FeatureSettings& settings, const traj::ZLayout& layout,
+                       const robot::RobotParams& robot, const scene::Scene& scene)
+    : settings_(settings),
+      layout_(layout),
+      features_{layout.size()},
+      ee_(robot),
+      grasp_point_W_(scene.graspPoint()) {}
+
+VecX FeatureMap::compute(const scene::Condition& c, const VecX& z, traj::MincoS3* minco,
                          MatX* jacobian) const {
   if (z.size() != layout_.size())
     throw InputError(
         fmt::format("features: z has {} entries, the layout {}", z.size(), layout_.size()));
-  problem.buildTrajectory(z, minco);
-  VecX psi = ofBuilt(problem, z, *minco);
+  VecX psi = ofBuilt(c, z, *minco);
   if (jacobian != nullptr) {
     const FeatureLayout& f = features_;
     jacobian->setZero(f.size(), z.size());
@@ -109,23 +116,23 @@ VecX FeatureMap::compute(const opt::WholeBodyProblem& problem, const VecX& z, tr
     for (int row = f.eta(); row < f.size(); ++row) {
       unit.setZero();
       unit[row] = 1.0;
-      jacobian->row(row) = pullback(problem, z, minco, unit).transpose();
+      jacobian->row(row) = pullback(z, minco, unit).transpose();
     }
   }
   return psi;
 }
 
-VecX FeatureMap::ofBuilt(const opt::WholeBodyProblem& problem, const VecX& z,
+VecX FeatureMap::ofBuilt(const scene::Condition& c, const VecX& z,
                          const traj::MincoS3& built) const {
   TALON_DEMAND(z.size() == layout_.size() && built.pieces() == layout_.pieces(),
                "FeatureMap::ofBuilt: sizes do not match");
   const traj::MincoS3* minco = &built;
   const FeatureLayout& f = features_;
   const int grasp = layout_.graspWaypoint();
-  const scene::Scene& scene = problem.scene();
   VecX psi(f.size());
-  psi.head<3>() = scene.worldToLocal(problem.start());
-  psi.segment<3>(3) = scene.worldToLocal(problem.end());
+  // The condition as the trajectory's world endpoints carry it (local = world - grasp point).
+  psi.head<3>() = (c.start_local_m + grasp_point_W_) - grasp_point_W_;
+  psi.segment<3>(3) = (c.end_local_m + grasp_point_W_) - grasp_point_W_;
   psi.segment(f.z(), z.size()) = z;
   const double total = minco->totalDuration();
   const double t_g = minco->durations().head(grasp).sum();
@@ -137,11 +144,11 @@ VecX FeatureMap::ofBuilt(const opt::WholeBodyProblem& problem, const VecX& z,
     const Vec6 v = minco->pieceDerivative(p.piece, p.tau, 1);
     const Vec6 a = minco->pieceDerivative(p.piece, p.tau, 2);
     const Vec6 j = minco->pieceDerivative(p.piece, p.tau, 3);
-    const robot::EndEffectorState ee = problem.endEffector().evaluate(
-        x.head<3>(), v.head<3>(), a.head<3>(), j.head<3>(), x.tail<3>(), v.tail<3>());
-    psi[f.eta() + 2] = (ee.p_W - problem.graspPoint()).norm();
+    const robot::EndEffectorState ee =
+        ee_.evaluate(x.head<3>(), v.head<3>(), a.head<3>(), j.head<3>(), x.tail<3>(), v.tail<3>());
+    psi[f.eta() + 2] = (ee.p_W - grasp_point_W_).norm();
   }
-  const Vec3 origin = scene.localToWorld(Vec3::Zero());
+  const Vec3& origin = grasp_point_W_;
   const double offsets[3] = {-settings_.pre_offset_s, 0.0, settings_.post_offset_s};
   for (int k = 0; k < 3; ++k)
     descriptor(*minco, timePoint(*minco, grasp, offsets[k]), origin,
@@ -149,8 +156,7 @@ VecX FeatureMap::ofBuilt(const opt::WholeBodyProblem& problem, const VecX& z,
   return psi;
 }
 
-VecX FeatureMap::pullback(const opt::WholeBodyProblem& problem, const VecX& z, traj::MincoS3* minco,
-                          const VecX& g) const {
+VecX FeatureMap::pullback(const VecX& z, traj::MincoS3* minco, const VecX& g) const {
   TALON_DEMAND(g.size() == features_.size() && minco->pieces() == layout_.pieces() &&
                    z.size() == layout_.size(),
                "FeatureMap::pullback: sizes do not match (call compute() first)");
@@ -158,7 +164,7 @@ VecX FeatureMap::pullback(const opt::WholeBodyProblem& problem, const VecX& z, t
   VecX grad_z = VecX::Zero(z.size());
   MatX6 grad_c = MatX6::Zero(traj::MincoS3::kCoeffs * m, traj::MincoS3::kDim);
   VecX grad_T = VecX::Zero(m);
-  accumulate(problem, *minco, g, &grad_c, &grad_T, &grad_z);
+  accumulate(*minco, g, &grad_c, &grad_T, &grad_z);
   Mat6X grad_q(traj::MincoS3::kDim, m - 1);
   VecX grad_d(m);
   minco->propagateGradient(grad_c, grad_T, &grad_q, &grad_d);
@@ -167,8 +173,8 @@ VecX FeatureMap::pullback(const opt::WholeBodyProblem& problem, const VecX& z, t
   return grad_z;
 }
 
-void FeatureMap::accumulate(const opt::WholeBodyProblem& problem, const traj::MincoS3& built,
-                            const VecX& g, MatX6* grad_c, VecX* grad_T, VecX* grad_z) const {
+void FeatureMap::accumulate(const traj::MincoS3& built, const VecX& g, MatX6* grad_c, VecX* grad_T,
+                            VecX* grad_z) const {
   const FeatureLayout& f = features_;
   const int m = layout_.pieces();
   TALON_DEMAND(g.size() == f.size() && built.pieces() == m && grad_z->size() == layout_.size() &&
@@ -191,10 +197,10 @@ void FeatureMap::accumulate(const opt::WholeBodyProblem& problem, const traj::Mi
     const Vec6 v = minco->pieceDerivative(p.piece, p.tau, 1);
     const Vec6 a = minco->pieceDerivative(p.piece, p.tau, 2);
     const Vec6 j = minco->pieceDerivative(p.piece, p.tau, 3);
-    const robot::EndEffectorKinematics& ee = problem.endEffector();
+    const robot::EndEffectorKinematics& ee = ee_;
     const robot::EndEffectorState s =
         ee.evaluate(x.head<3>(), v.head<3>(), a.head<3>(), j.head<3>(), x.tail<3>(), v.tail<3>());
-    const Vec3 dp = s.p_W - problem.graspPoint();
+    const Vec3 dp = s.p_W - grasp_point_W_;
     const double b = dp.norm();
     if (b > 1e-12) {
       const robot::EndEffectorGradient eg =

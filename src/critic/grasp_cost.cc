@@ -9,11 +9,8 @@
 namespace talon::critic {
 
 EacGraspCost::EacGraspCost(std::shared_ptr<const Critic> critic, const ScoreSettings& score,
-                           const CostSettings& cost, const traj::ZLayout& layout)
-    : critic_(std::move(critic)),
-      score_(score),
-      cost_(cost),
-      map_(critic_ != nullptr ? critic_->features() : FeatureSettings{}, layout) {
+                           const CostSettings& cost, FeatureMap map)
+    : critic_(std::move(critic)), score_(score), cost_(cost), map_(std::move(map)) {
   if (critic_ == nullptr) throw InputError("EAC grasp cost: no critic");
   if (critic_->inputSize() != map_.size())
     throw InputError(
@@ -21,10 +18,11 @@ EacGraspCost::EacGraspCost(std::shared_ptr<const Critic> critic, const ScoreSett
                     critic_->inputSize(), map_.size()));
 }
 
-opt::GraspCost::Value EacGraspCost::evaluate(const opt::WholeBodyProblem& problem,
+opt::GraspCost::Value EacGraspCost::evaluate(const opt::ProblemModel&,
+                                             const scene::Condition& condition,
                                              const traj::MincoS3& minco, const VecX& z,
                                              const Gradient* gradient) const {
-  const VecX psi = map_.ofBuilt(problem, z, minco);
+  const VecX psi = map_.ofBuilt(condition, z, minco);
   const CriticEvaluation e = critic_->evaluate(psi, score_, gradient != nullptr);
   Value v;
   v.grasp = cost_.lambda_eac * e.energy;
@@ -43,17 +41,20 @@ opt::GraspCost::Value EacGraspCost::evaluate(const opt::WholeBodyProblem& proble
       g[k] += cost_.lambda_support * 2.0 * excess * (s > 0.0 ? 1.0 : -1.0) / sd[k];
   }
   if (gradient != nullptr)
-    map_.accumulate(problem, minco, g, gradient->coefficients, gradient->durations, gradient->z);
+    map_.accumulate(minco, g, gradient->coefficients, gradient->durations, gradient->z);
   return v;
 }
 
 std::shared_ptr<const EacGraspCost> loadEacGraspCost(const std::string& critic_path,
                                                      const std::string& settings_path,
-                                                     const traj::ZLayout& layout) {
+                                                     const traj::ZLayout& layout,
+                                                     const robot::RobotParams& robot,
+                                                     const scene::Scene& scene) {
   const CriticSettings settings = loadCriticSettings(settings_path);
-  return std::make_shared<const EacGraspCost>(
-      std::make_shared<const Critic>(Critic::load(critic_path)), settings.score, settings.cost,
-      layout);
+  auto critic = std::make_shared<const Critic>(Critic::load(critic_path));
+  FeatureMap map(critic->features(), layout, robot, scene);
+  return std::make_shared<const EacGraspCost>(std::move(critic), settings.score, settings.cost,
+                                              std::move(map));
 }
 
 GraspCostKind parseGraspCost(const std::string& name) {

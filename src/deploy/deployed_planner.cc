@@ -38,7 +38,7 @@ DeployedPlanner::DeployedPlanner(const planner::Pipeline& pipeline, learn::Traje
       inits_(std::move(prior), settings.deploy, pipeline.layout()),
       critic_(std::move(critic)),
       settings_(settings),
-      features_(critic_.features(), pipeline.layout()),
+      features_(critic_.features(), pipeline.layout(), pipeline.robot(), pipeline.scene()),
       tau_(critic_.threshold(settings.score)) {
   settings_.validate();
   if (critic_.inputSize() != features_.size())
@@ -69,17 +69,16 @@ planner::InitResult DeployInitializer::initialization(const scene::Condition& co
   return r;
 }
 
-critic::CriticEvaluation DeployedPlanner::judge(const opt::WholeBodyProblem& workspace,
-                                                const VecX& z, VecX* features,
-                                                bool gradient) const {
+critic::CriticEvaluation DeployedPlanner::judge(const scene::Condition& condition, const VecX& z,
+                                                VecX* features, bool gradient) const {
   traj::MincoS3 minco;
-  const VecX psi = features_.compute(workspace, z, &minco);
+  pipeline_.model().buildTrajectory(condition, z, &minco);
+  const VecX psi = features_.compute(condition, z, &minco);
   if (features != nullptr) *features = psi;
   return critic_.evaluate(psi, settings_.score, gradient);
 }
 
-DeployResult DeployedPlanner::plan(const scene::Condition& condition,
-                                   opt::WholeBodyProblem& workspace,
+DeployResult DeployedPlanner::plan(const scene::Condition& condition, opt::Workspace& workspace,
                                    const DeployOptions& options) const {
   const auto t0 = std::chrono::steady_clock::now();
   DeployResult result;
@@ -102,7 +101,7 @@ DeployResult DeployedPlanner::plan(const scene::Condition& condition,
       a.rejection = "not planned: " + a.plan.init.message;
     } else {
       const auto tc = std::chrono::steady_clock::now();
-      a.critic = judge(workspace, a.plan.optimization.z, &a.features);
+      a.critic = judge(condition, a.plan.optimization.z, &a.features);
       a.critic_ms = msSince(tc);
       result.timings.critic_ms += a.critic_ms;
       if (!a.plan.passed())
@@ -156,25 +155,21 @@ nlohmann::ordered_json deploymentJson(const DeployResult& r) {
           {"attempts", attempts}};
 }
 
-planner::PlanResult deliveredPlan(const DeployResult& r, const scene::Condition& condition,
-                                  opt::WholeBodyProblem& workspace) {
+planner::PlanResult DeployedPlanner::delivered(const DeployResult& r) const {
   if (r.attempts.empty()) throw InputError("the deployed planner made no attempt");
   const Attempt& shown = r.ok() ? r.chosen() : r.attempts.back();
   if (!shown.plan.planned()) throw InputError("no attempt could be planned: " + shown.rejection);
   planner::PlanResult plan = shown.plan;
-  workspace.setCondition(condition);
-  plan.report = opt::inspect(workspace, plan.optimization.z, 1e-3);
+  plan.report = opt::inspect(pipeline_.model(), plan.condition, plan.optimization.z, 1e-3);
   plan.inspected = true;
   return plan;
 }
 
-opt::WholeBodyProblem makeWorkspace(const planner::Pipeline& pipeline,
-                                    const std::string& grasp_cost, const std::string& critic_path,
-                                    const std::string& settings_path) {
-  opt::WholeBodyProblem workspace = pipeline.makeWorkspace();
-  if (critic::parseGraspCost(grasp_cost) == critic::GraspCostKind::kEac)
-    workspace.setGraspCost(critic::loadEacGraspCost(critic_path, settings_path, pipeline.layout()));
-  return workspace;
+planner::Pipeline withGraspCost(const planner::Pipeline& pipeline, const std::string& grasp_cost,
+                                const std::string& critic_path, const std::string& settings_path) {
+  if (critic::parseGraspCost(grasp_cost) == critic::GraspCostKind::kPvo) return pipeline;
+  return pipeline.withGraspCost(critic::loadEacGraspCost(
+      critic_path, settings_path, pipeline.layout(), pipeline.robot(), pipeline.scene()));
 }
 
 }  // namespace talon::deploy

@@ -61,16 +61,19 @@ double discreteFrechet(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
   return prev[m - 1];
 }
 
-std::vector<Vec3> endEffectorPath(const opt::WholeBodyProblem& ws, const VecX& z, double rate_hz) {
-  return planner::endEffectorPositions(ws, planner::sampleTrajectory(ws, z, rate_hz));
-}
-
 namespace {
 using Json = nlohmann::ordered_json;
 
+// The world end-effector path of (c, z), sampled at @p rate_hz.
+std::vector<Vec3> endEffectorPath(const planner::Pipeline& pipeline, const scene::Condition& c,
+                                  const VecX& z, double rate_hz = 200.0) {
+  const opt::ProblemModel& model = pipeline.model();
+  return model.endEffectorPositions(model.sampleTrajectory(c, z, rate_hz));
+}
+
 // The optimized z from a guess (nullopt-like: empty when the guess cannot be optimized).
 VecX optimized(const planner::Pipeline& pipeline, const scene::Condition& c, const VecX& z0,
-               opt::WholeBodyProblem& ws) {
+               opt::Workspace& ws) {
   planner::InitResult g;
   g.ok = true;
   g.z = z0;
@@ -80,8 +83,9 @@ VecX optimized(const planner::Pipeline& pipeline, const scene::Condition& c, con
   return r.optimization.z;
 }
 
-std::vector<Vec3> samplesOf(const opt::WholeBodyProblem& ws, const VecX& z, int n) {
-  return equalArcSamples(endEffectorPath(ws, z), n);
+std::vector<Vec3> samplesOf(const planner::Pipeline& pipeline, const scene::Condition& c,
+                            const VecX& z, int n) {
+  return equalArcSamples(endEffectorPath(pipeline, c, z), n);
 }
 
 // ---- (a, b)
@@ -99,18 +103,18 @@ Json sensitivity(const planner::Pipeline& pipeline, const planner::Initializer& 
   std::vector<scene::Condition> cond(o.sensitivity_conditions);
   parallelFor(
       o.sensitivity_conditions, o.threads, [&] { return pipeline.makeWorkspace(); },
-      [&](opt::WholeBodyProblem& ws, int i) {
+      [&](opt::Workspace& ws, int i) {
         cond[i] = pipeline.sampleCondition(o.seed, i);
         const planner::InitResult g = init.initialize(cond[i]);
         if (!g.ok) return;
         init_z[i] = g.z;
         base_z[i] = optimized(pipeline, cond[i], g.z, ws);
-        if (base_z[i].size() > 0) base_path[i] = samplesOf(ws, base_z[i], o.samples);
+        if (base_z[i].size() > 0) base_path[i] = samplesOf(pipeline, cond[i], base_z[i], o.samples);
       });
   std::atomic<int> done{0};
   parallelFor(
       total, o.threads, [&] { return pipeline.makeWorkspace(); },
-      [&](opt::WholeBodyProblem& ws, int job) {
+      [&](opt::Workspace& ws, int job) {
         const int i = job / per, k = job % per;
         if (base_path[i].empty()) return;
         VecX z0 = init_z[i];
@@ -121,7 +125,8 @@ Json sensitivity(const planner::Pipeline& pipeline, const planner::Initializer& 
           z0.tail(layout.pieces()) *= 1.0 + o.duration_deltas[k - w * 6 * np];
         }
         const VecX z = optimized(pipeline, cond[i], z0, ws);
-        if (z.size() > 0) dist[job] = discreteFrechet(samplesOf(ws, z, o.samples), base_path[i]);
+        if (z.size() > 0)
+          dist[job] = discreteFrechet(samplesOf(pipeline, cond[i], z, o.samples), base_path[i]);
         tick(++done, total);
       });
   // Mean over conditions of each (waypoint, coordinate, delta) and duration delta.
@@ -192,11 +197,11 @@ Json nearby(const planner::Pipeline& pipeline, const planner::Initializer& init,
   std::vector<std::vector<Vec3>> paths(n);
   parallelFor(
       n, o.threads, [&] { return pipeline.makeWorkspace(); },
-      [&](opt::WholeBodyProblem& ws, int i) {
+      [&](opt::Workspace& ws, int i) {
         const planner::InitResult g = init.initialize(conds[i]);
         if (!g.ok) return;
         const VecX z = optimized(pipeline, conds[i], g.z, ws);
-        if (z.size() > 0) paths[i] = samplesOf(ws, z, o.samples);
+        if (z.size() > 0) paths[i] = samplesOf(pipeline, conds[i], z, o.samples);
       });
   std::vector<int> ok;
   for (int i = 0; i < n; ++i)
@@ -256,17 +261,19 @@ struct Canonical {
 
 constexpr int kPartSamples = 33;
 
-Mat3 headingRotation(const opt::WholeBodyProblem& ws) {
-  Vec3 d = ws.end() - ws.start();
+Mat3 headingRotation(const opt::Endpoints& ends) {
+  Vec3 d = ends.end_W - ends.start_W;
   d.z() = 0.0;
   const double yaw = d.norm() > 1e-9 ? std::atan2(d.y(), d.x()) : 0.0;
   return Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
 }
 
-Canonical canonical(const opt::WholeBodyProblem& ws, const VecX& z, int samples) {
+Canonical canonical(const planner::Pipeline& pipeline, const scene::Condition& condition,
+                    const VecX& z, int samples) {
   Canonical c;
-  const traj::SampledTrajectory s = planner::sampleTrajectory(ws, z, 200.0);
-  const std::vector<Vec3> path = planner::endEffectorPositions(ws, s);
+  const opt::ProblemModel& model = pipeline.model();
+  const traj::SampledTrajectory s = model.sampleTrajectory(condition, z, 200.0);
+  const std::vector<Vec3> path = model.endEffectorPositions(s);
   std::vector<Vec3> pre, post;
   for (int k = 0; k < s.size(); ++k)
     (s.time(k) <= s.grasp_time_s ? pre : post).push_back(path[k]);
@@ -275,8 +282,8 @@ Canonical canonical(const opt::WholeBodyProblem& ws, const VecX& z, int samples)
   std::vector<Vec3> all = pre;
   all.insert(all.end(), post.begin() + 1, post.end());
   c.world = equalArcSamples(all, samples);
-  c.R = headingRotation(ws);
-  c.origin = ws.graspPoint();
+  c.R = headingRotation(model.endpoints(condition));
+  c.origin = model.graspPoint();
   auto length = [](const std::vector<Vec3>& p) {
     double l = 0.0;
     for (std::size_t i = 1; i < p.size(); ++i)
@@ -329,7 +336,7 @@ Json acrossConditions(const planner::Pipeline& pipeline, const planner::Initiali
   std::atomic<int> done{0};
   parallelFor(
       nd + ne, o.threads, [&] { return pipeline.makeWorkspace(); },
-      [&](opt::WholeBodyProblem& ws, int k) {
+      [&](opt::Workspace& ws, int k) {
         const bool is_dev = k < nd;
         const scene::Condition c = is_dev ? pipeline.sampleCondition(o.seed, 1000 + k)
                                           : pipeline.sampleCondition(o.seed + 1, k - nd);
@@ -337,7 +344,7 @@ Json acrossConditions(const planner::Pipeline& pipeline, const planner::Initiali
         const planner::InitResult g = init.initialize(c);
         if (g.ok) {
           const VecX z = optimized(pipeline, c, g.z, ws);
-          if (z.size() > 0) (is_dev ? dev[k] : eva[k - nd]) = canonical(ws, z, o.samples);
+          if (z.size() > 0) (is_dev ? dev[k] : eva[k - nd]) = canonical(pipeline, c, z, o.samples);
         }
         tick(++done, nd + ne);
       });

@@ -96,9 +96,9 @@ class SceneLabeller {
         heuristic_(pipeline.heuristic()),
         offline_(offline, pipeline.layout(), "offline"),
         deploy_(online, job.settings.deploy, pipeline.layout()),
-        features_(job.settings.features, pipeline.layout()) {}
+        features_(job.settings.features, pipeline.layout(), pipeline.robot(), pipeline.scene()) {}
 
-  LabelDataset label(int scene, opt::WholeBodyProblem& workspace) const {
+  LabelDataset label(int scene, opt::Workspace& workspace) const {
     const scene::Condition c = pipeline_.sampleCondition(job_.seed, scene);
     const std::uint64_t sim_seed = (job_.seed << 32) | static_cast<std::uint64_t>(scene);
     struct Candidate {
@@ -162,10 +162,11 @@ class SceneLabeller {
       d.iterations(i) = plan.optimization.iterations;
       d.passed(i) = plan.passed();
       d.usable(i) = plan.usable();
-      d.features.row(i) = features_.compute(workspace, z, &minco).transpose();
+      pipeline_.model().buildTrajectory(c, z, &minco);
+      d.features.row(i) = features_.compute(c, z, &minco).transpose();
       try {
         const sim::Outcome o = simulator_.run(
-            planner::sampleTrajectory(workspace, z, simulator_.settings().reference_rate_hz),
+            pipeline_.model().sampleTrajectory(c, z, simulator_.settings().reference_rate_hz),
             sim_seed, sim::RunOptions{true});
         d.labels.row(i) << o.contact, o.lift, o.complete;
         d.failure(i) = static_cast<int>(o.failure);
@@ -376,7 +377,7 @@ int collectLabels(const planner::Pipeline& pipeline, const sim::Simulator& simul
     std::mutex m;
     parallelFor(
         count, job.threads, [&] { return pipeline.makeWorkspace(); },
-        [&](opt::WholeBodyProblem& ws, int i) {
+        [&](opt::Workspace& ws, int i) {
           rows[i] = labeller.label(first + i, ws);
           const int d = ++scene_done;
           if (progress) {

@@ -20,7 +20,7 @@ std::vector<ExecutionRun> runExecution(const planner::Pipeline& pipeline,
   const double rate_hz = simulator.settings().reference_rate_hz;
   parallelFor(
       conditions, threads, [&] { return pipeline.makeWorkspace(); },
-      [&](opt::WholeBodyProblem& workspace, int k) {
+      [&](opt::Workspace& workspace, int k) {
         ExecutionRun& run = runs[k];
         run.index = k;
         const planner::PlanResult plan =
@@ -29,20 +29,20 @@ std::vector<ExecutionRun> runExecution(const planner::Pipeline& pipeline,
         if (plan.planned()) {
           run.passed = plan.passed();
           run.objective = plan.optimization.objective;
-          run.outcome =
-              simulator.run(planner::sampleTrajectory(workspace, plan.optimization.z, rate_hz), k);
+          run.outcome = simulator.run(
+              pipeline.model().sampleTrajectory(plan.condition, plan.optimization.z, rate_hz), k);
         }
         ticker.tick();
       });
   return runs;
 }
 
-sim::Outcome flyDecided(const sim::Simulator& simulator, const opt::WholeBodyProblem& workspace,
-                        const VecX& z, std::uint64_t seed) {
+sim::Outcome flyDecided(const sim::Simulator& simulator, const planner::Pipeline& pipeline,
+                        const scene::Condition& condition, const VecX& z, std::uint64_t seed) {
   try {
     return simulator.run(
-        planner::sampleTrajectory(workspace, z, simulator.settings().reference_rate_hz), seed,
-        sim::RunOptions{true});
+        pipeline.model().sampleTrajectory(condition, z, simulator.settings().reference_rate_hz),
+        seed, sim::RunOptions{true});
   } catch (const InputError&) {
     sim::Outcome o;
     o.failure = sim::Failure::kDiverged;  // a reference it cannot fly
@@ -127,12 +127,13 @@ RolloutThroughput measureRolloutThroughput(const planner::Pipeline& pipeline,
   const std::unique_ptr<planner::Initializer> heuristic = pipeline.heuristic();
   const double rate_hz = simulator.settings().reference_rate_hz;
   std::vector<sim::Reference> refs;
-  opt::WholeBodyProblem workspace = pipeline.makeWorkspace();
+  opt::Workspace workspace = pipeline.makeWorkspace();
   for (int k = 0; k < rollouts; ++k) {
     const planner::PlanResult plan =
         pipeline.plan(pipeline.sampleCondition(seed, k), *heuristic, workspace, nullptr, {false});
     if (plan.planned())
-      refs.push_back(planner::sampleTrajectory(workspace, plan.optimization.z, rate_hz));
+      refs.push_back(
+          pipeline.model().sampleTrajectory(plan.condition, plan.optimization.z, rate_hz));
   }
   RolloutThroughput t;
   t.rollouts = static_cast<int>(refs.size());

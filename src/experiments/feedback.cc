@@ -13,8 +13,8 @@
 namespace talon::experiments {
 
 namespace {
-FeedbackRun fly(const planner::PlanResult& plan, int calls, const sim::Simulator& simulator, int k,
-                opt::WholeBodyProblem& ws) {
+FeedbackRun fly(const planner::Pipeline& pipeline, const planner::PlanResult& plan, int calls,
+                const sim::Simulator& simulator, int k) {
   FeedbackRun r;
   r.calls = calls;
   r.planned = plan.planned() && plan.optimization.status != opt::SolveStatus::kInvalidInput;
@@ -23,8 +23,7 @@ FeedbackRun fly(const planner::PlanResult& plan, int calls, const sim::Simulator
     return r;
   }
   r.passed = plan.passed();
-  ws.setCondition(plan.condition);
-  const sim::Outcome o = flyDecided(simulator, ws, plan.optimization.z, k);
+  const sim::Outcome o = flyDecided(simulator, pipeline, plan.condition, plan.optimization.z, k);
   r.complete = o.complete;
   r.failure = sim::failureName(o.failure);
   return r;
@@ -45,16 +44,16 @@ FeedbackScenes runFeedback(
   ProgressTicker ticker(scenes, progress);
   parallelFor(
       scenes, threads, [&] { return pipeline.makeWorkspace(); },
-      [&](opt::WholeBodyProblem& ws, int k) {
+      [&](opt::Workspace& ws, int k) {
         const scene::Condition c = pipeline.sampleCondition(seed, k);
         for (std::size_t d = 0; d < designs.size(); ++d)
-          out.runs[d][k] =
-              fly(pipeline.plan(c, *designs[d].second, ws, nullptr, {false}), 1, simulator, k, ws);
+          out.runs[d][k] = fly(pipeline, pipeline.plan(c, *designs[d].second, ws, nullptr, {false}),
+                               1, simulator, k);
         if (eac != nullptr) {
           const deploy::DeployResult r = eac->plan(c, ws, {false, false});
           FeedbackRun run;
           if (r.ok()) {
-            run = fly(r.chosen().plan, r.calls(), simulator, k, ws);
+            run = fly(pipeline, r.chosen().plan, r.calls(), simulator, k);
           } else {
             run.calls = r.calls();
             run.planned = true;

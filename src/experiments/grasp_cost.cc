@@ -22,7 +22,7 @@ double logSigmoid(double x) {
 GraspCostRun runOne(const planner::Pipeline& pipeline, const planner::InitResult& guess,
                     const scene::Condition& c, const critic::EacGraspCost& cost,
                     const critic::ScoreSettings& score, const sim::Simulator& simulator, int k,
-                    opt::WholeBodyProblem& ws) {
+                    opt::Workspace& ws) {
   GraspCostRun r;
   const planner::PlanResult plan = pipeline.planFrom(c, guess, ws, {false});
   r.planned = plan.planned() && plan.optimization.status != opt::SolveStatus::kInvalidInput;
@@ -34,14 +34,14 @@ GraspCostRun runOne(const planner::Pipeline& pipeline, const planner::InitResult
   r.solve_ms = plan.timings.solve_ms;
   r.iterations = plan.optimization.iterations;
   r.grasp = plan.optimization.grasp;
-  ws.setCondition(c);
   traj::MincoS3 minco;
-  r.features = cost.featureMap().compute(ws, plan.optimization.z, &minco);
+  pipeline.model().buildTrajectory(c, plan.optimization.z, &minco);
+  r.features = cost.featureMap().compute(c, plan.optimization.z, &minco);
   const critic::CriticEvaluation e = cost.critic().evaluate(r.features, score, false);
   for (int h = 0; h < critic::kHeads; ++h)
     r.scores[h] = logSigmoid(e.conservative[h]);
   r.score = e.score;
-  r.outcome = flyDecided(simulator, ws, plan.optimization.z, k);
+  r.outcome = flyDecided(simulator, pipeline, c, plan.optimization.z, k);
   return r;
 }
 }  // namespace
@@ -54,20 +54,18 @@ std::vector<GraspCostScene> runGraspCost(const planner::Pipeline& pipeline,
                                          std::uint64_t seed, int threads,
                                          const std::function<void(int, int)>& progress) {
   TALON_DEMAND(cost != nullptr, "runGraspCost: no EAC cost");
+  const planner::Pipeline learned = pipeline.withGraspCost(cost);
   std::vector<GraspCostScene> out(scenes);
   ProgressTicker ticker(scenes, progress);
   parallelFor(
       scenes, threads, [&] { return pipeline.makeWorkspace(); },
-      [&](opt::WholeBodyProblem& ws, int k) {
+      [&](opt::Workspace& ws, int k) {
         const scene::Condition c = pipeline.sampleCondition(seed, k);
         const planner::InitResult guess = init.initialize(c);
         GraspCostScene& s = out[k];
         s.index = k;
-        ws.setGraspCost(nullptr);
         s.pvo = runOne(pipeline, guess, c, *cost, score, simulator, k, ws);
-        ws.setGraspCost(cost);
-        s.eac = runOne(pipeline, guess, c, *cost, score, simulator, k, ws);
-        ws.setGraspCost(nullptr);
+        s.eac = runOne(learned, guess, c, *cost, score, simulator, k, ws);
         ticker.tick();
       });
   return out;

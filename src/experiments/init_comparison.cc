@@ -59,12 +59,12 @@ InitComparison compareInitializers(
     std::mutex mutex;
     const double rate_hz = simulator->settings().reference_rate_hz;
     parallelFor(
-        n, threads, [&] { return pipeline.makeWorkspace(); },
-        [&](opt::WholeBodyProblem& workspace, int k) {
+        n, threads, [] { return 0; },
+        [&](int, int k) {
           if (plans[k].planned()) {
-            workspace.setCondition(plans[k].condition);
-            outcomes[k] = simulator->run(
-                planner::sampleTrajectory(workspace, plans[k].optimization.z, rate_hz), k);
+            outcomes[k] = simulator->run(pipeline.model().sampleTrajectory(
+                                             plans[k].condition, plans[k].optimization.z, rate_hz),
+                                         k);
           } else {
             outcomes[k].failure = sim::Failure::kNoContact;
             outcomes[k].detail = "no initialization";

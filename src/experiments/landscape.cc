@@ -12,11 +12,11 @@
 
 namespace talon::experiments {
 
-VecX randomInitialization(const opt::WholeBodyProblem& problem, Rng& rng) {
-  const traj::ZLayout layout = problem.settings().layout();
-  const Vec3 grasp_b = problem.graspPoint() + Vec3(0.0, 0.0, 0.24);
-  const Vec3 lo = problem.start().cwiseMin(problem.end()).cwiseMin(grasp_b) - Vec3(0.2, 0.5, 0.2);
-  const Vec3 hi = problem.start().cwiseMax(problem.end()).cwiseMax(grasp_b) + Vec3(0.2, 0.5, 0.4);
+VecX randomInitialization(const traj::ZLayout& layout, const opt::Endpoints& ends,
+                          const Vec3& grasp_point_W, Rng& rng) {
+  const Vec3 grasp_b = grasp_point_W + Vec3(0.0, 0.0, 0.24);
+  const Vec3 lo = ends.start_W.cwiseMin(ends.end_W).cwiseMin(grasp_b) - Vec3(0.2, 0.5, 0.2);
+  const Vec3 hi = ends.start_W.cwiseMax(ends.end_W).cwiseMax(grasp_b) + Vec3(0.2, 0.5, 0.4);
   VecX z(layout.size());
   for (int i = 0; i < layout.waypoints(); ++i) {
     for (int k = 0; k < 3; ++k)
@@ -30,9 +30,7 @@ VecX randomInitialization(const opt::WholeBodyProblem& problem, Rng& rng) {
   return z;
 }
 
-VecX pathSignature(const opt::WholeBodyProblem& problem, const VecX& z) {
-  traj::MincoS3 minco;
-  problem.buildTrajectory(z, &minco);
+VecX pathSignature(const traj::MincoS3& minco) {
   constexpr int kPoints = 21;
   VecX sig(6 * kPoints);
   for (int k = 0; k < kPoints; ++k)
@@ -79,8 +77,9 @@ std::array<LandscapeLevel, 4> runLandscape(const planner::Pipeline& pipeline,
     s.objective_level = static_cast<opt::ObjectiveLevel>(l);
     const planner::Pipeline level_pipeline(pipeline.robot(), pipeline.scene(), s,
                                            pipeline.heuristicSettings());
-    opt::WholeBodyProblem problem = level_pipeline.makeWorkspace();
-    problem.setCondition(condition);
+    const opt::ProblemModel& model = level_pipeline.model();
+    opt::Workspace workspace = level_pipeline.makeWorkspace();
+    traj::MincoS3 minco;
     LandscapeLevel& level = levels[l];
     level.level = s.objective_level;
     // The same initializations for every level.
@@ -90,11 +89,13 @@ std::array<LandscapeLevel, 4> runLandscape(const planner::Pipeline& pipeline,
       planner::InitResult guess;
       guess.ok = true;
       guess.method = "random";
-      guess.z = randomInitialization(problem, rng);
-      const planner::PlanResult r = level_pipeline.planFrom(condition, guess, problem);
+      guess.z =
+          randomInitialization(model.layout(), model.endpoints(condition), model.graspPoint(), rng);
+      const planner::PlanResult r = level_pipeline.planFrom(condition, guess, workspace);
       run.z0 = guess.z;
       run.z = r.optimization.z;
-      run.signature = pathSignature(problem, run.z);
+      model.buildTrajectory(condition, run.z, &minco);
+      run.signature = pathSignature(minco);
       run.objective = r.optimization.objective;
       run.iterations = r.optimization.iterations;
       run.usable = r.usable();
@@ -112,13 +113,14 @@ std::array<LandscapeLevel, 4> runLandscape(const planner::Pipeline& pipeline,
 }
 
 namespace {
-nlohmann::ordered_json pathJson(const opt::WholeBodyProblem& problem, const VecX& z) {
+nlohmann::ordered_json pathJson(const opt::ProblemModel& model, const scene::Condition& condition,
+                                const VecX& z) {
   traj::MincoS3 minco;
-  problem.buildTrajectory(z, &minco);
+  model.buildTrajectory(condition, z, &minco);
   const traj::SampledTrajectory s =
       traj::SampledTrajectory::fromMinco(minco, 0.0, 100.0 / minco.totalDuration());
   return {{"p_b", planner::pointsJson(s.p_b)},
-          {"p_e_W", planner::pointsJson(planner::endEffectorPositions(problem, s))}};
+          {"p_e_W", planner::pointsJson(model.endEffectorPositions(s))}};
 }
 
 // Local solutions that hold 90 % of the runs.
@@ -157,8 +159,6 @@ nlohmann::ordered_json landscapeJson(const planner::Pipeline& pipeline,
   j["cluster_radius_m"] = settings.cluster_radius_m;
   j["near_best_fraction"] = settings.near_best_fraction;
   j["levels"] = nlohmann::ordered_json::array();
-  opt::WholeBodyProblem problem = pipeline.makeWorkspace();
-  problem.setCondition(condition);
   for (int l = 0; l < 4; ++l) {
     const LandscapeLevel& level = levels[l];
     nlohmann::ordered_json runs = nlohmann::ordered_json::array();
@@ -171,7 +171,8 @@ nlohmann::ordered_json landscapeJson(const planner::Pipeline& pipeline,
     for (std::size_t k = 0; k < level.solutions.size(); ++k) {
       const auto& sol = level.solutions[k];
       nlohmann::ordered_json e{{"objective", sol.objective}, {"count", sol.count}};
-      if (k < 6) e["path"] = pathJson(problem, level.runs[sol.representative].z);
+      if (k < 6)
+        e["path"] = pathJson(pipeline.model(), condition, level.runs[sol.representative].z);
       sols.push_back(e);
     }
     j["levels"].push_back({{"level", l},

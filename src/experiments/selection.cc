@@ -18,7 +18,7 @@ std::vector<SelectionScene> runSelection(const planner::Pipeline& pipeline,
   ProgressTicker ticker(scenes, progress);
   parallelFor(
       scenes, threads, [&] { return pipeline.makeWorkspace(); },
-      [&](opt::WholeBodyProblem& ws, int k) {
+      [&](opt::Workspace& ws, int k) {
         const scene::Condition c = pipeline.sampleCondition(seed, k);
         const deploy::DeployResult r = planner.plan(c, ws, {false, true});
         SelectionScene& s = out[k];
@@ -34,8 +34,7 @@ std::vector<SelectionScene> runSelection(const planner::Pipeline& pipeline,
             cand.score = a.critic.score;
             cand.solve_ms = a.plan.timings.solve_ms;
             cand.critic_ms = a.critic_ms;
-            ws.setCondition(c);
-            cand.outcome = flyDecided(simulator, ws, a.plan.optimization.z, k);
+            cand.outcome = flyDecided(simulator, pipeline, c, a.plan.optimization.z, k);
           }
           s.candidates.push_back(cand);
         }

@@ -23,7 +23,7 @@ nlohmann::ordered_json runWaypointCount(const planner::Pipeline& pipeline,
     s.validate("waypoint-count study");
     const planner::Pipeline p(pipeline.robot(), pipeline.scene(), s, pipeline.heuristicSettings());
     const auto heuristic = p.heuristic();
-    opt::WholeBodyProblem ws = p.makeWorkspace();
+    opt::Workspace ws = p.makeWorkspace();
     for (std::size_t i = 0; i < conditions.size(); ++i) {
       const planner::PlanResult r = p.plan(conditions[i], *heuristic, ws, nullptr, {false});
       if (progress) progress(++done, total);
@@ -33,8 +33,7 @@ nlohmann::ordered_json runWaypointCount(const planner::Pipeline& pipeline,
                                     {"planned", r.planned()}};
       if (r.planned()) {
         const opt::OptimizationResult& o = r.optimization;
-        ws.setCondition(conditions[i]);
-        const traj::SampledTrajectory t = planner::sampleTrajectory(ws, o.z, 50.0);
+        const traj::SampledTrajectory t = p.model().sampleTrajectory(conditions[i], o.z, 50.0);
         row["passed"] = o.passed;
         row["objective"] = o.objective;
         row["penalty_objective"] = o.penalty_objective;
@@ -43,7 +42,7 @@ nlohmann::ordered_json runWaypointCount(const planner::Pipeline& pipeline,
         row["duration_s"] = t.duration();
         row["grasp_position_mm"] = 1e3 * o.grasp.position_m;
         row["platform_W"] = planner::pointsJson(t.p_b);
-        row["end_effector_W"] = planner::pointsJson(planner::endEffectorPositions(ws, t));
+        row["end_effector_W"] = planner::pointsJson(p.model().endEffectorPositions(t));
       }
       rows.push_back(row);
     }

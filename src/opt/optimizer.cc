@@ -4,6 +4,8 @@
 
 #include <LBFGS.h>
 
+#include "talon/opt/terms.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -34,17 +36,21 @@ bool passes(const OptimizerSettings& settings, double objective, double penalty_
   return std::isfinite(objective) && std::isfinite(j) && j <= settings.calibration.tau_J;
 }
 
-GraspErrors graspErrors(const WholeBodyProblem& problem, const VecX& z, double* grasp_time_s) {
-  traj::MincoS3 minco;
-  problem.buildTrajectory(z, &minco);
-  const GraspState g = problem.graspState(minco);
+GraspErrors graspErrors(const ProblemModel& model, const GraspState& g) {
   GraspErrors e;
-  e.position_m = (g.ee.p_W - problem.graspPoint()).norm();
-  e.velocity_m_s = (g.ee.v_W - problem.scene().grasp.v_des_W_m_s).norm();
-  const double c = std::clamp(g.flat.z_B.dot(problem.scene().grasp.o_des_W), -1.0, 1.0);
-  e.thrust_direction_deg = rad2deg(std::acos(c));
-  if (grasp_time_s != nullptr) *grasp_time_s = g.t_g_s;
+  e.position_m = graspPositionError(g, model.graspPoint());
+  e.velocity_m_s = graspVelocityError(g, model.scene().grasp.v_des_W_m_s);
+  e.thrust_direction_deg = thrustDirectionError(g, model.scene().grasp.o_des_W);
   return e;
+}
+
+GraspErrors graspErrors(const ProblemModel& model, const scene::Condition& condition, const VecX& z,
+                        double* grasp_time_s) {
+  traj::MincoS3 minco;
+  model.buildTrajectory(condition, z, &minco);
+  const GraspState g = model.graspState(minco);
+  if (grasp_time_s != nullptr) *grasp_time_s = g.t_g_s;
+  return graspErrors(model, g);
 }
 
 std::string guessProblem(const OptimizerSettings& settings, const VecX& z) {
@@ -73,7 +79,9 @@ struct BudgetExhausted {};
 
 /// The objective as LBFGSpp sees it; keeps the best point evaluated.
 struct Objective {
-  WholeBodyProblem* problem = nullptr;
+  const ProblemModel* model = nullptr;
+  const scene::Condition* condition = nullptr;
+  Workspace* ws = nullptr;
   std::chrono::steady_clock::time_point deadline;
   int evaluations = 0;
   int improvements = 0;
@@ -84,7 +92,7 @@ struct Objective {
   double operator()(const VecX& x, VecX& grad) {
     if (std::chrono::steady_clock::now() > deadline) throw BudgetExhausted{};
     ++evaluations;
-    const double f = problem->evaluate(x, &grad);
+    const double f = model->evaluate(*condition, x, &grad, *ws);
     if (!std::isfinite(f) || !grad.allFinite()) {
       non_finite = true;
       grad.setZero();
@@ -100,11 +108,12 @@ struct Objective {
 };
 }  // namespace
 
-OptimizationResult optimize(WholeBodyProblem& problem, const VecX& z0) {
+OptimizationResult optimize(const ProblemModel& model, const scene::Condition& condition,
+                            const VecX& z0, Workspace& ws) {
   const auto start = std::chrono::steady_clock::now();
   OptimizationResult result;
   result.z = z0;
-  const std::string problem_text = guessProblem(problem.settings(), z0);
+  const std::string problem_text = guessProblem(model.settings(), z0);
   if (!problem_text.empty()) {
     result.status = SolveStatus::kInvalidInput;
     result.message = "unusable initial guess: " + problem_text;
@@ -112,7 +121,7 @@ OptimizationResult optimize(WholeBodyProblem& problem, const VecX& z0) {
     result.penalty_objective = std::numeric_limits<double>::infinity();
     return result;
   }
-  const LbfgsSettings& ls = problem.settings().lbfgs;
+  const LbfgsSettings& ls = model.settings().lbfgs;
   LBFGSpp::LBFGSParam<double> param;
   param.m = ls.memory;
   param.epsilon = 0.0;
@@ -125,10 +134,12 @@ OptimizationResult optimize(WholeBodyProblem& problem, const VecX& z0) {
   LBFGSpp::LBFGSSolver<double, LBFGSpp::LineSearchBacktracking> solver(param);
 
   Objective objective;
-  objective.problem = &problem;
+  objective.model = &model;
+  objective.condition = &condition;
+  objective.ws = &ws;
   objective.deadline = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                    std::chrono::duration<double>(ls.max_solve_s));
-  VecX x = problem.variablesFromZ(z0);
+  VecX x = model.variablesFromZ(z0);
   double fx = 0.0;
   try {
     result.iterations = solver.minimize(objective, x, fx);
@@ -149,25 +160,24 @@ OptimizationResult optimize(WholeBodyProblem& problem, const VecX& z0) {
   if (objective.non_finite && result.status == SolveStatus::kConverged)
     result.status = SolveStatus::kNonFinite;
 
-  result.objective = problem.evaluate(x, nullptr);
+  result.objective = model.evaluate(condition, x, nullptr, ws);
   if (!std::isfinite(result.objective)) result.status = SolveStatus::kNonFinite;
-  result.terms = problem.terms();
-  result.z = problem.zFromVariables(x);
+  result.terms = ws.terms();
+  result.z = model.zFromVariables(x);
   result.evaluations = objective.evaluations + 1;
-  result.grasp = graspErrors(problem, result.z, &result.grasp_time_s);
+  result.grasp = graspErrors(model, condition, result.z, &result.grasp_time_s);
   result.penalty_objective = result.objective - result.terms[static_cast<int>(Term::kEnergy)] -
                              result.terms[static_cast<int>(Term::kTime)];
-  if (problem.graspCost() != nullptr) {
+  if (model.graspCost() != nullptr) {
     // A learned grasp cost: the pass test bounds the generic requirements the two formulations
     // share (`eq:eac_grasping_cost` keeps every term but the prescribed grasp terms), i.e. the
     // penalties without the learned and support terms.
     const double learned = result.terms[static_cast<int>(Term::kGraspLearned)] +
                            result.terms[static_cast<int>(Term::kSupport)];
     result.penalty_objective -= learned;
-    result.passed =
-        passes(problem.settings(), result.objective - learned, result.penalty_objective);
+    result.passed = passes(model.settings(), result.objective - learned, result.penalty_objective);
   } else {
-    result.passed = passes(problem.settings(), result.objective, result.penalty_objective);
+    result.passed = passes(model.settings(), result.objective, result.penalty_objective);
   }
   result.solve_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

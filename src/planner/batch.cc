@@ -15,7 +15,7 @@ std::vector<PlanResult> planConditions(const Pipeline& pipeline, const Initializ
   ProgressTicker ticker(n, progress);
   parallelFor(
       n, threads, [&] { return pipeline.makeWorkspace(); },
-      [&](opt::WholeBodyProblem& workspace, int k) {
+      [&](opt::Workspace& workspace, int k) {
         plans[k] =
             pipeline.plan(pipeline.sampleCondition(seed, k), init, workspace, nullptr, options);
         ticker.tick();

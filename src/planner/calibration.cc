@@ -50,7 +50,7 @@ CalibrationResult calibrate(const Pipeline& pipeline, const CalibrationSettings&
   ProgressTicker ticker(s.conditions, progress);
   parallelFor(
       s.conditions, s.threads, [&] { return pipeline.makeWorkspace(); },
-      [&](opt::WholeBodyProblem& workspace, int k) {
+      [&](opt::Workspace& workspace, int k) {
         const scene::Condition c = pipeline.sampleCondition(s.seed, k);
         const InitResult base = heuristic->initialize(c);
         if (base.ok) {

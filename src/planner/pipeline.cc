@@ -14,12 +14,7 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 
 Pipeline::Pipeline(robot::RobotParams robot, scene::Scene scene, opt::OptimizerSettings optimizer,
                    init::HeuristicSettings heuristic)
-    : robot_(std::move(robot)),
-      scene_(std::move(scene)),
-      optimizer_(std::move(optimizer)),
-      heuristic_(std::move(heuristic)) {
-  robot_.validate();
-  optimizer_.validate();
+    : model_(robot, scene, optimizer), heuristic_(std::move(heuristic)) {
   heuristic_.validate();
 }
 
@@ -32,28 +27,30 @@ Pipeline Pipeline::load(const PlannerFiles& files) {
   return p;
 }
 
-opt::WholeBodyProblem Pipeline::makeWorkspace() const {
-  return opt::WholeBodyProblem(robot_, scene_, optimizer_);
+Pipeline Pipeline::withGraspCost(std::shared_ptr<const opt::GraspCost> cost) const {
+  Pipeline p = *this;
+  p.model_ = model_.withGraspCost(std::move(cost));
+  return p;
 }
 
 PlanResult Pipeline::plan(const scene::Condition& condition, const Initializer& init,
-                          opt::WholeBodyProblem& workspace, Rng* rng,
-                          const PlanOptions& options) const {
+                          opt::Workspace& workspace, Rng* rng, const PlanOptions& options) const {
   return planFrom(condition, init.initialize(condition, rng), workspace, options);
 }
 
 PlanResult Pipeline::plan(const scene::Condition& condition, const Initializer& init, Rng* rng,
                           const PlanOptions& options) const {
-  opt::WholeBodyProblem workspace = makeWorkspace();
+  opt::Workspace workspace = makeWorkspace();
   return plan(condition, init, workspace, rng, options);
 }
 
 PlanResult Pipeline::planFrom(const scene::Condition& condition, const InitResult& guess,
-                              opt::WholeBodyProblem& workspace, const PlanOptions& options) const {
+                              opt::Workspace& workspace, const PlanOptions& options) const {
   PlanResult r;
   r.condition = condition;
-  r.start_W = scene_.localToWorld(condition.start_local_m);
-  r.end_W = scene_.localToWorld(condition.end_local_m);
+  const opt::Endpoints ends = model_.endpoints(condition);
+  r.start_W = ends.start_W;
+  r.end_W = ends.end_W;
   r.init = guess;
   r.timings.init_ms = guess.init_ms;
   if (!guess.ok) return r;
@@ -64,12 +61,11 @@ PlanResult Pipeline::planFrom(const scene::Condition& condition, const InitResul
     r.init.message = bad;
     return r;
   }
-  workspace.setCondition(condition);
-  r.optimization = opt::optimize(workspace, guess.z);
+  r.optimization = opt::optimize(model_, condition, guess.z, workspace);
   r.timings.solve_ms = r.optimization.solve_ms;
   if (options.inspect) {
     const auto t0 = std::chrono::steady_clock::now();
-    r.report = opt::inspect(workspace, r.optimization.z, options.inspect_dt_s);
+    r.report = opt::inspect(model_, condition, r.optimization.z, options.inspect_dt_s);
     r.inspected = true;
     r.timings.inspect_ms = msSince(t0);
   }
@@ -77,7 +73,7 @@ PlanResult Pipeline::planFrom(const scene::Condition& condition, const InitResul
 }
 
 std::unique_ptr<Initializer> Pipeline::heuristic() const {
-  return std::make_unique<HeuristicInitializer>(robot_, scene_, heuristic_, layout());
+  return std::make_unique<HeuristicInitializer>(robot(), scene(), heuristic_, layout());
 }
 
 std::unique_ptr<PriorInitializer> Pipeline::prior(const std::string& path,
@@ -99,9 +95,9 @@ std::unique_ptr<Initializer> Pipeline::initializer(const std::string& which,
 std::string Pipeline::conditionProblem(const scene::Condition& c) const {
   const Vec6 v = c.vector();
   if (!v.allFinite()) return "the condition has non-finite entries";
-  if (v.cwiseAbs().maxCoeff() > optimizer_.max_waypoint_m)
+  if (v.cwiseAbs().maxCoeff() > optimizer().max_waypoint_m)
     return fmt::format("a condition coordinate is {:.3g} m, beyond max_waypoint_m {} m",
-                       v.cwiseAbs().maxCoeff(), optimizer_.max_waypoint_m);
+                       v.cwiseAbs().maxCoeff(), optimizer().max_waypoint_m);
   const scene::ConditionSampler sampler = conditionSampler();
   if (sampler.collides(c.start_local_m))
     return "the start is inside an obstacle or too close to the ground or the table (platform "
@@ -113,14 +109,15 @@ std::string Pipeline::conditionProblem(const scene::Condition& c) const {
 }
 
 scene::Condition Pipeline::condition(const Vec3& start_W, const Vec3& end_W) const {
-  return {scene_.worldToLocal(start_W), scene_.worldToLocal(end_W)};
+  return {scene().worldToLocal(start_W), scene().worldToLocal(end_W)};
 }
 
 scene::ConditionSampler Pipeline::conditionSampler() const {
-  const double margin = robot_.limits.collision_margin_m;
-  return scene::ConditionSampler(scene_, robot_.platform.collision_radius_m + margin,
-                                 robot_.platform.p_B_D_m + robot_.delta.home_D_m,
-                                 robot_.delta.fingertip_below_grasp_m + margin);
+  const robot::RobotParams& r = robot();
+  const double margin = r.limits.collision_margin_m;
+  return scene::ConditionSampler(scene(), r.platform.collision_radius_m + margin,
+                                 r.platform.p_B_D_m + r.delta.home_D_m,
+                                 r.delta.fingertip_below_grasp_m + margin);
 }
 
 scene::Condition Pipeline::sampleCondition(std::uint64_t seed, std::uint64_t index,

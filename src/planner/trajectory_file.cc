@@ -30,7 +30,7 @@ Json primitiveJson(const scene::Primitive& p) {
           {"half_extents_m", vec(p.half_extents_m)}};
 }
 
-Json samplesJson(const opt::WholeBodyProblem& problem, const traj::SampledTrajectory& s) {
+Json samplesJson(const opt::ProblemModel& model, const traj::SampledTrajectory& s) {
   Json t = Json::array(), pb = t, vb = t, ab = t, jb = t, ep = t, ev = t;
   for (int k = 0; k < s.size(); ++k) {
     t.push_back(std::min(s.time(k), s.duration()));
@@ -49,20 +49,20 @@ Json samplesJson(const opt::WholeBodyProblem& problem, const traj::SampledTrajec
           {"j_b", jb},
           {"ep_D", ep},
           {"ev_D", ev},
-          {"p_e_W", pointsJson(endEffectorPositions(problem, s))}};
+          {"p_e_W", pointsJson(model.endEffectorPositions(s))}};
 }
 
 // Knots (start, waypoints, end) with the end effector in the world, for plots.
-Json knotsJson(const opt::WholeBodyProblem& problem, const VecX& z) {
+Json knotsJson(const opt::ProblemModel& model, const scene::Condition& c, const VecX& z) {
   traj::MincoS3 minco;
-  problem.buildTrajectory(z, &minco);
-  const traj::ZLayout layout = problem.settings().layout();
+  model.buildTrajectory(c, z, &minco);
+  const traj::ZLayout layout = model.layout();
   Json knots = Json::array();
   double t = 0.0;
   for (int k = 0; k <= layout.pieces(); ++k) {
     const Vec6 p = minco.position(t), v = minco.velocity(t), a = minco.acceleration(t),
                j = minco.jerk(t);
-    const robot::EndEffectorState ee = problem.endEffector().evaluate(
+    const robot::EndEffectorState ee = model.endEffector().evaluate(
         p.head<3>(), v.head<3>(), a.head<3>(), j.head<3>(), p.tail<3>(), v.tail<3>());
     knots.push_back({{"t", t}, {"p_b", vec(Vec3(p.head<3>()))}, {"p_e_W", vec(ee.p_W)}});
     if (k < layout.pieces()) t += layout.duration(z, k);
@@ -70,20 +70,13 @@ Json knotsJson(const opt::WholeBodyProblem& problem, const VecX& z) {
   return knots;
 }
 
+// The sampled terms' checks (the grasp errors are written apart) and the worst ratio.
 Json reportJson(const opt::TrajectoryReport& r) {
-  return {{"speed_ratio", r.speed_ratio},
-          {"thrust_max_ratio", r.thrust_max_ratio},
-          {"thrust_min_ratio", r.thrust_min_ratio},
-          {"tilt_ratio", r.tilt_ratio},
-          {"body_rate_ratio", r.body_rate_ratio},
-          {"servo_rate_ratio", r.servo_rate_ratio},
-          {"joint_limit_excess", r.joint_limit_excess},
-          {"platform_clearance_m", r.platform_clearance_m},
-          {"arm_clearance_m", r.arm_clearance_m},
-          {"ee_table_clearance_m", r.ee_table_clearance_m},
-          {"ee_object_clearance_m", r.ee_object_clearance_m},
-          {"ground_clearance_m", r.ground_clearance_m},
-          {"worst_limit_ratio", r.worst_limit_ratio}};
+  Json j = Json::object();
+  for (const opt::CheckResult& c : r.checks)
+    if (c.spec.kind != opt::CheckKind::kError) j[c.spec.key] = c.value;
+  j["worst_limit_ratio"] = r.worst_limit_ratio;
+  return j;
 }
 
 [[noreturn]] void refuse(const std::string& path, const std::string& what) {
@@ -108,16 +101,6 @@ VecX numbers(const nlohmann::json& j, const std::string& path, const char* key, 
 }
 }  // namespace
 
-std::vector<Vec3> endEffectorPositions(const opt::WholeBodyProblem& problem,
-                                       const traj::SampledTrajectory& s) {
-  std::vector<Vec3> out(s.size());
-  for (int k = 0; k < s.size(); ++k)
-    out[k] = problem.endEffector()
-                 .evaluate(s.p_b[k], s.v_b[k], s.a_b[k], s.j_b[k], s.p_D[k], s.v_D[k])
-                 .p_W;
-  return out;
-}
-
 nlohmann::ordered_json sceneJson(const scene::Scene& scene) {
   Json g;
   g["ground_z_m"] = scene.ground_z_m;
@@ -138,24 +121,18 @@ nlohmann::ordered_json pointsJson(const std::vector<Vec3>& points) {
   return a;
 }
 
-traj::SampledTrajectory sampleTrajectory(const opt::WholeBodyProblem& problem, const VecX& z,
-                                         double rate_hz) {
-  traj::MincoS3 minco;
-  problem.buildTrajectory(z, &minco);
-  return traj::SampledTrajectory::fromMinco(minco, problem.graspTime(z), rate_hz);
-}
-
-nlohmann::ordered_json trajectoryJson(const opt::WholeBodyProblem& problem, const PlanResult& plan,
+nlohmann::ordered_json trajectoryJson(const Pipeline& pipeline, const PlanResult& plan,
                                       double sample_rate_hz) {
+  const opt::ProblemModel& model = pipeline.model();
   const opt::OptimizationResult& r = plan.optimization;
-  const traj::ZLayout layout = problem.settings().layout();
+  const traj::ZLayout layout = model.layout();
   Json j;
   j["format"] = "talon-trajectory";
   j["version"] = kTrajectoryFileVersion;
   j["condition"] = vec(VecX(plan.condition.vector()));
   j["start_W"] = vec(plan.start_W);
   j["end_W"] = vec(plan.end_W);
-  j["grasp_point_W"] = vec(problem.graspPoint());
+  j["grasp_point_W"] = vec(model.graspPoint());
   j["z"] = vec(r.z);
   j["pieces"] = layout.pieces();
   j["durations"] = vec(VecX(layout.durations(r.z)));
@@ -164,10 +141,10 @@ nlohmann::ordered_json trajectoryJson(const opt::WholeBodyProblem& problem, cons
   j["objective"] = r.objective;
   // The prescribed P/V/O grasp terms or a learned grasp cost (`eq:eac_grasping_cost`; its pass
   // test bounds the generic penalties).
-  j["grasp_cost"] = problem.graspCost() != nullptr ? "learned" : "prescribed";
+  j["grasp_cost"] = model.graspCost() != nullptr ? "learned" : "prescribed";
   j["penalty_objective"] = r.penalty_objective;
-  j["pass_test"] = problem.settings().calibration.test;
-  j["tau_J"] = problem.settings().calibration.tau_J;
+  j["pass_test"] = model.settings().calibration.test;
+  j["tau_J"] = model.settings().calibration.tau_J;
   j["passed"] = r.passed;
   j["usable"] = plan.usable();
   j["usable_failure"] = plan.inspected ? plan.report.failure : "not inspected";
@@ -189,8 +166,8 @@ nlohmann::ordered_json trajectoryJson(const opt::WholeBodyProblem& problem, cons
                      {"inspect", plan.timings.inspect_ms}};
   j["solve_ms"] = plan.timings.solve_ms;
   j["init_ms"] = plan.timings.init_ms;
-  j["samples"] = samplesJson(problem, sampleTrajectory(problem, r.z, sample_rate_hz));
-  j["knots"] = knotsJson(problem, r.z);
+  j["samples"] = samplesJson(model, model.sampleTrajectory(plan.condition, r.z, sample_rate_hz));
+  j["knots"] = knotsJson(model, plan.condition, r.z);
   j["init"] = {{"method", plan.init.method}, {"z0", vec(plan.init.z)}};
   if (!plan.init.path_W.empty()) {
     Json path = Json::array();
@@ -198,14 +175,13 @@ nlohmann::ordered_json trajectoryJson(const opt::WholeBodyProblem& problem, cons
       path.push_back(vec(p));
     j["init"]["path_W"] = path;
   }
-  j["scene"] = sceneJson(problem.scene());
+  j["scene"] = sceneJson(model.scene());
   return j;
 }
 
-void writeTrajectoryFile(const std::string& path, const opt::WholeBodyProblem& problem,
-                         const PlanResult& plan, double sample_rate_hz,
-                         const nlohmann::ordered_json& extra) {
-  nlohmann::ordered_json j = trajectoryJson(problem, plan, sample_rate_hz);
+void writeTrajectoryFile(const std::string& path, const Pipeline& pipeline, const PlanResult& plan,
+                         double sample_rate_hz, const nlohmann::ordered_json& extra) {
+  nlohmann::ordered_json j = trajectoryJson(pipeline, plan, sample_rate_hz);
   for (const auto& [key, value] : extra.items())
     j[key] = value;
   writeFileAtomic(path, j.dump(1) + "\n");
@@ -252,9 +228,7 @@ TrajectoryFile readTrajectoryFile(const std::string& path, const Pipeline& pipel
     refuse(path, fmt::format("samples.rate_hz must be a number in [{}, {}] Hz (got {})",
                              kMinSampleRateHz, kMaxSampleRateHz, rate.dump()));
 
-  opt::WholeBodyProblem problem = pipeline.makeWorkspace();
-  problem.setCondition(f.condition);
-  f.reference = sampleTrajectory(problem, f.z, rate.get<double>());
+  f.reference = pipeline.model().sampleTrajectory(f.condition, f.z, rate.get<double>());
 
   // The stored samples must be the ones z gives (to the printed precision).
   constexpr double kTolerance = 1e-9;

@@ -260,7 +260,7 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const planner::Pipeline& pi
     std::vector<Result> results(n);
     parallelFor(
         n, threads, [&] { return pipeline.makeWorkspace(); },
-        [&](opt::WholeBodyProblem& workspace, int i) {
+        [&](opt::Workspace& workspace, int i) {
           if (i % partition.size != partition.rank) return;  // another rank's condition
           Result& r = results[i];
           r.c = pipeline.sampleCondition(s.seed * 1000003ull + round, i);

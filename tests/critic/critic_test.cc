@@ -21,18 +21,24 @@ class CriticTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     pipeline_ = new planner::Pipeline(planner::Pipeline::load());
-    problem_ = new opt::WholeBodyProblem(pipeline_->makeWorkspace());
     const auto heuristic = pipeline_->heuristic();
     condition_ = pipeline_->sampleCondition(5, 2);
     const planner::PlanResult r = pipeline_->plan(condition_, *heuristic, nullptr, {false});
     ASSERT_TRUE(r.planned());
     z_ = new VecX(r.optimization.z);
-    problem_->setCondition(condition_);
   }
   static void TearDownTestSuite() {
     delete z_;
-    delete problem_;
     delete pipeline_;
+  }
+  static FeatureMap featureMap(const FeatureSettings& s) {
+    return FeatureMap(s, pipeline_->layout(), pipeline_->robot(), pipeline_->scene());
+  }
+  // Psi of z for the test condition (its trajectory built into @p minco).
+  static VecX features(const FeatureMap& map, const VecX& z, traj::MincoS3* minco,
+                       MatX* jacobian = nullptr) {
+    pipeline_->model().buildTrajectory(condition_, z, minco);
+    return map.compute(condition_, z, minco, jacobian);
   }
   // A critic with random weights (LayerNorm gains and biases too) and standardization.
   static Critic randomCritic(int members, std::uint64_t seed) {
@@ -59,17 +65,16 @@ class CriticTest : public ::testing::Test {
     return Critic(nets, mean, std, FeatureSettings{});
   }
   static inline planner::Pipeline* pipeline_ = nullptr;
-  static inline opt::WholeBodyProblem* problem_ = nullptr;
   static inline scene::Condition condition_;
   static inline VecX* z_ = nullptr;
 };
 
 // Psi has the paper's 90 entries in the documented order: c, z*, eta, phi_pre, phi_g, phi_post.
 TEST_F(CriticTest, FeaturesAreTheNinetyDocumentedEntries) {
-  const FeatureMap map(FeatureSettings{}, pipeline_->layout());
+  const FeatureMap map = featureMap(FeatureSettings{});
   ASSERT_EQ(map.size(), 90);
   traj::MincoS3 minco;
-  const VecX psi = map.compute(*problem_, *z_, &minco);
+  const VecX psi = features(map, *z_, &minco);
   const FeatureLayout& f = map.layout();
   EXPECT_LT((psi.head<6>() - condition_.vector()).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_EQ((psi.segment(f.z(), 36) - *z_).cwiseAbs().maxCoeff(), 0.0);
@@ -80,7 +85,7 @@ TEST_F(CriticTest, FeaturesAreTheNinetyDocumentedEntries) {
   EXPECT_LT(psi[f.eta() + 2], 0.05);
   EXPECT_GE(psi[f.eta() + 2], 0.0);
   // ... and phi_g's platform position (local frame) is the grasp-time platform position.
-  const opt::GraspState g = problem_->graspState(minco);
+  const opt::GraspState g = pipeline_->model().graspState(minco);
   EXPECT_LT((psi.segment<3>(f.phi(1)) - pipeline_->scene().worldToLocal(g.p_b)).norm(), 1e-12);
   EXPECT_LT((psi.segment<3>(f.phi(1) + 3) - g.v_b).norm(), 1e-12);
   EXPECT_LT((psi.segment<3>(f.phi(1) + 9) - g.p_D).norm(), 1e-12);
@@ -98,14 +103,14 @@ TEST_F(CriticTest, FeatureJacobianMatchesFiniteDifferences) {
   for (const double pre : {0.15, 0.4}) {
     FeatureSettings s;
     s.pre_offset_s = pre;
-    const FeatureMap map(s, pipeline_->layout());
+    const FeatureMap map = featureMap(s);
     traj::MincoS3 minco;
     MatX jac;
-    map.compute(*problem_, *z_, &minco, &jac);
+    features(map, *z_, &minco, &jac);
     const MatX fd = test::numericJacobian(
         [&](const VecX& z) {
           traj::MincoS3 m;
-          return map.compute(*problem_, z, &m);
+          return features(map, z, &m);
         },
         *z_, 1e-6);
     EXPECT_LT(test::relativeError(jac, fd), 1e-6) << "pre " << pre;
@@ -114,8 +119,8 @@ TEST_F(CriticTest, FeatureJacobianMatchesFiniteDifferences) {
           << featureName(map.layout(), r);
     Rng rng(3);
     const VecX g = VecX::NullaryExpr(map.size(), [&] { return rng.normal(); });
-    map.compute(*problem_, *z_, &minco);
-    EXPECT_LT((map.pullback(*problem_, *z_, &minco, g) - jac.transpose() * g).norm(),
+    features(map, *z_, &minco);
+    EXPECT_LT((map.pullback(*z_, &minco, g) - jac.transpose() * g).norm(),
               1e-9 * (jac.transpose() * g).norm());
   }
 }
@@ -145,9 +150,9 @@ TEST(CriticEnergy, MatchesHandComputedValues) {
 // gradient w.r.t. the features and, through Psi, w.r.t. z match central differences.
 TEST_F(CriticTest, EnergyGradientMatchesFiniteDifferences) {
   const Critic critic = randomCritic(3, 7);
-  const FeatureMap map(critic.features(), pipeline_->layout());
+  const FeatureMap map = featureMap(critic.features());
   traj::MincoS3 minco;
-  const VecX psi = map.compute(*problem_, *z_, &minco);
+  const VecX psi = features(map, *z_, &minco);
   ScoreSettings s;
   s.beta = 0.7;
   s.margins = Vec3(0.5, 0.2, 1.0);
@@ -163,10 +168,10 @@ TEST_F(CriticTest, EnergyGradientMatchesFiniteDifferences) {
   auto energyOf = [&](const VecX& x) { return critic.evaluate(x, s, false).energy; };
   EXPECT_LT(test::relativeError(e.energy_gradient, test::numericGradient(energyOf, psi)), 1e-6);
   // Through the feature map into z (what the EAC grasping cost needs).
-  const VecX dz = map.pullback(*problem_, *z_, &minco, e.energy_gradient);
+  const VecX dz = map.pullback(*z_, &minco, e.energy_gradient);
   auto energyOfZ = [&](const VecX& z) {
     traj::MincoS3 m;
-    return critic.evaluate(map.compute(*problem_, z, &m), s, false).energy;
+    return critic.evaluate(features(map, z, &m), s, false).energy;
   };
   EXPECT_LT(test::bestRelativeError(energyOfZ, *z_, dz), 1e-6);
 }
@@ -184,12 +189,10 @@ TEST_F(CriticTest, EacGraspCostGradientMatchesFiniteDifferences) {
     cs.lambda_eac = 40.0;
     cs.lambda_support = 3.0;
     cs.support_sigmas = sigmas;
-    auto cost = std::make_shared<EacGraspCost>(critic, score, cs, pipeline_->layout());
-    opt::WholeBodyProblem plain = pipeline_->makeWorkspace();
-    opt::WholeBodyProblem learned = pipeline_->makeWorkspace();
-    plain.setCondition(condition_);
-    learned.setCondition(condition_);
-    learned.setGraspCost(cost);
+    auto cost = std::make_shared<EacGraspCost>(critic, score, cs, featureMap(critic->features()));
+    const opt::ProblemModel& plain = pipeline_->model();
+    const opt::ProblemModel learned = plain.withGraspCost(cost);
+    opt::Workspace plain_ws(plain), learned_ws(learned);
     Rng rng(21);
     for (int trial = 0; trial < 3; ++trial) {
       VecX z = *z_;
@@ -197,13 +200,13 @@ TEST_F(CriticTest, EacGraspCostGradientMatchesFiniteDifferences) {
         z[k] += 0.02 * trial * rng.normal();  // near the optimum (no hinge at its kink)
       const VecX x = learned.variablesFromZ(z);
       VecX grad;
-      const double j = learned.evaluate(x, &grad);
-      const opt::TermValues t = learned.terms();
+      const double j = learned.evaluate(condition_, x, &grad, learned_ws);
+      const opt::TermValues t = learned_ws.terms();
       EXPECT_EQ(t[static_cast<int>(opt::Term::kGraspPosition)], 0.0);
       EXPECT_EQ(t[static_cast<int>(opt::Term::kGraspOrientation)], 0.0);
       // The learned term by hand.
       traj::MincoS3 minco;
-      const VecX psi = cost->featureMap().compute(learned, z, &minco);
+      const VecX psi = features(cost->featureMap(), z, &minco);
       const double energy = critic->evaluate(psi, score, false).energy;
       EXPECT_NEAR(t[static_cast<int>(opt::Term::kGraspLearned)], 40.0 * energy, 1e-9 * energy);
       double support = 0.0;
@@ -219,15 +222,16 @@ TEST_F(CriticTest, EacGraspCostGradientMatchesFiniteDifferences) {
         EXPECT_EQ(support, 0.0);
       }
       // The generic part is the prescribed objective without its grasp terms.
-      const double prescribed = plain.evaluate(x, nullptr);
-      const opt::TermValues& p = plain.terms();
+      const double prescribed = plain.evaluate(condition_, x, nullptr, plain_ws);
+      const opt::TermValues& p = plain_ws.terms();
       const double grasp = p[static_cast<int>(opt::Term::kGraspPosition)] +
                            p[static_cast<int>(opt::Term::kGraspVelocity)] +
                            p[static_cast<int>(opt::Term::kGraspOrientation)];
       EXPECT_NEAR(j, prescribed - grasp + t[static_cast<int>(opt::Term::kGraspLearned)] + support,
                   1e-9 * std::abs(j));
       const double err = test::bestRelativeError(
-          [&](const VecX& y) { return learned.evaluate(y, nullptr); }, x, grad);
+          [&](const VecX& y) { return learned.evaluate(condition_, y, nullptr, learned_ws); }, x,
+          grad);
       EXPECT_LE(err, test::kFdRelTol) << "sigmas " << sigmas << " trial " << trial;
     }
   }
@@ -237,13 +241,12 @@ TEST_F(CriticTest, EacGraspCostGradientMatchesFiniteDifferences) {
 // and its pass test bounds the generic penalties (without the learned and support terms).
 TEST_F(CriticTest, OptimizerWithEacGraspCostPassesOnTheGenericPenalties) {
   auto critic = std::make_shared<const Critic>(randomCritic(3, 13));
-  auto cost =
-      std::make_shared<EacGraspCost>(critic, ScoreSettings{}, CostSettings{}, pipeline_->layout());
-  opt::WholeBodyProblem problem = pipeline_->makeWorkspace();
-  problem.setCondition(condition_);
-  problem.setGraspCost(cost);
-  const double start = problem.evaluate(problem.variablesFromZ(*z_), nullptr);
-  const opt::OptimizationResult r = opt::optimize(problem, *z_);
+  auto cost = std::make_shared<EacGraspCost>(critic, ScoreSettings{}, CostSettings{},
+                                             featureMap(critic->features()));
+  const opt::ProblemModel problem = pipeline_->model().withGraspCost(cost);
+  opt::Workspace ws(problem);
+  const double start = problem.evaluate(condition_, problem.variablesFromZ(*z_), nullptr, ws);
+  const opt::OptimizationResult r = opt::optimize(problem, condition_, *z_, ws);
   EXPECT_LT(r.objective, start);
   const opt::TermValues& t = r.terms;
   EXPECT_GT(t[static_cast<int>(opt::Term::kGraspLearned)], 0.0);

@@ -27,7 +27,7 @@ class DeployedPlannerTest : public ::testing::Test {
 // fixed perturbation, at most max_calls calls, each rejection explained.
 TEST_F(DeployedPlannerTest, AcceptsOrRetriesUpToTheCallLimit) {
   const scene::Condition c = pipeline_->sampleCondition(11, 4);
-  opt::WholeBodyProblem ws = pipeline_->makeWorkspace();
+  opt::Workspace ws = pipeline_->makeWorkspace();
   const DeployResult easy = planner(-1e3).plan(c, ws);
   ASSERT_TRUE(easy.ok());
   EXPECT_EQ(easy.calls(), 1);
@@ -50,7 +50,7 @@ TEST_F(DeployedPlannerTest, AcceptsOrRetriesUpToTheCallLimit) {
   const DeployResult again = planner(0.0).plan(c, ws);
   EXPECT_EQ((again.attempts[2].plan.init.z - none.attempts[2].plan.init.z).norm(), 0.0);
   // The score of the nominal attempt is the critic's on its features.
-  const critic::CriticEvaluation e = planner(0.0).judge(ws, none.attempts[0].plan.optimization.z);
+  const critic::CriticEvaluation e = planner(0.0).judge(c, none.attempts[0].plan.optimization.z);
   EXPECT_DOUBLE_EQ(e.score, none.attempts[0].critic.score);
   // The report names every attempt.
   const nlohmann::ordered_json j = deploymentJson(none);

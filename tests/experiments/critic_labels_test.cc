@@ -51,14 +51,15 @@ TEST_F(CriticLabelsTest, EarlyStopKeepsTheLabelsOfTheFullRollout) {
   std::vector<sim::Outcome> full(n), fast(n);
   parallelFor(
       n, 2, [&] { return pipeline_->makeWorkspace(); },
-      [&](opt::WholeBodyProblem& ws, int k) {
+      [&](opt::Workspace& ws, int k) {
         Rng rng = Rng::forStream(77, k);
         const scene::Condition c = pipeline_->sampleCondition(77, k / 2);
         const planner::PlanResult plan = k % 2 == 0
                                              ? pipeline_->plan(c, *heuristic, ws, nullptr, {false})
                                              : pipeline_->plan(c, perturbed, ws, &rng, {false});
         ASSERT_TRUE(plan.planned());
-        const sim::Reference ref = planner::sampleTrajectory(ws, plan.optimization.z, 100.0);
+        const sim::Reference ref =
+            pipeline_->model().sampleTrajectory(c, plan.optimization.z, 100.0);
         full[k] = simulator_->run(ref, k);
         fast[k] = simulator_->run(ref, k, sim::RunOptions{true});
       });

@@ -68,8 +68,9 @@ TEST(GraspCostExperiment, FeatureGroupsCoverTheMovingFeatures) {
 TEST(GraspCostExperiment, RunsBothFormulationsFromTheSameInitialization) {
   const planner::Pipeline pipeline = planner::Pipeline::load();
   const auto init = pipeline.prior(model("prior-online.safetensors"), "online");
-  const auto cost = critic::loadEacGraspCost(critic::defaultCriticModelPath(),
-                                             critic::defaultCriticPath(), pipeline.layout());
+  const auto cost =
+      critic::loadEacGraspCost(critic::defaultCriticModelPath(), critic::defaultCriticPath(),
+                               pipeline.layout(), pipeline.robot(), pipeline.scene());
   const critic::ScoreSettings score;
   const sim::Simulator simulator(pipeline.robot(), pipeline.scene(),
                                  sim::loadSimSettings(sim::defaultSimPath()));

@@ -22,18 +22,20 @@ TEST(Optimizer, HeuristicGraspBecomesUsable) {
   const robot::RobotParams robot;
   const scene::Scene scene = scene::loadScene(scene::defaultScenePath());
   const OptimizerSettings settings = loadOptimizerSettings(defaultOptimizerPath());
-  WholeBodyProblem problem(robot, scene, settings);
+  const ProblemModel problem(robot, scene, settings);
+  Workspace ws(problem);
   const init::HeuristicInitializer h(robot, scene, init::HeuristicSettings{}, traj::ZLayout{});
   for (int k = 0; k < 5; ++k) {
-    problem.setCondition(sampledCondition(scene, 21, k));
-    const init::HeuristicResult init = h.initialize(problem.start(), problem.end());
+    const scene::Condition c = sampledCondition(scene, 21, k);
+    const Endpoints ends = problem.endpoints(c);
+    const init::HeuristicResult init = h.initialize(ends.start_W, ends.end_W);
     ASSERT_TRUE(init.ok);
-    const TrajectoryReport before = inspect(problem, init.z);
+    const TrajectoryReport before = inspect(problem, c, init.z);
     EXPECT_FALSE(before.usable);  // the heuristic alone does not meet the grasp requirements
-    const OptimizationResult r = optimize(problem, init.z);
+    const OptimizationResult r = optimize(problem, c, init.z, ws);
     EXPECT_EQ(r.status, SolveStatus::kConverged) << r.message;
-    EXPECT_LT(r.objective, problem.evaluate(problem.variablesFromZ(init.z), nullptr));
-    const TrajectoryReport after = inspect(problem, r.z, 1e-3);
+    EXPECT_LT(r.objective, problem.evaluate(c, problem.variablesFromZ(init.z), nullptr, ws));
+    const TrajectoryReport after = inspect(problem, c, r.z, 1e-3);
     EXPECT_TRUE(after.usable) << after.failure;
     EXPECT_LE(r.grasp.position_m, 0.01);
     EXPECT_LE(r.grasp.velocity_m_s, 0.1);
@@ -45,11 +47,15 @@ TEST(Optimizer, HeuristicGraspBecomesUsable) {
     EXPECT_NEAR(sum, r.objective, 1e-9 * r.objective);
     // Within the limits and clear of the scene on the optimizer's own sample grid too.
     const TrajectoryReport grid = inspect(
-        problem, r.z, settings.layout().durations(r.z).minCoeff() / settings.samples_per_piece);
+        problem, c, r.z, settings.layout().durations(r.z).minCoeff() / settings.samples_per_piece);
     EXPECT_LE(grid.worst_limit_ratio, 1.02);
-    EXPECT_GE(std::min({grid.platform_clearance_m, grid.arm_clearance_m, grid.ee_table_clearance_m,
-                        grid.ee_object_clearance_m, grid.ground_clearance_m}),
-              0.0);
+    int clearances = 0;
+    for (const CheckResult& check : grid.checks)
+      if (check.spec.kind == CheckKind::kClearance) {
+        EXPECT_GE(check.value, 0.0) << check.spec.key;
+        ++clearances;
+      }
+    EXPECT_EQ(clearances, 5);  // platform, arm, end effector vs tables, vs object, ground
     EXPECT_GT(r.iterations, 0);
     EXPECT_GE(r.evaluations, r.iterations);
   }
@@ -58,15 +64,19 @@ TEST(Optimizer, HeuristicGraspBecomesUsable) {
 TEST(Inspection, FlagsATrajectoryThroughTheTable) {
   const robot::RobotParams robot;
   const scene::Scene scene = scene::Scene::defaultScene();
-  WholeBodyProblem problem(robot, scene, loadOptimizerSettings(defaultOptimizerPath()));
-  problem.setEndpoints(Vec3(-1.5, 0, 0.5), Vec3(1.5, 0, 0.5));  // straight through the table
+  const ProblemModel problem(robot, scene, loadOptimizerSettings(defaultOptimizerPath()));
+  // Straight through the table.
+  const scene::Condition c{scene.worldToLocal(Vec3(-1.5, 0, 0.5)),
+                           scene.worldToLocal(Vec3(1.5, 0, 0.5))};
   VecX z(36);
   for (int i = 0; i < 5; ++i)
     z.segment<6>(6 * i) << Vec3(-1.5 + 0.5 * (i + 1), 0, 0.5), robot.delta.home_D_m;
   z.tail(6).setConstant(0.8);
-  const TrajectoryReport r = inspect(problem, z);
+  const TrajectoryReport r = inspect(problem, c, z);
   EXPECT_FALSE(r.usable);
-  EXPECT_LT(r.platform_clearance_m, 0.0);
+  ASSERT_NE(r.check("platform_clearance_m"), nullptr);
+  EXPECT_LT(r.check("platform_clearance_m")->value, 0.0);
+  EXPECT_FALSE(r.check("platform_clearance_m")->passed);
 }
 
 }  // namespace

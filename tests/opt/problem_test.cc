@@ -113,15 +113,15 @@ TEST_P(ProblemGradient, TermMatchesFiniteDifferencesWhereActive) {
   only.grasp_orientation_weight =
       term == Term::kGraspOrientation ? all.grasp_orientation_weight : 0.0;
 
-  WholeBodyProblem problem(robot, scene, only);
-  WholeBodyProblem full(robot, scene, all);
+  const ProblemModel problem(robot, scene, only);
+  const ProblemModel full(robot, scene, all);
+  Workspace ws(problem), full_ws(full);
   Rng rng(1000 + GetParam());
   int checked = 0;
   for (int trial = 0; trial < 400 && checked < 4; ++trial) {
     const scene::Condition c = sampledCondition(scene, 5, trial);
-    problem.setCondition(c);
-    full.setCondition(c);
-    const init::HeuristicResult h = heuristic.initialize(problem.start(), problem.end());
+    const Endpoints ends = problem.endpoints(c);
+    const init::HeuristicResult h = heuristic.initialize(ends.start_W, ends.end_W);
     if (!h.ok) continue;  // e.g. a start inside the inflated post
     // Random points around the heuristic, some fast (short durations), some far off.
     VecX z = h.z;
@@ -133,13 +133,13 @@ TEST_P(ProblemGradient, TermMatchesFiniteDifferencesWhereActive) {
       z[k] *= speedup * std::exp(0.2 * rng.normal());
     const VecX x = problem.variablesFromZ(z);
     VecX grad;
-    const double value = problem.evaluate(x, &grad);
-    if (!(problem.terms()[GetParam()] > 0.0)) continue;  // inactive here
+    const double value = problem.evaluate(c, x, &grad, ws);
+    if (!(ws.terms()[GetParam()] > 0.0)) continue;  // inactive here
     // The single-term problem's value is that term of the full objective.
-    full.evaluate(x, nullptr);
-    EXPECT_NEAR(value, full.terms()[GetParam()], 1e-9 * std::max(1.0, value));
+    full.evaluate(c, x, nullptr, full_ws);
+    EXPECT_NEAR(value, full_ws.terms()[GetParam()], 1e-9 * std::max(1.0, value));
     const double err = test::bestRelativeError(
-        [&](const VecX& y) { return problem.evaluate(y, nullptr); }, x, grad);
+        [&](const VecX& y) { return problem.evaluate(c, y, nullptr, ws); }, x, grad);
     EXPECT_LE(err, test::kFdRelTol) << termName(term) << " value " << value << " trial " << trial;
     ++checked;
   }
@@ -154,13 +154,15 @@ INSTANTIATE_TEST_SUITE_P(Terms, ProblemGradient, ::testing::Range(0, kNumPrescri
 TEST(Problem, TotalGradientMatchesFiniteDifferences) {
   const robot::RobotParams robot;
   const scene::Scene scene = testScene();
-  WholeBodyProblem problem(robot, scene, loadOptimizerSettings(defaultOptimizerPath()));
+  const ProblemModel problem(robot, scene, loadOptimizerSettings(defaultOptimizerPath()));
+  Workspace ws(problem);
   const init::HeuristicInitializer heuristic(robot, scene, init::HeuristicSettings{},
                                              traj::ZLayout{});
   Rng rng(77);
   for (int trial = 0; trial < 10; ++trial) {
-    problem.setCondition(sampledCondition(scene, 9, trial));
-    const init::HeuristicResult h = heuristic.initialize(problem.start(), problem.end());
+    const scene::Condition c = sampledCondition(scene, 9, trial);
+    const Endpoints ends = problem.endpoints(c);
+    const init::HeuristicResult h = heuristic.initialize(ends.start_W, ends.end_W);
     ASSERT_TRUE(h.ok) << h.message;
     VecX z = h.z;
     for (int k = 0; k < 30; ++k)
@@ -169,12 +171,12 @@ TEST(Problem, TotalGradientMatchesFiniteDifferences) {
       z[k] *= std::exp(0.3 * rng.normal());
     const VecX x = problem.variablesFromZ(z);
     VecX grad;
-    problem.evaluate(x, &grad);
+    problem.evaluate(c, x, &grad, ws);
     int active_penalties = 0;
     for (int t = static_cast<int>(Term::kSpeed); t <= static_cast<int>(Term::kEePenetration); ++t)
-      active_penalties += problem.terms()[t] > 0.0;
+      active_penalties += ws.terms()[t] > 0.0;
     const double err = test::bestRelativeError(
-        [&](const VecX& y) { return problem.evaluate(y, nullptr); }, x, grad);
+        [&](const VecX& y) { return problem.evaluate(c, y, nullptr, ws); }, x, grad);
     EXPECT_LE(err, test::kFdRelTol)
         << "trial " << trial << ", " << active_penalties << " active penalties";
   }
@@ -196,9 +198,10 @@ TEST(Problem, UnconstrainedCaseIsTheClosedFormMinimumJerk) {
   s.lbfgs.delta = 0.0;
   s.lbfgs.g_epsilon = 1e-12;
   s.lbfgs.max_iterations = 3000;
-  WholeBodyProblem problem(robot, empty, s);
+  const ProblemModel problem(robot, empty, s);
+  Workspace ws(problem);
   const Vec3 start(0.0, 0.0, 1.5), end(3.0, 1.0, 2.0);
-  problem.setEndpoints(start, end);
+  const scene::Condition c{empty.worldToLocal(start), empty.worldToLocal(end)};
   const double d = (end - start).norm();
   const double t_star = std::pow(3600.0 * d * d / s.time_weight, 1.0 / 6.0);
   const double j_star = 1.2 * s.time_weight * t_star;
@@ -213,10 +216,10 @@ TEST(Problem, UnconstrainedCaseIsTheClosedFormMinimumJerk) {
         robot.delta.home_D_m + 0.02 * Vec3(rng.normal(), rng.normal(), rng.normal());
   }
   z0.tail(6) << 0.3, 0.9, 0.5, 0.4, 0.8, 0.6;
-  const OptimizationResult r = optimize(problem, z0);
+  const OptimizationResult r = optimize(problem, c, z0, ws);
   EXPECT_NEAR(r.objective, j_star, 1e-6 * j_star) << statusName(r.status) << " " << r.message;
   traj::MincoS3 minco;
-  problem.buildTrajectory(r.z, &minco);
+  problem.buildTrajectory(c, r.z, &minco);
   EXPECT_NEAR(minco.totalDuration(), t_star, 1e-3);
   double worst = 0.0;
   for (int k = 0; k <= 50; ++k) {
@@ -233,18 +236,20 @@ TEST(Problem, UnconstrainedCaseIsTheClosedFormMinimumJerk) {
 
 TEST(Problem, NonFiniteInputIsAStatusNotACrash) {
   const robot::RobotParams robot;
-  WholeBodyProblem problem(robot, scene::Scene::defaultScene(),
-                           loadOptimizerSettings(defaultOptimizerPath()));
+  const ProblemModel problem(robot, scene::Scene::defaultScene(),
+                             loadOptimizerSettings(defaultOptimizerPath()));
+  Workspace ws(problem);
+  const scene::Condition c{Vec3(-1.5, 0.0, 0.5), Vec3(1.5, 0.0, 0.5)};
   VecX z = VecX::Ones(36);
   z[4] = NAN;
-  EXPECT_EQ(optimize(problem, z).status, SolveStatus::kInvalidInput);
+  EXPECT_EQ(optimize(problem, c, z, ws).status, SolveStatus::kInvalidInput);
   z[4] = 0.0;
   z[31] = -1.0;
-  EXPECT_EQ(optimize(problem, z).status, SolveStatus::kInvalidInput);
-  EXPECT_EQ(optimize(problem, VecX::Ones(5)).status, SolveStatus::kInvalidInput);
+  EXPECT_EQ(optimize(problem, c, z, ws).status, SolveStatus::kInvalidInput);
+  EXPECT_EQ(optimize(problem, c, VecX::Ones(5), ws).status, SolveStatus::kInvalidInput);
   VecX x = VecX::Ones(36);
   x[0] = INFINITY;
-  EXPECT_TRUE(std::isinf(problem.evaluate(x, nullptr)));
+  EXPECT_TRUE(std::isinf(problem.evaluate(c, x, nullptr, ws)));
 }
 
 }  // namespace

@@ -25,13 +25,12 @@ TEST_F(PipelineTest, PlanIsInitializeOptimizeInspect) {
   const PlanResult r = pipeline_->plan(c, *heuristic);
   ASSERT_TRUE(r.planned());
 
-  opt::WholeBodyProblem problem = pipeline_->makeWorkspace();
-  problem.setCondition(c);
+  opt::Workspace ws = pipeline_->makeWorkspace();
   const InitResult guess = heuristic->initialize(c);
-  const opt::OptimizationResult direct = opt::optimize(problem, guess.z);
+  const opt::OptimizationResult direct = opt::optimize(pipeline_->model(), c, guess.z, ws);
   EXPECT_EQ((r.optimization.z - direct.z).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ(r.optimization.objective, direct.objective);
-  EXPECT_EQ(r.usable(), opt::inspect(problem, direct.z, 1e-3).usable);
+  EXPECT_EQ(r.usable(), opt::inspect(pipeline_->model(), c, direct.z, 1e-3).usable);
   EXPECT_TRUE(r.inspected);
   EXPECT_GT(r.timings.init_ms, 0.0);
   EXPECT_GT(r.timings.solve_ms, 0.0);

@@ -19,13 +19,11 @@ class TrajectoryFileTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     pipeline_ = new Pipeline(Pipeline::load());
-    workspace_ = new opt::WholeBodyProblem(pipeline_->makeWorkspace());
-    plan_ = new PlanResult(
-        pipeline_->plan(pipeline_->sampleCondition(5, 0), *pipeline_->heuristic(), *workspace_));
+    plan_ =
+        new PlanResult(pipeline_->plan(pipeline_->sampleCondition(5, 0), *pipeline_->heuristic()));
   }
   static void TearDownTestSuite() {
     delete plan_;
-    delete workspace_;
     delete pipeline_;
   }
   void SetUp() override {
@@ -35,7 +33,7 @@ class TrajectoryFileTest : public ::testing::Test {
   void TearDown() override { tmp_.reset(); }
   std::string written() {
     const std::string path = (dir_ / "t.json").string();
-    writeTrajectoryFile(path, *workspace_, *plan_);
+    writeTrajectoryFile(path, *pipeline_, *plan_);
     return path;
   }
   std::string refusal(const nlohmann::json& j) {
@@ -51,7 +49,6 @@ class TrajectoryFileTest : public ::testing::Test {
   std::unique_ptr<test::TempDir> tmp_;
   std::filesystem::path dir_;
   static inline Pipeline* pipeline_ = nullptr;
-  static inline opt::WholeBodyProblem* workspace_ = nullptr;
   static inline PlanResult* plan_ = nullptr;
 };
 
@@ -59,7 +56,8 @@ TEST_F(TrajectoryFileTest, RoundTrip) {
   const TrajectoryFile f = readTrajectoryFile(written(), *pipeline_);
   EXPECT_EQ((f.z - plan_->optimization.z).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ((f.condition.vector() - plan_->condition.vector()).cwiseAbs().maxCoeff(), 0.0);
-  const traj::SampledTrajectory s = sampleTrajectory(*workspace_, plan_->optimization.z);
+  const traj::SampledTrajectory s =
+      pipeline_->model().sampleTrajectory(plan_->condition, plan_->optimization.z, 100.0);
   ASSERT_EQ(f.reference.size(), s.size());
   EXPECT_GT(s.size(), 100);
   for (int k = 0; k < s.size(); ++k)

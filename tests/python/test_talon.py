@@ -39,9 +39,11 @@ def test_heuristic_plan_arrays_and_endpoints(planner, heuristic_plan):
     assert n == int(math.floor(r.duration * 100 + 1e-9)) + 1
     assert r.platform.shape == (n, 3) and r.ee.shape == (n, 3) and r.ee_D.shape == (n, 3)
     # The platform starts and ends at the condition's positions (local frame + grasp point).
+    # The last sample is at floor(100 T) / 100, up to 10 ms before the end, where the platform
+    # comes to rest (v = a = 0 at T): there it is within jerk * dt^3 / 6, well below 1e-5 m.
     g = planner.grasp_point
     np.testing.assert_allclose(r.platform[0], g + DEFAULT_C[:3], atol=1e-9)
-    np.testing.assert_allclose(r.platform[-1], g + DEFAULT_C[3:], atol=1e-9)
+    np.testing.assert_allclose(r.platform[-1], g + DEFAULT_C[3:], atol=1e-5)
     np.testing.assert_allclose(r.condition, DEFAULT_C, atol=1e-12)
     # At t_g the end effector is at the grasp point (the grasp position error it reports).
     k = int(round(r.grasp_time * 100))

@@ -22,19 +22,23 @@ class SimulatorTest : public ::testing::Test {
     delete scene_;
   }
 
+  /// The demo condition.
+  static scene::Condition demo() {
+    return scene::Condition::fromVector((Vec6() << -1.5, 0.2, 0.5, 1.5, -0.3, 0.4).finished());
+  }
   /// The optimized trajectory of the demo condition.
-  static VecX plannedZ(opt::WholeBodyProblem* problem) {
-    problem->setCondition(
-        scene::Condition::fromVector((Vec6() << -1.5, 0.2, 0.5, 1.5, -0.3, 0.4).finished()));
+  static VecX plannedZ(const opt::ProblemModel& problem) {
     const init::HeuristicInitializer h(robot_, *scene_, init::HeuristicSettings{}, traj::ZLayout{});
+    const opt::Endpoints ends = problem.endpoints(demo());
+    opt::Workspace ws(problem);
     const opt::OptimizationResult r =
-        opt::optimize(*problem, h.initialize(problem->start(), problem->end()).z);
+        opt::optimize(problem, demo(), h.initialize(ends.start_W, ends.end_W).z, ws);
     EXPECT_TRUE(r.passed);
     return r.z;
   }
-  static Reference referenceOf(const opt::WholeBodyProblem& problem, const VecX& z) {
+  static Reference referenceOf(const opt::ProblemModel& problem, const VecX& z) {
     traj::MincoS3 minco;
-    problem.buildTrajectory(z, &minco);
+    problem.buildTrajectory(demo(), z, &minco);
     return Reference::fromMinco(minco, problem.graspTime(z));
   }
 
@@ -92,9 +96,9 @@ TEST_F(SimulatorTest, EndEffectorAgreesWithForwardKinematicsWhileTheArmMoves) {
 }
 
 TEST_F(SimulatorTest, PlannedGraspSucceeds) {
-  opt::WholeBodyProblem problem(robot_, *scene_,
-                                opt::loadOptimizerSettings(opt::defaultOptimizerPath()));
-  const VecX z = plannedZ(&problem);
+  const opt::ProblemModel problem(robot_, *scene_,
+                                  opt::loadOptimizerSettings(opt::defaultOptimizerPath()));
+  const VecX z = plannedZ(problem);
   const Outcome o = simulator_->run(referenceOf(problem, z), 1);
   EXPECT_TRUE(o.contact);
   EXPECT_TRUE(o.lift);
@@ -109,9 +113,9 @@ TEST_F(SimulatorTest, PlannedGraspSucceeds) {
 }
 
 TEST_F(SimulatorTest, GraspWaypointMovedSidewaysMissesTheObject) {
-  opt::WholeBodyProblem problem(robot_, *scene_,
-                                opt::loadOptimizerSettings(opt::defaultOptimizerPath()));
-  VecX z = plannedZ(&problem);
+  const opt::ProblemModel problem(robot_, *scene_,
+                                  opt::loadOptimizerSettings(opt::defaultOptimizerPath()));
+  VecX z = plannedZ(problem);
   z[6 * 2 + 1] += 0.08;  // platform y of the grasp waypoint w_3
   const Outcome o = simulator_->run(referenceOf(problem, z), 1);
   EXPECT_FALSE(o.contact) << failureName(o.failure);
@@ -119,11 +123,11 @@ TEST_F(SimulatorTest, GraspWaypointMovedSidewaysMissesTheObject) {
 }
 
 TEST_F(SimulatorTest, HardAccelerationAfterTheGraspLosesTheObject) {
-  opt::WholeBodyProblem problem(robot_, *scene_,
-                                opt::loadOptimizerSettings(opt::defaultOptimizerPath()));
-  const VecX z = plannedZ(&problem);
+  const opt::ProblemModel problem(robot_, *scene_,
+                                  opt::loadOptimizerSettings(opt::defaultOptimizerPath()));
+  const VecX z = plannedZ(problem);
   traj::MincoS3 planned;
-  problem.buildTrajectory(z, &planned);
+  problem.buildTrajectory(demo(), z, &planned);
   const double t_g = problem.graspTime(z);
   // The planned grasp, then from t_g + 0.3 s a 1.0 m climb in 0.9 s (~7 m/s^2 peak, beyond
   // what the fingers' friction can hold for the object's weight).
@@ -174,16 +178,17 @@ TEST_F(SimulatorTest, TrajectoryIntoTheTableIsARobotCollision) {
 // The planned grasp moved 5 cm down: the optimizer's terms catch it (the pass test fails) and
 // the simulator does too (the gripper hits the table or the box: robot_collision, not complete).
 TEST_F(SimulatorTest, GraspMovedIntoTheTableIsCaughtByOptimizerAndSimulator) {
-  opt::WholeBodyProblem problem(robot_, *scene_,
-                                opt::loadOptimizerSettings(opt::defaultOptimizerPath()));
-  VecX z = plannedZ(&problem);
+  const opt::ProblemModel problem(robot_, *scene_,
+                                  opt::loadOptimizerSettings(opt::defaultOptimizerPath()));
+  VecX z = plannedZ(problem);
   const traj::ZLayout layout = problem.settings().layout();
   for (int i = 0; i < layout.waypoints(); ++i) {
     // Lower the whole path near the grasp by 5 cm (the grasp waypoint and its neighbours).
     if (std::abs(i + 1 - layout.graspWaypoint()) <= 1) layout.platform(z, i).z() -= 0.05;
   }
-  const double j = problem.evaluate(problem.variablesFromZ(z), nullptr);
-  const opt::TermValues terms = problem.terms();
+  opt::Workspace ws(problem);
+  const double j = problem.evaluate(demo(), problem.variablesFromZ(z), nullptr, ws);
+  const opt::TermValues terms = ws.terms();
   const double penalties =
       j - terms[static_cast<int>(opt::Term::kEnergy)] - terms[static_cast<int>(opt::Term::kTime)];
   EXPECT_FALSE(opt::passes(problem.settings(), j, penalties)) << "penalties " << penalties;
@@ -195,9 +200,9 @@ TEST_F(SimulatorTest, GraspMovedIntoTheTableIsCaughtByOptimizerAndSimulator) {
 // One finger on the object is not a grasp: a grasp point moved sideways by the object's
 // half-width leaves one pad touching.
 TEST_F(SimulatorTest, OneFingerTouchingIsNotComplete) {
-  opt::WholeBodyProblem problem(robot_, *scene_,
-                                opt::loadOptimizerSettings(opt::defaultOptimizerPath()));
-  VecX z = plannedZ(&problem);
+  const opt::ProblemModel problem(robot_, *scene_,
+                                  opt::loadOptimizerSettings(opt::defaultOptimizerPath()));
+  VecX z = plannedZ(problem);
   const traj::ZLayout layout = problem.settings().layout();
   layout.platform(z, layout.graspWaypoint() - 1).y() += 0.045;
   const Outcome o = simulator_->run(referenceOf(problem, z), 1);

@@ -23,14 +23,13 @@ class ViewerTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     pipeline_ = new planner::Pipeline(planner::Pipeline::load());
-    opt::WholeBodyProblem workspace = pipeline_->makeWorkspace();
     Vec6 c;
     c << -1.5, 0.2, 0.5, 1.5, -0.3, 0.4;
     const planner::PlanResult plan =
-        pipeline_->plan(scene::Condition::fromVector(c), *pipeline_->heuristic(), workspace);
+        pipeline_->plan(scene::Condition::fromVector(c), *pipeline_->heuristic());
     tmp_ = new test::TempDir();
     const std::string path = tmp_->file("t.json");
-    planner::writeTrajectoryFile(path, workspace, plan);
+    planner::writeTrajectoryFile(path, *pipeline_, plan);
     file_ = new planner::TrajectoryFile(planner::readTrajectoryFile(path, *pipeline_));
     sim_ = new sim::SimSettings(sim::loadSimSettings(sim::defaultSimPath()));
     const sim::Simulator simulator(pipeline_->robot(), pipeline_->scene(), *sim_);
@@ -77,9 +76,7 @@ TEST_F(ViewerTest, PlannedTrackIsTheTrajectoryWithARigidArm) {
   const traj::SampledTrajectory& s = file_->reference;
   ASSERT_EQ(track["t"].size(), static_cast<std::size_t>(s.size()));
   // The drawn end effector is the planned one (world frame, flatness attitude) at every sample.
-  opt::WholeBodyProblem workspace = pipeline_->makeWorkspace();
-  workspace.setCondition(file_->condition);
-  const std::vector<Vec3> ee = planner::endEffectorPositions(workspace, s);
+  const std::vector<Vec3> ee = pipeline_->model().endEffectorPositions(s);
   for (int k = 0; k < s.size(); ++k) {
     ASSERT_LT((point(track["ee"][k]) - ee[k]).norm(), 1e-6) << "sample " << k;
     ASSERT_LT((point(track["platform"][k]) - s.p_b[k]).norm(), 1e-12);

@@ -1,7 +1,7 @@
 /// @file
 /// The one thread pool of Talon's batch work (datasets, evaluations, evolution rounds,
 /// rollouts): indices are handed out dynamically, each thread owns a workspace it makes
-/// itself (e.g. a WholeBodyProblem), and results written by index do not depend on the thread
+/// itself (e.g. an opt::Workspace), and results written by index do not depend on the thread
 /// count.
 #pragma once
 

@@ -19,12 +19,14 @@
 
 #include <cstdint>
 #include <functional>
+#include <iterator>
 #include <limits>
 #include <string>
 #include <type_traits>
 #include <vector>
 
 #include "talon/core/config.h"
+#include "talon/core/error.h"
 #include "talon/core/types.h"
 
 namespace talon {
@@ -74,11 +76,31 @@ struct FieldRow {
 template <class S>
 class Schema;
 
+/// The names of an enum's values, for choices that files, the command line and Python spell as
+/// words. Specialize it next to the enum, one name per value in declaration order (values 0 ..
+/// N - 1):
+///
+///     template <>
+///     struct EnumNames<opt::PassTest> {
+///       static constexpr const char* names[] = {"objective", "penalties"};
+///     };
+///
+/// A schema field of such a type is read, checked and written by name; an enum without names
+/// is an integer in files.
+template <class E>
+struct EnumNames;
+
 namespace detail {
 template <class T, class = void>
 struct HasSchema : std::false_type {};
 template <class T>
 struct HasSchema<T, std::void_t<decltype(T::schema())>> : std::true_type {};
+template <class T, class = void>
+struct HasEnumNames : std::false_type {};
+template <class T>
+struct HasEnumNames<T, std::void_t<decltype(EnumNames<T>::names)>> : std::true_type {};
+/// "a, b or c".
+std::string choiceList(const char* const* names, std::size_t count);
 
 // Per-type reading, checking and printing of one value.
 void readValue(YamlReader& r, const std::string& key, double& v);
@@ -126,6 +148,24 @@ bool isDegrees(const char* name, const char* unit);
 std::string commentBlock(const std::string& text);
 }  // namespace detail
 
+/// The name of @p value ("?" outside the declared values).
+template <class E>
+const char* enumName(E value) {
+  const auto& names = EnumNames<E>::names;
+  const auto i = static_cast<std::size_t>(value);
+  return i < std::size(names) ? names[i] : "?";
+}
+
+/// The value named @p name; InputError "<what> must be a, b or c (got 'x')" otherwise.
+template <class E>
+E parseEnum(const std::string& name, const std::string& what) {
+  const auto& names = EnumNames<E>::names;
+  for (std::size_t i = 0; i < std::size(names); ++i)
+    if (name == names[i]) return static_cast<E>(i);
+  throw InputError(what + " must be " + detail::choiceList(names, std::size(names)) + " (got '" +
+                   name + "')");
+}
+
 /// The declared fields of settings struct @p S (see the file comment). Immutable once built.
 template <class S>
 class Schema {
@@ -163,7 +203,15 @@ class Schema {
     } else {
       const bool degrees = detail::isDegrees(name, unit);
       e.read = [key, member, degrees](YamlReader& r, S& s) {
-        if constexpr (std::is_enum_v<T>) {
+        if constexpr (detail::HasEnumNames<T>::value) {
+          std::string name = enumName(s.*member);
+          r.read(key, name);
+          try {
+            s.*member = parseEnum<T>(name, r.where(key));
+          } catch (const InputError& e) {
+            throw ConfigError(e.what());
+          }
+        } else if constexpr (std::is_enum_v<T>) {
           int v = static_cast<int>(s.*member);
           r.read(key, v);
           s.*member = static_cast<T>(v);
@@ -177,7 +225,9 @@ class Schema {
         }
       };
       e.check = [key, member, range, degrees](const FieldCheck& c, const S& s) {
-        if constexpr (std::is_enum_v<T>) {
+        if constexpr (detail::HasEnumNames<T>::value) {
+          c.require(std::string(enumName(s.*member)) != "?", key, "not one of the declared values");
+        } else if constexpr (std::is_enum_v<T>) {
           detail::checkValue(c, key, range, static_cast<int>(s.*member));
         } else if constexpr (std::is_same_v<T, double>) {
           if (!range.none)
@@ -187,7 +237,9 @@ class Schema {
         }
       };
       auto text = [degrees](const T& v) {
-        if constexpr (std::is_enum_v<T>)
+        if constexpr (detail::HasEnumNames<T>::value)
+          return std::string(enumName(v));
+        else if constexpr (std::is_enum_v<T>)
           return detail::valueText(static_cast<int>(v));
         else if constexpr (std::is_same_v<T, double>)
           return detail::valueText(degrees ? rad2deg(v) : v);
@@ -204,7 +256,9 @@ class Schema {
       };
       e.emit = [key, member, unit, range, doc, degrees](YAML::Emitter& out, const S& s) {
         out << YAML::Key << key << YAML::Value;
-        if constexpr (std::is_enum_v<T>)
+        if constexpr (detail::HasEnumNames<T>::value)
+          detail::emitValue(out, std::string(enumName(s.*member)));
+        else if constexpr (std::is_enum_v<T>)
           detail::emitValue(out, static_cast<int>(s.*member));
         else if constexpr (std::is_same_v<T, double>)
           detail::emitValue(out, degrees ? rad2deg(s.*member) : s.*member);

@@ -15,8 +15,11 @@
 
 #include "talon/core/types.h"
 #include "talon/critic/settings.h"
-#include "talon/opt/problem.h"
+#include "talon/robot/end_effector.h"
+#include "talon/robot/robot_params.h"
+#include "talon/scene/scene.h"
 #include "talon/traj/minco.h"
+#include "talon/traj/z_layout.h"
 
 namespace talon::critic {
 
@@ -37,30 +40,30 @@ const char* descriptorName(int k);
 /// Name of feature @p k of @p layout ("c.start.x", "z.12", "eta.log_T", "pre.v_b.z", ...).
 std::string featureName(const FeatureLayout& layout, int k);
 
-/// The feature map. Stateless apart from its settings; the caller owns the MINCO workspace.
+/// The feature map. Immutable apart from nothing: it holds the end-effector kinematics of the
+/// robot and the scene's grasp point; the caller builds the trajectory (opt::ProblemModel::
+/// buildTrajectory) and owns the MINCO workspace.
 class FeatureMap {
  public:
-  FeatureMap(const FeatureSettings& settings, const traj::ZLayout& layout)
-      : settings_(settings), layout_(layout), features_{layout.size()} {}
+  FeatureMap(const FeatureSettings& settings, const traj::ZLayout& layout,
+             const robot::RobotParams& robot, const scene::Scene& scene);
 
-  /// Psi(c, z) for the condition already set in @p problem (c = its endpoints in the local
-  /// frame); builds the trajectory into @p minco. @p jacobian (may be null) receives dPsi/dz
-  /// (size() x |z|). Throws InputError for a z the trajectory cannot be built from.
-  VecX compute(const opt::WholeBodyProblem& problem, const VecX& z, traj::MincoS3* minco,
+  /// Psi(c, z) of the trajectory of (@p c, @p z) built into @p minco. @p jacobian (may be null)
+  /// receives dPsi/dz (size() x |z|; one adjoint solve per row of eta and phi, in @p minco).
+  /// Throws InputError for a z of the wrong size.
+  VecX compute(const scene::Condition& c, const VecX& z, traj::MincoS3* minco,
                MatX* jacobian = nullptr) const;
   /// Psi(c, z) of the trajectory of z already built into @p minco (the optimizer's own).
-  VecX ofBuilt(const opt::WholeBodyProblem& problem, const VecX& z,
-               const traj::MincoS3& minco) const;
-  /// (dL/dPsi)^T dPsi/dz for the trajectory of z last built into @p minco by compute() (one
-  /// adjoint solve; @p minco keeps the trajectory).
-  VecX pullback(const opt::WholeBodyProblem& problem, const VecX& z, traj::MincoS3* minco,
-                const VecX& grad_features) const;
+  VecX ofBuilt(const scene::Condition& c, const VecX& z, const traj::MincoS3& minco) const;
+  /// (dL/dPsi)^T dPsi/dz for the trajectory of z built into @p minco (one adjoint solve;
+  /// @p minco keeps the trajectory).
+  VecX pullback(const VecX& z, traj::MincoS3* minco, const VecX& grad_features) const;
   /// The same before the adjoint solve: adds (dL/dPsi)^T dPsi/d(coefficients) into @p grad_c,
   /// the explicit d/d(durations) into @p grad_T and the direct d/dz (the u* block) into
   /// @p grad_z, for the trajectory built into @p minco. A caller with gradients of its own on
   /// the same trajectory (the optimizer) propagates them all in one solve.
-  void accumulate(const opt::WholeBodyProblem& problem, const traj::MincoS3& minco,
-                  const VecX& grad_features, MatX6* grad_c, VecX* grad_T, VecX* grad_z) const;
+  void accumulate(const traj::MincoS3& minco, const VecX& grad_features, MatX6* grad_c,
+                  VecX* grad_T, VecX* grad_z) const;
 
   /// Number of features.
   int size() const { return features_.size(); }
@@ -71,6 +74,8 @@ class FeatureMap {
   FeatureSettings settings_;
   traj::ZLayout layout_;
   FeatureLayout features_;
+  robot::EndEffectorKinematics ee_;
+  Vec3 grasp_point_W_;
 };
 
 }  // namespace talon::critic

@@ -18,14 +18,16 @@
 
 namespace talon::critic {
 
-/// The learned grasping cost; install it with WholeBodyProblem::setGraspCost().
+/// The learned grasping cost; install it with opt::ProblemModel::withGraspCost().
 class EacGraspCost final : public opt::GraspCost {
  public:
-  /// Throws InputError when the critic's input size does not match the layout's features.
+  /// @p map must use the critic's feature settings; throws InputError when the critic's input
+  /// size does not match the map's features.
   EacGraspCost(std::shared_ptr<const Critic> critic, const ScoreSettings& score,
-               const CostSettings& cost, const traj::ZLayout& layout);
+               const CostSettings& cost, FeatureMap map);
 
-  Value evaluate(const opt::WholeBodyProblem& problem, const traj::MincoS3& minco, const VecX& z,
+  Value evaluate(const opt::ProblemModel& model, const scene::Condition& condition,
+                 const traj::MincoS3& minco, const VecX& z,
                  const Gradient* gradient) const override;
 
   const Critic& critic() const { return *critic_; }
@@ -40,10 +42,13 @@ class EacGraspCost final : public opt::GraspCost {
 };
 
 /// The learned grasping cost of a critic model and a critic settings file (its score and cost
-/// sections); throws InputError / ConfigError naming the file.
+/// sections) for plans of @p layout by @p robot in @p scene; throws InputError / ConfigError
+/// naming the file.
 std::shared_ptr<const EacGraspCost> loadEacGraspCost(const std::string& critic_path,
                                                      const std::string& settings_path,
-                                                     const traj::ZLayout& layout);
+                                                     const traj::ZLayout& layout,
+                                                     const robot::RobotParams& robot,
+                                                     const scene::Scene& scene);
 
 /// The grasping costs a plan can use (`--grasp-cost`).
 enum class GraspCostKind {

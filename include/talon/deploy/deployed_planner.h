@@ -89,15 +89,19 @@ class DeployedPlanner {
                               const std::string& critic_path, const std::string& settings_path);
 
   /// Plans @p condition in @p workspace.
-  DeployResult plan(const scene::Condition& condition, opt::WholeBodyProblem& workspace,
+  DeployResult plan(const scene::Condition& condition, opt::Workspace& workspace,
                     const DeployOptions& options = {}) const;
   /// The initialization of call @p call for @p condition (0 = the prediction).
   planner::InitResult initialization(const scene::Condition& condition, int call) const {
     return inits_.initialization(condition, call);
   }
-  /// Features and critic verdict of an optimized z for the condition set in @p workspace.
-  critic::CriticEvaluation judge(const opt::WholeBodyProblem& workspace, const VecX& z,
+  /// Features and critic verdict of an optimized z for @p condition.
+  critic::CriticEvaluation judge(const scene::Condition& condition, const VecX& z,
                                  VecX* features = nullptr, bool gradient = false) const;
+  /// The plan a deployed result hands on (to the trajectory file, the simulator, Python): the
+  /// accepted attempt or, when none is accepted, the last one (for inspection), inspected at
+  /// 1 ms. Throws InputError when no attempt could be planned.
+  planner::PlanResult delivered(const DeployResult& r) const;
 
   const critic::Critic& critic() const { return critic_; }
   const learn::TrajectoryPrior& prior() const { return inits_.prior(); }
@@ -115,17 +119,10 @@ class DeployedPlanner {
   double tau_ = 0.0;
 };
 
-/// The plan a deployed result hands on (to the trajectory file, the simulator, Python): the
-/// accepted attempt or, when none is accepted, the last one (for inspection), inspected at 1 ms.
-/// Sets @p condition in @p workspace. Throws InputError when no attempt could be planned.
-planner::PlanResult deliveredPlan(const DeployResult& r, const scene::Condition& condition,
-                                  opt::WholeBodyProblem& workspace);
-
-/// A planning workspace of @p pipeline with the grasping cost @p grasp_cost: "pvo" (the
-/// prescribed terms) or "eac" (loads the critic model and settings files, eq:eac_grasping_cost).
-opt::WholeBodyProblem makeWorkspace(const planner::Pipeline& pipeline,
-                                    const std::string& grasp_cost, const std::string& critic_path,
-                                    const std::string& settings_path);
+/// @p pipeline with the grasping cost @p grasp_cost: "pvo" (the prescribed terms, @p pipeline
+/// itself) or "eac" (loads the critic model and settings files, eq:eac_grasping_cost).
+planner::Pipeline withGraspCost(const planner::Pipeline& pipeline, const std::string& grasp_cost,
+                                const std::string& critic_path, const std::string& settings_path);
 
 /// The report of a deployed plan: calls used, time per stage, and per attempt its
 /// initialization, J, score, conservative probabilities and why it was rejected.

@@ -30,9 +30,6 @@ namespace talon::experiments {
 std::vector<Vec3> equalArcSamples(const std::vector<Vec3>& path, int n);
 /// The discrete Frechet distance between two point sequences.
 double discreteFrechet(const std::vector<Vec3>& a, const std::vector<Vec3>& b);
-/// The world end-effector path of @p z (sampled at @p rate_hz; the condition set in @p ws).
-std::vector<Vec3> endEffectorPath(const opt::WholeBodyProblem& ws, const VecX& z,
-                                  double rate_hz = 200.0);
 
 /// What the three studies run.
 struct ConsistencyOptions {

@@ -33,11 +33,11 @@ std::vector<ExecutionRun> runExecution(const planner::Pipeline& pipeline,
                                        std::uint64_t seed, int threads,
                                        const std::function<void(int, int)>& progress = {});
 
-/// Flies the trajectory of @p z (for the condition set in @p workspace) with scene seed
-/// @p seed, stopping once its outcome is decided (labels unchanged); a reference the simulator
-/// refuses to fly counts as a diverged rollout.
-sim::Outcome flyDecided(const sim::Simulator& simulator, const opt::WholeBodyProblem& workspace,
-                        const VecX& z, std::uint64_t seed);
+/// Flies the trajectory of (@p condition, @p z) planned by @p pipeline with scene seed @p seed,
+/// stopping once its outcome is decided (labels unchanged); a reference the simulator refuses
+/// to fly counts as a diverged rollout.
+sim::Outcome flyDecided(const sim::Simulator& simulator, const planner::Pipeline& pipeline,
+                        const scene::Condition& condition, const VecX& z, std::uint64_t seed);
 
 /// The study's summary and runs as JSON.
 nlohmann::ordered_json executionJson(const std::vector<ExecutionRun>& runs, std::uint64_t seed);

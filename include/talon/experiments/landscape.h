@@ -55,14 +55,16 @@ struct LandscapeLevel {
   int usable = 0;     ///< runs passing the usable check
 };
 
-/// A random initialization for @p problem's endpoints: platform waypoints uniform in the box
-/// spanned by start, end and the grasp (padded), arm waypoints uniform in a box around the arm's
-/// workspace, durations uniform in [0.3, 1.5] s.
-VecX randomInitialization(const opt::WholeBodyProblem& problem, Rng& rng);
+/// A random initialization of @p layout between @p ends: platform waypoints uniform in the box
+/// spanned by start, end and the grasp point @p grasp_point_W (padded), arm waypoints uniform in
+/// a box around the arm's workspace, durations uniform in [0.3, 1.5] s.
+VecX randomInitialization(const traj::ZLayout& layout, const opt::Endpoints& ends,
+                          const Vec3& grasp_point_W, Rng& rng);
 
-/// The path of z at 21 equally spaced normalized times t / T (6-D positions, stacked): two
-/// solutions that differ only in how the same path is split into pieces have one signature.
-VecX pathSignature(const opt::WholeBodyProblem& problem, const VecX& z);
+/// The path of a built trajectory at 21 equally spaced normalized times t / T (6-D positions,
+/// stacked): two solutions that differ only in how the same path is split into pieces have one
+/// signature.
+VecX pathSignature(const traj::MincoS3& minco);
 
 /// Groups solutions whose RMS signature distance is below @p radius_m (greedy, best first).
 std::vector<LocalSolution> clusterSolutions(std::vector<LandscapeRun>* runs, double radius_m);

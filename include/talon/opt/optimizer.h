@@ -57,14 +57,18 @@ struct OptimizationResult {
   bool passed = false;  ///< the pass test: J (or its penalty part) <= tau_J
 };
 
-/// Optimizes @p problem from the initial guess @p z0 (waypoints, durations [s]).
-OptimizationResult optimize(WholeBodyProblem& problem, const VecX& z0);
+/// Optimizes @p model for @p condition from the initial guess @p z0 (waypoints, durations [s])
+/// in @p ws (one workspace per thread).
+OptimizationResult optimize(const ProblemModel& model, const scene::Condition& condition,
+                            const VecX& z0, Workspace& ws);
 
 /// The pass test of @p settings: (J or its penalty part) <= tau_J.
 bool passes(const OptimizerSettings& settings, double objective, double penalty_objective);
 
-/// Grasp errors of a trajectory z for @p problem.
-GraspErrors graspErrors(const WholeBodyProblem& problem, const VecX& z,
+/// The grasp errors of a grasp state (the grasp terms' measures, terms.h).
+GraspErrors graspErrors(const ProblemModel& model, const GraspState& g);
+/// The grasp errors of the trajectory of (@p condition, @p z); its t_g goes to @p grasp_time_s.
+GraspErrors graspErrors(const ProblemModel& model, const scene::Condition& condition, const VecX& z,
                         double* grasp_time_s = nullptr);
 
 }  // namespace talon::opt

@@ -4,80 +4,41 @@
 ///       + \lambda_e J_{pe} + \lambda_v J_{ve} + \lambda_o J_{oe} \f]
 /// over x = [w_1 .. w_{M-1}, tau_1 .. tau_M] with T_i = T(tau_i) (the duration map). The
 /// trajectory is p(t) = [p_b(t); ^D p_e(t)] (MINCO, s = 3), at rest at both ends with the end
-/// effector at home. Each sampled penalty P_k integrates a C^2 hinge of a constraint
-/// violation over N samples per piece with trapezoidal weights (`eq:sampled_penalty_evaluation`);
-/// the grasp terms are evaluated at t_g, the end of the grasp waypoint's piece. Every term has
-/// an analytic gradient that reaches the waypoints and durations through the MINCO adjoint.
+/// effector at home. Each sampled penalty P_k integrates a C^2 hinge of a constraint violation
+/// over N samples per piece with trapezoidal weights (`eq:sampled_penalty_evaluation`); the
+/// grasp terms are evaluated at t_g, the end of the grasp waypoint's piece. Every term has an
+/// analytic gradient that reaches the waypoints and durations through the MINCO adjoint.
+///
+/// The model/data split of MuJoCo and Crocoddyl: a ProblemModel is immutable and shared by
+/// threads (robot, scene, settings and the residual terms of residual.h / terms.h); a Workspace
+/// holds one thread's buffers; the condition (the plan's endpoints) is an argument of every
+/// call.
 #pragma once
 
-#include <array>
 #include <memory>
 #include <string>
 
 #include "talon/core/types.h"
+#include "talon/opt/residual.h"
 #include "talon/opt/settings.h"
+#include "talon/opt/terms.h"
 #include "talon/robot/delta_arm.h"
 #include "talon/robot/end_effector.h"
 #include "talon/robot/robot_params.h"
 #include "talon/scene/scene.h"
 #include "talon/traj/duration_map.h"
 #include "talon/traj/minco.h"
+#include "talon/traj/samples.h"
 
 namespace talon::opt {
 
-/// The terms of the objective, for the per-term breakdown.
-enum class Term {
-  kEnergy,
-  kTime,
-  kSpeed,
-  kThrust,
-  kTilt,
-  kBodyRate,
-  kArmFeasibility,
-  kServoRate,
-  kPlatformCollision,
-  kArmCollision,
-  kGround,
-  kEePenetration,
-  kGraspPosition,
-  kGraspVelocity,
-  kGraspOrientation,
-  kGraspLearned,  ///< lambda_EAC E_EAC (a learned grasp cost replacing the three above)
-  kSupport,       ///< lambda_support J_support of the learned grasp cost
-  kCount
-};
-/// Number of terms.
-constexpr int kNumTerms = static_cast<int>(Term::kCount);
-/// Number of terms of the prescribed objective (`eq:aerial_grasping_problem`), energy through
-/// grasp orientation.
-constexpr int kNumPrescribedTerms = static_cast<int>(Term::kGraspLearned);
-/// Per-term values (weighted, as they enter J).
-using TermValues = std::array<double, kNumTerms>;
-/// Snake-case name of a term ("energy", "grasp_position", ...).
-const char* termName(Term term);
+class ProblemModel;
 
-/// The C^2 smoothed hinge: 0 for x <= 0, x^3/mu^2 - x^4/(2 mu^3) on (0, mu), x - mu/2 beyond.
-double smoothHinge(double x, double mu, double* slope);
-
-/// State of the whole body at the grasp time.
-struct GraspState {
-  double t_g_s = 0.0;          ///< grasp time [s]
-  Vec3 p_b = Vec3::Zero();     ///< platform position [m]
-  Vec3 v_b = Vec3::Zero();     ///< platform velocity [m/s]
-  Vec3 a_b = Vec3::Zero();     ///< platform acceleration [m/s^2]
-  Vec3 j_b = Vec3::Zero();     ///< platform jerk [m/s^3]
-  Vec3 p_D = Vec3::Zero();     ///< end effector in F_D [m]
-  Vec3 v_D = Vec3::Zero();     ///< end-effector velocity in F_D [m/s]
-  robot::FlatState flat;       ///< flatness outputs
-  robot::EndEffectorState ee;  ///< world end-effector state
-};
-
-class WholeBodyProblem;
-
-/// A grasping cost that replaces the prescribed position, velocity and orientation terms
-/// (`eq:eac_grasping_cost`; the critic module provides the learned one). It sees the trajectory
-/// the problem has built and adds its gradient at the level of the MINCO coefficients and
-/// durations (so one adjoint solve serves every term) plus any direct dependence on z.
+/// A grasping cost that replaces the prescribed position, velocity and orientation terms in the
+/// objective (`eq:eac_grasping_cost`; the critic module provides the learned one). It sees the
+/// trajectory the objective has built and adds its gradient at the level of the MINCO
+/// coefficients and durations (so one adjoint solve serves every term) plus any direct
+/// dependence on z.
 class GraspCost {
  public:
   virtual ~GraspCost() = default;
@@ -92,85 +53,32 @@ class GraspCost {
     double grasp = 0.0;    ///< Term::kGraspLearned
     double support = 0.0;  ///< Term::kSupport
   };
-  /// Cost of the trajectory of @p z, already built into @p minco by @p problem. Thread-safe
-  /// (the problem is per thread, the cost may be shared).
-  virtual Value evaluate(const WholeBodyProblem& problem, const traj::MincoS3& minco, const VecX& z,
+  /// Cost of the trajectory of @p z for @p condition, already built into @p minco by @p model.
+  /// Thread-safe.
+  virtual Value evaluate(const ProblemModel& model, const scene::Condition& condition,
+                         const traj::MincoS3& minco, const VecX& z,
                          const Gradient* gradient) const = 0;
 };
 
-/// The problem for one scene and one pair of endpoints. Holds a MINCO workspace: evaluate() is
-/// not thread-safe, use one problem per thread.
-class WholeBodyProblem {
+/// A plan's platform start and end in the world frame [m].
+struct Endpoints {
+  Vec3 start_W = Vec3::Zero();
+  Vec3 end_W = Vec3::Zero();
+};
+
+/// One thread's buffers for evaluating a ProblemModel (the MINCO system and the gradient
+/// accumulators). Not thread-safe; reuse one per thread: evaluations do not allocate.
+class Workspace {
  public:
-  WholeBodyProblem(const robot::RobotParams& robot, const scene::Scene& scene,
-                   const OptimizerSettings& settings);
-
-  /// Sets the start and end platform positions (world frame) [m].
-  void setEndpoints(const Vec3& start_W, const Vec3& end_W);
-  /// Sets the endpoints from a condition in the scene's local frame.
-  void setCondition(const scene::Condition& condition);
-
-  /// Number of optimization variables, 6 (M - 1) + M.
-  int numVariables() const { return settings_.layout().size(); }
-  /// J(x); @p grad (may be null) receives dJ/dx. Non-finite inputs give +inf.
-  double evaluate(const VecX& x, VecX* grad);
-  /// Per-term values of the last evaluate().
+  explicit Workspace(const ProblemModel& model);
+  /// The per-category breakdown of the last evaluation.
   const TermValues& terms() const { return terms_; }
-  /// Replaces the prescribed grasp terms by @p cost (nullptr restores them).
-  void setGraspCost(std::shared_ptr<const GraspCost> cost) { grasp_cost_ = std::move(cost); }
-  /// The installed grasp cost (nullptr: the prescribed terms).
-  const GraspCost* graspCost() const { return grasp_cost_.get(); }
-
-  /// x (waypoints, tau) from z (waypoints, durations [s]).
-  VecX variablesFromZ(const VecX& z) const;
-  /// z from x.
-  VecX zFromVariables(const VecX& x) const;
-  /// Builds the trajectory of z (waypoints, durations) into @p minco.
-  void buildTrajectory(const VecX& z, traj::MincoS3* minco) const;
-  /// The whole-body state at the grasp time of a built trajectory.
-  GraspState graspState(const traj::MincoS3& minco) const;
-  /// Grasp time of z [s].
-  double graspTime(const VecX& z) const;
-
-  const robot::RobotParams& robot() const { return robot_; }
-  const scene::Scene& scene() const { return scene_; }
-  const OptimizerSettings& settings() const { return settings_; }
-  const robot::DeltaArm& delta() const { return delta_; }
-  const robot::EndEffectorKinematics& endEffector() const { return ee_; }
-  const Vec3& start() const { return start_W_; }
-  const Vec3& end() const { return end_W_; }
-  /// Desired grasp point [m].
-  const Vec3& graspPoint() const { return grasp_point_W_; }
 
  private:
-  struct SampleGrad {
-    Vec3 p_b, v_b, a_b, j_b, p_D, v_D;
-  };
-  /// Weighted penalty cost of one sample; adds weighted gradients into @p g. Returns true if
-  /// any penalty was active.
-  bool samplePenalty(const Vec6& p, const Vec6& v, const Vec6& a, const Vec6& j, double weight,
-                     bool carrying, double* cost, SampleGrad* g);
-  /// Adds a hinge penalty; returns its slope (0 if inactive).
-  double penalize(Term term, double lambda, double violation, double weight, double* cost);
-
-  robot::RobotParams robot_;
-  scene::Scene scene_;
-  OptimizerSettings settings_;
-  robot::DeltaArm delta_;
-  robot::EndEffectorKinematics ee_;
-  traj::DurationMap duration_map_;
-  Vec3 start_W_ = Vec3::Zero();
-  Vec3 end_W_ = Vec3::Zero();
-  Vec3 grasp_point_W_ = Vec3::Zero();
-  std::vector<scene::Primitive> obstacles_;  // tables and obstacles
-  scene::Primitive object_;
-  /// Clearance the grasp point keeps from table tops while it carries the object (after t_g):
-  /// the object's bottom, its height minus the grasp depth below its top [m].
-  double carried_clearance_m_ = 0.0;
-  double cos_tilt_max_;
-
-  // Workspace.
+  friend class ProblemModel;
   traj::MincoS3 minco_;
+  Endpoints prepared_;
+  bool ready_ = false;
   Mat6X waypoints_;
   VecX durations_;
   MatX6 grad_c_;
@@ -178,6 +86,83 @@ class WholeBodyProblem {
   Mat6X grad_q_;
   VecX grad_dur_;
   TermValues terms_{};
+};
+
+/// The immutable problem: robot, scene, settings and the residual terms. Copyable (its terms
+/// are shared); every method is const and thread-safe.
+class ProblemModel {
+ public:
+  /// The prescribed objective J^(objective_level) with the default terms (terms.h).
+  ProblemModel(const robot::RobotParams& robot, const scene::Scene& scene,
+               const OptimizerSettings& settings);
+
+  /// This model with @p cost in place of the prescribed grasp terms in the objective (the
+  /// inspection still checks them); nullptr restores them.
+  ProblemModel withGraspCost(std::shared_ptr<const GraspCost> cost) const;
+  /// This model with one more sampled term (penalized after the others, checked by the
+  /// inspection under its own names).
+  ProblemModel withTerm(std::shared_ptr<const SampledTerm> term) const;
+
+  /// J(x) for @p condition; @p grad (may be null) receives dJ/dx; the breakdown goes to
+  /// ws.terms(). Non-finite inputs give +inf.
+  double evaluate(const scene::Condition& condition, const VecX& x, VecX* grad,
+                  Workspace& ws) const;
+
+  /// Number of optimization variables, 6 (M - 1) + M.
+  int numVariables() const { return settings_.layout().size(); }
+  /// The layout of z.
+  traj::ZLayout layout() const { return settings_.layout(); }
+  /// x (waypoints, tau) from z (waypoints, durations [s]).
+  VecX variablesFromZ(const VecX& z) const;
+  /// z from x.
+  VecX zFromVariables(const VecX& x) const;
+
+  /// The world endpoints of @p condition.
+  Endpoints endpoints(const scene::Condition& condition) const;
+  /// Builds the trajectory of (@p condition, @p z) into @p minco.
+  void buildTrajectory(const scene::Condition& condition, const VecX& z,
+                       traj::MincoS3* minco) const;
+  /// The trajectory of (@p condition, @p z) sampled at @p rate_hz (what the simulator flies and
+  /// the trajectory file stores).
+  traj::SampledTrajectory sampleTrajectory(const scene::Condition& condition, const VecX& z,
+                                           double rate_hz) const;
+  /// The world end-effector position of every sample of @p samples.
+  std::vector<Vec3> endEffectorPositions(const traj::SampledTrajectory& samples) const;
+  /// The whole-body state at the grasp time of a built trajectory.
+  GraspState graspState(const traj::MincoS3& minco) const;
+  /// The whole-body state at one time of a built trajectory, with what the terms share.
+  SampleState sampleState(const Vec6& p, const Vec6& v, const Vec6& a, const Vec6& j, double t_s,
+                          bool carrying) const;
+  /// Grasp time t_g = T_1 + ... + T_g of z [s].
+  double graspTime(const VecX& z) const { return settings_.layout().graspTime(z); }
+
+  const robot::RobotParams& robot() const { return robot_; }
+  const scene::Scene& scene() const { return scene_; }
+  const OptimizerSettings& settings() const { return settings_; }
+  const robot::DeltaArm& delta() const { return delta_; }
+  const robot::EndEffectorKinematics& endEffector() const { return ee_; }
+  /// Desired grasp point [m].
+  const Vec3& graspPoint() const { return grasp_point_W_; }
+  /// The learned grasping cost (nullptr: the prescribed terms).
+  const GraspCost* graspCost() const { return grasp_cost_.get(); }
+  /// The sampled terms, in evaluation order.
+  const SampledTerms& sampledTerms() const { return sampled_; }
+  /// The grasp terms, in evaluation order.
+  const GraspTerms& graspTerms() const { return grasp_; }
+
+ private:
+  /// Resets @p ws's MINCO boundary for @p condition when it is not prepared for it.
+  void prepare(const scene::Condition& condition, Workspace& ws) const;
+
+  robot::RobotParams robot_;
+  scene::Scene scene_;
+  OptimizerSettings settings_;
+  robot::DeltaArm delta_;
+  robot::EndEffectorKinematics ee_;
+  traj::DurationMap duration_map_;
+  Vec3 grasp_point_W_ = Vec3::Zero();
+  SampledTerms sampled_;
+  GraspTerms grasp_;
   std::shared_ptr<const GraspCost> grasp_cost_;
 };
 

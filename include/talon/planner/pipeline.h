@@ -11,6 +11,7 @@
 #include "talon/init/heuristic.h"
 #include "talon/opt/inspection.h"
 #include "talon/opt/optimizer.h"
+#include "talon/opt/problem.h"
 #include "talon/opt/settings.h"
 #include "talon/planner/initializer.h"
 #include "talon/robot/robot_params.h"
@@ -72,20 +73,23 @@ class Pipeline {
            init::HeuristicSettings heuristic);
   /// Loads and validates every file; throws ConfigError naming the file and the field.
   static Pipeline load(const PlannerFiles& files = {});
+  /// This pipeline with @p cost in place of the prescribed grasp terms in the objective
+  /// (`eq:eac_grasping_cost`; nullptr restores them).
+  Pipeline withGraspCost(std::shared_ptr<const opt::GraspCost> cost) const;
 
-  /// A workspace for one thread (the problem with its buffers).
-  opt::WholeBodyProblem makeWorkspace() const;
+  /// A workspace for one thread (the optimizer's buffers).
+  opt::Workspace makeWorkspace() const { return opt::Workspace(model_); }
 
   /// Plans @p condition from @p init in @p workspace; @p rng feeds randomized initializers.
   PlanResult plan(const scene::Condition& condition, const Initializer& init,
-                  opt::WholeBodyProblem& workspace, Rng* rng = nullptr,
+                  opt::Workspace& workspace, Rng* rng = nullptr,
                   const PlanOptions& options = {}) const;
   /// The same with a workspace of its own (single plans).
   PlanResult plan(const scene::Condition& condition, const Initializer& init, Rng* rng = nullptr,
                   const PlanOptions& options = {}) const;
   /// Optimizes (and inspects) from an initial guess that is already made.
   PlanResult planFrom(const scene::Condition& condition, const InitResult& guess,
-                      opt::WholeBodyProblem& workspace, const PlanOptions& options = {}) const;
+                      opt::Workspace& workspace, const PlanOptions& options = {}) const;
 
   /// The heuristic initializer of this pipeline.
   std::unique_ptr<Initializer> heuristic() const;
@@ -111,18 +115,18 @@ class Pipeline {
   scene::Condition sampleCondition(std::uint64_t seed, std::uint64_t index,
                                    int* rejected = nullptr) const;
 
-  const robot::RobotParams& robot() const { return robot_; }
-  const scene::Scene& scene() const { return scene_; }
-  const opt::OptimizerSettings& optimizer() const { return optimizer_; }
+  /// The problem every plan optimizes (and the inspection checks).
+  const opt::ProblemModel& model() const { return model_; }
+  const robot::RobotParams& robot() const { return model_.robot(); }
+  const scene::Scene& scene() const { return model_.scene(); }
+  const opt::OptimizerSettings& optimizer() const { return model_.settings(); }
   const init::HeuristicSettings& heuristicSettings() const { return heuristic_; }
-  traj::ZLayout layout() const { return optimizer_.layout(); }
+  traj::ZLayout layout() const { return model_.layout(); }
   /// Time load() took [ms] (0 when constructed directly).
   double loadMs() const { return load_ms_; }
 
  private:
-  robot::RobotParams robot_;
-  scene::Scene scene_;
-  opt::OptimizerSettings optimizer_;
+  opt::ProblemModel model_;
   init::HeuristicSettings heuristic_;
   double load_ms_ = 0.0;
 };

@@ -22,26 +22,19 @@ inline constexpr double kMaxSampleRateHz = 1000.0;
 /// The schema version this build writes and reads.
 constexpr int kTrajectoryFileVersion = 2;
 
-/// The planned trajectory of @p problem's current endpoints and @p z, sampled at @p rate_hz.
-traj::SampledTrajectory sampleTrajectory(const opt::WholeBodyProblem& problem, const VecX& z,
-                                         double rate_hz = 100.0);
-
-/// The world end-effector position of every sample of @p s (flatness attitude and arm).
-std::vector<Vec3> endEffectorPositions(const opt::WholeBodyProblem& problem,
-                                       const traj::SampledTrajectory& s);
 /// The scene geometry of a trajectory file (`"scene"`): ground, tables, obstacles, object.
 nlohmann::ordered_json sceneJson(const scene::Scene& scene);
 /// A JSON array of [x, y, z] points.
 nlohmann::ordered_json pointsJson(const std::vector<Vec3>& points);
 
-/// The JSON document of a plan. @p problem is the workspace the plan used.
-nlohmann::ordered_json trajectoryJson(const opt::WholeBodyProblem& problem, const PlanResult& plan,
+/// The JSON document of a plan made by @p pipeline.
+nlohmann::ordered_json trajectoryJson(const Pipeline& pipeline, const PlanResult& plan,
                                       double sample_rate_hz = 100.0);
 
-/// Writes the file of a plan (atomically); the entries of @p extra (an object, e.g. the
-/// deployed planner's report under "deployment") are added to the document.
-void writeTrajectoryFile(const std::string& path, const opt::WholeBodyProblem& problem,
-                         const PlanResult& plan, double sample_rate_hz = 100.0,
+/// Writes the file of a plan made by @p pipeline (atomically); the entries of @p extra (an
+/// object, e.g. the deployed planner's report under "deployment") are added to the document.
+void writeTrajectoryFile(const std::string& path, const Pipeline& pipeline, const PlanResult& plan,
+                         double sample_rate_hz = 100.0,
                          const nlohmann::ordered_json& extra = nlohmann::ordered_json::object());
 
 /// What a trajectory file holds that matters: the condition and z, and the samples derived
