@@ -94,11 +94,11 @@ target_link_libraries(talon_learn PRIVATE ${HDF5_C_LIBRARIES})
 talon_module(planner DEPS talon::opt talon::init talon::learn nlohmann_json::nlohmann_json)
 # Training: LibTorch stays in this library (trainer.cc is its one translation unit with torch).
 talon_module(train DEPS talon::learn talon::planner talon::critic)
-target_link_libraries(talon_train PRIVATE ${TORCH_LIBRARIES})
+target_link_libraries(talon_train PRIVATE ${TORCH_LIBRARIES} MPI::MPI_CXX)
 # The critic at run time (features, ensemble, score; Eigen only) and its training (LibTorch, in
 # train/) and the deployed planner that uses it.
 talon_module(critic DEPS talon::opt talon::learn)
-talon_module(deploy DEPS talon::planner talon::critic)
+talon_module(deploy DEPS talon::planner talon::critic talon::sim)
 talon_module(experiments DEPS talon::planner talon::sim talon::learn talon::critic talon::deploy)
 target_link_libraries(talon_sim PRIVATE mujoco::mujoco OSMesa)
 

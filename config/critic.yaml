@@ -1,4 +1,5 @@
-# The Execution-Aware Critic (paper: subsec:execution_aware_critic, subsec:deployment_generation).
+# The Execution-Aware Critic (paper: subsec:execution_aware_critic; the deployment rule's calls
+# and perturbations are in config/deploy.yaml).
 # `talon config show critic` lists every field with its unit, range and meaning.
 features:
   # phi(t) = [p_b (local frame), v_b, a_b, ^D p_e, ^D v_e] at t_pre, t_g, t_post (DESIGN.md 8).
@@ -13,11 +14,6 @@ score:
   temperature: 1.0      # T: softplus in logit units
   calibrated_tau: true  # accept with the model's tau_EAC (calibrated by `talon train critic`)
   tau: -1.0             # used only when calibrated_tau is false
-deploy:
-  max_calls: 4              # the paper's four optimization attempts, nominal included
-  perturbation_sigma: 0.8   # the fixed perturbations (normalized prior units): chosen on validation
-                            # scenes (seed 500) from 0.3 / 0.8 / 1.5, docs/RESULTS.md ...
-  perturbation_seed: 11     # ... drawn once from this seed, the same for every condition
 cost:
   # EAC as the optimizer's grasping cost (eq:eac_grasping_cost, `talon plan --grasp-cost eac`,
   # `talon eval grasp-cost`): lambda_eac E_EAC + lambda_support J_support replace the prescribed

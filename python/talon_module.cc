@@ -1,7 +1,7 @@
 /// @file
-/// The Python module `talon` (pybind11, numpy in and out). It wraps the library's own pieces and
-/// re-writes none of them: planning is planner::Pipeline (and deploy::DeployedPlanner with
-/// deploy=True), the file is planner::writeTrajectoryFile, a rollout is sim::Simulator::run.
+/// The Python module `talon` (pybind11, numpy in and out). It is a thin caller of the library's
+/// session (deploy::Session): planning is Session::plan and Session::deploy, the file is
+/// Session::save, a rollout is Session::fly, a verdict critic::judgeTrajectory.
 /// The GIL is released while C++ plans, simulates or predicts, so a Python thread pool plans
 /// and flies in parallel; every object here is safe to share between threads.
 #include <pybind11/eigen.h>
@@ -25,7 +25,7 @@
 #include "talon/critic/features.h"
 #include "talon/critic/grasp_cost.h"
 #include "talon/critic/settings.h"
-#include "talon/deploy/deployed_planner.h"
+#include "talon/deploy/session.h"
 #include "talon/learn/prior.h"
 #include "talon/planner/pipeline.h"
 #include "talon/planner/trajectory_file.h"
@@ -68,56 +68,16 @@ scene::Condition toCondition(const Vec6& c) {
   return scene::Condition::fromVector(c);
 }
 
-/// The files a Planner is built from (the repository defaults unless given).
-struct Files {
-  planner::PlannerFiles planner;
-  std::string prior = learn::defaultOnlinePriorPath();
-  std::string critic = critic::defaultCriticModelPath();
-  std::string critic_config = critic::defaultCriticPath();
-  std::string sim = sim::defaultSimPath();
-};
-
-/// The loaded pipeline with what it loads on first use (the prior, the learned-cost pipeline,
-/// the deployed planners, the simulator) and a pool of workspaces. Shared by every result it
+/// The session (deploy::Session: the pipeline, and on first use the prior, the critic, the
+/// deployed planners and the simulator) and a pool of workspaces. Shared by every result it
 /// makes.
 class Planner : public std::enable_shared_from_this<Planner> {
  public:
-  explicit Planner(Files files)
-      : files_(std::move(files)), pipeline_(planner::Pipeline::load(files_.planner)) {}
+  explicit Planner(deploy::SessionFiles files) : session_(std::move(files)) {}
 
-  const planner::Pipeline& pipeline() const { return pipeline_; }
-  const Files& files() const { return files_; }
-
-  /// The pipeline of grasping cost @p grasp_cost ("pvo" or "eac").
-  const planner::Pipeline& pipeline(const std::string& grasp_cost) const {
-    if (critic::parseGraspCost(grasp_cost) == critic::GraspCostKind::kPvo) return pipeline_;
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (!learned_)
-      learned_ = std::make_unique<planner::Pipeline>(
-          deploy::withGraspCost(pipeline_, grasp_cost, files_.critic, files_.critic_config));
-    return *learned_;
-  }
-  const planner::PriorInitializer& prior() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (!prior_) prior_ = pipeline_.prior(files_.prior);
-    return *prior_;
-  }
-  const deploy::DeployedPlanner& deployed(const std::string& grasp_cost) const {
-    const planner::Pipeline& p = pipeline(grasp_cost);
-    std::lock_guard<std::mutex> lock(mutex_);
-    std::unique_ptr<deploy::DeployedPlanner>& d = deployed_[&p == &pipeline_ ? 0 : 1];
-    if (!d)
-      d = std::make_unique<deploy::DeployedPlanner>(
-          deploy::DeployedPlanner::load(p, files_.prior, files_.critic, files_.critic_config));
-    return *d;
-  }
-  const sim::Simulator& simulator() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (!simulator_)
-      simulator_ = std::make_unique<sim::Simulator>(pipeline_.robot(), pipeline_.scene(),
-                                                    sim::loadSimSettings(files_.sim));
-    return *simulator_;
-  }
+  const deploy::Session& session() const { return session_; }
+  const planner::Pipeline& pipeline() const { return session_.pipeline(); }
+  const deploy::SessionFiles& files() const { return session_.files(); }
 
   /// A workspace from the pool or new.
   std::unique_ptr<opt::Workspace> takeWorkspace() const {
@@ -129,7 +89,7 @@ class Planner : public std::enable_shared_from_this<Planner> {
         return w;
       }
     }
-    return std::make_unique<opt::Workspace>(pipeline_.makeWorkspace());
+    return std::make_unique<opt::Workspace>(pipeline().makeWorkspace());
   }
   void giveBack(std::unique_ptr<opt::Workspace> w) const {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -137,13 +97,8 @@ class Planner : public std::enable_shared_from_this<Planner> {
   }
 
  private:
-  Files files_;
-  planner::Pipeline pipeline_;
+  deploy::Session session_;
   mutable std::mutex mutex_;
-  mutable std::unique_ptr<planner::Pipeline> learned_;
-  mutable std::unique_ptr<planner::PriorInitializer> prior_;
-  mutable std::unique_ptr<deploy::DeployedPlanner> deployed_[2];
-  mutable std::unique_ptr<sim::Simulator> simulator_;
   mutable std::vector<std::unique_ptr<opt::Workspace>> pool_;
 };
 
@@ -154,7 +109,7 @@ class Borrowed {
   ~Borrowed() { planner_.giveBack(std::move(w_)); }
   Borrowed(const Borrowed&) = delete;
   Borrowed& operator=(const Borrowed&) = delete;
-  opt::Workspace& operator*() { return *w_; }
+  opt::Workspace* get() { return w_.get(); }
 
  private:
   const Planner& planner_;
@@ -164,7 +119,7 @@ class Borrowed {
 /// One plan, with the sampled trajectory it flies.
 struct PlanOutput {
   std::shared_ptr<const Planner> planner;
-  std::string grasp_cost;
+  critic::GraspCostKind grasp_cost = critic::GraspCostKind::kPvo;
   planner::PlanResult plan;
   nlohmann::ordered_json extra = nlohmann::ordered_json::object();  ///< "deployment" report
   bool deployed = false;
@@ -187,51 +142,47 @@ PlanOutput plan(const std::shared_ptr<const Planner>& self, const Vec6& conditio
   const scene::Condition c = toCondition(condition_vector);
   if (const std::string why = pipeline.conditionProblem(c); !why.empty())
     throw InputError("condition: " + why);
-  critic::parseGraspCost(grasp_cost);  // refuses unknown names before any work
+  const critic::GraspCostKind cost = parseEnum<critic::GraspCostKind>(grasp_cost, "grasp_cost");
 
   // The initialization: a name, a trajectory file, or z0 itself.
-  std::string init_name;
-  VecX z0;
+  deploy::InitSpec spec;
   if (py::isinstance<py::str>(init)) {
-    init_name = init.cast<std::string>();
-    if (init_name.empty()) throw InputError("init: give 'prior', 'heuristic', a file or z0");
+    const std::string name = init.cast<std::string>();
+    if (name.empty()) throw InputError("init: give 'prior', 'heuristic', a file or z0");
+    spec = deploy::InitSpec::parse(name);
   } else {
-    z0 = init.cast<VecX>();
+    const VecX z0 = init.cast<VecX>();
     if (z0.size() != pipeline.layout().size())
       throw InputError(fmt::format("init: z0 has {} entries, this planner's layout needs {}",
                                    z0.size(), pipeline.layout().size()));
     if (!z0.allFinite()) throw InputError("init: z0 has non-finite entries");
     if (const std::string why = opt::guessProblem(pipeline.optimizer(), z0); !why.empty())
       throw InputError("init: z0 cannot be optimized: " + why);
+    spec = deploy::InitSpec::given(z0);
   }
-  if (deploy && !(init_name == "prior"))
+  if (deploy && !(spec.kind == deploy::InitSpec::Kind::kPrior && spec.path.empty()))
     throw InputError("deploy=True starts from the Online prior: use init='prior'");
 
   PlanOutput out;
   out.planner = self;
-  out.grasp_cost = grasp_cost;
+  out.grasp_cost = cost;
   out.deployed = deploy;
   {
     py::gil_scoped_release release;
+    const deploy::Session& session = self->session();
     Borrowed workspace(*self);
-    const planner::Pipeline& chosen = self->pipeline(grasp_cost);
     if (deploy) {
-      const deploy::DeployedPlanner& deployed = self->deployed(grasp_cost);
-      const deploy::DeployResult r = deployed.plan(c, *workspace);
-      out.plan = deployed.delivered(r);
-      out.accepted = r.ok();
-      out.extra["deployment"] = deploy::deploymentJson(r);
-    } else if (init_name.empty()) {
-      out.plan = chosen.planFrom(c, planner::givenGuess(z0, "given"), *workspace);
-    } else if (init_name == "prior") {
-      out.plan = chosen.plan(c, self->prior(), *workspace);
+      const deploy::Deployment d = session.deploy(c, cost, workspace.get());
+      out.plan = d.plan;
+      out.accepted = d.result.ok();
+      out.extra["deployment"] = deploy::deploymentJson(d.result);
     } else {
-      out.plan = chosen.plan(c, *chosen.initializer(init_name, self->files().prior), *workspace);
+      out.plan = session.plan(c, spec, cost, workspace.get());
     }
     planner::refuseUnoptimizable(out.plan);
     if (out.planned()) {
-      out.reference = chosen.model().sampleTrajectory(c, out.plan.optimization.z, 100.0);
-      out.ee_W = chosen.model().endEffectorPositions(out.reference);
+      out.reference = session.reference(c, out.plan.optimization.z);
+      out.ee_W = pipeline.model().endEffectorPositions(out.reference);
     }
   }
   return out;
@@ -307,14 +258,15 @@ TrajectoryArg trajectoryArg(const Planner& planner, const py::object& trajectory
   return {p.plan.condition, p.plan.optimization.z, p.reference, "<python>"};
 }
 
-Rollout fly(const Planner& planner, const sim::Simulator& simulator, const py::object& trajectory,
-            std::uint64_t seed, bool log) {
+Rollout fly(const Planner& planner, const py::object& trajectory, std::uint64_t seed, bool log) {
   const TrajectoryArg t = trajectoryArg(planner, trajectory, "simulate");
   Rollout r;
   r.seed = seed;
   r.trajectory = t.name;
   py::gil_scoped_release release;
-  r.outcome = simulator.run(t.reference, seed, log ? &r.log : nullptr);
+  deploy::FlyOptions options;
+  if (log) options.log = &r.log;
+  r.outcome = planner.session().fly(t.condition, t.z, seed, options);
   return r;
 }
 
@@ -335,7 +287,7 @@ std::shared_ptr<const Planner> plannerOf(const py::object& trajectory, const py:
   static std::shared_ptr<const Planner> defaults;
   py::gil_scoped_release release;
   std::lock_guard<std::mutex> lock(m);
-  if (!defaults) defaults = std::make_shared<const Planner>(Files{});
+  if (!defaults) defaults = std::make_shared<const Planner>(deploy::SessionFiles{});
   return defaults;
 }
 
@@ -367,9 +319,9 @@ py::dict evaluationDict(const critic::CriticEvaluation& e, double tau) {
   d["energy"] = e.energy;
   d["tau"] = tau;
   d["accepted_score"] = e.score >= tau;
-  d["p_contact"] = e.probability(0);
-  d["p_lift"] = e.probability(1);
-  d["p_complete"] = e.probability(2);
+  d["p_contact"] = e.probability(critic::Head::kContact);
+  d["p_lift"] = e.probability(critic::Head::kLift);
+  d["p_complete"] = e.probability(critic::Head::kComplete);
   d["mean_logits"] = VecX(e.mean);
   d["spread_logits"] = VecX(e.spread);
   d["conservative_logits"] = VecX(e.conservative);
@@ -416,8 +368,9 @@ unless given), plus the prior, critic and simulator files it loads on first use.
       .def(py::init([](const std::string& robot, const std::string& scene,
                        const std::string& optimizer, const std::string& heuristic,
                        const std::string& prior, const std::string& critic,
-                       const std::string& critic_config, const std::string& sim) {
-             Files f;
+                       const std::string& critic_config, const std::string& sim,
+                       const std::string& deploy_config) {
+             deploy::SessionFiles f;
              if (!robot.empty()) f.planner.robot = robot;
              if (!scene.empty()) f.planner.scene = scene;
              if (!optimizer.empty()) f.planner.optimizer = optimizer;
@@ -426,11 +379,12 @@ unless given), plus the prior, critic and simulator files it loads on first use.
              if (!critic.empty()) f.critic = critic;
              if (!critic_config.empty()) f.critic_config = critic_config;
              if (!sim.empty()) f.sim = sim;
+             if (!deploy_config.empty()) f.deploy_config = deploy_config;
              return std::make_shared<Planner>(std::move(f));
            }),
            py::arg("robot") = "", py::arg("scene") = "", py::arg("optimizer") = "",
            py::arg("heuristic") = "", py::arg("prior") = "", py::arg("critic") = "",
-           py::arg("critic_config") = "", py::arg("sim") = "")
+           py::arg("critic_config") = "", py::arg("sim") = "", py::arg("deploy_config") = "")
       .def(
           "plan",
           [](const std::shared_ptr<Planner>& self, const Vec6& condition, const py::object& init,
@@ -490,7 +444,7 @@ grasp_cost: 'pvo' or 'eac'. The GIL is released while planning.)doc")
       .def_property_readonly("files",
                              [](const Planner& self) {
                                py::dict d;
-                               const Files& f = self.files();
+                               const deploy::SessionFiles& f = self.files();
                                d["robot"] = f.planner.robot;
                                d["scene"] = f.planner.scene;
                                d["optimizer"] = f.planner.optimizer;
@@ -499,6 +453,7 @@ grasp_cost: 'pvo' or 'eac'. The GIL is released while planning.)doc")
                                d["critic"] = f.critic;
                                d["critic_config"] = f.critic_config;
                                d["sim"] = f.sim;
+                               d["deploy_config"] = f.deploy_config;
                                return d;
                              })
       .def("__repr__", [](const Planner& self) {
@@ -539,7 +494,8 @@ grasp_cost: 'pvo' or 'eac'. The GIL is released while planning.)doc")
       .def_property_readonly(
           "method", [](const PlanOutput& p) { return p.plan.init.method; },
           "The initializer that made z0.")
-      .def_property_readonly("grasp_cost", [](const PlanOutput& p) { return p.grasp_cost; })
+      .def_property_readonly("grasp_cost",
+                             [](const PlanOutput& p) { return enumName(p.grasp_cost); })
       .def_property_readonly("condition",
                              [](const PlanOutput& p) -> Vec6 { return p.plan.condition.vector(); })
       .def_property_readonly(
@@ -602,8 +558,7 @@ grasp_cost: 'pvo' or 'eac'. The GIL is released while planning.)doc")
             p.requirePlanned("save");
             if (path.empty()) throw InputError("save: empty path");
             py::gil_scoped_release release;
-            planner::writeTrajectoryFile(path, p.planner->pipeline(p.grasp_cost), p.plan, 100.0,
-                                         p.extra);
+            p.planner->session().save(path, p.plan, p.grasp_cost, p.extra);
           },
           py::arg("path"), "Writes the trajectory file (what talon plan --out writes).")
       .def("__repr__", [](const PlanOutput& p) {
@@ -689,12 +644,11 @@ grasp_cost: 'pvo' or 'eac'. The GIL is released while planning.)doc")
       "simulate",
       [](const py::object& trajectory, std::uint64_t seed, const py::object& planner, bool log) {
         const std::shared_ptr<const Planner> p = plannerOf(trajectory, planner);
-        const sim::Simulator* simulator = nullptr;
         {
           py::gil_scoped_release release;  // the first call compiles the MuJoCo model
-          simulator = &p->simulator();
+          p->session().simulator();
         }
-        return fly(*p, *simulator, trajectory, seed, log);
+        return fly(*p, trajectory, seed, log);
       },
       py::arg("trajectory"), py::arg("seed") = 0, py::arg("planner") = py::none(),
       py::arg("log") = true, R"doc(
@@ -797,14 +751,12 @@ The GIL is released during the rollout.)doc");
               const planner::Pipeline& pipeline = p->pipeline();
               const critic::FeatureMap features(h.critic().features(), pipeline.layout(),
                                                 pipeline.robot(), pipeline.scene());
-              if (features.size() != h.critic().inputSize())
-                throw InputError(fmt::format("the critic takes {} features, the planner gives {}",
-                                             h.critic().inputSize(), features.size()));
               traj::MincoS3 minco;
               MatX jacobian;
               pipeline.model().buildTrajectory(toCondition(c), zz, &minco);
-              psi = features.compute(toCondition(c), zz, &minco, gradient ? &jacobian : nullptr);
-              e = h.critic().evaluate(psi, h.settings().score, gradient);
+              e = critic::judgeTrajectory(h.critic(), h.settings().score, features, toCondition(c),
+                                          zz, &minco, gradient, &psi,
+                                          gradient ? &jacobian : nullptr);
               if (gradient) grad_z = -(jacobian.transpose() * e.energy_gradient);
             }
             py::dict d = evaluationDict(e, h.tau());

@@ -8,46 +8,16 @@
 
 namespace talon::cli {
 
-namespace {
-
-struct CalibrateOptions {
-  planner::PlannerFiles files;
-  planner::CalibrationSettings settings;
-  int jobs = 0;
-  bool write = false;
-};
-
-void runCalibrate(CalibrateOptions o) {
-  planner::checkCalibrationSettings(o.settings);
-  if (o.write) checkOutputs({o.files.optimizer});
-  const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
-  o.settings.threads = threadCount(o.jobs);
-  const planner::CalibrationResult r =
-      planner::calibrate(pipeline, o.settings, Progress("calibrate"));
-  std::cout << nlohmann::ordered_json{{"tau_J", r.tau_J},
-                                      {"runs", r.runs.size()},
-                                      {"heuristic_runs", r.heuristic_runs},
-                                      {"heuristic_usable_rate", r.heuristic_usable_rate},
-                                      {"usable_rate_all_runs", r.usable_rate_all},
-                                      {"agreement_all_runs", r.agreement_all},
-                                      {"agreement_heuristic_runs", r.agreement_heuristic},
-                                      {"iterations_p25_usable_heuristic", r.iterations_p25}}
-                   .dump(2)
-            << std::endl;
-  if (r.agreement_heuristic < 0.95)
-    std::cerr << "calibrate: warning: agreement on heuristic runs is below 95 %\n";
-  if (o.write) {
-    planner::writeCalibration(o.files.optimizer, r.record);
-    std::cout << "updated " << o.files.optimizer << "\n";
-  }
-}
-
-}  // namespace
-
 void registerCalibrateCommands(CLI::App& app) {
-  auto o = std::make_shared<CalibrateOptions>();
+  struct Options {
+    deploy::SessionFiles files;
+    planner::CalibrationSettings settings;
+    int jobs = 0;
+    bool write = false;
+  };
+  auto o = std::make_shared<Options>();
   CLI::App* c = app.add_subcommand("calibrate", "Calibrate tau_J against the usable check");
-  addPlannerOptions(c, &o->files);
+  addSessionOptions(c, &o->files, kPlannerFiles);
   c->add_option("--conditions", o->settings.conditions, "Number of conditions");
   c->add_option("--seed", o->settings.seed, "Condition seed (keep it apart from evaluation seeds)");
   c->add_option("--perturbed", o->settings.perturbed, "Perturbed heuristic runs per condition");
@@ -56,7 +26,23 @@ void registerCalibrateCommands(CLI::App& app) {
                 "What tau_J bounds: objective or penalties (default: the optimizer file's)");
   c->add_option("--jobs", o->jobs, "Threads (default: all cores; results do not depend on it)");
   c->add_flag("--write", o->write, "Write tau_J into the optimizer file's calibration section");
-  c->callback([o] { runCalibrate(*o); });
+  c->callback([o] {
+    planner::checkCalibrationSettings(o->settings);
+    const std::string& optimizer = o->files.planner.optimizer;
+    if (o->write) checkOutputs({optimizer});
+    planner::CalibrationSettings s = o->settings;
+    s.threads = threadCount(o->jobs);
+    const deploy::Session session(o->files);
+    const planner::CalibrationResult r =
+        planner::calibrate(session.pipeline(), s, Progress("calibrate"));
+    std::cout << planner::calibrationJson(r).dump(2) << std::endl;
+    if (r.agreement_heuristic < 0.95)
+      std::cerr << "calibrate: warning: agreement on heuristic runs is below 95 %\n";
+    if (o->write) {
+      planner::writeCalibration(optimizer, r.record);
+      std::cout << "updated " << optimizer << "\n";
+    }
+  });
 }
 
 }  // namespace talon::cli

@@ -10,9 +10,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <map>
+#include <memory>
 
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
+#include "talon/core/parallel.h"
 #include "talon/core/paths.h"
 
 extern char** environ;
@@ -31,26 +34,49 @@ scene::Condition parseCondition(const std::string& text, const std::string& what
   return scene::Condition::fromVector(Eigen::Map<const Vec6>(c.data()));
 }
 
-std::vector<std::string> splitList(const std::string& text) {
-  std::vector<std::string> items;
-  std::size_t a = 0;
-  while (a <= text.size()) {
-    const std::size_t b = std::min(text.find(',', a), text.size());
-    if (b > a) items.push_back(text.substr(a, b - a));
-    a = b + 1;
-  }
-  return items;
-}
-
 void printJson(const nlohmann::ordered_json& value) {
   std::cout << value.dump() << std::endl;
 }
 
-void addPlannerOptions(CLI::App* app, planner::PlannerFiles* files) {
-  app->add_option("--scene", files->scene, "Scene file (YAML)");
-  app->add_option("--robot", files->robot, "Robot file (YAML)");
-  app->add_option("--optimizer", files->optimizer, "Optimizer settings and calibration (YAML)");
-  app->add_option("--heuristic", files->heuristic, "Heuristic initializer settings (YAML)");
+void addSessionOptions(CLI::App* app, deploy::SessionFiles* files, unsigned which) {
+  if (which & kPlannerFiles) {
+    planner::PlannerFiles* p = &files->planner;
+    app->add_option("--scene", p->scene, "Scene file (YAML)");
+    app->add_option("--robot", p->robot, "Robot file (YAML)");
+    app->add_option("--optimizer", p->optimizer, "Optimizer settings and calibration (YAML)");
+    app->add_option("--heuristic", p->heuristic, "Heuristic initializer settings (YAML)");
+  }
+  if (which & kPriorFile)
+    app->add_option("--prior,--online", files->prior, "The Online prior (safetensors)");
+  if (which & kCriticFiles) {
+    app->add_option("--critic", files->critic, "Critic model (safetensors)");
+    app->add_option("--critic-config", files->critic_config, "Critic settings (YAML)");
+  }
+  if (which & kDeployFile)
+    app->add_option("--deploy-config", files->deploy_config, "Deployment rule (YAML)");
+  if (which & kSimFile) app->add_option("--sim", files->sim, "Simulator settings (YAML)");
+}
+
+void addRequestOptions(CLI::App* app, experiments::EvalRequest* request, int* jobs,
+                       const std::string& seed_doc) {
+  app->add_option("--conditions", request->conditions, "Number of scenes")
+      ->check(CLI::Range(1, 200000));
+  app->add_option("--seed", request->seed, seed_doc);
+  app->add_option("--jobs", *jobs, "Threads (default: all cores; results do not depend on it)");
+}
+
+experiments::StudyProgress progressBars(const std::string& label) {
+  auto bars = std::make_shared<std::map<std::string, Progress>>();
+  return [bars, label](const std::string& stage, int done, int total) {
+    bars->try_emplace(stage, label + " " + stage).first->second(done, total);
+  };
+}
+
+experiments::EvalRequest withRun(experiments::EvalRequest request, int jobs,
+                                 const std::string& label) {
+  request.threads = threadCount(jobs);
+  request.progress = progressBars(label);
+  return request;
 }
 
 void writeOutput(const std::string& path, const std::string& text) {
@@ -88,16 +114,6 @@ bool& quietFlag() {
   return quiet;
 }
 }  // namespace
-
-std::string shellQuoted(const std::string& a) {
-  if (!a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                        "0123456789-_./,=:+@%") == std::string::npos)
-    return a;
-  std::string q = "'";
-  for (char c : a)
-    q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
 void setInvocation(int argc, char** argv) {
   std::string text = "talon";
@@ -140,14 +156,19 @@ std::string jsonOutputStem(const std::string& out, const std::vector<std::string
   return out.substr(0, out.size() - 5);
 }
 
-void writeEvaluation(const std::string& out, const nlohmann::ordered_json& j, const std::string& md,
-                     const std::string& plotter) {
+void checkEvaluationOutput(const std::string& out, const std::vector<std::string>& inputs) {
+  const std::string stem = jsonOutputStem(out, inputs);
+  checkOutputs({out, stem + ".md", stem + ".png"}, true);
+}
+
+void writeEvaluation(const std::string& out, const experiments::Evaluation& e) {
   const std::string stem = jsonOutputStem(out);
-  writeOutput(out, j.dump(1) + "\n");
-  writeOutput(stem + ".md", md);
-  std::cout << md;
-  runPlotter(plotter, {out, stem + ".png"});
-  std::cout << "wrote " << out << ", " << stem << ".md, " << stem << ".png\n";
+  writeOutput(out, e.json.dump(1) + "\n");
+  writeOutput(stem + ".md", e.markdown);
+  std::cout << e.markdown;
+  if (!e.plotter.empty()) runPlotter(e.plotter, {out, stem + ".png"});
+  std::cout << "wrote " << out << ", " << stem << ".md" << (e.plotter.empty() ? "" : ", ")
+            << (e.plotter.empty() ? "" : stem + ".png") << "\n";
 }
 
 void checkOutputs(const std::vector<std::string>& paths, bool create_directories) {

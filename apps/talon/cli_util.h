@@ -1,6 +1,6 @@
 /// @file
-/// Small helpers shared by the `talon` subcommands: argument parsing, the planner-file options,
-/// progress lines, plotters and JSON output.
+/// What the `talon` subcommands share: the session's file options, argument parsing, progress
+/// bars, the output checks and writers, and the plotters.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -13,24 +13,40 @@
 #include "talon/core/parse.h"
 #include "talon/core/progress.h"
 #include "talon/core/types.h"
-#include "talon/planner/pipeline.h"
+#include "talon/deploy/session.h"
+#include "talon/experiments/evaluation.h"
 
 namespace talon::cli {
 
+/// Which session files a command takes on its command line.
+enum SessionOptions : unsigned {
+  kPlannerFiles = 1,  ///< --robot, --scene, --optimizer, --heuristic
+  kPriorFile = 2,     ///< --prior (alias --online)
+  kCriticFiles = 4,   ///< --critic, --critic-config
+  kDeployFile = 8,    ///< --deploy-config
+  kSimFile = 16,      ///< --sim
+  kAllFiles = 31,
+};
+/// Adds the options of @p which to @p app, filling @p files.
+void addSessionOptions(CLI::App* app, deploy::SessionFiles* files, unsigned which = kAllFiles);
+
+/// The common options of a sampled-condition study (--conditions, --seed, --jobs) with their
+/// defaults in @p request.
+void addRequestOptions(CLI::App* app, experiments::EvalRequest* request, int* jobs,
+                       const std::string& seed_doc = "Condition seed");
+/// @p request with its thread count (from --jobs) and progress bars named after @p label.
+experiments::EvalRequest withRun(experiments::EvalRequest request, int jobs,
+                                 const std::string& label);
+/// Progress bars on stderr, one per stage, named "@p label STAGE".
+experiments::StudyProgress progressBars(const std::string& label);
+
 /// Parses a 6-number condition.
 scene::Condition parseCondition(const std::string& text, const std::string& what);
-
-/// Splits "a,b,c" into its non-empty items.
-std::vector<std::string> splitList(const std::string& text);
-
 /// A JSON array from an Eigen vector.
 nlohmann::ordered_json toJson(const VecX& v);
-
 /// Prints @p value as one line of JSON on stdout.
 void printJson(const nlohmann::ordered_json& value);
 
-/// @p arg quoted for a POSIX shell when it holds anything but [A-Za-z0-9-_./,=:+@%].
-std::string shellQuoted(const std::string& arg);
 /// Records the program's command line (main() calls it first).
 void setInvocation(int argc, char** argv);
 /// The command line as given, "talon ..." with shell quoting where needed: what the results
@@ -42,15 +58,14 @@ bool quietInvocation();
 /// Checks that an output @p out ends in ".json" (its .md and .png siblings are named from its
 /// stem) and is none of @p inputs; returns the stem.
 std::string jsonOutputStem(const std::string& out, const std::vector<std::string>& inputs = {});
-/// Writes an evaluation's results: @p j to @p out (a .json, see jsonOutputStem), @p md beside it
-/// (.md) and on stdout, and the figure of tools/@p plotter beside it (.png).
-void writeEvaluation(const std::string& out, const nlohmann::ordered_json& j, const std::string& md,
-                     const std::string& plotter);
+/// Checks, before any work, that @p out (.json) and its .md / .png siblings can be written and
+/// are none of @p inputs.
+void checkEvaluationOutput(const std::string& out, const std::vector<std::string>& inputs);
+/// Writes @p e: its JSON to @p out (a .json, see jsonOutputStem), the Markdown beside it (.md)
+/// and on stdout, and its figure (.png, when it has a plotter).
+void writeEvaluation(const std::string& out, const experiments::Evaluation& e);
 /// Throws InputError if @p out names the same file as one of @p inputs.
 void refuseOverwritingInputs(const std::string& out, const std::vector<std::string>& inputs);
-
-/// Adds --robot, --scene, --optimizer and --heuristic options to @p app.
-void addPlannerOptions(CLI::App* app, planner::PlannerFiles* files);
 
 /// Writes @p text to @p path, creating its directory if needed.
 void writeOutput(const std::string& path, const std::string& text);

@@ -1,12 +1,13 @@
-#include <fmt/format.h>
-
+#include <functional>
 #include <iostream>
+#include <map>
 #include <memory>
 
 #include "cli_util.h"
 #include "commands.h"
 #include "talon/core/error.h"
 #include "talon/critic/settings.h"
+#include "talon/deploy/settings.h"
 #include "talon/init/heuristic.h"
 #include "talon/opt/settings.h"
 #include "talon/robot/robot_params.h"
@@ -17,47 +18,51 @@ namespace talon::cli {
 
 namespace {
 
-struct ConfigOptions {
-  std::string which;
-  std::string file;
+// Every settings file: its table (of a file) and its default path.
+struct SettingsKind {
+  std::function<std::string(const std::string&)> table;
+  std::function<std::string()> path;
 };
 
 template <class S>
-void show(const Schema<S>& schema, const std::string& path) {
-  std::cout << "# " << path << "\n" << fieldTable(schema.rows(schema.load(path)));
+SettingsKind kind(std::string (*path)()) {
+  return {[](const std::string& file) {
+            return "# " + file + "\n" + fieldTable(S::schema().rows(S::schema().load(file)));
+          },
+          path};
 }
 
-void runShow(const ConfigOptions& o) {
-  auto path = [&](const std::string& fallback) { return o.file.empty() ? fallback : o.file; };
-  if (o.which == "robot")
-    show(robot::RobotParams::schema(), path(robot::defaultRobotPath()));
-  else if (o.which == "optimizer")
-    show(opt::OptimizerSettings::schema(), path(opt::defaultOptimizerPath()));
-  else if (o.which == "heuristic")
-    show(init::HeuristicSettings::schema(), path(init::defaultHeuristicPath()));
-  else if (o.which == "sim")
-    show(sim::SimSettings::schema(), path(sim::defaultSimPath()));
-  else if (o.which == "evolution")
-    show(learn::EvolutionSettings::schema(), path(learn::defaultEvolutionPath()));
-  else if (o.which == "critic")
-    show(critic::CriticSettings::schema(), path(critic::defaultCriticPath()));
-  else
-    throw InputError("config show: unknown settings '" + o.which +
-                     "' (robot, optimizer, heuristic, sim, evolution, critic)");
+const std::map<std::string, SettingsKind>& kinds() {
+  static const std::map<std::string, SettingsKind> k = {
+      {"robot", kind<robot::RobotParams>(robot::defaultRobotPath)},
+      {"optimizer", kind<opt::OptimizerSettings>(opt::defaultOptimizerPath)},
+      {"heuristic", kind<init::HeuristicSettings>(init::defaultHeuristicPath)},
+      {"sim", kind<sim::SimSettings>(sim::defaultSimPath)},
+      {"evolution", kind<learn::EvolutionSettings>(learn::defaultEvolutionPath)},
+      {"critic", kind<critic::CriticSettings>(critic::defaultCriticPath)},
+      {"deploy", kind<deploy::DeploySettings>(deploy::defaultDeployPath)}};
+  return k;
 }
 
 }  // namespace
 
 void registerConfigCommands(CLI::App& app) {
-  auto o = std::make_shared<ConfigOptions>();
+  auto which = std::make_shared<std::string>();
+  auto file = std::make_shared<std::string>();
   CLI::App* config = app.add_subcommand("config", "Settings files");
   config->require_subcommand(1);
-  CLI::App* show_cmd = config->add_subcommand(
+  CLI::App* show = config->add_subcommand(
       "show", "Every field of a settings file with its value, unit, range and meaning");
-  show_cmd->add_option("which", o->which, "robot, optimizer, heuristic, sim, evolution or critic")
+  show->add_option("which", *which, "robot, optimizer, heuristic, sim, evolution, critic or deploy")
       ->required();
-  show_cmd->add_option("--file", o->file, "The file (default: the shipped one)");
-  show_cmd->callback([o] { runShow(*o); });
+  show->add_option("--file", *file, "The file (default: the shipped one)");
+  show->callback([which, file] {
+    const auto it = kinds().find(*which);
+    if (it == kinds().end())
+      throw InputError("config show: unknown settings '" + *which +
+                       "' (robot, optimizer, heuristic, sim, evolution, critic, deploy)");
+    std::cout << it->second.table(file->empty() ? it->second.path() : *file);
+  });
 }
 
 }  // namespace talon::cli

@@ -1,29 +1,16 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
-#include <filesystem>
 #include <iostream>
-#include <map>
 #include <memory>
 
 #include "cli_util.h"
 #include "commands.h"
-#include "mpi_partition.h"
-#include "talon/core/checksum.h"
 #include "talon/core/error.h"
-#include "talon/core/file_io.h"
 #include "talon/core/parallel.h"
-#include "talon/experiments/consistency.h"
-#include "talon/experiments/execution.h"
-#include "talon/experiments/init_comparison.h"
-#include "talon/learn/dataset.h"
-#include "talon/learn/prior.h"
-#include "talon/planner/trajectory_file.h"
-#include "talon/sim/settings.h"
-#include "talon/sim/simulator.h"
+#include "talon/experiments/feedback.h"
 #include "talon/train/evolution.h"
+#include "talon/train/mpi.h"
 #include "talon/train/offline.h"
 #include "talon/train/trainer.h"
 
@@ -31,9 +18,8 @@ namespace talon::cli {
 
 namespace {
 
-// ---------------------------------------------------------------- dataset offline
 struct DatasetOptions {
-  planner::PlannerFiles files;
+  deploy::SessionFiles files;
   int conditions = 5000;
   std::uint64_t seed = 100;
   std::string out;
@@ -43,7 +29,8 @@ struct DatasetOptions {
 void runDataset(const DatasetOptions& o) {
   if (o.conditions < 1) throw InputError("--conditions must be >= 1");
   checkOutputs({o.out});
-  const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
+  const deploy::Session session(o.files);
+  const planner::Pipeline& pipeline = session.pipeline();
   learn::OfflineDatasetStats stats;
   learn::TrajectoryDataset d = learn::generateOfflineDataset(
       pipeline, o.conditions, o.seed, threadCount(o.jobs), &stats, Progress("dataset"));
@@ -55,7 +42,6 @@ void runDataset(const DatasetOptions& o) {
                            d.hash(), o.out);
 }
 
-// ---------------------------------------------------------------- train prior
 struct TrainOptions {
   std::string data, out;
   learn::PriorTrainSettings settings;
@@ -64,12 +50,13 @@ struct TrainOptions {
 void runTrain(const TrainOptions& o) {
   learn::checkTrainSettings(o.settings);
   checkOutputs({o.out});
+  refuseOverwritingInputs(o.out, {o.data});
   const learn::TrajectoryDataset d = learn::TrajectoryDataset::load(o.data);
   if (d.size() < 10)
     throw InputError(o.data + ": needs at least 10 rows, has " + std::to_string(d.size()));
   learn::PriorTrainReport report;
-  Progress progress("train: epochs (stops early)");
-  learn::TrajectoryPrior prior = learn::trainPrior(d.c, d.u_star, o.settings, &report, progress);
+  learn::TrajectoryPrior prior = learn::trainPrior(d.c, d.u_star, o.settings, &report,
+                                                   Progress("train: epochs (stops early)"));
   prior.metadata() = learn::offlineMetadata(d, o.data, o.settings, report);
   prior.metadata()["command"] =
       fmt::format("talon train prior --data {} --out {} --seed {}", o.data, o.out, o.settings.seed);
@@ -79,155 +66,89 @@ void runTrain(const TrainOptions& o) {
       report.epochs, report.best_epoch, report.train_loss, report.validation_loss, o.out);
 }
 
-// ---------------------------------------------------------------- evolve
 struct EvolveOptions {
-  planner::PlannerFiles files;
+  deploy::SessionFiles files;
   std::string evolution = learn::defaultEvolutionPath();
   std::string from, out, checkpoint;
   int selected = 0;
   int jobs = 0;
-  bool restart = false;
+  bool restart = false, recovery_only = false;
   std::string gate = "none";  // none | execution
-  bool recovery_only = false;
-  std::string sim_file = sim::defaultSimPath();
 };
-
-// The execution gate of the Q3 designs: the optimized trajectory is flown (scene seed from the
-// candidate's stream, disjoint from the evaluation scenes 0..N) and must complete.
-learn::ExecutionGate executionGate(const EvolveOptions& o, const planner::Pipeline& pipeline,
-                                   std::shared_ptr<const sim::Simulator>* simulator) {
-  learn::ExecutionGate gate;
-  if (o.gate == "none") {
-    if (o.recovery_only) throw InputError("--recovery-only needs --gate execution");
-    return gate;
-  }
-  *simulator = std::make_shared<const sim::Simulator>(pipeline.robot(), pipeline.scene(),
-                                                      sim::loadSimSettings(o.sim_file));
-  // The checkpoint of a gated run depends on how candidates are flown: the simulator settings
-  // and the scene file enter its fingerprint with the gate's name.
-  Checksum flown;
-  flown.add(readFile(o.sim_file));
-  flown.add(readFile(o.files.scene));
-  gate.name = "execution " + flown.hex();
-  gate.recovery_only = o.recovery_only;
-  const sim::Simulator* sim = simulator->get();
-  gate.accept = [&pipeline, sim](const scene::Condition& c, const VecX& z, std::uint64_t stream) {
-    return experiments::flyDecided(*sim, pipeline, c, z, (0x5EEDull << 40) | stream).complete;
-  };
-  return gate;
-}
 
 void runEvolve(const EvolveOptions& o) {
   if (o.selected < 0) throw InputError("--selected must be >= 1 (or absent: the config's)");
+  if (o.gate == "none" && o.recovery_only)
+    throw InputError("--recovery-only needs --gate execution");
   checkOutputs({o.out});
-  refuseOverwritingInputs(o.out, {o.from, o.evolution, o.sim_file});
-  const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
+  refuseOverwritingInputs(o.out, {o.from, o.evolution, o.files.sim});
+  const deploy::Session session(o.files);
   learn::EvolutionSettings s = learn::loadEvolutionSettings(o.evolution);
   if (o.selected > 0) s.selected_target = o.selected;
   const learn::TrajectoryPrior offline = learn::TrajectoryPrior::load(o.from);
-  const std::string checkpoint = o.checkpoint.empty() ? o.out + ".checkpoint" : o.checkpoint;
-  const learn::Partition partition = processPartition();
+  const learn::Partition partition = learn::processPartition();
   const bool lead = partition.rank == 0;  // only rank 0 reports and writes
-  std::shared_ptr<const sim::Simulator> simulator;
-  const learn::ExecutionGate gate = executionGate(o, pipeline, &simulator);
+  const learn::ExecutionGate gate = o.gate == "execution"
+                                        ? experiments::executionGate(session, o.recovery_only)
+                                        : learn::ExecutionGate{};
   std::vector<learn::RoundStats> history;
   Progress progress("evolve: selected inputs");
   learn::TrajectoryPrior online = learn::evolve(
-      offline, pipeline, s, threadCount(o.jobs), checkpoint, &history,
+      offline, session.pipeline(), s, threadCount(o.jobs),
+      o.checkpoint.empty() ? o.out + ".checkpoint" : o.checkpoint, &history,
       [&](const learn::RoundStats& r) {
         if (lead)
           progress(std::min(r.total_selected, s.selected_target), s.selected_target,
-                   fmt::format("round {}: K {} sigma {:.2f}, nominal J {:.1f} pass {:.0f} % "
-                               "iterations {:.0f}",
-                               r.round, r.candidates, r.sigma, r.nominal_mean_objective,
-                               100 * r.nominal_pass_rate, r.nominal_mean_iterations) +
-                       (gate.active() ? fmt::format(", {} flights", r.gate_calls) : ""));
+                   learn::roundLine(r, gate));
       },
       partition, o.restart, gate);
   if (!lead) return;
-  learn::markOnline(&online, offline, o.from, s, history, partition.size);
-  if (gate.active()) {
-    online.metadata()["execution_gate"] =
-        gate.recovery_only ? "execution, recovery only" : "execution";
-    online.metadata()["evolution_file"] = o.evolution;
-  }
+  learn::markOnline(&online, offline, o.from, s, history, partition.size, gate, o.evolution);
   online.metadata()["command"] = fmt::format(
       "talon evolve --from {} --selected {}{}{} --out {}", o.from, s.selected_target,
       o.evolution == learn::defaultEvolutionPath() ? "" : " --evolution " + o.evolution,
-      gate.active()
-          ? (gate.recovery_only ? " --gate execution --recovery-only" : " --gate execution")
-          : "",
+      gate.active() ? (o.recovery_only ? " --gate execution --recovery-only" : " --gate execution")
+                    : "",
       o.out);
   online.save(o.out);
   std::cout << fmt::format("{} rounds, {} selected inputs -> {}\n", history.size(),
                            history.empty() ? 0 : history.back().total_selected, o.out);
 }
 
-// ---------------------------------------------------------------- eval init
 struct EvalOptions {
-  planner::PlannerFiles files;
+  deploy::SessionFiles files;
+  experiments::EvalRequest request{1000, 900};
   std::string methods = "heuristic,offline,online";
   std::string offline = learn::defaultOfflinePriorPath();
-  std::string online = learn::defaultOnlinePriorPath();
-  int conditions = 1000;
-  std::uint64_t seed = 900;
   std::string out = "out/eval_init.json";
   int jobs = 0;
   bool fly = false;
-  std::string sim_file = sim::defaultSimPath();
 };
 
 void runEval(const EvalOptions& o) {
-  if (o.conditions < 1) throw InputError("--conditions must be >= 1");
-  const std::string stem = jsonOutputStem(o.out, {o.offline, o.online, o.sim_file});
-  checkOutputs({o.out, stem + ".md", stem + ".png"}, true);
-  const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
-  const auto owned =
-      experiments::namedInitializers(pipeline, splitList(o.methods), o.offline, o.online);
-  const auto inits = experiments::initializerViews(owned);
-  std::unique_ptr<sim::Simulator> simulator;
-  if (o.fly)
-    simulator = std::make_unique<sim::Simulator>(pipeline.robot(), pipeline.scene(),
-                                                 sim::loadSimSettings(o.sim_file));
-  std::map<std::string, Progress> bars;
-  const experiments::InitComparison c = experiments::compareInitializers(
-      pipeline, inits, o.seed, o.conditions, threadCount(o.jobs),
-      [&](const std::string& m, int d, int n) {
-        bars.try_emplace(m, "eval " + m).first->second(d, n);
-      },
-      simulator.get());
-  const std::string md = experiments::comparisonMarkdown(c);
-  writeEvaluation(o.out,
-                  experiments::comparisonJson(c, o.seed, pipeline.optimizer().calibration.tau_J),
-                  md, "plot_eval_init.py");
+  checkEvaluationOutput(o.out, {o.offline, o.files.prior, o.files.sim});
+  const deploy::Session session(o.files);
+  writeEvaluation(o.out, experiments::evalInit(session, withRun(o.request, o.jobs, "eval"),
+                                               splitList(o.methods), o.offline, o.fly));
 }
 
-// ---------------------------------------------------------------- eval consistency
-struct ConsistencyCommandOptions {
-  planner::PlannerFiles files;
+struct ConsistencyOptions {
+  deploy::SessionFiles files;
   std::string methods = "heuristic,offline,online";
   std::string offline = learn::defaultOfflinePriorPath();
-  std::string online = learn::defaultOnlinePriorPath();
   experiments::ConsistencyOptions study;
   std::string out = "out/q4/eval_consistency.json";
   int jobs = 0;
 };
 
-void runConsistencyCommand(ConsistencyCommandOptions o) {
-  const std::string stem = jsonOutputStem(o.out, {o.offline, o.online});
-  checkOutputs({o.out, stem + ".md", stem + ".png"}, true);
-  const planner::Pipeline pipeline = planner::Pipeline::load(o.files);
-  const auto owned =
-      experiments::namedInitializers(pipeline, splitList(o.methods), o.offline, o.online);
-  const auto inits = experiments::initializerViews(owned);
+void runConsistency(ConsistencyOptions o) {
+  checkEvaluationOutput(o.out, {o.offline, o.files.prior});
+  const deploy::Session session(o.files);
   o.study.threads = threadCount(o.jobs);
-  std::map<std::string, Progress> bars;
-  nlohmann::ordered_json j = experiments::runConsistency(
-      pipeline, inits, o.study, [&](const std::string& stage, int d, int n) {
-        bars.try_emplace(stage, "eval consistency " + stage).first->second(d, n);
-      });
-  j["command"] = invocation();
-  writeEvaluation(o.out, j, experiments::consistencyMarkdown(j), "plot_eval_consistency.py");
+  experiments::Evaluation e = experiments::evalConsistency(
+      session, splitList(o.methods), o.offline, o.study, progressBars("eval consistency"));
+  e.json["command"] = invocation();
+  writeEvaluation(o.out, e);
 }
 
 }  // namespace
@@ -238,7 +159,7 @@ void registerLearnCommands(CLI::App& app) {
   dataset->require_subcommand(1);
   CLI::App* off = dataset->add_subcommand(
       "offline", "Heuristic -> optimizer on N conditions; keep J <= tau_J (HDF5)");
-  addPlannerOptions(off, &d->files);
+  addSessionOptions(off, &d->files, kPlannerFiles);
   off->add_option("--conditions", d->conditions, "Number of conditions");
   off->add_option("--seed", d->seed, "Condition seed");
   off->add_option("--out", d->out, "Output HDF5 file")->required();
@@ -260,7 +181,7 @@ void registerLearnCommands(CLI::App& app) {
   auto e = std::make_shared<EvolveOptions>();
   CLI::App* evolve =
       app.add_subcommand("evolve", "Online Evolution of the prior with the optimizer as judge");
-  addPlannerOptions(evolve, &e->files);
+  addSessionOptions(evolve, &e->files, kPlannerFiles | kSimFile);
   evolve->add_option("--evolution", e->evolution, "Evolution settings (YAML)");
   evolve->add_option("--from", e->from, "Starting prior (the Offline model)")->required();
   evolve->add_option("--selected", e->selected,
@@ -280,34 +201,28 @@ void registerLearnCommands(CLI::App& app) {
   evolve->add_flag("--recovery-only", e->recovery_only,
                    "With --gate execution: targets only for conditions whose passing nominal "
                    "fails, from a successful alternative (RIR)");
-  evolve->add_option("--sim", e->sim_file, "Simulator settings for --gate (YAML)");
   evolve->callback([e] { runEvolve(*e); });
 
   auto v = std::make_shared<EvalOptions>();
   CLI::App* eval = app.add_subcommand("eval", "Evaluations");
   eval->require_subcommand(1);
   CLI::App* ei = eval->add_subcommand("init", "Compare initializers on the same fresh conditions");
-  addPlannerOptions(ei, &v->files);
+  addSessionOptions(ei, &v->files, kPlannerFiles | kPriorFile | kSimFile);
+  addRequestOptions(ei, &v->request, &v->jobs, "Condition seed (disjoint from training)");
   ei->add_option("--methods", v->methods, "Comma-separated: heuristic, offline, online");
   ei->add_option("--offline", v->offline, "Offline prior");
-  ei->add_option("--online", v->online, "Online prior");
-  ei->add_option("--conditions", v->conditions, "Number of conditions");
-  ei->add_option("--seed", v->seed, "Condition seed (disjoint from training)");
   ei->add_option("--out", v->out, "Output JSON (a .md table and a .png beside it)");
-  ei->add_option("--jobs", v->jobs, "Threads (default: all cores)");
   ei->add_flag("--fly", v->fly, "Also fly every plan in the simulator (contact, lift, complete)");
-  ei->add_option("--sim", v->sim_file, "Simulator settings for --fly (YAML)");
   ei->callback([v] { runEval(*v); });
 
-  auto q = std::make_shared<ConsistencyCommandOptions>();
+  auto q = std::make_shared<ConsistencyOptions>();
   CLI::App* ec = eval->add_subcommand(
       "consistency",
       "Q4: sensitivity to initialization perturbations, spread under nearby conditions, and the "
       "constant vs quadratic model of the aligned end-effector paths (no simulator)");
-  addPlannerOptions(ec, &q->files);
+  addSessionOptions(ec, &q->files, kPlannerFiles | kPriorFile);
   ec->add_option("--methods", q->methods, "Comma-separated: heuristic, offline, online");
   ec->add_option("--offline", q->offline, "Offline prior");
-  ec->add_option("--online", q->online, "Online prior");
   ec->add_option("--sensitivity-conditions", q->study.sensitivity_conditions,
                  "Conditions of the perturbation study (averaged)")
       ->check(CLI::Range(1, 100000));
@@ -321,7 +236,7 @@ void registerLearnCommands(CLI::App& app) {
   ec->add_option("--seed", q->study.seed, "Condition seed (evaluation: seed + 1)");
   ec->add_option("--out", q->out, "Output JSON (a .md table and a .png beside it)");
   ec->add_option("--jobs", q->jobs, "Threads (default: all cores)");
-  ec->callback([q] { runConsistencyCommand(*q); });
+  ec->callback([q] { runConsistency(*q); });
 }
 
 }  // namespace talon::cli

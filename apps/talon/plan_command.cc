@@ -6,68 +6,21 @@
 #include "cli_util.h"
 #include "commands.h"
 #include "talon/core/error.h"
-#include "talon/critic/critic.h"
-#include "talon/deploy/deployed_planner.h"
-#include "talon/learn/prior.h"
-#include "talon/planner/trajectory_file.h"
 
 namespace talon::cli {
 
 namespace {
 
 struct PlanOptions {
-  planner::PlannerFiles files;
+  deploy::SessionFiles files;
   std::string start, end, condition;
   std::string init = "heuristic";
-  std::string prior = learn::defaultOnlinePriorPath();
-  std::string out;
-  std::string plot;
+  std::string out, plot;
   bool deploy = false;
   std::string grasp_cost = "pvo";
-  std::string critic = critic::defaultCriticModelPath();
-  std::string critic_file = critic::defaultCriticPath();
 };
 
-// The deployed planner (--deploy): prior -> optimize -> critic accept or retry; the accepted
-// (or, when none is, the last) attempt is written with the deployment report.
-void runDeployedPlan(const PlanOptions& o, const planner::Pipeline& pipeline,
-                     const scene::Condition& c) {
-  if (o.init != "heuristic" && o.init != "prior")
-    throw InputError("--deploy starts from the Online prior; --init does not apply");
-  const deploy::DeployedPlanner planner =
-      deploy::DeployedPlanner::load(pipeline, o.prior, o.critic, o.critic_file);
-  opt::Workspace workspace = pipeline.makeWorkspace();
-  const deploy::DeployResult r = planner.plan(c, workspace);
-  const planner::PlanResult plan = planner.delivered(r);
-  planner::writeTrajectoryFile(o.out, pipeline, plan, 100.0,
-                               {{"deployment", deploy::deploymentJson(r)}});
-  for (const deploy::Attempt& a : r.attempts)
-    std::cout << fmt::format("call {} ({}): {}\n", a.call, a.plan.init.method,
-                             a.accepted ? fmt::format("accepted, J {:.1f}, score {:.3f} >= tau_EAC "
-                                                      "{:.3f}, p_complete {:.2f}",
-                                                      a.plan.optimization.objective, a.critic.score,
-                                                      r.tau, a.critic.probability(2))
-                                        : "rejected: " + a.rejection);
-  std::cout << fmt::format(
-      "{} after {} call(s); prior {:.3f} ms, optimizer {:.2f} ms, critic {:.3f} ms, total {:.2f} "
-      "ms; usable {} -> {}\n",
-      r.ok() ? "accepted" : "NOT accepted", r.calls(), r.timings.prior_ms, r.timings.solve_ms,
-      r.timings.critic_ms, r.timings.total_ms, plan.usable() ? "yes" : "no", o.out);
-  if (!o.plot.empty()) {
-    runPlotter("plot_trajectory.py", {o.out, o.plot});
-    std::cout << "picture -> " << o.plot << "\n";
-  }
-  if (!r.ok())
-    throw NotPassed(
-        fmt::format("no trajectory reached tau_EAC in {} calls; the last is written "
-                    "for inspection to {}",
-                    r.calls(), o.out));
-  if (!plan.usable())
-    throw NotPassed(fmt::format("the plan is not usable ({}); written for inspection to {}",
-                                plan.report.failure, o.out));
-}
-
-scene::Condition chosenCondition(const PlanOptions& o, const planner::Pipeline& pipeline) {
+scene::Condition chosenCondition(const PlanOptions& o, const deploy::Session& session) {
   const bool world = !o.start.empty() || !o.end.empty();
   if (world && !o.condition.empty())
     throw InputError("give either --start/--end or --condition, not both");
@@ -75,23 +28,15 @@ scene::Condition chosenCondition(const PlanOptions& o, const planner::Pipeline& 
     throw InputError("give --start X,Y,Z --end X,Y,Z or --condition C1,...,C6");
   if (world && (o.start.empty() || o.end.empty()))
     throw InputError("--start and --end go together");
-  if (world) return pipeline.condition(parseVec3(o.start, "--start"), parseVec3(o.end, "--end"));
+  if (world)
+    return session.pipeline().condition(parseVec3(o.start, "--start"), parseVec3(o.end, "--end"));
   return parseCondition(o.condition, "--condition");
 }
 
-void runPlan(const PlanOptions& o) {
-  checkOutputs({o.out, o.plot});
-  const planner::Pipeline pipeline = deploy::withGraspCost(planner::Pipeline::load(o.files),
-                                                           o.grasp_cost, o.critic, o.critic_file);
-  const scene::Condition c = chosenCondition(o, pipeline);
-  if (o.deploy) return runDeployedPlan(o, pipeline, c);
-  const std::unique_ptr<planner::Initializer> init = pipeline.initializer(o.init, o.prior);
-  const planner::PlanResult plan = pipeline.plan(c, *init);
-  if (!plan.planned()) throw InputError("initialization failed: " + plan.init.message);
-  planner::refuseUnoptimizable(plan);
-  planner::writeTrajectoryFile(o.out, pipeline, plan);
-
+void printPlan(const deploy::Session& session, const planner::PlanResult& plan,
+               critic::GraspCostKind cost, const std::string& out) {
   const opt::OptimizationResult& r = plan.optimization;
+  const opt::Calibration& cal = session.pipeline().optimizer().calibration;
   std::cout << fmt::format(
       "status {}  J {:.2f} ({}tau_J {:.4g}, {})  usable {}{}\n"
       "grasp errors: position {:.2f} mm, velocity {:.3f} m/s, thrust direction {:.2f} deg at t_g "
@@ -99,24 +44,73 @@ void runPlan(const PlanOptions& o) {
       "{} iterations, {} evaluations; init {:.2f} ms, solve {:.2f} ms, inspect {:.2f} ms; "
       "duration {:.2f} s -> {}\n",
       opt::statusName(r.status), r.objective,
-      pipeline.optimizer().calibration.penaltiesOnly()
-          ? fmt::format("penalty part {:.2f} vs ", r.penalty_objective)
-          : std::string(),
-      pipeline.optimizer().calibration.tau_J, r.passed ? "passed" : "not passed",
-      plan.usable() ? "yes" : "no", plan.usable() ? "" : " (" + plan.report.failure + ")",
-      1e3 * r.grasp.position_m, r.grasp.velocity_m_s, r.grasp.thrust_direction_deg, r.grasp_time_s,
-      r.iterations, r.evaluations, plan.timings.init_ms, plan.timings.solve_ms,
-      plan.timings.inspect_ms, plan.report.duration_s, o.out);
-  if (pipeline.model().graspCost() != nullptr)
+      cal.penaltiesOnly() ? fmt::format("penalty part {:.2f} vs ", r.penalty_objective) : "",
+      cal.tau_J, r.passed ? "passed" : "not passed", plan.usable() ? "yes" : "no",
+      plan.usable() ? "" : " (" + plan.report.failure + ")", 1e3 * r.grasp.position_m,
+      r.grasp.velocity_m_s, r.grasp.thrust_direction_deg, r.grasp_time_s, r.iterations,
+      r.evaluations, plan.timings.init_ms, plan.timings.solve_ms, plan.timings.inspect_ms,
+      plan.report.duration_s, out);
+  if (cost == critic::GraspCostKind::kEac)
     std::cout << fmt::format(
         "grasp cost eac: lambda_EAC E_EAC {:.3f}, support {:.3f} (the pass test bounds the generic "
         "penalties)\n",
         r.terms[static_cast<int>(opt::Term::kGraspLearned)],
         r.terms[static_cast<int>(opt::Term::kSupport)]);
+}
+
+void printDeployment(const deploy::Deployment& d, const std::string& out) {
+  const deploy::DeployResult& r = d.result;
+  for (const deploy::Attempt& a : r.attempts)
+    std::cout << fmt::format(
+        "call {} ({}): {}\n", a.call, a.plan.init.method,
+        a.accepted ? fmt::format("accepted, J {:.1f}, score {:.3f} >= tau_EAC {:.3f}, p_complete "
+                                 "{:.2f}",
+                                 a.plan.optimization.objective, a.critic.score, r.tau,
+                                 a.critic.probability(critic::Head::kComplete))
+                   : "rejected: " + a.rejection);
+  std::cout << fmt::format(
+      "{} after {} call(s); prior {:.3f} ms, optimizer {:.2f} ms, critic {:.3f} ms, total {:.2f} "
+      "ms; usable {} -> {}\n",
+      r.ok() ? "accepted" : "NOT accepted", r.calls(), r.timings.prior_ms, r.timings.solve_ms,
+      r.timings.critic_ms, r.timings.total_ms, d.plan.usable() ? "yes" : "no", out);
+}
+
+void runPlan(const PlanOptions& o) {
+  checkOutputs({o.out, o.plot});
+  for (const std::string& in : o.files.all())
+    refuseOverwritingInputs(o.out, {in});
+  const deploy::Session session(o.files);
+  const critic::GraspCostKind cost = parseEnum<critic::GraspCostKind>(o.grasp_cost, "--grasp-cost");
+  const scene::Condition c = chosenCondition(o, session);
+  planner::PlanResult plan;
+  std::string not_accepted;
+  if (o.deploy) {
+    if (o.init != "heuristic" && o.init != "prior")
+      throw InputError("--deploy starts from the Online prior; --init does not apply");
+    const deploy::Deployment d = session.deploy(c, cost);
+    if (!d.plan.planned())
+      throw InputError("no attempt could be planned: " + d.result.attempts.back().rejection);
+    session.save(o.out, d.plan, cost, {{"deployment", deploy::deploymentJson(d.result)}});
+    printDeployment(d, o.out);
+    if (!d.result.ok())
+      not_accepted = fmt::format(
+          "no trajectory reached tau_EAC in {} calls; the last is written for inspection to {}",
+          d.result.calls(), o.out);
+    plan = d.plan;
+  } else {
+    const deploy::InitSpec init = deploy::InitSpec::parse(o.init);
+    if (init.kind == deploy::InitSpec::Kind::kFile) refuseOverwritingInputs(o.out, {init.path});
+    plan = session.plan(c, init, cost);
+    if (!plan.planned()) throw InputError("initialization failed: " + plan.init.message);
+    planner::refuseUnoptimizable(plan);
+    session.save(o.out, plan, cost);
+    printPlan(session, plan, cost, o.out);
+  }
   if (!o.plot.empty()) {
     runPlotter("plot_trajectory.py", {o.out, o.plot});
     std::cout << "picture -> " << o.plot << "\n";
   }
+  if (!not_accepted.empty()) throw NotPassed(not_accepted);
   if (!plan.usable())
     throw NotPassed(fmt::format("the plan is not usable ({}); written for inspection to {}",
                                 plan.report.failure, o.out));
@@ -127,14 +121,13 @@ void runPlan(const PlanOptions& o) {
 void registerPlanCommands(CLI::App& app) {
   auto o = std::make_shared<PlanOptions>();
   CLI::App* plan = app.add_subcommand("plan", "Plan a whole-body grasping trajectory");
-  addPlannerOptions(plan, &o->files);
+  addSessionOptions(plan, &o->files);
   plan->add_option("--start", o->start, "Start platform position X,Y,Z, world frame [m]");
   plan->add_option("--end", o->end, "End platform position X,Y,Z, world frame [m]");
   plan->add_option("--condition", o->condition,
                    "Condition c = start and end in the grasp-centred local frame, 6 numbers [m]");
   plan->add_option("--init", o->init,
                    "Initialization: 'heuristic', 'prior' or a trajectory JSON file with z");
-  plan->add_option("--prior", o->prior, "Prior model for --init prior (safetensors)");
   plan->add_option("--out", o->out, "Output trajectory JSON")->required();
   plan->add_option("--plot", o->plot, "Also draw the trajectory (PNG)");
   plan->add_flag("--deploy", o->deploy,
@@ -144,10 +137,6 @@ void registerPlanCommands(CLI::App& app) {
                    "Grasping cost: 'pvo' (the prescribed position, velocity, orientation terms) "
                    "or 'eac' (the frozen critic's energy, eq:eac_grasping_cost)")
       ->check(CLI::IsMember({"pvo", "eac"}));
-  plan->add_option("--critic", o->critic,
-                   "Critic model for --deploy and --grasp-cost eac (safetensors)");
-  plan->add_option("--critic-config", o->critic_file,
-                   "Critic settings for --deploy and --grasp-cost eac (YAML)");
   plan->callback([o] { runPlan(*o); });
 }
 

@@ -1,5 +1,7 @@
 #include "talon/core/parse.h"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 #include <cerrno>
@@ -116,6 +118,27 @@ std::vector<double> parseNumbers(const std::string& text, int count, const std::
 Vec3 parseVec3(const std::string& text, const std::string& what) {
   const std::vector<double> v = parseNumbers(text, 3, what);
   return Vec3(v[0], v[1], v[2]);
+}
+
+std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> items;
+  std::size_t a = 0;
+  while (a <= text.size()) {
+    const std::size_t b = std::min(text.find(',', a), text.size());
+    if (b > a) items.push_back(text.substr(a, b - a));
+    a = b + 1;
+  }
+  return items;
+}
+
+std::string shellQuoted(const std::string& a) {
+  if (!a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                        "0123456789-_./,=:+@%") == std::string::npos)
+    return a;
+  std::string q = "'";
+  for (char c : a)
+    q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
 }
 
 }  // namespace talon

@@ -27,14 +27,15 @@ double softplus(double x) {
 }
 }  // namespace
 
-const char* headName(int h) {
+const char* headName(Head head) {
   static const char* kNames[kHeads] = {"contact", "lift", "complete"};
+  const int h = index(head);
   TALON_DEMAND(h >= 0 && h < kHeads, "headName: index out of range");
   return kNames[h];
 }
 
-double CriticEvaluation::probability(int h) const {
-  return sigmoid(conservative[h]);
+double CriticEvaluation::probability(Head h) const {
+  return sigmoid(conservative[index(h)]);
 }
 
 CriticNet::CriticNet(std::vector<CriticLayer> layers) : layers_(std::move(layers)) {
@@ -173,13 +174,20 @@ MatX Critic::memberLogits(const VecX& psi) const {
   return out;
 }
 
+namespace {
+// The metadata keys of CriticCalibration, written by save() and read by load().
+constexpr const char* kTauKey = "tau_eac";
+constexpr const char* kRuleKey = "tau_rule";
+constexpr const char* kRateKey = "calibration_complete_rate";
+constexpr const char* kCallsKey = "calibration_mean_calls";
+}  // namespace
+
 double Critic::threshold(const ScoreSettings& score) const {
   if (!score.calibrated_tau) return score.tau;
-  const auto it = metadata_.find("tau_eac");
-  if (it == metadata_.end())
+  if (!calibration_.calibrated())
     throw InputError(
         "critic: the model has no calibrated tau_eac (set score.calibrated_tau: false)");
-  return parseReal(it->second, "critic metadata tau_eac");
+  return calibration_.tau_eac;
 }
 
 void Critic::save(const std::string& path) const {
@@ -192,6 +200,14 @@ void Critic::save(const std::string& path) const {
   st.metadata["project_version"] = TALON_VERSION;
   st.metadata["pre_offset_s"] = fmt::format("{:.17g}", features_.pre_offset_s);
   st.metadata["post_offset_s"] = fmt::format("{:.17g}", features_.post_offset_s);
+  if (calibration_.calibrated()) {
+    st.metadata[kTauKey] = fmt::format("{:.17g}", calibration_.tau_eac);
+    st.metadata[kRuleKey] = calibration_.rule;
+    if (std::isfinite(calibration_.complete_rate))
+      st.metadata[kRateKey] = fmt::format("{:.6f}", calibration_.complete_rate);
+    if (std::isfinite(calibration_.mean_calls))
+      st.metadata[kCallsKey] = fmt::format("{:.4f}", calibration_.mean_calls);
+  }
   for (std::size_t m = 0; m < members_.size(); ++m)
     for (std::size_t i = 0; i < members_[m].layers().size(); ++i) {
       const CriticLayer& l = members_[m].layers()[i];
@@ -269,10 +285,28 @@ Critic Critic::load(const std::string& path) {
   const VecX std = st.at("features.std", path).matrix();
   if (mean.size() != sizes.front() || std.size() != sizes.front())
     throw InputError(path + ": feature standardization sizes do not match the architecture");
-  if (st.metadata.count("tau_eac") > 0)
-    parseReal(st.metadata.at("tau_eac"), path + ": metadata tau_eac");
+  std::map<std::string, std::string> metadata = st.metadata;
+  CriticCalibration calibration;
+  auto take = [&](const char* key, auto parse) {
+    const auto it = metadata.find(key);
+    if (it == metadata.end()) return;
+    parse(it->second, path + ": metadata " + key);
+    metadata.erase(it);
+  };
+  take(kTauKey, [&](const std::string& v, const std::string& what) {
+    calibration.tau_eac = parseReal(v, what);
+  });
+  take(kRuleKey, [&](const std::string& v, const std::string&) { calibration.rule = v; });
+  take(kRateKey, [&](const std::string& v, const std::string& what) {
+    calibration.complete_rate = parseReal(v, what);
+  });
+  take(kCallsKey, [&](const std::string& v, const std::string& what) {
+    calibration.mean_calls = parseReal(v, what);
+  });
   try {
-    return Critic(std::move(nets), mean, std, f, st.metadata);
+    Critic c(std::move(nets), mean, std, f, std::move(metadata));
+    c.setCalibration(calibration);
+    return c;
   } catch (const InputError& e) {
     throw InputError(path + ": " + e.what());
   }

@@ -228,4 +228,16 @@ void FeatureMap::accumulate(const traj::MincoS3& built, const VecX& g, MatX6* gr
   }
 }
 
+CriticEvaluation judgeTrajectory(const Critic& critic, const ScoreSettings& score,
+                                 const FeatureMap& map, const scene::Condition& c, const VecX& z,
+                                 traj::MincoS3* minco, bool gradient, VecX* features,
+                                 MatX* jacobian) {
+  if (critic.inputSize() != map.size())
+    throw InputError(fmt::format("the critic takes {} features, the planner gives {}",
+                                 critic.inputSize(), map.size()));
+  const VecX psi = map.compute(c, z, minco, jacobian);
+  if (features != nullptr) *features = psi;
+  return critic.evaluate(psi, score, gradient);
+}
+
 }  // namespace talon::critic

@@ -57,14 +57,4 @@ std::shared_ptr<const EacGraspCost> loadEacGraspCost(const std::string& critic_p
                                               std::move(map));
 }
 
-GraspCostKind parseGraspCost(const std::string& name) {
-  if (name == "pvo") return GraspCostKind::kPvo;
-  if (name == "eac") return GraspCostKind::kEac;
-  throw InputError(fmt::format("unknown grasp cost '{}' (pvo or eac)", name));
-}
-
-const char* graspCostName(GraspCostKind kind) {
-  return kind == GraspCostKind::kEac ? "eac" : "pvo";
-}
-
 }  // namespace talon::critic

@@ -6,7 +6,6 @@
 
 #include "talon/core/error.h"
 #include "talon/core/rng.h"
-#include "talon/critic/grasp_cost.h"
 
 namespace talon::deploy {
 
@@ -16,7 +15,7 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 }
 }  // namespace
 
-std::vector<VecX> fixedPerturbations(const critic::DeploySettings& s, int dim) {
+std::vector<VecX> fixedPerturbations(const DeploySettings& s, int dim) {
   Rng rng(s.perturbation_seed);
   std::vector<VecX> out;
   for (int k = 1; k < s.max_calls; ++k)
@@ -24,58 +23,37 @@ std::vector<VecX> fixedPerturbations(const critic::DeploySettings& s, int dim) {
   return out;
 }
 
-DeployInitializer::DeployInitializer(learn::TrajectoryPrior prior, const critic::DeploySettings& s,
-                                     const traj::ZLayout& layout)
-    : prior_(std::move(prior)), perturbations_(fixedPerturbations(s, layout.size())) {
-  if (prior_.mlp().outputSize() != layout.size())
-    throw InputError(fmt::format("prior predicts {} entries, this planner's layout has {}",
-                                 prior_.mlp().outputSize(), layout.size()));
+std::vector<planner::PriorInitializer> deployCandidates(const planner::PriorInitializer& prior,
+                                                        const DeploySettings& s) {
+  std::vector<planner::PriorInitializer> out = {prior.withOffset(VecX(), "online")};
+  int k = 0;
+  for (const VecX& delta : fixedPerturbations(s, prior.prior().mlp().outputSize()))
+    out.push_back(prior.withOffset(delta, fmt::format("online+delta{}", ++k)));
+  return out;
 }
 
-DeployedPlanner::DeployedPlanner(const planner::Pipeline& pipeline, learn::TrajectoryPrior prior,
-                                 critic::Critic critic, const critic::CriticSettings& settings)
+DeployedPlanner::DeployedPlanner(const planner::Pipeline& pipeline,
+                                 const planner::PriorInitializer& prior, critic::Critic critic,
+                                 const critic::ScoreSettings& score, const DeploySettings& settings)
     : pipeline_(pipeline),
-      inits_(std::move(prior), settings.deploy, pipeline.layout()),
+      candidates_(deployCandidates(prior, settings)),
       critic_(std::move(critic)),
+      score_(score),
       settings_(settings),
       features_(critic_.features(), pipeline.layout(), pipeline.robot(), pipeline.scene()),
-      tau_(critic_.threshold(settings.score)) {
+      tau_(critic_.threshold(score)) {
   settings_.validate();
   if (critic_.inputSize() != features_.size())
     throw InputError(fmt::format("critic takes {} features, this planner's layout gives {}",
                                  critic_.inputSize(), features_.size()));
 }
 
-DeployedPlanner DeployedPlanner::load(const planner::Pipeline& pipeline,
-                                      const std::string& prior_path, const std::string& critic_path,
-                                      const std::string& settings_path) {
-  return DeployedPlanner(pipeline, learn::TrajectoryPrior::load(prior_path),
-                         critic::Critic::load(critic_path),
-                         critic::loadCriticSettings(settings_path));
-}
-
-planner::InitResult DeployInitializer::initialization(const scene::Condition& condition,
-                                                      int call) const {
-  TALON_DEMAND(call >= 0 && call < calls(), "DeployInitializer: call out of range");
-  const auto t0 = std::chrono::steady_clock::now();
-  planner::InitResult r;
-  r.method = call == 0 ? "online" : fmt::format("online+delta{}", call);
-  r.u_hat = prior_.predictNormalized(condition.vector());
-  if (call > 0) r.u_hat += perturbations_[call - 1];
-  r.z = prior_.normalization().denormalizeZ(r.u_hat);
-  r.ok = r.z.allFinite();
-  if (!r.ok) r.message = "the prior predicted non-finite values";
-  r.init_ms = msSince(t0);
-  return r;
-}
-
 critic::CriticEvaluation DeployedPlanner::judge(const scene::Condition& condition, const VecX& z,
                                                 VecX* features, bool gradient) const {
   traj::MincoS3 minco;
   pipeline_.model().buildTrajectory(condition, z, &minco);
-  const VecX psi = features_.compute(condition, z, &minco);
-  if (features != nullptr) *features = psi;
-  return critic_.evaluate(psi, settings_.score, gradient);
+  return critic::judgeTrajectory(critic_, score_, features_, condition, z, &minco, gradient,
+                                 features);
 }
 
 DeployResult DeployedPlanner::plan(const scene::Condition& condition, opt::Workspace& workspace,
@@ -86,16 +64,9 @@ DeployResult DeployedPlanner::plan(const scene::Condition& condition, opt::Works
   for (int call = 0; call < maxCalls(); ++call) {
     Attempt a;
     a.call = call;
-    const planner::InitResult init = initialization(condition, call);
+    const planner::InitResult init = candidates_[call].initialize(condition);
     if (call == 0) result.timings.prior_ms = init.init_ms;
-    try {
-      a.plan = pipeline_.planFrom(condition, init, workspace, {options.inspect});
-    } catch (const InputError& e) {  // a perturbed guess the optimizer refuses
-      a.plan.condition = condition;
-      a.plan.init = init;
-      a.plan.init.ok = false;
-      a.plan.init.message = e.what();
-    }
+    a.plan = pipeline_.planFrom(condition, init, workspace, {options.inspect});
     result.timings.solve_ms += a.plan.timings.solve_ms;
     if (!a.plan.planned()) {
       a.rejection = "not planned: " + a.plan.init.message;
@@ -107,8 +78,9 @@ DeployResult DeployedPlanner::plan(const scene::Condition& condition, opt::Works
       if (!a.plan.passed())
         a.rejection = fmt::format("J = {:.1f} above tau_J", a.plan.optimization.objective);
       else if (!(a.critic.score >= tau_))
-        a.rejection = fmt::format("score {:.3f} below tau_EAC {:.3f} (p_complete {:.2f})",
-                                  a.critic.score, tau_, a.critic.probability(2));
+        a.rejection =
+            fmt::format("score {:.3f} below tau_EAC {:.3f} (p_complete {:.2f})", a.critic.score,
+                        tau_, a.critic.probability(critic::Head::kComplete));
       else
         a.accepted = true;
     }
@@ -120,6 +92,15 @@ DeployResult DeployedPlanner::plan(const scene::Condition& condition, opt::Works
   }
   result.timings.total_ms = msSince(t0);
   return result;
+}
+
+planner::PlanResult DeployedPlanner::delivered(const DeployResult& r) const {
+  if (r.attempts.empty()) return {};
+  planner::PlanResult plan = (r.ok() ? r.chosen() : r.attempts.back()).plan;
+  if (!plan.planned()) return plan;
+  plan.report = opt::inspect(pipeline_.model(), plan.condition, plan.optimization.z, 1e-3);
+  plan.inspected = true;
+  return plan;
 }
 
 nlohmann::ordered_json deploymentJson(const DeployResult& r) {
@@ -135,9 +116,9 @@ nlohmann::ordered_json deploymentJson(const DeployResult& r) {
       j["passed"] = a.plan.passed();
       j["iterations"] = a.plan.optimization.iterations;
       j["score"] = a.critic.score;
-      j["p_conservative"] = {{"contact", a.critic.probability(0)},
-                             {"lift", a.critic.probability(1)},
-                             {"complete", a.critic.probability(2)}};
+      j["p_conservative"] = {{"contact", a.critic.probability(critic::Head::kContact)},
+                             {"lift", a.critic.probability(critic::Head::kLift)},
+                             {"complete", a.critic.probability(critic::Head::kComplete)}};
       j["solve_ms"] = a.plan.timings.solve_ms;
       j["critic_ms"] = a.critic_ms;
     }
@@ -153,23 +134,6 @@ nlohmann::ordered_json deploymentJson(const DeployResult& r) {
             {"critic", r.timings.critic_ms},
             {"total", r.timings.total_ms}}},
           {"attempts", attempts}};
-}
-
-planner::PlanResult DeployedPlanner::delivered(const DeployResult& r) const {
-  if (r.attempts.empty()) throw InputError("the deployed planner made no attempt");
-  const Attempt& shown = r.ok() ? r.chosen() : r.attempts.back();
-  if (!shown.plan.planned()) throw InputError("no attempt could be planned: " + shown.rejection);
-  planner::PlanResult plan = shown.plan;
-  plan.report = opt::inspect(pipeline_.model(), plan.condition, plan.optimization.z, 1e-3);
-  plan.inspected = true;
-  return plan;
-}
-
-planner::Pipeline withGraspCost(const planner::Pipeline& pipeline, const std::string& grasp_cost,
-                                const std::string& critic_path, const std::string& settings_path) {
-  if (critic::parseGraspCost(grasp_cost) == critic::GraspCostKind::kPvo) return pipeline;
-  return pipeline.withGraspCost(critic::loadEacGraspCost(
-      critic_path, settings_path, pipeline.layout(), pipeline.robot(), pipeline.scene()));
 }
 
 }  // namespace talon::deploy

@@ -5,19 +5,18 @@
 #include <chrono>
 #include <map>
 
+#include "talon/core/error.h"
 #include "talon/core/parallel.h"
-#include "talon/planner/trajectory_file.h"
 
 namespace talon::experiments {
 
-std::vector<ExecutionRun> runExecution(const planner::Pipeline& pipeline,
-                                       const planner::Initializer& init,
-                                       const sim::Simulator& simulator, int conditions,
+std::vector<ExecutionRun> runExecution(const deploy::Session& session,
+                                       const planner::Initializer& init, int conditions,
                                        std::uint64_t seed, int threads,
                                        const std::function<void(int, int)>& progress) {
+  const planner::Pipeline& pipeline = session.pipeline();
   std::vector<ExecutionRun> runs(conditions);
   ProgressTicker ticker(conditions, progress);
-  const double rate_hz = simulator.settings().reference_rate_hz;
   parallelFor(
       conditions, threads, [&] { return pipeline.makeWorkspace(); },
       [&](opt::Workspace& workspace, int k) {
@@ -29,25 +28,11 @@ std::vector<ExecutionRun> runExecution(const planner::Pipeline& pipeline,
         if (plan.planned()) {
           run.passed = plan.passed();
           run.objective = plan.optimization.objective;
-          run.outcome = simulator.run(
-              pipeline.model().sampleTrajectory(plan.condition, plan.optimization.z, rate_hz), k);
+          run.outcome = session.fly(plan, k);
         }
         ticker.tick();
       });
   return runs;
-}
-
-sim::Outcome flyDecided(const sim::Simulator& simulator, const planner::Pipeline& pipeline,
-                        const scene::Condition& condition, const VecX& z, std::uint64_t seed) {
-  try {
-    return simulator.run(
-        pipeline.model().sampleTrajectory(condition, z, simulator.settings().reference_rate_hz),
-        seed, sim::RunOptions{true});
-  } catch (const InputError&) {
-    sim::Outcome o;
-    o.failure = sim::Failure::kDiverged;  // a reference it cannot fly
-    return o;
-  }
 }
 
 namespace {
@@ -120,37 +105,67 @@ std::string executionMarkdown(const std::vector<ExecutionRun>& runs, std::uint64
   return md;
 }
 
-RolloutThroughput measureRolloutThroughput(const planner::Pipeline& pipeline,
-                                           const sim::Simulator& simulator, int rollouts,
+RolloutThroughput measureRolloutThroughput(const deploy::Session& session, int rollouts,
                                            std::uint64_t seed, int threads,
-                                           const sim::RunOptions& options) {
+                                           const deploy::FlyOptions& options) {
+  const planner::Pipeline& pipeline = session.pipeline();
   const std::unique_ptr<planner::Initializer> heuristic = pipeline.heuristic();
-  const double rate_hz = simulator.settings().reference_rate_hz;
-  std::vector<sim::Reference> refs;
+  std::vector<planner::PlanResult> plans;
   opt::Workspace workspace = pipeline.makeWorkspace();
   for (int k = 0; k < rollouts; ++k) {
-    const planner::PlanResult plan =
+    planner::PlanResult plan =
         pipeline.plan(pipeline.sampleCondition(seed, k), *heuristic, workspace, nullptr, {false});
-    if (plan.planned())
-      refs.push_back(
-          pipeline.model().sampleTrajectory(plan.condition, plan.optimization.z, rate_hz));
+    if (plan.planned()) plans.push_back(std::move(plan));
   }
+  session.simulator();  // the model is compiled before the clock starts
   RolloutThroughput t;
-  t.rollouts = static_cast<int>(refs.size());
+  t.rollouts = static_cast<int>(plans.size());
   t.threads = threads;
-  t.outcomes.resize(refs.size());
+  t.outcomes.resize(plans.size());
   const auto start = std::chrono::steady_clock::now();
   parallelFor(
       t.rollouts, threads, [] { return 0; },
-      [&](int, int i) { t.outcomes[i] = simulator.run(refs[i], i, options); });
+      [&](int, int i) { t.outcomes[i] = session.fly(plans[i], i, options); });
   t.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (const sim::Outcome& o : t.outcomes) {
     t.simulated_s += o.simulated_s;
     t.stopped_early += o.stopped_early;
   }
-  const double steps = t.simulated_s / simulator.settings().timestep_s;
+  const double steps = t.simulated_s / session.simSettings().timestep_s;
   t.us_per_step_per_thread = steps > 0 ? 1e6 * t.wall_s * threads / steps : 0.0;
   return t;
+}
+
+nlohmann::ordered_json rolloutThroughputJson(const deploy::Session& session, int rollouts,
+                                             std::uint64_t seed, int threads) {
+  const RolloutThroughput t = measureRolloutThroughput(session, rollouts, seed, threads);
+  const RolloutThroughput d = measureRolloutThroughput(session, rollouts, seed, threads, kDecided);
+  int agree = 0;
+  for (std::size_t i = 0; i < t.outcomes.size(); ++i)
+    agree += t.outcomes[i].contact == d.outcomes[i].contact &&
+             t.outcomes[i].lift == d.outcomes[i].lift &&
+             t.outcomes[i].complete == d.outcomes[i].complete;
+  if (agree != t.rollouts)
+    throw InternalError(fmt::format("{} of {} rollouts changed their labels when stopped early",
+                                    t.rollouts - agree, t.rollouts));
+  return {{"rollouts", t.rollouts},
+          {"threads", t.threads},
+          {"timestep_s", session.simSettings().timestep_s},
+          {"wall_s", t.wall_s},
+          {"simulated_s", t.simulated_s},
+          {"mean_rollout_simulated_s", t.simulated_s / t.rollouts},
+          {"rollouts_per_s", t.rollouts / t.wall_s},
+          {"four_second_rollouts_per_s", t.simulated_s / 4.0 / t.wall_s},
+          {"real_time_factor", t.simulated_s / t.wall_s},
+          {"us_per_step_per_thread", t.us_per_step_per_thread},
+          {"label_collection",
+           {{"wall_s", d.wall_s},
+            {"simulated_s", d.simulated_s},
+            {"stopped_early", d.stopped_early},
+            {"rollouts_per_s", d.rollouts / d.wall_s},
+            {"four_second_rollouts_per_s_equivalent", t.simulated_s / 4.0 / d.wall_s},
+            {"speedup", t.wall_s / d.wall_s},
+            {"labels_agree", agree}}}};
 }
 
 }  // namespace talon::experiments

@@ -4,7 +4,9 @@
 
 #include <map>
 
+#include "talon/core/checksum.h"
 #include "talon/core/error.h"
+#include "talon/core/file_io.h"
 #include "talon/core/parallel.h"
 #include "talon/core/statistics.h"
 #include "talon/experiments/execution.h"
@@ -12,9 +14,22 @@
 
 namespace talon::experiments {
 
+learn::ExecutionGate executionGate(const deploy::Session& session, bool recovery_only) {
+  learn::ExecutionGate gate;
+  Checksum flown;
+  flown.add(readFile(session.files().sim));
+  flown.add(readFile(session.files().planner.scene));
+  gate.name = "execution " + flown.hex();
+  gate.recovery_only = recovery_only;
+  session.simulator();  // compiled once, before the evolution's threads fly
+  gate.accept = [&session](const scene::Condition& c, const VecX& z, std::uint64_t stream) {
+    return session.fly(c, z, kGateSeeds | stream, kDecided).complete;
+  };
+  return gate;
+}
+
 namespace {
-FeedbackRun fly(const planner::Pipeline& pipeline, const planner::PlanResult& plan, int calls,
-                const sim::Simulator& simulator, int k) {
+FeedbackRun fly(const deploy::Session& session, const planner::PlanResult& plan, int calls, int k) {
   FeedbackRun r;
   r.calls = calls;
   r.planned = plan.planned() && plan.optimization.status != opt::SolveStatus::kInvalidInput;
@@ -23,7 +38,7 @@ FeedbackRun fly(const planner::Pipeline& pipeline, const planner::PlanResult& pl
     return r;
   }
   r.passed = plan.passed();
-  const sim::Outcome o = flyDecided(simulator, pipeline, plan.condition, plan.optimization.z, k);
+  const sim::Outcome o = session.fly(plan, k, kDecided);
   r.complete = o.complete;
   r.failure = sim::failureName(o.failure);
   return r;
@@ -31,15 +46,15 @@ FeedbackRun fly(const planner::Pipeline& pipeline, const planner::PlanResult& pl
 }  // namespace
 
 FeedbackScenes runFeedback(
-    const planner::Pipeline& pipeline,
-    const std::vector<std::pair<std::string, const planner::Initializer*>>& designs,
-    const deploy::DeployedPlanner* eac, const sim::Simulator& simulator, int scenes,
-    std::uint64_t seed, int threads, const std::function<void(int, int)>& progress) {
+    const deploy::Session& session,
+    const std::vector<std::pair<std::string, const planner::Initializer*>>& designs, bool eac,
+    int scenes, std::uint64_t seed, int threads, const std::function<void(int, int)>& progress) {
   TALON_DEMAND(!designs.empty(), "runFeedback: no design");
+  const planner::Pipeline& pipeline = session.pipeline();
   FeedbackScenes out;
   for (const auto& d : designs)
     out.designs.push_back(d.first);
-  if (eac != nullptr) out.designs.push_back("EAC deployed");
+  if (eac) out.designs.push_back("EAC deployed");
   out.runs.assign(out.designs.size(), std::vector<FeedbackRun>(scenes));
   ProgressTicker ticker(scenes, progress);
   parallelFor(
@@ -47,13 +62,13 @@ FeedbackScenes runFeedback(
       [&](opt::Workspace& ws, int k) {
         const scene::Condition c = pipeline.sampleCondition(seed, k);
         for (std::size_t d = 0; d < designs.size(); ++d)
-          out.runs[d][k] = fly(pipeline, pipeline.plan(c, *designs[d].second, ws, nullptr, {false}),
-                               1, simulator, k);
-        if (eac != nullptr) {
-          const deploy::DeployResult r = eac->plan(c, ws, {false, false});
+          out.runs[d][k] =
+              fly(session, pipeline.plan(c, *designs[d].second, ws, nullptr, {false}), 1, k);
+        if (eac) {
+          const deploy::DeployResult r = session.deployed().plan(c, ws, {false, false});
           FeedbackRun run;
           if (r.ok()) {
-            run = fly(pipeline, r.chosen().plan, r.calls(), simulator, k);
+            run = fly(session, r.chosen().plan, r.calls(), k);
           } else {
             run.calls = r.calls();
             run.planned = true;

@@ -19,10 +19,11 @@ double logSigmoid(double x) {
   return x >= 0.0 ? -std::log1p(std::exp(-x)) : x - std::log1p(std::exp(x));
 }
 
-GraspCostRun runOne(const planner::Pipeline& pipeline, const planner::InitResult& guess,
-                    const scene::Condition& c, const critic::EacGraspCost& cost,
-                    const critic::ScoreSettings& score, const sim::Simulator& simulator, int k,
+GraspCostRun runOne(const deploy::Session& session, critic::GraspCostKind kind,
+                    const planner::InitResult& guess, const scene::Condition& c, int k,
                     opt::Workspace& ws) {
+  const planner::Pipeline& pipeline = session.pipeline(kind);
+  const critic::EacGraspCost& cost = *session.learnedCost();
   GraspCostRun r;
   const planner::PlanResult plan = pipeline.planFrom(c, guess, ws, {false});
   r.planned = plan.planned() && plan.optimization.status != opt::SolveStatus::kInvalidInput;
@@ -36,25 +37,23 @@ GraspCostRun runOne(const planner::Pipeline& pipeline, const planner::InitResult
   r.grasp = plan.optimization.grasp;
   traj::MincoS3 minco;
   pipeline.model().buildTrajectory(c, plan.optimization.z, &minco);
-  r.features = cost.featureMap().compute(c, plan.optimization.z, &minco);
-  const critic::CriticEvaluation e = cost.critic().evaluate(r.features, score, false);
+  const critic::CriticEvaluation e =
+      critic::judgeTrajectory(cost.critic(), session.criticSettings().score, cost.featureMap(), c,
+                              plan.optimization.z, &minco, false, &r.features);
   for (int h = 0; h < critic::kHeads; ++h)
     r.scores[h] = logSigmoid(e.conservative[h]);
   r.score = e.score;
-  r.outcome = flyDecided(simulator, pipeline, c, plan.optimization.z, k);
+  r.outcome = session.fly(c, plan.optimization.z, k, kDecided);
   return r;
 }
 }  // namespace
 
-std::vector<GraspCostScene> runGraspCost(const planner::Pipeline& pipeline,
-                                         const planner::Initializer& init,
-                                         const std::shared_ptr<const critic::EacGraspCost>& cost,
-                                         const critic::ScoreSettings& score,
-                                         const sim::Simulator& simulator, int scenes,
+std::vector<GraspCostScene> runGraspCost(const deploy::Session& session,
+                                         const planner::Initializer& init, int scenes,
                                          std::uint64_t seed, int threads,
                                          const std::function<void(int, int)>& progress) {
-  TALON_DEMAND(cost != nullptr, "runGraspCost: no EAC cost");
-  const planner::Pipeline learned = pipeline.withGraspCost(cost);
+  const planner::Pipeline& pipeline = session.pipeline();
+  session.pipeline(critic::GraspCostKind::kEac);  // loaded before the threads start
   std::vector<GraspCostScene> out(scenes);
   ProgressTicker ticker(scenes, progress);
   parallelFor(
@@ -64,8 +63,8 @@ std::vector<GraspCostScene> runGraspCost(const planner::Pipeline& pipeline,
         const planner::InitResult guess = init.initialize(c);
         GraspCostScene& s = out[k];
         s.index = k;
-        s.pvo = runOne(pipeline, guess, c, *cost, score, simulator, k, ws);
-        s.eac = runOne(learned, guess, c, *cost, score, simulator, k, ws);
+        s.pvo = runOne(session, critic::GraspCostKind::kPvo, guess, c, k, ws);
+        s.eac = runOne(session, critic::GraspCostKind::kEac, guess, c, k, ws);
         ticker.tick();
       });
   return out;

@@ -40,33 +40,30 @@ std::vector<std::pair<std::string, const planner::Initializer*>> initializerView
 }
 
 InitComparison compareInitializers(
-    const planner::Pipeline& pipeline,
+    const deploy::Session& session,
     const std::vector<std::pair<std::string, const planner::Initializer*>>& initializers,
     std::uint64_t seed, int n, int threads,
-    const std::function<void(const std::string&, int, int)>& progress,
-    const sim::Simulator* simulator) {
+    const std::function<void(const std::string&, int, int)>& progress, bool fly) {
+  const planner::Pipeline& pipeline = session.pipeline();
   InitComparison c;
   for (const auto& [name, init] : initializers) {
     c.methods.push_back(name);
     const std::vector<planner::PlanResult> plans = planner::planConditions(
         pipeline, *init, seed, n, threads, {}, [&, name = name](int d, int total) {
-          if (progress) progress(name, simulator != nullptr ? d / 4 : d, total);
+          if (progress) progress(name, fly ? d / 4 : d, total);
         });
     c.summaries.push_back(planner::summarize(plans));
-    if (simulator == nullptr) continue;
+    if (!fly) continue;
     std::vector<sim::Outcome> outcomes(n);
     std::atomic<int> done{0};
     std::mutex mutex;
-    const double rate_hz = simulator->settings().reference_rate_hz;
     parallelFor(
         n, threads, [] { return 0; },
         [&](int, int k) {
           if (plans[k].planned()) {
-            outcomes[k] = simulator->run(pipeline.model().sampleTrajectory(
-                                             plans[k].condition, plans[k].optimization.z, rate_hz),
-                                         k);
+            outcomes[k] = session.fly(plans[k], k);
           } else {
-            outcomes[k].failure = sim::Failure::kNoContact;
+            outcomes[k].failure = sim::Failure::kNotFlown;
             outcomes[k].detail = "no initialization";
           }
           const int d = ++done;

@@ -48,9 +48,10 @@ std::vector<RolloutJob> readRolloutList(const std::string& path, std::uint64_t d
   return jobs;
 }
 
-RolloutListResult flyRolloutList(const planner::Pipeline& pipeline, const sim::Simulator& simulator,
+RolloutListResult flyRolloutList(const deploy::Session& session,
                                  const std::vector<RolloutJob>& jobs, int threads,
                                  const std::function<void(int, int)>& progress) {
+  session.simulator();  // compiled once, before the threads start
   RolloutListResult result;
   result.rollouts = static_cast<int>(jobs.size());
   std::atomic<int> done{0}, complete{0};
@@ -59,9 +60,8 @@ RolloutListResult flyRolloutList(const planner::Pipeline& pipeline, const sim::S
       result.rollouts, threads, [] { return 0; },
       [&](int, int i) {
         try {
-          const planner::TrajectoryFile f =
-              planner::readTrajectoryFile(jobs[i].trajectory, pipeline);
-          const sim::Outcome out = simulator.run(f.reference, jobs[i].seed);
+          const planner::TrajectoryFile f = session.read(jobs[i].trajectory);
+          const sim::Outcome out = session.fly(f.condition, f.z, jobs[i].seed);
           writeFileAtomic(jobs[i].out,
                           sim::outcomeJson(out, jobs[i].trajectory, jobs[i].seed).dump(1) + "\n");
           complete += out.complete;

@@ -9,11 +9,11 @@
 
 namespace talon::experiments {
 
-std::vector<SelectionScene> runSelection(const planner::Pipeline& pipeline,
-                                         const deploy::DeployedPlanner& planner,
-                                         const sim::Simulator& simulator, int scenes,
+std::vector<SelectionScene> runSelection(const deploy::Session& session, int scenes,
                                          std::uint64_t seed, int threads,
                                          const std::function<void(int, int)>& progress) {
+  const planner::Pipeline& pipeline = session.pipeline();
+  const deploy::DeployedPlanner& planner = session.deployed();
   std::vector<SelectionScene> out(scenes);
   ProgressTicker ticker(scenes, progress);
   parallelFor(
@@ -34,7 +34,7 @@ std::vector<SelectionScene> runSelection(const planner::Pipeline& pipeline,
             cand.score = a.critic.score;
             cand.solve_ms = a.plan.timings.solve_ms;
             cand.critic_ms = a.critic_ms;
-            cand.outcome = flyDecided(simulator, pipeline, c, a.plan.optimization.z, k);
+            cand.outcome = session.fly(c, a.plan.optimization.z, k, kDecided);
           }
           s.candidates.push_back(cand);
         }

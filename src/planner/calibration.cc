@@ -133,4 +133,15 @@ void writeCalibration(const std::string& path, const opt::Calibration& record) {
   writeFileAtomic(path, opt::OptimizerSettings::schema().yaml(settings, opt::kOptimizerFileHeader));
 }
 
+nlohmann::ordered_json calibrationJson(const CalibrationResult& r) {
+  return {{"tau_J", r.tau_J},
+          {"runs", r.runs.size()},
+          {"heuristic_runs", r.heuristic_runs},
+          {"heuristic_usable_rate", r.heuristic_usable_rate},
+          {"usable_rate_all_runs", r.usable_rate_all},
+          {"agreement_all_runs", r.agreement_all},
+          {"agreement_heuristic_runs", r.agreement_heuristic},
+          {"iterations_p25_usable_heuristic", r.iterations_p25}};
+}
+
 }  // namespace talon::planner

@@ -60,30 +60,53 @@ PriorInitializer::PriorInitializer(const std::string& path, const traj::ZLayout&
                                    std::string name)
     : name_(std::move(name)) {
   const auto t0 = std::chrono::steady_clock::now();
-  prior_ = learn::TrajectoryPrior::load(path);
+  prior_ = std::make_shared<const learn::TrajectoryPrior>(learn::TrajectoryPrior::load(path));
   load_ms_ = msSince(t0);
-  checkPrior(prior_, layout, path);
+  checkPrior(*prior_, layout, path);
 }
 
 PriorInitializer::PriorInitializer(learn::TrajectoryPrior prior, const traj::ZLayout& layout,
                                    std::string name)
-    : prior_(std::move(prior)), name_(std::move(name)) {
-  checkPrior(prior_, layout, "prior");
+    : prior_(std::make_shared<const learn::TrajectoryPrior>(std::move(prior))),
+      name_(std::move(name)) {
+  checkPrior(*prior_, layout, "prior");
+}
+
+PriorInitializer PriorInitializer::withOffset(const VecX& delta, std::string name) const {
+  TALON_DEMAND(delta.size() == 0 || delta.size() == prior_->mlp().outputSize(),
+               "PriorInitializer: offset size");
+  PriorInitializer p = *this;
+  p.offset_ = delta;
+  p.name_ = std::move(name);
+  p.load_ms_ = 0.0;
+  return p;
+}
+
+InitResult PriorInitializer::fromNormalized(VecX u_hat, std::string method) const {
+  InitResult r;
+  r.method = std::move(method);
+  r.u_hat = std::move(u_hat);
+  r.z = prior_->normalization().denormalizeZ(r.u_hat);
+  r.ok = r.z.allFinite();
+  if (!r.ok) r.message = "the prior predicted non-finite values";
+  return r;
 }
 
 InitResult PriorInitializer::initialize(const scene::Condition& c, Rng*) const {
   const auto t0 = std::chrono::steady_clock::now();
-  InitResult r;
-  r.method = name_;
-  r.u_hat = prior_.predictNormalized(c.vector());
-  r.z = prior_.normalization().denormalizeZ(r.u_hat);
-  r.ok = r.z.allFinite();
-  if (!r.ok) r.message = "the prior predicted non-finite values";
+  VecX u_hat = prior_->predictNormalized(c.vector());
+  if (offset_.size() > 0) u_hat += offset_;
+  InitResult r = fromNormalized(std::move(u_hat), name_);
   r.init_ms = msSince(t0);
   return r;
 }
 
-FileInitializer::FileInitializer(const std::string& path, const traj::ZLayout& layout) {
+InitResult FixedInitializer::initialize(const scene::Condition&, Rng*) const {
+  return givenGuess(z_, name_);
+}
+
+namespace {
+VecX readZ(const std::string& path, const traj::ZLayout& layout) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(readFile(path));
@@ -97,26 +120,26 @@ FileInitializer::FileInitializer(const std::string& path, const traj::ZLayout& l
   if (static_cast<int>(zj.size()) != layout.size())
     throw InputError(
         fmt::format("{}: \"z\" has {} entries, expected {}", path, zj.size(), layout.size()));
-  z_.resize(layout.size());
+  VecX z(layout.size());
   for (int i = 0; i < layout.size(); ++i) {
     if (!zj[i].is_number()) throw InputError(fmt::format("{}: \"z\"[{}] is not a number", path, i));
-    z_[i] = zj[i].get<double>();
+    z[i] = zj[i].get<double>();
   }
-  if (!z_.allFinite()) throw InputError(path + ": \"z\" has non-finite entries");
+  if (!z.allFinite()) throw InputError(path + ": \"z\" has non-finite entries");
+  return z;
 }
+}  // namespace
 
-InitResult FileInitializer::initialize(const scene::Condition&, Rng*) const {
-  return givenGuess(z_, name());
-}
+FileInitializer::FileInitializer(const std::string& path, const traj::ZLayout& layout)
+    : FixedInitializer(readZ(path, layout), "file") {}
 
 PerturbedInitializer::PerturbedInitializer(const Initializer& base,
                                            const Perturbation& perturbation,
                                            const traj::ZLayout& layout)
     : base_(base), perturbation_(perturbation), layout_(layout) {
   if (perturbation.space == Perturbation::Space::kNormalized) {
-    const auto* prior = dynamic_cast<const PriorInitializer*>(&base);
-    TALON_DEMAND(prior != nullptr, "a normalized-space perturbation needs a prior as its base");
-    prior_ = &prior->prior();
+    prior_ = dynamic_cast<const PriorInitializer*>(&base);
+    TALON_DEMAND(prior_ != nullptr, "a normalized-space perturbation needs a prior as its base");
   }
 }
 
@@ -138,9 +161,8 @@ InitResult PerturbedInitializer::perturb(const InitResult& base, Rng& rng) const
   if (perturbation_.space == Perturbation::Space::kNormalized) {
     const VecX u_hat = base.u_hat.size() == layout_.size()
                            ? base.u_hat
-                           : prior_->normalization().normalizeZ(base.z);
-    r.u_hat = u_hat + sigma * rng.normalVector(layout_.size());
-    r.z = prior_->normalization().denormalizeZ(r.u_hat);
+                           : prior_->prior().normalization().normalizeZ(base.z);
+    r = prior_->fromNormalized(u_hat + sigma * rng.normalVector(layout_.size()), name());
   } else {
     for (int k = 0; k < layout_.waypointEntries(); ++k)
       r.z[k] += sigma * rng.normal() * (layout_.isPlatform(k) ? 1.0 : perturbation_.arm_fraction);

@@ -41,14 +41,14 @@ FrameRenderer::~FrameRenderer() {
   if (gl_->context != nullptr) OSMesaDestroyContext(gl_->context);
 }
 
-void FrameRenderer::observe(const mjModel_* model, const void* data, double t) {
+void FrameRenderer::observe(const mjModel_* model, const mjData_* data, double t) {
   const double from = grasp_time_s_ - 1.0, to = grasp_time_s_ + 1.0;
   if (t < from - 1e-9 || t > to + 1e-9) return;
   const long slot = std::lround((t - from) / 0.1);
   if (slot == last_slot_ || std::abs((t - from) - 0.1 * slot) > 0.006) return;
   last_slot_ = slot;
   const mjModel* m = model;
-  const mjData* d = static_cast<const mjData*>(data);
+  const mjData* d = data;
   if (!gl_->ready) {
     gl_->context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 8, nullptr);
     if (gl_->context == nullptr)

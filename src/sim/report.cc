@@ -37,6 +37,15 @@ nlohmann::ordered_json outcomeJson(const Outcome& o, const std::string& trajecto
             {"simulated_s", o.simulated_s}}}};
 }
 
+std::string outcomeLine(const Outcome& o) {
+  return fmt::format(
+      "contact {} lift {} complete {}  failure {}{}  (mass {:.3f} kg, friction {:.2f}, touch "
+      "offset {:.1f} mm, tracking rms {:.1f} mm)",
+      o.contact, o.lift, o.complete, failureName(o.failure),
+      o.detail.empty() ? "" : " (" + o.detail + ")", o.scene.object_mass_kg, o.scene.friction,
+      1e3 * o.ee_offset_at_touch_m, 1e3 * o.tracking_rms_m);
+}
+
 nlohmann::json readOutcomeFile(const std::string& path) {
   nlohmann::json j;
   try {

@@ -37,6 +37,8 @@ const char* failureName(Failure f) {
       return "diverged";
     case Failure::kTimeBudget:
       return "time_budget";
+    case Failure::kNotFlown:
+      return "not_flown";
   }
   return "?";
 }
@@ -134,7 +136,9 @@ Outcome Simulator::hover(const Vec3& p_W, double seconds, std::vector<LogRow>* l
     r.v_D.push_back(Vec3::Zero());
   }
   r.grasp_time_s = 1e9;  // never closes
-  return run(r, 0, log);
+  RunOptions options;
+  options.log = log;
+  return run(r, 0, options);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -563,19 +567,11 @@ std::string referenceProblem(const Reference& ref, const SimSettings& settings) 
   return "";
 }
 
-Outcome Simulator::run(const Reference& ref, std::uint64_t seed, std::vector<LogRow>* log,
-                       const StepObserver& observer) const {
-  const std::string bad = referenceProblem(ref, settings_);
-  if (!bad.empty()) throw InputError("cannot fly this reference: " + bad);
-  Rollout rollout(model_, *ids_, robot_, scene_, settings_, ref, seed);
-  return rollout.run(log, observer);
-}
-
 Outcome Simulator::run(const Reference& ref, std::uint64_t seed, const RunOptions& options) const {
   const std::string bad = referenceProblem(ref, settings_);
   if (!bad.empty()) throw InputError("cannot fly this reference: " + bad);
   Rollout rollout(model_, *ids_, robot_, scene_, settings_, ref, seed, options);
-  return rollout.run(nullptr, {});
+  return rollout.run(options.log, options.observer);
 }
 
 }  // namespace talon::sim

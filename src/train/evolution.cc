@@ -50,9 +50,18 @@ EvolutionSettings loadEvolutionSettings(const std::string& path) {
   return EvolutionSettings::schema().load(path);
 }
 
+std::string roundLine(const RoundStats& r, const ExecutionGate& gate) {
+  return fmt::format(
+             "round {}: K {} sigma {:.2f}, nominal J {:.1f} pass {:.0f} % iterations {:.0f}",
+             r.round, r.candidates, r.sigma, r.nominal_mean_objective, 100 * r.nominal_pass_rate,
+             r.nominal_mean_iterations) +
+         (gate.active() ? fmt::format(", {} flights", r.gate_calls) : "");
+}
+
 void markOnline(TrajectoryPrior* online, const TrajectoryPrior& offline,
                 const std::string& from_path, const EvolutionSettings& s,
-                const std::vector<RoundStats>& history, int processes) {
+                const std::vector<RoundStats>& history, int processes, const ExecutionGate& gate,
+                const std::string& evolution_file) {
   auto& meta = online->metadata();
   for (const char* key : {"epochs", "best_epoch", "validation_mse", "data_file"})
     meta.erase(key);  // the offline training's, not this model's
@@ -64,6 +73,10 @@ void markOnline(TrajectoryPrior* online, const TrajectoryPrior& offline,
   meta["selected"] = std::to_string(history.empty() ? 0 : history.back().total_selected);
   meta["rounds"] = std::to_string(history.size());
   meta["seed"] = std::to_string(s.seed);
+  if (gate.active()) {
+    meta["execution_gate"] = gate.recovery_only ? "execution, recovery only" : "execution";
+    meta["evolution_file"] = evolution_file;
+  }
 }
 
 namespace {

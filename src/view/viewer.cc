@@ -11,6 +11,7 @@
 #include "talon/core/paths.h"
 #include "talon/robot/delta_arm.h"
 #include "talon/robot/flatness.h"
+#include "talon/sim/report.h"
 
 namespace talon::view {
 
@@ -229,6 +230,30 @@ std::string viewerTemplatePath() {
 
 std::string viewerBundlePath() {
   return firstExisting(dataPath("web/viewer.bundle.js"), TALON_VIEWER_BUNDLE, "three.js bundle");
+}
+
+std::string pageOf(const planner::Pipeline& pipeline, const sim::SimSettings& sim,
+                   const ViewFiles& files, std::string* summary) {
+  const planner::TrajectoryFile trajectory =
+      planner::readTrajectoryFile(files.trajectory, pipeline);
+  std::vector<sim::LogRow> log;
+  if (!files.rollout.empty()) {
+    log = sim::readLogCsv(files.rollout);
+    if (const std::string why = rolloutMismatch(trajectory.reference, log); !why.empty())
+      throw InputError(files.rollout + ": not a rollout of " + files.trajectory + ": " + why);
+  }
+  const nlohmann::json outcome =
+      files.outcome.empty() ? nlohmann::json() : sim::readOutcomeFile(files.outcome);
+  ViewInput input;
+  input.title = !files.title.empty() ? files.title : files.trajectory;
+  input.trajectory = &trajectory;
+  input.rollout = files.rollout.empty() ? nullptr : &log;
+  input.outcome = files.outcome.empty() ? nullptr : &outcome;
+  if (summary != nullptr)
+    *summary = fmt::format("{} planned samples{}", trajectory.reference.size(),
+                           log.empty() ? "" : fmt::format(", {} flown", log.size()));
+  return viewPage(readFile(viewerTemplatePath()), readFile(viewerBundlePath()),
+                  viewData(pipeline, sim, input));
 }
 
 }  // namespace talon::view

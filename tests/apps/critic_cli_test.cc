@@ -43,7 +43,7 @@ TEST(CriticCli, LabelCollectionKilledAtEveryWriteResumesToTheSameDataset) {
   TempDir& tmp = fixture();
   const CliRun whole = runTalon(labels(tmp, tmp.file("whole.h5")), 300);
   ASSERT_EQ(whole.exit_code, 0) << whole.out;
-  const auto reference = talon::experiments::LabelDataset::load(tmp.file("whole.h5"));
+  const auto reference = talon::critic::LabelDataset::load(tmp.file("whole.h5"));
   EXPECT_EQ(reference.size(), 4 * 7);
   int kills = 0;
   for (int n = 1; n <= 5; ++n) {
@@ -56,7 +56,7 @@ TEST(CriticCli, LabelCollectionKilledAtEveryWriteResumesToTheSameDataset) {
     ++kills;
     const CliRun resumed = runTalon(labels(tmp, out), 300);
     ASSERT_EQ(resumed.exit_code, 0) << resumed.out;
-    EXPECT_EQ(talon::experiments::LabelDataset::load(out).hash(), reference.hash()) << n;
+    EXPECT_EQ(talon::critic::LabelDataset::load(out).hash(), reference.hash()) << n;
   }
   EXPECT_EQ(kills, 3);  // chunk 0, chunk 1, the merged file
   // A finished collection run again does no work.

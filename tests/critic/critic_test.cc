@@ -256,15 +256,18 @@ TEST_F(CriticTest, OptimizerWithEacGraspCostPassesOnTheGenericPenalties) {
     generic += t[k];
   EXPECT_NEAR(r.penalty_objective, generic, 1e-9 * std::max(1.0, r.objective));
   EXPECT_EQ(r.passed, generic <= problem.settings().calibration.tau_J);
-  EXPECT_THROW(parseGraspCost("pvx"), InputError);
-  EXPECT_EQ(parseGraspCost("eac"), GraspCostKind::kEac);
+  EXPECT_THROW(parseEnum<GraspCostKind>("pvx", "grasp cost"), InputError);
+  EXPECT_EQ(parseEnum<GraspCostKind>("eac", "grasp cost"), GraspCostKind::kEac);
+  EXPECT_STREQ(enumName(GraspCostKind::kPvo), "pvo");
 }
 
 // Save and load round-trip exactly; a file with a flipped byte or the wrong kind is refused.
 TEST_F(CriticTest, SavesLoadsAndRefusesCorruptFiles) {
   test::TempDir tmp;
   Critic critic = randomCritic(3, 9);
-  critic.metadata()["tau_eac"] = "-0.75";
+  CriticCalibration calibration;
+  calibration.tau_eac = -0.75;
+  critic.setCalibration(calibration);
   const std::string path = tmp.file("critic.safetensors");
   critic.save(path);
   const Critic back = Critic::load(path);

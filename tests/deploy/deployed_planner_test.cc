@@ -12,13 +12,12 @@ class DeployedPlannerTest : public ::testing::Test {
   static void SetUpTestSuite() { pipeline_ = new planner::Pipeline(planner::Pipeline::load()); }
   static void TearDownTestSuite() { delete pipeline_; }
   static DeployedPlanner planner(double tau) {
-    critic::CriticSettings s = critic::loadCriticSettings(critic::defaultCriticPath());
-    s.score.calibrated_tau = false;
-    s.score.tau = tau;
-    return DeployedPlanner(*pipeline_,
-                           learn::TrajectoryPrior::load(std::string(TALON_SOURCE_DIR) +
-                                                        "/models/prior-online.safetensors"),
-                           critic::Critic::load(critic::defaultCriticModelPath()), s);
+    critic::ScoreSettings s = critic::loadCriticSettings(critic::defaultCriticPath()).score;
+    s.calibrated_tau = false;
+    s.tau = tau;
+    return DeployedPlanner(*pipeline_, *pipeline_->prior(learn::defaultOnlinePriorPath()),
+                           critic::Critic::load(critic::defaultCriticModelPath()), s,
+                           loadDeploySettings(defaultDeployPath()));
   }
   static inline planner::Pipeline* pipeline_ = nullptr;
 };

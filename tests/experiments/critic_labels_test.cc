@@ -6,37 +6,43 @@
 
 #include "talon/core/error.h"
 #include "talon/core/parallel.h"
-#include "talon/planner/trajectory_file.h"
+#include "talon/experiments/execution.h"
 #include "temp_dir.h"
 
 namespace talon::experiments {
 namespace {
 
+using critic::LabelDataset;
+
 class CriticLabelsTest : public ::testing::Test {
  protected:
+  // A session whose critic settings collect small chunks of 2 scenes with one Gaussian scale.
   static void SetUpTestSuite() {
-    pipeline_ = new planner::Pipeline(planner::Pipeline::load());
-    simulator_ = new sim::Simulator(pipeline_->robot(), pipeline_->scene(),
-                                    sim::loadSimSettings(sim::defaultSimPath()));
+    tmp_ = new test::TempDir();
+    critic::CriticSettings s = critic::loadCriticSettings(critic::defaultCriticPath());
+    s.labels.scenes_per_chunk = 2;
+    s.labels.gaussian_scales = {0.5};
+    deploy::SessionFiles files;
+    files.critic_config = tmp_->write("critic.yaml", critic::CriticSettings::schema().yaml(s, ""));
+    session_ = new deploy::Session(files);
+    pipeline_ = &session_->pipeline();
   }
   static void TearDownTestSuite() {
-    delete simulator_;
-    delete pipeline_;
+    delete session_;
+    delete tmp_;
   }
   static LabelJob job(const std::string& parts, int scenes) {
     LabelJob j;
     j.scenes = scenes;
     j.seed = 41;
     j.offline_prior = std::string(TALON_SOURCE_DIR) + "/models/prior-offline.safetensors";
-    j.online_prior = std::string(TALON_SOURCE_DIR) + "/models/prior-online.safetensors";
-    j.settings.labels.scenes_per_chunk = 2;
-    j.settings.labels.gaussian_scales = {0.5};
     j.parts = parts;
     j.threads = 2;
     return j;
   }
-  static inline planner::Pipeline* pipeline_ = nullptr;
-  static inline sim::Simulator* simulator_ = nullptr;
+  static inline test::TempDir* tmp_ = nullptr;
+  static inline deploy::Session* session_ = nullptr;
+  static inline const planner::Pipeline* pipeline_ = nullptr;
 };
 
 // Stopping a rollout once its outcome is decided keeps contact, lift and complete of the full
@@ -58,10 +64,8 @@ TEST_F(CriticLabelsTest, EarlyStopKeepsTheLabelsOfTheFullRollout) {
                                              ? pipeline_->plan(c, *heuristic, ws, nullptr, {false})
                                              : pipeline_->plan(c, perturbed, ws, &rng, {false});
         ASSERT_TRUE(plan.planned());
-        const sim::Reference ref =
-            pipeline_->model().sampleTrajectory(c, plan.optimization.z, 100.0);
-        full[k] = simulator_->run(ref, k);
-        fast[k] = simulator_->run(ref, k, sim::RunOptions{true});
+        full[k] = session_->fly(plan, k);
+        fast[k] = session_->fly(plan, k, kDecided);
       });
   int stopped = 0, failed = 0;
   for (int k = 0; k < n; ++k) {
@@ -82,48 +86,51 @@ TEST_F(CriticLabelsTest, EarlyStopKeepsTheLabelsOfTheFullRollout) {
 TEST_F(CriticLabelsTest, ResumesAndShardsToTheSameDataset) {
   test::TempDir tmp;
   const LabelJob one = job(tmp.file("one"), 5);
-  EXPECT_EQ(collectLabels(*pipeline_, *simulator_, one), 3);  // chunks of 2, 2, 1 scenes
-  const LabelDataset whole = mergeLabels(*pipeline_, *simulator_, one);
-  ASSERT_EQ(whole.size(), 5 * candidatesPerScene(one.settings));
-  EXPECT_EQ(candidatesPerScene(one.settings), 7);
+  EXPECT_EQ(collectLabels(*session_, one), 3);  // chunks of 2, 2, 1 scenes
+  const LabelDataset whole = mergeLabels(*session_, one);
+  ASSERT_EQ(whole.size(), 5 * candidatesPerScene(*session_));
+  EXPECT_EQ(candidatesPerScene(*session_), 7);
   // Every candidate optimized and flown, labels hierarchical.
   for (int i = 0; i < whole.size(); ++i) {
     EXPECT_EQ(whole.planned(i), 1.0);
-    EXPECT_LE(whole.labels(i, 2), whole.labels(i, 1));
-    EXPECT_LE(whole.labels(i, 1), whole.labels(i, 0));
+    const int contact = critic::index(critic::Head::kContact),
+              lift = critic::index(critic::Head::kLift),
+              complete = critic::index(critic::Head::kComplete);
+    EXPECT_LE(whole.labels(i, complete), whole.labels(i, lift));
+    EXPECT_LE(whole.labels(i, lift), whole.labels(i, contact));
     EXPECT_EQ(whole.scene(i), i / 7);
   }
   // Resume: one chunk lost (as after a kill before its write), only it is collected again.
   std::filesystem::remove(tmp.file("one/chunk-000001.h5"));
-  EXPECT_EQ(collectLabels(*pipeline_, *simulator_, one), 1);
-  EXPECT_EQ(mergeLabels(*pipeline_, *simulator_, one).checksum(), whole.checksum());
+  EXPECT_EQ(collectLabels(*session_, one), 1);
+  EXPECT_EQ(mergeLabels(*session_, one).checksum(), whole.checksum());
   // Two ranks with one thread each fill another folder with the same rows.
   LabelJob r0 = job(tmp.file("two"), 5), r1 = r0;
   r0.threads = r1.threads = 1;
   r0.ranks = r1.ranks = 2;
   r1.rank = 1;
-  EXPECT_EQ(collectLabels(*pipeline_, *simulator_, r0), 2);
-  EXPECT_THROW(mergeLabels(*pipeline_, *simulator_, r0), InputError);  // rank 1 missing
-  EXPECT_EQ(collectLabels(*pipeline_, *simulator_, r1), 1);
-  EXPECT_EQ(mergeLabels(*pipeline_, *simulator_, r0).checksum(), whole.checksum());
+  EXPECT_EQ(collectLabels(*session_, r0), 2);
+  EXPECT_THROW(mergeLabels(*session_, r0), InputError);  // rank 1 missing
+  EXPECT_EQ(collectLabels(*session_, r1), 1);
+  EXPECT_EQ(mergeLabels(*session_, r0).checksum(), whole.checksum());
   // A chunk made with another seed is refused, not mixed in.
   LabelJob other = one;
   other.seed = 42;
-  EXPECT_THROW(collectLabels(*pipeline_, *simulator_, other), InputError);
+  EXPECT_THROW(collectLabels(*session_, other), InputError);
   // A corrupt chunk is collected again (with a warning), giving the same rows.
   std::string bytes = tmp.read("one/chunk-000000.h5");
   bytes[bytes.size() / 2] ^= 0x01;
   tmp.write("one/chunk-000000.h5", bytes);
-  EXPECT_EQ(collectLabels(*pipeline_, *simulator_, one), 1);
-  EXPECT_EQ(mergeLabels(*pipeline_, *simulator_, one).checksum(), whole.checksum());
+  EXPECT_EQ(collectLabels(*session_, one), 1);
+  EXPECT_EQ(mergeLabels(*session_, one).checksum(), whole.checksum());
 }
 
 // The merged file round-trips exactly; a flipped byte or a foreign file is refused.
 TEST_F(CriticLabelsTest, DatasetFileRoundTripsAndRefusesCorruption) {
   test::TempDir tmp;
   const LabelJob j = job(tmp.file("p"), 1);
-  collectLabels(*pipeline_, *simulator_, j);
-  const LabelDataset d = mergeLabels(*pipeline_, *simulator_, j);
+  collectLabels(*session_, j);
+  const LabelDataset d = mergeLabels(*session_, j);
   d.save(tmp.file("l.h5"));
   const LabelDataset back = LabelDataset::load(tmp.file("l.h5"));
   EXPECT_EQ(back.checksum(), d.checksum());

@@ -11,10 +11,6 @@
 namespace talon::experiments {
 namespace {
 
-std::string model(const char* name) {
-  return std::string(TALON_SOURCE_DIR) + "/models/" + name;
-}
-
 // Integrated gradients are complete: the contributions sum to the score change (up to the
 // midpoint rule's error, which shrinks with the steps).
 TEST(GraspCostExperiment, AttributionSumsToTheScoreChange) {
@@ -66,15 +62,10 @@ TEST(GraspCostExperiment, FeatureGroupsCoverTheMovingFeatures) {
 // Two scenes end to end: both formulations start from the same prediction, PVO passes its
 // requirements, the records and the paired counts agree with each other.
 TEST(GraspCostExperiment, RunsBothFormulationsFromTheSameInitialization) {
-  const planner::Pipeline pipeline = planner::Pipeline::load();
-  const auto init = pipeline.prior(model("prior-online.safetensors"), "online");
-  const auto cost =
-      critic::loadEacGraspCost(critic::defaultCriticModelPath(), critic::defaultCriticPath(),
-                               pipeline.layout(), pipeline.robot(), pipeline.scene());
-  const critic::ScoreSettings score;
-  const sim::Simulator simulator(pipeline.robot(), pipeline.scene(),
-                                 sim::loadSimSettings(sim::defaultSimPath()));
-  const auto scenes = runGraspCost(pipeline, *init, cost, score, simulator, 2, 1100, 2);
+  const deploy::Session session;
+  const auto cost = session.learnedCost();
+  const critic::ScoreSettings& score = session.criticSettings().score;
+  const auto scenes = runGraspCost(session, session.prior(), 2, 1100, 2);
   ASSERT_EQ(scenes.size(), 2u);
   for (const GraspCostScene& s : scenes) {
     EXPECT_TRUE(s.pvo.planned && s.eac.planned);

@@ -80,7 +80,9 @@ TEST_F(SimulatorTest, EndEffectorAgreesWithForwardKinematicsWhileTheArmMoves) {
   }
   r.grasp_time_s = 1e9;
   std::vector<LogRow> log;
-  simulator_->run(r, 0, &log);
+  RunOptions logging;
+  logging.log = &log;
+  simulator_->run(r, 0, logging);
   const robot::DeltaArm arm(robot_.delta);
   double worst = 0.0, moved = 0.0;
   for (const LogRow& row : log) {

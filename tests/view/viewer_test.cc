@@ -34,7 +34,9 @@ class ViewerTest : public ::testing::Test {
     sim_ = new sim::SimSettings(sim::loadSimSettings(sim::defaultSimPath()));
     const sim::Simulator simulator(pipeline_->robot(), pipeline_->scene(), *sim_);
     log_ = new std::vector<sim::LogRow>();
-    simulator.run(file_->reference, 3, log_);
+    sim::RunOptions logging;
+    logging.log = log_;
+    simulator.run(file_->reference, 3, logging);
   }
   static void TearDownTestSuite() {
     delete log_;

@@ -32,4 +32,10 @@ std::vector<double> parseNumbers(const std::string& text, int count, const std::
 /// Parses "x,y,z" into a Vec3; throws InputError naming @p what.
 Vec3 parseVec3(const std::string& text, const std::string& what);
 
+/// The non-empty items of "a,b,c".
+std::vector<std::string> splitList(const std::string& text);
+
+/// @p arg quoted for a POSIX shell when it holds anything but [A-Za-z0-9-_./,=:+@%].
+std::string shellQuoted(const std::string& arg);
+
 }  // namespace talon

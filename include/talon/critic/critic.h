@@ -10,6 +10,8 @@
 #pragma once
 
 #include <array>
+#include <cmath>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -19,10 +21,20 @@
 
 namespace talon::critic {
 
-/// The three execution checks.
+/// The three execution checks (`eq:eac_labels`), in the order of the logits and labels.
+enum class Head { kContact, kLift, kComplete };
+/// Number of checks.
 constexpr int kHeads = 3;
+/// The index of @p h in logits and label columns.
+constexpr int index(Head h) {
+  return static_cast<int>(h);
+}
 /// "contact", "lift", "complete".
-const char* headName(int h);
+const char* headName(Head h);
+/// The same by index (0 .. kHeads - 1).
+inline const char* headName(int h) {
+  return headName(static_cast<Head>(h));
+}
 
 /// One layer: y = W x + b, then (hidden layers) LayerNorm with gain and bias, then SiLU.
 struct CriticLayer {
@@ -72,7 +84,19 @@ struct CriticEvaluation {
   double score = 0.0;                ///< s = -E
   VecX energy_gradient;              ///< dE/dPsi (when requested)
   /// sigmoid(l~_h): the conservative probability of check @p h.
-  double probability(int h) const;
+  double probability(Head h) const;
+};
+
+/// How tau_EAC was calibrated (`talon train critic`, stored in the model file).
+struct CriticCalibration {
+  double tau_eac = std::numeric_limits<double>::quiet_NaN();  ///< accept when s >= tau_EAC
+  std::string rule;                                           ///< how it was chosen
+  /// The deployment rule replayed on the calibration scenes with this threshold: its complete
+  /// rate and mean optimizer calls.
+  double complete_rate = std::numeric_limits<double>::quiet_NaN();
+  double mean_calls = std::numeric_limits<double>::quiet_NaN();
+  /// A threshold was calibrated.
+  bool calibrated() const { return std::isfinite(tau_eac); }
 };
 
 /// The ensemble with its feature standardization.
@@ -86,8 +110,12 @@ class Critic {
   CriticEvaluation evaluate(const VecX& psi, const ScoreSettings& score, bool gradient) const;
   /// Per-member logits of features @p psi (K x 3).
   MatX memberLogits(const VecX& psi) const;
-  /// tau_EAC to use under @p score: the calibrated one (metadata "tau_eac") or score.tau.
+  /// tau_EAC to use under @p score: the calibrated one or score.tau (InputError when the score
+  /// settings ask for a calibration the model does not have).
   double threshold(const ScoreSettings& score) const;
+  /// The calibration of tau_EAC (not calibrated() for an uncalibrated model).
+  const CriticCalibration& calibration() const { return calibration_; }
+  void setCalibration(const CriticCalibration& c) { calibration_ = c; }
 
   /// Saves to safetensors (metadata: format, architecture, members, feature settings).
   void save(const std::string& path) const;
@@ -100,10 +128,12 @@ class Critic {
   /// The feature times the critic was trained with (the deployed map uses these).
   const FeatureSettings& features() const { return features_; }
   int inputSize() const { return static_cast<int>(mean_.size()); }
+  /// Provenance strings (data hash, seed, split, command, ...; the calibration apart).
   std::map<std::string, std::string>& metadata() { return metadata_; }
   const std::map<std::string, std::string>& metadata() const { return metadata_; }
 
  private:
+  CriticCalibration calibration_;
   std::vector<CriticNet> members_;
   VecX mean_, std_;
   FeatureSettings features_;

@@ -14,6 +14,7 @@
 #pragma once
 
 #include "talon/core/types.h"
+#include "talon/critic/critic.h"
 #include "talon/critic/settings.h"
 #include "talon/robot/end_effector.h"
 #include "talon/robot/robot_params.h"
@@ -77,5 +78,13 @@ class FeatureMap {
   robot::EndEffectorKinematics ee_;
   Vec3 grasp_point_W_;
 };
+
+/// The critic's verdict on the trajectory of (@p c, @p z) built into @p minco: Psi through
+/// @p map, the ensemble's evaluation under @p score (with dE/dPsi when @p gradient); @p features
+/// and @p jacobian (may be null) receive Psi and dPsi/dz.
+CriticEvaluation judgeTrajectory(const Critic& critic, const ScoreSettings& score,
+                                 const FeatureMap& map, const scene::Condition& c, const VecX& z,
+                                 traj::MincoS3* minco, bool gradient, VecX* features = nullptr,
+                                 MatX* jacobian = nullptr);
 
 }  // namespace talon::critic

@@ -11,12 +11,19 @@
 #include <memory>
 #include <string>
 
+#include "talon/core/schema.h"
 #include "talon/critic/critic.h"
 #include "talon/critic/features.h"
 #include "talon/critic/settings.h"
 #include "talon/opt/problem.h"
 
 namespace talon::critic {
+
+/// The grasping costs a plan can use (`--grasp-cost`, Python's grasp_cost=).
+enum class GraspCostKind {
+  kPvo,  ///< the prescribed position, velocity and orientation terms (`eq:pvo_grasping_cost`)
+  kEac,  ///< the frozen critic (`eq:eac_grasping_cost`)
+};
 
 /// The learned grasping cost; install it with opt::ProblemModel::withGraspCost().
 class EacGraspCost final : public opt::GraspCost {
@@ -50,14 +57,9 @@ std::shared_ptr<const EacGraspCost> loadEacGraspCost(const std::string& critic_p
                                                      const robot::RobotParams& robot,
                                                      const scene::Scene& scene);
 
-/// The grasping costs a plan can use (`--grasp-cost`).
-enum class GraspCostKind {
-  kPvo,  ///< the prescribed position, velocity and orientation terms (`eq:pvo_grasping_cost`)
-  kEac,  ///< the frozen critic (`eq:eac_grasping_cost`)
-};
-/// "pvo" or "eac"; throws InputError otherwise.
-GraspCostKind parseGraspCost(const std::string& name);
-/// "pvo" / "eac".
-const char* graspCostName(GraspCostKind kind);
-
 }  // namespace talon::critic
+
+template <>
+struct talon::EnumNames<talon::critic::GraspCostKind> {
+  static constexpr const char* names[] = {"pvo", "eac"};
+};

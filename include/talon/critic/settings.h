@@ -1,7 +1,8 @@
 /// @file
-/// Settings of the Execution-Aware Critic (`subsec:execution_aware_critic`, `subsec:deployment_
-/// generation`), loaded from config/critic.yaml: the feature times, the conservative score, the
-/// deployment rule, the label collection's candidate pool and the training of the ensemble.
+/// Settings of the Execution-Aware Critic (`subsec:execution_aware_critic`), loaded from
+/// config/critic.yaml: the feature times, the conservative score, EAC as a grasping cost, the
+/// label collection's candidate pool and the training of the ensemble (the deployment rule is
+/// deploy/settings.h).
 #pragma once
 
 #include <string>
@@ -43,20 +44,6 @@ struct FeatureSettings {
 struct ScoreSettings {
   TALON_DECLARE_FIELDS(TALON_CRITIC_SCORE_FIELDS)
   static const Schema<ScoreSettings>& schema();
-};
-
-/// The deployed planner (`subsec:deployment_generation`).
-#define TALON_CRITIC_DEPLOY_FIELDS(X)                                                       \
-  X(int, max_calls, 4, "", Range::closed(1, 64),                                            \
-    "optimizer calls, the nominal prediction included")                                     \
-  X(double, perturbation_sigma, 0.8, "", Range::closed(0.0, 5.0),                           \
-    "std of the fixed perturbations (normalized prior units) added to the prediction")      \
-  X(std::uint64_t, perturbation_seed, 11, "", Range::nonNegative(),                         \
-    "the fixed perturbations delta_k ~ N(0, sigma^2 I) are drawn once from this seed, the " \
-    "same for every condition")
-struct DeploySettings {
-  TALON_DECLARE_FIELDS(TALON_CRITIC_DEPLOY_FIELDS)
-  static const Schema<DeploySettings>& schema();
 };
 
 /// EAC as the optimizer's grasping cost (`eq:eac_grasping_cost`): lambda_EAC E_EAC(Psi) +
@@ -114,7 +101,6 @@ struct TrainSettings {
 #define TALON_CRITIC_FIELDS(X)                                                  \
   X(FeatureSettings, features, {}, "", Range::unchecked(), "feature map Psi")   \
   X(ScoreSettings, score, {}, "", Range::unchecked(), "energy, score, tau_EAC") \
-  X(DeploySettings, deploy, {}, "", Range::unchecked(), "deployed planner")     \
   X(CostSettings, cost, {}, "", Range::unchecked(), "EAC as grasping cost")     \
   X(LabelSettings, labels, {}, "", Range::unchecked(), "label collection")      \
   X(TrainSettings, train, {}, "", Range::unchecked(), "training of the ensemble")

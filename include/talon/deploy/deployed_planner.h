@@ -14,31 +14,21 @@
 
 #include "talon/critic/critic.h"
 #include "talon/critic/features.h"
+#include "talon/deploy/settings.h"
+#include "talon/planner/initializer.h"
 #include "talon/planner/pipeline.h"
 
 namespace talon::deploy {
 
 /// The fixed perturbations delta_1 .. delta_{max_calls - 1} of @p s in normalized units for a
 /// prior output of @p dim entries (the nominal prediction is call 0, unperturbed).
-std::vector<VecX> fixedPerturbations(const critic::DeploySettings& s, int dim);
+std::vector<VecX> fixedPerturbations(const DeploySettings& s, int dim);
 
-/// The deployed planner's initializations: call 0 is the Online prediction, call k the
-/// prediction plus the fixed perturbation delta_k (normalized space). Needs no critic (label
-/// collection uses it to fly exactly the candidates deployment would try).
-class DeployInitializer {
- public:
-  DeployInitializer(learn::TrajectoryPrior prior, const critic::DeploySettings& s,
-                    const traj::ZLayout& layout);
-  /// The initialization of call @p call (0 .. calls() - 1) for @p condition.
-  planner::InitResult initialization(const scene::Condition& condition, int call) const;
-  /// max_calls.
-  int calls() const { return static_cast<int>(perturbations_.size()) + 1; }
-  const learn::TrajectoryPrior& prior() const { return prior_; }
-
- private:
-  learn::TrajectoryPrior prior_;
-  std::vector<VecX> perturbations_;
-};
+/// The deployed planner's initializations, one per call: call 0 is @p prior's prediction
+/// ("online"), call k the prediction plus the fixed perturbation delta_k ("online+deltak").
+/// Needs no critic (label collection flies exactly the candidates deployment would try).
+std::vector<planner::PriorInitializer> deployCandidates(const planner::PriorInitializer& prior,
+                                                        const DeploySettings& s);
 
 /// One optimizer call of the deployed planner.
 struct Attempt {
@@ -82,47 +72,40 @@ struct DeployOptions {
 /// The deployed planner. Immutable and thread-safe; each thread plans with its own workspace.
 class DeployedPlanner {
  public:
-  DeployedPlanner(const planner::Pipeline& pipeline, learn::TrajectoryPrior prior,
-                  critic::Critic critic, const critic::CriticSettings& settings);
-  /// Loads the prior and critic files (InputError naming the file).
-  static DeployedPlanner load(const planner::Pipeline& pipeline, const std::string& prior_path,
-                              const std::string& critic_path, const std::string& settings_path);
+  /// @p pipeline must outlive the planner.
+  DeployedPlanner(const planner::Pipeline& pipeline, const planner::PriorInitializer& prior,
+                  critic::Critic critic, const critic::ScoreSettings& score,
+                  const DeploySettings& settings);
 
   /// Plans @p condition in @p workspace.
   DeployResult plan(const scene::Condition& condition, opt::Workspace& workspace,
                     const DeployOptions& options = {}) const;
-  /// The initialization of call @p call for @p condition (0 = the prediction).
-  planner::InitResult initialization(const scene::Condition& condition, int call) const {
-    return inits_.initialization(condition, call);
-  }
   /// Features and critic verdict of an optimized z for @p condition.
   critic::CriticEvaluation judge(const scene::Condition& condition, const VecX& z,
                                  VecX* features = nullptr, bool gradient = false) const;
   /// The plan a deployed result hands on (to the trajectory file, the simulator, Python): the
   /// accepted attempt or, when none is accepted, the last one (for inspection), inspected at
-  /// 1 ms. Throws InputError when no attempt could be planned.
+  /// 1 ms; planned() is false when no attempt could be planned.
   planner::PlanResult delivered(const DeployResult& r) const;
 
   const critic::Critic& critic() const { return critic_; }
-  const learn::TrajectoryPrior& prior() const { return inits_.prior(); }
-  const critic::CriticSettings& settings() const { return settings_; }
+  const critic::ScoreSettings& score() const { return score_; }
+  const DeploySettings& settings() const { return settings_; }
   const critic::FeatureMap& features() const { return features_; }
+  /// The initialization of every call.
+  const std::vector<planner::PriorInitializer>& candidates() const { return candidates_; }
   double tau() const { return tau_; }
-  int maxCalls() const { return settings_.deploy.max_calls; }
+  int maxCalls() const { return settings_.max_calls; }
 
  private:
   const planner::Pipeline& pipeline_;
-  DeployInitializer inits_;
+  std::vector<planner::PriorInitializer> candidates_;
   critic::Critic critic_;
-  critic::CriticSettings settings_;
+  critic::ScoreSettings score_;
+  DeploySettings settings_;
   critic::FeatureMap features_;
   double tau_ = 0.0;
 };
-
-/// @p pipeline with the grasping cost @p grasp_cost: "pvo" (the prescribed terms, @p pipeline
-/// itself) or "eac" (loads the critic model and settings files, eq:eac_grasping_cost).
-planner::Pipeline withGraspCost(const planner::Pipeline& pipeline, const std::string& grasp_cost,
-                                const std::string& critic_path, const std::string& settings_path);
 
 /// The report of a deployed plan: calls used, time per stage, and per attempt its
 /// initialization, J, score, conservative probabilities and why it was rejected.

@@ -19,62 +19,12 @@
 #include <vector>
 
 #include "talon/core/types.h"
+#include "talon/critic/labels.h"
 #include "talon/critic/settings.h"
-#include "talon/deploy/deployed_planner.h"
-#include "talon/planner/pipeline.h"
-#include "talon/sim/simulator.h"
+#include "talon/deploy/session.h"
+#include "talon/learn/partition.h"
 
 namespace talon::experiments {
-
-/// Where a candidate's initialization came from.
-enum class CandidateSource {
-  kHeuristic = 0,
-  kOffline = 1,
-  kOnline = 2,
-  kDeployPerturbation = 3,
-  kGaussian = 4
-};
-/// "heuristic", "offline", "online", "deploy_perturbation", "gaussian".
-const char* candidateSourceName(CandidateSource s);
-
-/// Labelled candidates, one row each; every column is a double matrix (N x width) as in the
-/// HDF5 file (integers and flags stored as exact doubles, as h5py users expect).
-struct LabelDataset {
-  MatX scene;       ///< scene index (condition index of the seed)
-  MatX source;      ///< CandidateSource
-  MatX variant;     ///< perturbation number / scale index (0 otherwise)
-  MatX c;           ///< condition (N x 6)
-  MatX z0;          ///< initialization (N x |z|; zeros when there was none)
-  MatX z_star;      ///< optimized (N x |z|; zeros when not planned)
-  MatX features;    ///< Psi(c, z*) (N x 90; zeros when not planned)
-  MatX objective;   ///< J (file name "J")
-  MatX iterations;  ///< optimizer iterations
-  MatX planned;     ///< 1 when optimized (0: no guess, or one the optimizer refused)
-  MatX passed;      ///< J <= tau_J
-  MatX usable;      ///< the 1 ms inspection found it usable
-  MatX labels;      ///< contact, lift, complete (N x 3, 0/1)
-  MatX failure;     ///< sim::Failure, -1 = not flown
-  MatX draw;        ///< randomization: mass, friction, offset x, offset y, yaw, width
-  MatX sim_seed;    ///< simulator seed as [high 32 bits, low 32 bits]
-  std::map<std::string, std::string> attributes;  ///< provenance
-
-  /// An empty dataset for |z| = @p z_size and @p feature_size features.
-  static LabelDataset empty(int z_size, int feature_size);
-  int size() const { return static_cast<int>(scene.rows()); }
-  /// Appends the rows of @p other (same widths).
-  void append(const LabelDataset& other);
-  /// Writes @p path atomically (sealed HDF5, "talon-labels"); InputError if it cannot.
-  void save(const std::string& path) const;
-  /// Reads and checks @p path (seal, shapes, checksum, label values); InputError naming it.
-  static LabelDataset load(const std::string& path);
-  /// Checksum of every column and attribute but "checksum".
-  std::string checksum() const;
-  /// Hash of the rows (the data hash recorded in critic models).
-  std::string hash() const;
-  /// The deployed planner's call of each row: 0 for the Online prediction, k for the fixed
-  /// perturbation delta_k, -1 for the other candidates.
-  VecX deployCalls() const;
-};
 
 /// The scale presets of `talon dataset critic --scale`.
 struct LabelScale {
@@ -85,30 +35,41 @@ struct LabelScale {
 /// for another name.
 LabelScale labelScale(const std::string& name);
 
-/// Inputs of a label collection.
+/// Inputs of a label collection (the session gives the Online prior, the candidate pool and
+/// feature times of its critic settings, the deploy perturbations and the simulator).
 struct LabelJob {
-  int scenes = 0;                   ///< scenes 0 .. scenes - 1
-  std::uint64_t seed = 0;           ///< condition seed (and simulator seeds)
-  std::string offline_prior;        ///< Offline model path
-  std::string online_prior;         ///< Online model path
-  critic::CriticSettings settings;  ///< candidate pool, deploy perturbations, feature times
-  std::string parts;                ///< folder of the chunk files
+  int scenes = 0;             ///< scenes 0 .. scenes - 1
+  std::uint64_t seed = 0;     ///< condition seed (and simulator seeds)
+  std::string offline_prior;  ///< Offline model path
+  std::string parts;          ///< folder of the chunk files
   int threads = 1;
   int rank = 0, ranks = 1;  ///< MPI partition of the chunks
 };
 
-/// Candidates per scene of @p settings (1 + 2 + (max_calls - 1) + scales x per_scale).
-int candidatesPerScene(const critic::CriticSettings& settings);
+/// Candidates per scene of @p session (1 + 2 + (max_calls - 1) + scales x per_scale).
+int candidatesPerScene(const deploy::Session& session);
 
 /// Collects this rank's missing chunks into job.parts (finished ones are checked and kept).
 /// @p progress (may be empty) gets (scenes done by this rank, this rank's scenes).
 /// Returns the number of chunks computed now.
-int collectLabels(const planner::Pipeline& pipeline, const sim::Simulator& simulator,
-                  const LabelJob& job, const std::function<void(int, int)>& progress = {});
+int collectLabels(const deploy::Session& session, const LabelJob& job,
+                  const std::function<void(int, int)>& progress = {});
 
 /// Joins every chunk of @p job in order into one dataset; InputError if one is missing, corrupt
 /// or made from other inputs.
-LabelDataset mergeLabels(const planner::Pipeline& pipeline, const sim::Simulator& simulator,
-                         const LabelJob& job);
+critic::LabelDataset mergeLabels(const deploy::Session& session, const LabelJob& job);
+
+/// `talon dataset critic` on this process of @p partition (its rank and size fill @p job's):
+/// with @p restart the lead rank first discards the finished chunks; unless @p merge_only,
+/// this rank's missing chunks are collected; the lead rank then merges every chunk (after every
+/// rank is done) and returns the dataset; the other ranks return an empty one. @p note gets
+/// one line of news per rank; @p progress gets ("scenes", done, total).
+critic::LabelDataset runLabelCollection(
+    const deploy::Session& session, LabelJob job, const learn::Partition& partition, bool restart,
+    bool merge_only, const std::function<void(const std::string&)>& note = {},
+    const std::function<void(const std::string&, int, int)>& progress = {});
+
+/// "N scenes, M candidates: P passed, F flown, C complete (x % of flown); data hash H".
+std::string labelSummary(const critic::LabelDataset& d);
 
 }  // namespace talon::experiments

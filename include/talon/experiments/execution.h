@@ -10,8 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "talon/planner/pipeline.h"
-#include "talon/sim/simulator.h"
+#include "talon/deploy/session.h"
 
 namespace talon::experiments {
 
@@ -24,20 +23,16 @@ struct ExecutionRun {
   sim::Outcome outcome;    ///< the rollout (simulation seed = condition index)
 };
 
-/// Plans @p conditions conditions of @p seed from @p init and flies each in @p simulator, on
-/// @p threads threads (results do not depend on the thread count). @p progress (may be empty)
-/// gets (done, total).
-std::vector<ExecutionRun> runExecution(const planner::Pipeline& pipeline,
-                                       const planner::Initializer& init,
-                                       const sim::Simulator& simulator, int conditions,
+/// Plans @p conditions conditions of @p seed from @p init and flies each in @p session's
+/// simulator, on @p threads threads (results do not depend on the thread count). @p progress
+/// (may be empty) gets (done, total).
+std::vector<ExecutionRun> runExecution(const deploy::Session& session,
+                                       const planner::Initializer& init, int conditions,
                                        std::uint64_t seed, int threads,
                                        const std::function<void(int, int)>& progress = {});
 
-/// Flies the trajectory of (@p condition, @p z) planned by @p pipeline with scene seed @p seed,
-/// stopping once its outcome is decided (labels unchanged); a reference the simulator refuses
-/// to fly counts as a diverged rollout.
-sim::Outcome flyDecided(const sim::Simulator& simulator, const planner::Pipeline& pipeline,
-                        const scene::Condition& condition, const VecX& z, std::uint64_t seed);
+/// How the evaluations fly a candidate: stopped once its labels are decided.
+inline const deploy::FlyOptions kDecided{true, nullptr, {}};
 
 /// The study's summary and runs as JSON.
 nlohmann::ordered_json executionJson(const std::vector<ExecutionRun>& runs, std::uint64_t seed);
@@ -56,9 +51,12 @@ struct RolloutThroughput {
 };
 /// Plans @p rollouts conditions of @p seed from the heuristic (not timed), then flies them on
 /// @p threads threads and times the flights.
-RolloutThroughput measureRolloutThroughput(const planner::Pipeline& pipeline,
-                                           const sim::Simulator& simulator, int rollouts,
+RolloutThroughput measureRolloutThroughput(const deploy::Session& session, int rollouts,
                                            std::uint64_t seed, int threads,
-                                           const sim::RunOptions& options = {});
+                                           const deploy::FlyOptions& options = {});
+/// Full rollouts and the same trajectories flown as label collection flies them (stopped once
+/// decided): throughput, the speed-up and whether every label agrees, as JSON (bench sim).
+nlohmann::ordered_json rolloutThroughputJson(const deploy::Session& session, int rollouts,
+                                             std::uint64_t seed, int threads);
 
 }  // namespace talon::experiments

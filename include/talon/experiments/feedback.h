@@ -15,8 +15,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "talon/deploy/deployed_planner.h"
-#include "talon/sim/simulator.h"
+#include "talon/deploy/session.h"
+#include "talon/learn/execution_gate.h"
 
 namespace talon::experiments {
 
@@ -34,12 +34,23 @@ struct FeedbackScenes {
   std::vector<std::vector<FeedbackRun>> runs;  ///< [design][scene]
 };
 
-/// Plans and flies @p scenes scenes of @p seed; @p designs[0] is the reference (Online).
+/// Plans and flies @p scenes scenes of @p seed; @p designs[0] is the reference (Online); with
+/// @p eac, the session's deployed planner last.
 FeedbackScenes runFeedback(
-    const planner::Pipeline& pipeline,
-    const std::vector<std::pair<std::string, const planner::Initializer*>>& designs,
-    const deploy::DeployedPlanner* eac, const sim::Simulator& simulator, int scenes,
-    std::uint64_t seed, int threads, const std::function<void(int, int)>& progress = {});
+    const deploy::Session& session,
+    const std::vector<std::pair<std::string, const planner::Initializer*>>& designs, bool eac,
+    int scenes, std::uint64_t seed, int threads,
+    const std::function<void(int, int)>& progress = {});
+
+/// The simulator seeds of the execution gate: (kGateSeeds | candidate stream), disjoint from the
+/// evaluation scenes' seeds 0 .. N.
+inline constexpr std::uint64_t kGateSeeds = 0x5EEDull << 40;
+
+/// The execution gate of the Q3 designs (GSD, EGJE; RIR with @p recovery_only): a candidate is
+/// accepted when its optimized trajectory, flown by @p session (stopped once decided),
+/// completes. Its name fingerprints the simulator settings and the scene file (a checkpoint of
+/// a gated evolution depends on how candidates are flown).
+learn::ExecutionGate executionGate(const deploy::Session& session, bool recovery_only);
 
 /// The Q3 table as JSON (paper's numbers beside) and as Markdown.
 nlohmann::ordered_json feedbackJson(const FeedbackScenes& s, std::uint64_t seed);

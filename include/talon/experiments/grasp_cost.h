@@ -20,8 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "talon/critic/grasp_cost.h"
-#include "talon/planner/pipeline.h"
-#include "talon/sim/simulator.h"
+#include "talon/deploy/session.h"
 
 namespace talon::experiments {
 
@@ -43,12 +42,10 @@ struct GraspCostScene {
   GraspCostRun pvo, eac;
 };
 
-/// Runs @p scenes scenes of @p seed on @p threads threads; @p progress gets (done, total).
-std::vector<GraspCostScene> runGraspCost(const planner::Pipeline& pipeline,
-                                         const planner::Initializer& init,
-                                         const std::shared_ptr<const critic::EacGraspCost>& cost,
-                                         const critic::ScoreSettings& score,
-                                         const sim::Simulator& simulator, int scenes,
+/// Runs @p scenes scenes of @p seed from @p init with the session's prescribed and learned
+/// grasping costs, on @p threads threads; @p progress gets (done, total).
+std::vector<GraspCostScene> runGraspCost(const deploy::Session& session,
+                                         const planner::Initializer& init, int scenes,
                                          std::uint64_t seed, int threads,
                                          const std::function<void(int, int)>& progress = {});
 

@@ -11,8 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include "talon/deploy/session.h"
 #include "talon/planner/batch.h"
-#include "talon/sim/simulator.h"
 
 namespace talon::experiments {
 
@@ -33,13 +33,13 @@ std::vector<std::pair<std::string, std::unique_ptr<planner::Initializer>>> named
 std::vector<std::pair<std::string, const planner::Initializer*>> initializerViews(
     const std::vector<std::pair<std::string, std::unique_ptr<planner::Initializer>>>& owned);
 
-/// Runs the comparison. @p initializers pairs names with initializers.
+/// Runs the comparison. @p initializers pairs names with initializers; with @p fly every plan
+/// is flown (simulator seed = condition index).
 InitComparison compareInitializers(
-    const planner::Pipeline& pipeline,
+    const deploy::Session& session,
     const std::vector<std::pair<std::string, const planner::Initializer*>>& initializers,
     std::uint64_t seed, int n, int threads,
-    const std::function<void(const std::string&, int, int)>& progress = {},
-    const sim::Simulator* simulator = nullptr);
+    const std::function<void(const std::string&, int, int)>& progress = {}, bool fly = false);
 /// The comparison as JSON (with per-run objectives and iterations for the figure).
 nlohmann::ordered_json comparisonJson(const InitComparison& comparison, std::uint64_t seed,
                                       double tau_J);

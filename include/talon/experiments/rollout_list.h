@@ -8,8 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "talon/planner/pipeline.h"
-#include "talon/sim/simulator.h"
+#include "talon/deploy/session.h"
 
 namespace talon::experiments {
 
@@ -32,7 +31,7 @@ struct RolloutListResult {
 
 /// Flies every job on @p threads threads and writes its outcome file; @p progress (may be
 /// empty) gets (done, total).
-RolloutListResult flyRolloutList(const planner::Pipeline& pipeline, const sim::Simulator& simulator,
+RolloutListResult flyRolloutList(const deploy::Session& session,
                                  const std::vector<RolloutJob>& jobs, int threads,
                                  const std::function<void(int, int)>& progress = {});
 

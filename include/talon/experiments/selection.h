@@ -18,8 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "talon/deploy/deployed_planner.h"
-#include "talon/sim/simulator.h"
+#include "talon/deploy/session.h"
 
 namespace talon::experiments {
 
@@ -41,9 +40,7 @@ struct SelectionScene {
 
 /// Plans and flies @p scenes scenes of @p seed on @p threads threads; @p progress gets
 /// (done, total).
-std::vector<SelectionScene> runSelection(const planner::Pipeline& pipeline,
-                                         const deploy::DeployedPlanner& planner,
-                                         const sim::Simulator& simulator, int scenes,
+std::vector<SelectionScene> runSelection(const deploy::Session& session, int scenes,
                                          std::uint64_t seed, int threads,
                                          const std::function<void(int, int)>& progress = {});
 

@@ -5,6 +5,8 @@
 /// `calibration` section through the settings schema.
 #pragma once
 
+#include <nlohmann/json.hpp>
+
 #include <functional>
 #include <string>
 #include <vector>
@@ -53,6 +55,9 @@ struct CalibrationResult {
 /// Runs the calibration; @p progress (may be empty) gets (done, total) conditions.
 CalibrationResult calibrate(const Pipeline& pipeline, const CalibrationSettings& settings,
                             const std::function<void(int, int)>& progress = {});
+
+/// The result's summary as JSON (tau_J, runs, usable rates, agreements, iterations).
+nlohmann::ordered_json calibrationJson(const CalibrationResult& r);
 
 /// Agreement of (J <= @p tau) with usable over @p runs (all, or the heuristic ones only).
 double calibrationAgreement(const std::vector<CalibrationRun>& runs, double tau,

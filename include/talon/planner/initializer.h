@@ -5,7 +5,8 @@
 ///  - HeuristicInitializer: path search + corridor + time allocation
 ///  (`eq:heuristic_initialization`);
 ///  - PriorInitializer: the trajectory prior f_theta (`eq:trajectory_prior_mapping`), the model
-///    loaded once at construction;
+///    loaded once at construction, optionally plus a fixed offset in its normalized space (the
+///    deployed planner's retries);
 ///  - FileInitializer: z of a trajectory file (`talon plan --init FILE`);
 ///  - PerturbedInitializer: Gaussian perturbations of another initializer's output, in physical
 ///    units or in the prior's normalized space (Online Evolution, calibration, deployment).
@@ -63,7 +64,8 @@ class HeuristicInitializer : public Initializer {
   init::HeuristicInitializer heuristic_;
 };
 
-/// The trajectory prior. The file is loaded and checked against the layout once.
+/// The trajectory prior: u_hat = f(c) (+ a fixed offset), z = N_z^{-1}(u_hat). The file is
+/// loaded and checked against the layout once; copies share the model.
 class PriorInitializer : public Initializer {
  public:
   /// Loads @p path; throws InputError if it cannot be used with @p layout.
@@ -72,28 +74,42 @@ class PriorInitializer : public Initializer {
   /// Wraps an already loaded prior.
   PriorInitializer(learn::TrajectoryPrior prior, const traj::ZLayout& layout,
                    std::string name = "prior");
+  /// The same prior, named @p name, with the fixed offset @p delta (empty: none) added to its
+  /// normalized prediction.
+  PriorInitializer withOffset(const VecX& delta, std::string name) const;
   std::string name() const override { return name_; }
   InitResult initialize(const scene::Condition& c, Rng* rng = nullptr) const override;
-  const learn::TrajectoryPrior& prior() const { return prior_; }
+  /// The guess of a normalized initialization @p u_hat: z = N_z^{-1}(u_hat), refused when it is
+  /// not finite (every prior-based guess, perturbed ones included, is made here).
+  InitResult fromNormalized(VecX u_hat, std::string method) const;
+  const learn::TrajectoryPrior& prior() const { return *prior_; }
   /// Time it took to load the model [ms] (0 when wrapped).
   double loadMs() const { return load_ms_; }
 
  private:
-  learn::TrajectoryPrior prior_;
+  std::shared_ptr<const learn::TrajectoryPrior> prior_;
   std::string name_;
+  VecX offset_;  ///< added to the normalized prediction (empty: none)
   double load_ms_ = 0.0;
 };
 
-/// z of a trajectory file, the same for every condition.
-class FileInitializer : public Initializer {
+/// A fixed z, the same for every condition (a given guess, a re-optimization's start).
+class FixedInitializer : public Initializer {
  public:
-  /// Reads z from @p path (a trajectory file or any JSON with a "z" array); throws InputError.
-  FileInitializer(const std::string& path, const traj::ZLayout& layout);
-  std::string name() const override { return "file"; }
+  FixedInitializer(VecX z, std::string name) : z_(std::move(z)), name_(std::move(name)) {}
+  std::string name() const override { return name_; }
   InitResult initialize(const scene::Condition& c, Rng* rng = nullptr) const override;
 
  private:
   VecX z_;
+  std::string name_;
+};
+
+/// z of a trajectory file, the same for every condition.
+class FileInitializer : public FixedInitializer {
+ public:
+  /// Reads z from @p path (a trajectory file or any JSON with a "z" array); throws InputError.
+  FileInitializer(const std::string& path, const traj::ZLayout& layout);
 };
 
 /// How a perturbed initializer moves its base's output.
@@ -123,7 +139,7 @@ class PerturbedInitializer : public Initializer {
 
  private:
   const Initializer& base_;
-  const learn::TrajectoryPrior* prior_ = nullptr;
+  const PriorInitializer* prior_ = nullptr;
   Perturbation perturbation_;
   traj::ZLayout layout_;
 };

@@ -20,7 +20,7 @@ class FrameRenderer {
                 int width = 640, int height = 480);
   ~FrameRenderer();
   /// Renders a frame if @p t is on the 0.1 s grid inside the window.
-  void observe(const mjModel_* model, const void* data, double t);
+  void observe(const mjModel_* model, const mjData_* data, double t);
   /// Number of frames written.
   int written() const { return written_; }
 

@@ -16,6 +16,9 @@ namespace talon::sim {
 nlohmann::ordered_json outcomeJson(const Outcome& outcome, const std::string& trajectory,
                                    std::uint64_t seed);
 
+/// One line for people: the labels, the failure and the scene draw ("contact true lift ...").
+std::string outcomeLine(const Outcome& outcome);
+
 /// Reads an outcome file (`talon simulate --out`): a JSON object whose contact, lift and
 /// complete are booleans and failure (and detail, when present) strings. Throws InputError
 /// naming @p path otherwise.

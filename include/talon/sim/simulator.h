@@ -18,6 +18,7 @@
 #include "talon/traj/samples.h"
 
 struct mjModel_;
+struct mjData_;
 
 namespace talon::sim {
 
@@ -47,6 +48,7 @@ enum class Failure {
   kCrash,            ///< the platform flipped
   kDiverged,         ///< the simulation became unstable
   kTimeBudget,       ///< the wall-time budget max_wall_s ran out
+  kNotFlown,         ///< the reference cannot be flown (referenceProblem): nothing was simulated
 };
 
 /// Why @p ref cannot be flown with @p settings ("" when it can): a rate outside [1, 1000] Hz,
@@ -75,16 +77,6 @@ struct Outcome {
   double table_force_max_n = 0.0;      ///< largest filtered object-table force while held [N]
   double simulated_s = 0.0;            ///< simulated time [s]
   bool stopped_early = false;          ///< ended once decided (RunOptions::stop_when_decided)
-};
-
-/// How a rollout runs.
-struct RunOptions {
-  /// End the rollout as soon as its labels cannot change any more (label collection): the
-  /// contact window passed without contact, or the gripper has closed past the object without
-  /// holding it (its fingers never reopen, so it can neither hold nor lift it again). The
-  /// labels contact / lift / complete are those of the full rollout; the failure reason is the
-  /// one at the stop (a full rollout may still add, say, a later collision with the table).
-  bool stop_when_decided = false;
 };
 
 /// One logged instant (at the reference rate).
@@ -119,7 +111,19 @@ struct ModelIds {
 };
 
 /// Called at the reference rate with the model and data (e.g. to render frames).
-using StepObserver = std::function<void(const mjModel_*, const void* data, double t)>;
+using StepObserver = std::function<void(const mjModel_*, const mjData_*, double t)>;
+
+/// How a rollout runs.
+struct RunOptions {
+  /// End the rollout as soon as its labels cannot change any more (label collection): the
+  /// contact window passed without contact, or the gripper has closed past the object without
+  /// holding it (its fingers never reopen, so it can neither hold nor lift it again). The
+  /// labels contact / lift / complete are those of the full rollout; the failure reason is the
+  /// one at the stop (a full rollout may still add, say, a later collision with the table).
+  bool stop_when_decided = false;
+  std::vector<LogRow>* log = nullptr;  ///< receives one row per reference sample (may be null)
+  StepObserver observer;               ///< called at the reference rate (may be empty)
+};
 
 /// The simulator of one robot in one scene. The model is compiled once; every run works on
 /// its own copy, so run() is thread-safe.
@@ -132,11 +136,9 @@ class Simulator {
   Simulator(const Simulator&) = delete;
   Simulator& operator=(const Simulator&) = delete;
 
-  /// Flies @p reference with the randomization of @p seed.
-  Outcome run(const Reference& reference, std::uint64_t seed, std::vector<LogRow>* log = nullptr,
-              const StepObserver& observer = {}) const;
-  /// The same with @p options (no log).
-  Outcome run(const Reference& reference, std::uint64_t seed, const RunOptions& options) const;
+  /// Flies @p reference with the randomization of @p seed. Throws InputError for a reference
+  /// that cannot be flown (referenceProblem; deploy::Session::fly makes that an outcome).
+  Outcome run(const Reference& reference, std::uint64_t seed, const RunOptions& options = {}) const;
   /// Hovers at @p p_W for @p seconds (tests, benchmarks).
   Outcome hover(const Vec3& p_W, double seconds, std::vector<LogRow>* log = nullptr) const;
 

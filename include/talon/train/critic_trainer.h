@@ -14,7 +14,13 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include <string>
+
 #include "talon/critic/critic.h"
+#include "talon/critic/evaluation.h"
+#include "talon/critic/labels.h"
 #include "talon/critic/settings.h"
 
 namespace talon::critic {
@@ -47,5 +53,32 @@ Critic trainCritic(const MatX& features, const MatX& labels, const VecX& scene,
 /// The logits of member @p net for standardized input @p x through LibTorch (evaluation mode):
 /// the reference the Eigen critic is tested against.
 Vec3 torchCriticForward(const CriticNet& net, const VecX& x);
+
+/// Held-out quality of @p critic on rows @p rows of @p d: AUC and reliability of each head, the
+/// score's AUC for completion and its same-scene ranking accuracy.
+nlohmann::ordered_json criticQuality(const Critic& critic, const ScoreSettings& score,
+                                     const LabelDataset& d, const std::vector<int>& rows);
+
+/// What `talon train critic` makes.
+struct CriticTraining {
+  Critic critic;  ///< the ensemble, calibrated, with its provenance
+  std::vector<int> train, validation, calibration, test;  ///< the rows of each split
+  DeployReplay tau;                                       ///< the calibrated deployment replay
+  DeployReplay nominal;           ///< the Online nominal alone, for comparison
+  nlohmann::ordered_json report;  ///< split sizes, calibration, held-out quality, curves
+};
+
+/// Trains the critic on the flown candidates of @p labels (read from @p data_path), split by
+/// scene; calibrates tau_EAC on the calibration scenes by replaying the deployment rule with
+/// @p max_calls optimizer calls; reports the held-out quality. The feature times are the label
+/// file's. @p progress (may be empty) gets (epochs done, epochs at most) over the members.
+/// InputError when the file has too few flown candidates or lacks its feature times.
+/// One line for people: rows per split, the held-out AUCs and ranking, tau_EAC and what its
+/// calibration replay gave.
+std::string trainingLine(const CriticTraining& t);
+
+CriticTraining trainCriticOnLabels(const LabelDataset& labels, const std::string& data_path,
+                                   const CriticSettings& settings, int max_calls,
+                                   const std::function<void(int, int)>& progress = {});
 
 }  // namespace talon::critic

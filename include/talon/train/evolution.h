@@ -17,6 +17,8 @@
 
 #include "talon/core/schema.h"
 #include "talon/learn/dataset.h"
+#include "talon/learn/execution_gate.h"
+#include "talon/learn/partition.h"
 #include "talon/learn/prior.h"
 #include "talon/planner/pipeline.h"
 
@@ -61,35 +63,6 @@ EvolutionSettings loadEvolutionSettings(const std::string& path);
 /// Path of config/evolution.yaml.
 std::string defaultEvolutionPath();
 
-/// How a round's candidate optimizations are spread over processes (MPI ranks). Condition i
-/// of a round belongs to rank i % size; after the round, `share` must leave every rank with
-/// all conditions' results (each rank passes its own entries filled and the others zero; an
-/// element-wise sum across ranks, e.g. MPI_Allreduce, does it exactly). Every rank then makes
-/// the same deterministic update, so the result equals the single-process one bit for bit.
-/// Only rank 0 writes checkpoints.
-struct Partition {
-  int rank = 0;  ///< this process
-  int size = 1;  ///< number of processes
-  /// Sums @p values element-wise across ranks in place (identity for one process).
-  std::function<void(std::vector<double>* values)> share;
-};
-
-/// Execution feedback inside the evolution (the Q3 alternatives to the critic,
-/// `subsec:execution_feedback_placement`). Without it (empty accept) the elite is the lowest-J
-/// retained candidate, as in Online Evolution. With it, retained candidates are offered to
-/// accept() in order of increasing J and the first accepted one is the elite (none: no target):
-/// GSD and EGJE require the optimized trajectory to succeed when flown. With recovery_only, a
-/// condition yields a target only when its nominal candidate passes tau_J but is not accepted,
-/// and the target is the first accepted alternative (RIR).
-struct ExecutionGate {
-  std::string name;  ///< enters the checkpoint fingerprint ("" without a gate)
-  /// Whether the optimized trajectory @p z_star of condition @p c succeeds; @p stream is a
-  /// deterministic per-candidate number (for the simulator seed). Thread-safe.
-  std::function<bool(const scene::Condition& c, const VecX& z_star, std::uint64_t stream)> accept;
-  bool recovery_only = false;  ///< RIR: only conditions whose passing nominal fails
-  bool active() const { return static_cast<bool>(accept); }
-};
-
 /// Statistics of one round.
 struct RoundStats {
   int round = 0;                         ///< 0-based
@@ -104,6 +77,10 @@ struct RoundStats {
   int gate_calls = 0;                    ///< ExecutionGate::accept calls this round
   double gate_nominal_rate = 0.0;        ///< accepted nominal candidates / passed ones
 };
+
+/// The progress detail of round @p r: K, sigma, the nominal candidates' J, pass rate and
+/// iterations, and the flights of an active @p gate.
+std::string roundLine(const RoundStats& r, const ExecutionGate& gate);
 
 /// The state of an evolution between rounds (what a checkpoint's manifest records).
 struct Checkpoint {
@@ -137,9 +114,11 @@ TrajectoryPrior evolve(const TrajectoryPrior& prior, const planner::Pipeline& pi
 
 /// Replaces the offline training's metadata of @p online (evolved from @p offline, loaded from
 /// @p from_path) by the evolution's: kind, processes, source model and its data hash, selected
-/// inputs, rounds and seed.
+/// inputs, rounds and seed; with an active @p gate, the gate and the evolution file
+/// @p evolution_file.
 void markOnline(TrajectoryPrior* online, const TrajectoryPrior& offline,
                 const std::string& from_path, const EvolutionSettings& settings,
-                const std::vector<RoundStats>& history, int processes);
+                const std::vector<RoundStats>& history, int processes,
+                const ExecutionGate& gate = {}, const std::string& evolution_file = "");
 
 }  // namespace talon::learn

@@ -66,6 +66,19 @@ std::string rolloutMismatch(const traj::SampledTrajectory& reference,
 std::string viewPage(const std::string& template_html, const std::string& bundle_js,
                      const nlohmann::ordered_json& data);
 
+/// The files `talon view` draws.
+struct ViewFiles {
+  std::string trajectory;  ///< the trajectory file (required)
+  std::string rollout;     ///< its rollout log (may be empty)
+  std::string outcome;     ///< the rollout's outcome file (may be empty)
+  std::string title;       ///< the page title (empty: the trajectory file)
+};
+/// The page of @p files: the trajectory is read and checked as the simulator reads it, the log
+/// must be a rollout of it (rolloutMismatch), the outcome an outcome file; InputError naming
+/// the file otherwise. @p summary (may be null) receives "N planned samples, M flown".
+std::string pageOf(const planner::Pipeline& pipeline, const sim::SimSettings& sim,
+                   const ViewFiles& files, std::string* summary = nullptr);
+
 /// The template and bundle files: dataPath("web/...") of an installed tree, else the build
 /// tree's (TALON_VIEWER_BUNDLE / TALON_VIEWER_TEMPLATE). Throws InputError naming the missing
 /// file (e.g. a build without npm).

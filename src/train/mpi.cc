@@ -1,11 +1,11 @@
-#include "mpi_partition.h"
+#include "talon/train/mpi.h"
 
 #include <mpi.h>
 
 #include <cstdlib>
 #include <string>
 
-namespace talon::cli {
+namespace talon::learn {
 
 namespace {
 int launchedRanks() {
@@ -20,8 +20,8 @@ void finalize() {
 }
 }  // namespace
 
-learn::Partition processPartition() {
-  learn::Partition p;
+Partition processPartition() {
+  Partition p;
   if (launchedRanks() <= 1) return p;
   int initialized = 0;
   MPI_Initialized(&initialized);
@@ -38,4 +38,4 @@ learn::Partition processPartition() {
   return p;
 }
 
-}  // namespace talon::cli
+}  // namespace talon::learn

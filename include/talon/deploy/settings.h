@@ -1,0 +1,35 @@
+/// @file
+/// Settings of the deployed planner (`subsec:deployment_generation`), loaded from
+/// config/deploy.yaml: how many optimizer calls a plan may use and the fixed perturbations of
+/// the prior's prediction that the retries start from.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "talon/core/schema.h"
+
+namespace talon::deploy {
+
+// Field list: X(type, name, default, unit, range, doc); see talon/core/schema.h.
+#define TALON_DEPLOY_FIELDS(X)                                                              \
+  X(int, max_calls, 4, "", Range::closed(1, 64),                                            \
+    "optimizer calls, the nominal prediction included")                                     \
+  X(double, perturbation_sigma, 0.8, "", Range::closed(0.0, 5.0),                           \
+    "std of the fixed perturbations (normalized prior units) added to the prediction")      \
+  X(std::uint64_t, perturbation_seed, 11, "", Range::nonNegative(),                         \
+    "the fixed perturbations delta_k ~ N(0, sigma^2 I) are drawn once from this seed, the " \
+    "same for every condition")
+struct DeploySettings {
+  TALON_DECLARE_FIELDS(TALON_DEPLOY_FIELDS)
+  static const Schema<DeploySettings>& schema();
+  /// Throws ConfigError naming @p source and the field.
+  void validate(const std::string& source = "<defaults>") const;
+};
+
+/// Loads and validates a deploy file (absent fields keep their defaults).
+DeploySettings loadDeploySettings(const std::string& path);
+/// Path of config/deploy.yaml.
+std::string defaultDeployPath();
+
+}  // namespace talon::deploy
