@@ -1,8 +1,6 @@
 #include "cli_util.h"
 
 #include <fmt/format.h>
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -17,25 +15,26 @@
 #include "talon/core/file_io.h"
 #include "talon/core/parallel.h"
 #include "talon/core/paths.h"
-
-extern char** environ;
+#include "talon/view/plot.h"
 
 namespace talon::cli {
-
-nlohmann::ordered_json toJson(const VecX& v) {
-  nlohmann::ordered_json out = nlohmann::ordered_json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i)
-    out.push_back(v[i]);
-  return out;
-}
 
 scene::Condition parseCondition(const std::string& text, const std::string& what) {
   const std::vector<double> c = parseNumbers(text, 6, what);
   return scene::Condition::fromVector(Eigen::Map<const Vec6>(c.data()));
 }
 
-void printJson(const nlohmann::ordered_json& value) {
-  std::cout << value.dump() << std::endl;
+CLI::Validator inputCheck(std::function<void(const std::string&)> parse, const std::string& name) {
+  return CLI::Validator(
+      [parse](std::string& text) {
+        try {
+          parse(text);
+        } catch (const InputError& e) {
+          return std::string(e.what());
+        }
+        return std::string();
+      },
+      "", name);
 }
 
 void addSessionOptions(CLI::App* app, deploy::SessionFiles* files, unsigned which) {
@@ -79,31 +78,6 @@ experiments::EvalRequest withRun(experiments::EvalRequest request, int jobs,
   return request;
 }
 
-void writeOutput(const std::string& path, const std::string& text) {
-  checkWritable(path, true);
-  writeFileAtomic(path, text);
-}
-
-void runPlotter(const std::string& script, const std::vector<std::string>& args) {
-  std::vector<std::string> argv_text = {"/usr/bin/python3", dataPath("tools/" + script)};
-  argv_text.insert(argv_text.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : argv_text)
-    argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::cout.flush();
-  pid_t pid = 0;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0)
-    throw InputError("cannot start /usr/bin/python3 for the plotter " + script +
-                     " (scripts/install-deps.sh installs it)");
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) throw InputError("the plotter " + script + " could not be waited for");
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw InputError("the plotter " + script +
-                     " failed (needs /usr/bin/python3 with matplotlib: scripts/install-deps.sh)");
-}
-
 namespace {
 std::string& invocationText() {
   static std::string text = "talon";
@@ -132,27 +106,13 @@ bool quietInvocation() {
   return quietFlag();
 }
 
-void refuseOverwritingInputs(const std::string& out, const std::vector<std::string>& inputs) {
-  std::error_code ec;
-  const std::filesystem::path o = std::filesystem::weakly_canonical(out, ec);
-  for (const std::string& in : inputs) {
-    if (in.empty()) continue;
-    std::error_code ec2;
-    if (!ec && std::filesystem::weakly_canonical(in, ec2) == o && !ec2)
-      throw InputError("--out " + out + " is an input of this command (" + in + ")");
-    std::error_code ec3;  // the same file under another name (a hard link)
-    if (std::filesystem::exists(out, ec3) && std::filesystem::equivalent(out, in, ec3) && !ec3)
-      throw InputError("--out " + out + " is an input of this command (" + in + ", the same file)");
-  }
-}
-
 std::string jsonOutputStem(const std::string& out, const std::vector<std::string>& inputs) {
   const std::string name = std::filesystem::path(out).filename().string();
   if (name.size() <= 5 || name.substr(name.size() - 5) != ".json")
     throw InputError("--out " + out +
                      ": name a .json file (the .md table and the .png figure are written beside "
                      "it under the same name)");
-  refuseOverwritingInputs(out, inputs);
+  refuseInputAsOutput(out, inputs);
   return out.substr(0, out.size() - 5);
 }
 
@@ -166,7 +126,7 @@ void writeEvaluation(const std::string& out, const experiments::Evaluation& e) {
   writeOutput(out, e.json.dump(1) + "\n");
   writeOutput(stem + ".md", e.markdown);
   std::cout << e.markdown;
-  if (!e.plotter.empty()) runPlotter(e.plotter, {out, stem + ".png"});
+  if (!e.plotter.empty()) view::plot(e.plotter, {out, stem + ".png"});
   std::cout << "wrote " << out << ", " << stem << ".md" << (e.plotter.empty() ? "" : ", ")
             << (e.plotter.empty() ? "" : stem + ".png") << "\n";
 }

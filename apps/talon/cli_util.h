@@ -6,15 +6,18 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "talon/core/file_io.h"
 #include "talon/core/parse.h"
 #include "talon/core/progress.h"
 #include "talon/core/types.h"
 #include "talon/deploy/session.h"
 #include "talon/experiments/evaluation.h"
+#include "talon/view/plot.h"
 
 namespace talon::cli {
 
@@ -40,12 +43,11 @@ experiments::EvalRequest withRun(experiments::EvalRequest request, int jobs,
 /// Progress bars on stderr, one per stage, named "@p label STAGE".
 experiments::StudyProgress progressBars(const std::string& label);
 
+/// A CLI11 check from @p parse, which throws InputError on bad text (its message is the error).
+CLI::Validator inputCheck(std::function<void(const std::string&)> parse, const std::string& name);
+
 /// Parses a 6-number condition.
 scene::Condition parseCondition(const std::string& text, const std::string& what);
-/// A JSON array from an Eigen vector.
-nlohmann::ordered_json toJson(const VecX& v);
-/// Prints @p value as one line of JSON on stdout.
-void printJson(const nlohmann::ordered_json& value);
 
 /// Records the program's command line (main() calls it first).
 void setInvocation(int argc, char** argv);
@@ -64,15 +66,6 @@ void checkEvaluationOutput(const std::string& out, const std::vector<std::string
 /// Writes @p e: its JSON to @p out (a .json, see jsonOutputStem), the Markdown beside it (.md)
 /// and on stdout, and its figure (.png, when it has a plotter).
 void writeEvaluation(const std::string& out, const experiments::Evaluation& e);
-/// Throws InputError if @p out names the same file as one of @p inputs.
-void refuseOverwritingInputs(const std::string& out, const std::vector<std::string>& inputs);
-
-/// Writes @p text to @p path, creating its directory if needed.
-void writeOutput(const std::string& path, const std::string& text);
-
-/// Runs /usr/bin/python3 tools/@p script with @p args as its argv (no shell: any file name is
-/// passed as it is); throws InputError if it fails.
-void runPlotter(const std::string& script, const std::vector<std::string>& args);
 
 /// Thrown when a command did its work but the result did not pass (a plan that is not usable):
 /// the program prints it and exits with 1 (README: exit codes).

@@ -1,33 +1,19 @@
 /// @file
-/// Registration of the `talon` subcommands. Each register function adds one subcommand tree
-/// to the application; the callbacks throw talon::InputError on bad input.
+/// Registration of the `talon` subcommands: each adds its subcommand trees to the application;
+/// the callbacks throw talon::InputError on bad input.
 #pragma once
 
 #include <CLI/CLI.hpp>
 
 namespace talon::cli {
 
-/// `talon robot ik|fk`: delta-arm kinematics of the default (or a given) robot.
-void registerRobotCommands(CLI::App& app);
-/// `talon plan`: plan one grasp and write the trajectory file (and a picture).
+/// `talon plan`, `simulate`, `sim export-mjcf`, `view`, `robot ik|fk` (plan_commands.cc).
 void registerPlanCommands(CLI::App& app);
-/// `talon calibrate`: tau_J from heuristic runs and the usable check.
-void registerCalibrateCommands(CLI::App& app);
-/// `talon experiment landscape`: local solutions under the progressive objectives.
-void registerExperimentCommands(CLI::App& app);
-/// `talon simulate` and `talon sim export-mjcf`: closed-loop rollouts in MuJoCo.
-void registerSimulateCommands(CLI::App& app);
-/// `talon dataset offline`, `talon train prior`, `talon evolve`, `talon eval init`.
+/// `talon dataset offline|critic`, `train prior|critic`, `evolve` (learn_commands.cc).
 void registerLearnCommands(CLI::App& app);
-/// `talon bench plan|sim`: planner and simulator benchmarks over sampled conditions.
-void registerBenchCommands(CLI::App& app);
-/// `talon dataset critic` (after registerLearnCommands: it adds to `dataset`).
-void registerCriticCommands(CLI::App& app);
-/// `talon reproduce`: every experiment from the shipped models, resumable.
-void registerReproduceCommands(CLI::App& app);
-/// `talon config show`: the fields of a settings file.
-void registerConfigCommands(CLI::App& app);
-/// `talon view`: the browser viewer page.
-void registerViewCommands(CLI::App& app);
+/// `talon eval ...`, `experiment ...`, `bench ...`, `reproduce` (study_commands.cc).
+void registerStudyCommands(CLI::App& app);
+/// `talon config show`, `calibrate` (settings_commands.cc).
+void registerSettingsCommands(CLI::App& app);
 
 }  // namespace talon::cli

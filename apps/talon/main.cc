@@ -18,21 +18,16 @@ namespace {
 // decimal, finite, no "0x10", "3x", "nan" or "-1" for a seed. CLI11's own conversion would
 // accept some of these (strtoull wraps "-1" to 2^64 - 1).
 CLI::Validator strictNumber(const std::string& type) {
-  return CLI::Validator(
-      [type](std::string& text) -> std::string {
-        try {
-          if (type == "UINT")
-            talon::parseUnsigned(text, "value");
-          else if (type == "INT")
-            talon::parseInteger(text, "value", INT32_MIN, INT32_MAX);
-          else
-            talon::parseReal(text, "value");
-        } catch (const talon::InputError& e) {
-          return e.what();
-        }
-        return std::string();
+  return talon::cli::inputCheck(
+      [type](const std::string& text) {
+        if (type == "UINT")
+          talon::parseUnsigned(text, "value");
+        else if (type == "INT")
+          talon::parseInteger(text, "value", INT32_MIN, INT32_MAX);
+        else
+          talon::parseReal(text, "value");
       },
-      "", "strict " + type);
+      "strict " + type);
 }
 
 void makeNumbersStrict(CLI::App* app) {
@@ -51,11 +46,11 @@ void checkCommonOptions(CLI::App* app) {
     const std::string name = option->get_name();
     if (name == "--out" || name == "--update-doc" || name == "--only" || name == "--counts" ||
         name == "--checkpoint" || name == "--parts")
-      option->check(CLI::Validator(
-          [](std::string& text) -> std::string {
-            return text.empty() ? std::string("empty value") : std::string();
+      option->check(talon::cli::inputCheck(
+          [](const std::string& text) {
+            if (text.empty()) throw talon::InputError("empty value");
           },
-          "", "non-empty"));
+          "non-empty"));
     if (name == "--jobs") option->check(CLI::Range(0, 1024));
   }
   for (CLI::App* sub : app->get_subcommands({}))
@@ -73,17 +68,10 @@ int main(int argc, char** argv) {
   app.add_flag_function(
       "--quiet", [](std::int64_t) { talon::Progress::setQuiet(true); },
       "No progress lines on stderr");
-  talon::cli::registerRobotCommands(app);
   talon::cli::registerPlanCommands(app);
-  talon::cli::registerBenchCommands(app);
-  talon::cli::registerCalibrateCommands(app);
-  talon::cli::registerExperimentCommands(app);
-  talon::cli::registerSimulateCommands(app);
   talon::cli::registerLearnCommands(app);
-  talon::cli::registerCriticCommands(app);
-  talon::cli::registerReproduceCommands(app);
-  talon::cli::registerConfigCommands(app);
-  talon::cli::registerViewCommands(app);
+  talon::cli::registerStudyCommands(app);
+  talon::cli::registerSettingsCommands(app);
   makeNumbersStrict(&app);
   checkCommonOptions(&app);
   try {

@@ -139,4 +139,25 @@ std::string readFile(const std::string& path) {
   return ss.str();
 }
 
+void refuseInputAsOutput(const std::string& out, const std::vector<std::string>& inputs,
+                         const std::string& what) {
+  std::error_code ec;
+  const std::filesystem::path o = std::filesystem::weakly_canonical(out, ec);
+  for (const std::string& in : inputs) {
+    if (in.empty()) continue;
+    std::error_code ec2;
+    if (!ec && std::filesystem::weakly_canonical(in, ec2) == o && !ec2)
+      throw InputError(what + " " + out + " is an input of this command (" + in + ")");
+    std::error_code ec3;  // the same file under another name (a hard link)
+    if (std::filesystem::exists(out, ec3) && std::filesystem::equivalent(out, in, ec3) && !ec3)
+      throw InputError(what + " " + out + " is an input of this command (" + in +
+                       ", the same file)");
+  }
+}
+
+void writeOutput(const std::string& path, const std::string& content) {
+  checkWritable(path, true);
+  writeFileAtomic(path, content);
+}
+
 }  // namespace talon

@@ -103,6 +103,24 @@ planner::PlanResult DeployedPlanner::delivered(const DeployResult& r) const {
   return plan;
 }
 
+std::string deploymentSummary(const DeployResult& r, const planner::PlanResult& delivered) {
+  std::string text;
+  for (const Attempt& a : r.attempts)
+    text += fmt::format(
+        "call {} ({}): {}\n", a.call, a.plan.init.method,
+        a.accepted ? fmt::format("accepted, J {:.1f}, score {:.3f} >= tau_EAC {:.3f}, p_complete "
+                                 "{:.2f}",
+                                 a.plan.optimization.objective, a.critic.score, r.tau,
+                                 a.critic.probability(critic::Head::kComplete))
+                   : "rejected: " + a.rejection);
+  return text + fmt::format(
+                    "{} after {} call(s); prior {:.3f} ms, optimizer {:.2f} ms, critic {:.3f} ms, "
+                    "total {:.2f} ms; usable {}",
+                    r.ok() ? "accepted" : "NOT accepted", r.calls(), r.timings.prior_ms,
+                    r.timings.solve_ms, r.timings.critic_ms, r.timings.total_ms,
+                    delivered.usable() ? "yes" : "no");
+}
+
 nlohmann::ordered_json deploymentJson(const DeployResult& r) {
   nlohmann::ordered_json attempts = nlohmann::ordered_json::array();
   for (const Attempt& a : r.attempts) {

@@ -125,6 +125,31 @@ scene::Condition Pipeline::sampleCondition(std::uint64_t seed, std::uint64_t ind
   return conditionSampler().sample(seed, index, rejected);
 }
 
+std::string planSummary(const PlanResult& plan, const opt::Calibration& cal) {
+  const opt::OptimizationResult& r = plan.optimization;
+  std::string text = fmt::format(
+      "status {}  J {:.2f} ({}tau_J {:.4g}, {})  usable {}{}\n"
+      "grasp errors: position {:.2f} mm, velocity {:.3f} m/s, thrust direction {:.2f} deg at t_g "
+      "{:.3f} s\n"
+      "{} iterations, {} evaluations; init {:.2f} ms, solve {:.2f} ms, inspect {:.2f} ms; "
+      "duration {:.2f} s",
+      opt::statusName(r.status), r.objective,
+      cal.penaltiesOnly() ? fmt::format("penalty part {:.2f} vs ", r.penalty_objective) : "",
+      cal.tau_J, r.passed ? "passed" : "not passed", plan.usable() ? "yes" : "no",
+      plan.usable() ? "" : " (" + plan.report.failure + ")", 1e3 * r.grasp.position_m,
+      r.grasp.velocity_m_s, r.grasp.thrust_direction_deg, r.grasp_time_s, r.iterations,
+      r.evaluations, plan.timings.init_ms, plan.timings.solve_ms, plan.timings.inspect_ms,
+      plan.report.duration_s);
+  const double learned = r.terms[static_cast<int>(opt::Term::kGraspLearned)];
+  const double support = r.terms[static_cast<int>(opt::Term::kSupport)];
+  if (learned != 0.0 || support != 0.0)
+    text += fmt::format(
+        "\ngrasp cost eac: lambda_EAC E_EAC {:.3f}, support {:.3f} (the pass test bounds the "
+        "generic penalties)",
+        learned, support);
+  return text;
+}
+
 void refuseUnoptimizable(const PlanResult& plan) {
   if (plan.planned() && plan.optimization.status == opt::SolveStatus::kInvalidInput)
     throw InputError("the initialization cannot be optimized: " + plan.optimization.message);

@@ -1,5 +1,7 @@
 #include "talon/robot/delta_arm.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -76,6 +78,22 @@ DeltaFkResult DeltaArm::forward(const Vec3& joints_rad) const {
   result.p_D_m = s[0] + q0 + offset * n + tool_;
   result.reachable = true;
   return result;
+}
+
+std::string DeltaArm::ikProblem(const Vec3& p_D, const DeltaIkResult& ik) const {
+  if (!ik.reachable) {
+    const DeltaMargins g = margins(p_D);
+    for (int i = 0; i < 3; ++i)
+      if (g[i] > 0.0 || !std::isfinite(g[i]))
+        return fmt::format("outside the workspace: arm {} cannot reach", i);
+    return "outside the workspace";
+  }
+  return ik.within_limits ? "" : "joint limit exceeded";
+}
+
+std::string DeltaArm::fkProblem(const DeltaFkResult& fk) {
+  if (!fk.reachable) return "the forearms cannot close the chain for these joint angles";
+  return fk.within_limits ? "" : "joint limit exceeded";
 }
 
 Mat3 DeltaArm::jointJacobian(const Vec3& p_grasp, const Vec3& joints_rad) const {

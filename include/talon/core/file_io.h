@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace talon {
 
@@ -23,6 +24,15 @@ void commitTemporaryFile(const std::string& temporary, const std::string& path);
 /// writable regular file, and its directory exists and is writable. With @p create_directory
 /// the directory is created first. Throws InputError naming the path and the reason.
 void checkWritable(const std::string& path, bool create_directory = false);
+
+/// Throws InputError when @p out names one of @p inputs (the same file after resolving links,
+/// hard links included; empty entries are ignored): an output never replaces an input of the
+/// same call. @p what names the output in the message ("--out").
+void refuseInputAsOutput(const std::string& out, const std::vector<std::string>& inputs,
+                         const std::string& what = "--out");
+
+/// writeFileAtomic after creating the file's directory (checkWritable with create_directory).
+void writeOutput(const std::string& path, const std::string& content);
 
 /// Reads a whole file; throws InputError naming the path if it cannot be read (missing, a
 /// directory, unreadable).

@@ -107,6 +107,10 @@ class DeployedPlanner {
   double tau_ = 0.0;
 };
 
+/// Lines for people: each attempt's verdict, then the decision, the calls and the stage times
+/// and whether @p delivered is usable.
+std::string deploymentSummary(const DeployResult& r, const planner::PlanResult& delivered);
+
 /// The report of a deployed plan: calls used, time per stage, and per attempt its
 /// initialization, J, score, conservative probabilities and why it was rejected.
 nlohmann::ordered_json deploymentJson(const DeployResult& r);

@@ -32,4 +32,9 @@ DeploySettings loadDeploySettings(const std::string& path);
 /// Path of config/deploy.yaml.
 std::string defaultDeployPath();
 
+/// Every field of the settings file @p file (empty: the shipped one) of kind @p which -- robot,
+/// optimizer, heuristic, sim, evolution, critic or deploy -- with its value, unit, range and
+/// meaning (`talon config show`). InputError for an unknown kind.
+std::string settingsTable(const std::string& which, const std::string& file = "");
+
 }  // namespace talon::deploy

@@ -8,10 +8,17 @@
 #include <functional>
 #include <string>
 
+#include "talon/core/schema.h"
 #include "talon/core/types.h"
 #include "talon/scene/scene.h"
 
 namespace talon::learn {
+
+/// The execution feedback of an evolution (`talon evolve --gate`).
+enum class Gate {
+  kNone,       ///< Online Evolution: the lowest-J retained candidate is the elite
+  kExecution,  ///< the first retained candidate that completes when flown (GSD, RIR, EGJE)
+};
 
 /// Execution feedback inside the evolution (the Q3 alternatives to the critic,
 /// `subsec:execution_feedback_placement`). Without it (empty accept) the elite is the lowest-J
@@ -30,3 +37,8 @@ struct ExecutionGate {
 };
 
 }  // namespace talon::learn
+
+template <>
+struct talon::EnumNames<talon::learn::Gate> {
+  static constexpr const char* names[] = {"none", "execution"};
+};

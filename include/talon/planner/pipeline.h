@@ -60,6 +60,11 @@ struct PlanResult {
   bool usable() const { return inspected && report.usable; }
 };
 
+/// Three lines for people: status, J against tau_J (its penalty part under the penalties test),
+/// the inspection's verdict; the grasp errors at t_g; iterations and stage times (and, when the
+/// objective has a learned grasp cost, its two terms).
+std::string planSummary(const PlanResult& plan, const opt::Calibration& calibration);
+
 /// Throws InputError when @p plan's initial guess was made but could not be optimized (the
 /// optimizer's status invalid_input: a z0 of the wrong shape, range or durations), the refusal
 /// of `talon plan --init` and of the Python module.

@@ -18,6 +18,8 @@
 /// t = (0, 0, tool_z_m) (the plate stays parallel to the base, so t is constant in F_D).
 #pragma once
 
+#include <string>
+
 #include "talon/core/types.h"
 #include "talon/robot/robot_params.h"
 
@@ -79,6 +81,12 @@ class DeltaArm {
 
   /// Forward kinematics of joint angles [rad]: the lower intersection of the three spheres.
   DeltaFkResult forward(const Vec3& joints_rad) const;
+
+  /// Why the IK result @p ik of @p p_D is not feasible ("" when it is): the arm that cannot reach
+  /// ("outside the workspace: arm i cannot reach") or "joint limit exceeded".
+  std::string ikProblem(const Vec3& p_D, const DeltaIkResult& ik) const;
+  /// Why the FK result @p fk is not feasible ("" when it is).
+  static std::string fkProblem(const DeltaFkResult& fk);
 
   /// Joint-rate Jacobian d theta / d p (3 x 3, [rad/m]) at a point and its IK joint angles.
   Mat3 jointJacobian(const Vec3& p_D, const Vec3& joints_rad) const;

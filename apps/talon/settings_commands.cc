@@ -1,3 +1,4 @@
+// The settings: `talon config show` and `talon calibrate` (tau_J).
 #include <iostream>
 #include <memory>
 
@@ -8,7 +9,17 @@
 
 namespace talon::cli {
 
-void registerCalibrateCommands(CLI::App& app) {
+void registerSettingsCommands(CLI::App& app) {
+  auto which = std::make_shared<std::string>(), file = std::make_shared<std::string>();
+  CLI::App* config = app.add_subcommand("config", "Settings files");
+  config->require_subcommand(1);
+  CLI::App* show = config->add_subcommand(
+      "show", "Every field of a settings file with its value, unit, range and meaning");
+  show->add_option("which", *which, "robot, optimizer, heuristic, sim, evolution, critic or deploy")
+      ->required();
+  show->add_option("--file", *file, "The file (default: the shipped one)");
+  show->callback([which, file] { std::cout << deploy::settingsTable(*which, *file); });
+
   struct Options {
     deploy::SessionFiles files;
     planner::CalibrationSettings settings;
