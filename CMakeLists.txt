@@ -99,7 +99,8 @@ target_link_libraries(talon_train PRIVATE ${TORCH_LIBRARIES} MPI::MPI_CXX)
 # train/) and the deployed planner that uses it.
 talon_module(critic DEPS talon::opt talon::learn)
 talon_module(deploy DEPS talon::planner talon::critic talon::sim)
-talon_module(experiments DEPS talon::planner talon::sim talon::learn talon::critic talon::deploy)
+talon_module(experiments DEPS talon::planner talon::sim talon::learn talon::critic talon::deploy
+  talon::view)
 target_link_libraries(talon_sim PRIVATE mujoco::mujoco OSMesa)
 
 # The browser viewer: the three.js bundle (web/, npm at build time) and the page writer.

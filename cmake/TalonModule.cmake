@@ -24,5 +24,8 @@ function(talon_test module file)
   add_executable(${target} ${file})
   target_link_libraries(${target} PRIVATE ${ARG_LIBS} talon_test_support GTest::gtest_main)
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # No test skips itself; gtest reports a fixture whose SetUpTestSuite failed as "[  SKIPPED ]",
+  # which CMake's default SKIP_REGULAR_EXPRESSION would count as skipped instead of failed.
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "TALON-TESTS-NEVER-SKIP")
 endfunction()

@@ -12,7 +12,7 @@ gains:                       # cascaded geometric controller
   position: [12.0, 12.0, 16.0]   # 1/s^2
   velocity: [7.0, 7.0, 9.0]      # 1/s
   integral: [1.5, 1.5, 3.0]      # 1/s^3 (payload and model error)
-  integral_limit_m_s: 0.6        # bound of the integral term [m/s^2]
+  integral_limit_m_s2: 0.6       # bound of the integral term [m/s^2]
   attitude: [12.0, 12.0, 6.0]    # attitude error -> body-rate command, 1/s
   rate: [20.0, 20.0, 10.0]       # body-rate error -> angular acceleration, 1/s
 

@@ -218,19 +218,19 @@ struct Rollout {
   std::string trajectory;
 };
 
-Array logColumn(const Rollout& r, double (*get)(const sim::LogRow&)) {
-  std::vector<double> v;
-  v.reserve(r.log.size());
-  for (const auto& row : r.log)
-    v.push_back(get(row));
-  return numbersArray(v);
-}
-Array logPoints(const Rollout& r, Vec3 (*get)(const sim::LogRow&)) {
-  std::vector<Vec3> v;
-  v.reserve(r.log.size());
-  for (const auto& row : r.log)
-    v.push_back(get(row));
-  return pointsArray(v);
+/// A log field over the rollout: an array of n values (one number per row) or n x k (k
+/// numbers per row, sim::LogValue).
+template <class T>
+Array logField(const Rollout& r, T sim::LogRow::*member) {
+  constexpr int k = sim::LogValue<T>::kCount;
+  const auto n = static_cast<py::ssize_t>(r.log.size());
+  Array a = k == 1 ? Array(n) : Array({n, py::ssize_t{k}});
+  double* out = a.mutable_data();
+  for (const sim::LogRow& row : r.log) {
+    sim::LogValue<T>::put(row.*member, out);
+    out += k;
+  }
+  return a;
 }
 
 /// A trajectory argument, a PlanResult or the path of a trajectory file (read and checked as
@@ -570,63 +570,27 @@ grasp_cost: 'pvo' or 'eac'. The GIL is released while planning.)doc")
             p.deployed ? fmt::format(", accepted={}", p.accepted ? "True" : "False") : "");
       });
 
-  py::class_<Rollout>(m, "Rollout", "A closed-loop rollout: the outcome and the log (100 Hz).")
-      .def_property_readonly("complete", [](const Rollout& r) { return r.outcome.complete; })
-      .def_property_readonly("contact", [](const Rollout& r) { return r.outcome.contact; })
-      .def_property_readonly("lift", [](const Rollout& r) { return r.outcome.lift; })
-      .def_property_readonly("failure",
-                             [](const Rollout& r) { return sim::failureName(r.outcome.failure); })
-      .def_property_readonly("detail", [](const Rollout& r) { return r.outcome.detail; })
-      .def_property_readonly("seed", [](const Rollout& r) { return r.seed; })
-      .def_property_readonly(
-          "outcome",
-          [](const Rollout& r) {
-            return toPython(sim::outcomeJson(r.outcome, r.trajectory, r.seed));
-          },
-          "Every outcome field (as talon simulate --out writes it).")
-      .def_property_readonly(
-          "t",
-          [](const Rollout& r) { return logColumn(r, [](const sim::LogRow& w) { return w.t; }); })
-      .def_property_readonly(
-          "p",
-          [](const Rollout& r) { return logPoints(r, [](const sim::LogRow& w) { return w.p; }); })
-      .def_property_readonly("p_ref",
-                             [](const Rollout& r) {
-                               return logPoints(r, [](const sim::LogRow& w) { return w.p_ref; });
-                             })
-      .def_property_readonly("ee",
-                             [](const Rollout& r) {
-                               return logPoints(r, [](const sim::LogRow& w) { return w.ee_W; });
-                             })
-      .def_property_readonly("ee_ref",
-                             [](const Rollout& r) {
-                               return logPoints(r, [](const sim::LogRow& w) { return w.ee_ref_W; });
-                             })
-      .def_property_readonly("object",
-                             [](const Rollout& r) {
-                               return logPoints(r, [](const sim::LogRow& w) { return w.object_W; });
-                             })
-      .def_property_readonly("joints",
-                             [](const Rollout& r) {
-                               return logPoints(r, [](const sim::LogRow& w) { return w.joints; });
-                             })
-      .def_property_readonly("tilt_deg",
-                             [](const Rollout& r) {
-                               return logColumn(r, [](const sim::LogRow& w) { return w.tilt_deg; });
-                             })
-      .def_property_readonly("thrust_n",
-                             [](const Rollout& r) {
-                               return logColumn(r, [](const sim::LogRow& w) { return w.thrust_n; });
-                             })
-      .def_property_readonly("gripper",
-                             [](const Rollout& r) {
-                               return logColumn(r, [](const sim::LogRow& w) { return w.gripper; });
-                             })
-      .def_property_readonly(
-          "finger_contacts",
-          [](const Rollout& r) {
-            return logColumn(r, [](const sim::LogRow& w) { return double(w.finger_contacts); });
-          })
+  auto rollout =
+      py::class_<Rollout>(m, "Rollout", "A closed-loop rollout: the outcome and the log (100 Hz).")
+          .def_property_readonly("complete", [](const Rollout& r) { return r.outcome.complete; })
+          .def_property_readonly("contact", [](const Rollout& r) { return r.outcome.contact; })
+          .def_property_readonly("lift", [](const Rollout& r) { return r.outcome.lift; })
+          .def_property_readonly(
+              "failure", [](const Rollout& r) { return sim::failureName(r.outcome.failure); })
+          .def_property_readonly("detail", [](const Rollout& r) { return r.outcome.detail; })
+          .def_property_readonly("seed", [](const Rollout& r) { return r.seed; })
+          .def_property_readonly(
+              "outcome",
+              [](const Rollout& r) {
+                return toPython(sim::outcomeJson(r.outcome, r.trajectory, r.seed));
+              },
+              "Every outcome field (as talon simulate --out writes it).");
+#define TALON_LOG_PROPERTY(type, member, name, columns, decimals, doc) \
+  rollout.def_property_readonly(                                       \
+      name, [](const Rollout& r) { return logField(r, &sim::LogRow::member); }, doc);
+  TALON_LOG_FIELDS(TALON_LOG_PROPERTY)
+#undef TALON_LOG_PROPERTY
+  rollout
       .def(
           "save_log",
           [](const Rollout& r, const std::string& path) {

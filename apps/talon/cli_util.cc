@@ -6,8 +6,6 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
-#include <iostream>
 #include <map>
 #include <memory>
 
@@ -15,7 +13,6 @@
 #include "talon/core/file_io.h"
 #include "talon/core/parallel.h"
 #include "talon/core/paths.h"
-#include "talon/view/plot.h"
 
 namespace talon::cli {
 
@@ -104,31 +101,6 @@ const std::string& invocation() {
 
 bool quietInvocation() {
   return quietFlag();
-}
-
-std::string jsonOutputStem(const std::string& out, const std::vector<std::string>& inputs) {
-  const std::string name = std::filesystem::path(out).filename().string();
-  if (name.size() <= 5 || name.substr(name.size() - 5) != ".json")
-    throw InputError("--out " + out +
-                     ": name a .json file (the .md table and the .png figure are written beside "
-                     "it under the same name)");
-  refuseInputAsOutput(out, inputs);
-  return out.substr(0, out.size() - 5);
-}
-
-void checkEvaluationOutput(const std::string& out, const std::vector<std::string>& inputs) {
-  const std::string stem = jsonOutputStem(out, inputs);
-  checkOutputs({out, stem + ".md", stem + ".png"}, true);
-}
-
-void writeEvaluation(const std::string& out, const experiments::Evaluation& e) {
-  const std::string stem = jsonOutputStem(out);
-  writeOutput(out, e.json.dump(1) + "\n");
-  writeOutput(stem + ".md", e.markdown);
-  std::cout << e.markdown;
-  if (!e.plotter.empty()) view::plot(e.plotter, {out, stem + ".png"});
-  std::cout << "wrote " << out << ", " << stem << ".md" << (e.plotter.empty() ? "" : ", ")
-            << (e.plotter.empty() ? "" : stem + ".png") << "\n";
 }
 
 void checkOutputs(const std::vector<std::string>& paths, bool create_directories) {

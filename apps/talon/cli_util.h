@@ -7,10 +7,13 @@
 #include <nlohmann/json.hpp>
 
 #include <functional>
+#include <iterator>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+#include "talon/core/enum_names.h"
 #include "talon/core/file_io.h"
 #include "talon/core/parse.h"
 #include "talon/core/progress.h"
@@ -46,6 +49,20 @@ experiments::StudyProgress progressBars(const std::string& label);
 /// A CLI11 check from @p parse, which throws InputError on bad text (its message is the error).
 CLI::Validator inputCheck(std::function<void(const std::string&)> parse, const std::string& name);
 
+/// Adds option @p name that sets @p value to the enum value it names (EnumNames); an unknown
+/// name is refused with the list of choices. @p value is an enum, or a std::optional of one
+/// (absent: unset).
+template <class T>
+CLI::Option* addChoice(CLI::App* app, const std::string& name, T* value, const std::string& doc) {
+  using E = EnumOf<T>;
+  const auto& names = EnumNames<E>::names;
+  CLI::Option* o = app->add_option_function<std::string>(
+      name, [value, name](const std::string& text) { *value = parseEnum<E>(text, name); },
+      doc + ": " + detail::choiceList(names, std::size(names)));
+  if constexpr (std::is_same_v<T, E>) o->default_str(enumName(*value));
+  return o;
+}
+
 /// Parses a 6-number condition.
 scene::Condition parseCondition(const std::string& text, const std::string& what);
 
@@ -56,16 +73,6 @@ void setInvocation(int argc, char** argv);
 const std::string& invocation();
 /// Whether the program runs with --quiet.
 bool quietInvocation();
-
-/// Checks that an output @p out ends in ".json" (its .md and .png siblings are named from its
-/// stem) and is none of @p inputs; returns the stem.
-std::string jsonOutputStem(const std::string& out, const std::vector<std::string>& inputs = {});
-/// Checks, before any work, that @p out (.json) and its .md / .png siblings can be written and
-/// are none of @p inputs.
-void checkEvaluationOutput(const std::string& out, const std::vector<std::string>& inputs);
-/// Writes @p e: its JSON to @p out (a .json, see jsonOutputStem), the Markdown beside it (.md)
-/// and on stdout, and its figure (.png, when it has a plotter).
-void writeEvaluation(const std::string& out, const experiments::Evaluation& e);
 
 /// Thrown when a command did its work but the result did not pass (a plan that is not usable):
 /// the program prints it and exits with 1 (README: exit codes).

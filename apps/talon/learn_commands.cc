@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "cli_util.h"
 #include "commands.h"
@@ -29,18 +30,20 @@ struct LearnOptions {
   int conditions = 5000, scenes = -1, selected = 0, jobs = 0, epochs = 0;
   std::uint64_t seed = 100;
   bool seed_given = false, restart = false, merge_only = false, recovery_only = false;
-  std::string out, data, from, checkpoint, report, scale, parts, gate = "none";
+  std::string out, data, from, checkpoint, report, parts;
+  std::optional<experiments::Scale> scale;
+  learn::Gate gate = learn::Gate::kNone;
   std::string offline = dataPath("models/prior-offline.safetensors");
   std::string evolution = learn::defaultEvolutionPath();
-  learn::PriorTrainSettings prior;
+  train::PriorTrainSettings prior;
 };
 
 void runDataset(const LearnOptions& o) {
   if (o.conditions < 1) throw InputError("--conditions must be >= 1");
   checkOutputs({o.out});
   const deploy::Session session(o.files);
-  learn::OfflineDatasetStats stats;
-  learn::TrajectoryDataset d = learn::generateOfflineDataset(
+  train::OfflineDatasetStats stats;
+  learn::TrajectoryDataset d = train::generateOfflineDataset(
       session.pipeline(), o.conditions, o.seed, threadCount(o.jobs), &stats, Progress("dataset"));
   d.attributes["command"] = invocation();
   d.save(o.out);
@@ -50,16 +53,16 @@ void runDataset(const LearnOptions& o) {
 }
 
 void runTrainPrior(const LearnOptions& o) {
-  learn::checkTrainSettings(o.prior);
+  train::checkTrainSettings(o.prior);
   checkOutputs({o.out});
   refuseInputAsOutput(o.out, {o.data});
   const learn::TrajectoryDataset d = learn::TrajectoryDataset::load(o.data);
   if (d.size() < 10)
     throw InputError(o.data + ": needs at least 10 rows, has " + std::to_string(d.size()));
-  learn::PriorTrainReport report;
+  train::PriorTrainReport report;
   learn::TrajectoryPrior prior =
-      learn::trainPrior(d.c, d.u_star, o.prior, &report, Progress("train: epochs (stops early)"));
-  prior.metadata() = learn::offlineMetadata(d, o.data, o.prior, report);
+      train::trainPrior(d.c, d.u_star, o.prior, &report, Progress("train: epochs (stops early)"));
+  prior.metadata() = train::offlineMetadata(d, o.data, o.prior, report);
   prior.metadata()["command"] = invocation();
   prior.save(o.out);
   std::cout << fmt::format(
@@ -69,7 +72,7 @@ void runTrainPrior(const LearnOptions& o) {
 
 void runEvolve(const LearnOptions& o) {
   if (o.selected < 0) throw InputError("--selected must be >= 1 (or absent: the config's)");
-  const bool gated = parseEnum<learn::Gate>(o.gate, "--gate") == learn::Gate::kExecution;
+  const bool gated = o.gate == learn::Gate::kExecution;
   if (!gated && o.recovery_only) throw InputError("--recovery-only needs --gate execution");
   checkOutputs({o.out});
   refuseInputAsOutput(o.out, {o.from, o.evolution, o.files.sim});
@@ -77,23 +80,23 @@ void runEvolve(const LearnOptions& o) {
   learn::EvolutionSettings s = learn::loadEvolutionSettings(o.evolution);
   if (o.selected > 0) s.selected_target = o.selected;
   const learn::TrajectoryPrior offline = learn::TrajectoryPrior::load(o.from);
-  const learn::Partition partition = learn::processPartition();
+  const learn::Partition partition = train::processPartition();
   const bool lead = partition.rank == 0;  // only rank 0 reports and writes
   const learn::ExecutionGate gate =
       gated ? experiments::executionGate(session, o.recovery_only) : learn::ExecutionGate{};
-  std::vector<learn::RoundStats> history;
+  std::vector<train::RoundStats> history;
   Progress progress("evolve: selected inputs");
-  learn::TrajectoryPrior online = learn::evolve(
+  learn::TrajectoryPrior online = train::evolve(
       offline, session.pipeline(), s, threadCount(o.jobs),
       o.checkpoint.empty() ? o.out + ".checkpoint" : o.checkpoint, &history,
-      [&](const learn::RoundStats& r) {
+      [&](const train::RoundStats& r) {
         if (lead)
           progress(std::min(r.total_selected, s.selected_target), s.selected_target,
-                   learn::roundLine(r, gate));
+                   train::roundLine(r, gate));
       },
       partition, o.restart, gate);
   if (!lead) return;
-  learn::markOnline(&online, offline, o.from, s, history, partition.size, gate, o.evolution);
+  train::markOnline(&online, offline, o.from, s, history, partition.size, gate, o.evolution);
   online.metadata()["command"] = invocation();
   online.save(o.out);
   std::cout << fmt::format("{} rounds, {} selected inputs -> {}\n", history.size(),
@@ -101,17 +104,18 @@ void runEvolve(const LearnOptions& o) {
 }
 
 void runLabels(const LearnOptions& o) {
-  if (!o.scale.empty() && o.scenes != -1) throw InputError("give --scale or --scenes, not both");
+  if (o.scale && o.scenes != -1) throw InputError("give --scale or --scenes, not both");
   checkOutputs({o.out});
   const deploy::Session session(o.files);
   experiments::LabelJob job;
-  job.scenes =
-      o.scenes > 0 ? o.scenes : experiments::labelScale(o.scale.empty() ? "small" : o.scale).scenes;
+  job.scenes = o.scenes > 0
+                   ? o.scenes
+                   : experiments::labelScenes(o.scale.value_or(experiments::Scale::kSmall));
   job.seed = o.seed;
   job.offline_prior = o.offline;
   job.parts = o.parts.empty() ? o.out + ".parts" : o.parts;
   job.threads = threadCount(o.jobs);
-  const learn::Partition partition = learn::processPartition();
+  const learn::Partition partition = train::processPartition();
   critic::LabelDataset out = experiments::runLabelCollection(
       session, job, partition, o.restart, o.merge_only,
       [](const std::string& text) { std::cerr << text << "\n"; },
@@ -131,16 +135,16 @@ void runTrainCritic(const LearnOptions& o) {
   critic::CriticSettings settings = critic::loadCriticSettings(o.files.critic_config);
   if (o.seed_given) settings.train.seed = o.seed;
   if (o.epochs > 0) settings.train.max_epochs = o.epochs;
-  critic::CriticTraining t =
-      critic::trainCriticOnLabels(critic::LabelDataset::load(o.data), o.data, settings,
-                                  deploy::loadDeploySettings(o.files.deploy_config).max_calls,
-                                  Progress("train critic: member epochs (stop early)"));
+  train::CriticTraining t =
+      train::trainCriticOnLabels(critic::LabelDataset::load(o.data), o.data, settings,
+                                 deploy::loadDeploySettings(o.files.deploy_config).max_calls,
+                                 Progress("train critic: member epochs (stop early)"));
   t.critic.metadata()["command"] = invocation();
   t.critic.save(o.out);
   t.report["model"] = o.out;
   writeOutput(report, t.report.dump(1) + "\n");
   view::plot("plot_critic_quality.py", {report, stem + ".png"});
-  std::cout << critic::trainingLine(t) << " -> " << o.out << ", " << report << "\n";
+  std::cout << train::trainingLine(t) << " -> " << o.out << ", " << report << "\n";
 }
 
 // A subcommand of @p parent running @p run with the options it registers.
@@ -175,7 +179,8 @@ void registerLearnCommands(CLI::App& app) {
       l, runLabels);
   addSessionOptions(labels, &l->files);
   labels->add_option("--offline", l->offline, "Offline prior");
-  labels->add_option("--scale", l->scale, "small (3,000 scenes, < 1 h here) or paper (28,454)");
+  addChoice(labels, "--scale", &l->scale,
+            "Scenes: 3,000 (< 1 h here) or the paper's 28,454 (default small)");
   labels->add_option("--scenes", l->scenes, "Number of scenes (instead of --scale)")
       ->check(CLI::Range(1, 100000000));
   labels->add_option("--seed", l->seed, "Condition seed (disjoint from the evaluation's 900)");
@@ -226,16 +231,14 @@ void registerLearnCommands(CLI::App& app) {
                      "Selected optimizer inputs to collect (default: the config's)");
   evolve->add_option("--out", e->out, "Output model (safetensors)")->required();
   evolve->add_option("--checkpoint", e->checkpoint,
-                     "Checkpoint directory (default: OUT.checkpoint); resumed if present");
+                     "train::Checkpoint directory (default: OUT.checkpoint); resumed if present");
   evolve->add_option("--jobs", e->jobs, "Threads (default: all cores)");
   evolve->add_flag("--restart", e->restart,
                    "Discard an existing checkpoint and start over (a checkpoint of other inputs "
                    "is refused otherwise)");
-  evolve
-      ->add_option("--gate", e->gate,
-                   "Execution feedback (Q3): 'execution' flies the retained candidates in order "
-                   "of J and keeps the first that completes (GSD, EGJE)")
-      ->check(CLI::IsMember({"none", "execution"}));
+  addChoice(evolve, "--gate", &e->gate,
+            "Execution feedback (Q3): 'execution' flies the retained candidates in order of J and "
+            "keeps the first that completes (GSD, EGJE)");
   evolve->add_flag("--recovery-only", e->recovery_only,
                    "With --gate execution: targets only for conditions whose passing nominal "
                    "fails, from a successful alternative (RIR)");

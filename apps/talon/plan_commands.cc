@@ -24,7 +24,7 @@ struct PlanOptions {
   deploy::SessionFiles files;
   std::string start, end, condition, out, plot, log, frames, batch;
   std::string init = "heuristic";
-  std::string grasp_cost = "pvo";
+  critic::GraspCostKind grasp_cost = critic::GraspCostKind::kPvo;
   bool deploy = false;
   std::uint64_t seed = 0;
   int jobs = 0;
@@ -51,7 +51,7 @@ void runPlan(const PlanOptions& o) {
   if (init.kind == deploy::InitSpec::Kind::kFile) inputs.push_back(init.path);
   refuseInputAsOutput(o.out, inputs);
   const deploy::Session session(o.files);
-  const auto cost = parseEnum<critic::GraspCostKind>(o.grasp_cost, "--grasp-cost");
+  const critic::GraspCostKind cost = o.grasp_cost;
   const scene::Condition c = chosenCondition(o, session);
   planner::PlanResult plan;
   std::string not_accepted;
@@ -145,10 +145,9 @@ void registerPlan(CLI::App& app) {
   plan->add_flag("--deploy", o->deploy,
                  "The deployed planner: Online prior -> optimizer -> critic accept, or retry "
                  "from the fixed perturbations (<= 4 calls)");
-  plan->add_option("--grasp-cost", o->grasp_cost,
-                   "Grasping cost: 'pvo' (the prescribed position, velocity, orientation terms) "
-                   "or 'eac' (the frozen critic's energy, eq:eac_grasping_cost)")
-      ->check(CLI::IsMember({"pvo", "eac"}));
+  addChoice(plan, "--grasp-cost", &o->grasp_cost,
+            "Grasping cost: the prescribed position, velocity, orientation terms or the frozen "
+            "critic's energy (eq:eac_grasping_cost)");
   plan->callback([o] { runPlan(*o); });
 
   auto s = std::make_shared<PlanOptions>();

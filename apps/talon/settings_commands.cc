@@ -33,8 +33,8 @@ void registerSettingsCommands(CLI::App& app) {
   c->add_option("--seed", o->settings.seed, "Condition seed (keep it apart from evaluation seeds)");
   c->add_option("--perturbed", o->settings.perturbed, "Perturbed heuristic runs per condition");
   c->add_option("--sigma", o->settings.sigma_m, "Perturbation of the platform waypoints [m]");
-  c->add_option("--test", o->settings.test,
-                "What tau_J bounds: objective or penalties (default: the optimizer file's)");
+  addChoice(c, "--test", &o->settings.test,
+            "What tau_J bounds (default: the optimizer file's choice)");
   c->add_option("--jobs", o->jobs, "Threads (default: all cores; results do not depend on it)");
   c->add_flag("--write", o->write, "Write tau_J into the optimizer file's calibration section");
   c->callback([o] {

@@ -53,11 +53,13 @@ CLI::App* addStudy(CLI::App* parent, const std::string& name, const std::string&
     const std::string out = in_folder ? o->out + "/" + name + ".json" : o->out;
     std::vector<std::string> inputs = o->files.all();
     inputs.insert(inputs.end(), {o->offline, o->priors.gsd, o->priors.rir, o->priors.egje});
-    checkEvaluationOutput(out, inputs);
+    const experiments::EvaluationFiles files = experiments::evaluationFiles(out, inputs);
     const deploy::Session session(o->files);
     experiments::Evaluation e = study(session, *o, withRun(o->request, o->jobs, name + ":"));
     if (command) e.json["command"] = invocation();
-    writeEvaluation(out, e);
+    experiments::writeEvaluation(files, e);
+    std::cout << e.markdown << "wrote " << files.json << ", " << files.markdown
+              << (e.plotter.empty() ? "" : ", " + files.figure) << "\n";
   });
   return c;
 }
@@ -268,8 +270,7 @@ void registerReproduce(CLI::App& app) {
       "reproduce",
       "Every experiment of the paper (landscape, Q1-Q5, waypoint count) from the shipped models; "
       "resumable (finished experiments are skipped)");
-  r->add_option("--scale", o->scale, "small (2,000 scenes per experiment) or paper (5,000)")
-      ->check(CLI::IsMember({"small", "paper"}));
+  addChoice(r, "--scale", &o->scale, "2,000 scenes per experiment or the paper's 5,000");
   r->add_option("--out", o->out, "Output directory (default: out/reproduce-SCALE)");
   r->add_option("--jobs", o->jobs, "Threads per experiment (default: all cores)");
   r->add_option("--update-doc", o->update_doc,
@@ -279,10 +280,10 @@ void registerReproduce(CLI::App& app) {
   r->add_option("--only", o->only, "Comma-separated experiments to run (default: all; see --list)");
   r->callback([o, r] {
     experiments::ReproduceOptions opts = *o;
-    if (r->count("--out") == 0) opts.out = "out/reproduce-" + opts.scale;
+    if (r->count("--out") == 0) opts.out = std::string("out/reproduce-") + enumName(opts.scale);
     opts.quiet = quietInvocation();
     const experiments::ReproduceStatus s =
-        experiments::runReproduce(opts, learn::processPartition(),
+        experiments::runReproduce(opts, train::processPartition(),
                                   [](const std::string& line) { std::cout << line << std::endl; });
     if (s.exit_code == 1) throw NotPassed(s.message);
     if (s.exit_code == 2) throw InputError(s.message);

@@ -135,7 +135,7 @@ VecX FeatureMap::ofBuilt(const scene::Condition& c, const VecX& z,
   psi.segment<3>(3) = (c.end_local_m + grasp_point_W_) - grasp_point_W_;
   psi.segment(f.z(), z.size()) = z;
   const double total = minco->totalDuration();
-  const double t_g = minco->durations().head(grasp).sum();
+  const double t_g = traj::graspTime(minco->durations(), grasp);
   psi[f.eta()] = std::log(total);
   psi[f.eta() + 1] = t_g / total;
   {
@@ -186,7 +186,7 @@ void FeatureMap::accumulate(const traj::MincoS3& built, const VecX& g, MatX6* gr
   // eta: log T and t_g / T depend on the durations directly.
   const VecX& d = minco->durations();
   const double total = d.sum();
-  const double t_g = d.head(grasp).sum();
+  const double t_g = traj::graspTime(d, grasp);
   for (int k = 0; k < m; ++k)
     (*grad_T)[k] +=
         g[f.eta()] / total + g[f.eta() + 1] * ((k < grasp ? total : 0.0) - t_g) / (total * total);

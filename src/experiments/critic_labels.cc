@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 #include <mutex>
+#include <optional>
 
 #include "talon/core/checksum.h"
 #include "talon/core/error.h"
@@ -123,7 +124,7 @@ class SceneLabeller {
       d.usable(i) = plan.usable();
       pipeline_.model().buildTrajectory(c, z, &minco);
       d.features.row(i) = features_.compute(c, z, &minco).transpose();
-      const sim::Outcome o = session_.fly(c, z, sim_seed, kDecided);
+      const sim::Outcome o = session_.fly(c, z, sim_seed, deploy::kDecided);
       if (o.failure == sim::Failure::kNotFlown) continue;  // all labels 0, not flown
       d.labels.row(i) << o.contact, o.lift, o.complete;
       d.failure(i) = static_cast<int>(o.failure);
@@ -154,12 +155,10 @@ void checkJob(const LabelJob& job) {
 }
 }  // namespace
 
-LabelScale labelScale(const std::string& name) {
+int labelScenes(Scale scale) {
   // small: 3,000 scenes x 8 candidates = 24,000 labels (about 20 min on 2 cores);
   // paper: 28,454 scenes x 8 = 227,632 labels, the paper's 227,626 rounded up to whole scenes.
-  if (name == "small") return {"small", 3000};
-  if (name == "paper") return {"paper", 28454};
-  throw InputError("--scale must be small or paper, not '" + name + "'");
+  return scale == Scale::kPaper ? 28454 : 3000;
 }
 
 int candidatesPerScene(const deploy::Session& session) {
@@ -193,24 +192,26 @@ int collectLabels(const deploy::Session& session, const LabelJob& job,
     const int first = k * per_chunk;
     const int count = std::min(per_chunk, job.scenes - first);
     const std::string path = chunkPath(job.parts, k);
+    std::optional<LabelDataset> old;
     if (std::filesystem::exists(path)) {
       try {
-        const LabelDataset old = LabelDataset::load(path);
-        const auto& a = old.attributes;
-        if (a.count("fingerprint") == 0 || a.at("fingerprint") != fp)
-          throw InputError(fmt::format(
-              "{}: made from other inputs (models, settings or seed) than this run; use "
-              "another --parts folder or --restart",
-              path));
-        if (a.count("first_scene") > 0 && a.at("first_scene") == std::to_string(first) &&
-            a.count("scenes") > 0 && a.at("scenes") == std::to_string(count)) {
-          done += count;
-          if (progress) progress(done, my_scenes);
-          continue;  // finished earlier
-        }
-      } catch (const InputError& e) {
-        if (std::string(e.what()).find("made from other inputs") != std::string::npos) throw;
+        old = LabelDataset::load(path);
+      } catch (const InputError& e) {  // a damaged or foreign file: this run rewrites it
         std::cerr << "warning: " << e.what() << "; collecting the chunk again\n";
+      }
+    }
+    if (old) {
+      const auto& a = old->attributes;
+      if (a.count("fingerprint") == 0 || a.at("fingerprint") != fp)
+        throw InputError(
+            fmt::format("{}: made from other inputs (models, settings or seed) than this run; use "
+                        "another --parts folder or --restart",
+                        path));
+      if (a.count("first_scene") > 0 && a.at("first_scene") == std::to_string(first) &&
+          a.count("scenes") > 0 && a.at("scenes") == std::to_string(count)) {
+        done += count;
+        if (progress) progress(done, my_scenes);
+        continue;  // finished earlier
       }
     }
     std::vector<LabelDataset> rows(count);

@@ -2,13 +2,17 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
+
 #include "talon/core/error.h"
+#include "talon/core/file_io.h"
 #include "talon/experiments/execution.h"
 #include "talon/experiments/feedback.h"
 #include "talon/experiments/grasp_cost.h"
 #include "talon/experiments/init_comparison.h"
 #include "talon/experiments/selection.h"
 #include "talon/experiments/waypoint_count.h"
+#include "talon/view/plot.h"
 
 namespace talon::experiments {
 
@@ -23,6 +27,27 @@ void checkConditions(const EvalRequest& r) {
   if (r.conditions < 1) throw InputError("--conditions must be >= 1");
 }
 }  // namespace
+
+EvaluationFiles evaluationFiles(const std::string& out, const std::vector<std::string>& inputs) {
+  const std::string name = std::filesystem::path(out).filename().string();
+  if (name.size() <= 5 || name.substr(name.size() - 5) != ".json")
+    throw InputError("--out " + out +
+                     ": name a .json file (the .md table and the .png figure are written beside "
+                     "it under the same name)");
+  const std::string stem = out.substr(0, out.size() - 5);
+  EvaluationFiles files{out, stem + ".md", stem + ".png"};
+  for (const std::string& path : {files.json, files.markdown, files.figure}) {
+    refuseInputAsOutput(path, inputs);
+    checkWritable(path, true);
+  }
+  return files;
+}
+
+void writeEvaluation(const EvaluationFiles& files, const Evaluation& e) {
+  writeOutput(files.json, e.json.dump(1) + "\n");
+  writeOutput(files.markdown, e.markdown);
+  if (!e.plotter.empty()) view::plot(e.plotter, {files.json, files.figure});
+}
 
 Evaluation evalInit(const deploy::Session& session, const EvalRequest& request,
                     const std::vector<std::string>& methods, const std::string& offline_prior,

@@ -43,7 +43,7 @@ GraspCostRun runOne(const deploy::Session& session, critic::GraspCostKind kind,
   for (int h = 0; h < critic::kHeads; ++h)
     r.scores[h] = logSigmoid(e.conservative[h]);
   r.score = e.score;
-  r.outcome = session.fly(c, plan.optimization.z, k, kDecided);
+  r.outcome = session.fly(c, plan.optimization.z, k, deploy::kDecided);
   return r;
 }
 }  // namespace

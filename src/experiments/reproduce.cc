@@ -28,9 +28,8 @@ namespace fs = std::filesystem;
 
 }  // namespace
 
-std::vector<Experiment> reproduceExperiments(const std::string& scale, const std::string& out,
-                                             int jobs) {
-  const int n = scale == "paper" ? 5000 : 2000;  // scenes per experiment (paper: 5,000)
+std::vector<Experiment> reproduceExperiments(Scale scale, const std::string& out, int jobs) {
+  const int n = scale == Scale::kPaper ? 5000 : 2000;  // scenes per experiment (paper: 5,000)
   const std::string scenes = std::to_string(n);
   const std::vector<std::string> threads =
       jobs > 0 ? std::vector<std::string>{"--jobs", std::to_string(jobs)}
@@ -74,7 +73,7 @@ std::vector<Experiment> reproduceExperiments(const std::string& scale, const std
         "prior-egje.safetensors", "critic.safetensors"}},
       {"q4",
        "Q4: trajectory consistency (48 fresh conditions)",
-       with({"eval", "consistency", "--development", scale == "paper" ? "500" : "200",
+       with({"eval", "consistency", "--development", scale == Scale::kPaper ? "500" : "200",
              "--evaluation", "48", "--out", d + "q4/eval_consistency.json"},
             true),
        "q4/eval_consistency.md",
@@ -210,7 +209,7 @@ std::string resultsMarkdown(const ReproduceOptions& o, const std::vector<Experim
       "Every table and figure below is written by the command named under it, from the shipped "
       "models; the wall time is that of the run that produced it on this machine "
       "(experiments: {:.1f} min in all).\n",
-      o.scale, today(), total / 60.0);
+      enumName(o.scale), today(), total / 60.0);
   for (std::size_t i = 0; i < ex.size(); ++i) {
     const fs::path report = fs::path(o.out) / ex[i].report;
     md += fmt::format("\n### {}\n\n```sh\n{}\n```\n\nWall time {:.1f} min.\n\n", ex[i].title,
@@ -229,16 +228,18 @@ constexpr const char* kEnd = "<!-- talon reproduce: end -->";
 void updateDoc(const ReproduceOptions& o, const std::vector<Experiment>& ex,
                const std::vector<double>& wall) {
   const fs::path doc = o.update_doc;
-  const fs::path figures = doc.parent_path() / "figures" / ("reproduce-" + o.scale);
+  const fs::path figures =
+      doc.parent_path() / "figures" / (std::string("reproduce-") + enumName(o.scale));
   fs::create_directories(figures);
   for (const Experiment& e : ex) {
     const fs::path png = fs::path(o.out) / e.figure;
     if (fs::exists(png))
       fs::copy_file(png, figures / (e.name + ".png"), fs::copy_options::overwrite_existing);
   }
-  const std::string block = std::string(kBegin) + "\n" +
-                            resultsMarkdown(o, ex, wall, "figures/reproduce-" + o.scale + "/") +
-                            kEnd + "\n";
+  const std::string block =
+      std::string(kBegin) + "\n" +
+      resultsMarkdown(o, ex, wall, std::string("figures/reproduce-") + enumName(o.scale) + "/") +
+      kEnd + "\n";
   std::string text = fs::exists(doc) ? readFile(doc.string()) : std::string("# Results\n\n");
   const std::size_t a = text.find(kBegin), b = text.find(kEnd);
   if (a != std::string::npos && b != std::string::npos && b > a) {
@@ -255,7 +256,6 @@ void updateDoc(const ReproduceOptions& o, const std::vector<Experiment>& ex,
 
 ReproduceStatus runReproduce(const ReproduceOptions& o, const learn::Partition& partition,
                              const std::function<void(const std::string&)>& note) {
-  if (o.scale != "small" && o.scale != "paper") throw InputError("--scale must be small or paper");
   const std::vector<Experiment> all = reproduceExperiments(o.scale, o.out, o.jobs);
   std::vector<Experiment> ex = all;
   if (!o.only.empty()) {

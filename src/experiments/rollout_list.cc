@@ -65,7 +65,7 @@ RolloutListResult flyRolloutList(const deploy::Session& session,
           writeFileAtomic(jobs[i].out,
                           sim::outcomeJson(out, jobs[i].trajectory, jobs[i].seed).dump(1) + "\n");
           complete += out.complete;
-        } catch (const std::exception& e) {
+        } catch (const InputError& e) {
           std::lock_guard<std::mutex> lock(mutex);
           result.errors.push_back(e.what());
         }

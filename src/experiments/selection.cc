@@ -34,7 +34,7 @@ std::vector<SelectionScene> runSelection(const deploy::Session& session, int sce
             cand.score = a.critic.score;
             cand.solve_ms = a.plan.timings.solve_ms;
             cand.critic_ms = a.critic_ms;
-            cand.outcome = session.fly(c, a.plan.optimization.z, k, kDecided);
+            cand.outcome = session.fly(c, a.plan.optimization.z, k, deploy::kDecided);
           }
           s.candidates.push_back(cand);
         }

@@ -53,7 +53,7 @@ nlohmann::ordered_json runWaypointCount(const planner::Pipeline& pipeline,
     conds.push_back({v[0], v[1], v[2], v[3], v[4], v[5]});
   }
   return {{"conditions", conds},
-          {"pass_test", pipeline.optimizer().calibration.test},
+          {"pass_test", enumName(pipeline.optimizer().calibration.test)},
           {"tau_J", pipeline.optimizer().calibration.tau_J},
           {"grasp_point_W",
            {pipeline.scene().localToWorld(Vec3::Zero()).x(),

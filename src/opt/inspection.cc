@@ -69,7 +69,7 @@ TrajectoryReport inspect(const ProblemModel& model, const scene::Condition& cond
   model.buildTrajectory(condition, z, &minco);
   const GraspState grasp = model.graspState(minco);
   r.grasp = graspErrors(model, grasp);
-  r.grasp_time_s = grasp.t_g_s;
+  r.grasp_time_s = grasp.grasp_time_s;
   r.duration_s = minco.totalDuration();
 
   // The grasp terms' checks at t_g, then one slot per check of every sampled term.

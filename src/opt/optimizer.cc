@@ -49,7 +49,7 @@ GraspErrors graspErrors(const ProblemModel& model, const scene::Condition& condi
   traj::MincoS3 minco;
   model.buildTrajectory(condition, z, &minco);
   const GraspState g = model.graspState(minco);
-  if (grasp_time_s != nullptr) *grasp_time_s = g.t_g_s;
+  if (grasp_time_s != nullptr) *grasp_time_s = g.grasp_time_s;
   return graspErrors(model, g);
 }
 

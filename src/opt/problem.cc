@@ -106,7 +106,7 @@ GraspState ProblemModel::graspState(const traj::MincoS3& minco) const {
   GraspState g;
   const int piece = settings_.grasp_waypoint - 1;
   const double t = minco.durations()[piece];
-  g.t_g_s = minco.durations().head(settings_.grasp_waypoint).sum();
+  g.grasp_time_s = traj::graspTime(minco.durations(), settings_.grasp_waypoint);
   const Vec6 p = minco.pieceDerivative(piece, t, 0), v = minco.pieceDerivative(piece, t, 1);
   const Vec6 a = minco.pieceDerivative(piece, t, 2), j = minco.pieceDerivative(piece, t, 3);
   g.p_b = p.head<3>();

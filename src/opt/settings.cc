@@ -15,8 +15,6 @@ void checkCalibration(const FieldCheck& c, const Calibration& s) {
   c.require(std::isfinite(s.tau_J), "tau_J",
             "missing or not finite: calibrate the pass test (talon calibrate --write)");
   c.positive("tau_J", s.tau_J);
-  c.require(s.test == "objective" || s.test == "penalties", "test",
-            "must be 'objective' or 'penalties' (got '" + s.test + "')");
 }
 void checkOptimizer(const FieldCheck& c, const OptimizerSettings& s) {
   c.require(s.grasp_waypoint <= s.pieces - 1, "grasp_waypoint", "must be in [1, pieces - 1]");

@@ -18,8 +18,6 @@ void checkCalibrationSettings(const CalibrationSettings& s) {
   c.require(s.conditions >= 10, "conditions (--conditions)", "must be >= 10");
   c.require(s.perturbed >= 0, "perturbed (--perturbed)", "must be >= 0");
   c.inRange("sigma_m (--sigma)", s.sigma_m, 0.0, 10.0);
-  c.require(s.test.empty() || s.test == "objective" || s.test == "penalties", "test (--test)",
-            "must be 'objective' or 'penalties'");
 }
 
 double calibrationAgreement(const std::vector<CalibrationRun>& runs, double tau,
@@ -36,10 +34,8 @@ double calibrationAgreement(const std::vector<CalibrationRun>& runs, double tau,
 CalibrationResult calibrate(const Pipeline& pipeline, const CalibrationSettings& s,
                             const std::function<void(int, int)>& progress) {
   checkCalibrationSettings(s);
-  const std::string test = s.test.empty() ? pipeline.optimizer().calibration.test : s.test;
-  if (test != "objective" && test != "penalties")
-    throw InputError("the pass test must be 'objective' or 'penalties' (got '" + test + "')");
-  const bool penalties = test == "penalties";
+  const opt::PassTest test = s.test.value_or(pipeline.optimizer().calibration.test);
+  const bool penalties = test == opt::PassTest::kPenalties;
   const std::unique_ptr<Initializer> heuristic = pipeline.heuristic();
   Perturbation perturbation;
   perturbation.space = Perturbation::Space::kPhysical;
@@ -119,9 +115,8 @@ CalibrationResult calibrate(const Pipeline& pipeline, const CalibrationSettings&
   out.record.agreement_all_runs = std::round(out.agreement_all * 1e4) / 1e4;
   out.record.agreement_heuristic_runs = std::round(out.agreement_heuristic * 1e4) / 1e4;
   out.record.command = fmt::format(
-      "talon calibrate --conditions {} --seed {} --perturbed {} "
-      "--sigma {} --write",
-      s.conditions, s.seed, s.perturbed, s.sigma_m);
+      "talon calibrate --conditions {} --seed {} --perturbed {} --sigma {} --test {} --write",
+      s.conditions, s.seed, s.perturbed, s.sigma_m, enumName(test));
   out.record.date = date;
   return out;
 }

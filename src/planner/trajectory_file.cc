@@ -25,7 +25,7 @@ Json vec(const VecX& v) {
 
 Json primitiveJson(const scene::Primitive& p) {
   return {{"name", p.name},
-          {"type", scene::shapeName(p.shape)},
+          {"type", enumName(p.shape)},
           {"center_W_m", vec(p.center_W_m)},
           {"half_extents_m", vec(p.half_extents_m)}};
 }
@@ -143,7 +143,7 @@ nlohmann::ordered_json trajectoryJson(const Pipeline& pipeline, const PlanResult
   // test bounds the generic penalties).
   j["grasp_cost"] = model.graspCost() != nullptr ? "learned" : "prescribed";
   j["penalty_objective"] = r.penalty_objective;
-  j["pass_test"] = model.settings().calibration.test;
+  j["pass_test"] = enumName(model.settings().calibration.test);
   j["tau_J"] = model.settings().calibration.tau_J;
   j["passed"] = r.passed;
   j["usable"] = plan.usable();

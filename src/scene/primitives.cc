@@ -18,18 +18,6 @@ Primitive Primitive::sphere(const Vec3& center_W_m, double radius_m, std::string
   return {Shape::kSphere, center_W_m, Vec3::Constant(radius_m), std::move(name)};
 }
 
-const char* shapeName(Shape shape) {
-  switch (shape) {
-    case Shape::kBox:
-      return "box";
-    case Shape::kCylinder:
-      return "cylinder";
-    case Shape::kSphere:
-      return "sphere";
-  }
-  return "?";
-}
-
 namespace {
 /// Signed distance of a point to a box with half extents h centred at the origin, in any
 /// dimension (used for 3-D boxes and for the (radial, z) box of a cylinder).

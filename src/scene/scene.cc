@@ -60,45 +60,40 @@ void Scene::validate() const {
 }
 
 namespace {
-Primitive readPrimitive(YamlReader& r, const std::string& default_shape) {
-  std::string type = default_shape;
-  r.read("type", type);
+Primitive readPrimitive(YamlReader& r) {
+  Shape shape = Shape::kBox;
+  r.readChoice("type", shape);
   Vec3 center = Vec3::Zero();
   r.read("center_W_m", center);
   std::string name;
   r.read("name", name);
   Primitive prim;
-  if (type == "box") {
+  if (shape == Shape::kBox) {
     Vec3 size = Vec3::Constant(0.1);
     r.read("size_m", size);
     prim = Primitive::box(center, size, name);
-  } else if (type == "cylinder") {
+  } else if (shape == Shape::kCylinder) {
     double radius = 0.1, height = 1.0;
     r.read("radius_m", radius);
     r.read("height_m", height);
     prim = Primitive::cylinder(center, radius, height, name);
-  } else if (type == "sphere") {
+  } else {
     double radius = 0.1;
     r.read("radius_m", radius);
     prim = Primitive::sphere(center, radius, name);
-  } else {
-    throw ConfigError(r.where("type") + ": must be box, cylinder or sphere (got '" + type + "')");
   }
   r.finish();
   return prim;
 }
 
-std::vector<Primitive> readList(YamlReader& reader, const std::string& key,
-                                const std::string& default_shape) {
+std::vector<Primitive> readList(YamlReader& reader, const std::string& key) {
   std::vector<Primitive> out;
   for (YamlReader& item : reader.list(key))
-    out.push_back(readPrimitive(item, default_shape));
+    out.push_back(readPrimitive(item));
   return out;
 }
 
 void checkConditions(const FieldCheck& c, const ConditionRanges& r) {
-  c.require(r.family == "local" || r.family == "through", "family",
-            "must be 'local' or 'through' (got '" + r.family + "')");
   for (int k = 0; k < 3; ++k) {
     c.less("start_min_m", r.start_min_m[k], "start_max_m", r.start_max_m[k]);
     c.less("end_min_m", r.end_min_m[k], "end_max_m", r.end_max_m[k]);
@@ -120,10 +115,10 @@ Scene loadScene(const std::string& path) {
   s.source = path;
   reader.read("name", s.name);
   reader.read("ground_z_m", s.ground_z_m);
-  s.tables = readList(reader, "tables", "box");
+  s.tables = readList(reader, "tables");
   for (const Primitive& t : s.tables)
     if (t.shape != Shape::kBox) throw ConfigError(path + ": tables: every table must be a box");
-  s.obstacles = readList(reader, "obstacles", "box");
+  s.obstacles = readList(reader, "obstacles");
   YamlReader o = reader.child("object");
   ObjectSpec::schema().read(o, s.object);
   YamlReader g = reader.child("grasp");

@@ -25,7 +25,7 @@ WrenchCommand GeometricController::update(const PlatformState& s, const Platform
   const Vec3 e_v = s.v_W - ref.v_W;
   integral_ += e_p * dt_s;
   Vec3 i_term = gains_.integral.cwiseProduct(integral_);
-  const double limit = gains_.integral_limit_m_s;
+  const double limit = gains_.integral_limit_m_s2;
   if (i_term.norm() > limit) {  // anti-windup: clamp the term and the state with it
     i_term *= limit / i_term.norm();
     for (int k = 0; k < 3; ++k)

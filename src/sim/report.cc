@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
+#include <type_traits>
 
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
@@ -63,31 +64,49 @@ nlohmann::json readOutcomeFile(const std::string& path) {
   return j;
 }
 
-const char* const kLogCsvHeader =
-    "t,p_ref_x,p_ref_y,p_ref_z,p_x,p_y,p_z,ee_ref_x,ee_ref_y,ee_ref_z,ee_x,ee_y,ee_z,object_x,"
-    "object_y,object_z,joint0,joint1,joint2,tilt_deg,thrust_n,gripper_m,finger_contacts,qw,qx,qy,"
-    "qz";
+namespace {
+// The CSV header: every field's columns, in the order of TALON_LOG_FIELDS.
+std::string logHeader() {
+  std::string h;
+#define TALON_LOG_HEADER(type, member, name, columns, decimals, doc) \
+  h += (h.empty() ? "" : ",") + std::string(columns);
+  TALON_LOG_FIELDS(TALON_LOG_HEADER)
+#undef TALON_LOG_HEADER
+  return h;
+}
+
+void appendCells(std::string* line, const double* v, int count, int decimals, bool integer) {
+  for (int k = 0; k < count; ++k) {
+    if (!line->empty()) *line += ',';
+    *line += integer ? fmt::format("{}", static_cast<int>(v[k]))
+                     : fmt::format("{:.{}f}", v[k], decimals);
+  }
+}
+}  // namespace
+
+const std::string& logCsvHeader() {
+  static const std::string header = logHeader();
+  return header;
+}
 
 std::string logCsv(const std::vector<LogRow>& log) {
-  std::ostringstream s;
-  s << kLogCsvHeader << "\n";
-  for (const auto& r : log) {
-    const Eigen::Quaterniond q(r.R_WB);
-    s << fmt::format(
-        "{:.3f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f}"
-        ","
-        "{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.4f},{:.4f},{:.5f},{},{:.7f},{:.7f},{:.7f},"
-        "{:.7f}\n",
-        r.t, r.p_ref.x(), r.p_ref.y(), r.p_ref.z(), r.p.x(), r.p.y(), r.p.z(), r.ee_ref_W.x(),
-        r.ee_ref_W.y(), r.ee_ref_W.z(), r.ee_W.x(), r.ee_W.y(), r.ee_W.z(), r.object_W.x(),
-        r.object_W.y(), r.object_W.z(), r.joints.x(), r.joints.y(), r.joints.z(), r.tilt_deg,
-        r.thrust_n, r.gripper, r.finger_contacts, q.w(), q.x(), q.y(), q.z());
+  std::string out = logCsvHeader() + "\n";
+  for (const LogRow& r : log) {
+    std::string line;
+#define TALON_LOG_WRITE(type, member, name, columns, decimals, doc)                     \
+  {                                                                                     \
+    double v[LogValue<type>::kCount];                                                   \
+    LogValue<type>::put(r.member, v);                                                   \
+    appendCells(&line, v, LogValue<type>::kCount, decimals, std::is_same_v<type, int>); \
   }
-  return s.str();
+    TALON_LOG_FIELDS(TALON_LOG_WRITE)
+#undef TALON_LOG_WRITE
+    out += line + "\n";
+  }
+  return out;
 }
 
 std::vector<LogRow> readLogCsv(const std::string& path) {
-  constexpr int kColumns = 27;
   // 2,000 s at 100 Hz: beyond any rollout (max_reference_s plus the settle and hold phases).
   constexpr std::size_t kMaxLogRows = 200000;
   const std::string text = readFile(path);
@@ -102,7 +121,7 @@ std::vector<LogRow> readLogCsv(const std::string& path) {
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (number == 1) {
-      if (line != kLogCsvHeader)
+      if (line != logCsvHeader())
         refuse("not a rollout log of this version (talon simulate --log writes one); header: " +
                line.substr(0, 80));
       continue;
@@ -110,12 +129,12 @@ std::vector<LogRow> readLogCsv(const std::string& path) {
     if (line.empty()) continue;
     if (log.size() >= kMaxLogRows)
       refuse(fmt::format("more than {} rows: longer than any rollout", kMaxLogRows));
-    double v[kColumns];
+    double v[kLogColumns];
     int n = 0;
     std::size_t start = 0;
     while (start <= line.size()) {
       const std::size_t comma = std::min(line.find(',', start), line.size());
-      if (n == kColumns) refuse(fmt::format("more than {} columns", kColumns));
+      if (n == kLogColumns) refuse(fmt::format("more than {} columns", kLogColumns));
       const std::string cell = line.substr(start, comma - start);
       if (!isDecimalNumber(cell))
         refuse(fmt::format("column {} is not a decimal number: '{}'", n + 1, cell.substr(0, 40)));
@@ -124,25 +143,19 @@ std::vector<LogRow> readLogCsv(const std::string& path) {
       ++n;
       start = comma + 1;
     }
-    if (n != kColumns) refuse(fmt::format("{} columns, expected {}", n, kColumns));
-    for (int k = 0; k < kColumns; ++k)
+    if (n != kLogColumns) refuse(fmt::format("{} columns, expected {}", n, kLogColumns));
+    for (int k = 0; k < kLogColumns; ++k)
       if (std::abs(v[k]) > 1e6) refuse(fmt::format("column {} is out of range: {}", k + 1, v[k]));
     LogRow r;
-    r.t = v[0];
-    r.p_ref = Vec3(v[1], v[2], v[3]);
-    r.p = Vec3(v[4], v[5], v[6]);
-    r.ee_ref_W = Vec3(v[7], v[8], v[9]);
-    r.ee_W = Vec3(v[10], v[11], v[12]);
-    r.object_W = Vec3(v[13], v[14], v[15]);
-    r.joints = Vec3(v[16], v[17], v[18]);
-    r.tilt_deg = v[19];
-    r.thrust_n = v[20];
-    r.gripper = v[21];
-    if (v[22] != 0.0 && v[22] != 1.0 && v[22] != 2.0) refuse("finger_contacts must be 0, 1 or 2");
-    r.finger_contacts = static_cast<int>(v[22]);
-    const Eigen::Quaterniond q(v[23], v[24], v[25], v[26]);
-    if (std::abs(q.norm() - 1.0) > 1e-4) refuse("the attitude quaternion is not a unit quaternion");
-    r.R_WB = q.normalized().toRotationMatrix();
+    int at = 0;
+#define TALON_LOG_READ(type, member, name, columns, decimals, doc)                   \
+  if (!LogValue<type>::get(v + at, &r.member))                                       \
+    refuse(fmt::format("{} ({}) is not a valid {}", columns, name,                   \
+                       std::is_same_v<type, Mat3> ? "unit quaternion" : "integer")); \
+  at += LogValue<type>::kCount;
+    TALON_LOG_FIELDS(TALON_LOG_READ)
+#undef TALON_LOG_READ
+    if (r.finger_contacts < 0 || r.finger_contacts > 2) refuse("finger_contacts must be 0, 1 or 2");
     if (!log.empty() && !(r.t > log.back().t)) refuse("times must increase");
     log.push_back(r);
   }

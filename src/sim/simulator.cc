@@ -463,8 +463,8 @@ class Rollout {
     if (log != nullptr) {
       LogRow row;
       row.t = t;
-      row.p_ref = s.reference.p_W;
-      row.p = s.platform.p_W;
+      row.p_ref_W = s.reference.p_W;
+      row.p_W = s.platform.p_W;
       row.ee_ref_W = ee_plan;
       row.ee_W = plate;
       row.object_W = bodyPosition(d_.get(), ids_.object_body);

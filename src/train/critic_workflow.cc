@@ -9,7 +9,7 @@
 #include "talon/core/parse.h"
 #include "talon/train/critic_trainer.h"
 
-namespace talon::critic {
+namespace talon::train {
 
 namespace {
 template <class M>
@@ -26,7 +26,7 @@ double number(const nlohmann::ordered_json& j) {
 }
 
 // Rows of @p d that were optimized and flown (the critic judges optimized trajectories).
-std::vector<int> flownRows(const LabelDataset& d) {
+std::vector<int> flownRows(const critic::LabelDataset& d) {
   std::vector<int> rows;
   for (int i = 0; i < d.size(); ++i)
     if (d.planned(i) > 0.5 && d.failure(i) >= 0) rows.push_back(i);
@@ -34,23 +34,24 @@ std::vector<int> flownRows(const LabelDataset& d) {
 }
 }  // namespace
 
-nlohmann::ordered_json criticQuality(const Critic& c, const ScoreSettings& score,
-                                     const LabelDataset& d, const std::vector<int>& rows) {
+nlohmann::ordered_json criticQuality(const critic::Critic& c, const critic::ScoreSettings& score,
+                                     const critic::LabelDataset& d, const std::vector<int>& rows) {
   const int n = static_cast<int>(rows.size());
-  MatX mean(n, kHeads);
+  MatX mean(n, critic::kHeads);
   VecX s(n), scene(n);
   for (int i = 0; i < n; ++i) {
-    const CriticEvaluation e = c.evaluate(d.features.row(rows[i]).transpose(), score, false);
+    const critic::CriticEvaluation e =
+        c.evaluate(d.features.row(rows[i]).transpose(), score, false);
     mean.row(i) = e.mean.transpose();
     s[i] = e.score;
     scene[i] = d.scene(rows[i]);
   }
   const MatX y = pick(d.labels, rows);
-  const int complete = index(Head::kComplete);
+  const int complete = index(critic::Head::kComplete);
   nlohmann::ordered_json heads = nlohmann::ordered_json::object();
-  for (int h = 0; h < kHeads; ++h) {
+  for (int h = 0; h < critic::kHeads; ++h) {
     const VecX p = mean.col(h).unaryExpr([](double l) { return 1.0 / (1.0 + std::exp(-l)); });
-    const auto bins = reliability(p, y.col(h), 10);
+    const auto bins = critic::reliability(p, y.col(h), 10);
     nlohmann::ordered_json jb = nlohmann::ordered_json::array();
     for (const auto& b : bins)
       jb.push_back({{"lo", b.lo},
@@ -58,15 +59,15 @@ nlohmann::ordered_json criticQuality(const Critic& c, const ScoreSettings& score
                     {"count", b.count},
                     {"predicted", b.predicted},
                     {"observed", b.observed}});
-    heads[headName(h)] = {{"auc", rocAuc(mean.col(h), y.col(h))},
-                          {"positive_rate", y.col(h).mean()},
-                          {"ece", expectedCalibrationError(bins)},
-                          {"reliability", jb}};
+    heads[critic::headName(h)] = {{"auc", critic::rocAuc(mean.col(h), y.col(h))},
+                                  {"positive_rate", y.col(h).mean()},
+                                  {"ece", critic::expectedCalibrationError(bins)},
+                                  {"critic::reliability", jb}};
   }
-  const PairRanking pr = pairRanking(s, y.col(complete), scene);
+  const critic::PairRanking pr = critic::pairRanking(s, y.col(complete), scene);
   return {{"rows", n},
           {"heads", heads},
-          {"score_auc_complete", rocAuc(s, y.col(complete))},
+          {"score_auc_complete", critic::rocAuc(s, y.col(complete))},
           {"pairs", pr.pairs},
           {"pair_ranking_accuracy", pr.accuracy}};
 }
@@ -86,16 +87,17 @@ std::string trainingLine(const CriticTraining& t) {
       100 * t.nominal.complete_rate);
 }
 
-CriticTraining trainCriticOnLabels(const LabelDataset& d, const std::string& data_path,
-                                   const CriticSettings& settings, int max_calls,
+CriticTraining trainCriticOnLabels(const critic::LabelDataset& d, const std::string& data_path,
+                                   const critic::CriticSettings& settings, int max_calls,
                                    const std::function<void(int, int)>& progress) {
   const std::vector<int> rows = flownRows(d);
   if (rows.size() < 50)
     throw InputError(fmt::format("{}: {} flown candidates; the critic needs at least 50", data_path,
                                  rows.size()));
-  const TrainSettings& t = settings.train;
-  const SceneSplit split = splitByScene(pick(d.scene, rows).col(0), t.validation_fraction,
-                                        t.calibration_fraction, t.test_fraction, t.seed);
+  const critic::TrainSettings& t = settings.train;
+  const critic::SceneSplit split =
+      critic::splitByScene(pick(d.scene, rows).col(0), t.validation_fraction,
+                           t.calibration_fraction, t.test_fraction, t.seed);
   auto global = [&](const std::vector<int>& local) {
     std::vector<int> g;
     for (int i : local)
@@ -108,7 +110,7 @@ CriticTraining trainCriticOnLabels(const LabelDataset& d, const std::string& dat
   out.calibration = global(split.calibration);
   out.test = global(split.test);
   // The model records the feature times its features were computed with: the label file's.
-  FeatureSettings features;
+  critic::FeatureSettings features;
   for (auto [key, field] : {std::pair<const char*, double*>{"pre_offset_s", &features.pre_offset_s},
                             {"post_offset_s", &features.post_offset_s}}) {
     const auto it = d.attributes.find(key);
@@ -127,11 +129,11 @@ CriticTraining trainCriticOnLabels(const LabelDataset& d, const std::string& dat
   for (std::size_t i = 0; i < cal.size(); ++i)
     cs[i] = out.critic.evaluate(d.features.row(cal[i]).transpose(), settings.score, false).score;
   const VecX passed = pick(d.passed, cal).col(0),
-             complete = pick(d.labels, cal).col(index(Head::kComplete)),
+             complete = pick(d.labels, cal).col(index(critic::Head::kComplete)),
              scene = pick(d.scene, cal).col(0), call = pick(MatX(d.deployCalls()), cal).col(0);
-  out.tau = calibrateTau(cs, passed, complete, scene, call, max_calls);
-  out.nominal = replayDeployment(-1e300, cs, passed, complete, scene, call, max_calls);
-  CriticCalibration calibration;
+  out.tau = critic::calibrateTau(cs, passed, complete, scene, call, max_calls);
+  out.nominal = critic::replayDeployment(-1e300, cs, passed, complete, scene, call, max_calls);
+  critic::CriticCalibration calibration;
   calibration.tau_eac = out.tau.tau;
   calibration.rule =
       "maximizes the complete rate of the deployment rule replayed on the calibration scenes; "
@@ -177,4 +179,4 @@ CriticTraining trainCriticOnLabels(const LabelDataset& d, const std::string& dat
   return out;
 }
 
-}  // namespace talon::critic
+}  // namespace talon::train

@@ -19,9 +19,9 @@
 #include "talon/opt/optimizer.h"
 #include "talon/train/trainer.h"
 
-namespace talon::learn {
+namespace talon::train {
 
-std::string roundLine(const RoundStats& r, const ExecutionGate& gate) {
+std::string roundLine(const RoundStats& r, const learn::ExecutionGate& gate) {
   return fmt::format(
              "round {}: K {} sigma {:.2f}, nominal J {:.1f} pass {:.0f} % iterations {:.0f}",
              r.round, r.candidates, r.sigma, r.nominal_mean_objective, 100 * r.nominal_pass_rate,
@@ -29,10 +29,10 @@ std::string roundLine(const RoundStats& r, const ExecutionGate& gate) {
          (gate.active() ? fmt::format(", {} flights", r.gate_calls) : "");
 }
 
-void markOnline(TrajectoryPrior* online, const TrajectoryPrior& offline,
-                const std::string& from_path, const EvolutionSettings& s,
-                const std::vector<RoundStats>& history, int processes, const ExecutionGate& gate,
-                const std::string& evolution_file) {
+void markOnline(learn::TrajectoryPrior* online, const learn::TrajectoryPrior& offline,
+                const std::string& from_path, const learn::EvolutionSettings& s,
+                const std::vector<RoundStats>& history, int processes,
+                const learn::ExecutionGate& gate, const std::string& evolution_file) {
   auto& meta = online->metadata();
   for (const char* key : {"epochs", "best_epoch", "validation_mse", "data_file"})
     meta.erase(key);  // the offline training's, not this model's
@@ -55,10 +55,10 @@ namespace {
 /// What a checkpoint's state depends on: the starting model, the evolution settings (seed and
 /// target included) and the planner's robot and optimizer. A resume with other inputs is
 /// refused.
-std::string evolutionInputs(const TrajectoryPrior& start, const planner::Pipeline& pipeline,
-                            const EvolutionSettings& s, const ExecutionGate& gate) {
+std::string evolutionInputs(const learn::TrajectoryPrior& start, const planner::Pipeline& pipeline,
+                            const learn::EvolutionSettings& s, const learn::ExecutionGate& gate) {
   Checksum sum;
-  sum.add(EvolutionSettings::schema().yaml(s, ""));
+  sum.add(learn::EvolutionSettings::schema().yaml(s, ""));
   if (gate.active()) sum.add(gate.name + (gate.recovery_only ? "/recovery" : ""));
   sum.add(opt::OptimizerSettings::schema().yaml(pipeline.optimizer(), ""));
   sum.add(robot::RobotParams::schema().yaml(pipeline.robot(), ""));
@@ -68,7 +68,7 @@ std::string evolutionInputs(const TrajectoryPrior& start, const planner::Pipelin
     for (Eigen::Index i = 0; i < layer.bias.size(); ++i)
       sum.add(layer.bias[i]);
   }
-  const Normalization& n = start.normalization();
+  const learn::Normalization& n = start.normalization();
   for (const VecX* v : {&n.c_mean, &n.c_std, &n.u_mean, &n.u_std})
     for (Eigen::Index i = 0; i < v->size(); ++i)
       sum.add((*v)[i]);
@@ -114,7 +114,7 @@ void removeStrays(const std::string& dir, const std::set<std::string>& keep) {
 }  // namespace
 
 void writeCheckpoint(const std::string& dir, const std::string& inputs, const Checkpoint& state,
-                     const TrajectoryPrior& prior, TrajectoryDataset* buffer) {
+                     const learn::TrajectoryPrior& prior, learn::TrajectoryDataset* buffer) {
   const int round = state.next_round;
   buffer->attributes["kind"] =
       "online-evolution replay buffer (z0 = selected input, u_star = its result)";
@@ -134,8 +134,8 @@ void writeCheckpoint(const std::string& dir, const std::string& inputs, const Ch
 }
 
 std::optional<Checkpoint> readCheckpoint(const std::string& dir, const std::string& inputs,
-                                         bool start_over, TrajectoryPrior* prior,
-                                         TrajectoryDataset* buffer) {
+                                         bool start_over, learn::TrajectoryPrior* prior,
+                                         learn::TrajectoryDataset* buffer) {
   const std::string state_path = dir + "/state.json";
   std::error_code ec;
   if (start_over) {
@@ -179,26 +179,27 @@ std::optional<Checkpoint> readCheckpoint(const std::string& dir, const std::stri
       static_cast<int>(state.history.size()) != state.next_round ||
       prior_name != priorFile(state.next_round) || buffer_name != bufferFile(state.next_round))
     throw refuse("inconsistent manifest");
-  *prior = TrajectoryPrior::load(dir + "/" + prior_name);
-  *buffer = TrajectoryDataset::load(dir + "/" + buffer_name);
+  *prior = learn::TrajectoryPrior::load(dir + "/" + prior_name);
+  *buffer = learn::TrajectoryDataset::load(dir + "/" + buffer_name);
   if (buffer->checksum() != buffer_checksum)
     throw refuse("the replay buffer is not the one the manifest names");
   removeStrays(dir, {prior_name, buffer_name});
   return state;
 }
 
-
-TrajectoryPrior evolve(const TrajectoryPrior& start, const planner::Pipeline& pipeline,
-                       const EvolutionSettings& s, int threads, const std::string& checkpoint_dir,
-                       std::vector<RoundStats>* history,
-                       const std::function<void(const RoundStats&)>& report,
-                       const Partition& partition, bool start_over, const ExecutionGate& gate) {
+learn::TrajectoryPrior evolve(const learn::TrajectoryPrior& start,
+                              const planner::Pipeline& pipeline, const learn::EvolutionSettings& s,
+                              int threads, const std::string& checkpoint_dir,
+                              std::vector<RoundStats>* history,
+                              const std::function<void(const RoundStats&)>& report,
+                              const learn::Partition& partition, bool start_over,
+                              const learn::ExecutionGate& gate) {
   s.validate();
   const traj::ZLayout layout = pipeline.layout();
   const int dim = layout.size();
-  TrajectoryPrior prior = start;
+  learn::TrajectoryPrior prior = start;
   // z0 = selected input u_dagger, u_star = its optimized result.
-  TrajectoryDataset buffer = TrajectoryDataset::empty(dim);
+  learn::TrajectoryDataset buffer = learn::TrajectoryDataset::empty(dim);
   int round = 0;
   int total_selected = 0;
   std::vector<RoundStats> done;
@@ -407,4 +408,4 @@ TrajectoryPrior evolve(const TrajectoryPrior& start, const planner::Pipeline& pi
   return prior;
 }
 
-}  // namespace talon::learn
+}  // namespace talon::train

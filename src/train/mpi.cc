@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <string>
 
-namespace talon::learn {
+namespace talon::train {
 
 namespace {
 int launchedRanks() {
@@ -20,8 +20,8 @@ void finalize() {
 }
 }  // namespace
 
-Partition processPartition() {
-  Partition p;
+learn::Partition processPartition() {
+  learn::Partition p;
   if (launchedRanks() <= 1) return p;
   int initialized = 0;
   MPI_Initialized(&initialized);
@@ -38,4 +38,4 @@ Partition processPartition() {
   return p;
 }
 
-}  // namespace talon::learn
+}  // namespace talon::train

@@ -8,16 +8,16 @@
 
 #include "talon/planner/batch.h"
 
-namespace talon::learn {
+namespace talon::train {
 
-TrajectoryDataset generateOfflineDataset(const planner::Pipeline& pipeline, int conditions,
-                                         std::uint64_t seed, int threads,
-                                         OfflineDatasetStats* stats,
-                                         const std::function<void(int, int)>& progress) {
+learn::TrajectoryDataset generateOfflineDataset(const planner::Pipeline& pipeline, int conditions,
+                                                std::uint64_t seed, int threads,
+                                                OfflineDatasetStats* stats,
+                                                const std::function<void(int, int)>& progress) {
   const std::unique_ptr<planner::Initializer> heuristic = pipeline.heuristic();
   const std::vector<planner::PlanResult> plans =
       planner::planConditions(pipeline, *heuristic, seed, conditions, threads, {false}, progress);
-  TrajectoryDataset d = TrajectoryDataset::empty(pipeline.layout().size());
+  learn::TrajectoryDataset d = learn::TrajectoryDataset::empty(pipeline.layout().size());
   OfflineDatasetStats s;
   s.conditions = conditions;
   for (const planner::PlanResult& p : plans) {
@@ -36,7 +36,7 @@ TrajectoryDataset generateOfflineDataset(const planner::Pipeline& pipeline, int 
   return d;
 }
 
-std::map<std::string, std::string> offlineMetadata(const TrajectoryDataset& data,
+std::map<std::string, std::string> offlineMetadata(const learn::TrajectoryDataset& data,
                                                    const std::string& data_path,
                                                    const PriorTrainSettings& settings,
                                                    const PriorTrainReport& report) {
@@ -49,4 +49,4 @@ std::map<std::string, std::string> offlineMetadata(const TrajectoryDataset& data
           {"validation_mse", fmt::format("{:.6g}", report.validation_loss)}};
 }
 
-}  // namespace talon::learn
+}  // namespace talon::train

@@ -14,7 +14,7 @@
 #include "talon/train/critic_trainer.h"
 #include "talon/train/trainer.h"
 
-namespace talon::learn {
+namespace talon::train {
 
 // Tensor helpers, also used by the critic's training below (same translation unit).
 /// Sets OpenBLAS's thread count when LibTorch runs on OpenBLAS (looked up at run time: with
@@ -65,15 +65,15 @@ std::vector<torch::nn::Linear> linears(torch::nn::Sequential& net) {
   return out;
 }
 
-Mlp exportMlp(torch::nn::Sequential& net) {
-  std::vector<Layer> layers;
+learn::Mlp exportMlp(torch::nn::Sequential& net) {
+  std::vector<learn::Layer> layers;
   for (auto& l : linears(net))
     layers.push_back(
         {toMatrix(l->weight.detach()), toMatrix(l->bias.detach().unsqueeze(1)).col(0)});
-  return Mlp(std::move(layers));
+  return learn::Mlp(std::move(layers));
 }
 
-void importMlp(const Mlp& mlp, torch::nn::Sequential& net) {
+void importMlp(const learn::Mlp& mlp, torch::nn::Sequential& net) {
   torch::NoGradGuard guard;
   auto ls = linears(net);
   TALON_DEMAND(ls.size() == mlp.layers().size(), "architecture mismatch");
@@ -84,7 +84,7 @@ void importMlp(const Mlp& mlp, torch::nn::Sequential& net) {
 }
 
 /// Rows of (inputs, targets) in normalized units.
-void normalizedRows(const Normalization& n, const MatX& c, const MatX& z, MatX* x, MatX* y) {
+void normalizedRows(const learn::Normalization& n, const MatX& c, const MatX& z, MatX* x, MatX* y) {
   x->resize(c.rows(), c.cols());
   y->resize(z.rows(), z.cols());
   for (Eigen::Index r = 0; r < c.rows(); ++r) {
@@ -109,9 +109,9 @@ void checkTrainSettings(const PriorTrainSettings& s) {
     c.require(h >= 1 && h <= 65536, "hidden", "sizes must be in [1, 65536]");
 }
 
-TrajectoryPrior trainPrior(const MatX& conditions, const MatX& z, const PriorTrainSettings& s,
-                           PriorTrainReport* report,
-                           const std::function<void(int, int)>& progress) {
+learn::TrajectoryPrior trainPrior(const MatX& conditions, const MatX& z,
+                                  const PriorTrainSettings& s, PriorTrainReport* report,
+                                  const std::function<void(int, int)>& progress) {
   if (conditions.rows() < 10) throw InputError("training needs at least 10 rows");
   checkTrainSettings(s);
   if (conditions.rows() != z.rows() || conditions.cols() != 6)
@@ -121,7 +121,7 @@ TrajectoryPrior trainPrior(const MatX& conditions, const MatX& z, const PriorTra
   torch::set_num_threads(std::max(1, s.threads));
   setBlasThreads(std::max(1, s.threads));
   torch::manual_seed(s.seed);
-  const Normalization norm = Normalization::fit(conditions, z);
+  const learn::Normalization norm = learn::Normalization::fit(conditions, z);
   MatX x, y;
   normalizedRows(norm, conditions, z, &x, &y);
   // Split.
@@ -151,7 +151,7 @@ TrajectoryPrior trainPrior(const MatX& conditions, const MatX& z, const PriorTra
                           torch::optim::AdamOptions(s.learning_rate).weight_decay(s.weight_decay));
   PriorTrainReport rep;
   double best = std::numeric_limits<double>::infinity();
-  Mlp best_mlp = exportMlp(net);
+  learn::Mlp best_mlp = exportMlp(net);
   const int n_train = static_cast<int>(xt.rows());
   for (int epoch = 1; epoch <= s.max_epochs; ++epoch) {
     net->train();
@@ -191,19 +191,20 @@ TrajectoryPrior trainPrior(const MatX& conditions, const MatX& z, const PriorTra
         "training diverged: the validation loss never became finite (check the data "
         "and the learning rate)");
   if (report != nullptr) *report = rep;
-  return TrajectoryPrior(best_mlp, norm);
+  return learn::TrajectoryPrior(best_mlp, norm);
 }
 
-TrajectoryPrior updatePrior(const TrajectoryPrior& prior, const MatX& conditions, const MatX& z,
-                            int steps, int batch_size, double learning_rate, double weight_decay,
-                            double dropout, std::uint64_t seed, int threads) {
+learn::TrajectoryPrior updatePrior(const learn::TrajectoryPrior& prior, const MatX& conditions,
+                                   const MatX& z, int steps, int batch_size, double learning_rate,
+                                   double weight_decay, double dropout, std::uint64_t seed,
+                                   int threads) {
   // Single-threaded: the update must give the same bits in every process whatever its CPU
   // binding (MPI ranks are bound to one core; BLAS blocking depends on the thread count).
   (void)threads;
   torch::set_num_threads(1);
   setBlasThreads(1);
   torch::manual_seed(seed);
-  std::vector<int> sizes = parseArchitecture(prior.mlp().architecture());
+  std::vector<int> sizes = learn::parseArchitecture(prior.mlp().architecture());
   torch::nn::Sequential net = buildNet(sizes, dropout);
   importMlp(prior.mlp(), net);
   MatX x, y;
@@ -226,11 +227,11 @@ TrajectoryPrior updatePrior(const TrajectoryPrior& prior, const MatX& conditions
     adam.step();
   }
   net->eval();
-  return TrajectoryPrior(exportMlp(net), prior.normalization(), prior.metadata());
+  return learn::TrajectoryPrior(exportMlp(net), prior.normalization(), prior.metadata());
 }
 
-VecX torchForward(const Mlp& mlp, const VecX& x) {
-  torch::nn::Sequential net = buildNet(parseArchitecture(mlp.architecture()), 0.0);
+VecX torchForward(const learn::Mlp& mlp, const VecX& x) {
+  torch::nn::Sequential net = buildNet(learn::parseArchitecture(mlp.architecture()), 0.0);
   importMlp(mlp, net);
   net->eval();
   torch::NoGradGuard guard;
@@ -238,15 +239,12 @@ VecX torchForward(const Mlp& mlp, const VecX& x) {
   return toMatrix(net->forward(toTensor(row))).row(0).transpose();
 }
 
-}  // namespace talon::learn
+}  // namespace talon::train
 
 // ------------------------------------------------------------------ the critic
-namespace talon::critic {
+namespace talon::train {
 
 namespace {
-using learn::setBlasThreads;
-using learn::toMatrix;
-using learn::toTensor;
 
 // One member: (Linear -> LayerNorm -> SiLU -> Dropout) per hidden layer, then Linear(3).
 struct CriticModule {
@@ -261,7 +259,8 @@ CriticModule buildCritic(const std::vector<int>& sizes, double dropout) {
     m.linear.emplace_back(sizes[i], sizes[i + 1]);
     m.net->push_back(m.linear.back());
     if (i + 2 < sizes.size()) {
-      m.norm.emplace_back(torch::nn::LayerNormOptions({sizes[i + 1]}).eps(CriticNet::kNormEps));
+      m.norm.emplace_back(
+          torch::nn::LayerNormOptions({sizes[i + 1]}).eps(critic::CriticNet::kNormEps));
       m.net->push_back(m.norm.back());
       m.net->push_back(torch::nn::SiLU());
       if (dropout > 0.0) m.net->push_back(torch::nn::Dropout(dropout));
@@ -270,10 +269,10 @@ CriticModule buildCritic(const std::vector<int>& sizes, double dropout) {
   return m;
 }
 
-CriticNet exportCritic(const CriticModule& m) {
-  std::vector<CriticLayer> layers;
+critic::CriticNet exportCritic(const CriticModule& m) {
+  std::vector<critic::CriticLayer> layers;
   for (std::size_t i = 0; i < m.linear.size(); ++i) {
-    CriticLayer l;
+    critic::CriticLayer l;
     l.weight = toMatrix(m.linear[i]->weight.detach());
     l.bias = toMatrix(m.linear[i]->bias.detach().unsqueeze(1)).col(0);
     if (i < m.norm.size()) {
@@ -282,13 +281,13 @@ CriticNet exportCritic(const CriticModule& m) {
     }
     layers.push_back(std::move(l));
   }
-  return CriticNet(std::move(layers));
+  return critic::CriticNet(std::move(layers));
 }
 
-void importCritic(const CriticNet& net, CriticModule& m) {
+void importCritic(const critic::CriticNet& net, CriticModule& m) {
   torch::NoGradGuard guard;
   for (std::size_t i = 0; i < m.linear.size(); ++i) {
-    const CriticLayer& l = net.layers()[i];
+    const critic::CriticLayer& l = net.layers()[i];
     m.linear[i]->weight.copy_(toTensor(l.weight));
     m.linear[i]->bias.copy_(toTensor(l.bias).squeeze(1));
     if (i < m.norm.size()) {
@@ -303,7 +302,8 @@ struct LossTensors {
 };
 
 LossTensors lossOf(const torch::Tensor& logits, const torch::Tensor& labels,
-                   const torch::Tensor& pos, const torch::Tensor& neg, const TrainSettings& s) {
+                   const torch::Tensor& pos, const torch::Tensor& neg,
+                   const critic::TrainSettings& s) {
   LossTensors l;
   // Mean over rows for each head, summed over the three heads.
   l.bce = 3.0 * torch::binary_cross_entropy_with_logits(logits, labels);
@@ -360,7 +360,8 @@ std::vector<std::vector<int>> groupByScene(const VecX& scene, const std::vector<
 }  // namespace
 
 CriticLoss criticLoss(const MatX& logits, const MatX& labels,
-                      const std::vector<std::pair<int, int>>& pairs, const TrainSettings& s) {
+                      const std::vector<std::pair<int, int>>& pairs,
+                      const critic::TrainSettings& s) {
   std::vector<long> pos, neg;
   for (const auto& [p, n] : pairs) {
     pos.push_back(p);
@@ -374,14 +375,15 @@ CriticLoss criticLoss(const MatX& logits, const MatX& labels,
           l.total.item<double>()};
 }
 
-Critic trainCritic(const MatX& features, const MatX& labels, const VecX& scene,
-                   const std::vector<int>& train, const std::vector<int>& validation,
-                   const TrainSettings& s, const FeatureSettings& feature_settings,
-                   std::vector<CriticMemberReport>* report,
-                   const std::function<void(int, int, int)>& progress) {
-  TrainSettings::schema().validate(s, "critic training settings");
+critic::Critic trainCritic(const MatX& features, const MatX& labels, const VecX& scene,
+                           const std::vector<int>& train, const std::vector<int>& validation,
+                           const critic::TrainSettings& s,
+                           const critic::FeatureSettings& feature_settings,
+                           std::vector<CriticMemberReport>* report,
+                           const std::function<void(int, int, int)>& progress) {
+  critic::TrainSettings::schema().validate(s, "critic training settings");
   if (train.size() < 10) throw InputError("critic training needs at least 10 training rows");
-  if (features.rows() != labels.rows() || labels.cols() != kHeads ||
+  if (features.rows() != labels.rows() || labels.cols() != critic::kHeads ||
       scene.size() != features.rows())
     throw InputError("critic training: features, labels and scenes differ in length");
   if (!features.allFinite() || !labels.allFinite())
@@ -415,8 +417,8 @@ Critic trainCritic(const MatX& features, const MatX& labels, const VecX& scene,
                       vneg = longTensor(vb.neg);
   std::vector<int> sizes{dim};
   sizes.insert(sizes.end(), s.hidden.begin(), s.hidden.end());
-  sizes.push_back(kHeads);
-  std::vector<CriticNet> members;
+  sizes.push_back(critic::kHeads);
+  std::vector<critic::CriticNet> members;
   std::vector<CriticMemberReport> reports;
   for (int m = 0; m < s.models; ++m) {
     const std::uint64_t seed = s.seed + 1000003ull * m;
@@ -428,7 +430,7 @@ Critic trainCritic(const MatX& features, const MatX& labels, const VecX& scene,
         torch::optim::AdamWOptions(s.learning_rate).weight_decay(s.weight_decay));
     CriticMemberReport rep;
     double best = std::numeric_limits<double>::infinity();
-    CriticNet best_net = exportCritic(net);
+    critic::CriticNet best_net = exportCritic(net);
     std::vector<int> order(train_scenes.size());
     std::iota(order.begin(), order.end(), 0);
     for (int epoch = 1; epoch <= s.max_epochs; ++epoch) {
@@ -476,12 +478,12 @@ Critic trainCritic(const MatX& features, const MatX& labels, const VecX& scene,
     reports.push_back(std::move(rep));
   }
   if (report != nullptr) *report = std::move(reports);
-  return Critic(std::move(members), mean, sd, feature_settings);
+  return critic::Critic(std::move(members), mean, sd, feature_settings);
 }
 
-Vec3 torchCriticForward(const CriticNet& net, const VecX& x) {
+Vec3 torchCriticForward(const critic::CriticNet& net, const VecX& x) {
   std::vector<int> sizes{net.inputSize()};
-  for (const CriticLayer& l : net.layers())
+  for (const critic::CriticLayer& l : net.layers())
     sizes.push_back(static_cast<int>(l.weight.rows()));
   CriticModule m = buildCritic(sizes, 0.0);
   importCritic(net, m);
@@ -491,4 +493,4 @@ Vec3 torchCriticForward(const CriticNet& net, const VecX& x) {
   return toMatrix(m.net->forward(toTensor(row))).row(0).transpose();
 }
 
-}  // namespace talon::critic
+}  // namespace talon::train

@@ -90,7 +90,7 @@ std::vector<RobotPose> flownPoses(const scene::Scene& scene, const std::vector<s
   for (std::size_t k = 0; k < log.size(); ++k) {
     RobotPose& p = poses[k];
     p.t = log[k].t;
-    p.p_W = log[k].p;
+    p.p_W = log[k].p_W;
     p.R_WB = log[k].R_WB;
     p.joints_rad = log[k].joints;
     p.gripper = std::clamp(log[k].gripper / travel, 0.0, 1.0);
@@ -186,7 +186,7 @@ std::string rolloutMismatch(const traj::SampledTrajectory& reference,
       continue;  // the hold after the end
     }
     if (std::abs(k / reference.rate_hz - row.t) > 1e-6) continue;
-    const double d = (row.p_ref - reference.p_b[k]).cwiseAbs().maxCoeff();
+    const double d = (row.p_ref_W - reference.p_b[k]).cwiseAbs().maxCoeff();
     if (d > tolerance)
       return fmt::format(
           "its platform reference at t = {:.2f} s is {:.3f} m from this trajectory's (a rollout of "

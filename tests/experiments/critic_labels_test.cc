@@ -65,7 +65,7 @@ TEST_F(CriticLabelsTest, EarlyStopKeepsTheLabelsOfTheFullRollout) {
                                              : pipeline_->plan(c, perturbed, ws, &rng, {false});
         ASSERT_TRUE(plan.planned());
         full[k] = session_->fly(plan, k);
-        fast[k] = session_->fly(plan, k, kDecided);
+        fast[k] = session_->fly(plan, k, deploy::kDecided);
       });
   int stopped = 0, failed = 0;
   for (int k = 0; k < n; ++k) {

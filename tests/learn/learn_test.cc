@@ -87,7 +87,7 @@ TEST(Mlp, EigenForwardEqualsLibTorch) {
   EXPECT_EQ(mlp.parameterCount(), 273956);  // the paper's count
   for (int trial = 0; trial < 5; ++trial) {
     const VecX x = rng.normalVector(6);
-    const VecX a = mlp.forward(x), b = torchForward(mlp, x);
+    const VecX a = mlp.forward(x), b = train::torchForward(mlp, x);
     EXPECT_LE((a - b).cwiseAbs().maxCoeff(), 1e-5) << trial;
   }
 }
@@ -100,14 +100,14 @@ TEST(Trainer, FitsAKnownSmoothMap) {
     c.row(r) = rng.uniform(VecX::Constant(6, -1.0), VecX::Constant(6, 1.0)).transpose();
     z.row(r) = knownMap(c.row(r).transpose()).transpose();
   }
-  PriorTrainSettings s;
+  train::PriorTrainSettings s;
   s.hidden = {64, 64};
   s.max_epochs = 150;
   s.patience = 30;
   s.learning_rate = 3e-3;
   s.batch_size = 64;
-  PriorTrainReport report;
-  const TrajectoryPrior prior = trainPrior(c, z, s, &report);
+  train::PriorTrainReport report;
+  const TrajectoryPrior prior = train::trainPrior(c, z, s, &report);
   // Normalized MSE: the data's variance is 1 per coordinate, so 0.02 means 98 % explained.
   EXPECT_LT(report.validation_loss, 0.02) << "after " << report.epochs << " epochs";
   EXPECT_LT(report.validation_curve.back(), report.validation_curve.front());

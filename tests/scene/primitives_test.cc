@@ -37,7 +37,7 @@ TEST(Primitives, GradientsMatchFiniteDifferences) {
           [&](const VecX& x) { return prim.signedDistance(Vec3(x)); }, p, 1e-7);
       // Skip the medial axis and edges, where the distance is not differentiable.
       if (std::abs(fd.norm() - 1.0) > 1e-6) continue;
-      EXPECT_LE((g - fd).norm(), 1e-6) << shapeName(prim.shape) << " at " << p.transpose();
+      EXPECT_LE((g - fd).norm(), 1e-6) << enumName(prim.shape) << " at " << p.transpose();
       EXPECT_NEAR(g.norm(), 1.0, 1e-12);
     }
   }

@@ -58,7 +58,7 @@ bool clear(const Scene& s, const Vec3& p_local) {
 
 TEST(Scene, LocalFamilyCoversTheLocalRange) {
   const Scene s = loadScene(defaultScenePath());
-  ASSERT_EQ(s.conditions.family, "local");
+  ASSERT_EQ(s.conditions.family, scene::ConditionFamily::kLocal);
   const ConditionSampler sampler = defaultSampler(s);
   bool end_behind = false, end_ahead = false;
   for (int k = 0; k < 2000; ++k) {

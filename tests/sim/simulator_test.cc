@@ -55,7 +55,7 @@ TEST_F(SimulatorTest, HoverHoldsPositionAndAttitude) {
   double worst_p = 0.0, worst_tilt = 0.0;
   for (const LogRow& r : log)
     if (r.t >= 0.0) {
-      worst_p = std::max(worst_p, (r.p - r.p_ref).norm());
+      worst_p = std::max(worst_p, (r.p_W - r.p_ref_W).norm());
       worst_tilt = std::max(worst_tilt, r.tilt_deg);
     }
   EXPECT_LE(worst_p, 0.02);
@@ -89,7 +89,7 @@ TEST_F(SimulatorTest, EndEffectorAgreesWithForwardKinematicsWhileTheArmMoves) {
     if (row.t < 0.0) continue;
     const robot::DeltaFkResult fk = arm.forward(row.joints);
     ASSERT_TRUE(fk.reachable);
-    const Vec3 fk_W = row.R_WB * (robot_.platform.p_B_D_m + fk.p_D_m) + row.p;
+    const Vec3 fk_W = row.R_WB * (robot_.platform.p_B_D_m + fk.p_D_m) + row.p_W;
     worst = std::max(worst, (fk_W - row.ee_W).norm());
     moved = std::max(moved, (row.joints - log.front().joints).norm());
   }

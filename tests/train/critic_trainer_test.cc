@@ -28,7 +28,7 @@ TEST(CriticLoss, MatchesHandComputedTerms) {
   TrainSettings s;
   s.pair_weight = 1.0;
   s.monotonic_weight = 0.1;
-  const CriticLoss l = criticLoss(logits, labels, {{0, 1}}, s);
+  const train::CriticLoss l = train::criticLoss(logits, labels, {{0, 1}}, s);
   double b = 0.0;
   for (int h = 0; h < 3; ++h)
     b += 0.5 * (bce(logits(0, h), labels(0, h)) + bce(logits(1, h), labels(1, h)));
@@ -41,7 +41,7 @@ TEST(CriticLoss, MatchesHandComputedTerms) {
   // No pairs: the pair term is 0; ordered logits: no monotonicity penalty.
   MatX ordered(1, 3);
   ordered << 2.0, 1.0, 0.0;
-  const CriticLoss o = criticLoss(ordered, labels.topRows(1), {}, s);
+  const train::CriticLoss o = train::criticLoss(ordered, labels.topRows(1), {}, s);
   EXPECT_EQ(o.pair, 0.0);
   EXPECT_EQ(o.monotonic, 0.0);
 }
@@ -67,9 +67,9 @@ TEST(CriticTraining, LearnsAKnownTaskAndExportsToEigen) {
   s.max_epochs = 60;
   s.patience = 10;
   s.learning_rate = 3e-3;
-  std::vector<CriticMemberReport> rep;
+  std::vector<train::CriticMemberReport> rep;
   const Critic c =
-      trainCritic(x, y, scene, split.train, split.validation, s, FeatureSettings{}, &rep);
+      train::trainCritic(x, y, scene, split.train, split.validation, s, FeatureSettings{}, &rep);
   ASSERT_EQ(c.members().size(), 3u);
   ASSERT_EQ(rep.size(), 3u);
   EXPECT_LT(rep[0].validation_loss, rep[0].validation_curve.front());
@@ -87,7 +87,8 @@ TEST(CriticTraining, LearnsAKnownTaskAndExportsToEigen) {
   EXPECT_GT(pairRanking(score, label, sc).accuracy, 0.9);
   const VecX xs =
       (x.row(split.test[0]).transpose() - c.featureMean()).cwiseQuotient(c.featureStd());
-  EXPECT_LT((torchCriticForward(c.members()[1], xs) - c.members()[1].forward(xs)).norm(), 1e-4);
+  EXPECT_LT((train::torchCriticForward(c.members()[1], xs) - c.members()[1].forward(xs)).norm(),
+            1e-4);
   EXPECT_EQ(c.featureStd()[5], 1.0);
 }
 

@@ -34,12 +34,12 @@ class EvolutionTest : public ::testing::Test {
       for (int i = 0; i < layout.waypointEntries(); ++i)
         z(k, i) += 0.3 * rng.normal() * (layout.isPlatform(i) ? 1.0 : 0.1);
     }
-    PriorTrainSettings s;
+    train::PriorTrainSettings s;
     s.hidden = {64, 64};
     s.max_epochs = 60;
     s.learning_rate = 1e-3;
     s.batch_size = 32;
-    poor_ = new TrajectoryPrior(trainPrior(c, z, s, nullptr));
+    poor_ = new TrajectoryPrior(train::trainPrior(c, z, s, nullptr));
   }
   static void TearDownTestSuite() {
     delete poor_;
@@ -64,8 +64,8 @@ class EvolutionTest : public ::testing::Test {
 TEST_F(EvolutionTest, LowersTheObjectiveOfTheNominalCandidates) {
   EvolutionSettings s = small();
   s.selected_target = 12 * 6;
-  std::vector<RoundStats> history;
-  evolve(*poor_, *pipeline_, s, 2, "", &history);
+  std::vector<train::RoundStats> history;
+  train::evolve(*poor_, *pipeline_, s, 2, "", &history);
   ASSERT_GE(history.size(), 6u);
   const double first = history.front().nominal_mean_objective;
   double last = 0.0;
@@ -89,10 +89,10 @@ void expectSameWeights(const TrajectoryPrior& a, const TrajectoryPrior& b) {
 void interruptedRun(const TrajectoryPrior& start, const planner::Pipeline& pipeline,
                     const EvolutionSettings& s, const std::string& dir, int rounds) {
   int seen = 0;
-  EXPECT_THROW(evolve(start, pipeline, s, 2, dir, nullptr,
-                      [&](const RoundStats&) {
-                        if (++seen == rounds) throw Interrupted{};
-                      }),
+  EXPECT_THROW(train::evolve(start, pipeline, s, 2, dir, nullptr,
+                             [&](const train::RoundStats&) {
+                               if (++seen == rounds) throw Interrupted{};
+                             }),
                Interrupted);
 }
 
@@ -103,21 +103,22 @@ void interruptedRun(const TrajectoryPrior& start, const planner::Pipeline& pipel
 TEST_F(EvolutionTest, ExecutionGateSelectsTheLowestAcceptedCandidate) {
   EvolutionSettings s = small();
   s.selected_target = 24;
-  std::vector<RoundStats> plain_history, gated_history;
-  const TrajectoryPrior plain = evolve(*poor_, *pipeline_, s, 2, "", &plain_history);
+  std::vector<train::RoundStats> plain_history, gated_history;
+  const TrajectoryPrior plain = train::evolve(*poor_, *pipeline_, s, 2, "", &plain_history);
   ExecutionGate all;
   all.name = "all";
   all.accept = [](const scene::Condition&, const VecX&, std::uint64_t) { return true; };
   const TrajectoryPrior gated =
-      evolve(*poor_, *pipeline_, s, 2, "", &gated_history, {}, {}, false, all);
+      train::evolve(*poor_, *pipeline_, s, 2, "", &gated_history, {}, {}, false, all);
   expectSameWeights(plain, gated);
   ASSERT_EQ(plain_history.size(), gated_history.size());
-  for (const RoundStats& r : gated_history)
+  for (const train::RoundStats& r : gated_history)
     EXPECT_EQ(r.gate_calls, r.selected);
 
   ExecutionGate none = all;
   none.accept = [](const scene::Condition&, const VecX&, std::uint64_t) { return false; };
-  EXPECT_THROW(evolve(*poor_, *pipeline_, s, 2, "", nullptr, {}, {}, false, none), InputError);
+  EXPECT_THROW(train::evolve(*poor_, *pipeline_, s, 2, "", nullptr, {}, {}, false, none),
+               InputError);
 
   // Recovery: the nominal (stream % 64 == 0) is always rejected, alternatives accepted.
   ExecutionGate recover = all;
@@ -131,10 +132,10 @@ TEST_F(EvolutionTest, ExecutionGateSelectsTheLowestAcceptedCandidate) {
     ++alternative_asked;
     return true;
   };
-  std::vector<RoundStats> rec_history;
-  evolve(*poor_, *pipeline_, s, 2, "", &rec_history, {}, {}, false, recover);
+  std::vector<train::RoundStats> rec_history;
+  train::evolve(*poor_, *pipeline_, s, 2, "", &rec_history, {}, {}, false, recover);
   int selected = 0, calls = 0;
-  for (const RoundStats& r : rec_history) {
+  for (const train::RoundStats& r : rec_history) {
     selected += r.selected;
     calls += r.gate_calls;
     EXPECT_EQ(r.gate_nominal_rate, 0.0);
@@ -149,11 +150,11 @@ TEST_F(EvolutionTest, ResumedRunEqualsUninterruptedRun) {
   const test::TempDir a, b;
   EvolutionSettings s = small();
   s.selected_target = 36;
-  std::vector<RoundStats> whole_history, resumed_history;
-  const TrajectoryPrior whole = evolve(*poor_, *pipeline_, s, 2, a.path(), &whole_history);
+  std::vector<train::RoundStats> whole_history, resumed_history;
+  const TrajectoryPrior whole = train::evolve(*poor_, *pipeline_, s, 2, a.path(), &whole_history);
   interruptedRun(*poor_, *pipeline_, s, b.path(), 1);
   const TrajectoryPrior resumed =
-      evolve(*poor_, *pipeline_, s, 1, b.path(), &resumed_history);  // other thread count
+      train::evolve(*poor_, *pipeline_, s, 1, b.path(), &resumed_history);  // other thread count
   expectSameWeights(whole, resumed);
   EXPECT_EQ(whole_history.size(), resumed_history.size());
   // Only the manifest and the last round's two files remain.
@@ -171,11 +172,12 @@ TEST_F(EvolutionTest, CappedBufferResumesToTheSameRoundCount) {
   s.selected_target = 30;
   s.buffer_capacity = 5;
   s.update_steps = 5;
-  std::vector<RoundStats> whole_history, resumed_history;
-  const TrajectoryPrior whole = evolve(*poor_, *pipeline_, s, 2, a.path(), &whole_history);
+  std::vector<train::RoundStats> whole_history, resumed_history;
+  const TrajectoryPrior whole = train::evolve(*poor_, *pipeline_, s, 2, a.path(), &whole_history);
   ASSERT_GE(whole_history.size(), 3u);
   interruptedRun(*poor_, *pipeline_, s, b.path(), 2);
-  const TrajectoryPrior resumed = evolve(*poor_, *pipeline_, s, 2, b.path(), &resumed_history);
+  const TrajectoryPrior resumed =
+      train::evolve(*poor_, *pipeline_, s, 2, b.path(), &resumed_history);
   EXPECT_EQ(resumed_history.size(), whole_history.size());
   EXPECT_EQ(resumed_history.back().total_selected, whole_history.back().total_selected);
   expectSameWeights(whole, resumed);
@@ -195,7 +197,7 @@ TEST_F(EvolutionTest, RefusesACheckpointOfOtherInputs) {
   other_seed.seed = 4;
   for (const EvolutionSettings& o : {other_target, other_seed}) {
     try {
-      evolve(*poor_, *pipeline_, o, 2, dir.path(), nullptr);
+      train::evolve(*poor_, *pipeline_, o, 2, dir.path(), nullptr);
       ADD_FAILURE() << "a checkpoint of other settings was resumed";
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find("checkpoint of another run"), std::string::npos)
@@ -206,8 +208,8 @@ TEST_F(EvolutionTest, RefusesACheckpointOfOtherInputs) {
   other_model.metadata()["seed"] = "x";  // metadata only: same weights, same inputs
   EXPECT_NO_THROW(interruptedRun(other_model, *pipeline_, s, dir.path(), 1));
   // Start over: the old checkpoint is discarded.
-  std::vector<RoundStats> history;
-  evolve(*poor_, *pipeline_, other_target, 2, dir.path(), &history, {}, {}, true);
+  std::vector<train::RoundStats> history;
+  train::evolve(*poor_, *pipeline_, other_target, 2, dir.path(), &history, {}, {}, true);
   EXPECT_EQ(history.front().round, 0);
 }
 

@@ -97,7 +97,7 @@ TEST_F(ViewerTest, FlownTrackFollowsTheLogThroughItsCsv) {
   const std::vector<sim::LogRow> read = sim::readLogCsv(path);
   ASSERT_EQ(read.size(), log_->size());
   for (std::size_t k = 0; k < read.size(); ++k) {
-    ASSERT_LT((read[k].p - (*log_)[k].p).norm(), 2e-6);
+    ASSERT_LT((read[k].p_W - (*log_)[k].p_W).norm(), 2e-6);
     ASSERT_LT((read[k].R_WB - (*log_)[k].R_WB).norm(), 1e-6);
     ASSERT_EQ(read[k].finger_contacts, (*log_)[k].finger_contacts);
   }
@@ -122,7 +122,7 @@ TEST_F(ViewerTest, LogReaderRefusesDamagedFiles) {
     EXPECT_THROW(sim::readLogCsv(path), InputError) << name;
   };
   refused("empty.csv", "");
-  refused("header.csv", std::string(sim::kLogCsvHeader) + "\n");
+  refused("header.csv", sim::logCsvHeader() + "\n");
   refused("truncated.csv", good.substr(0, good.size() / 2 - 7));
   std::string old_header = good;
   old_header.replace(old_header.find(",qw,qx,qy,qz"), 12, "");

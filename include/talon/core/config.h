@@ -12,10 +12,13 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "talon/core/enum_names.h"
+#include "talon/core/error.h"
 #include "talon/core/types.h"
 
 namespace talon {
@@ -46,6 +49,16 @@ class YamlReader {
   std::vector<YamlReader> list(const std::string& key);
   /// Reads an optional angle given in degrees in the file into @p radians.
   void readDegrees(const std::string& key, double& radians);
+  /// Reads an optional name of one of E's values (EnumNames) into @p value; ConfigError naming
+  /// the choices for another name.
+  template <class E>
+  void readChoice(const std::string& key, E& value) {
+    std::string name = enumName(value);
+    read(key, name);
+    const std::optional<E> v = findEnum<E>(name);
+    if (!v) throw ConfigError(enumChoiceError<E>(where(key), name));
+    value = *v;
+  }
 
   /// True when the mapping has @p key.
   bool has(const std::string& key) const;

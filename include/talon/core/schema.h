@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "talon/core/config.h"
+#include "talon/core/enum_names.h"
 #include "talon/core/error.h"
 #include "talon/core/types.h"
 
@@ -76,20 +77,6 @@ struct FieldRow {
 template <class S>
 class Schema;
 
-/// The names of an enum's values, for choices that files, the command line and Python spell as
-/// words. Specialize it next to the enum, one name per value in declaration order (values 0 ..
-/// N - 1):
-///
-///     template <>
-///     struct EnumNames<opt::PassTest> {
-///       static constexpr const char* names[] = {"objective", "penalties"};
-///     };
-///
-/// A schema field of such a type is read, checked and written by name; an enum without names
-/// is an integer in files.
-template <class E>
-struct EnumNames;
-
 namespace detail {
 template <class T, class = void>
 struct HasSchema : std::false_type {};
@@ -99,8 +86,6 @@ template <class T, class = void>
 struct HasEnumNames : std::false_type {};
 template <class T>
 struct HasEnumNames<T, std::void_t<decltype(EnumNames<T>::names)>> : std::true_type {};
-/// "a, b or c".
-std::string choiceList(const char* const* names, std::size_t count);
 
 // Per-type reading, checking and printing of one value.
 void readValue(YamlReader& r, const std::string& key, double& v);
@@ -148,24 +133,6 @@ bool isDegrees(const char* name, const char* unit);
 std::string commentBlock(const std::string& text);
 }  // namespace detail
 
-/// The name of @p value ("?" outside the declared values).
-template <class E>
-const char* enumName(E value) {
-  const auto& names = EnumNames<E>::names;
-  const auto i = static_cast<std::size_t>(value);
-  return i < std::size(names) ? names[i] : "?";
-}
-
-/// The value named @p name; InputError "<what> must be a, b or c (got 'x')" otherwise.
-template <class E>
-E parseEnum(const std::string& name, const std::string& what) {
-  const auto& names = EnumNames<E>::names;
-  for (std::size_t i = 0; i < std::size(names); ++i)
-    if (name == names[i]) return static_cast<E>(i);
-  throw InputError(what + " must be " + detail::choiceList(names, std::size(names)) + " (got '" +
-                   name + "')");
-}
-
 /// The declared fields of settings struct @p S (see the file comment). Immutable once built.
 template <class S>
 class Schema {
@@ -204,13 +171,7 @@ class Schema {
       const bool degrees = detail::isDegrees(name, unit);
       e.read = [key, member, degrees](YamlReader& r, S& s) {
         if constexpr (detail::HasEnumNames<T>::value) {
-          std::string name = enumName(s.*member);
-          r.read(key, name);
-          try {
-            s.*member = parseEnum<T>(name, r.where(key));
-          } catch (const InputError& e) {
-            throw ConfigError(e.what());
-          }
+          r.readChoice(key, s.*member);
         } else if constexpr (std::is_enum_v<T>) {
           int v = static_cast<int>(s.*member);
           r.read(key, v);

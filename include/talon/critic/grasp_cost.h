@@ -11,7 +11,7 @@
 #include <memory>
 #include <string>
 
-#include "talon/core/schema.h"
+#include "talon/core/enum_names.h"
 #include "talon/critic/critic.h"
 #include "talon/critic/features.h"
 #include "talon/critic/settings.h"

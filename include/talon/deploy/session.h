@@ -70,6 +70,8 @@ struct Deployment {
 
 /// How a plan is flown (stopped once decided, a log, a frame observer).
 using FlyOptions = sim::RunOptions;
+/// How label collection and the evaluations fly a candidate: stopped once its labels are decided.
+inline const FlyOptions kDecided{true, nullptr, {}};
 
 /// The session.
 class Session {

@@ -22,18 +22,13 @@
 #include "talon/critic/labels.h"
 #include "talon/critic/settings.h"
 #include "talon/deploy/session.h"
+#include "talon/experiments/scale.h"
 #include "talon/learn/partition.h"
 
 namespace talon::experiments {
 
-/// The scale presets of `talon dataset critic --scale`.
-struct LabelScale {
-  std::string name;  ///< "small" or "paper"
-  int scenes = 0;    ///< scenes
-};
-/// "small" (<= 1 h on a 2-core machine) or "paper" (the paper's ~227,600 labels); InputError
-/// for another name.
-LabelScale labelScale(const std::string& name);
+/// The scenes of a label collection at @p scale (see Scale).
+int labelScenes(Scale scale);
 
 /// Inputs of a label collection (the session gives the Online prior, the candidate pool and
 /// feature times of its critic settings, the deploy perturbations and the simulator).

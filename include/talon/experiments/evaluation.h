@@ -37,6 +37,17 @@ struct Evaluation {
   std::string plotter;
 };
 
+/// The files an Evaluation is written to: OUT.json, and OUT.md and OUT.png beside it.
+struct EvaluationFiles {
+  std::string json, markdown, figure;
+};
+/// Checks, before any work, that @p out ends in ".json", that it and its .md / .png siblings can
+/// be written (their folder is created) and that none of them is one of @p inputs; throws
+/// InputError otherwise.
+EvaluationFiles evaluationFiles(const std::string& out, const std::vector<std::string>& inputs);
+/// Writes @p e to @p files: the JSON, the Markdown and, when it has a plotter, the figure.
+void writeEvaluation(const EvaluationFiles& files, const Evaluation& e);
+
 /// Q1 (`talon eval init`): the named initializers (heuristic, offline, online) on the same
 /// conditions, optionally flown.
 Evaluation evalInit(const deploy::Session& session, const EvalRequest& request,

@@ -31,9 +31,6 @@ std::vector<ExecutionRun> runExecution(const deploy::Session& session,
                                        std::uint64_t seed, int threads,
                                        const std::function<void(int, int)>& progress = {});
 
-/// How the evaluations fly a candidate: stopped once its labels are decided.
-inline const deploy::FlyOptions kDecided{true, nullptr, {}};
-
 /// The study's summary and runs as JSON.
 nlohmann::ordered_json executionJson(const std::vector<ExecutionRun>& runs, std::uint64_t seed);
 /// The study's summary as a Markdown table.

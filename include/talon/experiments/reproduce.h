@@ -10,13 +10,14 @@
 #include <string>
 #include <vector>
 
+#include "talon/experiments/scale.h"
 #include "talon/learn/partition.h"
 
 namespace talon::experiments {
 
 /// What to reproduce.
 struct ReproduceOptions {
-  std::string scale = "small";  ///< small (2,000 scenes per experiment) or paper (5,000)
+  Scale scale = Scale::kSmall;  ///< 2,000 scenes per experiment or the paper's 5,000
   std::string out;              ///< output folder
   int jobs = 0;                 ///< threads per experiment (0: all cores)
   std::string update_doc;       ///< a Markdown file whose generated block is replaced
@@ -36,8 +37,7 @@ struct Experiment {
 };
 
 /// The experiments of @p scale writing under @p out, with @p jobs threads each.
-std::vector<Experiment> reproduceExperiments(const std::string& scale, const std::string& out,
-                                             int jobs);
+std::vector<Experiment> reproduceExperiments(Scale scale, const std::string& out, int jobs);
 
 /// How a run ended: 0, or the exit code of the experiment that failed with a message.
 struct ReproduceStatus {

@@ -8,7 +8,7 @@
 #include <functional>
 #include <string>
 
-#include "talon/core/schema.h"
+#include "talon/core/enum_names.h"
 #include "talon/core/types.h"
 #include "talon/scene/scene.h"
 

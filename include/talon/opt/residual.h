@@ -153,7 +153,7 @@ class SampledTerm {
 
 /// The whole-body state at the grasp time t_g.
 struct GraspState {
-  double t_g_s = 0.0;          ///< grasp time [s]
+  double grasp_time_s = 0.0;   ///< grasp time [s]
   Vec3 p_b = Vec3::Zero();     ///< platform position [m]
   Vec3 v_b = Vec3::Zero();     ///< platform velocity [m/s]
   Vec3 a_b = Vec3::Zero();     ///< platform acceleration [m/s^2]

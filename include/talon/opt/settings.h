@@ -63,10 +63,16 @@ struct LbfgsSettings {
   static const Schema<LbfgsSettings>& schema();
 };
 
+/// What tau_J bounds (calibration.test).
+enum class PassTest {
+  kObjective,  ///< J, the paper's reading
+  kPenalties,  ///< the penalty part of J: J minus the jerk energy and rho T
+};
+
 /// The calibration of the pass test, written by `talon calibrate --write`. tau_J has no
 /// default: a file without it is refused (every plan would pass).
 #define TALON_CALIBRATION_FIELDS(X)                                                   \
-  X(std::string, test, "objective", "", Range::unchecked(),                           \
+  X(PassTest, test, PassTest::kObjective, "", Range::unchecked(),                     \
     "what tau_J bounds: objective (J) or penalties (J minus jerk energy and rho T)")  \
   X(double, tau_J, std::numeric_limits<double>::quiet_NaN(), "", Range::unchecked(),  \
     "a trajectory passes when its tested quantity <= tau_J; > 0, required")           \
@@ -81,7 +87,7 @@ struct Calibration {
   TALON_DECLARE_FIELDS(TALON_CALIBRATION_FIELDS)
   static const Schema<Calibration>& schema();
   /// True when tau_J bounds the penalty part of J (test: penalties).
-  bool penaltiesOnly() const { return test == "penalties"; }
+  bool penaltiesOnly() const { return test == PassTest::kPenalties; }
 };
 
 /// Everything that defines the numerical objective and the solver (config/optimizer.yaml).
@@ -134,3 +140,8 @@ OptimizerSettings loadOptimizerSettings(const std::string& path);
 std::string defaultOptimizerPath();
 
 }  // namespace talon::opt
+
+template <>
+struct talon::EnumNames<talon::opt::PassTest> {
+  static constexpr const char* names[] = {"objective", "penalties"};
+};

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,13 +23,12 @@ struct CalibrationSettings {
   double sigma_m = 0.15;      ///< platform-waypoint perturbation [m] (see Perturbation)
   std::uint64_t seed = 1000;  ///< condition seed (the perturbations use seed + 1)
   int threads = 1;            ///< worker threads (results do not depend on it)
-  /// What tau_J bounds: "objective" (J) or "penalties" (J minus jerk energy and rho T); empty:
-  /// the optimizer file's current choice.
-  std::string test;
+  /// What tau_J bounds; none: the optimizer file's current choice.
+  std::optional<opt::PassTest> test;
 };
 
 /// Throws ConfigError naming the field when @p s is out of range (conditions < 10, negative
-/// perturbed runs, sigma not finite or outside [0, 10] m, unknown test).
+/// perturbed runs, sigma not finite or outside [0, 10] m).
 void checkCalibrationSettings(const CalibrationSettings& s);
 
 /// One calibration run.

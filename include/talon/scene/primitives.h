@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include "talon/core/enum_names.h"
 #include "talon/core/types.h"
 
 namespace talon::scene {
@@ -38,7 +39,9 @@ struct Primitive {
   }
 };
 
-/// Name of a shape ("box", "cylinder", "sphere").
-const char* shapeName(Shape shape);
-
 }  // namespace talon::scene
+
+template <>
+struct talon::EnumNames<talon::scene::Shape> {
+  static constexpr const char* names[] = {"box", "cylinder", "sphere"};
+};

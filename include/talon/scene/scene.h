@@ -42,6 +42,12 @@ struct GraspSpec {
   static const Schema<GraspSpec>& schema();
 };
 
+/// The families of task conditions (ConditionRanges::family).
+enum class ConditionFamily {
+  kLocal,    ///< the local range a grasp mission meets (distance, azimuth, height)
+  kThrough,  ///< the earlier straight swoop (start and end boxes)
+};
+
 /// The distribution of task conditions c = [start; end] (platform positions in the local frame,
 /// x along the approach). Family "local" (the default, the local range a mission meets): the
 /// start at a horizontal distance uniform in [start_distance_min_m, start_distance_max_m]
@@ -54,7 +60,7 @@ struct GraspSpec {
 /// [end_min_m, end_max_m]. Draws whose start or end collides with the scene are rejected (see
 /// ConditionSampler).
 #define TALON_CONDITION_FIELDS(X)                                                                  \
-  X(std::string, family, "local", "", Range::unchecked(), "local or through")                      \
+  X(ConditionFamily, family, ConditionFamily::kLocal, "", Range::unchecked(), "local or through")  \
   X(double, start_distance_min_m, 0.8, "m", Range::nonNegative(), "local: start distance, lower")  \
   X(double, start_distance_max_m, 2.5, "m", Range::positive(), "local: start distance, upper")     \
   X(double, start_azimuth_deg, 60.0, "deg", Range::closed(0.0, 180.0),                             \
@@ -77,7 +83,7 @@ struct ConditionRanges {
   TALON_DECLARE_FIELDS(TALON_CONDITION_FIELDS)
   static const Schema<ConditionRanges>& schema();
   /// True for the "through" family.
-  bool through() const { return family == "through"; }
+  bool through() const { return family == ConditionFamily::kThrough; }
 };
 
 /// Everything the planner knows about the world.
@@ -158,3 +164,8 @@ class ConditionSampler {
 };
 
 }  // namespace talon::scene
+
+template <>
+struct talon::EnumNames<talon::scene::ConditionFamily> {
+  static constexpr const char* names[] = {"local", "through"};
+};

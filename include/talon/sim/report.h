@@ -24,10 +24,10 @@ std::string outcomeLine(const Outcome& outcome);
 /// naming @p path otherwise.
 nlohmann::json readOutcomeFile(const std::string& path);
 
-/// The log as CSV, one row per logged instant, with a header line (kLogCsvHeader).
+/// The log as CSV, one row per logged instant, with a header line (logCsvHeader).
 std::string logCsv(const std::vector<LogRow>& log);
-/// The header line of logCsv (without the newline).
-extern const char* const kLogCsvHeader;
+/// The header line of logCsv (without the newline): the columns of TALON_LOG_FIELDS.
+const std::string& logCsvHeader();
 /// Reads a log written by logCsv (`talon simulate --log`): the header must be this build's, every
 /// row complete and finite, times increasing, the attitude a unit quaternion. Throws InputError
 /// naming @p path and the line.

@@ -17,7 +17,7 @@ namespace talon::sim {
   X(Vec3, velocity, (Vec3(7.0, 7.0, 9.0)), "1/s", Range::nonNegative(), "k_v")      \
   X(Vec3, integral, (Vec3(1.5, 1.5, 3.0)), "1/s^3", Range::nonNegative(),           \
     "k_i on the position error (payload, model error)")                             \
-  X(double, integral_limit_m_s, 0.6, "m/s^2", Range::nonNegative(),                 \
+  X(double, integral_limit_m_s2, 0.6, "m/s^2", Range::nonNegative(),                \
     "bound of the integral term's acceleration")                                    \
   X(Vec3, attitude, (Vec3(12.0, 12.0, 6.0)), "1/s", Range::nonNegative(),           \
     "k_R: attitude error -> body-rate command")                                     \

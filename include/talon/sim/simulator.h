@@ -14,6 +14,7 @@
 
 #include "talon/robot/robot_params.h"
 #include "talon/scene/scene.h"
+#include "talon/sim/log.h"
 #include "talon/sim/settings.h"
 #include "talon/traj/samples.h"
 
@@ -77,21 +78,6 @@ struct Outcome {
   double table_force_max_n = 0.0;      ///< largest filtered object-table force while held [N]
   double simulated_s = 0.0;            ///< simulated time [s]
   bool stopped_early = false;          ///< ended once decided (RunOptions::stop_when_decided)
-};
-
-/// One logged instant (at the reference rate).
-struct LogRow {
-  double t = 0.0;  ///< trajectory time [s] (negative during the settle phase)
-  Vec3 p_ref = Vec3::Zero(), p = Vec3::Zero();  ///< platform reference and actual [m]
-  Vec3 ee_ref_W = Vec3::Zero(),
-       ee_W = Vec3::Zero();      ///< end effector reference and actual (world) [m]
-  Vec3 object_W = Vec3::Zero();  ///< object position [m]
-  Vec3 joints = Vec3::Zero();    ///< servo angles [rad]
-  Mat3 R_WB = Mat3::Identity();  ///< platform attitude
-  double tilt_deg = 0.0;         ///< platform tilt [deg]
-  double thrust_n = 0.0;         ///< collective thrust [N]
-  double gripper = 0.0;          ///< finger closure [m] (0 = open)
-  int finger_contacts = 0;       ///< fingers touching the object (0..2)
 };
 
 /// Indices into the generated model, resolved from its names once per model (a copy of the

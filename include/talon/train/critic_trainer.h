@@ -23,7 +23,7 @@
 #include "talon/critic/labels.h"
 #include "talon/critic/settings.h"
 
-namespace talon::critic {
+namespace talon::train {
 
 /// The three terms of the loss and their weighted sum.
 struct CriticLoss {
@@ -32,7 +32,8 @@ struct CriticLoss {
 /// The loss of @p logits (N x 3) against @p labels (N x 3) with (complete, failed) row pairs
 /// @p pairs, weights from @p s (computed by LibTorch, as in training).
 CriticLoss criticLoss(const MatX& logits, const MatX& labels,
-                      const std::vector<std::pair<int, int>>& pairs, const TrainSettings& s);
+                      const std::vector<std::pair<int, int>>& pairs,
+                      const critic::TrainSettings& s);
 
 /// What training did, per member.
 struct CriticMemberReport {
@@ -44,27 +45,29 @@ struct CriticMemberReport {
 /// Trains the ensemble on rows @p train of (@p features, @p labels), pairs from @p scene,
 /// early-stopping on rows @p validation; the standardization comes from the training rows.
 /// @p progress (may be empty) gets (member, epoch, max_epochs).
-Critic trainCritic(const MatX& features, const MatX& labels, const VecX& scene,
-                   const std::vector<int>& train, const std::vector<int>& validation,
-                   const TrainSettings& s, const FeatureSettings& feature_settings,
-                   std::vector<CriticMemberReport>* report,
-                   const std::function<void(int, int, int)>& progress = {});
+critic::Critic trainCritic(const MatX& features, const MatX& labels, const VecX& scene,
+                           const std::vector<int>& train, const std::vector<int>& validation,
+                           const critic::TrainSettings& s,
+                           const critic::FeatureSettings& feature_settings,
+                           std::vector<CriticMemberReport>* report,
+                           const std::function<void(int, int, int)>& progress = {});
 
 /// The logits of member @p net for standardized input @p x through LibTorch (evaluation mode):
 /// the reference the Eigen critic is tested against.
-Vec3 torchCriticForward(const CriticNet& net, const VecX& x);
+Vec3 torchCriticForward(const critic::CriticNet& net, const VecX& x);
 
 /// Held-out quality of @p critic on rows @p rows of @p d: AUC and reliability of each head, the
 /// score's AUC for completion and its same-scene ranking accuracy.
-nlohmann::ordered_json criticQuality(const Critic& critic, const ScoreSettings& score,
-                                     const LabelDataset& d, const std::vector<int>& rows);
+nlohmann::ordered_json criticQuality(const critic::Critic& critic,
+                                     const critic::ScoreSettings& score,
+                                     const critic::LabelDataset& d, const std::vector<int>& rows);
 
 /// What `talon train critic` makes.
 struct CriticTraining {
-  Critic critic;  ///< the ensemble, calibrated, with its provenance
+  critic::Critic critic;  ///< the ensemble, calibrated, with its provenance
   std::vector<int> train, validation, calibration, test;  ///< the rows of each split
-  DeployReplay tau;                                       ///< the calibrated deployment replay
-  DeployReplay nominal;           ///< the Online nominal alone, for comparison
+  critic::DeployReplay tau;                               ///< the calibrated deployment replay
+  critic::DeployReplay nominal;   ///< the Online nominal alone, for comparison
   nlohmann::ordered_json report;  ///< split sizes, calibration, held-out quality, curves
 };
 
@@ -77,8 +80,8 @@ struct CriticTraining {
 /// calibration replay gave.
 std::string trainingLine(const CriticTraining& t);
 
-CriticTraining trainCriticOnLabels(const LabelDataset& labels, const std::string& data_path,
-                                   const CriticSettings& settings, int max_calls,
+CriticTraining trainCriticOnLabels(const critic::LabelDataset& labels, const std::string& data_path,
+                                   const critic::CriticSettings& settings, int max_calls,
                                    const std::function<void(int, int)>& progress = {});
 
-}  // namespace talon::critic
+}  // namespace talon::train

@@ -23,7 +23,7 @@
 #include "talon/learn/prior.h"
 #include "talon/planner/pipeline.h"
 
-namespace talon::learn {
+namespace talon::train {
 
 /// Statistics of one round.
 struct RoundStats {
@@ -36,13 +36,13 @@ struct RoundStats {
   double nominal_mean_iterations = 0.0;  ///< their mean iterations
   int buffer = 0;                        ///< replay buffer size after the round
   int total_selected = 0;                ///< targets selected in all rounds so far
-  int gate_calls = 0;                    ///< ExecutionGate::accept calls this round
+  int gate_calls = 0;                    ///< learn::ExecutionGate::accept calls this round
   double gate_nominal_rate = 0.0;        ///< accepted nominal candidates / passed ones
 };
 
 /// The progress detail of round @p r: K, sigma, the nominal candidates' J, pass rate and
 /// iterations, and the flights of an active @p gate.
-std::string roundLine(const RoundStats& r, const ExecutionGate& gate);
+std::string roundLine(const RoundStats& r, const learn::ExecutionGate& gate);
 
 /// The state of an evolution between rounds (what a checkpoint's manifest records).
 struct Checkpoint {
@@ -56,31 +56,32 @@ struct Checkpoint {
 /// with @p inputs (the run's fingerprint), then removes the files of earlier rounds. A kill at
 /// any moment leaves the previous or the new consistent state.
 void writeCheckpoint(const std::string& dir, const std::string& inputs, const Checkpoint& state,
-                     const TrajectoryPrior& prior, TrajectoryDataset* buffer);
+                     const learn::TrajectoryPrior& prior, learn::TrajectoryDataset* buffer);
 /// Reads the checkpoint in @p dir (none: std::nullopt; @p start_over discards it); refuses one
 /// whose fingerprint is not @p inputs or whose files do not match the manifest.
 std::optional<Checkpoint> readCheckpoint(const std::string& dir, const std::string& inputs,
-                                         bool start_over, TrajectoryPrior* prior,
-                                         TrajectoryDataset* buffer);
+                                         bool start_over, learn::TrajectoryPrior* prior,
+                                         learn::TrajectoryDataset* buffer);
 
 /// Runs Online Evolution from @p prior until settings.selected_target targets were selected.
 /// With a non-empty @p checkpoint_dir, a checkpoint is written after every round and an
 /// existing one of the same run is resumed (a resumed run gives the uninterrupted result bit
 /// for bit); @p start_over discards it. @p report (may be empty) is called after every round.
-TrajectoryPrior evolve(const TrajectoryPrior& prior, const planner::Pipeline& pipeline,
-                       const EvolutionSettings& settings, int threads,
-                       const std::string& checkpoint_dir, std::vector<RoundStats>* history,
-                       const std::function<void(const RoundStats&)>& report = {},
-                       const Partition& partition = {}, bool start_over = false,
-                       const ExecutionGate& gate = {});
+learn::TrajectoryPrior evolve(const learn::TrajectoryPrior& prior,
+                              const planner::Pipeline& pipeline,
+                              const learn::EvolutionSettings& settings, int threads,
+                              const std::string& checkpoint_dir, std::vector<RoundStats>* history,
+                              const std::function<void(const RoundStats&)>& report = {},
+                              const learn::Partition& partition = {}, bool start_over = false,
+                              const learn::ExecutionGate& gate = {});
 
 /// Replaces the offline training's metadata of @p online (evolved from @p offline, loaded from
 /// @p from_path) by the evolution's: kind, processes, source model and its data hash, selected
 /// inputs, rounds and seed; with an active @p gate, the gate and the evolution file
 /// @p evolution_file.
-void markOnline(TrajectoryPrior* online, const TrajectoryPrior& offline,
-                const std::string& from_path, const EvolutionSettings& settings,
+void markOnline(learn::TrajectoryPrior* online, const learn::TrajectoryPrior& offline,
+                const std::string& from_path, const learn::EvolutionSettings& settings,
                 const std::vector<RoundStats>& history, int processes,
-                const ExecutionGate& gate = {}, const std::string& evolution_file = "");
+                const learn::ExecutionGate& gate = {}, const std::string& evolution_file = "");
 
-}  // namespace talon::learn
+}  // namespace talon::train

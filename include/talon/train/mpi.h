@@ -5,10 +5,10 @@
 
 #include "talon/train/evolution.h"
 
-namespace talon::learn {
+namespace talon::train {
 
 /// The partition of this process: MPI-initialized with an MPI_Allreduce share when launched by
 /// mpirun with more than one rank, the single-process partition otherwise.
-Partition processPartition();
+learn::Partition processPartition();
 
-}  // namespace talon::learn
+}  // namespace talon::train

@@ -12,7 +12,7 @@
 #include "talon/planner/pipeline.h"
 #include "talon/train/trainer.h"
 
-namespace talon::learn {
+namespace talon::train {
 
 /// What generateOfflineDataset() did.
 struct OfflineDatasetStats {
@@ -24,16 +24,16 @@ struct OfflineDatasetStats {
 /// Plans conditions 0 .. n-1 of @p seed from the heuristic on @p threads threads and keeps the
 /// passing ones, in condition order (the result does not depend on the thread count).
 /// @p progress (may be empty) gets (done, total). Attributes record seed, count and tau_J.
-TrajectoryDataset generateOfflineDataset(const planner::Pipeline& pipeline, int conditions,
-                                         std::uint64_t seed, int threads,
-                                         OfflineDatasetStats* stats = nullptr,
-                                         const std::function<void(int, int)>& progress = {});
+learn::TrajectoryDataset generateOfflineDataset(const planner::Pipeline& pipeline, int conditions,
+                                                std::uint64_t seed, int threads,
+                                                OfflineDatasetStats* stats = nullptr,
+                                                const std::function<void(int, int)>& progress = {});
 
 /// The metadata of a prior trained offline on @p data (read from @p data_path): kind, data
 /// hash, file, seed, epochs, best epoch and validation MSE.
-std::map<std::string, std::string> offlineMetadata(const TrajectoryDataset& data,
+std::map<std::string, std::string> offlineMetadata(const learn::TrajectoryDataset& data,
                                                    const std::string& data_path,
                                                    const PriorTrainSettings& settings,
                                                    const PriorTrainReport& report);
 
-}  // namespace talon::learn
+}  // namespace talon::train

@@ -11,7 +11,7 @@
 
 #include "talon/learn/prior.h"
 
-namespace talon::learn {
+namespace talon::train {
 
 /// Settings of prior training (defaults: the paper's).
 struct PriorTrainSettings {
@@ -40,19 +40,20 @@ struct PriorTrainReport {
 void checkTrainSettings(const PriorTrainSettings& s);
 
 /// Trains a prior from scratch on (c, z) rows; @p progress (may be empty) gets (epoch, max).
-TrajectoryPrior trainPrior(const MatX& conditions, const MatX& z,
-                           const PriorTrainSettings& settings, PriorTrainReport* report,
-                           const std::function<void(int, int)>& progress = {});
+learn::TrajectoryPrior trainPrior(const MatX& conditions, const MatX& z,
+                                  const PriorTrainSettings& settings, PriorTrainReport* report,
+                                  const std::function<void(int, int)>& progress = {});
 
 /// Regression updates of an existing prior on (c, z) rows in its own normalization (Online
 /// Evolution's replay updates): @p steps mini-batches of @p batch_size drawn with @p seed,
 /// Adam with @p learning_rate and @p weight_decay (fresh moments). Returns the updated prior.
-TrajectoryPrior updatePrior(const TrajectoryPrior& prior, const MatX& conditions, const MatX& z,
-                            int steps, int batch_size, double learning_rate, double weight_decay,
-                            double dropout, std::uint64_t seed, int threads = 2);
+learn::TrajectoryPrior updatePrior(const learn::TrajectoryPrior& prior, const MatX& conditions,
+                                   const MatX& z, int steps, int batch_size, double learning_rate,
+                                   double weight_decay, double dropout, std::uint64_t seed,
+                                   int threads = 2);
 
 /// Evaluates @p mlp through LibTorch (evaluation mode) for input @p x: the reference the Eigen
 /// MLP is tested against.
-VecX torchForward(const Mlp& mlp, const VecX& x);
+VecX torchForward(const learn::Mlp& mlp, const VecX& x);
 
-}  // namespace talon::learn
+}  // namespace talon::train

@@ -11,6 +11,13 @@
 
 namespace talon::traj {
 
+/// The grasp time t_g = T_1 + ... + T_g [s] of the piece @p durations (any Eigen vector
+/// expression) with 1-based grasp waypoint @p grasp_waypoint: the one definition of t_g.
+template <class V>
+double graspTime(const V& durations, int grasp_waypoint) {
+  return durations.head(grasp_waypoint).sum();
+}
+
 /// Offsets into z for M pieces and the 1-based grasp waypoint g (t_g = T_1 + ... + T_g).
 class ZLayout {
  public:
@@ -69,8 +76,8 @@ class ZLayout {
   bool isDuration(int k) const { return k >= durationOffset(); }
   /// True when entry k is a platform coordinate (false for end-effector entries and durations).
   bool isPlatform(int k) const { return k < durationOffset() && k % kWaypointDim < 3; }
-  /// The grasp time t_g = T_1 + ... + T_g of z [s].
-  double graspTime(const VecX& z) const { return z.segment(durationOffset(), grasp_).sum(); }
+  /// The grasp time t_g of z [s] (traj::graspTime).
+  double graspTime(const VecX& z) const { return traj::graspTime(durations(z), grasp_); }
 
  private:
   int pieces_;
