@@ -231,7 +231,7 @@ void registerLearnCommands(CLI::App& app) {
                      "Selected optimizer inputs to collect (default: the config's)");
   evolve->add_option("--out", e->out, "Output model (safetensors)")->required();
   evolve->add_option("--checkpoint", e->checkpoint,
-                     "train::Checkpoint directory (default: OUT.checkpoint); resumed if present");
+                     "Checkpoint directory (default: OUT.checkpoint); resumed if present");
   evolve->add_option("--jobs", e->jobs, "Threads (default: all cores)");
   evolve->add_flag("--restart", e->restart,
                    "Discard an existing checkpoint and start over (a checkpoint of other inputs "

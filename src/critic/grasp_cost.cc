@@ -18,8 +18,7 @@ EacGraspCost::EacGraspCost(std::shared_ptr<const Critic> critic, const ScoreSett
                     critic_->inputSize(), map_.size()));
 }
 
-opt::GraspCost::Value EacGraspCost::evaluate(const opt::ProblemModel&,
-                                             const scene::Condition& condition,
+opt::GraspCost::Value EacGraspCost::evaluate(const scene::Condition& condition,
                                              const traj::MincoS3& minco, const VecX& z,
                                              const Gradient* gradient) const {
   const VecX psi = map_.ofBuilt(condition, z, minco);

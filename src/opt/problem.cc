@@ -253,9 +253,9 @@ double ProblemModel::evaluate(const scene::Condition& condition, const VecX& x, 
     if (grad != nullptr) {
       grad_z_direct = VecX::Zero(z.size());
       const GraspCost::Gradient g{&grad_c, &grad_T, &grad_z_direct};
-      value = grasp_cost_->evaluate(*this, condition, minco, z, &g);
+      value = grasp_cost_->evaluate(condition, minco, z, &g);
     } else {
-      value = grasp_cost_->evaluate(*this, condition, minco, z, nullptr);
+      value = grasp_cost_->evaluate(condition, minco, z, nullptr);
     }
     terms[static_cast<int>(Term::kGraspLearned)] = value.grasp;
     terms[static_cast<int>(Term::kSupport)] = value.support;

@@ -3,6 +3,8 @@
 // direction (`eq:grasp_orientation_penalty`).
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include "talon/opt/terms.h"
 
@@ -22,48 +24,47 @@ double thrustDirectionError(const GraspState& g, const Vec3& o_des_W) {
 
 namespace {
 
-/// J_pe = lambda_e ||p_e(t_g) - p_des||^2 (J^(1) on).
-class GraspPosition final : public GraspTerm {
+/// J = lambda ||q_e(t_g) - q_des||^2 on a world end-effector quantity q_e: the position (J_pe,
+/// J^(1) on) or the velocity (J_ve with S_v = I, J^(2) on).
+class GraspMatch final : public GraspTerm {
  public:
-  GraspPosition(const Vec3& p_des_W, double lambda) : p_des_W_(p_des_W), lambda_(lambda) {}
-  Term category() const override { return Term::kGraspPosition; }
-  int level() const override { return 1; }
+  using Quantity = Vec3 robot::EndEffectorState::*;
+  using Slot = Vec3 GraspGradient::*;
+  /// Check @p key (rank = @p level) fails with @p failure above criteria.*@p threshold.
+  GraspMatch(Term category, int level, Quantity quantity, Slot slot, const Vec3& target_W,
+             double lambda, std::string key, std::string failure, double UsableCriteria::*threshold)
+      : category_(category),
+        level_(level),
+        quantity_(quantity),
+        slot_(slot),
+        target_W_(target_W),
+        lambda_(lambda),
+        key_(std::move(key)),
+        failure_(std::move(failure)),
+        threshold_(threshold) {}
+  Term category() const override { return category_; }
+  int level() const override { return level_; }
   CheckSpec check(const UsableCriteria& criteria) const override {
-    return {"grasp_position_m", CheckKind::kError, 1, "grasp position error {:.4f} m",
-            criteria.position_m};
+    return {key_, CheckKind::kError, level_, failure_, criteria.*threshold_};
   }
   double penalize(const GraspState& g, GraspGradient* grad) const override {
-    const Vec3 dp = g.ee.p_W - p_des_W_;
-    grad->p_e_W += 2.0 * lambda_ * dp;
-    return lambda_ * dp.squaredNorm();
+    const Vec3 d = g.ee.*quantity_ - target_W_;
+    grad->*slot_ += 2.0 * lambda_ * d;
+    return lambda_ * d.squaredNorm();
   }
-  double measure(const GraspState& g) const override { return graspPositionError(g, p_des_W_); }
+  double measure(const GraspState& g) const override {
+    return (g.ee.*quantity_ - target_W_).norm();
+  }
 
  private:
-  Vec3 p_des_W_;
+  Term category_;
+  int level_;
+  Quantity quantity_;
+  Slot slot_;
+  Vec3 target_W_;
   double lambda_;
-};
-
-/// J_ve = lambda_v ||v_e(t_g) - v_des||^2 (S_v = I; J^(2) on).
-class GraspVelocity final : public GraspTerm {
- public:
-  GraspVelocity(const Vec3& v_des_W, double lambda) : v_des_W_(v_des_W), lambda_(lambda) {}
-  Term category() const override { return Term::kGraspVelocity; }
-  int level() const override { return 2; }
-  CheckSpec check(const UsableCriteria& criteria) const override {
-    return {"grasp_velocity_m_s", CheckKind::kError, 2, "grasp velocity error {:.3f} m/s",
-            criteria.velocity_m_s};
-  }
-  double penalize(const GraspState& g, GraspGradient* grad) const override {
-    const Vec3 dv = g.ee.v_W - v_des_W_;
-    grad->v_e_W += 2.0 * lambda_ * dv;
-    return lambda_ * dv.squaredNorm();
-  }
-  double measure(const GraspState& g) const override { return graspVelocityError(g, v_des_W_); }
-
- private:
-  Vec3 v_des_W_;
-  double lambda_;
+  std::string key_, failure_;
+  double UsableCriteria::*threshold_;
 };
 
 /// J_oe = lambda_o ||f - ||f|| o_des||^2 with f = a + g e3, the thrust per unit mass (so that
@@ -95,8 +96,14 @@ class GraspOrientation final : public GraspTerm {
 
 GraspTerms graspTerms(const TermContext& c) {
   const OptimizerSettings& s = c.settings;
-  return {std::make_shared<GraspPosition>(c.scene.graspPoint(), s.grasp_position_weight),
-          std::make_shared<GraspVelocity>(c.scene.grasp.v_des_W_m_s, s.grasp_velocity_weight),
+  return {std::make_shared<GraspMatch>(
+              Term::kGraspPosition, 1, &robot::EndEffectorState::p_W, &GraspGradient::p_e_W,
+              c.scene.graspPoint(), s.grasp_position_weight, "grasp_position_m",
+              "grasp position error {:.4f} m", &UsableCriteria::position_m),
+          std::make_shared<GraspMatch>(
+              Term::kGraspVelocity, 2, &robot::EndEffectorState::v_W, &GraspGradient::v_e_W,
+              c.scene.grasp.v_des_W_m_s, s.grasp_velocity_weight, "grasp_velocity_m_s",
+              "grasp velocity error {:.3f} m/s", &UsableCriteria::velocity_m_s),
           std::make_shared<GraspOrientation>(c.scene.grasp.o_des_W, c.robot.platform.gravity_m_s2,
                                              s.grasp_orientation_weight)};
 }

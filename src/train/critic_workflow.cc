@@ -62,7 +62,7 @@ nlohmann::ordered_json criticQuality(const critic::Critic& c, const critic::Scor
     heads[critic::headName(h)] = {{"auc", critic::rocAuc(mean.col(h), y.col(h))},
                                   {"positive_rate", y.col(h).mean()},
                                   {"ece", critic::expectedCalibrationError(bins)},
-                                  {"critic::reliability", jb}};
+                                  {"reliability", jb}};
   }
   const critic::PairRanking pr = critic::pairRanking(s, y.col(complete), scene);
   return {{"rows", n},

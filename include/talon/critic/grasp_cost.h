@@ -33,8 +33,7 @@ class EacGraspCost final : public opt::GraspCost {
   EacGraspCost(std::shared_ptr<const Critic> critic, const ScoreSettings& score,
                const CostSettings& cost, FeatureMap map);
 
-  Value evaluate(const opt::ProblemModel& model, const scene::Condition& condition,
-                 const traj::MincoS3& minco, const VecX& z,
+  Value evaluate(const scene::Condition& condition, const traj::MincoS3& minco, const VecX& z,
                  const Gradient* gradient) const override;
 
   const Critic& critic() const { return *critic_; }

@@ -53,11 +53,10 @@ class GraspCost {
     double grasp = 0.0;    ///< Term::kGraspLearned
     double support = 0.0;  ///< Term::kSupport
   };
-  /// Cost of the trajectory of @p z for @p condition, already built into @p minco by @p model.
+  /// Cost of the trajectory of @p z for @p condition, already built into @p minco.
   /// Thread-safe.
-  virtual Value evaluate(const ProblemModel& model, const scene::Condition& condition,
-                         const traj::MincoS3& minco, const VecX& z,
-                         const Gradient* gradient) const = 0;
+  virtual Value evaluate(const scene::Condition& condition, const traj::MincoS3& minco,
+                         const VecX& z, const Gradient* gradient) const = 0;
 };
 
 /// A plan's platform start and end in the world frame [m].
