@@ -167,3 +167,26 @@ TEST(Schema, SimulatorPhysicsComeFromTheFile) {
 }
 }  // namespace
 }  // namespace talon
+
+namespace talon {
+namespace {
+
+// A choice is read and written by name; a name outside the enum's is a ConfigError listing the
+// choices, and the written file reads back to the same value.
+TEST(Schema, ChoicesAreReadAndWrittenByName) {
+  opt::OptimizerSettings o = opt::loadOptimizerSettings(config("optimizer.yaml"));
+  EXPECT_EQ(o.calibration.test, opt::PassTest::kPenalties);
+  YamlReader bad = YamlReader::fromString("calibration: {test: jerk}\n", "opt.yaml");
+  EXPECT_EQ(test::configErrorOf([&] { opt::OptimizerSettings::schema().read(bad, o); }),
+            "opt.yaml: calibration.test must be objective or penalties (got 'jerk')");
+  o.calibration.test = opt::PassTest::kObjective;
+  const std::string text = opt::OptimizerSettings::schema().yaml(o, "");
+  EXPECT_NE(text.find("test: \"objective\""), std::string::npos) << text;
+  YamlReader r = YamlReader::fromString(text, "written.yaml");
+  opt::OptimizerSettings back;
+  opt::OptimizerSettings::schema().read(r, back);
+  EXPECT_EQ(back.calibration.test, opt::PassTest::kObjective);
+}
+
+}  // namespace
+}  // namespace talon

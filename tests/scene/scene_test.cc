@@ -132,6 +132,9 @@ TEST(Scene, BadFilesNameTheField) {
   };
   EXPECT_NE(message("object:\n  size_m: [0.1, -0.1, 0.1]\n").find("object.size_m: must be > 0"),
             std::string::npos);
+  EXPECT_NE(message("conditions:\n  family: far\n")
+                .find("conditions.family must be local or through (got 'far')"),
+            std::string::npos);
   EXPECT_NE(message("obstacles:\n  - {type: cone}\n").find("must be box, cylinder or sphere"),
             std::string::npos);
   EXPECT_NE(message("grasp:\n  o_des_W: [0, 0, 2]\n").find("grasp.o_des_W: must be a unit vector"),
