@@ -35,8 +35,9 @@ object_width_max_m: 0.07
 
 contact_window_before_s: 0.15  # contact = both fingers on the object within [t_g - before, t_g + after]
 contact_window_after_s: 0.4
-lift_height_m: 0.02          # lift = object raised 2 cm while held by both fingers
-complete_height_m: 0.05      # complete = raised 5 cm, held by both fingers and clear of the scene at the end
+lift_height_m: 0.005         # lift = object raised 5 mm off its support while held by both pads
+                             # (complete = still held by both pads at the end, clear of the scene,
+                             # no robot collision, pad hit, crash or pressing)
 table_force_filter_s: 0.05   # the pressing force is averaged over this (contact-solver spikes excluded)
 table_force_limit_n: 30.0    # object-table force above this: pressed in by more than friction can (2 x 1.0 x 10.4 N + 4.5 N weight = 25 N)
 crash_tilt_deg: 75.0

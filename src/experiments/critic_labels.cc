@@ -272,6 +272,8 @@ LabelDataset mergeLabels(const deploy::Session& session, const LabelJob& job) {
   for (int s = 0; s < critic::kCandidateSources; ++s)
     sources += fmt::format("{}{}={}", s ? "," : "", s,
                            critic::candidateSourceName(static_cast<CandidateSource>(s)));
+  static_assert(critic::kFlownFailures == static_cast<int>(sim::Failure::kTimeBudget) + 1,
+                "the critic's failure codes are sim::Failure kNone .. kTimeBudget");
   failures = fmt::format("{}=not_flown", critic::kNotFlownCode);
   for (int k = 0; k < critic::kFlownFailures; ++k)
     failures += fmt::format(",{}={}", k, sim::failureName(static_cast<sim::Failure>(k)));

@@ -192,10 +192,10 @@ nlohmann::ordered_json graspCostJson(const std::vector<GraspCostScene>& scenes,
     if (!a) {
       ++recovered;
       const sim::Failure f = s.pvo.outcome.failure;
-      name = f == sim::Failure::kNoContact         ? "recovered from no_contact"
-             : f == sim::Failure::kLostAfterPickup ? "recovered from lost_after_pickup"
-             : f == sim::Failure::kKnockedOff      ? "recovered from knocked_off"
-                                                   : "recovered from other failures";
+      name = f == sim::Failure::kNoContact || f == sim::Failure::kDropped ||
+                     f == sim::Failure::kPushedObject || f == sim::Failure::kNotLifted
+                 ? std::string("recovered from ") + sim::failureName(f)
+                 : "recovered from other failures";
     } else {
       ++harmed;
       name = "harmed";

@@ -14,8 +14,6 @@ void checkSim(const FieldCheck& c, const SimSettings& s) {
   c.require(s.friction_max >= s.friction_min, "friction_max", "must be >= friction_min");
   c.require(s.object_width_max_m >= s.object_width_min_m, "object_width_max_m",
             "must be >= object_width_min_m");
-  c.require(s.complete_height_m >= s.lift_height_m, "complete_height_m",
-            "must be >= lift_height_m");
 }
 }  // namespace
 TALON_DEFINE_SCHEMA_WITH_RELATIONS(SimSettings, TALON_SIM_FIELDS, checkSim)

@@ -18,29 +18,7 @@
 namespace talon::sim {
 
 const char* failureName(Failure f) {
-  switch (f) {
-    case Failure::kNone:
-      return "none";
-    case Failure::kNoContact:
-      return "no_contact";
-    case Failure::kKnockedOff:
-      return "knocked_off";
-    case Failure::kLostAfterPickup:
-      return "lost_after_pickup";
-    case Failure::kPressed:
-      return "pressed_into_table";
-    case Failure::kRobotCollision:
-      return "robot_collision";
-    case Failure::kCrash:
-      return "crash";
-    case Failure::kDiverged:
-      return "diverged";
-    case Failure::kTimeBudget:
-      return "time_budget";
-    case Failure::kNotFlown:
-      return "not_flown";
-  }
-  return "?";
+  return enumName(f);
 }
 
 SceneSample SceneSample::draw(const SimSettings& s, std::uint64_t seed) {
@@ -152,6 +130,7 @@ namespace {
 /// touch the object; any other robot contact, with the object or the scene, is a collision.
 struct Contacts {
   bool finger_on[2] = {false, false};  ///< each finger pad touching the object
+  std::string pad_hit;                 ///< "<pad> hit the <geom>": a pad on the scene ("" = none)
   std::string robot_hit;               ///< "<robot body> hit the <geom>" ("" = none)
   bool object_on_scene = false;        ///< the object touches a table, an obstacle or the ground
   double object_table_force_n = 0.0;   ///< normal force between object and scene [N]
@@ -183,6 +162,9 @@ Contacts contactsOf(const mjModel* m, const mjData* d, const ModelIds& ids) {
       const bool finger = g1 == ids.finger_geom[0] || g1 == ids.finger_geom[1];
       if (finger && other_object) {
         c.finger_on[g1 == ids.finger_geom[0] ? 0 : 1] = true;
+      } else if (finger) {
+        if (c.pad_hit.empty())
+          c.pad_hit = fmt::format("{} hit the {}", geomName(m, g1), geomName(m, g2));
       } else if (c.robot_hit.empty()) {
         c.robot_hit = fmt::format("{} hit the {}", mj_id2name(m, mjOBJ_BODY, b1),
                                   other_object ? "object" : geomName(m, g2));
@@ -383,7 +365,11 @@ class Rollout {
     const Contacts c = contactsOf(m_.get(), d_.get(), ids_);
     if (!c.robot_hit.empty() && !collided_) {
       collided_ = true;
-      out_.detail = c.robot_hit;
+      if (!pad_hit_) out_.detail = c.robot_hit;
+    }
+    if (!c.pad_hit.empty() && !pad_hit_) {
+      pad_hit_ = true;
+      if (!collided_) out_.detail = c.pad_hit;
     }
     // Pressing counts while the gripper holds the object (a dropped box's impact does not), as
     // a force sustained over the filter time (single-step contact-solver spikes do not).
@@ -488,9 +474,8 @@ class Rollout {
     const bool held_end = !diverged_ && end.held() && !end.object_on_scene;
     const Vec3 object_end = bodyPosition(d_.get(), ids_.object_body);
     out_.lift = out_.contact && lifted_;
-    out_.complete = out_.lift && held_end &&
-                    out_.object_lift_max_m >= settings_.complete_height_m && !crashed_ &&
-                    !diverged_ && !collided_ && !pressed_ && !timed_out_;
+    out_.complete = out_.lift && held_end && !crashed_ && !diverged_ && !collided_ && !pad_hit_ &&
+                    !pressed_ && !timed_out_;
     const double displaced = (object_end - object0_).norm();
     if (timed_out_)
       out_.failure = Failure::kTimeBudget;
@@ -500,18 +485,25 @@ class Rollout {
       out_.failure = Failure::kCrash;
     else if (collided_)
       out_.failure = Failure::kRobotCollision;
+    else if (pad_hit_)
+      out_.failure = Failure::kPadHitTable;
     else if (pressed_)
-      out_.failure = Failure::kPressed;
+      out_.failure = Failure::kPressedIntoTable;
     else if (out_.complete)
       out_.failure = Failure::kNone;
     else if (out_.lift)
-      out_.failure = Failure::kLostAfterPickup;
-    else if (displaced > 0.02 || ever_held_ || out_.contact)
-      out_.failure = Failure::kKnockedOff;
+      out_.failure = Failure::kDropped;
+    else if (out_.contact)
+      out_.failure = Failure::kNotLifted;
+    else if (displaced > 0.02 || ever_held_)
+      out_.failure = Failure::kPushedObject;
     else
       out_.failure = Failure::kNoContact;
-    if (out_.detail.empty() && out_.failure == Failure::kKnockedOff)
+    if (out_.detail.empty() && out_.failure == Failure::kPushedObject)
       out_.detail = fmt::format("object moved {:.3f} m", displaced);
+    if (out_.detail.empty() && out_.failure == Failure::kNotLifted)
+      out_.detail = fmt::format("highest rise {:.4f} m < lift_height_m {} m",
+                                out_.object_lift_max_m, settings_.lift_height_m);
     return out_;
   }
 
@@ -536,7 +528,7 @@ class Rollout {
   int log_every_ = 1;
   int steps_ = 0;
   bool closing_ = false, crashed_ = false, diverged_ = false, lifted_ = false, ever_held_ = false;
-  bool collided_ = false, pressed_ = false;
+  bool collided_ = false, pad_hit_ = false, pressed_ = false;
   bool timed_out_ = false;   // the wall-time budget ran out
   double pressing_n_ = 0.0;  // filtered object-table force while held [N]
   double err2_sum_ = 0.0;

@@ -155,7 +155,7 @@ TEST(Schema, SimulatorPhysicsComeFromTheFile) {
   EXPECT_NEAR(s.gripperForceN(), 0.52 * 0.3 / 0.015, 1e-12);
   EXPECT_GE(s.placement_offset_m, 0.015);
   EXPECT_GE(s.object_yaw_deg, 15.0);
-  EXPECT_DOUBLE_EQ(s.complete_height_m, 0.05);
+  EXPECT_DOUBLE_EQ(s.lift_height_m, 0.005);
   const auto rows = sim::SimSettings::schema().rows(s);
   for (const char* key :
        {"gripper_servo_stall_torque_nm", "placement_offset_m", "object_yaw_deg"}) {

@@ -122,30 +122,31 @@ TEST_F(SimulatorTest, GraspWaypointMovedSidewaysMissesTheObject) {
   const Outcome o = simulator_->run(referenceOf(problem, z), 1);
   EXPECT_FALSE(o.contact) << failureName(o.failure);
   EXPECT_FALSE(o.complete);
+  EXPECT_TRUE(o.failure == Failure::kNoContact || o.failure == Failure::kPushedObject)
+      << failureName(o.failure) << " " << o.detail;
 }
 
-TEST_F(SimulatorTest, HardAccelerationAfterTheGraspLosesTheObject) {
-  const opt::ProblemModel problem(robot_, *scene_,
-                                  opt::loadOptimizerSettings(opt::defaultOptimizerPath()));
-  const VecX z = plannedZ(problem);
+// The planned reference of @p z up to t_g + @p after, then one rest-to-rest piece of
+// @p seconds moving the platform by @p move_W (the arm holds its pose).
+Reference spliced(const opt::ProblemModel& problem, const scene::Condition& c, const VecX& z,
+                  double after, const Vec3& move_W, double seconds) {
   traj::MincoS3 planned;
-  problem.buildTrajectory(demo(), z, &planned);
+  problem.buildTrajectory(c, z, &planned);
   const double t_g = problem.graspTime(z);
-  // The planned grasp, then from t_g + 0.3 s a 1.0 m climb in 0.9 s (~7 m/s^2 peak, beyond
-  // what the fingers' friction can hold for the object's weight).
-  const double t_splice = t_g + 0.3;
+  const double t_splice = t_g + after;
   Mat63 head, tail = Mat63::Zero();
   for (int d = 0; d < 3; ++d)
     head.col(d) = planned.derivative(t_splice, d);
-  tail.col(0) = head.col(0) + (Vec6() << 0, 0, 1.0, 0, 0, 0).finished();
-  traj::MincoS3 climb;
-  climb.reset(head, tail, 1);
-  climb.generate(Mat6X(6, 0), VecX::Constant(1, 0.9));
+  tail.col(0) = head.col(0);
+  tail.col(0).head<3>() += move_W;
+  traj::MincoS3 piece;
+  piece.reset(head, tail, 1);
+  piece.generate(Mat6X(6, 0), VecX::Constant(1, seconds));
   Reference r = Reference::fromMinco(planned, t_g);
   const std::size_t keep = static_cast<std::size_t>(std::round(t_splice * r.rate_hz));
   for (auto* v : {&r.p_b, &r.v_b, &r.a_b, &r.j_b, &r.p_D, &r.v_D})
     v->resize(keep);
-  const Reference tail_ref = Reference::fromMinco(climb, 0.0, r.rate_hz);
+  const Reference tail_ref = Reference::fromMinco(piece, 0.0, r.rate_hz);
   for (std::size_t k = 1; k < tail_ref.p_b.size(); ++k) {
     r.p_b.push_back(tail_ref.p_b[k]);
     r.v_b.push_back(tail_ref.v_b[k]);
@@ -154,13 +155,75 @@ TEST_F(SimulatorTest, HardAccelerationAfterTheGraspLosesTheObject) {
     r.p_D.push_back(tail_ref.p_D[k]);
     r.v_D.push_back(tail_ref.v_D[k]);
   }
-  const Outcome o = simulator_->run(r, 1);
+  return r;
+}
+
+// dropped: the planned grasp, then from t_g + 0.3 s a 1.0 m climb in 0.9 s (~7 m/s^2 peak,
+// beyond what the pads' friction can hold for the object's weight).
+TEST_F(SimulatorTest, HardAccelerationAfterTheGraspDropsTheObject) {
+  const opt::ProblemModel problem(robot_, *scene_,
+                                  opt::loadOptimizerSettings(opt::defaultOptimizerPath()));
+  const VecX z = plannedZ(problem);
+  const Outcome o = simulator_->run(spliced(problem, demo(), z, 0.3, Vec3(0, 0, 1.0), 0.9), 1);
   EXPECT_TRUE(o.contact);
   EXPECT_TRUE(o.lift);
   EXPECT_FALSE(o.complete);
-  EXPECT_EQ(o.failure, Failure::kLostAfterPickup) << failureName(o.failure) << " " << o.detail;
+  EXPECT_EQ(o.failure, Failure::kDropped) << failureName(o.failure) << " " << o.detail;
   // The same grasp without the climb keeps the object.
   EXPECT_TRUE(simulator_->run(referenceOf(problem, z), 1).complete);
+}
+
+// not_lifted: the planned grasp, then the platform slides 0.3 m on at the grasp height: the box
+// is held by both pads but never leaves the table.
+TEST_F(SimulatorTest, AGraspThatNeverRisesIsNotLifted) {
+  const opt::ProblemModel problem(robot_, *scene_,
+                                  opt::loadOptimizerSettings(opt::defaultOptimizerPath()));
+  const VecX z = plannedZ(problem);
+  const Outcome o = simulator_->run(spliced(problem, demo(), z, 0.05, Vec3(0.3, 0, 0), 1.5), 1);
+  EXPECT_TRUE(o.contact);
+  EXPECT_FALSE(o.lift);
+  EXPECT_FALSE(o.complete);
+  EXPECT_LT(o.object_lift_max_m, loadSimSettings(defaultSimPath()).lift_height_m);
+  EXPECT_EQ(o.failure, Failure::kNotLifted) << failureName(o.failure) << " " << o.detail;
+}
+
+// pressed_into_table: the planned grasp, then the platform sinks 3 cm and stays there, pushing
+// the held box into the table through the pads' friction. That force is bounded by the grip
+// (2 pads x friction x gripperForceN, ~17 N, under the shipped 30 N limit), so the test uses a
+// 5 N limit to construct the case.
+TEST_F(SimulatorTest, PushingTheHeldBoxDownIsPressedIntoTable) {
+  const opt::ProblemModel problem(robot_, *scene_,
+                                  opt::loadOptimizerSettings(opt::defaultOptimizerPath()));
+  const VecX z = plannedZ(problem);
+  SimSettings strict = loadSimSettings(defaultSimPath());
+  strict.table_force_limit_n = 5.0;
+  const Simulator simulator(robot_, *scene_, strict);
+  const Outcome o = simulator.run(spliced(problem, demo(), z, 0.05, Vec3(0, 0, -0.03), 0.8), 1);
+  EXPECT_TRUE(o.contact);
+  EXPECT_FALSE(o.complete);
+  EXPECT_GT(o.table_force_max_n, strict.table_force_limit_n);
+  EXPECT_EQ(o.failure, Failure::kPressedIntoTable) << failureName(o.failure) << " " << o.detail;
+}
+
+// pad_hit_table: hovering ever lower over a free part of the table, the first contact is a
+// finger pad's (the lowest part of the robot), named as such; lower still, the robot's body.
+TEST_F(SimulatorTest, APadOnTheTableIsPadHitTable) {
+  double first_hit_z = 0.0;
+  Outcome first;
+  for (double z = 1.10; z > 0.75; z -= 0.01) {
+    const Outcome o = simulator_->hover(Vec3(0.2, 0.2, z), 1.0);
+    if (o.failure == Failure::kPadHitTable || o.failure == Failure::kRobotCollision) {
+      first_hit_z = z;
+      first = o;
+      break;
+    }
+  }
+  ASSERT_GT(first_hit_z, 0.0) << "no contact down to the table top";
+  EXPECT_EQ(first.failure, Failure::kPadHitTable) << first.detail;
+  EXPECT_NE(first.detail.find("hit the table"), std::string::npos) << first.detail;
+  EXPECT_FALSE(first.complete);
+  const Outcome low = simulator_->hover(Vec3(0.2, 0.2, first_hit_z - 0.10), 1.0);
+  EXPECT_EQ(low.failure, Failure::kRobotCollision) << failureName(low.failure) << " " << low.detail;
 }
 
 TEST_F(SimulatorTest, TrajectoryIntoTheTableIsARobotCollision) {
@@ -209,7 +272,9 @@ TEST_F(SimulatorTest, OneFingerTouchingIsNotComplete) {
   layout.platform(z, layout.graspWaypoint() - 1).y() += 0.045;
   const Outcome o = simulator_->run(referenceOf(problem, z), 1);
   EXPECT_FALSE(o.complete) << o.detail;
-  EXPECT_FALSE(o.lift && o.contact && o.failure == Failure::kNone);
+  EXPECT_FALSE(o.contact);
+  // pushed_object: one pad moved the box without the other holding it.
+  EXPECT_EQ(o.failure, Failure::kPushedObject) << failureName(o.failure) << " " << o.detail;
 }
 
 }  // namespace

@@ -67,7 +67,7 @@ struct LabelDataset {
 inline constexpr int kNotFlownCode = -1;
 /// The failure codes of flown candidates, 0 .. kFlownFailures - 1 (sim::Failure kNone ..
 /// kTimeBudget).
-inline constexpr int kFlownFailures = 9;
+inline constexpr int kFlownFailures = 11;
 /// The candidate sources 0 .. kCandidateSources - 1.
 inline constexpr int kCandidateSources = 5;
 

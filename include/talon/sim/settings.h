@@ -74,10 +74,9 @@ struct ControllerGains {
     "contact must happen within [t_g - before, t_g + after]")                                  \
   X(double, contact_window_after_s, 0.4, "s", Range::closed(0.0, 5.0),                         \
     "see contact_window_before_s")                                                             \
-  X(double, lift_height_m, 0.02, "m", Range::positive(),                                       \
-    "lift: the object rose this far above its start while held by both fingers")               \
-  X(double, complete_height_m, 0.05, "m", Range::positive(),                                   \
-    "complete: the held object rose this far and is held, clear of the scene, at the end")     \
+  X(double, lift_height_m, 0.005, "m", Range::positive(),                                      \
+    "lift: the object raised this far off its support while held by both pads (complete: "    \
+    "still held by both pads at the end, clear of the scene, no collision, crash or pressing)") \
   X(double, table_force_filter_s, 0.05, "s", Range::positive(),                                \
     "time constant over which the pressing force is averaged")                                 \
   X(double, table_force_limit_n, 30.0, "N", Range::positive(),                                 \

@@ -37,26 +37,29 @@ struct SceneSample {
   static SceneSample draw(const SimSettings& settings, std::uint64_t seed);
 };
 
-/// Why a rollout failed.
+/// Why a rollout failed: what happened, in the order a failure is named when several did
+/// (the first of time budget, diverged, crash, robot collision, pad hit, pressed; then the
+/// grasp's own progress). docs/DECISIONS.md quotes the label definitions.
 enum class Failure {
   kNone,
-  kNoContact,        ///< the fingers never held the object in the contact window
-  kKnockedOff,       ///< touched or moved the object without holding it
-  kLostAfterPickup,  ///< lifted, then dropped or not held at the end
-  kPressed,          ///< pressed the object into the table beyond the force limit
-  kRobotCollision,   ///< a robot part other than the fingers touched the object, or any part the
-                     ///< scene
-  kCrash,            ///< the platform flipped
-  kDiverged,         ///< the simulation became unstable
-  kTimeBudget,       ///< the wall-time budget max_wall_s ran out
-  kNotFlown,         ///< the reference cannot be flown (referenceProblem): nothing was simulated
+  kNoContact,         ///< both pads never on the object in the contact window, nothing moved
+  kPushedObject,      ///< touched or moved the object without holding it in the window
+  kNotLifted,         ///< held in the window, never raised lift_height_m off its support
+  kDropped,           ///< lifted, then not held by both pads (or back on the scene) at the end
+  kPadHitTable,       ///< a finger pad touched the table, an obstacle or the ground
+  kPressedIntoTable,  ///< pressed the held object into the table beyond the force limit
+  kRobotCollision,    ///< a robot part other than the pads touched the object or the scene
+  kCrash,             ///< the platform flipped
+  kDiverged,          ///< the simulation became unstable
+  kTimeBudget,        ///< the wall-time budget max_wall_s ran out
+  kNotFlown,          ///< the reference cannot be flown (referenceProblem): nothing was simulated
 };
 
 /// Why @p ref cannot be flown with @p settings ("" when it can): a rate outside [1, 1000] Hz,
 /// fewer than 2 samples, a duration beyond max_reference_s, a negative grasp time, non-finite or
 /// far-away (> 1 km) samples.
 std::string referenceProblem(const Reference& ref, const SimSettings& settings);
-/// Snake-case name ("none", "no_contact", ...).
+/// Snake-case name ("none", "no_contact", ...: EnumNames<Failure>).
 const char* failureName(Failure failure);
 
 /// The outcome of one rollout.
@@ -142,3 +145,13 @@ class Simulator {
 };
 
 }  // namespace talon::sim
+
+namespace talon {
+template <>
+struct EnumNames<sim::Failure> {
+  static constexpr const char* names[] = {
+      "none",    "no_contact",         "pushed_object",   "not_lifted",
+      "dropped", "pad_hit_table",      "pressed_into_table", "robot_collision",
+      "crash",   "diverged",           "time_budget",     "not_flown"};
+};
+}  // namespace talon
