@@ -28,8 +28,8 @@ object_mass_min_kg: 0.265    # per-scene randomization (from the scene seed)
 object_mass_max_kg: 0.455
 friction_min: 0.6
 friction_max: 1.0
-placement_offset_m: 0.015   # perception error of the object's position, uniform +-1.5 cm in x and y
-object_yaw_deg: 15.0         # perception error of its yaw, uniform +-15 deg
+perception: mocap            # object pose error: mocap (+-3 mm, +-3 deg: the paper's motion capture)
+                             # or vision (+-1.5 cm, +-15 deg, robustness studies)
 object_width_min_m: 0.05     # box width and depth, uniform (the height stays the scene's)
 object_width_max_m: 0.07
 

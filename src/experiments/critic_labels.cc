@@ -285,6 +285,7 @@ LabelDataset mergeLabels(const deploy::Session& session, const LabelJob& job) {
                     {"candidates_per_scene", std::to_string(candidatesPerScene(session))},
                     {"source_names", sources},
                     {"failure_names", failures},
+                    {"perception", enumName(session.simSettings().perception)},
                     {"label_names", "contact,lift,complete"},
                     {"draw_names", "object_mass_kg,friction,offset_x_m,offset_y_m,yaw_rad,width_m"},
                     {"sim_seed", "(seed << 32) | scene, stored as [high 32 bits, low 32 bits]"},

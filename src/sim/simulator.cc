@@ -26,9 +26,10 @@ SceneSample SceneSample::draw(const SimSettings& s, std::uint64_t seed) {
   SceneSample out;
   out.object_mass_kg = rng.uniform(s.object_mass_min_kg, s.object_mass_max_kg);
   out.friction = rng.uniform(s.friction_min, s.friction_max);
-  out.offset_m = Vec2(rng.uniform(-s.placement_offset_m, s.placement_offset_m),
-                      rng.uniform(-s.placement_offset_m, s.placement_offset_m));
-  out.yaw_rad = deg2rad(rng.uniform(-s.object_yaw_deg, s.object_yaw_deg));
+  const PerceptionError e = perceptionError(s.perception);
+  out.perception = s.perception;
+  out.offset_m = Vec2(rng.uniform(-e.offset_m, e.offset_m), rng.uniform(-e.offset_m, e.offset_m));
+  out.yaw_rad = deg2rad(rng.uniform(-e.yaw_deg, e.yaw_deg));
   out.width_m = rng.uniform(s.object_width_min_m, s.object_width_max_m);
   return out;
 }

@@ -153,17 +153,18 @@ TEST(Schema, SimulatorPhysicsComeFromTheFile) {
   const sim::SimSettings s =
       sim::loadSimSettings(std::string(TALON_SOURCE_DIR) + "/config/sim.yaml");
   EXPECT_NEAR(s.gripperForceN(), 0.52 * 0.3 / 0.015, 1e-12);
-  EXPECT_GE(s.placement_offset_m, 0.015);
-  EXPECT_GE(s.object_yaw_deg, 15.0);
+  EXPECT_EQ(s.perception, sim::Perception::kMocap);
+  EXPECT_DOUBLE_EQ(sim::perceptionError(s.perception).offset_m, 0.003);
+  EXPECT_DOUBLE_EQ(sim::perceptionError(sim::Perception::kVision).yaw_deg, 15.0);
   EXPECT_DOUBLE_EQ(s.lift_height_m, 0.005);
   const auto rows = sim::SimSettings::schema().rows(s);
-  for (const char* key :
-       {"gripper_servo_stall_torque_nm", "placement_offset_m", "object_yaw_deg"}) {
-    const auto it =
-        std::find_if(rows.begin(), rows.end(), [&](const FieldRow& r) { return r.key == key; });
-    ASSERT_NE(it, rows.end()) << key;
-    EXPECT_FALSE(it->unit.empty()) << key;
-  }
+  const auto row = [&](const std::string& key) {
+    return std::find_if(rows.begin(), rows.end(), [&](const FieldRow& r) { return r.key == key; });
+  };
+  ASSERT_NE(row("gripper_servo_stall_torque_nm"), rows.end());
+  EXPECT_EQ(row("gripper_servo_stall_torque_nm")->unit, "N m");
+  ASSERT_NE(row("perception"), rows.end());
+  EXPECT_EQ(row("perception")->value, "mocap");
 }
 }  // namespace
 }  // namespace talon

@@ -28,6 +28,26 @@ struct ControllerGains {
   static const Schema<ControllerGains>& schema();
 };
 
+/// How well the system knows the object's pose when it plans (the error the simulator draws
+/// between the planned and the real placement).
+enum class Perception {
+  /// Motion capture, the paper's system (mocap + EKF): uniform +-3 mm in x and y and +-3 deg of
+  /// yaw. Marker systems resolve markers to well under 1 mm; the bound covers the hand-placed
+  /// markers' rigid-body calibration on a 6 cm box (3 mm over its 6 cm marker baseline ~ 3 deg).
+  kMocap,
+  /// Onboard vision, for robustness studies: +-1.5 cm and +-15 deg.
+  kVision,
+};
+
+/// The pose error bounds of a perception profile.
+struct PerceptionError {
+  double offset_m;  ///< uniform in +- this in x and y [m]
+  double yaw_deg;   ///< uniform in +- this [deg]
+};
+inline PerceptionError perceptionError(Perception p) {
+  return p == Perception::kMocap ? PerceptionError{0.003, 3.0} : PerceptionError{0.015, 15.0};
+}
+
 /// Everything that shapes a rollout (config/sim.yaml).
 #define TALON_SIM_FIELDS(X)                                                                    \
   X(double, timestep_s, 0.002, "s", Range::closed(1e-4, 0.01), "physics step")                 \
@@ -62,10 +82,9 @@ struct ControllerGains {
     "randomized object mass, upper")                                                           \
   X(double, friction_min, 0.6, "", Range::positive(), "randomized object friction, lower")     \
   X(double, friction_max, 1.0, "", Range::positive(), "randomized object friction, upper")     \
-  X(double, placement_offset_m, 0.015, "m", Range::nonNegative(),                              \
-    "object placement error, uniform in x and y (perception error of its position)")           \
-  X(double, object_yaw_deg, 15.0, "deg", Range::closed(0.0, 90.0),                             \
-    "object yaw error, uniform in +- this (perception error of its orientation)")              \
+  X(Perception, perception, Perception::kMocap, "", Range::unchecked(),                        \
+    "object pose error between plan and scene: mocap (+-3 mm, +-3 deg, the paper's motion "   \
+    "capture) or vision (+-1.5 cm, +-15 deg)")                                                 \
   X(double, object_width_min_m, 0.05, "m", Range::positive(),                                  \
     "randomized box width and depth, lower")                                                   \
   X(double, object_width_max_m, 0.07, "m", Range::positive(),                                  \
@@ -101,3 +120,8 @@ SimSettings loadSimSettings(const std::string& path);
 std::string defaultSimPath();
 
 }  // namespace talon::sim
+
+template <>
+struct talon::EnumNames<talon::sim::Perception> {
+  static constexpr const char* names[] = {"mocap", "vision"};
+};

@@ -33,6 +33,7 @@ struct SceneSample {
   Vec2 offset_m = Vec2::Zero();  ///< object placement offset (x, y) [m]
   double yaw_rad = 0.0;          ///< object yaw [rad]
   double width_m = 0.06;         ///< object width and depth [m]
+  Perception perception = Perception::kMocap;  ///< the profile the pose error is drawn from
   /// Draws it from @p seed.
   static SceneSample draw(const SimSettings& settings, std::uint64_t seed);
 };
