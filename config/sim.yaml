@@ -18,7 +18,7 @@ gains:                       # cascaded geometric controller
 
 servo_kp_nm_rad: 6.0         # delta servos: PD position control, torque limited by the robot file
 servo_kd_nm_s_rad: 0.05
-gripper_lead_s: 0.06         # the gripper closes this long before t_g
+gripper_servo_no_load_rpm: 103.0  # XL330-M288-T at 5 V: pads close at ~0.16 m/s with the 15 mm pinion
 gripper_servo_stall_torque_nm: 0.52  # ROBOTIS XL330-M288-T stall torque at 5 V (e-manual)
 gripper_pinion_radius_m: 0.015  # rack and pinion driving both fingers
 gripper_torque_fraction: 0.3    # current limit: 30 % of stall for continuous duty -> 10.4 N squeeze

@@ -282,8 +282,9 @@ class Rollout {
     object0_ = bodyPosition(d_.get(), ids_.object_body);
     rotors_.setSteady(0.25 * robot_.platform.mass_kg * robot_.platform.gravity_m_s2);
     dt_ = m_->opt.timestep;
-    t_close_ = ref_.grasp_time_s - settings_.gripper_lead_s;
+    t_close_ = ref_.grasp_time_s - settings_.gripperLeadS(scene_.object.size_m.y());
     servo_step_ = robot_.delta.servo_speed_max_rad_s * dt_;
+    pad_step_ = settings_.gripperPadSpeed() * dt_;
     log_every_ =
         std::max(1, static_cast<int>(std::lround(1.0 / (settings_.reference_rate_hz * dt_))));
     cos_crash_ = std::cos(deg2rad(settings_.crash_tilt_deg));
@@ -339,8 +340,11 @@ class Rollout {
     for (int i = 0; i < 3; ++i)
       d_->ctrl[ids_.servo_act[i]] = servo_target_[i];
     closing_ = t >= t_close_;
+    // The pads' target moves at the servo's speed (the position loop then follows it).
+    const double pad_goal = closing_ ? settings_.gripper_open_m : 0.0;
+    pad_target_ += std::clamp(pad_goal - pad_target_, -pad_step_, pad_step_);
     for (int f = 0; f < 2; ++f)
-      d_->ctrl[ids_.finger_act[f]] = closing_ ? settings_.gripper_open_m : 0.0;
+      d_->ctrl[ids_.finger_act[f]] = pad_target_;
     return s;
   }
 
@@ -526,6 +530,7 @@ class Rollout {
   double reach_ = 0.0;               // robot parts within this of the platform centre [m]
   Vec3 servo_target_ = Vec3::Zero();
   double dt_ = 0.0, t_close_ = 0.0, servo_step_ = 0.0, cos_crash_ = 0.0;
+  double pad_step_ = 0.0, pad_target_ = 0.0;  // gripper target rate limit [m/step], target [m]
   int log_every_ = 1;
   int steps_ = 0;
   bool closing_ = false, crashed_ = false, diverged_ = false, lifted_ = false, ever_held_ = false;

@@ -67,7 +67,8 @@ std::vector<RobotPose> plannedPoses(const planner::Pipeline& pipeline,
   const robot::FlatnessMap flatness(robot.platform.mass_kg, robot.platform.gravity_m_s2);
   const robot::DeltaArm arm(robot.delta);
   const traj::SampledTrajectory& s = file.reference;
-  const double t_close = s.grasp_time_s - sim.gripper_lead_s;
+  const double lead = sim.gripperLeadS(pipeline.scene().object.size_m.y());
+  const double t_close = s.grasp_time_s - lead;
   std::vector<RobotPose> poses(s.size());
   for (int k = 0; k < s.size(); ++k) {
     RobotPose& p = poses[k];
@@ -75,9 +76,8 @@ std::vector<RobotPose> plannedPoses(const planner::Pipeline& pipeline,
     p.p_W = s.p_b[k];
     p.R_WB = flatness.forward(s.a_b[k], s.j_b[k]).R_WB;
     p.joints_rad = arm.inverse(s.p_D[k]).joints_rad;
-    p.gripper = sim.gripper_lead_s > 0.0
-                    ? std::clamp((p.t - t_close) / sim.gripper_lead_s, 0.0, 1.0)
-                    : (p.t >= s.grasp_time_s ? 1.0 : 0.0);
+    p.gripper = lead > 0.0 ? std::clamp((p.t - t_close) / lead, 0.0, 1.0)
+                           : (p.t >= s.grasp_time_s ? 1.0 : 0.0);
   }
   return poses;
 }

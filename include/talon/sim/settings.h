@@ -2,6 +2,7 @@
 /// Settings of the closed-loop simulator, loaded from config/sim.yaml.
 #pragma once
 
+#include <algorithm>
 #include <string>
 
 #include "talon/core/schema.h"
@@ -66,8 +67,10 @@ inline PerceptionError perceptionError(Perception p) {
   X(ControllerGains, gains, {}, "", Range::unchecked(), "flight controller")                   \
   X(double, servo_kp_nm_rad, 6.0, "N m/rad", Range::positive(), "servo position gain")         \
   X(double, servo_kd_nm_s_rad, 0.05, "N m s/rad", Range::nonNegative(), "servo damping")       \
-  X(double, gripper_lead_s, 0.06, "s", Range::nonNegative(),                                   \
-    "the gripper closes this long before t_g")                                                 \
+  X(double, gripper_servo_no_load_rpm, 103.0, "rpm", Range::positive(),                        \
+    "gripper servo no-load speed (ROBOTIS XL330-M288-T, 5 V, e-manual): with the pinion, the " \
+    "pads' closing speed; the gripper starts closing so that the pads reach the nominal "       \
+    "object at t_g (gripperLeadS)")                                                            \
   X(double, gripper_servo_stall_torque_nm, 0.52, "N m", Range::positive(),                     \
     "gripper servo stall torque (ROBOTIS XL330-M288-T, 5 V, e-manual)")                        \
   X(double, gripper_pinion_radius_m, 0.015, "m", Range::positive(),                            \
@@ -111,6 +114,15 @@ struct SimSettings {
   /// The finger squeeze force: stall torque x fraction / pinion radius [N].
   double gripperForceN() const {
     return gripper_servo_stall_torque_nm * gripper_torque_fraction / gripper_pinion_radius_m;
+  }
+  /// The pads' closing speed: no-load speed x pinion radius [m/s] (~0.16 m/s).
+  double gripperPadSpeed() const {
+    return gripper_servo_no_load_rpm * deg2rad(360.0) / 60.0 * gripper_pinion_radius_m;
+  }
+  /// How long before t_g the gripper starts closing: the pads' travel from open to the faces of
+  /// an object @p object_width_m wide, at gripperPadSpeed() [s] (0 if it is wider than open).
+  double gripperLeadS(double object_width_m) const {
+    return std::max(0.0, gripper_open_m - 0.5 * object_width_m) / gripperPadSpeed();
   }
 };
 

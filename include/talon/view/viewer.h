@@ -30,7 +30,7 @@ struct RobotPose {
 };
 
 /// The poses of a planned trajectory at its sample rate: attitude from flatness, joints from IK
-/// of the end-effector samples, the gripper closing over gripper_lead_s before t_g.
+/// of the end-effector samples, the gripper closing over SimSettings::gripperLeadS before t_g.
 std::vector<RobotPose> plannedPoses(const planner::Pipeline& pipeline,
                                     const planner::TrajectoryFile& file,
                                     const sim::SimSettings& sim);
