@@ -36,6 +36,7 @@ struct StudyOptions {
   std::string condition = "-1.5,0.0,0.5,1.5,0.0,0.5";
   std::string init = "heuristic";
   std::string counts = "3,5,7";
+  std::string caps;  // empty: experiments::defaultBudgetCaps()
 };
 using Study = std::function<experiments::Evaluation(const deploy::Session&, const StudyOptions&,
                                                     const experiments::EvalRequest&)>;
@@ -69,20 +70,6 @@ std::shared_ptr<StudyOptions> study(int conditions, std::uint64_t seed, const st
   o->request = experiments::EvalRequest(conditions, seed);
   o->out = out;
   return o;
-}
-
-// The odd counts of intermediate waypoints of --counts, each once.
-std::vector<int> waypointCounts(const std::string& text) {
-  if (text.front() == ',' || text.back() == ',' || text.find(",,") != std::string::npos)
-    throw InputError("--counts: an empty entry in '" + text + "'");
-  std::vector<int> counts;
-  for (const std::string& c : splitList(text)) {
-    const int n = static_cast<int>(parseInteger(c, "--counts", 1, 31));
-    if (std::find(counts.begin(), counts.end(), n) != counts.end())
-      throw InputError("--counts: " + c + " is given twice");
-    counts.push_back(n);
-  }
-  return counts;
 }
 
 void registerEval(CLI::App& app) {
@@ -167,6 +154,22 @@ void registerEval(CLI::App& app) {
       ->check(CLI::Range(1, 1000000));
   ec->add_option("--seed", s.seed, "Condition seed (evaluation: seed + 1)");
   ec->add_option("--jobs", q->jobs, "Threads (default: all cores)");
+
+  auto b = study(300, 900, "out/eval_budget.json");
+  CLI::App* eb = addStudy(
+      eval, "budget",
+      "Pass rate and median J of each initializer against the optimizer's iteration cap tau_iter",
+      b, kPlannerFiles | kPriorFile, false, true,
+      [](const deploy::Session& s, const StudyOptions& o, const auto& r) {
+        return experiments::evalBudget(
+            s, r,
+            o.caps.empty() ? std::vector<int>{} : parseIntegerList(o.caps, "--caps", 1, 100000),
+            splitList(o.methods), o.offline);
+      });
+  addRequestOptions(eb, &b->request, &b->jobs);
+  eb->add_option("--caps", b->caps, "Comma-separated iteration caps (default 5,...,400)");
+  eb->add_option("--methods", b->methods, "Comma-separated: heuristic, offline, online");
+  eb->add_option("--offline", b->offline, "Offline prior");
 }
 
 void registerExperiments(CLI::App& app) {
@@ -202,13 +205,15 @@ void registerExperiments(CLI::App& app) {
                           "configurations (faded where J exceeds tau_J)",
                           w, kPlannerFiles, true, true,
                           [](const deploy::Session& s, const StudyOptions& o, const auto& r) {
-                            return experiments::evalWaypoints(s, r, waypointCounts(o.counts));
+                            return experiments::evalWaypoints(
+                                s, r, parseIntegerList(o.counts, "--counts", 1, 31));
                           });
   wp->add_option("--seed", w->request.seed, "Seed of the boundary configurations");
   wp->add_option("--conditions", w->request.conditions, "Number of boundary configurations")
       ->check(CLI::Range(1, 100));
   wp->add_option("--counts", w->counts, "Comma-separated odd counts of intermediate waypoints")
-      ->check(inputCheck(waypointCounts, "odd counts"));  // refused before the folder is made
+      ->check(inputCheck([](const std::string& t) { parseIntegerList(t, "--counts", 1, 31); },
+                         "odd counts"));  // refused before the folder is made
 }
 
 void registerBench(CLI::App& app) {

@@ -120,6 +120,21 @@ Vec3 parseVec3(const std::string& text, const std::string& what) {
   return Vec3(v[0], v[1], v[2]);
 }
 
+std::vector<int> parseIntegerList(const std::string& text, const std::string& what, int lo,
+                                  int hi) {
+  if (text.empty() || text.front() == ',' || text.back() == ',' ||
+      text.find(",,") != std::string::npos)
+    throw InputError(what + ": an empty entry in '" + text + "'");
+  std::vector<int> values;
+  for (const std::string& c : splitList(text)) {
+    const int n = static_cast<int>(parseInteger(c, what, lo, hi));
+    if (std::find(values.begin(), values.end(), n) != values.end())
+      throw InputError(what + ": " + c + " is given twice");
+    values.push_back(n);
+  }
+  return values;
+}
+
 std::vector<std::string> splitList(const std::string& text) {
   std::vector<std::string> items;
   std::size_t a = 0;

@@ -6,6 +6,7 @@
 
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
+#include "talon/experiments/budget.h"
 #include "talon/experiments/execution.h"
 #include "talon/experiments/feedback.h"
 #include "talon/experiments/grasp_cost.h"
@@ -151,6 +152,17 @@ Evaluation evalWaypoints(const deploy::Session& session, const EvalRequest& requ
   nlohmann::ordered_json j =
       runWaypointCount(pipeline, conditions, counts, stage(request.progress, "optimizations"));
   return {j, waypointCountMarkdown(j), "plot_waypoints.py"};
+}
+
+Evaluation evalBudget(const deploy::Session& session, const EvalRequest& request,
+                      std::vector<int> caps, const std::vector<std::string>& methods,
+                      const std::string& offline_prior) {
+  checkConditions(request);
+  if (caps.empty()) caps = defaultBudgetCaps();
+  const nlohmann::ordered_json j =
+      runBudget(session, caps, methods, offline_prior, request.seed, request.conditions,
+                request.threads, stage(request.progress, "plans"));
+  return {j, budgetMarkdown(j), "plot_budget.py"};
 }
 
 }  // namespace talon::experiments

@@ -32,6 +32,10 @@ std::vector<double> parseNumbers(const std::string& text, int count, const std::
 /// Parses "x,y,z" into a Vec3; throws InputError naming @p what.
 Vec3 parseVec3(const std::string& text, const std::string& what);
 
+/// Parses "a,b,c" into distinct integers in [@p lo, @p hi] (no empty entry); throws InputError
+/// naming @p what.
+std::vector<int> parseIntegerList(const std::string& text, const std::string& what, int lo, int hi);
+
 /// The non-empty items of "a,b,c".
 std::vector<std::string> splitList(const std::string& text);
 

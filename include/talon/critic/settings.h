@@ -19,7 +19,7 @@ namespace talon::critic {
 #define TALON_CRITIC_FEATURE_FIELDS(X)                                                           \
   X(double, pre_offset_s, 0.15, "s", Range::closed(0.0, 5.0),                                    \
     "t_pre = t_g - this (clamped to 0): the approach as the contact window opens (0.15 s "       \
-    "before t_g in sim.yaml) while the gripper closes (SimSettings::gripperLeadS, ~0.15 s)")                              \
+    "before t_g in sim.yaml) while the gripper closes (SimSettings::gripperLeadS, ~0.15 s)")     \
   X(double, post_offset_s, 0.3, "s", Range::closed(0.0, 5.0),                                    \
     "t_post = t_g + this (clamped to T): the departure while the fingers hold and lift, inside " \
     "the 0.4 s contact window after t_g")

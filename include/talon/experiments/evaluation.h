@@ -73,6 +73,11 @@ Evaluation evalLandscape(const deploy::Session& session, const scene::Condition&
 /// Plan and fly (`talon experiment execution`): success rate and failure reasons of @p init.
 Evaluation evalExecution(const deploy::Session& session, const EvalRequest& request,
                          const deploy::InitSpec& init);
+/// The planning budget (`talon eval budget`): pass rate and median J of @p methods under each
+/// iteration cap in @p caps (empty: defaultBudgetCaps()).
+Evaluation evalBudget(const deploy::Session& session, const EvalRequest& request,
+                      std::vector<int> caps, const std::vector<std::string>& methods,
+                      const std::string& offline_prior);
 /// The waypoint count (`talon experiment waypoints`): 3 / 5 / 7 intermediate waypoints.
 Evaluation evalWaypoints(const deploy::Session& session, const EvalRequest& request,
                          const std::vector<int>& counts);

@@ -50,60 +50,60 @@ inline PerceptionError perceptionError(Perception p) {
 }
 
 /// Everything that shapes a rollout (config/sim.yaml).
-#define TALON_SIM_FIELDS(X)                                                                    \
-  X(double, timestep_s, 0.002, "s", Range::closed(1e-4, 0.01), "physics step")                 \
-  X(int, solver_iterations, 30, "", Range::atLeast(1), "MuJoCo Newton solver iteration limit") \
-  X(double, solver_tolerance, 1e-8, "", Range::positive(), "MuJoCo solver tolerance")          \
-  X(double, reference_rate_hz, 100.0, "Hz", Range::closed(1.0, 1000.0),                        \
-    "rate at which the trajectory is sampled")                                                 \
-  X(double, settle_s, 0.6, "s", Range::closed(0.0, 10.0),                                      \
-    "hover at the start before the trajectory begins")                                         \
-  X(double, hover_after_s, 1.0, "s", Range::closed(0.0, 10.0),                                 \
-    "hover at the end after the trajectory")                                                   \
-  X(double, max_reference_s, 60.0, "s", Range::leftOpen(0.0, 600.0),                           \
-    "longest reference trajectory a rollout accepts")                                          \
-  X(double, max_wall_s, 120.0, "s", Range::leftOpen(0.0, 3600.0),                              \
-    "wall-time budget of one rollout; when it runs out the rollout ends as time_budget")       \
-  X(ControllerGains, gains, {}, "", Range::unchecked(), "flight controller")                   \
-  X(double, servo_kp_nm_rad, 6.0, "N m/rad", Range::positive(), "servo position gain")         \
-  X(double, servo_kd_nm_s_rad, 0.05, "N m s/rad", Range::nonNegative(), "servo damping")       \
-  X(double, gripper_servo_no_load_rpm, 103.0, "rpm", Range::positive(),                        \
-    "gripper servo no-load speed (ROBOTIS XL330-M288-T, 5 V, e-manual): with the pinion, the " \
+#define TALON_SIM_FIELDS(X)                                                                     \
+  X(double, timestep_s, 0.002, "s", Range::closed(1e-4, 0.01), "physics step")                  \
+  X(int, solver_iterations, 30, "", Range::atLeast(1), "MuJoCo Newton solver iteration limit")  \
+  X(double, solver_tolerance, 1e-8, "", Range::positive(), "MuJoCo solver tolerance")           \
+  X(double, reference_rate_hz, 100.0, "Hz", Range::closed(1.0, 1000.0),                         \
+    "rate at which the trajectory is sampled")                                                  \
+  X(double, settle_s, 0.6, "s", Range::closed(0.0, 10.0),                                       \
+    "hover at the start before the trajectory begins")                                          \
+  X(double, hover_after_s, 1.0, "s", Range::closed(0.0, 10.0),                                  \
+    "hover at the end after the trajectory")                                                    \
+  X(double, max_reference_s, 60.0, "s", Range::leftOpen(0.0, 600.0),                            \
+    "longest reference trajectory a rollout accepts")                                           \
+  X(double, max_wall_s, 120.0, "s", Range::leftOpen(0.0, 3600.0),                               \
+    "wall-time budget of one rollout; when it runs out the rollout ends as time_budget")        \
+  X(ControllerGains, gains, {}, "", Range::unchecked(), "flight controller")                    \
+  X(double, servo_kp_nm_rad, 6.0, "N m/rad", Range::positive(), "servo position gain")          \
+  X(double, servo_kd_nm_s_rad, 0.05, "N m s/rad", Range::nonNegative(), "servo damping")        \
+  X(double, gripper_servo_no_load_rpm, 103.0, "rpm", Range::positive(),                         \
+    "gripper servo no-load speed (ROBOTIS XL330-M288-T, 5 V, e-manual): with the pinion, the "  \
     "pads' closing speed; the gripper starts closing so that the pads reach the nominal "       \
-    "object at t_g (gripperLeadS)")                                                            \
-  X(double, gripper_servo_stall_torque_nm, 0.52, "N m", Range::positive(),                     \
-    "gripper servo stall torque (ROBOTIS XL330-M288-T, 5 V, e-manual)")                        \
-  X(double, gripper_pinion_radius_m, 0.015, "m", Range::positive(),                            \
-    "pitch radius of the rack-and-pinion that drives both fingers")                            \
-  X(double, gripper_torque_fraction, 0.3, "", Range::closed(0.01, 1.0),                        \
-    "servo current limit as a fraction of stall (continuous duty)")                            \
-  X(double, gripper_open_m, 0.055, "m", Range::positive(),                                     \
-    "finger pad position from the centre when open")                                           \
-  X(double, object_mass_min_kg, 0.265, "kg", Range::leftOpen(0.0, 10.0),                       \
-    "randomized object mass, lower")                                                           \
-  X(double, object_mass_max_kg, 0.455, "kg", Range::leftOpen(0.0, 10.0),                       \
-    "randomized object mass, upper")                                                           \
-  X(double, friction_min, 0.6, "", Range::positive(), "randomized object friction, lower")     \
-  X(double, friction_max, 1.0, "", Range::positive(), "randomized object friction, upper")     \
-  X(Perception, perception, Perception::kMocap, "", Range::unchecked(),                        \
-    "object pose error between plan and scene: mocap (+-3 mm, +-3 deg, the paper's motion "   \
-    "capture) or vision (+-1.5 cm, +-15 deg)")                                                 \
-  X(double, object_width_min_m, 0.05, "m", Range::positive(),                                  \
-    "randomized box width and depth, lower")                                                   \
-  X(double, object_width_max_m, 0.07, "m", Range::positive(),                                  \
-    "randomized box width and depth, upper")                                                   \
-  X(double, contact_window_before_s, 0.15, "s", Range::closed(0.0, 5.0),                       \
-    "contact must happen within [t_g - before, t_g + after]")                                  \
-  X(double, contact_window_after_s, 0.4, "s", Range::closed(0.0, 5.0),                         \
-    "see contact_window_before_s")                                                             \
-  X(double, lift_height_m, 0.005, "m", Range::positive(),                                      \
-    "lift: the object raised this far off its support while held by both pads (complete: "    \
+    "object at t_g (gripperLeadS)")                                                             \
+  X(double, gripper_servo_stall_torque_nm, 0.52, "N m", Range::positive(),                      \
+    "gripper servo stall torque (ROBOTIS XL330-M288-T, 5 V, e-manual)")                         \
+  X(double, gripper_pinion_radius_m, 0.015, "m", Range::positive(),                             \
+    "pitch radius of the rack-and-pinion that drives both fingers")                             \
+  X(double, gripper_torque_fraction, 0.3, "", Range::closed(0.01, 1.0),                         \
+    "servo current limit as a fraction of stall (continuous duty)")                             \
+  X(double, gripper_open_m, 0.055, "m", Range::positive(),                                      \
+    "finger pad position from the centre when open")                                            \
+  X(double, object_mass_min_kg, 0.265, "kg", Range::leftOpen(0.0, 10.0),                        \
+    "randomized object mass, lower")                                                            \
+  X(double, object_mass_max_kg, 0.455, "kg", Range::leftOpen(0.0, 10.0),                        \
+    "randomized object mass, upper")                                                            \
+  X(double, friction_min, 0.6, "", Range::positive(), "randomized object friction, lower")      \
+  X(double, friction_max, 1.0, "", Range::positive(), "randomized object friction, upper")      \
+  X(Perception, perception, Perception::kMocap, "", Range::unchecked(),                         \
+    "object pose error between plan and scene: mocap (+-3 mm, +-3 deg, the paper's motion "     \
+    "capture) or vision (+-1.5 cm, +-15 deg)")                                                  \
+  X(double, object_width_min_m, 0.05, "m", Range::positive(),                                   \
+    "randomized box width and depth, lower")                                                    \
+  X(double, object_width_max_m, 0.07, "m", Range::positive(),                                   \
+    "randomized box width and depth, upper")                                                    \
+  X(double, contact_window_before_s, 0.15, "s", Range::closed(0.0, 5.0),                        \
+    "contact must happen within [t_g - before, t_g + after]")                                   \
+  X(double, contact_window_after_s, 0.4, "s", Range::closed(0.0, 5.0),                          \
+    "see contact_window_before_s")                                                              \
+  X(double, lift_height_m, 0.005, "m", Range::positive(),                                       \
+    "lift: the object raised this far off its support while held by both pads (complete: "      \
     "still held by both pads at the end, clear of the scene, no collision, crash or pressing)") \
-  X(double, table_force_filter_s, 0.05, "s", Range::positive(),                                \
-    "time constant over which the pressing force is averaged")                                 \
-  X(double, table_force_limit_n, 30.0, "N", Range::positive(),                                 \
-    "object-table contact force above which the gripper pressed the object into the table")    \
-  X(double, crash_tilt_deg, 75.0, "deg", Range::closed(10.0, 180.0),                           \
+  X(double, table_force_filter_s, 0.05, "s", Range::positive(),                                 \
+    "time constant over which the pressing force is averaged")                                  \
+  X(double, table_force_limit_n, 30.0, "N", Range::positive(),                                  \
+    "object-table contact force above which the gripper pressed the object into the table")     \
+  X(double, crash_tilt_deg, 75.0, "deg", Range::closed(10.0, 180.0),                            \
     "attitude beyond which the run is a crash")
 struct SimSettings {
   TALON_DECLARE_FIELDS(TALON_SIM_FIELDS)

@@ -28,11 +28,11 @@ using Reference = traj::SampledTrajectory;
 
 /// The per-scene randomization drawn from the seed.
 struct SceneSample {
-  double object_mass_kg = 0.0;   ///< [kg]
-  double friction = 0.0;         ///< object friction coefficient
-  Vec2 offset_m = Vec2::Zero();  ///< object placement offset (x, y) [m]
-  double yaw_rad = 0.0;          ///< object yaw [rad]
-  double width_m = 0.06;         ///< object width and depth [m]
+  double object_mass_kg = 0.0;                 ///< [kg]
+  double friction = 0.0;                       ///< object friction coefficient
+  Vec2 offset_m = Vec2::Zero();                ///< object placement offset (x, y) [m]
+  double yaw_rad = 0.0;                        ///< object yaw [rad]
+  double width_m = 0.06;                       ///< object width and depth [m]
   Perception perception = Perception::kMocap;  ///< the profile the pose error is drawn from
   /// Draws it from @p seed.
   static SceneSample draw(const SimSettings& settings, std::uint64_t seed);
@@ -151,8 +151,8 @@ namespace talon {
 template <>
 struct EnumNames<sim::Failure> {
   static constexpr const char* names[] = {
-      "none",    "no_contact",         "pushed_object",   "not_lifted",
-      "dropped", "pad_hit_table",      "pressed_into_table", "robot_collision",
-      "crash",   "diverged",           "time_budget",     "not_flown"};
+      "none",    "no_contact",    "pushed_object",      "not_lifted",
+      "dropped", "pad_hit_table", "pressed_into_table", "robot_collision",
+      "crash",   "diverged",      "time_budget",        "not_flown"};
 };
 }  // namespace talon
