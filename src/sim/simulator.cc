@@ -399,6 +399,7 @@ class Rollout {
       out_.ee_offset_at_touch_m = (tool() - object).head<2>().norm();
     }
     ever_held_ = ever_held_ || held;
+    touched_ = touched_ || c.finger_on[0] || c.finger_on[1];
     if (held && out_.contact && rise > settings_.lift_height_m) lifted_ = true;
     return c;
   }
@@ -500,7 +501,7 @@ class Rollout {
       out_.failure = Failure::kDropped;
     else if (out_.contact)
       out_.failure = Failure::kNotLifted;
-    else if (displaced > 0.02 || ever_held_)
+    else if (displaced > 0.02 || ever_held_ || touched_)
       out_.failure = Failure::kPushedObject;
     else
       out_.failure = Failure::kNoContact;
@@ -534,7 +535,7 @@ class Rollout {
   int log_every_ = 1;
   int steps_ = 0;
   bool closing_ = false, crashed_ = false, diverged_ = false, lifted_ = false, ever_held_ = false;
-  bool collided_ = false, pad_hit_ = false, pressed_ = false;
+  bool collided_ = false, pad_hit_ = false, pressed_ = false, touched_ = false;
   bool timed_out_ = false;   // the wall-time budget ran out
   double pressing_n_ = 0.0;  // filtered object-table force while held [N]
   double err2_sum_ = 0.0;
