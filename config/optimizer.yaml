@@ -24,7 +24,9 @@ grasp_velocity_weight: 1000  # [s^2/m^2] lambda_v; >= 0
 grasp_orientation_weight: 30  # [s^4/m^2] lambda_o; >= 0
 objective_level: 3  # which progressive objective J^(0)..J^(3); [0, 3]
 arm_collision_radius_m: 0.05  # [m] clearance radius around the arm midpoint; >= 0
-finger_margin_m: 0.01  # [m] extra clearance the optimizer keeps between fingertips and table tops; >= 0
+pad_margin_m: 0.02  # [m] clearance kept between the open finger pads and the tables and obstacles; >= 0
+liftoff_margin_m: 0.02  # [m] after t_g the carried object clears the table tops by this ...
+liftoff_distance_m: 0.10  # [m] ... reached linearly over this horizontal travel from the grasp; > 0
 object_tolerance_m: 0.005  # [m] extra depth into the object allowed beyond the grasp depth; >= 0
 duration_scale_s: 1  # [s] T(0) of the duration map; > 0
 max_duration_s: 60  # [s] longest total duration accepted from an initial guess or a trajectory file; (0, 600]

@@ -32,6 +32,12 @@ delta:
   home_D_m: [0.0, 0.0, -0.15]      # end-effector home position in F_D (start and end of every trajectory)
   grasp_extension_m: -0.25         # end-effector z in F_D at the grasp
 
+gripper:                           # two box pads closing along y_D (planner, inspection and MJCF)
+  open_m: 0.055                    # pad centre from the grasp point when open
+  pad_half_length_m: 0.015         # pad half-extent along x_D (the approach)
+  pad_half_thickness_m: 0.004      # pad half-extent along y_D: the open pads span +-5.9 cm
+  pad_top_below_plate_m: 0.006     # pad top below the end plate
+
 limits:                            # planning limits (the optimizer's constraints)
   speed_max_m_s: 5.0               # platform speed
   thrust_acc_min_m_s2: 3.0         # bounds on ||a + g e3||

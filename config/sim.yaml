@@ -22,7 +22,6 @@ gripper_servo_no_load_rpm: 103.0  # XL330-M288-T at 5 V: pads close at ~0.16 m/s
 gripper_servo_stall_torque_nm: 0.52  # ROBOTIS XL330-M288-T stall torque at 5 V (e-manual)
 gripper_pinion_radius_m: 0.015  # rack and pinion driving both fingers
 gripper_torque_fraction: 0.3    # current limit: 30 % of stall for continuous duty -> 10.4 N squeeze
-gripper_open_m: 0.055        # finger pad position from the centre when open
 
 object_mass_min_kg: 0.265    # per-scene randomization (from the scene seed)
 object_mass_max_kg: 0.455

@@ -92,45 +92,98 @@ class ArmCollision final : public SampledTerm {
   double radius_, margin_, lambda_;
 };
 
-/// The lowest point below the grasp point clear of the table tops: before t_g the fingertips
-/// (fingertip_below_grasp_m below it, kept finger_margin_m above the tops), after t_g the
-/// carried object's bottom (its height minus the grasp depth below it; the object starts on the
-/// table, so there is no margin), which the inspection lets dip carried_tolerance_m while the
-/// grasp's downward velocity reverses.
-class TableClearance final : public SampledTerm {
+/// The open finger pads (their 16 corners, robot::padCorners, rigid with the end plate, which
+/// keeps the platform's attitude) clear of the tables and obstacles by the pad margin, before
+/// and after t_g. A primitive farther from the grasp point than the pads reach plus the margin
+/// is skipped (signed distances are 1-Lipschitz, so no corner can be within the margin).
+class PadClearance final : public SampledTerm {
  public:
-  TableClearance(Primitives tables, double fingertip_below, double carried_below,
-                 double finger_margin, double lambda)
+  PadClearance(Primitives solids, std::vector<Vec3> corners, double margin, double lambda)
+      : solids_(std::move(solids)), corners_(std::move(corners)), margin_(margin), lambda_(lambda) {
+    for (const Vec3& c : corners_)
+      reach_ = std::max(reach_, c.norm());
+  }
+  Term category() const override { return Term::kEePenetration; }
+  std::vector<CheckSpec> checks(const UsableCriteria&) const override {
+    return {{"pad_clearance_m", CheckKind::kClearance, 100, "finger pad into the table"}};
+  }
+  void penalize(const SampleState& s, Penalty& penalty, SampleGradient* g) const override {
+    Vec3 n;
+    for (const scene::Primitive& prim : solids_) {
+      if (prim.signedDistance(s.p_ee_W) > reach_ + margin_) continue;
+      for (const Vec3& c : corners_) {
+        const Vec3 p = s.p_ee_W + s.flat.R_WB * c;
+        const double d = prim.signedDistance(p, &n);
+        if (const double v = penalty(Term::kEePenetration, lambda_, margin_ - d)) {
+          g->ee_W -= v * n;
+          g->flat.R_WB -= v * n * c.transpose();
+          g->flat_active = true;
+        }
+      }
+    }
+  }
+  void measure(const SampleState& s, const UsableCriteria&, double* values) const override {
+    for (const scene::Primitive& prim : solids_)
+      for (const Vec3& c : corners_)
+        values[0] = std::min(values[0], prim.signedDistance(s.p_ee_W + s.flat.R_WB * c));
+  }
+
+ private:
+  Primitives solids_;
+  std::vector<Vec3> corners_;
+  double margin_, lambda_, reach_ = 0.0;
+};
+
+/// After t_g, the carried object's bottom (carried_below under the grasp point) above the table
+/// tops by the lift-off margin, ramped in over the first lift-off distance of horizontal travel
+/// from the grasp point: required(h) = margin min(1, h / distance). The inspection lets it dip
+/// carried_tolerance_m below that while the grasp's downward velocity reverses (the pads slide
+/// down the box; it rests on the table).
+class CarriedClearance final : public SampledTerm {
+ public:
+  CarriedClearance(Primitives tables, double carried_below, const Vec3& grasp_point_W,
+                   double margin, double distance, double lambda)
       : tables_(std::move(tables)),
-        fingertip_below_(fingertip_below),
-        carried_below_(std::max(fingertip_below, carried_below)),
-        finger_margin_(finger_margin),
+        carried_below_(carried_below),
+        grasp_point_W_(grasp_point_W),
+        margin_(margin),
+        distance_(distance),
         lambda_(lambda) {}
   Term category() const override { return Term::kEePenetration; }
   std::vector<CheckSpec> checks(const UsableCriteria&) const override {
-    return {{"ee_table_clearance_m", CheckKind::kClearance, 100, "end effector into the table"}};
+    return {{"carried_clearance_m", CheckKind::kClearance, 105,
+             "carried object not lifted off the table"}};
   }
   void penalize(const SampleState& s, Penalty& penalty, SampleGradient* g) const override {
-    const double required = s.carrying ? carried_below_ : fingertip_below_ + finger_margin_;
+    if (!s.carrying) return;
+    const Vec2 dxy = (s.p_ee_W - grasp_point_W_).head<2>();
+    const double h = dxy.norm();
+    const bool ramping = h < distance_;
+    const double required = margin_ * (ramping ? h / distance_ : 1.0);
+    const Vec3 bottom = s.p_ee_W - carried_below_ * e3();
     Vec3 n;
     for (const scene::Primitive& table : tables_)
-      if (double d =
-              penalty(Term::kEePenetration, lambda_, required - table.signedDistance(s.p_ee_W))) {
-        table.signedDistance(s.p_ee_W, &n);
-        g->ee_W -= d * n;
+      if (const double v =
+              penalty(Term::kEePenetration, lambda_, required - table.signedDistance(bottom, &n))) {
+        g->ee_W -= v * n;
+        if (ramping && h > 1e-12) g->ee_W.head<2>() += v * margin_ / distance_ * dxy / h;
       }
   }
   void measure(const SampleState& s, const UsableCriteria& criteria,
                double* values) const override {
-    const double below =
-        s.carrying ? carried_below_ - criteria.carried_tolerance_m : fingertip_below_;
+    if (!s.carrying) return;
+    const double h = (s.p_ee_W - grasp_point_W_).head<2>().norm();
+    const double required = margin_ * std::min(1.0, h / distance_) - criteria.carried_tolerance_m;
+    const Vec3 bottom = s.p_ee_W - carried_below_ * e3();
     for (const scene::Primitive& table : tables_)
-      values[0] = std::min(values[0], table.signedDistance(s.p_ee_W) - below);
+      values[0] = std::min(values[0], table.signedDistance(bottom) - required);
   }
 
  private:
   Primitives tables_;
-  double fingertip_below_, carried_below_, finger_margin_, lambda_;
+  double carried_below_;
+  Vec3 grasp_point_W_;
+  double margin_, distance_, lambda_;
 };
 
 /// The end effector no deeper into the object than the grasp depth plus a tolerance (the
@@ -198,9 +251,11 @@ SampledTerms collisionTerms(const TermContext& c) {
                                               w.platform_collision),
           std::make_shared<ArmCollision>(solids, scene.obstacles, c.settings.arm_collision_radius_m,
                                          margin, w.arm_collision),
-          std::make_shared<TableClearance>(scene.tables, c.robot.delta.fingertip_below_grasp_m,
-                                           scene.object.size_m.z() - scene.grasp.depth_m,
-                                           c.settings.finger_margin_m, w.ee_penetration),
+          std::make_shared<PadClearance>(solids, robot::padCorners(c.robot), c.settings.pad_margin_m,
+                                         w.ee_penetration),
+          std::make_shared<CarriedClearance>(
+              scene.tables, scene.object.size_m.z() - scene.grasp.depth_m, scene.graspPoint(),
+              c.settings.liftoff_margin_m, c.settings.liftoff_distance_m, w.ee_penetration),
           std::make_shared<ObjectPenetration>(scene.objectPrimitive(),
                                               scene.grasp.depth_m + c.settings.object_tolerance_m,
                                               w.ee_penetration),

@@ -17,6 +17,9 @@ void checkDelta(const FieldCheck& c, const DeltaArmParams& s) {
   c.require(s.home_D_m.z() < 0.0, "home_D_m", "the end effector must be below the base (z < 0)");
   c.require(s.grasp_extension_m < 0.0, "grasp_extension_m", "must be < 0 (below the base)");
 }
+void checkGripper(const FieldCheck& c, const GripperParams& s) {
+  c.require(s.open_m > s.pad_half_thickness_m, "open_m", "must be > pad_half_thickness_m");
+}
 void checkLimits(const FieldCheck& c, const PlanningLimits& s) {
   c.less("thrust_acc_min_m_s2", s.thrust_acc_min_m_s2, "thrust_acc_max_m_s2",
          s.thrust_acc_max_m_s2);
@@ -31,17 +34,33 @@ void checkRobot(const FieldCheck& c, const RobotParams& s) {
   c.require(s.limits.thrust_acc_max_m_s2 <= full_thrust_acc, "limits.thrust_acc_max_m_s2",
             fmt::format("must be <= 4 thrust_max_n / mass_kg = {:.3g} m/s^2 (got {})",
                         full_thrust_acc, s.limits.thrust_acc_max_m_s2));
+  c.require(-s.gripper.pad_top_below_plate_m - s.delta.tool_z_m > -s.delta.fingertip_below_grasp_m,
+            "gripper.pad_top_below_plate_m", "the pad top must be above the fingertip");
 }
 }  // namespace
 
 TALON_DEFINE_SCHEMA(PlatformParams, TALON_PLATFORM_FIELDS)
 TALON_DEFINE_SCHEMA_WITH_RELATIONS(RotorParams, TALON_ROTOR_FIELDS, checkRotors)
 TALON_DEFINE_SCHEMA_WITH_RELATIONS(DeltaArmParams, TALON_DELTA_FIELDS, checkDelta)
+TALON_DEFINE_SCHEMA_WITH_RELATIONS(GripperParams, TALON_GRIPPER_FIELDS, checkGripper)
 TALON_DEFINE_SCHEMA_WITH_RELATIONS(PlanningLimits, TALON_LIMIT_FIELDS, checkLimits)
 TALON_DEFINE_SCHEMA_WITH_RELATIONS(RobotParams, TALON_ROBOT_FIELDS, checkRobot)
 
 void RobotParams::validate(const std::string& source) const {
   schema().validate(*this, source);
+}
+
+std::vector<Vec3> padCorners(const RobotParams& r) {
+  const GripperParams& g = r.gripper;
+  const double bottom = -r.delta.fingertip_below_grasp_m;
+  const double top = -g.pad_top_below_plate_m - r.delta.tool_z_m;  // plate frame -> grasp point
+  std::vector<Vec3> corners;
+  for (const double side : {1.0, -1.0})
+    for (const double y : {g.open_m - g.pad_half_thickness_m, g.open_m + g.pad_half_thickness_m})
+      for (const double x : {-g.pad_half_length_m, g.pad_half_length_m})
+        for (const double z : {bottom, top})
+          corners.emplace_back(x, side * y, z);
+  return corners;
 }
 
 RobotParams loadRobotParams(const std::string& path) {

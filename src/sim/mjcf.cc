@@ -143,9 +143,11 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
 
   // The end plate and the gripper (fingers close along y).
   const Vec3 plate_W = start_W + p_BD + fk0;
-  const double open = settings.gripper_open_m;
+  const robot::GripperParams& grip = robot.gripper;
+  const double open = grip.open_m;
   // Finger pads from the fingertip (below the grasp point) up to just under the plate.
-  const double pad_bottom = d.tool_z_m - d.fingertip_below_grasp_m, pad_top = -0.006;
+  const double pad_bottom = d.tool_z_m - d.fingertip_below_grasp_m,
+               pad_top = -grip.pad_top_below_plate_m;
   const double h = 0.5 * (pad_top - pad_bottom), pad_centre = 0.5 * (pad_top + pad_bottom);
   x += fmt::format("    <body name=\"plate\" pos=\"{}\">\n      <freejoint name=\"plate\"/>\n",
                    v3(plate_W));
@@ -166,11 +168,10 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
         "limited=\"true\" damping=\"2\"/>\n",
         name, -sign, open);
     x += fmt::format(
-        "        <geom name=\"{}\" class=\"robot\" type=\"box\" pos=\"0 0 {:.9g}\" size=\"0.015 "
-        "0.004 {:.9g}\" "
-        "mass=\"{:.9g}\" "
-        "friction=\"0.5 0.005 0.0001\" rgba=\"0.95 0.75 0.1 1\"/>\n",
-        name, pad_centre, h, masses.finger);
+        "        <geom name=\"{}\" class=\"robot\" type=\"box\" pos=\"0 0 {:.9g}\" size=\"{:.9g} "
+        "{:.9g} {:.9g}\" mass=\"{:.9g}\" friction=\"0.5 0.005 0.0001\" "
+        "rgba=\"0.95 0.75 0.1 1\"/>\n",
+        name, pad_centre, grip.pad_half_length_m, grip.pad_half_thickness_m, h, masses.finger);
     x += "      </body>\n";
   }
   x += "    </body>\n";

@@ -282,7 +282,7 @@ class Rollout {
     object0_ = bodyPosition(d_.get(), ids_.object_body);
     rotors_.setSteady(0.25 * robot_.platform.mass_kg * robot_.platform.gravity_m_s2);
     dt_ = m_->opt.timestep;
-    t_close_ = ref_.grasp_time_s - settings_.gripperLeadS(scene_.object.size_m.y());
+    t_close_ = ref_.grasp_time_s - settings_.gripperLeadS(robot_.gripper.open_m, scene_.object.size_m.y());
     servo_step_ = robot_.delta.servo_speed_max_rad_s * dt_;
     pad_step_ = settings_.gripperPadSpeed() * dt_;
     log_every_ =
@@ -341,7 +341,7 @@ class Rollout {
       d_->ctrl[ids_.servo_act[i]] = servo_target_[i];
     closing_ = t >= t_close_;
     // The pads' target moves at the servo's speed (the position loop then follows it).
-    const double pad_goal = closing_ ? settings_.gripper_open_m : 0.0;
+    const double pad_goal = closing_ ? robot_.gripper.open_m : 0.0;
     pad_target_ += std::clamp(pad_goal - pad_target_, -pad_step_, pad_step_);
     for (int f = 0; f < 2; ++f)
       d_->ctrl[ids_.finger_act[f]] = pad_target_;

@@ -67,7 +67,7 @@ std::vector<RobotPose> plannedPoses(const planner::Pipeline& pipeline,
   const robot::FlatnessMap flatness(robot.platform.mass_kg, robot.platform.gravity_m_s2);
   const robot::DeltaArm arm(robot.delta);
   const traj::SampledTrajectory& s = file.reference;
-  const double lead = sim.gripperLeadS(pipeline.scene().object.size_m.y());
+  const double lead = sim.gripperLeadS(robot.gripper.open_m, pipeline.scene().object.size_m.y());
   const double t_close = s.grasp_time_s - lead;
   std::vector<RobotPose> poses(s.size());
   for (int k = 0; k < s.size(); ++k) {
@@ -83,9 +83,9 @@ std::vector<RobotPose> plannedPoses(const planner::Pipeline& pipeline,
 }
 
 std::vector<RobotPose> flownPoses(const scene::Scene& scene, const std::vector<sim::LogRow>& log,
-                                  const sim::SimSettings& sim) {
+                                  const robot::RobotParams& robot) {
   // Closure is the finger travel from open; 1 is the pads on the object's faces.
-  const double travel = std::max(sim.gripper_open_m - 0.5 * scene.object.size_m.x(), 1e-6);
+  const double travel = std::max(robot.gripper.open_m - 0.5 * scene.object.size_m.x(), 1e-6);
   std::vector<RobotPose> poses(log.size());
   for (std::size_t k = 0; k < log.size(); ++k) {
     RobotPose& p = poses[k];
@@ -153,11 +153,11 @@ Json viewData(const planner::Pipeline& pipeline, const sim::SimSettings& sim,
                 {"body_radius_m", robot.delta.base_radius_m},
                 {"plate_radius_m", robot.delta.effector_radius_m},
                 {"finger_length_m", robot.delta.fingertip_below_grasp_m + 0.02},
-                {"finger_open_m", sim.gripper_open_m},
+                {"finger_open_m", robot.gripper.open_m},
                 {"finger_closed_m", 0.5 * pipeline.scene().object.size_m.x()}};
   j["planned"] = trackJson(robot, plannedPoses(pipeline, *input.trajectory, sim));
   j["flown"] = input.rollout != nullptr
-                   ? trackJson(robot, flownPoses(pipeline.scene(), *input.rollout, sim))
+                   ? trackJson(robot, flownPoses(pipeline.scene(), *input.rollout, robot))
                    : Json();
   if (input.outcome != nullptr) {
     Json o;

@@ -107,8 +107,13 @@ struct Calibration {
     "which progressive objective J^(0)..J^(3)")                                                    \
   X(double, arm_collision_radius_m, 0.05, "m", Range::nonNegative(),                               \
     "clearance radius around the arm midpoint")                                                    \
-  X(double, finger_margin_m, 0.01, "m", Range::nonNegative(),                                      \
-    "extra clearance the optimizer keeps between fingertips and table tops")                       \
+  X(double, pad_margin_m, 0.02, "m", Range::nonNegative(),                                         \
+    "clearance the optimizer keeps between the open finger pads and the tables and obstacles "     \
+    "(beyond the platform's tracking error on the approach, docs/DECISIONS.md)")                   \
+  X(double, liftoff_margin_m, 0.02, "m", Range::nonNegative(),                                     \
+    "after t_g the carried object's bottom clears the table tops by this ...")                     \
+  X(double, liftoff_distance_m, 0.10, "m", Range::positive(),                                      \
+    "... reached linearly over this horizontal travel of the grasp point from the grasp")          \
   X(double, object_tolerance_m, 0.005, "m", Range::nonNegative(),                                  \
     "extra depth into the object allowed beyond the grasp depth")                                  \
   X(double, duration_scale_s, 1.0, "s", Range::positive(), "T(0) of the duration map")             \

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "talon/core/schema.h"
 #include "talon/core/types.h"
@@ -74,6 +75,21 @@ struct DeltaArmParams {
   static const Schema<DeltaArmParams>& schema();
 };
 
+/// The gripper: two box pads that close along y_D towards the grasp point (the one geometry the
+/// planner's clearances, the inspection and the simulator's model use).
+#define TALON_GRIPPER_FIELDS(X)                                                                  \
+  X(double, open_m, 0.055, "m", Range::positive(),                                               \
+    "pad centre from the grasp point along y_D when open")                                       \
+  X(double, pad_half_length_m, 0.015, "m", Range::positive(), "pad half-extent along x_D")       \
+  X(double, pad_half_thickness_m, 0.004, "m", Range::positive(), "pad half-extent along y_D")    \
+  X(double, pad_top_below_plate_m, 0.006, "m", Range::nonNegative(),                             \
+    "pad top below the end plate (the pad bottom is delta.fingertip_below_grasp_m below the "    \
+    "grasp point)")
+struct GripperParams {
+  TALON_DECLARE_FIELDS(TALON_GRIPPER_FIELDS)
+  static const Schema<GripperParams>& schema();
+};
+
 /// Default planning limits (the optimizer's constraints).
 #define TALON_LIMIT_FIELDS(X)                                                                      \
   X(double, speed_max_m_s, 5.0, "m/s", Range::positive(), "platform speed bound")                  \
@@ -98,6 +114,7 @@ struct PlanningLimits {
   X(PlatformParams, platform, {}, "", Range::unchecked(), "lumped platform") \
   X(RotorParams, rotors, {}, "", Range::unchecked(), "rotors and motors")    \
   X(DeltaArmParams, delta, {}, "", Range::unchecked(), "delta arm")          \
+  X(GripperParams, gripper, {}, "", Range::unchecked(), "gripper pads")      \
   X(PlanningLimits, limits, {}, "", Range::unchecked(), "planning limits")
 struct RobotParams {
   TALON_DECLARE_FIELDS(TALON_ROBOT_FIELDS)
@@ -106,6 +123,11 @@ struct RobotParams {
   /// Throws ConfigError naming @p source and the first offending field.
   void validate(const std::string& source = "<defaults>") const;
 };
+
+/// The 16 corners of both open pads relative to the grasp point, in F_D (parallel to the body
+/// frame) [m]: x +-pad_half_length, y +-(open -+ pad_half_thickness), z from the fingertip
+/// (-fingertip_below_grasp_m) to the pad top.
+std::vector<Vec3> padCorners(const RobotParams& robot);
 
 /// Loads a robot file (absent fields keep their defaults) and validates it.
 /// Throws ConfigError naming the file and the field.

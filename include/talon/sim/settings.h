@@ -77,8 +77,6 @@ inline PerceptionError perceptionError(Perception p) {
     "pitch radius of the rack-and-pinion that drives both fingers")                             \
   X(double, gripper_torque_fraction, 0.3, "", Range::closed(0.01, 1.0),                         \
     "servo current limit as a fraction of stall (continuous duty)")                             \
-  X(double, gripper_open_m, 0.055, "m", Range::positive(),                                      \
-    "finger pad position from the centre when open")                                            \
   X(double, object_mass_min_kg, 0.265, "kg", Range::leftOpen(0.0, 10.0),                        \
     "randomized object mass, lower")                                                            \
   X(double, object_mass_max_kg, 0.455, "kg", Range::leftOpen(0.0, 10.0),                        \
@@ -119,10 +117,11 @@ struct SimSettings {
   double gripperPadSpeed() const {
     return gripper_servo_no_load_rpm * deg2rad(360.0) / 60.0 * gripper_pinion_radius_m;
   }
-  /// How long before t_g the gripper starts closing: the pads' travel from open to the faces of
-  /// an object @p object_width_m wide, at gripperPadSpeed() [s] (0 if it is wider than open).
-  double gripperLeadS(double object_width_m) const {
-    return std::max(0.0, gripper_open_m - 0.5 * object_width_m) / gripperPadSpeed();
+  /// How long before t_g the gripper starts closing: the pads' travel from @p open_m (the
+  /// robot's gripper.open_m) to the faces of an object @p object_width_m wide, at
+  /// gripperPadSpeed() [s] (0 if it is wider than open).
+  double gripperLeadS(double open_m, double object_width_m) const {
+    return std::max(0.0, open_m - 0.5 * object_width_m) / gripperPadSpeed();
   }
 };
 

@@ -36,7 +36,7 @@ std::vector<RobotPose> plannedPoses(const planner::Pipeline& pipeline,
                                     const sim::SimSettings& sim);
 /// The poses of a rollout log (sim::readLogCsv).
 std::vector<RobotPose> flownPoses(const scene::Scene& scene, const std::vector<sim::LogRow>& log,
-                                  const sim::SimSettings& sim);
+                                  const robot::RobotParams& robot);
 
 /// One track of the page: per pose the platform, quaternion, shoulders, elbows, plate joints
 /// and end effector in the world frame (FK of the joint angles), plus gripper and object.
