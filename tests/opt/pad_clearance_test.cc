@@ -79,7 +79,8 @@ TEST(PadClearance, GradientMatchesFiniteDifferences) {
     EXPECT_NEAR(g.ee_W[k], fd, 1e-5 * std::max(1.0, std::abs(fd))) << k;
   }
   // Attitude: along R(theta) = exp(theta [w]x) R, dcost/dtheta = <dcost/dR, [w]x R>.
-  for (const Vec3& w : {Vec3::UnitX(), Vec3::UnitY(), Vec3(0.2, 0.7, -0.4).normalized()}) {
+  for (const Vec3& w :
+       {Vec3(Vec3::UnitX()), Vec3(Vec3::UnitY()), Vec3(Vec3(0.2, 0.7, -0.4).normalized())}) {
     SampleState a = s, b = s;
     a.flat.R_WB = Eigen::AngleAxisd(h, w).toRotationMatrix() * s.flat.R_WB;
     b.flat.R_WB = Eigen::AngleAxisd(-h, w).toRotationMatrix() * s.flat.R_WB;

@@ -128,8 +128,9 @@ TEST(ResidualTerm, EveryDefaultTermHasAUniqueCheck) {
   const Fixture f;
   const TrajectoryReport r = inspect(f.base, f.condition(0), f.guess(f.condition(0)));
   // 3 grasp errors; speed, thrust (2), tilt, body rate, reachability, joint limits, servo
-  // rates, platform, arm, end effector vs tables and the object, ground.
-  ASSERT_EQ(r.checks.size(), 16u);
+  // rates, platform, arm, the pads vs tables and obstacles, the carried object vs the tables,
+  // the end effector vs the object, ground.
+  ASSERT_EQ(r.checks.size(), 17u);
   for (std::size_t i = 0; i < r.checks.size(); ++i)
     for (std::size_t j = i + 1; j < r.checks.size(); ++j)
       EXPECT_NE(r.checks[i].spec.key, r.checks[j].spec.key);
