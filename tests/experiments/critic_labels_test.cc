@@ -51,7 +51,7 @@ class CriticLabelsTest : public ::testing::Test {
 TEST_F(CriticLabelsTest, EarlyStopKeepsTheLabelsOfTheFullRollout) {
   const auto heuristic = pipeline_->heuristic();
   planner::Perturbation perturbation;
-  perturbation.sigma = 0.08;
+  perturbation.sigma = 0.25;
   const planner::PerturbedInitializer perturbed(*heuristic, perturbation, pipeline_->layout());
   const int n = 32;
   std::vector<sim::Outcome> full(n), fast(n);
