@@ -45,6 +45,7 @@ talon_test(experiments experiments/critic_labels_test.cc LIBS talon::experiments
 talon_test(experiments experiments/grasp_cost_test.cc LIBS talon::experiments)
 talon_test(experiments experiments/consistency_test.cc LIBS talon::experiments)
 talon_test(experiments experiments/budget_test.cc LIBS talon::experiments)
+talon_test(experiments experiments/init_comparison_test.cc LIBS talon::experiments)
 talon_test(apps apps/critic_cli_test.cc LIBS talon::core talon::experiments)
 add_dependencies(apps_critic_cli_test talon)
 talon_test(apps apps/reproduce_cli_test.cc LIBS talon::core)

@@ -60,11 +60,13 @@ InitComparison compareInitializers(
     parallelFor(
         n, threads, [] { return 0; },
         [&](int, int k) {
-          if (plans[k].planned()) {
+          // The paper's rule: a scene succeeds only if its plan passed and then completed; a plan
+          // that fails the pass test is an analytical failure, not flown.
+          if (plans[k].planned() && plans[k].passed()) {
             outcomes[k] = session.fly(plans[k], k);
           } else {
             outcomes[k].failure = sim::Failure::kNotFlown;
-            outcomes[k].detail = "no initialization";
+            outcomes[k].detail = plans[k].planned() ? "did not pass" : "no initialization";
           }
           const int d = ++done;
           std::lock_guard<std::mutex> lock(mutex);
@@ -78,7 +80,8 @@ InitComparison compareInitializers(
 namespace {
 struct ExecutionCounts {
   int n = 0, contact = 0, lift = 0, complete = 0;
-  std::map<std::string, int> failures;
+  int analytical = 0;                   // not passed (or not planned): not flown
+  std::map<std::string, int> failures;  // the physical ones, by reason
 };
 
 ExecutionCounts countOutcomes(const std::vector<sim::Outcome>& outcomes) {
@@ -88,7 +91,10 @@ ExecutionCounts countOutcomes(const std::vector<sim::Outcome>& outcomes) {
     e.contact += o.contact;
     e.lift += o.lift;
     e.complete += o.complete;
-    if (!o.complete) ++e.failures[sim::failureName(o.failure)];
+    if (o.failure == sim::Failure::kNotFlown)
+      ++e.analytical;
+    else if (!o.complete)
+      ++e.failures[sim::failureName(o.failure)];
   }
   return e;
 }
@@ -122,6 +128,7 @@ nlohmann::ordered_json comparisonJson(const InitComparison& c, std::uint64_t see
       m["execution"] = {{"contact", rateJson(e.contact, e.n)},
                         {"lift", rateJson(e.lift, e.n)},
                         {"complete", rateJson(e.complete, e.n)},
+                        {"analytical_failures", e.analytical},
                         {"failures", e.failures}};
       m["pass"] = rateJson(c.summaries[i].passed, c.summaries[i].conditions);
     }
@@ -147,8 +154,9 @@ std::string comparisonMarkdown(const InitComparison& c) {
   md +=
       "\nClosed loop (the Q1 table's first columns; 95 % Wilson intervals; paper: 5,000 "
       "scenes):\n\n"
-      "| method | pass | contact | lift | complete | paper pass / complete | failures |\n"
-      "|---|---|---|---|---|---|---|\n";
+      "| method | pass | contact | lift | complete | paper pass / complete | analytical failures "
+      "(not flown) | physical failures |\n"
+      "|---|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < c.methods.size() && i < c.outcomes.size(); ++i) {
     const ExecutionCounts e = countOutcomes(c.outcomes[i]);
     std::string failures;
@@ -156,13 +164,13 @@ std::string comparisonMarkdown(const InitComparison& c) {
       failures += fmt::format("{}{} {}", failures.empty() ? "" : ", ", reason, k);
     const auto paper = kPaperQ1.find(c.methods[i]);
     md += fmt::format(
-        "| {} | {} | {} | {} | {} | {} | {} |\n", c.methods[i],
+        "| {} | {} | {} | {} | {} | {} | {} | {} |\n", c.methods[i],
         rateText(c.summaries[i].passed, c.summaries[i].conditions), rateText(e.contact, e.n),
         rateText(e.lift, e.n), rateText(e.complete, e.n),
         paper == kPaperQ1.end()
             ? std::string("-")
             : fmt::format("{:.2f} / {:.2f} %", paper->second.first, paper->second.second),
-        failures.empty() ? "-" : failures);
+        e.analytical, failures.empty() ? "-" : failures);
   }
   return md;
 }

@@ -1,0 +1,66 @@
+// Q1 flies a plan only when it passed: a plan that fails the pass test is an analytical
+// failure of its scene (the paper keeps every numerical failure in the denominator), counted
+// apart from the physical ones.
+#include "talon/experiments/init_comparison.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+namespace talon::experiments {
+namespace {
+
+// The heuristic's guess, with every duration 50 s for about half the conditions (by the
+// condition itself, so the same in every call): the optimizer refuses such a guess (longer than
+// max_duration_s), so that plan fails the pass test.
+class HalfRefused final : public planner::Initializer {
+ public:
+  HalfRefused(std::unique_ptr<planner::Initializer> base, traj::ZLayout layout)
+      : base_(std::move(base)), layout_(layout) {}
+  std::string name() const override { return "half_refused"; }
+  planner::InitResult initialize(const scene::Condition& c, Rng* rng) const override {
+    planner::InitResult r = base_->initialize(c, rng);
+    if (r.ok && std::fmod(std::abs(c.vector()[1]) * 1000.0, 2.0) < 1.0)
+      layout_.durations(r.z).setConstant(50.0);
+    return r;
+  }
+
+ private:
+  std::unique_ptr<planner::Initializer> base_;
+  traj::ZLayout layout_;
+};
+
+TEST(InitComparison, OnlyPassingPlansAreFlown) {
+  const deploy::Session session;
+  const planner::Pipeline& pipeline = session.pipeline();
+  const HalfRefused perturbed(pipeline.heuristic(), pipeline.layout());
+  const int n = 10;
+  const InitComparison c =
+      compareInitializers(session, {{"wild", &perturbed}}, 900, n, 2, {}, true);
+  ASSERT_EQ(c.outcomes.size(), 1u);
+  const std::vector<planner::PlanResult> plans =
+      planner::planConditions(pipeline, perturbed, 900, n, 2);
+  int flown = 0, refused = 0;
+  for (int k = 0; k < n; ++k) {
+    const sim::Outcome& o = c.outcomes[0][k];
+    if (plans[k].passed()) {
+      EXPECT_NE(o.failure, sim::Failure::kNotFlown) << k;
+      EXPECT_GT(o.simulated_s, 0.0) << k;
+      ++flown;
+    } else {
+      EXPECT_EQ(o.failure, sim::Failure::kNotFlown) << k;
+      EXPECT_FALSE(o.complete);
+      EXPECT_EQ(o.simulated_s, 0.0);
+      ++refused;
+    }
+  }
+  EXPECT_EQ(refused, n - c.summaries[0].passed);
+  EXPECT_GE(flown, 1);
+  EXPECT_GE(refused, 1);
+  const nlohmann::ordered_json j = comparisonJson(c, 900, 1.0);
+  EXPECT_EQ(j["methods"]["wild"]["execution"]["analytical_failures"].get<int>(), refused);
+}
+
+}  // namespace
+}  // namespace talon::experiments
