@@ -139,7 +139,8 @@ RolloutThroughput measureRolloutThroughput(const deploy::Session& session, int r
 nlohmann::ordered_json rolloutThroughputJson(const deploy::Session& session, int rollouts,
                                              std::uint64_t seed, int threads) {
   const RolloutThroughput t = measureRolloutThroughput(session, rollouts, seed, threads);
-  const RolloutThroughput d = measureRolloutThroughput(session, rollouts, seed, threads, deploy::kDecided);
+  const RolloutThroughput d =
+      measureRolloutThroughput(session, rollouts, seed, threads, deploy::kDecided);
   int agree = 0;
   for (std::size_t i = 0; i < t.outcomes.size(); ++i)
     agree += t.outcomes[i].contact == d.outcomes[i].contact &&

@@ -48,7 +48,8 @@ TEST(SmoothHinge, IsTwiceContinuouslyDifferentiable) {
 /// A scene with an obstacle so that every collision term can be active.
 scene::Scene testScene() {
   scene::Scene s = scene::Scene::defaultScene();
-  s.conditions.family = scene::ConditionFamily::kThrough;  // the straight swoop, so that paths pass the obstacles
+  // The straight swoop, so that paths pass the obstacles.
+  s.conditions.family = scene::ConditionFamily::kThrough;
   // Between the start/end boxes and the table, so that paths pass close by.
   s.obstacles.push_back(scene::Primitive::cylinder(Vec3(-0.5, 0.3, 1.0), 0.08, 2.0, "post"));
   s.obstacles.push_back(scene::Primitive::sphere(Vec3(0.6, -0.2, 1.2), 0.1, "ball"));
