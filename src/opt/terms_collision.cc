@@ -251,8 +251,8 @@ SampledTerms collisionTerms(const TermContext& c) {
                                               w.platform_collision),
           std::make_shared<ArmCollision>(solids, scene.obstacles, c.settings.arm_collision_radius_m,
                                          margin, w.arm_collision),
-          std::make_shared<PadClearance>(solids, robot::padCorners(c.robot), c.settings.pad_margin_m,
-                                         w.ee_penetration),
+          std::make_shared<PadClearance>(solids, robot::padCorners(c.robot),
+                                         c.settings.pad_margin_m, w.ee_penetration),
           std::make_shared<CarriedClearance>(
               scene.tables, scene.object.size_m.z() - scene.grasp.depth_m, scene.graspPoint(),
               c.settings.liftoff_margin_m, c.settings.liftoff_distance_m, w.ee_penetration),

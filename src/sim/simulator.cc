@@ -282,7 +282,8 @@ class Rollout {
     object0_ = bodyPosition(d_.get(), ids_.object_body);
     rotors_.setSteady(0.25 * robot_.platform.mass_kg * robot_.platform.gravity_m_s2);
     dt_ = m_->opt.timestep;
-    t_close_ = ref_.grasp_time_s - settings_.gripperLeadS(robot_.gripper.open_m, scene_.object.size_m.y());
+    t_close_ =
+        ref_.grasp_time_s - settings_.gripperLeadS(robot_.gripper.open_m, scene_.object.size_m.y());
     servo_step_ = robot_.delta.servo_speed_max_rad_s * dt_;
     pad_step_ = settings_.gripperPadSpeed() * dt_;
     log_every_ =

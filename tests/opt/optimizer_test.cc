@@ -55,7 +55,8 @@ TEST(Optimizer, HeuristicGraspBecomesUsable) {
         EXPECT_GE(check.value, 0.0) << check.spec.key;
         ++clearances;
       }
-    EXPECT_EQ(clearances, 6);  // platform, arm, pads, carried object, end effector vs object, ground
+    EXPECT_EQ(clearances,
+              6);  // platform, arm, pads, carried object, end effector vs object, ground
     EXPECT_GT(r.iterations, 0);
     EXPECT_GE(r.evaluations, r.iterations);
   }

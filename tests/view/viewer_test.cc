@@ -101,7 +101,8 @@ TEST_F(ViewerTest, FlownTrackFollowsTheLogThroughItsCsv) {
     ASSERT_LT((read[k].R_WB - (*log_)[k].R_WB).norm(), 1e-6);
     ASSERT_EQ(read[k].finger_contacts, (*log_)[k].finger_contacts);
   }
-  const Json track = trackJson(pipeline_->robot(), flownPoses(pipeline_->scene(), read, pipeline_->robot()));
+  const Json track =
+      trackJson(pipeline_->robot(), flownPoses(pipeline_->scene(), read, pipeline_->robot()));
   expectRigidArm(track, pipeline_->robot());
   ASSERT_EQ(track["object"].size(), read.size());
   // The drawn end effector is the simulator's (FK of the logged servo angles), to the

@@ -77,13 +77,13 @@ struct DeltaArmParams {
 
 /// The gripper: two box pads that close along y_D towards the grasp point (the one geometry the
 /// planner's clearances, the inspection and the simulator's model use).
-#define TALON_GRIPPER_FIELDS(X)                                                                  \
-  X(double, open_m, 0.055, "m", Range::positive(),                                               \
-    "pad centre from the grasp point along y_D when open")                                       \
-  X(double, pad_half_length_m, 0.015, "m", Range::positive(), "pad half-extent along x_D")       \
-  X(double, pad_half_thickness_m, 0.004, "m", Range::positive(), "pad half-extent along y_D")    \
-  X(double, pad_top_below_plate_m, 0.006, "m", Range::nonNegative(),                             \
-    "pad top below the end plate (the pad bottom is delta.fingertip_below_grasp_m below the "    \
+#define TALON_GRIPPER_FIELDS(X)                                                               \
+  X(double, open_m, 0.055, "m", Range::positive(),                                            \
+    "pad centre from the grasp point along y_D when open")                                    \
+  X(double, pad_half_length_m, 0.015, "m", Range::positive(), "pad half-extent along x_D")    \
+  X(double, pad_half_thickness_m, 0.004, "m", Range::positive(), "pad half-extent along y_D") \
+  X(double, pad_top_below_plate_m, 0.006, "m", Range::nonNegative(),                          \
+    "pad top below the end plate (the pad bottom is delta.fingertip_below_grasp_m below the " \
     "grasp point)")
 struct GripperParams {
   TALON_DECLARE_FIELDS(TALON_GRIPPER_FIELDS)
