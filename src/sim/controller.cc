@@ -45,8 +45,15 @@ WrenchCommand GeometricController::update(const PlatformState& s, const Platform
   const Vec3 omega_cmd = -gains_.attitude.cwiseProduct(e_R) + omega_ff;
   // Body-rate loop with gyroscopic compensation.
   const Vec3 alpha = -gains_.rate.cwiseProduct(s.omega_B - omega_cmd);
-  const Vec3 j_omega = inertia_.cwiseProduct(s.omega_B);
-  cmd.torque_B = inertia_.cwiseProduct(alpha) + s.omega_B.cross(j_omega);
+  // The payload is a point mass at r_B: it adds m_p (|r|^2 I - r r^T) to the inertia (0.36 kg
+  // 25 cm below more than doubles the roll and pitch inertia) and, accelerated with the
+  // platform, pulls on the arm with -m_p (a + g e3) at r_B, a moment that is cancelled (the
+  // attitude loop has no integral: it would settle at a tilt error and the platform drift).
+  Mat3 inertia = inertia_.asDiagonal();
+  const Vec3& r = payload_r_B_;
+  inertia += payload_kg_ * (r.squaredNorm() * Mat3::Identity() - r * r.transpose());
+  cmd.torque_B = inertia * alpha + s.omega_B.cross(inertia * s.omega_B) +
+                 payload_kg_ * r.cross(s.R_WB.transpose() * (acc + gravity_ * e3()));
   return cmd;
 }
 

@@ -388,9 +388,18 @@ class Rollout {
         out_.detail = fmt::format("object pressed into the table with {:.1f} N", pressing_n_);
     }
     const bool held = c.held();
-    // Once the gripper holds the object, the controller feeds forward its nominal mass.
-    controller_.setPayload(held && closing_ ? scene_.object.mass_kg : 0.0);
+    // Once the gripper holds the object, the controller feeds forward its mass (this rollout's,
+    // weighed beforehand as the paper's measured object masses) at the grasp point measured
+    // through the arm (encoders and forward kinematics on a robot).
     const Vec3 object = bodyPosition(d_.get(), ids_.object_body);
+    if (held && closing_) {
+      const int jp = ids_.platform_q;
+      const Vec3 p_W(d_->qpos[jp], d_->qpos[jp + 1], d_->qpos[jp + 2]);
+      const Mat3 R_WB = quatToRotation(d_->qpos + jp + 3);
+      controller_.setPayload(out_.scene.object_mass_kg, R_WB.transpose() * (tool() - p_W));
+    } else {
+      controller_.setPayload(0.0);
+    }
     const double rise = object.z() - object0_.z();
     out_.object_lift_max_m = std::max(out_.object_lift_max_m, rise);
     if (held && !out_.contact && t >= ref_.grasp_time_s - settings_.contact_window_before_s &&

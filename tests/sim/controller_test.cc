@@ -54,6 +54,15 @@ TEST(GeometricController, HoverNeedsWeightOnly) {
   // A payload adds its weight.
   c.setPayload(0.3);
   EXPECT_NEAR(c.update(s, r, 0.002).thrust_n, (robot.platform.mass_kg + 0.3) * 9.81, 1e-9);
+  // Hung 10 cm ahead (+x) and 20 cm below, its weight tips the nose down (a +y moment of
+  // 0.3 * 9.81 * 0.1 N m); the command cancels it. Straight below, there is no moment.
+  c.setPayload(0.3, Vec3(0.1, 0.0, -0.2));
+  const WrenchCommand ahead = c.update(s, r, 0.002);
+  EXPECT_NEAR(ahead.torque_B.y(), -0.3 * 9.81 * 0.1, 1e-9);
+  EXPECT_NEAR(ahead.torque_B.x(), 0.0, 1e-12);
+  EXPECT_NEAR(ahead.torque_B.z(), 0.0, 1e-12);
+  c.setPayload(0.3, Vec3(0.0, 0.0, -0.2));
+  EXPECT_LE(c.update(s, r, 0.002).torque_B.norm(), 1e-12);
 }
 
 }  // namespace

@@ -158,19 +158,25 @@ Reference spliced(const opt::ProblemModel& problem, const scene::Condition& c, c
   return r;
 }
 
-// dropped: the planned grasp, then from t_g + 0.3 s a 1.0 m climb in 0.9 s (~7 m/s^2 peak,
-// beyond what the pads' friction can hold for the object's weight).
-TEST_F(SimulatorTest, HardAccelerationAfterTheGraspDropsTheObject) {
+// dropped: a squeeze whose friction holds the box's weight with a 25 % margin, then from
+// t_g + 0.3 s a 1.0 m climb in 1.2 s (~4 m/s^2 peak: the box needs 40 % more than its weight);
+// with the default squeeze (10.4 N) the same flight keeps the box.
+TEST_F(SimulatorTest, AClimbBeyondTheGripsFrictionDropsTheObject) {
   const opt::ProblemModel problem(robot_, *scene_,
                                   opt::loadOptimizerSettings(opt::defaultOptimizerPath()));
   const VecX z = plannedZ(problem);
-  const Outcome o = simulator_->run(spliced(problem, demo(), z, 0.3, Vec3(0, 0, 1.0), 0.9), 1);
+  const Reference climb = spliced(problem, demo(), z, 0.3, Vec3(0, 0, 1.0), 1.2);
+  const Outcome strong = simulator_->run(climb, 1);
+  EXPECT_TRUE(strong.complete) << failureName(strong.failure) << " " << strong.detail;
+  SimSettings weak = loadSimSettings(defaultSimPath());
+  const double weight_n = strong.scene.object_mass_kg * robot_.platform.gravity_m_s2;
+  const double squeeze_n = 1.25 * weight_n / (2.0 * strong.scene.friction);
+  weak.gripper_torque_fraction *= squeeze_n / weak.gripperForceN();
+  const Outcome o = Simulator(robot_, *scene_, weak).run(climb, 1);
   EXPECT_TRUE(o.contact);
   EXPECT_TRUE(o.lift);
   EXPECT_FALSE(o.complete);
   EXPECT_EQ(o.failure, Failure::kDropped) << failureName(o.failure) << " " << o.detail;
-  // The same grasp without the climb keeps the object.
-  EXPECT_TRUE(simulator_->run(referenceOf(problem, z), 1).complete);
 }
 
 // not_lifted: the planned grasp, then the platform slides 0.3 m on at the grasp height: the box

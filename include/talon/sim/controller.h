@@ -46,8 +46,13 @@ class GeometricController {
   WrenchCommand update(const PlatformState& state, const PlatformReference& ref, double dt_s);
   /// Clears the integrator.
   void reset() { integral_.setZero(); }
-  /// Adds a carried payload [kg] to the controller's mass model (thrust feed-forward).
-  void setPayload(double mass_kg) { payload_kg_ = mass_kg; }
+  /// Adds a carried payload [kg] at @p r_B (its position relative to the platform's centre of
+  /// mass, body frame [m]) to the controller's model: its mass in the thrust and the moment of
+  /// its gravity and inertial force about the centre of mass in the torque (feed-forward).
+  void setPayload(double mass_kg, const Vec3& r_B = Vec3::Zero()) {
+    payload_kg_ = mass_kg;
+    payload_r_B_ = r_B;
+  }
 
  private:
   ControllerGains gains_;
@@ -57,6 +62,7 @@ class GeometricController {
   robot::FlatnessMap flatness_;
   Vec3 integral_ = Vec3::Zero();
   double payload_kg_ = 0.0;
+  Vec3 payload_r_B_ = Vec3::Zero();
 };
 
 /// X-quadrotor allocation and rotor model. Rotor i sits at azimuth 45 + 90 i deg at distance
