@@ -24,7 +24,7 @@ grasp_velocity_weight: 1000  # [s^2/m^2] lambda_v; >= 0
 grasp_orientation_weight: 30  # [s^4/m^2] lambda_o; >= 0
 objective_level: 3  # which progressive objective J^(0)..J^(3); [0, 3]
 arm_collision_radius_m: 0.05  # [m] clearance radius around the arm midpoint; >= 0
-pad_margin_m: 0.02  # [m] clearance kept between the open finger pads and the tables and obstacles; >= 0
+pad_margin_m: 0.027  # [m] clearance kept between the open finger pads and the tables and obstacles; >= 0
 liftoff_margin_m: 0.02  # [m] after t_g the carried object clears the table tops by this ...
 liftoff_distance_m: 0.10  # [m] ... reached linearly over this horizontal travel from the grasp; > 0
 object_tolerance_m: 0.005  # [m] extra depth into the object allowed beyond the grasp depth; >= 0
@@ -33,7 +33,8 @@ max_duration_s: 60  # [s] longest total duration accepted from an initial guess 
 max_waypoint_m: 1000  # [m] largest |coordinate| of a waypoint accepted from an initial guess; (0, 1e+06]
 lbfgs:  # solver parameters
   memory: 16  # number of correction pairs; [3, 64]
-  max_iterations: 400  # iteration limit; >= 1
+  max_iterations: 60  # tau_iter, the iteration limit of one call (plan, deployment, Online Evolution, labels, evaluations); >= 1
+  offline_max_iterations: 400  # iteration limit of the offline dataset (heuristic -> optimizer, no time limit); >= 1
   g_epsilon: 1e-05  # converged when ||g|| <= g_epsilon * max(1, ||x||); > 0
   past: 3  # window of the relative-decrease test (0 = off); >= 0
   delta: 0.0001  # converged when J fell by less than this (relative) over `past` iterations; >= 0

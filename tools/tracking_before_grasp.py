@@ -1,23 +1,29 @@
 #!/usr/bin/python3
-"""Per-rollout worst end-effector tracking error 0.3-0.8 s before t_g over N Online plans of seed
-900 (the phase where pads clip table edges): the percentiles that justify pad_margin_m.
+"""End-effector tracking error 0.3-0.8 s before t_g (the phase where open pads pass table edges)
+over N Online plans of seed 900 (simulator seed = scene index): per rollout the worst error as a
+whole, horizontally and vertically; their percentiles justify pad_margin_m (docs/DECISIONS.md).
 
 Usage: PYTHONPATH=build/python tools/tracking_before_grasp.py N
 """
-import numpy as np, talon, sys
+import sys
+
+import numpy as np
+import talon
+
 planner = talon.Planner()
-errs_pre, errs_all = [], []
+worst = {"3-D": [], "horizontal": [], "vertical": []}
 n = int(sys.argv[1])
-C = planner.sample_conditions(900, n)
+conditions = planner.sample_conditions(900, n)
 for k in range(n):
-    c = C[k]
-    r = planner.plan(c)
-    if not r.passed: continue
+    r = planner.plan(conditions[k])
+    if not r.passed:
+        continue
     ro = talon.simulate(r, seed=k, planner=planner)
-    t = ro.t; e = np.linalg.norm(ro.ee - ro.ee_ref, axis=1)
-    tg = r.grasp_time
-    m = (t >= tg - 0.8) & (t <= tg - 0.3)
-    errs_pre.append(e[m].max())
-print("rollouts", len(errs_pre))
-for q in (50, 90, 95, 99):
-    print(f"p{q} of the per-rollout max ee tracking error 0.3-0.8 s before t_g: {1e3*np.percentile(errs_pre, q):.1f} mm")
+    e = ro.ee - ro.ee_ref
+    m = (ro.t >= r.grasp_time - 0.8) & (ro.t <= r.grasp_time - 0.3)
+    worst["3-D"].append(np.linalg.norm(e[m], axis=1).max())
+    worst["horizontal"].append(np.linalg.norm(e[m, :2], axis=1).max())
+    worst["vertical"].append(np.abs(e[m, 2]).max())
+print("rollouts", len(worst["3-D"]))
+for name, v in worst.items():
+    print(f"{name:>10}: " + ", ".join(f"p{q} {1e3 * np.percentile(v, q):.1f}" for q in (50, 90, 95, 99)) + " mm")

@@ -27,9 +27,7 @@ nlohmann::ordered_json runBudget(const deploy::Session& session, const std::vect
   int done = 0;
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (const int cap : caps) {
-    opt::OptimizerSettings s = base.optimizer();
-    s.lbfgs.max_iterations = cap;
-    const planner::Pipeline p(base.robot(), base.scene(), s, base.heuristicSettings());
+    const planner::Pipeline p = base.withIterationLimit(cap);
     const auto owned = namedInitializers(p, methods, offline_prior, session.files().prior);
     for (const auto& [name, init] : owned) {
       const std::vector<planner::PlanResult> plans =

@@ -37,6 +37,13 @@ ProblemModel ProblemModel::withGraspCost(std::shared_ptr<const GraspCost> cost) 
   return m;
 }
 
+ProblemModel ProblemModel::withIterationLimit(int max_iterations) const {
+  TALON_DEMAND(max_iterations >= 1, "ProblemModel::withIterationLimit: limit below 1");
+  ProblemModel m = *this;
+  m.settings_.lbfgs.max_iterations = max_iterations;
+  return m;
+}
+
 ProblemModel ProblemModel::withTerm(std::shared_ptr<const SampledTerm> term) const {
   TALON_DEMAND(term != nullptr, "ProblemModel::withTerm: no term");
   ProblemModel m = *this;

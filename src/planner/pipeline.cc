@@ -33,6 +33,12 @@ Pipeline Pipeline::withGraspCost(std::shared_ptr<const opt::GraspCost> cost) con
   return p;
 }
 
+Pipeline Pipeline::withIterationLimit(int max_iterations) const {
+  Pipeline p = *this;
+  p.model_ = model_.withIterationLimit(max_iterations);
+  return p;
+}
+
 PlanResult Pipeline::plan(const scene::Condition& condition, const Initializer& init,
                           opt::Workspace& workspace, Rng* rng, const PlanOptions& options) const {
   return planFrom(condition, init.initialize(condition, rng), workspace, options);

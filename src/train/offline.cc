@@ -14,9 +14,13 @@ learn::TrajectoryDataset generateOfflineDataset(const planner::Pipeline& pipelin
                                                 std::uint64_t seed, int threads,
                                                 OfflineDatasetStats* stats,
                                                 const std::function<void(int, int)>& progress) {
-  const std::unique_ptr<planner::Initializer> heuristic = pipeline.heuristic();
+  // The full budget: the dataset is made once, offline, and the heuristic needs a median ~115
+  // iterations (docs/DECISIONS.md, "tau_iter").
+  const int budget = pipeline.optimizer().lbfgs.offline_max_iterations;
+  const planner::Pipeline full = pipeline.withIterationLimit(budget);
+  const std::unique_ptr<planner::Initializer> heuristic = full.heuristic();
   const std::vector<planner::PlanResult> plans =
-      planner::planConditions(pipeline, *heuristic, seed, conditions, threads, {false}, progress);
+      planner::planConditions(full, *heuristic, seed, conditions, threads, {false}, progress);
   learn::TrajectoryDataset d = learn::TrajectoryDataset::empty(pipeline.layout().size());
   OfflineDatasetStats s;
   s.conditions = conditions;
@@ -31,6 +35,7 @@ learn::TrajectoryDataset generateOfflineDataset(const planner::Pipeline& pipelin
                   {"seed", std::to_string(seed)},
                   {"conditions", std::to_string(conditions)},
                   {"tau_J", fmt::format("{}", pipeline.optimizer().calibration.tau_J)},
+                  {"max_iterations", std::to_string(budget)},
                   {"project_version", TALON_VERSION}};
   if (stats != nullptr) *stats = s;
   return d;

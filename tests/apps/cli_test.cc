@@ -108,7 +108,9 @@ TEST(CliPlan, WritesTheTrajectoryFile) {
   EXPECT_EQ(j["z"].size(), 36u);
   EXPECT_EQ(j["condition"].size(), 6u);
   EXPECT_TRUE(j["passed"].get<bool>());
-  EXPECT_EQ(j["status"], "converged");
+  // The heuristic start may use the whole per-call budget tau_iter (60 iterations).
+  EXPECT_TRUE(j["status"] == "converged" || j["status"] == "iteration_limit") << j["status"];
+  EXPECT_LE(j["iterations"].get<int>(), 60);
   const auto& s = j["samples"];
   for (const char* key : {"t", "p_b", "v_b", "a_b", "j_b", "ep_D", "ev_D", "p_e_W"})
     EXPECT_TRUE(s.contains(key)) << key;

@@ -21,7 +21,9 @@ scene::Condition sampledCondition(const scene::Scene& scene, std::uint64_t seed,
 TEST(Optimizer, HeuristicGraspBecomesUsable) {
   const robot::RobotParams robot;
   const scene::Scene scene = scene::loadScene(scene::defaultScenePath());
-  const OptimizerSettings settings = loadOptimizerSettings(defaultOptimizerPath());
+  OptimizerSettings settings = loadOptimizerSettings(defaultOptimizerPath());
+  // The full (offline) budget: the heuristic needs more than tau_iter to converge.
+  settings.lbfgs.max_iterations = settings.lbfgs.offline_max_iterations;
   const ProblemModel problem(robot, scene, settings);
   Workspace ws(problem);
   const init::HeuristicInitializer h(robot, scene, init::HeuristicSettings{}, traj::ZLayout{});

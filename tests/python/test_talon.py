@@ -32,7 +32,8 @@ def heuristic_plan(planner):
 def test_heuristic_plan_arrays_and_endpoints(planner, heuristic_plan):
     r = heuristic_plan
     assert r.planned and r.passed and r.usable, r
-    assert r.status in ("converged", "max_iterations")
+    assert r.status in ("converged", "iteration_limit")
+    assert r.iterations <= 60  # tau_iter
     assert r.method == "heuristic"
     assert r.z.shape == (planner.z_size,) and r.z0.shape == (planner.z_size,)
     n = r.t.shape[0]
@@ -71,12 +72,14 @@ def test_plan_matches_cli_trajectory_file(planner, heuristic_plan, tmp_path):
     np.testing.assert_allclose(a["samples"]["p_b"], heuristic_plan.platform, atol=1e-12)
 
 
-def test_reoptimizing_from_the_optimum_stays_there(planner, heuristic_plan):
-    r = planner.plan(DEFAULT_C, init=heuristic_plan.z)
+def test_reoptimizing_from_the_optimum_stays_there(planner):
+    best = planner.plan(DEFAULT_C, init="prior")
+    assert best.status == "converged", best
+    r = planner.plan(DEFAULT_C, init=best.z)
     assert r.method == "given" and r.passed
-    np.testing.assert_allclose(r.z0, heuristic_plan.z, atol=0)
-    assert r.J <= heuristic_plan.J + 1e-6 * heuristic_plan.J
-    assert r.iterations < heuristic_plan.iterations
+    np.testing.assert_allclose(r.z0, best.z, atol=0)
+    assert r.J <= best.J + 1e-6 * best.J
+    assert r.iterations < best.iterations
 
 
 def test_prior_predict_is_the_plan_initialization(planner):

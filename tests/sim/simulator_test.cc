@@ -26,8 +26,10 @@ class SimulatorTest : public ::testing::Test {
   static scene::Condition demo() {
     return scene::Condition::fromVector((Vec6() << -1.5, 0.2, 0.5, 1.5, -0.3, 0.4).finished());
   }
-  /// The optimized trajectory of the demo condition.
-  static VecX plannedZ(const opt::ProblemModel& problem) {
+  /// The optimized trajectory of the demo condition (heuristic start, the full offline budget).
+  static VecX plannedZ(const opt::ProblemModel& deployed) {
+    const opt::ProblemModel problem =
+        deployed.withIterationLimit(deployed.settings().lbfgs.offline_max_iterations);
     const init::HeuristicInitializer h(robot_, *scene_, init::HeuristicSettings{}, traj::ZLayout{});
     const opt::Endpoints ends = problem.endpoints(demo());
     opt::Workspace ws(problem);

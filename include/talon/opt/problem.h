@@ -101,6 +101,8 @@ class ProblemModel {
   /// This model with one more sampled term (penalized after the others, checked by the
   /// inspection under its own names).
   ProblemModel withTerm(std::shared_ptr<const SampledTerm> term) const;
+  /// This model with another optimizer iteration limit (lbfgs.max_iterations, >= 1).
+  ProblemModel withIterationLimit(int max_iterations) const;
 
   /// J(x) for @p condition; @p grad (may be null) receives dJ/dx; the breakdown goes to
   /// ws.terms(). Non-finite inputs give +inf.

@@ -48,7 +48,11 @@ struct PenaltyWeights {
 /// L-BFGS parameters (LBFGSpp).
 #define TALON_LBFGS_FIELDS(X)                                                              \
   X(int, memory, 16, "", Range::closed(3, 64), "number of correction pairs")               \
-  X(int, max_iterations, 400, "", Range::atLeast(1), "iteration limit")                    \
+  X(int, max_iterations, 60, "", Range::atLeast(1),                                        \
+    "tau_iter, the iteration limit of one call (plan, deployment, Online Evolution, labels, " \
+    "evaluations)")                                                                       \
+  X(int, offline_max_iterations, 400, "", Range::atLeast(1),                               \
+    "iteration limit of the offline dataset (heuristic -> optimizer, no time limit)")     \
   X(double, g_epsilon, 1e-5, "", Range::positive(),                                        \
     "converged when ||g|| <= g_epsilon * max(1, ||x||)")                                   \
   X(int, past, 3, "", Range::atLeast(0), "window of the relative-decrease test (0 = off)") \
@@ -107,7 +111,7 @@ struct Calibration {
     "which progressive objective J^(0)..J^(3)")                                                    \
   X(double, arm_collision_radius_m, 0.05, "m", Range::nonNegative(),                               \
     "clearance radius around the arm midpoint")                                                    \
-  X(double, pad_margin_m, 0.02, "m", Range::nonNegative(),                                         \
+  X(double, pad_margin_m, 0.027, "m", Range::nonNegative(),                                         \
     "clearance the optimizer keeps between the open finger pads and the tables and obstacles "     \
     "(beyond the platform's tracking error on the approach, docs/DECISIONS.md)")                   \
   X(double, liftoff_margin_m, 0.02, "m", Range::nonNegative(),                                     \

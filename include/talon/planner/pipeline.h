@@ -81,6 +81,9 @@ class Pipeline {
   /// This pipeline with @p cost in place of the prescribed grasp terms in the objective
   /// (`eq:eac_grasping_cost`; nullptr restores them).
   Pipeline withGraspCost(std::shared_ptr<const opt::GraspCost> cost) const;
+  /// This pipeline with another optimizer iteration limit (the offline dataset's full budget,
+  /// the budget study's caps).
+  Pipeline withIterationLimit(int max_iterations) const;
 
   /// A workspace for one thread (the optimizer's buffers).
   opt::Workspace makeWorkspace() const { return opt::Workspace(model_); }
