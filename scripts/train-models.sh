@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Rebuilds the shipped models in models/ with the project's own pipeline and records the
 # commands and data hashes in models/MODELS.md. Scale: the paper's (5,000 offline
-# trajectories, 12,000 selected inputs); about 6 minutes on 2 cores, then the critic
+# trajectories, 12,000 selected inputs), after tau_J's calibration; about 6 minutes on 2 cores, then the critic
 # (scripts/train-critic.sh, about 30 minutes more).
 # Usage: scripts/train-models.sh
 set -euo pipefail
@@ -12,6 +12,8 @@ export OPENBLAS_NUM_THREADS=1
 log=$(mktemp)
 run() { echo "\$ $*" | tee -a "$log"; "$@" 2>/dev/null | tee -a "$log"; }
 rm -rf models/prior-online.safetensors.checkpoint
+# tau_J first: the dataset keeps the trajectories that pass it (writes config/optimizer.yaml).
+run "$talon" calibrate --conditions 300 --seed 1000 --perturbed 2 --sigma 0.15 --write
 run "$talon" dataset offline --conditions 5000 --seed 100 --out models/offline-dataset.h5
 run "$talon" train prior --data models/offline-dataset.h5 --out models/prior-offline.safetensors --seed 1
 run "$talon" evolve --from models/prior-offline.safetensors --selected 12000 --out models/prior-online.safetensors \
