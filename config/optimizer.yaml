@@ -24,13 +24,13 @@ grasp_velocity_weight: 1000  # [s^2/m^2] lambda_v; >= 0
 grasp_orientation_weight: 30  # [s^4/m^2] lambda_o; >= 0
 objective_level: 3  # which progressive objective J^(0)..J^(3); [0, 3]
 arm_collision_radius_m: 0.05  # [m] clearance radius around the arm midpoint; >= 0
-pad_margin_m: 0.027  # [m] clearance kept between the open finger pads and the tables and obstacles; >= 0
-liftoff_margin_m: 0.02  # [m] after t_g the carried object clears the table tops by this ...
-liftoff_distance_m: 0.10  # [m] ... reached linearly over this horizontal travel from the grasp; > 0
+pad_margin_m: 0.027  # [m] clearance the optimizer keeps between the open finger pads and the tables and obstacles (beyond the platform's tracking error on the approach, docs/DECISIONS.md); >= 0
+liftoff_margin_m: 0.02  # [m] after t_g the carried object's bottom clears the table tops by this ...; >= 0
+liftoff_distance_m: 0.1  # [m] ... reached linearly over this horizontal travel of the grasp point from the grasp; > 0
 object_tolerance_m: 0.005  # [m] extra depth into the object allowed beyond the grasp depth; >= 0
 duration_scale_s: 1  # [s] T(0) of the duration map; > 0
 max_duration_s: 60  # [s] longest total duration accepted from an initial guess or a trajectory file; (0, 600]
-max_waypoint_m: 1000  # [m] largest |coordinate| of a waypoint accepted from an initial guess; (0, 1e+06]
+max_waypoint_m: 1000  # [m] largest |coordinate| of a waypoint accepted from an initial guess; (0, 1000000]
 lbfgs:  # solver parameters
   memory: 16  # number of correction pairs; [3, 64]
   max_iterations: 60  # tau_iter, the iteration limit of one call (plan, deployment, Online Evolution, labels, evaluations); >= 1
@@ -42,9 +42,9 @@ lbfgs:  # solver parameters
   max_solve_s: 20  # [s] wall-time budget of one solve; when it runs out the best point is returned (status time_budget); (0, 3600]
 calibration:  # the pass test
   test: "penalties"  # what tau_J bounds: objective (J) or penalties (J minus jerk energy and rho T)
-  tau_J: 24.3  # a trajectory passes when its tested quantity <= tau_J; > 0, required
+  tau_J: 27.2  # a trajectory passes when its tested quantity <= tau_J; > 0, required
   method: "tau_J maximizes the agreement of (J minus jerk energy and rho T <= tau_J) with the 1 ms usable check over 900 runs: heuristic-initialized runs on 300 conditions (seed 1000) and 2 perturbed heuristic runs per condition (sigma 0.15 m on platform waypoints, 0.2 sigma on the arm, 30 % log-normal on durations)."  # how tau_J was chosen
-  agreement_all_runs: 0.9878  # agreement of (J <= tau_J) with the usable check over all calibration runs; [0, 1]
-  agreement_heuristic_runs: 0.9967  # the same over the unperturbed heuristic runs; [0, 1]
-  command: "talon calibrate --conditions 300 --seed 1000 --perturbed 2 --sigma 0.15 --write"  # the command that produced it
-  date: "2026-12-14"  # when (UTC)
+  agreement_all_runs: 0.9056  # agreement of (J <= tau_J) with the usable check over all calibration runs; [0, 1]
+  agreement_heuristic_runs: 0.9267  # the same over the unperturbed heuristic runs; [0, 1]
+  command: "talon calibrate --conditions 300 --seed 1000 --perturbed 2 --sigma 0.15 --test penalties --write"  # the command that produced it
+  date: "2026-12-17"  # when (UTC)

@@ -65,6 +65,17 @@ TEST(Schema, ShippedFilesLoadAndValidate) {
   EXPECT_NO_THROW(critic::loadCriticSettings(config("critic.yaml")));
 }
 
+// config/sim-vision.yaml names only its perception profile; every other field takes the
+// defaults, which must be the shipped sim.yaml's (else the vision study would change more).
+TEST(Schema, TheVisionProfileDiffersFromTheShippedSimulatorInPerceptionOnly) {
+  const sim::SimSettings shipped = sim::loadSimSettings(config("sim.yaml"));
+  sim::SimSettings vision = sim::loadSimSettings(config("sim-vision.yaml"));
+  EXPECT_EQ(vision.perception, sim::Perception::kVision);
+  vision.perception = shipped.perception;
+  const auto& schema = sim::SimSettings::schema();
+  EXPECT_EQ(schema.yaml(vision, ""), schema.yaml(shipped, ""));
+}
+
 TEST(Schema, ReadsNestedFieldsDegreesAndRefusesUnknownKeys) {
   YamlReader r = YamlReader::fromString(
       "platform: {mass_kg: 2.5}\ndelta: {joint_min_deg: -30}\nlimits: {tilt_max_deg: 30}\n",
