@@ -99,6 +99,20 @@ ExecutionCounts countOutcomes(const std::vector<sim::Outcome>& outcomes) {
   return e;
 }
 
+struct PairedOutcomes {
+  int only_a = 0, only_b = 0;  // scenes that only a (only b) completes
+};
+
+PairedOutcomes pairOutcomes(const std::vector<sim::Outcome>& a,
+                            const std::vector<sim::Outcome>& b) {
+  PairedOutcomes d;
+  for (std::size_t k = 0; k < a.size() && k < b.size(); ++k) {
+    d.only_a += a[k].complete && !b[k].complete;
+    d.only_b += !a[k].complete && b[k].complete;
+  }
+  return d;
+}
+
 nlohmann::ordered_json rateJson(int k, int n) {
   const Interval w = wilson(k, n);
   return {{"rate", n > 0 ? static_cast<double>(k) / n : 0.0}, {"wilson95", {w.lo, w.hi}}};
@@ -131,9 +145,22 @@ nlohmann::ordered_json comparisonJson(const InitComparison& c, std::uint64_t see
                         {"analytical_failures", e.analytical},
                         {"failures", e.failures}};
       m["pass"] = rateJson(c.summaries[i].passed, c.summaries[i].conditions);
+      // Of the plans that passed (and were flown), how many failed physically.
+      m["execution"]["physical_failures_of_passed"] =
+          rateJson(e.n - e.analytical - e.complete, e.n - e.analytical);
     }
     out["methods"][c.methods[i]] = m;
   }
+  // Does the outcome depend on the plan? Scenes whose complete label differs between methods.
+  for (std::size_t i = 0; i < c.outcomes.size(); ++i)
+    for (std::size_t j = i + 1; j < c.outcomes.size(); ++j) {
+      const PairedOutcomes d = pairOutcomes(c.outcomes[i], c.outcomes[j]);
+      out["paired"].push_back({{"a", c.methods[i]},
+                               {"b", c.methods[j]},
+                               {"differ", d.only_a + d.only_b},
+                               {"only_a_complete", d.only_a},
+                               {"only_b_complete", d.only_b}});
+    }
   return out;
 }
 
@@ -172,7 +199,23 @@ std::string comparisonMarkdown(const InitComparison& c) {
             : fmt::format("{:.2f} / {:.2f} %", paper->second.first, paper->second.second),
         e.analytical, failures.empty() ? "-" : failures);
   }
-  return md;
+  md += "\nPassed plans that fail physically:";
+  for (std::size_t i = 0; i < c.methods.size() && i < c.outcomes.size(); ++i) {
+    const ExecutionCounts e = countOutcomes(c.outcomes[i]);
+    md += fmt::format("{} {} {} of {} ({})", i == 0 ? "" : ";", c.methods[i],
+                      e.n - e.analytical - e.complete, e.n - e.analytical,
+                      rateText(e.n - e.analytical - e.complete, e.n - e.analytical));
+  }
+  md += ".\nScenes whose outcome (complete or not) differs between two methods:";
+  const char* separator = "";
+  for (std::size_t i = 0; i < c.outcomes.size(); ++i)
+    for (std::size_t j = i + 1; j < c.outcomes.size(); ++j, separator = ";") {
+      const PairedOutcomes d = pairOutcomes(c.outcomes[i], c.outcomes[j]);
+      md += fmt::format("{} {} / {} {} ({} only {}, {} only {})", separator, c.methods[i],
+                        c.methods[j], d.only_a + d.only_b, d.only_a, c.methods[i], d.only_b,
+                        c.methods[j]);
+    }
+  return md + ".\n";
 }
 
 }  // namespace talon::experiments

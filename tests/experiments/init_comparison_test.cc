@@ -62,5 +62,36 @@ TEST(InitComparison, OnlyPassingPlansAreFlown) {
   EXPECT_EQ(j["methods"]["wild"]["execution"]["analytical_failures"].get<int>(), refused);
 }
 
+// The paired count: scene by scene, which method's plan completes (constructed outcomes).
+TEST(InitComparison, PairedOutcomesCountTheScenesThatDiffer) {
+  InitComparison c;
+  c.methods = {"a", "b"};
+  c.summaries.resize(2);
+  for (planner::PlanSummary& s : c.summaries) {
+    s.conditions = 4;
+    s.passed = 3;
+  }
+  auto outcome = [](bool complete, bool flown) {
+    sim::Outcome o;
+    o.complete = complete;
+    o.failure =
+        complete ? sim::Failure::kNone : (flown ? sim::Failure::kDropped : sim::Failure::kNotFlown);
+    return o;
+  };
+  c.outcomes = {
+      {outcome(true, true), outcome(true, true), outcome(false, true), outcome(false, false)},
+      {outcome(true, true), outcome(false, true), outcome(true, true), outcome(false, false)}};
+  const nlohmann::ordered_json j = comparisonJson(c, 900, 1.0);
+  ASSERT_EQ(j["paired"].size(), 1u);
+  EXPECT_EQ(j["paired"][0]["differ"].get<int>(), 2);
+  EXPECT_EQ(j["paired"][0]["only_a_complete"].get<int>(), 1);
+  EXPECT_EQ(j["paired"][0]["only_b_complete"].get<int>(), 1);
+  // a: 3 flown (one not passed), 2 complete -> 1 of 3 passed plans failed physically.
+  EXPECT_NEAR(j["methods"]["a"]["execution"]["physical_failures_of_passed"]["rate"].get<double>(),
+              1.0 / 3.0, 1e-12);
+  EXPECT_NE(comparisonMarkdown(c).find("a / b 2 (1 only a, 1 only b)"), std::string::npos)
+      << comparisonMarkdown(c);
+}
+
 }  // namespace
 }  // namespace talon::experiments

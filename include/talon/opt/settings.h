@@ -46,21 +46,21 @@ struct PenaltyWeights {
 };
 
 /// L-BFGS parameters (LBFGSpp).
-#define TALON_LBFGS_FIELDS(X)                                                              \
-  X(int, memory, 16, "", Range::closed(3, 64), "number of correction pairs")               \
-  X(int, max_iterations, 60, "", Range::atLeast(1),                                        \
+#define TALON_LBFGS_FIELDS(X)                                                                 \
+  X(int, memory, 16, "", Range::closed(3, 64), "number of correction pairs")                  \
+  X(int, max_iterations, 60, "", Range::atLeast(1),                                           \
     "tau_iter, the iteration limit of one call (plan, deployment, Online Evolution, labels, " \
-    "evaluations)")                                                                       \
-  X(int, offline_max_iterations, 400, "", Range::atLeast(1),                               \
-    "iteration limit of the offline dataset (heuristic -> optimizer, no time limit)")     \
-  X(double, g_epsilon, 1e-5, "", Range::positive(),                                        \
-    "converged when ||g|| <= g_epsilon * max(1, ||x||)")                                   \
-  X(int, past, 3, "", Range::atLeast(0), "window of the relative-decrease test (0 = off)") \
-  X(double, delta, 1e-4, "", Range::nonNegative(),                                         \
-    "converged when J fell by less than this (relative) over `past` iterations")           \
-  X(int, max_linesearch, 60, "", Range::atLeast(1), "line-search trials per iteration")    \
-  X(double, max_solve_s, 20.0, "s", Range::leftOpen(0.0, 3600.0),                          \
-    "wall-time budget of one solve; when it runs out the best point is returned (status "  \
+    "evaluations)")                                                                           \
+  X(int, offline_max_iterations, 400, "", Range::atLeast(1),                                  \
+    "iteration limit of the offline dataset (heuristic -> optimizer, no time limit)")         \
+  X(double, g_epsilon, 1e-5, "", Range::positive(),                                           \
+    "converged when ||g|| <= g_epsilon * max(1, ||x||)")                                      \
+  X(int, past, 3, "", Range::atLeast(0), "window of the relative-decrease test (0 = off)")    \
+  X(double, delta, 1e-4, "", Range::nonNegative(),                                            \
+    "converged when J fell by less than this (relative) over `past` iterations")              \
+  X(int, max_linesearch, 60, "", Range::atLeast(1), "line-search trials per iteration")       \
+  X(double, max_solve_s, 20.0, "s", Range::leftOpen(0.0, 3600.0),                             \
+    "wall-time budget of one solve; when it runs out the best point is returned (status "     \
     "time_budget)")
 struct LbfgsSettings {
   TALON_DECLARE_FIELDS(TALON_LBFGS_FIELDS)
@@ -111,7 +111,7 @@ struct Calibration {
     "which progressive objective J^(0)..J^(3)")                                                    \
   X(double, arm_collision_radius_m, 0.05, "m", Range::nonNegative(),                               \
     "clearance radius around the arm midpoint")                                                    \
-  X(double, pad_margin_m, 0.027, "m", Range::nonNegative(),                                         \
+  X(double, pad_margin_m, 0.027, "m", Range::nonNegative(),                                        \
     "clearance the optimizer keeps between the open finger pads and the tables and obstacles "     \
     "(beyond the platform's tracking error on the approach, docs/DECISIONS.md)")                   \
   X(double, liftoff_margin_m, 0.02, "m", Range::nonNegative(),                                     \
