@@ -1,10 +1,10 @@
 # Talon closed-loop simulator (MuJoCo). SI units; `talon config show sim` documents every field.
-timestep_s: 0.002            # physics step (Euler, Newton solver, dense Jacobian)
+timestep_s: 0.003            # physics step (Euler, Newton solver, dense Jacobian); labels agree with a 0.5 ms step in 99.4 % (docs/BENCHMARKS.md)
 solver_iterations: 30        # Newton iteration limit (it converges in a few; 5-30 cost the same)
 solver_tolerance: 1.0e-8
 reference_rate_hz: 100.0     # the trajectory is sampled at this rate (linear interpolation between samples)
-settle_s: 0.6                # hover at the start before the trajectory (servos reach home)
-hover_after_s: 1.0           # hover at the end: "complete" is judged after it
+settle_s: 0.3                # hover at the start before the trajectory (servos reach home)
+hover_after_s: 0.5           # hover at the end: "complete" is judged after it
 max_reference_s: 60.0        # longest reference a rollout accepts [s]
 max_wall_s: 120.0            # wall-time budget of one rollout [s]; then it ends as time_budget
 

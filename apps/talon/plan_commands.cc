@@ -23,7 +23,7 @@ namespace {
 struct PlanOptions {
   deploy::SessionFiles files;
   std::string start, end, condition, out, plot, log, frames, batch;
-  std::string init = "heuristic";
+  std::string init = "prior";  // as the Python module: the heuristic needs more than tau_iter
   critic::GraspCostKind grasp_cost = critic::GraspCostKind::kPvo;
   bool deploy = false;
   std::uint64_t seed = 0;
@@ -139,7 +139,7 @@ void registerPlan(CLI::App& app) {
   plan->add_option("--condition", o->condition,
                    "Condition c = start and end in the grasp-centred local frame, 6 numbers [m]");
   plan->add_option("--init", o->init,
-                   "Initialization: 'heuristic', 'prior' or a trajectory JSON file with z");
+                   "Initialization: 'prior' (the Online prior), 'heuristic' or a trajectory JSON file with z");
   plan->add_option("--out", o->out, "Output trajectory JSON")->required();
   plan->add_option("--plot", o->plot, "Also draw the trajectory (PNG)");
   plan->add_flag("--deploy", o->deploy,

@@ -108,7 +108,7 @@ TEST(CliPlan, WritesTheTrajectoryFile) {
   EXPECT_EQ(j["z"].size(), 36u);
   EXPECT_EQ(j["condition"].size(), 6u);
   EXPECT_TRUE(j["passed"].get<bool>());
-  // The heuristic start may use the whole per-call budget tau_iter (60 iterations).
+  // Within the per-call budget tau_iter (60 iterations).
   EXPECT_TRUE(j["status"] == "converged" || j["status"] == "iteration_limit") << j["status"];
   EXPECT_LE(j["iterations"].get<int>(), 60);
   const auto& s = j["samples"];

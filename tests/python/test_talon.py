@@ -63,7 +63,7 @@ def test_plan_matches_cli_trajectory_file(planner, heuristic_plan, tmp_path):
     heuristic_plan.save(str(out))
     cli = tmp_path / "cli.json"
     subprocess.run([os.environ.get("TALON_BIN", os.path.join(REPO, "build", "bin", "talon")), "plan", "--condition",
-                    ",".join(str(v) for v in DEFAULT_C), "--out", str(cli)],
+                    ",".join(str(v) for v in DEFAULT_C), "--init", "heuristic", "--out", str(cli)],
                    check=True, capture_output=True)
     a, b = json.loads(out.read_text()), json.loads(cli.read_text())
     assert a["format"] == "talon-trajectory"

@@ -51,14 +51,14 @@ inline PerceptionError perceptionError(Perception p) {
 
 /// Everything that shapes a rollout (config/sim.yaml).
 #define TALON_SIM_FIELDS(X)                                                                     \
-  X(double, timestep_s, 0.002, "s", Range::closed(1e-4, 0.01), "physics step")                  \
+  X(double, timestep_s, 0.003, "s", Range::closed(1e-4, 0.01), "physics step")                  \
   X(int, solver_iterations, 30, "", Range::atLeast(1), "MuJoCo Newton solver iteration limit")  \
   X(double, solver_tolerance, 1e-8, "", Range::positive(), "MuJoCo solver tolerance")           \
   X(double, reference_rate_hz, 100.0, "Hz", Range::closed(1.0, 1000.0),                         \
     "rate at which the trajectory is sampled")                                                  \
-  X(double, settle_s, 0.6, "s", Range::closed(0.0, 10.0),                                       \
+  X(double, settle_s, 0.3, "s", Range::closed(0.0, 10.0),                                       \
     "hover at the start before the trajectory begins")                                          \
-  X(double, hover_after_s, 1.0, "s", Range::closed(0.0, 10.0),                                  \
+  X(double, hover_after_s, 0.5, "s", Range::closed(0.0, 10.0),                                  \
     "hover at the end after the trajectory")                                                    \
   X(double, max_reference_s, 60.0, "s", Range::leftOpen(0.0, 600.0),                            \
     "longest reference trajectory a rollout accepts")                                           \
