@@ -9,8 +9,8 @@ candidates: [4]         # K_t schedule: nominal + K_t - 1 Gaussian samples, star
 sigma: [0.2]        # sampling std in normalized units (Sigma_t = sigma_t^2 I), start -> end
 schedule_rounds: 1           # rounds over which the schedules go from start to end
 max_calls: 4                  # optimizer calls per elite: 1 + re-optimizations while iterations > tau_iter
-tau_iter: 10                  # tau_iter^target of the selected inputs. The optimizer file's tau_iter (97, from
-                              # heuristic runs) is far above what the Offline prior already needs (median 11),
+tau_iter: 10                  # tau_iter^target of the selected inputs. The per-call budget (lbfgs.max_iterations,
+                              # 60) is far above what the Offline prior already needs (median ~11 then),
                               # so it would let noisy sampled inputs through as targets: measured, the nominal
                               # iterations rose from 12 to 48 in ten rounds with it. See docs/RESULTS.md.
 update_steps: 50              # regression steps on the replay buffer per round
