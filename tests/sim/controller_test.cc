@@ -65,5 +65,26 @@ TEST(GeometricController, HoverNeedsWeightOnly) {
   EXPECT_LE(c.update(s, r, 0.002).torque_B.norm(), 1e-12);
 }
 
+// A held payload is part of the rotating body: 0.36 kg 25 cm below adds m r^2 = 0.0225 kg m^2
+// to the roll inertia, and the command for the same rate error grows with it.
+TEST(GeometricController, PayloadAddsItsParallelAxisInertia) {
+  const robot::RobotParams robot;
+  const ControllerGains gains;
+  GeometricController c(gains, robot.platform.mass_kg, robot.platform.inertia_diag_kg_m2, 9.81);
+  PlatformState s;
+  s.omega_B = Vec3(0.1, 0.0, 0.0);  // rolling, at the reference otherwise
+  const PlatformReference r;
+  const double alpha = -gains.rate.x() * 0.1;
+  EXPECT_NEAR(c.update(s, r, 0.002).torque_B.x(), robot.platform.inertia_diag_kg_m2.x() * alpha,
+              1e-12);
+  c.reset();
+  c.setPayload(0.36, Vec3(0.0, 0.0, -0.25));
+  const WrenchCommand held = c.update(s, r, 0.002);
+  EXPECT_NEAR(held.torque_B.x(), (robot.platform.inertia_diag_kg_m2.x() + 0.36 * 0.0625) * alpha,
+              1e-12);
+  EXPECT_NEAR(held.torque_B.y(), 0.0, 1e-12);
+  EXPECT_NEAR(held.torque_B.z(), 0.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace talon::sim
