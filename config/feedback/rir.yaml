@@ -4,7 +4,7 @@
 # are Gaussian samples around the prediction, wider than the schedule's end so that they differ
 # from the failing nominal (sigma 0.5, the label pool's wider scale); fresh conditions (seed 3).
 conditions_per_round: 100     # new conditions per round (the prior is fixed within a round)
-selected_target: 500          # small scale: recovered conditions (about one in eight conditions yields one; ~20 min here)
+selected_target: 30           # small scale: recovered conditions (on the issue-21 regime the nominal Online plan fails in ~1 % of conditions, so one in ~100-300 yields one)
 candidates: [8]         # K_t schedule: nominal + K_t - 1 Gaussian samples, start -> end
 sigma: [0.5]        # sampling std in normalized units (Sigma_t = sigma_t^2 I), start -> end
 schedule_rounds: 1           # rounds over which the schedules go from start to end
