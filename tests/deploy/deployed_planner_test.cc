@@ -39,10 +39,16 @@ TEST_F(DeployedPlannerTest, AcceptsOrRetriesUpToTheCallLimit) {
   const DeployResult none = planner(0.0).plan(c, ws);
   EXPECT_FALSE(none.ok());
   ASSERT_EQ(none.calls(), 4);
+  // Each rejection names its reason: the score, or (a perturbed start that tau_iter does not
+  // bring back) the pass test; the nominal passes and is rejected by its score.
+  EXPECT_NE(none.attempts[0].rejection.find("below tau_EAC"), std::string::npos)
+      << none.attempts[0].rejection;
   for (int k = 0; k < 4; ++k) {
     EXPECT_EQ(none.attempts[k].call, k);
-    EXPECT_NE(none.attempts[k].rejection.find("below tau_EAC"), std::string::npos)
-        << none.attempts[k].rejection;
+    const std::string& why = none.attempts[k].rejection;
+    EXPECT_TRUE(why.find("below tau_EAC") != std::string::npos ||
+                why.find("above tau_J") != std::string::npos)
+        << why;
   }
   // The perturbed initializations differ from the prediction, the same for every run.
   EXPECT_GT((none.attempts[1].plan.init.z - none.attempts[0].plan.init.z).norm(), 1e-3);

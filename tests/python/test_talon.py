@@ -210,14 +210,15 @@ def test_thread_pool_plans_as_serial(planner):
 def test_simulation_releases_the_gil(heuristic_plan):
     """The main thread keeps running Python while another thread is inside the simulator.
 
-    With the GIL held for a rollout (~0.2 s or more), the main thread could not take a single
-    step strictly inside the call's window; released, it takes many 1 ms steps there.
+    With the GIL held for five rollouts (~0.15 s or more), the main thread could not take a
+    single step strictly inside a call; released, it takes many 1 ms steps there.
     """
     window = {}
 
     def worker():
         window["start"] = time.monotonic()
-        talon.simulate(heuristic_plan, seed=1, log=False)
+        for seed in range(5):  # ~0.15 s of simulation or more
+            talon.simulate(heuristic_plan, seed=seed, log=False)
         window["end"] = time.monotonic()
 
     steps = []

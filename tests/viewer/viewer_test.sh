@@ -49,7 +49,7 @@ refused deep-outcome "$work/t.json" --outcome "$work/deep.json"
   --condition -1.5,0.2,0.5,1.5,-0.3,0.4 --out "$work/clutter.json" >"$work/clutter.log" || true
 test -f "$work/clutter.json"
 refused other-scene "$work/clutter.json"
-"$talon" plan --condition 1.2,-0.8,0.6,-1.4,0.5,0.5 --out "$work/other.json" >"$work/other.log"
+"$talon" plan --condition 1.2,-0.8,0.6,-1.4,0.5,0.5 --init heuristic --out "$work/other.json" >"$work/other.log"
 "$talon" simulate "$work/other.json" --seed 2 --out "$work/oo.json" --log "$work/ol.csv" \
   >"$work/osim.log"
 refused other-rollout "$work/t.json" --rollout "$work/ol.csv"
