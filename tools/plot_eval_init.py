@@ -23,9 +23,14 @@ def main():
     ax[0].boxplot(its, labels=methods, showfliers=False)
     ax[0].set_ylabel("optimizer iterations")
     ax[1].boxplot(js, labels=methods, showfliers=False)
-    ax[1].axhline(d["tau_J"], color="r", ls="--", label="tau_J")
+    if d.get("pass_test") == "objective":  # tau_J bounds J itself: draw it on this axis
+        ax[1].axhline(d["tau_J"], color="r", ls="--", label="tau_J")
+        ax[1].legend()
+    else:  # tau_J bounds the penalty part of J (or the file predates the field): not this axis
+        ax[1].set_title("tau_J %.1f bounds the %s" % (
+            d["tau_J"], "penalty part of J" if d.get("pass_test") == "penalties"
+            else "quantity named by calibration.test"), fontsize=9)
     ax[1].set_ylabel("final objective J")
-    ax[1].legend()
     for a, m in zip([ax[0]], [None]):
         a.grid(alpha=0.3)
     ax[1].grid(alpha=0.3)

@@ -59,8 +59,10 @@ Evaluation evalInit(const deploy::Session& session, const EvalRequest& request,
   const InitComparison c =
       compareInitializers(session, initializerViews(owned), request.seed, request.conditions,
                           request.threads, request.progress, fly);
-  return {comparisonJson(c, request.seed, pipeline.optimizer().calibration.tau_J),
-          comparisonMarkdown(c), "plot_eval_init.py"};
+  nlohmann::ordered_json j =
+      comparisonJson(c, request.seed, pipeline.optimizer().calibration.tau_J);
+  j["pass_test"] = enumName(pipeline.optimizer().calibration.test);  // what tau_J bounds
+  return {j, comparisonMarkdown(c), "plot_eval_init.py"};
 }
 
 Evaluation evalSelect(const deploy::Session& session, const EvalRequest& request) {
