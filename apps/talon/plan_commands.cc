@@ -138,8 +138,9 @@ void registerPlan(CLI::App& app) {
   plan->add_option("--end", o->end, "End platform position X,Y,Z, world frame [m]");
   plan->add_option("--condition", o->condition,
                    "Condition c = start and end in the grasp-centred local frame, 6 numbers [m]");
-  plan->add_option("--init", o->init,
-                   "Initialization: 'prior' (the Online prior), 'heuristic' or a trajectory JSON file with z");
+  plan->add_option(
+      "--init", o->init,
+      "Initialization: 'prior' (the Online prior), 'heuristic' or a trajectory JSON file with z");
   plan->add_option("--out", o->out, "Output trajectory JSON")->required();
   plan->add_option("--plot", o->plot, "Also draw the trajectory (PNG)");
   plan->add_flag("--deploy", o->deploy,
