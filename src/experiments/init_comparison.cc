@@ -82,6 +82,8 @@ struct ExecutionCounts {
   int n = 0, contact = 0, lift = 0, complete = 0;
   int analytical = 0;                   // not passed (or not planned): not flown
   std::map<std::string, int> failures;  // the physical ones, by reason
+  int flown() const { return n - analytical; }
+  int physical() const { return flown() - complete; }  // flown plans that did not complete
 };
 
 ExecutionCounts countOutcomes(const std::vector<sim::Outcome>& outcomes) {
@@ -111,6 +113,19 @@ PairedOutcomes pairOutcomes(const std::vector<sim::Outcome>& a,
     d.only_b += !a[k].complete && b[k].complete;
   }
   return d;
+}
+
+// Every pair of methods (i < j) with their paired outcomes.
+struct MethodPair {
+  std::size_t a, b;
+  PairedOutcomes d;
+};
+std::vector<MethodPair> methodPairs(const InitComparison& c) {
+  std::vector<MethodPair> pairs;
+  for (std::size_t i = 0; i < c.outcomes.size(); ++i)
+    for (std::size_t j = i + 1; j < c.outcomes.size(); ++j)
+      pairs.push_back({i, j, pairOutcomes(c.outcomes[i], c.outcomes[j])});
+  return pairs;
 }
 
 nlohmann::ordered_json rateJson(int k, int n) {
@@ -146,21 +161,17 @@ nlohmann::ordered_json comparisonJson(const InitComparison& c, std::uint64_t see
                         {"failures", e.failures}};
       m["pass"] = rateJson(c.summaries[i].passed, c.summaries[i].conditions);
       // Of the plans that passed (and were flown), how many failed physically.
-      m["execution"]["physical_failures_of_passed"] =
-          rateJson(e.n - e.analytical - e.complete, e.n - e.analytical);
+      m["execution"]["physical_failures_of_passed"] = rateJson(e.physical(), e.flown());
     }
     out["methods"][c.methods[i]] = m;
   }
   // Does the outcome depend on the plan? Scenes whose complete label differs between methods.
-  for (std::size_t i = 0; i < c.outcomes.size(); ++i)
-    for (std::size_t j = i + 1; j < c.outcomes.size(); ++j) {
-      const PairedOutcomes d = pairOutcomes(c.outcomes[i], c.outcomes[j]);
-      out["paired"].push_back({{"a", c.methods[i]},
-                               {"b", c.methods[j]},
-                               {"differ", d.only_a + d.only_b},
-                               {"only_a_complete", d.only_a},
-                               {"only_b_complete", d.only_b}});
-    }
+  for (const MethodPair& p : methodPairs(c))
+    out["paired"].push_back({{"a", c.methods[p.a]},
+                             {"b", c.methods[p.b]},
+                             {"differ", p.d.only_a + p.d.only_b},
+                             {"only_a_complete", p.d.only_a},
+                             {"only_b_complete", p.d.only_b}});
   return out;
 }
 
@@ -184,8 +195,11 @@ std::string comparisonMarkdown(const InitComparison& c) {
       "| method | pass | contact | lift | complete | paper pass / complete | analytical failures "
       "(not flown) | physical failures |\n"
       "|---|---|---|---|---|---|---|---|\n";
+  std::string physical = "\nPassed plans that fail physically:";
   for (std::size_t i = 0; i < c.methods.size() && i < c.outcomes.size(); ++i) {
     const ExecutionCounts e = countOutcomes(c.outcomes[i]);
+    physical += fmt::format("{} {} {} of {} ({})", i == 0 ? "" : ";", c.methods[i], e.physical(),
+                            e.flown(), rateText(e.physical(), e.flown()));
     std::string failures;
     for (const auto& [reason, k] : e.failures)
       failures += fmt::format("{}{} {}", failures.empty() ? "" : ", ", reason, k);
@@ -199,22 +213,14 @@ std::string comparisonMarkdown(const InitComparison& c) {
             : fmt::format("{:.2f} / {:.2f} %", paper->second.first, paper->second.second),
         e.analytical, failures.empty() ? "-" : failures);
   }
-  md += "\nPassed plans that fail physically:";
-  for (std::size_t i = 0; i < c.methods.size() && i < c.outcomes.size(); ++i) {
-    const ExecutionCounts e = countOutcomes(c.outcomes[i]);
-    md += fmt::format("{} {} {} of {} ({})", i == 0 ? "" : ";", c.methods[i],
-                      e.n - e.analytical - e.complete, e.n - e.analytical,
-                      rateText(e.n - e.analytical - e.complete, e.n - e.analytical));
-  }
-  md += ".\nScenes whose outcome (complete or not) differs between two methods:";
+  md += physical + ".\nScenes whose outcome (complete or not) differs between two methods:";
   const char* separator = "";
-  for (std::size_t i = 0; i < c.outcomes.size(); ++i)
-    for (std::size_t j = i + 1; j < c.outcomes.size(); ++j, separator = ";") {
-      const PairedOutcomes d = pairOutcomes(c.outcomes[i], c.outcomes[j]);
-      md += fmt::format("{} {} / {} {} ({} only {}, {} only {})", separator, c.methods[i],
-                        c.methods[j], d.only_a + d.only_b, d.only_a, c.methods[i], d.only_b,
-                        c.methods[j]);
-    }
+  for (const MethodPair& p : methodPairs(c)) {
+    md += fmt::format("{} {} / {} {} ({} only {}, {} only {})", separator, c.methods[p.a],
+                      c.methods[p.b], p.d.only_a + p.d.only_b, p.d.only_a, c.methods[p.a],
+                      p.d.only_b, c.methods[p.b]);
+    separator = ";";
+  }
   return md + ".\n";
 }
 

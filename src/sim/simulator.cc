@@ -313,11 +313,7 @@ class Rollout {
                    moving ? lerp(ref_.a_b) : Vec3::Zero(), moving ? lerp(ref_.j_b) : Vec3::Zero()};
     s.p_D_ref = lerp(ref_.p_D);
 
-    const int jp = ids_.platform_q, jv = ids_.platform_v;
-    s.platform.p_W = Vec3(d_->qpos[jp], d_->qpos[jp + 1], d_->qpos[jp + 2]);
-    s.platform.R_WB = quatToRotation(d_->qpos + jp + 3);
-    s.platform.v_W = Vec3(d_->qvel[jv], d_->qvel[jv + 1], d_->qvel[jv + 2]);
-    s.platform.omega_B = Vec3(d_->qvel[jv + 3], d_->qvel[jv + 4], d_->qvel[jv + 5]);
+    s.platform = platform();
     const WrenchCommand cmd = controller_.update(s.platform, s.reference, dt_);
     const std::array<double, 4> thrust = rotors_.step(rotors_.allocate(cmd), dt_);
     const WrenchCommand produced = rotors_.wrench(thrust);
@@ -347,6 +343,17 @@ class Rollout {
     for (int f = 0; f < 2; ++f)
       d_->ctrl[ids_.finger_act[f]] = pad_target_;
     return s;
+  }
+
+  // The platform's measured state.
+  PlatformState platform() const {
+    const int jp = ids_.platform_q, jv = ids_.platform_v;
+    PlatformState p;
+    p.p_W = Vec3(d_->qpos[jp], d_->qpos[jp + 1], d_->qpos[jp + 2]);
+    p.R_WB = quatToRotation(d_->qpos + jp + 3);
+    p.v_W = Vec3(d_->qvel[jv], d_->qvel[jv + 1], d_->qvel[jv + 2]);
+    p.omega_B = Vec3(d_->qvel[jv + 3], d_->qvel[jv + 4], d_->qvel[jv + 5]);
+    return p;
   }
 
   // The measured end-effector (grasp) point.
@@ -393,10 +400,8 @@ class Rollout {
     // through the arm (encoders and forward kinematics on a robot).
     const Vec3 object = bodyPosition(d_.get(), ids_.object_body);
     if (held && closing_) {
-      const int jp = ids_.platform_q;
-      const Vec3 p_W(d_->qpos[jp], d_->qpos[jp + 1], d_->qpos[jp + 2]);
-      const Mat3 R_WB = quatToRotation(d_->qpos + jp + 3);
-      controller_.setPayload(out_.scene.object_mass_kg, R_WB.transpose() * (tool() - p_W));
+      const PlatformState now = platform();
+      controller_.setPayload(out_.scene.object_mass_kg, now.R_WB.transpose() * (tool() - now.p_W));
     } else {
       controller_.setPayload(0.0);
     }
