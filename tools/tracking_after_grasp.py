@@ -8,17 +8,10 @@ Usage: PYTHONPATH=build/python tools/tracking_after_grasp.py N
 import sys
 
 import numpy as np
-import talon
+from online_rollouts import passing_online_rollouts
 
-planner = talon.Planner()
-n = int(sys.argv[1])
 worst_post, worst_pre = [], []
-conditions = planner.sample_conditions(900, n)
-for k in range(n):
-    r = planner.plan(conditions[k])
-    if not r.passed:
-        continue
-    ro = talon.simulate(r, seed=k, planner=planner)
+for r, ro in passing_online_rollouts(int(sys.argv[1])):
     if not ro.outcome["contact"]:
         continue
     t = ro.t

@@ -8,17 +8,10 @@ Usage: PYTHONPATH=build/python tools/tracking_before_grasp.py N
 import sys
 
 import numpy as np
-import talon
+from online_rollouts import passing_online_rollouts
 
-planner = talon.Planner()
 worst = {"3-D": [], "horizontal": [], "vertical": []}
-n = int(sys.argv[1])
-conditions = planner.sample_conditions(900, n)
-for k in range(n):
-    r = planner.plan(conditions[k])
-    if not r.passed:
-        continue
-    ro = talon.simulate(r, seed=k, planner=planner)
+for r, ro in passing_online_rollouts(int(sys.argv[1])):
     e = ro.ee - ro.ee_ref
     m = (ro.t >= r.grasp_time - 0.8) & (ro.t <= r.grasp_time - 0.3)
     worst["3-D"].append(np.linalg.norm(e[m], axis=1).max())
