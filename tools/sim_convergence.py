@@ -6,16 +6,22 @@ time. The set: N conditions of seed 900, each planned from the Online prior and 
 heuristic (capped at tau_iter, so that failures of every kind occur), flown whether or not the
 plan passed; simulator seed = scene index.
 
-Usage: PYTHONPATH=build/python tools/sim_convergence.py N REFERENCE.yaml CANDIDATE.yaml...
+Usage: PYTHONPATH=build/python tools/sim_convergence.py [--save FILE] N REFERENCE.yaml CANDIDATE.yaml...
+--save writes every settings file's labels to FILE (JSON), to compare runs of different builds.
 """
+import json
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
 
 import talon
 
-n = int(sys.argv[1])
-files = sys.argv[2:]
+args = sys.argv[1:]
+save = None
+if args and args[0] == "--save":
+    save, args = args[1], args[2:]
+n = int(args[0])
+files = args[1:]
 planners = [talon.Planner(sim=f) for f in files]
 conditions = planners[0].sample_conditions(900, n)
 jobs = [(k, init) for k in range(n) for init in ("prior", "heuristic")]
@@ -37,6 +43,9 @@ for f, p in zip(files, planners):
         out = list(pool.map(lambda j: labels(p, j), jobs))
     wall = time.perf_counter() - t0
     results.append((f, [o[0] for o in out], sum(o[1] for o in out), wall))
+if save:
+    with open(save, "w") as f:
+        json.dump({name: lab for name, lab, _, _ in results}, f)
 ref = results[0][1]
 print(f"{len(jobs)} rollouts; reference {files[0]}")
 print("| settings | labels equal to the reference | complete | simulated s | wall s | four-second rollouts/s |")

@@ -82,5 +82,45 @@ TEST(Inspection, FlagsATrajectoryThroughTheTable) {
   EXPECT_FALSE(r.check("platform_clearance_m")->passed);
 }
 
+// End to end: plans made for a gripper modelled as a point just below the grasp point (the
+// model before issue 21: pads shrunk to the grasp axis, 1 cm margin) are inspected with the
+// real pads. Where the real pads would clip the table, the pass test fails on the pad clearance,
+// and the planner that models the pads makes a plan for the same condition that passes.
+TEST(Optimizer, APlanWhosePadsClipTheTableFailsThePassTest) {
+  const robot::RobotParams robot;
+  robot::RobotParams point = robot;
+  point.gripper.open_m = 2e-4;
+  point.gripper.pad_half_length_m = 1e-4;
+  point.gripper.pad_half_thickness_m = 1e-4;
+  const scene::Scene scene = scene::loadScene(scene::defaultScenePath());
+  OptimizerSettings settings = loadOptimizerSettings(defaultOptimizerPath());
+  settings.lbfgs.max_iterations = settings.lbfgs.offline_max_iterations;
+  OptimizerSettings point_settings = settings;
+  point_settings.pad_margin_m = 0.01;
+  const ProblemModel real(robot, scene, settings), naive(point, scene, point_settings);
+  Workspace ws_real(real), ws_naive(naive);
+  const init::HeuristicInitializer h(robot, scene, init::HeuristicSettings{}, traj::ZLayout{});
+  // Conditions 47, 50 and 52 of seed 5 are the three of the first 53 whose point-gripper plan
+  // puts a real pad 1-5 mm into the table (the others keep >= 3 mm). On 52 the real planner
+  // keeps the pads clear but misses the thrust direction from the heuristic, so it is left out.
+  for (int k : {47, 50}) {
+    const scene::Condition c = sampledCondition(scene, 5, k);
+    const Endpoints ends = real.endpoints(c);
+    const init::HeuristicResult init = h.initialize(ends.start_W, ends.end_W);
+    ASSERT_TRUE(init.ok) << k;
+    const OptimizationResult r = optimize(naive, c, init.z, ws_naive);
+    ASSERT_TRUE(inspect(naive, c, r.z).usable) << k;
+    const TrajectoryReport seen = inspect(real, c, r.z);
+    ASSERT_NE(seen.check("pad_clearance_m"), nullptr);
+    EXPECT_LT(seen.check("pad_clearance_m")->value, 0.0) << k;
+    EXPECT_FALSE(seen.usable) << k;
+    EXPECT_EQ(seen.failure.rfind("finger pad", 0), 0U) << k << ": " << seen.failure;
+    const OptimizationResult fixed = optimize(real, c, init.z, ws_real);
+    const TrajectoryReport planned = inspect(real, c, fixed.z);
+    EXPECT_TRUE(planned.usable) << k << ": " << planned.failure;
+    EXPECT_GE(planned.check("pad_clearance_m")->value, 0.0) << k;
+  }
+}
+
 }  // namespace
 }  // namespace talon::opt
