@@ -127,10 +127,16 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
       const double y = s == 0 ? kRodHalfSpacing : -kRodHalfSpacing;
       x += fmt::format("        <body name=\"rod{}{}\" pos=\"{:.9g} {:.9g} 0\">\n", i,
                        s == 0 ? "a" : "b", d.upper_arm_m, y);
-      x += fmt::format(
-          "          <joint name=\"elbow{}{}\" type=\"ball\" damping=\"0.0005\" "
-          "armature=\"0.0001\"/>\n",
-          i, s == 0 ? "a" : "b");
+      // A universal joint at the elbow: one hinge along the shoulder axis, one across the rod.
+      // The plate's point constraint at the other end fixes the rod's direction; a ball joint
+      // would add a spin about the rod's own axis that nothing constrains (six null modes,
+      // 15 % of a step's cost; labels unchanged, docs/BENCHMARKS.md).
+      const Vec3 across = rod.cross(Vec3::UnitY()).normalized();
+      for (int h = 0; h < 2; ++h)
+        x += fmt::format(
+            "          <joint name=\"elbow{}{}{}\" type=\"hinge\" axis=\"{}\" damping=\"0.0005\" "
+            "armature=\"0.0001\"/>\n",
+            i, s == 0 ? "a" : "b", h, h == 0 ? "0 1 0" : v3(across));
       x += fmt::format(
           "          <geom class=\"link\" type=\"capsule\" fromto=\"0 0 0 {}\" size=\"0.003\" "
           "mass=\"{:.9g}\"/>\n",

@@ -212,7 +212,7 @@ TEST(CliSimulate, ExportsACompilableModel) {
   ASSERT_EQ(run("sim export-mjcf --out " + path).exit_code, 0);
   const std::string xml = slurp(path);
   for (const char* needle :
-       {"<connect", "type=\"ball\"", "finger_l", "name=\"object\"", "rotor3", "table0"})
+       {"<connect", "name=\"elbow0a1\"", "finger_l", "name=\"object\"", "rotor3", "table0"})
     EXPECT_NE(xml.find(needle), std::string::npos) << needle;
 }
 
