@@ -68,6 +68,13 @@ double parseReal(const std::string& text, const std::string& what) {
   return value;
 }
 
+double parseReal(const std::string& text, const std::string& what, double lo, double hi) {
+  const double value = parseReal(text, what);
+  if (value < lo || value > hi)
+    throw InputError(fmt::format("{}: {} is out of range [{:g}, {:g}]", what, text, lo, hi));
+  return value;
+}
+
 std::int64_t parseInteger(const std::string& text, const std::string& what, std::int64_t lo,
                           std::int64_t hi) {
   const std::string s = trimmed(text);

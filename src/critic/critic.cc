@@ -14,8 +14,15 @@
 namespace talon::critic {
 
 namespace {
-/// Largest weight magnitude a critic file may hold.
-constexpr double kMaxWeight = 1e6;
+// What a trained critic holds; load() refuses anything else (learn::SafeTensors::read checks the
+// shapes first). Weights are O(1) (beyond 1e6 the logits overflow); the features are metres,
+// seconds, m/s and degrees-scale errors, standardized by spreads the trainer floors above 1e-9;
+// tau_EAC is a log-probability threshold, the range of score.tau.
+constexpr learn::ValueRange kWeightRange{-1e6, 1e6, "not a trained critic"};
+constexpr learn::ValueRange kFeatureMeanRange{-1e4, 1e4, "not a trained critic's standardization"};
+constexpr learn::ValueRange kFeatureSpreadRange{1e-9, 1e4,
+                                                "not a trained critic's standardization"};
+constexpr learn::ValueRange kTauRange{-1e3, 0.0, "score.tau's range"};
 }  // namespace
 
 namespace {
@@ -246,29 +253,12 @@ Critic Critic::load(const std::string& path) {
     for (std::size_t i = 0; i + 1 < sizes.size(); ++i) {
       const std::string p = fmt::format("members.{}.layers.{}.", m, i);
       CriticLayer l;
-      l.weight = st.at(p + "weight", path).matrix();
-      l.bias = st.at(p + "bias", path).matrix();
+      l.weight = st.read(p + "weight", path, sizes[i + 1], sizes[i], kWeightRange);
+      l.bias = st.read(p + "bias", path, sizes[i + 1], 0, kWeightRange);
       if (i + 2 < sizes.size()) {
-        l.norm_gain = st.at(p + "norm_weight", path).matrix();
-        l.norm_bias = st.at(p + "norm_bias", path).matrix();
+        l.norm_gain = st.read(p + "norm_weight", path, sizes[i + 1], 0, kWeightRange);
+        l.norm_bias = st.read(p + "norm_bias", path, sizes[i + 1], 0, kWeightRange);
       }
-      if (l.weight.rows() != sizes[i + 1] || l.weight.cols() != sizes[i])
-        throw InputError(fmt::format("{}: member {} layer {} is {}x{}, the architecture says {}x{}",
-                                     path, m, i, l.weight.rows(), l.weight.cols(), sizes[i + 1],
-                                     sizes[i]));
-      if (!l.weight.allFinite() || !l.bias.allFinite() || !l.norm_gain.allFinite() ||
-          !l.norm_bias.allFinite())
-        throw InputError(fmt::format("{}: member {} layer {} has non-finite weights", path, m, i));
-      // Trained weights are O(1); beyond this bound the logits overflow to inf.
-      const double largest =
-          std::max({l.weight.cwiseAbs().maxCoeff(), l.bias.cwiseAbs().maxCoeff(),
-                    l.norm_gain.size() ? l.norm_gain.cwiseAbs().maxCoeff() : 0.0,
-                    l.norm_bias.size() ? l.norm_bias.cwiseAbs().maxCoeff() : 0.0});
-      if (largest > kMaxWeight)
-        throw InputError(
-            fmt::format("{}: member {} layer {} has a weight of magnitude {:.3g} (> {:g}: "
-                        "not a trained critic)",
-                        path, m, i, largest, kMaxWeight));
       layers.push_back(std::move(l));
     }
     try {
@@ -281,10 +271,8 @@ Critic Critic::load(const std::string& path) {
   f.pre_offset_s = parseReal(meta("pre_offset_s"), path + ": metadata pre_offset_s");
   f.post_offset_s = parseReal(meta("post_offset_s"), path + ": metadata post_offset_s");
   FeatureSettings::schema().validate(f, path + " (feature settings)");  // ConfigError
-  const VecX mean = st.at("features.mean", path).matrix();
-  const VecX std = st.at("features.std", path).matrix();
-  if (mean.size() != sizes.front() || std.size() != sizes.front())
-    throw InputError(path + ": feature standardization sizes do not match the architecture");
+  const VecX mean = st.read("features.mean", path, sizes.front(), 0, kFeatureMeanRange);
+  const VecX std = st.read("features.std", path, sizes.front(), 0, kFeatureSpreadRange);
   std::map<std::string, std::string> metadata = st.metadata;
   CriticCalibration calibration;
   auto take = [&](const char* key, auto parse) {
@@ -294,14 +282,14 @@ Critic Critic::load(const std::string& path) {
     metadata.erase(it);
   };
   take(kTauKey, [&](const std::string& v, const std::string& what) {
-    calibration.tau_eac = parseReal(v, what);
+    calibration.tau_eac = parseReal(v, what, kTauRange.lo, kTauRange.hi);
   });
   take(kRuleKey, [&](const std::string& v, const std::string&) { calibration.rule = v; });
   take(kRateKey, [&](const std::string& v, const std::string& what) {
-    calibration.complete_rate = parseReal(v, what);
+    calibration.complete_rate = parseReal(v, what, 0.0, 1.0);
   });
   take(kCallsKey, [&](const std::string& v, const std::string& what) {
-    calibration.mean_calls = parseReal(v, what);
+    calibration.mean_calls = parseReal(v, what, 0.0, 64.0);
   });
   try {
     Critic c(std::move(nets), mean, std, f, std::move(metadata));

@@ -70,11 +70,13 @@ long Mlp::parameterCount() const {
 
 std::vector<int> parseArchitecture(const std::string& text) {
   std::vector<int> sizes;
+  const std::string bad =
+      "architecture '" + text + "' is not like 6-256-512-256-36 (sizes 1 to 65536)";
+  // getline drops an empty last part ("6-36-"): a separator must be followed by a size.
+  if (text.empty() || text.back() == '-') throw InputError(bad);
   std::stringstream ss(text);
   std::string part;
   while (std::getline(ss, part, '-')) {
-    const std::string bad =
-        "architecture '" + text + "' is not like 6-256-512-256-36 (sizes 1 to 65536)";
     if (part.find_first_of("+- \t") != std::string::npos) throw InputError(bad);
     try {
       sizes.push_back(static_cast<int>(parseInteger(part, "architecture", 1, 65536)));

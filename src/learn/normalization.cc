@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "talon/core/error.h"
 
 namespace talon::learn {
@@ -14,7 +16,7 @@ void meanStd(const MatX& x, VecX* mean, VecX* stddev) {
                 .sqrt()
                 .matrix()
                 .transpose();
-  *stddev = stddev->cwiseMax(1e-6);
+  *stddev = stddev->cwiseMax(kNormMinSpread);
 }
 }  // namespace
 
@@ -57,6 +59,20 @@ VecX Normalization::denormalizeJacobian(const VecX& u_hat) const {
   for (Eigen::Index i = waypoint_entries; i < j.size(); ++i)
     j[i] = u_std[i] * z[i];
   return j;
+}
+
+void Normalization::validate(const std::string& what) const {
+  auto check = [&](const VecX& v, const char* name, double lo, double hi) {
+    for (Eigen::Index i = 0; i < v.size(); ++i)
+      if (!std::isfinite(v[i]) || v[i] < lo || v[i] > hi)
+        throw InputError(fmt::format(
+            "{}: normalization {} entry {} is {:.6g}, outside [{:g}, {:g}] (no trajectory data)",
+            what, name, i, v[i], lo, hi));
+  };
+  check(c_mean, "c_mean", -kNormMaxMean, kNormMaxMean);
+  check(u_mean, "u_mean", -kNormMaxMean, kNormMaxMean);
+  check(c_std, "c_std", kNormMinSpread, kNormMaxSpread);
+  check(u_std, "u_std", kNormMinSpread, kNormMaxSpread);
 }
 
 }  // namespace talon::learn

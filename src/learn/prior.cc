@@ -10,6 +10,15 @@
 
 namespace talon::learn {
 
+namespace {
+// Trained weights are O(1); beyond this bound the prediction overflows to inf.
+constexpr ValueRange kWeightRange{-1e6, 1e6, "not a trained prior"};
+constexpr ValueRange kNormMeanRange{-kNormMaxMean, kNormMaxMean,
+                                    "not a trained prior's normalization"};
+constexpr ValueRange kNormSpreadRange{kNormMinSpread, kNormMaxSpread,
+                                      "not a trained prior's normalization"};
+}  // namespace
+
 TrajectoryPrior::TrajectoryPrior(Mlp mlp, Normalization normalization,
                                  std::map<std::string, std::string> metadata)
     : mlp_(std::move(mlp)),
@@ -21,7 +30,13 @@ VecX TrajectoryPrior::predictNormalized(const VecX& c) const {
 }
 
 VecX TrajectoryPrior::predict(const VecX& c) const {
-  return normalization_.denormalizeZ(predictNormalized(c));
+  if (!c.allFinite()) throw InputError("prior: the condition has a non-finite entry");
+  VecX z = normalization_.denormalizeZ(predictNormalized(c));
+  if (!z.allFinite())
+    throw InputError(
+        "prior: the prediction is not finite (a condition far outside the training data, or a "
+        "model that was not trained)");
+  return z;
 }
 
 void TrajectoryPrior::save(const std::string& path) const {
@@ -59,40 +74,18 @@ TrajectoryPrior TrajectoryPrior::load(const std::string& path) {
   std::vector<Layer> layers;
   for (std::size_t i = 0; i + 1 < sizes.size(); ++i) {
     Layer l;
-    l.weight = st.at(fmt::format("layers.{}.weight", i), path).matrix();
-    l.bias = st.at(fmt::format("layers.{}.bias", i), path).matrix();
-    if (l.weight.rows() != sizes[i + 1] || l.weight.cols() != sizes[i] ||
-        l.bias.size() != sizes[i + 1])
-      throw InputError(fmt::format("{}: layer {} is {}x{}, the architecture {} says {}x{}", path, i,
-                                   l.weight.rows(), l.weight.cols(), meta("architecture"),
-                                   sizes[i + 1], sizes[i]));
-    if (!l.weight.allFinite() || !l.bias.allFinite())
-      throw InputError(fmt::format("{}: layer {} has non-finite weights", path, i));
-    // Trained weights are O(1); beyond this bound the prediction overflows to inf.
-    constexpr double kMaxWeight = 1e6;
-    const double largest = std::max(l.weight.size() ? l.weight.cwiseAbs().maxCoeff() : 0.0,
-                                    l.bias.size() ? l.bias.cwiseAbs().maxCoeff() : 0.0);
-    if (largest > kMaxWeight)
-      throw InputError(
-          fmt::format("{}: layer {} has a weight of magnitude {:.3g} (> {:g}: not a trained prior)",
-                      path, i, largest, kMaxWeight));
+    l.weight =
+        st.read(fmt::format("layers.{}.weight", i), path, sizes[i + 1], sizes[i], kWeightRange);
+    l.bias = st.read(fmt::format("layers.{}.bias", i), path, sizes[i + 1], 0, kWeightRange);
     layers.push_back(std::move(l));
   }
   Normalization n;
   n.waypoint_entries = static_cast<int>(parseInteger(
       meta("waypoint_entries"), path + ": metadata waypoint_entries", 0, sizes.back()));
-  n.c_mean = st.at("norm.c_mean", path).matrix();
-  n.c_std = st.at("norm.c_std", path).matrix();
-  n.u_mean = st.at("norm.u_mean", path).matrix();
-  n.u_std = st.at("norm.u_std", path).matrix();
-  if (n.c_mean.size() != sizes.front() || n.c_std.size() != sizes.front() ||
-      n.u_mean.size() != sizes.back() || n.u_std.size() != sizes.back())
-    throw InputError(path + ": normalization sizes do not match the architecture");
-  if (!n.c_mean.allFinite() || !n.u_mean.allFinite() || !n.c_std.allFinite() ||
-      !n.u_std.allFinite())
-    throw InputError(path + ": normalization has non-finite values");
-  if ((n.c_std.array() <= 0.0).any() || (n.u_std.array() <= 0.0).any())
-    throw InputError(path + ": normalization has non-positive standard deviations");
+  n.c_mean = st.read("norm.c_mean", path, sizes.front(), 0, kNormMeanRange);
+  n.c_std = st.read("norm.c_std", path, sizes.front(), 0, kNormSpreadRange);
+  n.u_mean = st.read("norm.u_mean", path, sizes.back(), 0, kNormMeanRange);
+  n.u_std = st.read("norm.u_std", path, sizes.back(), 0, kNormSpreadRange);
   TrajectoryPrior prior(Mlp(std::move(layers)), n, st.metadata);
   return prior;
 }

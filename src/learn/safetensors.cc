@@ -1,8 +1,10 @@
 #include "talon/learn/safetensors.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstring>
 
 #include "talon/core/checksum.h"
@@ -138,13 +140,16 @@ void SafeTensors::parseHeader(const nlohmann::json& header, const std::string& b
     if (!t["shape"].is_array() || t["shape"].size() > 2)
       throw bad("tensor '" + it.key() + "' shape is not a list of at most 2 sizes");
     for (const auto& s : t["shape"]) {
+      if (!s.is_number_integer())
+        throw bad("tensor '" + it.key() + "' has a size that is not an integer");
       tensor.shape.push_back(s.get<long>());
       if (tensor.shape.back() < 0 || tensor.shape.back() > (1L << 24))
         throw bad("tensor '" + it.key() + "' has a negative or huge size");
       count *= tensor.shape.back();
     }
     if (tensor.shape.empty()) throw bad("tensor '" + it.key() + "' has no shape");
-    if (!t["data_offsets"].is_array() || t["data_offsets"].size() != 2)
+    if (!t["data_offsets"].is_array() || t["data_offsets"].size() != 2 ||
+        !t["data_offsets"][0].is_number_unsigned() || !t["data_offsets"][1].is_number_unsigned())
       throw bad("tensor '" + it.key() + "' data_offsets is not [begin, end]");
     const std::size_t begin = t["data_offsets"][0].get<std::size_t>(),
                       end = t["data_offsets"][1].get<std::size_t>();
@@ -170,6 +175,30 @@ const Tensor& SafeTensors::at(const std::string& name, const std::string& path) 
   const auto it = tensors.find(name);
   if (it == tensors.end()) throw InputError(path + ": model has no tensor '" + name + "'");
   return it->second;
+}
+
+MatX SafeTensors::read(const std::string& name, const std::string& path, long rows, long cols,
+                       const ValueRange& range) const {
+  const Tensor& t = at(name, path);
+  const std::vector<long> expected =
+      cols == 0 ? std::vector<long>{rows} : std::vector<long>{rows, cols};
+  if (t.shape != expected) {
+    auto text = [](const std::vector<long>& shape) {
+      return fmt::format("[{}]", fmt::join(shape, ", "));
+    };
+    throw InputError(fmt::format("{}: tensor '{}' has shape {}, the architecture needs {}", path,
+                                 name, text(t.shape), text(expected)));
+  }
+  for (std::size_t i = 0; i < t.values.size(); ++i) {
+    const double v = t.values[i];
+    if (!std::isfinite(v))
+      throw InputError(
+          fmt::format("{}: tensor '{}' entry {} is not finite ({})", path, name, i, v));
+    if (v < range.lo || v > range.hi)
+      throw InputError(fmt::format("{}: tensor '{}' entry {} is {:.6g}, outside [{:g}, {:g}] ({})",
+                                   path, name, i, v, range.lo, range.hi, range.what));
+  }
+  return t.matrix();
 }
 
 }  // namespace talon::learn

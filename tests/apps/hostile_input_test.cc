@@ -118,11 +118,10 @@ TEST(HostileModel, NonFiniteWeightsOrNormalizationAreRefused) {
   const double inf = std::numeric_limits<double>::infinity();
   const std::string weights = editedModel(
       tmp, "w.safetensors", [&](auto* st) { st->tensors.at("layers.1.weight").values[3] = nan; });
-  expectInputError(run(planWithPrior(weights, tmp.file("o.json"))), "non-finite weights",
-                   "NaN weight");
+  expectInputError(run(planWithPrior(weights, tmp.file("o.json"))), "is not finite", "NaN weight");
   const std::string norm = editedModel(
       tmp, "n.safetensors", [&](auto* st) { st->tensors.at("norm.u_mean").values[0] = inf; });
-  expectInputError(run(planWithPrior(norm, tmp.file("o.json"))), "non-finite", "inf mean");
+  expectInputError(run(planWithPrior(norm, tmp.file("o.json"))), "is not finite", "inf mean");
 }
 
 TEST(HostileModel, WrongShapesAreRefused) {
@@ -165,6 +164,34 @@ TEST(HostileModel, WrongShapesAreRefused) {
   });
   expectInputError(run(planWithPrior(hundred, tmp.file("o.json"))), "the planner needs 6 -> 36",
                    "100 outputs");
+}
+
+// Issue 22 item 1: a sealed critic whose bias is empty used to crash `plan --deploy` (exit 139);
+// item 10: thresholds and standardizations outside their documented ranges used to load.
+TEST(HostileModel, ForgedCriticsAreRefusedNotACrash) {
+  const TempDir tmp;
+  const std::string critic = kSource + "/models/critic.safetensors";
+  auto forged = [&](const std::string& name,
+                    const std::function<void(talon::learn::SafeTensors*)>& edit) {
+    talon::learn::SafeTensors st = talon::learn::SafeTensors::load(critic);
+    edit(&st);
+    st.save(tmp.file(name));
+    return "plan --condition " + kCondition + " --deploy --critic " + tmp.file(name) + " --out " +
+           tmp.file("o.json");
+  };
+  expectInputError(
+      run(forged("empty.safetensors",
+                 [](auto* st) {
+                   st->tensors.at("members.0.layers.0.bias") = talon::learn::Tensor{{0}, {}};
+                 })),
+      "has shape [0]", "empty bias");
+  expectInputError(run(forged("std.safetensors",
+                              [](auto* st) { st->tensors.at("features.std").values[0] = 1e-300; })),
+                   "features.std", "tiny feature spread");
+  expectInputError(
+      run(forged("tau.safetensors", [](auto* st) { st->metadata["tau_eac"] = "1e308"; })),
+      "tau_eac", "huge tau_eac");
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("o.json")));
 }
 
 // ------------------------------------------------------------------ datasets and training

@@ -4,12 +4,14 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 
 #include "finite_difference.h"
 #include "talon/core/error.h"
 #include "talon/core/rng.h"
 #include "talon/critic/features.h"
 #include "talon/critic/grasp_cost.h"
+#include "talon/learn/safetensors.h"
 #include "talon/opt/optimizer.h"
 #include "talon/planner/pipeline.h"
 #include "temp_dir.h"
@@ -294,8 +296,62 @@ TEST_F(CriticTest, SavesLoadsAndRefusesCorruptFiles) {
     Critic::load(tmp.file("huge.safetensors"));
     ADD_FAILURE() << "a critic with a 1e300 weight was accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("member 1 layer 2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("members.1.layers.2.bias"), std::string::npos) << e.what();
   }
+}
+
+// Sealed files (valid checksum) that lie: every tensor's shape is checked against the declared
+// architecture before a value is read (an empty bias used to be read and crashed), and every
+// standardization and threshold against its documented range.
+TEST_F(CriticTest, ForgedShapesAndRangesAreRefusedBeforeUse) {
+  test::TempDir tmp;
+  Critic critic = randomCritic(3, 9);
+  CriticCalibration calibration;
+  calibration.tau_eac = -0.5;
+  critic.setCalibration(calibration);
+  critic.save(tmp.file("good.safetensors"));
+  auto forged = [&](const std::string& name, const std::function<void(learn::SafeTensors*)>& edit) {
+    learn::SafeTensors st = learn::SafeTensors::load(tmp.file("good.safetensors"));
+    edit(&st);
+    st.save(tmp.file(name));
+    try {
+      Critic::load(tmp.file(name));
+      ADD_FAILURE() << name << " was accepted";
+      return std::string();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+  };
+  auto has = [](const std::string& text, const std::string& needle) {
+    return text.find(needle) != std::string::npos;
+  };
+  std::string e = forged("empty_bias.safetensors", [](learn::SafeTensors* st) {
+    st->tensors.at("members.0.layers.0.bias") = learn::Tensor{{0}, {}};
+  });
+  EXPECT_TRUE(has(e, "'members.0.layers.0.bias' has shape [0], the architecture needs [64]")) << e;
+  e = forged("matrix_bias.safetensors", [](learn::SafeTensors* st) {
+    st->tensors.at("members.2.layers.1.norm_weight") =
+        learn::Tensor{{32, 1}, std::vector<double>(32, 1.0)};
+  });
+  EXPECT_TRUE(has(e, "has shape [32, 1], the architecture needs [32]")) << e;
+  e = forged("tiny_std.safetensors",
+             [](learn::SafeTensors* st) { st->tensors.at("features.std").values[5] = 1e-300; });
+  EXPECT_TRUE(has(e, "'features.std' entry 5")) << e;
+  e = forged("huge_mean.safetensors",
+             [](learn::SafeTensors* st) { st->tensors.at("features.mean").values[0] = 1e30; });
+  EXPECT_TRUE(has(e, "'features.mean' entry 0")) << e;
+  for (const char* tau : {"1e308", "0.5", "-1e4"}) {
+    e = forged("tau.safetensors", [&](learn::SafeTensors* st) { st->metadata["tau_eac"] = tau; });
+    EXPECT_TRUE(has(e, "tau_eac")) << tau << ": " << e;
+  }
+  e = forged("rate.safetensors",
+             [](learn::SafeTensors* st) { st->metadata["calibration_complete_rate"] = "7"; });
+  EXPECT_TRUE(has(e, "calibration_complete_rate")) << e;
+  e = forged("arch.safetensors",
+             [](learn::SafeTensors* st) { st->metadata["architecture"] += "-"; });
+  EXPECT_TRUE(has(e, "is not like")) << e;
+  // The untouched file still loads.
+  EXPECT_NO_THROW(Critic::load(tmp.file("good.safetensors")));
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
+#include <limits>
 
 #include "finite_difference.h"
 #include "talon/core/error.h"
@@ -161,6 +163,88 @@ TEST(PriorFile, SavesLoadsAndRefusesCorruptFiles) {
   EXPECT_NE(message(wrong).find("checksum mismatch"), std::string::npos);
   EXPECT_THROW(TrajectoryPrior::load("/nonexistent.safetensors"), InputError);
   std::remove(path.c_str());
+}
+
+// Sealed files (valid checksum) that lie (issue 22): a tensor whose shape differs from the
+// declared architecture is refused before any value is read; normalization outside its
+// documented range (kNormMinSpread..kNormMaxSpread, |mean| <= kNormMaxMean) is refused at load,
+// so predict() never returns NaN or inf from a loaded model; the header's sizes and offsets must
+// be integers.
+TEST(PriorFile, ForgedShapesRangesAndHeadersAreRefused) {
+  Rng rng(6);
+  MatX c(50, 6), z(50, 36);
+  for (int r = 0; r < 50; ++r) {
+    c.row(r) = rng.normalVector(6).transpose();
+    z.row(r) = knownMap(c.row(r).transpose()).transpose();
+  }
+  const test::TempDir tmp;
+  TrajectoryPrior(randomMlp({6, 16, 36}, rng), Normalization::fit(c, z), {{"data_hash", "x"}})
+      .save(tmp.file("good.safetensors"));
+  auto forged = [&](const std::function<void(SafeTensors*)>& edit) {
+    SafeTensors st = SafeTensors::load(tmp.file("good.safetensors"));
+    edit(&st);
+    st.save(tmp.file("forged.safetensors"));
+    try {
+      TrajectoryPrior::load(tmp.file("forged.safetensors"));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(forged([](SafeTensors* st) {
+              st->tensors.at("layers.1.bias") = Tensor{{0}, {}};
+            }).find("'layers.1.bias' has shape [0], the architecture needs [36]"),
+            std::string::npos);
+  EXPECT_NE(forged([](SafeTensors* st) {
+              st->tensors.at("norm.c_std").values[2] = 1e-300;
+            }).find("'norm.c_std' entry 2"),
+            std::string::npos);
+  EXPECT_NE(forged([](SafeTensors* st) {
+              st->tensors.at("norm.u_std").values[33] = 1e300;
+            }).find("'norm.u_std' entry 33"),
+            std::string::npos);
+  EXPECT_NE(forged([](SafeTensors* st) {
+              st->tensors.at("norm.u_mean").values[0] = -1e200;
+            }).find("'norm.u_mean' entry 0"),
+            std::string::npos);
+  EXPECT_NE(forged([](SafeTensors* st) {
+              st->metadata["architecture"] = "6-16-36-";
+            }).find("is not like"),
+            std::string::npos);
+  // A header edited by hand: a fractional size, a negative offset.
+  const std::string bytes = tmp.read("good.safetensors");
+  std::uint64_t n = 0;
+  for (int i = 0; i < 8; ++i)
+    n |= static_cast<std::uint64_t>(static_cast<unsigned char>(bytes[i])) << (8 * i);
+  const std::string header = bytes.substr(8, n), data = bytes.substr(8 + n);
+  auto withHeader = [&](std::string h) {
+    std::string out(8, '\0');
+    for (int i = 0; i < 8; ++i)
+      out[i] = static_cast<char>((static_cast<std::uint64_t>(h.size()) >> (8 * i)) & 0xFF);
+    tmp.write("hand.safetensors", out + h + data);
+    try {
+      TrajectoryPrior::load(tmp.file("hand.safetensors"));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const std::size_t shape = header.find("\"shape\":[36]");
+  ASSERT_NE(shape, std::string::npos) << header;
+  const std::string fractional =
+      withHeader(std::string(header).replace(shape, 12, "\"shape\":[36.7]"));
+  EXPECT_NE(fractional.find("not an integer"), std::string::npos) << fractional;
+  const std::size_t offsets = header.find("\"data_offsets\":[0,");
+  ASSERT_NE(offsets, std::string::npos) << header;
+  EXPECT_NE(withHeader(std::string(header).replace(offsets, 18, "\"data_offsets\":[-8,"))
+                .find("data_offsets"),
+            std::string::npos);
+  // The untouched model predicts finite values; a non-finite condition is refused.
+  const TrajectoryPrior good = TrajectoryPrior::load(tmp.file("good.safetensors"));
+  EXPECT_TRUE(good.predict(VecX::Zero(6)).allFinite());
+  VecX bad = VecX::Zero(6);
+  bad[3] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(good.predict(bad), InputError);
 }
 
 TEST(Dataset, Hdf5RoundTrip) {

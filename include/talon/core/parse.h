@@ -20,6 +20,8 @@ bool isDecimalInteger(const std::string& text);
 
 /// One finite decimal number; throws InputError naming @p what.
 double parseReal(const std::string& text, const std::string& what);
+/// One finite decimal number in [@p lo, @p hi]; throws InputError naming @p what and the range.
+double parseReal(const std::string& text, const std::string& what, double lo, double hi);
 /// One decimal integer in [@p lo, @p hi]; throws InputError naming @p what.
 std::int64_t parseInteger(const std::string& text, const std::string& what,
                           std::int64_t lo = INT64_MIN, std::int64_t hi = INT64_MAX);

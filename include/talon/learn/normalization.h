@@ -5,9 +5,16 @@
 /// network's input).
 #pragma once
 
+#include <string>
+
 #include "talon/core/types.h"
 
 namespace talon::learn {
+
+/// What a trained normalization holds; the prior's loader and trainer refuse anything else.
+/// Conditions and waypoints are metres and m/s, durations enter through their logarithm, so a
+/// mean beyond 1 km or a spread beyond 1e3 is no trajectory data; fit() floors spreads at 1e-6.
+inline constexpr double kNormMaxMean = 1e3, kNormMinSpread = 1e-6, kNormMaxSpread = 1e3;
 
 /// Per-coordinate standardization of the condition (input) and the trajectory (output).
 struct Normalization {
@@ -26,6 +33,9 @@ struct Normalization {
   VecX normalizeC(const VecX& c) const;
   /// d z / d u_hat (diagonal) at @p u_hat.
   VecX denormalizeJacobian(const VecX& u_hat) const;
+  /// Throws InputError naming @p what when a mean or a spread is not finite or outside the
+  /// ranges above (kNormMaxMean, kNormMinSpread, kNormMaxSpread).
+  void validate(const std::string& what) const;
 };
 
 }  // namespace talon::learn

@@ -28,6 +28,13 @@ struct Tensor {
   static Tensor fromVector(const VecX& v);
 };
 
+/// The values a loader accepts in one tensor: finite and within [lo, hi] (documented at the
+/// loader; a trained model's weights are O(1), its normalization's spreads O(1e-3..1e3)).
+struct ValueRange {
+  double lo, hi;
+  const char* what;  ///< what the bound protects, for the error ("not a trained prior")
+};
+
 /// A safetensors file's content.
 struct SafeTensors {
   std::map<std::string, Tensor> tensors;        ///< by name
@@ -43,6 +50,12 @@ struct SafeTensors {
   std::string checksum() const;
   /// The tensor @p name; throws InputError naming @p path if absent.
   const Tensor& at(const std::string& name, const std::string& path) const;
+  /// The tensor @p name read as a model's loader needs it: its shape is checked against
+  /// @p rows x @p cols (@p cols 0: a 1-D tensor of @p rows entries) before any value is read,
+  /// then every value against @p range. Throws InputError naming @p path, the tensor and what
+  /// differs. Every loader of a model reads its tensors through this.
+  MatX read(const std::string& name, const std::string& path, long rows, long cols,
+            const ValueRange& range) const;
 
  private:
   void parseHeader(const nlohmann::json& header, const std::string& bytes, std::size_t data0,
