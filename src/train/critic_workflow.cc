@@ -4,6 +4,9 @@
 
 #include <cmath>
 #include <limits>
+#include <set>
+#include <tuple>
+#include <utility>
 
 #include "talon/core/error.h"
 #include "talon/core/parse.h"
@@ -104,11 +107,47 @@ CriticTraining trainCriticOnLabels(const critic::LabelDataset& d, const std::str
       g.push_back(rows[i]);
     return g;
   };
+  // Data that cannot fill every split, or that holds one class only, would train a model with
+  // no calibration, no test or a NaN AUC: refuse it with what is missing.
+  const std::set<long> scenes = [&] {
+    std::set<long> ids;
+    for (int r : rows)
+      ids.insert(std::lround(d.scene(r)));
+    return ids;
+  }();
+  for (const auto& [name, part, needed] :
+       {std::tuple<const char*, const std::vector<int>&, bool>{"train", split.train, true},
+        {"validation", split.validation, t.validation_fraction > 0.0},
+        {"calibration", split.calibration, true},
+        {"test", split.test, true}})
+    if (needed && part.empty())
+      throw InputError(fmt::format(
+          "{}: the {} flown candidates come from {} scene(s), which leave the {} split empty: "
+          "the split by scene (validation {:g}, calibration {:g}, test {:g}) needs at least 4 "
+          "scenes{}",
+          data_path, rows.size(), scenes.size(), name, t.validation_fraction,
+          t.calibration_fraction, t.test_fraction,
+          t.calibration_fraction > 0.0 && t.test_fraction > 0.0
+              ? ""
+              : " and positive calibration_fraction and test_fraction"));
   CriticTraining out;
   out.train = global(split.train);
   out.validation = global(split.validation);
   out.calibration = global(split.calibration);
   out.test = global(split.test);
+  // The complete head decides (tau_EAC, the held-out AUC): it needs both outcomes.
+  const int h = critic::index(critic::Head::kComplete);
+  for (const auto& [name, part] : {std::pair<const char*, const std::vector<int>&>{"flown", rows},
+                                   {"train-split", out.train}}) {
+    int positive = 0;
+    for (int r : part)
+      positive += d.labels(r, h) > 0.5 ? 1 : 0;
+    if (positive == 0 || positive == static_cast<int>(part.size()))
+      throw InputError(fmt::format(
+          "{}: every {} candidate has complete = {}: a critic needs both outcomes to learn from",
+          data_path, name, positive == 0 ? 0 : 1));
+  }
+
   // The model records the feature times its features were computed with: the label file's.
   critic::FeatureSettings features;
   for (auto [key, field] : {std::pair<const char*, double*>{"pre_offset_s", &features.pre_offset_s},

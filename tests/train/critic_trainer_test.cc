@@ -144,3 +144,55 @@ TEST(CriticEvaluation, SplitsAucAndDeploymentReplay) {
 
 }  // namespace
 }  // namespace talon::critic
+
+namespace talon::train {
+namespace {
+
+// Issue 22 item 2: labels that cannot fill every split (one scene: train, validation,
+// calibration and test came out empty and the quality step crashed) or that hold one outcome
+// only (an all-complete set trained and wrote a NaN AUC) are refused with what is missing.
+critic::LabelDataset flownLabels(int rows, int scenes, bool mixed) {
+  critic::LabelDataset d = critic::LabelDataset::zeros(rows, 36, 90);
+  Rng rng(3);
+  for (int r = 0; r < rows; ++r) {
+    d.scene(r) = r % scenes;
+    d.features.row(r) = rng.normalVector(90).transpose();
+    d.planned(r) = d.passed(r) = d.usable(r) = 1.0;
+    const double ok = mixed ? (r % 3 != 0 ? 1.0 : 0.0) : 1.0;
+    d.labels.row(r) << 1.0, ok, ok;
+    d.failure(r) = ok > 0.5 ? 0.0 : 3.0;
+  }
+  d.attributes["pre_offset_s"] = "0.15";
+  d.attributes["post_offset_s"] = "0.3";
+  return d;
+}
+
+std::string refusal(const critic::LabelDataset& d) {
+  critic::CriticSettings s;
+  s.train.max_epochs = 2;
+  try {
+    trainCriticOnLabels(d, "labels.h5", s, 4, nullptr);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+TEST(CriticTrainingData, SplitsThatWouldBeEmptyAndSingleOutcomeLabelsAreRefused) {
+  const std::string one_scene = refusal(flownLabels(60, 1, true));
+  EXPECT_NE(one_scene.find("come from 1 scene(s)"), std::string::npos) << one_scene;
+  EXPECT_NE(one_scene.find("needs at least 4 scenes"), std::string::npos) << one_scene;
+  const std::string three = refusal(flownLabels(60, 3, true));
+  EXPECT_NE(three.find("come from 3 scene(s)"), std::string::npos) << three;
+  const std::string all_complete = refusal(flownLabels(80, 40, false));
+  critic::LabelDataset none = flownLabels(80, 40, false);
+  none.labels.col(2).setZero();
+  const std::string all_failed = refusal(none);
+  EXPECT_NE(all_failed.find("every flown candidate has complete = 0"), std::string::npos)
+      << all_failed;
+  EXPECT_NE(all_complete.find("every flown candidate has complete = 1"), std::string::npos)
+      << all_complete;
+}
+
+}  // namespace
+}  // namespace talon::train
