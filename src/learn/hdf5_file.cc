@@ -19,29 +19,57 @@ namespace {
 // after it (h5py reads such files unchanged).
 constexpr hsize_t kUserBlockBytes = 512;
 
-void writeMatrix(hid_t file, const std::string& name, const MatX& m) {
+// Every libhdf5 call's status is checked; a failure throws and leaves nothing on disk (the file
+// is built in memory, see write()).
+void demand(bool ok, const std::string& path, const std::string& what) {
+  if (!ok) throw InputError(path + ": cannot write " + what + " (libhdf5 refused it)");
+}
+
+// Closes an HDF5 handle when it goes out of scope.
+class Handle {
+ public:
+  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  ~Handle() {
+    if (id_ >= 0) close_(id_);
+  }
+  hid_t get() const { return id_; }
+  bool ok() const { return id_ >= 0; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+void writeMatrix(hid_t file, const std::string& path, const std::string& name, const MatX& m) {
   const hsize_t dims[2] = {static_cast<hsize_t>(m.rows()), static_cast<hsize_t>(m.cols())};
   std::vector<double> rowmajor(m.size());
   for (Eigen::Index r = 0; r < m.rows(); ++r)
     for (Eigen::Index c = 0; c < m.cols(); ++c)
       rowmajor[r * m.cols() + c] = m(r, c);
-  const hid_t space = H5Screate_simple(m.cols() == 1 ? 1 : 2, dims, nullptr);
-  const hid_t set =
-      H5Dcreate2(file, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, rowmajor.data());
-  H5Dclose(set);
-  H5Sclose(space);
+  const Handle space(H5Screate_simple(m.cols() == 1 ? 1 : 2, dims, nullptr), H5Sclose);
+  demand(space.ok(), path, "the shape of '" + name + "'");
+  const Handle set(H5Dcreate2(file, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
+                              H5P_DEFAULT, H5P_DEFAULT),
+                   H5Dclose);
+  demand(set.ok(), path, "'" + name + "'");
+  demand(
+      H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, rowmajor.data()) >= 0,
+      path, "the values of '" + name + "'");
 }
 
-void writeAttribute(hid_t file, const std::string& key, const std::string& value) {
-  const hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, std::max<std::size_t>(1, value.size()));
-  const hid_t space = H5Screate(H5S_SCALAR);
-  const hid_t attr = H5Acreate2(file, key.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
-  H5Awrite(attr, type, value.empty() ? " " : value.c_str());
-  H5Aclose(attr);
-  H5Sclose(space);
-  H5Tclose(type);
+void writeAttribute(hid_t file, const std::string& path, const std::string& key,
+                    const std::string& value) {
+  const Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  demand(type.ok() && H5Tset_size(type.get(), std::max<std::size_t>(1, value.size())) >= 0, path,
+         "the type of attribute '" + key + "'");
+  const Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  const Handle attr(
+      H5Acreate2(file, key.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  demand(space.ok() && attr.ok() &&
+             H5Awrite(attr.get(), type.get(), value.empty() ? " " : value.c_str()) >= 0,
+         path, "attribute '" + key + "'");
 }
 
 std::string storageProblem(hid_t set, hsize_t values) {
@@ -87,23 +115,13 @@ herr_t collectAttribute(hid_t location, const char* name, const H5A_info_t*, voi
   return status;
 }
 
-bool sealFile(const std::string& path, const std::string& tag) {
-  std::string bytes;
-  try {
-    bytes = readFile(path);
-  } catch (const InputError&) {
-    return false;
-  }
-  if (bytes.size() <= kUserBlockBytes) return false;
+// Writes "<tag> <checksum>\n" over the user block of the file image @p bytes.
+void seal(std::string* bytes, const std::string& tag) {
   Checksum sum;
-  sum.add(bytes.data() + kUserBlockBytes, bytes.size() - kUserBlockBytes);
-  std::string seal = tag + " " + sum.hex() + "\n";
-  seal.resize(kUserBlockBytes, '\0');
-  std::fstream out(path, std::ios::binary | std::ios::in | std::ios::out);
-  out.seekp(0);
-  out.write(seal.data(), static_cast<std::streamsize>(seal.size()));
-  out.flush();
-  return static_cast<bool>(out);
+  sum.add(bytes->data() + kUserBlockBytes, bytes->size() - kUserBlockBytes);
+  std::string head = tag + " " + sum.hex() + "\n";
+  head.resize(kUserBlockBytes, '\0');
+  bytes->replace(0, kUserBlockBytes, head);
 }
 
 void checkSeal(const std::string& path, const std::string& tag, const std::string& hint) {
@@ -130,25 +148,37 @@ void checkSeal(const std::string& path, const std::string& tag, const std::strin
 void write(const std::string& path, const std::string& tag,
            const std::map<std::string, const MatX*>& arrays,
            const std::map<std::string, std::string>& attributes) {
-  const std::string tmp = temporaryFileFor(path);
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  const hid_t create = H5Pcreate(H5P_FILE_CREATE);
-  H5Pset_userblock(create, kUserBlockBytes);  // reserved for the file checksum, see sealFile
-  const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, create, H5P_DEFAULT);
-  H5Pclose(create);
-  if (file < 0) {
-    std::remove(tmp.c_str());
-    throw InputError(path + ": cannot write");
+  // The file is built in memory (libhdf5's core driver, no backing store) and written by
+  // writeFileAtomic: a full disk fails that one checked write, removes the partial temporary
+  // and leaves libhdf5 with nothing open (a failed H5Fclose on a full disk kept the file open
+  // and crashed at exit).
+  std::string bytes;
+  {
+    const Handle create(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+    const Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+    demand(create.ok() && access.ok() &&
+               H5Pset_userblock(create.get(), kUserBlockBytes) >= 0 &&  // the seal, see seal()
+               H5Pset_fapl_core(access.get(), 1 << 20, 0) >= 0,
+           path, "(file properties)");
+    // The name is only a label: with no backing store the core driver never touches the disk.
+    const Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, create.get(), access.get()), H5Fclose);
+    demand(file.ok(), path, "(in-memory file)");
+    for (const auto& [name, m] : arrays)
+      writeMatrix(file.get(), path, name, *m);
+    for (const auto& [k, v] : attributes)
+      writeAttribute(file.get(), path, k, v);
+    demand(H5Fflush(file.get(), H5F_SCOPE_GLOBAL) >= 0, path, "(flush)");
+    // The image starts at the superblock: the user block (HDF5's base address) goes before it.
+    const ssize_t size = H5Fget_file_image(file.get(), nullptr, 0);
+    demand(size > 0, path, "(file image)");
+    bytes.assign(kUserBlockBytes + static_cast<std::size_t>(size), '\0');
+    demand(H5Fget_file_image(file.get(), bytes.data() + kUserBlockBytes,
+                             static_cast<std::size_t>(size)) == size,
+           path, "(file image)");
   }
-  for (const auto& [name, m] : arrays)
-    writeMatrix(file, name, *m);
-  for (const auto& [k, v] : attributes)
-    writeAttribute(file, k, v);
-  if (H5Fclose(file) < 0 || !sealFile(tmp, tag)) {
-    std::remove(tmp.c_str());
-    throw InputError(path + ": write failed (disk full?)");
-  }
-  commitTemporaryFile(tmp, path);
+  seal(&bytes, tag);
+  writeFileAtomic(path, bytes);  // InputError "write failed (disk full ...)"; nothing left behind
 }
 
 Reader::Reader(const std::string& path, const std::string& tag, const std::string& hint)

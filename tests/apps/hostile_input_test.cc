@@ -231,6 +231,25 @@ TEST(HostileDataset, NanRowsEpochsZeroAndCorruptionAreRefused) {
   EXPECT_FALSE(std::filesystem::exists(tmp.file("m.safetensors")));
 }
 
+// Issue 22 items 3 and 6: on a full disk an HDF5 dataset write used to crash at exit (139) or,
+// partly full, seal a corrupt file with exit 0. Now every output fails cleanly: exit 2, one
+// line, nothing left in the folder.
+TEST(HostileDisk, AFullDiskFailsTheWriteCleanlyAndLeavesNothing) {
+  const TempDir tmp;
+  for (const long free_bytes : {0L, 3000L, 7000L}) {
+    const CliRun r = talon::test::runTalonOnAFullDisk(
+        "--quiet dataset offline --conditions 4 --seed 3 --out " + tmp.file("d.h5"), free_bytes);
+    EXPECT_EQ(r.exit_code, 2) << free_bytes << ": " << r.out;
+    EXPECT_NE(r.out.find("write failed"), std::string::npos) << free_bytes << ": " << r.out;
+    EXPECT_TRUE(std::filesystem::is_empty(tmp.path())) << free_bytes;
+  }
+  // With room, the same command writes a dataset that loads.
+  const CliRun ok = talon::test::runTalonOnAFullDisk(
+      "--quiet dataset offline --conditions 4 --seed 3 --out " + tmp.file("d.h5"), 10000000L);
+  ASSERT_EQ(ok.exit_code, 0) << ok.out;
+  EXPECT_EQ(talon::learn::TrajectoryDataset::load(tmp.file("d.h5")).size(), 4);
+}
+
 // ------------------------------------------------------------------ configuration files
 
 TEST(HostileConfig, EmptyDuplicateAndImplausibleFilesAreRefused) {

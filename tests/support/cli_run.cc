@@ -15,10 +15,24 @@ std::string talonBinary() {
   return other != nullptr && *other != '\0' ? other : TALON_BINARY;
 }
 
+namespace {
+CliRun runCommand(const std::string& command);
+}  // namespace
+
 CliRun runTalon(const std::string& args, int timeout_s, const std::string& environment) {
-  const std::string command = (environment.empty() ? "" : "env " + environment + " ") +
-                              "timeout -s KILL " + std::to_string(timeout_s) + " " + talonBinary() +
-                              " " + args + " 2>&1";
+  return runCommand((environment.empty() ? "" : "env " + environment + " ") + "timeout -s KILL " +
+                    std::to_string(timeout_s) + " " + talonBinary() + " " + args + " 2>&1");
+}
+
+CliRun runTalonOnAFullDisk(const std::string& args, long free_bytes, int timeout_s) {
+  const std::string limit = std::to_string(free_bytes);
+  return runCommand("trap '' XFSZ; timeout -s KILL " + std::to_string(timeout_s) +
+                    " prlimit --fsize=" + limit + ":" + limit + " " + talonBinary() + " " + args +
+                    " 2>&1");
+}
+
+namespace {
+CliRun runCommand(const std::string& command) {
   FILE* pipe = popen(command.c_str(), "r");
   std::string out;
   std::array<char, 256> buf{};
@@ -28,6 +42,7 @@ CliRun runTalon(const std::string& args, int timeout_s, const std::string& envir
   if (WIFEXITED(status)) return {WEXITSTATUS(status), out};
   return {128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0), out};
 }
+}  // namespace
 
 std::string inTemp(std::string args, const TempDir& tmp) {
   for (std::size_t at = args.find("@/"); at != std::string::npos; at = args.find("@/", at))

@@ -18,6 +18,11 @@ struct CliRun {
 /// "TALON_KILL_AT_WRITE=3") is set for the program only.
 CliRun runTalon(const std::string& args, int timeout_s = 300, const std::string& environment = "");
 
+/// Runs `talon @p args` as on a disk with @p free_bytes left: no file it writes may grow beyond
+/// that (RLIMIT_FSIZE via prlimit(1); SIGXFSZ ignored, so a write fails with EFBIG as a full
+/// disk's with ENOSPC).
+CliRun runTalonOnAFullDisk(const std::string& args, long free_bytes, int timeout_s = 300);
+
 /// "@/" in @p args stands for the folder of @p tmp.
 std::string inTemp(std::string args, const TempDir& tmp);
 
