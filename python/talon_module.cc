@@ -595,6 +595,7 @@ grasp_cost: 'pvo' or 'eac'. The GIL is released while planning.)doc")
           "save_log",
           [](const Rollout& r, const std::string& path) {
             if (path.empty()) throw InputError("save_log: empty path");
+            refuseOverlappingFiles({{"save_log", path}}, {{"trajectory", r.trajectory}});
             writeFileAtomic(path, sim::logCsv(r.log));
           },
           py::arg("path"), "Writes the log CSV (what talon simulate --log writes).")

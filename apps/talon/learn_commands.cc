@@ -55,7 +55,6 @@ void runDataset(const LearnOptions& o) {
 void runTrainPrior(const LearnOptions& o) {
   train::checkTrainSettings(o.prior);
   checkOutputs({o.out});
-  refuseInputAsOutput(o.out, {o.data});
   const learn::TrajectoryDataset d = learn::TrajectoryDataset::load(o.data);
   if (d.size() < 10)
     throw InputError(o.data + ": needs at least 10 rows, has " + std::to_string(d.size()));
@@ -75,7 +74,6 @@ void runEvolve(const LearnOptions& o) {
   const bool gated = o.gate == learn::Gate::kExecution;
   if (!gated && o.recovery_only) throw InputError("--recovery-only needs --gate execution");
   checkOutputs({o.out});
-  refuseInputAsOutput(o.out, {o.from, o.evolution, o.files.sim});
   const deploy::Session session(o.files);
   learn::EvolutionSettings s = learn::loadEvolutionSettings(o.evolution);
   if (o.selected > 0) s.selected_target = o.selected;
@@ -131,7 +129,6 @@ void runTrainCritic(const LearnOptions& o) {
   const std::string report = o.report.empty() ? o.out + ".quality.json" : o.report;
   const std::string stem = report.substr(0, report.rfind('.'));
   checkOutputs({o.out, report, stem + ".png"}, true);
-  refuseInputAsOutput(o.out, {o.data, o.files.critic_config});
   critic::CriticSettings settings = critic::loadCriticSettings(o.files.critic_config);
   if (o.seed_given) settings.train.seed = o.seed;
   if (o.epochs > 0) settings.train.max_epochs = o.epochs;

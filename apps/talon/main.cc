@@ -4,11 +4,15 @@
 
 #include <cstdint>
 #include <exception>
+#include <filesystem>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "cli_util.h"
 #include "commands.h"
 #include "talon/core/error.h"
+#include "talon/core/file_io.h"
 #include "talon/core/parse.h"
 #include "talon/core/progress.h"
 
@@ -57,6 +61,52 @@ void checkCommonOptions(CLI::App* app) {
     checkCommonOptions(sub);
 }
 
+// The options that name what a command writes. Every other option and positional that names an
+// existing file is an input; --checkpoint, --parts and --update-doc are state a command resumes
+// or updates in place, neither.
+bool isOutputOption(const std::string& name) {
+  return name == "--out" || name == "--log" || name == "--plot" || name == "--report" ||
+         name == "--frames" || name == "--json";
+}
+bool isStateOption(const std::string& name) {
+  return name == "--checkpoint" || name == "--parts" || name == "--update-doc";
+}
+
+// One place for every command's files (issue 22): an output is never an input of the same call
+// nor another output (talon::refuseOverlappingFiles), and an output value that starts with '-'
+// is a forgotten value ("--out --plot"), not a file name.
+void checkCallFiles(const CLI::App& root) {
+  std::vector<talon::NamedPath> outputs, inputs;
+  for (const CLI::App* app = &root; app != nullptr;) {
+    for (const CLI::Option* option : app->get_options({})) {
+      const std::string name = option->get_name();
+      // Not given: its default (a shipped model or settings file the command reads, or the
+      // default output) counts too.
+      std::vector<std::string> values = option->results();
+      if (values.empty() && !option->get_default_str().empty())
+        values.push_back(option->get_default_str());
+      for (const std::string& value : values) {
+        if (isOutputOption(option->get_name())) {
+          if (!value.empty() && value.front() == '-')
+            throw talon::InputError(option->get_name() + " " + value +
+                                    ": looks like an option, not a file name (a value is missing)");
+          outputs.push_back({option->get_name(), value});
+        } else if (!isStateOption(option->get_name())) {
+          std::error_code ec;
+          if (!value.empty() && std::filesystem::is_regular_file(value, ec))
+            inputs.push_back({name, value});
+        }
+      }
+    }
+    const std::vector<const CLI::App*> chosen = app->get_subcommands({});
+    const CLI::App* next = nullptr;
+    for (const CLI::App* sub : chosen)
+      if (sub->parsed()) next = sub;
+    app = next;
+  }
+  talon::refuseOverlappingFiles(outputs, inputs);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -74,6 +124,8 @@ int main(int argc, char** argv) {
   talon::cli::registerSettingsCommands(app);
   makeNumbersStrict(&app);
   checkCommonOptions(&app);
+  // Runs after every option is parsed and validated, before any command's callback.
+  app.parse_complete_callback([&app] { checkCallFiles(app); });
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

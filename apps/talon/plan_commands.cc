@@ -47,9 +47,6 @@ scene::Condition chosenCondition(const PlanOptions& o, const deploy::Session& se
 void runPlan(const PlanOptions& o) {
   checkOutputs({o.out, o.plot});
   const deploy::InitSpec init = deploy::InitSpec::parse(o.init);
-  std::vector<std::string> inputs = o.files.all();
-  if (init.kind == deploy::InitSpec::Kind::kFile) inputs.push_back(init.path);
-  refuseInputAsOutput(o.out, inputs);
   const deploy::Session session(o.files);
   const critic::GraspCostKind cost = o.grasp_cost;
   const scene::Condition c = chosenCondition(o, session);
@@ -194,7 +191,6 @@ void registerPlan(CLI::App& app) {
   page->add_option("--out", v->out, "Output HTML page")->required();
   page->callback([v] {
     checkOutputs({v->out});
-    refuseInputAsOutput(v->out, {v->view.trajectory, v->view.rollout, v->view.outcome});
     const deploy::Session session(v->files);
     std::string summary;
     const std::string html =

@@ -15,6 +15,8 @@
 #include <sstream>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "talon/core/error.h"
 
 namespace talon {
@@ -141,17 +143,40 @@ std::string readFile(const std::string& path) {
 
 void refuseInputAsOutput(const std::string& out, const std::vector<std::string>& inputs,
                          const std::string& what) {
+  std::vector<NamedPath> named;
+  for (const std::string& in : inputs)
+    named.push_back({"", in});
+  refuseOverlappingFiles({{what, out}}, named);
+}
+
+namespace {
+// The same file: the same inode when both exist, else the same path once links are resolved.
+bool sameFile(const std::string& a, const std::string& b) {
   std::error_code ec;
-  const std::filesystem::path o = std::filesystem::weakly_canonical(out, ec);
-  for (const std::string& in : inputs) {
-    if (in.empty()) continue;
-    std::error_code ec2;
-    if (!ec && std::filesystem::weakly_canonical(in, ec2) == o && !ec2)
-      throw InputError(what + " " + out + " is an input of this command (" + in + ")");
-    std::error_code ec3;  // the same file under another name (a hard link)
-    if (std::filesystem::exists(out, ec3) && std::filesystem::equivalent(out, in, ec3) && !ec3)
-      throw InputError(what + " " + out + " is an input of this command (" + in +
-                       ", the same file)");
+  if (std::filesystem::exists(a, ec) && std::filesystem::exists(b, ec))
+    return std::filesystem::equivalent(a, b, ec) && !ec;
+  std::error_code ea, eb;
+  const auto ca = std::filesystem::weakly_canonical(a, ea),
+             cb = std::filesystem::weakly_canonical(b, eb);
+  return !ea && !eb && ca == cb;
+}
+}  // namespace
+
+void refuseOverlappingFiles(const std::vector<NamedPath>& outputs,
+                            const std::vector<NamedPath>& inputs) {
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const NamedPath& out = outputs[i];
+    if (out.path.empty()) continue;
+    for (const NamedPath& in : inputs)
+      if (!in.path.empty() && sameFile(out.path, in.path))
+        throw InputError(
+            fmt::format("{} {} is the input {}{} of this call: an output never "
+                        "replaces an input",
+                        out.name, out.path, in.name.empty() ? "" : in.name + " ", in.path));
+    for (std::size_t j = 0; j < i; ++j)
+      if (!outputs[j].path.empty() && sameFile(out.path, outputs[j].path))
+        throw InputError(fmt::format("{} {} and {} {} are the same file: each output needs its own",
+                                     outputs[j].name, outputs[j].path, out.name, out.path));
   }
 }
 

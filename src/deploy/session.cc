@@ -1,13 +1,27 @@
 #include "talon/deploy/session.h"
 
 #include "talon/core/error.h"
+#include "talon/core/file_io.h"
 
 namespace talon::deploy {
 
+std::vector<NamedPath> SessionFiles::named() const {
+  return {{"robot", planner.robot},
+          {"scene", planner.scene},
+          {"optimizer", planner.optimizer},
+          {"heuristic", planner.heuristic},
+          {"prior", prior},
+          {"critic", critic},
+          {"critic_config", critic_config},
+          {"deploy_config", deploy_config},
+          {"sim", sim}};
+}
+
 std::vector<std::string> SessionFiles::all() const {
-  return {planner.robot,     planner.scene, planner.optimizer,
-          planner.heuristic, prior,         critic,
-          critic_config,     deploy_config, sim};
+  std::vector<std::string> paths;
+  for (const NamedPath& f : named())
+    paths.push_back(f.path);
+  return paths;
 }
 
 InitSpec InitSpec::parse(const std::string& text) {
@@ -164,8 +178,13 @@ sim::Outcome Session::fly(const planner::PlanResult& plan, std::uint64_t seed,
   return fly(plan.condition, plan.optimization.z, seed, options);
 }
 
+void Session::refuseOutputOverInput(const std::string& path, const std::string& what) const {
+  refuseOverlappingFiles({{what, path}}, files_.named());
+}
+
 void Session::save(const std::string& path, const planner::PlanResult& plan,
                    critic::GraspCostKind cost, const nlohmann::ordered_json& extra) const {
+  refuseOutputOverInput(path, "save");
   planner::writeTrajectoryFile(path, pipeline(cost), plan, referenceRateHz(), extra);
 }
 

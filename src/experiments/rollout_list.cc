@@ -20,6 +20,7 @@ namespace talon::experiments {
 std::vector<RolloutJob> readRolloutList(const std::string& path, std::uint64_t default_seed) {
   std::istringstream in(readFile(path));
   std::vector<RolloutJob> jobs;
+  std::vector<int> lines;  // the list's line of each job
   std::set<std::string> outputs;
   std::string line;
   int number = 0;
@@ -43,8 +44,16 @@ std::vector<RolloutJob> readRolloutList(const std::string& path, std::uint64_t d
                                    path, number, job.out));
     checkWritable(job.out);
     jobs.push_back(job);
+    lines.push_back(number);
   }
   if (jobs.empty()) throw InputError(path + ": no trajectories listed");
+  // No outcome may replace the list or any listed trajectory, nor another line's outcome.
+  std::vector<NamedPath> written, read{{"--batch", path}};
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    written.push_back({fmt::format("{}: outcome of line {}", path, lines[i]), jobs[i].out});
+    read.push_back({fmt::format("(trajectory of line {})", lines[i]), jobs[i].trajectory});
+  }
+  refuseOverlappingFiles(written, read);
   return jobs;
 }
 

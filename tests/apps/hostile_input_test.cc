@@ -288,6 +288,49 @@ TEST_F(Planned, SimulatorSettingsThatWouldHangAreRefused) {
                    "object_mass_max_kg", "object mass 1e308");
 }
 
+// ------------------------------------------------------------------ outputs and inputs
+
+// Issue 22 items 4, 5 and 12: an output equal to an input (the same file after links, hard links
+// included) or to another output used to replace it with exit 0. One rule for every command
+// (the CLI's files hook, talon::refuseOverlappingFiles), the batch list and the shipped
+// defaults; nothing is changed.
+TEST_F(Planned, AnOutputNeverReplacesAnInputOrAnotherOutput) {
+  const TempDir tmp;
+  const std::string t = tmp.file("t.json");
+  std::filesystem::copy_file(planned(), t);
+  std::filesystem::create_hard_link(t, tmp.file("hard.json"));
+  std::filesystem::create_symlink(t, tmp.file("soft.json"));
+  std::filesystem::copy_file(kSource + "/config/sim.yaml", tmp.file("s.yaml"));
+  std::filesystem::copy_file(kOffline, tmp.file("p.safetensors"));
+  const std::string before = tmp.read("t.json"), sim_before = tmp.read("s.yaml");
+  for (const std::string& args : std::vector<std::string>{
+           "simulate @/t.json --out @/t.json", "simulate @/t.json --log @/t.json --out @/o.json",
+           "simulate @/t.json --out @/hard.json", "simulate @/soft.json --out @/t.json",
+           "simulate @/t.json --sim @/s.yaml --out @/s.yaml",
+           "plan --condition " + kCondition + " --init @/t.json --out @/t.json",
+           "plan --condition " + kCondition + " --prior @/p.safetensors --out @/p.safetensors",
+           "simulate @/t.json --out " + kSource + "/config/sim.yaml"}) {
+    const CliRun r = run(inTemp(args, tmp));
+    expectInputError(r, "never replaces an input", args);
+  }
+  expectInputError(run(inTemp("simulate @/t.json --out @/x.json --log @/x.json", tmp)),
+                   "are the same file", "--out = --log");
+  expectInputError(run(inTemp("simulate @/t.json --out --plot", tmp)), "looks like an option",
+                   "--out --plot");
+  // The batch list: an outcome over a listed trajectory, over the list itself.
+  tmp.write("b1.txt", tmp.file("t.json") + " 3 " + tmp.file("t.json") + "\n");
+  expectInputError(run(inTemp("simulate --batch @/b1.txt", tmp)), "never replaces an input",
+                   "batch outcome = trajectory");
+  tmp.write("b2.txt", tmp.file("t.json") + " 3 " + tmp.file("b2.txt") + "\n");
+  expectInputError(run(inTemp("simulate --batch @/b2.txt", tmp)), "never replaces an input",
+                   "batch outcome = list");
+  EXPECT_EQ(tmp.read("t.json"), before);
+  EXPECT_EQ(tmp.read("s.yaml"), sim_before);
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("o.json")));
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("x.json")));
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("--plot")));
+}
+
 // ------------------------------------------------------------------ trajectory files
 
 TEST_F(Planned, TrajectoryFilesThatWouldHangOrLieAreRefused) {

@@ -295,3 +295,26 @@ def _saved(plan, tmp_path):
     path = tmp_path / "planned.json"
     plan.save(str(path))
     return str(path)
+
+
+def test_an_output_never_replaces_an_input(tmp_path):
+    # Issue 22 item 4: PlanResult.save('robot.yaml') replaced the Planner's own robot file.
+    robot = tmp_path / "robot.yaml"
+    robot.write_text(open(os.path.join(REPO, "config", "robot.yaml")).read())
+    before = robot.read_bytes()
+    own = talon.Planner(robot=str(robot))
+    plan = own.plan(DEFAULT_C)
+    with pytest.raises(talon.InputError, match="never replaces an input"):
+        plan.save(str(robot))
+    link = tmp_path / "hard.yaml"
+    os.link(robot, link)
+    with pytest.raises(talon.InputError, match="never replaces an input"):
+        plan.save(str(link))
+    assert robot.read_bytes() == before
+    # A log may not replace the trajectory it flew.
+    path = tmp_path / "t.json"
+    plan.save(str(path))
+    rollout = talon.simulate(str(path), seed=1, planner=own)
+    with pytest.raises(talon.InputError, match="never replaces an input"):
+        rollout.save_log(str(path))
+    assert json.loads(path.read_text())["z"]

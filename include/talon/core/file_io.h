@@ -31,6 +31,19 @@ void checkWritable(const std::string& path, bool create_directory = false);
 void refuseInputAsOutput(const std::string& out, const std::vector<std::string>& inputs,
                          const std::string& what = "--out");
 
+/// A file a call reads or writes, with the name the user gave it ("--out", "trajectory").
+struct NamedPath {
+  std::string name;
+  std::string path;
+};
+
+/// The one rule for the files of one call (every command, the batch list and the Python module
+/// check through it): throws InputError when one of @p outputs is the same file as one of
+/// @p inputs (after resolving links, hard links included) or as another output. Empty paths
+/// are ignored.
+void refuseOverlappingFiles(const std::vector<NamedPath>& outputs,
+                            const std::vector<NamedPath>& inputs);
+
 /// writeFileAtomic after creating the file's directory (checkWritable with create_directory).
 void writeOutput(const std::string& path, const std::string& content);
 

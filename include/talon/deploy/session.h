@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "talon/core/file_io.h"
 #include "talon/critic/grasp_cost.h"
 #include "talon/critic/settings.h"
 #include "talon/deploy/deployed_planner.h"
@@ -38,7 +39,9 @@ struct SessionFiles {
   std::string critic_config = critic::defaultCriticPath();  ///< its score / cost settings
   std::string deploy_config = defaultDeployPath();          ///< the deployment rule
   std::string sim = sim::defaultSimPath();                  ///< the simulator settings
-  /// Every file, for checks that an output is none of them.
+  /// Every file with its name ("robot"), for checks that an output is none of them.
+  std::vector<NamedPath> named() const;
+  /// The paths of named().
   std::vector<std::string> all() const;
 };
 
@@ -106,10 +109,14 @@ class Session {
   /// The simulator's reference rate [Hz] (sim settings reference_rate_hz).
   double referenceRateHz() const { return sim_settings_.reference_rate_hz; }
   /// Writes the trajectory file of @p plan (samples at the reference rate; @p extra entries,
-  /// e.g. the deployment report, added to the document).
+  /// e.g. the deployment report, added to the document). InputError when @p path is one of the
+  /// session's files (refuseOutputOverInput).
   void save(const std::string& path, const planner::PlanResult& plan,
             critic::GraspCostKind cost = critic::GraspCostKind::kPvo,
             const nlohmann::ordered_json& extra = nlohmann::ordered_json::object()) const;
+  /// Throws InputError when @p path is one of the files this session reads (robot, scene,
+  /// settings, models; talon::refuseOverlappingFiles): an output never replaces them.
+  void refuseOutputOverInput(const std::string& path, const std::string& what) const;
   /// Reads and checks a trajectory file planned in this session's scene.
   planner::TrajectoryFile read(const std::string& path) const;
   /// The critic's verdict on (@p condition, @p z): features Psi and, with @p gradient,
