@@ -14,6 +14,7 @@
 #include "talon/core/paths.h"
 #include "talon/experiments/critic_labels.h"
 #include "talon/experiments/feedback.h"
+#include "talon/opt/settings.h"
 #include "talon/train/critic_trainer.h"
 #include "talon/train/evolution.h"
 #include "talon/train/mpi.h"
@@ -59,8 +60,9 @@ void runTrainPrior(const LearnOptions& o) {
   if (d.size() < 10)
     throw InputError(o.data + ": needs at least 10 rows, has " + std::to_string(d.size()));
   train::PriorTrainReport report;
-  learn::TrajectoryPrior prior =
-      train::trainPrior(d.c, d.u_star, o.prior, &report, Progress("train: epochs (stops early)"));
+  learn::TrajectoryPrior prior = train::trainPrior(
+      d.c, d.u_star, opt::loadOptimizerSettings(opt::defaultOptimizerPath()).layout(), o.prior,
+      &report, Progress("train: epochs (stops early)"));
   prior.metadata() = train::offlineMetadata(d, o.data, o.prior, report);
   prior.metadata()["command"] = invocation();
   prior.save(o.out);

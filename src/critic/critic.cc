@@ -228,7 +228,7 @@ void Critic::save(const std::string& path) const {
     }
   st.tensors["features.mean"] = learn::Tensor::fromVector(mean_);
   st.tensors["features.std"] = learn::Tensor::fromVector(std_);
-  st.save(path);
+  st.save(path, [](const std::string& written) { load(written); });
 }
 
 Critic Critic::load(const std::string& path) {

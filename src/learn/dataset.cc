@@ -77,7 +77,13 @@ TrajectoryDataset TrajectoryDataset::load(const std::string& path) {
   d.z0 = file.matrix("z0", 0);  // |z| columns (any layout)
   d.u_star = file.matrix("u_star", static_cast<int>(d.z0.cols()));
   d.objective = file.matrix("J", 1);
-  d.iterations = file.matrix("iterations", 1).col(0).cast<int>();
+  const MatX iterations = file.matrix("iterations", 1);
+  for (Eigen::Index r = 0; r < iterations.rows(); ++r)
+    if (!(iterations(r, 0) >= 0.0 && iterations(r, 0) <= 1e9) ||
+        iterations(r, 0) != std::floor(iterations(r, 0)))
+      throw InputError(
+          fmt::format("{}: row {} of 'iterations' is {}, not a count", path, r, iterations(r, 0)));
+  d.iterations = iterations.col(0).cast<int>();
   d.attributes = file.attributes();
   if (d.z0.rows() != d.c.rows() || d.u_star.rows() != d.c.rows() ||
       d.objective.size() != d.c.rows() || d.iterations.size() != d.c.rows())

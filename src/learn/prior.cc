@@ -55,7 +55,7 @@ void TrajectoryPrior::save(const std::string& path) const {
   st.tensors["norm.c_std"] = Tensor::fromVector(normalization_.c_std);
   st.tensors["norm.u_mean"] = Tensor::fromVector(normalization_.u_mean);
   st.tensors["norm.u_std"] = Tensor::fromVector(normalization_.u_std);
-  st.save(path);
+  st.save(path, [](const std::string& written) { load(written); });
 }
 
 TrajectoryPrior TrajectoryPrior::load(const std::string& path) {

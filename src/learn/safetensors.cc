@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "talon/core/checksum.h"
@@ -57,7 +58,7 @@ std::string SafeTensors::checksum() const {
   return sum.hex();
 }
 
-void SafeTensors::save(const std::string& path) const {
+std::string SafeTensors::bytes() const {
   nlohmann::ordered_json header;
   header["__metadata__"] = metadata;
   header["__metadata__"]["checksum"] = checksum();
@@ -75,7 +76,28 @@ void SafeTensors::save(const std::string& path) const {
   const std::uint64_t n = text.size();
   for (int i = 0; i < 8; ++i)
     out[i] = static_cast<char>((n >> (8 * i)) & 0xFF);
-  writeFileAtomic(path, out + text + data);
+  return out + text + data;
+}
+
+void SafeTensors::save(const std::string& path) const {
+  writeFileAtomic(path, bytes());
+}
+
+void SafeTensors::save(const std::string& path,
+                       const std::function<void(const std::string&)>& load_back) const {
+  const std::string tmp = temporaryFileFor(path);
+  try {
+    writeFileAtomic(tmp, bytes());
+    load_back(tmp);
+  } catch (const InputError& e) {
+    std::remove(tmp.c_str());
+    throw InputError(
+        fmt::format("{}: not written: the model does not load back ({})", path, e.what()));
+  } catch (...) {
+    std::remove(tmp.c_str());
+    throw;
+  }
+  commitTemporaryFile(tmp, path);
 }
 
 SafeTensors SafeTensors::load(const std::string& path) {

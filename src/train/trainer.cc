@@ -2,6 +2,8 @@
 #include <dlfcn.h>
 #include <torch/torch.h>
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -110,18 +112,35 @@ void checkTrainSettings(const PriorTrainSettings& s) {
 }
 
 learn::TrajectoryPrior trainPrior(const MatX& conditions, const MatX& z,
-                                  const PriorTrainSettings& s, PriorTrainReport* report,
+                                  const traj::ZLayout& layout, const PriorTrainSettings& s,
+                                  PriorTrainReport* report,
                                   const std::function<void(int, int)>& progress) {
   if (conditions.rows() < 10) throw InputError("training needs at least 10 rows");
   checkTrainSettings(s);
   if (conditions.rows() != z.rows() || conditions.cols() != 6)
     throw InputError("training rows: conditions must be N x 6 and match z's N");
+  if (z.cols() != layout.size())
+    throw InputError(fmt::format(
+        "training rows: z has {} columns, the planner's layout {} ({} pieces, optimizer.yaml)",
+        z.cols(), layout.size(), layout.pieces()));
   if (!conditions.allFinite() || !z.allFinite())
     throw InputError("training rows have non-finite values");
+  for (const auto& [name, m] : {std::pair<const char*, const MatX*>{"c", &conditions}, {"z", &z}})
+    for (Eigen::Index r = 0; r < m->rows(); ++r)
+      if (m->row(r).cwiseAbs().maxCoeff() > learn::kNormMaxMean)
+        throw InputError(fmt::format(
+            "training row {}: |{}| reaches {:.3g}, beyond {:g} (metres, m/s, seconds: not "
+            "trajectory data)",
+            r, name, m->row(r).cwiseAbs().maxCoeff(), learn::kNormMaxMean));
+  for (Eigen::Index r = 0; r < z.rows(); ++r)
+    if ((z.row(r).tail(layout.pieces()).array() <= 0.0).any())
+      throw InputError(fmt::format("training row {}: a piece duration is not positive", r));
   torch::set_num_threads(std::max(1, s.threads));
   setBlasThreads(std::max(1, s.threads));
   torch::manual_seed(s.seed);
-  const learn::Normalization norm = learn::Normalization::fit(conditions, z);
+  const learn::Normalization norm =
+      learn::Normalization::fit(conditions, z, layout.waypointEntries());
+  norm.validate("training rows");
   MatX x, y;
   normalizedRows(norm, conditions, z, &x, &y);
   // Split.

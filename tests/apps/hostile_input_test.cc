@@ -250,6 +250,40 @@ TEST(HostileDisk, AFullDiskFailsTheWriteCleanlyAndLeavesNothing) {
   EXPECT_EQ(talon::learn::TrajectoryDataset::load(tmp.file("d.h5")).size(), 4);
 }
 
+// Issue 22 item 7: one finite but absurd row, or a z width other than the layout's, used to
+// train and write a model no loader accepts (exit 0). Now refused before training; nothing is
+// written.
+TEST(HostileDataset, RowsNoPlannerCouldUseAreRefusedBeforeTraining) {
+  const TempDir tmp;
+  talon::learn::TrajectoryDataset huge = smallDataset(20);
+  huge.u_star(7, 2) = 1e300;
+  huge.save(tmp.file("huge.h5"));
+  const std::string train =
+      "train prior --epochs 2 --out " + tmp.file("m.safetensors") + " --data ";
+  expectInputError(run(train + tmp.file("huge.h5")), "row 7", "a 1e300 row");
+  for (const int width : {1, 20, 37}) {
+    talon::learn::TrajectoryDataset d = talon::learn::TrajectoryDataset::empty(width);
+    for (int r = 0; r < 20; ++r) {
+      const VecX z = VecX::Constant(width, 0.5 + 0.01 * r);
+      d.append(VecX::Constant(6, 0.01 * r), z, z, 10.0, 20);
+    }
+    const std::string path = tmp.file("w" + std::to_string(width) + ".h5");
+    d.save(path);
+    expectInputError(run(train + path), "the planner's layout 36",
+                     "width " + std::to_string(width));
+  }
+  talon::learn::TrajectoryDataset zero = smallDataset(20);
+  zero.u_star(3, 33) = 0.0;
+  zero.save(tmp.file("zero.h5"));
+  expectInputError(run(train + tmp.file("zero.h5")), "duration is not positive", "a 0 s piece");
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("m.safetensors")));
+  // A good dataset trains, and the written model is the one that loads.
+  smallDataset(20).save(tmp.file("good.h5"));
+  const CliRun ok = run(train + tmp.file("good.h5"));
+  ASSERT_EQ(ok.exit_code, 0) << ok.out;
+  EXPECT_NO_THROW(talon::learn::TrajectoryPrior::load(tmp.file("m.safetensors")));
+}
+
 // ------------------------------------------------------------------ configuration files
 
 TEST(HostileConfig, EmptyDuplicateAndImplausibleFilesAreRefused) {

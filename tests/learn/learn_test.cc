@@ -12,6 +12,7 @@
 #include "talon/core/error.h"
 #include "talon/core/rng.h"
 #include "talon/learn/dataset.h"
+#include "talon/learn/hdf5_file.h"
 #include "talon/learn/prior.h"
 #include "talon/learn/safetensors.h"
 #include "talon/train/trainer.h"
@@ -109,7 +110,7 @@ TEST(Trainer, FitsAKnownSmoothMap) {
   s.learning_rate = 3e-3;
   s.batch_size = 64;
   train::PriorTrainReport report;
-  const TrajectoryPrior prior = train::trainPrior(c, z, s, &report);
+  const TrajectoryPrior prior = train::trainPrior(c, z, traj::ZLayout{}, s, &report);
   // Normalized MSE: the data's variance is 1 per coordinate, so 0.02 means 98 % explained.
   EXPECT_LT(report.validation_loss, 0.02) << "after " << report.epochs << " epochs";
   EXPECT_LT(report.validation_curve.back(), report.validation_curve.front());
@@ -245,6 +246,24 @@ TEST(PriorFile, ForgedShapesRangesAndHeadersAreRefused) {
   VecX bad = VecX::Zero(6);
   bad[3] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(good.predict(bad), InputError);
+}
+
+// Issue 22 item 12: a NaN iteration count used to be cast to int; it is refused with its row.
+TEST(Dataset, NonIntegralIterationCountsAreRefused) {
+  const test::TempDir tmp;
+  const MatX c = MatX::Zero(3, 6), z = MatX::Constant(3, 36, 0.5), j = MatX::Constant(3, 1, 1.0);
+  MatX iterations = MatX::Constant(3, 1, 20.0);
+  iterations(1, 0) = std::numeric_limits<double>::quiet_NaN();
+  const std::string path = tmp.file("d.h5");
+  hdf5::write(path, "talon-dataset",
+              {{"c", &c}, {"z0", &z}, {"u_star", &z}, {"J", &j}, {"iterations", &iterations}},
+              {{"checksum", "x"}});
+  try {
+    TrajectoryDataset::load(path);
+    ADD_FAILURE() << "NaN iterations accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("row 1 of 'iterations'"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Dataset, Hdf5RoundTrip) {

@@ -39,7 +39,7 @@ class EvolutionTest : public ::testing::Test {
     s.max_epochs = 60;
     s.learning_rate = 1e-3;
     s.batch_size = 32;
-    poor_ = new TrajectoryPrior(train::trainPrior(c, z, s, nullptr));
+    poor_ = new TrajectoryPrior(train::trainPrior(c, z, traj::ZLayout{}, s, nullptr));
   }
   static void TearDownTestSuite() {
     delete poor_;

@@ -6,6 +6,7 @@
 /// normalization); F32 and F64 are read.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -42,6 +43,11 @@ struct SafeTensors {
 
   /// Writes @p path atomically. Throws InputError if it cannot.
   void save(const std::string& path) const;
+  /// Writes @p path atomically after @p load_back has read the written bytes from a temporary
+  /// beside it (a model's own loader): a model no loader accepts is never written, and the
+  /// file at @p path is left as it was. Every trainer saves its models through this.
+  void save(const std::string& path,
+            const std::function<void(const std::string&)>& load_back) const;
   /// Reads @p path; throws InputError naming the file and what is wrong (truncated, bad
   /// header, out-of-range offsets, unsupported dtype).
   static SafeTensors load(const std::string& path);
@@ -58,6 +64,7 @@ struct SafeTensors {
             const ValueRange& range) const;
 
  private:
+  std::string bytes() const;  ///< the file's content
   void parseHeader(const nlohmann::json& header, const std::string& bytes, std::size_t data0,
                    const std::string& path);
 };

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "talon/learn/prior.h"
+#include "talon/traj/z_layout.h"
 
 namespace talon::train {
 
@@ -39,9 +40,13 @@ struct PriorTrainReport {
 /// Throws ConfigError naming the field when @p s cannot train (0 epochs, NaN rates, ...).
 void checkTrainSettings(const PriorTrainSettings& s);
 
-/// Trains a prior from scratch on (c, z) rows; @p progress (may be empty) gets (epoch, max).
+/// Trains a prior from scratch on (c, z) rows laid out as @p layout; @p progress (may be empty)
+/// gets (epoch, max). InputError, before any training, when the rows are not that layout's
+/// (width, positive durations), not finite, beyond the range a normalization holds
+/// (learn::kNormMaxMean), or give a normalization outside its range (Normalization::validate).
 learn::TrajectoryPrior trainPrior(const MatX& conditions, const MatX& z,
-                                  const PriorTrainSettings& settings, PriorTrainReport* report,
+                                  const traj::ZLayout& layout, const PriorTrainSettings& settings,
+                                  PriorTrainReport* report,
                                   const std::function<void(int, int)>& progress = {});
 
 /// Regression updates of an existing prior on (c, z) rows in its own normalization (Online
