@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -28,6 +29,13 @@ using critic::LabelDataset;
 namespace {
 std::string chunkPath(const std::string& parts, int chunk) {
   return fmt::format("{}/chunk-{:06d}.h5", parts, chunk);
+}
+
+// A name chunkPath makes: "chunk-" six digits ".h5".
+bool isChunkName(const std::string& name) {
+  if (name.size() != 15 || name.rfind("chunk-", 0) != 0 || name.substr(12) != ".h5") return false;
+  return std::all_of(name.begin() + 6, name.begin() + 12,
+                     [](char ch) { return ch >= '0' && ch <= '9'; });
 }
 
 // Everything the rows of a chunk depend on, apart from its scene range.
@@ -310,9 +318,11 @@ critic::LabelDataset runLabelCollection(
     std::vector<double> nothing{0.0};
     partition.share(&nothing);
   };
+  // --restart removes the chunks this command writes (chunkPath: chunk-NNNNNN.h5, regular
+  // files) and nothing else a user keeps in the folder.
   if (restart && lead && std::filesystem::exists(job.parts))
     for (const auto& entry : std::filesystem::directory_iterator(job.parts))
-      if (entry.path().filename().string().rfind("chunk-", 0) == 0)
+      if (entry.is_regular_file() && isChunkName(entry.path().filename().string()))
         std::filesystem::remove(entry.path());
   barrier();  // nobody starts before rank 0 has cleared the folder
   if (!merge_only) {

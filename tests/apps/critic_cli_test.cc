@@ -64,6 +64,25 @@ TEST(CriticCli, LabelCollectionKilledAtEveryWriteResumesToTheSameDataset) {
   EXPECT_NE(again.out.find("0 chunk(s) collected now"), std::string::npos) << again.out;
 }
 
+// Issue 22 item 8: --restart removed every file whose name starts with "chunk-", a user's
+// notes included; it removes only the chunk files the collection writes.
+TEST(CriticCli, RestartRemovesOnlyTheCollectionsChunks) {
+  TempDir& tmp = fixture();
+  const std::string parts = tmp.file("parts-restart");
+  std::filesystem::create_directories(parts);
+  tmp.write("parts-restart/chunk-important.txt", "my notes\n");
+  tmp.write("parts-restart/chunk-1.h5.bak", "a backup\n");
+  const CliRun first = runTalon(labels(tmp, tmp.file("r.h5"), 2) + " --parts " + parts, 300);
+  ASSERT_EQ(first.exit_code, 0) << first.out;
+  ASSERT_TRUE(std::filesystem::exists(parts + "/chunk-000000.h5"));
+  const CliRun again =
+      runTalon(labels(tmp, tmp.file("r.h5"), 2) + " --parts " + parts + " --restart", 300);
+  ASSERT_EQ(again.exit_code, 0) << again.out;
+  EXPECT_NE(again.out.find("1 chunk(s) collected now"), std::string::npos) << again.out;
+  EXPECT_EQ(tmp.read("parts-restart/chunk-important.txt"), "my notes\n");
+  EXPECT_EQ(tmp.read("parts-restart/chunk-1.h5.bak"), "a backup\n");
+}
+
 // Train on the labels, plan with the deployed planner, run the selection study; a corrupt
 // label file, a prior given as critic and nonsense arguments are refused with exit code 2.
 TEST(CriticCli, TrainDeploySelectAndRefusals) {
