@@ -117,13 +117,17 @@ void runSimulate(const PlanOptions& o) {
     };
   }
   const sim::Outcome out = session.fly(f.condition, f.z, o.seed, fly);
-  writeFileAtomic(o.out, sim::outcomeJson(out, trajectory, o.seed).dump(1) + "\n");
-  std::cout << sim::outcomeLine(out) << " -> " << o.out << "\n";
-  if (fly.log != nullptr) writeFileAtomic(log_path, sim::logCsv(log));
-  if (!o.plot.empty()) {
-    view::plot("plot_rollout.py", {log_path, o.plot});
-    std::cout << "plot -> " << o.plot << "\n";
+  // All outputs or none (a full disk on the log leaves no outcome either).
+  StagedOutputs files;
+  files.write(o.out, sim::outcomeJson(out, trajectory, o.seed).dump(1) + "\n");
+  if (fly.log != nullptr) {
+    const std::string staged_log = files.write(log_path, sim::logCsv(log));
+    // The plot script reads the staged log and writes the staged figure.
+    if (!o.plot.empty()) view::plot("plot_rollout.py", {staged_log, files.temporary(o.plot)});
   }
+  files.commit();
+  std::cout << sim::outcomeLine(out) << " -> " << o.out << "\n";
+  if (!o.plot.empty()) std::cout << "plot -> " << o.plot << "\n";
   if (renderer) std::cout << renderer->written() << " frames -> " << o.frames << "\n";
 }
 

@@ -65,13 +65,17 @@ void atomicWriteFaultPoint() {
   if (kill_at > 0 && ++writes == kill_at) ::raise(SIGKILL);
 }
 
-std::string temporaryFileFor(const std::string& path) {
+std::string temporaryFileFor(const std::string& path, bool keep_extension) {
   checkTarget(path);
-  std::vector<char> name(path.begin(), path.end());
-  for (char c : std::string(".tmp.XXXXXX"))
+  // keep_extension: "out.png" -> "out.tmp.XXXXXX.png" (writers that pick the format by it).
+  const std::string ext =
+      keep_extension ? std::filesystem::path(path).extension().string() : std::string();
+  const std::string stem = path.substr(0, path.size() - ext.size());
+  std::vector<char> name(stem.begin(), stem.end());
+  for (char c : ".tmp.XXXXXX" + ext)
     name.push_back(c);
   name.push_back('\0');
-  const int fd = ::mkstemp(name.data());
+  const int fd = ::mkstemps(name.data(), static_cast<int>(ext.size()));
   if (fd < 0) throw InputError(path + ": cannot write (" + why() + ")");
   // mkstemp makes 0600; the result gets the mode a plain create would (0666 minus the umask),
   // or the mode of the file it replaces.
@@ -93,6 +97,37 @@ void commitTemporaryFile(const std::string& temporary, const std::string& path) 
     const std::string reason = why();
     std::remove(temporary.c_str());
     throw InputError(path + ": cannot write (" + reason + ")");
+  }
+}
+
+StagedOutputs::~StagedOutputs() {
+  for (const auto& [temporary, path] : staged_)
+    std::remove(temporary.c_str());
+}
+
+std::string StagedOutputs::write(const std::string& path, const std::string& content) {
+  const std::string tmp = temporary(path);
+  std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+  if (out) out << content;
+  if (out) out.flush();
+  if (!out) throw InputError(path + ": write failed (disk full or not writable)");
+  return tmp;
+}
+
+std::string StagedOutputs::temporary(const std::string& path) {
+  staged_.emplace_back(temporaryFileFor(path, true), path);
+  return staged_.back().first;
+}
+
+void StagedOutputs::commit() {
+  for (const auto& [temporary, path] : staged_) {
+    std::error_code ec;
+    if (std::filesystem::file_size(temporary, ec) == 0 && !ec)
+      throw InputError(path + ": its writer left it empty; nothing written");
+  }
+  while (!staged_.empty()) {
+    commitTemporaryFile(staged_.front().first, staged_.front().second);
+    staged_.erase(staged_.begin());
   }
 }
 

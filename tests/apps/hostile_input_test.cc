@@ -284,6 +284,25 @@ TEST(HostileDataset, RowsNoPlannerCouldUseAreRefusedBeforeTraining) {
   EXPECT_NO_THROW(talon::learn::TrajectoryPrior::load(tmp.file("m.safetensors")));
 }
 
+// Issue 22 item 9: with room for the outcome but not the log, simulate wrote the outcome and
+// then failed, leaving half its outputs. All of them or none.
+TEST_F(Planned, ASimulationThatCannotWriteEveryOutputWritesNone) {
+  const TempDir tmp;
+  const std::string args = "--quiet simulate " + planned() + " --out " + tmp.file("o.json") +
+                           " --log " + tmp.file("l.csv") + " --plot " + tmp.file("p.png");
+  const CliRun r = talon::test::runTalonOnAFullDisk(args, 30000);
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("l.csv: write failed"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::is_empty(tmp.path()));
+  const CliRun ok = run(args);
+  ASSERT_EQ(ok.exit_code, 0) << ok.out;
+  for (const char* f : {"o.json", "l.csv", "p.png"})
+    EXPECT_GT(std::filesystem::file_size(tmp.file(f)), 0U) << f;
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(tmp.path()),
+                          std::filesystem::directory_iterator()),
+            3);  // no temporaries left
+}
+
 // ------------------------------------------------------------------ configuration files
 
 TEST(HostileConfig, EmptyDuplicateAndImplausibleFilesAreRefused) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace talon {
@@ -13,9 +14,10 @@ namespace talon {
 /// device, a directory) is refused, never replaced. Throws InputError naming the path.
 void writeFileAtomic(const std::string& path, const std::string& content);
 
-/// For writers that make the file themselves (HDF5): a new unique temporary file name next to
-/// @p path (the file is created empty), after the same checks as writeFileAtomic.
-std::string temporaryFileFor(const std::string& path);
+/// For writers that make the file themselves (HDF5, plots): a new unique temporary file name
+/// next to @p path (the file is created empty), after the same checks as writeFileAtomic; with
+/// @p keep_extension it ends in @p path's extension ("a.tmp.XXXXXX.png").
+std::string temporaryFileFor(const std::string& path, bool keep_extension = false);
 /// Renames the finished @p temporary over @p path (the atomic step); removes @p temporary and
 /// throws InputError if it cannot.
 void commitTemporaryFile(const std::string& temporary, const std::string& path);
@@ -43,6 +45,28 @@ struct NamedPath {
 /// are ignored.
 void refuseOverlappingFiles(const std::vector<NamedPath>& outputs,
                             const std::vector<NamedPath>& inputs);
+
+/// The outputs of one call, written all or none: each goes to a temporary beside its path,
+/// commit() renames them all at the end; an error before commit() (a full disk on the second
+/// file) leaves none of them, and the destructor removes the temporaries.
+class StagedOutputs {
+ public:
+  StagedOutputs() = default;
+  StagedOutputs(const StagedOutputs&) = delete;
+  StagedOutputs& operator=(const StagedOutputs&) = delete;
+  ~StagedOutputs();
+  /// Stages @p content for @p path and returns the temporary that holds it; throws InputError
+  /// when it cannot be written.
+  std::string write(const std::string& path, const std::string& content);
+  /// A temporary (with @p path's extension) for a writer that fills it itself, committed to
+  /// @p path with the others.
+  std::string temporary(const std::string& path);
+  /// Renames every staged file over its path; an empty one (its writer failed) is an error.
+  void commit();
+
+ private:
+  std::vector<std::pair<std::string, std::string>> staged_;  // (temporary, path)
+};
 
 /// writeFileAtomic after creating the file's directory (checkWritable with create_directory).
 void writeOutput(const std::string& path, const std::string& content);
