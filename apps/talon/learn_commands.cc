@@ -14,6 +14,7 @@
 #include "talon/core/paths.h"
 #include "talon/experiments/critic_labels.h"
 #include "talon/experiments/feedback.h"
+#include "talon/opt/settings.h"
 #include "talon/train/critic_trainer.h"
 #include "talon/train/evolution.h"
 #include "talon/train/mpi.h"
@@ -55,13 +56,13 @@ void runDataset(const LearnOptions& o) {
 void runTrainPrior(const LearnOptions& o) {
   train::checkTrainSettings(o.prior);
   checkOutputs({o.out});
-  refuseInputAsOutput(o.out, {o.data});
   const learn::TrajectoryDataset d = learn::TrajectoryDataset::load(o.data);
   if (d.size() < 10)
     throw InputError(o.data + ": needs at least 10 rows, has " + std::to_string(d.size()));
   train::PriorTrainReport report;
-  learn::TrajectoryPrior prior =
-      train::trainPrior(d.c, d.u_star, o.prior, &report, Progress("train: epochs (stops early)"));
+  learn::TrajectoryPrior prior = train::trainPrior(
+      d.c, d.u_star, opt::loadOptimizerSettings(opt::defaultOptimizerPath()).layout(), o.prior,
+      &report, Progress("train: epochs (stops early)"));
   prior.metadata() = train::offlineMetadata(d, o.data, o.prior, report);
   prior.metadata()["command"] = invocation();
   prior.save(o.out);
@@ -75,7 +76,6 @@ void runEvolve(const LearnOptions& o) {
   const bool gated = o.gate == learn::Gate::kExecution;
   if (!gated && o.recovery_only) throw InputError("--recovery-only needs --gate execution");
   checkOutputs({o.out});
-  refuseInputAsOutput(o.out, {o.from, o.evolution, o.files.sim});
   const deploy::Session session(o.files);
   learn::EvolutionSettings s = learn::loadEvolutionSettings(o.evolution);
   if (o.selected > 0) s.selected_target = o.selected;
@@ -131,7 +131,6 @@ void runTrainCritic(const LearnOptions& o) {
   const std::string report = o.report.empty() ? o.out + ".quality.json" : o.report;
   const std::string stem = report.substr(0, report.rfind('.'));
   checkOutputs({o.out, report, stem + ".png"}, true);
-  refuseInputAsOutput(o.out, {o.data, o.files.critic_config});
   critic::CriticSettings settings = critic::loadCriticSettings(o.files.critic_config);
   if (o.seed_given) settings.train.seed = o.seed;
   if (o.epochs > 0) settings.train.max_epochs = o.epochs;

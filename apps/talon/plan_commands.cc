@@ -47,9 +47,6 @@ scene::Condition chosenCondition(const PlanOptions& o, const deploy::Session& se
 void runPlan(const PlanOptions& o) {
   checkOutputs({o.out, o.plot});
   const deploy::InitSpec init = deploy::InitSpec::parse(o.init);
-  std::vector<std::string> inputs = o.files.all();
-  if (init.kind == deploy::InitSpec::Kind::kFile) inputs.push_back(init.path);
-  refuseInputAsOutput(o.out, inputs);
   const deploy::Session session(o.files);
   const critic::GraspCostKind cost = o.grasp_cost;
   const scene::Condition c = chosenCondition(o, session);
@@ -120,13 +117,17 @@ void runSimulate(const PlanOptions& o) {
     };
   }
   const sim::Outcome out = session.fly(f.condition, f.z, o.seed, fly);
-  writeFileAtomic(o.out, sim::outcomeJson(out, trajectory, o.seed).dump(1) + "\n");
-  std::cout << sim::outcomeLine(out) << " -> " << o.out << "\n";
-  if (fly.log != nullptr) writeFileAtomic(log_path, sim::logCsv(log));
-  if (!o.plot.empty()) {
-    view::plot("plot_rollout.py", {log_path, o.plot});
-    std::cout << "plot -> " << o.plot << "\n";
+  // All outputs or none (a full disk on the log leaves no outcome either).
+  StagedOutputs files;
+  files.write(o.out, sim::outcomeJson(out, trajectory, o.seed).dump(1) + "\n");
+  if (fly.log != nullptr) {
+    const std::string staged_log = files.write(log_path, sim::logCsv(log));
+    // The plot script reads the staged log and writes the staged figure.
+    if (!o.plot.empty()) view::plot("plot_rollout.py", {staged_log, files.temporary(o.plot)});
   }
+  files.commit();
+  std::cout << sim::outcomeLine(out) << " -> " << o.out << "\n";
+  if (!o.plot.empty()) std::cout << "plot -> " << o.plot << "\n";
   if (renderer) std::cout << renderer->written() << " frames -> " << o.frames << "\n";
 }
 
@@ -194,7 +195,6 @@ void registerPlan(CLI::App& app) {
   page->add_option("--out", v->out, "Output HTML page")->required();
   page->callback([v] {
     checkOutputs({v->out});
-    refuseInputAsOutput(v->out, {v->view.trajectory, v->view.rollout, v->view.outcome});
     const deploy::Session session(v->files);
     std::string summary;
     const std::string html =

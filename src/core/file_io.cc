@@ -15,6 +15,8 @@
 #include <sstream>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "talon/core/error.h"
 
 namespace talon {
@@ -63,13 +65,17 @@ void atomicWriteFaultPoint() {
   if (kill_at > 0 && ++writes == kill_at) ::raise(SIGKILL);
 }
 
-std::string temporaryFileFor(const std::string& path) {
+std::string temporaryFileFor(const std::string& path, bool keep_extension) {
   checkTarget(path);
-  std::vector<char> name(path.begin(), path.end());
-  for (char c : std::string(".tmp.XXXXXX"))
+  // keep_extension: "out.png" -> "out.tmp.XXXXXX.png" (writers that pick the format by it).
+  const std::string ext =
+      keep_extension ? std::filesystem::path(path).extension().string() : std::string();
+  const std::string stem = path.substr(0, path.size() - ext.size());
+  std::vector<char> name(stem.begin(), stem.end());
+  for (char c : ".tmp.XXXXXX" + ext)
     name.push_back(c);
   name.push_back('\0');
-  const int fd = ::mkstemp(name.data());
+  const int fd = ::mkstemps(name.data(), static_cast<int>(ext.size()));
   if (fd < 0) throw InputError(path + ": cannot write (" + why() + ")");
   // mkstemp makes 0600; the result gets the mode a plain create would (0666 minus the umask),
   // or the mode of the file it replaces.
@@ -91,6 +97,37 @@ void commitTemporaryFile(const std::string& temporary, const std::string& path) 
     const std::string reason = why();
     std::remove(temporary.c_str());
     throw InputError(path + ": cannot write (" + reason + ")");
+  }
+}
+
+StagedOutputs::~StagedOutputs() {
+  for (const auto& [temporary, path] : staged_)
+    std::remove(temporary.c_str());
+}
+
+std::string StagedOutputs::write(const std::string& path, const std::string& content) {
+  const std::string tmp = temporary(path);
+  std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+  if (out) out << content;
+  if (out) out.flush();
+  if (!out) throw InputError(path + ": write failed (disk full or not writable)");
+  return tmp;
+}
+
+std::string StagedOutputs::temporary(const std::string& path) {
+  staged_.emplace_back(temporaryFileFor(path, true), path);
+  return staged_.back().first;
+}
+
+void StagedOutputs::commit() {
+  for (const auto& [temporary, path] : staged_) {
+    std::error_code ec;
+    if (std::filesystem::file_size(temporary, ec) == 0 && !ec)
+      throw InputError(path + ": its writer left it empty; nothing written");
+  }
+  while (!staged_.empty()) {
+    commitTemporaryFile(staged_.front().first, staged_.front().second);
+    staged_.erase(staged_.begin());
   }
 }
 
@@ -141,17 +178,40 @@ std::string readFile(const std::string& path) {
 
 void refuseInputAsOutput(const std::string& out, const std::vector<std::string>& inputs,
                          const std::string& what) {
+  std::vector<NamedPath> named;
+  for (const std::string& in : inputs)
+    named.push_back({"", in});
+  refuseOverlappingFiles({{what, out}}, named);
+}
+
+namespace {
+// The same file: the same inode when both exist, else the same path once links are resolved.
+bool sameFile(const std::string& a, const std::string& b) {
   std::error_code ec;
-  const std::filesystem::path o = std::filesystem::weakly_canonical(out, ec);
-  for (const std::string& in : inputs) {
-    if (in.empty()) continue;
-    std::error_code ec2;
-    if (!ec && std::filesystem::weakly_canonical(in, ec2) == o && !ec2)
-      throw InputError(what + " " + out + " is an input of this command (" + in + ")");
-    std::error_code ec3;  // the same file under another name (a hard link)
-    if (std::filesystem::exists(out, ec3) && std::filesystem::equivalent(out, in, ec3) && !ec3)
-      throw InputError(what + " " + out + " is an input of this command (" + in +
-                       ", the same file)");
+  if (std::filesystem::exists(a, ec) && std::filesystem::exists(b, ec))
+    return std::filesystem::equivalent(a, b, ec) && !ec;
+  std::error_code ea, eb;
+  const auto ca = std::filesystem::weakly_canonical(a, ea),
+             cb = std::filesystem::weakly_canonical(b, eb);
+  return !ea && !eb && ca == cb;
+}
+}  // namespace
+
+void refuseOverlappingFiles(const std::vector<NamedPath>& outputs,
+                            const std::vector<NamedPath>& inputs) {
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const NamedPath& out = outputs[i];
+    if (out.path.empty()) continue;
+    for (const NamedPath& in : inputs)
+      if (!in.path.empty() && sameFile(out.path, in.path))
+        throw InputError(
+            fmt::format("{} {} is the input {}{} of this call: an output never "
+                        "replaces an input",
+                        out.name, out.path, in.name.empty() ? "" : in.name + " ", in.path));
+    for (std::size_t j = 0; j < i; ++j)
+      if (!outputs[j].path.empty() && sameFile(out.path, outputs[j].path))
+        throw InputError(fmt::format("{} {} and {} {} are the same file: each output needs its own",
+                                     outputs[j].name, outputs[j].path, out.name, out.path));
   }
 }
 

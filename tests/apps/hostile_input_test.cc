@@ -118,11 +118,10 @@ TEST(HostileModel, NonFiniteWeightsOrNormalizationAreRefused) {
   const double inf = std::numeric_limits<double>::infinity();
   const std::string weights = editedModel(
       tmp, "w.safetensors", [&](auto* st) { st->tensors.at("layers.1.weight").values[3] = nan; });
-  expectInputError(run(planWithPrior(weights, tmp.file("o.json"))), "non-finite weights",
-                   "NaN weight");
+  expectInputError(run(planWithPrior(weights, tmp.file("o.json"))), "is not finite", "NaN weight");
   const std::string norm = editedModel(
       tmp, "n.safetensors", [&](auto* st) { st->tensors.at("norm.u_mean").values[0] = inf; });
-  expectInputError(run(planWithPrior(norm, tmp.file("o.json"))), "non-finite", "inf mean");
+  expectInputError(run(planWithPrior(norm, tmp.file("o.json"))), "is not finite", "inf mean");
 }
 
 TEST(HostileModel, WrongShapesAreRefused) {
@@ -167,6 +166,34 @@ TEST(HostileModel, WrongShapesAreRefused) {
                    "100 outputs");
 }
 
+// Issue 22 item 1: a sealed critic whose bias is empty used to crash `plan --deploy` (exit 139);
+// item 10: thresholds and standardizations outside their documented ranges used to load.
+TEST(HostileModel, ForgedCriticsAreRefusedNotACrash) {
+  const TempDir tmp;
+  const std::string critic = kSource + "/models/critic.safetensors";
+  auto forged = [&](const std::string& name,
+                    const std::function<void(talon::learn::SafeTensors*)>& edit) {
+    talon::learn::SafeTensors st = talon::learn::SafeTensors::load(critic);
+    edit(&st);
+    st.save(tmp.file(name));
+    return "plan --condition " + kCondition + " --deploy --critic " + tmp.file(name) + " --out " +
+           tmp.file("o.json");
+  };
+  expectInputError(
+      run(forged("empty.safetensors",
+                 [](auto* st) {
+                   st->tensors.at("members.0.layers.0.bias") = talon::learn::Tensor{{0}, {}};
+                 })),
+      "has shape [0]", "empty bias");
+  expectInputError(run(forged("std.safetensors",
+                              [](auto* st) { st->tensors.at("features.std").values[0] = 1e-300; })),
+                   "features.std", "tiny feature spread");
+  expectInputError(
+      run(forged("tau.safetensors", [](auto* st) { st->metadata["tau_eac"] = "1e308"; })),
+      "tau_eac", "huge tau_eac");
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("o.json")));
+}
+
 // ------------------------------------------------------------------ datasets and training
 
 talon::learn::TrajectoryDataset smallDataset(int rows) {
@@ -202,6 +229,78 @@ TEST(HostileDataset, NanRowsEpochsZeroAndCorruptionAreRefused) {
   tmp.write("cut.h5", bytes.substr(0, bytes.size() / 2));
   EXPECT_EQ(run(train + tmp.file("cut.h5")).exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(tmp.file("m.safetensors")));
+}
+
+// Issue 22 items 3 and 6: on a full disk an HDF5 dataset write used to crash at exit (139) or,
+// partly full, seal a corrupt file with exit 0. Now every output fails cleanly: exit 2, one
+// line, nothing left in the folder.
+TEST(HostileDisk, AFullDiskFailsTheWriteCleanlyAndLeavesNothing) {
+  const TempDir tmp;
+  for (const long free_bytes : {0L, 3000L, 7000L}) {
+    const CliRun r = talon::test::runTalonOnAFullDisk(
+        "--quiet dataset offline --conditions 4 --seed 3 --out " + tmp.file("d.h5"), free_bytes);
+    EXPECT_EQ(r.exit_code, 2) << free_bytes << ": " << r.out;
+    EXPECT_NE(r.out.find("write failed"), std::string::npos) << free_bytes << ": " << r.out;
+    EXPECT_TRUE(std::filesystem::is_empty(tmp.path())) << free_bytes;
+  }
+  // With room, the same command writes a dataset that loads.
+  const CliRun ok = talon::test::runTalonOnAFullDisk(
+      "--quiet dataset offline --conditions 4 --seed 3 --out " + tmp.file("d.h5"), 10000000L);
+  ASSERT_EQ(ok.exit_code, 0) << ok.out;
+  EXPECT_EQ(talon::learn::TrajectoryDataset::load(tmp.file("d.h5")).size(), 4);
+}
+
+// Issue 22 item 7: one finite but absurd row, or a z width other than the layout's, used to
+// train and write a model no loader accepts (exit 0). Now refused before training; nothing is
+// written.
+TEST(HostileDataset, RowsNoPlannerCouldUseAreRefusedBeforeTraining) {
+  const TempDir tmp;
+  talon::learn::TrajectoryDataset huge = smallDataset(20);
+  huge.u_star(7, 2) = 1e300;
+  huge.save(tmp.file("huge.h5"));
+  const std::string train =
+      "train prior --epochs 2 --out " + tmp.file("m.safetensors") + " --data ";
+  expectInputError(run(train + tmp.file("huge.h5")), "row 7", "a 1e300 row");
+  for (const int width : {1, 20, 37}) {
+    talon::learn::TrajectoryDataset d = talon::learn::TrajectoryDataset::empty(width);
+    for (int r = 0; r < 20; ++r) {
+      const VecX z = VecX::Constant(width, 0.5 + 0.01 * r);
+      d.append(VecX::Constant(6, 0.01 * r), z, z, 10.0, 20);
+    }
+    const std::string path = tmp.file("w" + std::to_string(width) + ".h5");
+    d.save(path);
+    expectInputError(run(train + path), "the planner's layout 36",
+                     "width " + std::to_string(width));
+  }
+  talon::learn::TrajectoryDataset zero = smallDataset(20);
+  zero.u_star(3, 33) = 0.0;
+  zero.save(tmp.file("zero.h5"));
+  expectInputError(run(train + tmp.file("zero.h5")), "duration is not positive", "a 0 s piece");
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("m.safetensors")));
+  // A good dataset trains, and the written model is the one that loads.
+  smallDataset(20).save(tmp.file("good.h5"));
+  const CliRun ok = run(train + tmp.file("good.h5"));
+  ASSERT_EQ(ok.exit_code, 0) << ok.out;
+  EXPECT_NO_THROW(talon::learn::TrajectoryPrior::load(tmp.file("m.safetensors")));
+}
+
+// Issue 22 item 9: with room for the outcome but not the log, simulate wrote the outcome and
+// then failed, leaving half its outputs. All of them or none.
+TEST_F(Planned, ASimulationThatCannotWriteEveryOutputWritesNone) {
+  const TempDir tmp;
+  const std::string args = "--quiet simulate " + planned() + " --out " + tmp.file("o.json") +
+                           " --log " + tmp.file("l.csv") + " --plot " + tmp.file("p.png");
+  const CliRun r = talon::test::runTalonOnAFullDisk(args, 30000);
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("l.csv: write failed"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::is_empty(tmp.path()));
+  const CliRun ok = run(args);
+  ASSERT_EQ(ok.exit_code, 0) << ok.out;
+  for (const char* f : {"o.json", "l.csv", "p.png"})
+    EXPECT_GT(std::filesystem::file_size(tmp.file(f)), 0U) << f;
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(tmp.path()),
+                          std::filesystem::directory_iterator()),
+            3);  // no temporaries left
 }
 
 // ------------------------------------------------------------------ configuration files
@@ -240,6 +339,49 @@ TEST_F(Planned, SimulatorSettingsThatWouldHangAreRefused) {
   const std::string mass = tmp.write("mass.yaml", "object_mass_max_kg: 1e308\n");
   expectInputError(run("simulate " + planned() + " --sim " + mass + " --out " + tmp.file("o.json")),
                    "object_mass_max_kg", "object mass 1e308");
+}
+
+// ------------------------------------------------------------------ outputs and inputs
+
+// Issue 22 items 4, 5 and 12: an output equal to an input (the same file after links, hard links
+// included) or to another output used to replace it with exit 0. One rule for every command
+// (the CLI's files hook, talon::refuseOverlappingFiles), the batch list and the shipped
+// defaults; nothing is changed.
+TEST_F(Planned, AnOutputNeverReplacesAnInputOrAnotherOutput) {
+  const TempDir tmp;
+  const std::string t = tmp.file("t.json");
+  std::filesystem::copy_file(planned(), t);
+  std::filesystem::create_hard_link(t, tmp.file("hard.json"));
+  std::filesystem::create_symlink(t, tmp.file("soft.json"));
+  std::filesystem::copy_file(kSource + "/config/sim.yaml", tmp.file("s.yaml"));
+  std::filesystem::copy_file(kOffline, tmp.file("p.safetensors"));
+  const std::string before = tmp.read("t.json"), sim_before = tmp.read("s.yaml");
+  for (const std::string& args : std::vector<std::string>{
+           "simulate @/t.json --out @/t.json", "simulate @/t.json --log @/t.json --out @/o.json",
+           "simulate @/t.json --out @/hard.json", "simulate @/soft.json --out @/t.json",
+           "simulate @/t.json --sim @/s.yaml --out @/s.yaml",
+           "plan --condition " + kCondition + " --init @/t.json --out @/t.json",
+           "plan --condition " + kCondition + " --prior @/p.safetensors --out @/p.safetensors",
+           "simulate @/t.json --out " + kSource + "/config/sim.yaml"}) {
+    const CliRun r = run(inTemp(args, tmp));
+    expectInputError(r, "never replaces an input", args);
+  }
+  expectInputError(run(inTemp("simulate @/t.json --out @/x.json --log @/x.json", tmp)),
+                   "are the same file", "--out = --log");
+  expectInputError(run(inTemp("simulate @/t.json --out --plot", tmp)), "looks like an option",
+                   "--out --plot");
+  // The batch list: an outcome over a listed trajectory, over the list itself.
+  tmp.write("b1.txt", tmp.file("t.json") + " 3 " + tmp.file("t.json") + "\n");
+  expectInputError(run(inTemp("simulate --batch @/b1.txt", tmp)), "never replaces an input",
+                   "batch outcome = trajectory");
+  tmp.write("b2.txt", tmp.file("t.json") + " 3 " + tmp.file("b2.txt") + "\n");
+  expectInputError(run(inTemp("simulate --batch @/b2.txt", tmp)), "never replaces an input",
+                   "batch outcome = list");
+  EXPECT_EQ(tmp.read("t.json"), before);
+  EXPECT_EQ(tmp.read("s.yaml"), sim_before);
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("o.json")));
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("x.json")));
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("--plot")));
 }
 
 // ------------------------------------------------------------------ trajectory files
