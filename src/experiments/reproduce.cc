@@ -98,8 +98,20 @@ std::vector<Experiment> reproduceExperiments(Scale scale, const std::string& out
 
 namespace {
 
-// What an experiment reads: the shipped models it names and every settings file (config/,
-// recursively). Retraining one model reruns only the experiments that use it.
+// The program that runs the experiments (this executable, which reproduce runs again for each):
+// a rebuilt simulator or planner changes results that no model or settings file records.
+const std::string& programHash() {
+  static const std::string hash = [] {
+    Checksum sum;
+    sum.add(readFile("/proc/self/exe"));
+    return sum.hex();
+  }();
+  return hash;
+}
+
+// What an experiment reads: the program, the shipped models it names and every settings file
+// (config/, recursively). Retraining one model reruns only the experiments that use it; a
+// rebuilt program reruns all of them.
 std::string inputsHash(const Experiment& e) {
   std::vector<fs::path> files;
   for (const std::string& m : e.models)
@@ -108,6 +120,7 @@ std::string inputsHash(const Experiment& e) {
     if (f.is_regular_file() && f.path().extension() == ".yaml") files.push_back(f.path());
   std::sort(files.begin(), files.end());
   Checksum sum;
+  sum.add(programHash());
   for (const fs::path& f : files) {
     sum.add(fs::relative(f, dataRoot()).string());
     sum.add(fs::exists(f) ? readFile(f.string()) : std::string("(absent)"));
@@ -133,7 +146,7 @@ double finishedBefore(const std::string& out, const Experiment& e, std::string* 
     const nlohmann::json j = nlohmann::json::parse(readFile(done.string()));
     if (j.at("command").get<std::string>() != joined(e.argv) ||
         j.at("inputs").get<std::string>() != inputs) {
-      *why = "finished with other inputs or options, rerun";
+      *why = "finished with another program, inputs or options, rerun";
       return -1.0;
     }
     for (const std::string& f : {e.report, e.figure})

@@ -4,7 +4,9 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 #include "cli_run.h"
 #include "temp_dir.h"
@@ -118,6 +120,19 @@ TEST(ReproduceCli, SkipsFinishedExperimentsAndRerunsChangedOnes) {
   ASSERT_EQ(fourth.exit_code, 0) << fourth.out;
   EXPECT_NE(fourth.out.find("waypoints/waypoints.png is missing, rerun"), std::string::npos)
       << fourth.out;
+  // Another build of the program is not trusted (a changed simulator changes results that no
+  // model or settings file records): the same binary with one byte appended reruns.
+  const std::string rebuilt = tmp.file("talon-rebuilt");
+  std::filesystem::copy_file(talon::test::talonBinary(), rebuilt);
+  std::ofstream(rebuilt, std::ios::app | std::ios::binary) << '\0';
+  std::filesystem::permissions(rebuilt, std::filesystem::perms::owner_all);
+  setenv("TALON_TEST_BINARY", rebuilt.c_str(), 1);
+  const CliRun other = runTalon(args, 300, std::string("TALON_DATA_DIR=") + TALON_SOURCE_DIR);
+  unsetenv("TALON_TEST_BINARY");
+  ASSERT_EQ(other.exit_code, 0) << other.out;
+  EXPECT_NE(other.out.find("finished with another program, inputs or options, rerun"),
+            std::string::npos)
+      << other.out;
   for (const std::string& bad :
        std::vector<std::string>{"reproduce --only , --out " + tmp.file("r"),
                                 "reproduce --only '' --out " + tmp.file("r"),
