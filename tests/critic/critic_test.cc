@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 
@@ -291,13 +292,14 @@ TEST_F(CriticTest, SavesLoadsAndRefusesCorruptFiles) {
   layers.back().bias[2] = 1e300;
   members[1] = CriticNet(layers);
   const Critic huge(members, critic.featureMean(), critic.featureStd(), critic.features());
-  huge.save(tmp.file("huge.safetensors"));
+  // Such a model is never written: save() loads it back first (issue 22 item 7).
   try {
-    Critic::load(tmp.file("huge.safetensors"));
-    ADD_FAILURE() << "a critic with a 1e300 weight was accepted";
+    huge.save(tmp.file("huge.safetensors"));
+    ADD_FAILURE() << "a critic with a 1e300 weight was written";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("members.1.layers.2.bias"), std::string::npos) << e.what();
   }
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("huge.safetensors")));
 }
 
 // Sealed files (valid checksum) that lie: every tensor's shape is checked against the declared
@@ -334,6 +336,10 @@ TEST_F(CriticTest, ForgedShapesAndRangesAreRefusedBeforeUse) {
         learn::Tensor{{32, 1}, std::vector<double>(32, 1.0)};
   });
   EXPECT_TRUE(has(e, "has shape [32, 1], the architecture needs [32]")) << e;
+  e = forged("huge_weight.safetensors", [](learn::SafeTensors* st) {
+    st->tensors.at("members.1.layers.2.bias").values[2] = 1e300;
+  });
+  EXPECT_TRUE(has(e, "'members.1.layers.2.bias' entry 2 is 1e+300")) << e;
   e = forged("tiny_std.safetensors",
              [](learn::SafeTensors* st) { st->tensors.at("features.std").values[5] = 1e-300; });
   EXPECT_TRUE(has(e, "'features.std' entry 5")) << e;
