@@ -8,9 +8,19 @@
 # Not here: the Python module (an instrumented extension needs libasan preloaded into python)
 # and the install test (its consumer links without the sanitizer runtime); the main suite has
 # both.
+# --fast (CI): leaves out the slowest tests under the sanitizers, Online Evolution's end-to-end
+# runs and a long reproduce study (~1,000 of the ~2,250 s of sanitizer test time, measured
+# 2026-12-17); they run in the main suite every time and here before a release.
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 build="$repo/build-sanitize"
+exclude=""
+if [ "${1:-}" = "--fast" ]; then
+  exclude='^(EvolutionTest\.|FaultInjection\.EvolveKilledAtEveryWrite|CliEvolve\.|ReproduceCli\.GraspCostAndConsistency)'
+elif [ $# -gt 0 ]; then
+  echo "usage: scripts/sanitize.sh [--fast]" >&2
+  exit 2
+fi
 supp="$repo/tools/sanitizers"
 "$repo/scripts/install-deps.sh" --test
 jobs=$(nproc 2>/dev/null || echo 2)
@@ -47,7 +57,12 @@ cmake --build "$build" -j "$jobs"
 built=$(date +%s)
 cd "$build"
 status=0
-ctest --output-on-failure -j "$jobs" || status=$?
+if [ -n "$exclude" ]; then
+  echo "sanitize --fast: leaving out tests matching $exclude"
+  ctest --output-on-failure -j "$jobs" -E "$exclude" || status=$?
+else
+  ctest --output-on-failure -j "$jobs" || status=$?
+fi
 done_at=$(date +%s)
 echo "sanitize: build $((built - start)) s, ctest $((done_at - built)) s"
 exit $status

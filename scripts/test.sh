@@ -1,16 +1,22 @@
 #!/usr/bin/env bash
 # The test command: installs the dependencies, configures, builds and runs every test.
-# Usage: scripts/test.sh            (from anywhere; builds into <repo>/build)
-#        scripts/test.sh --sanitize (the same suite built with AddressSanitizer and
-#                                    UndefinedBehaviorSanitizer into <repo>/build-sanitize;
-#                                    any sanitizer report fails its test)
+# Usage: scripts/test.sh                 (from anywhere; builds into <repo>/build)
+#        scripts/test.sh --sanitize      (the same suite built with AddressSanitizer and
+#                                         UndefinedBehaviorSanitizer into <repo>/build-sanitize;
+#                                         any sanitizer report fails its test; run before a
+#                                         release and recorded in docs/RELIABILITY.md)
+#        scripts/test.sh --sanitize-fast (CI's part of it: every test but the slowest, which
+#                                         scripts/sanitize.sh names)
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 if [ $# -gt 0 ]; then
   if [ "$1" = "--sanitize" ] && [ $# -eq 1 ]; then
     exec "$repo/scripts/sanitize.sh"
   fi
-  echo "usage: scripts/test.sh [--sanitize]" >&2
+  if [ "$1" = "--sanitize-fast" ] && [ $# -eq 1 ]; then
+    exec "$repo/scripts/sanitize.sh" --fast
+  fi
+  echo "usage: scripts/test.sh [--sanitize | --sanitize-fast]" >&2
   exit 2
 fi
 "$repo/scripts/install-deps.sh" --test
