@@ -151,6 +151,9 @@ PlanOutput plan(const std::shared_ptr<const Planner>& self, const Vec6& conditio
     if (name.empty()) throw InputError("init: give 'prior', 'heuristic', a file or z0");
     spec = deploy::InitSpec::parse(name);
   } else {
+    // numpy would drop a complex z0's imaginary part in the cast below.
+    if (py::isinstance<py::array>(init) && py::array(init).dtype().kind() == 'c')
+      throw InputError("init: z0 is complex; give real numbers");
     const VecX z0 = init.cast<VecX>();
     if (z0.size() != pipeline.layout().size())
       throw InputError(fmt::format("init: z0 has {} entries, this planner's layout needs {}",
@@ -401,6 +404,8 @@ grasp_cost: 'pvo' or 'eac'. The GIL is released while planning.)doc")
       .def(
           "condition",
           [](const Planner& self, const Vec3& start_W, const Vec3& end_W) -> Vec6 {
+            if (!start_W.allFinite() || !end_W.allFinite())
+              throw InputError("condition: start_W and end_W must be finite");
             return self.pipeline().condition(start_W, end_W).vector();
           },
           py::arg("start_W"), py::arg("end_W"),
@@ -413,8 +418,15 @@ grasp_cost: 'pvo' or 'eac'. The GIL is released while planning.)doc")
           py::arg("condition"), "Why a condition cannot be planned ('' when it can).")
       .def(
           "sample_conditions",
-          [](const Planner& self, std::uint64_t seed, int count, std::uint64_t first) {
-            if (count < 0 || count > 10000000) throw InputError("count must be in [0, 1e7]");
+          [](const Planner& self, std::uint64_t seed, const py::object& count_given,
+             std::uint64_t first) {
+            // True is an int to Python: a count must be a real integer.
+            if (py::isinstance<py::bool_>(count_given) || !py::isinstance<py::int_>(count_given))
+              throw InputError("count: give an integer");
+            const long long count_value = count_given.cast<long long>();
+            if (count_value < 0 || count_value > 10000000)
+              throw InputError("count must be in [0, 1e7]");
+            const int count = static_cast<int>(count_value);
             if (first >
                 std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(count))
               throw InputError("first + count is beyond the last condition index");

@@ -318,3 +318,16 @@ def test_an_output_never_replaces_an_input(tmp_path):
     with pytest.raises(talon.InputError, match="never replaces an input"):
         rollout.save_log(str(path))
     assert json.loads(path.read_text())["z"]
+
+
+def test_python_values_are_taken_as_they_are(planner):
+    # Issue 22 item 12: a complex z0 was silently made real, a NaN start gave a NaN condition,
+    # count=True was taken as 1.
+    z = planner.plan(DEFAULT_C).z
+    with pytest.raises(talon.InputError, match="complex"):
+        planner.plan(DEFAULT_C, init=z.astype(complex))
+    with pytest.raises(talon.InputError, match="finite"):
+        planner.condition([float("nan")] * 3, [1.0, 0.0, 1.0])
+    with pytest.raises(talon.InputError, match="integer"):
+        planner.sample_conditions(seed=1, count=True)
+    assert planner.sample_conditions(seed=1, count=2).shape == (2, 6)
