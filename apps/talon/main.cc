@@ -86,12 +86,12 @@ void checkCallFiles(const CLI::App& root) {
       if (values.empty() && !option->get_default_str().empty())
         values.push_back(option->get_default_str());
       for (const std::string& value : values) {
-        if (isOutputOption(option->get_name())) {
+        if (isOutputOption(name)) {
           if (!value.empty() && value.front() == '-')
-            throw talon::InputError(option->get_name() + " " + value +
+            throw talon::InputError(name + " " + value +
                                     ": looks like an option, not a file name (a value is missing)");
-          outputs.push_back({option->get_name(), value});
-        } else if (!isStateOption(option->get_name())) {
+          outputs.push_back({name, value});
+        } else if (!isStateOption(name)) {
           std::error_code ec;
           if (!value.empty() && std::filesystem::is_regular_file(value, ec))
             inputs.push_back({name, value});

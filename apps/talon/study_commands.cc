@@ -52,8 +52,11 @@ CLI::App* addStudy(CLI::App* parent, const std::string& name, const std::string&
                 in_folder ? "Output directory" : "Output JSON (a .md table and a .png beside it)");
   c->callback([o, name, in_folder, command, study] {
     const std::string out = in_folder ? o->out + "/" + name + ".json" : o->out;
-    std::vector<std::string> inputs = o->files.all();
-    inputs.insert(inputs.end(), {o->offline, o->priors.gsd, o->priors.rir, o->priors.egje});
+    std::vector<NamedPath> inputs = o->files.named();
+    inputs.insert(inputs.end(), {{"--offline", o->offline},
+                                 {"--gsd", o->priors.gsd},
+                                 {"--rir", o->priors.rir},
+                                 {"--egje", o->priors.egje}});
     const experiments::EvaluationFiles files = experiments::evaluationFiles(out, inputs);
     const deploy::Session session(o->files);
     experiments::Evaluation e = study(session, *o, withRun(o->request, o->jobs, name + ":"));

@@ -100,6 +100,16 @@ void commitTemporaryFile(const std::string& temporary, const std::string& path) 
   }
 }
 
+namespace {
+// Writes @p content over the file @p path; false when a write fails (a full disk).
+bool writeContent(const std::string& path, const std::string& content) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (out) out << content;
+  if (out) out.flush();
+  return static_cast<bool>(out);
+}
+}  // namespace
+
 StagedOutputs::~StagedOutputs() {
   for (const auto& [temporary, path] : staged_)
     std::remove(temporary.c_str());
@@ -107,10 +117,8 @@ StagedOutputs::~StagedOutputs() {
 
 std::string StagedOutputs::write(const std::string& path, const std::string& content) {
   const std::string tmp = temporary(path);
-  std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-  if (out) out << content;
-  if (out) out.flush();
-  if (!out) throw InputError(path + ": write failed (disk full or not writable)");
+  if (!writeContent(tmp, content))
+    throw InputError(path + ": write failed (disk full or not writable)");
   return tmp;
 }
 
@@ -133,14 +141,9 @@ void StagedOutputs::commit() {
 
 void writeFileAtomic(const std::string& path, const std::string& content) {
   const std::string tmp = temporaryFileFor(path);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (out) out << content;
-    if (out) out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw InputError(path + ": write failed (disk full or not writable)");
-    }
+  if (!writeContent(tmp, content)) {
+    std::remove(tmp.c_str());
+    throw InputError(path + ": write failed (disk full or not writable)");
   }
   commitTemporaryFile(tmp, path);
 }
@@ -176,14 +179,6 @@ std::string readFile(const std::string& path) {
   return ss.str();
 }
 
-void refuseInputAsOutput(const std::string& out, const std::vector<std::string>& inputs,
-                         const std::string& what) {
-  std::vector<NamedPath> named;
-  for (const std::string& in : inputs)
-    named.push_back({"", in});
-  refuseOverlappingFiles({{what, out}}, named);
-}
-
 namespace {
 // The same file: the same inode when both exist, else the same path once links are resolved.
 bool sameFile(const std::string& a, const std::string& b) {
@@ -205,9 +200,9 @@ void refuseOverlappingFiles(const std::vector<NamedPath>& outputs,
     for (const NamedPath& in : inputs)
       if (!in.path.empty() && sameFile(out.path, in.path))
         throw InputError(
-            fmt::format("{} {} is the input {}{} of this call: an output never "
+            fmt::format("{} {} is the input {} {} of this call: an output never "
                         "replaces an input",
-                        out.name, out.path, in.name.empty() ? "" : in.name + " ", in.path));
+                        out.name, out.path, in.name, in.path));
     for (std::size_t j = 0; j < i; ++j)
       if (!outputs[j].path.empty() && sameFile(out.path, outputs[j].path))
         throw InputError(fmt::format("{} {} and {} {} are the same file: each output needs its own",

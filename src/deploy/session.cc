@@ -17,13 +17,6 @@ std::vector<NamedPath> SessionFiles::named() const {
           {"sim", sim}};
 }
 
-std::vector<std::string> SessionFiles::all() const {
-  std::vector<std::string> paths;
-  for (const NamedPath& f : named())
-    paths.push_back(f.path);
-  return paths;
-}
-
 InitSpec InitSpec::parse(const std::string& text) {
   if (text.empty()) throw InputError("--init: give 'heuristic', 'prior' or a trajectory file");
   if (text == "heuristic") return heuristic();

@@ -29,7 +29,7 @@ void checkConditions(const EvalRequest& r) {
 }
 }  // namespace
 
-EvaluationFiles evaluationFiles(const std::string& out, const std::vector<std::string>& inputs) {
+EvaluationFiles evaluationFiles(const std::string& out, const std::vector<NamedPath>& inputs) {
   const std::string name = std::filesystem::path(out).filename().string();
   if (name.size() <= 5 || name.substr(name.size() - 5) != ".json")
     throw InputError("--out " + out +
@@ -38,7 +38,7 @@ EvaluationFiles evaluationFiles(const std::string& out, const std::vector<std::s
   const std::string stem = out.substr(0, out.size() - 5);
   EvaluationFiles files{out, stem + ".md", stem + ".png"};
   for (const std::string& path : {files.json, files.markdown, files.figure}) {
-    refuseInputAsOutput(path, inputs);
+    refuseOverlappingFiles({{"--out", path}}, inputs);
     checkWritable(path, true);
   }
   return files;

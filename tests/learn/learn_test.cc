@@ -33,6 +33,16 @@ Mlp randomMlp(const std::vector<int>& sizes, Rng& rng) {
   return Mlp(layers);
 }
 
+// The loader's error for the model at @p path ("accepted" when it loads).
+std::string loadError(const std::string& path) {
+  try {
+    TrajectoryPrior::load(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
 /// A known smooth map from c (6) to z (36, positive durations).
 VecX knownMap(const VecX& c) {
   VecX z(36);
@@ -143,12 +153,7 @@ TEST(PriorFile, SavesLoadsAndRefusesCorruptFiles) {
   EXPECT_EQ(back.metadata().at("architecture"), "6-16-36");
   auto message = [&](const std::string& bytes) {
     std::ofstream(path, std::ios::binary) << bytes;
-    try {
-      TrajectoryPrior::load(path);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
+    return loadError(path);
   };
   prior.save(path);
   std::ifstream good(path, std::ios::binary);
@@ -185,12 +190,7 @@ TEST(PriorFile, ForgedShapesRangesAndHeadersAreRefused) {
     SafeTensors st = SafeTensors::load(tmp.file("good.safetensors"));
     edit(&st);
     st.save(tmp.file("forged.safetensors"));
-    try {
-      TrajectoryPrior::load(tmp.file("forged.safetensors"));
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
+    return loadError(tmp.file("forged.safetensors"));
   };
   EXPECT_NE(forged([](SafeTensors* st) {
               st->tensors.at("layers.1.bias") = Tensor{{0}, {}};
@@ -223,12 +223,7 @@ TEST(PriorFile, ForgedShapesRangesAndHeadersAreRefused) {
     for (int i = 0; i < 8; ++i)
       out[i] = static_cast<char>((static_cast<std::uint64_t>(h.size()) >> (8 * i)) & 0xFF);
     tmp.write("hand.safetensors", out + h + data);
-    try {
-      TrajectoryPrior::load(tmp.file("hand.safetensors"));
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
+    return loadError(tmp.file("hand.safetensors"));
   };
   const std::size_t shape = header.find("\"shape\":[36]");
   ASSERT_NE(shape, std::string::npos) << header;

@@ -27,12 +27,6 @@ void commitTemporaryFile(const std::string& temporary, const std::string& path);
 /// the directory is created first. Throws InputError naming the path and the reason.
 void checkWritable(const std::string& path, bool create_directory = false);
 
-/// Throws InputError when @p out names one of @p inputs (the same file after resolving links,
-/// hard links included; empty entries are ignored): an output never replaces an input of the
-/// same call. @p what names the output in the message ("--out").
-void refuseInputAsOutput(const std::string& out, const std::vector<std::string>& inputs,
-                         const std::string& what = "--out");
-
 /// A file a call reads or writes, with the name the user gave it ("--out", "trajectory").
 struct NamedPath {
   std::string name;

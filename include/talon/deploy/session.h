@@ -41,8 +41,6 @@ struct SessionFiles {
   std::string sim = sim::defaultSimPath();                  ///< the simulator settings
   /// Every file with its name ("robot"), for checks that an output is none of them.
   std::vector<NamedPath> named() const;
-  /// The paths of named().
-  std::vector<std::string> all() const;
 };
 
 /// Where a plan starts.

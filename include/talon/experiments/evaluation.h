@@ -42,9 +42,9 @@ struct EvaluationFiles {
   std::string json, markdown, figure;
 };
 /// Checks, before any work, that @p out ends in ".json", that it and its .md / .png siblings can
-/// be written (their folder is created) and that none of them is one of @p inputs; throws
-/// InputError otherwise.
-EvaluationFiles evaluationFiles(const std::string& out, const std::vector<std::string>& inputs);
+/// be written (their folder is created) and that none of them is one of @p inputs
+/// (talon::refuseOverlappingFiles); throws InputError otherwise.
+EvaluationFiles evaluationFiles(const std::string& out, const std::vector<NamedPath>& inputs);
 /// Writes @p e to @p files: the JSON, the Markdown and, when it has a plotter, the figure.
 void writeEvaluation(const EvaluationFiles& files, const Evaluation& e);
 
