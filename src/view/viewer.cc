@@ -174,27 +174,66 @@ Json viewData(const planner::Pipeline& pipeline, const sim::SimSettings& sim,
 
 std::string rolloutMismatch(const traj::SampledTrajectory& reference,
                             const std::vector<sim::LogRow>& log) {
-  const double tolerance = 1e-5;  // the log keeps 6 decimals [m]
-  int compared = 0;
-  for (const sim::LogRow& row : log) {
-    if (row.t < 0.0) continue;  // the settle phase holds the start
-    const long k = std::lround(row.t * reference.rate_hz);
-    if (k >= reference.size()) {
-      if (row.t > reference.duration() + 60.0)
-        return fmt::format("the log runs to t = {:.2f} s, the trajectory lasts {:.2f} s", row.t,
-                           reference.duration());
-      continue;  // the hold after the end
-    }
-    if (std::abs(k / reference.rate_hz - row.t) > 1e-6) continue;
-    const double d = (row.p_ref_W - reference.p_b[k]).cwiseAbs().maxCoeff();
-    if (d > tolerance)
+  if (reference.size() < 2) return "the trajectory has fewer than 2 samples";
+  if (log.size() < 2) return fmt::format("it has {} row(s), a rollout has at least 2", log.size());
+  // The log's own grid: one row per reference-rate instant (sim settings reference_rate_hz, at
+  // most 1000 Hz), times written with 3 decimals, so two neighbours' spacing may differ from
+  // the first spacing by up to 1 ms.
+  const double step = log[1].t - log[0].t;
+  if (!(step >= kRolloutMinStepS) || !(step <= kRolloutMaxStepS))
+    return fmt::format("its rows are {:.4f} s apart, outside [{}, {}] s", step, kRolloutMinStepS,
+                       kRolloutMaxStepS);
+  const double end = reference.duration();
+  int within = 0;
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    const sim::LogRow& row = log[i];
+    if (i > 0 && !(std::abs(row.t - log[i - 1].t - step) <= kRolloutTimeRoundingS))
       return fmt::format(
-          "its platform reference at t = {:.2f} s is {:.3f} m from this trajectory's (a rollout of "
+          "its row at t = {:.3f} s is off its own grid ({:.4f} s after the last, "
+          "the rows are {:.4f} s apart)",
+          row.t, row.t - log[i - 1].t, step);
+    if (!(row.t >= -kRolloutMaxSettleS) || !(row.t <= end + kRolloutMaxHoldS))
+      return fmt::format(
+          "it has a row at t = {:.3f} s, outside [-{}, {:.2f}] s (the settle phase "
+          "before, the trajectory's {:.2f} s and the hover after it)",
+          row.t, kRolloutMaxSettleS, end + kRolloutMaxHoldS, end);
+    // The platform reference the simulator tracks at t: the samples linearly interpolated
+    // (held before the start and after the end), as sim::Simulator does.
+    const double u = std::clamp(row.t, 0.0, end) * reference.rate_hz;
+    const std::size_t k0 = std::min(static_cast<std::size_t>(u), reference.p_b.size() - 2);
+    const double w = std::clamp(u - static_cast<double>(k0), 0.0, 1.0);
+    const Vec3 p_ref = (1 - w) * reference.p_b[k0] + w * reference.p_b[k0 + 1];
+    const bool moving = row.t > 0.0 && row.t < end;
+    const double speed =
+        moving ? ((1 - w) * reference.v_b[k0] + w * reference.v_b[k0 + 1]).norm() : 0.0;
+    // 6 decimals of position, and t's 3 decimals times the reference speed.
+    const double tolerance = kRolloutPositionRoundingM + kRolloutTimeRoundingS * speed;
+    const double d = (row.p_ref_W - p_ref).cwiseAbs().maxCoeff();
+    if (!(d <= tolerance))
+      return fmt::format(
+          "its platform reference at t = {:.3f} s is {:.3g} m from this trajectory's (a rollout of "
           "another trajectory?)",
           row.t, d);
-    ++compared;
+    // What was flown: the simulator ends a rollout whose platform leaves a sphere of
+    // 100 m about the origin, and the arm reaches less than a metre from the platform.
+    for (const auto& [where, p] :
+         {std::pair{"platform", &row.p_W}, std::pair{"object", &row.object_W}})
+      if (!(p->norm() <= kRolloutMaxDistanceM))
+        return fmt::format(
+            "its {} at t = {:.3f} s is {:.3g} m from the origin, beyond the "
+            "simulator's {} m",
+            where, row.t, p->norm(), kRolloutMaxDistanceM);
+    for (const auto& [where, ee, base] :
+         {std::tuple{"end effector", &row.ee_W, &row.p_W},
+          std::tuple{"planned end effector", &row.ee_ref_W, &row.p_ref_W}})
+      if (!((*ee - *base).norm() <= kRolloutMaxReachM))
+        return fmt::format(
+            "its {} at t = {:.3f} s is {:.3g} m from its platform, beyond the "
+            "arm's reach ({} m)",
+            where, row.t, (*ee - *base).norm(), kRolloutMaxReachM);
+    if (row.t >= 0.0 && row.t <= end) ++within;
   }
-  if (compared == 0) return "it has no instant of this trajectory's duration";
+  if (within == 0) return "it has no instant of this trajectory's duration";
   return "";
 }
 

@@ -202,5 +202,55 @@ TEST_F(ViewerTest, ARolloutOfAnotherTrajectoryIsRefused) {
   EXPECT_NE(rolloutMismatch(file_->reference, settle_only), "");
 }
 
+// Issue 22, item 11: every row is checked, not only those on the trajectory's grid. A log read
+// back from its CSV (times to 3 decimals, positions to 6) is a rollout; each forgery of one kind
+// is refused with its reason, also when one genuine row is left in it.
+TEST_F(ViewerTest, EveryRowOfARolloutLogIsChecked) {
+  const std::string path = tmp_->file("l.csv");
+  writeFileAtomic(path, sim::logCsv(*log_));
+  const std::vector<sim::LogRow> read = sim::readLogCsv(path);
+  ASSERT_EQ(read.size(), log_->size());
+  EXPECT_EQ(rolloutMismatch(file_->reference, read), "");
+
+  auto refusedFor = [&](std::vector<sim::LogRow> forged, const char* reason) {
+    const std::string why = rolloutMismatch(file_->reference, forged);
+    EXPECT_NE(why.find(reason), std::string::npos) << "got: '" << why << "'";
+  };
+  // 500 m flown positions with one genuine row (the probe of the issue), then the same with
+  // the references moved too.
+  std::vector<sim::LogRow> far = read;
+  for (std::size_t i = 1; i < far.size(); ++i)
+    far[i].p_W += Vec3(500.0, 0.0, 0.0);
+  refusedFor(far, "beyond the simulator's");
+  for (std::size_t i = 1; i < far.size(); ++i)
+    far[i].p_ref_W += Vec3(500.0, 0.0, 0.0);
+  refusedFor(far, "another trajectory");
+  // One row between two rows of the grid (its reference interpolated correctly).
+  std::vector<sim::LogRow> off = read;
+  const std::size_t mid = off.size() / 2;
+  sim::LogRow extra = off[mid];
+  extra.t = 0.5 * (off[mid].t + off[mid + 1].t);
+  extra.p_ref_W = 0.5 * (off[mid].p_ref_W + off[mid + 1].p_ref_W);
+  off.insert(off.begin() + static_cast<long>(mid) + 1, extra);
+  refusedFor(off, "off its own grid");
+  // A row long after the end, on the grid's spacing by construction of the whole log.
+  std::vector<sim::LogRow> late = read;
+  for (sim::LogRow& r : late)
+    r.t += 1e3;
+  refusedFor(late, "outside");
+  // An end effector 3 m from its platform; an object 1 km away.
+  std::vector<sim::LogRow> arm = read;
+  arm.back().ee_W = arm.back().p_W + Vec3(0.0, 0.0, -3.0);
+  refusedFor(arm, "beyond the arm's reach");
+  std::vector<sim::LogRow> object = read;
+  object[mid].object_W = Vec3(1e3, 0.0, 0.0);
+  refusedFor(object, "its object");
+  // A platform reference 2 cm off at one instant (beyond any rounding).
+  std::vector<sim::LogRow> nudged = read;
+  nudged[mid].p_ref_W.z() += 0.02;
+  refusedFor(nudged, "another trajectory");
+  refusedFor(std::vector<sim::LogRow>(read.begin(), read.begin() + 1), "at least 2");
+}
+
 }  // namespace
 }  // namespace talon::view

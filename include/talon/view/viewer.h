@@ -53,9 +53,27 @@ struct ViewInput {
 nlohmann::ordered_json viewData(const planner::Pipeline& pipeline, const sim::SimSettings& sim,
                                 const ViewInput& input);
 
-/// Why @p log is not a rollout of @p reference ("" when it is): its platform reference must be
-/// the trajectory's samples at every logged instant within the trajectory (to the log's 6
-/// decimals), and it must not run more than a minute past the end.
+/// The bounds of rolloutMismatch: the rows' spacing [s] (the simulator's reference rate is
+/// 1..1000 Hz), the CSV's rounding of times [s] and positions [m], the settle phase before the
+/// trajectory and the hover after it [s] (sim settings settle_s, hover_after_s: at most 10 s
+/// each; a minute allowed after the end), the simulator's runaway sphere [m] and the arm's reach
+/// from the platform centre [m].
+inline constexpr double kRolloutMinStepS = 0.0009;
+inline constexpr double kRolloutMaxStepS = 1.001;
+inline constexpr double kRolloutTimeRoundingS = 1.001e-3;  // 1 ms and the decimals' binary form
+inline constexpr double kRolloutPositionRoundingM = 1.0e-5;
+inline constexpr double kRolloutMaxSettleS = 10.5;
+inline constexpr double kRolloutMaxHoldS = 60.0;
+inline constexpr double kRolloutMaxDistanceM = 101.0;
+inline constexpr double kRolloutMaxReachM = 1.0;
+
+/// Why @p log is not a rollout of @p reference ("" when it is). Every row is checked: the rows
+/// lie on one grid of their own (a constant spacing, to the CSV's rounding of t), every time is
+/// within the settle phase, the trajectory or the hover after it, the platform reference of
+/// every row is the trajectory's at that time (its samples interpolated as the simulator does,
+/// to the CSV's rounding), the flown platform and object stay inside the simulator's 100 m
+/// sphere, and each end effector (flown and planned) within the arm's reach of its platform.
+/// At least one row lies within the trajectory's duration.
 std::string rolloutMismatch(const traj::SampledTrajectory& reference,
                             const std::vector<sim::LogRow>& log);
 
