@@ -16,6 +16,20 @@ YamlReader::YamlReader(YAML::Node node, std::shared_ptr<const std::string> sourc
     : node_(std::move(node)), source_(std::move(source)), prefix_(std::move(prefix)) {}
 
 namespace {
+constexpr std::size_t kMaxSettingsNameLength = 64;
+
+/// A settings name: a letter or '_', then letters, digits and '_' (every key of config/).
+bool isSettingsName(const std::string& key) {
+  if (key.empty() || key.size() > kMaxSettingsNameLength) return false;
+  auto letter = [](char ch) {
+    return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || ch == '_';
+  };
+  if (!letter(key[0])) return false;
+  for (const char ch : key)
+    if (!letter(ch) && !(ch >= '0' && ch <= '9')) return false;
+  return true;
+}
+
 // yaml-cpp keeps the first of two equal keys; a second one is almost always an edit that the
 // user expects to win, so it is refused (at any depth), with its line.
 void refuseDuplicateKeys(const YAML::Node& node, const std::string& source, int depth = 0) {
@@ -26,6 +40,13 @@ void refuseDuplicateKeys(const YAML::Node& node, const std::string& source, int 
       if (!entry.first.IsScalar())
         throw ConfigError(fmt::format("{}: line {}: a mapping key must be a plain name", source,
                                       entry.first.Mark().line + 1));
+      // A key that is no settings name is not quoted: the file may be anything (a user's
+      // secrets given by mistake), and its line says where to look.
+      if (!isSettingsName(entry.first.Scalar()))
+        throw ConfigError(fmt::format(
+            "{}: line {}: a key that is not a settings name (letters, digits and '_', at most "
+            "{} characters): is this a Talon settings file?",
+            source, entry.first.Mark().line + 1, kMaxSettingsNameLength));
       if (!keys.insert(entry.first.Scalar()).second)
         throw ConfigError(fmt::format("{}: line {}: duplicate key '{}'", source,
                                       entry.first.Mark().line + 1, entry.first.Scalar()));

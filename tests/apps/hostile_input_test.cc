@@ -330,6 +330,32 @@ TEST(HostileConfig, EmptyDuplicateAndImplausibleFilesAreRefused) {
   EXPECT_FALSE(std::filesystem::exists(tmp.file("o.json")));
 }
 
+// Issue 22, item 13: a file that is not a settings file (here shaped like /etc/shadow) is refused
+// naming the file and the line, never quoting what it holds.
+TEST(HostileConfig, AFileThatIsNoSettingsFileIsNotQuoted) {
+  const TempDir tmp;
+  const std::string secret = "$y$j9T$SECRETHASH";
+  const std::string shadow =
+      tmp.write("shadow", "root:" + secret + ":20228:0:99999:7:::\ndaemon:*:19000:0:99999:7:::\n");
+  for (const std::string& args :
+       {"config show robot --file " + shadow,
+        "plan --condition " + kCondition + " --robot " + shadow + " --out " + tmp.file("o.json")}) {
+    const CliRun r = run(args);
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_NE(r.out.find(shadow + ": line 1: a key that is not a settings name"), std::string::npos)
+        << r.out;
+    EXPECT_EQ(r.out.find("SECRET"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("root"), std::string::npos) << r.out;
+  }
+  // Nested keys too; a settings name that is unknown is still named (it is the user's typo).
+  const std::string nested = tmp.write("nested.yaml", "platform:\n  \"a b\": 1\n");
+  EXPECT_NE(run("config show robot --file " + nested).out.find("line 2: a key that is not"),
+            std::string::npos);
+  const std::string typo = tmp.write("typo.yaml", "platform:\n  mas_kg: 1.8\n");
+  EXPECT_NE(run("config show robot --file " + typo).out.find("platform.mas_kg: unknown field"),
+            std::string::npos);
+}
+
 TEST_F(Planned, SimulatorSettingsThatWouldHangAreRefused) {
   const TempDir tmp;
   const std::string sim = tmp.write("settle.yaml", "settle_s: 1e6\n");
