@@ -57,9 +57,17 @@ bool isDecimalInteger(const std::string& text) {
   return scanDecimal(trimmed(text), false);
 }
 
+namespace {
+// One number as given (an option's value, a metadata entry, a list's field after the list has
+// trimmed it): blanks around it are refused, so " 3" is no more a number than "3x".
+bool hasBlanks(const std::string& text) {
+  return trimmed(text).size() != text.size();
+}
+}  // namespace
+
 double parseReal(const std::string& text, const std::string& what) {
-  const std::string s = trimmed(text);
-  if (!scanDecimal(s, true))
+  const std::string& s = text;
+  if (hasBlanks(s) || !scanDecimal(s, true))
     throw InputError(fmt::format("{}: '{}' is not a decimal number", what, text));
   errno = 0;
   const double value = std::strtod(s.c_str(), nullptr);
@@ -77,8 +85,9 @@ double parseReal(const std::string& text, const std::string& what, double lo, do
 
 std::int64_t parseInteger(const std::string& text, const std::string& what, std::int64_t lo,
                           std::int64_t hi) {
-  const std::string s = trimmed(text);
-  if (!scanDecimal(s, false))
+  const std::string& s = text;
+  // An integer is digits with at most a minus sign: "+3" is refused as " 3" is.
+  if (hasBlanks(s) || !scanDecimal(s, false) || s[0] == '+')
     throw InputError(fmt::format("{}: '{}' is not a decimal integer", what, text));
   errno = 0;
   const long long value = std::strtoll(s.c_str(), nullptr, 10);
@@ -88,8 +97,8 @@ std::int64_t parseInteger(const std::string& text, const std::string& what, std:
 }
 
 std::uint64_t parseUnsigned(const std::string& text, const std::string& what) {
-  const std::string s = trimmed(text);
-  if (!scanDecimal(s, false) || s[0] == '-')
+  const std::string& s = text;
+  if (hasBlanks(s) || !scanDecimal(s, false) || s[0] == '-' || s[0] == '+')
     throw InputError(fmt::format("{}: '{}' is not a non-negative decimal integer", what, text));
   errno = 0;
   const unsigned long long value = std::strtoull(s.c_str(), nullptr, 10);
@@ -109,7 +118,7 @@ std::vector<double> parseNumbers(const std::string& text, int count, const std::
       throw InputError(
           fmt::format("{}: '{}' is not a decimal number (expected {} comma-separated numbers)",
                       what, field, count));
-    values.push_back(parseReal(field, what));
+    values.push_back(parseReal(trimmed(field), what));
     if (comma == std::string::npos) break;
     start = comma + 1;
     if (static_cast<int>(values.size()) > count) break;
@@ -134,7 +143,7 @@ std::vector<int> parseIntegerList(const std::string& text, const std::string& wh
     throw InputError(what + ": an empty entry in '" + text + "'");
   std::vector<int> values;
   for (const std::string& c : splitList(text)) {
-    const int n = static_cast<int>(parseInteger(c, what, lo, hi));
+    const int n = static_cast<int>(parseInteger(trimmed(c), what, lo, hi));
     if (std::find(values.begin(), values.end(), n) != values.end())
       throw InputError(what + ": " + c + " is given twice");
     values.push_back(n);

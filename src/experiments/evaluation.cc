@@ -128,7 +128,7 @@ Evaluation evalGraspCost(const deploy::Session& session, const EvalRequest& requ
 
 Evaluation evalLandscape(const deploy::Session& session, const scene::Condition& condition,
                          const LandscapeSettings& settings, const StudyProgress& progress) {
-  if (settings.initializations < 1) throw InputError("--inits must be >= 1");
+  settings.validate();  // before the session loads anything
   const planner::Pipeline& pipeline = session.pipeline();
   const auto levels = runLandscape(pipeline, condition, settings, stage(progress, "optimizations"));
   return {landscapeJson(pipeline, condition, settings, levels),

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "talon/core/error.h"
 #include "talon/core/rng.h"
 #include "talon/planner/trajectory_file.h"
 #include "talon/traj/samples.h"
@@ -65,10 +66,23 @@ std::vector<LocalSolution> clusterSolutions(std::vector<LandscapeRun>* runs, dou
   return solutions;
 }
 
+void LandscapeSettings::validate() const {
+  if (initializations < 1 || initializations > kMaxInitializations)
+    throw InputError(
+        fmt::format("--inits must be in [1, {}] (got {})", kMaxInitializations, initializations));
+  if (!(cluster_radius_m > 0.0) || !(cluster_radius_m <= kMaxClusterRadiusM))
+    throw InputError(fmt::format("--cluster-radius must be in (0, {}] m (got {})",
+                                 kMaxClusterRadiusM, cluster_radius_m));
+  if (!(near_best_fraction >= 0.0) || !(near_best_fraction <= 1.0))
+    throw InputError(
+        fmt::format("near_best_fraction must be in [0, 1] (got {})", near_best_fraction));
+}
+
 std::array<LandscapeLevel, 4> runLandscape(const planner::Pipeline& pipeline,
                                            const scene::Condition& condition,
                                            const LandscapeSettings& landscape,
                                            const std::function<void(int, int)>& progress) {
+  landscape.validate();
   std::array<LandscapeLevel, 4> levels;
   const int total = 4 * landscape.initializations;
   int done = 0;

@@ -4,7 +4,9 @@
 
 #include <cmath>
 
+#include "talon/core/error.h"
 #include "talon/robot/delta_arm.h"
+#include "talon/sim/simulator.h"
 
 namespace talon::sim {
 
@@ -41,6 +43,20 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
   const Vec3 p_BD = robot.platform.p_B_D_m;
   const double platform_mass = robot.platform.mass_kg - masses.total();
   const Vec3 fk0 = arm.plate(arm.forward(Vec3::Zero()).p_D_m);  // plate centre at joint angles 0
+  // A start the simulator can fly from: inside its runaway sphere, and high enough that the
+  // arm at home (where the settle phase takes it), rods and fingers included, is above the
+  // ground.
+  if (!start_W.allFinite() || !(start_W.norm() < kRunawayRadiusM))
+    throw InputError(
+        fmt::format("start ({:.3g}, {:.3g}, {:.3g}) m is not inside the simulator's "
+                    "{} m sphere about the origin",
+                    start_W.x(), start_W.y(), start_W.z(), kRunawayRadiusM));
+  const double lowest = start_W.z() + (p_BD + d.home_D_m).z() - kBelowPlateM;
+  if (!(lowest >= 0.0))
+    throw InputError(
+        fmt::format("start z {:.3g} m puts the hanging arm {:.3f} m below the "
+                    "ground (the platform must be at least {:.3f} m high)",
+                    start_W.z(), -lowest, start_W.z() - lowest));
 
   const Vec3 inertia = robot.platform.inertia_diag_kg_m2;
   std::string x;

@@ -292,11 +292,11 @@ class Rollout {
     for (int i = 0; i < 3; ++i)
       servo_target_[i] = d_->qpos[ids_.shoulder_q[i]];
     // Every robot part lies within reach_ of the platform centre: the rotors (collision
-    // radius) or the arm down to the plate, fingers and rods (tool offset + 0.12 m).
+    // radius) or the arm down to the plate, fingers and rods (tool offset + kBelowPlateM).
     double arm = 0.0;
     for (const Vec3& p_D : ref_.p_D)
       arm = std::max(arm, (robot_.platform.p_B_D_m + p_D).norm());
-    reach_ = std::max(robot_.platform.collision_radius_m, arm + 0.12);
+    reach_ = std::max(robot_.platform.collision_radius_m, arm + kBelowPlateM);
     object_last_ = object0_;
   }
 
@@ -367,7 +367,8 @@ class Rollout {
       finite = std::isfinite(d_->qpos[k]);
     for (int k = 0; k < m_->nv && finite; ++k)
       finite = std::isfinite(d_->qvel[k]);
-    if (finite && d_->warning[mjWARN_BADQACC].number == 0 && p_W.norm() <= 100.0) return true;
+    if (finite && d_->warning[mjWARN_BADQACC].number == 0 && p_W.norm() <= kRunawayRadiusM)
+      return true;
     diverged_ = true;
     out_.detail = !finite ? "non-finite state" : "unstable simulation";
     return false;

@@ -184,6 +184,9 @@ std::string rolloutMismatch(const traj::SampledTrajectory& reference,
     return fmt::format("its rows are {:.4f} s apart, outside [{}, {}] s", step, kRolloutMinStepS,
                        kRolloutMaxStepS);
   const double end = reference.duration();
+  double reach = kRolloutMaxReachM;
+  for (const Vec3& p_D : reference.p_D)
+    reach = std::max(reach, p_D.norm() + kRolloutMaxReachM);
   int within = 0;
   for (std::size_t i = 0; i < log.size(); ++i) {
     const sim::LogRow& row = log[i];
@@ -215,7 +218,7 @@ std::string rolloutMismatch(const traj::SampledTrajectory& reference,
           "another trajectory?)",
           row.t, d);
     // What was flown: the simulator ends a rollout whose platform leaves a sphere of
-    // 100 m about the origin, and the arm reaches less than a metre from the platform.
+    // 100 m about the origin; each end effector stays within the arm's reach of its platform.
     for (const auto& [where, p] :
          {std::pair{"platform", &row.p_W}, std::pair{"object", &row.object_W}})
       if (!(p->norm() <= kRolloutMaxDistanceM))
@@ -226,11 +229,11 @@ std::string rolloutMismatch(const traj::SampledTrajectory& reference,
     for (const auto& [where, ee, base] :
          {std::tuple{"end effector", &row.ee_W, &row.p_W},
           std::tuple{"planned end effector", &row.ee_ref_W, &row.p_ref_W}})
-      if (!((*ee - *base).norm() <= kRolloutMaxReachM))
+      if (!((*ee - *base).norm() <= reach))
         return fmt::format(
             "its {} at t = {:.3f} s is {:.3g} m from its platform, beyond the "
-            "arm's reach ({} m)",
-            where, row.t, (*ee - *base).norm(), kRolloutMaxReachM);
+            "arm's reach ({:.2f} m)",
+            where, row.t, (*ee - *base).norm(), reach);
     if (row.t >= 0.0 && row.t <= end) ++within;
   }
   if (within == 0) return "it has no instant of this trajectory's duration";

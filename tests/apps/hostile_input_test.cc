@@ -482,12 +482,27 @@ TEST(HostileNumbers, EveryNumericOptionIsStrict) {
       "calibrate --conditions 1e3",
       "dataset offline --conditions 10 --jobs abc --out @/d.h5",
       "robot ik --point 1e999,0,0",
+      // Issue 22, item 12: a number is the digits as given, no blanks or '+' for integers;
+      // bounded work and a start the simulator can fly from.
+      "simulate @/t.json --seed ' 3' --out @/o.json",
+      "simulate @/t.json --seed +3 --out @/o.json",
+      "dataset offline --conditions '10 ' --out @/d.h5",
+      "experiment landscape --cluster-radius -1 --out @/l",
+      "experiment landscape --cluster-radius 0 --out @/l",
+      "experiment landscape --inits 2000000000 --out @/l",
+      "sim export-mjcf --start 1e308,0,0 --out @/m.xml",
+      "sim export-mjcf --start 0,0,-5 --out @/m.xml",
+      "sim export-mjcf --start 0,0,0.2 --out @/m.xml",
   };
   for (const char* args : bad) {
     const CliRun r = run(inTemp(args, tmp));
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.out;
     EXPECT_EQ(countLines(r.out), 1) << args << ": " << r.out;
   }
+  // No file written by any of them (a study's output folder is made before its settings are
+  // read, so an empty one may be left).
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(tmp.path()))
+    EXPECT_FALSE(entry.is_regular_file()) << entry.path();
   // The option parser's own errors share the exit code.
   EXPECT_EQ(run("plan --no-such-option").exit_code, 2);
   EXPECT_EQ(run("no-such-command").exit_code, 2);

@@ -18,14 +18,16 @@ bool isDecimalNumber(const std::string& text);
 /// True when @p text is a plain decimal integer (optional sign, digits).
 bool isDecimalInteger(const std::string& text);
 
-/// One finite decimal number; throws InputError naming @p what.
+/// One finite decimal number, without blanks around it; throws InputError naming @p what.
 double parseReal(const std::string& text, const std::string& what);
 /// One finite decimal number in [@p lo, @p hi]; throws InputError naming @p what and the range.
 double parseReal(const std::string& text, const std::string& what, double lo, double hi);
-/// One decimal integer in [@p lo, @p hi]; throws InputError naming @p what.
+/// One decimal integer in [@p lo, @p hi]: digits with at most a minus sign, no blanks; throws
+/// InputError naming @p what.
 std::int64_t parseInteger(const std::string& text, const std::string& what,
                           std::int64_t lo = INT64_MIN, std::int64_t hi = INT64_MAX);
-/// One non-negative decimal integer (seeds); a minus sign is refused; throws InputError.
+/// One non-negative decimal integer (seeds): digits only (no sign, no blanks); throws
+/// InputError.
 std::uint64_t parseUnsigned(const std::string& text, const std::string& what);
 
 /// Parses "a,b,c" into exactly @p count finite numbers; throws InputError naming @p what.

@@ -25,6 +25,15 @@ struct LandscapeSettings {
   std::uint64_t seed = 1;            ///< seed of the random initializations
   double cluster_radius_m = 0.05;    ///< RMS path distance below which two solutions are one [m]
   double near_best_fraction = 0.02;  ///< "near the best": J <= (1 + this) J_best
+
+  /// The bounds of the settings: each initialization runs four optimizations (one per level),
+  /// so 10,000 of them are already hours of work; a merge radius in (0, 10] m.
+  static constexpr int kMaxInitializations = 10000;
+  static constexpr double kMaxClusterRadiusM = 10.0;
+  /// Throws InputError (naming the CLI option) unless 1 <= initializations <=
+  /// kMaxInitializations, 0 < cluster_radius_m <= kMaxClusterRadiusM and near_best_fraction is
+  /// in [0, 1].
+  void validate() const;
 };
 
 /// One optimized random initialization.

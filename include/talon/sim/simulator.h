@@ -23,6 +23,12 @@ struct mjData_;
 
 namespace talon::sim {
 
+/// A rollout whose platform leaves the sphere of this radius about the world origin has
+/// diverged (it ends there) [m].
+inline constexpr double kRunawayRadiusM = 100.0;
+/// How far the rods, fingers and pads reach past the plate's centre [m] (the robot's extent).
+inline constexpr double kBelowPlateM = 0.12;
+
 /// The whole-body reference, sampled at a fixed rate (the trajectory file's `samples`).
 using Reference = traj::SampledTrajectory;
 

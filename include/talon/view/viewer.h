@@ -56,15 +56,15 @@ nlohmann::ordered_json viewData(const planner::Pipeline& pipeline, const sim::Si
 /// The bounds of rolloutMismatch: the rows' spacing [s] (the simulator's reference rate is
 /// 1..1000 Hz), the CSV's rounding of times [s] and positions [m], the settle phase before the
 /// trajectory and the hover after it [s] (sim settings settle_s, hover_after_s: at most 10 s
-/// each; a minute allowed after the end), the simulator's runaway sphere [m] and the arm's reach
-/// from the platform centre [m].
+/// each; a minute allowed after the end), the simulator's runaway sphere [m] and the margin of
+/// the arm's reach over its planned p_D [m].
 inline constexpr double kRolloutMinStepS = 0.0009;
 inline constexpr double kRolloutMaxStepS = 1.001;
 inline constexpr double kRolloutTimeRoundingS = 1.001e-3;  // 1 ms and the decimals' binary form
 inline constexpr double kRolloutPositionRoundingM = 1.0e-5;
 inline constexpr double kRolloutMaxSettleS = 10.5;
 inline constexpr double kRolloutMaxHoldS = 60.0;
-inline constexpr double kRolloutMaxDistanceM = 101.0;
+inline constexpr double kRolloutMaxDistanceM = sim::kRunawayRadiusM + 1.0;  // and one step
 inline constexpr double kRolloutMaxReachM = 1.0;
 
 /// Why @p log is not a rollout of @p reference ("" when it is). Every row is checked: the rows
@@ -72,7 +72,8 @@ inline constexpr double kRolloutMaxReachM = 1.0;
 /// within the settle phase, the trajectory or the hover after it, the platform reference of
 /// every row is the trajectory's at that time (its samples interpolated as the simulator does,
 /// to the CSV's rounding), the flown platform and object stay inside the simulator's 100 m
-/// sphere, and each end effector (flown and planned) within the arm's reach of its platform.
+/// sphere, and each end effector (flown and planned) within the arm's reach of its platform
+/// (the farthest planned p_D plus kRolloutMaxReachM for the arm's base offset and the fingers).
 /// At least one row lies within the trajectory's duration.
 std::string rolloutMismatch(const traj::SampledTrajectory& reference,
                             const std::vector<sim::LogRow>& log);
