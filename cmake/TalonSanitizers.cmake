@@ -60,7 +60,13 @@ if(TALON_FUZZ)
   target_include_directories(talon_learn SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
   target_link_libraries(talon_learn PRIVATE ${HDF5_C_LIBRARIES})
   talon_module(planner DEPS talon::opt talon::init talon::learn nlohmann_json::nlohmann_json)
-  talon_module(experiments DEPS talon::planner talon::sim talon::learn)
+  talon_module(critic DEPS talon::opt talon::learn)
+  talon_module(deploy DEPS talon::planner talon::critic talon::sim)
+  talon_module(view DEPS talon::planner talon::sim)
+  # The viewer's page files are not needed by the harnesses (rolloutMismatch only).
+  target_compile_definitions(talon_view PRIVATE TALON_VIEWER_BUNDLE="" TALON_VIEWER_TEMPLATE="")
+  talon_module(experiments DEPS talon::planner talon::sim talon::learn talon::critic
+    talon::deploy talon::view)
   target_link_libraries(talon_sim PRIVATE mujoco::mujoco OSMesa)
 
   add_subdirectory(${PROJECT_SOURCE_DIR}/fuzz ${CMAKE_BINARY_DIR}/fuzz-targets)

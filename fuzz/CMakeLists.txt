@@ -3,6 +3,9 @@
 
 add_library(talon_fuzz_support STATIC support/fuzz_input.cc)
 target_include_directories(talon_fuzz_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+# The one real plan of the seeds and of the harnesses that need its trajectory.
+add_library(talon_fuzz_seed_plan STATIC support/seed_plan.cc)
+target_link_libraries(talon_fuzz_seed_plan PUBLIC talon_fuzz_support talon::planner)
 
 set(TALON_FUZZERS)
 
@@ -36,11 +39,14 @@ talon_fuzzer(cli_numbers LIBS talon::planner CLI11::CLI11 nlohmann_json::nlohman
              SOURCES ${PROJECT_SOURCE_DIR}/apps/talon/cli_util.cc)
 target_include_directories(fuzz_cli_numbers PRIVATE ${PROJECT_SOURCE_DIR}/apps/talon)
 talon_fuzzer(rollout_list LIBS talon::experiments)
+talon_fuzzer(critic LIBS talon::critic)
+talon_fuzzer(outcome_json LIBS talon::sim)
+talon_fuzzer(rollout_csv LIBS talon::view talon_fuzz_seed_plan)
 
 add_custom_target(fuzzers DEPENDS ${TALON_FUZZERS})
 
 # Seed inputs written with Talon's own writers (scripts/fuzz.sh runs it before fuzzing).
 add_executable(fuzz_make_seeds tools/make_seeds.cc)
-target_link_libraries(fuzz_make_seeds PRIVATE talon::planner)
+target_link_libraries(fuzz_make_seeds PRIVATE talon_fuzz_seed_plan talon::critic talon::sim)
 set_target_properties(fuzz_make_seeds PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
 add_dependencies(fuzzers fuzz_make_seeds)

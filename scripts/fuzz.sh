@@ -93,6 +93,7 @@ stage optimizer_yaml "$repo/config/optimizer.yaml"
 stage sim_yaml "$repo/config/sim.yaml"
 stage heuristic_yaml "$repo/config/heuristic.yaml"
 stage evolution_yaml "$repo"/config/evolution*.yaml
+stage critic "$repo/models/critic.safetensors"
 if [ -x "$build/fuzz/fuzz_make_seeds" ]; then
   "$build/fuzz/fuzz_make_seeds" "$staged" >"$build/logs/make_seeds-$run_id.log" 2>&1 ||
     echo "fuzz.sh: warning: fuzz_make_seeds failed (see $build/logs/make_seeds-$run_id.log)" >&2

@@ -94,6 +94,26 @@ def main():
                          "\x00\x00\x00\x00\x00\x00\x00\x00",
                          "\xff\xff\xff\xff\xff\xff\xff\xff"],
           "HDF5 signatures and the dataset's names")
+    critic = repo / "models" / "critic.safetensors"
+    with critic.open("rb") as f:
+        n = struct.unpack("<Q", f.read(8))[0]
+        header = json.loads(f.read(n))
+    meta = header.get("__metadata__", {})
+    critic_tokens = ['"%s":' % k for k in sorted(set(meta))]
+    critic_tokens += ['"%s"' % meta[k] for k in sorted(meta) if len(meta[k]) <= 24]
+    critic_tokens += sorted({'"%s":' % re.sub(r"\.\d+\.", ".0.", k) for k in header})
+    critic_tokens += ['"dtype":', '"shape":', '"data_offsets":', '"F64"', '"talon-critic-1"',
+                      '"members.1.layers.2.norm_weight":', "[0]", "[3]", "-1e308", "1e-300"]
+    write("critic", critic_tokens, "keys of the shipped critic's safetensors header")
+    outcome_keys = ["contact", "lift", "complete", "failure", "detail", "trajectory", "seed",
+                    "scene", "tracking_rmse_m", "none", "no_lift", "robot_collision"]
+    write("outcome_json", ['"%s":' % k for k in outcome_keys] + json_syntax,
+          "keys of a talon outcome file")
+    header_line = ("t,p_ref_x,p_ref_y,p_ref_z,p_x,p_y,p_z,ee_ref_x,ee_ref_y,ee_ref_z,ee_x,ee_y,"
+                   "ee_z,object_x,object_y,object_z,joint0,joint1,joint2,tilt_deg,thrust_n,"
+                   "gripper_m,finger_contacts,qw,qx,qy,qz")
+    write("rollout_csv", NUMBER_TOKENS + ["\n", "\r\n", ",,", header_line] + header_line.split(","),
+          "rollout log (CSV) columns and number syntax")
     write("cli_numbers", NUMBER_TOKENS, "number syntax")
     write("rollout_list", NUMBER_TOKENS + ["#", "\n", "traj.json", ".outcome.json", "/", ".."],
           "rollout list syntax: 'trajectory [seed [outcome]]'")

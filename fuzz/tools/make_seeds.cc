@@ -1,7 +1,9 @@
 // Writes seed inputs for the harnesses with Talon's own writers, so the seeds always have the
 // current file formats (and whatever checksums they carry): small trajectory priors and
-// safetensors files, small HDF5 datasets and trajectory files of a real plan at 10 Hz and
-// 2 Hz. Usage: fuzz_make_seeds OUTDIR (writes OUTDIR/<harness>/...). Run by scripts/fuzz.sh.
+// safetensors files, a tiny critic, small HDF5 datasets, trajectory files of a real plan at
+// 10 Hz and 2 Hz, and the outcome and rollout log of flying it (the whole log and a short
+// piece of it). Usage: fuzz_make_seeds OUTDIR (writes OUTDIR/<harness>/...). Run by
+// scripts/fuzz.sh.
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -9,7 +11,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "seed_plan.h"
 #include "talon/core/rng.h"
+#include "talon/critic/critic.h"
 #include "talon/learn/dataset.h"
 #include "talon/learn/mlp.h"
 #include "talon/learn/normalization.h"
@@ -17,6 +21,8 @@
 #include "talon/learn/safetensors.h"
 #include "talon/planner/pipeline.h"
 #include "talon/planner/trajectory_file.h"
+#include "talon/sim/report.h"
+#include "talon/sim/simulator.h"
 
 namespace {
 
@@ -49,6 +55,34 @@ learn::TrajectoryPrior tinyPrior(const std::vector<int>& sizes, const traj::ZLay
                                 {{"kind", "offline"}, {"seed", "1"}, {"command", "fuzz seed"}});
 }
 
+// A critic of @p members nets input-4-3 (LayerNorm gain 1, bias 0) on @p inputs features.
+critic::Critic tinyCritic(int inputs, int members, Rng& rng) {
+  std::vector<critic::CriticNet> nets;
+  for (int m = 0; m < members; ++m) {
+    const learn::Layer hidden = randomLayer(4, inputs, rng);
+    const learn::Layer out = randomLayer(3, 4, rng);
+    critic::CriticLayer h{hidden.weight, hidden.bias, VecX::Ones(4), VecX::Zero(4)};
+    critic::CriticLayer o{out.weight, out.bias, VecX(), VecX()};
+    nets.emplace_back(std::vector<critic::CriticLayer>{h, o});
+  }
+  critic::Critic c(std::move(nets), VecX::Zero(inputs), VecX::Ones(inputs),
+                   critic::FeatureSettings{}, {{"command", "fuzz seed"}});
+  critic::CriticCalibration calibration;
+  calibration.tau_eac = -0.5;
+  calibration.rule = "fuzz seed";
+  calibration.complete_rate = 0.9;
+  calibration.mean_calls = 1.1;
+  c.setCalibration(calibration);
+  return c;
+}
+
+void writeText(const std::filesystem::path& path, const std::string& text) {
+  std::FILE* f = std::fopen(path.string().c_str(), "wb");
+  if (f == nullptr || std::fwrite(text.data(), 1, text.size(), f) != text.size() ||
+      std::fclose(f) != 0)
+    throw std::runtime_error("cannot write " + path.string());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -58,7 +92,8 @@ int main(int argc, char** argv) {
   }
   const std::filesystem::path out = argv[1];
   try {
-    for (const char* h : {"prior", "safetensors", "dataset_h5", "trajectory_json"})
+    for (const char* h : {"prior", "safetensors", "dataset_h5", "trajectory_json", "critic",
+                          "outcome_json", "rollout_csv"})
       std::filesystem::create_directories(out / h);
     const planner::Pipeline pipeline = planner::Pipeline::load();
     const traj::ZLayout layout = pipeline.layout();
@@ -80,9 +115,8 @@ int main(int argc, char** argv) {
     st.save((out / "safetensors" / "plain.safetensors").string());
 
     // A real plan from the heuristic: trajectory files at 100 Hz and 10 Hz, and datasets.
-    const scene::Condition c = scene::Condition::fromVector(Vec6(-1.5, 0.2, 0.5, 1.5, -0.3, 0.4));
-    const planner::PlanResult plan = pipeline.plan(c, *pipeline.heuristic());
-    if (!plan.planned()) throw std::runtime_error("the seed plan failed: " + plan.init.message);
+    const scene::Condition c = fuzz::seedCondition();
+    const planner::PlanResult plan = fuzz::seedPlan(pipeline);
     // Low sample rates keep the files small (a 100 Hz file of ~230 KB runs ~20 inputs/s).
     planner::writeTrajectoryFile((out / "trajectory_json" / "plan-10hz.json").string(), pipeline,
                                  plan, 10.0);
@@ -96,6 +130,28 @@ int main(int argc, char** argv) {
     d.save((out / "dataset_h5" / "one-row.h5").string());
     d.append(-c.vector(), plan.optimization.z, plan.init.z, 2.0 * plan.optimization.objective, 3);
     d.save((out / "dataset_h5" / "two-rows.h5").string());
+
+    // A critic: two members of 4 hidden units on the planner's feature count (6 + |z| + 48).
+    tinyCritic(6 + z + 48, 2, rng).save((out / "critic" / "tiny-2x4.safetensors").string());
+
+    // The plan flown (as `talon simulate` flies its 100 Hz file): its outcome and its log, whole
+    // and the rows around the start of the trajectory (the settle phase's last, the first few).
+    const planner::TrajectoryFile file =
+        fuzz::seedTrajectory(pipeline, (out / "plan-100hz.json").string());
+    std::filesystem::remove(out / "plan-100hz.json");
+    const sim::Simulator simulator(pipeline.robot(), pipeline.scene(),
+                                   sim::loadSimSettings(sim::defaultSimPath()));
+    std::vector<sim::LogRow> log;
+    sim::RunOptions logging;
+    logging.log = &log;
+    const sim::Outcome outcome = simulator.run(file.reference, 3, logging);
+    writeText(out / "outcome_json" / "outcome.json",
+              sim::outcomeJson(outcome, "plan.json", 3).dump(2) + "\n");
+    writeText(out / "rollout_csv" / "whole.csv", sim::logCsv(log));
+    std::vector<sim::LogRow> piece;
+    for (const sim::LogRow& r : log)
+      if (r.t > -0.05 && r.t < 0.1) piece.push_back(r);
+    writeText(out / "rollout_csv" / "piece.csv", sim::logCsv(piece));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fuzz_make_seeds: %s\n", e.what());
     return 1;
