@@ -2,7 +2,7 @@
 """Writes the libFuzzer dictionaries fuzz/dict/<harness>.dict: the keys of the shipped YAML
 files (config/), the keys of a trajectory file and of the shipped model's safetensors header,
 plus syntax and number tokens. Run from anywhere after a change of the shipped files:
-    /usr/bin/python3 fuzz/tools/make_dicts.py [TRAJECTORY.json]
+    /usr/bin/python3 fuzz/tools/make_dicts.py TRAJECTORY.json   (a file of talon plan, for its keys)
 """
 import json
 import re
