@@ -68,6 +68,50 @@ scene::Condition toCondition(const Vec6& c) {
   return scene::Condition::fromVector(c);
 }
 
+// Numbers and seeds are converted here, not by pybind11's argument casters, so that a wrong
+// value of the right kind (a condition of 3 numbers, a negative seed, complex numbers) raises
+// talon.InputError naming the argument, as the module documents, instead of pybind11's
+// "TypeError: incompatible function arguments"; a value of another kind (None, text) is a
+// TypeError naming the argument, as in Python.
+
+/// Real numbers: a numpy array or a sequence (a complex one is refused: numpy would drop its
+/// imaginary part).
+VecX realVector(const py::handle& value, const std::string& what) {
+  if (py::isinstance<py::array>(value) &&
+      py::reinterpret_borrow<py::array>(value).dtype().kind() == 'c')
+    throw InputError(what + ": complex numbers; give real numbers");
+  try {
+    return value.cast<VecX>();
+  } catch (const py::cast_error&) {
+    throw py::type_error(
+        fmt::format("{}: expected real numbers, got {}", what,
+                    py::str(value.get_type().attr("__name__")).cast<std::string>()));
+  }
+}
+
+/// Exactly @p n real numbers.
+VecX realVector(const py::handle& value, const std::string& what, int n) {
+  VecX v = realVector(value, what);
+  if (v.size() != n)
+    throw InputError(fmt::format("{}: give {} numbers (got {})", what, n, v.size()));
+  return v;
+}
+
+/// A seed: a Python int (not a bool) in [0, 2^64).
+std::uint64_t seedOf(const py::handle& value, const std::string& what) {
+  if (py::isinstance<py::bool_>(value)) throw InputError(what + ": give an integer, not a bool");
+  if (!py::isinstance<py::int_>(value))
+    throw py::type_error(
+        fmt::format("{}: expected an integer, got {}", what,
+                    py::str(value.get_type().attr("__name__")).cast<std::string>()));
+  try {
+    return value.cast<std::uint64_t>();
+  } catch (const py::cast_error&) {
+    throw InputError(fmt::format("{}: {} is not an integer in [0, 2^64)", what,
+                                 py::str(value).cast<std::string>()));
+  }
+}
+
 /// The session (deploy::Session: the pipeline, and on first use the prior, the critic, the
 /// deployed planners and the simulator) and a pool of workspaces. Shared by every result it
 /// makes.
@@ -136,10 +180,10 @@ struct PlanOutput {
   }
 };
 
-PlanOutput plan(const std::shared_ptr<const Planner>& self, const Vec6& condition_vector,
+PlanOutput plan(const std::shared_ptr<const Planner>& self, const py::object& condition_value,
                 const py::object& init, bool deploy, const std::string& grasp_cost) {
   const planner::Pipeline& pipeline = self->pipeline();
-  const scene::Condition c = toCondition(condition_vector);
+  const scene::Condition c = toCondition(realVector(condition_value, "condition", 6));
   if (const std::string why = pipeline.conditionProblem(c); !why.empty())
     throw InputError("condition: " + why);
   const critic::GraspCostKind cost = parseEnum<critic::GraspCostKind>(grasp_cost, "grasp_cost");
@@ -359,6 +403,13 @@ void defineModule(py::module_& m) {
     }
   });
 
+  // The classes that signatures name are registered before the functions that return them, so
+  // that help() shows talon.PlanResult / talon.Rollout rather than the C++ type.
+  py::class_<PlanOutput> plan_result(m, "PlanResult",
+                                     "One plan: z, J, status, timings, the sampled trajectory.");
+  py::class_<Rollout> rollout(m, "Rollout",
+                              "A closed-loop rollout: the outcome and the log (100 Hz).");
+
   py::class_<Planner, std::shared_ptr<Planner>>(m, "Planner", R"doc(
 The planning pipeline: robot, scene, optimizer and heuristic files (the repository's defaults
 unless given), plus the prior, critic and simulator files it loads on first use.
@@ -390,8 +441,8 @@ unless given), plus the prior, critic and simulator files it loads on first use.
            py::arg("critic_config") = "", py::arg("sim") = "", py::arg("deploy_config") = "")
       .def(
           "plan",
-          [](const std::shared_ptr<Planner>& self, const Vec6& condition, const py::object& init,
-             bool deploy, const std::string& grasp_cost) {
+          [](const std::shared_ptr<Planner>& self, const py::object& condition,
+             const py::object& init, bool deploy, const std::string& grasp_cost) {
             return plan(self, condition, init, deploy, grasp_cost);
           },
           py::arg("condition"), py::arg("init") = "prior", py::arg("deploy") = false,
@@ -403,7 +454,9 @@ prediction, the optimizer, the critic's accept-or-retry rule; needs init='prior'
 grasp_cost: 'pvo' or 'eac'. The GIL is released while planning.)doc")
       .def(
           "condition",
-          [](const Planner& self, const Vec3& start_W, const Vec3& end_W) -> Vec6 {
+          [](const Planner& self, const py::object& start, const py::object& end) -> Vec6 {
+            const Vec3 start_W = realVector(start, "condition: start_W", 3);
+            const Vec3 end_W = realVector(end, "condition: end_W", 3);
             if (!start_W.allFinite() || !end_W.allFinite())
               throw InputError("condition: start_W and end_W must be finite");
             return self.pipeline().condition(start_W, end_W).vector();
@@ -412,14 +465,17 @@ grasp_cost: 'pvo' or 'eac'. The GIL is released while planning.)doc")
           "The local condition of world start and end platform positions [m].")
       .def(
           "condition_problem",
-          [](const Planner& self, const Vec6& c) {
-            return self.pipeline().conditionProblem(toCondition(c));
+          [](const Planner& self, const py::object& c) {
+            return self.pipeline().conditionProblem(
+                toCondition(realVector(c, "condition_problem: condition", 6)));
           },
           py::arg("condition"), "Why a condition cannot be planned ('' when it can).")
       .def(
           "sample_conditions",
-          [](const Planner& self, std::uint64_t seed, const py::object& count_given,
-             std::uint64_t first) {
+          [](const Planner& self, const py::object& seed_value, const py::object& count_given,
+             const py::object& first_value) {
+            const std::uint64_t seed = seedOf(seed_value, "seed");
+            const std::uint64_t first = seedOf(first_value, "first");
             // True is an int to Python: a count must be a real integer.
             if (py::isinstance<py::bool_>(count_given) || !py::isinstance<py::int_>(count_given))
               throw InputError("count: give an integer");
@@ -473,8 +529,7 @@ grasp_cost: 'pvo' or 'eac'. The GIL is released while planning.)doc")
                            self.pipeline().layout().size());
       });
 
-  py::class_<PlanOutput>(m, "PlanResult",
-                         "One plan: z, J, status, timings, the sampled trajectory.")
+  plan_result
       .def_property_readonly("planned", &PlanOutput::planned,
                              "An initial guess was made and optimized.")
       .def_property_readonly(
@@ -582,21 +637,19 @@ grasp_cost: 'pvo' or 'eac'. The GIL is released while planning.)doc")
             p.deployed ? fmt::format(", accepted={}", p.accepted ? "True" : "False") : "");
       });
 
-  auto rollout =
-      py::class_<Rollout>(m, "Rollout", "A closed-loop rollout: the outcome and the log (100 Hz).")
-          .def_property_readonly("complete", [](const Rollout& r) { return r.outcome.complete; })
-          .def_property_readonly("contact", [](const Rollout& r) { return r.outcome.contact; })
-          .def_property_readonly("lift", [](const Rollout& r) { return r.outcome.lift; })
-          .def_property_readonly(
-              "failure", [](const Rollout& r) { return sim::failureName(r.outcome.failure); })
-          .def_property_readonly("detail", [](const Rollout& r) { return r.outcome.detail; })
-          .def_property_readonly("seed", [](const Rollout& r) { return r.seed; })
-          .def_property_readonly(
-              "outcome",
-              [](const Rollout& r) {
-                return toPython(sim::outcomeJson(r.outcome, r.trajectory, r.seed));
-              },
-              "Every outcome field (as talon simulate --out writes it).");
+  rollout.def_property_readonly("complete", [](const Rollout& r) { return r.outcome.complete; })
+      .def_property_readonly("contact", [](const Rollout& r) { return r.outcome.contact; })
+      .def_property_readonly("lift", [](const Rollout& r) { return r.outcome.lift; })
+      .def_property_readonly("failure",
+                             [](const Rollout& r) { return sim::failureName(r.outcome.failure); })
+      .def_property_readonly("detail", [](const Rollout& r) { return r.outcome.detail; })
+      .def_property_readonly("seed", [](const Rollout& r) { return r.seed; })
+      .def_property_readonly(
+          "outcome",
+          [](const Rollout& r) {
+            return toPython(sim::outcomeJson(r.outcome, r.trajectory, r.seed));
+          },
+          "Every outcome field (as talon simulate --out writes it).");
 #define TALON_LOG_PROPERTY(type, member, name, columns, decimals, doc) \
   rollout.def_property_readonly(                                       \
       name, [](const Rollout& r) { return logField(r, &sim::LogRow::member); }, doc);
@@ -619,7 +672,9 @@ grasp_cost: 'pvo' or 'eac'. The GIL is released while planning.)doc")
 
   m.def(
       "simulate",
-      [](const py::object& trajectory, std::uint64_t seed, const py::object& planner, bool log) {
+      [](const py::object& trajectory, const py::object& seed_value, const py::object& planner,
+         bool log) {
+        const std::uint64_t seed = seedOf(seed_value, "seed");
         const std::shared_ptr<const Planner> p = plannerOf(trajectory, planner);
         {
           py::gil_scoped_release release;  // the first call compiles the MuJoCo model

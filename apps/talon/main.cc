@@ -1,7 +1,10 @@
 /// @file
 /// The `talon` command-line program.
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <exception>
 #include <filesystem>
@@ -107,6 +110,70 @@ void checkCallFiles(const CLI::App& root) {
   talon::refuseOverlappingFiles(outputs, inputs);
 }
 
+// Edit distance of two command names (insertions, deletions, substitutions, transpositions).
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i)
+    d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j)
+    d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i)
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      d[i][j] = std::min(
+          {d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[a.size()][b.size()];
+}
+
+// A mistyped command ("talon plna", "talon experiment landscap") is named with the nearest
+// commands of its level, before CLI11 would only say that a subcommand is required. Walks the
+// words before the first option down the command tree.
+void refuseUnknownCommand(const CLI::App& root, int argc, char** argv) {
+  const CLI::App* app = &root;
+  std::string path = "talon";
+  auto commandsOf = [](const CLI::App* a) {
+    std::vector<std::string> names;
+    for (const CLI::App* sub : a->get_subcommands([](const CLI::App*) { return true; }))
+      names.push_back(sub->get_name());
+    return names;
+  };
+  int i = 1;
+  for (; i < argc; ++i) {
+    const std::string word = argv[i];
+    const std::vector<const CLI::App*> subs =
+        app->get_subcommands([](const CLI::App*) { return true; });
+    if (word.empty() || word.front() == '-' || subs.empty()) return;
+    const CLI::App* next = nullptr;
+    for (const CLI::App* sub : subs)
+      if (sub->check_name(word)) next = sub;
+    if (next != nullptr) {
+      app = next;
+      path += " " + word;
+      continue;
+    }
+    std::size_t best = std::string::npos;
+    std::vector<std::string> near;
+    const std::vector<std::string> all = commandsOf(app);
+    for (const std::string& name : all) {
+      const std::size_t dist = editDistance(word, name);
+      if (dist < best) best = dist, near.clear();
+      if (dist == best) near.push_back(name);
+    }
+    std::string message = "'" + word + "' is not a command of " + path;
+    if (best <= std::max<std::size_t>(2, word.size() / 3))
+      message += "; did you mean " + fmt::format("'{}'", fmt::join(near, "' or '")) + "?";
+    else
+      message += fmt::format(" (its commands: {})", fmt::join(all, ", "));
+    throw talon::InputError(message);
+  }
+  // The words ran out at a level that needs one more ("talon sim"): name its commands.
+  if (i == argc && app->get_require_subcommand_min() > 0)
+    throw talon::InputError(fmt::format("{} needs a command: {} (see {} --help)", path,
+                                        fmt::join(commandsOf(app), ", "), path));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -127,6 +194,7 @@ int main(int argc, char** argv) {
   // Runs after every option is parsed and validated, before any command's callback.
   app.parse_complete_callback([&app] { checkCallFiles(app); });
   try {
+    refuseUnknownCommand(app, argc, argv);
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // --help and --version print and exit 0; real parse errors get one line.

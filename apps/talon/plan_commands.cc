@@ -148,8 +148,9 @@ void registerPlan(CLI::App& app) {
                  "The deployed planner: Online prior -> optimizer -> critic accept, or retry "
                  "from the fixed perturbations (<= 4 calls)");
   addChoice(plan, "--grasp-cost", &o->grasp_cost,
-            "Grasping cost: the prescribed position, velocity, orientation terms or the frozen "
-            "critic's energy (eq:eac_grasping_cost)");
+            "Grasping cost: 'pvo', the prescribed position, velocity and orientation terms, or "
+            "'eac', the frozen critic's energy as the grasping cost (the paper's learned "
+            "grasping cost)");
   plan->callback([o] { runPlan(*o); });
 
   auto s = std::make_shared<PlanOptions>();

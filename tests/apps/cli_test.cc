@@ -90,6 +90,31 @@ TEST(Cli, VersionAndHelp) {
   }
 }
 
+// Issue 22, first use: "talon plna" said only "A subcommand is required".
+TEST(Cli, AMistypedCommandIsNamedWithTheNearestOnes) {
+  const struct {
+    const char* args;
+    const char* expected;
+  } cases[] = {
+      {"plna", "'plna' is not a command of talon; did you mean 'plan'?"},
+      {"simulat t.json", "did you mean 'simulate'?"},
+      {"experiment landscap",
+       "'landscap' is not a command of talon experiment; did you mean "
+       "'landscape'?"},
+      {"xyzzy", "(its commands: plan, simulate,"},
+      {"sim", "talon sim needs a command: export-mjcf"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = run(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args;
+    EXPECT_EQ(countLines(r.out), 1) << c.args << ": " << r.out;
+    EXPECT_NE(r.out.find(c.expected), std::string::npos) << c.args << ": " << r.out;
+  }
+  // Options and help still reach the parser.
+  EXPECT_EQ(run("sim --help").exit_code, 0);
+  EXPECT_EQ(run("--version").exit_code, 0);
+}
+
 }  // namespace
 
 namespace {

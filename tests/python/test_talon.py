@@ -167,7 +167,7 @@ def test_bad_input_raises_input_error(planner, heuristic_plan, tmp_path):
         talon.Planner(scene=str(tmp_path / "no-such-scene.yaml"))
     with pytest.raises(talon.InputError):
         talon.Prior(str(tmp_path / "missing.safetensors"))
-    with pytest.raises(TypeError):
+    with pytest.raises(talon.InputError, match="6 numbers"):
         planner.plan(np.zeros(5), init="heuristic")
     # A truncated and a bit-flipped trajectory file are refused, never flown.
     good = tmp_path / "good.json"
@@ -331,3 +331,29 @@ def test_python_values_are_taken_as_they_are(planner):
     with pytest.raises(talon.InputError, match="integer"):
         planner.sample_conditions(seed=1, count=True)
     assert planner.sample_conditions(seed=1, count=2).shape == (2, 6)
+
+
+def test_wrong_values_are_input_errors_and_signatures_name_python_types(planner, tmp_path):
+    # Issue 22, first use: a wrong value of the right kind raised pybind11's "TypeError:
+    # incompatible function arguments"; help() named a C++ type.
+    with pytest.raises(talon.InputError, match="condition: give 6 numbers"):
+        planner.plan([1, 2, 3])
+    with pytest.raises(talon.InputError, match="start_W: give 3 numbers"):
+        planner.condition([1.0, 2.0], [1.0, 0.0, 1.0])
+    path = tmp_path / "t.json"
+    planner.plan(DEFAULT_C, init="heuristic").save(str(path))
+    with pytest.raises(talon.InputError, match="seed: -1 is not an integer"):
+        talon.simulate(str(path), seed=-1)
+    with pytest.raises(talon.InputError, match="seed"):
+        talon.simulate(str(path), seed=2**64)
+    with pytest.raises(talon.InputError, match="seed"):
+        planner.sample_conditions(seed=-3, count=1)
+    # Another kind of value is Python's TypeError, naming the argument.
+    with pytest.raises(TypeError, match="seed: expected an integer"):
+        talon.simulate(str(path), seed="3")
+    with pytest.raises(TypeError, match="condition: expected real numbers"):
+        planner.plan(None)
+    for doc in (talon.Planner.plan.__doc__, talon.simulate.__doc__):
+        assert "talon::" not in doc, doc
+    assert "-> talon._talon.PlanResult" in talon.Planner.plan.__doc__
+    assert "-> talon._talon.Rollout" in talon.simulate.__doc__
