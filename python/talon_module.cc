@@ -181,7 +181,7 @@ struct PlanOutput {
 };
 
 PlanOutput plan(const std::shared_ptr<const Planner>& self, const py::object& condition_value,
-                const py::object& init, bool deploy, const std::string& grasp_cost) {
+                const py::object& init, bool deploy, const std::string& grasp_cost, bool optimize) {
   const planner::Pipeline& pipeline = self->pipeline();
   const scene::Condition c = toCondition(realVector(condition_value, "condition", 6));
   if (const std::string why = pipeline.conditionProblem(c); !why.empty())
@@ -209,6 +209,8 @@ PlanOutput plan(const std::shared_ptr<const Planner>& self, const py::object& co
   }
   if (deploy && !(spec.kind == deploy::InitSpec::Kind::kPrior && spec.path.empty()))
     throw InputError("deploy=True starts from the Online prior: use init='prior'");
+  if (deploy && !optimize)
+    throw InputError("optimize=False gives an initialization as it is; deploy=True optimizes");
 
   PlanOutput out;
   out.planner = self;
@@ -224,7 +226,9 @@ PlanOutput plan(const std::shared_ptr<const Planner>& self, const py::object& co
       out.accepted = d.result.ok();
       out.extra["deployment"] = deploy::deploymentJson(d.result);
     } else {
-      out.plan = session.plan(c, spec, cost, workspace.get());
+      planner::PlanOptions options;
+      options.optimize = optimize;
+      out.plan = session.plan(c, spec, cost, workspace.get(), options);
     }
     planner::refuseUnoptimizable(out.plan);
     if (out.planned()) {
@@ -442,16 +446,17 @@ unless given), plus the prior, critic and simulator files it loads on first use.
       .def(
           "plan",
           [](const std::shared_ptr<Planner>& self, const py::object& condition,
-             const py::object& init, bool deploy, const std::string& grasp_cost) {
-            return plan(self, condition, init, deploy, grasp_cost);
-          },
+             const py::object& init, bool deploy, const std::string& grasp_cost,
+             bool optimize) { return plan(self, condition, init, deploy, grasp_cost, optimize); },
           py::arg("condition"), py::arg("init") = "prior", py::arg("deploy") = false,
-          py::arg("grasp_cost") = "pvo", R"doc(
+          py::arg("grasp_cost") = "pvo", py::arg("optimize") = true, R"doc(
 Plans one grasp. condition: the 6-vector c = [start; end] platform positions relative to the
 grasp point [m]. init: 'prior' (the Online prior), 'heuristic', a trajectory file path, or z0
 itself (a numpy vector of the layout's size). deploy=True: the deployed planner (the prior's
 prediction, the optimizer, the critic's accept-or-retry rule; needs init='prior').
-grasp_cost: 'pvo' or 'eac'. The GIL is released while planning.)doc")
+grasp_cost: 'pvo' or 'eac'. optimize=False: the initialization as it is (e.g. an edited z0),
+with its objective and inspection, status 'not_optimized'. The GIL is released while
+planning.)doc")
       .def(
           "condition",
           [](const Planner& self, const py::object& start, const py::object& end) -> Vec6 {

@@ -26,6 +26,7 @@ struct PlanOptions {
   std::string init = "prior";  // as the Python module: the heuristic needs more than tau_iter
   critic::GraspCostKind grasp_cost = critic::GraspCostKind::kPvo;
   bool deploy = false;
+  bool no_optimize = false;  // the initialization as given (e.g. a user's edited z)
   std::uint64_t seed = 0;
   int jobs = 0;
   view::ViewFiles view;
@@ -52,6 +53,8 @@ void runPlan(const PlanOptions& o) {
   const scene::Condition c = chosenCondition(o, session);
   planner::PlanResult plan;
   std::string not_accepted;
+  if (o.deploy && o.no_optimize)
+    throw InputError("--no-optimize writes an initialization as given; --deploy optimizes");
   if (o.deploy) {
     if (init.kind != deploy::InitSpec::Kind::kHeuristic && o.init != "prior")
       throw InputError("--deploy starts from the Online prior; --init does not apply");
@@ -66,7 +69,9 @@ void runPlan(const PlanOptions& o) {
           d.result.calls(), o.out);
     plan = d.plan;
   } else {
-    plan = session.plan(c, init, cost);
+    planner::PlanOptions options;
+    options.optimize = !o.no_optimize;
+    plan = session.plan(c, init, cost, nullptr, options);
     if (!plan.planned()) throw InputError("initialization failed: " + plan.init.message);
     planner::refuseUnoptimizable(plan);
     session.save(o.out, plan, cost);
@@ -144,6 +149,9 @@ void registerPlan(CLI::App& app) {
       "Initialization: 'prior' (the Online prior), 'heuristic' or a trajectory JSON file with z");
   plan->add_option("--out", o->out, "Output trajectory JSON")->required();
   plan->add_option("--plot", o->plot, "Also draw the trajectory (PNG)");
+  plan->add_flag("--no-optimize", o->no_optimize,
+                 "Write the initialization as it is, with its objective and inspection, marked "
+                 "not_optimized (e.g. --init FILE of an edited trajectory, to fly it)");
   plan->add_flag("--deploy", o->deploy,
                  "The deployed planner: Online prior -> optimizer -> critic accept, or retry "
                  "from the fixed perturbations (<= 4 calls)");

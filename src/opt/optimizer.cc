@@ -27,6 +27,8 @@ const char* statusName(SolveStatus status) {
       return "invalid_input";
     case SolveStatus::kTimeBudget:
       return "time_budget";
+    case SolveStatus::kNotOptimized:
+      return "not_optimized";
   }
   return "?";
 }
@@ -108,19 +110,68 @@ struct Objective {
 };
 }  // namespace
 
+namespace {
+// A guess that cannot start an optimization: kInvalidInput with the reason (true), else false.
+bool refuseGuess(const ProblemModel& model, const VecX& z0, OptimizationResult* result) {
+  result->z = z0;
+  const std::string problem_text = guessProblem(model.settings(), z0);
+  if (problem_text.empty()) return false;
+  result->status = SolveStatus::kInvalidInput;
+  result->message = "unusable initial guess: " + problem_text;
+  result->objective = std::numeric_limits<double>::infinity();
+  result->penalty_objective = std::numeric_limits<double>::infinity();
+  return true;
+}
+
+// The objective, its terms, the grasp errors and the pass test at the variables @p x (the
+// optimizer's result or the guess as given), into @p result.
+void evaluateAt(const ProblemModel& model, const scene::Condition& condition, const VecX& x,
+                Workspace& ws, OptimizationResult* result) {
+  result->objective = model.evaluate(condition, x, nullptr, ws);
+  if (!std::isfinite(result->objective)) result->status = SolveStatus::kNonFinite;
+  result->terms = ws.terms();
+  result->z = model.zFromVariables(x);
+  result->grasp = graspErrors(model, condition, result->z, &result->grasp_time_s);
+  result->penalty_objective = result->objective - result->terms[static_cast<int>(Term::kEnergy)] -
+                              result->terms[static_cast<int>(Term::kTime)];
+  if (model.graspCost() != nullptr) {
+    // A learned grasp cost: the pass test bounds the generic requirements the two formulations
+    // share (`eq:eac_grasping_cost` keeps every term but the prescribed grasp terms), i.e. the
+    // penalties without the learned and support terms.
+    const double learned = result->terms[static_cast<int>(Term::kGraspLearned)] +
+                           result->terms[static_cast<int>(Term::kSupport)];
+    result->penalty_objective -= learned;
+    result->passed =
+        passes(model.settings(), result->objective - learned, result->penalty_objective);
+  } else {
+    result->passed = passes(model.settings(), result->objective, result->penalty_objective);
+  }
+}
+}  // namespace
+
+OptimizationResult evaluateGuess(const ProblemModel& model, const scene::Condition& condition,
+                                 const VecX& z0, Workspace& ws) {
+  const auto start = std::chrono::steady_clock::now();
+  OptimizationResult result;
+  if (refuseGuess(model, z0, &result)) return result;
+  result.status = SolveStatus::kNotOptimized;
+  result.message = "the initialization as given (not optimized)";
+  evaluateAt(model, condition, model.variablesFromZ(z0), ws, &result);
+  // Exactly the given z (the variables' duration map need not round-trip to the last bit); the
+  // grasp errors and t_g of that z.
+  result.z = z0;
+  result.grasp = graspErrors(model, condition, result.z, &result.grasp_time_s);
+  result.evaluations = 1;
+  result.solve_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
 OptimizationResult optimize(const ProblemModel& model, const scene::Condition& condition,
                             const VecX& z0, Workspace& ws) {
   const auto start = std::chrono::steady_clock::now();
   OptimizationResult result;
-  result.z = z0;
-  const std::string problem_text = guessProblem(model.settings(), z0);
-  if (!problem_text.empty()) {
-    result.status = SolveStatus::kInvalidInput;
-    result.message = "unusable initial guess: " + problem_text;
-    result.objective = std::numeric_limits<double>::infinity();
-    result.penalty_objective = std::numeric_limits<double>::infinity();
-    return result;
-  }
+  if (refuseGuess(model, z0, &result)) return result;
   const LbfgsSettings& ls = model.settings().lbfgs;
   LBFGSpp::LBFGSParam<double> param;
   param.m = ls.memory;
@@ -160,25 +211,8 @@ OptimizationResult optimize(const ProblemModel& model, const scene::Condition& c
   if (objective.non_finite && result.status == SolveStatus::kConverged)
     result.status = SolveStatus::kNonFinite;
 
-  result.objective = model.evaluate(condition, x, nullptr, ws);
-  if (!std::isfinite(result.objective)) result.status = SolveStatus::kNonFinite;
-  result.terms = ws.terms();
-  result.z = model.zFromVariables(x);
+  evaluateAt(model, condition, x, ws, &result);
   result.evaluations = objective.evaluations + 1;
-  result.grasp = graspErrors(model, condition, result.z, &result.grasp_time_s);
-  result.penalty_objective = result.objective - result.terms[static_cast<int>(Term::kEnergy)] -
-                             result.terms[static_cast<int>(Term::kTime)];
-  if (model.graspCost() != nullptr) {
-    // A learned grasp cost: the pass test bounds the generic requirements the two formulations
-    // share (`eq:eac_grasping_cost` keeps every term but the prescribed grasp terms), i.e. the
-    // penalties without the learned and support terms.
-    const double learned = result.terms[static_cast<int>(Term::kGraspLearned)] +
-                           result.terms[static_cast<int>(Term::kSupport)];
-    result.penalty_objective -= learned;
-    result.passed = passes(model.settings(), result.objective - learned, result.penalty_objective);
-  } else {
-    result.passed = passes(model.settings(), result.objective, result.penalty_objective);
-  }
   result.solve_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;

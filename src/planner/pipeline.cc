@@ -67,7 +67,8 @@ PlanResult Pipeline::planFrom(const scene::Condition& condition, const InitResul
     r.init.message = bad;
     return r;
   }
-  r.optimization = opt::optimize(model_, condition, guess.z, workspace);
+  r.optimization = options.optimize ? opt::optimize(model_, condition, guess.z, workspace)
+                                    : opt::evaluateGuess(model_, condition, guess.z, workspace);
   r.timings.solve_ms = r.optimization.solve_ms;
   if (options.inspect) {
     const auto t0 = std::chrono::steady_clock::now();

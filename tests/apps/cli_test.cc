@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
 
 #include <unistd.h>
 
@@ -149,6 +150,39 @@ TEST(CliPlan, WritesTheTrajectoryFile) {
   const CliRun again =
       run("plan --condition -1.5,0.2,0.5,1.5,-0.3,0.4 --init " + out + " --out " + out + ".2");
   EXPECT_EQ(again.exit_code, 0) << again.out;
+}
+
+// Issue 22, first use: an edited trajectory could not be flown (its samples disagree with z and
+// `plan` always optimized). `plan --init FILE --no-optimize` writes that z as it is, with its
+// objective and inspection, marked not_optimized, and `simulate` flies it.
+TEST(CliPlan, NoOptimizeWritesAnEditedTrajectoryAsItIs) {
+  const TempDir tmp;
+  const std::string c = "--condition -1.5,0.2,0.5,1.5,-0.3,0.4";
+  ASSERT_EQ(run("plan " + c + " --out " + tmp.file("plan.json")).exit_code, 0);
+  std::ifstream in(tmp.file("plan.json"));
+  nlohmann::json j = nlohmann::json::parse(in);
+  std::vector<double> z = j["z"].get<std::vector<double>>();
+  z[0] += 0.05;  // the first waypoint 5 cm along x
+  std::ofstream(tmp.file("edited.json")) << nlohmann::json{{"z", z}}.dump();
+  const CliRun r = run("plan " + c + " --init " + tmp.file("edited.json") +
+                       " --no-optimize --out " + tmp.file("e.json"));
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.out;  // usable or not, it is written
+  std::ifstream back_in(tmp.file("e.json"));
+  const nlohmann::json e = nlohmann::json::parse(back_in);
+  EXPECT_EQ(e["status"], "not_optimized");
+  EXPECT_EQ(e["iterations"].get<int>(), 0);
+  EXPECT_EQ(e["z"].get<std::vector<double>>(), z);  // exactly the given z
+  EXPECT_GT(e["objective"].get<double>(), 0.0);
+  const CliRun flown = run("simulate " + tmp.file("e.json") + " --out " + tmp.file("o.json"));
+  EXPECT_EQ(flown.exit_code, 0) << flown.out;
+  // Without --no-optimize the same file is optimized (away from the edit); with --deploy the
+  // flag is refused.
+  const CliRun optimized = run("plan " + c + " --init " + tmp.file("edited.json") + " --out " +
+                               tmp.file("o2.json"));
+  ASSERT_EQ(optimized.exit_code, 0) << optimized.out;
+  std::ifstream o2(tmp.file("o2.json"));
+  EXPECT_NE(nlohmann::json::parse(o2)["status"], "not_optimized");
+  EXPECT_EQ(run("plan " + c + " --deploy --no-optimize --out " + tmp.file("d.json")).exit_code, 2);
 }
 
 TEST(CliPlan, BadInputIsAClearError) {

@@ -333,6 +333,20 @@ def test_python_values_are_taken_as_they_are(planner):
     assert planner.sample_conditions(seed=1, count=2).shape == (2, 6)
 
 
+def test_optimize_false_gives_the_initialization_as_it_is(planner):
+    # Issue 22, first use: an edited z0 can be flown as given.
+    z = planner.plan(DEFAULT_C).z.copy()
+    z[0] += 0.05
+    p = planner.plan(DEFAULT_C, init=z, optimize=False)
+    assert p.status == "not_optimized"
+    assert p.iterations == 0
+    np.testing.assert_array_equal(p.z, z)
+    assert talon.simulate(p, seed=1).failure != "not_flown"
+    assert planner.plan(DEFAULT_C, init=z).status != "not_optimized"
+    with pytest.raises(talon.InputError, match="optimize"):
+        planner.plan(DEFAULT_C, deploy=True, optimize=False)
+
+
 def test_wrong_values_are_input_errors_and_signatures_name_python_types(planner, tmp_path):
     # Issue 22, first use: a wrong value of the right kind raised pybind11's "TypeError:
     # incompatible function arguments"; help() named a C++ type.

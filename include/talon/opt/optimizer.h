@@ -18,6 +18,7 @@ enum class SolveStatus {
   kNonFinite,          ///< the objective or gradient became non-finite
   kInvalidInput,       ///< the initial guess was unusable (see guessProblem)
   kTimeBudget,         ///< the wall-time budget lbfgs.max_solve_s ran out (best point kept)
+  kNotOptimized,       ///< the guess as given, evaluated without iterating (evaluateGuess)
 };
 /// Snake-case name of a status.
 const char* statusName(SolveStatus status);
@@ -61,6 +62,13 @@ struct OptimizationResult {
 /// in @p ws (one workspace per thread).
 OptimizationResult optimize(const ProblemModel& model, const scene::Condition& condition,
                             const VecX& z0, Workspace& ws);
+
+/// The result of the guess @p z0 as it is, without optimizing: objective, terms, grasp errors
+/// and pass test at z0, status kNotOptimized, 0 iterations, z = z0 exactly (`talon plan --init
+/// FILE --no-optimize`: a user's edited trajectory, flown as given). A z0 that guessProblem
+/// refuses gives kInvalidInput as in optimize().
+OptimizationResult evaluateGuess(const ProblemModel& model, const scene::Condition& condition,
+                                 const VecX& z0, Workspace& ws);
 
 /// The pass test of @p settings: (J or its penalty part) <= tau_J.
 bool passes(const OptimizerSettings& settings, double objective, double penalty_objective);
