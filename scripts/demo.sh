@@ -13,7 +13,9 @@ set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 "$repo/scripts/install-deps.sh"
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S "$repo" -B "$repo/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+# shellcheck source=build-flags.sh
+source "$repo/scripts/build-flags.sh"
+cmake -S "$repo" -B "$repo/build" "${TALON_BUILD_FLAGS[@]}" >/dev/null
 cmake --build "$repo/build" -j "$jobs" --target talon talon_viewer_bundle talon_python
 talon="$repo/build/bin/talon"
 out="$repo/out/demo"

@@ -21,7 +21,9 @@ if [ $# -gt 0 ]; then
 fi
 "$repo/scripts/install-deps.sh" --test
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S "$repo" -B "$repo/build" -DCMAKE_BUILD_TYPE=Release -DTALON_WERROR=ON
+# shellcheck source=build-flags.sh
+source "$repo/scripts/build-flags.sh"
+cmake -S "$repo" -B "$repo/build" "${TALON_BUILD_FLAGS[@]}"
 cmake --build "$repo/build" -j "$jobs"
 cd "$repo/build"
 ctest --output-on-failure -j "$jobs"
