@@ -25,6 +25,13 @@ def draw_primitive(ax, prim, axes, **style):
         ax.add_patch(patches.Rectangle((c[i] - h[i], c[j] - h[j]), 2 * h[i], 2 * h[j], **style))
 
 
+def extent(prim):
+    """The lower and upper corners of a primitive's box [m]."""
+    c = np.array(prim["center_W_m"])
+    h = np.array(prim["half_extents_m"])
+    return c - h, c + h
+
+
 def main():
     if len(sys.argv) != 3:
         sys.exit("usage: plot_trajectory.py traj.json out.png")
@@ -39,12 +46,32 @@ def main():
     g = np.array(d["grasp_point_W"])
     gw = d["grasp_waypoint"]
 
+    # The side view (x-z) shows an obstacle solid only where the path crosses its y extent
+    # within 0.3 m at the same x; one beside the path, in front or behind, is drawn dashed, so
+    # that a path that passes beside a trunk does not seem to pass through it.
+    pts = np.vstack([pb, pe])
+
+    def beside(prim):
+        lo_o, hi_o = extent(prim)
+        at_x = pts[(pts[:, 0] >= lo_o[0]) & (pts[:, 0] <= hi_o[0])]
+        if len(at_x) == 0:
+            return True
+        gap = np.maximum(lo_o[1] - at_x[:, 1], at_x[:, 1] - hi_o[1])
+        return bool(gap.min() > 0.3)
+
+    prims = d["scene"]["tables"] + d["scene"]["obstacles"] + [d["scene"]["object"]]
     fig, axes = plt.subplots(2, 1, figsize=(9, 8))
     for ax, (i, j, label) in zip(axes, [(0, 2, "z [m]"), (0, 1, "y [m]")]):
         for t in d["scene"]["tables"]:
             draw_primitive(ax, t, (i, j), facecolor="#c8b491", edgecolor="#7a6a4f", alpha=0.8)
+        beside_drawn = False
         for o in d["scene"]["obstacles"]:
-            draw_primitive(ax, o, (i, j), facecolor="#9aa5b1", edgecolor="#4a5561", alpha=0.8)
+            if j == 2 and beside(o):
+                draw_primitive(ax, o, (i, j), facecolor="none", edgecolor="#9aa5b1", ls="--",
+                               lw=1, label=None if beside_drawn else "obstacle beside the path")
+                beside_drawn = True
+            else:
+                draw_primitive(ax, o, (i, j), facecolor="#9aa5b1", edgecolor="#4a5561", alpha=0.8)
         draw_primitive(ax, d["scene"]["object"], (i, j), facecolor="#d9534f", edgecolor="#8b1e1a")
         if "path_W" in d.get("init", {}):  # the heuristic's search path (prior inits have none)
             path = np.array(d["init"]["path_W"])
@@ -58,8 +85,13 @@ def main():
         if j == 2:
             ax.axhline(d["scene"]["ground_z_m"], color="0.3", lw=1)
         ax.set_ylabel(label)
-        pts = np.vstack([pb, pe])
+        # The whole scene (every table and obstacle, each clipped to 5 m about the path) and the
+        # path: nothing near the path is cut off, a wall beside it included.
         lo, hi = pts.min(axis=0) - 0.15, pts.max(axis=0) + 0.15
+        for prim in prims:
+            lo_p, hi_p = extent(prim)
+            lo = np.minimum(lo, np.maximum(lo_p - 0.05, pts.min(axis=0) - 5.0))
+            hi = np.maximum(hi, np.minimum(hi_p + 0.05, pts.max(axis=0) + 5.0))
         if j == 2:
             lo[2] = min(lo[2], d["scene"]["ground_z_m"] - 0.05)
         ax.set_xlim(lo[i], hi[i])
