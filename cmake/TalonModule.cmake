@@ -16,9 +16,11 @@ function(talon_module name)
   # talon::dataRoot(), core/paths.h.)
 endfunction()
 
-# talon_test(MODULE FILE LIBS ...): one GoogleTest executable per test file.
+# talon_test(MODULE FILE LIBS ... [LABELS ...]): one GoogleTest executable per test file; its
+# tests carry the CTest labels given (`cli`: the command-line tests that run the talon program,
+# the part of the suite CI also runs against the sanitizer build, scripts/sanitize.sh --fast).
 function(talon_test module file)
-  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "LIBS;LABELS" ${ARGN})
   get_filename_component(stem ${file} NAME_WE)
   set(target ${module}_${stem})
   add_executable(${target} ${file})
@@ -26,6 +28,10 @@ function(talon_test module file)
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   # No test skips itself; gtest reports a fixture whose SetUpTestSuite failed as "[  SKIPPED ]",
   # which CMake's default SKIP_REGULAR_EXPRESSION would count as skipped instead of failed.
+  set(labels "")
+  if(ARG_LABELS)
+    set(labels LABELS "${ARG_LABELS}")
+  endif()
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60
-    PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "TALON-TESTS-NEVER-SKIP")
+    PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "TALON-TESTS-NEVER-SKIP" ${labels})
 endfunction()

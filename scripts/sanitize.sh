@@ -8,15 +8,18 @@
 # Not here: the Python module (an instrumented extension needs libasan preloaded into python)
 # and the install test (its consumer links without the sanitizer runtime); the main suite has
 # both.
-# --fast (CI): leaves out the slowest tests under the sanitizers, Online Evolution's end-to-end
-# runs and a long reproduce study (~1,000 of the ~2,250 s of sanitizer test time, measured
-# 2026-12-17); they run in the main suite every time and here before a release.
+# --fast (CI): the libraries and the talon program built with the sanitizers, and the
+# command-line tests (CTest label `cli`: tests/apps/cli_test.cc and hostile_input_test.cc, every
+# loader, writer and refusal of the program through the sanitized binary) without the two
+# slowest (Online Evolution killed at every write, the MPI run), about a third of the build and
+# a tenth of the test time of the whole suite; the whole suite runs here before a release and
+# is recorded in docs/RELIABILITY.md, and the main suite runs every test every time.
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 build="$repo/build-sanitize"
-exclude=""
+fast=0
 if [ "${1:-}" = "--fast" ]; then
-  exclude='^(EvolutionTest\.|FaultInjection\.EvolveKilledAtEveryWrite|CliEvolve\.|ReproduceCli\.GraspCostAndConsistency)'
+  fast=1
 elif [ $# -gt 0 ]; then
   echo "usage: scripts/sanitize.sh [--fast]" >&2
   exit 2
@@ -53,13 +56,18 @@ start=$(date +%s)
 cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
   -DTALON_SANITIZE=ON -DTALON_BUILD_BENCHMARKS=OFF -DTALON_BUILD_PYTHON=OFF
-cmake --build "$build" -j "$jobs"
+if [ "$fast" -eq 1 ]; then
+  cmake --build "$build" -j "$jobs" --target talon apps_cli_test apps_hostile_input_test
+else
+  cmake --build "$build" -j "$jobs"
+fi
 built=$(date +%s)
 cd "$build"
 status=0
-if [ -n "$exclude" ]; then
-  echo "sanitize --fast: leaving out tests matching $exclude"
-  ctest --output-on-failure -j "$jobs" -E "$exclude" || status=$?
+if [ "$fast" -eq 1 ]; then
+  exclude='^(FaultInjection\.EvolveKilledAtEveryWrite|CliEvolve\.)'
+  echo "sanitize --fast: the command-line tests (label cli), leaving out $exclude"
+  ctest --output-on-failure -j "$jobs" -L '^cli$' -E "$exclude" || status=$?
 else
   ctest --output-on-failure -j "$jobs" || status=$?
 fi

@@ -5,8 +5,8 @@
 #                                         UndefinedBehaviorSanitizer into <repo>/build-sanitize;
 #                                         any sanitizer report fails its test; run before a
 #                                         release and recorded in docs/RELIABILITY.md)
-#        scripts/test.sh --sanitize-fast (CI's part of it: every test but the slowest, which
-#                                         scripts/sanitize.sh names)
+#        scripts/test.sh --sanitize-fast (CI's part of it: the sanitized program and its
+#                                         command-line tests, scripts/sanitize.sh)
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 if [ $# -gt 0 ]; then

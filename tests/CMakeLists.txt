@@ -17,9 +17,10 @@ talon_test(traj traj/banded_lu_test.cc LIBS talon::traj)
 talon_test(traj traj/minco_test.cc LIBS talon::traj)
 talon_test(traj traj/duration_map_test.cc LIBS talon::traj)
 
-talon_test(apps apps/cli_test.cc LIBS talon::core talon::learn talon::planner)
+talon_test(apps apps/cli_test.cc LIBS talon::core talon::learn talon::planner LABELS cli)
 add_dependencies(apps_cli_test talon)
-talon_test(apps apps/hostile_input_test.cc LIBS talon::core talon::learn talon::planner)
+talon_test(apps apps/hostile_input_test.cc LIBS talon::core talon::learn talon::planner
+           LABELS cli)
 add_dependencies(apps_hostile_input_test talon)
 
 talon_test(scene scene/primitives_test.cc LIBS talon::scene)
