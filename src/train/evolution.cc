@@ -213,7 +213,11 @@ learn::TrajectoryPrior evolve(const learn::TrajectoryPrior& start,
       done = resumed->history;
     }
   }
-  const planner::PlanOptions no_inspection{false};
+  const planner::PlanOptions no_inspection = [] {
+    planner::PlanOptions o;
+    o.inspect = false;  // by name: a brace list would follow the struct's field order
+    return o;
+  }();
   // Rounds in a row without a target (a gate that accepts nothing would never end the run).
   constexpr int kMaxIdleRounds = 20;
   int idle_rounds = 0;

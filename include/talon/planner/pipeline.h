@@ -37,9 +37,9 @@ struct PlanTimings {
 
 /// What a plan does besides optimizing.
 struct PlanOptions {
-  bool optimize = true;        ///< false: the guess as given (opt::evaluateGuess), not optimized
   bool inspect = true;         ///< run the fine inspection (the "usable" verdict)
   double inspect_dt_s = 1e-3;  ///< its sample spacing [s]
+  bool optimize = true;        ///< false: the guess as given (opt::evaluateGuess), not optimized
 };
 
 /// The result of one plan.
