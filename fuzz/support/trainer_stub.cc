@@ -6,12 +6,12 @@
 
 #include "talon/train/trainer.h"
 
-namespace talon::learn {
+namespace talon::train {
 
-TrajectoryPrior updatePrior(const TrajectoryPrior&, const MatX&, const MatX&, int, int, double,
-                            double, double, std::uint64_t, int) {
+learn::TrajectoryPrior updatePrior(const learn::TrajectoryPrior&, const MatX&, const MatX&, int,
+                                   int, double, double, double, std::uint64_t, int) {
   std::fprintf(stderr, "fuzz: updatePrior (LibTorch) is not linked into the harnesses\n");
   std::abort();
 }
 
-}  // namespace talon::learn
+}  // namespace talon::train
