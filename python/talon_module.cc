@@ -267,6 +267,7 @@ struct Rollout {
   std::vector<sim::LogRow> log;
   std::uint64_t seed = 0;
   std::string trajectory;
+  std::vector<NamedPath> inputs;  ///< the files it was made from (save_log never replaces one)
 };
 
 /// A log field over the rollout: an array of n values (one number per row) or n x k (k
@@ -314,6 +315,9 @@ Rollout fly(const Planner& planner, const py::object& trajectory, std::uint64_t 
   Rollout r;
   r.seed = seed;
   r.trajectory = t.name;
+  // Its planner's files (robot, scene, settings, models) and the trajectory file.
+  r.inputs = planner.files().named();
+  if (t.name != "<python>") r.inputs.push_back({"trajectory", t.name});
   py::gil_scoped_release release;
   deploy::FlyOptions options;
   if (log) options.log = &r.log;
@@ -665,7 +669,7 @@ planning.)doc")
           "save_log",
           [](const Rollout& r, const std::string& path) {
             if (path.empty()) throw InputError("save_log: empty path");
-            refuseOverlappingFiles({{"save_log", path}}, {{"trajectory", r.trajectory}});
+            refuseOverlappingFiles({{"save_log", path}}, r.inputs);
             writeFileAtomic(path, sim::logCsv(r.log));
           },
           py::arg("path"), "Writes the log CSV (what talon simulate --log writes).")

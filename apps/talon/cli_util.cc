@@ -55,8 +55,7 @@ void addSessionOptions(CLI::App* app, deploy::SessionFiles* files, unsigned whic
 
 void addRequestOptions(CLI::App* app, experiments::EvalRequest* request, int* jobs,
                        const std::string& seed_doc) {
-  app->add_option("--conditions", request->conditions, "Number of scenes")
-      ->check(CLI::Range(1, 200000));
+  app->add_option("--conditions", request->conditions, "Number of scenes");  // bound in main.cc
   app->add_option("--seed", request->seed, seed_doc);
   app->add_option("--jobs", *jobs, "Threads (default: all cores; results do not depend on it)");
 }

@@ -47,7 +47,8 @@ void makeNumbersStrict(CLI::App* app) {
 }
 
 // Options every command shares, checked in one place: an output path is never empty (an empty
-// folder would put files at the filesystem root), a thread count is 0 (all cores) .. 1024.
+// folder would put files at the filesystem root), a thread count is 0 (all cores) .. 1024, a
+// count of conditions 1 .. 200,000.
 void checkCommonOptions(CLI::App* app) {
   for (CLI::Option* option : app->get_options({})) {
     const std::string name = option->get_name();
@@ -59,6 +60,9 @@ void checkCommonOptions(CLI::App* app) {
           },
           "non-empty"));
     if (name == "--jobs") option->check(CLI::Range(0, 1024));
+    // A count of conditions sizes the work and the memory of every command that takes one
+    // (2e9 allocated 100 GB or ran unbounded): 1 .. 200,000 (hours of planning) for all.
+    if (name == "--conditions") option->check(CLI::Range(1, 200000));
   }
   for (CLI::App* sub : app->get_subcommands({}))
     checkCommonOptions(sub);
@@ -79,7 +83,7 @@ bool isStateOption(const std::string& name) {
 // nor another output (talon::refuseOverlappingFiles), and an output value that starts with '-'
 // is a forgotten value ("--out --plot"), not a file name.
 void checkCallFiles(const CLI::App& root) {
-  std::vector<talon::NamedPath> outputs, inputs;
+  std::vector<talon::NamedPath> outputs, inputs, folders;
   for (const CLI::App* app = &root; app != nullptr;) {
     for (const CLI::Option* option : app->get_options({})) {
       const std::string name = option->get_name();
@@ -93,7 +97,15 @@ void checkCallFiles(const CLI::App& root) {
           if (!value.empty() && value.front() == '-')
             throw talon::InputError(name + " " + value +
                                     ": looks like an option, not a file name (a value is missing)");
-          outputs.push_back({name, value});
+          // matplotlib adds ".png" to a name without it: the file written would not be the
+          // one checked here.
+          if (name == "--plot" && !value.empty() &&
+              std::filesystem::path(value).extension() != ".png")
+            throw talon::InputError("--plot " + value + ": give a .png file name");
+          if (name == "--frames")
+            folders.push_back({name, value});  // a folder of frame files, checked below
+          else
+            outputs.push_back({name, value});
         } else if (!isStateOption(name)) {
           std::error_code ec;
           if (!value.empty() && std::filesystem::is_regular_file(value, ec))
@@ -108,6 +120,18 @@ void checkCallFiles(const CLI::App& root) {
     app = next;
   }
   talon::refuseOverlappingFiles(outputs, inputs);
+  // A frames folder gets files of its own naming (frame_+NNNNN.ppm): it may hold no input.
+  for (const talon::NamedPath& folder : folders) {
+    std::error_code ec;
+    const std::filesystem::path dir = std::filesystem::weakly_canonical(folder.path, ec);
+    for (const talon::NamedPath& input : inputs) {
+      const std::filesystem::path in = std::filesystem::weakly_canonical(input.path, ec);
+      if (!ec && in.parent_path() == dir)
+        throw talon::InputError(folder.name + " " + folder.path + ": holds the input " +
+                                input.name + " " + input.path +
+                                " (its frame files would replace it); give another folder");
+    }
+  }
 }
 
 // Edit distance of two command names (insertions, deletions, substitutions, transpositions).

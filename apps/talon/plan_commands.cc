@@ -2,6 +2,7 @@
 // arm's kinematics, `talon robot ik|fk`.
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -56,8 +57,9 @@ void runPlan(const PlanOptions& o) {
   if (o.deploy && o.no_optimize)
     throw InputError("--no-optimize writes an initialization as given; --deploy optimizes");
   if (o.deploy) {
-    if (init.kind != deploy::InitSpec::Kind::kHeuristic && o.init != "prior")
-      throw InputError("--deploy starts from the Online prior; --init does not apply");
+    if (o.init != "prior")
+      throw InputError("--deploy starts from the Online prior; --init " + o.init +
+                       " does not apply");
     const deploy::Deployment d = session.deploy(c, cost);
     if (!d.plan.planned())
       throw InputError("no attempt could be planned: " + d.result.attempts.back().rejection);
@@ -88,6 +90,18 @@ void runPlan(const PlanOptions& o) {
                                 plan.report.failure, o.out));
 }
 
+// A temporary file that is removed when it goes out of scope.
+struct ScratchFile {
+  explicit ScratchFile(std::string p) : path(std::move(p)) {}
+  ScratchFile(const ScratchFile&) = delete;
+  ScratchFile& operator=(const ScratchFile&) = delete;
+  ~ScratchFile() {
+    std::error_code ec;
+    std::filesystem::remove(path, ec);
+  }
+  const std::string path;
+};
+
 void runSimulate(const PlanOptions& o) {
   const deploy::Session session(o.files);
   const std::string& trajectory = o.view.trajectory;
@@ -95,7 +109,8 @@ void runSimulate(const PlanOptions& o) {
     if (!trajectory.empty()) throw InputError("give a trajectory file or --batch LIST, not both");
     const int threads = threadCount(o.jobs);
     const experiments::RolloutListResult r = experiments::flyRolloutList(
-        session, experiments::readRolloutList(o.batch, o.seed), threads, Progress("simulate"));
+        session, experiments::readRolloutList(o.batch, o.seed, session.files().named()), threads,
+        Progress("simulate"));
     std::cout << fmt::format("{} rollouts, {} complete, {} errors ({} threads)\n", r.rollouts,
                              r.complete, r.errors.size(), threads);
     if (!r.errors.empty())
@@ -106,13 +121,12 @@ void runSimulate(const PlanOptions& o) {
   if (trajectory.empty())
     throw InputError("give a trajectory file (talon plan --out) or --batch LIST");
   if (o.out.empty()) throw InputError("--out is required for a single rollout");
-  const std::string log_path = !o.log.empty() ? o.log : o.plot.empty() ? "" : o.plot + ".csv";
-  checkOutputs({o.out, log_path, o.plot});
+  checkOutputs({o.out, o.log, o.plot});
   if (!o.frames.empty()) checkWritable(o.frames + "/frame.png", true);
   const planner::TrajectoryFile f = session.read(trajectory);
   std::vector<sim::LogRow> log;
   deploy::FlyOptions fly;
-  if (!log_path.empty()) fly.log = &log;
+  if (!o.log.empty() || !o.plot.empty()) fly.log = &log;
   std::unique_ptr<sim::FrameRenderer> renderer;
   if (!o.frames.empty()) {
     renderer = std::make_unique<sim::FrameRenderer>(session.simulator(), o.frames,
@@ -125,10 +139,16 @@ void runSimulate(const PlanOptions& o) {
   // All outputs or none (a full disk on the log leaves no outcome either).
   StagedOutputs files;
   files.write(o.out, sim::outcomeJson(out, trajectory, o.seed).dump(1) + "\n");
-  if (fly.log != nullptr) {
-    const std::string staged_log = files.write(log_path, sim::logCsv(log));
+  if (!o.log.empty()) {
+    const std::string staged_log = files.write(o.log, sim::logCsv(log));
     // The plot script reads the staged log and writes the staged figure.
     if (!o.plot.empty()) view::plot("plot_rollout.py", {staged_log, files.temporary(o.plot)});
+  } else if (!o.plot.empty()) {
+    // The plot alone: its log goes to a temporary beside the figure, never kept (a file named
+    // after the plot, "P.csv", would be an output nobody asked for).
+    const ScratchFile scratch(temporaryFileFor(o.plot));
+    writeFileAtomic(scratch.path, sim::logCsv(log));
+    view::plot("plot_rollout.py", {scratch.path, files.temporary(o.plot)});
   }
   files.commit();
   std::cout << sim::outcomeLine(out) << " -> " << o.out << "\n";
@@ -170,7 +190,9 @@ void registerPlan(CLI::App& app) {
   sim->add_option("--out", s->out, "Outcome JSON");
   sim->add_option("--log", s->log, "Per-step log (CSV, at the reference rate)");
   sim->add_option("--plot", s->plot, "Plot of tracking error, gripper and object height (PNG)");
-  sim->add_option("--frames", s->frames, "Directory for rendered frames (approach, touch, lift)");
+  sim->add_option("--frames", s->frames,
+                  "Directory for rendered frames around the grasp (frame_*.ppm, replaced; it may "
+                  "hold none of the call's inputs)");
   sim->add_option("--batch", s->batch, "File listing 'trajectory [seed [outcome]]' per line");
   sim->add_option("--jobs", s->jobs, "Parallel rollouts for --batch (default: all cores)");
   sim->callback([s] { runSimulate(*s); });

@@ -17,7 +17,8 @@
 
 namespace talon::experiments {
 
-std::vector<RolloutJob> readRolloutList(const std::string& path, std::uint64_t default_seed) {
+std::vector<RolloutJob> readRolloutList(const std::string& path, std::uint64_t default_seed,
+                                        const std::vector<NamedPath>& call_inputs) {
   std::istringstream in(readFile(path));
   std::vector<RolloutJob> jobs;
   std::vector<int> lines;  // the list's line of each job
@@ -47,8 +48,10 @@ std::vector<RolloutJob> readRolloutList(const std::string& path, std::uint64_t d
     lines.push_back(number);
   }
   if (jobs.empty()) throw InputError(path + ": no trajectories listed");
-  // No outcome may replace the list or any listed trajectory, nor another line's outcome.
-  std::vector<NamedPath> written, read{{"--batch", path}};
+  // No outcome may replace the list, a listed trajectory, another line's outcome, nor any file
+  // the call reads (its settings and models).
+  std::vector<NamedPath> written, read = call_inputs;
+  read.push_back({"--batch", path});
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     written.push_back({fmt::format("{}: outcome of line {}", path, lines[i]), jobs[i].out});
     read.push_back({fmt::format("(trajectory of line {})", lines[i]), jobs[i].trajectory});

@@ -11,6 +11,7 @@
 #include "talon/core/checksum.h"
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
+#include "talon/core/json_error.h"
 
 namespace talon::learn {
 
@@ -114,7 +115,7 @@ SafeTensors SafeTensors::load(const std::string& path) {
   try {
     header = nlohmann::json::parse(bytes.substr(8, n));
   } catch (const nlohmann::json::exception& e) {
-    throw bad(std::string("header is not JSON: ") + e.what());
+    throw bad("header is not JSON: " + jsonError(e));
   }
   if (!header.is_object()) throw bad("header is not a JSON object");
   const std::size_t data0 = 8 + n;

@@ -8,6 +8,7 @@
 
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
+#include "talon/core/json_error.h"
 
 namespace talon::planner {
 
@@ -111,7 +112,7 @@ VecX readZ(const std::string& path, const traj::ZLayout& layout) {
   try {
     j = nlohmann::json::parse(readFile(path));
   } catch (const nlohmann::json::exception& e) {
-    throw InputError(path + ": not valid JSON (" + e.what() + ")");
+    throw InputError(path + ": not valid JSON (" + jsonError(e) + ")");
   }
   if (!j.is_object() || !j.contains("z") || !j["z"].is_array())
     throw InputError(path +

@@ -6,6 +6,7 @@
 
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
+#include "talon/core/json_error.h"
 
 namespace talon::planner {
 
@@ -192,7 +193,7 @@ TrajectoryFile readTrajectoryFile(const std::string& path, const Pipeline& pipel
   try {
     j = nlohmann::json::parse(readFile(path));
   } catch (const nlohmann::json::exception& e) {
-    refuse(path, std::string("not valid JSON (") + e.what() + ")");
+    refuse(path, "not valid JSON (" + jsonError(e) + ")");
   }
   if (!j.is_object() || !j.contains("format") || !j["format"].is_string() ||
       j["format"].get<std::string>() != "talon-trajectory")

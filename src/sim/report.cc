@@ -10,6 +10,7 @@
 
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
+#include "talon/core/json_error.h"
 #include "talon/core/parse.h"
 
 namespace talon::sim {
@@ -53,7 +54,7 @@ nlohmann::json readOutcomeFile(const std::string& path) {
   try {
     j = nlohmann::json::parse(readFile(path));
   } catch (const nlohmann::json::exception& e) {
-    throw InputError(path + ": not JSON (" + e.what() + ")");
+    throw InputError(path + ": not JSON (" + jsonError(e) + ")");
   }
   const auto typed = [&](const char* key, bool boolean) {
     return j.contains(key) && (boolean ? j[key].is_boolean() : j[key].is_string());
@@ -122,9 +123,13 @@ std::vector<LogRow> readLogCsv(const std::string& path) {
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (number == 1) {
+      // What the line holds is not quoted: the file may be anything (a user's secrets given
+      // by mistake).
       if (line != logCsvHeader())
-        refuse("not a rollout log of this version (talon simulate --log writes one); header: " +
-               line.substr(0, 80));
+        refuse(
+            fmt::format("not a rollout log of this version (talon simulate --log writes one): "
+                        "its first line is not the header of {} columns t,p_ref_x,...",
+                        kLogColumns));
       continue;
     }
     if (line.empty()) continue;

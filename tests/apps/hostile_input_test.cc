@@ -410,6 +410,57 @@ TEST_F(Planned, AnOutputNeverReplacesAnInputOrAnotherOutput) {
   EXPECT_FALSE(std::filesystem::exists(tmp.file("--plot")));
 }
 
+// The helper session's probe after the first fixes (docs/RELIABILITY.md, D1-D5): a batch
+// outcome over the call's settings file, the log a plot alone implied (P.csv), a plot name
+// without .png (matplotlib adds it), a frame over an input in the frames folder. (A default
+// settings file is an input through the same rule; the test does not aim at the repository's
+// own config/, which a regressed binary run against it would replace.)
+TEST_F(Planned, NoOutputReplacesASettingsFileAnImpliedFileOrAnInputAmongTheFrames) {
+  const TempDir tmp;
+  std::filesystem::copy_file(planned(), tmp.file("t.json"));
+  std::filesystem::copy_file(kSource + "/config/sim.yaml", tmp.file("s.yaml"));
+  const std::string sim_before = tmp.read("s.yaml");
+  tmp.write("b.txt", tmp.file("t.json") + " 1 " + tmp.file("s.yaml") + "\n");
+  expectInputError(run(inTemp("simulate --batch @/b.txt --sim @/s.yaml", tmp)),
+                   "never replaces an input", "batch outcome = --sim");
+  EXPECT_EQ(tmp.read("s.yaml"), sim_before);
+  // A plot alone writes no log beside it; a trajectory named like that log is untouched.
+  std::filesystem::copy_file(planned(), tmp.file("tt.png.csv"));
+  const std::string tt_before = tmp.read("tt.png.csv");
+  const CliRun plot = run(inTemp("simulate @/tt.png.csv --out @/o.json --plot @/tt.png", tmp), 120);
+  EXPECT_EQ(plot.exit_code, 0) << plot.out;
+  EXPECT_EQ(tmp.read("tt.png.csv"), tt_before);
+  EXPECT_TRUE(std::filesystem::exists(tmp.file("tt.png")));
+  for (const auto& entry : std::filesystem::directory_iterator(tmp.path()))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp."), std::string::npos)
+        << entry.path();  // no scratch left
+  expectInputError(
+      run(inTemp("plan --condition " + kCondition + " --out @/p.json --plot @/init", tmp)),
+      "give a .png file name", "--plot without .png");
+  std::filesystem::create_directory(tmp.file("fr"));
+  std::filesystem::copy_file(planned(), tmp.file("fr/frame_+00861.ppm"));
+  expectInputError(run(inTemp("simulate @/fr/frame_+00861.ppm --out @/o2.json --frames @/fr", tmp)),
+                   "holds the input", "frames folder holding the trajectory");
+  EXPECT_EQ(tmp.read("fr/frame_+00861.ppm"), tt_before);
+  EXPECT_FALSE(std::filesystem::exists(tmp.file("o2.json")));
+}
+
+// Errors about a file that is not what it should be never quote it (X1, X2 of the probe).
+TEST_F(Planned, ErrorsAboutAWrongFileDoNotQuoteIt) {
+  const TempDir tmp;
+  const std::string shadow = tmp.write("shadow", "root:$6$SECRETHASHabc:19000:0:99999:7:::\n");
+  const std::string secret = tmp.write("s.json", "{\"password\": \"hunter2-SECRET-VALUE\x01\"}");
+  for (const std::string& args :
+       {"view " + planned() + " --rollout " + shadow + " --out " + tmp.file("v.html"),
+        "simulate " + secret + " --out " + tmp.file("o.json"),
+        "view " + planned() + " --outcome " + secret + " --out " + tmp.file("v.html"),
+        "plan --condition " + kCondition + " --init " + secret + " --out " + tmp.file("p.json")}) {
+    const CliRun r = run(args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.out;
+    EXPECT_EQ(r.out.find("SECRET"), std::string::npos) << args << ": " << r.out;
+  }
+}
+
 // ------------------------------------------------------------------ trajectory files
 
 TEST_F(Planned, TrajectoryFilesThatWouldHangOrLieAreRefused) {
@@ -493,6 +544,12 @@ TEST(HostileNumbers, EveryNumericOptionIsStrict) {
       "sim export-mjcf --start 1e308,0,0 --out @/m.xml",
       "sim export-mjcf --start 0,0,-5 --out @/m.xml",
       "sim export-mjcf --start 0,0,0.2 --out @/m.xml",
+      // The probe's C2 / H1: counts of conditions that allocated 100 GB or ran unbounded.
+      "dataset offline --conditions 2000000000 --out @/d2.h5",
+      "bench plan --conditions 200000000",
+      "bench deploy --conditions 2000000000",
+      "calibrate --conditions 2000000000",
+      "plan --deploy --init heuristic --condition -1.5,0,0.5,1.5,0,0.5 --out @/o.json",
   };
   for (const char* args : bad) {
     const CliRun r = run(inTemp(args, tmp));

@@ -333,6 +333,20 @@ def test_python_values_are_taken_as_they_are(planner):
     assert planner.sample_conditions(seed=1, count=2).shape == (2, 6)
 
 
+def test_save_log_never_replaces_a_file_of_its_planner(tmp_path):
+    # The probe's D5: Rollout.save_log replaced the planner's own simulator file.
+    sim = tmp_path / "sim.yaml"
+    sim.write_text(open(os.path.join(talon.data_dir, "config", "sim.yaml")).read())
+    before = sim.read_text()
+    q = talon.Planner(sim=str(sim))
+    rollout = talon.simulate(q.plan(DEFAULT_C, init="heuristic"), seed=1)
+    with pytest.raises(talon.InputError, match="never replaces an input"):
+        rollout.save_log(str(sim))
+    assert sim.read_text() == before
+    rollout.save_log(str(tmp_path / "log.csv"))
+    assert (tmp_path / "log.csv").read_text().startswith("t,")
+
+
 def test_optimize_false_gives_the_initialization_as_it_is(planner):
     # Issue 22, first use: an edited z0 can be flown as given.
     z = planner.plan(DEFAULT_C).z.copy()

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "talon/core/file_io.h"
+
 #include "talon/deploy/session.h"
 
 namespace talon::experiments {
@@ -19,8 +21,11 @@ struct RolloutJob {
   std::string out;         ///< outcome file
 };
 
-/// Reads a list; lines without a seed get @p default_seed. Throws InputError naming the line.
-std::vector<RolloutJob> readRolloutList(const std::string& path, std::uint64_t default_seed);
+/// Reads a list; lines without a seed get @p default_seed. No outcome may be the list, a listed
+/// trajectory, another line's outcome or any of @p call_inputs (the call's settings and model
+/// files, given or default). Throws InputError naming the line.
+std::vector<RolloutJob> readRolloutList(const std::string& path, std::uint64_t default_seed,
+                                        const std::vector<NamedPath>& call_inputs = {});
 
 /// What flying a list did.
 struct RolloutListResult {
