@@ -1,6 +1,6 @@
 // Numbers given on the command line or in list files: talon::parseNumbers / parseVec3 /
 // parseReal / parseInteger / parseUnsigned (include/talon/core/parse.h) and the talon CLI's
-// parseCondition and splitList (apps/talon/cli_util.cc, compiled into this harness). The input
+// parseCondition (apps/talon/cli_util.cc, compiled into this harness) and splitList. The input
 // is one argument (cut at the first NUL byte, as argv would be). Whatever is accepted must
 // keep the documented promise: the right count of finite numbers, integers in range, and
 // integers that read back as the same decimal digits (no wrap-around, no hexadecimal).
@@ -74,7 +74,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const talon::scene::Condition c = talon::cli::parseCondition(text, "--condition");
     require(c.vector().allFinite(), "parseCondition: non-finite number accepted");
   });
-  for (const std::string& item : talon::cli::splitList(text))
+  for (const std::string& item : talon::splitList(text))
     require(!item.empty() && item.find(',') == std::string::npos, "splitList: bad item");
 
   expectInputErrorOr([&] {
