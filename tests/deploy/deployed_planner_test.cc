@@ -32,6 +32,9 @@ TEST_F(DeployedPlannerTest, AcceptsOrRetriesUpToTheCallLimit) {
   EXPECT_EQ(easy.calls(), 1);
   EXPECT_EQ(easy.chosen().plan.init.method, "online");
   EXPECT_TRUE(easy.chosen().rejection.empty());
+  // Each call optimizes the prediction (a PlanOptions brace list once turned this off).
+  EXPECT_NE(easy.chosen().plan.optimization.status, opt::SolveStatus::kNotOptimized);
+  EXPECT_GT(easy.chosen().plan.optimization.iterations, 0);
   EXPECT_GT(easy.timings.total_ms, 0.0);
   EXPECT_GE(easy.timings.total_ms, easy.timings.solve_ms + easy.timings.critic_ms);
 
