@@ -77,9 +77,14 @@ scene::Condition toCondition(const Vec6& c) {
 /// Real numbers: a numpy array or a sequence (a complex one is refused: numpy would drop its
 /// imaginary part).
 VecX realVector(const py::handle& value, const std::string& what) {
-  if (py::isinstance<py::array>(value) &&
-      py::reinterpret_borrow<py::array>(value).dtype().kind() == 'c')
-    throw InputError(what + ": complex numbers; give real numbers");
+  if (py::isinstance<py::array>(value)) {
+    const char kind = py::reinterpret_borrow<py::array>(value).dtype().kind();
+    if (kind == 'c') throw InputError(what + ": complex numbers; give real numbers");
+    if (kind == 'b') throw InputError(what + ": booleans; give real numbers");
+  } else if (py::isinstance<py::sequence>(value) && !py::isinstance<py::str>(value)) {
+    for (const py::handle item : py::reinterpret_borrow<py::sequence>(value))
+      if (py::isinstance<py::bool_>(item)) throw InputError(what + ": booleans; give real numbers");
+  }
   try {
     return value.cast<VecX>();
   } catch (const py::cast_error&) {
@@ -195,10 +200,8 @@ PlanOutput plan(const std::shared_ptr<const Planner>& self, const py::object& co
     if (name.empty()) throw InputError("init: give 'prior', 'heuristic', a file or z0");
     spec = deploy::InitSpec::parse(name);
   } else {
-    // numpy would drop a complex z0's imaginary part in the cast below.
-    if (py::isinstance<py::array>(init) && py::array(init).dtype().kind() == 'c')
-      throw InputError("init: z0 is complex; give real numbers");
-    const VecX z0 = init.cast<VecX>();
+    // Real numbers only (numpy would drop a complex z0's imaginary part, booleans become 0 / 1).
+    const VecX z0 = realVector(init, "init: z0");
     if (z0.size() != pipeline.layout().size())
       throw InputError(fmt::format("init: z0 has {} entries, this planner's layout needs {}",
                                    z0.size(), pipeline.layout().size()));

@@ -62,6 +62,15 @@ YAML::Node parseMapping(const std::string& text, const std::string& source,
                         bool allow_empty = true) {
   YAML::Node node;
   try {
+    // One document: yaml-cpp's Load reads the first and ignores any after a "---".
+    const std::vector<YAML::Node> documents = YAML::LoadAll(text);
+    int held = 0;
+    for (const YAML::Node& d : documents)
+      held += d.IsNull() ? 0 : 1;
+    if (held > 1)
+      throw ConfigError(
+          fmt::format("{}: holds {} YAML documents (separated by '---'); a settings file is one",
+                      source, held));
     node = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(fmt::format("{}: malformed YAML: {}", source, e.what()));

@@ -67,6 +67,8 @@ TrajectoryPrior TrajectoryPrior::load(const std::string& path) {
   };
   if (meta("format") != "talon-prior-1")
     throw InputError(path + ": not a Talon trajectory prior (format '" + meta("format") + "')");
+  if (const auto a = st.metadata.find("activation"); a != st.metadata.end() && a->second != "relu")
+    throw InputError(path + ": its activation metadata is not the prior's relu");
   const std::vector<int> sizes = parseArchitecture(meta("architecture"));
   if (sizes.size() < 2 || sizes.front() != 6)
     throw InputError(fmt::format("{}: architecture {} does not map the 6 condition numbers", path,

@@ -321,12 +321,24 @@ TEST(HostileConfig, EmptyDuplicateAndImplausibleFilesAreRefused) {
       "platform.mass_kg", "1e308 kg");
   expectInputError(run(plan + " --robot " + tmp.write("hex.yaml", "platform:\n  mass_kg: 0x10\n")),
                    "decimal number", "hex in YAML");
+  // The second probe: a second YAML document was ignored; a tau_J that passes every plan.
+  expectInputError(
+      run(plan + " --robot " +
+          tmp.write("two.yaml", "platform:\n  mass_kg: 1.8\n---\nplatform:\n  mass_kg: 3\n")),
+      "holds 2 YAML documents", "second document");
   // An optimizer file without its calibration has no pass test.
   std::ifstream in(kSource + "/config/optimizer.yaml");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   text = text.substr(0, text.find("calibration:"));
   expectInputError(run(plan + " --optimizer " + tmp.write("uncal.yaml", text)), "tau_J",
                    "no calibration");
+  std::ifstream full_in(kSource + "/config/optimizer.yaml");
+  std::string full((std::istreambuf_iterator<char>(full_in)), std::istreambuf_iterator<char>());
+  const std::size_t tau = full.find("tau_J:");
+  ASSERT_NE(tau, std::string::npos);
+  full = full.substr(0, tau) + "tau_J: 1e308" + full.substr(full.find('\n', tau));
+  expectInputError(run(plan + " --optimizer " + tmp.write("lax.yaml", full)), "must be <= 1e+06",
+                   "tau_J 1e308");
   EXPECT_FALSE(std::filesystem::exists(tmp.file("o.json")));
 }
 

@@ -346,6 +346,13 @@ TEST_F(CriticTest, ForgedShapesAndRangesAreRefusedBeforeUse) {
   e = forged("huge_mean.safetensors",
              [](learn::SafeTensors* st) { st->tensors.at("features.mean").values[0] = 1e30; });
   EXPECT_TRUE(has(e, "'features.mean' entry 0")) << e;
+  // The second probe: three members stored under a "2", another activation.
+  e = forged("fewer_members.safetensors",
+             [](learn::SafeTensors* st) { st->metadata["members"] = "2"; });
+  EXPECT_TRUE(has(e, "holds more members than its metadata's 2")) << e;
+  e = forged("relu.safetensors",
+             [](learn::SafeTensors* st) { st->metadata["activation"] = "relu"; });
+  EXPECT_TRUE(has(e, "activation metadata is not the critic's layernorm-silu")) << e;
   for (const char* tau : {"1e308", "0.5", "-1e4"}) {
     e = forged("tau.safetensors", [&](learn::SafeTensors* st) { st->metadata["tau_eac"] = tau; });
     EXPECT_TRUE(has(e, "tau_eac")) << tau << ": " << e;

@@ -326,6 +326,11 @@ def test_python_values_are_taken_as_they_are(planner):
     z = planner.plan(DEFAULT_C).z
     with pytest.raises(talon.InputError, match="complex"):
         planner.plan(DEFAULT_C, init=z.astype(complex))
+    # Booleans are not numbers (the second probe: they were taken as 0 / 1).
+    with pytest.raises(talon.InputError, match="booleans"):
+        planner.plan([True] * 6)
+    with pytest.raises(talon.InputError, match="booleans"):
+        planner.plan(DEFAULT_C, init=z.astype(bool))
     with pytest.raises(talon.InputError, match="finite"):
         planner.condition([float("nan")] * 3, [1.0, 0.0, 1.0])
     with pytest.raises(talon.InputError, match="integer"):
