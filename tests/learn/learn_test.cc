@@ -212,6 +212,10 @@ TEST(PriorFile, ForgedShapesRangesAndHeadersAreRefused) {
               st->metadata["architecture"] = "6-16-36-";
             }).find("is not like"),
             std::string::npos);
+  EXPECT_NE(forged([](SafeTensors* st) {
+              st->metadata["activation"] = "tanh";
+            }).find("activation metadata is not the prior's relu"),
+            std::string::npos);
   // A header edited by hand: a fractional size, a negative offset.
   const std::string bytes = tmp.read("good.safetensors");
   std::uint64_t n = 0;
