@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -28,6 +29,34 @@ bool isSettingsName(const std::string& key) {
   for (const char ch : key)
     if (!letter(ch) && !(ch >= '0' && ch <= '9')) return false;
   return true;
+}
+
+// The line (1-based) where a second YAML document starts, or 0: yaml-cpp's Load reads the first
+// document and ignores the rest, and its LoadAll can loop without end on malformed input (",\n["
+// ran for minutes, found by fuzzing), so the document markers are found here. A "---" or "..."
+// line ends what came before; content after one that followed content is a second document.
+int secondDocumentLine(const std::string& text) {
+  bool content = false, ended = false;
+  int number = 0;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t stop = std::min(text.find('\n', start), text.size());
+    std::string line = text.substr(start, stop - start);
+    start = stop + 1;
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const bool marker = (line.rfind("---", 0) == 0 || line.rfind("...", 0) == 0) &&
+                        (line.size() == 3 || line[3] == ' ' || line[3] == '\t');
+    if (marker) {
+      ended = ended || content;
+      continue;
+    }
+    const std::size_t first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#') continue;
+    if (ended) return number;
+    content = true;
+  }
+  return 0;
 }
 
 // yaml-cpp keeps the first of two equal keys; a second one is almost always an edit that the
@@ -62,15 +91,6 @@ YAML::Node parseMapping(const std::string& text, const std::string& source,
                         bool allow_empty = true) {
   YAML::Node node;
   try {
-    // One document: yaml-cpp's Load reads the first and ignores any after a "---".
-    const std::vector<YAML::Node> documents = YAML::LoadAll(text);
-    int held = 0;
-    for (const YAML::Node& d : documents)
-      held += d.IsNull() ? 0 : 1;
-    if (held > 1)
-      throw ConfigError(
-          fmt::format("{}: holds {} YAML documents (separated by '---'); a settings file is one",
-                      source, held));
     node = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(fmt::format("{}: malformed YAML: {}", source, e.what()));
@@ -80,6 +100,10 @@ YAML::Node parseMapping(const std::string& text, const std::string& source,
   if (node.IsNull() && !allow_empty)
     throw ConfigError(source + ": holds no settings (expected a YAML mapping of settings)");
   if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);
+  if (const int line = secondDocumentLine(text); line > 0)
+    throw ConfigError(fmt::format(
+        "{}: line {}: a second YAML document (after '---' or '...'); a settings file is one",
+        source, line));
   if (!node.IsMap())
     throw ConfigError(fmt::format("{}: expected a YAML mapping at top level", source));
   refuseDuplicateKeys(node, source);

@@ -325,7 +325,7 @@ TEST(HostileConfig, EmptyDuplicateAndImplausibleFilesAreRefused) {
   expectInputError(
       run(plan + " --robot " +
           tmp.write("two.yaml", "platform:\n  mass_kg: 1.8\n---\nplatform:\n  mass_kg: 3\n")),
-      "holds 2 YAML documents", "second document");
+      "line 4: a second YAML document", "second document");
   // An optimizer file without its calibration has no pass test.
   std::ifstream in(kSource + "/config/optimizer.yaml");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -80,6 +80,23 @@ TEST(YamlReader, ErrorsNameFileAndField) {
   EXPECT_EQ(not_int, "f.yaml: n: expected an integer, got 2.5");
 }
 
+// One document per settings file. The inputs libFuzzer found that made yaml-cpp's LoadAll loop
+// for minutes (fuzz/corpus/sim_yaml/, heuristic_yaml/) are refused at once.
+TEST(YamlReader, ASecondDocumentIsRefusedWithoutLoadingAll) {
+  EXPECT_EQ(configErrorOf([] { YamlReader::fromString("a: 1\n---\nb: 2\n", "two.yaml"); }),
+            "two.yaml: line 3: a second YAML document (after '---' or '...'); a settings file is "
+            "one");
+  EXPECT_NE(configErrorOf([] {
+              YamlReader::fromString("a: 1\n...\nb: 2\n", "end.yaml");
+            }).find("line 3: a second YAML document"),
+            std::string::npos);
+  // A leading document start, a trailing marker and comments are one document.
+  EXPECT_NO_THROW(YamlReader::fromString("# settings\n---\na: 1\n...\n# end\n", "one.yaml"));
+  // The fuzzer's input holds no document yaml-cpp's Load can read: an empty reader, at once
+  // (a file of it is refused as holding no settings; CLI: talon config show sim --file ...).
+  EXPECT_NO_THROW(YamlReader::fromString(",\n[", "hang.yaml").finish());
+}
+
 TEST(FieldCheck, MessagesNameTheField) {
   const FieldCheck check("robot.yaml", "delta.");
   EXPECT_EQ(configErrorOf([&] { check.positive("upper_arm_m", -1.0); }),
