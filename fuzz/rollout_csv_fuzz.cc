@@ -19,8 +19,8 @@ const talon::traj::SampledTrajectory* reference = nullptr;
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   static const talon::planner::Pipeline pipeline = talon::planner::Pipeline::load();
-  static const talon::planner::TrajectoryFile file = talon::fuzz::seedTrajectory(
-      pipeline, talon::fuzz::inputFolder() + "/seed-trajectory.json");
+  static const talon::planner::TrajectoryFile file =
+      talon::fuzz::seedTrajectory(pipeline, talon::fuzz::inputFolder() + "/seed-trajectory.json");
   reference = &file.reference;
   return 0;
 }

@@ -177,8 +177,8 @@ TEST(CliPlan, NoOptimizeWritesAnEditedTrajectoryAsItIs) {
   EXPECT_EQ(flown.exit_code, 0) << flown.out;
   // Without --no-optimize the same file is optimized (away from the edit); with --deploy the
   // flag is refused.
-  const CliRun optimized = run("plan " + c + " --init " + tmp.file("edited.json") + " --out " +
-                               tmp.file("o2.json"));
+  const CliRun optimized =
+      run("plan " + c + " --init " + tmp.file("edited.json") + " --out " + tmp.file("o2.json"));
   ASSERT_EQ(optimized.exit_code, 0) << optimized.out;
   std::ifstream o2(tmp.file("o2.json"));
   EXPECT_NE(nlohmann::json::parse(o2)["status"], "not_optimized");
