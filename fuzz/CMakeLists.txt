@@ -3,6 +3,7 @@
 
 add_library(talon_fuzz_support STATIC support/fuzz_input.cc)
 target_include_directories(talon_fuzz_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(talon_fuzz_support PUBLIC talon::core)
 # The one real plan of the seeds and of the harnesses that need its trajectory.
 add_library(talon_fuzz_seed_plan STATIC support/seed_plan.cc)
 target_link_libraries(talon_fuzz_seed_plan PUBLIC talon_fuzz_support talon::planner)

@@ -16,31 +16,24 @@
 constexpr int kAttempts = 3;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  std::string bytes(reinterpret_cast<const char*>(data), size);
-  for (int attempt = 0; attempt < kAttempts; ++attempt) {
-    const std::string path = talon::fuzz::writeInput(
-        reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), "critic.safetensors");
-    try {
-      const talon::critic::Critic critic = talon::critic::Critic::load(path);
-      const int n = critic.inputSize();
-      talon::fuzz::require(n > 0 && critic.featureStd().size() == n, "critic of no input size");
-      talon::VecX psi(n);
-      for (int i = 0; i < n; ++i)  // near the training mean, as a real plan's features are
-        psi[i] = critic.featureMean()[i] + 0.5 * critic.featureStd()[i] * std::sin(1.0 + i);
-      const talon::critic::ScoreSettings score;
-      const talon::critic::CriticEvaluation e = critic.evaluate(psi, score, true);
-      talon::fuzz::require(std::isfinite(e.score), "accepted critic gave a non-finite score");
-      talon::fuzz::require(e.energy_gradient.size() == n && e.energy_gradient.allFinite(),
-                           "accepted critic gave a non-finite gradient");
-      try {
-        talon::fuzz::require(std::isfinite(critic.threshold(score)),
-                             "accepted critic with a non-finite threshold");
-      } catch (const talon::InputError&) {  // uncalibrated under settings that need one
-      }
-      return 0;
-    } catch (const talon::InputError& e) {
-      if (!talon::fuzz::fixChecksum(&bytes, e.what())) return 0;
-    }
-  }
+  talon::fuzz::loadResealing(
+      data, size, "critic.safetensors", kAttempts, true, [](const std::string& path) {
+        const talon::critic::Critic critic = talon::critic::Critic::load(path);
+        const int n = critic.inputSize();
+        talon::fuzz::require(n > 0 && critic.featureStd().size() == n, "critic of no input size");
+        talon::VecX psi(n);
+        for (int i = 0; i < n; ++i)  // near the training mean, as a real plan's features are
+          psi[i] = critic.featureMean()[i] + 0.5 * critic.featureStd()[i] * std::sin(1.0 + i);
+        const talon::critic::ScoreSettings score;
+        const talon::critic::CriticEvaluation e = critic.evaluate(psi, score, true);
+        talon::fuzz::require(std::isfinite(e.score), "accepted critic gave a non-finite score");
+        talon::fuzz::require(e.energy_gradient.size() == n && e.energy_gradient.allFinite(),
+                             "accepted critic gave a non-finite gradient");
+        try {
+          talon::fuzz::require(std::isfinite(critic.threshold(score)),
+                               "accepted critic with a non-finite threshold");
+        } catch (const talon::InputError&) {  // uncalibrated under settings that need one
+        }
+      });
   return 0;
 }

@@ -31,25 +31,19 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 constexpr int kAttempts = 4;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  std::string bytes(reinterpret_cast<const char*>(data), size);
-  // Further tries with the file seal and the checksum attribute made to match.
-  for (int attempt = 0; attempt < kAttempts; ++attempt) {
-    const std::string path = talon::fuzz::writeInput(
-        reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), "dataset.h5");
-    try {
-      const talon::learn::TrajectoryDataset d = talon::learn::TrajectoryDataset::load(path);
-      const auto n = d.c.rows();
-      talon::fuzz::require(d.c.cols() == 6, "dataset loaded with c not N x 6");
-      talon::fuzz::require(d.z0.rows() == n && d.u_star.rows() == n && d.objective.size() == n &&
-                               d.iterations.size() == n,
-                           "dataset loaded with arrays of different lengths");
-      talon::fuzz::require(d.z0.cols() == d.u_star.cols(),
-                           "dataset loaded with z0, u_star widths differ");
-      (void)d.hash();
-      return 0;
-    } catch (const talon::InputError& e) {
-      if (!forge || !talon::fuzz::fixChecksum(&bytes, e.what())) return 0;
-    }
-  }
+  // With TALON_FUZZ_FORGE=1, further tries with the file seal and the checksum attribute made
+  // to match.
+  talon::fuzz::loadResealing(
+      data, size, "dataset.h5", kAttempts, forge, [](const std::string& path) {
+        const talon::learn::TrajectoryDataset d = talon::learn::TrajectoryDataset::load(path);
+        const auto n = d.c.rows();
+        talon::fuzz::require(d.c.cols() == 6, "dataset loaded with c not N x 6");
+        talon::fuzz::require(d.z0.rows() == n && d.u_star.rows() == n && d.objective.size() == n &&
+                                 d.iterations.size() == n,
+                             "dataset loaded with arrays of different lengths");
+        talon::fuzz::require(d.z0.cols() == d.u_star.cols(),
+                             "dataset loaded with z0, u_star widths differ");
+        (void)d.hash();
+      });
   return 0;
 }

@@ -26,21 +26,13 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 constexpr int kAttempts = 4;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  std::string bytes(reinterpret_cast<const char*>(data), size);
-  // Further tries with the checksum made to match, to reach the model checks behind it.
-  for (int attempt = 0; attempt < kAttempts; ++attempt) {
-    const std::string path = talon::fuzz::writeInput(
-        reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), "prior.safetensors");
-    try {
-      const talon::planner::PriorInitializer init(path, layout);
-      const talon::planner::InitResult r = init.initialize(
-          talon::scene::Condition::fromVector(talon::Vec6(-1.5, 0.2, 0.5, 1.5, -0.3, 0.4)));
-      talon::fuzz::require(!r.ok || r.z.size() == layout.size(),
-                           "prior gave a z of the wrong size");
-      return 0;
-    } catch (const talon::InputError& e) {
-      if (!talon::fuzz::fixChecksum(&bytes, e.what())) return 0;
-    }
-  }
+  talon::fuzz::loadResealing(
+      data, size, "prior.safetensors", kAttempts, true, [](const std::string& path) {
+        const talon::planner::PriorInitializer init(path, layout);
+        const talon::planner::InitResult r = init.initialize(
+            talon::scene::Condition::fromVector(talon::Vec6(-1.5, 0.2, 0.5, 1.5, -0.3, 0.4)));
+        talon::fuzz::require(!r.ok || r.z.size() == layout.size(),
+                             "prior gave a z of the wrong size");
+      });
   return 0;
 }

@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <vector>
 
+#include "talon/core/error.h"
+
 namespace talon::fuzz {
 
 namespace {
@@ -94,6 +96,21 @@ bool fixChecksum(std::string* bytes, const std::string& message) {
 void violated(const std::string& what) {
   std::fprintf(stderr, "fuzz: invariant violated: %s\n", what.c_str());
   std::abort();
+}
+
+void loadResealing(const std::uint8_t* data, std::size_t size, const std::string& name,
+                   int attempts, bool reseal, const std::function<void(const std::string&)>& load) {
+  std::string bytes(reinterpret_cast<const char*>(data), size);
+  for (int attempt = 0; attempt < attempts; ++attempt) {
+    const std::string path =
+        writeInput(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), name);
+    try {
+      load(path);
+      return;
+    } catch (const InputError& e) {
+      if (!reseal || !fixChecksum(&bytes, e.what())) return;
+    }
+  }
 }
 
 }  // namespace talon::fuzz

@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 
 namespace talon::fuzz {
@@ -26,6 +27,13 @@ std::string writeInput(const std::uint8_t* data, std::size_t size, const std::st
 /// Callers allow a few rounds: datasets have a file seal and a checksum attribute, and fixing
 /// the attribute changes the sealed bytes.
 bool fixChecksum(std::string* bytes, const std::string& message);
+
+/// Writes the input to "<process folder>/<name>" and calls @p load with its path; when @p load
+/// refuses it with an InputError that fixChecksum can correct (and @p reseal), writes the
+/// corrected bytes and calls @p load again, up to @p attempts loads in all. Any other exception
+/// escapes (a finding).
+void loadResealing(const std::uint8_t* data, std::size_t size, const std::string& name,
+                   int attempts, bool reseal, const std::function<void(const std::string&)>& load);
 
 /// The process folder (created on first use).
 const std::string& inputFolder();
