@@ -247,8 +247,16 @@ MatX Reader::matrix(const std::string& name_text, int cols) const {
 }
 
 std::map<std::string, std::string> Reader::attributes() const {
+  // libhdf5 1.10 lists attributes by first decoding them all into a table; when one of them
+  // cannot be decoded it frees the table's uninitialised entries (H5A__attr_release_table,
+  // seen by valgrind), and a forged file (a flipped byte, re-sealed) crashed `train critic`.
+  // H5Aexists decodes every attribute message one by one without that table and fails
+  // cleanly, so it runs first with a name that no file has.
+  if (H5Aexists(file_, "talon: no attribute has this name") != 0)
+    throw InputError(path_ + ": its attributes cannot be read (corrupt file?)");
   std::map<std::string, std::string> attrs;
-  H5Aiterate2(file_, H5_INDEX_NAME, H5_ITER_INC, nullptr, collectAttribute, &attrs);
+  if (H5Aiterate2(file_, H5_INDEX_NAME, H5_ITER_INC, nullptr, collectAttribute, &attrs) < 0)
+    throw InputError(path_ + ": its attributes cannot be read (corrupt file?)");
   return attrs;
 }
 

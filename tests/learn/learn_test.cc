@@ -1,3 +1,4 @@
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "temp_dir.h"
@@ -6,9 +7,11 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <limits>
 
 #include "finite_difference.h"
+#include "talon/core/checksum.h"
 #include "talon/core/error.h"
 #include "talon/core/rng.h"
 #include "talon/learn/dataset.h"
@@ -263,6 +266,60 @@ TEST(Dataset, NonIntegralIterationCountsAreRefused) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("row 1 of 'iterations'"), std::string::npos) << e.what();
   }
+}
+
+// Rewrites the seal of the Talon HDF5 image @p bytes (tag, checksum of every byte after the
+// 512-byte user block), as a forger would after editing it.
+void reseal(std::string* bytes, const std::string& tag) {
+  Checksum sum;
+  sum.add(bytes->data() + 512, bytes->size() - 512);
+  std::string head = tag + " " + sum.hex() + "\n";
+  head.resize(512, '\0');
+  bytes->replace(0, 512, head);
+}
+
+// Stop 31 (issue 22, probe C1): a label file with one byte flipped and the seal rewritten made
+// libhdf5 free uninitialised memory while listing its attributes (`train critic` exited 139 at 9
+// of 100 offsets). Every byte of a small file with many attributes is flipped in turn, re-sealed
+// and read: each read gives the arrays and attributes or an InputError, never a crash.
+TEST(Hdf5File, ForgedAttributesAreRefusedNotCrashed) {
+  const test::TempDir tmp;
+  const std::string path = tmp.file("forged.h5");
+  const MatX a = MatX::Constant(4, 3, 0.25);
+  std::map<std::string, std::string> attrs;
+  for (int k = 0; k < 19; ++k)
+    attrs[fmt::format("attribute_{:02d}", k)] = std::string(8 + k, static_cast<char>('a' + k));
+  hdf5::write(path, "talon-test", {{"a", &a}}, attrs);
+  std::string image;
+  {
+    std::ifstream in(path, std::ios::binary);
+    image.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  ASSERT_GT(image.size(), 1024u);
+  int refused = 0, read = 0;
+  for (std::size_t at = 512; at < image.size(); ++at) {
+    for (const unsigned char flip : {0x01u, 0xffu}) {
+      std::string forged = image;
+      forged[at] = static_cast<char>(forged[at] ^ flip);
+      reseal(&forged, "talon-test");
+      {
+        std::ofstream out(path, std::ios::binary | std::ios::trunc);
+        out.write(forged.data(), static_cast<std::streamsize>(forged.size()));
+      }
+      try {
+        const hdf5::Reader file(path, "talon-test", "");
+        (void)file.attributes();
+        (void)file.matrix("a", 3);
+        ++read;
+      } catch (const InputError&) {
+        ++refused;
+      }
+    }
+  }
+  // Most flips land in padding or values and still read; some are refused. (A crash ends the
+  // test program, which fails the test.)
+  EXPECT_GT(read, 0);
+  EXPECT_GT(refused, 0);
 }
 
 TEST(Dataset, Hdf5RoundTrip) {
