@@ -113,7 +113,7 @@ SafeTensors SafeTensors::load(const std::string& path) {
   if (n > bytes.size() - 8) throw bad("header length beyond the end of the file");
   nlohmann::json header;
   try {
-    header = nlohmann::json::parse(bytes.substr(8, n));
+    header = parseJson(std::string_view(bytes).substr(8, n));
   } catch (const nlohmann::json::exception& e) {
     throw bad("header is not JSON: " + jsonError(e));
   }

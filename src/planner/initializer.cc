@@ -110,7 +110,7 @@ namespace {
 VecX readZ(const std::string& path, const traj::ZLayout& layout) {
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(readFile(path));
+    j = parseJson(readFile(path));
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path + ": not valid JSON (" + jsonError(e) + ")");
   }

@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
@@ -191,7 +193,7 @@ void writeTrajectoryFile(const std::string& path, const Pipeline& pipeline, cons
 TrajectoryFile readTrajectoryFile(const std::string& path, const Pipeline& pipeline) {
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(readFile(path));
+    j = parseJson(readFile(path));
   } catch (const nlohmann::json::exception& e) {
     refuse(path, "not valid JSON (" + jsonError(e) + ")");
   }
@@ -262,6 +264,35 @@ TrajectoryFile readTrajectoryFile(const std::string& path, const Pipeline& pipel
                                  field.key, k, (stored - (*field.derived)[k]).norm()));
     }
   }
+  // The rest of what condition + z give is read by plots and scripts: it must be theirs too.
+  const nlohmann::json& t = member(s, path, "t");
+  if (!t.is_array() || static_cast<int>(t.size()) != f.reference.size())
+    refuse(path, fmt::format("samples.t has {} entries, z gives {}: the file was edited",
+                             t.is_array() ? t.size() : 0, f.reference.size()));
+  const VecX times = numbers(t, path, "samples.t", f.reference.size());
+  for (int k = 0; k < f.reference.size(); ++k)
+    if (!(std::abs(times[k] - std::min(f.reference.time(k), f.reference.duration())) <= kTolerance))
+      refuse(path,
+             fmt::format("samples.t[{}] is not the time of sample {}: the file was edited", k, k));
+  const auto integer = [&](const char* key, int derived) {
+    const nlohmann::json& v = member(j, path, key);
+    if (!v.is_number_integer() || v.get<long long>() != derived)
+      refuse(path, fmt::format("\"{}\" is not {}, the value of this trajectory: the file was "
+                               "edited (replan it with talon plan)",
+                               key, derived));
+  };
+  integer("pieces", layout.pieces());
+  integer("grasp_waypoint", layout.graspWaypoint());
+  const opt::Endpoints ends = pipeline.model().endpoints(f.condition);
+  const std::pair<const char*, Vec3> points[] = {{"start_W", ends.start_W},
+                                                 {"end_W", ends.end_W},
+                                                 {"grasp_point_W", pipeline.model().graspPoint()}};
+  for (const auto& [key, derived] : points)
+    if (!((Vec3(numbers(member(j, path, key), path, key, 3)) - derived).cwiseAbs().maxCoeff() <=
+          kTolerance))
+      refuse(path, fmt::format("\"{}\" is not the point of this condition: the file was edited "
+                               "(replan it with talon plan)",
+                               key));
   return f;
 }
 

@@ -52,7 +52,7 @@ std::string outcomeLine(const Outcome& o) {
 nlohmann::json readOutcomeFile(const std::string& path) {
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(readFile(path));
+    j = parseJson(readFile(path));
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path + ": not JSON (" + jsonError(e) + ")");
   }

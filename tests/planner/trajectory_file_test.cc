@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
@@ -90,6 +91,52 @@ TEST_F(TrajectoryFileTest, RefusesEditedFiles) {
   text["z"][3] = "x";
   EXPECT_NE(refusal(text).find("\"z\"[3] is not a number"), std::string::npos);
   EXPECT_EQ(refusal(j), "");
+}
+
+// Stop 31 (issue 22, probe silent accepts): every field condition + z give is checked, not
+// only the samples a command flies, since plots and scripts read the others; and a key written
+// twice (nlohmann keeps the last) is refused. Each of these files used to be read.
+TEST_F(TrajectoryFileTest, RefusesEveryEditedDerivedFieldAndRepeatedKeys) {
+  const std::string text = readFile(written());
+  const nlohmann::json j = nlohmann::json::parse(text);
+  const auto edited = [&](const std::function<void(nlohmann::json*)>& edit) {
+    nlohmann::json e = j;
+    edit(&e);
+    return refusal(e);
+  };
+  EXPECT_NE(edited([](nlohmann::json* e) {
+              (*e)["grasp_waypoint"] = 9;
+            }).find("\"grasp_waypoint\" is not"),
+            std::string::npos);
+  EXPECT_NE(edited([](nlohmann::json* e) { (*e)["pieces"] = "6"; }).find("\"pieces\" is not"),
+            std::string::npos);
+  EXPECT_NE(edited([](nlohmann::json* e) {
+              (*e)["start_W"][2] = 5.0;
+            }).find("\"start_W\" is not the point"),
+            std::string::npos);
+  EXPECT_NE(edited([](nlohmann::json* e) {
+              (*e)["grasp_point_W"][0] = (*e)["grasp_point_W"][0].get<double>() + 0.1;
+            }).find("\"grasp_point_W\" is not the point"),
+            std::string::npos);
+  EXPECT_NE(edited([](nlohmann::json* e) { (*e)["samples"]["t"].erase(0); }).find("samples.t has"),
+            std::string::npos);
+  EXPECT_NE(edited([](nlohmann::json* e) {
+              (*e)["samples"]["t"][7] = 0.5;
+            }).find("samples.t[7] is not the time"),
+            std::string::npos);
+  // A second "grasp_waypoint" key after the first (the text itself: a json object cannot hold
+  // it twice).
+  const std::size_t at = text.find("\"grasp_waypoint\"");
+  ASSERT_NE(at, std::string::npos);
+  const std::string path = (dir_ / "twice.json").string();
+  writeFileAtomic(path, text.substr(0, at) + "\"grasp_waypoint\": 9,\n " + text.substr(at));
+  try {
+    readTrajectoryFile(path, *pipeline_);
+    ADD_FAILURE() << "a file with a key twice was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("an object has the same key twice"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

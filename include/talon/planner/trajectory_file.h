@@ -48,8 +48,10 @@ struct TrajectoryFile {
 
 /// Reads @p path for @p pipeline: checks format, version, sizes and finiteness, that it was
 /// planned in the pipeline's scene (its "scene" geometry is the pipeline's), rebuilds the
-/// trajectory from condition + z and compares it with the stored samples. Throws InputError
-/// naming the file and the problem.
+/// trajectory from condition + z and compares it with the stored samples and with every other
+/// field they give (durations, grasp time, samples.t, pieces, grasp_waypoint, start_W, end_W,
+/// grasp_point_W); an object with a key twice is refused. Throws InputError naming the file and
+/// the problem.
 TrajectoryFile readTrajectoryFile(const std::string& path, const Pipeline& pipeline);
 
 }  // namespace talon::planner
