@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <limits>
 
 #include "talon/core/config.h"
@@ -57,6 +58,28 @@ void Scene::validate() const {
   ConditionRanges::schema().check(root.nested("conditions"), conditions);
   root.require(object.center_W_m.z() - 0.5 * object.size_m.z() >= ground_z_m - 1e-9, "object",
                "the object is below the ground");
+  // The object rests on a support (the ground, or the top of a table under its centre) and no
+  // table reaches into it: a floating object or one inside a table is a mistyped scene, and the
+  // simulator would drop it or throw it out of the table before the flight starts.
+  const Vec3 half = 0.5 * object.size_m;
+  const double bottom = object.center_W_m.z() - half.z();
+  bool supported = std::abs(bottom - ground_z_m) <= kRestToleranceM;
+  for (std::size_t i = 0; i < tables.size(); ++i) {
+    const Primitive& t = tables[i];
+    const Vec3 gap = (object.center_W_m - t.center_W_m).cwiseAbs() - half - t.half_extents_m;
+    root.require(
+        gap.maxCoeff() >= -kRestToleranceM, "object",
+        fmt::format("the object is inside tables[{}] (by {:.1f} mm)", i, -1e3 * gap.maxCoeff()));
+    const bool over = ((object.center_W_m - t.center_W_m).head<2>().cwiseAbs().array() <=
+                       t.half_extents_m.head<2>().array())
+                          .all();
+    if (over && std::abs(bottom - t.topZ()) <= kRestToleranceM) supported = true;
+  }
+  root.require(supported, "object",
+               fmt::format("the object does not rest on the ground or a table top (its bottom "
+                           "face is at z = {:.3f} m; a table under its centre or the ground must "
+                           "be there, within {:.0f} mm)",
+                           bottom, 1e3 * kRestToleranceM));
 }
 
 namespace {

@@ -146,8 +146,36 @@ TEST(Scene, BadFilesNameTheField) {
   EXPECT_THROW(loadScene("/nonexistent/scene.yaml"), ConfigError);
 }
 
+// The default scene's table (a scene file without "tables" has none).
+constexpr const char* kTable =
+    "tables:\n  - {center_W_m: [0, 0, 0.375], size_m: [0.6, 0.6, 0.75]}\n";
+
+// Stop 31 (issue 22, probes 392-393): an object floating above the table or sunk into it was
+// loaded (and the plan then failed without naming the scene); it must rest on a support.
+TEST(Scene, TheObjectMustRestOnTheGroundOrATableTop) {
+  auto message = [](const std::string& object) {
+    try {
+      loadScene(writeTemp(std::string(kTable) + "object:\n" + object));
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(
+      message("  center_W_m: [0.0, 0.0, 5.0]\n").find("does not rest on the ground or a table"),
+      std::string::npos);
+  EXPECT_NE(message("  center_W_m: [0.0, 0.0, 0.70]\n").find("the object is inside tables[0]"),
+            std::string::npos);
+  // Beside the table at table height: not over its top.
+  EXPECT_NE(message("  center_W_m: [1.0, 0.0, 0.79]\n").find("does not rest"), std::string::npos);
+  // On the ground beside the table, and on the table within the tolerance, it rests.
+  EXPECT_EQ(message("  center_W_m: [1.0, 0.0, 0.04]\n"), "");
+  EXPECT_EQ(message("  center_W_m: [0.25, -0.2, 0.7905]\n"), "");
+}
+
 TEST(Scene, ObstaclesLoad) {
   const Scene s = loadScene(writeTemp(
+      std::string(kTable) +
       "obstacles:\n  - {type: cylinder, center_W_m: [1, 0, 1], radius_m: 0.1, height_m: 2}\n"
       "  - {type: sphere, center_W_m: [0, 1, 1], radius_m: 0.2}\n  - {center_W_m: [0, -1, 1], "
       "size_m: [0.2, 0.2, 0.2]}\n"));

@@ -86,6 +86,10 @@ struct ConditionRanges {
   bool through() const { return family == ConditionFamily::kThrough; }
 };
 
+/// How far the object's bottom face may be from the surface it rests on, and how far it may
+/// reach into a table, in a valid scene [m].
+inline constexpr double kRestToleranceM = 1e-3;
+
 /// Everything the planner knows about the world.
 struct Scene {
   std::string name = "grasp";         ///< scene name
@@ -114,7 +118,8 @@ struct Scene {
   /// ground); +inf if there are none. @p gradient (may be null) receives its gradient.
   double clearance(const Vec3& p_W, Vec3* gradient = nullptr) const;
 
-  /// Throws ConfigError naming the file and the field.
+  /// Throws ConfigError naming the file and the field (also when the object does not rest on
+  /// the ground or a table top, or reaches into a table).
   void validate() const;
 };
 
