@@ -209,8 +209,12 @@ void registerPlan(CLI::App& app) {
     checkOutputs({e->out});
     const deploy::Session session(e->files);
     session.simulator();  // compiles the model: errors surface here
+    const Vec3 start = parseVec3(e->start, "--start");
+    const std::string bad =
+        sim::restingStartProblem(session.pipeline().robot(), session.pipeline().scene(), start);
+    if (!bad.empty()) throw InputError("--start: " + bad);
     writeFileAtomic(e->out, sim::buildMjcf(session.pipeline().robot(), session.pipeline().scene(),
-                                           session.simSettings(), parseVec3(e->start, "--start")));
+                                           session.simSettings(), start));
     std::cout << "MJCF -> " << e->out << "\n";
   });
 

@@ -36,6 +36,22 @@ std::string primitiveGeom(const scene::Primitive& p, const std::string& name,
 }
 }  // namespace
 
+std::string restingStartProblem(const robot::RobotParams& robot, const scene::Scene& scene,
+                                const Vec3& start_W) {
+  const double platform = scene.clearance(start_W) - robot.platform.collision_radius_m;
+  if (!(platform >= 0.0))
+    return fmt::format(
+        "the platform's collision sphere at the start reaches {:.3f} m into a "
+        "table or an obstacle",
+        -platform);
+  // The arm at home, down to its lowest point (rods and fingers).
+  const Vec3 plate = start_W + robot.platform.p_B_D_m + robot.delta.home_D_m;
+  const double arm = scene.clearance(plate - Vec3(0.0, 0.0, kBelowPlateM));
+  if (!(arm >= 0.0) || !(scene.clearance(plate) >= 0.0))
+    return "the arm hanging at home at the start is inside a table or an obstacle";
+  return "";
+}
+
 std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene,
                       const SimSettings& settings, const Vec3& start_W, const ArmMasses& masses) {
   const robot::DeltaArmParams& d = robot.delta;
@@ -51,7 +67,7 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
         fmt::format("start ({:.3g}, {:.3g}, {:.3g}) m is not inside the simulator's "
                     "{} m sphere about the origin",
                     start_W.x(), start_W.y(), start_W.z(), kRunawayRadiusM));
-  const double lowest = start_W.z() + (p_BD + d.home_D_m).z() - kBelowPlateM;
+  const double lowest = start_W.z() + (p_BD + d.home_D_m).z() - kBelowPlateM - scene.ground_z_m;
   if (!(lowest >= 0.0))
     throw InputError(
         fmt::format("start z {:.3g} m puts the hanging arm {:.3f} m below the "

@@ -556,6 +556,9 @@ TEST(HostileNumbers, EveryNumericOptionIsStrict) {
       "sim export-mjcf --start 1e308,0,0 --out @/m.xml",
       "sim export-mjcf --start 0,0,-5 --out @/m.xml",
       "sim export-mjcf --start 0,0,0.2 --out @/m.xml",
+      // Stop 31 (probe 515): the platform in the table, and the arm hanging into it.
+      "sim export-mjcf --start 0,0,0.5 --out @/m.xml",
+      "sim export-mjcf --start 0,0,0.9 --out @/m.xml",
       // The probe's C2 / H1: counts of conditions that allocated 100 GB or ran unbounded.
       "dataset offline --conditions 2000000000 --out @/d2.h5",
       "bench plan --conditions 200000000",
