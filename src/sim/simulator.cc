@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 #include <mujoco/mujoco.h>
+#include <cstdio>
+#include <mutex>
 
 #include <algorithm>
 #include <chrono>
@@ -78,9 +80,20 @@ ModelIds ModelIds::resolve(const mjModel* m) {
   return ids;
 }
 
+namespace {
+// MuJoCo's default warning handler prints to stdout, into a command's result (`--quiet` and
+// all), and appends to MUJOCO_LOG.TXT in the user's working folder. Talon's handler writes one
+// line to stderr only; the rollout reports the consequence (e.g. failure "diverged").
+void warnOnStderr(const char* message) {
+  std::fprintf(stderr, "talon: MuJoCo warning: %s\n", message);
+}
+}  // namespace
+
 Simulator::Simulator(const robot::RobotParams& robot, const scene::Scene& scene,
                      const SimSettings& settings)
     : robot_(robot), scene_(scene), settings_(settings) {
+  static std::once_flag handler;
+  std::call_once(handler, [] { mju_user_warning = warnOnStderr; });
   settings_.validate();
   mjcf_ = buildMjcf(robot, scene, settings, Vec3(0.0, 0.0, kBuildHeight));
   auto vfs = std::make_unique<mjVFS>();

@@ -340,6 +340,10 @@ TEST(HostileConfig, EmptyDuplicateAndImplausibleFilesAreRefused) {
   expectInputError(run(plan + " --optimizer " + tmp.write("lax.yaml", full)), "must be <= 1e+06",
                    "tau_J 1e308");
   EXPECT_FALSE(std::filesystem::exists(tmp.file("o.json")));
+  // Stop 31 (probe 381): gains of 1e9 made every rollout diverge, with exit 0.
+  expectInputError(run("config show sim --file " +
+                       tmp.write("stiff.yaml", "gains:\n  position: [1e9, 1e9, 1e9]\n")),
+                   "gains.position: must be [0, 1000]", "gains 1e9");
 }
 
 // Issue 22, item 13: a file that is not a settings file (here shaped like /etc/shadow) is refused

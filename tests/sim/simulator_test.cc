@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <mujoco/mujoco.h>
+
 #include <cmath>
+#include <filesystem>
+#include <string>
 
 #include "talon/init/heuristic.h"
 #include "talon/opt/optimizer.h"
@@ -48,6 +52,25 @@ class SimulatorTest : public ::testing::Test {
   static inline scene::Scene* scene_ = nullptr;
   static inline Simulator* simulator_ = nullptr;
 };
+
+// Stop 31 (issue 22, probe 381): MuJoCo's warnings went to stdout, into a command's result under
+// --quiet, and to MUJOCO_LOG.TXT in the working folder; a simulator sends them to stderr only.
+TEST_F(SimulatorTest, MujocoWarningsGoToStderrOnly) {
+  const std::filesystem::path log = std::filesystem::current_path() / "MUJOCO_LOG.TXT";
+  const bool had_log = std::filesystem::exists(log);
+  const auto size = had_log ? std::filesystem::file_size(log) : 0;
+  testing::internal::CaptureStdout();
+  testing::internal::CaptureStderr();
+  mju_warning("a warning of the test 31");
+  const std::string out = testing::internal::GetCapturedStdout();
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(out, "");
+  EXPECT_NE(err.find("MuJoCo warning: a warning of the test 31"), std::string::npos) << err;
+  EXPECT_EQ(std::filesystem::exists(log), had_log);
+  if (had_log) {
+    EXPECT_EQ(std::filesystem::file_size(log), size);
+  }
+}
 
 TEST_F(SimulatorTest, HoverHoldsPositionAndAttitude) {
   std::vector<LogRow> log;

@@ -12,17 +12,22 @@ namespace talon::sim {
 
 // Field lists: X(type, name, default, unit, range, doc); see talon/core/schema.h.
 
+/// The largest controller gain accepted, in its own unit: rotors answer in tens of
+/// milliseconds, so no loop of a flight controller comes near (the defaults are 6 to 20); a
+/// gain of 1e9 only makes every rollout diverge.
+inline constexpr double kMaxGain = 1000.0;
+
 /// Gains of the cascaded geometric controller (position -> attitude on SO(3) -> body rate).
-#define TALON_GAIN_FIELDS(X)                                                        \
-  X(Vec3, position, (Vec3(12.0, 12.0, 16.0)), "1/s^2", Range::nonNegative(), "k_p") \
-  X(Vec3, velocity, (Vec3(7.0, 7.0, 9.0)), "1/s", Range::nonNegative(), "k_v")      \
-  X(Vec3, integral, (Vec3(1.5, 1.5, 3.0)), "1/s^3", Range::nonNegative(),           \
-    "k_i on the position error (payload, model error)")                             \
-  X(double, integral_limit_m_s2, 0.6, "m/s^2", Range::nonNegative(),                \
-    "bound of the integral term's acceleration")                                    \
-  X(Vec3, attitude, (Vec3(12.0, 12.0, 6.0)), "1/s", Range::nonNegative(),           \
-    "k_R: attitude error -> body-rate command")                                     \
-  X(Vec3, rate, (Vec3(20.0, 20.0, 10.0)), "1/s", Range::nonNegative(),              \
+#define TALON_GAIN_FIELDS(X)                                                                \
+  X(Vec3, position, (Vec3(12.0, 12.0, 16.0)), "1/s^2", Range::closed(0.0, kMaxGain), "k_p") \
+  X(Vec3, velocity, (Vec3(7.0, 7.0, 9.0)), "1/s", Range::closed(0.0, kMaxGain), "k_v")      \
+  X(Vec3, integral, (Vec3(1.5, 1.5, 3.0)), "1/s^3", Range::closed(0.0, kMaxGain),           \
+    "k_i on the position error (payload, model error)")                                     \
+  X(double, integral_limit_m_s2, 0.6, "m/s^2", Range::closed(0.0, 100.0),                   \
+    "bound of the integral term's acceleration")                                            \
+  X(Vec3, attitude, (Vec3(12.0, 12.0, 6.0)), "1/s", Range::closed(0.0, kMaxGain),           \
+    "k_R: attitude error -> body-rate command")                                             \
+  X(Vec3, rate, (Vec3(20.0, 20.0, 10.0)), "1/s", Range::closed(0.0, kMaxGain),              \
     "k_omega: body-rate error -> angular acceleration")
 struct ControllerGains {
   TALON_DECLARE_FIELDS(TALON_GAIN_FIELDS)
