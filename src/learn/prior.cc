@@ -7,6 +7,7 @@
 #include "talon/core/parse.h"
 #include "talon/core/paths.h"
 #include "talon/learn/safetensors.h"
+#include "talon/traj/z_layout.h"
 
 namespace talon::learn {
 
@@ -84,6 +85,22 @@ TrajectoryPrior TrajectoryPrior::load(const std::string& path) {
   Normalization n;
   n.waypoint_entries = static_cast<int>(parseInteger(
       meta("waypoint_entries"), path + ": metadata waypoint_entries", 0, sizes.back()));
+  // The output is a z (traj::ZLayout): 6 numbers per interior waypoint, then one duration per
+  // piece. Without a planner (talon.Prior in Python) nothing else would check that the
+  // normalization's split is that z's: a wrong one predicts exp() of waypoints as durations.
+  const int outputs = sizes.back();
+  constexpr int kWaypointDim = traj::ZLayout::kWaypointDim;
+  if ((outputs + kWaypointDim) % (kWaypointDim + 1) != 0)
+    throw InputError(
+        fmt::format("{}: its {} outputs are not a trajectory z ({} numbers per "
+                    "waypoint and one duration per piece)",
+                    path, outputs, kWaypointDim));
+  const int pieces = (outputs + kWaypointDim) / (kWaypointDim + 1);
+  if (n.waypoint_entries != outputs - pieces)
+    throw InputError(
+        fmt::format("{}: metadata waypoint_entries {} is not the waypoint part ({}) "
+                    "of a z of {} numbers",
+                    path, n.waypoint_entries, outputs - pieces, outputs));
   n.c_mean = st.read("norm.c_mean", path, sizes.front(), 0, kNormMeanRange);
   n.c_std = st.read("norm.c_std", path, sizes.front(), 0, kNormSpreadRange);
   n.u_mean = st.read("norm.u_mean", path, sizes.back(), 0, kNormMeanRange);

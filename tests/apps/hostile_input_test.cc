@@ -162,8 +162,8 @@ TEST(HostileModel, WrongShapesAreRefused) {
     std::string a = st->metadata.at("architecture");
     st->metadata["architecture"] = a.substr(0, a.rfind('-')) + "-100";
   });
-  expectInputError(run(planWithPrior(hundred, tmp.file("o.json"))), "the planner needs 6 -> 36",
-                   "100 outputs");
+  expectInputError(run(planWithPrior(hundred, tmp.file("o.json"))),
+                   "its 100 outputs are not a trajectory z", "100 outputs");
 }
 
 // Issue 22 item 1: a sealed critic whose bias is empty used to crash `plan --deploy` (exit 139);

@@ -219,6 +219,12 @@ TEST(PriorFile, ForgedShapesRangesAndHeadersAreRefused) {
               st->metadata["activation"] = "tanh";
             }).find("activation metadata is not the prior's relu"),
             std::string::npos);
+  // Stop 31 (probe 54): the split of z into waypoints and durations is the z layout's, checked
+  // at load (talon.Prior in Python has no planner to check it; 0 predicted exp() of waypoints).
+  EXPECT_NE(forged([](SafeTensors* st) {
+              st->metadata["waypoint_entries"] = "0";
+            }).find("waypoint_entries 0 is not the waypoint part (30)"),
+            std::string::npos);
   // A header edited by hand: a fractional size, a negative offset.
   const std::string bytes = tmp.read("good.safetensors");
   std::uint64_t n = 0;
@@ -241,6 +247,12 @@ TEST(PriorFile, ForgedShapesRangesAndHeadersAreRefused) {
   ASSERT_NE(offsets, std::string::npos) << header;
   EXPECT_NE(withHeader(std::string(header).replace(offsets, 18, "\"data_offsets\":[-8,"))
                 .find("data_offsets"),
+            std::string::npos);
+  // A key twice in the header (nlohmann would keep the second).
+  const std::size_t architecture = header.find("\"architecture\":");
+  ASSERT_NE(architecture, std::string::npos) << header;
+  EXPECT_NE(withHeader(std::string(header).insert(architecture, "\"architecture\":\"6-16-36\","))
+                .find("an object has the same key twice"),
             std::string::npos);
   // The untouched model predicts finite values; a non-finite condition is refused.
   const TrajectoryPrior good = TrajectoryPrior::load(tmp.file("good.safetensors"));
