@@ -15,12 +15,14 @@
 
 namespace {
 const talon::traj::SampledTrajectory* reference = nullptr;
-}
+const talon::planner::Pipeline* pipeline = nullptr;
+}  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  static const talon::planner::Pipeline pipeline = talon::planner::Pipeline::load();
+  static const talon::planner::Pipeline loaded = talon::planner::Pipeline::load();
+  pipeline = &loaded;
   static const talon::planner::TrajectoryFile file =
-      talon::fuzz::seedTrajectory(pipeline, talon::fuzz::inputFolder() + "/seed-trajectory.json");
+      talon::fuzz::seedTrajectory(loaded, talon::fuzz::inputFolder() + "/seed-trajectory.json");
   reference = &file.reference;
   return 0;
 }
@@ -41,7 +43,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       talon::fuzz::require(std::abs(r.R_WB.determinant() - 1.0) < 1e-6,
                            "log row whose attitude is not a rotation");
     }
-    (void)talon::view::rolloutMismatch(*reference, log);
+    (void)talon::view::rolloutMismatch(*reference, pipeline->robot(), pipeline->scene(), log);
   } catch (const talon::InputError&) {
   }
   return 0;

@@ -317,10 +317,7 @@ class Rollout {
   Step control(double t, Phase phase) {
     Step s;
     // Reference: linear interpolation between the samples (held before and after).
-    const double u = std::clamp(t, 0.0, ref_.duration()) * ref_.rate_hz;
-    const std::size_t k0 = std::min(static_cast<std::size_t>(u), ref_.p_b.size() - 2);
-    const double w = std::clamp(u - k0, 0.0, 1.0);
-    auto lerp = [&](const std::vector<Vec3>& v) { return Vec3((1 - w) * v[k0] + w * v[k0 + 1]); };
+    auto lerp = [&](const std::vector<Vec3>& v) { return ref_.at(v, t); };
     const bool moving = phase == Phase::kTrack;
     s.reference = {lerp(ref_.p_b), moving ? lerp(ref_.v_b) : Vec3::Zero(),
                    moving ? lerp(ref_.a_b) : Vec3::Zero(), moving ? lerp(ref_.j_b) : Vec3::Zero()};

@@ -173,6 +173,7 @@ Json viewData(const planner::Pipeline& pipeline, const sim::SimSettings& sim,
 }
 
 std::string rolloutMismatch(const traj::SampledTrajectory& reference,
+                            const robot::RobotParams& robot, const scene::Scene& scene,
                             const std::vector<sim::LogRow>& log) {
   if (reference.size() < 2) return "the trajectory has fewer than 2 samples";
   if (log.size() < 2) return fmt::format("it has {} row(s), a rollout has at least 2", log.size());
@@ -183,6 +184,12 @@ std::string rolloutMismatch(const traj::SampledTrajectory& reference,
   if (!(step >= kRolloutMinStepS) || !(step <= kRolloutMaxStepS))
     return fmt::format("its rows are {:.4f} s apart, outside [{}, {}] s", step, kRolloutMinStepS,
                        kRolloutMaxStepS);
+  if (const double d = (log.front().object_W - scene.object.center_W_m).norm();
+      !(d <= kRolloutObjectStartM))
+    return fmt::format(
+        "its object starts {:.3g} m from the scene's object (a rollout in another "
+        "scene?)",
+        d);
   const double end = reference.duration();
   double reach = kRolloutMaxReachM;
   for (const Vec3& p_D : reference.p_D)
@@ -200,15 +207,10 @@ std::string rolloutMismatch(const traj::SampledTrajectory& reference,
           "it has a row at t = {:.3f} s, outside [-{}, {:.2f}] s (the settle phase "
           "before, the trajectory's {:.2f} s and the hover after it)",
           row.t, kRolloutMaxSettleS, end + kRolloutMaxHoldS, end);
-    // The platform reference the simulator tracks at t: the samples linearly interpolated
-    // (held before the start and after the end), as sim::Simulator does.
-    const double u = std::clamp(row.t, 0.0, end) * reference.rate_hz;
-    const std::size_t k0 = std::min(static_cast<std::size_t>(u), reference.p_b.size() - 2);
-    const double w = std::clamp(u - static_cast<double>(k0), 0.0, 1.0);
-    const Vec3 p_ref = (1 - w) * reference.p_b[k0] + w * reference.p_b[k0 + 1];
+    // The platform reference the simulator tracks at t.
+    const Vec3 p_ref = reference.at(reference.p_b, row.t);
     const bool moving = row.t > 0.0 && row.t < end;
-    const double speed =
-        moving ? ((1 - w) * reference.v_b[k0] + w * reference.v_b[k0 + 1]).norm() : 0.0;
+    const double speed = moving ? reference.at(reference.v_b, row.t).norm() : 0.0;
     // 6 decimals of position, and t's 3 decimals times the reference speed.
     const double tolerance = kRolloutPositionRoundingM + kRolloutTimeRoundingS * speed;
     const double d = (row.p_ref_W - p_ref).cwiseAbs().maxCoeff();
@@ -234,6 +236,30 @@ std::string rolloutMismatch(const traj::SampledTrajectory& reference,
             "its {} at t = {:.3f} s is {:.3g} m from its platform, beyond the "
             "arm's reach ({:.2f} m)",
             where, row.t, (*ee - *base).norm(), reach);
+    // What the robot can do.
+    const robot::DeltaArmParams& arm = robot.delta;
+    const double thrust_max = 4.0 * robot.rotors.thrust_max_n + kRolloutThrustMarginN;
+    const struct {
+      const char* what;
+      double value, lo, hi;
+    } ranges[] = {
+        {"servo angle 0 [rad]", row.joints[0], arm.joint_min_rad - kRolloutJointMarginRad,
+         arm.joint_max_rad + kRolloutJointMarginRad},
+        {"servo angle 1 [rad]", row.joints[1], arm.joint_min_rad - kRolloutJointMarginRad,
+         arm.joint_max_rad + kRolloutJointMarginRad},
+        {"servo angle 2 [rad]", row.joints[2], arm.joint_min_rad - kRolloutJointMarginRad,
+         arm.joint_max_rad + kRolloutJointMarginRad},
+        {"finger closure [m]", row.gripper, -kRolloutGripperMarginM,
+         robot.gripper.open_m + kRolloutGripperMarginM},
+        {"tilt [deg]", row.tilt_deg, 0.0, 180.0},
+        {"collective thrust [N]", row.thrust_n, -kRolloutThrustMarginN, thrust_max},
+    };
+    for (const auto& r : ranges)
+      if (!(r.value >= r.lo && r.value <= r.hi))
+        return fmt::format(
+            "its {} at t = {:.3f} s is {:.4g}, outside what the robot can do "
+            "[{:.4g}, {:.4g}]",
+            r.what, row.t, r.value, r.lo, r.hi);
     if (row.t >= 0.0 && row.t <= end) ++within;
   }
   if (within == 0) return "it has no instant of this trajectory's duration";
@@ -281,7 +307,9 @@ std::string pageOf(const planner::Pipeline& pipeline, const sim::SimSettings& si
   std::vector<sim::LogRow> log;
   if (!files.rollout.empty()) {
     log = sim::readLogCsv(files.rollout);
-    if (const std::string why = rolloutMismatch(trajectory.reference, log); !why.empty())
+    if (const std::string why =
+            rolloutMismatch(trajectory.reference, pipeline.robot(), pipeline.scene(), log);
+        !why.empty())
       throw InputError(files.rollout + ": not a rollout of " + files.trajectory + ": " + why);
   }
   const nlohmann::json outcome =

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include <memory>
 
 #include "temp_dir.h"
@@ -190,16 +192,19 @@ TEST(ViewPage, InlinesDataAndScriptSoNeitherCanCloseItsElement) {
 }
 
 TEST_F(ViewerTest, ARolloutOfAnotherTrajectoryIsRefused) {
-  EXPECT_EQ(rolloutMismatch(file_->reference, *log_), "");
+  EXPECT_EQ(rolloutMismatch(file_->reference, pipeline_->robot(), pipeline_->scene(), *log_), "");
   // The same log against a trajectory shifted by 2 cm: another plan.
   traj::SampledTrajectory other = file_->reference;
   for (Vec3& p : other.p_b)
     p.x() += 0.02;
-  EXPECT_NE(rolloutMismatch(other, *log_).find("another trajectory"), std::string::npos);
+  EXPECT_NE(rolloutMismatch(other, pipeline_->robot(), pipeline_->scene(), *log_)
+                .find("another trajectory"),
+            std::string::npos);
   std::vector<sim::LogRow> settle_only;
   for (const sim::LogRow& r : *log_)
     if (r.t < 0.0) settle_only.push_back(r);
-  EXPECT_NE(rolloutMismatch(file_->reference, settle_only), "");
+  EXPECT_NE(rolloutMismatch(file_->reference, pipeline_->robot(), pipeline_->scene(), settle_only),
+            "");
 }
 
 // Issue 22, item 11: every row is checked, not only those on the trajectory's grid. A log read
@@ -210,10 +215,11 @@ TEST_F(ViewerTest, EveryRowOfARolloutLogIsChecked) {
   writeFileAtomic(path, sim::logCsv(*log_));
   const std::vector<sim::LogRow> read = sim::readLogCsv(path);
   ASSERT_EQ(read.size(), log_->size());
-  EXPECT_EQ(rolloutMismatch(file_->reference, read), "");
+  EXPECT_EQ(rolloutMismatch(file_->reference, pipeline_->robot(), pipeline_->scene(), read), "");
 
   auto refusedFor = [&](std::vector<sim::LogRow> forged, const char* reason) {
-    const std::string why = rolloutMismatch(file_->reference, forged);
+    const std::string why =
+        rolloutMismatch(file_->reference, pipeline_->robot(), pipeline_->scene(), forged);
     EXPECT_NE(why.find(reason), std::string::npos) << "got: '" << why << "'";
   };
   // 500 m flown positions with one genuine row (the probe of the issue), then the same with
@@ -250,6 +256,21 @@ TEST_F(ViewerTest, EveryRowOfARolloutLogIsChecked) {
   nudged[mid].p_ref_W.z() += 0.02;
   refusedFor(nudged, "another trajectory");
   refusedFor(std::vector<sim::LogRow>(read.begin(), read.begin() + 1), "at least 2");
+  // Stop 31 (probes 256-286): values no robot flies, and an object elsewhere than the scene's
+  // (each was drawn).
+  const auto edited = [&](const std::function<void(sim::LogRow*)>& edit) {
+    std::vector<sim::LogRow> e = read;
+    edit(&e[mid]);
+    return e;
+  };
+  refusedFor(edited([](sim::LogRow* r) { r->gripper = -0.5; }), "its finger closure");
+  refusedFor(edited([](sim::LogRow* r) { r->tilt_deg = 1e6; }), "its tilt");
+  refusedFor(edited([](sim::LogRow* r) { r->joints[1] = 40.0; }), "its servo angle 1");
+  refusedFor(edited([](sim::LogRow* r) { r->thrust_n = -3.0; }), "its collective thrust");
+  std::vector<sim::LogRow> moved = read;
+  for (sim::LogRow& r : moved)
+    r.object_W += Vec3(50.0, 50.0, 0.0);
+  refusedFor(moved, "its object starts");
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 /// edited on its own.
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include "talon/core/types.h"
@@ -24,6 +25,16 @@ struct SampledTrajectory {
   double time(int k) const { return k / rate_hz; }
   /// Duration [s].
   double duration() const { return p_b.empty() ? 0.0 : (p_b.size() - 1) / rate_hz; }
+  /// One of the sampled series (p_b, v_b, ..., p_D) at time @p t: the neighbouring samples
+  /// linearly interpolated, held before the start and after the end. The reference the
+  /// simulator tracks, and what its rollout logs are checked against. @p series has size()
+  /// entries, at least 2.
+  Vec3 at(const std::vector<Vec3>& series, double t) const {
+    const double u = std::clamp(t, 0.0, duration()) * rate_hz;
+    const std::size_t k0 = std::min(static_cast<std::size_t>(u), series.size() - 2);
+    const double w = std::clamp(u - static_cast<double>(k0), 0.0, 1.0);
+    return (1 - w) * series[k0] + w * series[k0 + 1];
+  }
   /// Samples @p minco at @p rate_hz (> 0).
   static SampledTrajectory fromMinco(const MincoS3& minco, double grasp_time_s,
                                      double rate_hz = 100.0);

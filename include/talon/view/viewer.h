@@ -66,6 +66,15 @@ inline constexpr double kRolloutMaxSettleS = 10.5;
 inline constexpr double kRolloutMaxHoldS = 60.0;
 inline constexpr double kRolloutMaxDistanceM = sim::kRunawayRadiusM + 1.0;  // and one step
 inline constexpr double kRolloutMaxReachM = 1.0;
+/// How far a logged servo angle may lie beyond the robot's joint range [rad]: the simulator's
+/// hinge limits are 0.2 rad wider (sim/mjcf.cc), and soft, so a little more.
+inline constexpr double kRolloutJointMarginRad = 0.3;
+/// How far a logged finger closure [m] and thrust [N] may lie outside their ranges (the CSV's
+/// rounding and the slide limit's softness).
+inline constexpr double kRolloutGripperMarginM = 1e-3;
+inline constexpr double kRolloutThrustMarginN = 1e-3;
+/// How far the object's first logged position may be from the scene's object centre [m].
+inline constexpr double kRolloutObjectStartM = 0.05;
 
 /// Why @p log is not a rollout of @p reference ("" when it is). Every row is checked: the rows
 /// lie on one grid of their own (a constant spacing, to the CSV's rounding of t), every time is
@@ -74,8 +83,16 @@ inline constexpr double kRolloutMaxReachM = 1.0;
 /// to the CSV's rounding), the flown platform and object stay inside the simulator's 100 m
 /// sphere, and each end effector (flown and planned) within the arm's reach of its platform
 /// (the farthest planned p_D plus kRolloutMaxReachM for the arm's base offset and the fingers).
-/// At least one row lies within the trajectory's duration.
+/// What was flown is what @p robot can do: servo angles within its joint range (and the
+/// simulator's 0.2 rad of soft-limit margin, kRolloutJointMarginRad), finger closure within
+/// [0, gripper.open_m], tilt within [0, 180] deg, collective thrust within [0, 4 thrust_max_n]
+/// (the log reader, sim::readLogCsv, checks the format: finite cells, increasing times, 0 to 2
+/// finger contacts, unit quaternions). The object starts where @p scene puts it (its first row
+/// within kRolloutObjectStartM of the scene's object, which covers the simulator's placement
+/// and perception offsets of at most 1.5 cm). At least one row lies within the trajectory's
+/// duration.
 std::string rolloutMismatch(const traj::SampledTrajectory& reference,
+                            const robot::RobotParams& robot, const scene::Scene& scene,
                             const std::vector<sim::LogRow>& log);
 
 /// The page: @p template_html with its marker lines replaced by the data and the script, each
