@@ -270,7 +270,8 @@ struct Rollout {
   std::vector<sim::LogRow> log;
   std::uint64_t seed = 0;
   std::string trajectory;
-  std::vector<NamedPath> inputs;  ///< the files it was made from (save_log never replaces one)
+  std::string trajectory_checksum;  ///< planner::trajectoryChecksum of what was flown
+  std::vector<NamedPath> inputs;    ///< the files it was made from (save_log never replaces one)
 };
 
 /// A log field over the rollout: an array of n values (one number per row) or n x k (k
@@ -318,6 +319,7 @@ Rollout fly(const Planner& planner, const py::object& trajectory, std::uint64_t 
   Rollout r;
   r.seed = seed;
   r.trajectory = t.name;
+  r.trajectory_checksum = planner::trajectoryChecksum(t.condition, t.z);
   // Its planner's files (robot, scene, settings, models) and the trajectory file.
   r.inputs = planner.files().named();
   if (t.name != "<python>") r.inputs.push_back({"trajectory", t.name});
@@ -659,7 +661,8 @@ planning.)doc")
       .def_property_readonly(
           "outcome",
           [](const Rollout& r) {
-            return toPython(sim::outcomeJson(r.outcome, r.trajectory, r.seed));
+            return toPython(
+                sim::outcomeJson(r.outcome, r.trajectory, r.seed, r.trajectory_checksum));
           },
           "Every outcome field (as talon simulate --out writes it).");
 #define TALON_LOG_PROPERTY(type, member, name, columns, decimals, doc) \

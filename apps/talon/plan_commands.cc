@@ -138,7 +138,10 @@ void runSimulate(const PlanOptions& o) {
   const sim::Outcome out = session.fly(f.condition, f.z, o.seed, fly);
   // All outputs or none (a full disk on the log leaves no outcome either).
   StagedOutputs files;
-  files.write(o.out, sim::outcomeJson(out, trajectory, o.seed).dump(1) + "\n");
+  files.write(o.out, sim::outcomeJson(out, trajectory, o.seed,
+                                      planner::trajectoryChecksum(f.condition, f.z))
+                             .dump(1) +
+                         "\n");
   if (!o.log.empty()) {
     const std::string staged_log = files.write(o.log, sim::logCsv(log));
     // The plot script reads the staged log and writes the staged figure.

@@ -146,7 +146,10 @@ int main(int argc, char** argv) {
     logging.log = &log;
     const sim::Outcome outcome = simulator.run(file.reference, 3, logging);
     writeText(out / "outcome_json" / "outcome.json",
-              sim::outcomeJson(outcome, "plan.json", 3).dump(2) + "\n");
+              sim::outcomeJson(outcome, "plan.json", 3,
+                               planner::trajectoryChecksum(file.condition, file.z))
+                      .dump(2) +
+                  "\n");
     writeText(out / "rollout_csv" / "whole.csv", sim::logCsv(log));
     std::vector<sim::LogRow> piece;
     for (const sim::LogRow& r : log)

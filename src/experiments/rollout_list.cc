@@ -75,7 +75,10 @@ RolloutListResult flyRolloutList(const deploy::Session& session,
           const planner::TrajectoryFile f = session.read(jobs[i].trajectory);
           const sim::Outcome out = session.fly(f.condition, f.z, jobs[i].seed);
           writeFileAtomic(jobs[i].out,
-                          sim::outcomeJson(out, jobs[i].trajectory, jobs[i].seed).dump(1) + "\n");
+                          sim::outcomeJson(out, jobs[i].trajectory, jobs[i].seed,
+                                           planner::trajectoryChecksum(f.condition, f.z))
+                                  .dump(1) +
+                              "\n");
           complete += out.complete;
         } catch (const InputError& e) {
           std::lock_guard<std::mutex> lock(mutex);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <utility>
 
+#include "talon/core/checksum.h"
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
 #include "talon/core/json_error.h"
@@ -188,6 +189,14 @@ void writeTrajectoryFile(const std::string& path, const Pipeline& pipeline, cons
   for (const auto& [key, value] : extra.items())
     j[key] = value;
   writeFileAtomic(path, j.dump(1) + "\n");
+}
+
+std::string trajectoryChecksum(const scene::Condition& condition, const VecX& z) {
+  Checksum sum;
+  sum.add("talon-trajectory");
+  sum.addRowMajor(condition.vector());
+  sum.addRowMajor(z);
+  return sum.hex();
 }
 
 TrajectoryFile readTrajectoryFile(const std::string& path, const Pipeline& pipeline) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 #include <sstream>
 #include <type_traits>
 
@@ -16,8 +17,9 @@
 namespace talon::sim {
 
 nlohmann::ordered_json outcomeJson(const Outcome& o, const std::string& trajectory,
-                                   std::uint64_t seed) {
+                                   std::uint64_t seed, const std::string& trajectory_checksum) {
   return {{"trajectory", trajectory},
+          {"trajectory_checksum", trajectory_checksum},
           {"seed", seed},
           {"contact", o.contact},
           {"lift", o.lift},
@@ -63,7 +65,30 @@ nlohmann::json readOutcomeFile(const std::string& path) {
       !typed("lift", true) || !typed("failure", false) ||
       (j.contains("detail") && !typed("detail", false)))
     throw InputError(path + ": not an outcome file (talon simulate --out writes one)");
+  if (!typed("trajectory_checksum", false))
+    throw InputError(path +
+                     ": no trajectory_checksum (written by an older Talon? simulate it again)");
+  const std::optional<Failure> failure = findEnum<Failure>(j["failure"].get<std::string>());
+  if (!failure) throw InputError(path + ": its failure is not a failure name");
+  const std::string contradiction = outcomeContradiction(
+      j["contact"].get<bool>(), j["lift"].get<bool>(), j["complete"].get<bool>(), *failure);
+  if (!contradiction.empty()) throw InputError(path + ": its labels contradict: " + contradiction);
   return j;
+}
+
+std::string outcomeContradiction(bool contact, bool lift, bool complete, Failure failure) {
+  if (lift && !contact) return "lift without contact";
+  if (complete && !lift) return "complete without lift";
+  if (complete != (failure == Failure::kNone))
+    return fmt::format("complete {} with failure {}", complete, failureName(failure));
+  if (failure == Failure::kDropped && !lift) return "failure dropped without lift";
+  if (failure == Failure::kNotLifted && (!contact || lift))
+    return "failure not_lifted needs contact and no lift";
+  if ((failure == Failure::kNoContact || failure == Failure::kPushedObject ||
+       failure == Failure::kNotFlown) &&
+      contact)
+    return fmt::format("failure {} with contact", failureName(failure));
+  return "";
 }
 
 namespace {

@@ -16,6 +16,7 @@
 #include "talon/robot/delta_arm.h"
 #include "talon/sim/controller.h"
 #include "talon/sim/mjcf.h"
+#include "talon/sim/report.h"
 
 namespace talon::sim {
 
@@ -531,6 +532,8 @@ class Rollout {
       out_.failure = Failure::kPushedObject;
     else
       out_.failure = Failure::kNoContact;
+    TALON_DEMAND(outcomeContradiction(out_.contact, out_.lift, out_.complete, out_.failure).empty(),
+                 "Simulator: an outcome that contradicts itself");
     if (out_.detail.empty() && out_.failure == Failure::kPushedObject)
       out_.detail = fmt::format("object moved {:.3f} m", displaced);
     if (out_.detail.empty() && out_.failure == Failure::kNotLifted)

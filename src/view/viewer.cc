@@ -314,6 +314,10 @@ std::string pageOf(const planner::Pipeline& pipeline, const sim::SimSettings& si
   }
   const nlohmann::json outcome =
       files.outcome.empty() ? nlohmann::json() : sim::readOutcomeFile(files.outcome);
+  if (!files.outcome.empty() && outcome["trajectory_checksum"].get<std::string>() !=
+                                    planner::trajectoryChecksum(trajectory.condition, trajectory.z))
+    throw InputError(files.outcome + ": not an outcome of " + files.trajectory +
+                     " (its trajectory_checksum is another trajectory's)");
   ViewInput input;
   input.title = !files.title.empty() ? files.title : files.trajectory;
   input.trajectory = &trajectory;

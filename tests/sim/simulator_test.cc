@@ -8,9 +8,12 @@
 #include <filesystem>
 #include <string>
 
+#include "talon/core/error.h"
 #include "talon/init/heuristic.h"
 #include "talon/opt/optimizer.h"
 #include "talon/robot/delta_arm.h"
+#include "talon/sim/report.h"
+#include "temp_dir.h"
 
 namespace talon::sim {
 namespace {
@@ -305,6 +308,43 @@ TEST_F(SimulatorTest, OneFingerTouchingIsNotComplete) {
   EXPECT_FALSE(o.contact);
   // pushed_object: one pad moved the box without the other holding it.
   EXPECT_EQ(o.failure, Failure::kPushedObject) << failureName(o.failure) << " " << o.detail;
+}
+
+// Stop 31 (issue 22, probe 298): an outcome file whose labels contradict each other was shown.
+// The simulator's rule, checked on every outcome it makes and on every outcome file read.
+TEST(OutcomeFile, LabelsThatContradictEachOtherAreRefused) {
+  EXPECT_EQ(outcomeContradiction(true, true, true, Failure::kNone), "");
+  EXPECT_EQ(outcomeContradiction(true, true, false, Failure::kDropped), "");
+  EXPECT_EQ(outcomeContradiction(true, false, false, Failure::kNotLifted), "");
+  EXPECT_EQ(outcomeContradiction(false, false, false, Failure::kPushedObject), "");
+  EXPECT_EQ(outcomeContradiction(true, true, false, Failure::kPadHitTable), "");
+  EXPECT_NE(outcomeContradiction(false, true, false, Failure::kDropped), "");
+  EXPECT_NE(outcomeContradiction(true, false, true, Failure::kNone), "");
+  EXPECT_NE(outcomeContradiction(true, true, true, Failure::kCrash), "");
+  EXPECT_NE(outcomeContradiction(true, true, false, Failure::kNone), "");
+  EXPECT_NE(outcomeContradiction(true, false, false, Failure::kNoContact), "");
+  const test::TempDir tmp;
+  const auto refusal = [&](const std::string& text) {
+    try {
+      readOutcomeFile(tmp.write("o.json", text));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string head = R"({"trajectory_checksum": "fnv1a64:0", )";
+  EXPECT_EQ(
+      refusal(head + R"("contact": true, "lift": true, "complete": true, "failure": "none"})"), "");
+  EXPECT_NE(
+      refusal(head + R"("contact": true, "lift": false, "complete": true, "failure": "none"})")
+          .find("its labels contradict: complete without lift"),
+      std::string::npos);
+  EXPECT_NE(refusal(head + R"("contact": true, "lift": true, "complete": true, "failure": "won"})")
+                .find("not a failure name"),
+            std::string::npos);
+  EXPECT_NE(refusal(R"({"contact": true, "lift": true, "complete": true, "failure": "none"})")
+                .find("no trajectory_checksum"),
+            std::string::npos);
 }
 
 }  // namespace

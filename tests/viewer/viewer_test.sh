@@ -53,6 +53,12 @@ refused other-scene "$work/clutter.json"
 "$talon" simulate "$work/other.json" --seed 2 --out "$work/oo.json" --log "$work/ol.csv" \
   >"$work/osim.log"
 refused other-rollout "$work/t.json" --rollout "$work/ol.csv"
+# Stop 31 (probes 290, 298): the outcome of another trajectory, and one whose labels contradict
+# each other (complete without lift), were shown as the legend.
+refused other-outcome "$work/t.json" --outcome "$work/oo.json"
+sed 's/"lift": true/"lift": false/' "$work/o.json" >"$work/contradicting.json"
+grep -q '"lift": false' "$work/contradicting.json"
+refused contradicting-outcome "$work/t.json" --outcome "$work/contradicting.json"
 cp "$work/log.csv" "$work/log.before"
 set +e
 "$talon" view "$work/t.json" --rollout "$work/log.csv" --out "$work/log.csv" >"$work/ow.out" 2>&1

@@ -46,6 +46,11 @@ struct TrajectoryFile {
   traj::SampledTrajectory reference;  ///< samples re-derived from z
 };
 
+/// What identifies a trajectory: a checksum ("fnv1a64:...") of its condition and z, the source
+/// of truth of its file. Outcome files record it (sim::outcomeJson), and `talon view` shows an
+/// outcome only beside the trajectory it was flown from.
+std::string trajectoryChecksum(const scene::Condition& condition, const VecX& z);
+
 /// Reads @p path for @p pipeline: checks format, version, sizes and finiteness, that it was
 /// planned in the pipeline's scene (its "scene" geometry is the pipeline's), rebuilds the
 /// trajectory from condition + z and compares it with the stored samples and with every other
