@@ -82,8 +82,21 @@ VecX realVector(const py::handle& value, const std::string& what) {
     if (kind == 'c') throw InputError(what + ": complex numbers; give real numbers");
     if (kind == 'b') throw InputError(what + ": booleans; give real numbers");
   } else if (py::isinstance<py::sequence>(value) && !py::isinstance<py::str>(value)) {
-    for (const py::handle item : py::reinterpret_borrow<py::sequence>(value))
-      if (py::isinstance<py::bool_>(item)) throw InputError(what + ": booleans; give real numbers");
+    // Python's bool and complex, and numpy's scalars of those kinds (np.bool_ is no bool).
+    const auto kind = [](const py::handle item) {
+      if (py::isinstance<py::bool_>(item)) return 'b';
+      if (PyComplex_Check(item.ptr())) return 'c';
+      if (py::isinstance<py::array>(item) || py::hasattr(item, "dtype")) {
+        const py::object dtype = item.attr("dtype");
+        if (py::isinstance<py::dtype>(dtype)) return dtype.cast<py::dtype>().kind();
+      }
+      return 'f';
+    };
+    for (const py::handle item : py::reinterpret_borrow<py::sequence>(value)) {
+      const char k = kind(item);
+      if (k == 'b') throw InputError(what + ": booleans; give real numbers");
+      if (k == 'c') throw InputError(what + ": complex numbers; give real numbers");
+    }
   }
   try {
     return value.cast<VecX>();

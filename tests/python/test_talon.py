@@ -331,6 +331,14 @@ def test_python_values_are_taken_as_they_are(planner):
         planner.plan([True] * 6)
     with pytest.raises(talon.InputError, match="booleans"):
         planner.plan(DEFAULT_C, init=z.astype(bool))
+    # Stop 31: numpy's scalars in a list (np.bool_ is no Python bool), and complex in a list.
+    with pytest.raises(talon.InputError, match="booleans"):
+        planner.plan([np.bool_(True)] + list(DEFAULT_C[1:]))
+    with pytest.raises(talon.InputError, match="booleans"):
+        planner.plan(tuple(np.array(DEFAULT_C) > 0))
+    with pytest.raises(talon.InputError, match="complex"):
+        planner.plan([complex(DEFAULT_C[0], 1.0)] + list(DEFAULT_C[1:]))
+    assert planner.plan([np.float64(v) for v in DEFAULT_C]).z.shape == z.shape
     with pytest.raises(talon.InputError, match="finite"):
         planner.condition([float("nan")] * 3, [1.0, 0.0, 1.0])
     with pytest.raises(talon.InputError, match="integer"):
