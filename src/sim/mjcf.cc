@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "talon/core/error.h"
@@ -38,17 +39,23 @@ std::string primitiveGeom(const scene::Primitive& p, const std::string& name,
 
 std::string restingStartProblem(const robot::RobotParams& robot, const scene::Scene& scene,
                                 const Vec3& start_W) {
-  const double platform = scene.clearance(start_W) - robot.platform.collision_radius_m;
+  // The tables, the obstacles and the object (which scene clearance leaves out: the grasp
+  // reaches it).
+  const scene::Primitive object = scene.objectPrimitive();
+  const auto clearance = [&](const Vec3& p) {
+    return std::min(scene.clearance(p), object.signedDistance(p));
+  };
+  const double platform = clearance(start_W) - robot.platform.collision_radius_m;
   if (!(platform >= 0.0))
     return fmt::format(
         "the platform's collision sphere at the start reaches {:.3f} m into a "
-        "table or an obstacle",
+        "table, an obstacle or the object",
         -platform);
   // The arm at home, down to its lowest point (rods and fingers).
   const Vec3 plate = start_W + robot.platform.p_B_D_m + robot.delta.home_D_m;
-  const double arm = scene.clearance(plate - Vec3(0.0, 0.0, kBelowPlateM));
-  if (!(arm >= 0.0) || !(scene.clearance(plate) >= 0.0))
-    return "the arm hanging at home at the start is inside a table or an obstacle";
+  const double arm = clearance(plate - Vec3(0.0, 0.0, kBelowPlateM));
+  if (!(arm >= 0.0) || !(clearance(plate) >= 0.0))
+    return "the arm hanging at home at the start is inside a table, an obstacle or the object";
   return "";
 }
 

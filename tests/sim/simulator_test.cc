@@ -12,6 +12,7 @@
 #include "talon/init/heuristic.h"
 #include "talon/opt/optimizer.h"
 #include "talon/robot/delta_arm.h"
+#include "talon/sim/mjcf.h"
 #include "talon/sim/report.h"
 #include "temp_dir.h"
 
@@ -308,6 +309,21 @@ TEST_F(SimulatorTest, OneFingerTouchingIsNotComplete) {
   EXPECT_FALSE(o.contact);
   // pushed_object: one pad moved the box without the other holding it.
   EXPECT_EQ(o.failure, Failure::kPushedObject) << failureName(o.failure) << " " << o.detail;
+}
+
+// Stop 31 (issue 22, probe 515 and its re-run): export-mjcf's start must leave the platform and
+// the hanging arm clear of the tables, the obstacles and the object.
+TEST_F(SimulatorTest, ARestingStartClearsTablesObstaclesAndTheObject) {
+  EXPECT_EQ(restingStartProblem(robot_, *scene_, Vec3(0.0, 0.0, 2.0)), "");
+  EXPECT_NE(restingStartProblem(robot_, *scene_, Vec3(0.0, 0.0, 0.5)).find("collision sphere"),
+            std::string::npos);
+  // A 0.3 m box on the ground 2 m from the table, the platform 0.15 m above it.
+  scene::Scene big = *scene_;
+  big.object.center_W_m = Vec3(2.0, 0.0, 0.15);
+  big.object.size_m = Vec3(0.3, 0.3, 0.3);
+  const std::string inside = restingStartProblem(robot_, big, Vec3(2.0, 0.0, 0.45));
+  EXPECT_NE(inside.find("or the object"), std::string::npos) << inside;
+  EXPECT_EQ(restingStartProblem(robot_, big, Vec3(2.0, 0.0, 1.5)), "");
 }
 
 // Stop 31 (issue 22, probe 298): an outcome file whose labels contradict each other was shown.

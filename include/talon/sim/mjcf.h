@@ -30,10 +30,10 @@ struct ArmMasses {
 constexpr double kRodHalfSpacing = 0.015;
 
 /// Why the platform cannot rest at @p start_W in @p scene before a flight: its collision sphere
-/// (platform.collision_radius_m, the planner's) or the arm hanging at home reaches into a table
-/// or an obstacle; "" when it can. buildMjcf checks only what every model needs (the simulator
-/// compiles its model at one fixed point and moves the platform to each trajectory's start);
-/// `talon sim export-mjcf` checks this too, since its start is the file's initial pose.
+/// (platform.collision_radius_m, the planner's) or the arm hanging at home reaches into a table,
+/// an obstacle or the object; "" when it can. buildMjcf checks only what every model needs (the
+/// simulator compiles its model at one fixed point and moves the platform to each trajectory's
+/// start); `talon sim export-mjcf` checks this too, since its start is the file's initial pose.
 std::string restingStartProblem(const robot::RobotParams& robot, const scene::Scene& scene,
                                 const Vec3& start_W);
 
