@@ -133,9 +133,11 @@ void StagedOutputs::commit() {
     if (std::filesystem::file_size(temporary, ec) == 0 && !ec)
       throw InputError(path + ": its writer left it empty; nothing written");
   }
+  // Last staged, first renamed: the first output (the command's result, e.g. simulate's outcome)
+  // appears last, so a process killed between two renames never leaves it without the others.
   while (!staged_.empty()) {
-    commitTemporaryFile(staged_.front().first, staged_.front().second);
-    staged_.erase(staged_.begin());
+    commitTemporaryFile(staged_.back().first, staged_.back().second);
+    staged_.pop_back();
   }
 }
 

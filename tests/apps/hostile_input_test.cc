@@ -700,6 +700,29 @@ TEST_F(Planned, ANotUsablePlanExitsWithOne) {
   EXPECT_FALSE(readJson(tmp.file("o.json"))["usable"].get<bool>());
 }
 
+// Stop 31 (review of issue 22): simulate killed between the renames of its outputs left the
+// outcome without its log and plot. Killed at each rename in turn, it leaves the outcome only
+// beside every other output.
+TEST_F(Planned, SimulateKilledBetweenItsRenamesLeavesNoOutcomeWithoutItsLog) {
+  const TempDir tmp;
+  const std::string args = "simulate " + planned() + " --seed 3 --out " + tmp.file("o.json") +
+                           " --log " + tmp.file("l.csv");
+  bool finished = false;
+  for (int n = 1; n <= 4 && !finished; ++n) {
+    std::filesystem::remove(tmp.file("o.json"));
+    std::filesystem::remove(tmp.file("l.csv"));
+    const CliRun r = talon::test::runTalon(args, 120, "TALON_KILL_AT_WRITE=" + std::to_string(n));
+    finished = r.exit_code == 0;
+    if (std::filesystem::exists(tmp.file("o.json"))) {
+      EXPECT_TRUE(std::filesystem::exists(tmp.file("l.csv"))) << "killed at write " << n;
+    }
+    if (!finished) {
+      EXPECT_FALSE(std::filesystem::exists(tmp.file("o.json"))) << "killed at write " << n;
+    }
+  }
+  EXPECT_TRUE(finished);
+}
+
 // ------------------------------------------------------------------ interrupted evolution
 
 // Kills `evolve` (small configuration) with SIGKILL at each of its atomic writes in turn
