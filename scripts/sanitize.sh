@@ -30,7 +30,11 @@ jobs=$(nproc 2>/dev/null || echo 2)
 
 # The same options for the build (gtest_discover_tests runs every test program to list its
 # tests) and for the tests, and for every program a test starts (the talon CLI).
-export ASAN_OPTIONS="halt_on_error=1:abort_on_error=0:detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_invalid_pointer_pairs=0:suppressions=$supp/asan.supp"
+# allocator_may_return_null=1: a forged HDF5 file (a flipped byte, re-sealed) makes libhdf5 ask
+# malloc for a size its header claims (1 TB in Hdf5File.ForgedAttributesAreRefusedNotCrashed);
+# glibc returns NULL, which libhdf5 reports as an error and Talon refuses the file, while ASan's
+# allocator would abort the test instead. Every other report stays fatal.
+export ASAN_OPTIONS="halt_on_error=1:abort_on_error=0:detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_invalid_pointer_pairs=0:allocator_may_return_null=1:suppressions=$supp/asan.supp"
 export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$supp/ubsan.supp"
 

@@ -226,12 +226,14 @@ int main(int argc, char** argv) {
     std::cerr << "talon: error: " << e.what() << " (see --help)" << std::endl;
     return 2;  // bad input, like every other input error (README: exit codes)
   } catch (const talon::InputError& e) {
+    talon::removeEmptyCreatedFolders();
     std::cerr << "talon: error: " << e.what() << std::endl;
     return 2;
   } catch (const talon::cli::NotPassed& e) {
     std::cerr << "talon: " << e.what() << std::endl;
     return 1;
   } catch (const std::exception& e) {
+    talon::removeEmptyCreatedFolders();
     std::cerr << "talon: internal error: " << e.what() << std::endl;
     return 3;
   }

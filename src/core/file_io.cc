@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 #include <vector>
 
@@ -150,14 +151,38 @@ void writeFileAtomic(const std::string& path, const std::string& content) {
   commitTemporaryFile(tmp, path);
 }
 
+namespace {
+// The folders checkWritable created, in the order made (parents first).
+std::mutex created_mutex;
+std::vector<std::filesystem::path> created_folders;
+}  // namespace
+
+void removeEmptyCreatedFolders() {
+  const std::lock_guard<std::mutex> lock(created_mutex);
+  for (auto it = created_folders.rbegin(); it != created_folders.rend(); ++it) {
+    std::error_code ec;
+    if (std::filesystem::is_empty(*it, ec) && !ec) std::filesystem::remove(*it, ec);
+  }
+  created_folders.clear();
+}
+
 void checkWritable(const std::string& path, bool create_directory) {
   checkTarget(path);
   const std::string dir = directoryOf(path);
   if (create_directory) {
+    // The folders about to be made: dir and each missing parent.
+    std::vector<std::filesystem::path> missing;
     std::error_code ec;
+    for (std::filesystem::path p = std::filesystem::absolute(dir, ec).lexically_normal();
+         !ec && !p.empty() && !std::filesystem::exists(p, ec); p = p.parent_path()) {
+      missing.push_back(p);
+      if (p == p.parent_path()) break;
+    }
     std::filesystem::create_directories(dir, ec);
     if (ec)
       throw InputError(path + ": cannot create its directory " + dir + " (" + ec.message() + ")");
+    const std::lock_guard<std::mutex> lock(created_mutex);
+    created_folders.insert(created_folders.end(), missing.rbegin(), missing.rend());
   }
   struct stat st {};
   if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))

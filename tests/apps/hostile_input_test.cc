@@ -575,10 +575,10 @@ TEST(HostileNumbers, EveryNumericOptionIsStrict) {
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.out;
     EXPECT_EQ(countLines(r.out), 1) << args << ": " << r.out;
   }
-  // No file written by any of them (a study's output folder is made before its settings are
-  // read, so an empty one may be left).
+  // Nothing written by any of them: no file, and no folder (a study makes its output folder
+  // before its settings are read; a refused one is removed again, stop 31).
   for (const auto& entry : std::filesystem::recursive_directory_iterator(tmp.path()))
-    EXPECT_FALSE(entry.is_regular_file()) << entry.path();
+    ADD_FAILURE() << "left behind: " << entry.path();
   // The option parser's own errors share the exit code.
   EXPECT_EQ(run("plan --no-such-option").exit_code, 2);
   EXPECT_EQ(run("no-such-command").exit_code, 2);

@@ -27,6 +27,11 @@ void commitTemporaryFile(const std::string& temporary, const std::string& path);
 /// the directory is created first. Throws InputError naming the path and the reason.
 void checkWritable(const std::string& path, bool create_directory = false);
 
+/// Removes the folders checkWritable(..., true) created in this process that are still empty,
+/// deepest first: a command that refuses its input after making its output folder leaves
+/// nothing behind. The program calls it when a command fails.
+void removeEmptyCreatedFolders();
+
 /// A file a call reads or writes, with the name the user gave it ("--out", "trajectory").
 struct NamedPath {
   std::string name;
@@ -55,7 +60,9 @@ class StagedOutputs {
   /// A temporary (with @p path's extension) for a writer that fills it itself, committed to
   /// @p path with the others.
   std::string temporary(const std::string& path);
-  /// Renames every staged file over its path; an empty one (its writer failed) is an error.
+  /// Renames every staged file over its path, the first staged last (so it exists only when
+  /// every other does, even if the process is killed between renames); an empty one (its
+  /// writer failed) is an error.
   void commit();
 
  private:
