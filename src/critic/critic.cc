@@ -249,9 +249,10 @@ Critic Critic::load(const std::string& path) {
       static_cast<int>(parseInteger(meta("members"), path + ": metadata members", 1, 64));
   // The file holds exactly the members it declares, with the activation this code computes.
   if (st.tensors.count(fmt::format("members.{}.layers.0.weight", members)) != 0)
-    throw InputError(fmt::format("{}: holds more members than its metadata's {}", path, members));
-  if (const auto a = st.metadata.find("activation");
-      a != st.metadata.end() && a->second != "layernorm-silu")
+    throw InputError(fmt::format(
+        "{}: holds a member 'members.{}' beyond its metadata's {} (members.0 to members.{})", path,
+        members, members, members - 1));
+  if (meta("activation") != "layernorm-silu")
     throw InputError(path + ": its activation metadata is not the critic's layernorm-silu");
   std::vector<CriticNet> nets;
   for (int m = 0; m < members; ++m) {

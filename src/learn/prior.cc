@@ -68,7 +68,7 @@ TrajectoryPrior TrajectoryPrior::load(const std::string& path) {
   };
   if (meta("format") != "talon-prior-1")
     throw InputError(path + ": not a Talon trajectory prior (format '" + meta("format") + "')");
-  if (const auto a = st.metadata.find("activation"); a != st.metadata.end() && a->second != "relu")
+  if (meta("activation") != "relu")
     throw InputError(path + ": its activation metadata is not the prior's relu");
   const std::vector<int> sizes = parseArchitecture(meta("architecture"));
   if (sizes.size() < 2 || sizes.front() != 6)

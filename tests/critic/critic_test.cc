@@ -349,10 +349,14 @@ TEST_F(CriticTest, ForgedShapesAndRangesAreRefusedBeforeUse) {
   // The second probe: three members stored under a "2", another activation.
   e = forged("fewer_members.safetensors",
              [](learn::SafeTensors* st) { st->metadata["members"] = "2"; });
-  EXPECT_TRUE(has(e, "holds more members than its metadata's 2")) << e;
+  EXPECT_TRUE(has(e, "holds a member 'members.2' beyond its metadata's 2")) << e;
   e = forged("relu.safetensors",
              [](learn::SafeTensors* st) { st->metadata["activation"] = "relu"; });
   EXPECT_TRUE(has(e, "activation metadata is not the critic's layernorm-silu")) << e;
+  // Stop 31 (the probe re-run): a critic without the key is refused too.
+  e = forged("no-activation.safetensors",
+             [](learn::SafeTensors* st) { st->metadata.erase("activation"); });
+  EXPECT_TRUE(has(e, "lacks 'activation'")) << e;
   for (const char* tau : {"1e308", "0.5", "-1e4"}) {
     e = forged("tau.safetensors", [&](learn::SafeTensors* st) { st->metadata["tau_eac"] = tau; });
     EXPECT_TRUE(has(e, "tau_eac")) << tau << ": " << e;

@@ -219,6 +219,9 @@ TEST(PriorFile, ForgedShapesRangesAndHeadersAreRefused) {
               st->metadata["activation"] = "tanh";
             }).find("activation metadata is not the prior's relu"),
             std::string::npos);
+  EXPECT_NE(
+      forged([](SafeTensors* st) { st->metadata.erase("activation"); }).find("lacks 'activation'"),
+      std::string::npos);
   // Stop 31 (probe 54): the split of z into waypoints and durations is the z layout's, checked
   // at load (talon.Prior in Python has no planner to check it; 0 predicted exp() of waypoints).
   EXPECT_NE(forged([](SafeTensors* st) {
