@@ -156,7 +156,7 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
     x += fmt::format(
         "        <joint name=\"shoulder{}\" type=\"hinge\" axis=\"0 1 0\" range=\"{:.9g} {:.9g}\" "
         "limited=\"true\" armature=\"0.002\" damping=\"0.01\"/>\n",
-        i, d.joint_min_rad - 0.2, d.joint_max_rad + 0.2);
+        i, d.joint_min_rad - kHingeLimitMarginRad, d.joint_max_rad + kHingeLimitMarginRad);
     x += fmt::format(
         "        <geom class=\"link\" type=\"capsule\" fromto=\"0 0 0 {:.9g} 0 0\" size=\"0.007\" "
         "mass=\"{:.9g}\"/>\n",

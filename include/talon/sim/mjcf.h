@@ -29,6 +29,10 @@ struct ArmMasses {
 /// Half spacing of the two rods of a forearm parallelogram, along the arm's tangent [m].
 constexpr double kRodHalfSpacing = 0.015;
 
+/// How much wider than the robot's joint range the simulated shoulder hinges' (soft) limits are
+/// [rad]: the servos' PD control, not the hinge limit, keeps the arm within the range.
+constexpr double kHingeLimitMarginRad = 0.2;
+
 /// Why the platform cannot rest at @p start_W in @p scene before a flight: its collision sphere
 /// (platform.collision_radius_m, the planner's) or the arm hanging at home reaches into a table,
 /// an obstacle or the object; "" when it can. buildMjcf checks only what every model needs (the

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "talon/planner/trajectory_file.h"
+#include "talon/sim/mjcf.h"
 #include "talon/sim/settings.h"
 #include "talon/sim/simulator.h"
 
@@ -67,8 +68,8 @@ inline constexpr double kRolloutMaxHoldS = 60.0;
 inline constexpr double kRolloutMaxDistanceM = sim::kRunawayRadiusM + 1.0;  // and one step
 inline constexpr double kRolloutMaxReachM = 1.0;
 /// How far a logged servo angle may lie beyond the robot's joint range [rad]: the simulator's
-/// hinge limits are 0.2 rad wider (sim/mjcf.cc), and soft, so a little more.
-inline constexpr double kRolloutJointMarginRad = 0.3;
+/// hinge limits are sim::kHingeLimitMarginRad wider, and soft, so 0.1 rad more.
+inline constexpr double kRolloutJointMarginRad = sim::kHingeLimitMarginRad + 0.1;
 /// How far a logged finger closure [m] and thrust [N] may lie outside their ranges (the CSV's
 /// rounding and the slide limit's softness).
 inline constexpr double kRolloutGripperMarginM = 1e-3;
