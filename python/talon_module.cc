@@ -64,7 +64,7 @@ Array numbersArray(const std::vector<double>& values) {
   return a;
 }
 
-scene::Condition toCondition(const Vec6& c) {
+scene::Condition toCondition(const VecX& c) {
   return scene::Condition::fromVector(c);
 }
 
@@ -201,7 +201,8 @@ struct PlanOutput {
 PlanOutput plan(const std::shared_ptr<const Planner>& self, const py::object& condition_value,
                 const py::object& init, bool deploy, const std::string& grasp_cost, bool optimize) {
   const planner::Pipeline& pipeline = self->pipeline();
-  const scene::Condition c = toCondition(realVector(condition_value, "condition", 6));
+  const scene::Condition c =
+      toCondition(realVector(condition_value, "condition", pipeline.scene().conditionSize()));
   if (const std::string why = pipeline.conditionProblem(c); !why.empty())
     throw InputError("condition: " + why);
   const critic::GraspCostKind cost = parseEnum<critic::GraspCostKind>(grasp_cost, "grasp_cost");
@@ -481,7 +482,7 @@ with its objective and inspection, status 'not_optimized'. The GIL is released w
 planning.)doc")
       .def(
           "condition",
-          [](const Planner& self, const py::object& start, const py::object& end) -> Vec6 {
+          [](const Planner& self, const py::object& start, const py::object& end) -> VecX {
             const Vec3 start_W = realVector(start, "condition: start_W", 3);
             const Vec3 end_W = realVector(end, "condition: end_W", 3);
             if (!start_W.allFinite() || !end_W.allFinite())
@@ -493,8 +494,8 @@ planning.)doc")
       .def(
           "condition_problem",
           [](const Planner& self, const py::object& c) {
-            return self.pipeline().conditionProblem(
-                toCondition(realVector(c, "condition_problem: condition", 6)));
+            return self.pipeline().conditionProblem(toCondition(realVector(
+                c, "condition_problem: condition", self.pipeline().scene().conditionSize())));
           },
           py::arg("condition"), "Why a condition cannot be planned ('' when it can).")
       .def(
@@ -513,7 +514,7 @@ planning.)doc")
             if (first >
                 std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(count))
               throw InputError("first + count is beyond the last condition index");
-            MatX c(count, 6);
+            MatX c(count, self.pipeline().scene().conditionSize());
             {
               py::gil_scoped_release release;
               for (int k = 0; k < count; ++k)
@@ -522,7 +523,8 @@ planning.)doc")
             return c;
           },
           py::arg("seed"), py::arg("count"), py::arg("first") = 0,
-          "Conditions first .. first+count-1 of the scene's sampler with seed (count x 6).")
+          "Conditions first .. first+count-1 of the scene's sampler with seed (count x the "
+          "scene's condition size: 6 for the grasp, 8 for the gate).")
       .def_property_readonly(
           "scene",
           [](const Planner& self) { return toPython(planner::sceneJson(self.pipeline().scene())); })
@@ -591,7 +593,7 @@ planning.)doc")
       .def_property_readonly("grasp_cost",
                              [](const PlanOutput& p) { return enumName(p.grasp_cost); })
       .def_property_readonly("condition",
-                             [](const PlanOutput& p) -> Vec6 { return p.plan.condition.vector(); })
+                             [](const PlanOutput& p) -> VecX { return p.plan.condition.vector(); })
       .def_property_readonly(
           "z", [](const PlanOutput& p) -> VecX { return p.plan.optimization.z; },
           "The optimized z (waypoints [m], then durations [s]).")
@@ -723,9 +725,11 @@ The GIL is released during the rollout.)doc");
           "predict",
           [](const learn::TrajectoryPrior& prior, const py::array_t<double>& c) -> py::object {
             const py::buffer_info b = c.request();
+            const int n = prior.mlp().inputSize();
             if (b.ndim == 1) {
-              if (b.shape[0] != 6) throw InputError("predict: a condition has 6 entries");
-              const Vec6 v = c.cast<Vec6>();
+              if (b.shape[0] != n)
+                throw InputError(fmt::format("predict: a condition has {} entries", n));
+              const VecX v = c.cast<VecX>();
               if (!v.allFinite() || v.cwiseAbs().maxCoeff() > kMaxConditionM)
                 throw InputError(fmt::format(
                     "predict: conditions must be finite and within +-{:g} m", kMaxConditionM));
@@ -734,13 +738,14 @@ The GIL is released during the rollout.)doc");
               py::gil_scoped_acquire acquire;
               return py::cast(z);
             }
-            if (b.ndim != 2 || b.shape[1] != 6)
-              throw InputError("predict: give one condition (6,) or a batch (n, 6)");
+            if (b.ndim != 2 || b.shape[1] != n)
+              throw InputError(
+                  fmt::format("predict: give one condition ({0},) or a batch (n, {0})", n));
             const MatX cs = c.cast<MatX>();
             if (!cs.allFinite() || (cs.size() > 0 && cs.cwiseAbs().maxCoeff() > kMaxConditionM))
               throw InputError(fmt::format("predict: conditions must be finite and within +-{:g} m",
                                            kMaxConditionM));
-            MatX z(0, prior.predict(VecX::Zero(6)).size());
+            MatX z(0, prior.predict(VecX::Zero(n)).size());
             {
               py::gil_scoped_release release;
               for (int i = 0; i < cs.rows(); ++i) {
@@ -751,7 +756,9 @@ The GIL is released during the rollout.)doc");
             }
             return py::cast(z);
           },
-          py::arg("condition"), "z0 = f(c) for one condition (6,) or a batch (n, 6).")
+          py::arg("condition"),
+          "z0 = f(c) for one condition (c,) or a batch (n, c); c = 6 for the grasp, 8 for the "
+          "gate.")
       .def_property_readonly("metadata",
                              [](const learn::TrajectoryPrior& p) { return p.metadata(); });
 
@@ -784,14 +791,14 @@ The GIL is released during the rollout.)doc");
           [](const CriticHandle& h, const py::object& trajectory, const py::object& planner_arg,
              bool gradient, const py::object& condition, const py::object& z) {
             const std::shared_ptr<const Planner> p = plannerOf(trajectory, planner_arg);
-            Vec6 c;
+            VecX c;
             VecX zz;
             if (!trajectory.is_none() && (!condition.is_none() || !z.is_none()))
               throw InputError("score: give a trajectory or condition and z, not both");
             if (trajectory.is_none()) {
               if (condition.is_none() || z.is_none())
                 throw InputError("score: give a trajectory, or condition and z");
-              c = condition.cast<Vec6>();
+              c = realVector(condition, "score: condition", p->pipeline().scene().conditionSize());
               zz = z.cast<VecX>();
             } else {
               const TrajectoryArg t = trajectoryArg(*p, trajectory, "score");

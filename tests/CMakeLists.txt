@@ -25,6 +25,7 @@ add_dependencies(apps_hostile_input_test talon)
 
 talon_test(scene scene/primitives_test.cc LIBS talon::scene)
 talon_test(scene scene/scene_test.cc LIBS talon::scene)
+talon_test(scene scene/task_test.cc LIBS talon::scene)
 talon_test(opt opt/problem_test.cc LIBS talon::opt talon::init)
 talon_test(opt opt/optimizer_test.cc LIBS talon::opt talon::init)
 talon_test(opt opt/residual_test.cc LIBS talon::opt talon::init)

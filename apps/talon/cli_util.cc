@@ -17,8 +17,11 @@
 namespace talon::cli {
 
 scene::Condition parseCondition(const std::string& text, const std::string& what) {
-  const std::vector<double> c = parseNumbers(text, 6, what);
-  return scene::Condition::fromVector(Eigen::Map<const Vec6>(c.data()));
+  // Six numbers (start, end) and the task's own entries after them (the gate's roll and pitch);
+  // the planner checks the count against the scene's task.
+  const int count = static_cast<int>(std::count(text.begin(), text.end(), ',')) + 1;
+  const std::vector<double> c = parseNumbers(text, std::clamp(count, 6, 16), what);
+  return scene::Condition::fromVector(Eigen::Map<const VecX>(c.data(), static_cast<int>(c.size())));
 }
 
 CLI::Validator inputCheck(std::function<void(const std::string&)> parse, const std::string& name) {

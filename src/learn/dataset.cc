@@ -16,9 +16,10 @@ namespace {
 constexpr const char* kSealTag = "talon-dataset";  // the file kind in the HDF5 seal
 }  // namespace
 
-TrajectoryDataset TrajectoryDataset::empty(int z_size) {
+TrajectoryDataset TrajectoryDataset::empty(int z_size, int condition_size) {
+  TALON_DEMAND(condition_size >= 6, "TrajectoryDataset::empty: a condition has >= 6 entries");
   TrajectoryDataset d;
-  d.c.resize(0, 6);
+  d.c.resize(0, condition_size);
   d.z0.resize(0, z_size);
   d.u_star.resize(0, z_size);
   d.objective.resize(0);
@@ -73,7 +74,10 @@ void TrajectoryDataset::save(const std::string& path) const {
 TrajectoryDataset TrajectoryDataset::load(const std::string& path) {
   const hdf5::Reader file(path, kSealTag, "regenerate it with talon dataset offline");
   TrajectoryDataset d;
-  d.c = file.matrix("c", 6);
+  d.c = file.matrix("c", 0);  // 6 + the task's entries
+  if (d.c.cols() < 6)
+    throw InputError(
+        fmt::format("{}: 'c' has {} columns, a condition at least 6", path, d.c.cols()));
   d.z0 = file.matrix("z0", 0);  // |z| columns (any layout)
   d.u_star = file.matrix("u_star", static_cast<int>(d.z0.cols()));
   d.objective = file.matrix("J", 1);

@@ -100,11 +100,17 @@ std::unique_ptr<Initializer> Pipeline::initializer(const std::string& which,
 }
 
 std::string Pipeline::conditionProblem(const scene::Condition& c) const {
-  const Vec6 v = c.vector();
+  const VecX v = c.vector();
   if (!v.allFinite()) return "the condition has non-finite entries";
-  if (v.cwiseAbs().maxCoeff() > optimizer().max_waypoint_m)
-    return fmt::format("a condition coordinate is {:.3g} m, beyond max_waypoint_m {} m",
-                       v.cwiseAbs().maxCoeff(), optimizer().max_waypoint_m);
+  const double largest = v.head<6>().cwiseAbs().maxCoeff();
+  if (largest > optimizer().max_waypoint_m)
+    return fmt::format("a condition coordinate is {:.3g} m, beyond max_waypoint_m {} m", largest,
+                       optimizer().max_waypoint_m);
+  const double margin = robot().limits.collision_margin_m;
+  if (const std::string why =
+          scene().taskConditionProblem(c, robot().platform.collision_radius_m + margin);
+      !why.empty())
+    return why;
   const scene::ConditionSampler sampler = conditionSampler();
   if (sampler.collides(c.start_local_m))
     return "the start is inside an obstacle or too close to the ground or the table (platform "

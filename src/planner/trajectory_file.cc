@@ -219,7 +219,7 @@ TrajectoryFile readTrajectoryFile(const std::string& path, const Pipeline& pipel
   TrajectoryFile f;
   f.path = path;
   f.condition = scene::Condition::fromVector(
-      Vec6(numbers(member(j, path, "condition"), path, "condition", 6)));
+      numbers(member(j, path, "condition"), path, "condition", pipeline.scene().conditionSize()));
   f.z = numbers(member(j, path, "z"), path, "z", layout.size());
   const std::string bad_z = opt::guessProblem(pipeline.optimizer(), f.z);
   if (!bad_z.empty()) refuse(path, "\"z\": " + bad_z);

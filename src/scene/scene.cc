@@ -21,6 +21,41 @@ Vec3 Scene::graspPoint() const {
   return object.center_W_m + Vec3(0.0, 0.0, 0.5 * object.size_m.z() - grasp.depth_m);
 }
 
+Vec3 Scene::keyPoint() const {
+  return task == TaskKind::kGate ? gate.center_W_m : graspPoint();
+}
+
+GatePose Scene::gatePose(const Condition& c) const {
+  TALON_DEMAND(task == TaskKind::kGate && c.task.size() == 2,
+               "Scene::gatePose: not a gate condition");
+  return scene::gatePose(gate, c.task[0], c.task[1]);
+}
+
+std::string Scene::taskConditionProblem(const Condition& c, double clearance_m) const {
+  const std::vector<std::string> names = taskConditionNames(task);
+  if (c.task.size() != static_cast<Eigen::Index>(names.size()))
+    return fmt::format("the {} task's condition has {} entries (start, end{}), not {}",
+                       enumName(task), 6 + names.size(), names.empty() ? "" : " and its own",
+                       c.size());
+  if (!c.task.allFinite()) return "the condition's task entries are not finite";
+  if (task != TaskKind::kGate) return "";
+  const double roll = rad2deg(c.task[0]), pitch = rad2deg(c.task[1]);
+  constexpr double kSlackDeg = 1e-9;
+  if (roll < gate.roll_min_deg - kSlackDeg || roll > gate.roll_max_deg + kSlackDeg)
+    return fmt::format("the gate roll {:.4g} deg is outside the scene's [{}, {}] deg", roll,
+                       gate.roll_min_deg, gate.roll_max_deg);
+  if (pitch < gate.pitch_min_deg - kSlackDeg || pitch > gate.pitch_max_deg + kSlackDeg)
+    return fmt::format("the gate pitch {:.4g} deg is outside the scene's [{}, {}] deg", pitch,
+                       gate.pitch_min_deg, gate.pitch_max_deg);
+  const GatePose pose = gatePose(c);
+  for (const Vec3& p : {c.start_local_m, c.end_local_m})
+    for (const OrientedBox& bar : pose.bars)
+      if (bar.signedDistance(localToWorld(p)) < clearance_m)
+        return fmt::format("the {} is within {:.3g} m of a gate bar",
+                           &p == &c.start_local_m ? "start" : "end", clearance_m);
+  return "";
+}
+
 double Scene::clearance(const Vec3& p_W, Vec3* gradient) const {
   double best = std::numeric_limits<double>::infinity();
   Vec3 g;
@@ -50,12 +85,19 @@ void Scene::validate() const {
     for (int k = 0; k < 3; ++k)
       o.positive("size", obstacles[i].half_extents_m[k]);
   }
+  ConditionRanges::schema().check(root.nested("conditions"), conditions);
+  if (task == TaskKind::kGate) {
+    const FieldCheck g = root.nested("gate");
+    GateSpec::schema().check(g, gate);
+    g.less("roll_min_deg", gate.roll_min_deg, "roll_max_deg", gate.roll_max_deg);
+    g.less("pitch_min_deg", gate.pitch_min_deg, "pitch_max_deg", gate.pitch_max_deg);
+  }
+  if (!hasObject()) return;
   ObjectSpec::schema().check(root.nested("object"), object);
   GraspSpec::schema().check(root.nested("grasp"), grasp);
   const FieldCheck g = root.nested("grasp");
   g.require(grasp.depth_m < object.size_m.z(), "depth_m", "must be less than the object height");
   g.require(std::abs(grasp.o_des_W.norm() - 1.0) < 1e-6, "o_des_W", "must be a unit vector");
-  ConditionRanges::schema().check(root.nested("conditions"), conditions);
   root.require(object.center_W_m.z() - 0.5 * object.size_m.z() >= ground_z_m - 1e-9, "object",
                "the object is below the ground");
   // The object rests on a support (the ground, or the top of a table under its centre) and no
@@ -137,15 +179,22 @@ Scene loadScene(const std::string& path) {
   Scene s;
   s.source = path;
   reader.read("name", s.name);
+  reader.readChoice("task", s.task);
   reader.read("ground_z_m", s.ground_z_m);
   s.tables = readList(reader, "tables");
   for (const Primitive& t : s.tables)
     if (t.shape != Shape::kBox) throw ConfigError(path + ": tables: every table must be a box");
   s.obstacles = readList(reader, "obstacles");
-  YamlReader o = reader.child("object");
-  ObjectSpec::schema().read(o, s.object);
-  YamlReader g = reader.child("grasp");
-  GraspSpec::schema().read(g, s.grasp);
+  if (s.hasObject()) {
+    YamlReader o = reader.child("object");
+    ObjectSpec::schema().read(o, s.object);
+    YamlReader g = reader.child("grasp");
+    GraspSpec::schema().read(g, s.grasp);
+  }
+  if (s.task == TaskKind::kGate) {
+    YamlReader gate = reader.child("gate");
+    GateSpec::schema().read(gate, s.gate);
+  }
   YamlReader c = reader.child("conditions");
   ConditionRanges::schema().read(c, s.conditions);
   reader.finish();
@@ -157,14 +206,15 @@ std::string defaultScenePath() {
   return dataPath("config/scenes/grasp.yaml");
 }
 
-Vec6 Condition::vector() const {
-  Vec6 c;
-  c << start_local_m, end_local_m;
+VecX Condition::vector() const {
+  VecX c(size());
+  c << start_local_m, end_local_m, task;
   return c;
 }
 
-Condition Condition::fromVector(const Vec6& c) {
-  return {c.head<3>(), c.tail<3>()};
+Condition Condition::fromVector(const VecX& c) {
+  TALON_DEMAND(c.size() >= 6, "Condition::fromVector: fewer than 6 entries");
+  return {c.head<3>(), c.segment<3>(3), c.tail(c.size() - 6)};
 }
 
 Condition drawCondition(const ConditionRanges& r, Rng& rng) {
@@ -189,6 +239,17 @@ Condition drawCondition(const ConditionRanges& r, Rng& rng) {
   return c;
 }
 
+Condition drawCondition(const Scene& scene, Rng& rng) {
+  Condition c = drawCondition(scene.conditions, rng);
+  if (scene.task == TaskKind::kGate) {
+    const GateSpec& g = scene.gate;
+    c.task = VecX(2);
+    c.task << deg2rad(rng.uniform(g.roll_min_deg, g.roll_max_deg)),
+        deg2rad(rng.uniform(g.pitch_min_deg, g.pitch_max_deg));
+  }
+  return c;
+}
+
 ConditionSampler::ConditionSampler(const Scene& scene, double clearance_m, const Vec3& ee_offset_m,
                                    double ee_clearance_m)
     : scene_(&scene),
@@ -199,10 +260,11 @@ ConditionSampler::ConditionSampler(const Scene& scene, double clearance_m, const
 bool ConditionSampler::collides(const Vec3& p_local) const {
   const Vec3 p = scene_->localToWorld(p_local);
   const Vec3 ee = p + ee_offset_m_;
-  const Primitive object = scene_->objectPrimitive();
   if (p.z() - clearance_m_ < scene_->ground_z_m || ee.z() - ee_clearance_m_ < scene_->ground_z_m)
     return true;
   if (scene_->clearance(p) < clearance_m_ || scene_->clearance(ee) < ee_clearance_m_) return true;
+  if (!scene_->hasObject()) return false;
+  const Primitive object = scene_->objectPrimitive();
   return object.signedDistance(p, nullptr) < clearance_m_ ||
          object.signedDistance(ee, nullptr) < ee_clearance_m_;
 }
@@ -210,8 +272,9 @@ bool ConditionSampler::collides(const Vec3& p_local) const {
 Condition ConditionSampler::sample(std::uint64_t seed, std::uint64_t index, int* rejected) const {
   Rng rng = Rng::forStream(seed, index);
   for (int attempt = 0; attempt < 1000; ++attempt) {
-    const Condition c = drawCondition(scene_->conditions, rng);
-    if (!collides(c.start_local_m) && !collides(c.end_local_m)) {
+    const Condition c = drawCondition(*scene_, rng);
+    if (!collides(c.start_local_m) && !collides(c.end_local_m) &&
+        scene_->taskConditionProblem(c, clearance_m_).empty()) {
       if (rejected != nullptr) *rejected = attempt;
       return c;
     }

@@ -197,9 +197,10 @@ learn::TrajectoryPrior evolve(const learn::TrajectoryPrior& start,
   s.validate();
   const traj::ZLayout layout = pipeline.layout();
   const int dim = layout.size();
+  const int nc = pipeline.scene().conditionSize();
   learn::TrajectoryPrior prior = start;
   // z0 = selected input u_dagger, u_star = its optimized result.
-  learn::TrajectoryDataset buffer = learn::TrajectoryDataset::empty(dim);
+  learn::TrajectoryDataset buffer = learn::TrajectoryDataset::empty(dim, nc);
   int round = 0;
   int total_selected = 0;
   std::vector<RoundStats> done;
@@ -329,21 +330,21 @@ learn::TrajectoryPrior evolve(const learn::TrajectoryPrior& start,
         });
     if (partition.size > 1) {
       // Pack every result (zeros for other ranks' conditions), sum across ranks, unpack.
-      const int width = 6 + 1 + 2 * dim + 7;
+      const int width = nc + 1 + 2 * dim + 7;
       std::vector<double> packed(static_cast<std::size_t>(n) * width, 0.0);
       for (int i = 0; i < n; ++i) {
         if (i % partition.size != partition.rank) continue;
         const Result& r = results[i];
         double* p = packed.data() + static_cast<std::size_t>(i) * width;
         const VecX c = r.c.vector();
-        for (int k = 0; k < 6; ++k)
+        for (int k = 0; k < nc; ++k)
           p[k] = c[k];
-        p[6] = r.selected ? 1.0 : 0.0;
+        p[nc] = r.selected ? 1.0 : 0.0;
         for (int k = 0; k < dim && r.selected; ++k) {
-          p[7 + k] = r.input[k];
-          p[7 + dim + k] = r.output[k];
+          p[nc + 1 + k] = r.input[k];
+          p[nc + 1 + dim + k] = r.output[k];
         }
-        double* tail = p + 7 + 2 * dim;
+        double* tail = p + nc + 1 + 2 * dim;
         tail[0] = r.objective;
         tail[1] = r.iterations;
         tail[2] = r.nominal_objective;
@@ -356,11 +357,11 @@ learn::TrajectoryPrior evolve(const learn::TrajectoryPrior& start,
       for (int i = 0; i < n; ++i) {
         const double* p = packed.data() + static_cast<std::size_t>(i) * width;
         Result& r = results[i];
-        r.c = scene::Condition::fromVector(Eigen::Map<const Vec6>(p));
-        r.selected = p[6] > 0.5;
-        r.input = Eigen::Map<const VecX>(p + 7, dim);
-        r.output = Eigen::Map<const VecX>(p + 7 + dim, dim);
-        const double* tail = p + 7 + 2 * dim;
+        r.c = scene::Condition::fromVector(Eigen::Map<const VecX>(p, nc));
+        r.selected = p[nc] > 0.5;
+        r.input = Eigen::Map<const VecX>(p + nc + 1, dim);
+        r.output = Eigen::Map<const VecX>(p + nc + 1 + dim, dim);
+        const double* tail = p + nc + 1 + 2 * dim;
         r.objective = tail[0];
         r.iterations = static_cast<int>(tail[1]);
         r.nominal_objective = tail[2];

@@ -117,8 +117,8 @@ learn::TrajectoryPrior trainPrior(const MatX& conditions, const MatX& z,
                                   const std::function<void(int, int)>& progress) {
   if (conditions.rows() < 10) throw InputError("training needs at least 10 rows");
   checkTrainSettings(s);
-  if (conditions.rows() != z.rows() || conditions.cols() != 6)
-    throw InputError("training rows: conditions must be N x 6 and match z's N");
+  if (conditions.rows() != z.rows() || conditions.cols() < 6)
+    throw InputError("training rows: conditions must be N x (6 or more) and match z's N");
   if (z.cols() != layout.size())
     throw InputError(fmt::format(
         "training rows: z has {} columns, the planner's layout {} ({} pieces, optimizer.yaml)",

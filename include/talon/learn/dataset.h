@@ -13,15 +13,16 @@ namespace talon::learn {
 
 /// An offline (or replay) dataset.
 struct TrajectoryDataset {
-  MatX c;                                         ///< conditions (N x 6), local frame [m]
+  MatX c;  ///< conditions (N x |c|: start, end, the task's entries), local frame [m]
   MatX z0;                                        ///< initializations (N x |z|)
   MatX u_star;                                    ///< optimized trajectories (N x |z|)
   VecX objective;                                 ///< J of each (N)
   Eigen::VectorXi iterations;                     ///< optimizer iterations (N)
   std::map<std::string, std::string> attributes;  ///< provenance
 
-  /// An empty dataset whose z columns have @p z_size entries.
-  static TrajectoryDataset empty(int z_size);
+  /// An empty dataset whose z columns have @p z_size entries and whose conditions
+  /// @p condition_size (6 for the grasp; scene::Scene::conditionSize).
+  static TrajectoryDataset empty(int z_size, int condition_size = 6);
   /// Number of rows.
   int size() const { return static_cast<int>(c.rows()); }
   /// Appends one row.

@@ -12,6 +12,7 @@
 #include "talon/core/schema.h"
 #include "talon/core/types.h"
 #include "talon/scene/primitives.h"
+#include "talon/scene/task.h"
 
 namespace talon::scene {
 
@@ -90,15 +91,19 @@ struct ConditionRanges {
 /// reach into a table, in a valid scene [m].
 inline constexpr double kRestToleranceM = 1e-3;
 
+struct Condition;
+
 /// Everything the planner knows about the world.
 struct Scene {
   std::string name = "grasp";         ///< scene name
+  TaskKind task = TaskKind::kGrasp;   ///< the task the scene poses
   double ground_z_m = 0.0;            ///< ground height [m]
   std::vector<Primitive> tables;      ///< supporting surfaces (boxes)
   ObjectSpec object;                  ///< the object to grasp
   std::vector<Primitive> obstacles;   ///< other obstacles
   GraspSpec grasp;                    ///< the desired grasp
   ConditionRanges conditions;         ///< condition sampler ranges
+  GateSpec gate;                      ///< the gate (task gate only)
   std::string source = "<defaults>";  ///< file it was loaded from
 
   /// The default grasp scene: a 0.6 x 0.6 x 0.75 m table at the origin and the 6 x 6 x 8 cm box.
@@ -106,14 +111,27 @@ struct Scene {
 
   /// The desired grasp point p_e^des in the world frame [m].
   Vec3 graspPoint() const;
+  /// The task's key point, the origin of the local frame [m]: the grasp point (grasp), the
+  /// gate's centre (gate).
+  Vec3 keyPoint() const;
+  /// True when the scene has a free object (the grasp task).
+  bool hasObject() const { return task == TaskKind::kGrasp; }
+  /// Number of entries of a condition vector, 6 + the task's entries.
+  int conditionSize() const { return 6 + static_cast<int>(taskConditionNames(task).size()); }
+  /// Why @p c is not a condition of this scene's task ("" when it is): its task entries (count,
+  /// finite, inside the scene's ranges) and, for the gate, a start or end inside the gate's
+  /// bars (closer than @p clearance_m).
+  std::string taskConditionProblem(const Condition& c, double clearance_m) const;
+  /// The gate at condition @p c (task gate; c's roll and pitch).
+  GatePose gatePose(const Condition& c) const;
   /// The object as a primitive.
   Primitive objectPrimitive() const {
     return Primitive::box(object.center_W_m, object.size_m, "object");
   }
   /// Local (grasp-centred) to world coordinates.
-  Vec3 localToWorld(const Vec3& p_local) const { return p_local + graspPoint(); }
+  Vec3 localToWorld(const Vec3& p_local) const { return p_local + keyPoint(); }
   /// World to local coordinates.
-  Vec3 worldToLocal(const Vec3& p_W) const { return p_W - graspPoint(); }
+  Vec3 worldToLocal(const Vec3& p_W) const { return p_W - keyPoint(); }
   /// Smallest signed distance of @p p_W to the tables and obstacles (not the object, not the
   /// ground); +inf if there are none. @p gradient (may be null) receives its gradient.
   double clearance(const Vec3& p_W, Vec3* gradient = nullptr) const;
@@ -129,18 +147,24 @@ Scene loadScene(const std::string& path);
 /// Path of the default scene shipped in the repository.
 std::string defaultScenePath();
 
-/// A task condition: start and end platform positions in the local frame [m].
+/// A task condition: start and end platform positions in the local frame [m], followed by the
+/// task's own entries (scene::taskConditionNames; none for the grasp, the gate's roll and pitch).
 struct Condition {
   Vec3 start_local_m = Vec3::Zero();  ///< start platform position (local) [m]
   Vec3 end_local_m = Vec3::Zero();    ///< end platform position (local) [m]
-  /// As the 6-vector c = [start; end].
-  Vec6 vector() const;
-  /// From the 6-vector c.
-  static Condition fromVector(const Vec6& c);
+  VecX task = VecX();                 ///< the task's entries (empty for the grasp)
+  /// As the vector c = [start; end; task] (the prior's input).
+  VecX vector() const;
+  /// Number of entries of vector().
+  int size() const { return 6 + static_cast<int>(task.size()); }
+  /// From the vector c (at least 6 entries; the rest are the task's).
+  static Condition fromVector(const VecX& c);
 };
 
-/// Draws one condition of @p ranges from @p rng (no collision check).
+/// Draws one condition of @p ranges from @p rng (no collision check); the task's entries of
+/// @p scene come after the start and end, drawn from the same stream.
 Condition drawCondition(const ConditionRanges& ranges, Rng& rng);
+Condition drawCondition(const Scene& scene, Rng& rng);
 
 /// The scene's condition sampler: condition k of seed s is drawn from Rng::forStream(s, k),
 /// redrawn from the same stream while the start or the end collides (so any subset can be

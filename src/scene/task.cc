@@ -1,0 +1,59 @@
+#include "talon/scene/task.h"
+
+#include <cmath>
+
+namespace talon::scene {
+
+TALON_DEFINE_SCHEMA(GateSpec, TALON_GATE_FIELDS)
+
+std::vector<std::string> taskConditionNames(TaskKind task) {
+  switch (task) {
+    case TaskKind::kGrasp:
+      return {};
+    case TaskKind::kGate:
+      return {"gate.roll_rad", "gate.pitch_rad"};
+  }
+  return {};
+}
+
+double OrientedBox::signedDistance(const Vec3& p_W, Vec3* gradient) const {
+  const Vec3 q = R_W.transpose() * (p_W - center_W_m);
+  const Vec3 d = q.cwiseAbs() - half_m;
+  const Vec3 outside = d.cwiseMax(0.0);
+  const double out = outside.norm();
+  if (out > 0.0) {
+    if (gradient != nullptr) {
+      Vec3 g_local;
+      for (int k = 0; k < 3; ++k)
+        g_local[k] = (q[k] >= 0.0 ? 1.0 : -1.0) * outside[k] / out;
+      *gradient = R_W * g_local;
+    }
+    return out;
+  }
+  int axis = 0;
+  d.maxCoeff(&axis);
+  if (gradient != nullptr) *gradient = R_W.col(axis) * (q[axis] >= 0.0 ? 1.0 : -1.0);
+  return d[axis];
+}
+
+Mat3 gateRotation(double roll_rad, double pitch_rad) {
+  return (Eigen::AngleAxisd(pitch_rad, Vec3::UnitY()) * Eigen::AngleAxisd(roll_rad, Vec3::UnitX()))
+      .toRotationMatrix();
+}
+
+GatePose gatePose(const GateSpec& spec, double roll_rad, double pitch_rad) {
+  GatePose g;
+  g.R_WG = gateRotation(roll_rad, pitch_rad);
+  const double w = 0.5 * spec.opening_width_m, h = 0.5 * spec.opening_height_m;
+  const double b = spec.bar_width_m, d = 0.5 * spec.bar_depth_m;
+  // Top and bottom bars span the corners; the side bars fill the opening's height.
+  const Vec3 centers_G[4] = {Vec3(0.0, 0.0, h + 0.5 * b), Vec3(0.0, 0.0, -h - 0.5 * b),
+                             Vec3(0.0, w + 0.5 * b, 0.0), Vec3(0.0, -w - 0.5 * b, 0.0)};
+  const Vec3 halves[4] = {Vec3(d, w + b, 0.5 * b), Vec3(d, w + b, 0.5 * b), Vec3(d, 0.5 * b, h),
+                          Vec3(d, 0.5 * b, h)};
+  for (int i = 0; i < 4; ++i)
+    g.bars[i] = {spec.center_W_m + g.R_WG * centers_G[i], g.R_WG, halves[i]};
+  return g;
+}
+
+}  // namespace talon::scene
