@@ -30,6 +30,7 @@ talon_test(opt opt/problem_test.cc LIBS talon::opt talon::init)
 talon_test(opt opt/optimizer_test.cc LIBS talon::opt talon::init)
 talon_test(opt opt/residual_test.cc LIBS talon::opt talon::init)
 talon_test(opt opt/pad_clearance_test.cc LIBS talon::opt)
+talon_test(opt opt/gate_terms_test.cc LIBS talon::opt talon::init)
 talon_test(init init/heuristic_test.cc LIBS talon::init)
 
 talon_test(sim sim/controller_test.cc LIBS talon::sim)

@@ -175,6 +175,11 @@ CorridorBox HeuristicInitializer::growBox(const Vec3& a, const Vec3& b) const {
 }
 
 HeuristicResult HeuristicInitializer::initialize(const Vec3& start_W, const Vec3& end_W) const {
+  return initialize(start_W, end_W, VecX());
+}
+
+HeuristicResult HeuristicInitializer::initialize(const Vec3& start_W, const Vec3& end_W,
+                                                 const VecX& task_entries) const {
   const auto t0 = std::chrono::steady_clock::now();
   HeuristicResult result;
   auto fail = [&](const std::string& why) {
@@ -189,15 +194,35 @@ HeuristicResult HeuristicInitializer::initialize(const Vec3& start_W, const Vec3
     return fail("the start is inside an obstacle (inflated by the platform radius)");
   if (platformBlocked(end_W))
     return fail("the end is inside an obstacle (inflated by the platform radius)");
-  const Vec3 grasp_b = graspPlatformPosition();
-  if (platformBlocked(grasp_b))
-    return fail("the grasp point is unreachable: the platform would collide above it");
+  const Vec3 home = robot_.delta.home_D_m;
+  // The key waypoint's platform position and arm, and where the searched paths end before it
+  // and start after it.
+  Vec3 key_b, key_D, entry, exit;
+  if (scene_.task == scene::TaskKind::kGate) {
+    scene::Condition c{scene_.worldToLocal(start_W), scene_.worldToLocal(end_W), task_entries};
+    if (const std::string why = scene_.taskConditionProblem(c, 0.0); !why.empty()) return fail(why);
+    const scene::GatePose pose = scene_.gatePose(c);
+    key_b = scene_.gate.center_W_m - robot::foldedProfileMidZ(robot_) * pose.shortAxis();
+    key_D = home;
+    entry = key_b - settings_.gate_approach_m * pose.normal();
+    exit = key_b + settings_.gate_approach_m * pose.normal();
+  } else {
+    if (task_entries.size() != 0) return fail("the grasp's condition has no task entries");
+    key_b = entry = exit = graspPlatformPosition();
+    key_D = Vec3(0.0, 0.0, robot_.delta.grasp_extension_m);
+  }
+  if (platformBlocked(entry) || platformBlocked(exit))
+    return fail(scene_.task == scene::TaskKind::kGate
+                    ? "the gate's approach is blocked (too low or inside an obstacle)"
+                    : "the grasp point is unreachable: the platform would collide above it");
 
   std::vector<Vec3> before, after;
   std::string why;
-  const Vec3 lower_hint = grasp_b;
-  if (!search(start_W, grasp_b, lower_hint, &before, &why)) return fail(why + " (start -> grasp)");
-  if (!search(grasp_b, end_W, lower_hint, &after, &why)) return fail(why + " (grasp -> end)");
+  const Vec3 lower_hint = key_b;
+  if (!search(start_W, entry, lower_hint, &before, &why)) return fail(why + " (start -> key)");
+  if (!search(exit, end_W, lower_hint, &after, &why)) return fail(why + " (key -> end)");
+  if (entry != key_b) before.push_back(key_b);
+  if (exit != key_b) after.insert(after.begin(), key_b);
   result.path_W = before;
   result.path_W.insert(result.path_W.end(), after.begin() + 1, after.end());
   for (std::size_t i = 0; i + 1 < result.path_W.size(); ++i)
@@ -222,8 +247,7 @@ HeuristicResult HeuristicInitializer::initialize(const Vec3& start_W, const Vec3
   const double l_before = length(before), l_after = length(after);
   const int m = layout_.pieces();
   const int g = layout_.graspWaypoint();
-  const Vec3 home = robot_.delta.home_D_m;
-  const Vec3 extended(0.0, 0.0, robot_.delta.grasp_extension_m);
+  const Vec3 extended = key_D;
   result.z.resize(layout_.size());
   std::vector<double> arc(m + 1);  // arc length of the platform at each knot
   arc[0] = 0.0;
@@ -235,7 +259,7 @@ HeuristicResult HeuristicInitializer::initialize(const Vec3& start_W, const Vec3
       p_D = home + f * (extended - home);
       arc[k] = f * l_before;
     } else if (k == g) {
-      p_b = grasp_b;
+      p_b = key_b;
       p_D = extended;
       arc[k] = l_before;
     } else {

@@ -67,7 +67,7 @@ TrajectoryReport inspect(const ProblemModel& model, const scene::Condition& cond
   }
   traj::MincoS3 minco;
   model.buildTrajectory(condition, z, &minco);
-  const GraspState grasp = model.graspState(minco);
+  const GraspState grasp = model.graspState(minco, condition);
   r.grasp = graspErrors(model, grasp);
   r.grasp_time_s = grasp.grasp_time_s;
   r.duration_s = minco.totalDuration();
@@ -99,7 +99,7 @@ TrajectoryReport inspect(const ProblemModel& model, const scene::Condition& cond
       return r;
     }
     // After t_g the gripper carries the object.
-    const SampleState state = model.sampleState(p, v, a, j, t, t > r.grasp_time_s);
+    const SampleState state = model.sampleState(p, v, a, j, t, t > r.grasp_time_s, condition);
     for (std::size_t k = 0; k < terms.size(); ++k)
       terms[k]->measure(state, criteria, values.data() + first[k]);
   }

@@ -50,7 +50,7 @@ GraspErrors graspErrors(const ProblemModel& model, const scene::Condition& condi
                         double* grasp_time_s) {
   traj::MincoS3 minco;
   model.buildTrajectory(condition, z, &minco);
-  const GraspState g = model.graspState(minco);
+  const GraspState g = model.graspState(minco, condition);
   if (grasp_time_s != nullptr) *grasp_time_s = g.grasp_time_s;
   return graspErrors(model, g);
 }

@@ -109,8 +109,10 @@ std::vector<Vec3> ProblemModel::endEffectorPositions(const traj::SampledTrajecto
   return out;
 }
 
-GraspState ProblemModel::graspState(const traj::MincoS3& minco) const {
+GraspState ProblemModel::graspState(const traj::MincoS3& minco,
+                                    const scene::Condition& condition) const {
   GraspState g;
+  g.condition = &condition;
   const int piece = settings_.grasp_waypoint - 1;
   const double t = minco.durations()[piece];
   g.grasp_time_s = traj::graspTime(minco.durations(), settings_.grasp_waypoint);
@@ -128,8 +130,10 @@ GraspState ProblemModel::graspState(const traj::MincoS3& minco) const {
 }
 
 SampleState ProblemModel::sampleState(const Vec6& p, const Vec6& v, const Vec6& a, const Vec6& j,
-                                      double t_s, bool carrying) const {
+                                      double t_s, bool carrying,
+                                      const scene::Condition& condition) const {
   SampleState s;
+  s.condition = &condition;
   s.t_s = t_s;
   s.carrying = carrying;
   s.p_b = p.head<3>();
@@ -209,7 +213,7 @@ double ProblemModel::evaluate(const scene::Condition& condition, const VecX& x, 
           (c1 + 2 * c2 * tp[1] + 3 * c3 * tp[2] + 4 * c4 * tp[3] + 5 * c5 * tp[4]).transpose();
       const Vec6 acc = (2 * c2 + 6 * c3 * tp[1] + 12 * c4 * tp[2] + 20 * c5 * tp[3]).transpose();
       const Vec6 jer = (6 * c3 + 24 * c4 * tp[1] + 60 * c5 * tp[2]).transpose();
-      const SampleState state = sampleState(pos, vel, acc, jer, t, carrying);
+      const SampleState state = sampleState(pos, vel, acc, jer, t, carrying, condition);
       Penalty penalty(w, settings_.hinge_smoothing, &terms);
       SampleGradient g;
       for (const auto& term : sampled_)
@@ -270,7 +274,7 @@ double ProblemModel::evaluate(const scene::Condition& condition, const VecX& x, 
   } else if (level >= 1) {
     const int piece = settings_.grasp_waypoint - 1;
     const double t = durations[piece];
-    const GraspState gs = graspState(minco);
+    const GraspState gs = graspState(minco, condition);
     GraspGradient gg;
     for (const auto& term : grasp_) {
       if (term->level() > level) continue;
@@ -285,6 +289,7 @@ double ProblemModel::evaluate(const scene::Condition& condition, const VecX& x, 
     ee_.flatness().backward(gs.flat, fg, &ga, &gj);
     ga += eg.a_b;
     ga += gg.a_b;
+    eg.p_b += gg.p_b;
     Vec6 gp, gv, gacc, gjerk;
     gp << eg.p_b, eg.p_D;
     gv << eg.v_b, eg.v_D;

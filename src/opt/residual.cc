@@ -38,6 +38,12 @@ const char* termName(Term term) {
       return "grasp_learned";
     case Term::kSupport:
       return "support";
+    case Term::kGatePosition:
+      return "gate_position";
+    case Term::kGateOrientation:
+      return "gate_orientation";
+    case Term::kGateClearance:
+      return "gate_clearance";
     case Term::kCount:
       break;
   }

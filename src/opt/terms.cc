@@ -4,15 +4,26 @@
 
 namespace talon::opt {
 
+// The task's own terms are registered here, by scene::TaskKind.
 SampledTerms defaultSampledTerms(const TermContext& context) {
   SampledTerms terms;
   for (SampledTerms family : {flightTerms(context), armTerms(context), collisionTerms(context)})
     terms.insert(terms.end(), family.begin(), family.end());
+  if (context.scene.task == scene::TaskKind::kGate) {
+    const SampledTerms gate = gateTerms(context);
+    terms.insert(terms.end(), gate.begin(), gate.end());
+  }
   return terms;
 }
 
 GraspTerms defaultGraspTerms(const TermContext& context) {
-  return graspTerms(context);
+  switch (context.scene.task) {
+    case scene::TaskKind::kGrasp:
+      return graspTerms(context);
+    case scene::TaskKind::kGate:
+      return gateKeyTerms(context);
+  }
+  return {};
 }
 
 }  // namespace talon::opt

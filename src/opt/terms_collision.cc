@@ -247,20 +247,25 @@ SampledTerms collisionTerms(const TermContext& c) {
   const double margin = c.robot.limits.collision_margin_m;
   Primitives solids = scene.tables;
   solids.insert(solids.end(), scene.obstacles.begin(), scene.obstacles.end());
-  return {std::make_shared<PlatformCollision>(solids, c.robot.platform.collision_radius_m, margin,
-                                              w.platform_collision),
-          std::make_shared<ArmCollision>(solids, scene.obstacles, c.settings.arm_collision_radius_m,
-                                         margin, w.arm_collision),
-          std::make_shared<PadClearance>(solids, robot::padCorners(c.robot),
-                                         c.settings.pad_margin_m, w.ee_penetration),
-          std::make_shared<CarriedClearance>(
-              scene.tables, scene.object.size_m.z() - scene.grasp.depth_m, scene.graspPoint(),
-              c.settings.liftoff_margin_m, c.settings.liftoff_distance_m, w.ee_penetration),
-          std::make_shared<ObjectPenetration>(scene.objectPrimitive(),
-                                              scene.grasp.depth_m + c.settings.object_tolerance_m,
-                                              w.ee_penetration),
-          std::make_shared<GroundClearance>(scene.ground_z_m, c.robot.platform.collision_radius_m,
-                                            margin, w.ground)};
+  SampledTerms terms{
+      std::make_shared<PlatformCollision>(solids, c.robot.platform.collision_radius_m, margin,
+                                          w.platform_collision),
+      std::make_shared<ArmCollision>(solids, scene.obstacles, c.settings.arm_collision_radius_m,
+                                     margin, w.arm_collision),
+      std::make_shared<PadClearance>(solids, robot::padCorners(c.robot), c.settings.pad_margin_m,
+                                     w.ee_penetration)};
+  // The object's terms: carried clear of the tables after t_g, not pierced before.
+  if (scene.hasObject()) {
+    terms.push_back(std::make_shared<CarriedClearance>(
+        scene.tables, scene.object.size_m.z() - scene.grasp.depth_m, scene.graspPoint(),
+        c.settings.liftoff_margin_m, c.settings.liftoff_distance_m, w.ee_penetration));
+    terms.push_back(std::make_shared<ObjectPenetration>(
+        scene.objectPrimitive(), scene.grasp.depth_m + c.settings.object_tolerance_m,
+        w.ee_penetration));
+  }
+  terms.push_back(std::make_shared<GroundClearance>(
+      scene.ground_z_m, c.robot.platform.collision_radius_m, margin, w.ground));
+  return terms;
 }
 
 }  // namespace talon::opt

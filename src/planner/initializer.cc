@@ -46,7 +46,7 @@ HeuristicInitializer::HeuristicInitializer(const robot::RobotParams& robot,
 
 InitResult HeuristicInitializer::initialize(const scene::Condition& c, Rng*) const {
   const init::HeuristicResult h = heuristic_.initialize(scene_.localToWorld(c.start_local_m),
-                                                        scene_.localToWorld(c.end_local_m));
+                                                        scene_.localToWorld(c.end_local_m), c.task);
   InitResult r;
   r.ok = h.ok;
   r.method = name();

@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "talon/core/config.h"
 #include "talon/core/error.h"
 #include "talon/core/paths.h"
@@ -61,6 +64,56 @@ std::vector<Vec3> padCorners(const RobotParams& r) {
         for (const double z : {bottom, top})
           corners.emplace_back(x, side * y, z);
   return corners;
+}
+
+std::vector<CollisionSphere> platformSpheres(const RobotParams& r) {
+  std::vector<CollisionSphere> s;
+  const double grid = kBodyHalfWidthM - kBodyHalfHeightM;  // inner grid: the box's outline
+  for (const double x : {-grid, 0.0, grid})
+    for (const double y : {-grid, 0.0, grid})
+      s.push_back({Vec3(x, y, 0.0), kBodyHalfHeightM});
+  constexpr double kRing = 0.02;  // ring sphere radius; the ring reaches the disc's rim
+  const double l = r.rotors.arm_length_m;
+  for (int i = 0; i < 4; ++i) {
+    const double a = deg2rad(45.0 + 90.0 * i);
+    const Vec3 dir(std::cos(a), std::sin(a), 0.0);
+    const Vec3 rotor = l * dir;
+    // The boom between the body box and the rotor disc.
+    s.push_back({0.5 * (kBodyHalfWidthM * std::sqrt(2.0) + l - kRotorRadiusM) * dir, 0.015});
+    s.push_back({rotor, kRing});
+    for (int k = 0; k < 6; ++k) {
+      const double b = deg2rad(60.0 * k);
+      s.push_back({rotor + (kRotorRadiusM - kRing) * Vec3(std::cos(b), std::sin(b), 0.0), kRing});
+    }
+  }
+  return s;
+}
+
+std::vector<CollisionSphere> effectorSpheres(const RobotParams& r) {
+  const GripperParams& g = r.gripper;
+  const double bottom = -r.delta.fingertip_below_grasp_m;
+  const double top = -g.pad_top_below_plate_m - r.delta.tool_z_m;  // pad top above the grasp point
+  const double plate = -r.delta.tool_z_m;  // the plate above the grasp point
+  constexpr double kPad = 0.02;
+  std::vector<CollisionSphere> s;
+  for (const double side : {1.0, -1.0}) {
+    // Two spheres per pad from the fingertip to the pad top, and the finger bar's end.
+    s.push_back({Vec3(0.0, side * g.open_m, bottom + kPad), kPad});
+    s.push_back({Vec3(0.0, side * g.open_m, std::max(top - kPad, bottom + kPad)), kPad});
+    s.push_back({Vec3(0.0, side * (g.open_m - kPad), plate), kPad});
+  }
+  s.push_back({Vec3(0.0, 0.0, plate), r.delta.effector_radius_m + 0.01});
+  return s;
+}
+
+double foldedProfileMidZ(const RobotParams& r) {
+  double top = -1e9, bottom = 1e9;
+  for (const CollisionSphere& s : platformSpheres(r))
+    top = std::max(top, s.center_m.z() + s.radius_m);
+  const Vec3 ee_B = r.platform.p_B_D_m + r.delta.home_D_m;
+  for (const CollisionSphere& s : effectorSpheres(r))
+    bottom = std::min(bottom, ee_B.z() + s.center_m.z() - s.radius_m);
+  return 0.5 * (top + bottom);
 }
 
 RobotParams loadRobotParams(const std::string& path) {

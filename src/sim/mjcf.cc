@@ -129,18 +129,18 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
                   v3(start_W));
   x += fmt::format("      <inertial pos=\"0 0 0\" mass=\"{:.9g}\" diaginertia=\"{}\"/>\n",
                    platform_mass, v3(inertia));
-  x += "      <geom name=\"platform_body\" class=\"robot\" type=\"box\" size=\"0.09 0.09 0.025\" "
-       "mass=\"0\" "
-       "rgba=\"0.2 0.2 0.25 1\"/>\n";
+  x += fmt::format(
+      "      <geom name=\"platform_body\" class=\"robot\" type=\"box\" size=\"{0:.9g} {0:.9g} "
+      "{1:.9g}\" mass=\"0\" rgba=\"0.2 0.2 0.25 1\"/>\n",
+      robot::kBodyHalfWidthM, robot::kBodyHalfHeightM);
   const double l = robot.rotors.arm_length_m;
   for (int i = 0; i < 4; ++i) {
     const double a = deg2rad(45.0 + 90.0 * i);
     const Vec3 r(l * std::cos(a), l * std::sin(a), 0.0);
     x += fmt::format(
-        "      <geom name=\"rotor{}\" class=\"robot\" type=\"cylinder\" pos=\"{}\" size=\"0.065 "
-        "0.006\" mass=\"0\" "
-        "rgba=\"0.1 0.4 0.8 0.6\"/>\n",
-        i, v3(r));
+        "      <geom name=\"rotor{}\" class=\"robot\" type=\"cylinder\" pos=\"{}\" size=\"{:.9g} "
+        "{:.9g}\" mass=\"0\" rgba=\"0.1 0.4 0.8 0.6\"/>\n",
+        i, v3(r), robot::kRotorRadiusM, robot::kRotorHalfThicknessM);
     x += fmt::format(
         "      <geom name=\"boom{}\" class=\"link\" type=\"capsule\" fromto=\"0 0 0 {}\" "
         "size=\"0.008\" mass=\"0\"/>\n",

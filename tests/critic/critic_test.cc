@@ -88,7 +88,7 @@ TEST_F(CriticTest, FeaturesAreTheNinetyDocumentedEntries) {
   EXPECT_LT(psi[f.eta() + 2], 0.05);
   EXPECT_GE(psi[f.eta() + 2], 0.0);
   // ... and phi_g's platform position (local frame) is the grasp-time platform position.
-  const opt::GraspState g = pipeline_->model().graspState(minco);
+  const opt::GraspState g = pipeline_->model().graspState(minco, condition_);
   EXPECT_LT((psi.segment<3>(f.phi(1)) - pipeline_->scene().worldToLocal(g.p_b)).norm(), 1e-12);
   EXPECT_LT((psi.segment<3>(f.phi(1) + 3) - g.v_b).norm(), 1e-12);
   EXPECT_LT((psi.segment<3>(f.phi(1) + 9) - g.p_D).norm(), 1e-12);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "talon/robot/robot_params.h"
+
 namespace talon::init {
 namespace {
 
@@ -71,6 +73,50 @@ TEST(Heuristic, BlockedEndpointsFailWithAReason) {
   const HeuristicResult r = hl.initialize(Vec3(-1.5, 0, 1.3), Vec3(1.5, 0, 1.3));
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.message.find("grasp point is unreachable"), std::string::npos);
+}
+
+TEST(Heuristic, GateCrossesAlongTheNormalThroughTheCrossingPoint) {
+  const robot::RobotParams robot;
+  const scene::Scene scene =
+      scene::loadScene(std::string(TALON_SOURCE_DIR) + "/config/scenes/gate.yaml");
+  const traj::ZLayout layout;
+  const HeuristicInitializer h(robot, scene, HeuristicSettings{}, layout);
+  const scene::ConditionSampler sampler(scene, robot.platform.collision_radius_m + 0.03,
+                                        robot.platform.p_B_D_m + robot.delta.home_D_m, 0.06);
+  for (int k = 0; k < 30; ++k) {
+    const scene::Condition c = sampler.sample(4, k);
+    const HeuristicResult r = h.initialize(scene.localToWorld(c.start_local_m),
+                                           scene.localToWorld(c.end_local_m), c.task);
+    ASSERT_TRUE(r.ok) << r.message;
+    const scene::GatePose pose = scene.gatePose(c);
+    const Vec3 cross = scene.gate.center_W_m - robot::foldedProfileMidZ(robot) * pose.shortAxis();
+    // The key waypoint is the crossing point with the arm at home; the waypoints before it are
+    // on the near side of the gate, those after it beyond.
+    EXPECT_LT((layout.platform(r.z, layout.graspWaypoint() - 1) - cross).norm(), 1e-12);
+    for (int i = 0; i < layout.waypoints(); ++i) {
+      EXPECT_EQ(Vec3(layout.endEffector(r.z, i)), robot.delta.home_D_m);
+      const double side = (layout.platform(r.z, i) - cross).dot(pose.normal());
+      if (i + 1 < layout.graspWaypoint()) {
+        EXPECT_LT(side, 0.0) << i;
+      }
+      if (i + 1 > layout.graspWaypoint()) {
+        EXPECT_GT(side, 0.0) << i;
+      }
+    }
+    // The path runs along the normal through the crossing point.
+    bool along = false;
+    for (std::size_t i = 0; i + 2 < r.path_W.size(); ++i)
+      along |= (r.path_W[i + 1] - cross).norm() < 1e-12 &&
+               (r.path_W[i + 2] - r.path_W[i] -
+                2.0 * HeuristicSettings{}.gate_approach_m * pose.normal())
+                       .norm() < 1e-9;
+    EXPECT_TRUE(along) << k;
+  }
+  // A gate condition without its roll and pitch, and a roll beyond the scene's range.
+  const scene::Condition c = sampler.sample(4, 0);
+  const Vec3 s = scene.localToWorld(c.start_local_m), e = scene.localToWorld(c.end_local_m);
+  EXPECT_FALSE(h.initialize(s, e).ok);
+  EXPECT_FALSE(h.initialize(s, e, Vec2(deg2rad(80.0), 0.0)).ok);
 }
 
 }  // namespace

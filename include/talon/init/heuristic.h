@@ -26,7 +26,10 @@ namespace talon::init {
   X(double, speed_m_s, 1.5, "m/s", Range::positive(), "cruise speed of the trapezoidal profile") \
   X(double, acceleration_m_s2, 2.0, "m/s^2", Range::positive(),                                  \
     "acceleration of the trapezoidal profile")                                                   \
-  X(int, max_expansions, 200000, "", Range::atLeast(1), "A* expansion budget per search")
+  X(int, max_expansions, 200000, "", Range::atLeast(1), "A* expansion budget per search")        \
+  X(double, gate_approach_m, 0.6, "m", Range::positive(),                                        \
+    "gate task: the path runs straight along the gate's normal from this far before the "        \
+    "crossing point to this far after it")
 struct HeuristicSettings {
   TALON_DECLARE_FIELDS(TALON_HEURISTIC_FIELDS)
   static const Schema<HeuristicSettings>& schema();
@@ -61,8 +64,15 @@ class HeuristicInitializer {
   HeuristicInitializer(const robot::RobotParams& robot, const scene::Scene& scene,
                        const HeuristicSettings& settings, const traj::ZLayout& layout);
 
-  /// Initialization for platform endpoints in the world frame [m].
+  /// Initialization for platform endpoints in the world frame [m] (a task without condition
+  /// entries: the grasp).
   HeuristicResult initialize(const Vec3& start_W, const Vec3& end_W) const;
+  /// The same for a task whose condition has @p task_entries after the start and end (the
+  /// gate's roll and pitch). The grasp: the path passes the platform's grasp position with the
+  /// arm extended; the gate: it runs straight through the crossing point along the gate's
+  /// normal (gate_approach_m before and after it), the arm at home.
+  HeuristicResult initialize(const Vec3& start_W, const Vec3& end_W,
+                             const VecX& task_entries) const;
 
   /// The platform position at the grasp with a level attitude and the arm at the grasp
   /// extension: p_des - ^B p_D - (0, 0, grasp_extension) [m].

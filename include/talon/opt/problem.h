@@ -129,11 +129,13 @@ class ProblemModel {
                                            double rate_hz) const;
   /// The world end-effector position of every sample of @p samples.
   std::vector<Vec3> endEffectorPositions(const traj::SampledTrajectory& samples) const;
-  /// The whole-body state at the grasp time of a built trajectory.
-  GraspState graspState(const traj::MincoS3& minco) const;
-  /// The whole-body state at one time of a built trajectory, with what the terms share.
+  /// The whole-body state at the grasp time of a trajectory built for @p condition (kept by
+  /// pointer in the state: it must outlive it).
+  GraspState graspState(const traj::MincoS3& minco, const scene::Condition& condition) const;
+  /// The whole-body state at one time of a trajectory for @p condition (kept by pointer), with
+  /// what the terms share.
   SampleState sampleState(const Vec6& p, const Vec6& v, const Vec6& a, const Vec6& j, double t_s,
-                          bool carrying) const;
+                          bool carrying, const scene::Condition& condition) const;
   /// Grasp time t_g = T_1 + ... + T_g of z [s].
   double graspTime(const VecX& z) const { return settings_.layout().graspTime(z); }
 

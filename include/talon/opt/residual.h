@@ -25,6 +25,7 @@
 #include "talon/robot/delta_arm.h"
 #include "talon/robot/end_effector.h"
 #include "talon/robot/flatness.h"
+#include "talon/scene/scene.h"
 
 namespace talon::opt {
 
@@ -45,8 +46,11 @@ enum class Term {
   kGraspPosition,
   kGraspVelocity,
   kGraspOrientation,
-  kGraspLearned,  ///< lambda_EAC E_EAC (a learned grasp cost replacing the three above)
-  kSupport,       ///< lambda_support J_support of the learned grasp cost
+  kGraspLearned,     ///< lambda_EAC E_EAC (a learned grasp cost replacing the three above)
+  kSupport,          ///< lambda_support J_support of the learned grasp cost
+  kGatePosition,     ///< the platform at the gate's centre at the crossing time (task gate)
+  kGateOrientation,  ///< the thrust axis along the gate's short axis at the crossing (task gate)
+  kGateClearance,    ///< the platform, arm and gripper clear of the gate's bars (task gate)
   kCount
 };
 /// Number of categories.
@@ -94,6 +98,7 @@ struct CheckSpec {
 
 /// The whole-body state at one sample time, with what several terms share computed once.
 struct SampleState {
+  const scene::Condition* condition = nullptr;  ///< the plan's condition (the task's entries)
   double t_s = 0.0;                             ///< trajectory time [s]
   bool carrying = false;                        ///< after t_g: the gripper holds the object
   Vec3 p_b = Vec3::Zero(), v_b = Vec3::Zero();  ///< platform position [m] and velocity [m/s]
@@ -153,15 +158,16 @@ class SampledTerm {
 
 /// The whole-body state at the grasp time t_g.
 struct GraspState {
-  double grasp_time_s = 0.0;   ///< grasp time [s]
-  Vec3 p_b = Vec3::Zero();     ///< platform position [m]
-  Vec3 v_b = Vec3::Zero();     ///< platform velocity [m/s]
-  Vec3 a_b = Vec3::Zero();     ///< platform acceleration [m/s^2]
-  Vec3 j_b = Vec3::Zero();     ///< platform jerk [m/s^3]
-  Vec3 p_D = Vec3::Zero();     ///< end effector in F_D [m]
-  Vec3 v_D = Vec3::Zero();     ///< end-effector velocity in F_D [m/s]
-  robot::FlatState flat;       ///< flatness outputs
-  robot::EndEffectorState ee;  ///< world end-effector state
+  const scene::Condition* condition = nullptr;  ///< the plan's condition (the task's entries)
+  double grasp_time_s = 0.0;                    ///< grasp time [s]
+  Vec3 p_b = Vec3::Zero();                      ///< platform position [m]
+  Vec3 v_b = Vec3::Zero();                      ///< platform velocity [m/s]
+  Vec3 a_b = Vec3::Zero();                      ///< platform acceleration [m/s^2]
+  Vec3 j_b = Vec3::Zero();                      ///< platform jerk [m/s^3]
+  Vec3 p_D = Vec3::Zero();                      ///< end effector in F_D [m]
+  Vec3 v_D = Vec3::Zero();                      ///< end-effector velocity in F_D [m/s]
+  robot::FlatState flat;                        ///< flatness outputs
+  robot::EndEffectorState ee;                   ///< world end-effector state
 };
 
 /// Where a grasp term puts its weighted gradient.
@@ -169,6 +175,7 @@ struct GraspGradient {
   Vec3 p_e_W = Vec3::Zero();  ///< d / d world end-effector position at t_g
   Vec3 v_e_W = Vec3::Zero();  ///< d / d world end-effector velocity at t_g
   Vec3 a_b = Vec3::Zero();    ///< d / d platform acceleration, direct part
+  Vec3 p_b = Vec3::Zero();    ///< d / d platform position, direct part
 };
 
 /// A requirement at the grasp time. Immutable and thread-safe.

@@ -45,6 +45,24 @@ struct PenaltyWeights {
   static const Schema<PenaltyWeights>& schema();
 };
 
+/// The gate task's terms (scene task gate; unused by the grasp): at the crossing time t_g the
+/// platform at the gate's centre, offset along the short axis by the centre of the folded
+/// whole-body profile, and its thrust axis along the short axis; along the trajectory the
+/// platform, arm and gripper spheres clear of the bars.
+#define TALON_GATE_TERM_FIELDS(X)                                                    \
+  X(double, position_weight, 1e5, "1/m^2", Range::nonNegative(),                     \
+    "on the platform's distance to its crossing point at t_g")                       \
+  X(double, orientation_weight, 30.0, "s^4/m^2", Range::nonNegative(),               \
+    "on ||f - ||f|| z_G||^2 at t_g, f the thrust per unit mass, z_G the short axis") \
+  X(double, clearance_weight, 1e5, "1/m", Range::nonNegative(),                      \
+    "on (radius + margin) - distance of each collision sphere to each bar [m]")      \
+  X(double, margin_m, 0.015, "m", Range::nonNegative(),                              \
+    "clearance the optimizer keeps from the bars (the opening leaves 4 cm on each side)")
+struct GateTermSettings {
+  TALON_DECLARE_FIELDS(TALON_GATE_TERM_FIELDS)
+  static const Schema<GateTermSettings>& schema();
+};
+
 /// L-BFGS parameters (LBFGSpp).
 #define TALON_LBFGS_FIELDS(X)                                                                 \
   X(int, memory, 16, "", Range::closed(3, 64), "number of correction pairs")                  \
@@ -125,6 +143,7 @@ struct Calibration {
     "longest total duration accepted from an initial guess or a trajectory file")                  \
   X(double, max_waypoint_m, 1000.0, "m", Range::leftOpen(0.0, 1e6),                                \
     "largest |coordinate| of a waypoint accepted from an initial guess")                           \
+  X(GateTermSettings, gate, {}, "", Range::unchecked(), "the gate task's terms")                   \
   X(LbfgsSettings, lbfgs, {}, "", Range::unchecked(), "solver parameters")                         \
   X(Calibration, calibration, {}, "", Range::unchecked(), "the pass test")
 struct OptimizerSettings {

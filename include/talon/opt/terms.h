@@ -38,6 +38,11 @@ SampledTerms armTerms(const TermContext& context);
 SampledTerms collisionTerms(const TermContext& context);
 /// Position, velocity, thrust direction at t_g (terms_grasp.cc).
 GraspTerms graspTerms(const TermContext& context);
+/// The gate task's sampled terms (terms_gate.cc): the robot's spheres clear of the bars.
+SampledTerms gateTerms(const TermContext& context);
+/// The gate task's terms at the crossing time t_g: the platform at its crossing point, the
+/// thrust axis along the gate's short axis.
+GraspTerms gateKeyTerms(const TermContext& context);
 
 /// Every sampled term, in evaluation order (terms.cc).
 SampledTerms defaultSampledTerms(const TermContext& context);

@@ -129,6 +129,29 @@ struct RobotParams {
 /// (-fingertip_below_grasp_m) to the pad top.
 std::vector<Vec3> padCorners(const RobotParams& robot);
 
+/// The platform's solid shapes, one definition for the MJCF model and the planner: a central box
+/// of these half sizes and four rotor discs (radius, half thickness) at the arm ends [m].
+inline constexpr double kBodyHalfWidthM = 0.09, kBodyHalfHeightM = 0.025;
+inline constexpr double kRotorRadiusM = 0.065, kRotorHalfThicknessM = 0.006;
+
+/// A sphere of a collision model [m].
+struct CollisionSphere {
+  Vec3 center_m = Vec3::Zero();
+  double radius_m = 0.0;
+};
+/// Spheres covering the platform's body box, booms and rotor discs, in the body frame: a 3 x 3
+/// grid over the box, one sphere per boom and a ring of six per rotor (their envelope is the
+/// disc's radius in the rotor plane, 2 cm above and below it).
+std::vector<CollisionSphere> platformSpheres(const RobotParams& robot);
+/// Spheres covering the end plate, its finger bar and the open finger pads, relative to the
+/// grasp point in F_D (parallel to the body frame).
+std::vector<CollisionSphere> effectorSpheres(const RobotParams& robot);
+
+/// The body-frame height midway between the top of the platform's spheres and the bottom of
+/// the gripper's with the arm at home [m] (negative: the arm hangs below). A gate crossing
+/// centres this profile in the opening.
+double foldedProfileMidZ(const RobotParams& robot);
+
 /// Loads a robot file (absent fields keep their defaults) and validates it.
 /// Throws ConfigError naming the file and the field.
 RobotParams loadRobotParams(const std::string& path);

@@ -1,0 +1,182 @@
+// The gate task's requirements (scene task gate; the paper's Tilted Gate, Discussion): at the
+// crossing time t_g the platform at its crossing point and its thrust axis along the gate's
+// short axis; along the trajectory the platform, the arm and the open gripper clear of the
+// gate's four bars. The gate's attitude comes from the condition (scene::Scene::gatePose), its
+// shape from the scene, the robot's from the spheres the MJCF geometry defines
+// (robot::platformSpheres, robot::effectorSpheres).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include "talon/core/error.h"
+#include "talon/opt/terms.h"
+
+namespace talon::opt {
+
+namespace {
+
+const scene::Condition& conditionOf(const scene::Condition* c) {
+  TALON_DEMAND(c != nullptr, "gate terms: the state has no condition");
+  return *c;
+}
+
+/// The platform's crossing point for the gate @p pose centred at @p center_W: the centre moved
+/// along the short axis by @p offset_m = -robot::foldedProfileMidZ, which centres the
+/// whole-body profile (rotor tops to finger tips, arm at home) in the opening.
+Vec3 crossingPoint(const scene::GatePose& pose, const Vec3& center_W, double offset_m) {
+  return center_W + offset_m * pose.shortAxis();
+}
+
+/// J = lambda ||p_b(t_g) - p_cross||^2 (J^(1) on).
+class GatePosition final : public GraspTerm {
+ public:
+  GatePosition(const scene::Scene& scene, double offset_m, double lambda)
+      : scene_(scene), offset_m_(offset_m), lambda_(lambda) {}
+  Term category() const override { return Term::kGatePosition; }
+  int level() const override { return 1; }
+  CheckSpec check(const UsableCriteria& criteria) const override {
+    return {"gate_position_m", CheckKind::kError, 1, "gate crossing position error {:.4f} m",
+            criteria.position_m};
+  }
+  double penalize(const GraspState& g, GraspGradient* grad) const override {
+    const Vec3 d = g.p_b - target(g);
+    grad->p_b += 2.0 * lambda_ * d;
+    return lambda_ * d.squaredNorm();
+  }
+  double measure(const GraspState& g) const override { return (g.p_b - target(g)).norm(); }
+
+ private:
+  Vec3 target(const GraspState& g) const {
+    return crossingPoint(scene_.gatePose(conditionOf(g.condition)), scene_.gate.center_W_m,
+                         offset_m_);
+  }
+  scene::Scene scene_;
+  double offset_m_, lambda_;
+};
+
+/// J = lambda ||f - ||f|| z_G||^2 with f = a + g e3 (the grasp's orientation term with the
+/// gate's short axis as the direction; J^(3) on).
+class GateOrientation final : public GraspTerm {
+ public:
+  GateOrientation(const scene::Scene& scene, double gravity, double lambda)
+      : scene_(scene), gravity_(gravity), lambda_(lambda) {}
+  Term category() const override { return Term::kGateOrientation; }
+  int level() const override { return 3; }
+  CheckSpec check(const UsableCriteria& criteria) const override {
+    return {"gate_thrust_axis_deg", CheckKind::kError, 3,
+            "thrust axis {:.2f} deg off the gate's short axis", criteria.thrust_direction_deg};
+  }
+  double penalize(const GraspState& g, GraspGradient* grad) const override {
+    const Vec3 o = axis(g);
+    const Vec3 f = g.a_b + gravity_ * e3();
+    const Vec3 r = f - f.norm() * o;
+    grad->a_b += 2.0 * lambda_ * (r - g.flat.z_B * o.dot(r));
+    return lambda_ * r.squaredNorm();
+  }
+  double measure(const GraspState& g) const override {
+    return rad2deg(std::acos(std::clamp(g.flat.z_B.dot(axis(g)), -1.0, 1.0)));
+  }
+
+ private:
+  Vec3 axis(const GraspState& g) const {
+    return scene_.gatePose(conditionOf(g.condition)).shortAxis();
+  }
+  scene::Scene scene_;
+  double gravity_, lambda_;
+};
+
+/// Every collision sphere of the platform (body frame), of the gripper (about the end
+/// effector, F_D) and the arm's midpoint sphere clear of every bar by the margin.
+class GateClearance final : public SampledTerm {
+ public:
+  GateClearance(const scene::Scene& scene, std::vector<robot::CollisionSphere> platform,
+                std::vector<robot::CollisionSphere> effector, double arm_radius, double margin,
+                double lambda)
+      : scene_(scene),
+        platform_(std::move(platform)),
+        effector_(std::move(effector)),
+        arm_radius_(arm_radius),
+        margin_(margin),
+        lambda_(lambda) {
+    // Beyond this distance of the platform from the gate's centre nothing can touch a bar.
+    double robot_reach = arm_radius_;
+    for (const auto* list : {&platform_, &effector_})
+      for (const robot::CollisionSphere& s : *list)
+        robot_reach = std::max(robot_reach, s.center_m.norm() + s.radius_m);
+    const scene::GateSpec& g = scene.gate;
+    const double gate_reach =
+        std::hypot(0.5 * g.opening_width_m + g.bar_width_m,
+                   0.5 * g.opening_height_m + g.bar_width_m, 0.5 * g.bar_depth_m);
+    // The effector spheres hang below the platform by at most the arm's reach.
+    reach_ = gate_reach + robot_reach + kArmReachM + margin_;
+  }
+  Term category() const override { return Term::kGateClearance; }
+  std::vector<CheckSpec> checks(const UsableCriteria&) const override {
+    return {{"gate_clearance_m", CheckKind::kClearance, 75, "gate bar collision"}};
+  }
+  void penalize(const SampleState& s, Penalty& penalty, SampleGradient* g) const override {
+    if ((s.p_b - scene_.gate.center_W_m).norm() > reach_) return;
+    const scene::GatePose pose = scene_.gatePose(conditionOf(s.condition));
+    const Mat3& R = s.flat.R_WB;
+    Vec3 n;
+    auto sphere = [&](const Vec3& p, double radius, Vec3* slot, const Vec3* offset) {
+      for (const scene::OrientedBox& bar : pose.bars)
+        if (double d =
+                penalty(Term::kGateClearance, lambda_, radius + margin_ - bar.signedDistance(p))) {
+          bar.signedDistance(p, &n);
+          *slot -= d * n;
+          if (offset != nullptr) {
+            g->flat.R_WB -= d * n * offset->transpose();
+            g->flat_active = true;
+          }
+          g->active = true;
+        }
+    };
+    for (const robot::CollisionSphere& c : platform_)
+      sphere(s.p_b + R * c.center_m, c.radius_m, &g->p_b, &c.center_m);
+    for (const robot::CollisionSphere& c : effector_)
+      sphere(s.p_ee_W + R * c.center_m, c.radius_m, &g->ee_W, &c.center_m);
+    sphere(s.p_mid_W, arm_radius_, &g->mid_W, nullptr);
+  }
+  void measure(const SampleState& s, const UsableCriteria&, double* values) const override {
+    if ((s.p_b - scene_.gate.center_W_m).norm() > reach_) return;
+    const scene::GatePose pose = scene_.gatePose(conditionOf(s.condition));
+    const Mat3& R = s.flat.R_WB;
+    auto sphere = [&](const Vec3& p, double radius) {
+      for (const scene::OrientedBox& bar : pose.bars)
+        values[0] = std::min(values[0], bar.signedDistance(p) - radius);
+    };
+    for (const robot::CollisionSphere& c : platform_)
+      sphere(s.p_b + R * c.center_m, c.radius_m);
+    for (const robot::CollisionSphere& c : effector_)
+      sphere(s.p_ee_W + R * c.center_m, c.radius_m);
+    sphere(s.p_mid_W, arm_radius_);
+  }
+
+ private:
+  static constexpr double kArmReachM = 0.5;  // beyond any end-effector position in F_D
+  scene::Scene scene_;
+  std::vector<robot::CollisionSphere> platform_, effector_;
+  double arm_radius_, margin_, lambda_;
+  double reach_ = std::numeric_limits<double>::infinity();
+};
+
+}  // namespace
+
+SampledTerms gateTerms(const TermContext& c) {
+  const GateTermSettings& g = c.settings.gate;
+  return {std::make_shared<GateClearance>(
+      c.scene, robot::platformSpheres(c.robot), robot::effectorSpheres(c.robot),
+      c.settings.arm_collision_radius_m, g.margin_m, g.clearance_weight)};
+}
+
+GraspTerms gateKeyTerms(const TermContext& c) {
+  const GateTermSettings& g = c.settings.gate;
+  return {std::make_shared<GatePosition>(c.scene, -robot::foldedProfileMidZ(c.robot),
+                                         g.position_weight),
+          std::make_shared<GateOrientation>(c.scene, c.robot.platform.gravity_m_s2,
+                                            g.orientation_weight)};
+}
+
+}  // namespace talon::opt
