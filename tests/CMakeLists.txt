@@ -9,6 +9,7 @@ target_compile_definitions(talon_test_support PRIVATE TALON_BINARY="$<TARGET_FIL
 
 talon_test(core core/config_test.cc LIBS talon::core)
 talon_test(core core/rng_test.cc LIBS talon::core)
+talon_test(core core/statistics_test.cc LIBS talon::core)
 talon_test(robot robot/robot_params_test.cc LIBS talon::robot)
 talon_test(robot robot/delta_arm_test.cc LIBS talon::robot)
 talon_test(robot robot/flatness_test.cc LIBS talon::robot)

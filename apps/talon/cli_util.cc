@@ -37,8 +37,26 @@ CLI::Validator inputCheck(std::function<void(const std::string&)> parse, const s
       "", name);
 }
 
-void addSessionOptions(CLI::App* app, deploy::SessionFiles* files, unsigned which) {
+void addSessionOptions(CLI::App* app, deploy::SessionFiles* files, unsigned which,
+                       std::string* offline_prior) {
   if (which & kPlannerFiles) {
+    // Defined first: CLI11 runs the options' callbacks in the order they were added, so the
+    // file options given beside --task override its defaults.
+    const auto& names = EnumNames<scene::TaskKind>::names;
+    app->add_option_function<std::string>(
+        "--task",
+        [files, offline_prior](const std::string& text) {
+          const scene::TaskKind task = parseEnum<scene::TaskKind>(text, "--task");
+          const deploy::SessionFiles defaults = deploy::SessionFiles::forTask(task);
+          files->planner.scene = defaults.planner.scene;
+          files->planner.optimizer = defaults.planner.optimizer;
+          files->prior = defaults.prior;
+          files->critic = defaults.critic;
+          if (offline_prior != nullptr) *offline_prior = deploy::defaultOfflinePriorOf(task);
+        },
+        "The task: its scene and shipped models (config/scenes/TASK.yaml, models/TASK/; a file "
+        "option beside it overrides them): " +
+            detail::choiceList(names, std::size(names)));
     planner::PlannerFiles* p = &files->planner;
     app->add_option("--scene", p->scene, "Scene file (YAML)");
     app->add_option("--robot", p->robot, "Robot file (YAML)");

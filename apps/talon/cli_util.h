@@ -33,8 +33,12 @@ enum SessionOptions : unsigned {
   kSimFile = 16,      ///< --sim
   kAllFiles = 31,
 };
-/// Adds the options of @p which to @p app, filling @p files.
-void addSessionOptions(CLI::App* app, deploy::SessionFiles* files, unsigned which = kAllFiles);
+/// Adds the options of @p which to @p app, filling @p files. With the planner's files comes
+/// --task NAME, which sets every file to the task's defaults (deploy::SessionFiles::forTask;
+/// @p offline_prior, when given, to the task's Offline prior) before the file options given
+/// beside it apply.
+void addSessionOptions(CLI::App* app, deploy::SessionFiles* files, unsigned which = kAllFiles,
+                       std::string* offline_prior = nullptr);
 
 /// The common options of a sampled-condition study (--conditions, --seed, --jobs) with their
 /// defaults in @p request.

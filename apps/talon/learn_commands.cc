@@ -176,7 +176,7 @@ void registerLearnCommands(CLI::App& app) {
       "Critic labels: per scene the heuristic, Offline, Online, deploy-perturbed and Gaussian "
       "candidates, optimized, featurized and flown (HDF5; resumable, MPI-sharded)",
       l, runLabels);
-  addSessionOptions(labels, &l->files);
+  addSessionOptions(labels, &l->files, kAllFiles, &l->offline);
   labels->add_option("--offline", l->offline, "Offline prior");
   addChoice(labels, "--scale", &l->scale,
             "Scenes: 3,000 (< 1 h here) or the paper's 28,454 (default small)");

@@ -50,7 +50,10 @@ void registerSettingsCommands(CLI::App& app) {
     if (r.agreement_heuristic < 0.95)
       std::cerr << "calibrate: warning: agreement on heuristic runs is below 95 %\n";
     if (o->write) {
-      planner::writeCalibration(optimizer, r.record);
+      // The record names the command as it was run (its --task and file options too).
+      opt::Calibration record = r.record;
+      record.command = invocation();
+      planner::writeCalibration(optimizer, record);
       std::cout << "updated " << optimizer << "\n";
     }
   });

@@ -47,7 +47,7 @@ CLI::App* addStudy(CLI::App* parent, const std::string& name, const std::string&
                    std::shared_ptr<StudyOptions> o, unsigned files, bool in_folder, bool command,
                    const Study& study) {
   CLI::App* c = parent->add_subcommand(name, doc);
-  addSessionOptions(c, &o->files, files);
+  addSessionOptions(c, &o->files, files, &o->offline);
   c->add_option("--out", o->out,
                 in_folder ? "Output directory" : "Output JSON (a .md table and a .png beside it)");
   c->callback([o, name, in_folder, command, study] {

@@ -22,4 +22,24 @@ Interval wilson(int successes, int trials) {
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
 }
 
+MeanInterval meanInterval(const std::vector<double>& values) {
+  MeanInterval m;
+  m.n = static_cast<int>(values.size());
+  if (values.empty()) {
+    m.mean = std::nan("");
+    m.ci95 = {m.mean, m.mean};
+    return m;
+  }
+  double sum = 0.0;
+  for (const double v : values)
+    sum += v;
+  m.mean = sum / m.n;
+  double squares = 0.0;
+  for (const double v : values)
+    squares += (v - m.mean) * (v - m.mean);
+  const double half = m.n > 1 ? 1.96 * std::sqrt(squares / (m.n - 1) / m.n) : 0.0;
+  m.ci95 = {m.mean - half, m.mean + half};
+  return m;
+}
+
 }  // namespace talon

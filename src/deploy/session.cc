@@ -1,9 +1,35 @@
 #include "talon/deploy/session.h"
 
+#include <fmt/format.h>
+
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
+#include "talon/core/paths.h"
 
 namespace talon::deploy {
+
+namespace {
+/// models/NAME for the grasp, models/TASK/NAME for another task.
+std::string taskModel(scene::TaskKind task, const std::string& name) {
+  return task == scene::TaskKind::kGrasp
+             ? dataPath("models/" + name)
+             : dataPath(fmt::format("models/{}/{}", enumName(task), name));
+}
+}  // namespace
+
+SessionFiles SessionFiles::forTask(scene::TaskKind task) {
+  SessionFiles f;
+  f.planner.scene = dataPath(fmt::format("config/scenes/{}.yaml", enumName(task)));
+  if (task != scene::TaskKind::kGrasp)
+    f.planner.optimizer = dataPath(fmt::format("config/{}/optimizer.yaml", enumName(task)));
+  f.prior = taskModel(task, "prior-online.safetensors");
+  f.critic = taskModel(task, "critic.safetensors");
+  return f;
+}
+
+std::string defaultOfflinePriorOf(scene::TaskKind task) {
+  return taskModel(task, "prior-offline.safetensors");
+}
 
 std::vector<NamedPath> SessionFiles::named() const {
   return {{"robot", planner.robot},

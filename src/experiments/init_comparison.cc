@@ -128,6 +128,17 @@ std::vector<MethodPair> methodPairs(const InitComparison& c) {
   return pairs;
 }
 
+nlohmann::ordered_json meanJson(const std::vector<double>& values) {
+  const MeanInterval m = meanInterval(values);
+  return {{"mean", m.mean}, {"ci95", {m.ci95.lo, m.ci95.hi}}, {"n", m.n}};
+}
+
+std::string meanText(const std::vector<double>& values, double scale, int digits) {
+  const MeanInterval m = meanInterval(values);
+  return fmt::format("{:.{}f} [{:.{}f}, {:.{}f}]", scale * m.mean, digits, scale * m.ci95.lo,
+                     digits, scale * m.ci95.hi, digits);
+}
+
 nlohmann::ordered_json rateJson(int k, int n) {
   const Interval w = wilson(k, n);
   return {{"rate", n > 0 ? static_cast<double>(k) / n : 0.0}, {"wilson95", {w.lo, w.hi}}};
@@ -150,6 +161,9 @@ nlohmann::ordered_json comparisonJson(const InitComparison& c, std::uint64_t see
                              {"tau_J", tau_J}};
   for (std::size_t i = 0; i < c.methods.size(); ++i) {
     nlohmann::ordered_json m = planner::summaryJson(c.summaries[i]);
+    // The cross-task table's columns: mean cost and iterations over the planned runs.
+    m["mean_objective"] = meanJson(c.summaries[i].objectives);
+    m["mean_iterations"] = meanJson(c.summaries[i].iteration_counts);
     m["iterations"] = c.summaries[i].iteration_counts;
     m["objectives"] = c.summaries[i].objectives;
     if (i < c.outcomes.size()) {
@@ -178,7 +192,7 @@ nlohmann::ordered_json comparisonJson(const InitComparison& c, std::uint64_t see
 std::string comparisonMarkdown(const InitComparison& c) {
   std::string md =
       "| method | pass (J <= tau_J) | usable | init failures | median J | median iterations | "
-      "median solve [ms] | p90 solve [ms] | grasp position error p50 / p90 [mm] |\n"
+      "median solve [ms] | p90 solve [ms] | position error at t_g p50 / p90 [mm] |\n"
       "|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < c.methods.size(); ++i) {
     const PlanSummary& s = c.summaries[i];
@@ -188,6 +202,13 @@ std::string comparisonMarkdown(const InitComparison& c) {
         s.iterations.p50, s.solve_ms.p50, s.solve_ms.p90, 1e3 * s.position_m.p50,
         1e3 * s.position_m.p90);
   }
+  md +=
+      "\nMean cost and iterations over the planned runs (the cross-task table's columns; 95 % "
+      "intervals):\n\n| method | mean J | mean iterations |\n|---|---|---|\n";
+  for (std::size_t i = 0; i < c.methods.size(); ++i)
+    md +=
+        fmt::format("| {} | {} | {} |\n", c.methods[i], meanText(c.summaries[i].objectives, 1.0, 1),
+                    meanText(c.summaries[i].iteration_counts, 1.0, 1));
   if (c.outcomes.empty()) return md;
   md +=
       "\nClosed loop (the Q1 table's first columns; 95 % Wilson intervals; paper: 5,000 "

@@ -40,9 +40,23 @@ bool passes(const OptimizerSettings& settings, double objective, double penalty_
 
 GraspErrors graspErrors(const ProblemModel& model, const GraspState& g) {
   GraspErrors e;
-  e.position_m = graspPositionError(g, model.graspPoint());
-  e.velocity_m_s = graspVelocityError(g, model.scene().grasp.v_des_W_m_s);
-  e.thrust_direction_deg = thrustDirectionError(g, model.scene().grasp.o_des_W);
+  for (const auto& term : model.graspTerms()) {
+    switch (term->category()) {
+      case Term::kGraspPosition:
+      case Term::kGatePosition:
+        e.position_m = term->measure(g);
+        break;
+      case Term::kGraspVelocity:
+        e.velocity_m_s = term->measure(g);
+        break;
+      case Term::kGraspOrientation:
+      case Term::kGateOrientation:
+        e.thrust_direction_deg = term->measure(g);
+        break;
+      default:
+        break;
+    }
+  }
   return e;
 }
 

@@ -18,4 +18,14 @@ struct Interval {
 /// Wilson interval of @p successes out of @p trials (z = 1.96); [0, 1] for no trials.
 Interval wilson(int successes, int trials);
 
+/// A mean with its two-sided 95 % interval, mean +- 1.96 s / sqrt(n) (s the sample standard
+/// deviation; the normal approximation, for the hundreds of scenes of a study).
+struct MeanInterval {
+  double mean = 0.0;
+  Interval ci95;
+  int n = 0;
+};
+/// The mean of @p values and its interval; NaN for no values, a zero-width interval for one.
+MeanInterval meanInterval(const std::vector<double>& values);
+
 }  // namespace talon

@@ -41,7 +41,16 @@ struct SessionFiles {
   std::string sim = sim::defaultSimPath();                  ///< the simulator settings
   /// Every file with its name ("robot"), for checks that an output is none of them.
   std::vector<NamedPath> named() const;
+  /// The default files of @p task, by convention: the scene config/scenes/TASK.yaml, for a task
+  /// other than the grasp its optimizer settings config/TASK/optimizer.yaml, and the models
+  /// shipped for it (models/ for the grasp, models/TASK/ for another task); the robot,
+  /// heuristic and simulator settings are shared.
+  static SessionFiles forTask(scene::TaskKind task);
 };
+
+/// The Offline prior shipped for @p task (models/prior-offline.safetensors for the grasp,
+/// models/TASK/prior-offline.safetensors for another task).
+std::string defaultOfflinePriorOf(scene::TaskKind task);
 
 /// Where a plan starts.
 struct InitSpec {

@@ -32,11 +32,13 @@ inline constexpr double kMinPieceDuration = 1e-3;
 /// kMinPieceDuration, or a total duration > max_duration_s.
 std::string guessProblem(const OptimizerSettings& settings, const VecX& z);
 
-/// End-effector errors at the grasp time.
+/// The task's errors at t_g, the measures of its terms at t_g by kind (0 for a kind the task
+/// does not require). The grasp: end-effector position and velocity, thrust direction; the
+/// gate: the platform's crossing position and the thrust axis against the gate's short axis.
 struct GraspErrors {
-  double position_m = 0.0;            ///< ||p_e(t_g) - p_des|| [m]
+  double position_m = 0.0;            ///< ||p_e(t_g) - p_des|| (gate: ||p_b(t_g) - p_cross||) [m]
   double velocity_m_s = 0.0;          ///< ||v_e(t_g) - v_des|| [m/s]
-  double thrust_direction_deg = 0.0;  ///< angle between z_B(t_g) and o_des [deg]
+  double thrust_direction_deg = 0.0;  ///< angle between z_B(t_g) and o_des (gate: z_G) [deg]
 };
 
 /// The result of one optimization.
