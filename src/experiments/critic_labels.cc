@@ -69,7 +69,7 @@ class SceneLabeller {
         pipeline_(session.pipeline()),
         job_(job),
         heuristic_(pipeline_.heuristic()),
-        offline_(offline, pipeline_.layout(), "offline"),
+        offline_(offline, pipeline_.layout(), pipeline_.scene().conditionSize(), "offline"),
         deploy_(deploy::deployCandidates(session.prior(), session.deploySettings())),
         features_(session.criticSettings().features, pipeline_.layout(), pipeline_.robot(),
                   pipeline_.scene()) {

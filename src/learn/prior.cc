@@ -71,9 +71,11 @@ TrajectoryPrior TrajectoryPrior::load(const std::string& path) {
   if (meta("activation") != "relu")
     throw InputError(path + ": its activation metadata is not the prior's relu");
   const std::vector<int> sizes = parseArchitecture(meta("architecture"));
-  if (sizes.size() < 2 || sizes.front() != 6)
-    throw InputError(fmt::format("{}: architecture {} does not map the 6 condition numbers", path,
-                                 meta("architecture")));
+  // A condition is the start and end (6 numbers) and the task's own entries after them.
+  if (sizes.size() < 2 || sizes.front() < 6 || sizes.front() > 64)
+    throw InputError(fmt::format(
+        "{}: architecture {} does not map a condition (6 numbers and the task's entries)", path,
+        meta("architecture")));
   std::vector<Layer> layers;
   for (std::size_t i = 0; i + 1 < sizes.size(); ++i) {
     Layer l;

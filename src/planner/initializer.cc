@@ -18,12 +18,14 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 }
 
 void checkPrior(const learn::TrajectoryPrior& prior, const traj::ZLayout& layout,
-                const std::string& what) {
+                int condition_size, const std::string& what) {
   const learn::Mlp& mlp = prior.mlp();
-  if (mlp.inputSize() != 6 || mlp.outputSize() != layout.size())
+  if (mlp.inputSize() != condition_size || mlp.outputSize() != layout.size())
     throw InputError(fmt::format(
-        "{}: the model maps {} inputs to {} outputs; the planner needs 6 -> {} ({} pieces)", what,
-        mlp.inputSize(), mlp.outputSize(), layout.size(), layout.pieces()));
+        "{}: the model maps {} inputs to {} outputs; the planner needs {} -> {} ({} pieces; a "
+        "condition of this task has {} numbers)",
+        what, mlp.inputSize(), mlp.outputSize(), condition_size, layout.size(), layout.pieces(),
+        condition_size));
   if (prior.normalization().waypoint_entries != layout.waypointEntries())
     throw InputError(fmt::format("{}: normalization has {} waypoint entries, the planner {}", what,
                                  prior.normalization().waypoint_entries, layout.waypointEntries()));
@@ -58,19 +60,19 @@ InitResult HeuristicInitializer::initialize(const scene::Condition& c, Rng*) con
 }
 
 PriorInitializer::PriorInitializer(const std::string& path, const traj::ZLayout& layout,
-                                   std::string name)
+                                   int condition_size, std::string name)
     : name_(std::move(name)) {
   const auto t0 = std::chrono::steady_clock::now();
   prior_ = std::make_shared<const learn::TrajectoryPrior>(learn::TrajectoryPrior::load(path));
   load_ms_ = msSince(t0);
-  checkPrior(*prior_, layout, path);
+  checkPrior(*prior_, layout, condition_size, path);
 }
 
 PriorInitializer::PriorInitializer(learn::TrajectoryPrior prior, const traj::ZLayout& layout,
-                                   std::string name)
+                                   int condition_size, std::string name)
     : prior_(std::make_shared<const learn::TrajectoryPrior>(std::move(prior))),
       name_(std::move(name)) {
-  checkPrior(*prior_, layout, "prior");
+  checkPrior(*prior_, layout, condition_size, "prior");
 }
 
 PriorInitializer PriorInitializer::withOffset(const VecX& delta, std::string name) const {

@@ -85,7 +85,7 @@ std::unique_ptr<Initializer> Pipeline::heuristic() const {
 
 std::unique_ptr<PriorInitializer> Pipeline::prior(const std::string& path,
                                                   const std::string& name) const {
-  return std::make_unique<PriorInitializer>(path, layout(), name);
+  return std::make_unique<PriorInitializer>(path, layout(), scene().conditionSize(), name);
 }
 
 std::unique_ptr<Initializer> Pipeline::fromFile(const std::string& path) const {

@@ -227,7 +227,7 @@ learn::TrajectoryPrior evolve(const learn::TrajectoryPrior& start,
     const double sigma_t = s.sigmaAt(round);
     const int n = s.conditions_per_round;
     // The round's prior (fixed within the round) and its Gaussian samples.
-    const planner::PriorInitializer nominal(prior, layout, "online");
+    const planner::PriorInitializer nominal(prior, layout, nc, "online");
     planner::Perturbation perturbation;
     perturbation.space = planner::Perturbation::Space::kNormalized;
     perturbation.sigma = sigma_t;

@@ -54,7 +54,9 @@ TEST_F(PipelineTest, PriorInitializerLoadsOnceAndChecksTheLayout) {
   EXPECT_LT(r.timings.init_ms, p->loadMs());
   EXPECT_EQ(r.init.z.size(), pipeline_->layout().size());
   EXPECT_TRUE(r.passed());
-  EXPECT_THROW(PriorInitializer(prior(), traj::ZLayout(5, 2)), InputError);
+  EXPECT_THROW(PriorInitializer(prior(), traj::ZLayout(5, 2), 6), InputError);
+  // A grasp prior (6 condition numbers) for a task with 8.
+  EXPECT_THROW(PriorInitializer(prior(), traj::ZLayout(), 8), InputError);
 }
 
 // A perturbation is reproducible from its stream and moves only what it says.

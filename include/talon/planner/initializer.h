@@ -68,11 +68,12 @@ class HeuristicInitializer : public Initializer {
 /// loaded and checked against the layout once; copies share the model.
 class PriorInitializer : public Initializer {
  public:
-  /// Loads @p path; throws InputError if it cannot be used with @p layout.
-  PriorInitializer(const std::string& path, const traj::ZLayout& layout,
+  /// Loads @p path; throws InputError if it cannot be used with @p layout and conditions of
+  /// @p condition_size numbers (scene::Scene::conditionSize: a prior of another task).
+  PriorInitializer(const std::string& path, const traj::ZLayout& layout, int condition_size,
                    std::string name = "prior");
   /// Wraps an already loaded prior.
-  PriorInitializer(learn::TrajectoryPrior prior, const traj::ZLayout& layout,
+  PriorInitializer(learn::TrajectoryPrior prior, const traj::ZLayout& layout, int condition_size,
                    std::string name = "prior");
   /// The same prior, named @p name, with the fixed offset @p delta (empty: none) added to its
   /// normalized prediction.
