@@ -443,15 +443,22 @@ unless given), plus the prior, critic and simulator files it loads on first use.
 
     planner = talon.Planner()                       # defaults
     planner = talon.Planner(scene="config/scenes/grasp.yaml")
-    r = planner.plan(c, init="prior")               # c: 6 numbers (start, end; local frame)
+    planner = talon.Planner(task="gate")            # the gate task's files (as --task gate)
+    r = planner.plan(c, init="prior")               # c: 6 numbers (start, end; local frame),
+                                                    # 8 for the gate (+ roll, pitch [rad])
     r = planner.plan(c, deploy=True)                # prior -> optimizer -> critic, retries
 )doc")
       .def(py::init([](const std::string& robot, const std::string& scene,
                        const std::string& optimizer, const std::string& heuristic,
                        const std::string& prior, const std::string& critic,
                        const std::string& critic_config, const std::string& sim,
-                       const std::string& deploy_config) {
-             deploy::SessionFiles f;
+                       const std::string& deploy_config, const std::string& task) {
+             // A task's files first (its scene, optimizer settings and models), then the ones
+             // given.
+             deploy::SessionFiles f =
+                 task.empty()
+                     ? deploy::SessionFiles{}
+                     : deploy::SessionFiles::forTask(parseEnum<scene::TaskKind>(task, "task"));
              if (!robot.empty()) f.planner.robot = robot;
              if (!scene.empty()) f.planner.scene = scene;
              if (!optimizer.empty()) f.planner.optimizer = optimizer;
@@ -465,7 +472,8 @@ unless given), plus the prior, critic and simulator files it loads on first use.
            }),
            py::arg("robot") = "", py::arg("scene") = "", py::arg("optimizer") = "",
            py::arg("heuristic") = "", py::arg("prior") = "", py::arg("critic") = "",
-           py::arg("critic_config") = "", py::arg("sim") = "", py::arg("deploy_config") = "")
+           py::arg("critic_config") = "", py::arg("sim") = "", py::arg("deploy_config") = "",
+           py::arg("task") = "")
       .def(
           "plan",
           [](const std::shared_ptr<Planner>& self, const py::object& condition,

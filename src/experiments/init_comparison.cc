@@ -45,6 +45,7 @@ InitComparison compareInitializers(
     std::uint64_t seed, int n, int threads,
     const std::function<void(const std::string&, int, int)>& progress, bool fly) {
   const planner::Pipeline& pipeline = session.pipeline();
+  if (fly) session.simulator();  // a scene it cannot fly is refused before any planning
   InitComparison c;
   for (const auto& [name, init] : initializers) {
     c.methods.push_back(name);

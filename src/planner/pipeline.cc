@@ -142,8 +142,8 @@ std::string planSummary(const PlanResult& plan, const opt::Calibration& cal) {
   const opt::OptimizationResult& r = plan.optimization;
   std::string text = fmt::format(
       "status {}  J {:.2f} ({}tau_J {:.4g}, {})  usable {}{}\n"
-      "grasp errors: position {:.2f} mm, velocity {:.3f} m/s, thrust direction {:.2f} deg at t_g "
-      "{:.3f} s\n"
+      "errors at t_g: position {:.2f} mm, velocity {:.3f} m/s, thrust direction {:.2f} deg at t_g "
+      "{:.3f} s (the task's terms at t_g)\n"
       "{} iterations, {} evaluations; init {:.2f} ms, solve {:.2f} ms, inspect {:.2f} ms; "
       "duration {:.2f} s",
       opt::statusName(r.status), r.objective,

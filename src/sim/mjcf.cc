@@ -61,6 +61,13 @@ std::string restingStartProblem(const robot::RobotParams& robot, const scene::Sc
 
 std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene,
                       const SimSettings& settings, const Vec3& start_W, const ArmMasses& masses) {
+  // The model and the rollout's events are the grasp's (the object, contact, lift, completion);
+  // the gate's (its bars, a crossing with no contact with a bar) are not simulated yet.
+  if (scene.task != scene::TaskKind::kGrasp)
+    throw InputError(fmt::format(
+        "{}: the simulator flies the grasp task only; the {} task's model and execution events "
+        "are not simulated yet",
+        scene.source, enumName(scene.task)));
   const robot::DeltaArmParams& d = robot.delta;
   const robot::DeltaArm arm(d);
   const Vec3 p_BD = robot.platform.p_B_D_m;

@@ -202,6 +202,48 @@ TEST(CliPlan, BadInputIsAClearError) {
   EXPECT_NE(run(inTemp(bad[1], tmp)).out.find("start is inside an obstacle"), std::string::npos);
 }
 
+// Issue 23: --task gate plans the gate task (its scene, optimizer settings and priors); its
+// condition has the gate's roll and pitch after the start and end, and what the gate cannot do
+// yet (fly) is refused by name.
+TEST(CliPlan, TheGateTaskPlansAndRefusesWhatItIsNot) {
+  const TempDir tmp;
+  const std::string out = tmp.file("gate.json");
+  const CliRun r =
+      run("plan --task gate --init heuristic --condition -2,0.3,0.1,2,-0.2,0.2,0.3,0.1 "
+          "--out " +
+          out);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  std::ifstream in(out);
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["condition"].size(), 8u);
+  EXPECT_TRUE(j["passed"].get<bool>());
+  EXPECT_TRUE(j["terms"].contains("gate_clearance")) << j["terms"].dump();
+  EXPECT_LE(j["iterations"].get<int>(), 300);  // config/gate/optimizer.yaml's limit
+  // A file option beside --task overrides it: the grasp's optimizer (60 iterations).
+  const CliRun grasp_opt = run(
+      "plan --task gate --optimizer " + std::string(TALON_SOURCE_DIR) +
+      "/config/optimizer.yaml --init heuristic --condition -2,0.3,0.1,2,-0.2,0.2,0.5,0.2 --out " +
+      out + ".2");
+  ASSERT_NE(grasp_opt.exit_code, 2) << grasp_opt.out;
+  std::ifstream in2(out + ".2");
+  EXPECT_LE(nlohmann::json::parse(in2)["iterations"].get<int>(), 60);
+  const std::pair<const char*, const char*> bad[] = {
+      {"plan --task gate --condition -2,0,0,2,0,0 --out @/x.json", "8 entries"},
+      {"plan --task gate --condition -2,0,0,2,0,0,1.2,0 --out @/x.json", "roll"},
+      {"plan --task gate --start -2,0,1.5 --end 2,0,1.5 --out @/x.json", "8 entries"},
+      {"plan --task gate --prior " TALON_SOURCE_DIR
+       "/models/prior-online.safetensors --condition -2,0,0,2,0,0,0,0 --out @/x.json",
+       "a condition of this task has 8"},
+      {"plan --task throw --condition -2,0,0,2,0,0 --out @/x.json", "--task"},
+      {"eval init --task gate --methods heuristic --fly --conditions 2 --out @/e.json",
+       "not simulated yet"}};
+  for (const auto& [args, why] : bad) {
+    const CliRun b = run(inTemp(args, tmp));
+    EXPECT_NE(b.exit_code, 0) << args;
+    EXPECT_NE(b.out.find(why), std::string::npos) << args << ": " << b.out;
+  }
+}
+
 }  // namespace
 
 namespace {

@@ -398,3 +398,18 @@ def test_wrong_values_are_input_errors_and_signatures_name_python_types(planner,
         assert "talon::" not in doc, doc
     assert "-> talon._talon.PlanResult" in talon.Planner.plan.__doc__
     assert "-> talon._talon.Rollout" in talon.simulate.__doc__
+
+
+def test_the_gate_task_plans_eight_number_conditions():
+    # Issue 23: Planner(task="gate") takes the gate's files; its conditions carry the gate's roll
+    # and pitch after the start and end, and a 6-number condition is refused.
+    gate = talon.Planner(task="gate")
+    cs = gate.sample_conditions(5, 3)
+    assert cs.shape == (3, 8)
+    r = gate.plan(cs[0], init="heuristic")
+    assert r.planned and r.passed
+    assert r.terms["gate_clearance"] >= 0.0
+    with pytest.raises(talon.InputError, match="8 numbers"):
+        gate.plan(cs[0][:6], init="heuristic")
+    with pytest.raises(talon.InputError, match="task"):
+        talon.Planner(task="juggle")
