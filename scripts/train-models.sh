@@ -33,6 +33,9 @@ run "$talon" eval init --methods heuristic,offline,online --conditions 1000 --se
   echo "| prior-online.safetensors | Online Evolution from the Offline prior, 12,000 selected inputs (config/evolution.yaml) | from the same |"
   echo "| prior-online.safetensors.checkpoint/ | the evolution's last checkpoint (replay buffer, state); not committed, made again by the script | — |"
   echo
+  echo "Other tasks' models have their own MODELS.md beside them (models/gate/MODELS.md,"
+  echo "\`scripts/train-gate.sh\`)."
+  echo
   echo "Commands and their output:"
   echo
   echo '```'

@@ -5,6 +5,8 @@
 #include <atomic>
 #include <map>
 #include <mutex>
+#include <optional>
+#include <utility>
 
 #include "talon/core/error.h"
 #include "talon/core/parallel.h"
@@ -140,6 +142,21 @@ std::string meanText(const std::vector<double>& values, double scale, int digits
                      digits, scale * m.ci95.hi, digits);
 }
 
+// b minus a, per condition, of the objective and the iterations; none unless both planned every
+// condition.
+std::optional<std::pair<std::vector<double>, std::vector<double>>> pairedDifferences(
+    const PlanSummary& a, const PlanSummary& b) {
+  if (a.init_failures != 0 || b.init_failures != 0 || a.conditions != b.conditions ||
+      a.objectives.size() != b.objectives.size() || a.objectives.empty())
+    return std::nullopt;
+  std::pair<std::vector<double>, std::vector<double>> d;
+  for (std::size_t k = 0; k < a.objectives.size(); ++k) {
+    d.first.push_back(b.objectives[k] - a.objectives[k]);
+    d.second.push_back(b.iteration_counts[k] - a.iteration_counts[k]);
+  }
+  return d;
+}
+
 nlohmann::ordered_json rateJson(int k, int n) {
   const Interval w = wilson(k, n);
   return {{"rate", n > 0 ? static_cast<double>(k) / n : 0.0}, {"wilson95", {w.lo, w.hi}}};
@@ -180,6 +197,15 @@ nlohmann::ordered_json comparisonJson(const InitComparison& c, std::uint64_t see
     }
     out["methods"][c.methods[i]] = m;
   }
+  // The paired differences of cost and iterations (b minus a on the same conditions), when
+  // every condition was planned by both (the per-run lists then align by condition).
+  for (std::size_t i = 0; i < c.methods.size(); ++i)
+    for (std::size_t j = i + 1; j < c.methods.size(); ++j)
+      if (const auto d = pairedDifferences(c.summaries[i], c.summaries[j]))
+        out["paired_differences"].push_back({{"a", c.methods[i]},
+                                             {"b", c.methods[j]},
+                                             {"objective", meanJson(d->first)},
+                                             {"iterations", meanJson(d->second)}});
   // Does the outcome depend on the plan? Scenes whose complete label differs between methods.
   for (const MethodPair& p : methodPairs(c))
     out["paired"].push_back({{"a", c.methods[p.a]},
@@ -210,6 +236,17 @@ std::string comparisonMarkdown(const InitComparison& c) {
     md +=
         fmt::format("| {} | {} | {} |\n", c.methods[i], meanText(c.summaries[i].objectives, 1.0, 1),
                     meanText(c.summaries[i].iteration_counts, 1.0, 1));
+  std::string paired;
+  for (std::size_t i = 0; i < c.methods.size(); ++i)
+    for (std::size_t j = i + 1; j < c.methods.size(); ++j)
+      if (const auto d = pairedDifferences(c.summaries[i], c.summaries[j]))
+        paired += fmt::format("| {} - {} | {} | {} |\n", c.methods[j], c.methods[i],
+                              meanText(d->first, 1.0, 2), meanText(d->second, 1.0, 2));
+  if (!paired.empty())
+    md +=
+        "\nPaired differences on the same conditions (95 % intervals):\n\n| methods | J | "
+        "iterations |\n|---|---|---|\n" +
+        paired;
   if (c.outcomes.empty()) return md;
   md +=
       "\nClosed loop (the Q1 table's first columns; 95 % Wilson intervals; paper: 5,000 "

@@ -93,5 +93,34 @@ TEST(InitComparison, PairedOutcomesCountTheScenesThatDiffer) {
       << comparisonMarkdown(c);
 }
 
+TEST(InitComparison, MeanCostAndPairedDifferencesOnTheSameConditions) {
+  InitComparison c;
+  c.methods = {"a", "b"};
+  c.summaries.resize(2);
+  c.summaries[0].conditions = c.summaries[1].conditions = 4;
+  c.summaries[0].objectives = {10, 12, 14, 16};
+  c.summaries[0].iteration_counts = {100, 120, 140, 160};
+  c.summaries[1].objectives = {9, 11, 12, 14};  // b - a: -1, -1, -2, -2
+  c.summaries[1].iteration_counts = {30, 40, 50, 60};
+  nlohmann::ordered_json j = comparisonJson(c, 900, 1.0);
+  EXPECT_DOUBLE_EQ(j["methods"]["a"]["mean_objective"]["mean"].get<double>(), 13.0);
+  EXPECT_DOUBLE_EQ(j["methods"]["b"]["mean_iterations"]["mean"].get<double>(), 45.0);
+  ASSERT_EQ(j["paired_differences"].size(), 1u);
+  const auto& d = j["paired_differences"][0];
+  EXPECT_DOUBLE_EQ(d["objective"]["mean"].get<double>(), -1.5);
+  // s = sqrt(1/3): the interval is -1.5 +- 1.96 sqrt(1/3) / 2.
+  const double half = 1.96 * std::sqrt(1.0 / 3.0) / 2.0;
+  EXPECT_NEAR(d["objective"]["ci95"][0].get<double>(), -1.5 - half, 1e-12);
+  EXPECT_DOUBLE_EQ(d["iterations"]["mean"].get<double>(), -85.0);
+  EXPECT_NE(comparisonMarkdown(c).find("| b - a | -1.50 ["), std::string::npos)
+      << comparisonMarkdown(c);
+  // With an initialization failure the lists no longer align by condition: no pairing.
+  c.summaries[1].init_failures = 1;
+  c.summaries[1].objectives.pop_back();
+  c.summaries[1].iteration_counts.pop_back();
+  j = comparisonJson(c, 900, 1.0);
+  EXPECT_FALSE(j.contains("paired_differences"));
+}
+
 }  // namespace
 }  // namespace talon::experiments
