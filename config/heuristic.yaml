@@ -5,3 +5,5 @@ bounds_margin_m: 0.6         # search box = bounding box of the key points + thi
 speed_m_s: 1.5               # cruise speed of the trapezoidal profile [m/s]
 acceleration_m_s2: 2.0       # acceleration of the trapezoidal profile [m/s^2]
 max_expansions: 200000       # A* expansion budget per search
+gate_approach_m: 0.6         # gate task: the path runs straight along the gate's normal from
+                             # this far before the crossing point to this far after it

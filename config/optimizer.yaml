@@ -31,6 +31,11 @@ object_tolerance_m: 0.005  # [m] extra depth into the object allowed beyond the 
 duration_scale_s: 1  # [s] T(0) of the duration map; > 0
 max_duration_s: 60  # [s] longest total duration accepted from an initial guess or a trajectory file; (0, 600]
 max_waypoint_m: 1000  # [m] largest |coordinate| of a waypoint accepted from an initial guess; (0, 1000000]
+gate:  # the gate task's terms
+  position_weight: 100000  # [1/m^2] on the platform's distance to its crossing point at t_g; >= 0
+  orientation_weight: 30  # [s^4/m^2] on ||f - ||f|| z_G||^2 at t_g, f the thrust per unit mass, z_G the short axis; >= 0
+  clearance_weight: 100000  # [1/m] on (radius + margin) - distance of each collision sphere to each bar [m]; >= 0
+  margin_m: 0.015  # [m] clearance the optimizer keeps from the bars (the opening leaves 4 cm on each side); >= 0
 lbfgs:  # solver parameters
   memory: 16  # number of correction pairs; [3, 64]
   max_iterations: 60  # tau_iter, the iteration limit of one call (plan, deployment, Online Evolution, labels, evaluations); >= 1

@@ -20,7 +20,12 @@ scene::Condition parseCondition(const std::string& text, const std::string& what
   // Six numbers (start, end) and the task's own entries after them (the gate's roll and pitch);
   // the planner checks the count against the scene's task.
   const int count = static_cast<int>(std::count(text.begin(), text.end(), ',')) + 1;
-  const std::vector<double> c = parseNumbers(text, std::clamp(count, 6, 16), what);
+  constexpr int kMaxEntries = 16;
+  if (count > kMaxEntries)
+    throw InputError(fmt::format(
+        "{}: {} numbers; a condition has 6 (start, end) and the task's entries, at most {}", what,
+        count, kMaxEntries));
+  const std::vector<double> c = parseNumbers(text, std::max(count, 6), what);
   return scene::Condition::fromVector(Eigen::Map<const VecX>(c.data(), static_cast<int>(c.size())));
 }
 

@@ -41,9 +41,13 @@ scene::Condition chosenCondition(const PlanOptions& o, const deploy::Session& se
     throw InputError("give --start X,Y,Z --end X,Y,Z or --condition C1,...,C6");
   if (world && (o.start.empty() || o.end.empty()))
     throw InputError("--start and --end go together");
-  if (world)
-    return session.pipeline().condition(parseVec3(o.start, "--start"), parseVec3(o.end, "--end"));
-  return parseCondition(o.condition, "--condition");
+  const scene::Condition c =
+      world ? session.pipeline().condition(parseVec3(o.start, "--start"), parseVec3(o.end, "--end"))
+            : parseCondition(o.condition, "--condition");
+  // Refused before any work, by the option that gave it.
+  if (const std::string why = session.pipeline().conditionProblem(c); !why.empty())
+    throw InputError((world ? "--start/--end: " : "--condition: ") + why);
+  return c;
 }
 
 void runPlan(const PlanOptions& o) {

@@ -42,11 +42,11 @@ std::string Scene::taskConditionProblem(const Condition& c, double clearance_m) 
   const double roll = rad2deg(c.task[0]), pitch = rad2deg(c.task[1]);
   constexpr double kSlackDeg = 1e-9;
   if (roll < gate.roll_min_deg - kSlackDeg || roll > gate.roll_max_deg + kSlackDeg)
-    return fmt::format("the gate roll {:.4g} deg is outside the scene's [{}, {}] deg", roll,
-                       gate.roll_min_deg, gate.roll_max_deg);
+    return fmt::format("the gate roll {:.4g} rad ({:.4g} deg) is outside the scene's [{}, {}] deg",
+                       c.task[0], roll, gate.roll_min_deg, gate.roll_max_deg);
   if (pitch < gate.pitch_min_deg - kSlackDeg || pitch > gate.pitch_max_deg + kSlackDeg)
-    return fmt::format("the gate pitch {:.4g} deg is outside the scene's [{}, {}] deg", pitch,
-                       gate.pitch_min_deg, gate.pitch_max_deg);
+    return fmt::format("the gate pitch {:.4g} rad ({:.4g} deg) is outside the scene's [{}, {}] deg",
+                       c.task[1], pitch, gate.pitch_min_deg, gate.pitch_max_deg);
   const GatePose pose = gatePose(c);
   for (const Vec3& p : {c.start_local_m, c.end_local_m})
     for (const OrientedBox& bar : pose.bars)

@@ -198,6 +198,9 @@ learn::TrajectoryPrior evolve(const learn::TrajectoryPrior& start,
   const traj::ZLayout layout = pipeline.layout();
   const int dim = layout.size();
   const int nc = pipeline.scene().conditionSize();
+  // A prior this planner cannot use (another task's, another layout) is refused before the
+  // checkpoint folder is made.
+  planner::PriorInitializer(start, layout, nc, "start");
   learn::TrajectoryPrior prior = start;
   // z0 = selected input u_dagger, u_star = its optimized result.
   learn::TrajectoryDataset buffer = learn::TrajectoryDataset::empty(dim, nc);

@@ -143,7 +143,8 @@ TEST(HostileModel, WrongShapesAreRefused) {
     std::string a = st->metadata.at("architecture");
     st->metadata["architecture"] = "5" + a.substr(a.find('-'));
   });
-  expectInputError(run(planWithPrior(five, tmp.file("o.json"))), "6 condition numbers", "5 inputs");
+  expectInputError(run(planWithPrior(five, tmp.file("o.json"))), "does not map a condition",
+                   "5 inputs");
   // 100 outputs: a last layer with 100 rows.
   const std::string hundred = editedModel(tmp, "hundred.safetensors", [](auto* st) {
     int last = 0;

@@ -42,9 +42,9 @@ std::string difference(std::vector<std::string> file, std::vector<std::string> d
 TEST(Schema, ShippedFilesNameExactlyTheDeclaredFields) {
   EXPECT_EQ(difference(yamlLeafKeys(config("robot.yaml")), robot::RobotParams::schema().keys()),
             "");
-  EXPECT_EQ(
-      difference(yamlLeafKeys(config("optimizer.yaml")), opt::OptimizerSettings::schema().keys()),
-      "");
+  for (const char* f : {"optimizer.yaml", "gate/optimizer.yaml"})
+    EXPECT_EQ(difference(yamlLeafKeys(config(f)), opt::OptimizerSettings::schema().keys()), "")
+        << f;
   EXPECT_EQ(
       difference(yamlLeafKeys(config("heuristic.yaml")), init::HeuristicSettings::schema().keys()),
       "");
