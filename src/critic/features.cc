@@ -87,7 +87,11 @@ std::string featureName(const FeatureLayout& layout, int k) {
                                      "c.end.x",   "c.end.y",   "c.end.z"};
   static const char* kEta[] = {"eta.log_T", "eta.t_g_over_T", "eta.grasp_distance"};
   static const char* kPhi[] = {"pre", "g", "post"};
-  if (k < FeatureLayout::kCondition) return kCondition[k];
+  if (k < 6) return kCondition[k];
+  if (k < layout.z()) {
+    const std::size_t e = static_cast<std::size_t>(k - 6);
+    return e < layout.task_entries.size() ? "c." + layout.task_entries[e] : fmt::format("c.{}", k);
+  }
   if (k < layout.eta()) return fmt::format("z.{}", k - layout.z());
   if (k < layout.phi(0)) return kEta[k - layout.eta()];
   const int block = (k - layout.phi(0)) / FeatureLayout::kDescriptor;
@@ -98,9 +102,9 @@ FeatureMap::FeatureMap(const FeatureSettings& settings, const traj::ZLayout& lay
                        const robot::RobotParams& robot, const scene::Scene& scene)
     : settings_(settings),
       layout_(layout),
-      features_{layout.size()},
+      features_{layout.size(), scene.conditionSize(), scene::taskConditionNames(scene.task)},
       ee_(robot),
-      grasp_point_W_(scene.graspPoint()) {}
+      grasp_point_W_(scene.keyPoint()) {}
 
 VecX FeatureMap::compute(const scene::Condition& c, const VecX& z, traj::MincoS3* minco,
                          MatX* jacobian) const {
@@ -133,6 +137,9 @@ VecX FeatureMap::ofBuilt(const scene::Condition& c, const VecX& z,
   // The condition as the trajectory's world endpoints carry it (local = world - grasp point).
   psi.head<3>() = (c.start_local_m + grasp_point_W_) - grasp_point_W_;
   psi.segment<3>(3) = (c.end_local_m + grasp_point_W_) - grasp_point_W_;
+  TALON_DEMAND(c.task.size() == f.condition_size - 6,
+               "FeatureMap::ofBuilt: the condition is not of the map's task");
+  psi.segment(6, c.task.size()) = c.task;
   psi.segment(f.z(), z.size()) = z;
   const double total = minco->totalDuration();
   const double t_g = traj::graspTime(minco->durations(), grasp);

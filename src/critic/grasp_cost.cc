@@ -28,7 +28,7 @@ opt::GraspCost::Value EacGraspCost::evaluate(const scene::Condition& condition,
   // The support penalty on the standardized features that move with z.
   const VecX& mean = critic_->featureMean();
   const VecX& sd = critic_->featureStd();
-  const int first = FeatureLayout::kCondition;
+  const int first = map_.layout().z();  // the features after the condition
   VecX g;
   if (gradient != nullptr) g = cost_.lambda_eac * e.energy_gradient;
   for (int k = first; k < psi.size(); ++k) {

@@ -236,7 +236,8 @@ int collectLabels(const deploy::Session& session, const LabelJob& job,
           }
         });
     LabelDataset chunk = LabelDataset::empty(
-        pipeline.layout().size(), critic::FeatureLayout{pipeline.layout().size()}.size());
+        pipeline.layout().size(),
+        critic::FeatureLayout{pipeline.layout().size(), pipeline.scene().conditionSize()}.size());
     for (const LabelDataset& r : rows)
       chunk.append(r);
     chunk.attributes = {{"fingerprint", fp},
@@ -260,7 +261,7 @@ LabelDataset mergeLabels(const deploy::Session& session, const LabelJob& job) {
   const int per_chunk = settings.labels.scenes_per_chunk;
   const int chunks = (job.scenes + per_chunk - 1) / per_chunk;
   const int zs = pipeline.layout().size();
-  const critic::FeatureLayout f{zs};
+  const critic::FeatureLayout f{zs, pipeline.scene().conditionSize()};
   LabelDataset all = LabelDataset::empty(zs, f.size());
   for (int k = 0; k < chunks; ++k) {
     const std::string path = chunkPath(job.parts, k);

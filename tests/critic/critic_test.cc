@@ -128,6 +128,40 @@ TEST_F(CriticTest, FeatureJacobianMatchesFiniteDifferences) {
   }
 }
 
+// Issue 23: the feature map of another task carries its condition entries (the gate's roll and
+// pitch) after the start and end, names them, and its Jacobian still matches finite differences.
+TEST(CriticFeatures, TheGateTasksMapCarriesItsConditionEntries) {
+  planner::PlannerFiles files;
+  files.scene = std::string(TALON_SOURCE_DIR) + "/config/scenes/gate.yaml";
+  files.optimizer = std::string(TALON_SOURCE_DIR) + "/config/gate/optimizer.yaml";
+  const planner::Pipeline pipeline = planner::Pipeline::load(files);
+  const scene::Condition c = pipeline.sampleCondition(7, 0);
+  const planner::PlanResult plan = pipeline.plan(c, *pipeline.heuristic());
+  ASSERT_TRUE(plan.passed());
+  const FeatureMap map(FeatureSettings{}, pipeline.layout(), pipeline.robot(), pipeline.scene());
+  ASSERT_EQ(map.size(), 92);
+  EXPECT_EQ(featureName(map.layout(), 6), "c.gate.roll_rad");
+  EXPECT_EQ(featureName(map.layout(), 8), "z.0");
+  const VecX& z = plan.optimization.z;
+  traj::MincoS3 minco;
+  MatX jac;
+  pipeline.model().buildTrajectory(c, z, &minco);
+  const VecX psi = map.compute(c, z, &minco, &jac);
+  EXPECT_LT((psi.head(8) - c.vector()).cwiseAbs().maxCoeff(), 1e-12);
+  const MatX fd = test::numericJacobian(
+      [&](const VecX& y) {
+        traj::MincoS3 m;
+        pipeline.model().buildTrajectory(c, y, &m);
+        return map.compute(c, y, &m);
+      },
+      z, 1e-6);
+  EXPECT_LT(test::relativeError(jac, fd), 1e-6);
+  // A grasp condition (no task entries) is not one of this map's.
+  scene::Condition grasp_c = c;
+  grasp_c.task.resize(0);
+  EXPECT_THROW(map.compute(grasp_c, z, &minco), InternalError);
+}
+
 // The energy on hand-computed logits: softplus(0) = log 2 per head at the margin; far above
 // the margins the energy vanishes; the gradient is -w sigmoid((m - l) / T).
 TEST(CriticEnergy, MatchesHandComputedValues) {
@@ -213,7 +247,7 @@ TEST_F(CriticTest, EacGraspCostGradientMatchesFiniteDifferences) {
       const double energy = critic->evaluate(psi, score, false).energy;
       EXPECT_NEAR(t[static_cast<int>(opt::Term::kGraspLearned)], 40.0 * energy, 1e-9 * energy);
       double support = 0.0;
-      for (int k = FeatureLayout::kCondition; k < psi.size(); ++k) {
+      for (int k = FeatureLayout{}.z(); k < psi.size(); ++k) {
         const double e = std::abs((psi[k] - critic->featureMean()[k]) / critic->featureStd()[k]);
         if (e > sigmas) support += 3.0 * (e - sigmas) * (e - sigmas);
       }

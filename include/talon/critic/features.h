@@ -2,16 +2,20 @@
 /// The critic's fixed feature map (`eq:eac_feature`):
 /// \f[ \xi = \Psi(c, u^\star) = [c;\; u^\star;\; \eta;\; \varphi(t_{pre});\; \varphi(t_g);\;
 ///     \varphi(t_{post})] \in R^{90}, \f]
-/// with c the condition (6, local frame), u* = z* (36: waypoints and durations),
-/// eta = [log T, t_g / T, b_g] (`eq:eac_temporal_features`; b_g = distance of the planned
-/// world end-effector position at t_g to the desired grasp point) and the 15-dimensional
-/// descriptor phi(t) = [p_b (local frame), v_b, a_b, ^D p_e, ^D v_e] (DESIGN.md section 8) at
-/// t_pre = t_g - pre_offset_s, t_g and t_post = t_g + post_offset_s (clamped to [0, T]).
+/// with c the condition (6, local frame, then the task's own entries: none for the grasp), u* = z*
+/// (36: waypoints and durations), eta = [log T, t_g / T, b_g] (`eq:eac_temporal_features`; b_g =
+/// distance of the planned world end-effector position at t_g to the task's key point, the
+/// desired grasp point for the grasp) and the 15-dimensional descriptor phi(t) = [p_b (local
+/// frame), v_b, a_b, ^D p_e, ^D v_e] (DESIGN.md section 8) at t_pre = t_g - pre_offset_s, t_g and
+/// t_post = t_g + post_offset_s (clamped to [0, T]).
 ///
 /// Derivatives: every entry but c is a smooth function of z (except where t_pre or t_post is
 /// clamped); the vector-Jacobian product (dL/dPsi)^T dPsi/dz costs one MINCO adjoint solve, the
 /// full Jacobian one solve per row of eta and phi.
 #pragma once
+
+#include <string>
+#include <vector>
 
 #include "talon/core/types.h"
 #include "talon/critic/critic.h"
@@ -26,12 +30,15 @@ namespace talon::critic {
 
 /// Offsets of the blocks of Psi for a decision vector of @p z_size entries.
 struct FeatureLayout {
-  static constexpr int kCondition = 6;                             ///< c
-  static constexpr int kEta = 3;                                   ///< log T, t_g / T, b_g
-  static constexpr int kDescriptor = 15;                           ///< phi(t)
-  int z_size = 36;                                                 ///< |z|
-  int z() const { return kCondition; }                             ///< first entry of u*
-  int eta() const { return kCondition + z_size; }                  ///< first entry of eta
+  static constexpr int kEta = 3;          ///< log T, t_g / T, b_g
+  static constexpr int kDescriptor = 15;  ///< phi(t)
+  int z_size = 36;                        ///< |z|
+  /// |c|: the start and end (6) and the task's entries (scene::Scene::conditionSize).
+  int condition_size = 6;
+  /// Names of the task's condition entries (scene::taskConditionNames; none for the grasp).
+  std::vector<std::string> task_entries = {};
+  int z() const { return condition_size; }                         ///< first entry of u*
+  int eta() const { return condition_size + z_size; }              ///< first entry of eta
   int phi(int k) const { return eta() + kEta + kDescriptor * k; }  ///< phi_pre, phi_g, phi_post
   int size() const { return phi(3); }                              ///< 6 + |z| + 48 (90 for |z| 36)
 };
