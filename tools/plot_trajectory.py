@@ -59,7 +59,10 @@ def main():
         gap = np.maximum(lo_o[1] - at_x[:, 1], at_x[:, 1] - hi_o[1])
         return bool(gap.min() > 0.3)
 
-    prims = d["scene"]["tables"] + d["scene"]["obstacles"] + [d["scene"]["object"]]
+    # The object (the grasp task) and the gate's bars (the gate task: oriented boxes).
+    objects = [d["scene"]["object"]] if "object" in d["scene"] else []
+    bars = d.get("gate_bars", [])
+    prims = d["scene"]["tables"] + d["scene"]["obstacles"] + objects
     fig, axes = plt.subplots(2, 1, figsize=(9, 8))
     for ax, (i, j, label) in zip(axes, [(0, 2, "z [m]"), (0, 1, "y [m]")]):
         for t in d["scene"]["tables"]:
@@ -72,7 +75,18 @@ def main():
                 beside_drawn = True
             else:
                 draw_primitive(ax, o, (i, j), facecolor="#9aa5b1", edgecolor="#4a5561", alpha=0.8)
-        draw_primitive(ax, d["scene"]["object"], (i, j), facecolor="#d9534f", edgecolor="#8b1e1a")
+        for o in objects:
+            draw_primitive(ax, o, (i, j), facecolor="#d9534f", edgecolor="#8b1e1a")
+        for k, bar in enumerate(bars):
+            c, a, h = np.array(bar["center_W_m"]), np.array(bar["axes_W"]), np.array(bar["half_m"])
+            corners = [c + sum(s[m] * h[m] * a[m] for m in range(3))
+                       for s in np.array(np.meshgrid([-1, 1], [-1, 1], [-1, 1])).T.reshape(-1, 3)]
+            for p in range(8):
+                for q in range(p + 1, 8):
+                    if bin(p ^ q).count("1") == 1:  # an edge of the box
+                        ax.plot([corners[p][i], corners[q][i]], [corners[p][j], corners[q][j]],
+                                "-", color="#34495e", lw=1.2,
+                                label="gate" if (k == 0 and p == 0 and q == 1) else None)
         if "path_W" in d.get("init", {}):  # the heuristic's search path (prior inits have none)
             path = np.array(d["init"]["path_W"])
             ax.plot(path[:, i], path[:, j], ":", color="0.5", lw=1, label="heuristic path")
@@ -80,14 +94,21 @@ def main():
         ax.plot(pe[:, i], pe[:, j], "--", color="#f1c40f", lw=2, label="end effector")
         ax.plot(kb[1:-1, i], kb[1:-1, j], "D", color="#e67e22", ms=6, mec="k", label="platform waypoints")
         ax.plot(ke[1:-1, i], ke[1:-1, j], "o", color="#f1c40f", ms=6, mec="k", label="end-effector waypoints")
-        ax.plot(ke[gw, i], ke[gw, j], "*", color="#2ecc71", ms=14, mec="k", label="grasp waypoint")
-        ax.plot(g[i], g[j], "+", color="k", ms=12, mew=2, label="desired grasp point")
+        gate = d["scene"].get("task") == "gate"
+        ax.plot(ke[gw, i], ke[gw, j], "*", color="#2ecc71", ms=14, mec="k",
+                label="end effector at the crossing" if gate else "grasp waypoint")
+        ax.plot(g[i], g[j], "+", color="k", ms=12, mew=2,
+                label="gate centre" if gate else "desired grasp point")
         if j == 2:
             ax.axhline(d["scene"]["ground_z_m"], color="0.3", lw=1)
         ax.set_ylabel(label)
         # The whole scene (every table and obstacle, each clipped to 5 m about the path) and the
         # path: nothing near the path is cut off, a wall beside it included.
         lo, hi = pts.min(axis=0) - 0.15, pts.max(axis=0) + 0.15
+        for bar in bars:
+            reach = np.abs(np.array(bar["axes_W"])).T @ np.array(bar["half_m"])
+            lo = np.minimum(lo, np.array(bar["center_W_m"]) - reach - 0.05)
+            hi = np.maximum(hi, np.array(bar["center_W_m"]) + reach + 0.05)
         for prim in prims:
             lo_p, hi_p = extent(prim)
             lo = np.minimum(lo, np.maximum(lo_p - 0.05, pts.min(axis=0) - 5.0))
@@ -104,7 +125,7 @@ def main():
     e = d["grasp_errors"]
     fig.suptitle(
         "J = %.1f (%s), %s, %d iterations, %.1f ms\n"
-        "grasp error %.1f mm, %.3f m/s, %.2f deg; duration %.2f s"
+        "errors at t_g %.1f mm, %.3f m/s, %.2f deg; duration %.2f s"
         % (d["objective"], "passed" if d["passed"] else "not passed", d["status"], d["iterations"],
            d["solve_ms"], 1e3 * e["position_m"], e["velocity_m_s"], e["thrust_direction_deg"],
            s["t"][-1]),

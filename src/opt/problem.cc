@@ -23,7 +23,7 @@ ProblemModel::ProblemModel(const robot::RobotParams& robot, const scene::Scene& 
       delta_(robot.delta),
       ee_(robot),
       duration_map_(settings.duration_scale_s),
-      grasp_point_W_(scene.graspPoint()) {
+      grasp_point_W_(scene.keyPoint()) {
   robot_.validate();
   settings_.validate();
   const TermContext context{robot_, scene_, settings_};

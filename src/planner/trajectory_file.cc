@@ -107,6 +107,7 @@ VecX numbers(const nlohmann::json& j, const std::string& path, const char* key, 
 
 nlohmann::ordered_json sceneJson(const scene::Scene& scene) {
   Json g;
+  g["task"] = enumName(scene.task);
   g["ground_z_m"] = scene.ground_z_m;
   g["tables"] = Json::array();
   for (const auto& p : scene.tables)
@@ -114,9 +115,22 @@ nlohmann::ordered_json sceneJson(const scene::Scene& scene) {
   g["obstacles"] = Json::array();
   for (const auto& p : scene.obstacles)
     g["obstacles"].push_back(primitiveJson(p));
-  g["object"] = primitiveJson(scene.objectPrimitive());
+  if (scene.hasObject()) g["object"] = primitiveJson(scene.objectPrimitive());
   return g;
 }
+
+namespace {
+// The gate of a condition (task gate): its four bars, for the plotter and the viewer.
+Json gateBarsJson(const scene::Scene& scene, const scene::Condition& c) {
+  Json bars = Json::array();
+  for (const scene::OrientedBox& b : scene.gatePose(c).bars)
+    bars.push_back(
+        {{"center_W_m", vec(b.center_W_m)},
+         {"axes_W", {vec(Vec3(b.R_W.col(0))), vec(Vec3(b.R_W.col(1))), vec(Vec3(b.R_W.col(2)))}},
+         {"half_m", vec(b.half_m)}});
+  return bars;
+}
+}  // namespace
 
 nlohmann::ordered_json pointsJson(const std::vector<Vec3>& points) {
   Json a = Json::array();
@@ -134,6 +148,8 @@ nlohmann::ordered_json trajectoryJson(const Pipeline& pipeline, const PlanResult
   j["format"] = "talon-trajectory";
   j["version"] = kTrajectoryFileVersion;
   j["condition"] = vec(VecX(plan.condition.vector()));
+  if (model.scene().task == scene::TaskKind::kGate)
+    j["gate_bars"] = gateBarsJson(model.scene(), plan.condition);
   j["start_W"] = vec(plan.start_W);
   j["end_W"] = vec(plan.end_W);
   j["grasp_point_W"] = vec(model.graspPoint());
@@ -302,6 +318,13 @@ TrajectoryFile readTrajectoryFile(const std::string& path, const Pipeline& pipel
       refuse(path, fmt::format("\"{}\" is not the point of this condition: the file was edited "
                                "(replan it with talon plan)",
                                key));
+  const bool gate = pipeline.scene().task == scene::TaskKind::kGate;
+  if (gate != j.contains("gate_bars") ||
+      (gate &&
+       j["gate_bars"] != nlohmann::json::parse(gateBarsJson(pipeline.scene(), f.condition).dump())))
+    refuse(path,
+           "\"gate_bars\" are not the gate of this condition: the file was edited (replan "
+           "it with talon plan)");
   return f;
 }
 

@@ -219,6 +219,9 @@ TEST(CliPlan, TheGateTaskPlansAndRefusesWhatItIsNot) {
   EXPECT_TRUE(j["passed"].get<bool>());
   EXPECT_TRUE(j["terms"].contains("gate_clearance")) << j["terms"].dump();
   EXPECT_LE(j["iterations"].get<int>(), 300);  // config/gate/optimizer.yaml's limit
+  // The file carries the condition's gate (four bars, drawn by --plot); no object.
+  ASSERT_EQ(j["gate_bars"].size(), 4u);
+  EXPECT_FALSE(j["scene"].contains("object"));
   // A file option beside --task overrides it: the grasp's optimizer (60 iterations).
   const CliRun grasp_opt = run(
       "plan --task gate --optimizer " + std::string(TALON_SOURCE_DIR) +

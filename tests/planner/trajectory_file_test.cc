@@ -139,5 +139,42 @@ TEST_F(TrajectoryFileTest, RefusesEveryEditedDerivedFieldAndRepeatedKeys) {
   }
 }
 
+// Issue 23: a gate plan's file carries the gate of its condition; it reads back, and an edited
+// bar, a file without bars or a grasp file read in the gate scene is refused.
+TEST(TrajectoryFileGate, CarriesTheConditionsGateAndRefusesAnEditedOne) {
+  PlannerFiles files;
+  files.scene = std::string(TALON_SOURCE_DIR) + "/config/scenes/gate.yaml";
+  files.optimizer = std::string(TALON_SOURCE_DIR) + "/config/gate/optimizer.yaml";
+  const Pipeline gate = Pipeline::load(files);
+  const PlanResult plan = gate.plan(gate.sampleCondition(5, 0), *gate.heuristic());
+  ASSERT_TRUE(plan.passed());
+  const test::TempDir tmp;
+  const std::string path = tmp.file("gate.json");
+  writeTrajectoryFile(path, gate, plan);
+  const TrajectoryFile f = readTrajectoryFile(path, gate);
+  EXPECT_EQ(f.condition.vector(), plan.condition.vector());
+  std::ifstream in(path);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  ASSERT_EQ(j["gate_bars"].size(), 4u);
+  auto refused = [&](const nlohmann::json& edited, const Pipeline& p) {
+    const std::string e = tmp.file("edited.json");
+    writeFileAtomic(e, edited.dump());
+    try {
+      readTrajectoryFile(e, p);
+    } catch (const InputError& err) {
+      return std::string(err.what());
+    }
+    return std::string();
+  };
+  nlohmann::json wider = j;
+  wider["gate_bars"][2]["half_m"][1] = 0.5;
+  EXPECT_NE(refused(wider, gate).find("gate_bars"), std::string::npos);
+  nlohmann::json none = j;
+  none.erase("gate_bars");
+  EXPECT_NE(refused(none, gate).find("gate_bars"), std::string::npos);
+  // In the grasp scene the gate's file is another task's.
+  EXPECT_NE(refused(j, Pipeline::load()), "");
+}
+
 }  // namespace
 }  // namespace talon::planner

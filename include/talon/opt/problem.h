@@ -144,7 +144,8 @@ class ProblemModel {
   const OptimizerSettings& settings() const { return settings_; }
   const robot::DeltaArm& delta() const { return delta_; }
   const robot::EndEffectorKinematics& endEffector() const { return ee_; }
-  /// Desired grasp point [m].
+  /// Desired grasp point [m] (the task's key point, scene::Scene::keyPoint: the gate's centre
+  /// for the gate).
   const Vec3& graspPoint() const { return grasp_point_W_; }
   /// The learned grasping cost (nullptr: the prescribed terms).
   const GraspCost* graspCost() const { return grasp_cost_.get(); }
