@@ -21,8 +21,8 @@ learn::TrajectoryDataset generateOfflineDataset(const planner::Pipeline& pipelin
   const std::unique_ptr<planner::Initializer> heuristic = full.heuristic();
   const std::vector<planner::PlanResult> plans =
       planner::planConditions(full, *heuristic, seed, conditions, threads, {false}, progress);
-  learn::TrajectoryDataset d = learn::TrajectoryDataset::empty(pipeline.layout().size(),
-                                                                pipeline.scene().conditionSize());
+  learn::TrajectoryDataset d =
+      learn::TrajectoryDataset::empty(pipeline.layout().size(), pipeline.scene().conditionSize());
   OfflineDatasetStats s;
   s.conditions = conditions;
   for (const planner::PlanResult& p : plans) {

@@ -13,10 +13,10 @@ namespace talon::learn {
 
 /// An offline (or replay) dataset.
 struct TrajectoryDataset {
-  MatX c;  ///< conditions (N x |c|: start, end, the task's entries), local frame [m]
-  MatX z0;                                        ///< initializations (N x |z|)
-  MatX u_star;                                    ///< optimized trajectories (N x |z|)
-  VecX objective;                                 ///< J of each (N)
+  MatX c;          ///< conditions (N x |c|: start, end, the task's entries), local frame [m]
+  MatX z0;         ///< initializations (N x |z|)
+  MatX u_star;     ///< optimized trajectories (N x |z|)
+  VecX objective;  ///< J of each (N)
   Eigen::VectorXi iterations;                     ///< optimizer iterations (N)
   std::map<std::string, std::string> attributes;  ///< provenance
 
