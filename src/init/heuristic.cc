@@ -202,7 +202,7 @@ HeuristicResult HeuristicInitializer::initialize(const Vec3& start_W, const Vec3
     scene::Condition c{scene_.worldToLocal(start_W), scene_.worldToLocal(end_W), task_entries};
     if (const std::string why = scene_.taskConditionProblem(c, 0.0); !why.empty()) return fail(why);
     const scene::GatePose pose = scene_.gatePose(c);
-    key_b = scene_.gate.center_W_m - robot::foldedProfileMidZ(robot_) * pose.shortAxis();
+    key_b = pose.crossingPoint(robot::foldedProfileMidZ(robot_));
     key_D = home;
     entry = key_b - settings_.gate_approach_m * pose.normal();
     exit = key_b + settings_.gate_approach_m * pose.normal();

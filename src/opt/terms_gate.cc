@@ -21,18 +21,12 @@ const scene::Condition& conditionOf(const scene::Condition* c) {
   return *c;
 }
 
-/// The platform's crossing point for the gate @p pose centred at @p center_W: the centre moved
-/// along the short axis by @p offset_m = -robot::foldedProfileMidZ, which centres the
-/// whole-body profile (rotor tops to finger tips, arm at home) in the opening.
-Vec3 crossingPoint(const scene::GatePose& pose, const Vec3& center_W, double offset_m) {
-  return center_W + offset_m * pose.shortAxis();
-}
-
-/// J = lambda ||p_b(t_g) - p_cross||^2 (J^(1) on).
+/// J = lambda ||p_b(t_g) - p_cross||^2 (J^(1) on), p_cross the gate's crossing point for the
+/// robot's folded profile (scene::GatePose::crossingPoint).
 class GatePosition final : public GraspTerm {
  public:
-  GatePosition(const scene::Scene& scene, double offset_m, double lambda)
-      : scene_(scene), offset_m_(offset_m), lambda_(lambda) {}
+  GatePosition(const scene::Scene& scene, double profile_mid_z, double lambda)
+      : scene_(scene), profile_mid_z_(profile_mid_z), lambda_(lambda) {}
   Term category() const override { return Term::kGatePosition; }
   int level() const override { return 1; }
   CheckSpec check(const UsableCriteria& criteria) const override {
@@ -48,11 +42,10 @@ class GatePosition final : public GraspTerm {
 
  private:
   Vec3 target(const GraspState& g) const {
-    return crossingPoint(scene_.gatePose(conditionOf(g.condition)), scene_.gate.center_W_m,
-                         offset_m_);
+    return scene_.gatePose(conditionOf(g.condition)).crossingPoint(profile_mid_z_);
   }
   scene::Scene scene_;
-  double offset_m_, lambda_;
+  double profile_mid_z_, lambda_;
 };
 
 /// J = lambda ||f - ||f|| z_G||^2 with f = a + g e3 (the grasp's orientation term with the
@@ -68,15 +61,9 @@ class GateOrientation final : public GraspTerm {
             "thrust axis {:.2f} deg off the gate's short axis", criteria.thrust_direction_deg};
   }
   double penalize(const GraspState& g, GraspGradient* grad) const override {
-    const Vec3 o = axis(g);
-    const Vec3 f = g.a_b + gravity_ * e3();
-    const Vec3 r = f - f.norm() * o;
-    grad->a_b += 2.0 * lambda_ * (r - g.flat.z_B * o.dot(r));
-    return lambda_ * r.squaredNorm();
+    return thrustAlignmentPenalty(g, axis(g), gravity_, lambda_, grad);
   }
-  double measure(const GraspState& g) const override {
-    return rad2deg(std::acos(std::clamp(g.flat.z_B.dot(axis(g)), -1.0, 1.0)));
-  }
+  double measure(const GraspState& g) const override { return thrustDirectionError(g, axis(g)); }
 
  private:
   Vec3 axis(const GraspState& g) const {
@@ -116,45 +103,53 @@ class GateClearance final : public SampledTerm {
     return {{"gate_clearance_m", CheckKind::kClearance, 75, "gate bar collision"}};
   }
   void penalize(const SampleState& s, Penalty& penalty, SampleGradient* g) const override {
-    if ((s.p_b - scene_.gate.center_W_m).norm() > reach_) return;
-    const scene::GatePose pose = scene_.gatePose(conditionOf(s.condition));
-    const Mat3& R = s.flat.R_WB;
     Vec3 n;
-    auto sphere = [&](const Vec3& p, double radius, Vec3* slot, const Vec3* offset) {
-      for (const scene::OrientedBox& bar : pose.bars)
-        if (double d =
-                penalty(Term::kGateClearance, lambda_, radius + margin_ - bar.signedDistance(p))) {
-          bar.signedDistance(p, &n);
-          *slot -= d * n;
-          if (offset != nullptr) {
-            g->flat.R_WB -= d * n * offset->transpose();
-            g->flat_active = true;
-          }
-          g->active = true;
+    forEachSphere(s, [&](const Vec3& p, double radius, const scene::OrientedBox& bar, Part part,
+                         const Vec3* offset) {
+      if (double d =
+              penalty(Term::kGateClearance, lambda_, radius + margin_ - bar.signedDistance(p))) {
+        bar.signedDistance(p, &n);
+        Vec3& slot = part == Part::kPlatform   ? g->p_b
+                     : part == Part::kEffector ? g->ee_W
+                                               : g->mid_W;
+        slot -= d * n;
+        if (offset != nullptr) {
+          g->flat.R_WB -= d * n * offset->transpose();
+          g->flat_active = true;
         }
-    };
-    for (const robot::CollisionSphere& c : platform_)
-      sphere(s.p_b + R * c.center_m, c.radius_m, &g->p_b, &c.center_m);
-    for (const robot::CollisionSphere& c : effector_)
-      sphere(s.p_ee_W + R * c.center_m, c.radius_m, &g->ee_W, &c.center_m);
-    sphere(s.p_mid_W, arm_radius_, &g->mid_W, nullptr);
+        g->active = true;
+      }
+    });
   }
   void measure(const SampleState& s, const UsableCriteria&, double* values) const override {
-    if ((s.p_b - scene_.gate.center_W_m).norm() > reach_) return;
-    const scene::GatePose pose = scene_.gatePose(conditionOf(s.condition));
-    const Mat3& R = s.flat.R_WB;
-    auto sphere = [&](const Vec3& p, double radius) {
-      for (const scene::OrientedBox& bar : pose.bars)
-        values[0] = std::min(values[0], bar.signedDistance(p) - radius);
-    };
-    for (const robot::CollisionSphere& c : platform_)
-      sphere(s.p_b + R * c.center_m, c.radius_m);
-    for (const robot::CollisionSphere& c : effector_)
-      sphere(s.p_ee_W + R * c.center_m, c.radius_m);
-    sphere(s.p_mid_W, arm_radius_);
+    forEachSphere(
+        s, [&](const Vec3& p, double radius, const scene::OrientedBox& bar, Part, const Vec3*) {
+          values[0] = std::min(values[0], bar.signedDistance(p) - radius);
+        });
   }
 
  private:
+  /// Where a sphere's gradient goes: the platform position, the end effector or the arm's
+  /// midpoint (the evaluation chains the last two through the attitude and the arm).
+  enum class Part { kPlatform, kEffector, kMidpoint };
+  /// Calls @p f(centre, radius, bar, part, body-frame offset or nullptr) for every sphere and
+  /// bar at @p s, unless the platform is too far from the gate for any to touch.
+  template <class F>
+  void forEachSphere(const SampleState& s, F&& f) const {
+    if ((s.p_b - scene_.gate.center_W_m).norm() > reach_) return;
+    const scene::GatePose pose = scene_.gatePose(conditionOf(s.condition));
+    const Mat3& R = s.flat.R_WB;
+    auto visit = [&](const Vec3& p, double radius, Part part, const Vec3* offset) {
+      for (const scene::OrientedBox& bar : pose.bars)
+        f(p, radius, bar, part, offset);
+    };
+    for (const robot::CollisionSphere& c : platform_)
+      visit(s.p_b + R * c.center_m, c.radius_m, Part::kPlatform, &c.center_m);
+    for (const robot::CollisionSphere& c : effector_)
+      visit(s.p_ee_W + R * c.center_m, c.radius_m, Part::kEffector, &c.center_m);
+    visit(s.p_mid_W, arm_radius_, Part::kMidpoint, nullptr);
+  }
+
   static constexpr double kArmReachM = 0.5;  // beyond any end-effector position in F_D
   scene::Scene scene_;
   std::vector<robot::CollisionSphere> platform_, effector_;
@@ -173,10 +168,10 @@ SampledTerms gateTerms(const TermContext& c) {
 
 GraspTerms gateKeyTerms(const TermContext& c) {
   const GateTermSettings& g = c.settings.gate;
-  return {std::make_shared<GatePosition>(c.scene, -robot::foldedProfileMidZ(c.robot),
-                                         g.position_weight),
-          std::make_shared<GateOrientation>(c.scene, c.robot.platform.gravity_m_s2,
-                                            g.orientation_weight)};
+  return {
+      std::make_shared<GatePosition>(c.scene, robot::foldedProfileMidZ(c.robot), g.position_weight),
+      std::make_shared<GateOrientation>(c.scene, c.robot.platform.gravity_m_s2,
+                                        g.orientation_weight)};
 }
 
 }  // namespace talon::opt

@@ -22,6 +22,14 @@ double thrustDirectionError(const GraspState& g, const Vec3& o_des_W) {
   return rad2deg(std::acos(std::clamp(g.flat.z_B.dot(o_des_W), -1.0, 1.0)));
 }
 
+double thrustAlignmentPenalty(const GraspState& g, const Vec3& o_W, double gravity, double lambda,
+                              GraspGradient* grad) {
+  const Vec3 f = g.a_b + gravity * e3();
+  const Vec3 r = f - f.norm() * o_W;
+  grad->a_b += 2.0 * lambda * (r - g.flat.z_B * o_W.dot(r));
+  return lambda * r.squaredNorm();
+}
+
 namespace {
 
 /// J = lambda ||q_e(t_g) - q_des||^2 on a world end-effector quantity q_e: the position (J_pe,
@@ -80,10 +88,7 @@ class GraspOrientation final : public GraspTerm {
             criteria.thrust_direction_deg};
   }
   double penalize(const GraspState& g, GraspGradient* grad) const override {
-    const Vec3 f = g.a_b + gravity_ * e3();
-    const Vec3 r = f - f.norm() * o_des_W_;
-    grad->a_b += 2.0 * lambda_ * (r - g.flat.z_B * o_des_W_.dot(r));
-    return lambda_ * r.squaredNorm();
+    return thrustAlignmentPenalty(g, o_des_W_, gravity_, lambda_, grad);
   }
   double measure(const GraspState& g) const override { return thrustDirectionError(g, o_des_W_); }
 

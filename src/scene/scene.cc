@@ -39,20 +39,24 @@ std::string Scene::taskConditionProblem(const Condition& c, double clearance_m) 
                        c.size());
   if (!c.task.allFinite()) return "the condition's task entries are not finite";
   if (task != TaskKind::kGate) return "";
-  const double roll = rad2deg(c.task[0]), pitch = rad2deg(c.task[1]);
   constexpr double kSlackDeg = 1e-9;
-  if (roll < gate.roll_min_deg - kSlackDeg || roll > gate.roll_max_deg + kSlackDeg)
-    return fmt::format("the gate roll {:.4g} rad ({:.4g} deg) is outside the scene's [{}, {}] deg",
-                       c.task[0], roll, gate.roll_min_deg, gate.roll_max_deg);
-  if (pitch < gate.pitch_min_deg - kSlackDeg || pitch > gate.pitch_max_deg + kSlackDeg)
-    return fmt::format("the gate pitch {:.4g} rad ({:.4g} deg) is outside the scene's [{}, {}] deg",
-                       c.task[1], pitch, gate.pitch_min_deg, gate.pitch_max_deg);
+  const struct {
+    const char* name;
+    double rad, min_deg, max_deg;
+  } angles[] = {{"roll", c.task[0], gate.roll_min_deg, gate.roll_max_deg},
+                {"pitch", c.task[1], gate.pitch_min_deg, gate.pitch_max_deg}};
+  for (const auto& a : angles) {
+    const double deg = rad2deg(a.rad);
+    if (deg < a.min_deg - kSlackDeg || deg > a.max_deg + kSlackDeg)
+      return fmt::format("the gate {} {:.4g} rad ({:.4g} deg) is outside the scene's [{}, {}] deg",
+                         a.name, a.rad, deg, a.min_deg, a.max_deg);
+  }
   const GatePose pose = gatePose(c);
-  for (const Vec3& p : {c.start_local_m, c.end_local_m})
+  const std::pair<const char*, Vec3> ends[] = {{"start", c.start_local_m}, {"end", c.end_local_m}};
+  for (const auto& [name, p] : ends)
     for (const OrientedBox& bar : pose.bars)
       if (bar.signedDistance(localToWorld(p)) < clearance_m)
-        return fmt::format("the {} is within {:.3g} m of a gate bar",
-                           &p == &c.start_local_m ? "start" : "end", clearance_m);
+        return fmt::format("the {} is within {:.3g} m of a gate bar", name, clearance_m);
   return "";
 }
 

@@ -43,6 +43,7 @@ Mat3 gateRotation(double roll_rad, double pitch_rad) {
 
 GatePose gatePose(const GateSpec& spec, double roll_rad, double pitch_rad) {
   GatePose g;
+  g.center_W_m = spec.center_W_m;
   g.R_WG = gateRotation(roll_rad, pitch_rad);
   const double w = 0.5 * spec.opening_width_m, h = 0.5 * spec.opening_height_m;
   const double b = spec.bar_width_m, d = 0.5 * spec.bar_depth_m;

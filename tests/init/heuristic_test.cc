@@ -89,6 +89,7 @@ TEST(Heuristic, GateCrossesAlongTheNormalThroughTheCrossingPoint) {
                                            scene.localToWorld(c.end_local_m), c.task);
     ASSERT_TRUE(r.ok) << r.message;
     const scene::GatePose pose = scene.gatePose(c);
+    // Independent of GatePose::crossingPoint: the centre raised along the short axis.
     const Vec3 cross = scene.gate.center_W_m - robot::foldedProfileMidZ(robot) * pose.shortAxis();
     // The key waypoint is the crossing point with the arm at home; the waypoints before it are
     // on the near side of the gate, those after it beyond.

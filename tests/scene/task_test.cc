@@ -102,7 +102,14 @@ TEST(Gate, SceneFileGivesEightEntryConditionsInItsRanges) {
   EXPECT_NE(s.taskConditionProblem(tilted, 0.25).find("roll"), std::string::npos);
   Condition on_bar = c;
   on_bar.start_local_m = s.worldToLocal(s.gatePose(c).bars[0].center_W_m);
-  EXPECT_NE(s.taskConditionProblem(on_bar, 0.25).find("gate bar"), std::string::npos);
+  EXPECT_NE(s.taskConditionProblem(on_bar, 0.25).find("the start is within"), std::string::npos)
+      << s.taskConditionProblem(on_bar, 0.25);
+  Condition end_on_bar = c;
+  end_on_bar.end_local_m = on_bar.start_local_m;
+  EXPECT_NE(s.taskConditionProblem(end_on_bar, 0.25).find("the end is within"), std::string::npos);
+  Condition pitched = c;
+  pitched.task[1] = deg2rad(s.gate.pitch_min_deg - 1.0);
+  EXPECT_NE(s.taskConditionProblem(pitched, 0.25).find("pitch"), std::string::npos);
 }
 
 TEST(Gate, GraspSceneConditionsHaveNoTaskEntries) {

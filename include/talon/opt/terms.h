@@ -55,5 +55,9 @@ double graspPositionError(const GraspState& g, const Vec3& grasp_point_W);
 double graspVelocityError(const GraspState& g, const Vec3& v_des_W);
 /// The angle between z_B(t_g) and o_des [deg].
 double thrustDirectionError(const GraspState& g, const Vec3& o_des_W);
+/// lambda ||f - ||f|| o||^2 with f = a_b + g e3 (the thrust per unit mass) at @p g, its gradient
+/// added into @p grad (the grasp's orientation term, the gate's with its short axis).
+double thrustAlignmentPenalty(const GraspState& g, const Vec3& o_W, double gravity, double lambda,
+                              GraspGradient* grad);
 
 }  // namespace talon::opt

@@ -68,12 +68,19 @@ struct OrientedBox {
 
 /// The gate for one condition: its attitude and its four bars.
 struct GatePose {
-  Mat3 R_WG = Mat3::Identity();  ///< gate frame to world
+  Vec3 center_W_m = Vec3::Zero();  ///< centre of the opening
+  Mat3 R_WG = Mat3::Identity();    ///< gate frame to world
   std::array<OrientedBox, 4> bars;
   /// Normal (crossing direction), long axis and short axis, world frame.
   Vec3 normal() const { return R_WG.col(0); }
   Vec3 longAxis() const { return R_WG.col(1); }
   Vec3 shortAxis() const { return R_WG.col(2); }
+  /// Where the platform crosses: the centre moved along the short axis so that a body-frame
+  /// height @p profile_mid_z (robot::foldedProfileMidZ, the middle of the folded whole-body
+  /// profile) is at the centre of the opening [m].
+  Vec3 crossingPoint(double profile_mid_z) const {
+    return center_W_m - profile_mid_z * shortAxis();
+  }
 };
 
 /// R_y(pitch) R_x(roll).
