@@ -12,8 +12,7 @@ talon="${TALON:-$repo/build/bin/talon}"
 cd "$repo"
 export OPENBLAS_NUM_THREADS=1
 mkdir -p out/critic
-log=$(mktemp)
-run() { echo "\$ $*" | tee -a "$log"; "$@" 2>/dev/null | tee -a "$log"; }
+. "$repo/scripts/model-log.sh"  # run, transcript, $log
 run "$talon" dataset critic --scale small --seed 300 --out out/critic/labels-small.h5
 run "$talon" train critic --data out/critic/labels-small.h5 --out models/critic.safetensors \
   --report out/critic/quality.json
@@ -31,11 +30,7 @@ section=$(mktemp)
   echo "|---|---|---|"
   echo "| critic.safetensors | EAC ensemble, 3 x 90-64-32-3, tau_EAC calibrated (config/critic.yaml) | $(grep -o 'fnv1a64:[0-9a-f]*' "$log" | head -1) |"
   echo
-  echo "Commands and their output:"
-  echo
-  echo '```'
-  tr '\r' '\n' < "$log" | sed -e 's#^\$ '"$talon"' #$ build/bin/talon #' -e 's#'"$repo"'/##g'
-  echo '```'
+  transcript
 } > "$section"
 # Replace the Critic section of MODELS.md (up to the next section).
 "$repo/scripts/replace-section.sh" models/MODELS.md "Critic" "$section"

@@ -15,8 +15,7 @@ repo=$(cd "$(dirname "$0")/.." && pwd)
 talon="${TALON:-$repo/build/bin/talon}"
 cd "$repo"
 export OPENBLAS_NUM_THREADS=1
-log=$(mktemp)
-run() { echo "\$ $*" | tee -a "$log"; "$@" 2>/dev/null | tee -a "$log"; }
+. "$repo/scripts/model-log.sh"  # run, transcript, $log
 run "$talon" evolve --from models/prior-online.safetensors --evolution config/feedback/gsd.yaml \
   --gate execution --out models/prior-gsd.safetensors
 run "$talon" evolve --from models/prior-online.safetensors --evolution config/feedback/rir.yaml \
@@ -38,11 +37,7 @@ section=$(mktemp)
   echo "| prior-rir.safetensors | RIR: Online prior finetuned on recovered conditions (seed 3), K 8, sigma 0.5, 500 selected | $(hash prior-rir.safetensors) |"
   echo "| prior-egje.safetensors | EGJE: Offline prior + gated Online Evolution (config/evolution.yaml), 3,000 selected (Online Evolution: 12,000) | $(hash prior-egje.safetensors) |"
   echo
-  echo "Commands and their output:"
-  echo
-  echo '```'
-  tr '\r' '\n' < "$log" | grep -v '^round ' | sed -e 's#^\$ '"$talon"' #$ build/bin/talon #' -e 's#'"$repo"'/##g'
-  echo '```'
+  transcript
 } > "$section"
 "$repo/scripts/replace-section.sh" models/MODELS.md "Q3 priors" "$section"
 rm -f "$log" "$section"

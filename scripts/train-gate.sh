@@ -12,8 +12,7 @@ talon="${TALON:-$repo/build/bin/talon}"  # TALON=path: another build of the same
 cd "$repo"
 export OPENBLAS_NUM_THREADS=1
 mkdir -p models/gate
-log=$(mktemp)
-run() { echo "\$ $*" | tee -a "$log"; "$@" 2>/dev/null | tee -a "$log"; }
+. "$repo/scripts/model-log.sh"  # run, transcript, $log
 rm -rf out/gate/prior-online.checkpoint
 run "$talon" calibrate --task gate --conditions 300 --seed 1000 --perturbed 2 --sigma 0.15 --test penalties --write
 run "$talon" dataset offline --task gate --conditions 5000 --seed 100 --out models/gate/offline-dataset.h5
@@ -36,11 +35,7 @@ run "$talon" eval init --task gate --methods heuristic,offline,online --conditio
   echo "| prior-offline.safetensors | Offline Supervised Learning on it (seed 1) | same |"
   echo "| prior-online.safetensors | Online Evolution from the Offline prior, 12,000 selected inputs (config/evolution.yaml) | from the same |"
   echo
-  echo "Commands and their output:"
-  echo
-  echo '```'
-  tr '\r' '\n' < "$log" | grep -v '^round ' | sed -e 's#^\$ '"$talon"' #$ build/bin/talon #' -e 's#'"$repo"'/##g'
-  echo '```'
+  transcript
 } > models/gate/MODELS.md
 rm -f "$log"
 echo "wrote models/gate/MODELS.md"

@@ -9,8 +9,7 @@ repo=$(cd "$(dirname "$0")/.." && pwd)
 talon="${TALON:-$repo/build/bin/talon}"  # TALON=path: another build of the same commit
 cd "$repo"
 export OPENBLAS_NUM_THREADS=1
-log=$(mktemp)
-run() { echo "\$ $*" | tee -a "$log"; "$@" 2>/dev/null | tee -a "$log"; }
+. "$repo/scripts/model-log.sh"  # run, transcript, $log
 rm -rf models/prior-online.safetensors.checkpoint
 # tau_J first: the dataset keeps the trajectories that pass it (writes config/optimizer.yaml).
 run "$talon" calibrate --conditions 300 --seed 1000 --perturbed 2 --sigma 0.15 --write
@@ -36,11 +35,7 @@ run "$talon" eval init --methods heuristic,offline,online --conditions 1000 --se
   echo "Other tasks' models have their own MODELS.md beside them (models/gate/MODELS.md,"
   echo "\`scripts/train-gate.sh\`)."
   echo
-  echo "Commands and their output:"
-  echo
-  echo '```'
-  tr '\r' '\n' < "$log" | grep -v '^round ' | sed -e 's#^\$ '"$talon"' #$ build/bin/talon #' -e 's#'"$repo"'/##g'
-  echo '```'
+  transcript
 } > models/MODELS.md
 rm -f "$log"
 echo "wrote models/MODELS.md"
