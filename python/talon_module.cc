@@ -387,15 +387,15 @@ class CriticHandle {
   critic::CriticSettings settings_;
 };
 
-py::dict evaluationDict(const critic::CriticEvaluation& e, double tau) {
+py::dict evaluationDict(const critic::CriticEvaluation& e, double tau,
+                        const critic::HeadNames& heads) {
   py::dict d;
   d["score"] = e.score;
   d["energy"] = e.energy;
   d["tau"] = tau;
   d["accepted_score"] = e.score >= tau;
-  d["p_contact"] = e.probability(critic::Head::kContact);
-  d["p_lift"] = e.probability(critic::Head::kLift);
-  d["p_complete"] = e.probability(critic::Head::kComplete);
+  for (int h = 0; h < critic::kHeads; ++h)  // p_contact, p_lift, p_complete for the grasp
+    d[("p_" + heads[h]).c_str()] = e.probability(static_cast<critic::Head>(h));
   d["mean_logits"] = VecX(e.mean);
   d["spread_logits"] = VecX(e.spread);
   d["conservative_logits"] = VecX(e.conservative);
@@ -674,9 +674,30 @@ planning.)doc")
             p.deployed ? fmt::format(", accepted={}", p.accepted ? "True" : "False") : "");
       });
 
-  rollout.def_property_readonly("complete", [](const Rollout& r) { return r.outcome.complete; })
-      .def_property_readonly("contact", [](const Rollout& r) { return r.outcome.contact; })
-      .def_property_readonly("lift", [](const Rollout& r) { return r.outcome.lift; })
+  // The grasp's first two events by name (contact, lift); any task's by events.
+  const auto grasp_event = [](int event, const char* name) {
+    return [event, name](const Rollout& r) {
+      if (r.outcome.task != scene::TaskKind::kGrasp)
+        throw InputError(fmt::format("{} is the grasp's event; this {} rollout has events {}", name,
+                                     enumName(r.outcome.task), sim::eventsText(r.outcome)));
+      return r.outcome.events[event];
+    };
+  };
+  rollout.def_property_readonly("complete", [](const Rollout& r) { return r.outcome.complete(); })
+      .def_property_readonly("contact", grasp_event(sim::kContactEvent, "contact"))
+      .def_property_readonly("lift", grasp_event(sim::kLiftEvent, "lift"))
+      .def_property_readonly("task", [](const Rollout& r) { return enumName(r.outcome.task); })
+      .def_property_readonly(
+          "events",
+          [](const Rollout& r) {
+            py::dict d;
+            const auto names = scene::taskEventNames(r.outcome.task);
+            for (int e = 0; e < scene::kTaskEvents; ++e)
+              d[names[e]] = r.outcome.events[e];
+            return d;
+          },
+          "The task's execution events in order, name -> bool (grasp: contact, lift, complete; "
+          "gate: crossed, clear, complete).")
       .def_property_readonly("failure",
                              [](const Rollout& r) { return sim::failureName(r.outcome.failure); })
       .def_property_readonly("detail", [](const Rollout& r) { return r.outcome.detail; })
@@ -704,7 +725,7 @@ planning.)doc")
           py::arg("path"), "Writes the log CSV (what talon simulate --log writes).")
       .def("__repr__", [](const Rollout& r) {
         return fmt::format("talon.Rollout(complete={}, failure='{}', seed={})",
-                           r.outcome.complete ? "True" : "False",
+                           r.outcome.complete() ? "True" : "False",
                            sim::failureName(r.outcome.failure), r.seed);
       });
 
@@ -788,7 +809,7 @@ The GIL is released during the rollout.)doc");
                   "score_features: features must be finite and within +-{:g}", kMaxFeature));
             const critic::CriticEvaluation e =
                 h.critic().evaluate(psi, h.settings().score, gradient);
-            py::dict d = evaluationDict(e, h.tau());
+            py::dict d = evaluationDict(e, h.tau(), h.critic().heads());
             if (gradient) d["score_gradient"] = VecX(-e.energy_gradient);
             return d;
           },
@@ -834,7 +855,7 @@ The GIL is released during the rollout.)doc");
                                           gradient ? &jacobian : nullptr);
               if (gradient) grad_z = -(jacobian.transpose() * e.energy_gradient);
             }
-            py::dict d = evaluationDict(e, h.tau());
+            py::dict d = evaluationDict(e, h.tau(), h.critic().heads());
             d["features"] = psi;
             if (gradient) d["score_gradient_z"] = grad_z;
             return d;

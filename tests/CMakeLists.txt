@@ -36,6 +36,7 @@ talon_test(init init/heuristic_test.cc LIBS talon::init)
 
 talon_test(sim sim/controller_test.cc LIBS talon::sim)
 talon_test(sim sim/simulator_test.cc LIBS talon::sim talon::opt talon::init)
+talon_test(sim sim/gate_simulator_test.cc LIBS talon::deploy)
 
 talon_test(learn learn/learn_test.cc LIBS talon::learn talon::train)
 talon_test(train train/evolution_test.cc LIBS talon::train)

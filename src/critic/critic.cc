@@ -34,11 +34,41 @@ double softplus(double x) {
 }
 }  // namespace
 
-const char* headName(Head head) {
-  static const char* kNames[kHeads] = {"contact", "lift", "complete"};
-  const int h = index(head);
-  TALON_DEMAND(h >= 0 && h < kHeads, "headName: index out of range");
-  return kNames[h];
+HeadNames headNames(scene::TaskKind task) {
+  const auto events = scene::taskEventNames(task);
+  HeadNames names;
+  for (int h = 0; h < kHeads; ++h)
+    names[h] = events[h];
+  return names;
+}
+
+HeadNames parseHeadNames(const std::string& text, const std::string& what) {
+  HeadNames names;
+  std::size_t from = 0;
+  for (int h = 0; h < kHeads; ++h) {
+    const std::size_t comma = text.find(',', from);
+    if ((h + 1 < kHeads) == (comma == std::string::npos))
+      throw InputError(
+          fmt::format("{}: '{}' is not {} comma-separated event names", what, text, kHeads));
+    names[h] = text.substr(from, comma == std::string::npos ? std::string::npos : comma - from);
+    if (names[h].empty())
+      throw InputError(fmt::format("{}: '{}' has an empty event name", what, text));
+    from = comma + 1;
+  }
+  return names;
+}
+
+std::string headNamesText(const HeadNames& names) {
+  std::string text;
+  for (int h = 0; h < kHeads; ++h)
+    text += (h ? "," : "") + names[h];
+  return text;
+}
+
+HeadNames Critic::heads() const {
+  const auto it = metadata_.find("heads");
+  return it == metadata_.end() ? headNames(scene::TaskKind::kGrasp)
+                               : parseHeadNames(it->second, "critic metadata heads");
 }
 
 double CriticEvaluation::probability(Head h) const {
@@ -298,6 +328,8 @@ Critic Critic::load(const std::string& path) {
   take(kCallsKey, [&](const std::string& v, const std::string& what) {
     calibration.mean_calls = parseReal(v, what, 0.0, 64.0);
   });
+  if (const auto it = metadata.find("heads"); it != metadata.end())
+    parseHeadNames(it->second, path + ": metadata heads");
   try {
     Critic c(std::move(nets), mean, std, f, std::move(metadata));
     c.setCalibration(calibration);

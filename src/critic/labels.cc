@@ -18,13 +18,14 @@ constexpr const char* kTag = "talon-labels";  // the file kind in the HDF5 seal
 struct ColumnSpec {
   const char* name;
   MatX LabelDataset::*member;
-  int width;  // > 0 fixed; 0 = |z|; -1 = features
+  int width;  // > 0 fixed; 0 = |z|; -1 = features; -2 = |c| (6 and the task's entries)
 };
+constexpr int kConditionWidth = -2;
 const std::vector<ColumnSpec>& columns() {
   static const std::vector<ColumnSpec> kColumns = {{"scene", &LabelDataset::scene, 1},
                                                    {"source", &LabelDataset::source, 1},
                                                    {"variant", &LabelDataset::variant, 1},
-                                                   {"c", &LabelDataset::c, 6},
+                                                   {"c", &LabelDataset::c, kConditionWidth},
                                                    {"z0", &LabelDataset::z0, 0},
                                                    {"z_star", &LabelDataset::z_star, 0},
                                                    {"features", &LabelDataset::features, -1},
@@ -64,21 +65,30 @@ const char* candidateSourceName(CandidateSource s) {
   return "?";
 }
 
-LabelDataset LabelDataset::empty(int z_size, int feature_size) {
-  LabelDataset d;
-  for (const ColumnSpec& col : columns()) {
-    const int w = col.width > 0 ? col.width : (col.width == 0 ? z_size : feature_size);
-    (d.*(col.member)).resize(0, w);
+namespace {
+int widthOf(const ColumnSpec& col, int z_size, int feature_size, int condition_size) {
+  switch (col.width) {
+    case 0:
+      return z_size;
+    case -1:
+      return feature_size;
+    case kConditionWidth:
+      return condition_size;
+    default:
+      return col.width;
   }
-  return d;
+}
+}  // namespace
+
+LabelDataset LabelDataset::empty(int z_size, int feature_size, int condition_size) {
+  return zeros(0, z_size, feature_size, condition_size);
 }
 
-LabelDataset LabelDataset::zeros(int rows, int z_size, int feature_size) {
+LabelDataset LabelDataset::zeros(int rows, int z_size, int feature_size, int condition_size) {
+  TALON_DEMAND(condition_size >= 6, "LabelDataset: a condition has at least 6 entries");
   LabelDataset d;
-  for (const ColumnSpec& col : columns()) {
-    const int w = col.width > 0 ? col.width : (col.width == 0 ? z_size : feature_size);
-    (d.*(col.member)).setZero(rows, w);
-  }
+  for (const ColumnSpec& col : columns())
+    (d.*(col.member)).setZero(rows, widthOf(col, z_size, feature_size, condition_size));
   return d;
 }
 
@@ -150,6 +160,7 @@ LabelDataset LabelDataset::load(const std::string& path) {
     if ((d.*(col.member)).rows() != n) throw InputError(path + ": columns differ in length");
   if (d.z0.cols() != d.z_star.cols())
     throw InputError(path + ": 'z0' and 'z_star' differ in width");
+  if (d.c.cols() < 6) throw InputError(path + ": 'c' has fewer than 6 columns (start, end)");
   const auto stored = d.attributes.find("checksum");
   if (stored == d.attributes.end()) throw InputError(path + ": no checksum attribute");
   if (stored->second != d.checksum())

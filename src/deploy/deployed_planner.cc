@@ -61,6 +61,7 @@ DeployResult DeployedPlanner::plan(const scene::Condition& condition, opt::Works
   const auto t0 = std::chrono::steady_clock::now();
   DeployResult result;
   result.tau = tau_;
+  result.heads = critic_.heads();
   for (int call = 0; call < maxCalls(); ++call) {
     Attempt a;
     a.call = call;
@@ -134,9 +135,8 @@ nlohmann::ordered_json deploymentJson(const DeployResult& r) {
       j["passed"] = a.plan.passed();
       j["iterations"] = a.plan.optimization.iterations;
       j["score"] = a.critic.score;
-      j["p_conservative"] = {{"contact", a.critic.probability(critic::Head::kContact)},
-                             {"lift", a.critic.probability(critic::Head::kLift)},
-                             {"complete", a.critic.probability(critic::Head::kComplete)}};
+      for (int h = 0; h < critic::kHeads; ++h)
+        j["p_conservative"][r.heads[h]] = a.critic.probability(static_cast<critic::Head>(h));
       j["solve_ms"] = a.plan.timings.solve_ms;
       j["critic_ms"] = a.critic_ms;
     }

@@ -88,8 +88,17 @@ const critic::CriticSettings& Session::criticSettings() const {
 
 const critic::Critic& Session::critic() const {
   std::lock_guard<std::recursive_mutex> lock(lazy_->mutex);
-  if (!lazy_->critic)
-    lazy_->critic = std::make_unique<critic::Critic>(critic::Critic::load(files_.critic));
+  if (!lazy_->critic) {
+    auto model = std::make_unique<critic::Critic>(critic::Critic::load(files_.critic));
+    const scene::TaskKind task = pipeline_.scene().task;
+    if (model->heads() != critic::headNames(task))
+      throw InputError(fmt::format(
+          "{}: this critic judges the events {}; the {} task's are {} (a critic of another task? "
+          "train one on this task's labels)",
+          files_.critic, critic::headNamesText(model->heads()), enumName(task),
+          critic::headNamesText(critic::headNames(task))));
+    lazy_->critic = std::move(model);
+  }
   return *lazy_->critic;
 }
 
@@ -182,12 +191,13 @@ sim::Outcome Session::fly(const scene::Condition& condition, const VecX& z, std:
   const traj::SampledTrajectory ref = reference(condition, z);
   if (const std::string why = sim::referenceProblem(ref, sim_settings_); !why.empty()) {
     sim::Outcome o;
+    o.task = pipeline_.scene().task;
     o.failure = sim::Failure::kNotFlown;
     o.detail = why;
     o.scene = sim::SceneSample::draw(sim_settings_, seed);
     return o;
   }
-  return simulator().run(ref, seed, options);
+  return simulator().run(ref, condition.task, seed, options);
 }
 
 sim::Outcome Session::fly(const planner::PlanResult& plan, std::uint64_t seed,

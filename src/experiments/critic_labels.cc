@@ -105,7 +105,8 @@ class SceneLabeller {
 
     const int n = static_cast<int>(pool.size());
     const int zs = pipeline_.layout().size();
-    LabelDataset d = LabelDataset::zeros(n, zs, features_.size());
+    LabelDataset d =
+        LabelDataset::zeros(n, zs, features_.size(), pipeline_.scene().conditionSize());
     const sim::SceneSample draw = sim::SceneSample::draw(session_.simSettings(), sim_seed);
     traj::MincoS3 minco;
     for (int i = 0; i < n; ++i) {
@@ -134,7 +135,8 @@ class SceneLabeller {
       d.features.row(i) = features_.compute(c, z, &minco).transpose();
       const sim::Outcome o = session_.fly(c, z, sim_seed, deploy::kDecided);
       if (o.failure == sim::Failure::kNotFlown) continue;  // all labels 0, not flown
-      d.labels.row(i) << o.contact, o.lift, o.complete;
+      for (int e = 0; e < scene::kTaskEvents; ++e)
+        d.labels(i, e) = o.events[e];
       d.failure(i) = static_cast<int>(o.failure);
     }
     // A solve that ended on a non-finite J (a guess outside every constraint) is stored as
@@ -235,9 +237,9 @@ int collectLabels(const deploy::Session& session, const LabelJob& job,
             progress(done + d, my_scenes);
           }
         });
+    const int nc = pipeline.scene().conditionSize();
     LabelDataset chunk = LabelDataset::empty(
-        pipeline.layout().size(),
-        critic::FeatureLayout{pipeline.layout().size(), pipeline.scene().conditionSize()}.size());
+        pipeline.layout().size(), critic::FeatureLayout{pipeline.layout().size(), nc}.size(), nc);
     for (const LabelDataset& r : rows)
       chunk.append(r);
     chunk.attributes = {{"fingerprint", fp},
@@ -262,7 +264,7 @@ LabelDataset mergeLabels(const deploy::Session& session, const LabelJob& job) {
   const int chunks = (job.scenes + per_chunk - 1) / per_chunk;
   const int zs = pipeline.layout().size();
   const critic::FeatureLayout f{zs, pipeline.scene().conditionSize()};
-  LabelDataset all = LabelDataset::empty(zs, f.size());
+  LabelDataset all = LabelDataset::empty(zs, f.size(), f.condition_size);
   for (int k = 0; k < chunks; ++k) {
     const std::string path = chunkPath(job.parts, k);
     if (!std::filesystem::exists(path))
@@ -281,29 +283,30 @@ LabelDataset mergeLabels(const deploy::Session& session, const LabelJob& job) {
   for (int s = 0; s < critic::kCandidateSources; ++s)
     sources += fmt::format("{}{}={}", s ? "," : "", s,
                            critic::candidateSourceName(static_cast<CandidateSource>(s)));
-  static_assert(critic::kFlownFailures == static_cast<int>(sim::Failure::kTimeBudget) + 1,
-                "the critic's failure codes are sim::Failure kNone .. kTimeBudget");
+  static_assert(critic::kFlownFailures == static_cast<int>(sim::Failure::kHitGate) + 1,
+                "the critic's failure codes are sim::Failure kNone .. kHitGate");
   failures = fmt::format("{}=not_flown", critic::kNotFlownCode);
   for (int k = 0; k < critic::kFlownFailures; ++k)
     failures += fmt::format(",{}={}", k, sim::failureName(static_cast<sim::Failure>(k)));
   for (int k = 0; k < f.size(); ++k)
     names += (k ? "," : "") + critic::featureName(f, k);
-  all.attributes = {{"fingerprint", fp},
-                    {"seed", std::to_string(job.seed)},
-                    {"scenes", std::to_string(job.scenes)},
-                    {"candidates_per_scene", std::to_string(candidatesPerScene(session))},
-                    {"source_names", sources},
-                    {"failure_names", failures},
-                    {"perception", enumName(session.simSettings().perception)},
-                    {"label_names", "contact,lift,complete"},
-                    {"draw_names", "object_mass_kg,friction,offset_x_m,offset_y_m,yaw_rad,width_m"},
-                    {"sim_seed", "(seed << 32) | scene, stored as [high 32 bits, low 32 bits]"},
-                    {"feature_names", names},
-                    {"pre_offset_s", fmt::format("{:.17g}", settings.features.pre_offset_s)},
-                    {"post_offset_s", fmt::format("{:.17g}", settings.features.post_offset_s)},
-                    {"offline_prior", job.offline_prior},
-                    {"online_prior", session.files().prior},
-                    {"project_version", TALON_VERSION}};
+  all.attributes = {
+      {"fingerprint", fp},
+      {"seed", std::to_string(job.seed)},
+      {"scenes", std::to_string(job.scenes)},
+      {"candidates_per_scene", std::to_string(candidatesPerScene(session))},
+      {"source_names", sources},
+      {"failure_names", failures},
+      {"perception", enumName(session.simSettings().perception)},
+      {"label_names", critic::headNamesText(critic::headNames(pipeline.scene().task))},
+      {"draw_names", "object_mass_kg,friction,offset_x_m,offset_y_m,yaw_rad,width_m"},
+      {"sim_seed", "(seed << 32) | scene, stored as [high 32 bits, low 32 bits]"},
+      {"feature_names", names},
+      {"pre_offset_s", fmt::format("{:.17g}", settings.features.pre_offset_s)},
+      {"post_offset_s", fmt::format("{:.17g}", settings.features.post_offset_s)},
+      {"offline_prior", job.offline_prior},
+      {"online_prior", session.files().prior},
+      {"project_version", TALON_VERSION}};
   return all;
 }
 

@@ -47,11 +47,11 @@ Counts count(const std::vector<ExecutionRun>& runs) {
   for (const ExecutionRun& r : runs) {
     c.planned += r.planned;
     c.passed += r.passed;
-    c.contact += r.outcome.contact;
-    c.lift += r.outcome.lift;
-    c.complete += r.outcome.complete;
+    c.contact += r.outcome.events[sim::kContactEvent];
+    c.lift += r.outcome.events[sim::kLiftEvent];
+    c.complete += r.outcome.complete();
     if (r.planned) ++c.reasons[sim::failureName(r.outcome.failure)];
-    c.passed_failed += (r.passed && !r.outcome.complete);
+    c.passed_failed += (r.passed && !r.outcome.complete());
   }
   return c;
 }
@@ -65,9 +65,9 @@ nlohmann::ordered_json executionJson(const std::vector<ExecutionRun>& runs, std:
                     {"planned", r.planned},
                     {"passed", r.passed},
                     {"objective", r.objective},
-                    {"contact", r.outcome.contact},
-                    {"lift", r.outcome.lift},
-                    {"complete", r.outcome.complete},
+                    {"contact", r.outcome.events[sim::kContactEvent]},
+                    {"lift", r.outcome.events[sim::kLiftEvent]},
+                    {"complete", r.outcome.complete()},
                     {"failure", sim::failureName(r.outcome.failure)},
                     {"detail", r.outcome.detail},
                     {"object_mass_kg", r.outcome.scene.object_mass_kg},
@@ -143,9 +143,7 @@ nlohmann::ordered_json rolloutThroughputJson(const deploy::Session& session, int
       measureRolloutThroughput(session, rollouts, seed, threads, deploy::kDecided);
   int agree = 0;
   for (std::size_t i = 0; i < t.outcomes.size(); ++i)
-    agree += t.outcomes[i].contact == d.outcomes[i].contact &&
-             t.outcomes[i].lift == d.outcomes[i].lift &&
-             t.outcomes[i].complete == d.outcomes[i].complete;
+    agree += t.outcomes[i].events == d.outcomes[i].events;
   if (agree != t.rollouts)
     throw InternalError(fmt::format("{} of {} rollouts changed their labels when stopped early",
                                     t.rollouts - agree, t.rollouts));

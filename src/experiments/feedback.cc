@@ -23,7 +23,7 @@ learn::ExecutionGate executionGate(const deploy::Session& session, bool recovery
   gate.recovery_only = recovery_only;
   session.simulator();  // compiled once, before the evolution's threads fly
   gate.accept = [&session](const scene::Condition& c, const VecX& z, std::uint64_t stream) {
-    return session.fly(c, z, kGateSeeds | stream, deploy::kDecided).complete;
+    return session.fly(c, z, kGateSeeds | stream, deploy::kDecided).complete();
   };
   return gate;
 }
@@ -39,7 +39,7 @@ FeedbackRun fly(const deploy::Session& session, const planner::PlanResult& plan,
   }
   r.passed = plan.passed();
   const sim::Outcome o = session.fly(plan, k, deploy::kDecided);
-  r.complete = o.complete;
+  r.complete = o.complete();
   r.failure = sim::failureName(o.failure);
   return r;
 }

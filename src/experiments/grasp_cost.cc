@@ -126,10 +126,10 @@ nlohmann::ordered_json runSummary(const std::vector<GraspCostScene>& scenes, boo
   for (const GraspCostScene& s : scenes) {
     const GraspCostRun& r = eac ? s.eac : s.pvo;
     passed += r.passed;
-    contact += r.outcome.contact;
-    lift += r.outcome.lift;
-    complete += r.outcome.complete;
-    passed_complete += r.passed && r.outcome.complete;
+    contact += r.outcome.events[sim::kContactEvent];
+    lift += r.outcome.events[sim::kLiftEvent];
+    complete += r.outcome.complete();
+    passed_complete += r.passed && r.outcome.complete();
     if (r.planned) {
       ++planned;
       predicted += std::exp(r.scores[2]);
@@ -139,7 +139,7 @@ nlohmann::ordered_json runSummary(const std::vector<GraspCostScene>& scenes, boo
       vel.push_back(r.grasp.velocity_m_s);
       tilt.push_back(r.grasp.thrust_direction_deg);
     }
-    if (!r.outcome.complete)
+    if (!r.outcome.complete())
       ++failures[r.planned ? sim::failureName(r.outcome.failure) : "not planned"];
   }
   auto rate = [&](int x) {
@@ -182,7 +182,7 @@ nlohmann::ordered_json graspCostJson(const std::vector<GraspCostScene>& scenes,
   std::map<std::string, Class> classes;
   int recovered = 0, harmed = 0;
   for (const GraspCostScene& s : scenes) {
-    const bool a = s.pvo.outcome.complete, b = s.eac.outcome.complete;
+    const bool a = s.pvo.outcome.complete(), b = s.eac.outcome.complete();
     if (a == b || !s.pvo.planned || !s.eac.planned) {
       recovered += !a && b;
       harmed += a && !b;
@@ -228,7 +228,7 @@ nlohmann::ordered_json graspCostJson(const std::vector<GraspCostScene>& scenes,
     auto rec = [](const GraspCostRun& r) {
       return nlohmann::ordered_json{
           {"passed", r.passed},
-          {"complete", r.outcome.complete},
+          {"complete", r.outcome.complete()},
           {"planned", r.planned},
           {"failure", r.planned ? sim::failureName(r.outcome.failure) : "not planned"},
           {"solve_ms", r.solve_ms},

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <atomic>
 #include <map>
 #include <mutex>
@@ -49,6 +50,7 @@ InitComparison compareInitializers(
   const planner::Pipeline& pipeline = session.pipeline();
   if (fly) session.simulator();  // a scene it cannot fly is refused before any planning
   InitComparison c;
+  c.task = pipeline.scene().task;
   for (const auto& [name, init] : initializers) {
     c.methods.push_back(name);
     const std::vector<planner::PlanResult> plans = planner::planConditions(
@@ -68,6 +70,7 @@ InitComparison compareInitializers(
           if (plans[k].planned() && plans[k].passed()) {
             outcomes[k] = session.fly(plans[k], k);
           } else {
+            outcomes[k].task = c.task;
             outcomes[k].failure = sim::Failure::kNotFlown;
             outcomes[k].detail = plans[k].planned() ? "did not pass" : "no initialization";
           }
@@ -82,23 +85,26 @@ InitComparison compareInitializers(
 
 namespace {
 struct ExecutionCounts {
-  int n = 0, contact = 0, lift = 0, complete = 0;
-  int analytical = 0;                   // not passed (or not planned): not flown
-  std::map<std::string, int> failures;  // the physical ones, by reason
+  int n = 0;
+  std::array<int, scene::kTaskEvents> events{};  // rollouts with each of the task's events
+  int analytical = 0;                            // not passed (or not planned): not flown
+  std::map<std::string, int> failures;           // the physical ones, by reason
+  std::vector<double> gate_clearance_m;  // the gate: closest approach to a bar, flown rollouts
   int flown() const { return n - analytical; }
-  int physical() const { return flown() - complete; }  // flown plans that did not complete
+  int physical() const { return flown() - events.back(); }  // flown plans that did not complete
 };
 
 ExecutionCounts countOutcomes(const std::vector<sim::Outcome>& outcomes) {
   ExecutionCounts e;
   e.n = static_cast<int>(outcomes.size());
   for (const sim::Outcome& o : outcomes) {
-    e.contact += o.contact;
-    e.lift += o.lift;
-    e.complete += o.complete;
+    for (int k = 0; k < scene::kTaskEvents; ++k)
+      e.events[k] += o.events[k];
+    if (o.failure != sim::Failure::kNotFlown && o.task == scene::TaskKind::kGate)
+      e.gate_clearance_m.push_back(o.gate_clearance_m);
     if (o.failure == sim::Failure::kNotFlown)
       ++e.analytical;
-    else if (!o.complete)
+    else if (!o.complete())
       ++e.failures[sim::failureName(o.failure)];
   }
   return e;
@@ -112,8 +118,8 @@ PairedOutcomes pairOutcomes(const std::vector<sim::Outcome>& a,
                             const std::vector<sim::Outcome>& b) {
   PairedOutcomes d;
   for (std::size_t k = 0; k < a.size() && k < b.size(); ++k) {
-    d.only_a += a[k].complete && !b[k].complete;
-    d.only_b += !a[k].complete && b[k].complete;
+    d.only_a += a[k].complete() && !b[k].complete();
+    d.only_b += !a[k].complete() && b[k].complete();
   }
   return d;
 }
@@ -186,11 +192,16 @@ nlohmann::ordered_json comparisonJson(const InitComparison& c, std::uint64_t see
     m["objectives"] = c.summaries[i].objectives;
     if (i < c.outcomes.size()) {
       const ExecutionCounts e = countOutcomes(c.outcomes[i]);
-      m["execution"] = {{"contact", rateJson(e.contact, e.n)},
-                        {"lift", rateJson(e.lift, e.n)},
-                        {"complete", rateJson(e.complete, e.n)},
-                        {"analytical_failures", e.analytical},
-                        {"failures", e.failures}};
+      const auto names = scene::taskEventNames(c.task);
+      for (int k = 0; k < scene::kTaskEvents; ++k)
+        m["execution"][names[k]] = rateJson(e.events[k], e.n);
+      if (!e.gate_clearance_m.empty())
+        m["execution"]["gate_clearance_m"] = {{"min", percentile(e.gate_clearance_m, 0.0)},
+                                              {"p5", percentile(e.gate_clearance_m, 0.05)},
+                                              {"p50", percentile(e.gate_clearance_m, 0.5)},
+                                              {"sensing_limit", sim::kGateSensingM}};
+      m["execution"]["analytical_failures"] = e.analytical;
+      m["execution"]["failures"] = e.failures;
       m["pass"] = rateJson(c.summaries[i].passed, c.summaries[i].conditions);
       // Of the plans that passed (and were flown), how many failed physically.
       m["execution"]["physical_failures_of_passed"] = rateJson(e.physical(), e.flown());
@@ -248,30 +259,44 @@ std::string comparisonMarkdown(const InitComparison& c) {
         "iterations |\n|---|---|---|\n" +
         paired;
   if (c.outcomes.empty()) return md;
-  md +=
-      "\nClosed loop (the Q1 table's first columns; 95 % Wilson intervals; paper: 5,000 "
-      "scenes):\n\n"
-      "| method | pass | contact | lift | complete | paper pass / complete | analytical failures "
+  const auto names = scene::taskEventNames(c.task);
+  const bool grasp = c.task == scene::TaskKind::kGrasp;
+  md += fmt::format(
+      "\nClosed loop ({}95 % Wilson intervals):\n\n"
+      "| method | pass | {} | {} | {} | paper pass / complete | analytical failures "
       "(not flown) | physical failures |\n"
-      "|---|---|---|---|---|---|---|---|\n";
+      "|---|---|---|---|---|---|---|---|\n",
+      grasp ? "the Q1 table's first columns; paper: 5,000 scenes; " : "", names[0], names[1],
+      names[2]);
   std::string physical = "\nPassed plans that fail physically:";
+  std::string clearance;  // the gate's flown clearance
   for (std::size_t i = 0; i < c.methods.size() && i < c.outcomes.size(); ++i) {
     const ExecutionCounts e = countOutcomes(c.outcomes[i]);
     physical += fmt::format("{} {} {} of {} ({})", i == 0 ? "" : ";", c.methods[i], e.physical(),
                             e.flown(), rateText(e.physical(), e.flown()));
+    if (!e.gate_clearance_m.empty())
+      clearance += fmt::format("{} {} {:.1f} / {:.1f} / {:.1f}", clearance.empty() ? "" : ";",
+                               c.methods[i], 1e3 * percentile(e.gate_clearance_m, 0.0),
+                               1e3 * percentile(e.gate_clearance_m, 0.05),
+                               1e3 * percentile(e.gate_clearance_m, 0.5));
     std::string failures;
     for (const auto& [reason, k] : e.failures)
       failures += fmt::format("{}{} {}", failures.empty() ? "" : ", ", reason, k);
-    const auto paper = kPaperQ1.find(c.methods[i]);
+    const auto paper = grasp ? kPaperQ1.find(c.methods[i]) : kPaperQ1.end();
     md += fmt::format(
         "| {} | {} | {} | {} | {} | {} | {} | {} |\n", c.methods[i],
-        rateText(c.summaries[i].passed, c.summaries[i].conditions), rateText(e.contact, e.n),
-        rateText(e.lift, e.n), rateText(e.complete, e.n),
+        rateText(c.summaries[i].passed, c.summaries[i].conditions), rateText(e.events[0], e.n),
+        rateText(e.events[1], e.n), rateText(e.events[2], e.n),
         paper == kPaperQ1.end()
             ? std::string("-")
             : fmt::format("{:.2f} / {:.2f} %", paper->second.first, paper->second.second),
         e.analytical, failures.empty() ? "-" : failures);
   }
+  if (!clearance.empty())
+    md += fmt::format(
+        "\nClosest flown approach of the robot to a bar, min / p5 / median [mm] (sensed up to "
+        "{:.0f} mm; the planner keeps gate.margin_m):{}.\n",
+        1e3 * sim::kGateSensingM, clearance);
   md += physical + ".\nScenes whose outcome (complete or not) differs between two methods:";
   const char* separator = "";
   for (const MethodPair& p : methodPairs(c)) {

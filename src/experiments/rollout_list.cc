@@ -79,7 +79,7 @@ RolloutListResult flyRolloutList(const deploy::Session& session,
                                            planner::trajectoryChecksum(f.condition, f.z))
                                   .dump(1) +
                               "\n");
-          complete += out.complete;
+          complete += out.complete();
         } catch (const InputError& e) {
           std::lock_guard<std::mutex> lock(mutex);
           result.errors.push_back(e.what());

@@ -84,7 +84,7 @@ int chosen(int rule, const SelectionScene& s, int* calls) {
       return s.deployed;
     default:
       for (int i = 0; i < n; ++i)
-        if (c[i].outcome.complete) return i;
+        if (c[i].outcome.complete()) return i;
       return c[0].planned ? 0 : -1;
   }
 }
@@ -109,14 +109,14 @@ nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes, 
     for (int k = 0; k < n; ++k) {
       int calls = 0;
       pick[r][k] = chosen(r, scenes[k], &calls);
-      if (pick[r][k] >= 0) complete += scenes[k].candidates[pick[r][k]].outcome.complete;
+      if (pick[r][k] >= 0) complete += scenes[k].candidates[pick[r][k]].outcome.complete();
       calls_sum += calls;
       ms.push_back(planningMs(r, scenes[k], calls));
     }
     int recovered = 0, harmed = 0;  // against the Online nominal, scene by scene
     for (int k = 0; r > 0 && k < n; ++k) {
-      const bool base = pick[0][k] >= 0 && scenes[k].candidates[pick[0][k]].outcome.complete;
-      const bool mine = pick[r][k] >= 0 && scenes[k].candidates[pick[r][k]].outcome.complete;
+      const bool base = pick[0][k] >= 0 && scenes[k].candidates[pick[0][k]].outcome.complete();
+      const bool mine = pick[r][k] >= 0 && scenes[k].candidates[pick[r][k]].outcome.complete();
       recovered += !base && mine;
       harmed += base && !mine;
     }
@@ -143,17 +143,17 @@ nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes, 
   for (int k = 0; k < n; ++k) {
     const SelectionScene& s = scenes[k];
     const SelectionCandidate& o = s.candidates[0];
-    const bool online_ok = o.planned && o.outcome.complete;
+    const bool online_ok = o.planned && o.outcome.complete();
     if (!online_ok) (o.passed ? online_physical : online_analytical) += 1;
     const int e = pick[3][k];
-    const bool eac_ok = e >= 0 && s.candidates[e].outcome.complete;
+    const bool eac_ok = e >= 0 && s.candidates[e].outcome.complete();
     if (e >= 0) {
       const sim::Outcome& x = s.candidates[e].outcome;
       pass += s.candidates[e].passed;
-      contact += x.contact;
-      lift += x.lift;
-      complete += x.complete;
-      if (!x.complete) ++eac_physical;
+      contact += x.events[sim::kContactEvent];
+      lift += x.events[sim::kLiftEvent];
+      complete += x.complete();
+      if (!x.complete()) ++eac_physical;
     } else {
       bool any_passed = false;
       for (const auto& c : s.candidates)
@@ -174,7 +174,7 @@ nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes, 
                        {"passed", c.passed},
                        {"objective", c.objective},
                        {"score", c.score},
-                       {"complete", c.outcome.complete},
+                       {"complete", c.outcome.complete()},
                        {"failure", sim::failureName(c.outcome.failure)},
                        {"solve_ms", c.solve_ms},
                        {"critic_ms", c.critic_ms}});

@@ -16,6 +16,16 @@ std::vector<std::string> taskConditionNames(TaskKind task) {
   return {};
 }
 
+std::array<const char*, kTaskEvents> taskEventNames(TaskKind task) {
+  switch (task) {
+    case TaskKind::kGrasp:
+      return {"contact", "lift", "complete"};
+    case TaskKind::kGate:
+      return {"crossed", "clear", "complete"};
+  }
+  return {"", "", ""};
+}
+
 double OrientedBox::signedDistance(const Vec3& p_W, Vec3* gradient) const {
   const Vec3 q = R_W.transpose() * (p_W - center_W_m);
   const Vec3 d = q.cwiseAbs() - half_m;

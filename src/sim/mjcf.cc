@@ -41,9 +41,10 @@ std::string restingStartProblem(const robot::RobotParams& robot, const scene::Sc
                                 const Vec3& start_W) {
   // The tables, the obstacles and the object (which scene clearance leaves out: the grasp
   // reaches it).
-  const scene::Primitive object = scene.objectPrimitive();
   const auto clearance = [&](const Vec3& p) {
-    return std::min(scene.clearance(p), object.signedDistance(p));
+    return scene.hasObject()
+               ? std::min(scene.clearance(p), scene.objectPrimitive().signedDistance(p))
+               : scene.clearance(p);
   };
   const double platform = clearance(start_W) - robot.platform.collision_radius_m;
   if (!(platform >= 0.0))
@@ -61,13 +62,6 @@ std::string restingStartProblem(const robot::RobotParams& robot, const scene::Sc
 
 std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene,
                       const SimSettings& settings, const Vec3& start_W, const ArmMasses& masses) {
-  // The model and the rollout's events are the grasp's (the object, contact, lift, completion);
-  // the gate's (its bars, a crossing with no contact with a bar) are not simulated yet.
-  if (scene.task != scene::TaskKind::kGrasp)
-    throw InputError(fmt::format(
-        "{}: the simulator flies the grasp task only; the {} task's model and execution events "
-        "are not simulated yet",
-        scene.source, enumName(scene.task)));
   const robot::DeltaArmParams& d = robot.delta;
   const robot::DeltaArm arm(d);
   const Vec3 p_BD = robot.platform.p_B_D_m;
@@ -122,13 +116,31 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
     x += primitiveGeom(scene.obstacles[i], fmt::format("obstacle{}", i), "0.5 0.55 0.6 1");
 
   // The object.
-  x += fmt::format("    <body name=\"object\" pos=\"{}\">\n      <freejoint name=\"object\"/>\n",
-                   v3(scene.object.center_W_m));
-  x += fmt::format(
-      "      <geom name=\"object\" type=\"box\" size=\"{}\" mass=\"{:.9g}\" friction=\"{:.9g} "
-      "0.005 0.0001\" conaffinity=\"3\" "
-      "rgba=\"0.85 0.2 0.2 1\"/>\n    </body>\n",
-      v3(0.5 * scene.object.size_m), scene.object.mass_kg, scene.object.friction);
+  if (scene.hasObject()) {
+    x += fmt::format("    <body name=\"object\" pos=\"{}\">\n      <freejoint name=\"object\"/>\n",
+                     v3(scene.object.center_W_m));
+    x += fmt::format(
+        "      <geom name=\"object\" type=\"box\" size=\"{}\" mass=\"{:.9g}\" friction=\"{:.9g} "
+        "0.005 0.0001\" conaffinity=\"3\" "
+        "rgba=\"0.85 0.2 0.2 1\"/>\n    </body>\n",
+        v3(0.5 * scene.object.size_m), scene.object.mass_kg, scene.object.friction);
+  }
+  // The gate: a mocap body at the gate's centre whose attitude each rollout sets from its
+  // condition; its bars are the planner's (scene::gatePose), here in the gate's frame. Their
+  // margin equals their gap: contacts within kGateSensingM are reported (the flown clearance)
+  // but exert no force until the surfaces touch.
+  if (scene.task == scene::TaskKind::kGate) {
+    const scene::GatePose upright = scene::gatePose(scene.gate, 0.0, 0.0);
+    x +=
+        fmt::format("    <body name=\"gate\" mocap=\"true\" pos=\"{}\">\n", v3(upright.center_W_m));
+    for (int i = 0; i < 4; ++i)
+      x += fmt::format(
+          "      <geom name=\"gate_bar{}\" type=\"box\" pos=\"{}\" size=\"{}\" margin=\"{:.9g}\" "
+          "gap=\"{:.9g}\" rgba=\"0.9 0.5 0.1 1\"/>\n",
+          i, v3(upright.bars[i].center_W_m - upright.center_W_m), v3(upright.bars[i].half_m),
+          kGateSensingM, kGateSensingM);
+    x += "    </body>\n";
+  }
 
   // The platform with its rotors and the delta arm's upper arms and forearm rods.
   x +=

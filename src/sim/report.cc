@@ -18,37 +18,55 @@ namespace talon::sim {
 
 nlohmann::ordered_json outcomeJson(const Outcome& o, const std::string& trajectory,
                                    std::uint64_t seed, const std::string& trajectory_checksum) {
-  return {{"trajectory", trajectory},
-          {"trajectory_checksum", trajectory_checksum},
-          {"seed", seed},
-          {"contact", o.contact},
-          {"lift", o.lift},
-          {"complete", o.complete},
-          {"failure", failureName(o.failure)},
-          {"detail", o.detail},
-          {"scene",
-           {{"perception", enumName(o.scene.perception)},
-            {"object_mass_kg", o.scene.object_mass_kg},
-            {"friction", o.scene.friction},
-            {"offset_m", {o.scene.offset_m.x(), o.scene.offset_m.y()}}}},
-          {"metrics",
-           {{"touch_time_s", o.touch_time_s},
-            {"ee_offset_at_touch_m", o.ee_offset_at_touch_m},
-            {"tracking_rms_m", o.tracking_rms_m},
-            {"tracking_max_m", o.tracking_max_m},
-            {"ee_tracking_max_m", o.ee_tracking_max_m},
-            {"peak_thrust_n", o.peak_thrust_n},
-            {"object_lift_max_m", o.object_lift_max_m},
-            {"simulated_s", o.simulated_s}}}};
+  nlohmann::ordered_json j = {{"trajectory", trajectory},
+                              {"trajectory_checksum", trajectory_checksum},
+                              {"seed", seed},
+                              {"task", enumName(o.task)}};
+  const auto names = scene::taskEventNames(o.task);
+  for (int e = 0; e < scene::kTaskEvents; ++e)
+    j[names[e]] = o.events[e];
+  j["failure"] = failureName(o.failure);
+  j["detail"] = o.detail;
+  if (o.task == scene::TaskKind::kGrasp)
+    j["scene"] = {{"perception", enumName(o.scene.perception)},
+                  {"object_mass_kg", o.scene.object_mass_kg},
+                  {"friction", o.scene.friction},
+                  {"offset_m", {o.scene.offset_m.x(), o.scene.offset_m.y()}}};
+  j["metrics"] = {
+      {o.task == scene::TaskKind::kGrasp ? "touch_time_s" : "crossing_time_s", o.touch_time_s},
+      {"tracking_rms_m", o.tracking_rms_m},
+      {"tracking_max_m", o.tracking_max_m},
+      {"ee_tracking_max_m", o.ee_tracking_max_m},
+      {"peak_thrust_n", o.peak_thrust_n},
+      {"simulated_s", o.simulated_s}};
+  if (o.task == scene::TaskKind::kGrasp) {
+    j["metrics"]["ee_offset_at_touch_m"] = o.ee_offset_at_touch_m;
+    j["metrics"]["object_lift_max_m"] = o.object_lift_max_m;
+  } else if (o.task == scene::TaskKind::kGate) {
+    j["metrics"]["gate_clearance_m"] = o.gate_clearance_m;
+  }
+  return j;
+}
+
+std::string eventsText(const Outcome& o) {
+  const auto names = scene::taskEventNames(o.task);
+  std::string text;
+  for (int e = 0; e < scene::kTaskEvents; ++e)
+    text += fmt::format("{}{} {}", e == 0 ? "" : " ", names[e], o.events[e]);
+  return text;
 }
 
 std::string outcomeLine(const Outcome& o) {
+  const std::string failure = fmt::format("{}  failure {}{}", eventsText(o), failureName(o.failure),
+                                          o.detail.empty() ? "" : " (" + o.detail + ")");
+  if (o.task == scene::TaskKind::kGate)
+    return fmt::format("{}  (closest to a bar {:.1f} mm, tracking rms {:.1f} mm)", failure,
+                       1e3 * o.gate_clearance_m, 1e3 * o.tracking_rms_m);
   return fmt::format(
-      "contact {} lift {} complete {}  failure {}{}  (mass {:.3f} kg, friction {:.2f}, touch "
-      "offset {:.1f} mm, tracking rms {:.1f} mm)",
-      o.contact, o.lift, o.complete, failureName(o.failure),
-      o.detail.empty() ? "" : " (" + o.detail + ")", o.scene.object_mass_kg, o.scene.friction,
-      1e3 * o.ee_offset_at_touch_m, 1e3 * o.tracking_rms_m);
+      "{}  (mass {:.3f} kg, friction {:.2f}, touch offset {:.1f} mm, tracking rms "
+      "{:.1f} mm)",
+      failure, o.scene.object_mass_kg, o.scene.friction, 1e3 * o.ee_offset_at_touch_m,
+      1e3 * o.tracking_rms_m);
 }
 
 nlohmann::json readOutcomeFile(const std::string& path) {
@@ -61,33 +79,74 @@ nlohmann::json readOutcomeFile(const std::string& path) {
   const auto typed = [&](const char* key, bool boolean) {
     return j.contains(key) && (boolean ? j[key].is_boolean() : j[key].is_string());
   };
-  if (!j.is_object() || !typed("complete", true) || !typed("contact", true) ||
-      !typed("lift", true) || !typed("failure", false) ||
+  const char* not_outcome = ": not an outcome file (talon simulate --out writes one)";
+  if (!j.is_object() || !typed("failure", false) ||
       (j.contains("detail") && !typed("detail", false)))
-    throw InputError(path + ": not an outcome file (talon simulate --out writes one)");
-  if (!typed("trajectory_checksum", false))
+    throw InputError(path + not_outcome);
+  if (!typed("trajectory_checksum", false) || !typed("task", false))
     throw InputError(path +
-                     ": no trajectory_checksum (written by an older Talon? simulate it again)");
+                     ": no trajectory_checksum or task (written by an older Talon? "
+                     "simulate it again)");
+  const std::optional<scene::TaskKind> task =
+      findEnum<scene::TaskKind>(j["task"].get<std::string>());
+  if (!task) throw InputError(path + ": its task is not a task name");
+  std::array<bool, scene::kTaskEvents> events{};
+  const auto names = scene::taskEventNames(*task);
+  for (int e = 0; e < scene::kTaskEvents; ++e) {
+    if (!typed(names[e], true)) throw InputError(path + not_outcome);
+    events[e] = j[names[e]].get<bool>();
+  }
   const std::optional<Failure> failure = findEnum<Failure>(j["failure"].get<std::string>());
   if (!failure) throw InputError(path + ": its failure is not a failure name");
-  const std::string contradiction = outcomeContradiction(
-      j["contact"].get<bool>(), j["lift"].get<bool>(), j["complete"].get<bool>(), *failure);
+  const std::string contradiction = outcomeContradiction(*task, events, *failure);
   if (!contradiction.empty()) throw InputError(path + ": its labels contradict: " + contradiction);
   return j;
 }
 
-std::string outcomeContradiction(bool contact, bool lift, bool complete, Failure failure) {
-  if (lift && !contact) return "lift without contact";
-  if (complete && !lift) return "complete without lift";
+namespace {
+// Whether @p failure can name a rollout of @p task.
+bool failureOfTask(scene::TaskKind task, Failure failure) {
+  switch (failure) {
+    case Failure::kNoContact:
+    case Failure::kPushedObject:
+    case Failure::kNotLifted:
+    case Failure::kDropped:
+    case Failure::kPressedIntoTable:
+      return task == scene::TaskKind::kGrasp;
+    case Failure::kMissedGate:
+    case Failure::kHitGate:
+      return task == scene::TaskKind::kGate;
+    default:
+      return true;
+  }
+}
+}  // namespace
+
+std::string outcomeContradiction(scene::TaskKind task,
+                                 const std::array<bool, scene::kTaskEvents>& events,
+                                 Failure failure) {
+  const auto names = scene::taskEventNames(task);
+  for (int e = 1; e < scene::kTaskEvents; ++e)
+    if (events[e] && !events[e - 1]) return fmt::format("{} without {}", names[e], names[e - 1]);
+  const bool complete = events.back();
   if (complete != (failure == Failure::kNone))
-    return fmt::format("complete {} with failure {}", complete, failureName(failure));
-  if (failure == Failure::kDropped && !lift) return "failure dropped without lift";
-  if (failure == Failure::kNotLifted && (!contact || lift))
-    return "failure not_lifted needs contact and no lift";
-  if ((failure == Failure::kNoContact || failure == Failure::kPushedObject ||
-       failure == Failure::kNotFlown) &&
-      contact)
-    return fmt::format("failure {} with contact", failureName(failure));
+    return fmt::format("{} {} with failure {}", names.back(), complete, failureName(failure));
+  if (!failureOfTask(task, failure))
+    return fmt::format("failure {} in the {} task", failureName(failure), enumName(task));
+  if (failure == Failure::kNotFlown && events[0])
+    return fmt::format("failure not_flown with {}", names[0]);
+  if (task == scene::TaskKind::kGrasp) {
+    const bool contact = events[kContactEvent], lift = events[kLiftEvent];
+    if (failure == Failure::kDropped && !lift) return "failure dropped without lift";
+    if (failure == Failure::kNotLifted && (!contact || lift))
+      return "failure not_lifted needs contact and no lift";
+    if ((failure == Failure::kNoContact || failure == Failure::kPushedObject) && contact)
+      return fmt::format("failure {} with contact", failureName(failure));
+  } else if (task == scene::TaskKind::kGate) {
+    if (failure == Failure::kMissedGate && events[kCrossedEvent])
+      return "failure missed_gate with crossed";
+    if (failure == Failure::kHitGate && events[kClearEvent]) return "failure hit_gate with clear";
+  }
   return "";
 }
 

@@ -9,7 +9,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <memory>
+#include <optional>
 
 #include "talon/core/error.h"
 #include "talon/core/rng.h"
@@ -60,14 +62,21 @@ Mat3 quatToRotation(const double* q) {
 
 ModelIds ModelIds::resolve(const mjModel* m) {
   ModelIds ids;
-  ids.object_body = id(m, mjOBJ_BODY, "object");
-  ids.object_geom = id(m, mjOBJ_GEOM, "object");
+  if (mj_name2id(m, mjOBJ_BODY, "object") >= 0) {
+    ids.object_body = id(m, mjOBJ_BODY, "object");
+    ids.object_geom = id(m, mjOBJ_GEOM, "object");
+    ids.object_q = m->jnt_qposadr[id(m, mjOBJ_JOINT, "object")];
+  }
+  if (mj_name2id(m, mjOBJ_BODY, "gate") >= 0) {
+    ids.gate_body = id(m, mjOBJ_BODY, "gate");
+    ids.gate_mocap = m->body_mocapid[ids.gate_body];
+    TALON_DEMAND(ids.gate_mocap >= 0, "MJCF's gate is not a mocap body");
+  }
   ids.platform_body = id(m, mjOBJ_BODY, "platform");
   ids.plate_body = id(m, mjOBJ_BODY, "plate");
   ids.platform_q = m->jnt_qposadr[id(m, mjOBJ_JOINT, "platform")];
   ids.platform_v = m->jnt_dofadr[id(m, mjOBJ_JOINT, "platform")];
   ids.plate_q = m->jnt_qposadr[id(m, mjOBJ_JOINT, "plate")];
-  ids.object_q = m->jnt_qposadr[id(m, mjOBJ_JOINT, "object")];
   for (int i = 0; i < 3; ++i) {
     ids.shoulder_q[i] = m->jnt_qposadr[id(m, mjOBJ_JOINT, fmt::format("shoulder{}", i).c_str())];
     ids.servo_act[i] = id(m, mjOBJ_ACTUATOR, fmt::format("servo{}", i).c_str());
@@ -142,13 +151,16 @@ Outcome Simulator::hover(const Vec3& p_W, double seconds, std::vector<LogRow>* l
 namespace {
 
 /// What touches what at one instant (the one contact rule of the simulator): the fingers may
-/// touch the object; any other robot contact, with the object or the scene, is a collision.
+/// touch the object; any other robot contact, with the object or the scene, is a collision (a
+/// contact with the gate's bars is the gate's own).
 struct Contacts {
   bool finger_on[2] = {false, false};  ///< each finger pad touching the object
   std::string pad_hit;                 ///< "<pad> hit the <geom>": a pad on the scene ("" = none)
   std::string robot_hit;               ///< "<robot body> hit the <geom>" ("" = none)
-  bool object_on_scene = false;        ///< the object touches a table, an obstacle or the ground
-  double object_table_force_n = 0.0;   ///< normal force between object and scene [N]
+  std::string gate_hit;                ///< "<robot body> hit gate_bar<i>" ("" = none)
+  double gate_distance_m = kGateSensingM;  ///< closest robot part to a bar (within sensing)
+  bool object_on_scene = false;       ///< the object touches a table, an obstacle or the ground
+  double object_table_force_n = 0.0;  ///< normal force between object and scene [N]
   /// Both fingers on the object: the object is held.
   bool held() const { return finger_on[0] && finger_on[1]; }
 };
@@ -162,18 +174,28 @@ Contacts contactsOf(const mjModel* m, const mjData* d, const ModelIds& ids) {
   Contacts c;
   for (int k = 0; k < d->ncon; ++k) {
     const mjContact& con = d->contact[k];
-    if (con.dist > 1e-4) continue;
+    if (con.dist > 1e-4) {  // only the gate's bars sense beyond contact
+      const bool gate1 = m->geom_bodyid[con.geom1] == ids.gate_body,
+                 gate2 = m->geom_bodyid[con.geom2] == ids.gate_body;
+      if (gate1 != gate2) c.gate_distance_m = std::min(c.gate_distance_m, con.dist);
+      continue;
+    }
     int g1 = con.geom1, g2 = con.geom2;
     int b1 = m->geom_bodyid[g1], b2 = m->geom_bodyid[g2];
-    const bool world1 = b1 == 0, world2 = b2 == 0;
+    // The gate's mocap body is part of the scene (welded to the world for the rollout).
+    const bool world1 = b1 == 0 || b1 == ids.gate_body, world2 = b2 == 0 || b2 == ids.gate_body;
     const bool object1 = b1 == ids.object_body, object2 = b2 == ids.object_body;
     if ((world1 || object1) && !(world2 || object2)) {  // robot geom first
       std::swap(g1, g2);
       std::swap(b1, b2);
     }
-    const bool robot1 = !(b1 == 0 || b1 == ids.object_body);
+    const bool robot1 = !(b1 == 0 || b1 == ids.gate_body || b1 == ids.object_body);  // swapped
     const bool other_object = m->geom_bodyid[g2] == ids.object_body;
-    if (robot1) {
+    if (robot1 && b2 == ids.gate_body) {
+      c.gate_distance_m = 0.0;
+      if (c.gate_hit.empty())
+        c.gate_hit = fmt::format("{} hit the {}", mj_id2name(m, mjOBJ_BODY, b1), geomName(m, g2));
+    } else if (robot1) {
       const bool finger = g1 == ids.finger_geom[0] || g1 == ids.finger_geom[1];
       if (finger && other_object) {
         c.finger_on[g1 == ids.finger_geom[0] ? 0 : 1] = true;
@@ -210,7 +232,7 @@ class Rollout {
  public:
   Rollout(const mjModel* base, const ModelIds& ids, const robot::RobotParams& robot,
           const scene::Scene& scene, const SimSettings& settings, const Reference& ref,
-          std::uint64_t seed, const RunOptions& options = {})
+          const VecX& task_entries, std::uint64_t seed, const RunOptions& options = {})
       : ids_(ids),
         robot_(robot),
         scene_(scene),
@@ -222,7 +244,10 @@ class Rollout {
                     robot.platform.gravity_m_s2),
         rotors_(robot.rotors),
         options_(options) {
+    out_.task = scene.task;
     out_.scene = SceneSample::draw(settings, seed);
+    if (scene.task == scene::TaskKind::kGate)
+      gate_ = scene::gatePose(scene.gate, task_entries[0], task_entries[1]);
     prepare(base);
   }
 
@@ -254,7 +279,7 @@ class Rollout {
       }
       const Contacts contacts = observeContacts(t);
       record(t, phase, step, contacts, log, observer);
-      if (crashed_ || collided_) break;
+      if (crashed_ || collided_ || gate_hit_) break;
       if (options_.stop_when_decided && decided(t, contacts)) {
         out_.stopped_early = true;
         break;
@@ -274,30 +299,46 @@ class Rollout {
   // Per-run model copy with the scene randomization; platform at the reference start.
   void prepare(const mjModel* base) {
     m_.reset(mj_copyModel(nullptr, base));
-    const double mass_scale = out_.scene.object_mass_kg / m_->body_mass[ids_.object_body];
-    m_->body_mass[ids_.object_body] = out_.scene.object_mass_kg;
-    for (int k = 0; k < 3; ++k)
-      m_->body_inertia[3 * ids_.object_body + k] *= mass_scale;
-    m_->geom_friction[3 * ids_.object_geom] = out_.scene.friction;
-    m_->geom_size[3 * ids_.object_geom] = m_->geom_size[3 * ids_.object_geom + 1] =
-        0.5 * out_.scene.width_m;
+    const bool object = scene_.hasObject();
+    if (object) {
+      const double mass_scale = out_.scene.object_mass_kg / m_->body_mass[ids_.object_body];
+      m_->body_mass[ids_.object_body] = out_.scene.object_mass_kg;
+      for (int k = 0; k < 3; ++k)
+        m_->body_inertia[3 * ids_.object_body + k] *= mass_scale;
+      m_->geom_friction[3 * ids_.object_geom] = out_.scene.friction;
+      m_->geom_size[3 * ids_.object_geom] = m_->geom_size[3 * ids_.object_geom + 1] =
+          0.5 * out_.scene.width_m;
+    }
     d_.reset(mj_makeData(m_.get()));
     const Vec3 shift = ref_.p_b.front() - Vec3(0.0, 0.0, kBuildHeight);
     for (int k = 0; k < 3; ++k) {
       d_->qpos[ids_.platform_q + k] += shift[k];
       d_->qpos[ids_.plate_q + k] += shift[k];
     }
-    d_->qpos[ids_.object_q + 0] += out_.scene.offset_m.x();
-    d_->qpos[ids_.object_q + 1] += out_.scene.offset_m.y();
-    d_->qpos[ids_.object_q + 3] = std::cos(0.5 * out_.scene.yaw_rad);
-    d_->qpos[ids_.object_q + 4] = d_->qpos[ids_.object_q + 5] = 0.0;
-    d_->qpos[ids_.object_q + 6] = std::sin(0.5 * out_.scene.yaw_rad);
+    if (object) {
+      d_->qpos[ids_.object_q + 0] += out_.scene.offset_m.x();
+      d_->qpos[ids_.object_q + 1] += out_.scene.offset_m.y();
+      d_->qpos[ids_.object_q + 3] = std::cos(0.5 * out_.scene.yaw_rad);
+      d_->qpos[ids_.object_q + 4] = d_->qpos[ids_.object_q + 5] = 0.0;
+      d_->qpos[ids_.object_q + 6] = std::sin(0.5 * out_.scene.yaw_rad);
+    }
+    if (gate_) {
+      const Eigen::Quaterniond q(gate_->R_WG);
+      for (int k = 0; k < 3; ++k)
+        d_->mocap_pos[3 * ids_.gate_mocap + k] = gate_->center_W_m[k];
+      d_->mocap_quat[4 * ids_.gate_mocap + 0] = q.w();
+      d_->mocap_quat[4 * ids_.gate_mocap + 1] = q.x();
+      d_->mocap_quat[4 * ids_.gate_mocap + 2] = q.y();
+      d_->mocap_quat[4 * ids_.gate_mocap + 3] = q.z();
+    }
     mj_forward(m_.get(), d_.get());
-    object0_ = bodyPosition(d_.get(), ids_.object_body);
+    if (object) object0_ = bodyPosition(d_.get(), ids_.object_body);
     rotors_.setSteady(0.25 * robot_.platform.mass_kg * robot_.platform.gravity_m_s2);
     dt_ = m_->opt.timestep;
-    t_close_ =
-        ref_.grasp_time_s - settings_.gripperLeadS(robot_.gripper.open_m, scene_.object.size_m.y());
+    // The gripper closes before t_g to grasp; in the other tasks it stays open.
+    t_close_ = object ? ref_.grasp_time_s -
+                            settings_.gripperLeadS(robot_.gripper.open_m, scene_.object.size_m.y())
+                      : std::numeric_limits<double>::infinity();
     servo_step_ = robot_.delta.servo_speed_max_rad_s * dt_;
     pad_step_ = settings_.gripperPadSpeed() * dt_;
     log_every_ =
@@ -312,6 +353,7 @@ class Rollout {
       arm = std::max(arm, (robot_.platform.p_B_D_m + p_D).norm());
     reach_ = std::max(robot_.platform.collision_radius_m, arm + kBelowPlateM);
     object_last_ = object0_;
+    if (gate_) side_ = gate_->normal().dot(ref_.p_b.front() - gate_->center_W_m);
   }
 
   // Flight control, servos and gripper for trajectory time t.
@@ -396,6 +438,15 @@ class Rollout {
       pad_hit_ = true;
       if (!collided_) out_.detail = c.pad_hit;
     }
+    if (!c.gate_hit.empty() && !gate_hit_) {
+      gate_hit_ = true;
+      if (!collided_ && !pad_hit_) out_.detail = c.gate_hit;
+    }
+    if (gate_) {
+      out_.gate_clearance_m = std::min(out_.gate_clearance_m, c.gate_distance_m);
+      observeCrossing(t);
+      return c;
+    }
     // Pressing counts while the gripper holds the object (a dropped box's impact does not), as
     // a force sustained over the filter time (single-step contact-solver spikes do not).
     const double alpha = dt_ / (settings_.table_force_filter_s + dt_);
@@ -419,16 +470,39 @@ class Rollout {
     }
     const double rise = object.z() - object0_.z();
     out_.object_lift_max_m = std::max(out_.object_lift_max_m, rise);
-    if (held && !out_.contact && t >= ref_.grasp_time_s - settings_.contact_window_before_s &&
+    bool& contact = out_.events[kContactEvent];
+    if (held && !contact && t >= ref_.grasp_time_s - settings_.contact_window_before_s &&
         t <= ref_.grasp_time_s + settings_.contact_window_after_s) {
-      out_.contact = true;
+      contact = true;
       out_.touch_time_s = t;
       out_.ee_offset_at_touch_m = (tool() - object).head<2>().norm();
     }
     ever_held_ = ever_held_ || held;
     touched_ = touched_ || c.finger_on[0] || c.finger_on[1];
-    if (held && out_.contact && rise > settings_.lift_height_m) lifted_ = true;
+    if (held && contact && rise > settings_.lift_height_m) lifted_ = true;
     return c;
+  }
+
+  // The gate's crossed event: the platform's centre passes the gate's plane (from the side it
+  // started on) inside the opening, before anything was touched.
+  void observeCrossing(double t) {
+    const Vec3 p = platform().p_W;
+    const Vec3 r = p - gate_->center_W_m;
+    const double side = gate_->normal().dot(r);
+    if (side_ < 0.0 && side >= 0.0 && !gate_hit_ && !collided_ && !crossed_) {
+      const double u = gate_->longAxis().dot(r), w = gate_->shortAxis().dot(r);
+      if (std::abs(u) <= 0.5 * scene_.gate.opening_width_m &&
+          std::abs(w) <= 0.5 * scene_.gate.opening_height_m) {
+        crossed_ = true;
+        out_.touch_time_s = t;
+      } else if (out_.detail.empty()) {
+        out_.detail = fmt::format(
+            "the platform passed the gate's plane {:.3f} m along and {:.3f} m across off centre, "
+            "outside the opening",
+            u, w);
+      }
+    }
+    side_ = side;
   }
 
   // The labels can no longer change (RunOptions::stop_when_decided). After the contact window
@@ -439,8 +513,9 @@ class Rollout {
   // lift is final and complete false. (Closed fingers alone do not decide it: the object can
   // push force-limited fingers apart.)
   bool decided(double t, const Contacts& contacts) {
+    if (gate_) return false;  // a gate rollout ends at a contact; otherwise it flies out
     if (t <= ref_.grasp_time_s + settings_.contact_window_after_s) return false;
-    if (!out_.contact) return true;
+    if (!out_.events[kContactEvent]) return true;
     if (contacts.held() || !contacts.object_on_scene || steps_ % 25 != 0) return false;
     const Vec3 object = bodyPosition(d_.get(), ids_.object_body);
     const bool still = (object - object_last_).norm() < 0.002;  // over 25 steps (50 ms)
@@ -486,7 +561,7 @@ class Rollout {
       row.p_W = s.platform.p_W;
       row.ee_ref_W = ee_plan;
       row.ee_W = plate;
-      row.object_W = bodyPosition(d_.get(), ids_.object_body);
+      if (scene_.hasObject()) row.object_W = bodyPosition(d_.get(), ids_.object_body);
       for (int i = 0; i < 3; ++i)
         row.joints[i] = d_->qpos[ids_.shoulder_q[i]];
       row.R_WB = s.platform.R_WB;
@@ -499,16 +574,54 @@ class Rollout {
     if (observer) observer(m_.get(), d_.get(), t);
   }
 
-  // The labels at the end of the run (the same contact rule: held = both fingers).
+  // The labels at the end of the run.
   Outcome finish() {
     out_.simulated_s = steps_ * dt_;
     out_.tracking_rms_m = err_count_ > 0 ? std::sqrt(err2_sum_ / err_count_) : 0.0;
+    if (gate_)
+      finishGate();
+    else
+      finishGrasp();
+    const std::string contradiction = outcomeContradiction(out_.task, out_.events, out_.failure);
+    TALON_DEMAND(contradiction.empty(),
+                 "Simulator: an outcome that contradicts itself: " + contradiction);
+    return out_;
+  }
+
+  // The gate's events (kCrossedEvent, kClearEvent) and its failure.
+  void finishGate() {
+    const bool clear = crossed_ && !gate_hit_;
+    const bool complete =
+        clear && !crashed_ && !diverged_ && !collided_ && !pad_hit_ && !timed_out_;
+    out_.events = {crossed_, clear, complete};
+    if (timed_out_)
+      out_.failure = Failure::kTimeBudget;
+    else if (diverged_)
+      out_.failure = Failure::kDiverged;
+    else if (crashed_)
+      out_.failure = Failure::kCrash;
+    else if (gate_hit_)
+      out_.failure = Failure::kHitGate;
+    else if (collided_ || pad_hit_)
+      out_.failure = Failure::kRobotCollision;
+    else if (!crossed_)
+      out_.failure = Failure::kMissedGate;
+    else
+      out_.failure = Failure::kNone;
+    if (out_.detail.empty() && out_.failure == Failure::kMissedGate)
+      out_.detail = "the platform never passed the gate's plane";
+  }
+
+  // The grasp's labels (the same contact rule: held = both fingers).
+  void finishGrasp() {
     const Contacts end = contactsOf(m_.get(), d_.get(), ids_);
     const bool held_end = !diverged_ && end.held() && !end.object_on_scene;
     const Vec3 object_end = bodyPosition(d_.get(), ids_.object_body);
-    out_.lift = out_.contact && lifted_;
-    out_.complete = out_.lift && held_end && !crashed_ && !diverged_ && !collided_ && !pad_hit_ &&
-                    !pressed_ && !timed_out_;
+    const bool contact = out_.events[kContactEvent];
+    const bool lift = contact && lifted_;
+    const bool complete = lift && held_end && !crashed_ && !diverged_ && !collided_ && !pad_hit_ &&
+                          !pressed_ && !timed_out_;
+    out_.events = {contact, lift, complete};
     const double displaced = (object_end - object0_).norm();
     if (timed_out_)
       out_.failure = Failure::kTimeBudget;
@@ -522,24 +635,21 @@ class Rollout {
       out_.failure = Failure::kPadHitTable;
     else if (pressed_)
       out_.failure = Failure::kPressedIntoTable;
-    else if (out_.complete)
+    else if (complete)
       out_.failure = Failure::kNone;
-    else if (out_.lift)
+    else if (lift)
       out_.failure = Failure::kDropped;
-    else if (out_.contact)
+    else if (contact)
       out_.failure = Failure::kNotLifted;
     else if (displaced > 0.02 || ever_held_ || touched_)
       out_.failure = Failure::kPushedObject;
     else
       out_.failure = Failure::kNoContact;
-    TALON_DEMAND(outcomeContradiction(out_.contact, out_.lift, out_.complete, out_.failure).empty(),
-                 "Simulator: an outcome that contradicts itself");
     if (out_.detail.empty() && out_.failure == Failure::kPushedObject)
       out_.detail = fmt::format("object moved {:.3f} m", displaced);
     if (out_.detail.empty() && out_.failure == Failure::kNotLifted)
       out_.detail = fmt::format("highest rise {:.4f} m < lift_height_m {} m",
                                 out_.object_lift_max_m, settings_.lift_height_m);
-    return out_;
   }
 
   const ModelIds& ids_;
@@ -565,7 +675,10 @@ class Rollout {
   int steps_ = 0;
   bool closing_ = false, crashed_ = false, diverged_ = false, lifted_ = false, ever_held_ = false;
   bool collided_ = false, pad_hit_ = false, pressed_ = false, touched_ = false;
-  bool timed_out_ = false;   // the wall-time budget ran out
+  bool timed_out_ = false;               // the wall-time budget ran out
+  std::optional<scene::GatePose> gate_;  // the gate task's gate, posed by the condition
+  bool crossed_ = false, gate_hit_ = false;
+  double side_ = 0.0;        // the platform's signed distance to the gate's plane, last step [m]
   double pressing_n_ = 0.0;  // filtered object-table force while held [N]
   double err2_sum_ = 0.0;
   int err_count_ = 0;
@@ -595,10 +708,17 @@ std::string referenceProblem(const Reference& ref, const SimSettings& settings) 
   return "";
 }
 
-Outcome Simulator::run(const Reference& ref, std::uint64_t seed, const RunOptions& options) const {
+Outcome Simulator::run(const Reference& ref, const VecX& task_entries, std::uint64_t seed,
+                       const RunOptions& options) const {
   const std::string bad = referenceProblem(ref, settings_);
   if (!bad.empty()) throw InputError("cannot fly this reference: " + bad);
-  Rollout rollout(model_, *ids_, robot_, scene_, settings_, ref, seed, options);
+  const int entries = scene_.conditionSize() - 6;
+  if (task_entries.size() != entries)
+    throw InputError(fmt::format("the {} task's rollout takes {} condition entries, not {}",
+                                 enumName(scene_.task), entries, task_entries.size()));
+  if (!task_entries.allFinite())
+    throw InputError("cannot fly in this scene: its condition's task entries are not finite");
+  Rollout rollout(model_, *ids_, robot_, scene_, settings_, ref, task_entries, seed, options);
   return rollout.run(options.log, options.observer);
 }
 

@@ -39,6 +39,7 @@ std::vector<int> flownRows(const critic::LabelDataset& d) {
 
 nlohmann::ordered_json criticQuality(const critic::Critic& c, const critic::ScoreSettings& score,
                                      const critic::LabelDataset& d, const std::vector<int>& rows) {
+  const critic::HeadNames names = c.heads();
   const int n = static_cast<int>(rows.size());
   MatX mean(n, critic::kHeads);
   VecX s(n), scene(n);
@@ -62,10 +63,10 @@ nlohmann::ordered_json criticQuality(const critic::Critic& c, const critic::Scor
                     {"count", b.count},
                     {"predicted", b.predicted},
                     {"observed", b.observed}});
-    heads[critic::headName(h)] = {{"auc", critic::rocAuc(mean.col(h), y.col(h))},
-                                  {"positive_rate", y.col(h).mean()},
-                                  {"ece", critic::expectedCalibrationError(bins)},
-                                  {"reliability", jb}};
+    heads[names[h]] = {{"auc", critic::rocAuc(mean.col(h), y.col(h))},
+                       {"positive_rate", y.col(h).mean()},
+                       {"ece", critic::expectedCalibrationError(bins)},
+                       {"reliability", jb}};
   }
   const critic::PairRanking pr = critic::pairRanking(s, y.col(complete), scene);
   return {{"rows", n},
@@ -77,17 +78,18 @@ nlohmann::ordered_json criticQuality(const critic::Critic& c, const critic::Scor
 
 std::string trainingLine(const CriticTraining& t) {
   const nlohmann::ordered_json& q = t.report["test"];
+  std::string auc;
+  for (const auto& [name, head] : q["heads"].items())
+    auc += fmt::format("{}{} {:.3f}", auc.empty() ? "" : ", ", name, number(head["auc"]));
   return fmt::format(
       "{} flown candidates ({} train / {} validation / {} calibration / {} test rows); test AUC "
-      "contact {:.3f}, lift {:.3f}, complete {:.3f}; same-scene ranking {:.3f} over {} pairs; "
+      "{}; same-scene ranking {:.3f} over {} pairs; "
       "tau_EAC {:.4f} (calibration: {:.1f} % complete at {:.2f} calls vs {:.1f} % for the "
       "nominal)",
       t.train.size() + t.validation.size() + t.calibration.size() + t.test.size(), t.train.size(),
-      t.validation.size(), t.calibration.size(), t.test.size(),
-      number(q["heads"]["contact"]["auc"]), number(q["heads"]["lift"]["auc"]),
-      number(q["heads"]["complete"]["auc"]), number(q["pair_ranking_accuracy"]),
-      q["pairs"].get<long>(), t.tau.tau, 100 * t.tau.complete_rate, t.tau.mean_calls,
-      100 * t.nominal.complete_rate);
+      t.validation.size(), t.calibration.size(), t.test.size(), auc,
+      number(q["pair_ranking_accuracy"]), q["pairs"].get<long>(), t.tau.tau,
+      100 * t.tau.complete_rate, t.tau.mean_calls, 100 * t.nominal.complete_rate);
 }
 
 CriticTraining trainCriticOnLabels(const critic::LabelDataset& d, const std::string& data_path,
@@ -157,6 +159,12 @@ CriticTraining trainCriticOnLabels(const critic::LabelDataset& d, const std::str
       throw InputError(data_path + ": label file lacks the attribute " + key);
     *field = parseReal(it->second, data_path + ": attribute " + key);
   }
+  // The events the labels are (the critic's heads): the label file's.
+  const auto label_names = d.attributes.find("label_names");
+  if (label_names == d.attributes.end())
+    throw InputError(data_path + ": label file lacks the attribute label_names");
+  const critic::HeadNames heads =
+      critic::parseHeadNames(label_names->second, data_path + ": attribute label_names");
   std::vector<CriticMemberReport> members;
   out.critic = trainCritic(d.features, d.labels, d.scene.col(0), out.train, out.validation, t,
                            features, &members, [&](int m, int epoch, int max) {
@@ -180,6 +188,7 @@ CriticTraining trainCriticOnLabels(const critic::LabelDataset& d, const std::str
   calibration.complete_rate = out.tau.complete_rate;
   calibration.mean_calls = out.tau.mean_calls;
   out.critic.setCalibration(calibration);
+  out.critic.metadata()["heads"] = critic::headNamesText(heads);
   const nlohmann::ordered_json q = criticQuality(out.critic, settings.score, d, out.test);
   auto& meta = out.critic.metadata();
   meta["data_file"] = data_path;
@@ -188,7 +197,7 @@ CriticTraining trainCriticOnLabels(const critic::LabelDataset& d, const std::str
   meta["split_rows"] =
       fmt::format("train {}, validation {}, calibration {}, test {}", out.train.size(),
                   out.validation.size(), out.calibration.size(), out.test.size());
-  meta["test_auc_complete"] = fmt::format("{:.4f}", number(q["heads"]["complete"]["auc"]));
+  meta["test_auc_complete"] = fmt::format("{:.4f}", number(q["heads"][heads.back()]["auc"]));
   for (std::size_t m = 0; m < members.size(); ++m)
     meta[fmt::format("member{}_epochs", m)] =
         fmt::format("{} (best {}, validation loss {:.4f})", members[m].epochs,

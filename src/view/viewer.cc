@@ -161,7 +161,7 @@ Json viewData(const planner::Pipeline& pipeline, const sim::SimSettings& sim,
                    : Json();
   if (input.outcome != nullptr) {
     Json o;
-    for (const char* key : {"contact", "lift", "complete"})
+    for (const char* key : scene::taskEventNames(pipeline.scene().task))
       if (input.outcome->contains(key)) o[key] = (*input.outcome)[key].get<bool>();
     for (const char* key : {"failure", "detail"})
       if (input.outcome->contains(key)) o[key] = (*input.outcome)[key].get<std::string>();

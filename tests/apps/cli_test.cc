@@ -237,14 +237,22 @@ TEST(CliPlan, TheGateTaskPlansAndRefusesWhatItIsNot) {
       {"plan --task gate --prior " TALON_SOURCE_DIR
        "/models/prior-online.safetensors --condition -2,0,0,2,0,0,0,0 --out @/x.json",
        "a condition of this task has 8"},
-      {"plan --task throw --condition -2,0,0,2,0,0 --out @/x.json", "--task"},
-      {"eval init --task gate --methods heuristic --fly --conditions 2 --out @/e.json",
-       "not simulated yet"}};
+      {"plan --task throw --condition -2,0,0,2,0,0 --out @/x.json", "--task"}};
   for (const auto& [args, why] : bad) {
     const CliRun b = run(inTemp(args, tmp));
     EXPECT_NE(b.exit_code, 0) << args;
     EXPECT_NE(b.out.find(why), std::string::npos) << args << ": " << b.out;
   }
+  // The plan flies through the gate posed by its condition; the outcome names the gate's events.
+  const CliRun flown = run("simulate --task gate " + out + " --seed 1 --out " + out + ".o.json");
+  ASSERT_EQ(flown.exit_code, 0) << flown.out;
+  std::ifstream in3(out + ".o.json");
+  const auto o = nlohmann::json::parse(in3);
+  EXPECT_EQ(o["task"], "gate");
+  EXPECT_TRUE(o["crossed"].get<bool>()) << o.dump();
+  EXPECT_TRUE(o["clear"].get<bool>()) << o.dump();
+  EXPECT_TRUE(o["complete"].get<bool>()) << o.dump();
+  EXPECT_FALSE(o.contains("contact"));
 }
 
 }  // namespace

@@ -19,8 +19,7 @@ class SessionTest : public ::testing::Test {
 };
 
 bool sameOutcome(const sim::Outcome& a, const sim::Outcome& b) {
-  return a.contact == b.contact && a.lift == b.lift && a.complete == b.complete &&
-         a.failure == b.failure && a.tracking_max_m == b.tracking_max_m &&
+  return a.events == b.events && a.failure == b.failure && a.tracking_max_m == b.tracking_max_m &&
          a.simulated_s == b.simulated_s && a.object_lift_max_m == b.object_lift_max_m;
 }
 
@@ -74,7 +73,7 @@ TEST_F(SessionTest, ARefusedReferenceIsTheOutcomeNotFlown) {
     layout.duration(z, i) = s.simSettings().max_reference_s;
   const sim::Outcome o = s.fly(c, z, 1);
   EXPECT_EQ(o.failure, sim::Failure::kNotFlown);
-  EXPECT_FALSE(o.contact || o.lift || o.complete);
+  EXPECT_EQ(o.events, (std::array<bool, scene::kTaskEvents>{}));
   EXPECT_EQ(o.simulated_s, 0.0);
   EXPECT_FALSE(o.detail.empty());
 

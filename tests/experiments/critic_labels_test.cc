@@ -69,13 +69,11 @@ TEST_F(CriticLabelsTest, EarlyStopKeepsTheLabelsOfTheFullRollout) {
       });
   int stopped = 0, failed = 0;
   for (int k = 0; k < n; ++k) {
-    EXPECT_EQ(fast[k].contact, full[k].contact) << k;
-    EXPECT_EQ(fast[k].lift, full[k].lift) << k;
-    EXPECT_EQ(fast[k].complete, full[k].complete) << k;
+    EXPECT_EQ(fast[k].events, full[k].events) << k;
     EXPECT_FALSE(full[k].stopped_early);
     EXPECT_LE(fast[k].simulated_s, full[k].simulated_s + 1e-12);
     stopped += fast[k].stopped_early;
-    failed += !full[k].complete;
+    failed += !full[k].complete();
   }
   EXPECT_GE(failed, 4);   // the set has failures to decide early ...
   EXPECT_GE(stopped, 2);  // ... and some are
@@ -93,8 +91,8 @@ TEST_F(CriticLabelsTest, ResumesAndShardsToTheSameDataset) {
   // Every candidate optimized and flown, labels hierarchical.
   for (int i = 0; i < whole.size(); ++i) {
     EXPECT_EQ(whole.planned(i), 1.0);
-    const int contact = critic::index(critic::Head::kContact),
-              lift = critic::index(critic::Head::kLift),
+    const int contact = critic::index(critic::Head::kFirst),
+              lift = critic::index(critic::Head::kSecond),
               complete = critic::index(critic::Head::kComplete);
     EXPECT_LE(whole.labels(i, complete), whole.labels(i, lift));
     EXPECT_LE(whole.labels(i, lift), whole.labels(i, contact));

@@ -50,7 +50,7 @@ TEST(InitComparison, OnlyPassingPlansAreFlown) {
       ++flown;
     } else {
       EXPECT_EQ(o.failure, sim::Failure::kNotFlown) << k;
-      EXPECT_FALSE(o.complete);
+      EXPECT_FALSE(o.complete());
       EXPECT_EQ(o.simulated_s, 0.0);
       ++refused;
     }
@@ -73,7 +73,7 @@ TEST(InitComparison, PairedOutcomesCountTheScenesThatDiffer) {
   }
   auto outcome = [](bool complete, bool flown) {
     sim::Outcome o;
-    o.complete = complete;
+    o.events = {complete, complete, complete};
     o.failure =
         complete ? sim::Failure::kNone : (flown ? sim::Failure::kDropped : sim::Failure::kNotFlown);
     return o;

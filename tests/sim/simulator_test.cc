@@ -131,9 +131,9 @@ TEST_F(SimulatorTest, PlannedGraspSucceeds) {
                                   opt::loadOptimizerSettings(opt::defaultOptimizerPath()));
   const VecX z = plannedZ(problem);
   const Outcome o = simulator_->run(referenceOf(problem, z), 1);
-  EXPECT_TRUE(o.contact);
-  EXPECT_TRUE(o.lift);
-  EXPECT_TRUE(o.complete) << failureName(o.failure) << " " << o.detail;
+  EXPECT_TRUE(o.events[kContactEvent]);
+  EXPECT_TRUE(o.events[kLiftEvent]);
+  EXPECT_TRUE(o.complete()) << failureName(o.failure) << " " << o.detail;
   EXPECT_EQ(o.failure, Failure::kNone);
   EXPECT_LE(o.ee_offset_at_touch_m, 0.03);
   // Determinism: the same inputs give the same outcome, field by field.
@@ -149,8 +149,8 @@ TEST_F(SimulatorTest, GraspWaypointMovedSidewaysMissesTheObject) {
   VecX z = plannedZ(problem);
   z[6 * 2 + 1] += 0.08;  // platform y of the grasp waypoint w_3
   const Outcome o = simulator_->run(referenceOf(problem, z), 1);
-  EXPECT_FALSE(o.contact) << failureName(o.failure);
-  EXPECT_FALSE(o.complete);
+  EXPECT_FALSE(o.events[kContactEvent]) << failureName(o.failure);
+  EXPECT_FALSE(o.complete());
   EXPECT_TRUE(o.failure == Failure::kNoContact || o.failure == Failure::kPushedObject)
       << failureName(o.failure) << " " << o.detail;
 }
@@ -196,15 +196,15 @@ TEST_F(SimulatorTest, AClimbBeyondTheGripsFrictionDropsTheObject) {
   const VecX z = plannedZ(problem);
   const Reference climb = spliced(problem, demo(), z, 0.3, Vec3(0, 0, 1.0), 1.2);
   const Outcome strong = simulator_->run(climb, 1);
-  EXPECT_TRUE(strong.complete) << failureName(strong.failure) << " " << strong.detail;
+  EXPECT_TRUE(strong.complete()) << failureName(strong.failure) << " " << strong.detail;
   SimSettings weak = loadSimSettings(defaultSimPath());
   const double weight_n = strong.scene.object_mass_kg * robot_.platform.gravity_m_s2;
   const double squeeze_n = 1.25 * weight_n / (2.0 * strong.scene.friction);
   weak.gripper_torque_fraction *= squeeze_n / weak.gripperForceN();
   const Outcome o = Simulator(robot_, *scene_, weak).run(climb, 1);
-  EXPECT_TRUE(o.contact);
-  EXPECT_TRUE(o.lift);
-  EXPECT_FALSE(o.complete);
+  EXPECT_TRUE(o.events[kContactEvent]);
+  EXPECT_TRUE(o.events[kLiftEvent]);
+  EXPECT_FALSE(o.complete());
   EXPECT_EQ(o.failure, Failure::kDropped) << failureName(o.failure) << " " << o.detail;
 }
 
@@ -215,9 +215,9 @@ TEST_F(SimulatorTest, AGraspThatNeverRisesIsNotLifted) {
                                   opt::loadOptimizerSettings(opt::defaultOptimizerPath()));
   const VecX z = plannedZ(problem);
   const Outcome o = simulator_->run(spliced(problem, demo(), z, 0.05, Vec3(0.3, 0, 0), 1.5), 1);
-  EXPECT_TRUE(o.contact);
-  EXPECT_FALSE(o.lift);
-  EXPECT_FALSE(o.complete);
+  EXPECT_TRUE(o.events[kContactEvent]);
+  EXPECT_FALSE(o.events[kLiftEvent]);
+  EXPECT_FALSE(o.complete());
   EXPECT_LT(o.object_lift_max_m, loadSimSettings(defaultSimPath()).lift_height_m);
   EXPECT_EQ(o.failure, Failure::kNotLifted) << failureName(o.failure) << " " << o.detail;
 }
@@ -234,8 +234,8 @@ TEST_F(SimulatorTest, PushingTheHeldBoxDownIsPressedIntoTable) {
   strict.table_force_limit_n = 2.0;
   const Simulator simulator(robot_, *scene_, strict);
   const Outcome o = simulator.run(spliced(problem, demo(), z, 0.05, Vec3(0, 0, -0.03), 0.8), 1);
-  EXPECT_TRUE(o.contact);
-  EXPECT_FALSE(o.complete);
+  EXPECT_TRUE(o.events[kContactEvent]);
+  EXPECT_FALSE(o.complete());
   EXPECT_GT(o.table_force_max_n, strict.table_force_limit_n);
   EXPECT_EQ(o.failure, Failure::kPressedIntoTable) << failureName(o.failure) << " " << o.detail;
 }
@@ -256,7 +256,7 @@ TEST_F(SimulatorTest, APadOnTheTableIsPadHitTable) {
   ASSERT_GT(first_hit_z, 0.0) << "no contact down to the table top";
   EXPECT_EQ(first.failure, Failure::kPadHitTable) << first.detail;
   EXPECT_NE(first.detail.find("hit the table"), std::string::npos) << first.detail;
-  EXPECT_FALSE(first.complete);
+  EXPECT_FALSE(first.complete());
   EXPECT_NE(first.detail.find("finger"), std::string::npos) << first.detail;  // a pad geom
 }
 
@@ -271,7 +271,7 @@ TEST_F(SimulatorTest, TrajectoryIntoTheTableIsARobotCollision) {
   const Outcome o = simulator_->run(Reference::fromMinco(minco, 1.5), 0);
   EXPECT_EQ(o.failure, Failure::kRobotCollision) << failureName(o.failure);
   EXPECT_NE(o.detail.find("hit the table"), std::string::npos) << o.detail;
-  EXPECT_FALSE(o.complete);
+  EXPECT_FALSE(o.complete());
 }
 
 // The planned grasp moved 5 cm down: the optimizer's terms catch it (the pass test fails) and
@@ -292,7 +292,7 @@ TEST_F(SimulatorTest, GraspMovedIntoTheTableIsCaughtByOptimizerAndSimulator) {
       j - terms[static_cast<int>(opt::Term::kEnergy)] - terms[static_cast<int>(opt::Term::kTime)];
   EXPECT_FALSE(opt::passes(problem.settings(), j, penalties)) << "penalties " << penalties;
   const Outcome o = simulator_->run(referenceOf(problem, z), 1);
-  EXPECT_FALSE(o.complete);
+  EXPECT_FALSE(o.complete());
   EXPECT_EQ(o.failure, Failure::kRobotCollision) << failureName(o.failure) << " " << o.detail;
 }
 
@@ -305,8 +305,8 @@ TEST_F(SimulatorTest, OneFingerTouchingIsNotComplete) {
   const traj::ZLayout layout = problem.settings().layout();
   layout.platform(z, layout.graspWaypoint() - 1).y() += 0.045;
   const Outcome o = simulator_->run(referenceOf(problem, z), 1);
-  EXPECT_FALSE(o.complete) << o.detail;
-  EXPECT_FALSE(o.contact);
+  EXPECT_FALSE(o.complete()) << o.detail;
+  EXPECT_FALSE(o.events[kContactEvent]);
   // pushed_object: one pad moved the box without the other holding it.
   EXPECT_EQ(o.failure, Failure::kPushedObject) << failureName(o.failure) << " " << o.detail;
 }
@@ -329,16 +329,32 @@ TEST_F(SimulatorTest, ARestingStartClearsTablesObstaclesAndTheObject) {
 // Stop 31 (issue 22, probe 298): an outcome file whose labels contradict each other was shown.
 // The simulator's rule, checked on every outcome it makes and on every outcome file read.
 TEST(OutcomeFile, LabelsThatContradictEachOtherAreRefused) {
-  EXPECT_EQ(outcomeContradiction(true, true, true, Failure::kNone), "");
-  EXPECT_EQ(outcomeContradiction(true, true, false, Failure::kDropped), "");
-  EXPECT_EQ(outcomeContradiction(true, false, false, Failure::kNotLifted), "");
-  EXPECT_EQ(outcomeContradiction(false, false, false, Failure::kPushedObject), "");
-  EXPECT_EQ(outcomeContradiction(true, true, false, Failure::kPadHitTable), "");
-  EXPECT_NE(outcomeContradiction(false, true, false, Failure::kDropped), "");
-  EXPECT_NE(outcomeContradiction(true, false, true, Failure::kNone), "");
-  EXPECT_NE(outcomeContradiction(true, true, true, Failure::kCrash), "");
-  EXPECT_NE(outcomeContradiction(true, true, false, Failure::kNone), "");
-  EXPECT_NE(outcomeContradiction(true, false, false, Failure::kNoContact), "");
+  const auto grasp = [](bool contact, bool lift, bool complete, Failure f) {
+    return outcomeContradiction(scene::TaskKind::kGrasp, {contact, lift, complete}, f);
+  };
+  EXPECT_EQ(grasp(true, true, true, Failure::kNone), "");
+  EXPECT_EQ(grasp(true, true, false, Failure::kDropped), "");
+  EXPECT_EQ(grasp(true, false, false, Failure::kNotLifted), "");
+  EXPECT_EQ(grasp(false, false, false, Failure::kPushedObject), "");
+  EXPECT_EQ(grasp(true, true, false, Failure::kPadHitTable), "");
+  EXPECT_NE(grasp(false, true, false, Failure::kDropped), "");
+  EXPECT_NE(grasp(true, false, true, Failure::kNone), "");
+  EXPECT_NE(grasp(true, true, true, Failure::kCrash), "");
+  EXPECT_NE(grasp(true, true, false, Failure::kNone), "");
+  EXPECT_NE(grasp(true, false, false, Failure::kNoContact), "");
+  EXPECT_NE(grasp(false, false, false, Failure::kHitGate), "");  // not the grasp's failure
+  const auto gate = [](bool crossed, bool clear, bool complete, Failure f) {
+    return outcomeContradiction(scene::TaskKind::kGate, {crossed, clear, complete}, f);
+  };
+  EXPECT_EQ(gate(true, true, true, Failure::kNone), "");
+  EXPECT_EQ(gate(true, false, false, Failure::kHitGate), "");
+  EXPECT_EQ(gate(false, false, false, Failure::kHitGate), "");
+  EXPECT_EQ(gate(false, false, false, Failure::kMissedGate), "");
+  EXPECT_EQ(gate(true, true, false, Failure::kCrash), "");
+  EXPECT_NE(gate(true, true, false, Failure::kHitGate), "");      // clear, yet hit
+  EXPECT_NE(gate(true, false, false, Failure::kMissedGate), "");  // crossed, yet missed
+  EXPECT_NE(gate(false, true, false, Failure::kCrash), "");       // clear without crossed
+  EXPECT_NE(gate(false, false, false, Failure::kDropped), "");    // not the gate's failure
   const test::TempDir tmp;
   const auto refusal = [&](const std::string& text) {
     try {
@@ -348,7 +364,7 @@ TEST(OutcomeFile, LabelsThatContradictEachOtherAreRefused) {
     }
     return std::string();
   };
-  const std::string head = R"({"trajectory_checksum": "fnv1a64:0", )";
+  const std::string head = R"({"trajectory_checksum": "fnv1a64:0", "task": "grasp", )";
   EXPECT_EQ(
       refusal(head + R"("contact": true, "lift": true, "complete": true, "failure": "none"})"), "");
   EXPECT_NE(
@@ -360,6 +376,19 @@ TEST(OutcomeFile, LabelsThatContradictEachOtherAreRefused) {
             std::string::npos);
   EXPECT_NE(refusal(R"({"contact": true, "lift": true, "complete": true, "failure": "none"})")
                 .find("no trajectory_checksum"),
+            std::string::npos);
+  // A gate outcome names the gate's events; the grasp's do not stand in for them.
+  const std::string gate_head = R"({"trajectory_checksum": "fnv1a64:0", "task": "gate", )";
+  EXPECT_EQ(
+      refusal(gate_head +
+              R"("crossed": true, "clear": false, "complete": false, "failure": "hit_gate"})"),
+      "");
+  EXPECT_NE(
+      refusal(gate_head + R"("contact": true, "lift": true, "complete": true, "failure": "none"})")
+          .find("not an outcome file"),
+      std::string::npos);
+  EXPECT_NE(refusal(R"({"trajectory_checksum": "fnv1a64:0", "task": "juggle", "failure": "none"})")
+                .find("not a task name"),
             std::string::npos);
 }
 

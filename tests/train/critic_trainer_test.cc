@@ -163,6 +163,7 @@ critic::LabelDataset flownLabels(int rows, int scenes, bool mixed) {
     d.failure(r) = ok > 0.5 ? 0.0 : 3.0;
   }
   d.attributes["pre_offset_s"] = "0.15";
+  d.attributes["label_names"] = "contact,lift,complete";
   d.attributes["post_offset_s"] = "0.3";
   return d;
 }

@@ -18,23 +18,28 @@
 
 #include "talon/core/types.h"
 #include "talon/critic/settings.h"
+#include "talon/scene/task.h"
 
 namespace talon::critic {
 
-/// The three execution checks (`eq:eac_labels`), in the order of the logits and labels.
-enum class Head { kContact, kLift, kComplete };
+/// The three execution checks (`eq:eac_labels`), in the order of the logits and labels: the
+/// task's events (scene::taskEventNames; the grasp's contact, lift, complete), each implied by
+/// the next; the last one is the task's success.
+enum class Head { kFirst, kSecond, kComplete };
 /// Number of checks.
-constexpr int kHeads = 3;
+constexpr int kHeads = scene::kTaskEvents;
 /// The index of @p h in logits and label columns.
 constexpr int index(Head h) {
   return static_cast<int>(h);
 }
-/// "contact", "lift", "complete".
-const char* headName(Head h);
-/// The same by index (0 .. kHeads - 1).
-inline const char* headName(int h) {
-  return headName(static_cast<Head>(h));
-}
+/// The names of the heads: the events a critic was trained on.
+using HeadNames = std::array<std::string, kHeads>;
+/// The events of @p task as head names.
+HeadNames headNames(scene::TaskKind task);
+/// Reads "a,b,c" (three non-empty names); InputError naming @p what otherwise.
+HeadNames parseHeadNames(const std::string& text, const std::string& what);
+/// "a,b,c".
+std::string headNamesText(const HeadNames& names);
 
 /// One layer: y = W x + b, then (hidden layers) LayerNorm with gain and bias, then SiLU.
 struct CriticLayer {
@@ -128,6 +133,9 @@ class Critic {
   /// The feature times the critic was trained with (the deployed map uses these).
   const FeatureSettings& features() const { return features_; }
   int inputSize() const { return static_cast<int>(mean_.size()); }
+  /// The events its heads judge: metadata "heads"; a file without it predates other tasks and
+  /// judges the grasp's.
+  HeadNames heads() const;
   /// Provenance strings (data hash, seed, split, command, ...; the calibration apart).
   std::map<std::string, std::string>& metadata() { return metadata_; }
   const std::map<std::string, std::string>& metadata() const { return metadata_; }

@@ -28,7 +28,7 @@ struct LabelDataset {
   MatX scene;       ///< scene index (condition index of the seed)
   MatX source;      ///< CandidateSource
   MatX variant;     ///< perturbation number / scale index (0 otherwise)
-  MatX c;           ///< condition (N x 6)
+  MatX c;           ///< condition (N x |c|: start, end and the task's entries)
   MatX z0;          ///< initialization (N x |z|; zeros when there was none)
   MatX z_star;      ///< optimized (N x |z|; zeros when not planned)
   MatX features;    ///< Psi(c, z*) (N x 90; zeros when not planned)
@@ -37,16 +37,17 @@ struct LabelDataset {
   MatX planned;     ///< 1 when optimized (0: no guess, or one the optimizer refused)
   MatX passed;      ///< J <= tau_J
   MatX usable;      ///< the 1 ms inspection found it usable
-  MatX labels;      ///< contact, lift, complete (N x 3, 0/1)
+  MatX labels;      ///< the task's events (N x 3, 0/1; scene::taskEventNames)
   MatX failure;     ///< sim::Failure, kNotFlownCode = not flown
   MatX draw;        ///< randomization: mass, friction, offset x, offset y, yaw, width
   MatX sim_seed;    ///< simulator seed as [high 32 bits, low 32 bits]
   std::map<std::string, std::string> attributes;  ///< provenance
 
-  /// An empty dataset for |z| = @p z_size and @p feature_size features.
-  static LabelDataset empty(int z_size, int feature_size);
+  /// An empty dataset for |z| = @p z_size, @p feature_size features and conditions of
+  /// @p condition_size entries (scene::Scene::conditionSize).
+  static LabelDataset empty(int z_size, int feature_size, int condition_size = 6);
   /// @p rows rows of zeros of those widths.
-  static LabelDataset zeros(int rows, int z_size, int feature_size);
+  static LabelDataset zeros(int rows, int z_size, int feature_size, int condition_size = 6);
   int size() const { return static_cast<int>(scene.rows()); }
   /// Appends the rows of @p other (same widths).
   void append(const LabelDataset& other);
@@ -66,8 +67,8 @@ struct LabelDataset {
 /// The failure code of a candidate never flown (no trajectory, or one the simulator refuses).
 inline constexpr int kNotFlownCode = -1;
 /// The failure codes of flown candidates, 0 .. kFlownFailures - 1 (sim::Failure kNone ..
-/// kTimeBudget).
-inline constexpr int kFlownFailures = 11;
+/// kHitGate).
+inline constexpr int kFlownFailures = 13;
 /// The candidate sources 0 .. kCandidateSources - 1.
 inline constexpr int kCandidateSources = 5;
 

@@ -54,6 +54,7 @@ struct DeployResult {
   std::vector<Attempt> attempts;  ///< in call order
   int accepted = -1;              ///< index of the accepted attempt (-1: none)
   double tau = 0.0;               ///< tau_EAC used
+  critic::HeadNames heads;        ///< the events the critic's heads judge (Critic::heads)
   DeployTimings timings;
   /// A trajectory was accepted.
   bool ok() const { return accepted >= 0; }

@@ -18,8 +18,9 @@ namespace talon::experiments {
 
 /// `talon eval init`: the same fresh conditions planned from each named initializer.
 struct InitComparison {
-  std::vector<std::string> methods;             ///< in order
-  std::vector<planner::PlanSummary> summaries;  ///< one per method
+  scene::TaskKind task = scene::TaskKind::kGrasp;  ///< the session's task (its event names)
+  std::vector<std::string> methods;                ///< in order
+  std::vector<planner::PlanSummary> summaries;     ///< one per method
   /// Closed-loop outcomes per method and condition (empty when not flown); the randomization
   /// seed of condition k is k for every method, so the scenes are paired.
   std::vector<std::vector<sim::Outcome>> outcomes;

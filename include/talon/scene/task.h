@@ -31,6 +31,16 @@ enum class TaskKind {
 /// The names of the task's condition entries after [start; end] ("gate.roll_rad", ...).
 std::vector<std::string> taskConditionNames(TaskKind task);
 
+/// How many execution events a task names: successive checks of a flown trajectory, each
+/// implied by the next, the last one the task's success (the critic's heads, the label columns).
+inline constexpr int kTaskEvents = 3;
+/// The task's execution events, in order (docs/DECISIONS.md gives their definitions):
+///  - grasp: contact (both pads on the object around t_g), lift, complete;
+///  - gate: crossed (the platform's centre passed the gate's plane inside the opening), clear
+///    (crossed, and no part of the robot touched a bar), complete (clear, and the flight ended
+///    with nothing else touched, no crash or divergence).
+std::array<const char*, kTaskEvents> taskEventNames(TaskKind task);
+
 // Field lists: X(type, name, default, unit, range, doc); see talon/core/schema.h.
 
 /// The gate of the gate task: a rectangular opening framed by four bars of square section,

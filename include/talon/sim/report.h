@@ -18,19 +18,25 @@ namespace talon::sim {
 nlohmann::ordered_json outcomeJson(const Outcome& outcome, const std::string& trajectory,
                                    std::uint64_t seed, const std::string& trajectory_checksum);
 
-/// One line for people: the labels, the failure and the scene draw ("contact true lift ...").
+/// One line for people: the events, the failure and the scene draw ("contact true lift ...").
 std::string outcomeLine(const Outcome& outcome);
+/// The events alone ("contact true lift true complete false").
+std::string eventsText(const Outcome& outcome);
 
-/// Why the labels of one outcome contradict each other ("" when they do not): the simulator's
-/// rule (Simulator::fly) gives lift only with contact, complete only with lift, failure "none"
-/// exactly when complete, "dropped" when lifted but not complete, "not_lifted" with contact but
-/// no lift, "no_contact", "pushed_object" and "not_flown" without contact.
-std::string outcomeContradiction(bool contact, bool lift, bool complete, Failure failure);
+/// Why the events of one outcome of @p task contradict each other ("" when they do not): each
+/// event needs the one before it; failure "none" exactly when the last (complete) holds; the
+/// failure is one of the task's or any task's (simulator.h); not_flown without any event; for
+/// the grasp, "dropped" when lifted but not complete, "not_lifted" with contact but no lift,
+/// "no_contact" and "pushed_object" without contact; for the gate, "missed_gate" without
+/// crossed, "hit_gate" without clear.
+std::string outcomeContradiction(scene::TaskKind task,
+                                 const std::array<bool, scene::kTaskEvents>& events,
+                                 Failure failure);
 
-/// Reads an outcome file (`talon simulate --out`): a JSON object whose contact, lift and
-/// complete are booleans, failure a failure name consistent with them (outcomeContradiction),
-/// detail (when present) a string and trajectory_checksum a string. Throws InputError naming
-/// @p path otherwise.
+/// Reads an outcome file (`talon simulate --out`): a JSON object with its task, whose events
+/// (scene::taskEventNames) are booleans, failure a failure name consistent with them
+/// (outcomeContradiction), detail (when present) a string and trajectory_checksum a string.
+/// Throws InputError naming @p path otherwise.
 nlohmann::json readOutcomeFile(const std::string& path);
 
 /// The log as CSV, one row per logged instant, with a header line (logCsvHeader).

@@ -6,6 +6,7 @@
 /// seed); divergence, NaN or a crash is an outcome, never a process crash.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -28,6 +29,9 @@ namespace talon::sim {
 inline constexpr double kRunawayRadiusM = 100.0;
 /// How far the rods, fingers and pads reach past the plate's centre [m] (the robot's extent).
 inline constexpr double kBelowPlateM = 0.12;
+/// The distance within which the gate's bars report how close the robot passes [m]
+/// (Outcome::gate_clearance_m; contacts without force until the surfaces touch).
+inline constexpr double kGateSensingM = 0.05;
 
 /// The whole-body reference, sampled at a fixed rate (the trajectory file's `samples`).
 using Reference = traj::SampledTrajectory;
@@ -45,8 +49,10 @@ struct SceneSample {
 };
 
 /// Why a rollout failed: what happened, in the order a failure is named when several did
-/// (the first of time budget, diverged, crash, robot collision, pad hit, pressed; then the
-/// grasp's own progress). docs/DECISIONS.md quotes the label definitions.
+/// (the first of time budget, diverged, crash, [gate hit,] robot collision, pad hit, pressed;
+/// then the task's own progress). docs/DECISIONS.md quotes the label definitions. The grasp's
+/// own failures are no contact .. pressed; the gate's, missed and hit gate; the rest are any
+/// task's.
 enum class Failure {
   kNone,
   kNoContact,         ///< both pads never on the object in the contact window, nothing moved
@@ -59,6 +65,8 @@ enum class Failure {
   kCrash,             ///< the platform flipped
   kDiverged,          ///< the simulation became unstable
   kTimeBudget,        ///< the wall-time budget max_wall_s ran out
+  kMissedGate,        ///< the platform's centre never passed the gate's plane inside the opening
+  kHitGate,           ///< a robot part touched a bar of the gate
   kNotFlown,          ///< the reference cannot be flown (referenceProblem): nothing was simulated
 };
 
@@ -69,12 +77,25 @@ std::string referenceProblem(const Reference& ref, const SimSettings& settings);
 /// Snake-case name ("none", "no_contact", ...: EnumNames<Failure>).
 const char* failureName(Failure failure);
 
+/// The grasp's events in Outcome::events (scene::taskEventNames):
+///  - contact: both fingers on the object around t_g;
+///  - lift: the object raised off the table while held;
+///  - complete: lifted, held by both fingers and clear of the scene at the end, no collision,
+///    crash or divergence.
+inline constexpr int kContactEvent = 0, kLiftEvent = 1;
+/// The gate's: crossed (the platform's centre passed the gate's plane inside the opening before
+/// anything was touched), clear (crossed, and no robot part ever touched a bar), complete (clear,
+/// nothing else touched, no crash or divergence to the end of the rollout).
+inline constexpr int kCrossedEvent = 0, kClearEvent = 1;
+
 /// The outcome of one rollout.
 struct Outcome {
-  bool contact = false;   ///< both fingers on the object around t_g
-  bool lift = false;      ///< object raised off the table while held
-  bool complete = false;  ///< lifted >= complete height, held by both fingers and clear of the
-                          ///< scene at the end, no collision, crash or divergence
+  scene::TaskKind task = scene::TaskKind::kGrasp;  ///< the task whose events these are
+  /// The task's execution events (scene::taskEventNames), each implied by the next; the last
+  /// one is the task's success.
+  std::array<bool, scene::kTaskEvents> events{};
+  /// The task succeeded (its last event).
+  bool complete() const { return events.back(); }
   Failure failure = Failure::kNone;    ///< why not complete
   std::string detail;                  ///< more about the failure
   SceneSample scene;                   ///< the randomization used
@@ -87,13 +108,17 @@ struct Outcome {
   double object_lift_max_m = 0.0;      ///< highest rise of the object [m]
   double table_force_max_n = 0.0;      ///< largest filtered object-table force while held [N]
   double simulated_s = 0.0;            ///< simulated time [s]
-  bool stopped_early = false;          ///< ended once decided (RunOptions::stop_when_decided)
+  /// The gate: the smallest distance between a robot part and a bar over the rollout [m]
+  /// (kGateSensingM when it never came closer; 0 on contact).
+  double gate_clearance_m = kGateSensingM;
+  bool stopped_early = false;  ///< ended once decided (RunOptions::stop_when_decided)
 };
 
 /// Indices into the generated model, resolved from its names once per model (a copy of the
 /// model keeps them).
 struct ModelIds {
-  int object_body = -1, object_geom = -1;   ///< the free box
+  int object_body = -1, object_geom = -1;   ///< the free box (-1: a task without one)
+  int gate_body = -1, gate_mocap = -1;      ///< the gate's mocap body and its index (-1: none)
   int platform_body = -1, plate_body = -1;  ///< platform and delta end plate
   int platform_q = -1, platform_v = -1;     ///< qpos / qvel address of the platform's free joint
   int plate_q = -1, object_q = -1;          ///< qpos address of the plate's and object's joints
@@ -102,7 +127,8 @@ struct ModelIds {
   int finger_act[2] = {-1, -1};             ///< finger actuators (left, right)
   int finger_geom[2] = {-1, -1};            ///< finger pad geoms
   int finger_q[2] = {-1, -1};               ///< qpos address of the finger slides
-  /// Resolves every name; throws InternalError if the model lacks one.
+  /// Resolves every name; throws InternalError if the model lacks one (the object and the gate
+  /// are looked up when the model has them).
   static ModelIds resolve(const mjModel_* model);
 };
 
@@ -132,9 +158,18 @@ class Simulator {
   Simulator(const Simulator&) = delete;
   Simulator& operator=(const Simulator&) = delete;
 
-  /// Flies @p reference with the randomization of @p seed. Throws InputError for a reference
-  /// that cannot be flown (referenceProblem; deploy::Session::fly makes that an outcome).
-  Outcome run(const Reference& reference, std::uint64_t seed, const RunOptions& options = {}) const;
+  /// Flies @p reference with the randomization of @p seed, in the scene posed by the condition's
+  /// task entries @p task_entries (Condition::task: the gate's roll and pitch; none for the
+  /// grasp). Throws InputError for a reference that cannot be flown (referenceProblem;
+  /// deploy::Session::fly makes that an outcome) or task entries of the wrong number or not
+  /// finite.
+  Outcome run(const Reference& reference, const VecX& task_entries, std::uint64_t seed,
+              const RunOptions& options = {}) const;
+  /// The same for a task without condition entries (the grasp).
+  Outcome run(const Reference& reference, std::uint64_t seed,
+              const RunOptions& options = {}) const {
+    return run(reference, VecX(), seed, options);
+  }
   /// Hovers at @p p_W for @p seconds (tests, benchmarks).
   Outcome hover(const Vec3& p_W, double seconds, std::vector<LogRow>* log = nullptr) const;
 
@@ -157,8 +192,8 @@ namespace talon {
 template <>
 struct EnumNames<sim::Failure> {
   static constexpr const char* names[] = {
-      "none",    "no_contact",    "pushed_object",      "not_lifted",
-      "dropped", "pad_hit_table", "pressed_into_table", "robot_collision",
-      "crash",   "diverged",      "time_budget",        "not_flown"};
+      "none",          "no_contact",         "pushed_object",   "not_lifted", "dropped",
+      "pad_hit_table", "pressed_into_table", "robot_collision", "crash",      "diverged",
+      "time_budget",   "missed_gate",        "hit_gate",        "not_flown"};
 };
 }  // namespace talon
