@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -170,13 +171,24 @@ LabelDataset LabelDataset::load(const std::string& path) {
   for (const ColumnSpec& col : columns())
     if (!(d.*(col.member)).allFinite())
       throw InputError(fmt::format("{}: '{}' has non-finite values", path, col.name));
+  // The failure codes the file names (its attribute failure_names, one "code=name" per comma).
+  int failure_codes = 0;
+  if (const auto names = d.attributes.find("failure_names"); names != d.attributes.end())
+    failure_codes =
+        1 + static_cast<int>(std::count(names->second.begin(), names->second.end(), ','));
+  else
+    throw InputError(path +
+                     ": no failure_names attribute (collect it again with talon dataset "
+                     "critic)");
+  const int flown_failures = failure_codes - 1;  // after -1=not_flown
   auto flag = [](double v) { return v == 0.0 || v == 1.0; };
   for (Eigen::Index r = 0; r < n; ++r) {
     const bool ok = flag(d.planned(r)) && flag(d.passed(r)) && flag(d.usable(r)) &&
                     flag(d.labels(r, 0)) && flag(d.labels(r, 1)) && flag(d.labels(r, 2)) &&
                     d.source(r) >= 0 && d.source(r) < kCandidateSources &&
-                    d.failure(r) >= kNotFlownCode && d.failure(r) < kFlownFailures &&
-                    d.scene(r) >= 0 && d.scene(r) == std::floor(d.scene(r));
+                    d.failure(r) >= kNotFlownCode && d.failure(r) < flown_failures &&
+                    d.failure(r) == std::floor(d.failure(r)) && d.scene(r) >= 0 &&
+                    d.scene(r) == std::floor(d.scene(r));
     if (!ok) throw InputError(fmt::format("{}: row {} has values outside their ranges", path, r));
   }
   return d;

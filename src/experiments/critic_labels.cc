@@ -165,6 +165,18 @@ void checkJob(const LabelJob& job) {
 }
 }  // namespace
 
+namespace {
+// The failure codes of a label file, "-1=not_flown,0=none,...": every sim::Failure a flown
+// candidate can have (the label file's own list bounds its codes).
+std::string failureNames() {
+  constexpr int kFlownFailures = static_cast<int>(sim::Failure::kNotFlown);  // kNone .. before
+  std::string failures = fmt::format("{}=not_flown", critic::kNotFlownCode);
+  for (int k = 0; k < kFlownFailures; ++k)
+    failures += fmt::format(",{}={}", k, sim::failureName(static_cast<sim::Failure>(k)));
+  return failures;
+}
+}  // namespace
+
 int labelScenes(Scale scale) {
   // small: 3,000 scenes x 8 candidates = 24,000 labels (about 20 min on 2 cores);
   // paper: 28,454 scenes x 8 = 227,632 labels, the paper's 227,626 rounded up to whole scenes.
@@ -243,6 +255,7 @@ int collectLabels(const deploy::Session& session, const LabelJob& job,
     for (const LabelDataset& r : rows)
       chunk.append(r);
     chunk.attributes = {{"fingerprint", fp},
+                        {"failure_names", failureNames()},
                         {"chunk", std::to_string(k)},
                         {"first_scene", std::to_string(first)},
                         {"scenes", std::to_string(count)},
@@ -279,15 +292,10 @@ LabelDataset mergeLabels(const deploy::Session& session, const LabelJob& job) {
       throw InputError(path + ": holds another scene range than this run's chunk");
     all.append(part);
   }
-  std::string sources, failures, names;
+  std::string sources, names;
   for (int s = 0; s < critic::kCandidateSources; ++s)
     sources += fmt::format("{}{}={}", s ? "," : "", s,
                            critic::candidateSourceName(static_cast<CandidateSource>(s)));
-  static_assert(critic::kFlownFailures == static_cast<int>(sim::Failure::kHitGate) + 1,
-                "the critic's failure codes are sim::Failure kNone .. kHitGate");
-  failures = fmt::format("{}=not_flown", critic::kNotFlownCode);
-  for (int k = 0; k < critic::kFlownFailures; ++k)
-    failures += fmt::format(",{}={}", k, sim::failureName(static_cast<sim::Failure>(k)));
   for (int k = 0; k < f.size(); ++k)
     names += (k ? "," : "") + critic::featureName(f, k);
   all.attributes = {
@@ -296,7 +304,7 @@ LabelDataset mergeLabels(const deploy::Session& session, const LabelJob& job) {
       {"scenes", std::to_string(job.scenes)},
       {"candidates_per_scene", std::to_string(candidatesPerScene(session))},
       {"source_names", sources},
-      {"failure_names", failures},
+      {"failure_names", failureNames()},
       {"perception", enumName(session.simSettings().perception)},
       {"label_names", critic::headNamesText(critic::headNames(pipeline.scene().task))},
       {"draw_names", "object_mass_kg,friction,offset_x_m,offset_y_m,yaw_rad,width_m"},

@@ -38,7 +38,7 @@ struct LabelDataset {
   MatX passed;      ///< J <= tau_J
   MatX usable;      ///< the 1 ms inspection found it usable
   MatX labels;      ///< the task's events (N x 3, 0/1; scene::taskEventNames)
-  MatX failure;     ///< sim::Failure, kNotFlownCode = not flown
+  MatX failure;     ///< sim::Failure, kNotFlownCode = not flown (attribute failure_names)
   MatX draw;        ///< randomization: mass, friction, offset x, offset y, yaw, width
   MatX sim_seed;    ///< simulator seed as [high 32 bits, low 32 bits]
   std::map<std::string, std::string> attributes;  ///< provenance
@@ -66,9 +66,9 @@ struct LabelDataset {
 
 /// The failure code of a candidate never flown (no trajectory, or one the simulator refuses).
 inline constexpr int kNotFlownCode = -1;
-/// The failure codes of flown candidates, 0 .. kFlownFailures - 1 (sim::Failure kNone ..
-/// kHitGate).
-inline constexpr int kFlownFailures = 13;
+/// The failure codes of flown candidates are sim::Failure's, 0 and up, named in the file's
+/// attribute "failure_names" ("-1=not_flown,0=none,1=no_contact,..."); a file is read only with
+/// codes it names.
 /// The candidate sources 0 .. kCandidateSources - 1.
 inline constexpr int kCandidateSources = 5;
 
