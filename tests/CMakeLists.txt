@@ -32,11 +32,13 @@ talon_test(opt opt/optimizer_test.cc LIBS talon::opt talon::init)
 talon_test(opt opt/residual_test.cc LIBS talon::opt talon::init)
 talon_test(opt opt/pad_clearance_test.cc LIBS talon::opt)
 talon_test(opt opt/gate_terms_test.cc LIBS talon::opt talon::init)
+talon_test(opt opt/throw_terms_test.cc LIBS talon::opt talon::init)
 talon_test(init init/heuristic_test.cc LIBS talon::init)
 
 talon_test(sim sim/controller_test.cc LIBS talon::sim)
 talon_test(sim sim/simulator_test.cc LIBS talon::sim talon::opt talon::init)
 talon_test(sim sim/gate_simulator_test.cc LIBS talon::deploy)
+talon_test(sim sim/throw_simulator_test.cc LIBS talon::deploy)
 
 talon_test(learn learn/learn_test.cc LIBS talon::learn talon::train)
 talon_test(train train/evolution_test.cc LIBS talon::train)

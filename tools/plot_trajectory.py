@@ -59,9 +59,9 @@ def main():
         gap = np.maximum(lo_o[1] - at_x[:, 1], at_x[:, 1] - hi_o[1])
         return bool(gap.min() > 0.3)
 
-    # The object (the grasp task) and the gate's bars (the gate task: oriented boxes).
+    # The object (the grasp task) and the boxes of the condition (the gate's bars, the basket).
     objects = [d["scene"]["object"]] if "object" in d["scene"] else []
-    bars = d.get("gate_bars", [])
+    bars = d.get("task_boxes", [])
     prims = d["scene"]["tables"] + d["scene"]["obstacles"] + objects
     fig, axes = plt.subplots(2, 1, figsize=(9, 8))
     for ax, (i, j, label) in zip(axes, [(0, 2, "z [m]"), (0, 1, "y [m]")]):

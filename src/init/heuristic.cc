@@ -206,15 +206,29 @@ HeuristicResult HeuristicInitializer::initialize(const Vec3& start_W, const Vec3
     key_D = home;
     entry = key_b - settings_.gate_approach_m * pose.normal();
     exit = key_b + settings_.gate_approach_m * pose.normal();
+  } else if (scene_.task == scene::TaskKind::kThrow) {
+    // Release above and before the basket, flying from the start towards it with the arm at
+    // home; the optimizer then shapes the release so that the ball lands in it.
+    scene::Condition c{scene_.worldToLocal(start_W), scene_.worldToLocal(end_W), task_entries};
+    if (const std::string why = scene_.taskConditionProblem(c, 0.0); !why.empty()) return fail(why);
+    const Vec3 aim = scene_.basketPose(c).aim(scene_.basket.ball_radius_m);
+    Vec3 u = aim - start_W;
+    u.z() = 0.0;
+    u = u.norm() > 1e-6 ? Vec3(u.normalized()) : Vec3::UnitX();
+    const Vec3 release = aim - settings_.throw_distance_m * u + settings_.throw_height_m * e3();
+    key_D = home;
+    key_b = release - (robot_.platform.p_B_D_m + home);  // level, the ball at the grasp point
+    entry = key_b - settings_.throw_approach_m * u;
+    exit = key_b + settings_.throw_approach_m * u;
   } else {
     if (task_entries.size() != 0) return fail("the grasp's condition has no task entries");
     key_b = entry = exit = graspPlatformPosition();
     key_D = Vec3(0.0, 0.0, robot_.delta.grasp_extension_m);
   }
   if (platformBlocked(entry) || platformBlocked(exit))
-    return fail(scene_.task == scene::TaskKind::kGate
-                    ? "the gate's approach is blocked (too low or inside an obstacle)"
-                    : "the grasp point is unreachable: the platform would collide above it");
+    return fail(scene_.task == scene::TaskKind::kGrasp
+                    ? "the grasp point is unreachable: the platform would collide above it"
+                    : "the key passage is blocked (too low or inside an obstacle)");
 
   std::vector<Vec3> before, after;
   std::string why;

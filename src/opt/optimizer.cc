@@ -44,6 +44,7 @@ GraspErrors graspErrors(const ProblemModel& model, const GraspState& g) {
     switch (term->category()) {
       case Term::kGraspPosition:
       case Term::kGatePosition:
+      case Term::kThrowLanding:
         e.position_m = term->measure(g);
         break;
       case Term::kGraspVelocity:

@@ -44,6 +44,12 @@ const char* termName(Term term) {
       return "gate_orientation";
     case Term::kGateClearance:
       return "gate_clearance";
+    case Term::kThrowLanding:
+      return "throw_landing";
+    case Term::kThrowEntry:
+      return "throw_entry";
+    case Term::kBasketClearance:
+      return "basket_clearance";
     case Term::kCount:
       break;
   }

@@ -13,6 +13,7 @@ namespace talon::opt {
 TALON_DEFINE_SCHEMA(PenaltyWeights, TALON_PENALTY_WEIGHT_FIELDS)
 TALON_DEFINE_SCHEMA(LbfgsSettings, TALON_LBFGS_FIELDS)
 TALON_DEFINE_SCHEMA(GateTermSettings, TALON_GATE_TERM_FIELDS)
+TALON_DEFINE_SCHEMA(ThrowTermSettings, TALON_THROW_TERM_FIELDS)
 namespace {
 constexpr double kMaxTauJ = 1e6;
 

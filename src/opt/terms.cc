@@ -12,6 +12,9 @@ SampledTerms defaultSampledTerms(const TermContext& context) {
   if (context.scene.task == scene::TaskKind::kGate) {
     const SampledTerms gate = gateTerms(context);
     terms.insert(terms.end(), gate.begin(), gate.end());
+  } else if (context.scene.task == scene::TaskKind::kThrow) {
+    const SampledTerms basket = throwTerms(context);
+    terms.insert(terms.end(), basket.begin(), basket.end());
   }
   return terms;
 }
@@ -22,6 +25,8 @@ GraspTerms defaultGraspTerms(const TermContext& context) {
       return graspTerms(context);
     case scene::TaskKind::kGate:
       return gateKeyTerms(context);
+    case scene::TaskKind::kThrow:
+      return throwKeyTerms(context);
   }
   return {};
 }

@@ -74,40 +74,38 @@ class GateOrientation final : public GraspTerm {
 };
 
 /// Every collision sphere of the platform (body frame), of the gripper (about the end
-/// effector, F_D) and the arm's midpoint sphere clear of every bar by the margin.
-class GateClearance final : public SampledTerm {
+/// effector, F_D) and the arm's midpoint sphere clear of every box the condition places
+/// (scene::Scene::taskBoxes: the gate's bars, the basket) by the margin.
+class TaskBoxClearance final : public SampledTerm {
  public:
-  GateClearance(const scene::Scene& scene, std::vector<robot::CollisionSphere> platform,
-                std::vector<robot::CollisionSphere> effector, double arm_radius, double margin,
-                double lambda)
+  TaskBoxClearance(const scene::Scene& scene, std::vector<robot::CollisionSphere> platform,
+                   std::vector<robot::CollisionSphere> effector, double arm_radius, double margin,
+                   double lambda, Term category, CheckSpec check)
       : scene_(scene),
         platform_(std::move(platform)),
         effector_(std::move(effector)),
         arm_radius_(arm_radius),
         margin_(margin),
-        lambda_(lambda) {
-    // Beyond this distance of the platform from the gate's centre nothing can touch a bar.
+        lambda_(lambda),
+        category_(category),
+        check_(std::move(check)) {
+    // Beyond this distance of the platform from the boxes' bound nothing can touch them.
     double robot_reach = arm_radius_;
     for (const auto* list : {&platform_, &effector_})
       for (const robot::CollisionSphere& s : *list)
         robot_reach = std::max(robot_reach, s.center_m.norm() + s.radius_m);
-    const scene::GateSpec& g = scene.gate;
-    const double gate_reach =
-        std::hypot(0.5 * g.opening_width_m + g.bar_width_m,
-                   0.5 * g.opening_height_m + g.bar_width_m, 0.5 * g.bar_depth_m);
+    const auto [center, radius] = scene.taskBoxesBound();
+    bound_center_ = center;
     // The effector spheres hang below the platform by at most the arm's reach.
-    reach_ = gate_reach + robot_reach + kArmReachM + margin_;
+    reach_ = radius + robot_reach + kArmReachM + margin_;
   }
-  Term category() const override { return Term::kGateClearance; }
-  std::vector<CheckSpec> checks(const UsableCriteria&) const override {
-    return {{"gate_clearance_m", CheckKind::kClearance, 75, "gate bar collision"}};
-  }
+  Term category() const override { return category_; }
+  std::vector<CheckSpec> checks(const UsableCriteria&) const override { return {check_}; }
   void penalize(const SampleState& s, Penalty& penalty, SampleGradient* g) const override {
     Vec3 n;
     forEachSphere(s, [&](const Vec3& p, double radius, const scene::OrientedBox& bar, Part part,
                          const Vec3* offset) {
-      if (double d =
-              penalty(Term::kGateClearance, lambda_, radius + margin_ - bar.signedDistance(p))) {
+      if (double d = penalty(category_, lambda_, radius + margin_ - bar.signedDistance(p))) {
         bar.signedDistance(p, &n);
         Vec3& slot = part == Part::kPlatform   ? g->p_b
                      : part == Part::kEffector ? g->ee_W
@@ -132,16 +130,16 @@ class GateClearance final : public SampledTerm {
   /// Where a sphere's gradient goes: the platform position, the end effector or the arm's
   /// midpoint (the evaluation chains the last two through the attitude and the arm).
   enum class Part { kPlatform, kEffector, kMidpoint };
-  /// Calls @p f(centre, radius, bar, part, body-frame offset or nullptr) for every sphere and
-  /// bar at @p s, unless the platform is too far from the gate for any to touch.
+  /// Calls @p f(centre, radius, box, part, body-frame offset or nullptr) for every sphere and
+  /// box at @p s, unless the platform is too far from the boxes for any to touch.
   template <class F>
   void forEachSphere(const SampleState& s, F&& f) const {
-    if ((s.p_b - scene_.gate.center_W_m).norm() > reach_) return;
-    const scene::GatePose pose = scene_.gatePose(conditionOf(s.condition));
+    if ((s.p_b - bound_center_).norm() > reach_) return;
+    const std::vector<scene::OrientedBox> boxes = scene_.taskBoxes(conditionOf(s.condition));
     const Mat3& R = s.flat.R_WB;
     auto visit = [&](const Vec3& p, double radius, Part part, const Vec3* offset) {
-      for (const scene::OrientedBox& bar : pose.bars)
-        f(p, radius, bar, part, offset);
+      for (const scene::OrientedBox& box : boxes)
+        f(p, radius, box, part, offset);
     };
     for (const robot::CollisionSphere& c : platform_)
       visit(s.p_b + R * c.center_m, c.radius_m, Part::kPlatform, &c.center_m);
@@ -154,16 +152,25 @@ class GateClearance final : public SampledTerm {
   scene::Scene scene_;
   std::vector<robot::CollisionSphere> platform_, effector_;
   double arm_radius_, margin_, lambda_;
+  Term category_;
+  CheckSpec check_;
+  Vec3 bound_center_ = Vec3::Zero();
   double reach_ = std::numeric_limits<double>::infinity();
 };
 
 }  // namespace
 
+std::shared_ptr<const SampledTerm> taskBoxClearance(const TermContext& c, double margin_m,
+                                                    double weight, Term category, CheckSpec check) {
+  return std::make_shared<TaskBoxClearance>(
+      c.scene, robot::platformSpheres(c.robot), robot::effectorSpheres(c.robot),
+      c.settings.arm_collision_radius_m, margin_m, weight, category, std::move(check));
+}
+
 SampledTerms gateTerms(const TermContext& c) {
   const GateTermSettings& g = c.settings.gate;
-  return {std::make_shared<GateClearance>(
-      c.scene, robot::platformSpheres(c.robot), robot::effectorSpheres(c.robot),
-      c.settings.arm_collision_radius_m, g.margin_m, g.clearance_weight)};
+  return {taskBoxClearance(c, g.margin_m, g.clearance_weight, Term::kGateClearance,
+                           {"gate_clearance_m", CheckKind::kClearance, 75, "gate bar collision"})};
 }
 
 GraspTerms gateKeyTerms(const TermContext& c) {

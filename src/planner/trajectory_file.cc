@@ -121,9 +121,10 @@ nlohmann::ordered_json sceneJson(const scene::Scene& scene) {
 
 namespace {
 // The gate of a condition (task gate): its four bars, for the plotter and the viewer.
-Json gateBarsJson(const scene::Scene& scene, const scene::Condition& c) {
+// The boxes the condition places (the gate's bars, the basket): scene::Scene::taskBoxes.
+Json taskBoxesJson(const scene::Scene& scene, const scene::Condition& c) {
   Json bars = Json::array();
-  for (const scene::OrientedBox& b : scene.gatePose(c).bars)
+  for (const scene::OrientedBox& b : scene.taskBoxes(c))
     bars.push_back(
         {{"center_W_m", vec(b.center_W_m)},
          {"axes_W", {vec(Vec3(b.R_W.col(0))), vec(Vec3(b.R_W.col(1))), vec(Vec3(b.R_W.col(2)))}},
@@ -148,8 +149,8 @@ nlohmann::ordered_json trajectoryJson(const Pipeline& pipeline, const PlanResult
   j["format"] = "talon-trajectory";
   j["version"] = kTrajectoryFileVersion;
   j["condition"] = vec(VecX(plan.condition.vector()));
-  if (model.scene().task == scene::TaskKind::kGate)
-    j["gate_bars"] = gateBarsJson(model.scene(), plan.condition);
+  if (!model.scene().taskBoxes(plan.condition).empty())
+    j["task_boxes"] = taskBoxesJson(model.scene(), plan.condition);
   j["start_W"] = vec(plan.start_W);
   j["end_W"] = vec(plan.end_W);
   j["grasp_point_W"] = vec(model.graspPoint());
@@ -318,13 +319,13 @@ TrajectoryFile readTrajectoryFile(const std::string& path, const Pipeline& pipel
       refuse(path, fmt::format("\"{}\" is not the point of this condition: the file was edited "
                                "(replan it with talon plan)",
                                key));
-  const bool gate = pipeline.scene().task == scene::TaskKind::kGate;
-  if (gate != j.contains("gate_bars") ||
-      (gate &&
-       j["gate_bars"] != nlohmann::json::parse(gateBarsJson(pipeline.scene(), f.condition).dump())))
+  const bool boxes = !pipeline.scene().taskBoxes(f.condition).empty();
+  if (boxes != j.contains("task_boxes") ||
+      (boxes && j["task_boxes"] !=
+                    nlohmann::json::parse(taskBoxesJson(pipeline.scene(), f.condition).dump())))
     refuse(path,
-           "\"gate_bars\" are not the gate of this condition: the file was edited (replan "
-           "it with talon plan)");
+           "\"task_boxes\" are not the gate's bars or the basket of this condition: the file was "
+           "edited (replan it with talon plan)");
   return f;
 }
 

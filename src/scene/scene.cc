@@ -22,7 +22,55 @@ Vec3 Scene::graspPoint() const {
 }
 
 Vec3 Scene::keyPoint() const {
-  return task == TaskKind::kGate ? gate.center_W_m : graspPoint();
+  switch (task) {
+    case TaskKind::kGate:
+      return gate.center_W_m;
+    case TaskKind::kThrow:
+      return basket.center_W_m;
+    case TaskKind::kGrasp:
+      break;
+  }
+  return graspPoint();
+}
+
+BasketPose Scene::basketPose(const Condition& c) const {
+  TALON_DEMAND(task == TaskKind::kThrow && c.task.size() == 2,
+               "Scene::basketPose: not a throw condition");
+  return scene::basketPose(basket, c.task[0], c.task[1]);
+}
+
+std::pair<Vec3, double> Scene::taskBoxesBound() const {
+  switch (task) {
+    case TaskKind::kGate:
+      return {gate.center_W_m,
+              std::hypot(0.5 * gate.opening_width_m + gate.bar_width_m,
+                         0.5 * gate.opening_height_m + gate.bar_width_m, 0.5 * gate.bar_depth_m)};
+    case TaskKind::kThrow: {
+      const double out = 0.5 * basket.inner_m + basket.wall_m;
+      const double half_h = 0.5 * (basket.wall_m + basket.wall_height_m);
+      return {basket.center_W_m + Vec3(0.0, 0.0, half_h),
+              std::hypot(out, out, half_h) + std::sqrt(2.0) * basket.offset_max_m};
+    }
+    case TaskKind::kGrasp:
+      break;
+  }
+  return {keyPoint(), 0.0};
+}
+
+std::vector<OrientedBox> Scene::taskBoxes(const Condition& c) const {
+  switch (task) {
+    case TaskKind::kGate: {
+      const GatePose g = gatePose(c);
+      return {g.bars.begin(), g.bars.end()};
+    }
+    case TaskKind::kThrow: {
+      const BasketPose b = basketPose(c);
+      return {b.walls.begin(), b.walls.end()};
+    }
+    case TaskKind::kGrasp:
+      break;
+  }
+  return {};
 }
 
 GatePose Scene::gatePose(const Condition& c) const {
@@ -38,25 +86,34 @@ std::string Scene::taskConditionProblem(const Condition& c, double clearance_m) 
                        enumName(task), 6 + names.size(), names.empty() ? "" : " and its own",
                        c.size());
   if (!c.task.allFinite()) return "the condition's task entries are not finite";
-  if (task != TaskKind::kGate) return "";
-  constexpr double kSlackDeg = 1e-9;
-  const struct {
-    const char* name;
-    double rad, min_deg, max_deg;
-  } angles[] = {{"roll", c.task[0], gate.roll_min_deg, gate.roll_max_deg},
-                {"pitch", c.task[1], gate.pitch_min_deg, gate.pitch_max_deg}};
-  for (const auto& a : angles) {
-    const double deg = rad2deg(a.rad);
-    if (deg < a.min_deg - kSlackDeg || deg > a.max_deg + kSlackDeg)
-      return fmt::format("the gate {} {:.4g} rad ({:.4g} deg) is outside the scene's [{}, {}] deg",
-                         a.name, a.rad, deg, a.min_deg, a.max_deg);
+  if (task == TaskKind::kGate) {
+    constexpr double kSlackDeg = 1e-9;
+    const struct {
+      const char* name;
+      double rad, min_deg, max_deg;
+    } angles[] = {{"roll", c.task[0], gate.roll_min_deg, gate.roll_max_deg},
+                  {"pitch", c.task[1], gate.pitch_min_deg, gate.pitch_max_deg}};
+    for (const auto& a : angles) {
+      const double deg = rad2deg(a.rad);
+      if (deg < a.min_deg - kSlackDeg || deg > a.max_deg + kSlackDeg)
+        return fmt::format(
+            "the gate {} {:.4g} rad ({:.4g} deg) is outside the scene's [{}, {}] deg", a.name,
+            a.rad, deg, a.min_deg, a.max_deg);
+    }
+  } else if (task == TaskKind::kThrow) {
+    constexpr double kSlackM = 1e-9;
+    for (int k = 0; k < 2; ++k)
+      if (std::abs(c.task[k]) > basket.offset_max_m + kSlackM)
+        return fmt::format("the basket's {} offset {:.4g} m is outside the scene's +-{} m",
+                           k == 0 ? "x" : "y", c.task[k], basket.offset_max_m);
   }
-  const GatePose pose = gatePose(c);
+  const std::vector<OrientedBox> boxes = taskBoxes(c);
   const std::pair<const char*, Vec3> ends[] = {{"start", c.start_local_m}, {"end", c.end_local_m}};
   for (const auto& [name, p] : ends)
-    for (const OrientedBox& bar : pose.bars)
-      if (bar.signedDistance(localToWorld(p)) < clearance_m)
-        return fmt::format("the {} is within {:.3g} m of a gate bar", name, clearance_m);
+    for (const OrientedBox& box : boxes)
+      if (box.signedDistance(localToWorld(p)) < clearance_m)
+        return fmt::format("the {} is within {:.3g} m of the {}", name, clearance_m,
+                           task == TaskKind::kGate ? "gate's bars" : "basket");
   return "";
 }
 
@@ -95,6 +152,14 @@ void Scene::validate() const {
     GateSpec::schema().check(g, gate);
     g.less("roll_min_deg", gate.roll_min_deg, "roll_max_deg", gate.roll_max_deg);
     g.less("pitch_min_deg", gate.pitch_min_deg, "pitch_max_deg", gate.pitch_max_deg);
+  }
+  if (task == TaskKind::kThrow) {
+    const FieldCheck b = root.nested("basket");
+    BasketSpec::schema().check(b, basket);
+    b.require(2.0 * basket.ball_radius_m < basket.inner_m, "ball_radius_m",
+              "the ball must fit inside the basket");
+    b.require(basket.center_W_m.z() >= ground_z_m - 1e-9, "center_W_m",
+              "the basket is below the ground");
   }
   if (!hasObject()) return;
   ObjectSpec::schema().check(root.nested("object"), object);
@@ -199,6 +264,10 @@ Scene loadScene(const std::string& path) {
     YamlReader gate = reader.child("gate");
     GateSpec::schema().read(gate, s.gate);
   }
+  if (s.task == TaskKind::kThrow) {
+    YamlReader basket = reader.child("basket");
+    BasketSpec::schema().read(basket, s.basket);
+  }
   YamlReader c = reader.child("conditions");
   ConditionRanges::schema().read(c, s.conditions);
   reader.finish();
@@ -250,6 +319,10 @@ Condition drawCondition(const Scene& scene, Rng& rng) {
     c.task = VecX(2);
     c.task << deg2rad(rng.uniform(g.roll_min_deg, g.roll_max_deg)),
         deg2rad(rng.uniform(g.pitch_min_deg, g.pitch_max_deg));
+  } else if (scene.task == TaskKind::kThrow) {
+    const double m = scene.basket.offset_max_m;
+    c.task = VecX(2);
+    c.task << rng.uniform(-m, m), rng.uniform(-m, m);
   }
   return c;
 }

@@ -5,6 +5,7 @@
 namespace talon::scene {
 
 TALON_DEFINE_SCHEMA(GateSpec, TALON_GATE_FIELDS)
+TALON_DEFINE_SCHEMA(BasketSpec, TALON_BASKET_FIELDS)
 
 std::vector<std::string> taskConditionNames(TaskKind task) {
   switch (task) {
@@ -12,6 +13,8 @@ std::vector<std::string> taskConditionNames(TaskKind task) {
       return {};
     case TaskKind::kGate:
       return {"gate.roll_rad", "gate.pitch_rad"};
+    case TaskKind::kThrow:
+      return {"basket.x_m", "basket.y_m"};
   }
   return {};
 }
@@ -22,6 +25,8 @@ std::array<const char*, kTaskEvents> taskEventNames(TaskKind task) {
       return {"contact", "lift", "complete"};
     case TaskKind::kGate:
       return {"crossed", "clear", "complete"};
+    case TaskKind::kThrow:
+      return {"release", "entry", "retention"};
   }
   return {"", "", ""};
 }
@@ -44,6 +49,25 @@ double OrientedBox::signedDistance(const Vec3& p_W, Vec3* gradient) const {
   d.maxCoeff(&axis);
   if (gradient != nullptr) *gradient = R_W.col(axis) * (q[axis] >= 0.0 ? 1.0 : -1.0);
   return d[axis];
+}
+
+BasketPose basketPose(const BasketSpec& spec, double dx_m, double dy_m) {
+  BasketPose b;
+  b.center_W_m = spec.center_W_m + Vec3(dx_m, dy_m, 0.0);
+  const double t = spec.wall_m, h = spec.wall_height_m, in = 0.5 * spec.inner_m;
+  b.inner_half_m = in;
+  b.floor_z_m = b.center_W_m.z() + t;
+  b.rim_z_m = b.floor_z_m + h;
+  const double out = in + t;  // outer half width
+  b.walls[0] = {b.center_W_m + Vec3(0.0, 0.0, 0.5 * t), Mat3::Identity(), Vec3(out, out, 0.5 * t)};
+  const double zc = b.floor_z_m + 0.5 * h;
+  const Vec3 wall_x(0.5 * t, out, 0.5 * h), wall_y(in, 0.5 * t, 0.5 * h);
+  const double c = in + 0.5 * t;
+  b.walls[1] = {Vec3(b.center_W_m.x() + c, b.center_W_m.y(), zc), Mat3::Identity(), wall_x};
+  b.walls[2] = {Vec3(b.center_W_m.x() - c, b.center_W_m.y(), zc), Mat3::Identity(), wall_x};
+  b.walls[3] = {Vec3(b.center_W_m.x(), b.center_W_m.y() + c, zc), Mat3::Identity(), wall_y};
+  b.walls[4] = {Vec3(b.center_W_m.x(), b.center_W_m.y() - c, zc), Mat3::Identity(), wall_y};
+  return b;
 }
 
 Mat3 gateRotation(double roll_rad, double pitch_rad) {

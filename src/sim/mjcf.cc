@@ -141,6 +141,31 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
           kGateSensingM, kGateSensingM);
     x += "    </body>\n";
   }
+  // The throw: the ball (the free "object", placed between the pads by each rollout) and the
+  // basket, a mocap body posed by the condition with the planner's walls (scene::basketPose).
+  // The walls' priority makes their contact parameters the contact's: the ball bounces off
+  // them with its damping ratio, and off the pads (which squeeze it) as any contact does.
+  if (scene.task == scene::TaskKind::kThrow) {
+    const scene::BasketSpec& b = scene.basket;
+    x += fmt::format(
+        "    <body name=\"object\" pos=\"{}\">\n      <freejoint name=\"object\"/>\n"
+        "      <geom name=\"object\" type=\"sphere\" size=\"{:.9g}\" mass=\"{:.9g}\" "
+        "friction=\"{:.9g} 0.005 0.0001\" conaffinity=\"3\" rgba=\"0.8 0.9 0.2 1\"/>\n"
+        "    </body>\n",
+        v3(start_W + Vec3(0.0, 0.0, -0.3)), b.ball_radius_m, b.ball_mass_kg, b.ball_friction);
+    const scene::BasketPose centred = scene::basketPose(b, 0.0, 0.0);
+    const double tau = kBallContactSteps * settings.timestep_s;  // 1 / omega [s]
+    x += fmt::format("    <body name=\"basket\" mocap=\"true\" pos=\"{}\">\n",
+                     v3(centred.center_W_m));
+    for (std::size_t i = 0; i < centred.walls.size(); ++i)
+      x += fmt::format(
+          "      <geom name=\"basket{}\" type=\"box\" pos=\"{}\" size=\"{}\" priority=\"1\" "
+          "solref=\"{:.9g} {:.9g}\" friction=\"{:.9g} 0.005 0.0001\" rgba=\"0.45 0.3 0.15 1\"/>\n",
+          i == 0 ? std::string("_floor") : fmt::format("_wall{}", i),
+          v3(centred.walls[i].center_W_m - centred.center_W_m), v3(centred.walls[i].half_m),
+          -1.0 / (tau * tau), -2.0 * b.ball_damping_ratio / tau, b.ball_friction);
+    x += "    </body>\n";
+  }
 
   // The platform with its rotors and the delta arm's upper arms and forearm rods.
   x +=

@@ -32,18 +32,19 @@ nlohmann::ordered_json outcomeJson(const Outcome& o, const std::string& trajecto
                   {"object_mass_kg", o.scene.object_mass_kg},
                   {"friction", o.scene.friction},
                   {"offset_m", {o.scene.offset_m.x(), o.scene.offset_m.y()}}};
-  j["metrics"] = {
-      {o.task == scene::TaskKind::kGrasp ? "touch_time_s" : "crossing_time_s", o.touch_time_s},
-      {"tracking_rms_m", o.tracking_rms_m},
-      {"tracking_max_m", o.tracking_max_m},
-      {"ee_tracking_max_m", o.ee_tracking_max_m},
-      {"peak_thrust_n", o.peak_thrust_n},
-      {"simulated_s", o.simulated_s}};
+  const char* event_time = o.task == scene::TaskKind::kGrasp  ? "touch_time_s"
+                           : o.task == scene::TaskKind::kGate ? "crossing_time_s"
+                                                              : "separation_time_s";
+  j["metrics"] = {{event_time, o.touch_time_s},         {"tracking_rms_m", o.tracking_rms_m},
+                  {"tracking_max_m", o.tracking_max_m}, {"ee_tracking_max_m", o.ee_tracking_max_m},
+                  {"peak_thrust_n", o.peak_thrust_n},   {"simulated_s", o.simulated_s}};
   if (o.task == scene::TaskKind::kGrasp) {
     j["metrics"]["ee_offset_at_touch_m"] = o.ee_offset_at_touch_m;
     j["metrics"]["object_lift_max_m"] = o.object_lift_max_m;
   } else if (o.task == scene::TaskKind::kGate) {
     j["metrics"]["gate_clearance_m"] = o.gate_clearance_m;
+  } else if (o.task == scene::TaskKind::kThrow) {
+    j["metrics"]["ball_above_rim_max_m"] = o.object_lift_max_m;
   }
   return j;
 }
@@ -116,6 +117,10 @@ bool failureOfTask(scene::TaskKind task, Failure failure) {
     case Failure::kMissedGate:
     case Failure::kHitGate:
       return task == scene::TaskKind::kGate;
+    case Failure::kNotReleased:
+    case Failure::kMissedBasket:
+    case Failure::kBouncedOut:
+      return task == scene::TaskKind::kThrow;
     default:
       return true;
   }
@@ -146,6 +151,13 @@ std::string outcomeContradiction(scene::TaskKind task,
     if (failure == Failure::kMissedGate && events[kCrossedEvent])
       return "failure missed_gate with crossed";
     if (failure == Failure::kHitGate && events[kClearEvent]) return "failure hit_gate with clear";
+  } else if (task == scene::TaskKind::kThrow) {
+    if (failure == Failure::kNotReleased && events[kReleaseEvent])
+      return "failure not_released with release";
+    if (failure == Failure::kMissedBasket && (!events[kReleaseEvent] || events[kEntryEvent]))
+      return "failure missed_basket needs release and no entry";
+    if (failure == Failure::kBouncedOut && !events[kEntryEvent])
+      return "failure bounced_out without entry";
   }
   return "";
 }

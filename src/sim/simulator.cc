@@ -67,11 +67,12 @@ ModelIds ModelIds::resolve(const mjModel* m) {
     ids.object_geom = id(m, mjOBJ_GEOM, "object");
     ids.object_q = m->jnt_qposadr[id(m, mjOBJ_JOINT, "object")];
   }
-  if (mj_name2id(m, mjOBJ_BODY, "gate") >= 0) {
-    ids.gate_body = id(m, mjOBJ_BODY, "gate");
-    ids.gate_mocap = m->body_mocapid[ids.gate_body];
-    TALON_DEMAND(ids.gate_mocap >= 0, "MJCF's gate is not a mocap body");
-  }
+  for (const char* posed : {"gate", "basket"})
+    if (mj_name2id(m, mjOBJ_BODY, posed) >= 0) {
+      ids.task_body = id(m, mjOBJ_BODY, posed);
+      ids.task_mocap = m->body_mocapid[ids.task_body];
+      TALON_DEMAND(ids.task_mocap >= 0, std::string("MJCF's ") + posed + " is not a mocap body");
+    }
   ids.platform_body = id(m, mjOBJ_BODY, "platform");
   ids.plate_body = id(m, mjOBJ_BODY, "plate");
   ids.platform_q = m->jnt_qposadr[id(m, mjOBJ_JOINT, "platform")];
@@ -157,7 +158,8 @@ struct Contacts {
   bool finger_on[2] = {false, false};  ///< each finger pad touching the object
   std::string pad_hit;                 ///< "<pad> hit the <geom>": a pad on the scene ("" = none)
   std::string robot_hit;               ///< "<robot body> hit the <geom>" ("" = none)
-  std::string gate_hit;                ///< "<robot body> hit gate_bar<i>" ("" = none)
+  std::string robot_on_object;         ///< "<robot body> hit the object": not a pad ("" = none)
+  std::string task_hit;                ///< "<robot body> hit the <gate or basket geom>" ("" = none)
   double gate_distance_m = kGateSensingM;  ///< closest robot part to a bar (within sensing)
   bool object_on_scene = false;       ///< the object touches a table, an obstacle or the ground
   double object_table_force_n = 0.0;  ///< normal force between object and scene [N]
@@ -175,26 +177,26 @@ Contacts contactsOf(const mjModel* m, const mjData* d, const ModelIds& ids) {
   for (int k = 0; k < d->ncon; ++k) {
     const mjContact& con = d->contact[k];
     if (con.dist > 1e-4) {  // only the gate's bars sense beyond contact
-      const bool gate1 = m->geom_bodyid[con.geom1] == ids.gate_body,
-                 gate2 = m->geom_bodyid[con.geom2] == ids.gate_body;
+      const bool gate1 = m->geom_bodyid[con.geom1] == ids.task_body,
+                 gate2 = m->geom_bodyid[con.geom2] == ids.task_body;
       if (gate1 != gate2) c.gate_distance_m = std::min(c.gate_distance_m, con.dist);
       continue;
     }
     int g1 = con.geom1, g2 = con.geom2;
     int b1 = m->geom_bodyid[g1], b2 = m->geom_bodyid[g2];
     // The gate's mocap body is part of the scene (welded to the world for the rollout).
-    const bool world1 = b1 == 0 || b1 == ids.gate_body, world2 = b2 == 0 || b2 == ids.gate_body;
+    const bool world1 = b1 == 0 || b1 == ids.task_body, world2 = b2 == 0 || b2 == ids.task_body;
     const bool object1 = b1 == ids.object_body, object2 = b2 == ids.object_body;
     if ((world1 || object1) && !(world2 || object2)) {  // robot geom first
       std::swap(g1, g2);
       std::swap(b1, b2);
     }
-    const bool robot1 = !(b1 == 0 || b1 == ids.gate_body || b1 == ids.object_body);  // swapped
+    const bool robot1 = !(b1 == 0 || b1 == ids.task_body || b1 == ids.object_body);  // swapped
     const bool other_object = m->geom_bodyid[g2] == ids.object_body;
-    if (robot1 && b2 == ids.gate_body) {
+    if (robot1 && b2 == ids.task_body) {
       c.gate_distance_m = 0.0;
-      if (c.gate_hit.empty())
-        c.gate_hit = fmt::format("{} hit the {}", mj_id2name(m, mjOBJ_BODY, b1), geomName(m, g2));
+      if (c.task_hit.empty())
+        c.task_hit = fmt::format("{} hit the {}", mj_id2name(m, mjOBJ_BODY, b1), geomName(m, g2));
     } else if (robot1) {
       const bool finger = g1 == ids.finger_geom[0] || g1 == ids.finger_geom[1];
       if (finger && other_object) {
@@ -202,9 +204,11 @@ Contacts contactsOf(const mjModel* m, const mjData* d, const ModelIds& ids) {
       } else if (finger) {
         if (c.pad_hit.empty())
           c.pad_hit = fmt::format("{} hit the {}", geomName(m, g1), geomName(m, g2));
+      } else if (other_object) {
+        if (c.robot_on_object.empty())
+          c.robot_on_object = fmt::format("{} hit the object", mj_id2name(m, mjOBJ_BODY, b1));
       } else if (c.robot_hit.empty()) {
-        c.robot_hit = fmt::format("{} hit the {}", mj_id2name(m, mjOBJ_BODY, b1),
-                                  other_object ? "object" : geomName(m, g2));
+        c.robot_hit = fmt::format("{} hit the {}", mj_id2name(m, mjOBJ_BODY, b1), geomName(m, g2));
       }
     } else if (world1 != world2) {  // the object on the scene
       c.object_on_scene = true;
@@ -248,12 +252,24 @@ class Rollout {
     out_.scene = SceneSample::draw(settings, seed);
     if (scene.task == scene::TaskKind::kGate)
       gate_ = scene::gatePose(scene.gate, task_entries[0], task_entries[1]);
+    if (scene.task == scene::TaskKind::kThrow) {
+      basket_ = scene::basketPose(scene.basket, task_entries[0], task_entries[1]);
+      // The ball is the scene's own, not randomized.
+      out_.scene.object_mass_kg = scene.basket.ball_mass_kg;
+      out_.scene.friction = scene.basket.ball_friction;
+      out_.scene.offset_m = Vec2::Zero();
+      out_.scene.yaw_rad = 0.0;
+      out_.scene.width_m = 2.0 * scene.basket.ball_radius_m;
+    }
     prepare(base);
   }
 
   /// Runs to the end (or to a crash or divergence) and labels the outcome.
   Outcome run(std::vector<LogRow>* log, const StepObserver& observer) {
-    const double t_end = ref_.duration() + settings_.hover_after_s;
+    // The throw flies on until its retention is judged.
+    const double t_end =
+        std::max(ref_.duration() + settings_.hover_after_s,
+                 basket_ ? ref_.grasp_time_s + scene_.basket.retention_after_s + dt_ : 0.0);
     const auto deadline = std::chrono::steady_clock::now() +
                           std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                               std::chrono::duration<double>(settings_.max_wall_s));
@@ -279,7 +295,7 @@ class Rollout {
       }
       const Contacts contacts = observeContacts(t);
       record(t, phase, step, contacts, log, observer);
-      if (crashed_ || collided_ || gate_hit_) break;
+      if (crashed_ || collided_ || task_hit_) break;
       if (options_.stop_when_decided && decided(t, contacts)) {
         out_.stopped_early = true;
         break;
@@ -322,23 +338,26 @@ class Rollout {
       d_->qpos[ids_.object_q + 4] = d_->qpos[ids_.object_q + 5] = 0.0;
       d_->qpos[ids_.object_q + 6] = std::sin(0.5 * out_.scene.yaw_rad);
     }
-    if (gate_) {
-      const Eigen::Quaterniond q(gate_->R_WG);
+    if (gate_ || basket_) {
+      const Eigen::Quaterniond q(gate_ ? gate_->R_WG : Mat3::Identity());
+      const Vec3 centre = gate_ ? gate_->center_W_m : basket_->center_W_m;
       for (int k = 0; k < 3; ++k)
-        d_->mocap_pos[3 * ids_.gate_mocap + k] = gate_->center_W_m[k];
-      d_->mocap_quat[4 * ids_.gate_mocap + 0] = q.w();
-      d_->mocap_quat[4 * ids_.gate_mocap + 1] = q.x();
-      d_->mocap_quat[4 * ids_.gate_mocap + 2] = q.y();
-      d_->mocap_quat[4 * ids_.gate_mocap + 3] = q.z();
+        d_->mocap_pos[3 * ids_.task_mocap + k] = centre[k];
+      d_->mocap_quat[4 * ids_.task_mocap + 0] = q.w();
+      d_->mocap_quat[4 * ids_.task_mocap + 1] = q.x();
+      d_->mocap_quat[4 * ids_.task_mocap + 2] = q.y();
+      d_->mocap_quat[4 * ids_.task_mocap + 3] = q.z();
     }
     mj_forward(m_.get(), d_.get());
+    if (basket_) holdBall();
     if (object) object0_ = bodyPosition(d_.get(), ids_.object_body);
     rotors_.setSteady(0.25 * robot_.platform.mass_kg * robot_.platform.gravity_m_s2);
     dt_ = m_->opt.timestep;
-    // The gripper closes before t_g to grasp; in the other tasks it stays open.
+    // The gripper closes before t_g to grasp; it opens at t_g to throw; it stays open else.
     t_close_ = object ? ref_.grasp_time_s -
                             settings_.gripperLeadS(robot_.gripper.open_m, scene_.object.size_m.y())
                       : std::numeric_limits<double>::infinity();
+    if (basket_) pad_target_ = robot_.gripper.open_m;  // closed on the ball from the start
     servo_step_ = robot_.delta.servo_speed_max_rad_s * dt_;
     pad_step_ = settings_.gripperPadSpeed() * dt_;
     log_every_ =
@@ -389,7 +408,12 @@ class Rollout {
       }
     for (int i = 0; i < 3; ++i)
       d_->ctrl[ids_.servo_act[i]] = servo_target_[i];
-    closing_ = t >= t_close_;
+    const bool was_closing = closing_;
+    closing_ = basket_ ? t < ref_.grasp_time_s : t >= t_close_;
+    // A servo told to open leaves from where the pads are (on the ball), not from the closed
+    // goal it was stalled short of.
+    if (was_closing && !closing_)
+      pad_target_ = 0.5 * (d_->qpos[ids_.finger_q[0]] + d_->qpos[ids_.finger_q[1]]);
     // The pads' target moves at the servo's speed (the position loop then follows it).
     const double pad_goal = closing_ ? robot_.gripper.open_m : 0.0;
     pad_target_ += std::clamp(pad_goal - pad_target_, -pad_step_, pad_step_);
@@ -438,9 +462,18 @@ class Rollout {
       pad_hit_ = true;
       if (!collided_) out_.detail = c.pad_hit;
     }
-    if (!c.gate_hit.empty() && !gate_hit_) {
-      gate_hit_ = true;
-      if (!collided_ && !pad_hit_) out_.detail = c.gate_hit;
+    if (!c.task_hit.empty() && !task_hit_) {
+      task_hit_ = true;
+      if (!collided_ && !pad_hit_) out_.detail = c.task_hit;
+    }
+    if (basket_) {
+      observeThrow(t, c);
+      return c;
+    }
+    // Any robot part but the pads on the grasp's object is a collision.
+    if (!c.robot_on_object.empty() && !collided_) {
+      collided_ = true;
+      if (!pad_hit_) out_.detail = c.robot_on_object;
     }
     if (gate_) {
       out_.gate_clearance_m = std::min(out_.gate_clearance_m, c.gate_distance_m);
@@ -483,13 +516,87 @@ class Rollout {
     return c;
   }
 
+  // The ball between the pads at the grasp point, the pads on it, before the settle phase.
+  void holdBall() {
+    const Vec3 p = tool();
+    for (int k = 0; k < 3; ++k)
+      d_->qpos[ids_.object_q + k] = p[k];
+    d_->qpos[ids_.object_q + 3] = 1.0;
+    d_->qpos[ids_.object_q + 4] = d_->qpos[ids_.object_q + 5] = d_->qpos[ids_.object_q + 6] = 0.0;
+    const double touch =
+        robot_.gripper.open_m - robot_.gripper.pad_half_thickness_m - scene_.basket.ball_radius_m;
+    for (int f = 0; f < 2; ++f)
+      d_->qpos[ids_.finger_q[f]] = std::max(0.0, touch);
+    mj_forward(m_.get(), d_.get());
+  }
+
+  // The throw's events: held when the gripper opens at t_g, off the pads within
+  // kReleaseWindowS, never on the robot again; wholly inside the basket; still inside when
+  // retention is judged. While held, the controller feeds the ball's mass forward.
+  void observeThrow(double t, const Contacts& c) {
+    const bool on_robot = c.finger_on[0] || c.finger_on[1] || !c.robot_on_object.empty();
+    if (c.held() && closing_) {
+      const PlatformState now = platform();
+      controller_.setPayload(out_.scene.object_mass_kg, now.R_WB.transpose() * (tool() - now.p_W));
+    } else {
+      controller_.setPayload(0.0);
+    }
+    const double t_r = ref_.grasp_time_s;
+    const double r = scene_.basket.ball_radius_m;
+    const Vec3 ball = bodyPosition(d_.get(), ids_.object_body);
+    if (t < t_r) {
+      held_at_release_ = c.held();
+      if (!c.held() && t >= 0.0 && throw_detail_.empty())
+        throw_detail_ = fmt::format("the ball slipped from the pads at t = {:.2f} s", t);
+      return;
+    }
+    if (!separated_) {
+      // Off the robot once it stays off for kSeparationS (the opening pads may brush it).
+      if (on_robot) {
+        free_since_ = -1.0;
+      } else if (free_since_ < 0.0) {
+        free_since_ = t;
+      }
+      if (free_since_ >= 0.0 && t - free_since_ >= kSeparationS) {
+        separated_ = true;
+        out_.touch_time_s = free_since_;
+      } else if (t > t_r + kReleaseWindowS && throw_detail_.empty()) {
+        throw_detail_ =
+            fmt::format("the ball still on the robot {:.2f} s after the release", kReleaseWindowS);
+      }
+    } else if (on_robot && !recontact_) {
+      recontact_ = true;
+      if (throw_detail_.empty())
+        throw_detail_ =
+            fmt::format("the ball touched the robot again at t = {:.2f} s ({})", t,
+                        c.robot_on_object.empty() ? std::string("a pad") : c.robot_on_object);
+    }
+    const bool inside = basket_->holds(ball, r);
+    if (separated_ && inside && !entered_) entered_ = true;
+    out_.object_lift_max_m = std::max(out_.object_lift_max_m, ball.z() - basket_->rim_z_m);
+    if (!judged_ && t >= t_r + scene_.basket.retention_after_s) {
+      judged_ = true;
+      retained_ = inside;
+      if (entered_ && !inside && throw_detail_.empty())
+        throw_detail_ = fmt::format(
+            "the ball left the basket: at the judgement it is at ({:.2f}, {:.2f}, {:.2f}) m, the "
+            "basket's centre at ({:.2f}, {:.2f})",
+            ball.x(), ball.y(), ball.z(), basket_->center_W_m.x(), basket_->center_W_m.y());
+      if (!entered_ && throw_detail_.empty())
+        throw_detail_ = fmt::format(
+            "the ball never was inside the basket; at the judgement it is at ({:.2f}, {:.2f}, "
+            "{:.2f}) m, the basket's centre at ({:.2f}, {:.2f})",
+            ball.x(), ball.y(), ball.z(), basket_->center_W_m.x(), basket_->center_W_m.y());
+    }
+  }
+
   // The gate's crossed event: the platform's centre passes the gate's plane (from the side it
   // started on) inside the opening, before anything was touched.
   void observeCrossing(double t) {
     const Vec3 p = platform().p_W;
     const Vec3 r = p - gate_->center_W_m;
     const double side = gate_->normal().dot(r);
-    if (side_ < 0.0 && side >= 0.0 && !gate_hit_ && !collided_ && !crossed_) {
+    if (side_ < 0.0 && side >= 0.0 && !task_hit_ && !collided_ && !crossed_) {
       const double u = gate_->longAxis().dot(r), w = gate_->shortAxis().dot(r);
       if (std::abs(u) <= 0.5 * scene_.gate.opening_width_m &&
           std::abs(w) <= 0.5 * scene_.gate.opening_height_m) {
@@ -513,7 +620,7 @@ class Rollout {
   // lift is final and complete false. (Closed fingers alone do not decide it: the object can
   // push force-limited fingers apart.)
   bool decided(double t, const Contacts& contacts) {
-    if (gate_) return false;  // a gate rollout ends at a contact; otherwise it flies out
+    if (gate_ || basket_) return false;  // they end at a contact, or fly out
     if (t <= ref_.grasp_time_s + settings_.contact_window_after_s) return false;
     if (!out_.events[kContactEvent]) return true;
     if (contacts.held() || !contacts.object_on_scene || steps_ % 25 != 0) return false;
@@ -561,7 +668,7 @@ class Rollout {
       row.p_W = s.platform.p_W;
       row.ee_ref_W = ee_plan;
       row.ee_W = plate;
-      if (scene_.hasObject()) row.object_W = bodyPosition(d_.get(), ids_.object_body);
+      if (ids_.object_body >= 0) row.object_W = bodyPosition(d_.get(), ids_.object_body);
       for (int i = 0; i < 3; ++i)
         row.joints[i] = d_->qpos[ids_.shoulder_q[i]];
       row.R_WB = s.platform.R_WB;
@@ -580,6 +687,8 @@ class Rollout {
     out_.tracking_rms_m = err_count_ > 0 ? std::sqrt(err2_sum_ / err_count_) : 0.0;
     if (gate_)
       finishGate();
+    else if (basket_)
+      finishThrow();
     else
       finishGrasp();
     const std::string contradiction = outcomeContradiction(out_.task, out_.events, out_.failure);
@@ -590,7 +699,7 @@ class Rollout {
 
   // The gate's events (kCrossedEvent, kClearEvent) and its failure.
   void finishGate() {
-    const bool clear = crossed_ && !gate_hit_;
+    const bool clear = crossed_ && !task_hit_;
     const bool complete =
         clear && !crashed_ && !diverged_ && !collided_ && !pad_hit_ && !timed_out_;
     out_.events = {crossed_, clear, complete};
@@ -600,7 +709,7 @@ class Rollout {
       out_.failure = Failure::kDiverged;
     else if (crashed_)
       out_.failure = Failure::kCrash;
-    else if (gate_hit_)
+    else if (task_hit_)
       out_.failure = Failure::kHitGate;
     else if (collided_ || pad_hit_)
       out_.failure = Failure::kRobotCollision;
@@ -610,6 +719,36 @@ class Rollout {
       out_.failure = Failure::kNone;
     if (out_.detail.empty() && out_.failure == Failure::kMissedGate)
       out_.detail = "the platform never passed the gate's plane";
+  }
+
+  // The throw's events (kReleaseEvent, kEntryEvent, retention) and its failure.
+  void finishThrow() {
+    const bool release = held_at_release_ && separated_ && !recontact_ &&
+                         out_.touch_time_s <= ref_.grasp_time_s + kReleaseWindowS;
+    const bool entry = release && entered_;
+    const bool collided = collided_ || pad_hit_ || task_hit_;
+    const bool retention =
+        entry && judged_ && retained_ && !crashed_ && !diverged_ && !collided && !timed_out_;
+    out_.events = {release, entry, retention};
+    if (timed_out_)
+      out_.failure = Failure::kTimeBudget;
+    else if (diverged_)
+      out_.failure = Failure::kDiverged;
+    else if (crashed_)
+      out_.failure = Failure::kCrash;
+    else if (collided)
+      out_.failure = Failure::kRobotCollision;
+    else if (!release)
+      out_.failure = Failure::kNotReleased;
+    else if (!entry)
+      out_.failure = Failure::kMissedBasket;
+    else if (!retention)
+      out_.failure = Failure::kBouncedOut;
+    else
+      out_.failure = Failure::kNone;
+    if (out_.detail.empty() && out_.failure != Failure::kNone) out_.detail = throw_detail_;
+    if (out_.detail.empty() && !held_at_release_)
+      out_.detail = "the ball was not between the pads when the gripper opened";
   }
 
   // The grasp's labels (the same contact rule: held = both fingers).
@@ -677,9 +816,14 @@ class Rollout {
   bool collided_ = false, pad_hit_ = false, pressed_ = false, touched_ = false;
   bool timed_out_ = false;               // the wall-time budget ran out
   std::optional<scene::GatePose> gate_;  // the gate task's gate, posed by the condition
-  bool crossed_ = false, gate_hit_ = false;
-  double side_ = 0.0;        // the platform's signed distance to the gate's plane, last step [m]
-  double pressing_n_ = 0.0;  // filtered object-table force while held [N]
+  bool crossed_ = false, task_hit_ = false;
+  std::optional<scene::BasketPose> basket_;  // the throw task's basket, posed by the condition
+  bool held_at_release_ = false, separated_ = false, recontact_ = false, entered_ = false;
+  bool judged_ = false, retained_ = false;
+  double free_since_ = -1.0;  // since when the ball has been off the robot (-1: it is on it)
+  std::string throw_detail_;  // the first thing that went wrong with the ball
+  double side_ = 0.0;         // the platform's signed distance to the gate's plane, last step [m]
+  double pressing_n_ = 0.0;   // filtered object-table force while held [N]
   double err2_sum_ = 0.0;
   int err_count_ = 0;
 };

@@ -202,9 +202,37 @@ TEST(CliPlan, BadInputIsAClearError) {
   EXPECT_NE(run(inTemp(bad[1], tmp)).out.find("start is inside an obstacle"), std::string::npos);
 }
 
+// Issue 23: --task throw plans a release into the basket its condition places (x and y
+// offsets after the start and end) and flies it; the outcome names the throw's events and the
+// file carries the basket.
+TEST(CliPlan, TheThrowTaskPlansAndFlies) {
+  const TempDir tmp;
+  const std::string out = tmp.file("throw.json");
+  const CliRun r = run(
+      "plan --task throw --init prior --condition -2.5,0.3,1.5,1.5,-0.5,1.5,0.1,-0.1 --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  std::ifstream in(out);
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_TRUE(j["passed"].get<bool>());
+  EXPECT_TRUE(j["terms"].contains("throw_landing")) << j["terms"].dump();
+  ASSERT_EQ(j["task_boxes"].size(), 5u);  // the floor and four walls
+  const CliRun flown = run("simulate --task throw " + out + " --seed 1 --out " + out + ".o.json");
+  ASSERT_EQ(flown.exit_code, 0) << flown.out;
+  std::ifstream in2(out + ".o.json");
+  const auto o = nlohmann::json::parse(in2);
+  EXPECT_EQ(o["task"], "throw");
+  for (const char* event : {"release", "entry", "retention"})
+    EXPECT_TRUE(o.contains(event)) << o.dump();
+  EXPECT_FALSE(o.contains("contact"));
+  const CliRun off = run(
+      inTemp("plan --task throw --condition -2.5,0.3,1.5,1.5,-0.5,1.5,0.5,0 --out @/x.json", tmp));
+  EXPECT_NE(off.exit_code, 0);
+  EXPECT_NE(off.out.find("basket's x offset"), std::string::npos) << off.out;
+}
+
 // Issue 23: --task gate plans the gate task (its scene, optimizer settings and priors); its
-// condition has the gate's roll and pitch after the start and end, and what the gate cannot do
-// yet (fly) is refused by name.
+// condition has the gate's roll and pitch after the start and end; the plan is flown through
+// the gate its condition poses.
 TEST(CliPlan, TheGateTaskPlansAndRefusesWhatItIsNot) {
   const TempDir tmp;
   const std::string out = tmp.file("gate.json");
@@ -220,7 +248,7 @@ TEST(CliPlan, TheGateTaskPlansAndRefusesWhatItIsNot) {
   EXPECT_TRUE(j["terms"].contains("gate_clearance")) << j["terms"].dump();
   EXPECT_LE(j["iterations"].get<int>(), 300);  // config/gate/optimizer.yaml's limit
   // The file carries the condition's gate (four bars, drawn by --plot); no object.
-  ASSERT_EQ(j["gate_bars"].size(), 4u);
+  ASSERT_EQ(j["task_boxes"].size(), 4u);
   EXPECT_FALSE(j["scene"].contains("object"));
   // A file option beside --task overrides it: the grasp's optimizer (60 iterations).
   const CliRun grasp_opt = run(
@@ -237,7 +265,7 @@ TEST(CliPlan, TheGateTaskPlansAndRefusesWhatItIsNot) {
       {"plan --task gate --prior " TALON_SOURCE_DIR
        "/models/prior-online.safetensors --condition -2,0,0,2,0,0,0,0 --out @/x.json",
        "a condition of this task has 8"},
-      {"plan --task throw --condition -2,0,0,2,0,0 --out @/x.json", "--task"}};
+      {"plan --task juggle --condition -2,0,0,2,0,0 --out @/x.json", "--task"}};
   for (const auto& [args, why] : bad) {
     const CliRun b = run(inTemp(args, tmp));
     EXPECT_NE(b.exit_code, 0) << args;

@@ -155,7 +155,7 @@ TEST(TrajectoryFileGate, CarriesTheConditionsGateAndRefusesAnEditedOne) {
   EXPECT_EQ(f.condition.vector(), plan.condition.vector());
   std::ifstream in(path);
   const nlohmann::json j = nlohmann::json::parse(in);
-  ASSERT_EQ(j["gate_bars"].size(), 4u);
+  ASSERT_EQ(j["task_boxes"].size(), 4u);
   auto refused = [&](const nlohmann::json& edited, const Pipeline& p) {
     const std::string e = tmp.file("edited.json");
     writeFileAtomic(e, edited.dump());
@@ -167,11 +167,11 @@ TEST(TrajectoryFileGate, CarriesTheConditionsGateAndRefusesAnEditedOne) {
     return std::string();
   };
   nlohmann::json wider = j;
-  wider["gate_bars"][2]["half_m"][1] = 0.5;
-  EXPECT_NE(refused(wider, gate).find("gate_bars"), std::string::npos);
+  wider["task_boxes"][2]["half_m"][1] = 0.5;
+  EXPECT_NE(refused(wider, gate).find("task_boxes"), std::string::npos);
   nlohmann::json none = j;
-  none.erase("gate_bars");
-  EXPECT_NE(refused(none, gate).find("gate_bars"), std::string::npos);
+  none.erase("task_boxes");
+  EXPECT_NE(refused(none, gate).find("task_boxes"), std::string::npos);
   // In the grasp scene the gate's file is another task's.
   EXPECT_NE(refused(j, Pipeline::load()), "");
 }

@@ -29,7 +29,14 @@ namespace talon::init {
   X(int, max_expansions, 200000, "", Range::atLeast(1), "A* expansion budget per search")        \
   X(double, gate_approach_m, 0.6, "m", Range::positive(),                                        \
     "gate task: the path runs straight along the gate's normal from this far before the "        \
-    "crossing point to this far after it")
+    "crossing point to this far after it")                                                       \
+  X(double, throw_height_m, 0.9, "m", Range::positive(),                                         \
+    "throw task: the ball is released this high above the basket's aim")                         \
+  X(double, throw_distance_m, 0.45, "m", Range::nonNegative(),                                   \
+    "throw task: ... this far before it horizontally, flying from the start towards it")         \
+  X(double, throw_approach_m, 0.5, "m", Range::positive(),                                       \
+    "throw task: the path runs straight through the release point from this far before to "      \
+    "this far after it")
 struct HeuristicSettings {
   TALON_DECLARE_FIELDS(TALON_HEURISTIC_FIELDS)
   static const Schema<HeuristicSettings>& schema();

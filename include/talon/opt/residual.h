@@ -51,6 +51,9 @@ enum class Term {
   kGatePosition,     ///< the platform at the gate's centre at the crossing time (task gate)
   kGateOrientation,  ///< the thrust axis along the gate's short axis at the crossing (task gate)
   kGateClearance,    ///< the platform, arm and gripper clear of the gate's bars (task gate)
+  kThrowLanding,     ///< the ball's ballistic landing at the basket's aim (task throw)
+  kThrowEntry,       ///< the ball's descent at least entry_angle_min_deg steep (task throw)
+  kBasketClearance,  ///< the platform, arm and gripper clear of the basket (task throw)
   kCount
 };
 /// Number of categories.

@@ -63,6 +63,24 @@ struct GateTermSettings {
   static const Schema<GateTermSettings>& schema();
 };
 
+/// The throw task's terms (scene task throw; unused by the others): at the release time t_g the
+/// ball's ballistic flight from the end effector's position and velocity passes the basket's aim
+/// (its centre, the ball's bottom at the rim), descending at least entry_angle_min_deg steep;
+/// along the trajectory the platform, arm and gripper spheres clear of the basket.
+#define TALON_THROW_TERM_FIELDS(X)                                                \
+  X(double, landing_weight, 1e5, "1/m^2", Range::nonNegative(),                   \
+    "on the horizontal distance of the ball's rim-plane crossing to the aim")     \
+  X(double, entry_weight, 1e3, "s^2/m^2", Range::nonNegative(),                   \
+    "on tan(entry angle min) |v_xy| - |v_z| at the rim plane, when positive")     \
+  X(double, clearance_weight, 1e5, "1/m", Range::nonNegative(),                   \
+    "on (radius + margin) - distance of each collision sphere to the basket [m]") \
+  X(double, margin_m, 0.03, "m", Range::nonNegative(),                            \
+    "clearance the optimizer keeps from the basket")
+struct ThrowTermSettings {
+  TALON_DECLARE_FIELDS(TALON_THROW_TERM_FIELDS)
+  static const Schema<ThrowTermSettings>& schema();
+};
+
 /// L-BFGS parameters (LBFGSpp).
 #define TALON_LBFGS_FIELDS(X)                                                                 \
   X(int, memory, 16, "", Range::closed(3, 64), "number of correction pairs")                  \
@@ -144,6 +162,7 @@ struct Calibration {
   X(double, max_waypoint_m, 1000.0, "m", Range::leftOpen(0.0, 1e6),                                \
     "largest |coordinate| of a waypoint accepted from an initial guess")                           \
   X(GateTermSettings, gate, {}, "", Range::unchecked(), "the gate task's terms")                   \
+  X(ThrowTermSettings, basket, {}, "", Range::unchecked(), "the throw task's terms")               \
   X(LbfgsSettings, lbfgs, {}, "", Range::unchecked(), "solver parameters")                         \
   X(Calibration, calibration, {}, "", Range::unchecked(), "the pass test")
 struct OptimizerSettings {

@@ -38,11 +38,22 @@ SampledTerms armTerms(const TermContext& context);
 SampledTerms collisionTerms(const TermContext& context);
 /// Position, velocity, thrust direction at t_g (terms_grasp.cc).
 GraspTerms graspTerms(const TermContext& context);
+/// The robot's collision spheres clear of the boxes the condition places (scene::Scene::
+/// taskBoxes) by @p margin_m, weighted by @p weight, as category @p category with its one
+/// inspection check @p check (terms_gate.cc; the gate's bars, the throw's basket).
+std::shared_ptr<const SampledTerm> taskBoxClearance(const TermContext& context, double margin_m,
+                                                    double weight, Term category, CheckSpec check);
 /// The gate task's sampled terms (terms_gate.cc): the robot's spheres clear of the bars.
 SampledTerms gateTerms(const TermContext& context);
 /// The gate task's terms at the crossing time t_g: the platform at its crossing point, the
 /// thrust axis along the gate's short axis.
 GraspTerms gateKeyTerms(const TermContext& context);
+
+/// The throw task's sampled terms (terms_throw.cc): the robot's spheres clear of the basket.
+SampledTerms throwTerms(const TermContext& context);
+/// The throw task's terms at the release time t_g: the ball's ballistic flight from the end
+/// effector's position and velocity lands at the basket's aim, descending steeply enough.
+GraspTerms throwKeyTerms(const TermContext& context);
 
 /// Every sampled term, in evaluation order (terms.cc).
 SampledTerms defaultSampledTerms(const TermContext& context);

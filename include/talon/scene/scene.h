@@ -6,6 +6,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "talon/core/rng.h"
@@ -104,6 +105,7 @@ struct Scene {
   GraspSpec grasp;                    ///< the desired grasp
   ConditionRanges conditions;         ///< condition sampler ranges
   GateSpec gate;                      ///< the gate (task gate only)
+  BasketSpec basket;                  ///< the basket and the ball (task throw only)
   std::string source = "<defaults>";  ///< file it was loaded from
 
   /// The default grasp scene: a 0.6 x 0.6 x 0.75 m table at the origin and the 6 x 6 x 8 cm box.
@@ -112,18 +114,25 @@ struct Scene {
   /// The desired grasp point p_e^des in the world frame [m].
   Vec3 graspPoint() const;
   /// The task's key point, the origin of the local frame [m]: the grasp point (grasp), the
-  /// gate's centre (gate).
+  /// gate's centre (gate), the basket's bottom centre at zero offset (throw).
   Vec3 keyPoint() const;
   /// True when the scene has a free object (the grasp task).
   bool hasObject() const { return task == TaskKind::kGrasp; }
   /// Number of entries of a condition vector, 6 + the task's entries.
   int conditionSize() const { return 6 + static_cast<int>(taskConditionNames(task).size()); }
   /// Why @p c is not a condition of this scene's task ("" when it is): its task entries (count,
-  /// finite, inside the scene's ranges) and, for the gate, a start or end inside the gate's
-  /// bars (closer than @p clearance_m).
+  /// finite, inside the scene's ranges) and a start or end closer than @p clearance_m to the
+  /// task's boxes (taskBoxes).
   std::string taskConditionProblem(const Condition& c, double clearance_m) const;
   /// The gate at condition @p c (task gate; c's roll and pitch).
   GatePose gatePose(const Condition& c) const;
+  /// The basket at condition @p c (task throw; c's offsets).
+  BasketPose basketPose(const Condition& c) const;
+  /// The solid boxes the condition places (the gate's bars, the basket's floor and walls; none
+  /// for the grasp), which the robot must clear.
+  std::vector<OrientedBox> taskBoxes(const Condition& c) const;
+  /// A sphere (centre, radius) holding taskBoxes of every condition [m].
+  std::pair<Vec3, double> taskBoxesBound() const;
   /// The object as a primitive.
   Primitive objectPrimitive() const {
     return Primitive::box(object.center_W_m, object.size_m, "object");

@@ -9,7 +9,9 @@
 ///  - grasp: pick the object off its table at t_g (the paper's main task);
 ///  - gate: traverse a narrow gate (a frame of four bars) whose roll and pitch come from the
 ///    condition, with the platform's thrust axis along the gate's short axis at the crossing
-///    time t_g (the paper's Tilted Gate, Discussion).
+///    time t_g (the paper's Tilted Gate, Discussion);
+///  - throw: carry a ball in the gripper and release it at t_g so that it flies into a basket on
+///    the ground whose position comes from the condition (the paper's Throw, Discussion).
 #pragma once
 
 #include <array>
@@ -26,6 +28,7 @@ namespace talon::scene {
 enum class TaskKind {
   kGrasp,  ///< grasp the object at t_g
   kGate,   ///< cross the gate at t_g
+  kThrow,  ///< release the ball at t_g into the basket
 };
 
 /// The names of the task's condition entries after [start; end] ("gate.roll_rad", ...).
@@ -38,7 +41,11 @@ inline constexpr int kTaskEvents = 3;
 ///  - grasp: contact (both pads on the object around t_g), lift, complete;
 ///  - gate: crossed (the platform's centre passed the gate's plane inside the opening), clear
 ///    (crossed, and no part of the robot touched a bar), complete (clear, and the flight ended
-///    with nothing else touched, no crash or divergence).
+///    with nothing else touched, no crash or divergence);
+///  - throw: release (the ball left both pads after the gripper opened and never touched the
+///    robot again), entry (released, and the ball was wholly inside the basket), retention
+///    (entered, and still inside BasketSpec::retention_after_s after the release, the flight
+///    ended with nothing else touched, no crash or divergence).
 std::array<const char*, kTaskEvents> taskEventNames(TaskKind task);
 
 // Field lists: X(type, name, default, unit, range, doc); see talon/core/schema.h.
@@ -63,6 +70,35 @@ std::array<const char*, kTaskEvents> taskEventNames(TaskKind task);
 struct GateSpec {
   TALON_DECLARE_FIELDS(TALON_GATE_FIELDS)
   static const Schema<GateSpec>& schema();
+};
+
+/// The basket and the ball of the throw task. The basket is an open box standing on the
+/// ground (its floor plate and four walls), at center_W_m moved by the condition's offsets
+/// (entries 7 and 8: x and y, within +-offset_max_m). The ball starts held between the pads at
+/// the grasp point. The damping ratio of its contacts with the basket sets its bounce: a lone
+/// linear spring-damper's restitution is exp(-pi zeta / sqrt(1 - zeta^2)), 0.73 at zeta 0.1 (a
+/// tennis ball's on a hard floor); off the basket's floor plate the simulator measures 0.44
+/// (the ball sinks through the thin plate onto the ground's damped contact).
+#define TALON_BASKET_FIELDS(X)                                                                   \
+  X(Vec3, center_W_m, (Vec3(0.0, 0.0, 0.0)), "m", Range::finite(),                               \
+    "centre of the basket's bottom at zero offset, world frame (the origin of the local frame)") \
+  X(double, inner_m, 0.40, "m", Range::positive(), "inner width and depth (square)")             \
+  X(double, wall_height_m, 0.30, "m", Range::positive(), "wall height above the floor plate")    \
+  X(double, wall_m, 0.012, "m", Range::positive(), "wall and floor thickness")                   \
+  X(double, offset_max_m, 0.3, "m", Range::nonNegative(),                                        \
+    "the condition's basket offsets, x and y, lie within +- this")                               \
+  X(double, ball_radius_m, 0.033, "m", Range::positive(), "ball radius")                         \
+  X(double, ball_mass_kg, 0.058, "kg", Range::positive(), "ball mass")                           \
+  X(double, ball_friction, 0.8, "", Range::positive(), "ball Coulomb friction")                  \
+  X(double, ball_damping_ratio, 0.1, "", Range::closed(0.01, 1.0),                               \
+    "damping ratio of the ball's contacts with the basket (0.1: restitution 0.44 measured)")     \
+  X(double, entry_angle_min_deg, 45.0, "deg", Range::closed(0.0, 89.0),                          \
+    "the planner: the ball descends at least this steeply through the rim's plane")              \
+  X(double, retention_after_s, 2.0, "s", Range::positive(),                                      \
+    "retention is judged this long after the release")
+struct BasketSpec {
+  TALON_DECLARE_FIELDS(TALON_BASKET_FIELDS)
+  static const Schema<BasketSpec>& schema();
 };
 
 /// A box of half sizes @p half_m in its frame (centre @p center_W_m, axes the columns of
@@ -93,6 +129,30 @@ struct GatePose {
   }
 };
 
+/// The basket for one condition: its walls and floor, and where the planner aims the ball.
+struct BasketPose {
+  Vec3 center_W_m = Vec3::Zero();    ///< centre of the basket's bottom (the ground under it)
+  std::array<OrientedBox, 5> walls;  ///< the floor plate, then the walls at +x, -x, +y, -y
+  double floor_z_m = 0.0;            ///< top of the floor plate [m]
+  double rim_z_m = 0.0;              ///< top of the walls [m]
+  double inner_half_m = 0.0;         ///< half the inner width [m]
+  /// The ball's centre where its aim is judged: above the basket's centre with the ball's bottom
+  /// at the rim.
+  Vec3 aim(double ball_radius_m) const {
+    return Vec3(center_W_m.x(), center_W_m.y(), rim_z_m + ball_radius_m);
+  }
+  /// A ball of radius @p r centred at @p p_W lies wholly inside (below the rim, within the
+  /// walls, above the floor by @p slack_m at most below its resting height).
+  bool holds(const Vec3& p_W, double r, double slack_m = 1e-3) const {
+    const Vec3 q = p_W - center_W_m;
+    return std::abs(q.x()) <= inner_half_m - r + slack_m &&
+           std::abs(q.y()) <= inner_half_m - r + slack_m && p_W.z() <= rim_z_m - r + slack_m &&
+           p_W.z() >= floor_z_m + r - slack_m;
+  }
+};
+/// The basket of @p spec moved by (@p dx_m, @p dy_m): the one geometry of planner and simulator.
+BasketPose basketPose(const BasketSpec& spec, double dx_m, double dy_m);
+
 /// R_y(pitch) R_x(roll).
 Mat3 gateRotation(double roll_rad, double pitch_rad);
 /// The gate of @p spec at roll @p roll_rad and pitch @p pitch_rad: the one geometry the planner
@@ -103,5 +163,5 @@ GatePose gatePose(const GateSpec& spec, double roll_rad, double pitch_rad);
 
 template <>
 struct talon::EnumNames<talon::scene::TaskKind> {
-  static constexpr const char* names[] = {"grasp", "gate"};
+  static constexpr const char* names[] = {"grasp", "gate", "throw"};
 };

@@ -32,6 +32,12 @@ inline constexpr double kBelowPlateM = 0.12;
 /// The distance within which the gate's bars report how close the robot passes [m]
 /// (Outcome::gate_clearance_m; contacts without force until the surfaces touch).
 inline constexpr double kGateSensingM = 0.05;
+/// The ball's contacts with the basket are the linear spring-damper x'' = -omega^2 x -
+/// 2 zeta omega x' (MuJoCo's direct solref "-omega^2 -2 zeta omega"), zeta the scene's
+/// ball_damping_ratio, 1 / omega this many physics steps: the stiffest contact the step
+/// resolves (MuJoCo's own rule for time constants). MuJoCo's time-constant form would scale
+/// the stiffness by 1 / zeta^2, 100 x at zeta 0.1, and explode.
+inline constexpr double kBallContactSteps = 2.0;
 
 /// The whole-body reference, sampled at a fixed rate (the trajectory file's `samples`).
 using Reference = traj::SampledTrajectory;
@@ -51,8 +57,8 @@ struct SceneSample {
 /// Why a rollout failed: what happened, in the order a failure is named when several did
 /// (the first of time budget, diverged, crash, [gate hit,] robot collision, pad hit, pressed;
 /// then the task's own progress). docs/DECISIONS.md quotes the label definitions. The grasp's
-/// own failures are no contact .. pressed; the gate's, missed and hit gate; the rest are any
-/// task's.
+/// own failures are no contact .. pressed; the gate's, missed and hit gate; the throw's, not
+/// released, missed basket and bounced out; the rest are any task's.
 enum class Failure {
   kNone,
   kNoContact,         ///< both pads never on the object in the contact window, nothing moved
@@ -67,6 +73,9 @@ enum class Failure {
   kTimeBudget,        ///< the wall-time budget max_wall_s ran out
   kMissedGate,        ///< the platform's centre never passed the gate's plane inside the opening
   kHitGate,           ///< a robot part touched a bar of the gate
+  kNotReleased,       ///< the ball was not held at t_g, stuck to a pad, or touched the robot again
+  kMissedBasket,      ///< released, never wholly inside the basket
+  kBouncedOut,        ///< inside the basket, then out of it when retention was judged
   kNotFlown,          ///< the reference cannot be flown (referenceProblem): nothing was simulated
 };
 
@@ -87,6 +96,16 @@ inline constexpr int kContactEvent = 0, kLiftEvent = 1;
 /// anything was touched), clear (crossed, and no robot part ever touched a bar), complete (clear,
 /// nothing else touched, no crash or divergence to the end of the rollout).
 inline constexpr int kCrossedEvent = 0, kClearEvent = 1;
+/// The throw's: release (the ball held when the gripper opened at t_g, off both pads within
+/// kReleaseWindowS, and never touching the robot again), entry (released, and the ball wholly
+/// inside the basket at some time), retention (entered, and inside BasketSpec::retention_after_s
+/// after t_g, the flight ended with nothing else touched, no crash or divergence).
+inline constexpr int kReleaseEvent = 0, kEntryEvent = 1;
+/// How soon after the gripper opens the ball must be off both pads [s].
+inline constexpr double kReleaseWindowS = 0.2;
+/// The ball is off the robot once it has touched no robot part for this long [s] (the opening
+/// pads may brush it as they part).
+inline constexpr double kSeparationS = 0.03;
 
 /// The outcome of one rollout.
 struct Outcome {
@@ -117,8 +136,9 @@ struct Outcome {
 /// Indices into the generated model, resolved from its names once per model (a copy of the
 /// model keeps them).
 struct ModelIds {
-  int object_body = -1, object_geom = -1;   ///< the free box (-1: a task without one)
-  int gate_body = -1, gate_mocap = -1;      ///< the gate's mocap body and its index (-1: none)
+  int object_body = -1, object_geom = -1;  ///< the free box (-1: a task without one)
+  /// The mocap body the condition poses (the gate, the basket) and its mocap index (-1: none).
+  int task_body = -1, task_mocap = -1;
   int platform_body = -1, plate_body = -1;  ///< platform and delta end plate
   int platform_q = -1, platform_v = -1;     ///< qpos / qvel address of the platform's free joint
   int plate_q = -1, object_q = -1;          ///< qpos address of the plate's and object's joints
@@ -127,8 +147,8 @@ struct ModelIds {
   int finger_act[2] = {-1, -1};             ///< finger actuators (left, right)
   int finger_geom[2] = {-1, -1};            ///< finger pad geoms
   int finger_q[2] = {-1, -1};               ///< qpos address of the finger slides
-  /// Resolves every name; throws InternalError if the model lacks one (the object and the gate
-  /// are looked up when the model has them).
+  /// Resolves every name; throws InternalError if the model lacks one (the object, the gate and
+  /// the basket are looked up when the model has them).
   static ModelIds resolve(const mjModel_* model);
 };
 
@@ -192,8 +212,9 @@ namespace talon {
 template <>
 struct EnumNames<sim::Failure> {
   static constexpr const char* names[] = {
-      "none",          "no_contact",         "pushed_object",   "not_lifted", "dropped",
-      "pad_hit_table", "pressed_into_table", "robot_collision", "crash",      "diverged",
-      "time_budget",   "missed_gate",        "hit_gate",        "not_flown"};
+      "none",          "no_contact",         "pushed_object",   "not_lifted",   "dropped",
+      "pad_hit_table", "pressed_into_table", "robot_collision", "crash",        "diverged",
+      "time_budget",   "missed_gate",        "hit_gate",        "not_released", "missed_basket",
+      "bounced_out",   "not_flown"};
 };
 }  // namespace talon
