@@ -148,13 +148,32 @@ Json viewData(const planner::Pipeline& pipeline, const sim::SimSettings& sim,
   j["title"] = input.title;
   j["grasp_time"] = input.trajectory->reference.grasp_time_s;
   j["scene"] = planner::sceneJson(pipeline.scene());
-  j["robot"] = {{"arm_length_m", robot.rotors.arm_length_m},
-                {"rotor_radius_m", 0.5 * robot.rotors.arm_length_m},
-                {"body_radius_m", robot.delta.base_radius_m},
-                {"plate_radius_m", robot.delta.effector_radius_m},
-                {"finger_length_m", robot.delta.fingertip_below_grasp_m + 0.02},
-                {"finger_open_m", robot.gripper.open_m},
-                {"finger_closed_m", 0.5 * pipeline.scene().object.size_m.x()}};
+  // The task's: the boxes the condition places (the gate's bars, the basket) and the throw's
+  // ball (held until t_g, then flown).
+  const scene::Scene& scene = pipeline.scene();
+  j["task"] = enumName(scene.task);
+  j["events"] = Json::array();
+  for (const char* name : scene::taskEventNames(scene.task))
+    j["events"].push_back(name);
+  j["task_boxes"] = Json::array();
+  for (const scene::OrientedBox& b : scene.taskBoxes(input.trajectory->condition))
+    j["task_boxes"].push_back(
+        {{"center_W_m", {b.center_W_m.x(), b.center_W_m.y(), b.center_W_m.z()}},
+         {"axes_W",
+          {{b.R_W(0, 0), b.R_W(1, 0), b.R_W(2, 0)},
+           {b.R_W(0, 1), b.R_W(1, 1), b.R_W(2, 1)},
+           {b.R_W(0, 2), b.R_W(1, 2), b.R_W(2, 2)}}},
+         {"half_m", {b.half_m.x(), b.half_m.y(), b.half_m.z()}}});
+  if (scene.task == scene::TaskKind::kThrow) j["ball_radius_m"] = scene.basket.ball_radius_m;
+  j["robot"] = {
+      {"arm_length_m", robot.rotors.arm_length_m},
+      {"rotor_radius_m", 0.5 * robot.rotors.arm_length_m},
+      {"body_radius_m", robot.delta.base_radius_m},
+      {"plate_radius_m", robot.delta.effector_radius_m},
+      {"finger_length_m", robot.delta.fingertip_below_grasp_m + 0.02},
+      {"finger_open_m", robot.gripper.open_m},
+      {"finger_closed_m", scene.task == scene::TaskKind::kThrow ? scene.basket.ball_radius_m
+                                                                : 0.5 * scene.object.size_m.x()}};
   j["planned"] = trackJson(robot, plannedPoses(pipeline, *input.trajectory, sim));
   j["flown"] = input.rollout != nullptr
                    ? trackJson(robot, flownPoses(pipeline.scene(), *input.rollout, robot))
@@ -184,8 +203,9 @@ std::string rolloutMismatch(const traj::SampledTrajectory& reference,
   if (!(step >= kRolloutMinStepS) || !(step <= kRolloutMaxStepS))
     return fmt::format("its rows are {:.4f} s apart, outside [{}, {}] s", step, kRolloutMinStepS,
                        kRolloutMaxStepS);
+  // The grasp's object starts on its table (the throw's ball starts in the gripper).
   if (const double d = (log.front().object_W - scene.object.center_W_m).norm();
-      !(d <= kRolloutObjectStartM))
+      scene.hasObject() && !(d <= kRolloutObjectStartM))
     return fmt::format(
         "its object starts {:.3g} m from the scene's object (a rollout in another "
         "scene?)",

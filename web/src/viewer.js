@@ -57,6 +57,7 @@ const COLORS = {
   gripper: 0x22b14c,
   ee: 0x22b14c,
   graspMarker: 0xd4a017,
+  taskBox: 0xd9822b,
   plannedPath: 0x1f6feb,
   plannedEe: 0x7cc4ff,
   flownPath: 0xf28c28,
@@ -661,9 +662,24 @@ function main() {
   };
   (sceneSpec.tables || []).forEach((s, i) => addStatic(s, COLORS.table, MASK.table, `table ${i}`));
   (sceneSpec.obstacles || []).forEach((s, i) => addStatic(s, COLORS.obstacle, MASK.obstacle, `obstacle ${i}`));
+  // The boxes the condition places (the gate's bars, the basket): oriented boxes.
+  (data.task_boxes || []).forEach((b, i) => {
+    if (!isVec3(b.center_W_m) || !isVec3(b.half_m) || !Array.isArray(b.axes_W) || b.axes_W.length !== 3) {
+      console.warn(`talon viewer: task box ${i} is malformed, skipped`);
+      return;
+    }
+    const mesh = addStatic({ type: 'box', center_W_m: b.center_W_m, half_extents_m: b.half_m },
+      COLORS.taskBox, MASK.obstacle, `task box ${i}`);
+    if (!mesh) return;
+    const [x, y, z] = b.axes_W.map((a) => new THREE.Vector3(a[0], a[1], a[2]));
+    mesh.quaternion.setFromRotationMatrix(new THREE.Matrix4().makeBasis(x, y, z));
+  });
 
   // The object.
-  const objectSpec = sceneSpec.object || null;
+  // The grasp's object on its table, or the throw's ball where the gripper holds it at the start.
+  let objectSpec = sceneSpec.object || null;
+  if (!objectSpec && data.ball_radius_m > 0 && planned.ee && planned.ee.length > 0)
+    objectSpec = { type: 'sphere', center_W_m: planned.ee[0], radius_m: data.ball_radius_m };
   let objectMesh = null;
   if (objectSpec) {
     objectMesh = addStatic(objectSpec, COLORS.object, MASK.object, 'object');
@@ -876,7 +892,8 @@ function main() {
     const o = data.outcome;
     if (o && typeof o === 'object') {
       const mark = (k) => `${k} ${o[k] ? '\u2713' : '\u2717'}`;
-      parts.push(['contact', 'lift', 'complete'].map(mark).join('  '));
+      const events = Array.isArray(data.events) ? data.events : ['contact', 'lift', 'complete'];
+      parts.push(events.map(mark).join('  '));
       if (o.failure && o.failure !== 'none') parts.push(`failure: ${o.failure}`);
     }
     status.textContent = parts.join(' \u00b7 ');
