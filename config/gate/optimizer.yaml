@@ -36,6 +36,11 @@ gate:  # the gate task's terms
   orientation_weight: 300  # [s^4/m^2] on ||f - ||f|| z_G||^2 at t_g, f the thrust per unit mass, z_G the short axis; >= 0
   clearance_weight: 100000  # [1/m] on (radius + margin) - distance of each collision sphere to each bar [m]; >= 0
   margin_m: 0.015  # [m] clearance the optimizer keeps from the bars (the opening leaves 4 cm on each side); >= 0
+basket:  # the throw task's terms
+  landing_weight: 100000  # [1/m^2] on the horizontal distance of the ball's rim-plane crossing to the aim; >= 0
+  entry_weight: 1000  # [s^2/m^2] on tan(entry angle min) |v_xy| - |v_z| at the rim plane, when positive; >= 0
+  clearance_weight: 100000  # [1/m] on (radius + margin) - distance of each collision sphere to the basket [m]; >= 0
+  margin_m: 0.03  # [m] clearance the optimizer keeps from the basket; >= 0
 lbfgs:  # solver parameters
   memory: 16  # number of correction pairs; [3, 64]
   max_iterations: 300  # tau_iter, the iteration limit of one call (plan, deployment, Online Evolution, labels, evaluations); >= 1
