@@ -24,7 +24,8 @@ def main():
         d = json.load(f)
     heads = d["test"]["heads"]
     fig, ax = plt.subplots(1, 4, figsize=(17, 4))
-    for a, name in zip(ax[:3], ["contact", "lift", "complete"]):
+    # The task's three events, in the report's order (grasp: contact, lift, complete).
+    for a, name in zip(ax[:3], list(heads)[:3]):
         h = heads[name]
         bins = [b for b in h["reliability"] if b["count"] > 0]
         a.plot([0, 1], [0, 1], "k--", lw=1, label="perfect calibration")
