@@ -188,14 +188,22 @@ nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes, 
     const Interval ci = wilson(x, n);
     return nlohmann::ordered_json{{"rate", x / d}, {"ci", {ci.lo, ci.hi}}};
   };
+  // The task's events name the first two rates (the grasp's contact and lift); the third is
+  // "complete", the task's success, under every task.
+  const scene::TaskKind task = n > 0 && !scenes[0].candidates.empty()
+                                   ? scenes[0].candidates[0].outcome.task
+                                   : scene::TaskKind::kGrasp;
+  const auto events = scene::taskEventNames(task);
   return {{"scenes", n},
           {"seed", seed},
           {"tau_eac", tau},
+          {"task", enumName(task)},
+          {"events", {events[0], events[1], events[2]}},
           {"rules", rules},
           {"eac_deployed",
            {{"pass", rate(pass)},
-            {"contact", rate(contact)},
-            {"lift", rate(lift)},
+            {events[0], rate(contact)},
+            {events[1], rate(lift)},
             {"complete", rate(complete)},
             {"recovered_vs_online", recovered},
             {"recovered_online_analytical", rec_analytical},
@@ -206,7 +214,7 @@ nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes, 
              {{"analytical", eac_analytical},
               {"rejected_all", eac_rejected},
               {"physical", eac_physical}}},
-            {"paper",
+            {"paper_grasp",
              {{"complete_percent", 99.06},
               {"online_complete_percent", 96.26},
               {"recovered", 149},
@@ -238,16 +246,18 @@ std::string selectionMarkdown(const nlohmann::ordered_json& j) {
                        100 * e[k]["ci"][0].get<double>(), 100 * e[k]["ci"][1].get<double>());
   };
   md += fmt::format(
-      "\nEAC deployed (Q1 column): pass {}, contact {}, lift {}, complete {}; against Online: {} "
+      "\nEAC deployed: pass {}, {} {}, {} {}, complete ({}) {}; against Online: {} "
       "recovered ({} from an Online analytical failure, {} from a physical one), {} harmed. "
       "Failures left: Online {} analytical + {} physical; EAC {} analytical + {} with no "
       "candidate reaching tau_EAC + {} physical.\n",
-      pct("pass"), pct("contact"), pct("lift"), pct("complete"),
-      e["recovered_vs_online"].get<int>(), e["recovered_online_analytical"].get<int>(),
-      e["recovered_online_physical"].get<int>(), e["harmed_vs_online"].get<int>(),
-      e["online_failures"]["analytical"].get<int>(), e["online_failures"]["physical"].get<int>(),
-      e["eac_failures"]["analytical"].get<int>(), e["eac_failures"]["rejected_all"].get<int>(),
-      e["eac_failures"]["physical"].get<int>());
+      pct("pass"), j["events"][0].get<std::string>(),
+      pct(j["events"][0].get<std::string>().c_str()), j["events"][1].get<std::string>(),
+      pct(j["events"][1].get<std::string>().c_str()), j["events"][2].get<std::string>(),
+      pct("complete"), e["recovered_vs_online"].get<int>(),
+      e["recovered_online_analytical"].get<int>(), e["recovered_online_physical"].get<int>(),
+      e["harmed_vs_online"].get<int>(), e["online_failures"]["analytical"].get<int>(),
+      e["online_failures"]["physical"].get<int>(), e["eac_failures"]["analytical"].get<int>(),
+      e["eac_failures"]["rejected_all"].get<int>(), e["eac_failures"]["physical"].get<int>());
   return md;
 }
 
