@@ -33,6 +33,7 @@ std::vector<SelectionScene> runSelection(const deploy::Session& session, int sce
             cand.objective = a.plan.optimization.objective;
             cand.score = a.critic.score;
             cand.solve_ms = a.plan.timings.solve_ms;
+            cand.iterations = a.plan.optimization.iterations;
             cand.critic_ms = a.critic_ms;
             cand.outcome = session.fly(c, a.plan.optimization.z, k, deploy::kDecided);
           }
@@ -89,6 +90,14 @@ int chosen(int rule, const SelectionScene& s, int* calls) {
   }
 }
 
+// Optimizer iterations of the first @p calls candidates (the calls a rule used).
+int iterationsOf(const SelectionScene& s, int calls) {
+  int total = 0;
+  for (int i = 0; i < calls && i < static_cast<int>(s.candidates.size()); ++i)
+    total += s.candidates[i].iterations;
+  return total;
+}
+
 double planningMs(int rule, const SelectionScene& s, int calls) {
   double ms = s.prior_ms;
   for (int i = 0; i < calls && i < static_cast<int>(s.candidates.size()); ++i)
@@ -104,13 +113,14 @@ nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes, 
   std::vector<std::vector<int>> pick(5, std::vector<int>(n, -1));
   for (int r = 0; r < 5; ++r) {
     int complete = 0;
-    double calls_sum = 0.0;
+    double calls_sum = 0.0, iterations_sum = 0.0;
     std::vector<double> ms;
     for (int k = 0; k < n; ++k) {
       int calls = 0;
       pick[r][k] = chosen(r, scenes[k], &calls);
       if (pick[r][k] >= 0) complete += scenes[k].candidates[pick[r][k]].outcome.complete();
       calls_sum += calls;
+      iterations_sum += iterationsOf(scenes[k], calls);
       ms.push_back(planningMs(r, scenes[k], calls));
     }
     int recovered = 0, harmed = 0;  // against the Online nominal, scene by scene
@@ -128,6 +138,7 @@ nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes, 
                      {"complete", static_cast<double>(complete) / std::max(1, n)},
                      {"complete_ci", {ci.lo, ci.hi}},
                      {"mean_calls", calls_sum / std::max(1, n)},
+                     {"mean_iterations", iterations_sum / std::max(1, n)},
                      {"mean_planning_ms", mean_ms},
                      {"p90_planning_ms", percentile(ms, 0.9)},
                      {"recovered_vs_online", recovered},
@@ -177,6 +188,7 @@ nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes, 
                        {"complete", c.outcome.complete()},
                        {"failure", sim::failureName(c.outcome.failure)},
                        {"solve_ms", c.solve_ms},
+                       {"iterations", c.iterations},
                        {"critic_ms", c.critic_ms}});
     per_scene.push_back({{"index", s.index},
                          {"deployed", s.deployed},
@@ -240,6 +252,14 @@ std::string selectionMarkdown(const nlohmann::ordered_json& j) {
         r["mean_calls"].get<double>(), r["mean_planning_ms"].get<double>(),
         r["p90_planning_ms"].get<double>(), r["paper_complete_percent"].get<double>(),
         r["paper_calls"].get<double>());
+  md += "\nMean optimizer iterations per scene, over the calls each rule used:";
+  const char* separator = " ";
+  for (const auto& r : j["rules"]) {
+    md += fmt::format("{}{} {:.1f}", separator, r["rule"].get<std::string>(),
+                      r["mean_iterations"].get<double>());
+    separator = "; ";
+  }
+  md += ".\n";
   const auto& e = j["eac_deployed"];
   auto pct = [&](const char* k) {
     return fmt::format("{:.2f} % [{:.2f}, {:.2f}]", 100 * e[k]["rate"].get<double>(),

@@ -27,6 +27,7 @@ struct SelectionCandidate {
   bool planned = false, passed = false;
   double objective = 0.0, score = 0.0;
   double solve_ms = 0.0, critic_ms = 0.0;
+  int iterations = 0;  ///< optimizer iterations of its call
   sim::Outcome outcome;
 };
 
