@@ -697,18 +697,23 @@ class Rollout {
     return out_;
   }
 
+  // The failures of any task, named first in this order: the time budget, divergence, a crash
+  // (kNone when none happened).
+  Failure anyTaskFailure() const {
+    if (timed_out_) return Failure::kTimeBudget;
+    if (diverged_) return Failure::kDiverged;
+    if (crashed_) return Failure::kCrash;
+    return Failure::kNone;
+  }
+
   // The gate's events (kCrossedEvent, kClearEvent) and its failure.
   void finishGate() {
     const bool clear = crossed_ && !task_hit_;
     const bool complete =
         clear && !crashed_ && !diverged_ && !collided_ && !pad_hit_ && !timed_out_;
     out_.events = {crossed_, clear, complete};
-    if (timed_out_)
-      out_.failure = Failure::kTimeBudget;
-    else if (diverged_)
-      out_.failure = Failure::kDiverged;
-    else if (crashed_)
-      out_.failure = Failure::kCrash;
+    if (const Failure any = anyTaskFailure(); any != Failure::kNone)
+      out_.failure = any;
     else if (task_hit_)
       out_.failure = Failure::kHitGate;
     else if (collided_ || pad_hit_)
@@ -730,12 +735,8 @@ class Rollout {
     const bool retention =
         entry && judged_ && retained_ && !crashed_ && !diverged_ && !collided && !timed_out_;
     out_.events = {release, entry, retention};
-    if (timed_out_)
-      out_.failure = Failure::kTimeBudget;
-    else if (diverged_)
-      out_.failure = Failure::kDiverged;
-    else if (crashed_)
-      out_.failure = Failure::kCrash;
+    if (const Failure any = anyTaskFailure(); any != Failure::kNone)
+      out_.failure = any;
     else if (collided)
       out_.failure = Failure::kRobotCollision;
     else if (!release)
@@ -762,12 +763,8 @@ class Rollout {
                           !pressed_ && !timed_out_;
     out_.events = {contact, lift, complete};
     const double displaced = (object_end - object0_).norm();
-    if (timed_out_)
-      out_.failure = Failure::kTimeBudget;
-    else if (diverged_)
-      out_.failure = Failure::kDiverged;
-    else if (crashed_)
-      out_.failure = Failure::kCrash;
+    if (const Failure any = anyTaskFailure(); any != Failure::kNone)
+      out_.failure = any;
     else if (collided_)
       out_.failure = Failure::kRobotCollision;
     else if (pad_hit_)

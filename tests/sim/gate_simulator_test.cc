@@ -9,6 +9,7 @@
 #include <cmath>
 #include <string>
 
+#include "rest_to_rest.h"
 #include "talon/core/error.h"
 #include "talon/core/rng.h"
 #include "talon/deploy/session.h"
@@ -32,22 +33,8 @@ class GateSimulatorTest : public ::testing::Test {
   /// A rest-to-rest flight from @p a to @p b (world) over @p seconds (a cosine profile in time),
   /// the arm at home.
   static Reference straight(const Vec3& a, const Vec3& b, double seconds) {
-    Reference r;
-    r.rate_hz = session_->referenceRateHz();
-    const int n = static_cast<int>(seconds * r.rate_hz);
-    const double w = M_PI / seconds;
-    for (int k = 0; k <= n; ++k) {
-      const double t = k / r.rate_hz;
-      const Vec3 d = b - a;
-      r.p_b.push_back(a + (0.5 - 0.5 * std::cos(w * t)) * d);
-      r.v_b.push_back(0.5 * w * std::sin(w * t) * d);
-      r.a_b.push_back(0.5 * w * w * std::cos(w * t) * d);
-      r.j_b.push_back(-0.5 * w * w * w * std::sin(w * t) * d);
-      r.p_D.push_back(robot().delta.home_D_m);
-      r.v_D.push_back(Vec3::Zero());
-    }
-    r.grasp_time_s = 0.5 * seconds;
-    return r;
+    return test::restToRest(a, b, seconds, session_->referenceRateHz(), robot().delta.home_D_m,
+                            0.5 * seconds);
   }
   /// A flight along the gate's normal through @p through (world), 1.5 m each side.
   static Reference along(const scene::GatePose& gate, const Vec3& through) {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "rest_to_rest.h"
 #include "talon/core/error.h"
 #include "talon/deploy/session.h"
 #include "talon/sim/report.h"
@@ -30,22 +31,8 @@ class ThrowSimulatorTest : public ::testing::Test {
   /// From @p a to @p b (platform, world) over @p seconds, a cosine profile in time, the arm at
   /// home, the gripper opening at @p release_s.
   static Reference straight(const Vec3& a, const Vec3& b, double seconds, double release_s) {
-    Reference r;
-    r.rate_hz = session_->referenceRateHz();
-    const int n = static_cast<int>(seconds * r.rate_hz);
-    const double w = M_PI / seconds;
-    const Vec3 d = b - a;
-    for (int k = 0; k <= n; ++k) {
-      const double t = k / r.rate_hz;
-      r.p_b.push_back(a + (0.5 - 0.5 * std::cos(w * t)) * d);
-      r.v_b.push_back(0.5 * w * std::sin(w * t) * d);
-      r.a_b.push_back(0.5 * w * w * std::cos(w * t) * d);
-      r.j_b.push_back(-0.5 * w * w * w * std::sin(w * t) * d);
-      r.p_D.push_back(robot().delta.home_D_m);
-      r.v_D.push_back(Vec3::Zero());
-    }
-    r.grasp_time_s = release_s;
-    return r;
+    return test::restToRest(a, b, seconds, session_->referenceRateHz(), robot().delta.home_D_m,
+                            release_s);
   }
   /// The platform position that holds the ball at @p ball_W (level, arm at home).
   static Vec3 platformFor(const Vec3& ball_W) {
