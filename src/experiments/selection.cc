@@ -201,10 +201,12 @@ nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes, 
     return nlohmann::ordered_json{{"rate", x / d}, {"ci", {ci.lo, ci.hi}}};
   };
   // The task's events name the first two rates (the grasp's contact and lift); the third is
-  // "complete", the task's success, under every task.
-  const scene::TaskKind task = n > 0 && !scenes[0].candidates.empty()
-                                   ? scenes[0].candidates[0].outcome.task
-                                   : scene::TaskKind::kGrasp;
+  // "complete", the task's success, under every task. A planned candidate's outcome names the
+  // task (one never planned keeps the outcome's default).
+  scene::TaskKind task = scene::TaskKind::kGrasp;
+  for (const SelectionScene& s : scenes)
+    for (const SelectionCandidate& c : s.candidates)
+      if (c.planned) task = c.outcome.task;
   const auto events = scene::taskEventNames(task);
   return {{"scenes", n},
           {"seed", seed},
