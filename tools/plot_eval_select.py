@@ -22,7 +22,8 @@ def main():
     ours = np.array([100 * r["complete"] for r in rules])
     lo = ours - np.array([100 * r["complete_ci"][0] for r in rules])
     hi = np.array([100 * r["complete_ci"][1] for r in rules]) - ours
-    paper = np.array([r["paper_complete_percent"] for r in rules])
+    paper = np.array([np.nan if r["paper_complete_percent"] is None else r["paper_complete_percent"]
+                      for r in rules], dtype=float)
     x = np.arange(len(rules))
     fig, ax = plt.subplots(1, 2, figsize=(13, 4.5))
     ax[0].bar(x - 0.2, ours, 0.4, yerr=[lo, hi], capsize=4, label="Talon (95 % interval)")

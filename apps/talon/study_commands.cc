@@ -11,6 +11,7 @@
 #include "talon/core/parallel.h"
 #include "talon/core/paths.h"
 #include "talon/experiments/bench.h"
+#include "talon/experiments/cross_task.h"
 #include "talon/experiments/execution.h"
 #include "talon/experiments/reproduce.h"
 #include "talon/train/mpi.h"
@@ -175,6 +176,32 @@ void registerEval(CLI::App& app) {
   eb->add_option("--offline", b->offline, "Offline prior");
 }
 
+void registerCrossTask(CLI::App* exp) {
+  auto files = std::make_shared<experiments::CrossTaskFiles>();
+  auto out = std::make_shared<std::string>("out/cross_task.json");
+  CLI::App* c = exp->add_subcommand(
+      "cross-task",
+      "The paper's cross-task table from the records of eval init --task gate --fly, eval init "
+      "--task throw --fly and eval select --task throw");
+  c->add_option("--gate", files->gate_init, "eval init --task gate record (JSON)")->required();
+  c->add_option("--throw", files->throw_init, "eval init --task throw --fly record (JSON)")
+      ->required();
+  c->add_option("--select", files->throw_select, "eval select --task throw record (JSON)")
+      ->required();
+  c->add_option("--out", *out, "Output: OUT.json, and OUT.md and OUT.png beside it");
+  c->callback([files, out] {
+    const experiments::EvaluationFiles written =
+        experiments::evaluationFiles(*out, {{"--gate", files->gate_init},
+                                            {"--throw", files->throw_init},
+                                            {"--select", files->throw_select}});
+    experiments::Evaluation e = experiments::evalCrossTask(*files);
+    e.json["command"] = invocation();
+    experiments::writeEvaluation(written, e);
+    std::cout << e.markdown << "wrote " << written.json << ", " << written.markdown << ", "
+              << written.figure << "\n";
+  });
+}
+
 void registerExperiments(CLI::App& app) {
   CLI::App* exp = app.add_subcommand("experiment", "The paper's experiments");
   exp->require_subcommand(1);
@@ -217,6 +244,7 @@ void registerExperiments(CLI::App& app) {
   wp->add_option("--counts", w->counts, "Comma-separated odd counts of intermediate waypoints")
       ->check(inputCheck([](const std::string& t) { parseIntegerList(t, "--counts", 1, 31); },
                          "odd counts"));  // refused before the folder is made
+  registerCrossTask(exp);
 }
 
 void registerBench(CLI::App& app) {

@@ -42,4 +42,19 @@ MeanInterval meanInterval(const std::vector<double>& values) {
   return m;
 }
 
+MeanInterval pairedRateDifference(int only_b, int only_a, int n) {
+  MeanInterval m;
+  m.n = n;
+  if (n <= 0) {
+    m.mean = std::nan("");
+    m.ci95 = {m.mean, m.mean};
+    return m;
+  }
+  m.mean = static_cast<double>(only_b - only_a) / n;
+  const double variance = std::max(0.0, (only_b + only_a - n * m.mean * m.mean) / n) / n;
+  const double half = 1.96 * std::sqrt(variance);
+  m.ci95 = {m.mean - half, m.mean + half};
+  return m;
+}
+
 }  // namespace talon

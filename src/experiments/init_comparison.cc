@@ -182,6 +182,7 @@ const std::map<std::string, std::pair<double, double>> kPaperQ1 = {
 nlohmann::ordered_json comparisonJson(const InitComparison& c, std::uint64_t seed, double tau_J) {
   nlohmann::ordered_json out{{"conditions", c.summaries.empty() ? 0 : c.summaries[0].conditions},
                              {"seed", seed},
+                             {"task", enumName(c.task)},
                              {"tau_J", tau_J}};
   for (std::size_t i = 0; i < c.methods.size(); ++i) {
     nlohmann::ordered_json m = planner::summaryJson(c.summaries[i]);

@@ -20,12 +20,17 @@
 #include "talon/core/file_io.h"
 #include "talon/core/parse.h"
 #include "talon/core/paths.h"
+#include "talon/experiments/cross_task.h"
 
 namespace talon::experiments {
 
 namespace {
 namespace fs = std::filesystem;
 
+// The experiments the cross-task table is composed from, in evalCrossTask's order, and its
+// figure (relative to OUT).
+const char* const kCrossTask[] = {"gate", "throw", "throw-select"};
+const std::string kCrossTaskFigure = "cross-task/cross_task.png";
 }  // namespace
 
 std::vector<Experiment> reproduceExperiments(Scale scale, const std::string& out, int jobs) {
@@ -93,6 +98,32 @@ std::vector<Experiment> reproduceExperiments(Scale scale, const std::string& out
        "waypoints/waypoints.md",
        "waypoints/waypoints.png",
        {}},
+      // The cross-task study (the paper's Discussion): the table is composed from these three
+      // after they are done (kCrossTask).
+      {"gate",
+       "Cross-task: the Tilted Gate (Heuristic / Offline / Online, flown)",
+       with({"eval", "init", "--task", "gate", "--fly", "--conditions", scenes, "--seed", "900",
+             "--out", d + "gate/eval_init.json"},
+            true),
+       "gate/eval_init.md",
+       "gate/eval_init.png",
+       {"gate/prior-offline.safetensors", "gate/prior-online.safetensors"}},
+      {"throw",
+       "Cross-task: the Throw (Heuristic / Offline / Online, flown)",
+       with({"eval", "init", "--task", "throw", "--fly", "--conditions", scenes, "--seed", "900",
+             "--out", d + "throw/eval_init.json"},
+            true),
+       "throw/eval_init.md",
+       "throw/eval_init.png",
+       {"throw/prior-offline.safetensors", "throw/prior-online.safetensors"}},
+      {"throw-select",
+       "Cross-task: the Throw, Online against EAC deployed",
+       with({"eval", "select", "--task", "throw", "--conditions", scenes, "--seed", "900", "--out",
+             d + "throw-select/eval_select.json"},
+            true),
+       "throw-select/eval_select.md",
+       "throw-select/eval_select.png",
+       {"throw/prior-online.safetensors", "throw/critic.safetensors"}},
   };
 }
 
@@ -211,9 +242,36 @@ std::string demoted(const std::string& md) {
   return out;
 }
 
+// Composes the cross-task table when its three experiments are among the finished @p ex:
+// writes OUT/cross-task/cross_task.{json,md,png} and returns its section without the figure
+// link ("" when an experiment is not finished; the reason when it cannot be composed).
+std::string composeCrossTask(const ReproduceOptions& o, const std::vector<Experiment>& ex) {
+  std::vector<std::string> json;
+  for (const char* name : kCrossTask) {
+    const auto it =
+        std::find_if(ex.begin(), ex.end(), [&](const Experiment& e) { return e.name == name; });
+    if (it == ex.end()) return "";
+    json.push_back((fs::path(o.out) / it->report).replace_extension(".json").string());
+  }
+  const std::string out = (fs::path(o.out) / kCrossTaskFigure).replace_extension(".json").string();
+  try {
+    const Evaluation e = evalCrossTask({json[0], json[1], json[2]});
+    writeEvaluation(evaluationFiles(out, {}), e);
+    return fmt::format(
+        "\n### Cross-task table (the paper's Discussion, from the gate, throw and throw-select "
+        "experiments)\n\n```sh\ntalon experiment cross-task --gate {} --throw {} --select {} "
+        "--out {}\n```\n\n{}",
+        json[0], json[1], json[2], out, demoted(e.markdown));
+  } catch (const std::exception& error) {
+    return fmt::format("\n### Cross-task table\n\n(not composed: {})\n", error.what());
+  }
+}
+
 // The Markdown of every finished experiment, figures linked relative to @p figures_prefix.
+// @p cross_task is composeCrossTask's section, followed by its figure when it has one.
 std::string resultsMarkdown(const ReproduceOptions& o, const std::vector<Experiment>& ex,
-                            const std::vector<double>& wall, const std::string& figures_prefix) {
+                            const std::vector<double>& wall, const std::string& cross_task,
+                            const std::string& figures_prefix) {
   double total = 0.0;
   for (double w : wall)
     total += w;
@@ -231,6 +289,10 @@ std::string resultsMarkdown(const ReproduceOptions& o, const std::vector<Experim
     md += fmt::format("\n![{}]({}{})\n", ex[i].name, figures_prefix,
                       figures_prefix.empty() ? ex[i].figure : ex[i].name + ".png");
   }
+  md += cross_task;
+  if (!cross_task.empty() && fs::exists(fs::path(o.out) / kCrossTaskFigure))
+    md += fmt::format("\n![cross-task]({}{})\n", figures_prefix,
+                      figures_prefix.empty() ? kCrossTaskFigure : std::string("cross-task.png"));
   return md;
 }
 
@@ -239,7 +301,7 @@ constexpr const char* kBegin =
 constexpr const char* kEnd = "<!-- talon reproduce: end -->";
 
 void updateDoc(const ReproduceOptions& o, const std::vector<Experiment>& ex,
-               const std::vector<double>& wall) {
+               const std::vector<double>& wall, const std::string& cross_task) {
   const fs::path doc = o.update_doc;
   const fs::path figures =
       doc.parent_path() / "figures" / (std::string("reproduce-") + enumName(o.scale));
@@ -249,9 +311,13 @@ void updateDoc(const ReproduceOptions& o, const std::vector<Experiment>& ex,
     if (fs::exists(png))
       fs::copy_file(png, figures / (e.name + ".png"), fs::copy_options::overwrite_existing);
   }
+  if (fs::exists(fs::path(o.out) / kCrossTaskFigure))
+    fs::copy_file(fs::path(o.out) / kCrossTaskFigure, figures / "cross-task.png",
+                  fs::copy_options::overwrite_existing);
   const std::string block =
       std::string(kBegin) + "\n" +
-      resultsMarkdown(o, ex, wall, std::string("figures/reproduce-") + enumName(o.scale) + "/") +
+      resultsMarkdown(o, ex, wall, cross_task,
+                      std::string("figures/reproduce-") + enumName(o.scale) + "/") +
       kEnd + "\n";
   std::string text = fs::exists(doc) ? readFile(doc.string()) : std::string("# Results\n\n");
   const std::size_t a = text.find(kBegin), b = text.find(kEnd);
@@ -362,8 +428,10 @@ ReproduceStatus runReproduce(const ReproduceOptions& o, const learn::Partition& 
       finished_wall.push_back(w);
     }
   }
-  writeFileAtomic(o.out + "/RESULTS.md", resultsMarkdown(o, finished, finished_wall, ""));
-  if (!o.update_doc.empty()) updateDoc(o, finished, finished_wall);
+  const std::string cross_task = composeCrossTask(o, finished);
+  writeFileAtomic(o.out + "/RESULTS.md",
+                  resultsMarkdown(o, finished, finished_wall, cross_task, ""));
+  if (!o.update_doc.empty()) updateDoc(o, finished, finished_wall, cross_task);
   note(fmt::format(
       "all {} experiments done ({:.1f} min this run) -> {}/RESULTS.md{}", ex.size(),
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 60.0, o.out,

@@ -4,6 +4,7 @@
 
 #include "talon/core/parallel.h"
 #include "talon/core/statistics.h"
+#include "talon/experiments/cross_task.h"
 #include "talon/experiments/execution.h"
 #include "talon/planner/trajectory_file.h"
 
@@ -47,7 +48,7 @@ std::vector<SelectionScene> runSelection(const deploy::Session& session, int sce
 namespace {
 struct Rule {
   const char* name;
-  double paper;  // complete [%], the paper's table
+  double paper;  // complete [%], the paper's Q2 table (the grasp)
   double paper_calls;
 };
 constexpr Rule kRules[] = {{"Online mean", 95.74, 1.0},
@@ -55,6 +56,34 @@ constexpr Rule kRules[] = {{"Online mean", 95.74, 1.0},
                            {"EAC fixed K4", 99.34, 4.0},
                            {"EAC deployed", 99.18, 1.13},
                            {"Oracle K4", 99.60, 4.0}};
+
+// The paper's complete rate [%] and calls of rule @p r under @p task (null where the paper has
+// no number: its Q2 table is the grasp's; the throw's are the cross-task table's Online and EAC
+// rows, whose calls it does not give).
+std::pair<nlohmann::ordered_json, nlohmann::ordered_json> paperOfRule(int r, scene::TaskKind task) {
+  if (task == scene::TaskKind::kGrasp) return {kRules[r].paper, kRules[r].paper_calls};
+  if (task == scene::TaskKind::kThrow && (r == 0 || r == 3))
+    return {paperCrossTaskRow(r == 0 ? "online" : "eac")->throw_success_percent,
+            r == 0 ? nlohmann::ordered_json(1.0) : nlohmann::ordered_json()};
+  return {nullptr, nullptr};
+}
+
+// The paper's EAC-deployed numbers under @p task (its Q1 EAC column for the grasp, the
+// cross-task table's for the throw; none for another task).
+nlohmann::ordered_json paperOfDeployed(scene::TaskKind task) {
+  if (task == scene::TaskKind::kGrasp)
+    return {{"complete_percent", 99.06},
+            {"online_complete_percent", 96.26},
+            {"recovered", 149},
+            {"harmed", 9},
+            {"mean_calls", 1.1258}};
+  if (task == scene::TaskKind::kThrow)
+    return {{"complete_percent", paperCrossTaskRow("eac")->throw_success_percent},
+            {"online_complete_percent", paperCrossTaskRow("online")->throw_success_percent},
+            {"mean_iterations", paperCrossTaskRow("eac")->throw_iterations},
+            {"online_mean_iterations", paperCrossTaskRow("online")->throw_iterations}};
+  return nullptr;
+}
 
 // The candidate rule r executes in scene s (-1: none) and its calls.
 int chosen(int rule, const SelectionScene& s, int* calls) {
@@ -107,7 +136,7 @@ double planningMs(int rule, const SelectionScene& s, int calls) {
 }  // namespace
 
 nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes, std::uint64_t seed,
-                                     double tau) {
+                                     double tau, scene::TaskKind task) {
   const int n = static_cast<int>(scenes.size());
   nlohmann::ordered_json rules = nlohmann::ordered_json::array();
   std::vector<std::vector<int>> pick(5, std::vector<int>(n, -1));
@@ -143,8 +172,8 @@ nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes, 
                      {"p90_planning_ms", percentile(ms, 0.9)},
                      {"recovered_vs_online", recovered},
                      {"harmed_vs_online", harmed},
-                     {"paper_complete_percent", kRules[r].paper},
-                     {"paper_calls", kRules[r].paper_calls}});
+                     {"paper_complete_percent", paperOfRule(r, task).first},
+                     {"paper_calls", paperOfRule(r, task).second}});
   }
   // Q1: EAC deployed against Online, scene by scene.
   int pass = 0, contact = 0, lift = 0, complete = 0, recovered = 0, harmed = 0;
@@ -201,12 +230,7 @@ nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes, 
     return nlohmann::ordered_json{{"rate", x / d}, {"ci", {ci.lo, ci.hi}}};
   };
   // The task's events name the first two rates (the grasp's contact and lift); the third is
-  // "complete", the task's success, under every task. A planned candidate's outcome names the
-  // task (one never planned keeps the outcome's default).
-  scene::TaskKind task = scene::TaskKind::kGrasp;
-  for (const SelectionScene& s : scenes)
-    for (const SelectionCandidate& c : s.candidates)
-      if (c.planned) task = c.outcome.task;
+  // "complete", the task's success, under every task.
   const auto events = scene::taskEventNames(task);
   return {{"scenes", n},
           {"seed", seed},
@@ -228,14 +252,15 @@ nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes, 
              {{"analytical", eac_analytical},
               {"rejected_all", eac_rejected},
               {"physical", eac_physical}}},
-            {"paper_grasp",
-             {{"complete_percent", 99.06},
-              {"online_complete_percent", 96.26},
-              {"recovered", 149},
-              {"harmed", 9},
-              {"mean_calls", 1.1258}}}}},
+            {"paper", paperOfDeployed(task)}}},
           {"per_scene", per_scene}};
 }
+
+namespace {
+std::string paperNumber(const nlohmann::ordered_json& v, const char* format) {
+  return v.is_number() ? fmt::format(format, v.get<double>()) : std::string("-");
+}
+}  // namespace
 
 std::string selectionMarkdown(const nlohmann::ordered_json& j) {
   std::string md = fmt::format(
@@ -246,14 +271,13 @@ std::string selectionMarkdown(const nlohmann::ordered_json& j) {
       j["scenes"].get<int>(), j["seed"].get<std::uint64_t>(), j["tau_eac"].get<double>());
   for (const auto& r : j["rules"])
     md += fmt::format(
-        "| {} | {:.2f} % | [{:.2f}, {:.2f}] | {} / {} | {:.3f} | {:.2f} / {:.2f} | {:.2f} % / "
-        "{:.2f} |\n",
+        "| {} | {:.2f} % | [{:.2f}, {:.2f}] | {} / {} | {:.3f} | {:.2f} / {:.2f} | {} / {} |\n",
         r["rule"].get<std::string>(), 100 * r["complete"].get<double>(),
         100 * r["complete_ci"][0].get<double>(), 100 * r["complete_ci"][1].get<double>(),
         r["recovered_vs_online"].get<int>(), r["harmed_vs_online"].get<int>(),
         r["mean_calls"].get<double>(), r["mean_planning_ms"].get<double>(),
-        r["p90_planning_ms"].get<double>(), r["paper_complete_percent"].get<double>(),
-        r["paper_calls"].get<double>());
+        r["p90_planning_ms"].get<double>(), paperNumber(r["paper_complete_percent"], "{:.2f} %"),
+        paperNumber(r["paper_calls"], "{:.2f}"));
   md += "\nMean optimizer iterations per scene, over the calls each rule used:";
   const char* separator = " ";
   for (const auto& r : j["rules"]) {

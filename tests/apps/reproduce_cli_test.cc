@@ -149,4 +149,33 @@ TEST(ReproduceCli, SkipsFinishedExperimentsAndRerunsChangedOnes) {
   EXPECT_EQ(scale.exit_code, 2) << scale.out;
 }
 
+TEST(ReproduceCli, ListsTheCrossTaskStudiesAndComposesTheirTable) {
+  // Both tasks beside the grasp's experiments, each by its own eval command.
+  const CliRun list = runTalon("reproduce --list --out r");
+  ASSERT_EQ(list.exit_code, 0) << list.out;
+  for (const char* line :
+       {"gate: talon eval init --task gate --fly --conditions 2000 --seed 900 --out r/gate/",
+        "throw: talon eval init --task throw --fly --conditions 2000 --seed 900 --out r/throw/",
+        "throw-select: talon eval select --task throw --conditions 2000 --seed 900 --out "
+        "r/throw-select/"})
+    EXPECT_NE(list.out.find(line), std::string::npos) << line << "\n" << list.out;
+  // The table from three small records; a record of the wrong study is refused by name.
+  TempDir tmp;
+  const std::string g = tmp.file("g.json"), t = tmp.file("t.json"), s = tmp.file("s.json");
+  for (const std::string& study : {"eval init --task gate --fly --conditions 3 --out " + g,
+                                   "eval init --task throw --fly --conditions 3 --out " + t,
+                                   "eval select --task throw --conditions 3 --out " + s})
+    ASSERT_EQ(runTalon("--quiet " + study + " --jobs 2", 300).exit_code, 0) << study;
+  const CliRun table = runTalon("experiment cross-task --gate " + g + " --throw " + t +
+                                " --select " + s + " --out " + tmp.file("x.json"));
+  ASSERT_EQ(table.exit_code, 0) << table.out;
+  EXPECT_NE(table.out.find("| eac | - | - | - | - | - |"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("gate: online below heuristic in iterations"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(tmp.file("x.png")));
+  const CliRun swapped = runTalon("experiment cross-task --gate " + t + " --throw " + g +
+                                  " --select " + s + " --out " + tmp.file("y.json"));
+  EXPECT_EQ(swapped.exit_code, 2) << swapped.out;
+  EXPECT_NE(swapped.out.find("is of the task 'throw'"), std::string::npos) << swapped.out;
+}
+
 }  // namespace

@@ -28,4 +28,10 @@ struct MeanInterval {
 /// The mean of @p values and its interval; NaN for no values, a zero-width interval for one.
 MeanInterval meanInterval(const std::vector<double>& values);
 
+/// The difference of two success rates measured on the same @p n trials, b minus a, from the
+/// discordant trials (@p only_b succeeded under b alone, @p only_a under a alone), with its
+/// 95 % Wald interval for paired proportions (the interval McNemar's test inverts):
+/// d = (only_b - only_a) / n, var = (only_b + only_a - n d^2) / n^2. NaN for no trials.
+MeanInterval pairedRateDifference(int only_b, int only_a, int n);
+
 }  // namespace talon

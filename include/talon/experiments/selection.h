@@ -47,10 +47,11 @@ std::vector<SelectionScene> runSelection(const deploy::Session& session, int sce
 
 /// The Q2 table (per rule: complete with its 95 % interval, mean calls, mean and p90 planning
 /// time) and the Q1 EAC-deployed column (pass, contact, lift, complete, recovered and harmed
-/// scenes against Online, analytical / rejected / physical failures) as JSON.
+/// scenes against Online, analytical / rejected / physical failures) as JSON, beside the
+/// paper's numbers for @p task (null where the paper gives none).
 nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes, std::uint64_t seed,
-                                     double tau);
-/// The same as Markdown tables beside the paper's numbers.
+                                     double tau, scene::TaskKind task);
+/// The same as Markdown tables beside the paper's numbers ("-" where it gives none).
 std::string selectionMarkdown(const nlohmann::ordered_json& j);
 
 }  // namespace talon::experiments
