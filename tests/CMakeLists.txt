@@ -39,6 +39,7 @@ talon_test(sim sim/controller_test.cc LIBS talon::sim)
 talon_test(sim sim/simulator_test.cc LIBS talon::sim talon::opt talon::init)
 talon_test(sim sim/gate_simulator_test.cc LIBS talon::deploy)
 talon_test(sim sim/throw_simulator_test.cc LIBS talon::deploy)
+talon_test(sim sim/place_simulator_test.cc LIBS talon::deploy)
 
 talon_test(learn learn/learn_test.cc LIBS talon::learn talon::train)
 talon_test(train train/evolution_test.cc LIBS talon::train)

@@ -141,7 +141,8 @@ Evaluation evalExecution(const deploy::Session& session, const EvalRequest& requ
   const std::unique_ptr<planner::Initializer> initializer = session.initializer(init);
   const auto runs = runExecution(session, *initializer, request.conditions, request.seed,
                                  request.threads, stage(request.progress, "plans, flown"));
-  return {executionJson(runs, request.seed), executionMarkdown(runs, request.seed), ""};
+  const scene::TaskKind task = session.pipeline().scene().task;
+  return {executionJson(runs, request.seed, task), executionMarkdown(runs, request.seed, task), ""};
 }
 
 Evaluation evalWaypoints(const deploy::Session& session, const EvalRequest& request,

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <chrono>
 #include <map>
 
@@ -37,7 +38,8 @@ std::vector<ExecutionRun> runExecution(const deploy::Session& session,
 
 namespace {
 struct Counts {
-  int n = 0, planned = 0, passed = 0, contact = 0, lift = 0, complete = 0, passed_failed = 0;
+  int n = 0, planned = 0, passed = 0, complete = 0, passed_failed = 0;
+  std::array<int, scene::kTaskEvents - 1> events{};  // the task's first events
   std::map<std::string, int> reasons;
 };
 
@@ -47,8 +49,8 @@ Counts count(const std::vector<ExecutionRun>& runs) {
   for (const ExecutionRun& r : runs) {
     c.planned += r.planned;
     c.passed += r.passed;
-    c.contact += r.outcome.events[sim::kContactEvent];
-    c.lift += r.outcome.events[sim::kLiftEvent];
+    for (int e = 0; e + 1 < scene::kTaskEvents; ++e)
+      c.events[e] += r.outcome.events[e];
     c.complete += r.outcome.complete();
     if (r.planned) ++c.reasons[sim::failureName(r.outcome.failure)];
     c.passed_failed += (r.passed && !r.outcome.complete());
@@ -57,48 +59,59 @@ Counts count(const std::vector<ExecutionRun>& runs) {
 }
 }  // namespace
 
-nlohmann::ordered_json executionJson(const std::vector<ExecutionRun>& runs, std::uint64_t seed) {
+nlohmann::ordered_json executionJson(const std::vector<ExecutionRun>& runs, std::uint64_t seed,
+                                     scene::TaskKind task) {
   const Counts c = count(runs);
+  const auto names = scene::taskEventNames(task);
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
-  for (const ExecutionRun& r : runs)
-    list.push_back({{"index", r.index},
-                    {"planned", r.planned},
-                    {"passed", r.passed},
-                    {"objective", r.objective},
-                    {"contact", r.outcome.events[sim::kContactEvent]},
-                    {"lift", r.outcome.events[sim::kLiftEvent]},
-                    {"complete", r.outcome.complete()},
-                    {"failure", sim::failureName(r.outcome.failure)},
-                    {"detail", r.outcome.detail},
-                    {"object_mass_kg", r.outcome.scene.object_mass_kg},
-                    {"friction", r.outcome.scene.friction},
-                    {"ee_offset_at_touch_m", r.outcome.ee_offset_at_touch_m},
-                    {"tracking_rms_m", r.outcome.tracking_rms_m}});
+  for (const ExecutionRun& r : runs) {
+    nlohmann::ordered_json run{{"index", r.index},
+                               {"planned", r.planned},
+                               {"passed", r.passed},
+                               {"objective", r.objective}};
+    for (int e = 0; e + 1 < scene::kTaskEvents; ++e)
+      run[names[e]] = r.outcome.events[e];
+    run["complete"] = r.outcome.complete();
+    run["failure"] = sim::failureName(r.outcome.failure);
+    run["detail"] = r.outcome.detail;
+    run["object_mass_kg"] = r.outcome.scene.object_mass_kg;
+    run["friction"] = r.outcome.scene.friction;
+    run["ee_offset_at_touch_m"] = r.outcome.ee_offset_at_touch_m;
+    run["tracking_rms_m"] = r.outcome.tracking_rms_m;
+    list.push_back(run);
+  }
   const double n = std::max(1, c.n);
-  return {{"conditions", c.n},
-          {"seed", seed},
-          {"planned", c.planned},
-          {"passed", c.passed},
-          {"contact_rate", c.contact / n},
-          {"lift_rate", c.lift / n},
-          {"complete_rate", c.complete / n},
-          {"failure_reasons", c.reasons},
-          {"passed_but_failed", c.passed_failed},
-          {"passed_but_failed_fraction",
-           c.passed > 0 ? static_cast<double>(c.passed_failed) / c.passed : 0.0},
-          {"runs", list}};
+  nlohmann::ordered_json out{{"conditions", c.n},
+                             {"seed", seed},
+                             {"task", enumName(task)},
+                             {"planned", c.planned},
+                             {"passed", c.passed}};
+  for (int e = 0; e + 1 < scene::kTaskEvents; ++e)
+    out[std::string(names[e]) + "_rate"] = c.events[e] / n;
+  out["complete_rate"] = c.complete / n;
+  out["failure_reasons"] = c.reasons;
+  out["passed_but_failed"] = c.passed_failed;
+  out["passed_but_failed_fraction"] =
+      c.passed > 0 ? static_cast<double>(c.passed_failed) / c.passed : 0.0;
+  out["runs"] = list;
+  return out;
 }
 
-std::string executionMarkdown(const std::vector<ExecutionRun>& runs, std::uint64_t seed) {
+std::string executionMarkdown(const std::vector<ExecutionRun>& runs, std::uint64_t seed,
+                              scene::TaskKind task) {
   const Counts c = count(runs);
+  const auto names = scene::taskEventNames(task);
   const double n = std::max(1, c.n);
   std::string md = fmt::format(
       "Plan -> simulator on {} conditions (seed {}):\n\n"
-      "| quantity | value |\n|---|---|\n| planned | {} |\n| pass (J <= tau_J) | {} ({:.1f} %) |\n"
-      "| contact | {:.1f} % |\n| lift | {:.1f} % |\n| complete success | {:.1f} % |\n"
-      "| passing tau_J but failing in execution | {} of {} ({:.2f} %) |\n",
-      c.n, seed, c.planned, c.passed, 100.0 * c.passed / n, 100.0 * c.contact / n,
-      100.0 * c.lift / n, 100.0 * c.complete / n, c.passed_failed, c.passed,
+      "| quantity | value |\n|---|---|\n| planned | {} |\n| pass (J <= tau_J) | {} ({:.1f} %) |\n",
+      c.n, seed, c.planned, c.passed, 100.0 * c.passed / n);
+  for (int e = 0; e + 1 < scene::kTaskEvents; ++e)
+    md += fmt::format("| {} | {:.1f} % |\n", names[e], 100.0 * c.events[e] / n);
+  md += fmt::format(
+      "| complete success | {:.1f} % |\n| passing tau_J but failing in execution | {} of {} "
+      "({:.2f} %) |\n",
+      100.0 * c.complete / n, c.passed_failed, c.passed,
       c.passed > 0 ? 100.0 * c.passed_failed / c.passed : 0.0);
   for (const auto& [reason, k] : c.reasons)
     md += fmt::format("| outcome `{}` | {} |\n", reason, k);

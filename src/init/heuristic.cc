@@ -221,12 +221,13 @@ HeuristicResult HeuristicInitializer::initialize(const Vec3& start_W, const Vec3
     entry = key_b - settings_.throw_approach_m * u;
     exit = key_b + settings_.throw_approach_m * u;
   } else {
+    // The grasp, and the place (the same passage: down to the release point and up again).
     if (task_entries.size() != 0) return fail("the grasp's condition has no task entries");
     key_b = entry = exit = graspPlatformPosition();
     key_D = Vec3(0.0, 0.0, robot_.delta.grasp_extension_m);
   }
   if (platformBlocked(entry) || platformBlocked(exit))
-    return fail(scene_.task == scene::TaskKind::kGrasp
+    return fail(scene_.hasObject()
                     ? "the grasp point is unreachable: the platform would collide above it"
                     : "the key passage is blocked (too low or inside an obstacle)");
 

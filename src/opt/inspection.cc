@@ -98,7 +98,7 @@ TrajectoryReport inspect(const ProblemModel& model, const scene::Condition& cond
       r.failure = fmt::format("non-finite state at t = {:.3f} s", t);
       return r;
     }
-    // After t_g the gripper carries the object.
+    // The sample's side of t_g (which side carries the object is the task's).
     const SampleState state = model.sampleState(p, v, a, j, t, t > r.grasp_time_s, condition);
     for (std::size_t k = 0; k < terms.size(); ++k)
       terms[k]->measure(state, criteria, values.data() + first[k]);

@@ -130,12 +130,13 @@ GraspState ProblemModel::graspState(const traj::MincoS3& minco,
 }
 
 SampleState ProblemModel::sampleState(const Vec6& p, const Vec6& v, const Vec6& a, const Vec6& j,
-                                      double t_s, bool carrying,
+                                      double t_s, bool after_key_time,
                                       const scene::Condition& condition) const {
   SampleState s;
   s.condition = &condition;
   s.t_s = t_s;
-  s.carrying = carrying;
+  // The grasp carries the object after t_g, the place until t_g.
+  s.carrying = scene_.carriedBeforeKeyTime() ? !after_key_time : after_key_time;
   s.p_b = p.head<3>();
   s.v_b = v.head<3>();
   s.a_b = a.head<3>();
@@ -195,9 +196,9 @@ double ProblemModel::evaluate(const scene::Condition& condition, const VecX& x, 
   for (int i = 0; i < m; ++i) {
     const double T = durations[i];
     const double dt = T / n_samples;
-    // After t_g (pieces g+1 .. M) the gripper carries the object: its bottom must clear the
-    // tables (the grasp instant itself, s == 0 of piece g+1, is where it leaves them).
-    const bool carrying = i >= settings_.grasp_waypoint;
+    // Pieces g+1 .. M are after t_g (the grasp carries the object there: its bottom must clear
+    // the tables; the grasp instant itself, s == 0 of piece g+1, is where it leaves them).
+    const bool after_key_time = i >= settings_.grasp_waypoint;
     for (int s = 0; s <= n_samples; ++s) {
       const double t = s * dt;
       const double w = (s == 0 || s == n_samples) ? 0.5 * dt : dt;
@@ -213,7 +214,7 @@ double ProblemModel::evaluate(const scene::Condition& condition, const VecX& x, 
           (c1 + 2 * c2 * tp[1] + 3 * c3 * tp[2] + 4 * c4 * tp[3] + 5 * c5 * tp[4]).transpose();
       const Vec6 acc = (2 * c2 + 6 * c3 * tp[1] + 12 * c4 * tp[2] + 20 * c5 * tp[3]).transpose();
       const Vec6 jer = (6 * c3 + 24 * c4 * tp[1] + 60 * c5 * tp[2]).transpose();
-      const SampleState state = sampleState(pos, vel, acc, jer, t, carrying, condition);
+      const SampleState state = sampleState(pos, vel, acc, jer, t, after_key_time, condition);
       Penalty penalty(w, settings_.hinge_smoothing, &terms);
       SampleGradient g;
       for (const auto& term : sampled_)

@@ -22,6 +22,7 @@ SampledTerms defaultSampledTerms(const TermContext& context) {
 GraspTerms defaultGraspTerms(const TermContext& context) {
   switch (context.scene.task) {
     case scene::TaskKind::kGrasp:
+    case scene::TaskKind::kPlace:  // the release point, velocity and attitude
       return graspTerms(context);
     case scene::TaskKind::kGate:
       return gateKeyTerms(context);

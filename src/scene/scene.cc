@@ -18,7 +18,8 @@ Scene Scene::defaultScene() {
 }
 
 Vec3 Scene::graspPoint() const {
-  return object.center_W_m + Vec3(0.0, 0.0, 0.5 * object.size_m.z() - grasp.depth_m);
+  const double drop = task == TaskKind::kPlace ? place.drop_m : 0.0;
+  return object.center_W_m + Vec3(0.0, 0.0, 0.5 * object.size_m.z() - grasp.depth_m + drop);
 }
 
 Vec3 Scene::keyPoint() const {
@@ -28,6 +29,7 @@ Vec3 Scene::keyPoint() const {
     case TaskKind::kThrow:
       return basket.center_W_m;
     case TaskKind::kGrasp:
+    case TaskKind::kPlace:
       break;
   }
   return graspPoint();
@@ -52,6 +54,7 @@ std::pair<Vec3, double> Scene::taskBoxesBound() const {
               std::hypot(out, out, half_h) + std::sqrt(2.0) * basket.offset_max_m};
     }
     case TaskKind::kGrasp:
+    case TaskKind::kPlace:
       break;
   }
   return {keyPoint(), 0.0};
@@ -68,6 +71,7 @@ std::vector<OrientedBox> Scene::taskBoxes(const Condition& c) const {
       return {b.walls.begin(), b.walls.end()};
     }
     case TaskKind::kGrasp:
+    case TaskKind::kPlace:  // the collection box's walls are the scene's tables
       break;
   }
   return {};
@@ -161,6 +165,7 @@ void Scene::validate() const {
     b.require(basket.center_W_m.z() >= ground_z_m - 1e-9, "center_W_m",
               "the basket is below the ground");
   }
+  if (task == TaskKind::kPlace) PlaceSpec::schema().check(root.nested("place"), place);
   if (!hasObject()) return;
   ObjectSpec::schema().check(root.nested("object"), object);
   GraspSpec::schema().check(root.nested("grasp"), grasp);
@@ -267,6 +272,10 @@ Scene loadScene(const std::string& path) {
   if (s.task == TaskKind::kThrow) {
     YamlReader basket = reader.child("basket");
     BasketSpec::schema().read(basket, s.basket);
+  }
+  if (s.task == TaskKind::kPlace) {
+    YamlReader place = reader.child("place");
+    PlaceSpec::schema().read(place, s.place);
   }
   YamlReader c = reader.child("conditions");
   ConditionRanges::schema().read(c, s.conditions);

@@ -6,6 +6,7 @@ namespace talon::scene {
 
 TALON_DEFINE_SCHEMA(GateSpec, TALON_GATE_FIELDS)
 TALON_DEFINE_SCHEMA(BasketSpec, TALON_BASKET_FIELDS)
+TALON_DEFINE_SCHEMA(PlaceSpec, TALON_PLACE_FIELDS)
 
 std::vector<std::string> taskConditionNames(TaskKind task) {
   switch (task) {
@@ -15,6 +16,8 @@ std::vector<std::string> taskConditionNames(TaskKind task) {
       return {"gate.roll_rad", "gate.pitch_rad"};
     case TaskKind::kThrow:
       return {"basket.x_m", "basket.y_m"};
+    case TaskKind::kPlace:
+      return {};
   }
   return {};
 }
@@ -27,6 +30,8 @@ std::array<const char*, kTaskEvents> taskEventNames(TaskKind task) {
       return {"crossed", "clear", "complete"};
     case TaskKind::kThrow:
       return {"release", "entry", "retention"};
+    case TaskKind::kPlace:
+      return {"release", "placed", "complete"};
   }
   return {"", "", ""};
 }

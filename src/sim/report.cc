@@ -45,6 +45,8 @@ nlohmann::ordered_json outcomeJson(const Outcome& o, const std::string& trajecto
     j["metrics"]["gate_clearance_m"] = o.gate_clearance_m;
   } else if (o.task == scene::TaskKind::kThrow) {
     j["metrics"]["ball_above_rim_max_m"] = o.object_lift_max_m;
+  } else if (o.task == scene::TaskKind::kPlace) {
+    j["metrics"]["place_offset_m"] = o.place_offset_m;
   }
   return j;
 }
@@ -63,6 +65,14 @@ std::string outcomeLine(const Outcome& o) {
   if (o.task == scene::TaskKind::kGate)
     return fmt::format("{}  (closest to a bar {:.1f} mm, tracking rms {:.1f} mm)", failure,
                        1e3 * o.gate_clearance_m, 1e3 * o.tracking_rms_m);
+  if (o.task == scene::TaskKind::kThrow)
+    return fmt::format("{}  (tracking rms {:.1f} mm)", failure, 1e3 * o.tracking_rms_m);
+  if (o.task == scene::TaskKind::kPlace)
+    return fmt::format(
+        "{}  (mass {:.3f} kg, friction {:.2f}, placed {:.1f} mm from its target, tracking rms "
+        "{:.1f} mm)",
+        failure, o.scene.object_mass_kg, o.scene.friction, 1e3 * o.place_offset_m,
+        1e3 * o.tracking_rms_m);
   return fmt::format(
       "{}  (mass {:.3f} kg, friction {:.2f}, touch offset {:.1f} mm, tracking rms "
       "{:.1f} mm)",
@@ -118,9 +128,12 @@ bool failureOfTask(scene::TaskKind task, Failure failure) {
     case Failure::kHitGate:
       return task == scene::TaskKind::kGate;
     case Failure::kNotReleased:
+      return task == scene::TaskKind::kThrow || task == scene::TaskKind::kPlace;
     case Failure::kMissedBasket:
     case Failure::kBouncedOut:
       return task == scene::TaskKind::kThrow;
+    case Failure::kMisplaced:
+      return task == scene::TaskKind::kPlace;
     default:
       return true;
   }
@@ -158,6 +171,11 @@ std::string outcomeContradiction(scene::TaskKind task,
       return "failure missed_basket needs release and no entry";
     if (failure == Failure::kBouncedOut && !events[kEntryEvent])
       return "failure bounced_out without entry";
+  } else if (task == scene::TaskKind::kPlace) {
+    if (failure == Failure::kNotReleased && events[kReleaseEvent])
+      return "failure not_released with release";
+    if (failure == Failure::kMisplaced && (!events[kReleaseEvent] || events[kPlacedEvent]))
+      return "failure misplaced needs release and not placed";
   }
   return "";
 }

@@ -66,6 +66,7 @@ ModelIds ModelIds::resolve(const mjModel* m) {
     ids.object_body = id(m, mjOBJ_BODY, "object");
     ids.object_geom = id(m, mjOBJ_GEOM, "object");
     ids.object_q = m->jnt_qposadr[id(m, mjOBJ_JOINT, "object")];
+    ids.object_v = m->jnt_dofadr[id(m, mjOBJ_JOINT, "object")];
   }
   for (const char* posed : {"gate", "basket"})
     if (mj_name2id(m, mjOBJ_BODY, posed) >= 0) {
@@ -247,7 +248,8 @@ class Rollout {
         controller_(settings.gains, robot.platform.mass_kg, robot.platform.inertia_diag_kg_m2,
                     robot.platform.gravity_m_s2),
         rotors_(robot.rotors),
-        options_(options) {
+        options_(options),
+        place_(scene.task == scene::TaskKind::kPlace) {
     out_.task = scene.task;
     out_.scene = SceneSample::draw(settings, seed);
     if (scene.task == scene::TaskKind::kGate)
@@ -261,15 +263,19 @@ class Rollout {
       out_.scene.yaw_rad = 0.0;
       out_.scene.width_m = 2.0 * scene.basket.ball_radius_m;
     }
+    if (place_) {
+      // The box starts in the gripper: no pose on a table to randomize.
+      out_.scene.offset_m = Vec2::Zero();
+      out_.scene.yaw_rad = 0.0;
+    }
     prepare(base);
   }
 
   /// Runs to the end (or to a crash or divergence) and labels the outcome.
   Outcome run(std::vector<LogRow>* log, const StepObserver& observer) {
-    // The throw flies on until its retention is judged.
-    const double t_end =
-        std::max(ref_.duration() + settings_.hover_after_s,
-                 basket_ ? ref_.grasp_time_s + scene_.basket.retention_after_s + dt_ : 0.0);
+    // The throw flies on until its retention is judged, the place until placed is.
+    const double t_end = std::max(ref_.duration() + settings_.hover_after_s,
+                                  releases() ? ref_.grasp_time_s + judgedAfterS() + dt_ : 0.0);
     const auto deadline = std::chrono::steady_clock::now() +
                           std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                               std::chrono::duration<double>(settings_.max_wall_s));
@@ -349,15 +355,17 @@ class Rollout {
       d_->mocap_quat[4 * ids_.task_mocap + 3] = q.z();
     }
     mj_forward(m_.get(), d_.get());
-    if (basket_) holdBall();
+    if (releases()) holdObject();
     if (object) object0_ = bodyPosition(d_.get(), ids_.object_body);
     rotors_.setSteady(0.25 * robot_.platform.mass_kg * robot_.platform.gravity_m_s2);
     dt_ = m_->opt.timestep;
-    // The gripper closes before t_g to grasp; it opens at t_g to throw; it stays open else.
-    t_close_ = object ? ref_.grasp_time_s -
-                            settings_.gripperLeadS(robot_.gripper.open_m, scene_.object.size_m.y())
-                      : std::numeric_limits<double>::infinity();
-    if (basket_) pad_target_ = robot_.gripper.open_m;  // closed on the ball from the start
+    // The gripper closes before t_g to grasp; it opens at t_g to throw or place; it stays open
+    // else.
+    t_close_ = object && !place_
+                   ? ref_.grasp_time_s -
+                         settings_.gripperLeadS(robot_.gripper.open_m, scene_.object.size_m.y())
+                   : std::numeric_limits<double>::infinity();
+    if (releases()) pad_target_ = robot_.gripper.open_m;  // closed on it from the start
     servo_step_ = robot_.delta.servo_speed_max_rad_s * dt_;
     pad_step_ = settings_.gripperPadSpeed() * dt_;
     log_every_ =
@@ -409,8 +417,8 @@ class Rollout {
     for (int i = 0; i < 3; ++i)
       d_->ctrl[ids_.servo_act[i]] = servo_target_[i];
     const bool was_closing = closing_;
-    closing_ = basket_ ? t < ref_.grasp_time_s : t >= t_close_;
-    // A servo told to open leaves from where the pads are (on the ball), not from the closed
+    closing_ = releases() ? t < ref_.grasp_time_s : t >= t_close_;
+    // A servo told to open leaves from where the pads are (on the payload), not from the closed
     // goal it was stalled short of.
     if (was_closing && !closing_)
       pad_target_ = 0.5 * (d_->qpos[ids_.finger_q[0]] + d_->qpos[ids_.finger_q[1]]);
@@ -466,8 +474,8 @@ class Rollout {
       task_hit_ = true;
       if (!collided_ && !pad_hit_) out_.detail = c.task_hit;
     }
-    if (basket_) {
-      observeThrow(t, c);
+    if (releases()) {
+      observeRelease(t, c);
       return c;
     }
     // Any robot part but the pads on the grasp's object is a collision.
@@ -516,24 +524,38 @@ class Rollout {
     return c;
   }
 
-  // The ball between the pads at the grasp point, the pads on it, before the settle phase.
-  void holdBall() {
-    const Vec3 p = tool();
+  // The throw and the place carry their payload from the start and release it at t_g.
+  bool releases() const { return basket_.has_value() || place_; }
+  // When after t_g the release is judged: the throw's retention, the place's placed [s].
+  double judgedAfterS() const {
+    return basket_ ? scene_.basket.retention_after_s : scene_.place.settle_s;
+  }
+  // The payload's name in the details.
+  const char* payload() const { return basket_ ? "the ball" : "the object"; }
+
+  // The payload between the pads, the pads on it, before the settle phase: the ball centred on
+  // the grasp point, the box with its grasp point there (upright, the pads grasp_depth below
+  // its top face).
+  void holdObject() {
+    const Vec3 p =
+        basket_
+            ? tool()
+            : Vec3(tool() - Vec3(0.0, 0.0, 0.5 * scene_.object.size_m.z() - scene_.grasp.depth_m));
     for (int k = 0; k < 3; ++k)
       d_->qpos[ids_.object_q + k] = p[k];
     d_->qpos[ids_.object_q + 3] = 1.0;
     d_->qpos[ids_.object_q + 4] = d_->qpos[ids_.object_q + 5] = d_->qpos[ids_.object_q + 6] = 0.0;
-    const double touch =
-        robot_.gripper.open_m - robot_.gripper.pad_half_thickness_m - scene_.basket.ball_radius_m;
+    const double half = basket_ ? scene_.basket.ball_radius_m : 0.5 * out_.scene.width_m;
+    const double touch = robot_.gripper.open_m - robot_.gripper.pad_half_thickness_m - half;
     for (int f = 0; f < 2; ++f)
       d_->qpos[ids_.finger_q[f]] = std::max(0.0, touch);
     mj_forward(m_.get(), d_.get());
   }
 
-  // The throw's events: held when the gripper opens at t_g, off the pads within
-  // kReleaseWindowS, never on the robot again; wholly inside the basket; still inside when
-  // retention is judged. While held, the controller feeds the ball's mass forward.
-  void observeThrow(double t, const Contacts& c) {
+  // The release (throw and place): held when the gripper opens at t_g, off the pads within
+  // kReleaseWindowS, never on the robot again; then the task's judgement (judgeThrow,
+  // judgePlace). While held, the controller feeds the payload's mass forward.
+  void observeRelease(double t, const Contacts& c) {
     const bool on_robot = c.finger_on[0] || c.finger_on[1] || !c.robot_on_object.empty();
     if (c.held() && closing_) {
       const PlatformState now = platform();
@@ -542,12 +564,10 @@ class Rollout {
       controller_.setPayload(0.0);
     }
     const double t_r = ref_.grasp_time_s;
-    const double r = scene_.basket.ball_radius_m;
-    const Vec3 ball = bodyPosition(d_.get(), ids_.object_body);
     if (t < t_r) {
       held_at_release_ = c.held();
-      if (!c.held() && t >= 0.0 && throw_detail_.empty())
-        throw_detail_ = fmt::format("the ball slipped from the pads at t = {:.2f} s", t);
+      if (!c.held() && t >= 0.0 && release_detail_.empty())
+        release_detail_ = fmt::format("{} slipped from the pads at t = {:.2f} s", payload(), t);
       return;
     }
     if (!separated_) {
@@ -560,34 +580,75 @@ class Rollout {
       if (free_since_ >= 0.0 && t - free_since_ >= kSeparationS) {
         separated_ = true;
         out_.touch_time_s = free_since_;
-      } else if (t > t_r + kReleaseWindowS && throw_detail_.empty()) {
-        throw_detail_ =
-            fmt::format("the ball still on the robot {:.2f} s after the release", kReleaseWindowS);
+      } else if (t > t_r + kReleaseWindowS && release_detail_.empty()) {
+        release_detail_ = fmt::format("{} still on the robot {:.2f} s after the release", payload(),
+                                      kReleaseWindowS);
       }
     } else if (on_robot && !recontact_) {
       recontact_ = true;
-      if (throw_detail_.empty())
-        throw_detail_ =
-            fmt::format("the ball touched the robot again at t = {:.2f} s ({})", t,
-                        c.robot_on_object.empty() ? std::string("a pad") : c.robot_on_object);
+      recontact_detail_ =
+          fmt::format("{} touched the robot again at t = {:.2f} s ({})", payload(), t,
+                      c.robot_on_object.empty() ? std::string("a pad") : c.robot_on_object);
+      if (release_detail_.empty() && !place_) release_detail_ = recontact_detail_;
     }
+    const bool judging = !judged_ && t >= t_r + judgedAfterS();
+    judged_ = judged_ || judging;
+    if (basket_)
+      judgeThrow(judging);
+    else
+      judgePlace(judging);
+  }
+
+  // The throw: wholly inside the basket at some time (entry), still inside when judged.
+  void judgeThrow(bool judging) {
+    const double r = scene_.basket.ball_radius_m;
+    const Vec3 ball = bodyPosition(d_.get(), ids_.object_body);
     const bool inside = basket_->holds(ball, r);
     if (separated_ && inside && !entered_) entered_ = true;
     out_.object_lift_max_m = std::max(out_.object_lift_max_m, ball.z() - basket_->rim_z_m);
-    if (!judged_ && t >= t_r + scene_.basket.retention_after_s) {
-      judged_ = true;
-      retained_ = inside;
-      if (entered_ && !inside && throw_detail_.empty())
-        throw_detail_ = fmt::format(
-            "the ball left the basket: at the judgement it is at ({:.2f}, {:.2f}, {:.2f}) m, the "
-            "basket's centre at ({:.2f}, {:.2f})",
-            ball.x(), ball.y(), ball.z(), basket_->center_W_m.x(), basket_->center_W_m.y());
-      if (!entered_ && throw_detail_.empty())
-        throw_detail_ = fmt::format(
-            "the ball never was inside the basket; at the judgement it is at ({:.2f}, {:.2f}, "
-            "{:.2f}) m, the basket's centre at ({:.2f}, {:.2f})",
-            ball.x(), ball.y(), ball.z(), basket_->center_W_m.x(), basket_->center_W_m.y());
-    }
+    if (!judging) return;
+    retained_ = inside;
+    if (entered_ && !inside && release_detail_.empty())
+      release_detail_ = fmt::format(
+          "the ball left the basket: at the judgement it is at ({:.2f}, {:.2f}, {:.2f}) m, the "
+          "basket's centre at ({:.2f}, {:.2f})",
+          ball.x(), ball.y(), ball.z(), basket_->center_W_m.x(), basket_->center_W_m.y());
+    if (!entered_ && release_detail_.empty())
+      release_detail_ = fmt::format(
+          "the ball never was inside the basket; at the judgement it is at ({:.2f}, {:.2f}, "
+          "{:.2f}) m, the basket's centre at ({:.2f}, {:.2f})",
+          ball.x(), ball.y(), ball.z(), basket_->center_W_m.x(), basket_->center_W_m.y());
+  }
+
+  // The place, when judged: at rest, upright, on its target's support (its centre at the
+  // target's height) and within the tolerance of the target horizontally.
+  void judgePlace(bool judging) {
+    if (!judging) return;
+    const Vec3 p = bodyPosition(d_.get(), ids_.object_body);
+    const Vec3 target = scene_.object.center_W_m;
+    const double offset = (p - target).head<2>().norm();
+    const Mat3 R = quatToRotation(d_->qpos + ids_.object_q + 3);
+    const double tilt = rad2deg(std::acos(std::clamp(R(2, 2), -1.0, 1.0)));
+    const Vec3 v(d_->qvel[ids_.object_v], d_->qvel[ids_.object_v + 1], d_->qvel[ids_.object_v + 2]);
+    out_.place_offset_m = offset;
+    std::string why;
+    if (std::abs(p.z() - target.z()) > kPlacedHeightToleranceM)
+      why = fmt::format("its centre is {:.3f} m {} its target's height",
+                        std::abs(p.z() - target.z()), p.z() > target.z() ? "above" : "below");
+    else if (offset > scene_.place.tolerance_m)
+      why = fmt::format("it lies {:.3f} m from its target (tolerance {} m)", offset,
+                        scene_.place.tolerance_m);
+    else if (tilt > scene_.place.upright_deg)
+      why = fmt::format("it is tilted {:.1f} deg (upright within {} deg)", tilt,
+                        scene_.place.upright_deg);
+    else if (v.norm() > kPlacedRestSpeedM_S)
+      why = fmt::format("it still moves at {:.3f} m/s", v.norm());
+    placed_ = why.empty();
+    if (!placed_ && release_detail_.empty())
+      release_detail_ =
+          fmt::format("not placed {:.1f} s after the release: {} (at ({:.3f}, {:.3f}, {:.3f}) m){}",
+                      scene_.place.settle_s, why, p.x(), p.y(), p.z(),
+                      recontact_ ? "; " + recontact_detail_ : std::string());
   }
 
   // The gate's crossed event: the platform's centre passes the gate's plane (from the side it
@@ -620,7 +681,7 @@ class Rollout {
   // lift is final and complete false. (Closed fingers alone do not decide it: the object can
   // push force-limited fingers apart.)
   bool decided(double t, const Contacts& contacts) {
-    if (gate_ || basket_) return false;  // they end at a contact, or fly out
+    if (gate_ || releases()) return false;  // they end at a contact, or fly out
     if (t <= ref_.grasp_time_s + settings_.contact_window_after_s) return false;
     if (!out_.events[kContactEvent]) return true;
     if (contacts.held() || !contacts.object_on_scene || steps_ % 25 != 0) return false;
@@ -689,6 +750,8 @@ class Rollout {
       finishGate();
     else if (basket_)
       finishThrow();
+    else if (place_)
+      finishPlace();
     else
       finishGrasp();
     const std::string contradiction = outcomeContradiction(out_.task, out_.events, out_.failure);
@@ -726,10 +789,18 @@ class Rollout {
       out_.detail = "the platform never passed the gate's plane";
   }
 
+  // The release event of the throw and the place: held when the gripper opened, off the pads
+  // within kReleaseWindowS. The thrown ball must never touch the robot again (its flight is the
+  // release's); a placed object may be brushed by the departing pads, which counts through what
+  // it does to the placement (judgePlace).
+  bool released() const {
+    return held_at_release_ && separated_ && (place_ || !recontact_) &&
+           out_.touch_time_s <= ref_.grasp_time_s + kReleaseWindowS;
+  }
+
   // The throw's events (kReleaseEvent, kEntryEvent, retention) and its failure.
   void finishThrow() {
-    const bool release = held_at_release_ && separated_ && !recontact_ &&
-                         out_.touch_time_s <= ref_.grasp_time_s + kReleaseWindowS;
+    const bool release = released();
     const bool entry = release && entered_;
     const bool collided = collided_ || pad_hit_ || task_hit_;
     const bool retention =
@@ -747,9 +818,35 @@ class Rollout {
       out_.failure = Failure::kBouncedOut;
     else
       out_.failure = Failure::kNone;
-    if (out_.detail.empty() && out_.failure != Failure::kNone) out_.detail = throw_detail_;
+    finishReleaseDetail();
+  }
+
+  // The place's events (kReleaseEvent, kPlacedEvent, complete) and its failure.
+  void finishPlace() {
+    const bool release = released();
+    const bool placed = release && judged_ && placed_;
+    const bool collided = collided_ || pad_hit_;
+    const bool complete = placed && !crashed_ && !diverged_ && !collided && !timed_out_;
+    out_.events = {release, placed, complete};
+    if (const Failure any = anyTaskFailure(); any != Failure::kNone)
+      out_.failure = any;
+    else if (collided_)
+      out_.failure = Failure::kRobotCollision;
+    else if (pad_hit_)
+      out_.failure = Failure::kPadHitTable;
+    else if (!release)
+      out_.failure = Failure::kNotReleased;
+    else if (!placed)
+      out_.failure = Failure::kMisplaced;
+    else
+      out_.failure = Failure::kNone;
+    finishReleaseDetail();
+  }
+
+  void finishReleaseDetail() {
+    if (out_.detail.empty() && out_.failure != Failure::kNone) out_.detail = release_detail_;
     if (out_.detail.empty() && !held_at_release_)
-      out_.detail = "the ball was not between the pads when the gripper opened";
+      out_.detail = fmt::format("{} was not between the pads when the gripper opened", payload());
   }
 
   // The grasp's labels (the same contact rule: held = both fingers).
@@ -817,10 +914,13 @@ class Rollout {
   std::optional<scene::BasketPose> basket_;  // the throw task's basket, posed by the condition
   bool held_at_release_ = false, separated_ = false, recontact_ = false, entered_ = false;
   bool judged_ = false, retained_ = false;
-  double free_since_ = -1.0;  // since when the ball has been off the robot (-1: it is on it)
-  std::string throw_detail_;  // the first thing that went wrong with the ball
-  double side_ = 0.0;         // the platform's signed distance to the gate's plane, last step [m]
-  double pressing_n_ = 0.0;   // filtered object-table force while held [N]
+  bool place_ = false;            // the place task (its target is the scene's object pose)
+  bool placed_ = false;           // the place's judgement
+  double free_since_ = -1.0;      // since when the payload has been off the robot (-1: on it)
+  std::string release_detail_;    // the first thing that went wrong with the ball or the object
+  std::string recontact_detail_;  // when and where the released payload touched the robot
+  double side_ = 0.0;        // the platform's signed distance to the gate's plane, last step [m]
+  double pressing_n_ = 0.0;  // filtered object-table force while held [N]
   double err2_sum_ = 0.0;
   int err_count_ = 0;
 };

@@ -230,6 +230,35 @@ TEST(CliPlan, TheThrowTaskPlansAndFlies) {
   EXPECT_NE(off.out.find("basket's x offset"), std::string::npos) << off.out;
 }
 
+// Issue 24: --task place carries the box from the start and releases it above the collection
+// box's floor; the outcome names the place's events and where the box came to rest.
+TEST(CliPlan, ThePlaceTaskPlansAndFlies) {
+  const TempDir tmp;
+  const std::string out = tmp.file("place.json");
+  const CliRun r =
+      run("plan --task place --init heuristic --condition -1.5,0.2,0.6,1.5,-0.3,0.7 "
+          "--out " +
+          out);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  std::ifstream in(out);
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_TRUE(j["passed"].get<bool>());
+  EXPECT_TRUE(j["terms"].contains("grasp_position")) << j["terms"].dump();  // the release point
+  const CliRun flown = run("simulate --task place " + out + " --seed 1 --out " + out + ".o.json");
+  ASSERT_EQ(flown.exit_code, 0) << flown.out;
+  std::ifstream in2(out + ".o.json");
+  const auto o = nlohmann::json::parse(in2);
+  EXPECT_EQ(o["task"], "place");
+  EXPECT_TRUE(o["placed"].get<bool>()) << o.dump();
+  EXPECT_LT(o["metrics"]["place_offset_m"].get<double>(), 0.05);
+  EXPECT_FALSE(o.contains("contact"));
+  // A place condition has no task entries.
+  const CliRun extra = run(inTemp(
+      "plan --task place --init heuristic --condition -1.5,0.2,0.6,1.5,-0.3,0.7,0.1 --out @/x.json",
+      tmp));
+  EXPECT_EQ(extra.exit_code, 2) << extra.out;
+}
+
 // Issue 23: --task gate plans the gate task (its scene, optimizer settings and priors); its
 // condition has the gate's roll and pitch after the start and end; the plan is flown through
 // the gate its condition poses.

@@ -42,7 +42,8 @@ std::string difference(std::vector<std::string> file, std::vector<std::string> d
 TEST(Schema, ShippedFilesNameExactlyTheDeclaredFields) {
   EXPECT_EQ(difference(yamlLeafKeys(config("robot.yaml")), robot::RobotParams::schema().keys()),
             "");
-  for (const char* f : {"optimizer.yaml", "gate/optimizer.yaml", "throw/optimizer.yaml"})
+  for (const char* f :
+       {"optimizer.yaml", "gate/optimizer.yaml", "throw/optimizer.yaml", "place/optimizer.yaml"})
     EXPECT_EQ(difference(yamlLeafKeys(config(f)), opt::OptimizerSettings::schema().keys()), "")
         << f;
   EXPECT_EQ(

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "finite_difference.h"
+#include "talon/core/paths.h"
 #include "talon/core/rng.h"
 #include "talon/init/heuristic.h"
 #include "talon/opt/optimizer.h"
@@ -181,6 +182,51 @@ TEST(Problem, TotalGradientMatchesFiniteDifferences) {
     EXPECT_LE(err, test::kFdRelTol)
         << "trial " << trial << ", " << active_penalties << " active penalties";
   }
+}
+
+// The place carries the object until t_g (the grasp after it): the carried box's clearance of
+// the collection box's walls acts on the approach, and the objective's gradient stays exact.
+TEST(Problem, PlaceCarriesTheObjectUntilTheReleaseAndItsGradientIsExact) {
+  const robot::RobotParams robot;
+  const scene::Scene place = scene::loadScene(dataPath("config/scenes/place.yaml"));
+  ASSERT_EQ(place.task, scene::TaskKind::kPlace);
+  const OptimizerSettings settings = loadOptimizerSettings(dataPath("config/place/optimizer.yaml"));
+  const ProblemModel problem(robot, place, settings);
+  const ProblemModel grasp(robot, scene::Scene::defaultScene(), settings);
+  const scene::Condition c0 = sampledCondition(place, 9, 0);
+  const Vec6 zero = Vec6::Zero();
+  EXPECT_TRUE(problem.sampleState(zero, zero, zero, zero, 0.0, false, c0).carrying);
+  EXPECT_FALSE(problem.sampleState(zero, zero, zero, zero, 0.0, true, c0).carrying);
+  EXPECT_FALSE(grasp.sampleState(zero, zero, zero, zero, 0.0, false, c0).carrying);
+  EXPECT_TRUE(grasp.sampleState(zero, zero, zero, zero, 0.0, true, c0).carrying);
+  // The release point is the key point: the object's target grasp point raised by drop_m.
+  EXPECT_NEAR((problem.graspPoint() - place.object.center_W_m).z(),
+              0.5 * place.object.size_m.z() - place.grasp.depth_m + place.place.drop_m, 1e-12);
+
+  Workspace ws(problem);
+  const init::HeuristicInitializer heuristic(robot, place, init::HeuristicSettings{},
+                                             traj::ZLayout{});
+  Rng rng(78);
+  int carried_active = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    const scene::Condition c = sampledCondition(place, 9, trial);
+    const Endpoints ends = problem.endpoints(c);
+    const init::HeuristicResult h = heuristic.initialize(ends.start_W, ends.end_W);
+    ASSERT_TRUE(h.ok) << h.message;
+    VecX z = h.z;
+    for (int k = 0; k < 30; ++k)
+      z[k] += 0.1 * rng.normal() * (k % 6 < 3 ? 1.0 : 0.2);
+    for (int k = 30; k < 36; ++k)
+      z[k] *= std::exp(0.3 * rng.normal());
+    const VecX x = problem.variablesFromZ(z);
+    VecX grad;
+    problem.evaluate(c, x, &grad, ws);
+    carried_active += ws.terms()[static_cast<int>(Term::kEePenetration)] > 0.0;
+    const double err = test::bestRelativeError(
+        [&](const VecX& y) { return problem.evaluate(c, y, nullptr, ws); }, x, grad);
+    EXPECT_LE(err, test::kFdRelTol) << "trial " << trial;
+  }
+  EXPECT_GE(carried_active, 1) << "no effector clearance (carried box, pads) was ever active";
 }
 
 TEST(Problem, UnconstrainedCaseIsTheClosedFormMinimumJerk) {

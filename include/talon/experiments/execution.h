@@ -31,10 +31,12 @@ std::vector<ExecutionRun> runExecution(const deploy::Session& session,
                                        std::uint64_t seed, int threads,
                                        const std::function<void(int, int)>& progress = {});
 
-/// The study's summary and runs as JSON.
-nlohmann::ordered_json executionJson(const std::vector<ExecutionRun>& runs, std::uint64_t seed);
+/// The study's summary and runs as JSON, the first events named as @p task names them.
+nlohmann::ordered_json executionJson(const std::vector<ExecutionRun>& runs, std::uint64_t seed,
+                                     scene::TaskKind task);
 /// The study's summary as a Markdown table.
-std::string executionMarkdown(const std::vector<ExecutionRun>& runs, std::uint64_t seed);
+std::string executionMarkdown(const std::vector<ExecutionRun>& runs, std::uint64_t seed,
+                              scene::TaskKind task);
 
 /// Rollout throughput of the simulator on planned trajectories.
 struct RolloutThroughput {

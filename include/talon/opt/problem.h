@@ -133,9 +133,10 @@ class ProblemModel {
   /// pointer in the state: it must outlive it).
   GraspState graspState(const traj::MincoS3& minco, const scene::Condition& condition) const;
   /// The whole-body state at one time of a trajectory for @p condition (kept by pointer), with
-  /// what the terms share.
+  /// what the terms share; @p after_key_time: the sample is after t_g (whether the gripper
+  /// carries the object then is the task's, scene::Scene::carriedBeforeKeyTime).
   SampleState sampleState(const Vec6& p, const Vec6& v, const Vec6& a, const Vec6& j, double t_s,
-                          bool carrying, const scene::Condition& condition) const;
+                          bool after_key_time, const scene::Condition& condition) const;
   /// Grasp time t_g = T_1 + ... + T_g of z [s].
   double graspTime(const VecX& z) const { return settings_.layout().graspTime(z); }
 

@@ -103,7 +103,7 @@ struct CheckSpec {
 struct SampleState {
   const scene::Condition* condition = nullptr;  ///< the plan's condition (the task's entries)
   double t_s = 0.0;                             ///< trajectory time [s]
-  bool carrying = false;                        ///< after t_g: the gripper holds the object
+  bool carrying = false;  ///< the gripper holds the object (grasp: after t_g; place: before)
   Vec3 p_b = Vec3::Zero(), v_b = Vec3::Zero();  ///< platform position [m] and velocity [m/s]
   Vec3 a_b = Vec3::Zero(), j_b = Vec3::Zero();  ///< acceleration [m/s^2] and jerk [m/s^3]
   Vec3 p_D = Vec3::Zero(), v_D = Vec3::Zero();  ///< end effector in F_D [m], [m/s]

@@ -106,18 +106,24 @@ struct Scene {
   ConditionRanges conditions;         ///< condition sampler ranges
   GateSpec gate;                      ///< the gate (task gate only)
   BasketSpec basket;                  ///< the basket and the ball (task throw only)
+  PlaceSpec place;                    ///< the release and its judgement (task place only)
   std::string source = "<defaults>";  ///< file it was loaded from
 
   /// The default grasp scene: a 0.6 x 0.6 x 0.75 m table at the origin and the 6 x 6 x 8 cm box.
   static Scene defaultScene();
 
-  /// The desired grasp point p_e^des in the world frame [m].
+  /// The desired end-effector point at t_g in the world frame [m]: the grasp point p_e^des
+  /// (grasp), the release point (place: the grasp point of the object's target pose raised by
+  /// place.drop_m).
   Vec3 graspPoint() const;
   /// The task's key point, the origin of the local frame [m]: the grasp point (grasp), the
-  /// gate's centre (gate), the basket's bottom centre at zero offset (throw).
+  /// gate's centre (gate), the basket's bottom centre at zero offset (throw), the release point
+  /// (place).
   Vec3 keyPoint() const;
-  /// True when the scene has a free object (the grasp task).
-  bool hasObject() const { return task == TaskKind::kGrasp; }
+  /// True when the scene has a free object (the grasp's on its table, the place's carried).
+  bool hasObject() const { return task == TaskKind::kGrasp || task == TaskKind::kPlace; }
+  /// True when the gripper holds the object before t_g (place) rather than after (grasp).
+  bool carriedBeforeKeyTime() const { return task == TaskKind::kPlace; }
   /// Number of entries of a condition vector, 6 + the task's entries.
   int conditionSize() const { return 6 + static_cast<int>(taskConditionNames(task).size()); }
   /// Why @p c is not a condition of this scene's task ("" when it is): its task entries (count,

@@ -11,7 +11,10 @@
 ///    condition, with the platform's thrust axis along the gate's short axis at the crossing
 ///    time t_g (the paper's Tilted Gate, Discussion);
 ///  - throw: carry a ball in the gripper and release it at t_g so that it flies into a basket on
-///    the ground whose position comes from the condition (the paper's Throw, Discussion).
+///    the ground whose position comes from the condition (the paper's Throw, Discussion);
+///  - place: carry the object in the gripper and release it at t_g just above its target pose
+///    (on a table, or inside the collection box), the legs of a mission that are not grasps
+///    (the paper's real-world validation).
 #pragma once
 
 #include <array>
@@ -29,6 +32,7 @@ enum class TaskKind {
   kGrasp,  ///< grasp the object at t_g
   kGate,   ///< cross the gate at t_g
   kThrow,  ///< release the ball at t_g into the basket
+  kPlace,  ///< release the carried object at t_g onto its target
 };
 
 /// The names of the task's condition entries after [start; end] ("gate.roll_rad", ...).
@@ -45,7 +49,10 @@ inline constexpr int kTaskEvents = 3;
 ///  - throw: release (the ball left both pads after the gripper opened and never touched the
 ///    robot again), entry (released, and the ball was wholly inside the basket), retention
 ///    (entered, and still inside BasketSpec::retention_after_s after the release, the flight
-///    ended with nothing else touched, no crash or divergence).
+///    ended with nothing else touched, no crash or divergence);
+///  - place: release (as the throw's, for the object), placed (released, and at rest, upright
+///    and within PlaceSpec::tolerance_m of its target PlaceSpec::settle_s after the release),
+///    complete (placed, and the flight ended with nothing else touched, no crash or divergence).
 std::array<const char*, kTaskEvents> taskEventNames(TaskKind task);
 
 // Field lists: X(type, name, default, unit, range, doc); see talon/core/schema.h.
@@ -99,6 +106,23 @@ struct GateSpec {
 struct BasketSpec {
   TALON_DECLARE_FIELDS(TALON_BASKET_FIELDS)
   static const Schema<BasketSpec>& schema();
+};
+
+/// The place task's release and its judgement. The scene's object is the carried box, its
+/// `center_W_m` its target pose (resting on a table or on the collection box's floor, which a
+/// scene lists among its tables); at t_g the end effector is at the grasp point of that pose
+/// raised by drop_m.
+#define TALON_PLACE_FIELDS(X)                                                     \
+  X(double, drop_m, 0.03, "m", Range::nonNegative(),                              \
+    "height of the object's bottom above its support at the release")             \
+  X(double, tolerance_m, 0.05, "m", Range::positive(),                            \
+    "placed: the object's centre at most this far from its target, horizontally") \
+  X(double, upright_deg, 20.0, "deg", Range::closed(0.0, 90.0),                   \
+    "placed: the object's vertical axis within this of the world's")              \
+  X(double, settle_s, 1.5, "s", Range::positive(), "placed is judged this long after the release")
+struct PlaceSpec {
+  TALON_DECLARE_FIELDS(TALON_PLACE_FIELDS)
+  static const Schema<PlaceSpec>& schema();
 };
 
 /// A box of half sizes @p half_m in its frame (centre @p center_W_m, axes the columns of
@@ -163,5 +187,5 @@ GatePose gatePose(const GateSpec& spec, double roll_rad, double pitch_rad);
 
 template <>
 struct talon::EnumNames<talon::scene::TaskKind> {
-  static constexpr const char* names[] = {"grasp", "gate", "throw"};
+  static constexpr const char* names[] = {"grasp", "gate", "throw", "place"};
 };

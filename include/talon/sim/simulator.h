@@ -76,6 +76,7 @@ enum class Failure {
   kNotReleased,       ///< the ball was not held at t_g, stuck to a pad, or touched the robot again
   kMissedBasket,      ///< released, never wholly inside the basket
   kBouncedOut,        ///< inside the basket, then out of it when retention was judged
+  kMisplaced,         ///< released, not at rest upright on its target when placed was judged
   kNotFlown,          ///< the reference cannot be flown (referenceProblem): nothing was simulated
 };
 
@@ -101,11 +102,18 @@ inline constexpr int kCrossedEvent = 0, kClearEvent = 1;
 /// inside the basket at some time), retention (entered, and inside BasketSpec::retention_after_s
 /// after t_g, the flight ended with nothing else touched, no crash or divergence).
 inline constexpr int kReleaseEvent = 0, kEntryEvent = 1;
-/// How soon after the gripper opens the ball must be off both pads [s].
+/// The place's: release (as the throw's, for the carried object), placed (released, and when
+/// judged PlaceSpec::settle_s after t_g at rest, upright and on its target within
+/// PlaceSpec::tolerance_m), complete (placed, the flight ended with nothing else touched, no
+/// crash or divergence).
+inline constexpr int kPlacedEvent = 1;
+/// How soon after the gripper opens the ball (the placed object) must be off both pads [s].
 inline constexpr double kReleaseWindowS = 0.2;
 /// The ball is off the robot once it has touched no robot part for this long [s] (the opening
 /// pads may brush it as they part).
 inline constexpr double kSeparationS = 0.03;
+/// Placed: at rest below this speed [m/s], its centre within this of its target's height [m].
+inline constexpr double kPlacedRestSpeedM_S = 0.05, kPlacedHeightToleranceM = 0.01;
 
 /// The outcome of one rollout.
 struct Outcome {
@@ -130,6 +138,9 @@ struct Outcome {
   /// The gate: the smallest distance between a robot part and a bar over the rollout [m]
   /// (kGateSensingM when it never came closer; 0 on contact).
   double gate_clearance_m = kGateSensingM;
+  /// The place: the object's centre from its target, horizontally, when placed was judged
+  /// (-1: not judged) [m]
+  double place_offset_m = -1.0;
   bool stopped_early = false;  ///< ended once decided (RunOptions::stop_when_decided)
 };
 
@@ -142,6 +153,7 @@ struct ModelIds {
   int platform_body = -1, plate_body = -1;  ///< platform and delta end plate
   int platform_q = -1, platform_v = -1;     ///< qpos / qvel address of the platform's free joint
   int plate_q = -1, object_q = -1;          ///< qpos address of the plate's and object's joints
+  int object_v = -1;                        ///< qvel address of the object's free joint
   int shoulder_q[3] = {-1, -1, -1};         ///< qpos address of each servo hinge
   int servo_act[3] = {-1, -1, -1};          ///< servo actuators
   int finger_act[2] = {-1, -1};             ///< finger actuators (left, right)
@@ -215,6 +227,6 @@ struct EnumNames<sim::Failure> {
       "none",          "no_contact",         "pushed_object",   "not_lifted",   "dropped",
       "pad_hit_table", "pressed_into_table", "robot_collision", "crash",        "diverged",
       "time_budget",   "missed_gate",        "hit_gate",        "not_released", "missed_basket",
-      "bounced_out",   "not_flown"};
+      "bounced_out",   "misplaced",          "not_flown"};
 };
 }  // namespace talon
