@@ -165,6 +165,10 @@ Json viewData(const planner::Pipeline& pipeline, const sim::SimSettings& sim,
            {b.R_W(0, 2), b.R_W(1, 2), b.R_W(2, 2)}}},
          {"half_m", {b.half_m.x(), b.half_m.y(), b.half_m.z()}}});
   if (scene.task == scene::TaskKind::kThrow) j["ball_radius_m"] = scene.basket.ball_radius_m;
+  // What happens at t_g (the time button's label).
+  j["key_time_name"] = scene.task == scene::TaskKind::kGate    ? "crossing"
+                       : scene.task == scene::TaskKind::kGrasp ? "grasp"
+                                                               : "release";
   j["robot"] = {
       {"arm_length_m", robot.rotors.arm_length_m},
       {"rotor_radius_m", 0.5 * robot.rotors.arm_length_m},
@@ -203,9 +207,10 @@ std::string rolloutMismatch(const traj::SampledTrajectory& reference,
   if (!(step >= kRolloutMinStepS) || !(step <= kRolloutMaxStepS))
     return fmt::format("its rows are {:.4f} s apart, outside [{}, {}] s", step, kRolloutMinStepS,
                        kRolloutMaxStepS);
-  // The grasp's object starts on its table (the throw's ball starts in the gripper).
+  // The grasp's object starts on its table (the throw's ball and the place's box start in the
+  // gripper).
   if (const double d = (log.front().object_W - scene.object.center_W_m).norm();
-      scene.hasObject() && !(d <= kRolloutObjectStartM))
+      scene.hasObject() && !scene.carriedBeforeKeyTime() && !(d <= kRolloutObjectStartM))
     return fmt::format(
         "its object starts {:.3g} m from the scene's object (a rollout in another "
         "scene?)",

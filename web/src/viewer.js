@@ -815,6 +815,10 @@ function main() {
   const label = el('time');
   const playButton = el('play');
   const graspButton = el('grasp');
+  if (graspButton && typeof data.key_time_name === 'string') {
+    graspButton.textContent = data.key_time_name;
+    graspButton.title = `Jump to the ${data.key_time_name} time (g)`;
+  }
   const status = el('outcome');
   const titleEl = el('title');
 
