@@ -99,6 +99,8 @@ target_link_libraries(talon_train PRIVATE ${TORCH_LIBRARIES} MPI::MPI_CXX)
 # train/) and the deployed planner that uses it.
 talon_module(critic DEPS talon::opt talon::learn)
 talon_module(deploy DEPS talon::planner talon::critic talon::sim)
+# Missions (issue 24): the mission file and its legs' scenes.
+talon_module(mission DEPS talon::scene)
 talon_module(experiments DEPS talon::planner talon::sim talon::learn talon::critic talon::deploy
   talon::view)
 target_link_libraries(talon_sim PRIVATE mujoco::mujoco OSMesa)
@@ -133,7 +135,8 @@ endif()
 # the Python module under lib/python3/dist-packages.
 include(CMakePackageConfigHelpers)
 set(TALON_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/talon)
-set(talon_exported core robot traj scene opt init sim learn planner critic deploy view experiments)
+set(talon_exported core robot traj scene opt init sim learn planner critic deploy view experiments
+  mission)
 foreach(m IN LISTS talon_exported)
   install(TARGETS talon_${m} EXPORT talonTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endforeach()

@@ -1,4 +1,5 @@
-// The studies: `talon eval` (Q1-Q5), `talon experiment` (landscape, execution, waypoints),
+// The studies: `talon eval` (Q1-Q5), `talon experiment` (landscape, execution, waypoints,
+// cross-task),
 // `talon bench` and `talon reproduce`. Each is a library call (experiments/evaluation.h,
 // bench.h, reproduce.h); a command parses its options and writes the result.
 #include <algorithm>
@@ -304,7 +305,8 @@ void registerReproduce(CLI::App& app) {
   auto o = std::make_shared<experiments::ReproduceOptions>();
   CLI::App* r = app.add_subcommand(
       "reproduce",
-      "Every experiment of the paper (landscape, Q1-Q5, waypoint count) from the shipped models; "
+      "Every experiment of the paper (landscape, Q1-Q5, waypoint count, the cross-task study) from "
+      "the shipped models; "
       "resumable (finished experiments are skipped)");
   addChoice(r, "--scale", &o->scale, "2,000 scenes per experiment or the paper's 5,000");
   r->add_option("--out", o->out, "Output directory (default: out/reproduce-SCALE)");

@@ -51,9 +51,13 @@ MeanInterval pairedRateDifference(int only_b, int only_a, int n) {
     return m;
   }
   m.mean = static_cast<double>(only_b - only_a) / n;
-  const double variance = std::max(0.0, (only_b + only_a - n * m.mean * m.mean) / n) / n;
+  // Agresti and Min (2005): the Wald interval after adding 1/2 to each of the four cells, which
+  // keeps its width when every trial is concordant or all discordant ones go one way.
+  const double b = only_b + 0.5, a = only_a + 0.5, n2 = n + 2.0;
+  const double d = (b - a) / n2;
+  const double variance = std::max(0.0, (b + a) / n2 - d * d) / n2;
   const double half = 1.96 * std::sqrt(variance);
-  m.ci95 = {m.mean - half, m.mean + half};
+  m.ci95 = {std::max(-1.0, d - half), std::min(1.0, d + half)};
   return m;
 }
 

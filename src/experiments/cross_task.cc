@@ -39,12 +39,48 @@ void checkInit(const nlohmann::json& j, const std::string& task, bool flown,
   }
 }
 
-// The paired entry (a, b) of @p list (eval init's "paired_differences" or "paired").
+// A count of @p j at @p key, an integer in [@p lo, @p hi], or InputError naming it.
+int countOf(const nlohmann::json& j, const std::string& key, const std::string& what, long lo,
+            long hi) {
+  const nlohmann::json& v = member(j, key, what);
+  if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi)
+    throw InputError(
+        fmt::format("cross-task table: the {} record's '{}' is not an integer in "
+                    "[{}, {}]",
+                    what, key, lo, hi));
+  return static_cast<int>(v.get<long long>());
+}
+
+// Checks that the rate record @p r ({rate, wilson95 | ci}) is a rate in [0, 1] inside its
+// interval.
+void checkRate(const nlohmann::json& rate, const nlohmann::json& ci, const std::string& what) {
+  const bool ok = rate.is_number() && ci.is_array() && ci.size() == 2 && ci[0].is_number() &&
+                  ci[1].is_number() && ci[0].get<double>() >= 0.0 &&
+                  ci[0].get<double>() <= rate.get<double>() &&
+                  rate.get<double>() <= ci[1].get<double>() && ci[1].get<double>() <= 1.0;
+  if (!ok)
+    throw InputError(
+        fmt::format("cross-task table: a rate of the {} record is not in [0, 1] inside its "
+                    "interval",
+                    what));
+}
+
+// The paired entry of methods (@p a, @p b) in @p list (eval init's "paired_differences" or
+// "paired"), in either order (@p swapped: it is (b, a)); nullptr when the record has none.
 const nlohmann::json* pairOf(const nlohmann::json& j, const char* list, const std::string& a,
-                             const std::string& b) {
-  if (!j.contains(list)) return nullptr;
-  for (const auto& p : j.at(list))
-    if (p.at("a") == a && p.at("b") == b) return &p;
+                             const std::string& b, bool* swapped) {
+  if (!j.contains(list) || !j.at(list).is_array()) return nullptr;
+  for (const auto& p : j.at(list)) {
+    if (!p.is_object() || !p.contains("a") || !p.contains("b")) continue;
+    if (p.at("a") == a && p.at("b") == b) {
+      *swapped = false;
+      return &p;
+    }
+    if (p.at("a") == b && p.at("b") == a) {
+      *swapped = true;
+      return &p;
+    }
+  }
   return nullptr;
 }
 
@@ -107,16 +143,33 @@ nlohmann::ordered_json crossTaskJson(const nlohmann::json& gate_init,
                             {"throw_success_percent", value(r.throw_success_percent)},
                             {"throw_iterations", value(r.throw_iterations)}});
   }
-  out["gate"] = {{"conditions", gate_init.at("conditions")}, {"seed", gate_init.at("seed")}};
-  out["throw"] = {{"conditions", throw_init.at("conditions")}, {"seed", throw_init.at("seed")}};
+  auto seedOf = [](const nlohmann::json& j, const std::string& what) {
+    const nlohmann::json& v = member(j, "seed", what);
+    if (!v.is_number_unsigned())
+      throw InputError("cross-task table: the " + what +
+                       " record's seed is not a non-negative "
+                       "integer");
+    return v.get<std::uint64_t>();
+  };
+  out["gate"] = {{"conditions", countOf(gate_init, "conditions", "gate eval init", 1, 100000000)},
+                 {"seed", seedOf(gate_init, "gate eval init")}};
+  out["throw"] = {
+      {"conditions", countOf(throw_init, "conditions", "throw eval init", 1, 100000000)},
+      {"seed", seedOf(throw_init, "throw eval init")}};
   for (const char* m : kMethods) {
     const nlohmann::json& g = gate_init.at("methods").at(m);
     nlohmann::ordered_json gm{{"mean_objective", g.at("mean_objective")},
                               {"mean_iterations", g.at("mean_iterations")}};
     // Flown: the gate's success (complete: crossed without touching a bar).
-    if (g.contains("execution")) gm["flown_success"] = g.at("execution").at(gate_events[2]);
+    if (g.contains("execution")) {
+      gm["flown_success"] = g.at("execution").at(gate_events[2]);
+      checkRate(gm["flown_success"].at("rate"), gm["flown_success"].at("wilson95"),
+                "gate eval init");
+    }
     out["gate"]["methods"][m] = gm;
     const nlohmann::json& t = throw_init.at("methods").at(m);
+    const nlohmann::json& success = t.at("execution").at(throw_events[2]);
+    checkRate(success.at("rate"), success.at("wilson95"), "throw eval init");
     out["throw"]["methods"][m] = {{"success", t.at("execution").at(throw_events[2])},
                                   {"mean_iterations", t.at("mean_iterations")}};
   }
@@ -128,7 +181,9 @@ nlohmann::ordered_json crossTaskJson(const nlohmann::json& gate_init,
   }
   if (online == nullptr || eac == nullptr)
     throw InputError("cross-task table: the throw eval select record lacks the Online or EAC rule");
-  const int scenes = throw_select.at("scenes").get<int>();
+  const int scenes = countOf(throw_select, "scenes", "throw eval select", 1, 100000000);
+  checkRate(eac->at("complete"), eac->at("complete_ci"), "throw eval select");
+  checkRate(online->at("complete"), online->at("complete_ci"), "throw eval select");
   out["throw"]["eac"] = {
       {"scenes", scenes},
       {"success", {{"rate", eac->at("complete")}, {"wilson95", eac->at("complete_ci")}}},
@@ -140,34 +195,53 @@ nlohmann::ordered_json crossTaskJson(const nlohmann::json& gate_init,
       {"recovered_vs_online", eac->at("recovered_vs_online")},
       {"harmed_vs_online", eac->at("harmed_vs_online")}};
 
-  // The paper's orderings, each judged on a paired interval (same conditions or scenes).
+  // The paper's orderings, each judged on a paired interval (same conditions or scenes); one
+  // the records cannot judge is listed as not measured.
   nlohmann::ordered_json orderings = nlohmann::ordered_json::array();
-  for (const char* m : {"offline", "online"})
-    if (const nlohmann::json* p = pairOf(gate_init, "paired_differences", "heuristic", m))
-      for (const char* what : {"objective", "iterations"}) {
-        const nlohmann::json& d = p->at(what);
-        orderings.push_back(
-            ordering(fmt::format("gate: {} below heuristic in {}", m,
-                                 std::string(what) == "objective" ? "cost" : "iterations"),
-                     -1, d.at("mean"), d.at("ci95")[0], d.at("ci95")[1],
-                     std::string(what) == "objective" ? "J" : "iterations"));
-      }
-  const int n = throw_init.at("conditions").get<int>();
+  auto unmeasured = [&](const std::string& claim, const std::string& why) {
+    orderings.push_back({{"claim", claim},
+                         {"difference", kNone},
+                         {"ci95", {kNone, kNone}},
+                         {"unit", ""},
+                         {"verdict", "not measured (" + why + ")"}});
+  };
+  // b minus a of a paired mean difference, its sign turned when the record holds a minus b.
+  auto meanOrdering = [&](const nlohmann::json& record, const std::string& task,
+                          const std::string& m, const char* what, const char* label,
+                          const char* unit) {
+    const std::string claim = fmt::format("{}: {} below heuristic in {}", task, m, label);
+    bool swapped = false;
+    const nlohmann::json* p = pairOf(record, "paired_differences", "heuristic", m, &swapped);
+    if (p == nullptr) return unmeasured(claim, "no paired difference in the record");
+    const nlohmann::json& d = p->at(what);
+    const double f = swapped ? -1.0 : 1.0;
+    const double lo = d.at("ci95")[0].get<double>(), hi = d.at("ci95")[1].get<double>();
+    orderings.push_back(ordering(claim, -1, f * d.at("mean").get<double>(), swapped ? -hi : lo,
+                                 swapped ? -lo : hi, unit));
+  };
   for (const char* m : {"offline", "online"}) {
-    if (const nlohmann::json* p = pairOf(throw_init, "paired", "heuristic", m)) {
-      const MeanInterval d = pairedRateDifference(p->at("only_b_complete").get<int>(),
-                                                  p->at("only_a_complete").get<int>(), n);
-      orderings.push_back(ordering(fmt::format("throw: {} above heuristic in success", m), +1,
-                                   100 * d.mean, 100 * d.ci95.lo, 100 * d.ci95.hi, "pp"));
-    }
-    if (const nlohmann::json* p = pairOf(throw_init, "paired_differences", "heuristic", m)) {
-      const nlohmann::json& d = p->at("iterations");
-      orderings.push_back(ordering(fmt::format("throw: {} below heuristic in iterations", m), -1,
-                                   d.at("mean"), d.at("ci95")[0], d.at("ci95")[1], "iterations"));
-    }
+    meanOrdering(gate_init, "gate", m, "objective", "cost", "J");
+    meanOrdering(gate_init, "gate", m, "iterations", "iterations", "iterations");
   }
-  const MeanInterval d = pairedRateDifference(eac->at("recovered_vs_online").get<int>(),
-                                              eac->at("harmed_vs_online").get<int>(), scenes);
+  const int n = countOf(throw_init, "conditions", "throw eval init", 1, 100000000);
+  for (const char* m : {"offline", "online"}) {
+    const std::string claim = fmt::format("throw: {} above heuristic in success", m);
+    bool swapped = false;
+    if (const nlohmann::json* p = pairOf(throw_init, "paired", "heuristic", m, &swapped)) {
+      const int only_a = countOf(*p, "only_a_complete", "throw eval init", 0, n);
+      const int only_b = countOf(*p, "only_b_complete", "throw eval init", 0, n - only_a);
+      const MeanInterval d = swapped ? pairedRateDifference(only_a, only_b, n)
+                                     : pairedRateDifference(only_b, only_a, n);
+      orderings.push_back(
+          ordering(claim, +1, 100 * d.mean, 100 * d.ci95.lo, 100 * d.ci95.hi, "pp"));
+    } else {
+      unmeasured(claim, "no paired outcomes in the record");
+    }
+    meanOrdering(throw_init, "throw", m, "iterations", "iterations", "iterations");
+  }
+  const int recovered = countOf(*eac, "recovered_vs_online", "throw eval select", 0, scenes);
+  const int harmed = countOf(*eac, "harmed_vs_online", "throw eval select", 0, scenes - recovered);
+  const MeanInterval d = pairedRateDifference(recovered, harmed, scenes);
   orderings.push_back(ordering("throw: EAC above online in success", +1, 100 * d.mean,
                                100 * d.ci95.lo, 100 * d.ci95.hi, "pp"));
   // Iterations per scene: the record keeps the means only (no paired interval).

@@ -242,35 +242,40 @@ std::string demoted(const std::string& md) {
   return out;
 }
 
+// The cross-task table's section of the report.
+struct CrossTaskSection {
+  std::string markdown;   // "" when an experiment is not finished; the reason when not composed
+  bool composed = false;  // its files (and figure) were written by this run
+};
+
 // Composes the cross-task table when its three experiments are among the finished @p ex:
-// writes OUT/cross-task/cross_task.{json,md,png} and returns its section without the figure
-// link ("" when an experiment is not finished; the reason when it cannot be composed).
-std::string composeCrossTask(const ReproduceOptions& o, const std::vector<Experiment>& ex) {
+// writes OUT/cross-task/cross_task.{json,md,png} and returns its section without the figure.
+CrossTaskSection composeCrossTask(const ReproduceOptions& o, const std::vector<Experiment>& ex) {
   std::vector<std::string> json;
   for (const char* name : kCrossTask) {
     const auto it =
         std::find_if(ex.begin(), ex.end(), [&](const Experiment& e) { return e.name == name; });
-    if (it == ex.end()) return "";
+    if (it == ex.end()) return {};
     json.push_back((fs::path(o.out) / it->report).replace_extension(".json").string());
   }
   const std::string out = (fs::path(o.out) / kCrossTaskFigure).replace_extension(".json").string();
   try {
     const Evaluation e = evalCrossTask({json[0], json[1], json[2]});
     writeEvaluation(evaluationFiles(out, {}), e);
-    return fmt::format(
-        "\n### Cross-task table (the paper's Discussion, from the gate, throw and throw-select "
-        "experiments)\n\n```sh\ntalon experiment cross-task --gate {} --throw {} --select {} "
-        "--out {}\n```\n\n{}",
-        json[0], json[1], json[2], out, demoted(e.markdown));
+    return {fmt::format("\n### Cross-task table (the paper's Discussion, from the gate, throw and "
+                        "throw-select experiments)\n\n```sh\ntalon experiment cross-task --gate {} "
+                        "--throw {} --select {} --out {}\n```\n\n{}",
+                        json[0], json[1], json[2], out, demoted(e.markdown)),
+            true};
   } catch (const std::exception& error) {
-    return fmt::format("\n### Cross-task table\n\n(not composed: {})\n", error.what());
+    return {fmt::format("\n### Cross-task table\n\n(not composed: {})\n", error.what()), false};
   }
 }
 
 // The Markdown of every finished experiment, figures linked relative to @p figures_prefix.
-// @p cross_task is composeCrossTask's section, followed by its figure when it has one.
+// @p cross_task is composeCrossTask's section, followed by its figure when it was composed.
 std::string resultsMarkdown(const ReproduceOptions& o, const std::vector<Experiment>& ex,
-                            const std::vector<double>& wall, const std::string& cross_task,
+                            const std::vector<double>& wall, const CrossTaskSection& cross_task,
                             const std::string& figures_prefix) {
   double total = 0.0;
   for (double w : wall)
@@ -289,8 +294,8 @@ std::string resultsMarkdown(const ReproduceOptions& o, const std::vector<Experim
     md += fmt::format("\n![{}]({}{})\n", ex[i].name, figures_prefix,
                       figures_prefix.empty() ? ex[i].figure : ex[i].name + ".png");
   }
-  md += cross_task;
-  if (!cross_task.empty() && fs::exists(fs::path(o.out) / kCrossTaskFigure))
+  md += cross_task.markdown;
+  if (cross_task.composed && fs::exists(fs::path(o.out) / kCrossTaskFigure))
     md += fmt::format("\n![cross-task]({}{})\n", figures_prefix,
                       figures_prefix.empty() ? kCrossTaskFigure : std::string("cross-task.png"));
   return md;
@@ -301,7 +306,7 @@ constexpr const char* kBegin =
 constexpr const char* kEnd = "<!-- talon reproduce: end -->";
 
 void updateDoc(const ReproduceOptions& o, const std::vector<Experiment>& ex,
-               const std::vector<double>& wall, const std::string& cross_task) {
+               const std::vector<double>& wall, const CrossTaskSection& cross_task) {
   const fs::path doc = o.update_doc;
   const fs::path figures =
       doc.parent_path() / "figures" / (std::string("reproduce-") + enumName(o.scale));
@@ -311,7 +316,7 @@ void updateDoc(const ReproduceOptions& o, const std::vector<Experiment>& ex,
     if (fs::exists(png))
       fs::copy_file(png, figures / (e.name + ".png"), fs::copy_options::overwrite_existing);
   }
-  if (fs::exists(fs::path(o.out) / kCrossTaskFigure))
+  if (cross_task.composed && fs::exists(fs::path(o.out) / kCrossTaskFigure))
     fs::copy_file(fs::path(o.out) / kCrossTaskFigure, figures / "cross-task.png",
                   fs::copy_options::overwrite_existing);
   const std::string block =
@@ -428,7 +433,7 @@ ReproduceStatus runReproduce(const ReproduceOptions& o, const learn::Partition& 
       finished_wall.push_back(w);
     }
   }
-  const std::string cross_task = composeCrossTask(o, finished);
+  const CrossTaskSection cross_task = composeCrossTask(o, finished);
   writeFileAtomic(o.out + "/RESULTS.md",
                   resultsMarkdown(o, finished, finished_wall, cross_task, ""));
   if (!o.update_doc.empty()) updateDoc(o, finished, finished_wall, cross_task);

@@ -134,9 +134,10 @@ class PadClearance final : public SampledTerm {
   double margin_, lambda_, reach_ = 0.0;
 };
 
-/// After t_g, the carried object's bottom (carried_below under the grasp point) above the table
-/// tops by the lift-off margin, ramped in over the first lift-off distance of horizontal travel
-/// from the grasp point: required(h) = margin min(1, h / distance). The inspection lets it dip
+/// While carried (the grasp: after t_g; the place: until t_g), the object's bottom
+/// (carried_below under the grasp point) above the table tops by the lift-off margin, ramped in
+/// over the lift-off distance of horizontal travel from the grasp (release) point:
+/// required(h) = margin min(1, h / distance). The inspection lets it dip
 /// carried_tolerance_m below that while the grasp's downward velocity reverses (the pads slide
 /// down the box; it rests on the table).
 class CarriedClearance final : public SampledTerm {
@@ -151,8 +152,8 @@ class CarriedClearance final : public SampledTerm {
         lambda_(lambda) {}
   Term category() const override { return Term::kEePenetration; }
   std::vector<CheckSpec> checks(const UsableCriteria&) const override {
-    return {{"carried_clearance_m", CheckKind::kClearance, 105,
-             "carried object not lifted off the table"}};
+    return {
+        {"carried_clearance_m", CheckKind::kClearance, 105, "carried object too close to a table"}};
   }
   void penalize(const SampleState& s, Penalty& penalty, SampleGradient* g) const override {
     if (!s.carrying) return;
@@ -254,7 +255,8 @@ SampledTerms collisionTerms(const TermContext& c) {
                                      margin, w.arm_collision),
       std::make_shared<PadClearance>(solids, robot::padCorners(c.robot), c.settings.pad_margin_m,
                                      w.ee_penetration)};
-  // The object's terms: carried clear of the tables after t_g, not pierced before.
+  // The object's terms: carried clear of the tables (the grasp after t_g, the place until t_g),
+  // its resting (target) pose not pierced.
   if (scene.hasObject()) {
     terms.push_back(std::make_shared<CarriedClearance>(
         scene.tables, scene.object.size_m.z() - scene.grasp.depth_m, scene.graspPoint(),

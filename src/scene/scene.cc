@@ -225,13 +225,6 @@ Primitive readPrimitive(YamlReader& r) {
   return prim;
 }
 
-std::vector<Primitive> readList(YamlReader& reader, const std::string& key) {
-  std::vector<Primitive> out;
-  for (YamlReader& item : reader.list(key))
-    out.push_back(readPrimitive(item));
-  return out;
-}
-
 void checkConditions(const FieldCheck& c, const ConditionRanges& r) {
   for (int k = 0; k < 3; ++k) {
     c.less("start_min_m", r.start_min_m[k], "start_max_m", r.start_max_m[k]);
@@ -244,6 +237,13 @@ void checkConditions(const FieldCheck& c, const ConditionRanges& r) {
 }
 }  // namespace
 
+std::vector<Primitive> readPrimitives(YamlReader& reader, const std::string& key) {
+  std::vector<Primitive> out;
+  for (YamlReader& item : reader.list(key))
+    out.push_back(readPrimitive(item));
+  return out;
+}
+
 TALON_DEFINE_SCHEMA(ObjectSpec, TALON_OBJECT_FIELDS)
 TALON_DEFINE_SCHEMA(GraspSpec, TALON_GRASP_FIELDS)
 TALON_DEFINE_SCHEMA_WITH_RELATIONS(ConditionRanges, TALON_CONDITION_FIELDS, checkConditions)
@@ -255,10 +255,10 @@ Scene loadScene(const std::string& path) {
   reader.read("name", s.name);
   reader.readChoice("task", s.task);
   reader.read("ground_z_m", s.ground_z_m);
-  s.tables = readList(reader, "tables");
+  s.tables = readPrimitives(reader, "tables");
   for (const Primitive& t : s.tables)
     if (t.shape != Shape::kBox) throw ConfigError(path + ": tables: every table must be a box");
-  s.obstacles = readList(reader, "obstacles");
+  s.obstacles = readPrimitives(reader, "obstacles");
   if (s.hasObject()) {
     YamlReader o = reader.child("object");
     ObjectSpec::schema().read(o, s.object);

@@ -69,9 +69,11 @@ std::string outcomeLine(const Outcome& o) {
     return fmt::format("{}  (tracking rms {:.1f} mm)", failure, 1e3 * o.tracking_rms_m);
   if (o.task == scene::TaskKind::kPlace)
     return fmt::format(
-        "{}  (mass {:.3f} kg, friction {:.2f}, placed {:.1f} mm from its target, tracking rms "
-        "{:.1f} mm)",
-        failure, o.scene.object_mass_kg, o.scene.friction, 1e3 * o.place_offset_m,
+        "{}  (mass {:.3f} kg, friction {:.2f}, {}, tracking rms {:.1f} mm)", failure,
+        o.scene.object_mass_kg, o.scene.friction,
+        o.place_offset_m < 0.0
+            ? std::string("placement not judged")
+            : fmt::format("came to rest {:.1f} mm from its target", 1e3 * o.place_offset_m),
         1e3 * o.tracking_rms_m);
   return fmt::format(
       "{}  (mass {:.3f} kg, friction {:.2f}, touch offset {:.1f} mm, tracking rms "

@@ -591,12 +591,14 @@ class Rollout {
                       c.robot_on_object.empty() ? std::string("a pad") : c.robot_on_object);
       if (release_detail_.empty() && !place_) release_detail_ = recontact_detail_;
     }
-    const bool judging = !judged_ && t >= t_r + judgedAfterS();
-    judged_ = judged_ || judging;
-    if (basket_)
+    t_last_ = t;
+    // The throw's retention is judged once, at its time; the place's placement at the end of
+    // the flight (finishPlace), so that nothing done to the box after its time goes unseen.
+    if (basket_) {
+      const bool judging = !judged_ && t >= t_r + judgedAfterS();
+      judged_ = judged_ || judging;
       judgeThrow(judging);
-    else
-      judgePlace(judging);
+    }
   }
 
   // The throw: wholly inside the basket at some time (entry), still inside when judged.
@@ -620,10 +622,12 @@ class Rollout {
           ball.x(), ball.y(), ball.z(), basket_->center_W_m.x(), basket_->center_W_m.y());
   }
 
-  // The place, when judged: at rest, upright, on its target's support (its centre at the
-  // target's height) and within the tolerance of the target horizontally.
-  void judgePlace(bool judging) {
-    if (!judging) return;
+  // The place, judged at the end of the flight when it lasted settle_s past the release: at
+  // rest, upright, on its target's support (its centre at the target's height) and within the
+  // tolerance of the target horizontally.
+  void judgePlace() {
+    if (!(t_last_ >= ref_.grasp_time_s + judgedAfterS())) return;
+    judged_ = true;
     const Vec3 p = bodyPosition(d_.get(), ids_.object_body);
     const Vec3 target = scene_.object.center_W_m;
     const double offset = (p - target).head<2>().norm();
@@ -644,11 +648,12 @@ class Rollout {
     else if (v.norm() > kPlacedRestSpeedM_S)
       why = fmt::format("it still moves at {:.3f} m/s", v.norm());
     placed_ = why.empty();
-    if (!placed_ && release_detail_.empty())
-      release_detail_ =
-          fmt::format("not placed {:.1f} s after the release: {} (at ({:.3f}, {:.3f}, {:.3f}) m){}",
-                      scene_.place.settle_s, why, p.x(), p.y(), p.z(),
-                      recontact_ ? "; " + recontact_detail_ : std::string());
+    if (!placed_)
+      place_detail_ = fmt::format(
+          "not placed at the end of the flight, {:.1f} s after the release: {} (at ({:.3f}, "
+          "{:.3f}, {:.3f}) m){}",
+          t_last_ - ref_.grasp_time_s, why, p.x(), p.y(), p.z(),
+          recontact_ ? "; " + recontact_detail_ : std::string());
   }
 
   // The gate's crossed event: the platform's centre passes the gate's plane (from the side it
@@ -823,6 +828,7 @@ class Rollout {
 
   // The place's events (kReleaseEvent, kPlacedEvent, complete) and its failure.
   void finishPlace() {
+    if (!diverged_) judgePlace();
     const bool release = released();
     const bool placed = release && judged_ && placed_;
     const bool collided = collided_ || pad_hit_;
@@ -840,6 +846,9 @@ class Rollout {
       out_.failure = Failure::kMisplaced;
     else
       out_.failure = Failure::kNone;
+    if (out_.detail.empty() && out_.failure == Failure::kMisplaced)
+      out_.detail = judged_ ? place_detail_
+                            : std::string("the flight ended before the placement could be judged");
     finishReleaseDetail();
   }
 
@@ -916,9 +925,11 @@ class Rollout {
   bool judged_ = false, retained_ = false;
   bool place_ = false;            // the place task (its target is the scene's object pose)
   bool placed_ = false;           // the place's judgement
+  double t_last_ = -1.0;          // the last trajectory time observed after the release [s]
   double free_since_ = -1.0;      // since when the payload has been off the robot (-1: on it)
   std::string release_detail_;    // the first thing that went wrong with the ball or the object
   std::string recontact_detail_;  // when and where the released payload touched the robot
+  std::string place_detail_;      // why the placement was not placed
   double side_ = 0.0;        // the platform's signed distance to the gate's plane, last step [m]
   double pressing_n_ = 0.0;  // filtered object-table force while held [N]
   double err2_sum_ = 0.0;

@@ -31,22 +31,29 @@ TEST(Statistics, WilsonIntervalOfKnownCases) {
 }
 
 TEST(Statistics, PairedRateDifferenceOfAKnownCase) {
-  // 100 paired trials, 20 won by b alone and 10 by a alone: d = 0.1, var = (30 - 1) / 1e4.
+  // 100 paired trials, 20 won by b alone and 10 by a alone: d = 0.1; the adjusted cells
+  // 20.5 and 10.5 of 102 give d' = 10 / 102 and var = (31 / 102 - d'^2) / 102.
   const MeanInterval d = pairedRateDifference(20, 10, 100);
   EXPECT_DOUBLE_EQ(d.mean, 0.1);
-  EXPECT_NEAR(d.ci95.hi - d.mean, 1.96 * std::sqrt(29.0) / 100.0, 1e-12);
-  EXPECT_NEAR(d.mean - d.ci95.lo, 1.96 * std::sqrt(29.0) / 100.0, 1e-12);
-  // The same as the mean of the per-trial differences (+1, -1, 0) with the population variance.
+  const double dp = 10.0 / 102.0;
+  const double half = 1.96 * std::sqrt((31.0 / 102.0 - dp * dp) / 102.0);
+  EXPECT_NEAR(d.ci95.lo, dp - half, 1e-12);
+  EXPECT_NEAR(d.ci95.hi, dp + half, 1e-12);
+  // Close to the plain Wald interval of the per-trial differences at this size.
   std::vector<double> per_trial(100, 0.0);
   for (int i = 0; i < 30; ++i)
     per_trial[i] = i < 20 ? 1.0 : -1.0;
   const MeanInterval m = meanInterval(per_trial);
-  EXPECT_NEAR(m.mean, d.mean, 1e-12);
-  EXPECT_NEAR((m.ci95.hi - m.mean) * std::sqrt(99.0 / 100.0), d.ci95.hi - d.mean, 1e-12);
-  // No discordant trial: a zero-width interval at 0; no trials: NaN.
+  EXPECT_NEAR(m.ci95.lo, d.ci95.lo, 0.01);
+  EXPECT_NEAR(m.ci95.hi, d.ci95.hi, 0.01);
+  // Never of zero width: no discordant trial, or every trial won by b alone (one scene).
   const MeanInterval none = pairedRateDifference(0, 0, 50);
-  EXPECT_EQ(none.ci95.lo, 0.0);
-  EXPECT_EQ(none.ci95.hi, 0.0);
+  EXPECT_LT(none.ci95.lo, 0.0);
+  EXPECT_GT(none.ci95.hi, 0.0);
+  const MeanInterval one = pairedRateDifference(1, 0, 1);
+  EXPECT_DOUBLE_EQ(one.mean, 1.0);
+  EXPECT_LT(one.ci95.lo, 0.0);  // one scene does not show an ordering
+  EXPECT_LE(one.ci95.hi, 1.0);
   EXPECT_TRUE(std::isnan(pairedRateDifference(0, 0, 0).mean));
 }
 

@@ -92,6 +92,30 @@ TEST(CrossTask, VerdictsFollowThePairedIntervals) {
   const auto& eac = orderingOf(j, "throw: EAC above online in success");
   EXPECT_DOUBLE_EQ(eac["difference"].get<double>(), 100.0);
   EXPECT_EQ(eac["verdict"], "holds");
+
+  // A record with its methods in another order holds its pairs the other way round: the
+  // verdicts are the same. One without paired outcomes lists the ordering as not measured.
+  nlohmann::json swapped = gate;
+  for (auto& p : swapped["paired_differences"]) {
+    std::swap(p["a"], p["b"]);
+    for (const char* what : {"objective", "iterations"}) {
+      const double lo = p[what]["ci95"][0], hi = p[what]["ci95"][1];
+      p[what]["mean"] = -p[what]["mean"].get<double>();
+      p[what]["ci95"] = {-hi, -lo};
+    }
+  }
+  nlohmann::json unpaired = records().throw_init;
+  unpaired.erase("paired");
+  const nlohmann::ordered_json k = crossTaskJson(swapped, unpaired, select);
+  for (const char* claim :
+       {"gate: offline below heuristic in cost", "gate: online below heuristic in cost",
+        "gate: online below heuristic in iterations"})
+    EXPECT_EQ(orderingOf(k, claim)["verdict"], orderingOf(j, claim)["verdict"]) << claim;
+  EXPECT_DOUBLE_EQ(orderingOf(k, "gate: offline below heuristic in cost")["difference"], -5.0);
+  EXPECT_EQ(
+      orderingOf(k, "throw: online above heuristic in success")["verdict"].get<std::string>().rfind(
+          "not measured", 0),
+      0u);
 }
 
 TEST(CrossTask, RefusesAnotherStudysRecord) {
@@ -115,6 +139,25 @@ TEST(CrossTask, RefusesAnotherStudysRecord) {
   grasp_select["task"] = "grasp";
   EXPECT_THROW(crossTaskJson(r.gate, r.throw_init, grasp_select), InputError);
   EXPECT_THROW(crossTaskJson(r.gate, r.throw_init, nlohmann::json::array()), InputError);
+  // Forged counts and rates: more discordant scenes than scenes, a negative count, a rate
+  // outside its interval, a fractional or huge scene count, a negative seed.
+  nlohmann::json select = r.throw_select;
+  select["rules"][3]["recovered_vs_online"] = 1000;
+  EXPECT_THROW(crossTaskJson(r.gate, r.throw_init, select), InputError);
+  nlohmann::json ball = r.throw_init;
+  ball["paired"][0]["only_b_complete"] = -7;
+  EXPECT_THROW(crossTaskJson(r.gate, ball, r.throw_select), InputError);
+  ball = r.throw_init;
+  ball["methods"]["online"]["execution"]["retention"]["rate"] = 7.5;
+  EXPECT_THROW(crossTaskJson(r.gate, ball, r.throw_select), InputError);
+  for (const nlohmann::json& bad : {nlohmann::json(3.7), nlohmann::json(1e20), nlohmann::json(0)}) {
+    select = r.throw_select;
+    select["scenes"] = bad;
+    EXPECT_THROW(crossTaskJson(r.gate, r.throw_init, select), InputError) << bad;
+  }
+  nlohmann::json seeded = r.gate;
+  seeded["seed"] = -3;
+  EXPECT_THROW(crossTaskJson(seeded, r.throw_init, r.throw_select), InputError);
 }
 
 }  // namespace

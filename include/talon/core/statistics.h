@@ -29,9 +29,10 @@ struct MeanInterval {
 MeanInterval meanInterval(const std::vector<double>& values);
 
 /// The difference of two success rates measured on the same @p n trials, b minus a, from the
-/// discordant trials (@p only_b succeeded under b alone, @p only_a under a alone), with its
-/// 95 % Wald interval for paired proportions (the interval McNemar's test inverts):
-/// d = (only_b - only_a) / n, var = (only_b + only_a - n d^2) / n^2. NaN for no trials.
+/// discordant trials (@p only_b succeeded under b alone, @p only_a under a alone): mean
+/// (only_b - only_a) / n with the adjusted Wald interval for paired proportions of Agresti and
+/// Min (2005): the Wald interval after adding 1/2 to each of the four cells (never of zero
+/// width), clipped to [-1, 1]. NaN for no trials.
 MeanInterval pairedRateDifference(int only_b, int only_a, int n);
 
 }  // namespace talon

@@ -15,6 +15,10 @@
 #include "talon/scene/primitives.h"
 #include "talon/scene/task.h"
 
+namespace talon {
+class YamlReader;
+}
+
 namespace talon::scene {
 
 // Field lists: X(type, name, default, unit, range, doc); see talon/core/schema.h.
@@ -158,6 +162,9 @@ struct Scene {
 
 /// Loads a scene file and validates it. Throws ConfigError naming the file and the field.
 Scene loadScene(const std::string& path);
+/// The primitives of the optional list at @p key of @p reader (a scene's or a mission's
+/// `tables` and `obstacles`: type box, cylinder or sphere with their sizes).
+std::vector<Primitive> readPrimitives(YamlReader& reader, const std::string& key);
 
 /// Path of the default scene shipped in the repository.
 std::string defaultScenePath();

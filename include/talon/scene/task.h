@@ -50,8 +50,9 @@ inline constexpr int kTaskEvents = 3;
 ///    robot again), entry (released, and the ball was wholly inside the basket), retention
 ///    (entered, and still inside BasketSpec::retention_after_s after the release, the flight
 ///    ended with nothing else touched, no crash or divergence);
-///  - place: release (as the throw's, for the object), placed (released, and at rest, upright
-///    and within PlaceSpec::tolerance_m of its target PlaceSpec::settle_s after the release),
+///  - place: release (as the throw's, for the object), placed (released, and at the end of the
+///    flight, at least PlaceSpec::settle_s after the release, at rest, upright and within
+///    PlaceSpec::tolerance_m of its target),
 ///    complete (placed, and the flight ended with nothing else touched, no crash or divergence).
 std::array<const char*, kTaskEvents> taskEventNames(TaskKind task);
 
@@ -119,7 +120,8 @@ struct BasketSpec {
     "placed: the object's centre at most this far from its target, horizontally") \
   X(double, upright_deg, 20.0, "deg", Range::closed(0.0, 90.0),                   \
     "placed: the object's vertical axis within this of the world's")              \
-  X(double, settle_s, 1.5, "s", Range::positive(), "placed is judged this long after the release")
+  X(double, settle_s, 1.5, "s", Range::closed(0.2, 30.0),                         \
+    "placed is judged at the end of the flight, at least this long after the release")
 struct PlaceSpec {
   TALON_DECLARE_FIELDS(TALON_PLACE_FIELDS)
   static const Schema<PlaceSpec>& schema();

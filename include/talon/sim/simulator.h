@@ -102,10 +102,10 @@ inline constexpr int kCrossedEvent = 0, kClearEvent = 1;
 /// inside the basket at some time), retention (entered, and inside BasketSpec::retention_after_s
 /// after t_g, the flight ended with nothing else touched, no crash or divergence).
 inline constexpr int kReleaseEvent = 0, kEntryEvent = 1;
-/// The place's: release (as the throw's, for the carried object), placed (released, and when
-/// judged PlaceSpec::settle_s after t_g at rest, upright and on its target within
-/// PlaceSpec::tolerance_m), complete (placed, the flight ended with nothing else touched, no
-/// crash or divergence).
+/// The place's: release (as the throw's, for the carried object), placed (released, and at the
+/// end of the flight, at least PlaceSpec::settle_s after t_g, at rest, upright and on its target
+/// within PlaceSpec::tolerance_m), complete (placed, the flight ended with nothing else
+/// touched, no crash or divergence).
 inline constexpr int kPlacedEvent = 1;
 /// How soon after the gripper opens the ball (the placed object) must be off both pads [s].
 inline constexpr double kReleaseWindowS = 0.2;
@@ -138,8 +138,8 @@ struct Outcome {
   /// The gate: the smallest distance between a robot part and a bar over the rollout [m]
   /// (kGateSensingM when it never came closer; 0 on contact).
   double gate_clearance_m = kGateSensingM;
-  /// The place: the object's centre from its target, horizontally, when placed was judged
-  /// (-1: not judged) [m]
+  /// The place: the object's centre from its target, horizontally, at the end of the flight
+  /// (-1: not judged: the flight ended before settle_s after the release, or diverged) [m]
   double place_offset_m = -1.0;
   bool stopped_early = false;  ///< ended once decided (RunOptions::stop_when_decided)
 };

@@ -1,0 +1,244 @@
+#include "talon/mission/mission.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "talon/core/config.h"
+#include "talon/core/error.h"
+#include "talon/core/paths.h"
+
+namespace talon::mission {
+
+namespace {
+
+int findTable(const Mission& m, const std::string& name) {
+  for (std::size_t i = 0; i < m.tables.size(); ++i)
+    if (m.tables[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+int findObject(const Mission& m, const std::string& name) {
+  for (std::size_t i = 0; i < m.objects.size(); ++i)
+    if (m.objects[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+// The centre of a box of height @p height resting on the top of @p table, offset by @p offset.
+Vec3 restingOn(const scene::Primitive& table, const Vec2& offset, double height) {
+  return Vec3(table.center_W_m.x() + offset.x(), table.center_W_m.y() + offset.y(),
+              table.topZ() + 0.5 * height);
+}
+
+// Where every object rests before leg @p leg, and which one is carried then (-1: none).
+std::vector<Vec3> statesBefore(const Mission& m, int leg, int* carried) {
+  std::vector<Vec3> at;
+  for (const MissionObject& o : m.objects)
+    at.push_back(o.spec.center_W_m);
+  *carried = -1;
+  for (int k = 0; k < leg; ++k) {
+    const int i = findObject(m, m.legs[k].object);
+    if (m.legs[k].kind == LegKind::kGrasp) {
+      *carried = i;
+    } else {
+      at[i] = placeTarget(m, k);
+      *carried = -1;
+    }
+  }
+  return at;
+}
+
+}  // namespace
+
+std::vector<Vec3> restingCentres(const Mission& mission, int leg) {
+  int carried = -1;
+  return statesBefore(mission, leg, &carried);
+}
+
+Vec3 placeTarget(const Mission& mission, int leg) {
+  const Leg& l = mission.legs.at(leg);
+  TALON_DEMAND(l.kind == LegKind::kPlace, "placeTarget: not a place leg");
+  const int t = findTable(mission, l.table);
+  const int o = findObject(mission, l.object);
+  TALON_DEMAND(t >= 0 && o >= 0, "placeTarget: unknown table or object");
+  return restingOn(mission.tables[t], l.offset_m, mission.objects[o].spec.size_m.z());
+}
+
+scene::Scene legScene(const Mission& mission, int leg, const scene::Scene& grasp,
+                      const scene::Scene& place) {
+  const Leg& l = mission.legs.at(leg);
+  int carried = -1;
+  const std::vector<Vec3> at = statesBefore(mission, leg, &carried);
+  scene::Scene s = l.kind == LegKind::kGrasp ? grasp : place;
+  s.name = fmt::format("{} leg {} ({} {})", mission.name, leg + 1, enumName(l.kind), l.object);
+  s.source = mission.source;
+  s.ground_z_m = mission.ground_z_m;
+  s.tables = mission.tables;
+  s.obstacles = mission.obstacles;
+  const int self = findObject(mission, l.object);
+  for (std::size_t i = 0; i < mission.objects.size(); ++i)
+    if (static_cast<int>(i) != self)
+      s.obstacles.push_back(
+          scene::Primitive::box(at[i], mission.objects[i].spec.size_m, mission.objects[i].name));
+  s.object = mission.objects[self].spec;
+  s.object.center_W_m = l.kind == LegKind::kGrasp ? at[self] : placeTarget(mission, leg);
+  return s;
+}
+
+Vec3 legEnd(const Mission& mission, const std::vector<scene::Scene>& scenes, int leg) {
+  TALON_DEMAND(static_cast<int>(scenes.size()) == static_cast<int>(mission.legs.size()),
+               "legEnd: one scene per leg");
+  if (leg + 1 < static_cast<int>(mission.legs.size()))
+    return scenes[leg + 1].keyPoint() +
+           Vec3(-mission.staging_distance_m, 0.0, mission.staging_height_m);
+  return scenes[leg].keyPoint() + Vec3(mission.final_distance_m, 0.0, mission.final_height_m);
+}
+
+Mission loadMission(const std::string& path) {
+  YamlReader reader = YamlReader::fromFile(path);
+  Mission m;
+  m.source = path;
+  reader.read("name", m.name);
+  reader.read("ground_z_m", m.ground_z_m);
+  reader.read("start_W_m", m.start_W_m);
+  reader.read("staging_distance_m", m.staging_distance_m);
+  reader.read("staging_height_m", m.staging_height_m);
+  reader.read("final_distance_m", m.final_distance_m);
+  reader.read("final_height_m", m.final_height_m);
+  m.tables = scene::readPrimitives(reader, "tables");
+  m.obstacles = scene::readPrimitives(reader, "obstacles");
+  auto fail = [&](const std::string& where, const std::string& why) {
+    return ConfigError(fmt::format("{}: {}: {}", path, where, why));
+  };
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < m.tables.size(); ++i) {
+    const scene::Primitive& t = m.tables[i];
+    if (t.shape != scene::Shape::kBox)
+      throw fail(fmt::format("tables[{}]", i), "every table must be a box");
+    if (t.name.empty()) throw fail(fmt::format("tables[{}]", i), "a table needs a name");
+    if (!names.insert(t.name).second)
+      throw fail(fmt::format("tables[{}]", i), fmt::format("a second table named '{}'", t.name));
+  }
+  for (YamlReader& item : reader.list("objects")) {
+    MissionObject o;
+    item.read("name", o.name);
+    item.read("on", o.table);
+    std::vector<double> offset = {0.0, 0.0};
+    item.read("offset_m", offset);
+    item.read("size_m", o.spec.size_m);
+    item.read("mass_kg", o.spec.mass_kg);
+    item.read("friction", o.spec.friction);
+    item.finish();
+    const std::string where = fmt::format("objects[{}]", m.objects.size());
+    if (o.name.empty()) throw fail(where, "an object needs a name");
+    if (!names.insert(o.name).second)
+      throw fail(where, fmt::format("the name '{}' is taken", o.name));
+    if (offset.size() != 2 || !std::isfinite(offset[0]) || !std::isfinite(offset[1]))
+      throw fail(where + ".offset_m", "two finite numbers (x, y)");
+    o.offset_m = Vec2(offset[0], offset[1]);
+    const int t = findTable(m, o.table);
+    if (t < 0) throw fail(where + ".on", fmt::format("no table named '{}'", o.table));
+    if (!(o.spec.size_m.minCoeff() > 0.0) || !o.spec.size_m.allFinite())
+      throw fail(where + ".size_m", "positive, finite sizes");
+    if (!(o.spec.mass_kg > 0.0) || !std::isfinite(o.spec.mass_kg))
+      throw fail(where + ".mass_kg", "a positive, finite mass");
+    o.spec.center_W_m = restingOn(m.tables[t], o.offset_m, o.spec.size_m.z());
+    m.objects.push_back(o);
+  }
+  for (YamlReader& item : reader.list("legs")) {
+    Leg l;
+    const std::string where = fmt::format("legs[{}]", m.legs.size());
+    const bool grasp = item.has("grasp"), place = item.has("place");
+    if (grasp == place) throw fail(where, "name one of grasp: OBJECT or place: OBJECT");
+    l.kind = grasp ? LegKind::kGrasp : LegKind::kPlace;
+    item.read(grasp ? "grasp" : "place", l.object);
+    std::vector<double> offset = {0.0, 0.0};
+    if (place) {
+      item.read("on", l.table);
+      item.read("offset_m", offset);
+    }
+    item.finish();
+    if (offset.size() != 2 || !std::isfinite(offset[0]) || !std::isfinite(offset[1]))
+      throw fail(where + ".offset_m", "two finite numbers (x, y)");
+    l.offset_m = Vec2(offset[0], offset[1]);
+    if (findObject(m, l.object) < 0)
+      throw fail(where, fmt::format("no object named '{}'", l.object));
+    if (place && findTable(m, l.table) < 0)
+      throw fail(where + ".on", fmt::format("no table named '{}'", l.table));
+    m.legs.push_back(l);
+  }
+  reader.finish();
+  if (m.legs.empty()) throw fail("legs", "a mission has at least one leg");
+  if (!m.start_W_m.allFinite()) throw fail("start_W_m", "must be finite");
+  for (const double v :
+       {m.staging_distance_m, m.staging_height_m, m.final_distance_m, m.final_height_m})
+    if (!std::isfinite(v)) throw fail("staging", "the staging distances must be finite");
+
+  // The legs in order: a grasp while nothing is carried, a place of the carried object.
+  int carried = -1;
+  for (std::size_t k = 0; k < m.legs.size(); ++k) {
+    const Leg& l = m.legs[k];
+    const int i = findObject(m, l.object);
+    const std::string where = fmt::format("legs[{}]", k);
+    if (l.kind == LegKind::kGrasp && carried >= 0)
+      throw fail(where,
+                 fmt::format("grasps '{}' while carrying '{}'", l.object, m.objects[carried].name));
+    if (l.kind == LegKind::kPlace && carried != i)
+      throw fail(where, carried < 0 ? fmt::format("places '{}', which is not carried", l.object)
+                                    : fmt::format("places '{}' while carrying '{}'", l.object,
+                                                  m.objects[carried].name));
+    carried = l.kind == LegKind::kGrasp ? i : -1;
+  }
+
+  // Every leg's scene is a valid scene (the objects rest where they should, none inside a
+  // table), and a place's target is clear of the obstacles and the other objects.
+  const scene::Scene grasp = scene::loadScene(dataPath("config/scenes/grasp.yaml"));
+  const scene::Scene place = scene::loadScene(dataPath("config/scenes/place.yaml"));
+  for (std::size_t k = 0; k < m.legs.size(); ++k) {
+    const std::string where =
+        fmt::format("legs[{}] ({} {})", k, enumName(m.legs[k].kind), m.legs[k].object);
+    const scene::Scene s = legScene(m, static_cast<int>(k), grasp, place);
+    try {
+      s.validate();
+    } catch (const ConfigError& e) {
+      throw fail(where, e.what());
+    }
+    const scene::Primitive box = s.objectPrimitive();
+    for (const scene::Primitive& o : s.obstacles) {
+      // Touching obstacles: the box's corners and centre against each one (boxes, cylinders,
+      // spheres; enough for a placement that lands in a tree or on another object).
+      const Vec3& half = box.half_extents_m;
+      bool inside = o.signedDistance(box.center_W_m) < 0.0;
+      for (int c = 0; c < 8 && !inside; ++c) {
+        const Vec3 corner =
+            box.center_W_m + Vec3(c & 1 ? half.x() : -half.x(), c & 2 ? half.y() : -half.y(),
+                                  c & 4 ? half.z() : -half.z());
+        inside = o.signedDistance(corner) < 0.0;
+      }
+      if (inside)
+        throw fail(where,
+                   fmt::format("its {} at ({:.3f}, {:.3f}, {:.3f}) m is inside '{}'",
+                               m.legs[k].kind == LegKind::kPlace ? "target" : "object",
+                               box.center_W_m.x(), box.center_W_m.y(), box.center_W_m.z(), o.name));
+    }
+  }
+  // The start: the platform clear of the world.
+  scene::Scene world = grasp;
+  world.tables = m.tables;
+  world.obstacles = m.obstacles;
+  constexpr double kStartClearanceM = 0.3;  // the platform's sphere (0.25 m) and a margin
+  if (world.clearance(m.start_W_m) < kStartClearanceM ||
+      m.start_W_m.z() < m.ground_z_m + kStartClearanceM)
+    throw fail("start_W_m", fmt::format("the start is within {} m of a table, an obstacle or "
+                                        "the ground",
+                                        kStartClearanceM));
+  return m;
+}
+
+std::string missionPath(const std::string& name) {
+  return dataPath(fmt::format("config/missions/{}.yaml", name));
+}
+
+}  // namespace talon::mission
