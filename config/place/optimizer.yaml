@@ -56,5 +56,5 @@ calibration:  # the pass test
   method: "tau_J maximizes the agreement of (J minus jerk energy and rho T <= tau_J) with the 1 ms usable check over 900 runs: heuristic-initialized runs on 300 conditions (seed 1000) and 2 perturbed heuristic runs per condition (sigma 0.15 m on platform waypoints, 0.2 sigma on the arm, 30 % log-normal on durations)."  # how tau_J was chosen
   agreement_all_runs: 0.94  # agreement of (J <= tau_J) with the usable check over all calibration runs; [0, 1]
   agreement_heuristic_runs: 0.97  # the same over the unperturbed heuristic runs; [0, 1]
-  command: "talon --quiet calibrate --task place --conditions 300 --seed 1000 --perturbed 2 --sigma 0.15 --test penalties --write"  # the command that produced it
+  command: "talon calibrate --task place --conditions 300 --seed 1000 --perturbed 2 --sigma 0.15 --test penalties --write"  # the command that produced it
   date: "2026-12-18"  # when (UTC)
