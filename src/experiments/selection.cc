@@ -292,13 +292,15 @@ std::string selectionMarkdown(const nlohmann::ordered_json& j) {
                        100 * e[k]["ci"][0].get<double>(), 100 * e[k]["ci"][1].get<double>());
   };
   md += fmt::format(
-      "\nEAC deployed: pass {}, {} {}, {} {}, complete ({}) {}; against Online: {} "
+      "\nEAC deployed: pass {}, {} {}, {} {}, {} {}; against Online: {} "
       "recovered ({} from an Online analytical failure, {} from a physical one), {} harmed. "
       "Failures left: Online {} analytical + {} physical; EAC {} analytical + {} with no "
       "candidate reaching tau_EAC + {} physical.\n",
       pct("pass"), j["events"][0].get<std::string>(),
       pct(j["events"][0].get<std::string>().c_str()), j["events"][1].get<std::string>(),
-      pct(j["events"][1].get<std::string>().c_str()), j["events"][2].get<std::string>(),
+      pct(j["events"][1].get<std::string>().c_str()),
+      j["events"][2] == "complete" ? std::string("complete")
+                                   : "complete (" + j["events"][2].get<std::string>() + ")",
       pct("complete"), e["recovered_vs_online"].get<int>(),
       e["recovered_online_analytical"].get<int>(), e["recovered_online_physical"].get<int>(),
       e["harmed_vs_online"].get<int>(), e["online_failures"]["analytical"].get<int>(),
