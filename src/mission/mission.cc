@@ -9,6 +9,7 @@
 #include "talon/core/config.h"
 #include "talon/core/error.h"
 #include "talon/core/paths.h"
+#include "talon/core/rng.h"
 
 namespace talon::mission {
 
@@ -146,6 +147,53 @@ Mission loadMission(const std::string& path) {
       throw fail(where + ".mass_kg", "a positive, finite mass");
     o.spec.center_W_m = restingOn(m.tables[t], o.offset_m, o.spec.size_m.z());
     m.objects.push_back(o);
+  }
+  // Cycle Grasp: the legs drawn from a seed instead of listed. In each cycle an object moves
+  // from an occupied table of the cycle's tables to an empty one chosen at random (the paper's
+  // "an object is moved from an occupied table to a randomly selected empty table").
+  if (reader.has("cycles")) {
+    if (reader.has("legs")) throw fail("cycles", "give legs or cycles, not both");
+    YamlReader c = reader.child("cycles");
+    int count = 0;
+    std::uint64_t seed = 0;
+    std::vector<std::string> tables;
+    c.read("count", count);
+    c.read("seed", seed);
+    for (YamlReader& t : c.list("tables")) {
+      std::string name;
+      t.read("name", name);
+      t.finish();
+      if (findTable(m, name) < 0)
+        throw fail("cycles.tables", fmt::format("no table named '{}'", name));
+      tables.push_back(name);
+    }
+    c.finish();
+    if (count < 1 || count > 1000) throw fail("cycles.count", "an integer in [1, 1000]");
+    std::vector<int> on(tables.size(), -1);  // the object on each cycle table (-1: empty)
+    for (std::size_t i = 0; i < m.objects.size(); ++i) {
+      const auto it = std::find(tables.begin(), tables.end(), m.objects[i].table);
+      if (it == tables.end())
+        throw fail("cycles.tables", fmt::format("'{}' rests on '{}', not a cycle table",
+                                                m.objects[i].name, m.objects[i].table));
+      on[it - tables.begin()] = static_cast<int>(i);
+    }
+    std::vector<int> occupied, empty;
+    for (int cycle = 0; cycle < count; ++cycle) {
+      occupied.clear();
+      empty.clear();
+      for (std::size_t t = 0; t < tables.size(); ++t)
+        (on[t] >= 0 ? occupied : empty).push_back(static_cast<int>(t));
+      if (occupied.empty() || empty.empty())
+        throw fail("cycles", "the cycle tables need an object and an empty table");
+      Rng rng = Rng::forStream(seed, static_cast<std::uint64_t>(cycle));
+      const int from = occupied[rng.index(occupied.size())];
+      const int to = empty[rng.index(empty.size())];
+      const std::string object = m.objects[on[from]].name;
+      m.legs.push_back({LegKind::kGrasp, object, "", Vec2::Zero()});
+      m.legs.push_back({LegKind::kPlace, object, tables[to], Vec2::Zero()});
+      on[to] = on[from];
+      on[from] = -1;
+    }
   }
   for (YamlReader& item : reader.list("legs")) {
     Leg l;

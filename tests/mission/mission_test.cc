@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <regex>
+#include <set>
 
 #include "talon/core/error.h"
 #include "talon/core/paths.h"
@@ -82,6 +84,37 @@ TEST(Mission, ALegEndsAtTheNextLegsStagingPointAndTheTransformRoundTrips) {
   }
 }
 
+TEST(Mission, CycleGraspMovesAnObjectToAnEmptyTableEachCycleFromItsSeed) {
+  const Mission m = loadMission(missionPath("cycle-grasp"));
+  ASSERT_EQ(m.legs.size(), 12u);  // six cycles of a grasp and a place
+  const Bases b;
+  std::map<std::string, std::string> table_of;  // where each object rests
+  for (const MissionObject& o : m.objects)
+    table_of[o.name] = o.table;
+  for (std::size_t k = 0; k < m.legs.size(); k += 2) {
+    const Leg& grasp = m.legs[k];
+    const Leg& place = m.legs[k + 1];
+    EXPECT_EQ(grasp.kind, LegKind::kGrasp);
+    EXPECT_EQ(place.kind, LegKind::kPlace);
+    EXPECT_EQ(grasp.object, place.object);
+    for (const auto& [name, table] : table_of)
+      EXPECT_NE(table, place.table) << "cycle " << k / 2 << " places onto an occupied table";
+    table_of[place.object] = place.table;
+    // The place's scene has the target on the top of its table.
+    const scene::Scene s = legScene(m, static_cast<int>(k + 1), b.grasp, b.place);
+    EXPECT_NEAR(s.object.center_W_m.z(), 0.75 + 0.04, 1e-12);
+  }
+  // The same seed draws the same cycles; the cycles are not all the same move.
+  const Mission again = loadMission(missionPath("cycle-grasp"));
+  std::set<std::string> targets;
+  for (std::size_t k = 0; k < m.legs.size(); ++k) {
+    EXPECT_EQ(m.legs[k].object, again.legs[k].object);
+    EXPECT_EQ(m.legs[k].table, again.legs[k].table);
+    if (m.legs[k].kind == LegKind::kPlace) targets.insert(m.legs[k].table);
+  }
+  EXPECT_GE(targets.size(), 2u);
+}
+
 TEST(Mission, BadMissionsAreRefusedNamingTheLeg) {
   const test::TempDir tmp;
   const std::string good =
@@ -140,6 +173,14 @@ TEST(Mission, BadMissionsAreRefusedNamingTheLeg) {
                    "t.yaml", good + "  - {name: c, on: t7, size_m: [0.06, 0.06, 0.08]}\n" + legs)),
                ConfigError);
   EXPECT_THROW(loadMission(tmp.file("absent.yaml")), InputError);
+  // Cycles: not beside listed legs; only over named tables holding every object.
+  const std::string cycles = "cycles: {count: 2, seed: 1, tables: [{name: t1}, {name: t2}]}\n";
+  EXPECT_THROW(loadMission(tmp.write("c1.yaml", good + cycles + legs)), ConfigError);
+  EXPECT_THROW(loadMission(tmp.write("c2.yaml",
+                                     good + "cycles: {count: 2, seed: 1, tables: [{name: t9}]}\n")),
+               ConfigError);
+  // Two objects on two tables: no empty table to move to.
+  EXPECT_THROW(loadMission(tmp.write("c3.yaml", good + cycles)), ConfigError);
 }
 
 }  // namespace
