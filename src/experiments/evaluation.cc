@@ -72,7 +72,8 @@ Evaluation evalSelect(const deploy::Session& session, const EvalRequest& request
       session, request.conditions, request.seed, request.threads,
       stage(request.progress,
             fmt::format("{} candidates per scene, flown: scenes", planner.maxCalls())));
-  nlohmann::ordered_json j = selectionJson(scenes, request.seed, planner.tau(), session.pipeline().scene().task);
+  nlohmann::ordered_json j =
+      selectionJson(scenes, request.seed, planner.tau(), session.pipeline().scene().task);
   j["critic"] = session.files().critic;
   j["online"] = session.files().prior;
   return {j, selectionMarkdown(j), "plot_eval_select.py"};
