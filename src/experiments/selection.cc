@@ -160,6 +160,7 @@ nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes, 
       harmed += base && !mine;
     }
     const Interval ci = wilson(complete, n);
+    const auto paper = paperOfRule(r, task);
     double mean_ms = 0.0;
     for (double v : ms)
       mean_ms += v / std::max(1, n);
@@ -172,8 +173,8 @@ nlohmann::ordered_json selectionJson(const std::vector<SelectionScene>& scenes, 
                      {"p90_planning_ms", percentile(ms, 0.9)},
                      {"recovered_vs_online", recovered},
                      {"harmed_vs_online", harmed},
-                     {"paper_complete_percent", paperOfRule(r, task).first},
-                     {"paper_calls", paperOfRule(r, task).second}});
+                     {"paper_complete_percent", paper.first},
+                     {"paper_calls", paper.second}});
   }
   // Q1: EAC deployed against Online, scene by scene.
   int pass = 0, contact = 0, lift = 0, complete = 0, recovered = 0, harmed = 0;

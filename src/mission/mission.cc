@@ -108,7 +108,7 @@ Mission loadMission(const std::string& path) {
   reader.read("staging_height_m", m.staging_height_m);
   reader.read("final_distance_m", m.final_distance_m);
   reader.read("final_height_m", m.final_height_m);
-  m.tables = scene::readPrimitives(reader, "tables");
+  m.tables = scene::readTables(reader, path);
   m.obstacles = scene::readPrimitives(reader, "obstacles");
   auto fail = [&](const std::string& where, const std::string& why) {
     return ConfigError(fmt::format("{}: {}: {}", path, where, why));
@@ -116,8 +116,6 @@ Mission loadMission(const std::string& path) {
   std::set<std::string> names;
   for (std::size_t i = 0; i < m.tables.size(); ++i) {
     const scene::Primitive& t = m.tables[i];
-    if (t.shape != scene::Shape::kBox)
-      throw fail(fmt::format("tables[{}]", i), "every table must be a box");
     if (t.name.empty()) throw fail(fmt::format("tables[{}]", i), "a table needs a name");
     if (!names.insert(t.name).second)
       throw fail(fmt::format("tables[{}]", i), fmt::format("a second table named '{}'", t.name));

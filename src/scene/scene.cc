@@ -244,6 +244,14 @@ std::vector<Primitive> readPrimitives(YamlReader& reader, const std::string& key
   return out;
 }
 
+std::vector<Primitive> readTables(YamlReader& reader, const std::string& source) {
+  std::vector<Primitive> tables = readPrimitives(reader, "tables");
+  for (std::size_t i = 0; i < tables.size(); ++i)
+    if (tables[i].shape != Shape::kBox)
+      throw ConfigError(fmt::format("{}: tables[{}]: every table must be a box", source, i));
+  return tables;
+}
+
 TALON_DEFINE_SCHEMA(ObjectSpec, TALON_OBJECT_FIELDS)
 TALON_DEFINE_SCHEMA(GraspSpec, TALON_GRASP_FIELDS)
 TALON_DEFINE_SCHEMA_WITH_RELATIONS(ConditionRanges, TALON_CONDITION_FIELDS, checkConditions)
@@ -255,9 +263,7 @@ Scene loadScene(const std::string& path) {
   reader.read("name", s.name);
   reader.readChoice("task", s.task);
   reader.read("ground_z_m", s.ground_z_m);
-  s.tables = readPrimitives(reader, "tables");
-  for (const Primitive& t : s.tables)
-    if (t.shape != Shape::kBox) throw ConfigError(path + ": tables: every table must be a box");
+  s.tables = readTables(reader, path);
   s.obstacles = readPrimitives(reader, "obstacles");
   if (s.hasObject()) {
     YamlReader o = reader.child("object");

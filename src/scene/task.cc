@@ -36,6 +36,19 @@ std::array<const char*, kTaskEvents> taskEventNames(TaskKind task) {
   return {"", "", ""};
 }
 
+const char* keyTimeName(TaskKind task) {
+  switch (task) {
+    case TaskKind::kGrasp:
+      return "grasp";
+    case TaskKind::kGate:
+      return "crossing";
+    case TaskKind::kThrow:
+    case TaskKind::kPlace:
+      return "release";
+  }
+  return "";
+}
+
 double OrientedBox::signedDistance(const Vec3& p_W, Vec3* gradient) const {
   const Vec3 q = R_W.transpose() * (p_W - center_W_m);
   const Vec3 d = q.cwiseAbs() - half_m;

@@ -166,9 +166,7 @@ Json viewData(const planner::Pipeline& pipeline, const sim::SimSettings& sim,
          {"half_m", {b.half_m.x(), b.half_m.y(), b.half_m.z()}}});
   if (scene.task == scene::TaskKind::kThrow) j["ball_radius_m"] = scene.basket.ball_radius_m;
   // What happens at t_g (the time button's label).
-  j["key_time_name"] = scene.task == scene::TaskKind::kGate    ? "crossing"
-                       : scene.task == scene::TaskKind::kGrasp ? "grasp"
-                                                               : "release";
+  j["key_time_name"] = scene::keyTimeName(scene.task);
   j["robot"] = {
       {"arm_length_m", robot.rotors.arm_length_m},
       {"rotor_radius_m", 0.5 * robot.rotors.arm_length_m},

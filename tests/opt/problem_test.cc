@@ -153,19 +153,24 @@ INSTANTIATE_TEST_SUITE_P(Terms, ProblemGradient, ::testing::Range(0, kNumPrescri
                            return std::string(termName(static_cast<Term>(info.param)));
                          });
 
-TEST(Problem, TotalGradientMatchesFiniteDifferences) {
+// The whole objective's gradient against finite differences at @p trials points of @p scene
+// near the heuristic (seed @p seed; platform waypoints moved by 0.1 m, durations by 30 %
+// log-normal). Returns in how many trials the term @p watched was active.
+int checkTotalGradient(const scene::Scene& scene, const OptimizerSettings& settings, int trials,
+                       std::uint64_t seed, Term watched = Term::kEePenetration) {
   const robot::RobotParams robot;
-  const scene::Scene scene = testScene();
-  const ProblemModel problem(robot, scene, loadOptimizerSettings(defaultOptimizerPath()));
+  const ProblemModel problem(robot, scene, settings);
   Workspace ws(problem);
   const init::HeuristicInitializer heuristic(robot, scene, init::HeuristicSettings{},
                                              traj::ZLayout{});
-  Rng rng(77);
-  for (int trial = 0; trial < 10; ++trial) {
+  Rng rng(seed);
+  int watched_active = 0;
+  for (int trial = 0; trial < trials; ++trial) {
     const scene::Condition c = sampledCondition(scene, 9, trial);
     const Endpoints ends = problem.endpoints(c);
     const init::HeuristicResult h = heuristic.initialize(ends.start_W, ends.end_W);
-    ASSERT_TRUE(h.ok) << h.message;
+    EXPECT_TRUE(h.ok) << h.message;
+    if (!h.ok) continue;
     VecX z = h.z;
     for (int k = 0; k < 30; ++k)
       z[k] += 0.1 * rng.normal() * (k % 6 < 3 ? 1.0 : 0.2);
@@ -177,11 +182,17 @@ TEST(Problem, TotalGradientMatchesFiniteDifferences) {
     int active_penalties = 0;
     for (int t = static_cast<int>(Term::kSpeed); t <= static_cast<int>(Term::kEePenetration); ++t)
       active_penalties += ws.terms()[t] > 0.0;
+    watched_active += ws.terms()[static_cast<int>(watched)] > 0.0;
     const double err = test::bestRelativeError(
         [&](const VecX& y) { return problem.evaluate(c, y, nullptr, ws); }, x, grad);
     EXPECT_LE(err, test::kFdRelTol)
         << "trial " << trial << ", " << active_penalties << " active penalties";
   }
+  return watched_active;
+}
+
+TEST(Problem, TotalGradientMatchesFiniteDifferences) {
+  checkTotalGradient(testScene(), loadOptimizerSettings(defaultOptimizerPath()), 10, 77);
 }
 
 // The place carries the object until t_g (the grasp after it): the carried box's clearance of
@@ -203,30 +214,8 @@ TEST(Problem, PlaceCarriesTheObjectUntilTheReleaseAndItsGradientIsExact) {
   EXPECT_NEAR((problem.graspPoint() - place.object.center_W_m).z(),
               0.5 * place.object.size_m.z() - place.grasp.depth_m + place.place.drop_m, 1e-12);
 
-  Workspace ws(problem);
-  const init::HeuristicInitializer heuristic(robot, place, init::HeuristicSettings{},
-                                             traj::ZLayout{});
-  Rng rng(78);
-  int carried_active = 0;
-  for (int trial = 0; trial < 8; ++trial) {
-    const scene::Condition c = sampledCondition(place, 9, trial);
-    const Endpoints ends = problem.endpoints(c);
-    const init::HeuristicResult h = heuristic.initialize(ends.start_W, ends.end_W);
-    ASSERT_TRUE(h.ok) << h.message;
-    VecX z = h.z;
-    for (int k = 0; k < 30; ++k)
-      z[k] += 0.1 * rng.normal() * (k % 6 < 3 ? 1.0 : 0.2);
-    for (int k = 30; k < 36; ++k)
-      z[k] *= std::exp(0.3 * rng.normal());
-    const VecX x = problem.variablesFromZ(z);
-    VecX grad;
-    problem.evaluate(c, x, &grad, ws);
-    carried_active += ws.terms()[static_cast<int>(Term::kEePenetration)] > 0.0;
-    const double err = test::bestRelativeError(
-        [&](const VecX& y) { return problem.evaluate(c, y, nullptr, ws); }, x, grad);
-    EXPECT_LE(err, test::kFdRelTol) << "trial " << trial;
-  }
-  EXPECT_GE(carried_active, 1) << "no effector clearance (carried box, pads) was ever active";
+  EXPECT_GE(checkTotalGradient(place, settings, 8, 78, Term::kEePenetration), 1)
+      << "no effector clearance (carried box, pads) was ever active";
 }
 
 TEST(Problem, UnconstrainedCaseIsTheClosedFormMinimumJerk) {

@@ -165,6 +165,9 @@ Scene loadScene(const std::string& path);
 /// The primitives of the optional list at @p key of @p reader (a scene's or a mission's
 /// `tables` and `obstacles`: type box, cylinder or sphere with their sizes).
 std::vector<Primitive> readPrimitives(YamlReader& reader, const std::string& key);
+/// The `tables` of @p reader (a scene's or a mission's): primitives that must be boxes (the
+/// object rests on a table's top); ConfigError naming @p source and the table otherwise.
+std::vector<Primitive> readTables(YamlReader& reader, const std::string& source);
 
 /// Path of the default scene shipped in the repository.
 std::string defaultScenePath();

@@ -55,6 +55,8 @@ inline constexpr int kTaskEvents = 3;
 ///    PlaceSpec::tolerance_m of its target),
 ///    complete (placed, and the flight ended with nothing else touched, no crash or divergence).
 std::array<const char*, kTaskEvents> taskEventNames(TaskKind task);
+/// What happens at the key time t_g: "grasp", "crossing" (gate) or "release" (throw, place).
+const char* keyTimeName(TaskKind task);
 
 // Field lists: X(type, name, default, unit, range, doc); see talon/core/schema.h.
 
