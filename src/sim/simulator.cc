@@ -231,13 +231,51 @@ Vec3 toolPosition(const mjData* d, int plate_body, const Vec3& tool_D) {
   return bodyPosition(d, plate_body) + R * tool_D;
 }
 
+// A free body's joint at @p p_W, upright, turned by @p yaw_rad about the vertical.
+void poseFreeBody(mjData* d, int q, const Vec3& p_W, double yaw_rad) {
+  for (int k = 0; k < 3; ++k)
+    d->qpos[q + k] = p_W[k];
+  d->qpos[q + 3] = std::cos(0.5 * yaw_rad);
+  d->qpos[q + 4] = d->qpos[q + 5] = 0.0;
+  d->qpos[q + 6] = std::sin(0.5 * yaw_rad);
+}
+
+}  // namespace
+
+/// The physical state one flight advances: the MuJoCo model and data, the controller's and the
+/// rotors' state, the servo and gripper targets and the simulated time. A single rollout makes
+/// and flies its own; a mission's legs fly one in turn (MissionFlight), each leg a rollout of
+/// its own reference and labels on the state the last one left.
+struct Flight {
+  Flight(const robot::RobotParams& robot, const SimSettings& settings)
+      : controller(settings.gains, robot.platform.mass_kg, robot.platform.inertia_diag_kg_m2,
+                   robot.platform.gravity_m_s2),
+        rotors(robot.rotors) {}
+  std::unique_ptr<mjModel, ModelDeleter> m;  ///< null until the first rollout makes it
+  std::unique_ptr<mjData, DataDeleter> d;
+  GeometricController controller;
+  RotorModel rotors;
+  Vec3 servo_target = Vec3::Zero();  ///< the servos' rate-limited targets [rad]
+  double pad_target = 0.0;           ///< the fingers' rate-limited target [m]
+  bool closing = false;              ///< the gripper is told to close
+  bool started = false;              ///< a rollout has flown (the settle phase is behind)
+  double t_sim = 0.0;                ///< simulated time since the start [s]
+};
+
+namespace {
+
 enum class Phase { kSettle, kTrack, kHold };
 
 class Rollout {
  public:
-  Rollout(const mjModel* base, const ModelIds& ids, const robot::RobotParams& robot,
+  /// A rollout of @p ref on @p flight: a single one (the flight has no model yet: it copies
+  /// @p base with the randomization @p sample) or a leg of a mission (MissionFlight; the flight
+  /// goes on from where the last leg left it). @p last: the flight ends with this rollout (the
+  /// hover after the reference).
+  Rollout(Flight& flight, const mjModel* base, const ModelIds& ids, const robot::RobotParams& robot,
           const scene::Scene& scene, const SimSettings& settings, const Reference& ref,
-          const VecX& task_entries, std::uint64_t seed, const RunOptions& options = {})
+          const VecX& task_entries, const SceneSample& sample, bool last,
+          const RunOptions& options = {})
       : ids_(ids),
         robot_(robot),
         scene_(scene),
@@ -245,13 +283,14 @@ class Rollout {
         ref_(ref),
         arm_(robot.delta),
         flat_(robot.platform.mass_kg, robot.platform.gravity_m_s2),
-        controller_(settings.gains, robot.platform.mass_kg, robot.platform.inertia_diag_kg_m2,
-                    robot.platform.gravity_m_s2),
-        rotors_(robot.rotors),
+        f_(flight),
         options_(options),
+        fresh_(flight.m == nullptr),
+        first_(!flight.started),
+        last_(last),
         place_(scene.task == scene::TaskKind::kPlace) {
     out_.task = scene.task;
-    out_.scene = SceneSample::draw(settings, seed);
+    out_.scene = sample;
     if (scene.task == scene::TaskKind::kGate)
       gate_ = scene::gatePose(scene.gate, task_entries[0], task_entries[1]);
     if (scene.task == scene::TaskKind::kThrow) {
@@ -263,7 +302,7 @@ class Rollout {
       out_.scene.yaw_rad = 0.0;
       out_.scene.width_m = 2.0 * scene.basket.ball_radius_m;
     }
-    if (place_) {
+    if (place_ && fresh_) {
       // The box starts in the gripper: no pose on a table to randomize.
       out_.scene.offset_m = Vec2::Zero();
       out_.scene.yaw_rad = 0.0;
@@ -274,13 +313,14 @@ class Rollout {
   /// Runs to the end (or to a crash or divergence) and labels the outcome.
   Outcome run(std::vector<LogRow>* log, const StepObserver& observer) {
     // The throw flies on until its retention is judged, the place until placed is.
-    const double t_end = std::max(ref_.duration() + settings_.hover_after_s,
-                                  releases() ? ref_.grasp_time_s + judgedAfterS() + dt_ : 0.0);
+    const double t_end =
+        std::max(ref_.duration() + (last_ ? settings_.hover_after_s : 0.0),
+                 releases() ? ref_.grasp_time_s + judgedAfterS() + dt_ : 0.0);
     const auto deadline = std::chrono::steady_clock::now() +
                           std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                               std::chrono::duration<double>(settings_.max_wall_s));
-    for (double t_sim = 0.0;; ++steps_) {
-      const double t = t_sim - settings_.settle_s;  // trajectory time
+    for (;; ++steps_) {
+      const double t = f_.t_sim - start_s_;  // trajectory time
       if (t > t_end) break;
       if (steps_ % 256 == 0 && std::chrono::steady_clock::now() > deadline) {
         timed_out_ = true;
@@ -292,8 +332,8 @@ class Rollout {
                           : t <= ref_.duration() ? Phase::kTrack
                                                  : Phase::kHold;
       const Step step = control(t, phase);
-      mj_step(m_.get(), d_.get());
-      t_sim += dt_;
+      mj_step(f_.m.get(), f_.d.get());
+      f_.t_sim += dt_;
       if (!healthy(step.platform.p_W)) break;
       if (step.platform.R_WB(2, 2) < cos_crash_) {
         crashed_ = true;
@@ -307,6 +347,7 @@ class Rollout {
         break;
       }
     }
+    f_.started = true;
     return finish();
   }
 
@@ -318,61 +359,68 @@ class Rollout {
     double thrust_n = 0.0;
   };
 
-  // Per-run model copy with the scene randomization; platform at the reference start.
+  // A single rollout's model copy with the scene randomization; the platform at the reference
+  // start (the flight's first rollout); the task's pose; the labels' starting state.
   void prepare(const mjModel* base) {
-    m_.reset(mj_copyModel(nullptr, base));
     const bool object = scene_.hasObject();
-    if (object) {
-      const double mass_scale = out_.scene.object_mass_kg / m_->body_mass[ids_.object_body];
-      m_->body_mass[ids_.object_body] = out_.scene.object_mass_kg;
-      for (int k = 0; k < 3; ++k)
-        m_->body_inertia[3 * ids_.object_body + k] *= mass_scale;
-      m_->geom_friction[3 * ids_.object_geom] = out_.scene.friction;
-      m_->geom_size[3 * ids_.object_geom] = m_->geom_size[3 * ids_.object_geom + 1] =
-          0.5 * out_.scene.width_m;
+    if (fresh_) {
+      f_.m.reset(mj_copyModel(nullptr, base));
+      if (object) {
+        const double mass_scale = out_.scene.object_mass_kg / f_.m->body_mass[ids_.object_body];
+        f_.m->body_mass[ids_.object_body] = out_.scene.object_mass_kg;
+        for (int k = 0; k < 3; ++k)
+          f_.m->body_inertia[3 * ids_.object_body + k] *= mass_scale;
+        f_.m->geom_friction[3 * ids_.object_geom] = out_.scene.friction;
+        f_.m->geom_size[3 * ids_.object_geom] = f_.m->geom_size[3 * ids_.object_geom + 1] =
+            0.5 * out_.scene.width_m;
+      }
+      f_.d.reset(mj_makeData(f_.m.get()));
+      if (object)
+        poseFreeBody(f_.d.get(), ids_.object_q,
+                     Eigen::Map<const Vec3>(f_.d->qpos + ids_.object_q) +
+                         Vec3(out_.scene.offset_m.x(), out_.scene.offset_m.y(), 0.0),
+                     out_.scene.yaw_rad);
     }
-    d_.reset(mj_makeData(m_.get()));
-    const Vec3 shift = ref_.p_b.front() - Vec3(0.0, 0.0, kBuildHeight);
-    for (int k = 0; k < 3; ++k) {
-      d_->qpos[ids_.platform_q + k] += shift[k];
-      d_->qpos[ids_.plate_q + k] += shift[k];
-    }
-    if (object) {
-      d_->qpos[ids_.object_q + 0] += out_.scene.offset_m.x();
-      d_->qpos[ids_.object_q + 1] += out_.scene.offset_m.y();
-      d_->qpos[ids_.object_q + 3] = std::cos(0.5 * out_.scene.yaw_rad);
-      d_->qpos[ids_.object_q + 4] = d_->qpos[ids_.object_q + 5] = 0.0;
-      d_->qpos[ids_.object_q + 6] = std::sin(0.5 * out_.scene.yaw_rad);
+    if (first_) {
+      const Vec3 shift = ref_.p_b.front() - Vec3(0.0, 0.0, kBuildHeight);
+      for (int k = 0; k < 3; ++k) {
+        f_.d->qpos[ids_.platform_q + k] += shift[k];
+        f_.d->qpos[ids_.plate_q + k] += shift[k];
+      }
     }
     if (gate_ || basket_) {
       const Eigen::Quaterniond q(gate_ ? gate_->R_WG : Mat3::Identity());
       const Vec3 centre = gate_ ? gate_->center_W_m : basket_->center_W_m;
       for (int k = 0; k < 3; ++k)
-        d_->mocap_pos[3 * ids_.task_mocap + k] = centre[k];
-      d_->mocap_quat[4 * ids_.task_mocap + 0] = q.w();
-      d_->mocap_quat[4 * ids_.task_mocap + 1] = q.x();
-      d_->mocap_quat[4 * ids_.task_mocap + 2] = q.y();
-      d_->mocap_quat[4 * ids_.task_mocap + 3] = q.z();
+        f_.d->mocap_pos[3 * ids_.task_mocap + k] = centre[k];
+      f_.d->mocap_quat[4 * ids_.task_mocap + 0] = q.w();
+      f_.d->mocap_quat[4 * ids_.task_mocap + 1] = q.x();
+      f_.d->mocap_quat[4 * ids_.task_mocap + 2] = q.y();
+      f_.d->mocap_quat[4 * ids_.task_mocap + 3] = q.z();
     }
-    mj_forward(m_.get(), d_.get());
-    if (releases()) holdObject();
-    if (object) object0_ = bodyPosition(d_.get(), ids_.object_body);
-    rotors_.setSteady(0.25 * robot_.platform.mass_kg * robot_.platform.gravity_m_s2);
-    dt_ = m_->opt.timestep;
+    mj_forward(f_.m.get(), f_.d.get());
+    // A leg's payload is where the grasp leg left it; a single rollout's starts in the gripper.
+    if (releases() && fresh_) holdObject();
+    if (object) object0_ = bodyPosition(f_.d.get(), ids_.object_body);
+    dt_ = f_.m->opt.timestep;
+    start_s_ = f_.t_sim + (first_ ? settings_.settle_s : 0.0);
     // The gripper closes before t_g to grasp; it opens at t_g to throw or place; it stays open
     // else.
     t_close_ = object && !place_
                    ? ref_.grasp_time_s -
                          settings_.gripperLeadS(robot_.gripper.open_m, scene_.object.size_m.y())
                    : std::numeric_limits<double>::infinity();
-    if (releases()) pad_target_ = robot_.gripper.open_m;  // closed on it from the start
+    if (releases() && fresh_) f_.pad_target = robot_.gripper.open_m;  // closed on it already
     servo_step_ = robot_.delta.servo_speed_max_rad_s * dt_;
     pad_step_ = settings_.gripperPadSpeed() * dt_;
     log_every_ =
         std::max(1, static_cast<int>(std::lround(1.0 / (settings_.reference_rate_hz * dt_))));
     cos_crash_ = std::cos(deg2rad(settings_.crash_tilt_deg));
-    for (int i = 0; i < 3; ++i)
-      servo_target_[i] = d_->qpos[ids_.shoulder_q[i]];
+    if (first_) {
+      f_.rotors.setSteady(0.25 * robot_.platform.mass_kg * robot_.platform.gravity_m_s2);
+      for (int i = 0; i < 3; ++i)
+        f_.servo_target[i] = f_.d->qpos[ids_.shoulder_q[i]];
+    }
     // Every robot part lies within reach_ of the platform centre: the rotors (collision
     // radius) or the arm down to the plate, fingers and rods (tool offset + kBelowPlateM).
     double arm = 0.0;
@@ -394,14 +442,14 @@ class Rollout {
     s.p_D_ref = lerp(ref_.p_D);
 
     s.platform = platform();
-    const WrenchCommand cmd = controller_.update(s.platform, s.reference, dt_);
-    const std::array<double, 4> thrust = rotors_.step(rotors_.allocate(cmd), dt_);
-    const WrenchCommand produced = rotors_.wrench(thrust);
+    const WrenchCommand cmd = f_.controller.update(s.platform, s.reference, dt_);
+    const std::array<double, 4> thrust = f_.rotors.step(f_.rotors.allocate(cmd), dt_);
+    const WrenchCommand produced = f_.rotors.wrench(thrust);
     const Vec3 force_W = s.platform.R_WB * Vec3(0.0, 0.0, produced.thrust_n);
     const Vec3 torque_W = s.platform.R_WB * produced.torque_B;
     for (int k = 0; k < 3; ++k) {
-      d_->xfrc_applied[6 * ids_.platform_body + k] = force_W[k];
-      d_->xfrc_applied[6 * ids_.platform_body + 3 + k] = torque_W[k];
+      f_.d->xfrc_applied[6 * ids_.platform_body + k] = force_W[k];
+      f_.d->xfrc_applied[6 * ids_.platform_body + 3 + k] = torque_W[k];
     }
     s.thrust_n = produced.thrust_n;
     out_.peak_thrust_n = std::max(out_.peak_thrust_n, produced.thrust_n);
@@ -412,21 +460,21 @@ class Rollout {
       for (int i = 0; i < 3; ++i) {
         const double goal =
             std::clamp(ik.joints_rad[i], robot_.delta.joint_min_rad, robot_.delta.joint_max_rad);
-        servo_target_[i] += std::clamp(goal - servo_target_[i], -servo_step_, servo_step_);
+        f_.servo_target[i] += std::clamp(goal - f_.servo_target[i], -servo_step_, servo_step_);
       }
     for (int i = 0; i < 3; ++i)
-      d_->ctrl[ids_.servo_act[i]] = servo_target_[i];
-    const bool was_closing = closing_;
-    closing_ = releases() ? t < ref_.grasp_time_s : t >= t_close_;
+      f_.d->ctrl[ids_.servo_act[i]] = f_.servo_target[i];
+    const bool was_closing = f_.closing;
+    f_.closing = releases() ? t < ref_.grasp_time_s : t >= t_close_;
     // A servo told to open leaves from where the pads are (on the payload), not from the closed
     // goal it was stalled short of.
-    if (was_closing && !closing_)
-      pad_target_ = 0.5 * (d_->qpos[ids_.finger_q[0]] + d_->qpos[ids_.finger_q[1]]);
+    if (was_closing && !f_.closing)
+      f_.pad_target = 0.5 * (f_.d->qpos[ids_.finger_q[0]] + f_.d->qpos[ids_.finger_q[1]]);
     // The pads' target moves at the servo's speed (the position loop then follows it).
-    const double pad_goal = closing_ ? robot_.gripper.open_m : 0.0;
-    pad_target_ += std::clamp(pad_goal - pad_target_, -pad_step_, pad_step_);
+    const double pad_goal = f_.closing ? robot_.gripper.open_m : 0.0;
+    f_.pad_target += std::clamp(pad_goal - f_.pad_target, -pad_step_, pad_step_);
     for (int f = 0; f < 2; ++f)
-      d_->ctrl[ids_.finger_act[f]] = pad_target_;
+      f_.d->ctrl[ids_.finger_act[f]] = f_.pad_target;
     return s;
   }
 
@@ -434,25 +482,25 @@ class Rollout {
   PlatformState platform() const {
     const int jp = ids_.platform_q, jv = ids_.platform_v;
     PlatformState p;
-    p.p_W = Vec3(d_->qpos[jp], d_->qpos[jp + 1], d_->qpos[jp + 2]);
-    p.R_WB = quatToRotation(d_->qpos + jp + 3);
-    p.v_W = Vec3(d_->qvel[jv], d_->qvel[jv + 1], d_->qvel[jv + 2]);
-    p.omega_B = Vec3(d_->qvel[jv + 3], d_->qvel[jv + 4], d_->qvel[jv + 5]);
+    p.p_W = Vec3(f_.d->qpos[jp], f_.d->qpos[jp + 1], f_.d->qpos[jp + 2]);
+    p.R_WB = quatToRotation(f_.d->qpos + jp + 3);
+    p.v_W = Vec3(f_.d->qvel[jv], f_.d->qvel[jv + 1], f_.d->qvel[jv + 2]);
+    p.omega_B = Vec3(f_.d->qvel[jv + 3], f_.d->qvel[jv + 4], f_.d->qvel[jv + 5]);
     return p;
   }
 
   // The measured end-effector (grasp) point.
-  Vec3 tool() const { return toolPosition(d_.get(), ids_.plate_body, arm_.tool()); }
+  Vec3 tool() const { return toolPosition(f_.d.get(), ids_.plate_body, arm_.tool()); }
 
   // Divergence: non-finite state, MuJoCo's bad-acceleration warning or a runaway platform
   // (@p p_W: its position before the step).
   bool healthy(const Vec3& p_W) {
     bool finite = true;
-    for (int k = 0; k < m_->nq && finite; ++k)
-      finite = std::isfinite(d_->qpos[k]);
-    for (int k = 0; k < m_->nv && finite; ++k)
-      finite = std::isfinite(d_->qvel[k]);
-    if (finite && d_->warning[mjWARN_BADQACC].number == 0 && p_W.norm() <= kRunawayRadiusM)
+    for (int k = 0; k < f_.m->nq && finite; ++k)
+      finite = std::isfinite(f_.d->qpos[k]);
+    for (int k = 0; k < f_.m->nv && finite; ++k)
+      finite = std::isfinite(f_.d->qvel[k]);
+    if (finite && f_.d->warning[mjWARN_BADQACC].number == 0 && p_W.norm() <= kRunawayRadiusM)
       return true;
     diverged_ = true;
     out_.detail = !finite ? "non-finite state" : "unstable simulation";
@@ -461,7 +509,7 @@ class Rollout {
 
   // Contacts, the payload feed-forward and the contact and lift labels.
   Contacts observeContacts(double t) {
-    const Contacts c = contactsOf(m_.get(), d_.get(), ids_);
+    const Contacts c = contactsOf(f_.m.get(), f_.d.get(), ids_);
     if (!c.robot_hit.empty() && !collided_) {
       collided_ = true;
       if (!pad_hit_) out_.detail = c.robot_hit;
@@ -502,12 +550,12 @@ class Rollout {
     // Once the gripper holds the object, the controller feeds forward its mass (this rollout's,
     // weighed beforehand as the paper's measured object masses) at the grasp point measured
     // through the arm (encoders and forward kinematics on a robot).
-    const Vec3 object = bodyPosition(d_.get(), ids_.object_body);
-    if (held && closing_) {
+    const Vec3 object = bodyPosition(f_.d.get(), ids_.object_body);
+    if (held && f_.closing) {
       const PlatformState now = platform();
-      controller_.setPayload(out_.scene.object_mass_kg, now.R_WB.transpose() * (tool() - now.p_W));
+      f_.controller.setPayload(out_.scene.object_mass_kg, now.R_WB.transpose() * (tool() - now.p_W));
     } else {
-      controller_.setPayload(0.0);
+      f_.controller.setPayload(0.0);
     }
     const double rise = object.z() - object0_.z();
     out_.object_lift_max_m = std::max(out_.object_lift_max_m, rise);
@@ -542,14 +590,14 @@ class Rollout {
             ? tool()
             : Vec3(tool() - Vec3(0.0, 0.0, 0.5 * scene_.object.size_m.z() - scene_.grasp.depth_m));
     for (int k = 0; k < 3; ++k)
-      d_->qpos[ids_.object_q + k] = p[k];
-    d_->qpos[ids_.object_q + 3] = 1.0;
-    d_->qpos[ids_.object_q + 4] = d_->qpos[ids_.object_q + 5] = d_->qpos[ids_.object_q + 6] = 0.0;
+      f_.d->qpos[ids_.object_q + k] = p[k];
+    f_.d->qpos[ids_.object_q + 3] = 1.0;
+    f_.d->qpos[ids_.object_q + 4] = f_.d->qpos[ids_.object_q + 5] = f_.d->qpos[ids_.object_q + 6] = 0.0;
     const double half = basket_ ? scene_.basket.ball_radius_m : 0.5 * out_.scene.width_m;
     const double touch = robot_.gripper.open_m - robot_.gripper.pad_half_thickness_m - half;
     for (int f = 0; f < 2; ++f)
-      d_->qpos[ids_.finger_q[f]] = std::max(0.0, touch);
-    mj_forward(m_.get(), d_.get());
+      f_.d->qpos[ids_.finger_q[f]] = std::max(0.0, touch);
+    mj_forward(f_.m.get(), f_.d.get());
   }
 
   // The release (throw and place): held when the gripper opens at t_g, off the pads within
@@ -557,11 +605,11 @@ class Rollout {
   // judgePlace). While held, the controller feeds the payload's mass forward.
   void observeRelease(double t, const Contacts& c) {
     const bool on_robot = c.finger_on[0] || c.finger_on[1] || !c.robot_on_object.empty();
-    if (c.held() && closing_) {
+    if (c.held() && f_.closing) {
       const PlatformState now = platform();
-      controller_.setPayload(out_.scene.object_mass_kg, now.R_WB.transpose() * (tool() - now.p_W));
+      f_.controller.setPayload(out_.scene.object_mass_kg, now.R_WB.transpose() * (tool() - now.p_W));
     } else {
-      controller_.setPayload(0.0);
+      f_.controller.setPayload(0.0);
     }
     const double t_r = ref_.grasp_time_s;
     if (t < t_r) {
@@ -604,7 +652,7 @@ class Rollout {
   // The throw: wholly inside the basket at some time (entry), still inside when judged.
   void judgeThrow(bool judging) {
     const double r = scene_.basket.ball_radius_m;
-    const Vec3 ball = bodyPosition(d_.get(), ids_.object_body);
+    const Vec3 ball = bodyPosition(f_.d.get(), ids_.object_body);
     const bool inside = basket_->holds(ball, r);
     if (separated_ && inside && !entered_) entered_ = true;
     out_.object_lift_max_m = std::max(out_.object_lift_max_m, ball.z() - basket_->rim_z_m);
@@ -628,12 +676,12 @@ class Rollout {
   void judgePlace() {
     if (!(t_last_ >= ref_.grasp_time_s + judgedAfterS())) return;
     judged_ = true;
-    const Vec3 p = bodyPosition(d_.get(), ids_.object_body);
+    const Vec3 p = bodyPosition(f_.d.get(), ids_.object_body);
     const Vec3 target = scene_.object.center_W_m;
     const double offset = (p - target).head<2>().norm();
-    const Mat3 R = quatToRotation(d_->qpos + ids_.object_q + 3);
+    const Mat3 R = quatToRotation(f_.d->qpos + ids_.object_q + 3);
     const double tilt = rad2deg(std::acos(std::clamp(R(2, 2), -1.0, 1.0)));
-    const Vec3 v(d_->qvel[ids_.object_v], d_->qvel[ids_.object_v + 1], d_->qvel[ids_.object_v + 2]);
+    const Vec3 v(f_.d->qvel[ids_.object_v], f_.d->qvel[ids_.object_v + 1], f_.d->qvel[ids_.object_v + 2]);
     out_.place_offset_m = offset;
     std::string why;
     if (std::abs(p.z() - target.z()) > kPlacedHeightToleranceM)
@@ -690,14 +738,14 @@ class Rollout {
     if (t <= ref_.grasp_time_s + settings_.contact_window_after_s) return false;
     if (!out_.events[kContactEvent]) return true;
     if (contacts.held() || !contacts.object_on_scene || steps_ % 25 != 0) return false;
-    const Vec3 object = bodyPosition(d_.get(), ids_.object_body);
+    const Vec3 object = bodyPosition(f_.d.get(), ids_.object_body);
     const bool still = (object - object_last_).norm() < 0.002;  // over 25 steps (50 ms)
     object_last_ = object;
     if (!still) return false;
     constexpr double kTrackingMargin = 0.2;  // [m], above the largest tracking error seen
     const double clear = reach_ + kTrackingMargin + 0.5 * std::sqrt(2.0) * out_.scene.width_m;
-    const Vec3 p(d_->qpos[ids_.platform_q], d_->qpos[ids_.platform_q + 1],
-                 d_->qpos[ids_.platform_q + 2]);
+    const Vec3 p(f_.d->qpos[ids_.platform_q], f_.d->qpos[ids_.platform_q + 1],
+                 f_.d->qpos[ids_.platform_q + 2]);
     if ((p - object).norm() <= clear) return false;
     const std::size_t from =
         std::min(ref_.p_b.size() - 1, static_cast<std::size_t>(std::max(0.0, t) * ref_.rate_hz));
@@ -734,17 +782,17 @@ class Rollout {
       row.p_W = s.platform.p_W;
       row.ee_ref_W = ee_plan;
       row.ee_W = plate;
-      if (ids_.object_body >= 0) row.object_W = bodyPosition(d_.get(), ids_.object_body);
+      if (ids_.object_body >= 0) row.object_W = bodyPosition(f_.d.get(), ids_.object_body);
       for (int i = 0; i < 3; ++i)
-        row.joints[i] = d_->qpos[ids_.shoulder_q[i]];
+        row.joints[i] = f_.d->qpos[ids_.shoulder_q[i]];
       row.R_WB = s.platform.R_WB;
       row.tilt_deg = rad2deg(std::acos(std::clamp(s.platform.R_WB(2, 2), -1.0, 1.0)));
       row.thrust_n = s.thrust_n;
-      row.gripper = 0.5 * (d_->qpos[ids_.finger_q[0]] + d_->qpos[ids_.finger_q[1]]);
+      row.gripper = 0.5 * (f_.d->qpos[ids_.finger_q[0]] + f_.d->qpos[ids_.finger_q[1]]);
       row.finger_contacts = contacts.finger_on[0] + contacts.finger_on[1];
       log->push_back(row);
     }
-    if (observer) observer(m_.get(), d_.get(), t);
+    if (observer) observer(f_.m.get(), f_.d.get(), t);
   }
 
   // The labels at the end of the run.
@@ -860,9 +908,9 @@ class Rollout {
 
   // The grasp's labels (the same contact rule: held = both fingers).
   void finishGrasp() {
-    const Contacts end = contactsOf(m_.get(), d_.get(), ids_);
+    const Contacts end = contactsOf(f_.m.get(), f_.d.get(), ids_);
     const bool held_end = !diverged_ && end.held() && !end.object_on_scene;
-    const Vec3 object_end = bodyPosition(d_.get(), ids_.object_body);
+    const Vec3 object_end = bodyPosition(f_.d.get(), ids_.object_body);
     const bool contact = out_.events[kContactEvent];
     const bool lift = contact && lifted_;
     const bool complete = lift && held_end && !crashed_ && !diverged_ && !collided_ && !pad_hit_ &&
@@ -901,21 +949,21 @@ class Rollout {
   const Reference& ref_;
   const robot::DeltaArm arm_;
   const robot::FlatnessMap flat_;
-  GeometricController controller_;
-  RotorModel rotors_;
+  Flight& f_;
   RunOptions options_;
-  std::unique_ptr<mjModel, ModelDeleter> m_;
-  std::unique_ptr<mjData, DataDeleter> d_;
+  const bool fresh_;  // this rollout makes the flight's model (a single rollout, not a leg)
+  const bool first_;  // the flight's first rollout: the settle phase, the robot's initial state
+  const bool last_;   // the flight's last rollout: the hover after the reference
+  double start_s_ = 0.0;  // the flight's simulated time at this rollout's t = 0 [s]
   Outcome out_;
   Vec3 object0_ = Vec3::Zero();
   Vec3 object_last_ = Vec3::Zero();  // object position at the last decided() check
   double reach_ = 0.0;               // robot parts within this of the platform centre [m]
-  Vec3 servo_target_ = Vec3::Zero();
   double dt_ = 0.0, t_close_ = 0.0, servo_step_ = 0.0, cos_crash_ = 0.0;
-  double pad_step_ = 0.0, pad_target_ = 0.0;  // gripper target rate limit [m/step], target [m]
+  double pad_step_ = 0.0;  // gripper target rate limit [m/step]
   int log_every_ = 1;
   int steps_ = 0;
-  bool closing_ = false, crashed_ = false, diverged_ = false, lifted_ = false, ever_held_ = false;
+  bool crashed_ = false, diverged_ = false, lifted_ = false, ever_held_ = false;
   bool collided_ = false, pad_hit_ = false, pressed_ = false, touched_ = false;
   bool timed_out_ = false;               // the wall-time budget ran out
   std::optional<scene::GatePose> gate_;  // the gate task's gate, posed by the condition
@@ -970,7 +1018,9 @@ Outcome Simulator::run(const Reference& ref, const VecX& task_entries, std::uint
                                  enumName(scene_.task), entries, task_entries.size()));
   if (!task_entries.allFinite())
     throw InputError("cannot fly in this scene: its condition's task entries are not finite");
-  Rollout rollout(model_, *ids_, robot_, scene_, settings_, ref, task_entries, seed, options);
+  Flight flight(robot_, settings_);
+  Rollout rollout(flight, model_, *ids_, robot_, scene_, settings_, ref, task_entries,
+                  SceneSample::draw(settings_, seed), true, options);
   return rollout.run(options.log, options.observer);
 }
 
