@@ -15,5 +15,7 @@ void registerLearnCommands(CLI::App& app);
 void registerStudyCommands(CLI::App& app);
 /// `talon config show`, `calibrate` (settings_commands.cc).
 void registerSettingsCommands(CLI::App& app);
+/// `talon mission`, `eval mission` (mission_commands.cc; after registerStudyCommands).
+void registerMissionCommands(CLI::App& app);
 
 }  // namespace talon::cli

@@ -213,6 +213,7 @@ int main(int argc, char** argv) {
   talon::cli::registerLearnCommands(app);
   talon::cli::registerStudyCommands(app);
   talon::cli::registerSettingsCommands(app);
+  talon::cli::registerMissionCommands(app);
   makeNumbersStrict(&app);
   checkCommonOptions(&app);
   // Runs after every option is parsed and validated, before any command's callback.

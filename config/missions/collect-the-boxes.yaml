@@ -7,7 +7,7 @@
 # World frame: z up, metres.
 name: collect-the-boxes
 ground_z_m: 0.0
-start_W_m: [-2.0, 0.0, 1.2]        # hovering, before the first leg
+start_W_m: [-1.6, 0.6, 1.3]        # hovering, before the first leg
 
 tables:
   - {name: table_a, type: box, center_W_m: [0.0, 1.5, 0.375], size_m: [0.6, 0.6, 0.75]}

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
+#include <limits>
 
 #include "talon/core/error.h"
 #include "talon/core/rng.h"
@@ -33,27 +35,34 @@ std::vector<planner::PriorInitializer> deployCandidates(const planner::PriorInit
 }
 
 DeployedPlanner::DeployedPlanner(const planner::Pipeline& pipeline,
-                                 const planner::PriorInitializer& prior, critic::Critic critic,
+                                 const planner::PriorInitializer& prior,
+                                 std::optional<critic::Critic> critic,
                                  const critic::ScoreSettings& score, const DeploySettings& settings)
     : pipeline_(pipeline),
       candidates_(deployCandidates(prior, settings)),
       critic_(std::move(critic)),
       score_(score),
       settings_(settings),
-      features_(critic_.features(), pipeline.layout(), pipeline.robot(), pipeline.scene()),
-      tau_(critic_.threshold(score)) {
+      tau_(critic_ ? critic_->threshold(score) : std::numeric_limits<double>::quiet_NaN()) {
   settings_.validate();
-  if (critic_.inputSize() != features_.size())
+  if (!critic_) return;
+  features_.emplace(critic_->features(), pipeline.layout(), pipeline.robot(), pipeline.scene());
+  if (critic_->inputSize() != features_->size())
     throw InputError(fmt::format("critic takes {} features, this planner's layout gives {}",
-                                 critic_.inputSize(), features_.size()));
+                                 critic_->inputSize(), features_->size()));
+}
+
+const critic::Critic& DeployedPlanner::critic() const {
+  if (!critic_) throw InputError("this deployed planner has no critic (it accepts on J <= tau_J)");
+  return *critic_;
 }
 
 critic::CriticEvaluation DeployedPlanner::judge(const scene::Condition& condition, const VecX& z,
                                                 VecX* features, bool gradient) const {
+  const critic::Critic& c = critic();
   traj::MincoS3 minco;
   pipeline_.model().buildTrajectory(condition, z, &minco);
-  return critic::judgeTrajectory(critic_, score_, features_, condition, z, &minco, gradient,
-                                 features);
+  return critic::judgeTrajectory(c, score_, *features_, condition, z, &minco, gradient, features);
 }
 
 DeployResult DeployedPlanner::plan(const scene::Condition& condition, opt::Workspace& workspace,
@@ -61,7 +70,7 @@ DeployResult DeployedPlanner::plan(const scene::Condition& condition, opt::Works
   const auto t0 = std::chrono::steady_clock::now();
   DeployResult result;
   result.tau = tau_;
-  result.heads = critic_.heads();
+  result.heads = critic_ ? critic_->heads() : critic::headNames(pipeline_.scene().task);
   for (int call = 0; call < maxCalls(); ++call) {
     Attempt a;
     a.call = call;
@@ -72,13 +81,15 @@ DeployResult DeployedPlanner::plan(const scene::Condition& condition, opt::Works
     if (!a.plan.planned()) {
       a.rejection = "not planned: " + a.plan.init.message;
     } else {
-      const auto tc = std::chrono::steady_clock::now();
-      a.critic = judge(condition, a.plan.optimization.z, &a.features);
-      a.critic_ms = msSince(tc);
-      result.timings.critic_ms += a.critic_ms;
+      if (critic_) {
+        const auto tc = std::chrono::steady_clock::now();
+        a.critic = judge(condition, a.plan.optimization.z, &a.features);
+        a.critic_ms = msSince(tc);
+        result.timings.critic_ms += a.critic_ms;
+      }
       if (!a.plan.passed())
         a.rejection = fmt::format("J = {:.1f} above tau_J", a.plan.optimization.objective);
-      else if (!(a.critic.score >= tau_))
+      else if (critic_ && !(a.critic.score >= tau_))
         a.rejection =
             fmt::format("score {:.3f} below tau_EAC {:.3f} (p_complete {:.2f})", a.critic.score,
                         tau_, a.critic.probability(critic::Head::kComplete));
@@ -109,11 +120,12 @@ std::string deploymentSummary(const DeployResult& r, const planner::PlanResult& 
   for (const Attempt& a : r.attempts)
     text += fmt::format(
         "call {} ({}): {}\n", a.call, a.plan.init.method,
-        a.accepted ? fmt::format("accepted, J {:.1f}, score {:.3f} >= tau_EAC {:.3f}, p_complete "
-                                 "{:.2f}",
-                                 a.plan.optimization.objective, a.critic.score, r.tau,
-                                 a.critic.probability(critic::Head::kComplete))
-                   : "rejected: " + a.rejection);
+        !a.accepted ? "rejected: " + a.rejection
+        : std::isnan(r.tau)
+            ? fmt::format("accepted, J {:.1f} <= tau_J (no critic)", a.plan.optimization.objective)
+            : fmt::format("accepted, J {:.1f}, score {:.3f} >= tau_EAC {:.3f}, p_complete {:.2f}",
+                          a.plan.optimization.objective, a.critic.score, r.tau,
+                          a.critic.probability(critic::Head::kComplete)));
   return text + fmt::format(
                     "{} after {} call(s); prior {:.3f} ms, optimizer {:.2f} ms, critic {:.3f} ms, "
                     "total {:.2f} ms; usable {}",
@@ -134,9 +146,11 @@ nlohmann::ordered_json deploymentJson(const DeployResult& r) {
       j["objective"] = a.plan.optimization.objective;
       j["passed"] = a.plan.passed();
       j["iterations"] = a.plan.optimization.iterations;
-      j["score"] = a.critic.score;
-      for (int h = 0; h < critic::kHeads; ++h)
-        j["p_conservative"][r.heads[h]] = a.critic.probability(static_cast<critic::Head>(h));
+      if (!std::isnan(r.tau)) {  // judged by the critic
+        j["score"] = a.critic.score;
+        for (int h = 0; h < critic::kHeads; ++h)
+          j["p_conservative"][r.heads[h]] = a.critic.probability(static_cast<critic::Head>(h));
+      }
       j["solve_ms"] = a.plan.timings.solve_ms;
       j["critic_ms"] = a.critic_ms;
     }

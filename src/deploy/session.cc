@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
+
 #include "talon/core/error.h"
 #include "talon/core/file_io.h"
 #include "talon/core/paths.h"
@@ -23,7 +25,10 @@ SessionFiles SessionFiles::forTask(scene::TaskKind task) {
   if (task != scene::TaskKind::kGrasp)
     f.planner.optimizer = dataPath(fmt::format("config/{}/optimizer.yaml", enumName(task)));
   f.prior = taskModel(task, "prior-online.safetensors");
+  // A task without a critic model (the place's executions showed no failure worth learning)
+  // deploys without one: SessionFiles::critic empty.
   f.critic = taskModel(task, "critic.safetensors");
+  if (task != scene::TaskKind::kGrasp && !std::filesystem::exists(f.critic)) f.critic.clear();
   return f;
 }
 
@@ -70,6 +75,17 @@ Session::Session(SessionFiles files)
       sim_settings_(sim::loadSimSettings(files_.sim)),
       lazy_(std::make_unique<Lazy>()) {}
 
+Session::Session(SessionFiles files, scene::Scene scene)
+    : files_(std::move(files)),
+      pipeline_(robot::loadRobotParams(files_.planner.robot), std::move(scene),
+                opt::loadOptimizerSettings(files_.planner.optimizer),
+                init::loadHeuristicSettings(files_.planner.heuristic)),
+      deploy_settings_(loadDeploySettings(files_.deploy_config)),
+      sim_settings_(sim::loadSimSettings(files_.sim)),
+      lazy_(std::make_unique<Lazy>()) {
+  files_.planner.scene = pipeline_.scene().source;
+}
+
 Session::~Session() = default;
 
 const planner::PriorInitializer& Session::prior() const {
@@ -89,6 +105,10 @@ const critic::CriticSettings& Session::criticSettings() const {
 const critic::Critic& Session::critic() const {
   std::lock_guard<std::recursive_mutex> lock(lazy_->mutex);
   if (!lazy_->critic) {
+    if (files_.critic.empty())
+      throw InputError(fmt::format(
+          "the {} task has no critic model (its deployment accepts a plan with J <= tau_J)",
+          enumName(pipeline_.scene().task)));
     auto model = std::make_unique<critic::Critic>(critic::Critic::load(files_.critic));
     const scene::TaskKind task = pipeline_.scene().task;
     if (model->heads() != critic::headNames(task))
@@ -127,8 +147,10 @@ const DeployedPlanner& Session::deployed(critic::GraspCostKind cost) const {
   std::lock_guard<std::recursive_mutex> lock(lazy_->mutex);
   std::unique_ptr<DeployedPlanner>& d = lazy_->deployed[static_cast<int>(cost)];
   if (!d)
-    d = std::make_unique<DeployedPlanner>(pipeline(cost), prior(), critic(), criticSettings().score,
-                                          deploy_settings_);
+    d = std::make_unique<DeployedPlanner>(
+        pipeline(cost), prior(),
+        files_.critic.empty() ? std::nullopt : std::optional<critic::Critic>(critic()),
+        criticSettings().score, deploy_settings_);
   return *d;
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include "talon/core/config.h"
@@ -69,9 +70,13 @@ Vec3 placeTarget(const Mission& mission, int leg) {
 
 scene::Scene legScene(const Mission& mission, int leg, const scene::Scene& grasp,
                       const scene::Scene& place) {
+  return legScene(mission, leg, grasp, place, restingCentres(mission, leg));
+}
+
+scene::Scene legScene(const Mission& mission, int leg, const scene::Scene& grasp,
+                      const scene::Scene& place, const std::vector<Vec3>& centres) {
   const Leg& l = mission.legs.at(leg);
-  int carried = -1;
-  const std::vector<Vec3> at = statesBefore(mission, leg, &carried);
+  TALON_DEMAND(centres.size() == mission.objects.size(), "legScene: one centre per object");
   scene::Scene s = l.kind == LegKind::kGrasp ? grasp : place;
   s.name = fmt::format("{} leg {} ({} {})", mission.name, leg + 1, enumName(l.kind), l.object);
   s.source = mission.source;
@@ -81,20 +86,56 @@ scene::Scene legScene(const Mission& mission, int leg, const scene::Scene& grasp
   const int self = findObject(mission, l.object);
   for (std::size_t i = 0; i < mission.objects.size(); ++i)
     if (static_cast<int>(i) != self)
-      s.obstacles.push_back(
-          scene::Primitive::box(at[i], mission.objects[i].spec.size_m, mission.objects[i].name));
+      s.obstacles.push_back(scene::Primitive::box(centres[i], mission.objects[i].spec.size_m,
+                                                  mission.objects[i].name));
   s.object = mission.objects[self].spec;
-  s.object.center_W_m = l.kind == LegKind::kGrasp ? at[self] : placeTarget(mission, leg);
+  s.object.center_W_m = l.kind == LegKind::kGrasp ? centres[self] : placeTarget(mission, leg);
   return s;
 }
 
 Vec3 legEnd(const Mission& mission, const std::vector<scene::Scene>& scenes, int leg) {
   TALON_DEMAND(static_cast<int>(scenes.size()) == static_cast<int>(mission.legs.size()),
                "legEnd: one scene per leg");
-  if (leg + 1 < static_cast<int>(mission.legs.size()))
-    return scenes[leg + 1].keyPoint() +
-           Vec3(-mission.staging_distance_m, 0.0, mission.staging_height_m);
-  return scenes[leg].keyPoint() + Vec3(mission.final_distance_m, 0.0, mission.final_height_m);
+  const Vec3 here = scenes[leg].keyPoint();
+  if (leg + 1 >= static_cast<int>(mission.legs.size()))
+    return here + Vec3(mission.final_distance_m, 0.0, mission.final_height_m);
+  // The next leg's staging point: behind its key point (azimuth from -x, within its start
+  // azimuth less a margin), at a distance inside its start range and inside this leg's end
+  // range from this leg's key point (less a margin), the nearest such to staging_distance_m
+  // turned toward this leg's key point. A grid of 0.05 m and 1 deg.
+  const scene::ConditionRanges& next = scenes[leg + 1].conditions;
+  const scene::ConditionRanges& self = scenes[leg].conditions;
+  const Vec3 key = scenes[leg + 1].keyPoint();
+  const Vec3 back = here - key;
+  const double limit = std::max(0.0, next.start_azimuth_deg - kAzimuthMarginDeg);
+  const double toward = rad2deg(std::atan2(back.y(), -back.x()));
+  const auto point = [&](double d, double azimuth_deg) {
+    const double a = deg2rad(azimuth_deg);
+    return Vec3(key.x() - d * std::cos(a), key.y() + d * std::sin(a),
+                key.z() + mission.staging_height_m);
+  };
+  Vec3 best = point(mission.staging_distance_m, std::clamp(toward, -limit, limit));
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (double d = next.start_distance_min_m + kStagingMarginM;
+       d <= next.start_distance_max_m - kStagingMarginM + 1e-9; d += 0.05)
+    for (double a = -limit; a <= limit + 1e-9; a += 1.0) {
+      const Vec3 p = point(d, a);
+      const double e = (p - here).head<2>().norm();
+      if (e < self.end_distance_min_m + kStagingMarginM ||
+          e > self.end_distance_max_m - kStagingMarginM)
+        continue;
+      const double cost = std::abs(d - mission.staging_distance_m) +
+                          kStagingTurnCostM * deg2rad(std::abs(a - std::clamp(toward, -limit, limit)));
+      if (cost < best_cost) {
+        best_cost = cost;
+        best = p;
+      }
+    }
+  return best;
+}
+
+Vec3 legStart(const Mission& mission, const std::vector<scene::Scene>& scenes, int leg) {
+  return leg == 0 ? mission.start_W_m : legEnd(mission, scenes, leg - 1);
 }
 
 Mission loadMission(const std::string& path) {
@@ -269,6 +310,22 @@ Mission loadMission(const std::string& path) {
                                m.legs[k].kind == LegKind::kPlace ? "target" : "object",
                                box.center_W_m.x(), box.center_W_m.y(), box.center_W_m.z(), o.name));
     }
+  }
+  // Every leg reachable: its start and end inside the local range its prior learned.
+  std::vector<scene::Scene> scenes;
+  for (std::size_t k = 0; k < m.legs.size(); ++k)
+    scenes.push_back(legScene(m, static_cast<int>(k), grasp, place));
+  for (std::size_t k = 0; k < m.legs.size(); ++k) {
+    const int leg = static_cast<int>(k);
+    const scene::Scene& s = scenes[k];
+    scene::Condition c;
+    c.start_local_m = s.worldToLocal(legStart(m, scenes, leg));
+    c.end_local_m = s.worldToLocal(legEnd(m, scenes, leg));
+    if (const std::string why = scene::conditionRangeProblem(s.conditions, c); !why.empty())
+      throw fail(fmt::format("legs[{}] ({} {})", k, enumName(m.legs[k].kind), m.legs[k].object),
+                 "unreachable from the leg before: " + why +
+                     " (the priors learned only that range; move the tables closer or add a "
+                     "leg between)");
   }
   // The start: the platform clear of the world.
   scene::Scene world = grasp;

@@ -327,6 +327,56 @@ Condition drawCondition(const ConditionRanges& r, Rng& rng) {
   return c;
 }
 
+Scene translated(const Scene& scene, const Vec3& shift_m) {
+  Scene s = scene;
+  s.ground_z_m += shift_m.z();
+  for (std::vector<Primitive>* list : {&s.tables, &s.obstacles})
+    for (Primitive& p : *list)
+      p.center_W_m += shift_m;
+  s.object.center_W_m += shift_m;
+  s.gate.center_W_m += shift_m;
+  s.basket.center_W_m += shift_m;
+  return s;
+}
+
+std::string conditionRangeProblem(const ConditionRanges& r, const Condition& c) {
+  constexpr double kTol = 1e-9;
+  const auto outside = [](double x, double lo, double hi) {
+    return !(x >= lo - kTol && x <= hi + kTol);
+  };
+  if (r.through()) {
+    for (int k = 0; k < 3; ++k) {
+      if (outside(c.start_local_m[k], r.start_min_m[k], r.start_max_m[k]))
+        return "its start is outside the start box";
+      if (outside(c.end_local_m[k], r.end_min_m[k], r.end_max_m[k]))
+        return "its end is outside the end box";
+    }
+    return "";
+  }
+  // As drawCondition: the start's azimuth from -x, the end's from +x.
+  const Vec3& s = c.start_local_m;
+  const Vec3& e = c.end_local_m;
+  const double ds = s.head<2>().norm(), de = e.head<2>().norm();
+  const double as = rad2deg(std::atan2(s.y(), -s.x())), ae = rad2deg(std::atan2(e.y(), e.x()));
+  if (outside(ds, r.start_distance_min_m, r.start_distance_max_m))
+    return fmt::format("its start is {:.2f} m from the key point (range {}-{} m)", ds,
+                       r.start_distance_min_m, r.start_distance_max_m);
+  if (outside(std::abs(as), 0.0, r.start_azimuth_deg))
+    return fmt::format("its start is {:.0f} deg off the approach direction (within {} deg)", as,
+                       r.start_azimuth_deg);
+  if (outside(de, r.end_distance_min_m, r.end_distance_max_m))
+    return fmt::format("its end is {:.2f} m from the key point (range {}-{} m)", de,
+                       r.end_distance_min_m, r.end_distance_max_m);
+  if (outside(std::abs(ae), 0.0, r.end_azimuth_deg))
+    return fmt::format("its end is {:.0f} deg off straight ahead (within {} deg)", ae,
+                       r.end_azimuth_deg);
+  for (const auto& [name, z] : {std::pair{"start", s.z()}, std::pair{"end", e.z()}})
+    if (outside(z, r.height_min_m, r.height_max_m))
+      return fmt::format("its {} is {:.2f} m above the key point (range {} to {} m)", name, z,
+                         r.height_min_m, r.height_max_m);
+  return "";
+}
+
 Condition drawCondition(const Scene& scene, Rng& rng) {
   Condition c = drawCondition(scene.conditions, rng);
   if (scene.task == TaskKind::kGate) {

@@ -61,7 +61,8 @@ std::string restingStartProblem(const robot::RobotParams& robot, const scene::Sc
 }
 
 std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene,
-                      const SimSettings& settings, const Vec3& start_W, const ArmMasses& masses) {
+                      const SimSettings& settings, const Vec3& start_W, const ArmMasses& masses,
+                      const std::vector<NamedObject>& objects) {
   const robot::DeltaArmParams& d = robot.delta;
   const robot::DeltaArm arm(d);
   const Vec3 p_BD = robot.platform.p_B_D_m;
@@ -115,15 +116,22 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
   for (std::size_t i = 0; i < scene.obstacles.size(); ++i)
     x += primitiveGeom(scene.obstacles[i], fmt::format("obstacle{}", i), "0.5 0.55 0.6 1");
 
-  // The object.
-  if (scene.hasObject()) {
-    x += fmt::format("    <body name=\"object\" pos=\"{}\">\n      <freejoint name=\"object\"/>\n",
-                     v3(scene.object.center_W_m));
+  // The object (a mission's objects: one free box each, body, joint and geom named alike).
+  const auto box = [&](const std::string& name, const scene::ObjectSpec& o, const char* rgba) {
+    x += fmt::format("    <body name=\"{0}\" pos=\"{1}\">\n      <freejoint name=\"{0}\"/>\n", name,
+                     v3(o.center_W_m));
     x += fmt::format(
-        "      <geom name=\"object\" type=\"box\" size=\"{}\" mass=\"{:.9g}\" friction=\"{:.9g} "
-        "0.005 0.0001\" conaffinity=\"3\" "
-        "rgba=\"0.85 0.2 0.2 1\"/>\n    </body>\n",
-        v3(0.5 * scene.object.size_m), scene.object.mass_kg, scene.object.friction);
+        "      <geom name=\"{}\" type=\"box\" size=\"{}\" mass=\"{:.9g}\" friction=\"{:.9g} "
+        "0.005 0.0001\" conaffinity=\"3\" rgba=\"{}\"/>\n    </body>\n",
+        name, v3(0.5 * o.size_m), o.mass_kg, o.friction, rgba);
+  };
+  if (!objects.empty()) {
+    const char* colours[] = {"0.85 0.2 0.2 1", "0.2 0.45 0.85 1", "0.2 0.7 0.3 1",
+                             "0.9 0.6 0.1 1", "0.6 0.3 0.8 1", "0.3 0.75 0.75 1"};
+    for (std::size_t i = 0; i < objects.size(); ++i)
+      box(kMissionObjectPrefix + objects[i].name, objects[i].spec, colours[i % 6]);
+  } else if (scene.hasObject()) {
+    box("object", scene.object, "0.85 0.2 0.2 1");
   }
   // The gate: a mocap body at the gate's centre whose attitude each rollout sets from its
   // condition; its bars are the planner's (scene::gatePose), here in the gate's frame. Their

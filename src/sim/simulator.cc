@@ -60,13 +60,24 @@ Mat3 quatToRotation(const double* q) {
 }
 }  // namespace
 
-ModelIds ModelIds::resolve(const mjModel* m) {
+bool ModelIds::isScenery(int body) const {
+  return body == 0 || body == task_body ||
+         std::find(scenery_bodies.begin(), scenery_bodies.end(), body) != scenery_bodies.end();
+}
+
+ModelIds ModelIds::resolve(const mjModel* m, const std::string& object) {
   ModelIds ids;
-  if (mj_name2id(m, mjOBJ_BODY, "object") >= 0) {
-    ids.object_body = id(m, mjOBJ_BODY, "object");
-    ids.object_geom = id(m, mjOBJ_GEOM, "object");
-    ids.object_q = m->jnt_qposadr[id(m, mjOBJ_JOINT, "object")];
-    ids.object_v = m->jnt_dofadr[id(m, mjOBJ_JOINT, "object")];
+  if (mj_name2id(m, mjOBJ_BODY, object.c_str()) >= 0) {
+    ids.object_body = id(m, mjOBJ_BODY, object.c_str());
+    ids.object_geom = id(m, mjOBJ_GEOM, object.c_str());
+    ids.object_q = m->jnt_qposadr[id(m, mjOBJ_JOINT, object.c_str())];
+    ids.object_v = m->jnt_dofadr[id(m, mjOBJ_JOINT, object.c_str())];
+  }
+  const std::string prefix = kMissionObjectPrefix;
+  for (int b = 1; b < m->nbody; ++b) {
+    const char* name = mj_id2name(m, mjOBJ_BODY, b);
+    if (name != nullptr && b != ids.object_body && std::string(name).rfind(prefix, 0) == 0)
+      ids.scenery_bodies.push_back(b);
   }
   for (const char* posed : {"gate", "basket"})
     if (mj_name2id(m, mjOBJ_BODY, posed) >= 0) {
@@ -99,27 +110,34 @@ namespace {
 void warnOnStderr(const char* message) {
   std::fprintf(stderr, "talon: MuJoCo warning: %s\n", message);
 }
+
+
+// The compiled model of @p mjcf (InputError with MuJoCo's message when it does not compile).
+mjModel* compileModel(const std::string& mjcf) {
+  static std::once_flag handler;
+  std::call_once(handler, [] { mju_user_warning = warnOnStderr; });
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  const char* name = "talon.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(mjcf.size())) != 0)
+    throw InputError("MuJoCo: cannot create the in-memory model file");
+  const int f = mj_findFileVFS(vfs.get(), name);
+  std::memcpy(vfs->filedata[f], mjcf.data(), mjcf.size());
+  char error[1000] = "";
+  mjModel* model = mj_loadXML(name, vfs.get(), error, sizeof error);
+  mj_deleteVFS(vfs.get());
+  if (model == nullptr)
+    throw InputError(std::string("MuJoCo rejected the generated model: ") + error);
+  return model;
+}
 }  // namespace
 
 Simulator::Simulator(const robot::RobotParams& robot, const scene::Scene& scene,
                      const SimSettings& settings)
     : robot_(robot), scene_(scene), settings_(settings) {
-  static std::once_flag handler;
-  std::call_once(handler, [] { mju_user_warning = warnOnStderr; });
   settings_.validate();
   mjcf_ = buildMjcf(robot, scene, settings, Vec3(0.0, 0.0, kBuildHeight));
-  auto vfs = std::make_unique<mjVFS>();
-  mj_defaultVFS(vfs.get());
-  const char* name = "talon.xml";
-  if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(mjcf_.size())) != 0)
-    throw InputError("MuJoCo: cannot create the in-memory model file");
-  const int f = mj_findFileVFS(vfs.get(), name);
-  std::memcpy(vfs->filedata[f], mjcf_.data(), mjcf_.size());
-  char error[1000] = "";
-  model_ = mj_loadXML(name, vfs.get(), error, sizeof error);
-  mj_deleteVFS(vfs.get());
-  if (model_ == nullptr)
-    throw InputError(std::string("MuJoCo rejected the generated model: ") + error);
+  model_ = compileModel(mjcf_);
   ids_ = std::make_unique<ModelIds>(ModelIds::resolve(model_));
 }
 
@@ -185,14 +203,15 @@ Contacts contactsOf(const mjModel* m, const mjData* d, const ModelIds& ids) {
     }
     int g1 = con.geom1, g2 = con.geom2;
     int b1 = m->geom_bodyid[g1], b2 = m->geom_bodyid[g2];
-    // The gate's mocap body is part of the scene (welded to the world for the rollout).
-    const bool world1 = b1 == 0 || b1 == ids.task_body, world2 = b2 == 0 || b2 == ids.task_body;
+    // The gate's mocap body is part of the scene (welded to the world for the rollout), and so
+    // are a mission's other objects.
+    const bool world1 = ids.isScenery(b1), world2 = ids.isScenery(b2);
     const bool object1 = b1 == ids.object_body, object2 = b2 == ids.object_body;
     if ((world1 || object1) && !(world2 || object2)) {  // robot geom first
       std::swap(g1, g2);
       std::swap(b1, b2);
     }
-    const bool robot1 = !(b1 == 0 || b1 == ids.task_body || b1 == ids.object_body);  // swapped
+    const bool robot1 = !(ids.isScenery(b1) || b1 == ids.object_body);  // swapped
     const bool other_object = m->geom_bodyid[g2] == ids.object_body;
     if (robot1 && b2 == ids.task_body) {
       c.gate_distance_m = 0.0;
@@ -1022,6 +1041,86 @@ Outcome Simulator::run(const Reference& ref, const VecX& task_entries, std::uint
   Rollout rollout(flight, model_, *ids_, robot_, scene_, settings_, ref, task_entries,
                   SceneSample::draw(settings_, seed), true, options);
   return rollout.run(options.log, options.observer);
+}
+
+}  // namespace talon::sim
+
+namespace talon::sim {
+
+MissionFlight::MissionFlight(const robot::RobotParams& robot, const scene::Scene& world,
+                             std::vector<NamedObject> objects, const SimSettings& settings,
+                             std::uint64_t seed)
+    : robot_(robot), settings_(settings), objects_(std::move(objects)) {
+  settings_.validate();
+  if (objects_.empty()) throw InputError("a mission's flight needs at least one object");
+  mjcf_ = buildMjcf(robot_, world, settings_, Vec3(0.0, 0.0, kBuildHeight), {}, objects_);
+  model_ = compileModel(mjcf_);
+  flight_ = std::make_unique<Flight>(robot_, settings_);
+  flight_->m.reset(mj_copyModel(nullptr, model_));
+  flight_->d.reset(mj_makeData(flight_->m.get()));
+  Rng rng = Rng::forStream(seed, 0x4D15);
+  const PerceptionError e = perceptionError(settings_.perception);
+  for (const NamedObject& o : objects_) {
+    ids_.push_back(ModelIds::resolve(model_, kMissionObjectPrefix + o.name));
+    yaw_rad_.push_back(deg2rad(rng.uniform(-e.yaw_deg, e.yaw_deg)));
+    poseFreeBody(flight_->d.get(), ids_.back().object_q, o.spec.center_W_m, yaw_rad_.back());
+  }
+  mj_forward(flight_->m.get(), flight_->d.get());
+}
+
+MissionFlight::~MissionFlight() {
+  flight_.reset();
+  if (model_ != nullptr) mj_deleteModel(model_);
+}
+
+Outcome MissionFlight::fly(const Reference& ref, const scene::Scene& leg_scene, int object,
+                           const Vec2& perception_offset, bool last, const RunOptions& options) {
+  if (const std::string bad = referenceProblem(ref, settings_); !bad.empty())
+    throw InputError("cannot fly this leg: " + bad);
+  if (object < 0 || object >= static_cast<int>(objects_.size()))
+    throw InputError(fmt::format("the mission's flight has no object {}", object));
+  if (ended_) throw InputError("the mission's flight has ended: its last leg has flown");
+  if (leg_scene.task != scene::TaskKind::kGrasp && leg_scene.task != scene::TaskKind::kPlace)
+    throw InputError(fmt::format("a mission's leg grasps or places, not {}",
+                                 enumName(leg_scene.task)));
+  if (flight_->started && (ref.p_b.front() - last_end_W_).norm() > 1e-3)
+    throw InputError(fmt::format(
+        "the leg starts at ({:.3f}, {:.3f}, {:.3f}) m, not where the last ended ({:.3f}, {:.3f}, "
+        "{:.3f}) m",
+        ref.p_b.front().x(), ref.p_b.front().y(), ref.p_b.front().z(), last_end_W_.x(),
+        last_end_W_.y(), last_end_W_.z()));
+  SceneSample sample;
+  const scene::ObjectSpec& spec = objects_[object].spec;
+  sample.object_mass_kg = spec.mass_kg;
+  sample.friction = spec.friction;
+  sample.offset_m = perception_offset;
+  sample.yaw_rad = yaw_rad_[object];
+  sample.width_m = spec.size_m.x();
+  sample.perception = settings_.perception;
+  Rollout rollout(*flight_, model_, ids_[object], robot_, leg_scene, settings_, ref, VecX(),
+                  sample, last, options);
+  Outcome out = rollout.run(options.log, options.observer);
+  last_end_W_ = ref.p_b.back();
+  ended_ = last;
+  return out;
+}
+
+Vec3 MissionFlight::objectCentre(int i) const {
+  return bodyPosition(flight_->d.get(), ids_.at(i).object_body);
+}
+
+double MissionFlight::objectTiltDeg(int i) const {
+  const Mat3 R = quatToRotation(flight_->d->qpos + ids_.at(i).object_q + 3);
+  return rad2deg(std::acos(std::clamp(R(2, 2), -1.0, 1.0)));
+}
+
+Vec3 MissionFlight::toolPosition() const {
+  return sim::toolPosition(flight_->d.get(), ids_.front().plate_body,
+                      robot::DeltaArm(robot_.delta).tool());
+}
+
+double MissionFlight::simulatedS() const {
+  return flight_->t_sim;
 }
 
 }  // namespace talon::sim

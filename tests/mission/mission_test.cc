@@ -62,16 +62,23 @@ TEST(Mission, ALegEndsAtTheNextLegsStagingPointAndTheTransformRoundTrips) {
     scenes.push_back(legScene(m, static_cast<int>(k), b.grasp, b.place));
   for (std::size_t k = 0; k < m.legs.size(); ++k) {
     const Vec3 end = legEnd(m, scenes, static_cast<int>(k));
-    const Vec3 expected =
-        k + 1 < m.legs.size()
-            ? scenes[k + 1].keyPoint() + Vec3(-m.staging_distance_m, 0.0, m.staging_height_m)
-            : scenes[k].keyPoint() + Vec3(m.final_distance_m, 0.0, m.final_height_m);
-    EXPECT_NEAR((end - expected).norm(), 0.0, 1e-12) << k;
-    // The next leg starts where this one ends: inside the priors' local start range.
-    if (k + 1 < m.legs.size()) {
+    if (k + 1 == m.legs.size()) {
+      const Vec3 expected = scenes[k].keyPoint() + Vec3(m.final_distance_m, 0.0, m.final_height_m);
+      EXPECT_NEAR((end - expected).norm(), 0.0, 1e-12);
+    } else {
+      // The next leg starts where this one ends: staging_height_m above its key point, behind
+      // it, within its start azimuth less the margin and both legs' distances less theirs.
       const Vec3 local = scenes[k + 1].worldToLocal(end);
-      EXPECT_NEAR(local.head<2>().norm(), m.staging_distance_m, 1e-9);
-      EXPECT_LT(local.x(), 0.0);  // behind the key point along the approach
+      EXPECT_NEAR(local.z(), m.staging_height_m, 1e-12);
+      EXPECT_LT(local.x(), 0.0);
+      const scene::ConditionRanges& r = scenes[k + 1].conditions;
+      EXPECT_LE(std::abs(rad2deg(std::atan2(local.y(), -local.x()))),
+                r.start_azimuth_deg - kAzimuthMarginDeg + 1e-9);
+      EXPECT_GE(local.head<2>().norm(), r.start_distance_min_m + kStagingMarginM - 1e-9);
+      EXPECT_LE(local.head<2>().norm(), r.start_distance_max_m - kStagingMarginM + 1e-9);
+      const double e = (end - scenes[k].keyPoint()).head<2>().norm();
+      EXPECT_GE(e, scenes[k].conditions.end_distance_min_m + kStagingMarginM - 1e-9);
+      EXPECT_LE(e, scenes[k].conditions.end_distance_max_m - kStagingMarginM + 1e-9);
     }
     // World -> local -> world, both ways, for the leg's start and end.
     const Vec3 start = k == 0 ? m.start_W_m : legEnd(m, scenes, static_cast<int>(k) - 1);

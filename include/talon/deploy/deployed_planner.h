@@ -8,6 +8,7 @@
 #pragma once
 
 #include <string>
+#include <optional>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -53,7 +54,7 @@ struct DeployTimings {
 struct DeployResult {
   std::vector<Attempt> attempts;  ///< in call order
   int accepted = -1;              ///< index of the accepted attempt (-1: none)
-  double tau = 0.0;               ///< tau_EAC used
+  double tau = 0.0;               ///< tau_EAC used (NaN: no critic, J <= tau_J accepts)
   critic::HeadNames heads;        ///< the events the critic's heads judge (Critic::heads)
   DeployTimings timings;
   /// A trajectory was accepted.
@@ -73,15 +74,18 @@ struct DeployOptions {
 /// The deployed planner. Immutable and thread-safe; each thread plans with its own workspace.
 class DeployedPlanner {
  public:
-  /// @p pipeline must outlive the planner.
+  /// @p pipeline must outlive the planner. Without a critic (@p critic empty: a task whose
+  /// executions showed no failure worth learning, the place's; docs/DECISIONS.md) a passing
+  /// plan (J <= tau_J) is accepted.
   DeployedPlanner(const planner::Pipeline& pipeline, const planner::PriorInitializer& prior,
-                  critic::Critic critic, const critic::ScoreSettings& score,
+                  std::optional<critic::Critic> critic, const critic::ScoreSettings& score,
                   const DeploySettings& settings);
 
   /// Plans @p condition in @p workspace.
   DeployResult plan(const scene::Condition& condition, opt::Workspace& workspace,
                     const DeployOptions& options = {}) const;
-  /// Features and critic verdict of an optimized z for @p condition.
+  /// Features and critic verdict of an optimized z for @p condition (InputError without a
+  /// critic).
   critic::CriticEvaluation judge(const scene::Condition& condition, const VecX& z,
                                  VecX* features = nullptr, bool gradient = false) const;
   /// The plan a deployed result hands on (to the trajectory file, the simulator, Python): the
@@ -89,10 +93,12 @@ class DeployedPlanner {
   /// 1 ms; planned() is false when no attempt could be planned.
   planner::PlanResult delivered(const DeployResult& r) const;
 
-  const critic::Critic& critic() const { return critic_; }
+  /// The critic (InputError without one).
+  const critic::Critic& critic() const;
+  bool hasCritic() const { return critic_.has_value(); }
   const critic::ScoreSettings& score() const { return score_; }
   const DeploySettings& settings() const { return settings_; }
-  const critic::FeatureMap& features() const { return features_; }
+
   /// The initialization of every call.
   const std::vector<planner::PriorInitializer>& candidates() const { return candidates_; }
   double tau() const { return tau_; }
@@ -101,11 +107,11 @@ class DeployedPlanner {
  private:
   const planner::Pipeline& pipeline_;
   std::vector<planner::PriorInitializer> candidates_;
-  critic::Critic critic_;
+  std::optional<critic::Critic> critic_;
   critic::ScoreSettings score_;
   DeploySettings settings_;
-  critic::FeatureMap features_;
-  double tau_ = 0.0;
+  std::optional<critic::FeatureMap> features_;  // with the critic
+  double tau_ = 0.0;                            // tau_EAC (NaN without a critic)
 };
 
 /// Lines for people: each attempt's verdict, then the decision, the calls and the stage times

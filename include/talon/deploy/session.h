@@ -88,6 +88,9 @@ class Session {
  public:
   /// Loads the pipeline and the settings files (ConfigError / InputError naming the file).
   explicit Session(SessionFiles files = {});
+  /// The same with @p scene in place of the scene file (a mission's leg: its scene is made, not
+  /// read; files.planner.scene becomes the scene's source).
+  Session(SessionFiles files, scene::Scene scene);
   Session(const Session&) = delete;
   Session& operator=(const Session&) = delete;
   ~Session();

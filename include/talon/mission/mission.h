@@ -76,9 +76,29 @@ Vec3 placeTarget(const Mission& mission, int leg);
 scene::Scene legScene(const Mission& mission, int leg, const scene::Scene& grasp,
                       const scene::Scene& place);
 
+/// The same with the objects resting at @p centres (one per object; the carried one's is not
+/// used): where the flight saw them before the leg.
+scene::Scene legScene(const Mission& mission, int leg, const scene::Scene& grasp,
+                      const scene::Scene& place, const std::vector<Vec3>& centres);
+
+/// A staging point keeps this far inside the next leg's start azimuth [deg] and inside both
+/// legs' distance ranges [m]; turning it by one radian from the direction toward the previous
+/// leg costs as much as moving it this far from staging_distance_m [m].
+inline constexpr double kAzimuthMarginDeg = 10.0;
+inline constexpr double kStagingMarginM = 0.15;
+inline constexpr double kStagingTurnCostM = 0.5;
+
 /// The platform position where leg @p leg ends (world): the next leg's staging point, or the
-/// final point after the last leg. @p scenes: every leg's scene (legScene).
+/// final point after the last leg (final_distance_m ahead, final_height_m above its key point).
+/// The staging point lies staging_height_m above the next leg's key point, behind it (within
+/// its start azimuth less kAzimuthMarginDeg), at a distance inside the next leg's start range
+/// and, from this leg's key point, inside this leg's end range (both less kStagingMarginM):
+/// of those points the nearest to staging_distance_m turned toward this leg's key point. When
+/// none is, the point at staging_distance_m (loadMission then refuses the leg as unreachable).
+/// @p scenes: every leg's scene (legScene).
 Vec3 legEnd(const Mission& mission, const std::vector<scene::Scene>& scenes, int leg);
+/// Where leg @p leg starts: the mission's start, or the previous leg's end.
+Vec3 legStart(const Mission& mission, const std::vector<scene::Scene>& scenes, int leg);
 
 /// The default mission files (config/missions/NAME.yaml).
 std::string missionPath(const std::string& name);

@@ -160,6 +160,12 @@ struct Scene {
   void validate() const;
 };
 
+/// @p scene moved by @p shift_m: its ground, tables, obstacles, object, gate and basket (the
+/// local frame moves with its key point; a condition means the same in both). A mission's leg
+/// is planned in its task's frame: its scene moved so that its key point is the task scene's,
+/// where the prior learned its initializations (they are world coordinates of that scene).
+Scene translated(const Scene& scene, const Vec3& shift_m);
+
 /// Loads a scene file and validates it. Throws ConfigError naming the file and the field.
 Scene loadScene(const std::string& path);
 /// The primitives of the optional list at @p key of @p reader (a scene's or a mission's
@@ -190,6 +196,9 @@ struct Condition {
 /// @p scene come after the start and end, drawn from the same stream.
 Condition drawCondition(const ConditionRanges& ranges, Rng& rng);
 Condition drawCondition(const Scene& scene, Rng& rng);
+/// Why @p c lies outside the range @p ranges draws from ("" when inside; its start and end
+/// only): the local family's distances, azimuths and heights, the through family's boxes.
+std::string conditionRangeProblem(const ConditionRanges& ranges, const Condition& c);
 
 /// The scene's condition sampler: condition k of seed s is drawn from Rng::forStream(s, k),
 /// redrawn from the same stream while the start or the end collides (so any subset can be

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "talon/robot/robot_params.h"
 #include "talon/scene/scene.h"
@@ -41,11 +42,20 @@ constexpr double kHingeLimitMarginRad = 0.2;
 std::string restingStartProblem(const robot::RobotParams& robot, const scene::Scene& scene,
                                 const Vec3& start_W);
 
-/// The MJCF text. The platform starts at @p start_W (level), the object at its nominal pose.
-/// Throws InputError for a start outside the simulator's sphere or with the arm at home below
-/// the ground.
+/// A named free box of a mission's world (its spec's centre: where it rests at the start).
+struct NamedObject {
+  std::string name;
+  scene::ObjectSpec spec;
+};
+/// A mission object's body, joint and geom are named this followed by its name.
+inline constexpr const char* kMissionObjectPrefix = "object:";
+
+/// The MJCF text. The platform starts at @p start_W (level), the object at its nominal pose;
+/// with @p objects (a mission's), those free boxes in place of the scene's object. Throws
+/// InputError for a start outside the simulator's sphere or with the arm at home below the
+/// ground.
 std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene,
                       const SimSettings& settings, const Vec3& start_W,
-                      const ArmMasses& masses = {});
+                      const ArmMasses& masses = {}, const std::vector<NamedObject>& objects = {});
 
 }  // namespace talon::sim

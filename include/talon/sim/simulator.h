@@ -16,6 +16,7 @@
 #include "talon/robot/robot_params.h"
 #include "talon/scene/scene.h"
 #include "talon/sim/log.h"
+#include "talon/sim/mjcf.h"
 #include "talon/sim/settings.h"
 #include "talon/traj/samples.h"
 
@@ -159,9 +160,15 @@ struct ModelIds {
   int finger_act[2] = {-1, -1};             ///< finger actuators (left, right)
   int finger_geom[2] = {-1, -1};            ///< finger pad geoms
   int finger_q[2] = {-1, -1};               ///< qpos address of the finger slides
-  /// Resolves every name; throws InternalError if the model lacks one (the object, the gate and
-  /// the basket are looked up when the model has them).
-  static ModelIds resolve(const mjModel_* model);
+  /// Free bodies that are part of the scene: a mission's objects other than the leg's.
+  std::vector<int> scenery_bodies;
+  /// @p body is the scene's: the world, the task's posed body or a scenery body.
+  bool isScenery(int body) const;
+  /// Resolves every name, the free box @p object as the object (a mission's leg names its own:
+  /// kMissionObjectPrefix + name; the mission's other objects are scenery); throws
+  /// InternalError if the model lacks one (the object, the gate and the basket are looked up
+  /// when the model has them).
+  static ModelIds resolve(const mjModel_* model, const std::string& object = "object");
 };
 
 /// Called at the reference rate with the model and data (e.g. to render frames).
@@ -216,6 +223,58 @@ class Simulator {
   std::string mjcf_;
   mjModel_* model_ = nullptr;      ///< compiled once, never modified (runs copy it)
   std::unique_ptr<ModelIds> ids_;  ///< names resolved once
+};
+
+struct Flight;  // the state one flight advances (simulator.cc)
+
+/// One continuous flight through a mission's legs (issue 24): the world's tables and obstacles
+/// with every object a free box (buildMjcf's objects), compiled once; each leg a rollout of its
+/// own reference with its own labels (its scene's task, its object), flown on from the state
+/// the previous leg left: the carried object, the gripper, the controller and the rotors go on,
+/// nothing is reset or teleported between legs. The first leg begins with the settle phase, the
+/// last ends with the hover after its reference. Not thread-safe (one flight, one thread).
+class MissionFlight {
+ public:
+  /// @p world: the ground, tables and obstacles (its own object is not flown); @p objects rest
+  /// where their specs put them, each turned about the vertical by a yaw drawn from @p seed
+  /// within the perception profile's yaw error. Throws InputError if the model does not compile.
+  MissionFlight(const robot::RobotParams& robot, const scene::Scene& world,
+                std::vector<NamedObject> objects, const SimSettings& settings, std::uint64_t seed);
+  ~MissionFlight();
+  MissionFlight(const MissionFlight&) = delete;
+  MissionFlight& operator=(const MissionFlight&) = delete;
+
+  /// Flies the leg @p reference in @p leg_scene, a grasp or a place of objects()[object] (the
+  /// scene's object is the leg's: where it was seen to rest, or its place target), and labels
+  /// it as a rollout of that task is labelled; @p perception_offset: how far from the object's
+  /// true centre the plan saw it (the outcome's SceneSample::offset_m); @p last: the flight ends
+  /// with this leg. Throws InputError for a reference that cannot be flown (referenceProblem),
+  /// an unknown object, a leg after the last, or a reference that does not start where the
+  /// last one ended (1 mm).
+  Outcome fly(const Reference& reference, const scene::Scene& leg_scene, int object,
+              const Vec2& perception_offset, bool last, const RunOptions& options = {});
+  /// Where object @p i is now: its centre (world) [m].
+  Vec3 objectCentre(int i) const;
+  /// Object @p i's tilt from upright now [deg].
+  double objectTiltDeg(int i) const;
+  /// The gripper's grasp point now (world) [m].
+  Vec3 toolPosition() const;
+  /// The simulated time so far, the settle phase included [s].
+  double simulatedS() const;
+  const std::vector<NamedObject>& objects() const { return objects_; }
+  const std::string& mjcf() const { return mjcf_; }
+
+ private:
+  robot::RobotParams robot_;
+  SimSettings settings_;
+  std::vector<NamedObject> objects_;
+  std::vector<double> yaw_rad_;  // each object's drawn yaw
+  std::string mjcf_;
+  mjModel_* model_ = nullptr;
+  std::vector<ModelIds> ids_;  // per object, with it as the leg's object
+  std::unique_ptr<Flight> flight_;
+  Vec3 last_end_W_ = Vec3::Zero();  // where the last leg's reference ended
+  bool ended_ = false;              // the last leg has flown
 };
 
 }  // namespace talon::sim

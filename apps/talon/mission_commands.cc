@@ -1,0 +1,97 @@
+// `talon mission FILE` and `talon eval mission FILE` (issue 24).
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "cli_util.h"
+#include "commands.h"
+#include "talon/core/error.h"
+#include "talon/core/file_io.h"
+#include "talon/core/parallel.h"
+#include "talon/experiments/mission_eval.h"
+#include "talon/mission/mission.h"
+#include "talon/mission/run.h"
+#include "talon/sim/report.h"
+
+namespace talon::cli {
+
+namespace {
+
+struct MissionCommand {
+  std::string file;
+  std::uint64_t seed = 0;
+  std::string out = "out/mission";
+  int runs = 50;
+  int jobs = 0;
+  std::string eval_out;
+};
+
+// A mission name (config/missions/NAME.yaml) or a file.
+std::string missionFile(const std::string& text) {
+  if (text.empty()) throw InputError("give a mission file or the name of one in config/missions");
+  if (std::filesystem::exists(text) || text.find('/') != std::string::npos ||
+      (text.size() > 5 && text.substr(text.size() - 5) == ".yaml"))
+    return text;
+  return mission::missionPath(text);
+}
+
+void runMission(const MissionCommand& o) {
+  const mission::Mission m = mission::loadMission(missionFile(o.file));
+  const std::string json = o.out + "/mission.json", log_csv = o.out + "/log.csv";
+  checkOutputs({json, log_csv}, true);
+  std::vector<sim::LogRow> log;
+  mission::MissionOptions options;
+  options.log = &log;
+  Progress progress("mission " + m.name);
+  options.on_leg = [&](const mission::LegReport& l) {
+    progress(l.leg + 1, static_cast<int>(m.legs.size()),
+             fmt::format("leg {} {} {}", l.leg + 1, enumName(l.kind), l.object));
+  };
+  const mission::MissionReport r = mission::flyMission(m, {}, o.seed, options);
+  StagedOutputs files;
+  files.write(json, mission::missionJson(r).dump(1) + "\n");
+  files.write(log_csv, sim::logCsv(log));
+  files.commit();
+  std::cout << mission::missionSummary(r) << "\n-> " << json << "\n";
+}
+
+void runEvalMission(const MissionCommand& o) {
+  const mission::Mission m = mission::loadMission(missionFile(o.file));
+  if (o.runs < 1) throw InputError("--runs must be at least 1");
+  const std::string out = o.eval_out.empty() ? "out/eval-mission-" + m.name + ".json" : o.eval_out;
+  checkOutputs({out}, true);
+  const experiments::MissionEval e = experiments::evalMission(
+      m, {}, o.seed, o.runs, threadCount(o.jobs), Progress("eval mission " + m.name));
+  writeFileAtomic(out, experiments::missionEvalJson(e).dump(1) + "\n");
+  std::cout << experiments::missionEvalMarkdown(e) << "-> " << out << "\n";
+}
+
+}  // namespace
+
+void registerMissionCommands(CLI::App& app) {
+  auto o = std::make_shared<MissionCommand>();
+  CLI::App* mission = app.add_subcommand(
+      "mission",
+      "Plan and fly a mission (config/missions/NAME.yaml): every leg with the deployed planner, "
+      "all legs in one continuous MuJoCo flight");
+  mission->add_option("file", o->file, "Mission file, or a name in config/missions")->required();
+  mission->add_option("--seed", o->seed, "Simulator seed (object yaw, perception errors)");
+  mission->add_option("--out", o->out, "Output folder: mission.json, log.csv");
+  mission->callback([o] { runMission(*o); });
+
+  CLI::App* eval = app.get_subcommand("eval");
+  auto e = std::make_shared<MissionCommand>();
+  CLI::App* em = eval->add_subcommand(
+      "mission", "Fly a mission over --runs simulator seeds: legs and missions succeeded, offsets, "
+                 "times (table and JSON)");
+  em->add_option("file", e->file, "Mission file, or a name in config/missions")->required();
+  em->add_option("--runs", e->runs, "Number of seeds (seed, seed+1, ...)");
+  em->add_option("--seed", e->seed, "First seed");
+  em->add_option("--jobs", e->jobs, "Threads (0: all cores)");
+  em->add_option("--out", e->eval_out, "Output JSON (default out/eval-mission-NAME.json)");
+  em->callback([e] { runEvalMission(*e); });
+}
+
+}  // namespace talon::cli
