@@ -62,6 +62,7 @@ add_dependencies(apps_reproduce_cli_test talon)
 talon_test(deploy deploy/deployed_planner_test.cc LIBS talon::deploy)
 talon_test(deploy deploy/session_test.cc LIBS talon::deploy)
 talon_test(mission mission/mission_test.cc LIBS talon::mission)
+talon_test(mission mission/mission_flight_test.cc LIBS talon::mission)
 
 # The Python module's pytest suite (python/, examples/plan_and_fly.py), one CTest entry.
 if(TALON_BUILD_PYTHON)

@@ -103,14 +103,14 @@ MissionReport flyMission(const Mission& mission, const MissionFiles& files, std:
     r.end_W = legEnd(mission, scenes, k);
     r.t_start_s = std::max(0.0, flight.simulatedS() - settings.settle_s);
     // A place is planned for the object where the grasp left it in the gripper (seen, as the
-    // objects are): the release point moved by the object's horizontal offset from the grasp
-    // point, so that the object, not the gripper, arrives over its target. It is judged
-    // against the target itself (scenes[k]).
+    // objects are; grasp.held_offset_m): the release point moves so that the object, not the
+    // gripper, arrives over its target, and the planner keeps the object's bottom clear of the
+    // crate's walls where it really is.
     const Vec3 in_hand = flight.objectCentre(self) - flight.toolPosition();
     r.in_hand_offset_m = in_hand.head<2>().norm();
     r.in_hand_tilt_deg = flight.objectTiltDeg(self);
     scene::Scene planned = scenes[k];
-    if (leg.kind == LegKind::kPlace) planned.object.center_W_m -= Vec3(in_hand.x(), in_hand.y(), 0.0);
+    if (leg.kind == LegKind::kPlace) planned.grasp.held_offset_m = Vec3(in_hand.x(), in_hand.y(), 0.0);
     r.key_W = planned.keyPoint();
     // Planned in its task's frame (scene::translated): the leg's scene moved so that its key
     // point is the task scene's; its local condition is the same in both.

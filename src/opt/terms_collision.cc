@@ -134,18 +134,21 @@ class PadClearance final : public SampledTerm {
   double margin_, lambda_, reach_ = 0.0;
 };
 
-/// While carried (the grasp: after t_g; the place: until t_g), the object's bottom
-/// (carried_below under the grasp point) above the table tops by the lift-off margin, ramped in
+/// While carried (the grasp: after t_g; the place: until t_g), the object's bottom face (its
+/// centre and four corners, where the object is held: scene::carriedBottom) above the table
+/// tops by the lift-off margin, ramped in
 /// over the lift-off distance of horizontal travel from the grasp (release) point:
 /// required(h) = margin min(1, h / distance). The inspection lets it dip
 /// carried_tolerance_m below that while the grasp's downward velocity reverses (the pads slide
 /// down the box; it rests on the table).
 class CarriedClearance final : public SampledTerm {
  public:
-  CarriedClearance(Primitives tables, double carried_below, const Vec3& grasp_point_W,
+  /// @p bottom_B: the points of the object's bottom face from the grasp point (its centre and
+  /// corners, where the object is held).
+  CarriedClearance(Primitives tables, std::vector<Vec3> bottom, const Vec3& grasp_point_W,
                    double margin, double distance, double lambda)
       : tables_(std::move(tables)),
-        carried_below_(carried_below),
+        bottom_(std::move(bottom)),
         grasp_point_W_(grasp_point_W),
         margin_(margin),
         distance_(distance),
@@ -161,28 +164,30 @@ class CarriedClearance final : public SampledTerm {
     const double h = dxy.norm();
     const bool ramping = h < distance_;
     const double required = margin_ * (ramping ? h / distance_ : 1.0);
-    const Vec3 bottom = s.p_ee_W - carried_below_ * e3();
     Vec3 n;
-    for (const scene::Primitive& table : tables_)
-      if (const double v =
-              penalty(Term::kEePenetration, lambda_, required - table.signedDistance(bottom, &n))) {
-        g->ee_W -= v * n;
-        if (ramping && h > 1e-12) g->ee_W.head<2>() += v * margin_ / distance_ * dxy / h;
-      }
+    for (const Vec3& point : bottom_) {
+      const Vec3 bottom = s.p_ee_W + point;
+      for (const scene::Primitive& table : tables_)
+        if (const double v = penalty(Term::kEePenetration, lambda_,
+                                     required - table.signedDistance(bottom, &n))) {
+          g->ee_W -= v * n;
+          if (ramping && h > 1e-12) g->ee_W.head<2>() += v * margin_ / distance_ * dxy / h;
+        }
+    }
   }
   void measure(const SampleState& s, const UsableCriteria& criteria,
                double* values) const override {
     if (!s.carrying) return;
     const double h = (s.p_ee_W - grasp_point_W_).head<2>().norm();
     const double required = margin_ * std::min(1.0, h / distance_) - criteria.carried_tolerance_m;
-    const Vec3 bottom = s.p_ee_W - carried_below_ * e3();
-    for (const scene::Primitive& table : tables_)
-      values[0] = std::min(values[0], table.signedDistance(bottom) - required);
+    for (const Vec3& point : bottom_)
+      for (const scene::Primitive& table : tables_)
+        values[0] = std::min(values[0], table.signedDistance(s.p_ee_W + point) - required);
   }
 
  private:
   Primitives tables_;
-  double carried_below_;
+  std::vector<Vec3> bottom_;
   Vec3 grasp_point_W_;
   double margin_, distance_, lambda_;
 };
@@ -259,7 +264,7 @@ SampledTerms collisionTerms(const TermContext& c) {
   // its resting (target) pose not pierced.
   if (scene.hasObject()) {
     terms.push_back(std::make_shared<CarriedClearance>(
-        scene.tables, scene.object.size_m.z() - scene.grasp.depth_m, scene.graspPoint(),
+        scene.tables, scene::carriedBottom(scene), scene.graspPoint(),
         c.settings.liftoff_margin_m, c.settings.liftoff_distance_m, w.ee_penetration));
     terms.push_back(std::make_shared<ObjectPenetration>(
         scene.objectPrimitive(), scene.grasp.depth_m + c.settings.object_tolerance_m,

@@ -19,7 +19,8 @@ Scene Scene::defaultScene() {
 
 Vec3 Scene::graspPoint() const {
   const double drop = task == TaskKind::kPlace ? place.drop_m : 0.0;
-  return object.center_W_m + Vec3(0.0, 0.0, 0.5 * object.size_m.z() - grasp.depth_m + drop);
+  return object.center_W_m - Vec3(grasp.held_offset_m.x(), grasp.held_offset_m.y(), 0.0) +
+         Vec3(0.0, 0.0, 0.5 * object.size_m.z() - grasp.depth_m + drop);
 }
 
 Vec3 Scene::keyPoint() const {
@@ -171,6 +172,9 @@ void Scene::validate() const {
   GraspSpec::schema().check(root.nested("grasp"), grasp);
   const FieldCheck g = root.nested("grasp");
   g.require(grasp.depth_m < object.size_m.z(), "depth_m", "must be less than the object height");
+  g.require(grasp.held_offset_m.z() == 0.0, "held_offset_m", "is horizontal: its z must be 0");
+  g.require(grasp.held_offset_m.head<2>().norm() <= 0.5 * object.size_m.head<2>().norm(),
+            "held_offset_m", "must keep the grasp point over the object");
   g.require(std::abs(grasp.o_des_W.norm() - 1.0) < 1e-6, "o_des_W", "must be a unit vector");
   root.require(object.center_W_m.z() - 0.5 * object.size_m.z() >= ground_z_m - 1e-9, "object",
                "the object is below the ground");
@@ -325,6 +329,14 @@ Condition drawCondition(const ConditionRanges& r, Rng& rng) {
   c.start_local_m = Vec3(-ds * std::cos(as), ds * std::sin(as), zs);
   c.end_local_m = Vec3(de * std::cos(ae), de * std::sin(ae), ze);
   return c;
+}
+
+std::vector<Vec3> carriedBottom(const Scene& scene) {
+  const Vec3 centre = Vec3(scene.grasp.held_offset_m.x(), scene.grasp.held_offset_m.y(), 0.0) -
+                      Vec3(0.0, 0.0, scene.object.size_m.z() - scene.grasp.depth_m);
+  const double hx = 0.5 * scene.object.size_m.x(), hy = 0.5 * scene.object.size_m.y();
+  return {centre, centre + Vec3(hx, hy, 0.0), centre + Vec3(hx, -hy, 0.0),
+          centre + Vec3(-hx, hy, 0.0), centre + Vec3(-hx, -hy, 0.0)};
 }
 
 Scene translated(const Scene& scene, const Vec3& shift_m) {

@@ -607,7 +607,8 @@ class Rollout {
     const Vec3 p =
         basket_
             ? tool()
-            : Vec3(tool() - Vec3(0.0, 0.0, 0.5 * scene_.object.size_m.z() - scene_.grasp.depth_m));
+            : Vec3(tool() + scene_.grasp.held_offset_m -
+                   Vec3(0.0, 0.0, 0.5 * scene_.object.size_m.z() - scene_.grasp.depth_m));
     for (int k = 0; k < 3; ++k)
       f_.d->qpos[ids_.object_q + k] = p[k];
     f_.d->qpos[ids_.object_q + 3] = 1.0;

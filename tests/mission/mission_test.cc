@@ -129,6 +129,7 @@ TEST(Mission, BadMissionsAreRefusedNamingTheLeg) {
       "tables:\n"
       "  - {name: t1, type: box, center_W_m: [0.0, 1.5, 0.375], size_m: [0.6, 0.6, 0.75]}\n"
       "  - {name: t2, type: box, center_W_m: [0.0, -1.5, 0.375], size_m: [0.6, 0.6, 0.75]}\n"
+      "  - {name: far, type: box, center_W_m: [6.0, 0.0, 0.375], size_m: [0.6, 0.6, 0.75]}\n"
       "obstacles:\n"
       "  - {name: tree, type: cylinder, center_W_m: [2.0, 0.0, 1.25], radius_m: 0.1, "
       "height_m: 2.5}\n"
@@ -157,6 +158,9 @@ TEST(Mission, BadMissionsAreRefusedNamingTheLeg) {
       {"legs:\n  - {grasp: a, on: t2}\n", R"(legs\[0\])"},
       {"legs:\n  - {grasp: a, place: a}\n", R"(legs\[0\]: name one of grasp)"},
       {"legs: []\n", R"(legs: a mission has at least one leg)"},
+      // a table 6 m away: beyond the 2.5 m the priors learned for a leg
+      {"legs:\n  - {grasp: a}\n  - {place: a, on: far}\n",
+       R"(legs\[0\] \(grasp a\): unreachable from the leg before: its end is .* from the key point)"},
   };
   for (const auto& c : cases) {
     const std::string path = tmp.write("bad.yaml", good + c.legs);

@@ -100,10 +100,11 @@ TEST(Optimizer, APlanWhosePadsClipTheTableFailsThePassTest) {
   const ProblemModel real(robot, scene, settings), naive(point, scene, point_settings);
   Workspace ws_real(real), ws_naive(naive);
   const init::HeuristicInitializer h(robot, scene, init::HeuristicSettings{}, traj::ZLayout{});
-  // Conditions 47, 50 and 52 of seed 5 are the three of the first 53 whose point-gripper plan
-  // puts a real pad 1-5 mm into the table (the others keep >= 3 mm). On 52 the real planner
-  // keeps the pads clear but misses the thrust direction from the heuristic, so it is left out.
-  for (int k : {47, 50}) {
+  // Conditions 52, 105, 131 and 148 of seed 5 are the four of the first 150 whose
+  // point-gripper plan puts a real pad into the table (since the carried box is kept clear by
+  // its bottom corners, issue 24; 148 by less than 0.1 mm). On 52 the real planner keeps the
+  // pads clear but misses the thrust direction from the heuristic, so it is left out.
+  for (int k : {105, 131}) {
     const scene::Condition c = sampledCondition(scene, 5, k);
     const Endpoints ends = real.endpoints(c);
     const init::HeuristicResult init = h.initialize(ends.start_W, ends.end_W);

@@ -42,7 +42,9 @@ struct ObjectSpec {
   X(Vec3, v_des_W_m_s, (Vec3(0.0, 0.0, -0.1)), "m/s", Range::finite(), \
     "desired end-effector velocity at t_g")                            \
   X(Vec3, o_des_W, (Vec3(0.0, 0.0, 1.0)), "", Range::finite(),         \
-    "desired thrust direction at t_g (unit)")
+    "desired thrust direction at t_g (unit)")                          \
+  X(Vec3, held_offset_m, (Vec3::Zero()), "m", Range::finite(),         \
+    "the held object's centre from the grasp point, horizontal (z 0)")
 struct GraspSpec {
   TALON_DECLARE_FIELDS(TALON_GRASP_FIELDS)
   static const Schema<GraspSpec>& schema();
@@ -118,7 +120,8 @@ struct Scene {
 
   /// The desired end-effector point at t_g in the world frame [m]: the grasp point p_e^des
   /// (grasp), the release point (place: the grasp point of the object's target pose raised by
-  /// place.drop_m).
+  /// place.drop_m). The object's centre lies grasp.held_offset_m from it horizontally (a
+  /// mission's place: where the grasp left the box between the pads).
   Vec3 graspPoint() const;
   /// The task's key point, the origin of the local frame [m]: the grasp point (grasp), the
   /// gate's centre (gate), the basket's bottom centre at zero offset (throw), the release point
@@ -159,6 +162,10 @@ struct Scene {
   /// the ground or a table top, or reaches into a table).
   void validate() const;
 };
+
+/// The held object's bottom face from the grasp point [m]: its centre and four corners (upright,
+/// at grasp.held_offset_m, yaw 0), what the planner keeps clear of the tables while carrying.
+std::vector<Vec3> carriedBottom(const Scene& scene);
 
 /// @p scene moved by @p shift_m: its ground, tables, obstacles, object, gate and basket (the
 /// local frame moves with its key point; a condition means the same in both). A mission's leg
