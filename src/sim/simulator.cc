@@ -112,10 +112,48 @@ void warnOnStderr(const char* message) {
 }
 
 
+// MuJoCo 2.2.2's box-box collider can return a phantom deep contact for boxes resting face to
+// face (google-deepmind/mujoco#3476): a point outside both boxes at a depth of about a box's
+// width, which the solver resolves by launching the resting box at metres per second (seen in
+// Collect the Boxes: a box at rest on the crate's floor shot 5 m up, nothing near it). The
+// boxes here are the tables, the objects and the robot's pads and links; their real contacts
+// lie on both boxes. This collider keeps the engine's contacts whose point lies inside both
+// boxes (within kPhantomToleranceM, and the distance of one sensed within a margin) and drops
+// the rest.
+constexpr double kPhantomToleranceM = 0.005;
+mjfCollision engine_box_box = nullptr;
+
+bool insideBox(const mjModel* m, const mjData* d, int g, const mjtNum* p, double tolerance) {
+  const Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> R(d->geom_xmat + 9 * g);
+  const Vec3 local = R.transpose() * (Vec3(p[0], p[1], p[2]) -
+                                      Vec3(d->geom_xpos[3 * g], d->geom_xpos[3 * g + 1],
+                                           d->geom_xpos[3 * g + 2]));
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(local[k]) > m->geom_size[3 * g + k] + tolerance) return false;
+  return true;
+}
+
+int boxBoxWithoutPhantoms(const mjModel* m, const mjData* d, mjContact* con, int g1, int g2,
+                          mjtNum margin) {
+  const int n = engine_box_box(m, d, con, g1, g2, margin);
+  int kept = 0;
+  for (int k = 0; k < n; ++k) {
+    // A contact sensed within a margin (the gate's bars) lies between the surfaces.
+    const double tolerance = kPhantomToleranceM + std::max(0.0, static_cast<double>(con[k].dist));
+    if (insideBox(m, d, g1, con[k].pos, tolerance) && insideBox(m, d, g2, con[k].pos, tolerance))
+      con[kept++] = con[k];
+  }
+  return kept;
+}
+
 // The compiled model of @p mjcf (InputError with MuJoCo's message when it does not compile).
 mjModel* compileModel(const std::string& mjcf) {
   static std::once_flag handler;
-  std::call_once(handler, [] { mju_user_warning = warnOnStderr; });
+  std::call_once(handler, [] {
+    mju_user_warning = warnOnStderr;
+    engine_box_box = mjCOLLISIONFUNC[mjGEOM_BOX][mjGEOM_BOX];
+    mjCOLLISIONFUNC[mjGEOM_BOX][mjGEOM_BOX] = boxBoxWithoutPhantoms;
+  });
   auto vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());
   const char* name = "talon.xml";

@@ -77,6 +77,17 @@ TEST(MissionFlight, AGraspThenAPlaceOnAFixedSeedPutsTheBoxInsideTheCollectionBox
   EXPECT_TRUE(j["success"].get<bool>());
 }
 
+TEST(MissionFlight, ABoxAtRestOnTheCrateFloorStaysThere) {
+  // Seed 21: box_3, placed and at rest on the crate's floor, got a phantom deep contact from
+  // MuJoCo 2.2.2's box-box collider (google-deepmind/mujoco#3476) 0.9 s after its release and
+  // shot 5 m up with nothing near it; the simulator's collider drops contacts outside the boxes.
+  const Mission m = firstLegs(6);
+  const MissionReport r = flyMission(m, {}, 21);
+  EXPECT_TRUE(r.success()) << missionSummary(r);
+  for (int i : {0, 1, 2})
+    EXPECT_NEAR(r.objects_end_W[i].z(), 0.015 + 0.04, 0.005) << i;
+}
+
 TEST(MissionFlight, ALegPlannedInItsTasksFrameFliesWhereTheWorldWantsIt) {
   // The leg's scene moved to its task's frame and back is the leg's scene; a condition is the
   // same in both frames; a flown grasp's first reference sample is the mission's start.
