@@ -14,6 +14,7 @@
 #include "talon/mission/mission.h"
 #include "talon/mission/run.h"
 #include "talon/sim/report.h"
+#include "talon/view/plot.h"
 
 namespace talon::cli {
 
@@ -39,8 +40,9 @@ std::string missionFile(const std::string& text) {
 
 void runMission(const MissionCommand& o) {
   const mission::Mission m = mission::loadMission(missionFile(o.file));
-  const std::string json = o.out + "/mission.json", log_csv = o.out + "/log.csv";
-  checkOutputs({json, log_csv}, true);
+  const std::string json = o.out + "/mission.json", log_csv = o.out + "/log.csv",
+                    png = o.out + "/mission.png";
+  checkOutputs({json, log_csv, png}, true);
   std::vector<sim::LogRow> log;
   mission::MissionOptions options;
   options.log = &log;
@@ -50,22 +52,33 @@ void runMission(const MissionCommand& o) {
              fmt::format("leg {} {} {}", l.leg + 1, enumName(l.kind), l.object));
   };
   const mission::MissionReport r = mission::flyMission(m, {}, o.seed, options);
+  // All outputs or none; the picture is drawn from the staged files.
   StagedOutputs files;
-  files.write(json, mission::missionJson(r).dump(1) + "\n");
-  files.write(log_csv, sim::logCsv(log));
+  const std::string staged_json = files.write(json, mission::missionJson(r).dump(1) + "\n");
+  const std::string staged_log = files.write(log_csv, sim::logCsv(log));
+  view::plot("plot_mission.py", {staged_json, staged_log, files.temporary(png)});
   files.commit();
-  std::cout << mission::missionSummary(r) << "\n-> " << json << "\n";
+  std::cout << mission::missionSummary(r) << "\n-> " << json << ", " << log_csv << ", " << png
+            << "\n";
 }
 
 void runEvalMission(const MissionCommand& o) {
   const mission::Mission m = mission::loadMission(missionFile(o.file));
   if (o.runs < 1) throw InputError("--runs must be at least 1");
   const std::string out = o.eval_out.empty() ? "out/eval-mission-" + m.name + ".json" : o.eval_out;
-  checkOutputs({out}, true);
+  const std::string stem =
+      out.substr(0, out.size() - (out.size() > 5 && out.substr(out.size() - 5) == ".json" ? 5 : 0));
+  const std::string md = stem + ".md", png = stem + ".png";
+  checkOutputs({out, md, png}, true);
   const experiments::MissionEval e = experiments::evalMission(
       m, {}, o.seed, o.runs, threadCount(o.jobs), Progress("eval mission " + m.name));
-  writeFileAtomic(out, experiments::missionEvalJson(e).dump(1) + "\n");
-  std::cout << experiments::missionEvalMarkdown(e) << "-> " << out << "\n";
+  const std::string table = experiments::missionEvalMarkdown(e);
+  StagedOutputs files;
+  const std::string staged = files.write(out, experiments::missionEvalJson(e).dump(1) + "\n");
+  files.write(md, table);
+  view::plot("plot_mission.py", {staged, files.temporary(png)});
+  files.commit();
+  std::cout << table << "-> " << out << ", " << md << ", " << png << "\n";
 }
 
 }  // namespace
@@ -78,19 +91,22 @@ void registerMissionCommands(CLI::App& app) {
       "all legs in one continuous MuJoCo flight");
   mission->add_option("file", o->file, "Mission file, or a name in config/missions")->required();
   mission->add_option("--seed", o->seed, "Simulator seed (object yaw, perception errors)");
-  mission->add_option("--out", o->out, "Output folder: mission.json, log.csv");
+  mission->add_option("--out", o->out, "Output folder: mission.json, log.csv, mission.png");
   mission->callback([o] { runMission(*o); });
 
   CLI::App* eval = app.get_subcommand("eval");
   auto e = std::make_shared<MissionCommand>();
   CLI::App* em = eval->add_subcommand(
-      "mission", "Fly a mission over --runs simulator seeds: legs and missions succeeded, offsets, "
-                 "times (table and JSON)");
+      "mission",
+      "Fly a mission over --runs simulator seeds: legs and missions succeeded, offsets, "
+      "times (table and JSON)");
   em->add_option("file", e->file, "Mission file, or a name in config/missions")->required();
   em->add_option("--runs", e->runs, "Number of seeds (seed, seed+1, ...)");
   em->add_option("--seed", e->seed, "First seed");
   em->add_option("--jobs", e->jobs, "Threads (0: all cores)");
-  em->add_option("--out", e->eval_out, "Output JSON (default out/eval-mission-NAME.json)");
+  em->add_option("--out", e->eval_out,
+                 "Output JSON (default out/eval-mission-NAME.json; a .md table and a .png beside "
+                 "it)");
   em->callback([e] { runEvalMission(*e); });
 }
 

@@ -103,11 +103,11 @@ nlohmann::ordered_json missionEvalJson(const MissionEval& e) {
       {"missions_completed", rateJson(s.missions, e.runs)},
       {"grasp_offset_m", spreadJson(s.grasp_offsets)},
       {"place_offset_m", spreadJson(s.place_offsets)},
-      {"flight_s_completed",
-       s.flight_s.empty() ? nlohmann::ordered_json(nullptr)
-                          : nlohmann::ordered_json{{"mean", t.mean},
-                                                   {"ci95", {t.ci95.lo, t.ci95.hi}},
-                                                   {"n", t.n}}},
+      {"flight_s_completed", s.flight_s.empty()
+                                 ? nlohmann::ordered_json(nullptr)
+                                 : nlohmann::ordered_json{{"mean", t.mean},
+                                                          {"ci95", {t.ci95.lo, t.ci95.hi}},
+                                                          {"n", t.n}}},
       {"planning_ms_per_leg", spreadJson(s.planning_ms)},
       {"failures", failures}};
   if (const PaperMission* p = paperMission(e.name))
@@ -139,16 +139,16 @@ std::string missionEvalMarkdown(const MissionEval& e) {
                     p ? fmt::format("{}/{}", p->legs, p->legs) : "-");
   md += fmt::format("| legs succeeded of those flown | {} | |\n",
                     rate(s.legs_succeeded, s.legs_flown));
-  md += fmt::format("| missions completed | {} | {} |\n", rate(s.missions, e.runs),
-                    p ? "1/1" : "-");
+  md +=
+      fmt::format("| missions completed | {} | {} |\n", rate(s.missions, e.runs), p ? "1/1" : "-");
   md += fmt::format("| grasp offset at touch, p50 / max | {} | {} |\n", mm(s.grasp_offsets),
                     p ? "< 40 mm" : "-");
   md += fmt::format("| placed box from its target, p50 / max | {} | - |\n", mm(s.place_offsets));
-  md += fmt::format(
-      "| flight time of a completed mission | {} | {} |\n",
-      s.flight_s.empty() ? std::string("-")
-                         : fmt::format("{:.2f} s [{:.2f}, {:.2f}]", t.mean, t.ci95.lo, t.ci95.hi),
-      p ? fmt::format("{:.2f} s", p->flight_s) : "-");
+  md += fmt::format("| flight time of a completed mission | {} | {} |\n",
+                    s.flight_s.empty()
+                        ? std::string("-")
+                        : fmt::format("{:.2f} s [{:.2f}, {:.2f}]", t.mean, t.ci95.lo, t.ci95.hi),
+                    p ? fmt::format("{:.2f} s", p->flight_s) : "-");
   md += fmt::format("| planning per leg, p50 / p90 | {} | - |\n",
                     s.planning_ms.empty()
                         ? std::string("-")

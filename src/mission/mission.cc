@@ -124,8 +124,9 @@ Vec3 legEnd(const Mission& mission, const std::vector<scene::Scene>& scenes, int
       if (e < self.end_distance_min_m + kStagingMarginM ||
           e > self.end_distance_max_m - kStagingMarginM)
         continue;
-      const double cost = std::abs(d - mission.staging_distance_m) +
-                          kStagingTurnCostM * deg2rad(std::abs(a - std::clamp(toward, -limit, limit)));
+      const double cost =
+          std::abs(d - mission.staging_distance_m) +
+          kStagingTurnCostM * deg2rad(std::abs(a - std::clamp(toward, -limit, limit)));
       if (cost < best_cost) {
         best_cost = cost;
         best = p;

@@ -37,16 +37,16 @@ std::string largestTerms(const opt::TermValues& terms) {
   std::sort(order.begin(), order.end(), [&](int a, int b) { return terms[a] > terms[b]; });
   std::string text;
   for (int k = 0; k < 3 && k < static_cast<int>(order.size()); ++k)
-    text += fmt::format("{}{} {:.1f}", k > 0 ? ", " : "", opt::termName(static_cast<opt::Term>(order[k])),
-                        terms[order[k]]);
+    text += fmt::format("{}{} {:.1f}", k > 0 ? ", " : "",
+                        opt::termName(static_cast<opt::Term>(order[k])), terms[order[k]]);
   return text;
 }
 
 }  // namespace
 
 int MissionReport::legsSucceeded() const {
-  return static_cast<int>(std::count_if(legs.begin(), legs.end(),
-                                        [](const LegReport& l) { return l.success; }));
+  return static_cast<int>(
+      std::count_if(legs.begin(), legs.end(), [](const LegReport& l) { return l.success; }));
 }
 
 MissionReport flyMission(const Mission& mission, const MissionFiles& files, std::uint64_t seed,
@@ -54,9 +54,10 @@ MissionReport flyMission(const Mission& mission, const MissionFiles& files, std:
   const scene::Scene grasp = scene::loadScene(files.grasp.planner.scene);
   const scene::Scene place = scene::loadScene(files.place.planner.scene);
   if (grasp.task != scene::TaskKind::kGrasp || place.task != scene::TaskKind::kPlace)
-    throw InputError(fmt::format("a mission's grasp scene ({}) must be a grasp and its place "
-                                 "scene ({}) a place",
-                                 files.grasp.planner.scene, files.place.planner.scene));
+    throw InputError(
+        fmt::format("a mission's grasp scene ({}) must be a grasp and its place "
+                    "scene ({}) a place",
+                    files.grasp.planner.scene, files.place.planner.scene));
   const robot::RobotParams robot = robot::loadRobotParams(files.grasp.planner.robot);
   const sim::SimSettings settings = sim::loadSimSettings(files.grasp.sim);
 
@@ -77,8 +78,12 @@ MissionReport flyMission(const Mission& mission, const MissionFiles& files, std:
   report.source = mission.source;
   report.seed = seed;
   report.legs_total = static_cast<int>(mission.legs.size());
-  for (const MissionObject& o : mission.objects)
+  report.tables = mission.tables;
+  report.obstacles = mission.obstacles;
+  for (const MissionObject& o : mission.objects) {
     report.objects.push_back(o.name);
+    report.objects_start_W.push_back(o.spec.center_W_m);
+  }
   Vec3 start_W = mission.start_W_m;
   const int n = static_cast<int>(mission.legs.size());
   for (int k = 0; k < n; ++k) {
@@ -110,7 +115,8 @@ MissionReport flyMission(const Mission& mission, const MissionFiles& files, std:
     r.in_hand_offset_m = in_hand.head<2>().norm();
     r.in_hand_tilt_deg = flight.objectTiltDeg(self);
     scene::Scene planned = scenes[k];
-    if (leg.kind == LegKind::kPlace) planned.grasp.held_offset_m = Vec3(in_hand.x(), in_hand.y(), 0.0);
+    if (leg.kind == LegKind::kPlace)
+      planned.grasp.held_offset_m = Vec3(in_hand.x(), in_hand.y(), 0.0);
     r.key_W = planned.keyPoint();
     // Planned in its task's frame (scene::translated): the leg's scene moved so that its key
     // point is the task scene's; its local condition is the same in both.
@@ -145,14 +151,14 @@ MissionReport flyMission(const Mission& mission, const MissionFiles& files, std:
           options.observer(m, data, t0 + t);
         };
       }
-      r.outcome = flight.fly(ref, scenes[k], self, leg.kind == LegKind::kGrasp ? error : Vec2::Zero(),
-                             k + 1 == n, run);
+      r.outcome = flight.fly(ref, scenes[k], self,
+                             leg.kind == LegKind::kGrasp ? error : Vec2::Zero(), k + 1 == n, run);
       r.flown = true;
       r.success = r.outcome.complete();
       r.failure = sim::failureName(r.outcome.failure);
       r.detail = r.outcome.detail;
-      r.offset_m = leg.kind == LegKind::kGrasp ? r.outcome.ee_offset_at_touch_m
-                                               : r.outcome.place_offset_m;
+      r.offset_m =
+          leg.kind == LegKind::kGrasp ? r.outcome.ee_offset_at_touch_m : r.outcome.place_offset_m;
       report.flight_s = r.t_start_s + r.duration_s;
       if (options.log != nullptr)
         for (sim::LogRow row : rows) {
@@ -174,7 +180,9 @@ MissionReport flyMission(const Mission& mission, const MissionFiles& files, std:
 }
 
 nlohmann::ordered_json missionJson(const MissionReport& r) {
-  const auto v3 = [](const Vec3& p) { return nlohmann::ordered_json::array({p.x(), p.y(), p.z()}); };
+  const auto v3 = [](const Vec3& p) {
+    return nlohmann::ordered_json::array({p.x(), p.y(), p.z()});
+  };
   nlohmann::ordered_json legs = nlohmann::ordered_json::array();
   for (const LegReport& l : r.legs) {
     nlohmann::ordered_json j = {{"leg", l.leg + 1},
@@ -207,7 +215,19 @@ nlohmann::ordered_json missionJson(const MissionReport& r) {
   }
   nlohmann::ordered_json objects = nlohmann::ordered_json::object();
   for (std::size_t i = 0; i < r.objects.size() && i < r.objects_end_W.size(); ++i)
-    objects[r.objects[i]] = v3(r.objects_end_W[i]);
+    objects[r.objects[i]] = {{"start_W_m", v3(r.objects_start_W[i])},
+                             {"end_W_m", v3(r.objects_end_W[i])}};
+  const auto solids = [&](const std::vector<scene::Primitive>& list) {
+    nlohmann::ordered_json out = nlohmann::ordered_json::array();
+    for (const scene::Primitive& p : list)
+      out.push_back({{"name", p.name},
+                     {"type", p.shape == scene::Shape::kBox        ? "box"
+                              : p.shape == scene::Shape::kCylinder ? "cylinder"
+                                                                   : "sphere"},
+                     {"center_W_m", v3(p.center_W_m)},
+                     {"half_extents_m", v3(p.half_extents_m)}});
+    return out;
+  };
   return {{"format", "talon-mission"},
           {"mission", r.name},
           {"source", r.source},
@@ -220,7 +240,8 @@ nlohmann::ordered_json missionJson(const MissionReport& r) {
                                            : nlohmann::ordered_json(nullptr)},
           {"flight_s", r.flight_s},
           {"planning_ms", r.planning_ms},
-          {"objects_end_W_m", objects}};
+          {"objects", objects},
+          {"world", {{"tables", solids(r.tables)}, {"obstacles", solids(r.obstacles)}}}};
 }
 
 std::string missionSummary(const MissionReport& r) {

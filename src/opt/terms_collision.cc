@@ -264,8 +264,8 @@ SampledTerms collisionTerms(const TermContext& c) {
   // its resting (target) pose not pierced.
   if (scene.hasObject()) {
     terms.push_back(std::make_shared<CarriedClearance>(
-        scene.tables, scene::carriedBottom(scene), scene.graspPoint(),
-        c.settings.liftoff_margin_m, c.settings.liftoff_distance_m, w.ee_penetration));
+        scene.tables, scene::carriedBottom(scene), scene.graspPoint(), c.settings.liftoff_margin_m,
+        c.settings.liftoff_distance_m, w.ee_penetration));
     terms.push_back(std::make_shared<ObjectPenetration>(
         scene.objectPrimitive(), scene.grasp.depth_m + c.settings.object_tolerance_m,
         w.ee_penetration));

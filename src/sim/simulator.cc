@@ -111,7 +111,6 @@ void warnOnStderr(const char* message) {
   std::fprintf(stderr, "talon: MuJoCo warning: %s\n", message);
 }
 
-
 // MuJoCo 2.2.2's box-box collider can return a phantom deep contact for boxes resting face to
 // face (google-deepmind/mujoco#3476): a point outside both boxes at a depth of about a box's
 // width, which the solver resolves by launching the resting box at metres per second (seen in
@@ -125,9 +124,9 @@ mjfCollision engine_box_box = nullptr;
 
 bool insideBox(const mjModel* m, const mjData* d, int g, const mjtNum* p, double tolerance) {
   const Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> R(d->geom_xmat + 9 * g);
-  const Vec3 local = R.transpose() * (Vec3(p[0], p[1], p[2]) -
-                                      Vec3(d->geom_xpos[3 * g], d->geom_xpos[3 * g + 1],
-                                           d->geom_xpos[3 * g + 2]));
+  const Vec3 local =
+      R.transpose() * (Vec3(p[0], p[1], p[2]) -
+                       Vec3(d->geom_xpos[3 * g], d->geom_xpos[3 * g + 1], d->geom_xpos[3 * g + 2]));
   for (int k = 0; k < 3; ++k)
     if (std::abs(local[k]) > m->geom_size[3 * g + k] + tolerance) return false;
   return true;
@@ -370,9 +369,8 @@ class Rollout {
   /// Runs to the end (or to a crash or divergence) and labels the outcome.
   Outcome run(std::vector<LogRow>* log, const StepObserver& observer) {
     // The throw flies on until its retention is judged, the place until placed is.
-    const double t_end =
-        std::max(ref_.duration() + (last_ ? settings_.hover_after_s : 0.0),
-                 releases() ? ref_.grasp_time_s + judgedAfterS() + dt_ : 0.0);
+    const double t_end = std::max(ref_.duration() + (last_ ? settings_.hover_after_s : 0.0),
+                                  releases() ? ref_.grasp_time_s + judgedAfterS() + dt_ : 0.0);
     const auto deadline = std::chrono::steady_clock::now() +
                           std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                               std::chrono::duration<double>(settings_.max_wall_s));
@@ -610,7 +608,8 @@ class Rollout {
     const Vec3 object = bodyPosition(f_.d.get(), ids_.object_body);
     if (held && f_.closing) {
       const PlatformState now = platform();
-      f_.controller.setPayload(out_.scene.object_mass_kg, now.R_WB.transpose() * (tool() - now.p_W));
+      f_.controller.setPayload(out_.scene.object_mass_kg,
+                               now.R_WB.transpose() * (tool() - now.p_W));
     } else {
       f_.controller.setPayload(0.0);
     }
@@ -643,14 +642,14 @@ class Rollout {
   // its top face).
   void holdObject() {
     const Vec3 p =
-        basket_
-            ? tool()
-            : Vec3(tool() + scene_.grasp.held_offset_m -
-                   Vec3(0.0, 0.0, 0.5 * scene_.object.size_m.z() - scene_.grasp.depth_m));
+        basket_ ? tool()
+                : Vec3(tool() + scene_.grasp.held_offset_m -
+                       Vec3(0.0, 0.0, 0.5 * scene_.object.size_m.z() - scene_.grasp.depth_m));
     for (int k = 0; k < 3; ++k)
       f_.d->qpos[ids_.object_q + k] = p[k];
     f_.d->qpos[ids_.object_q + 3] = 1.0;
-    f_.d->qpos[ids_.object_q + 4] = f_.d->qpos[ids_.object_q + 5] = f_.d->qpos[ids_.object_q + 6] = 0.0;
+    f_.d->qpos[ids_.object_q + 4] = f_.d->qpos[ids_.object_q + 5] = f_.d->qpos[ids_.object_q + 6] =
+        0.0;
     const double half = basket_ ? scene_.basket.ball_radius_m : 0.5 * out_.scene.width_m;
     const double touch = robot_.gripper.open_m - robot_.gripper.pad_half_thickness_m - half;
     for (int f = 0; f < 2; ++f)
@@ -665,7 +664,8 @@ class Rollout {
     const bool on_robot = c.finger_on[0] || c.finger_on[1] || !c.robot_on_object.empty();
     if (c.held() && f_.closing) {
       const PlatformState now = platform();
-      f_.controller.setPayload(out_.scene.object_mass_kg, now.R_WB.transpose() * (tool() - now.p_W));
+      f_.controller.setPayload(out_.scene.object_mass_kg,
+                               now.R_WB.transpose() * (tool() - now.p_W));
     } else {
       f_.controller.setPayload(0.0);
     }
@@ -739,7 +739,8 @@ class Rollout {
     const double offset = (p - target).head<2>().norm();
     const Mat3 R = quatToRotation(f_.d->qpos + ids_.object_q + 3);
     const double tilt = rad2deg(std::acos(std::clamp(R(2, 2), -1.0, 1.0)));
-    const Vec3 v(f_.d->qvel[ids_.object_v], f_.d->qvel[ids_.object_v + 1], f_.d->qvel[ids_.object_v + 2]);
+    const Vec3 v(f_.d->qvel[ids_.object_v], f_.d->qvel[ids_.object_v + 1],
+                 f_.d->qvel[ids_.object_v + 2]);
     out_.place_offset_m = offset;
     std::string why;
     if (std::abs(p.z() - target.z()) > kPlacedHeightToleranceM)
@@ -1009,9 +1010,9 @@ class Rollout {
   const robot::FlatnessMap flat_;
   Flight& f_;
   RunOptions options_;
-  const bool fresh_;  // this rollout makes the flight's model (a single rollout, not a leg)
-  const bool first_;  // the flight's first rollout: the settle phase, the robot's initial state
-  const bool last_;   // the flight's last rollout: the hover after the reference
+  const bool fresh_;      // this rollout makes the flight's model (a single rollout, not a leg)
+  const bool first_;      // the flight's first rollout: the settle phase, the robot's initial state
+  const bool last_;       // the flight's last rollout: the hover after the reference
   double start_s_ = 0.0;  // the flight's simulated time at this rollout's t = 0 [s]
   Outcome out_;
   Vec3 object0_ = Vec3::Zero();
@@ -1120,8 +1121,8 @@ Outcome MissionFlight::fly(const Reference& ref, const scene::Scene& leg_scene, 
     throw InputError(fmt::format("the mission's flight has no object {}", object));
   if (ended_) throw InputError("the mission's flight has ended: its last leg has flown");
   if (leg_scene.task != scene::TaskKind::kGrasp && leg_scene.task != scene::TaskKind::kPlace)
-    throw InputError(fmt::format("a mission's leg grasps or places, not {}",
-                                 enumName(leg_scene.task)));
+    throw InputError(
+        fmt::format("a mission's leg grasps or places, not {}", enumName(leg_scene.task)));
   if (flight_->started && (ref.p_b.front() - last_end_W_).norm() > 1e-3)
     throw InputError(fmt::format(
         "the leg starts at ({:.3f}, {:.3f}, {:.3f}) m, not where the last ended ({:.3f}, {:.3f}, "
@@ -1136,8 +1137,8 @@ Outcome MissionFlight::fly(const Reference& ref, const scene::Scene& leg_scene, 
   sample.yaw_rad = yaw_rad_[object];
   sample.width_m = spec.size_m.x();
   sample.perception = settings_.perception;
-  Rollout rollout(*flight_, model_, ids_[object], robot_, leg_scene, settings_, ref, VecX(),
-                  sample, last, options);
+  Rollout rollout(*flight_, model_, ids_[object], robot_, leg_scene, settings_, ref, VecX(), sample,
+                  last, options);
   Outcome out = rollout.run(options.log, options.observer);
   last_end_W_ = ref.p_b.back();
   ended_ = last;
@@ -1155,7 +1156,7 @@ double MissionFlight::objectTiltDeg(int i) const {
 
 Vec3 MissionFlight::toolPosition() const {
   return sim::toolPosition(flight_->d.get(), ids_.front().plate_body,
-                      robot::DeltaArm(robot_.delta).tool());
+                           robot::DeltaArm(robot_.delta).tool());
 }
 
 double MissionFlight::simulatedS() const {

@@ -118,15 +118,16 @@ TEST(MissionFlight, AFailingLegStopsTheMissionNamingTheLegAndWhy) {
   const test::TempDir tmp;
   // A placement judged to 1 mm: the place leg flies and fails; nothing after it is planned.
   MissionFiles strict;
-  strict.place.planner.scene = withLine(tmp, "config/scenes/place.yaml", "tolerance_m:",
-                                        "tolerance_m: 0.001", "place.yaml");
+  strict.place.planner.scene =
+      withLine(tmp, "config/scenes/place.yaml", "tolerance_m:", "tolerance_m: 0.001", "place.yaml");
   const MissionReport r = flyMission(firstLegs(4), strict, 1);
   EXPECT_FALSE(r.success());
   EXPECT_EQ(r.failed_leg, 1);
   ASSERT_EQ(r.legs.size(), 2u);
   EXPECT_TRUE(r.legs[0].success);
   EXPECT_EQ(r.legs[1].failure, "misplaced");
-  EXPECT_TRUE(std::regex_search(r.legs[1].detail, std::regex("tolerance 0.001 m"))) << r.legs[1].detail;
+  EXPECT_TRUE(std::regex_search(r.legs[1].detail, std::regex("tolerance 0.001 m")))
+      << r.legs[1].detail;
   EXPECT_EQ(r.legsSucceeded(), 1);
   const nlohmann::ordered_json j = missionJson(r);
   EXPECT_EQ(j["failed_leg"], 2);

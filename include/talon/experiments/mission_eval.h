@@ -19,8 +19,8 @@ namespace talon::experiments {
 
 /// The paper's real run of a mission (its section "Real-World Experiments").
 struct PaperMission {
-  int legs = 0;            ///< manipulation tasks
-  double flight_s = 0.0;   ///< total time of the run [s]
+  int legs = 0;               ///< manipulation tasks
+  double flight_s = 0.0;      ///< total time of the run [s]
   double offset_max_m = 0.0;  ///< every grasp's horizontal offset below this [m]
 };
 /// Collect the Boxes (8 legs, 68.84 s) and Cycle Grasp (12 legs, 72.48 s); both under 4 cm.

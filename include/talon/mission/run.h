@@ -37,8 +37,8 @@ struct LegReport {
   std::string object;
   Vec3 start_W = Vec3::Zero(), end_W = Vec3::Zero();  ///< the platform's [m]
   Vec3 key_W = Vec3::Zero();                          ///< grasp point / release point [m]
-  bool planned = false;      ///< the deployed planner accepted a plan
-  int calls = 0;             ///< optimizer calls it made
+  bool planned = false;                               ///< the deployed planner accepted a plan
+  int calls = 0;                                      ///< optimizer calls it made
   double planning_ms = 0.0;  ///< its wall time (prior, optimizer, critic) [ms]
   double t_start_s = 0.0;    ///< mission time of the leg's t = 0 (0: the first leg's) [s]
   double duration_s = 0.0;   ///< its reference's duration [s]
@@ -64,12 +64,12 @@ struct MissionReport {
   int failed_leg = -1;          ///< the leg that stopped the mission (-1: none)
   double flight_s = 0.0;        ///< first leg's t = 0 to the last flown reference's end [s]
   double planning_ms = 0.0;     ///< all legs' planning [ms]
-  std::vector<std::string> objects;    ///< the objects' names
-  std::vector<Vec3> objects_end_W;     ///< where each object is at the end of the flight [m]
+  std::vector<scene::Primitive> tables, obstacles;  ///< the world (for pictures)
+  std::vector<std::string> objects;                 ///< the objects' names
+  std::vector<Vec3> objects_start_W;                ///< where each object rested at the start [m]
+  std::vector<Vec3> objects_end_W;  ///< where each object is at the end of the flight [m]
   /// Every leg planned and flown to its success.
-  bool success() const {
-    return failed_leg < 0 && static_cast<int>(legs.size()) == legs_total;
-  }
+  bool success() const { return failed_leg < 0 && static_cast<int>(legs.size()) == legs_total; }
   int legsSucceeded() const;
 };
 
