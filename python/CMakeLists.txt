@@ -10,7 +10,7 @@ pybind11_add_module(talon_python MODULE NO_EXTRAS talon_module.cc)
 set_target_properties(talon_python PROPERTIES
   OUTPUT_NAME _talon
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/talon)
-target_link_libraries(talon_python PRIVATE talon::planner talon::deploy talon::critic talon::sim
+target_link_libraries(talon_python PRIVATE talon::planner talon::deploy talon::critic talon::sim talon::mission
                       talon::learn)
 # __init__.py knows where its data is: the source tree here, the installed share/talon (as a
 # path relative to the installed module) in the install tree.

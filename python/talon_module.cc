@@ -11,6 +11,8 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
+
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -27,6 +29,8 @@
 #include "talon/critic/settings.h"
 #include "talon/deploy/session.h"
 #include "talon/learn/prior.h"
+#include "talon/mission/mission.h"
+#include "talon/mission/run.h"
 #include "talon/planner/pipeline.h"
 #include "talon/planner/trajectory_file.h"
 #include "talon/sim/report.h"
@@ -746,6 +750,30 @@ planning.)doc")
 Flies a trajectory in the MuJoCo simulator: a PlanResult, or the path of a trajectory file
 (checked as talon simulate checks it). seed draws the object's mass, friction and placement.
 The GIL is released during the rollout.)doc");
+
+  m.def(
+      "mission",
+      [](const std::string& file, const py::object& seed_value) {
+        const std::uint64_t seed = seedOf(seed_value, "seed");
+        const std::string path =
+            std::filesystem::exists(file) || file.find('/') != std::string::npos
+                ? file
+                : mission::missionPath(file);
+        const mission::Mission m = mission::loadMission(path);
+        nlohmann::ordered_json doc;
+        {
+          py::gil_scoped_release release;  // every leg planned and flown
+          doc = mission::missionJson(mission::flyMission(m, {}, seed));
+        }
+        return toPython(doc);
+      },
+      py::arg("file"), py::arg("seed") = 0, R"doc(
+Plans and flies a mission (talon mission): a mission file, or the name of one in
+config/missions ("collect-the-boxes", "cycle-grasp"). Every leg is planned with the deployed
+planner of its task and all legs are flown in one continuous MuJoCo rollout; seed draws each
+object's yaw and each leg's perception error. Returns the mission.json document as a dict:
+"legs" (kind, object, success, offset_m, planning_ms, calls, failure, detail, ...), "success",
+"flight_s", "planning_ms", "objects" (start and end of each). The GIL is released.)doc");
 
   py::class_<learn::TrajectoryPrior>(m, "Prior", "The trajectory prior f_theta (an MLP c -> z0).")
       .def(py::init([](const std::string& path) { return learn::TrajectoryPrior::load(path); }),

@@ -413,3 +413,17 @@ def test_the_gate_task_plans_eight_number_conditions():
         gate.plan(cs[0][:6], init="heuristic")
     with pytest.raises(talon.InputError, match="task"):
         talon.Planner(task="juggle")
+
+
+def test_a_mission_is_planned_and_flown_leg_by_leg():
+    # Cycle Grasp on seed 0: twelve legs in one flight, every grasp within the paper's 4 cm.
+    doc = talon.mission("cycle-grasp", seed=0)
+    assert doc["format"] == "talon-mission"
+    assert doc["legs_total"] == 12
+    assert doc["success"], [leg["detail"] for leg in doc["legs"] if not leg["success"]]
+    grasps = [leg for leg in doc["legs"] if leg["kind"] == "grasp"]
+    assert len(grasps) == 6 and all(0.0 <= leg["offset_m"] < 0.04 for leg in grasps)
+    assert all(leg["calls"] >= 1 and leg["planning_ms"] > 0.0 for leg in doc["legs"])
+    assert doc["flight_s"] > 0.0
+    with pytest.raises(talon.InputError):
+        talon.mission(os.path.join(REPO, "config", "missions", "absent.yaml"))
