@@ -1,9 +1,11 @@
 #!/usr/bin/python3
 """Turns the PPM frames of `talon simulate --frames DIR` into PNGs and a contact sheet
 (DIR/rollout.png) of the approach (t_g - 0.5 s), the touch (t_g) and the lift (t_g + 0.5 s).
-Each raw .ppm is removed once its .png is written (--keep-ppm keeps them).
+Each raw .ppm is removed once its .png is written (--keep-ppm keeps them). With --grid (the
+frames of `talon mission --frames DIR`) the sheet is DIR/flight.png: eight frames evenly spread
+over the flight.
 
-Usage: frames_to_png.py DIR [--keep-ppm]
+Usage: frames_to_png.py DIR [--keep-ppm] [--grid]
 """
 import glob
 import os
@@ -19,9 +21,10 @@ from PIL import Image  # noqa: E402
 def main():
     args = sys.argv[1:]
     keep = "--keep-ppm" in args
-    args = [a for a in args if a != "--keep-ppm"]
+    grid = "--grid" in args
+    args = [a for a in args if a not in ("--keep-ppm", "--grid")]
     if len(args) != 1:
-        sys.exit("usage: frames_to_png.py DIR [--keep-ppm]")
+        sys.exit("usage: frames_to_png.py DIR [--keep-ppm] [--grid]")
     folder = args[0]
     frames = sorted(glob.glob(os.path.join(folder, "frame_*.ppm")), key=lambda p: int(os.path.basename(p)[6:-4]))
     if not frames:
@@ -30,8 +33,22 @@ def main():
     for f in frames:
         Image.open(f).save(f[:-4] + ".png")
         pngs.append(f[:-4] + ".png")
-    # The frame window is t_g - 1 s .. t_g + 1 s: pick 0.5 s, 1.0 s and 1.5 s into it.
     times = [int(os.path.basename(p)[6:-4]) for p in frames]
+    if grid:
+        picks = [round(i * (len(frames) - 1) / 7) for i in range(8)] if len(frames) > 1 else [0]
+        fig, ax = plt.subplots(2, 4, figsize=(16, 6.4))
+        for a, i in zip(ax.flat, picks):
+            a.imshow(Image.open(pngs[i]))
+            a.set_title("t = %.1f s" % (times[i] / 1000.0))
+        for a in ax.flat:
+            a.axis("off")
+        fig.tight_layout()
+        fig.savefig(os.path.join(folder, "flight.png"), dpi=90)
+        if not keep:
+            for f in frames:
+                os.remove(f)
+        return
+    # The frame window is t_g - 1 s .. t_g + 1 s: pick 0.5 s, 1.0 s and 1.5 s into it.
     start = times[0]
     picks = []
     for offset, label in [(500, "approach"), (1000, "touch (t_g)"), (1500, "lift")]:

@@ -13,6 +13,7 @@
 #include "talon/experiments/mission_eval.h"
 #include "talon/mission/mission.h"
 #include "talon/mission/run.h"
+#include "talon/sim/render.h"
 #include "talon/sim/report.h"
 #include "talon/view/plot.h"
 
@@ -27,6 +28,7 @@ struct MissionCommand {
   int runs = 50;
   int jobs = 0;
   std::string eval_out;
+  std::string frames;
 };
 
 // A mission name (config/missions/NAME.yaml) or a file.
@@ -51,6 +53,16 @@ void runMission(const MissionCommand& o) {
     progress(l.leg + 1, static_cast<int>(m.legs.size()),
              fmt::format("leg {} {} {}", l.leg + 1, enumName(l.kind), l.object));
   };
+  std::unique_ptr<sim::FrameRenderer> renderer;
+  if (!o.frames.empty()) {
+    checkWritable(o.frames + "/frame.png", true);
+    // Every 0.5 s of the flight, on the platform, from 4 m and 55 deg above (over the trees).
+    renderer = std::make_unique<sim::FrameRenderer>(
+        o.frames, sim::FrameWindow{0.0, 1e4, 0.5, "platform", 4.0, -55.0, -0.4});
+    options.observer = [&](const mjModel_* model, const mjData_* data, double t) {
+      renderer->observe(model, data, t);
+    };
+  }
   const mission::MissionReport r = mission::flyMission(m, {}, o.seed, options);
   // All outputs or none; the picture is drawn from the staged files.
   StagedOutputs files;
@@ -60,6 +72,7 @@ void runMission(const MissionCommand& o) {
   files.commit();
   std::cout << mission::missionSummary(r) << "\n-> " << json << ", " << log_csv << ", " << png
             << "\n";
+  if (renderer) std::cout << renderer->written() << " frames -> " << o.frames << "\n";
 }
 
 void runEvalMission(const MissionCommand& o) {
@@ -92,6 +105,9 @@ void registerMissionCommands(CLI::App& app) {
   mission->add_option("file", o->file, "Mission file, or a name in config/missions")->required();
   mission->add_option("--seed", o->seed, "Simulator seed (object yaw, perception errors)");
   mission->add_option("--out", o->out, "Output folder: mission.json, log.csv, mission.png");
+  mission->add_option("--frames", o->frames,
+                      "Directory for rendered frames of the flight, every 0.5 s (frame_*.ppm; "
+                      "tools/frames_to_png.py DIR --grid makes PNGs and a sheet)");
   mission->callback([o] { runMission(*o); });
 
   CLI::App* eval = app.get_subcommand("eval");

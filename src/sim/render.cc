@@ -25,11 +25,17 @@ struct FrameRenderer::Gl {
 
 FrameRenderer::FrameRenderer(const Simulator&, const std::string& directory, double grasp_time_s,
                              int width, int height)
+    : FrameRenderer(directory, FrameWindow{grasp_time_s - 1.0, grasp_time_s + 1.0, 0.1}, width,
+                    height) {}
+
+FrameRenderer::FrameRenderer(const std::string& directory, const FrameWindow& window, int width,
+                             int height)
     : gl_(std::make_unique<Gl>()),
       directory_(directory),
-      grasp_time_s_(grasp_time_s),
+      window_(window),
       width_(width),
       height_(height) {
+  if (!(window_.period_s > 0.0)) throw InputError("frames: the period must be positive");
   std::filesystem::create_directories(directory_);
 }
 
@@ -42,10 +48,10 @@ FrameRenderer::~FrameRenderer() {
 }
 
 void FrameRenderer::observe(const mjModel_* model, const mjData_* data, double t) {
-  const double from = grasp_time_s_ - 1.0, to = grasp_time_s_ + 1.0;
+  const double from = window_.from_s, to = window_.to_s, period = window_.period_s;
   if (t < from - 1e-9 || t > to + 1e-9) return;
-  const long slot = std::lround((t - from) / 0.1);
-  if (slot == last_slot_ || std::abs((t - from) - 0.1 * slot) > 0.006) return;
+  const long slot = std::lround((t - from) / period);
+  if (slot == last_slot_ || std::abs((t - from) - period * slot) > 0.006) return;
   last_slot_ = slot;
   const mjModel* m = model;
   const mjData* d = data;
@@ -65,14 +71,15 @@ void FrameRenderer::observe(const mjModel_* model, const mjData_* data, double t
     mjr_setBuffer(mjFB_OFFSCREEN, &gl_->render);
     gl_->ready = true;
   }
-  const int object = mj_name2id(m, mjOBJ_BODY, "object");
+  const int body = mj_name2id(m, mjOBJ_BODY, window_.body.c_str());
+  if (body < 0) throw InputError("frames: the model has no body '" + window_.body + "'");
   gl_->camera.type = mjCAMERA_FREE;
   gl_->camera.azimuth = 90.0;  // looking along +y: x to the right, z up
-  gl_->camera.elevation = -12.0;
-  gl_->camera.distance = 1.6;
+  gl_->camera.elevation = window_.elevation_deg;
+  gl_->camera.distance = window_.distance_m;
   for (int k = 0; k < 3; ++k)
-    gl_->camera.lookat[k] = d->xpos[3 * object + k];
-  gl_->camera.lookat[2] += 0.25;
+    gl_->camera.lookat[k] = d->xpos[3 * body + k];
+  gl_->camera.lookat[2] += window_.lift_m;
   mjv_updateScene(m, const_cast<mjData*>(d), &gl_->option, nullptr, &gl_->camera, mjCAT_ALL,
                   &gl_->scene);
   const mjrRect viewport = {0, 0, width_, height_};
