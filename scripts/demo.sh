@@ -8,9 +8,23 @@
 #   log.csv          the rollout log (100 Hz)             frames/         rendered frames + contact sheet
 #   view.html        the 3-D viewer page (open it in a browser; works offline)
 # It also builds the Python module (build/python; examples/plan_and_fly.py, README "Python").
-# Usage: scripts/demo.sh            (from anywhere)
+# With --mission NAME (collect-the-boxes or cycle-grasp, config/missions/) it flies that mission
+# instead: every leg planned by the deployed planner of its task, all legs in one continuous
+# MuJoCo flight, written to out/demo-mission-NAME/: mission.json (per leg: kind, success,
+# offset at touch, planning time, calls, failure), mission.png (the flight from above and the
+# offsets), log.csv, frames/flight.png (eight rendered frames of the flight).
+# Usage: scripts/demo.sh [--mission NAME]   (from anywhere)
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
+mission=""
+if [[ $# -gt 0 ]]; then
+  if [[ $1 == --mission && $# -eq 2 && -n $2 ]]; then
+    mission=$2
+  else
+    echo "usage: scripts/demo.sh [--mission NAME]   (NAME: collect-the-boxes or cycle-grasp)" >&2
+    exit 2
+  fi
+fi
 "$repo/scripts/install-deps.sh"
 jobs=$(nproc 2>/dev/null || echo 2)
 # shellcheck source=build-flags.sh
@@ -18,6 +32,23 @@ source "$repo/scripts/build-flags.sh"
 cmake -S "$repo" -B "$repo/build" "${TALON_BUILD_FLAGS[@]}" >/dev/null
 cmake --build "$repo/build" -j "$jobs" --target talon talon_viewer_bundle talon_python
 talon="$repo/build/bin/talon"
+if [[ -n $mission ]]; then
+  out="$repo/out/demo-mission-$mission"
+  mkdir -p "$out"
+  rm -rf "$out/frames"
+  echo "== mission: $mission, every leg deployed, one continuous MuJoCo flight (seed 1)"
+  "$talon" mission "$mission" --seed 1 --out "$out" --frames "$out/frames"
+  /usr/bin/python3 "$repo/tools/frames_to_png.py" "$out/frames" --grid
+  cat <<DONE
+
+Written to $out/:
+  mission.json      every leg: kind, success, offset at touch, planning time, calls, failure
+  mission.png       the flight from above (end-effector path by commanded speed), offsets per leg
+  log.csv           the whole flight at the reference rate
+  frames/flight.png eight rendered frames of the flight
+DONE
+  exit 0
+fi
 out="$repo/out/demo"
 mkdir -p "$out"
 # Start 1.5 m before the grasp point (left, 0.5 m above it), end 1.5 m past it.
