@@ -100,7 +100,7 @@ target_link_libraries(talon_train PRIVATE ${TORCH_LIBRARIES} MPI::MPI_CXX)
 talon_module(critic DEPS talon::opt talon::learn)
 talon_module(deploy DEPS talon::planner talon::critic talon::sim)
 # Missions (issue 24): the mission file, its legs' scenes and the mission flown leg by leg.
-talon_module(mission DEPS talon::scene talon::deploy)
+talon_module(mission DEPS talon::scene talon::deploy talon::view)
 talon_module(experiments DEPS talon::planner talon::sim talon::learn talon::critic talon::deploy talon::mission
   talon::view)
 target_link_libraries(talon_sim PRIVATE mujoco::mujoco OSMesa)

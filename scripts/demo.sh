@@ -12,7 +12,8 @@
 # instead: every leg planned by the deployed planner of its task, all legs in one continuous
 # MuJoCo flight, written to out/demo-mission-NAME/: mission.json (per leg: kind, success,
 # offset at touch, planning time, calls, failure), mission.png (the flight from above and the
-# offsets), log.csv, frames/flight.png (eight rendered frames of the flight).
+# offsets), view.html (the 3-D page: the legs coloured, the boxes moving), log.csv and
+# frames/flight.png (eight rendered frames of the flight).
 # Usage: scripts/demo.sh [--mission NAME]   (from anywhere)
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
@@ -44,6 +45,7 @@ if [[ -n $mission ]]; then
 Written to $out/:
   mission.json      every leg: kind, success, offset at touch, planning time, calls, failure
   mission.png       the flight from above (end-effector path by commanded speed), offsets per leg
+  view.html         open in a browser: the whole flight in 3-D, legs coloured, boxes moving
   log.csv           the whole flight at the reference rate
   frames/flight.png eight rendered frames of the flight
 DONE

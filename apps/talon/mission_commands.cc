@@ -13,6 +13,7 @@
 #include "talon/experiments/mission_eval.h"
 #include "talon/mission/mission.h"
 #include "talon/mission/run.h"
+#include "talon/mission/view.h"
 #include "talon/sim/render.h"
 #include "talon/sim/report.h"
 #include "talon/view/plot.h"
@@ -43,11 +44,13 @@ std::string missionFile(const std::string& text) {
 void runMission(const MissionCommand& o) {
   const mission::Mission m = mission::loadMission(missionFile(o.file));
   const std::string json = o.out + "/mission.json", log_csv = o.out + "/log.csv",
-                    png = o.out + "/mission.png";
-  checkOutputs({json, log_csv, png}, true);
+                    png = o.out + "/mission.png", html = o.out + "/view.html";
+  checkOutputs({json, log_csv, png, html}, true);
+  mission::ObjectPaths paths;
   std::vector<sim::LogRow> log;
   mission::MissionOptions options;
   options.log = &log;
+  options.paths = &paths;
   Progress progress("mission " + m.name);
   options.on_leg = [&](const mission::LegReport& l) {
     progress(l.leg + 1, static_cast<int>(m.legs.size()),
@@ -69,9 +72,16 @@ void runMission(const MissionCommand& o) {
   const std::string staged_json = files.write(json, mission::missionJson(r).dump(1) + "\n");
   const std::string staged_log = files.write(log_csv, sim::logCsv(log));
   view::plot("plot_mission.py", {staged_json, staged_log, files.temporary(png)});
+  const robot::RobotParams robot =
+      robot::loadRobotParams(mission::MissionFiles{}.grasp.planner.robot);
+  files.write(
+      html,
+      mission::missionPage(mission::missionViewData(
+          robot, m, r, log, paths,
+          fmt::format("{} (seed {}): {}", m.name, o.seed, r.success() ? "completed" : "stopped"))));
   files.commit();
   std::cout << mission::missionSummary(r) << "\n-> " << json << ", " << log_csv << ", " << png
-            << "\n";
+            << ", " << html << "\n";
   if (renderer) std::cout << renderer->written() << " frames -> " << o.frames << "\n";
 }
 
@@ -104,7 +114,8 @@ void registerMissionCommands(CLI::App& app) {
       "all legs in one continuous MuJoCo flight");
   mission->add_option("file", o->file, "Mission file, or a name in config/missions")->required();
   mission->add_option("--seed", o->seed, "Simulator seed (object yaw, perception errors)");
-  mission->add_option("--out", o->out, "Output folder: mission.json, log.csv, mission.png");
+  mission->add_option("--out", o->out,
+                      "Output folder: mission.json, log.csv, mission.png, view.html");
   mission->add_option("--frames", o->frames,
                       "Directory for rendered frames of the flight, every 0.5 s (frame_*.ppm; "
                       "tools/frames_to_png.py DIR --grid makes PNGs and a sheet)");

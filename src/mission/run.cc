@@ -145,10 +145,16 @@ MissionReport flyMission(const Mission& mission, const MissionFiles& files, std:
       std::vector<sim::LogRow> rows;
       sim::RunOptions run;
       run.log = options.log != nullptr ? &rows : nullptr;
-      if (options.observer) {
+      if (options.observer || options.paths != nullptr) {
         const double t0 = r.t_start_s;
-        run.observer = [&options, t0](const mjModel_* m, const mjData_* data, double t) {
-          options.observer(m, data, t0 + t);
+        run.observer = [&options, &flight, t0](const mjModel_* m, const mjData_* data, double t) {
+          if (options.observer) options.observer(m, data, t0 + t);
+          if (ObjectPaths* paths = options.paths) {
+            paths->t.push_back(t0 + t);
+            paths->centres.resize(flight.objects().size());
+            for (std::size_t i = 0; i < flight.objects().size(); ++i)
+              paths->centres[i].push_back(flight.objectCentre(static_cast<int>(i)));
+          }
         };
       }
       r.outcome = flight.fly(ref, scenes[k], self,

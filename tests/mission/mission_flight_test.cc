@@ -11,6 +11,7 @@
 #include "talon/core/paths.h"
 #include "talon/mission/mission.h"
 #include "talon/mission/run.h"
+#include "talon/mission/view.h"
 #include "temp_dir.h"
 
 namespace talon::mission {
@@ -36,8 +37,10 @@ std::string withLine(const test::TempDir& tmp, const std::string& file, const st
 TEST(MissionFlight, AGraspThenAPlaceOnAFixedSeedPutsTheBoxInsideTheCollectionBox) {
   const Mission m = firstLegs(2);
   std::vector<sim::LogRow> log;
+  ObjectPaths paths;
   MissionOptions options;
   options.log = &log;
+  options.paths = &paths;
   const MissionReport r = flyMission(m, {}, 1, options);
   ASSERT_EQ(r.legs.size(), 2u);
   EXPECT_TRUE(r.success()) << missionSummary(r);
@@ -75,6 +78,23 @@ TEST(MissionFlight, AGraspThenAPlaceOnAFixedSeedPutsTheBoxInsideTheCollectionBox
   EXPECT_GT(j["legs"][0]["planning_ms"].get<double>(), 0.0);
   EXPECT_GE(j["legs"][0]["calls"].get<int>(), 1);
   EXPECT_TRUE(j["success"].get<bool>());
+  // The viewer's data: each object's centre at every logged instant, ending where it ended;
+  // the legs' time spans tile the flight.
+  ASSERT_EQ(paths.t.size(), log.size());
+  for (std::size_t k = 0; k < log.size(); ++k)
+    ASSERT_NEAR(paths.t[k], log[k].t, 1e-9) << k;
+  const nlohmann::ordered_json view =
+      missionViewData(robot::RobotParams{}, m, r, log, paths, "test");
+  ASSERT_EQ(view["objects"].size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    const auto& centres = view["objects"][i]["centres"];
+    ASSERT_EQ(centres.size(), log.size());
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(centres.back()[k].get<double>(), r.objects_end_W[i][k], 1e-9);
+  }
+  EXPECT_EQ(view["legs"].size(), 2u);
+  EXPECT_NEAR(view["legs"][1]["t_start"].get<double>(), r.legs[1].t_start_s, 1e-12);
+  EXPECT_EQ(view["flown"]["t"].size(), log.size());
 }
 
 TEST(MissionFlight, ABoxAtRestOnTheCrateFloorStaysThere) {

@@ -259,8 +259,10 @@ function makeShape(spec, material, what) {
     }
     geometry = new THREE.BoxGeometry(2 * h[0], 2 * h[1], 2 * h[2]);
   } else if (type === 'cylinder') {
-    const r = spec.radius_m;
-    const hh = spec.half_height_m;
+    // The trajectory file's primitives give half_extents_m (x the radius, z the half height).
+    const h = isVec3(spec.half_extents_m) ? spec.half_extents_m : null;
+    const r = h ? h[0] : spec.radius_m;
+    const hh = h ? h[2] : spec.half_height_m;
     if (!(r > 0) || !(hh > 0)) {
       console.warn(`talon viewer: ${what} cylinder needs radius_m and half_height_m, skipped`);
       return null;
@@ -268,7 +270,7 @@ function makeShape(spec, material, what) {
     geometry = new THREE.CylinderGeometry(r, r, 2 * hh, 40);
     rotateToZ = true;
   } else if (type === 'sphere') {
-    const r = spec.radius_m;
+    const r = isVec3(spec.half_extents_m) ? spec.half_extents_m[0] : spec.radius_m;
     if (!(r > 0)) {
       console.warn(`talon viewer: ${what} sphere needs radius_m, skipped`);
       return null;
@@ -687,6 +689,41 @@ function main() {
   }
   const objectHome = objectMesh ? objectMesh.position.clone() : new THREE.Vector3();
 
+  // A mission's objects (talon mission): one box each, moved along its recorded centres.
+  const OBJECT_COLORS = [0xd83a3a, 0x3a72d8, 0x3aa55a, 0xe69a1a, 0x9a4fd0, 0x3ab5b5];
+  const objectsT = Array.isArray(data.objects_t) ? data.objects_t : [];
+  const missionObjects = [];
+  (Array.isArray(data.objects) ? data.objects : []).forEach((o, i) => {
+    if (!Array.isArray(o.centres) || o.centres.length !== objectsT.length || o.centres.length < 1 ||
+        !isVec3(o.centres[0]) || !isVec3(o.half_extents_m)) {
+      console.warn(`talon viewer: mission object ${i} is malformed, skipped`);
+      return;
+    }
+    const mesh = addStatic({ type: 'box', center_W_m: o.centres[0], half_extents_m: o.half_extents_m },
+      OBJECT_COLORS[i % OBJECT_COLORS.length], MASK.object, `object ${o.name}`);
+    if (mesh) missionObjects.push({ mesh, centres: o.centres });
+  });
+  const placeObjects = (time) => {
+    if (missionObjects.length === 0) return;
+    const n = objectsT.length;
+    let lo = 0;
+    let hi = n - 1;
+    if (time <= objectsT[0]) hi = 0;
+    else if (time >= objectsT[n - 1]) lo = n - 1;
+    else {
+      while (hi - lo > 1) {
+        const mid = (lo + hi) >> 1;
+        if (objectsT[mid] <= time) lo = mid; else hi = mid;
+      }
+    }
+    const f = hi > lo ? (time - objectsT[lo]) / (objectsT[hi] - objectsT[lo]) : 0;
+    for (const o of missionObjects) {
+      const a = o.centres[lo];
+      const b = o.centres[Math.max(lo, hi)];
+      o.mesh.position.set(a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2]));
+    }
+  };
+
   // Robot.
   const robot = new Robot(data.robot || {}, mask);
   robot.setObjectSize(shapeHalfExtents(objectSpec));
@@ -712,7 +749,18 @@ function main() {
     add(pathLine(planned.ee, COLORS.plannedEe, 2, lineMaterials));
     if (flown) {
       add(pathLine(flown.platform, COLORS.flownPath, 3, lineMaterials));
-      add(pathLine(flown.ee, COLORS.flownEe, 2, lineMaterials));
+      if (Array.isArray(data.legs) && data.legs.length > 0) {
+        // A mission: the flown end-effector path in one colour per leg (grasps warm, places cool).
+        const warm = [0xf7c07e, 0xe8833a, 0xd9534f];
+        const cool = [0x7ec8f7, 0x3a8ee8, 0x5b6fd9];
+        data.legs.forEach((leg, k) => {
+          const points = flown.ee.filter((_, i) => flown.t[i] >= leg.t_start && flown.t[i] <= leg.t_end);
+          const palette = leg.kind === 'place' ? cool : warm;
+          add(pathLine(points, palette[Math.floor(k / 2) % palette.length], 2.5, lineMaterials));
+        });
+      } else {
+        add(pathLine(flown.ee, COLORS.flownEe, 2, lineMaterials));
+      }
       // Ghost of the planned platform and end effector at the current time.
       const ghostMat = new THREE.MeshBasicMaterial({
         color: COLORS.ghost, transparent: true, opacity: 0.35, depthWrite: false,
@@ -837,6 +885,7 @@ function main() {
       if (flown && flown.object) flown.vec(flown.object, flown.locate(time), objectMesh.position);
       else objectMesh.position.copy(objectHome);
     }
+    placeObjects(time);
     if (ghost) {
       const loc = planned.locate(time);
       planned.vec(planned.platform, loc, ghost.platform.position);

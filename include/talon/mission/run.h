@@ -73,12 +73,20 @@ struct MissionReport {
   int legsSucceeded() const;
 };
 
+/// Every object's centre at the reference rate over the flight (mission time) [s], [m].
+struct ObjectPaths {
+  std::vector<double> t;
+  std::vector<std::vector<Vec3>> centres;  ///< per object, one per t
+};
+
 /// What a mission run records besides the report.
 struct MissionOptions {
   /// The whole flight's log (mission time; LogRow::object_W: the leg's object; may be null).
   std::vector<sim::LogRow>* log = nullptr;
   /// Called at the reference rate with mission time (frames).
   sim::StepObserver observer;
+  /// Receives every object's centre at the reference rate (may be null).
+  ObjectPaths* paths = nullptr;
   /// Called after each leg (progress).
   std::function<void(const LegReport&)> on_leg;
 };

@@ -1,0 +1,91 @@
+#include "talon/mission/view.h"
+
+#include <fmt/format.h>
+
+#include "talon/core/file_io.h"
+#include "talon/planner/trajectory_file.h"
+#include "talon/view/viewer.h"
+
+namespace talon::mission {
+
+namespace {
+using Json = nlohmann::ordered_json;
+Json vec(const Vec3& p) {
+  return Json::array({p.x(), p.y(), p.z()});
+}
+}  // namespace
+
+Json missionViewData(const robot::RobotParams& robot, const Mission& mission,
+                     const MissionReport& report, const std::vector<sim::LogRow>& log,
+                     const ObjectPaths& paths, const std::string& title) {
+  // The world as a scene (its "object" is not drawn: the mission's objects are).
+  scene::Scene world;
+  world.name = mission.name;
+  world.ground_z_m = mission.ground_z_m;
+  world.tables = mission.tables;
+  world.obstacles = mission.obstacles;
+  Json scene = planner::sceneJson(world);
+  scene.erase("object");
+  const scene::ObjectSpec& first = mission.objects.front().spec;
+  Json j;
+  j["format"] = "talon-view";
+  j["version"] = 1;
+  j["title"] = title;
+  j["grasp_time"] = nullptr;
+  j["scene"] = scene;
+  j["task"] = "mission";
+  j["events"] = Json::array({"success"});
+  j["task_boxes"] = Json::array();
+  j["key_time_name"] = "";
+  j["robot"] = {{"arm_length_m", robot.rotors.arm_length_m},
+                {"rotor_radius_m", 0.5 * robot.rotors.arm_length_m},
+                {"body_radius_m", robot.delta.base_radius_m},
+                {"plate_radius_m", robot.delta.effector_radius_m},
+                {"finger_length_m", robot.delta.fingertip_below_grasp_m + 0.02},
+                {"finger_open_m", robot.gripper.open_m},
+                {"finger_closed_m", 0.5 * first.size_m.x()}};
+  // The reference as the planned path; the flown robot as the rollout (no single object).
+  Json t = Json::array(), platform = Json::array(), ee = Json::array();
+  for (const sim::LogRow& row : log) {
+    t.push_back(row.t);
+    platform.push_back(vec(row.p_ref_W));
+    ee.push_back(vec(row.ee_ref_W));
+  }
+  j["planned"] = {{"t", t}, {"platform", platform}, {"ee", ee}};
+  scene::Scene carried = world;
+  carried.object = first;
+  std::vector<view::RobotPose> poses = view::flownPoses(carried, log, robot);
+  for (view::RobotPose& p : poses)
+    p.object_W.reset();
+  j["flown"] = view::trackJson(robot, poses);
+  j["legs"] = Json::array();
+  for (const LegReport& l : report.legs)
+    j["legs"].push_back({{"leg", l.leg + 1},
+                         {"kind", enumName(l.kind)},
+                         {"object", l.object},
+                         {"t_start", l.t_start_s},
+                         {"t_end", l.t_start_s + l.duration_s},
+                         {"success", l.success}});
+  j["objects_t"] = paths.t;
+  j["objects"] = Json::array();
+  for (std::size_t i = 0; i < mission.objects.size() && i < paths.centres.size(); ++i) {
+    Json centres = Json::array();
+    for (const Vec3& c : paths.centres[i])
+      centres.push_back(vec(c));
+    j["objects"].push_back({{"name", mission.objects[i].name},
+                            {"half_extents_m", vec(0.5 * mission.objects[i].spec.size_m)},
+                            {"centres", centres}});
+  }
+  j["outcome"] = {{"success", report.success()},
+                  {"failure", report.success() ? std::string("none")
+                                               : fmt::format("leg {} {}", report.failed_leg + 1,
+                                                             report.legs.back().failure)}};
+  return j;
+}
+
+std::string missionPage(const nlohmann::ordered_json& data) {
+  return view::viewPage(readFile(view::viewerTemplatePath()), readFile(view::viewerBundlePath()),
+                        data);
+}
+
+}  // namespace talon::mission
