@@ -41,10 +41,24 @@ std::string missionFile(const std::string& text) {
   return mission::missionPath(text);
 }
 
+// Throws InputError when an output is the mission file or one of the files its legs are
+// planned and flown with (talon::refuseOverlappingFiles), or two outputs are one file.
+void refuseOverInputs(const std::vector<std::string>& outputs, const mission::Mission& m) {
+  std::vector<NamedPath> out, in = {{"mission", m.source}};
+  for (const std::string& path : outputs)
+    out.push_back({"output", path});
+  const mission::MissionFiles files;
+  for (const deploy::SessionFiles* f : {&files.grasp, &files.place})
+    for (const NamedPath& p : f->named())
+      in.push_back(p);
+  refuseOverlappingFiles(out, in);
+}
+
 void runMission(const MissionCommand& o) {
   const mission::Mission m = mission::loadMission(missionFile(o.file));
   const std::string json = o.out + "/mission.json", log_csv = o.out + "/log.csv",
                     png = o.out + "/mission.png", html = o.out + "/view.html";
+  refuseOverInputs({json, log_csv, png, html}, m);
   checkOutputs({json, log_csv, png, html}, true);
   mission::ObjectPaths paths;
   std::vector<sim::LogRow> log;
@@ -92,6 +106,7 @@ void runEvalMission(const MissionCommand& o) {
   const std::string stem =
       out.substr(0, out.size() - (out.size() > 5 && out.substr(out.size() - 5) == ".json" ? 5 : 0));
   const std::string md = stem + ".md", png = stem + ".png";
+  refuseOverInputs({out, md, png}, m);
   checkOutputs({out, md, png}, true);
   const experiments::MissionEval e = experiments::evalMission(
       m, {}, o.seed, o.runs, threadCount(o.jobs), Progress("eval mission " + m.name));

@@ -3,11 +3,14 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_run.h"
+#include "talon/core/file_io.h"
+#include "talon/core/paths.h"
 #include "talon/learn/prior.h"
 
 #include <array>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
@@ -257,6 +260,51 @@ TEST(CliPlan, ThePlaceTaskPlansAndFlies) {
       "plan --task place --init heuristic --condition -1.5,0.2,0.6,1.5,-0.3,0.7,0.1 --out @/x.json",
       tmp));
   EXPECT_EQ(extra.exit_code, 2) << extra.out;
+}
+
+// Issue 24: talon mission flies a mission and writes its files; talon eval mission flies it on
+// several seeds; bad input and an output over an input are refused.
+TEST(CliMission, AMissionIsFlownAndItsBadInputRefused) {
+  using talon::dataPath;
+  using talon::readFile;
+  const TempDir tmp;
+  const CliRun r = run("mission cycle-grasp --seed 0 --out " + tmp.file("m"));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  std::ifstream in(tmp.file("m/mission.json"));
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["format"], "talon-mission");
+  EXPECT_TRUE(j["success"].get<bool>()) << r.out;
+  EXPECT_EQ(j["legs"].size(), 12u);
+  for (const char* f : {"m/log.csv", "m/mission.png", "m/view.html"})
+    EXPECT_GT(std::filesystem::file_size(tmp.file(f)), 1000u) << f;
+  const CliRun e = run("eval mission cycle-grasp --runs 2 --jobs 2 --out " + tmp.file("e.json"));
+  ASSERT_EQ(e.exit_code, 0) << e.out;
+  std::ifstream ein(tmp.file("e.json"));
+  const auto ej = nlohmann::json::parse(ein);
+  EXPECT_EQ(ej["runs"], 2);
+  EXPECT_EQ(ej["missions_completed"]["of"], 2);
+  EXPECT_EQ(ej["reports"].size(), 2u);
+  EXPECT_TRUE(std::filesystem::exists(tmp.file("e.md")));
+  EXPECT_TRUE(std::filesystem::exists(tmp.file("e.png")));
+  // Refused, each with an error naming what is wrong, nothing written over an input.
+  const std::string mission =
+      tmp.write("mine.yaml", readFile(dataPath("config/missions/cycle-grasp.yaml")));
+  const struct {
+    std::string args, error;
+  } bad[] = {
+      {"mission nosuch --out " + tmp.file("x"), "nosuch.yaml"},
+      {"eval mission cycle-grasp --runs 0", "--runs must be at least 1"},
+      {"eval mission " + mission + " --runs 1 --out " + mission,
+       "an output never replaces an input"},
+      {"eval mission cycle-grasp --runs 1 --out " + dataPath("config/optimizer.yaml"),
+       "an output never replaces an input"},
+  };
+  for (const auto& b : bad) {
+    const CliRun x = run(b.args);
+    EXPECT_NE(x.exit_code, 0) << b.args;
+    EXPECT_NE(x.out.find(b.error), std::string::npos) << b.args << ": " << x.out;
+  }
+  EXPECT_EQ(readFile(mission), readFile(dataPath("config/missions/cycle-grasp.yaml")));
 }
 
 // Issue 23: --task gate plans the gate task (its scene, optimizer settings and priors); its
