@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 
 #include "cli_util.h"
@@ -30,6 +31,7 @@ struct MissionCommand {
   int jobs = 0;
   std::string eval_out;
   std::string frames;
+  bool frames_given = false;
 };
 
 // A mission name (config/missions/NAME.yaml) or a file.
@@ -71,6 +73,7 @@ void runMission(const MissionCommand& o) {
              fmt::format("leg {} {} {}", l.leg + 1, enumName(l.kind), l.object));
   };
   std::unique_ptr<sim::FrameRenderer> renderer;
+  if (o.frames_given && o.frames.empty()) throw InputError("--frames: give a folder");
   if (!o.frames.empty()) {
     checkWritable(o.frames + "/frame.png", true);
     // Every 0.5 s of the flight, on the platform, from 4 m and 55 deg above (over the trees).
@@ -102,6 +105,8 @@ void runMission(const MissionCommand& o) {
 void runEvalMission(const MissionCommand& o) {
   const mission::Mission m = mission::loadMission(missionFile(o.file));
   if (o.runs < 1) throw InputError("--runs must be at least 1");
+  if (o.seed > std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(o.runs - 1))
+    throw InputError("--seed: the runs' seeds (seed, seed + 1, ...) would pass 2^64 - 1");
   const std::string out = o.eval_out.empty() ? "out/eval-mission-" + m.name + ".json" : o.eval_out;
   const std::string stem =
       out.substr(0, out.size() - (out.size() > 5 && out.substr(out.size() - 5) == ".json" ? 5 : 0));
@@ -134,7 +139,10 @@ void registerMissionCommands(CLI::App& app) {
   mission->add_option("--frames", o->frames,
                       "Directory for rendered frames of the flight, every 0.5 s (frame_*.ppm; "
                       "tools/frames_to_png.py DIR --grid makes PNGs and a sheet)");
-  mission->callback([o] { runMission(*o); });
+  mission->callback([o, mission] {
+    o->frames_given = mission->count("--frames") > 0;
+    runMission(*o);
+  });
 
   CLI::App* eval = app.get_subcommand("eval");
   auto e = std::make_shared<MissionCommand>();

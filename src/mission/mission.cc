@@ -162,6 +162,11 @@ Mission loadMission(const std::string& path) {
     if (!names.insert(t.name).second)
       throw fail(fmt::format("tables[{}]", i), fmt::format("a second table named '{}'", t.name));
   }
+  // The trees' names are the tables' namespace too (a leg's error names either).
+  for (std::size_t i = 0; i < m.obstacles.size(); ++i)
+    if (!m.obstacles[i].name.empty() && !names.insert(m.obstacles[i].name).second)
+      throw fail(fmt::format("obstacles[{}]", i),
+                 fmt::format("the name '{}' is taken", m.obstacles[i].name));
   for (YamlReader& item : reader.list("objects")) {
     MissionObject o;
     item.read("name", o.name);
@@ -263,6 +268,8 @@ Mission loadMission(const std::string& path) {
   for (const double v :
        {m.staging_distance_m, m.staging_height_m, m.final_distance_m, m.final_height_m})
     if (!std::isfinite(v)) throw fail("staging", "the staging distances must be finite");
+  if (!(m.staging_distance_m > 0.0)) throw fail("staging_distance_m", "must be positive");
+  if (!(m.final_distance_m > 0.0)) throw fail("final_distance_m", "must be positive");
 
   // The legs in order: a grasp while nothing is carried, a place of the carried object.
   int carried = -1;
@@ -312,6 +319,16 @@ Mission loadMission(const std::string& path) {
                                box.center_W_m.x(), box.center_W_m.y(), box.center_W_m.z(), o.name));
     }
   }
+  // The start: the platform clear of the world.
+  scene::Scene world = grasp;
+  world.tables = m.tables;
+  world.obstacles = m.obstacles;
+  constexpr double kStartClearanceM = 0.3;  // the platform's sphere (0.25 m) and a margin
+  if (world.clearance(m.start_W_m) < kStartClearanceM ||
+      m.start_W_m.z() < m.ground_z_m + kStartClearanceM)
+    throw fail("start_W_m", fmt::format("the start is within {} m of a table, an obstacle or "
+                                        "the ground",
+                                        kStartClearanceM));
   // Every leg reachable: its start and end inside the local range its prior learned.
   std::vector<scene::Scene> scenes;
   for (std::size_t k = 0; k < m.legs.size(); ++k)
@@ -328,16 +345,6 @@ Mission loadMission(const std::string& path) {
                      " (the priors learned only that range; move the tables closer or add a "
                      "leg between)");
   }
-  // The start: the platform clear of the world.
-  scene::Scene world = grasp;
-  world.tables = m.tables;
-  world.obstacles = m.obstacles;
-  constexpr double kStartClearanceM = 0.3;  // the platform's sphere (0.25 m) and a margin
-  if (world.clearance(m.start_W_m) < kStartClearanceM ||
-      m.start_W_m.z() < m.ground_z_m + kStartClearanceM)
-    throw fail("start_W_m", fmt::format("the start is within {} m of a table, an obstacle or "
-                                        "the ground",
-                                        kStartClearanceM));
   return m;
 }
 
