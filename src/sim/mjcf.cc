@@ -127,7 +127,7 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
   };
   if (!objects.empty()) {
     const char* colours[] = {"0.85 0.2 0.2 1", "0.2 0.45 0.85 1", "0.2 0.7 0.3 1",
-                             "0.9 0.6 0.1 1", "0.6 0.3 0.8 1", "0.3 0.75 0.75 1"};
+                             "0.9 0.6 0.1 1",  "0.6 0.3 0.8 1",   "0.3 0.75 0.75 1"};
     for (std::size_t i = 0; i < objects.size(); ++i)
       box(kMissionObjectPrefix + objects[i].name, objects[i].spec, colours[i % 6]);
   } else if (scene.hasObject()) {

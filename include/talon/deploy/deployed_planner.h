@@ -7,8 +7,8 @@
 /// calls. If none is accepted, planning is unsuccessful (the attempts are still returned).
 #pragma once
 
-#include <string>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
