@@ -35,36 +35,32 @@ def main():
         pngs.append(f[:-4] + ".png")
     times = [int(os.path.basename(p)[6:-4]) for p in frames]
     if grid:
-        picks = [round(i * (len(frames) - 1) / 7) for i in range(8)] if len(frames) > 1 else [0]
-        fig, ax = plt.subplots(2, 4, figsize=(16, 6.4))
-        for a, i in zip(ax.flat, picks):
-            a.imshow(Image.open(pngs[i]))
-            a.set_title("t = %.1f s" % (times[i] / 1000.0))
-        for a in ax.flat:
-            a.axis("off")
-        fig.tight_layout()
-        fig.savefig(os.path.join(folder, "flight.png"), dpi=90)
-        if not keep:
-            for f in frames:
-                os.remove(f)
-        return
-    # The frame window is t_g - 1 s .. t_g + 1 s: pick 0.5 s, 1.0 s and 1.5 s into it.
-    start = times[0]
-    picks = []
-    for offset, label in [(500, "approach"), (1000, "touch (t_g)"), (1500, "lift")]:
-        best = min(range(len(times)), key=lambda i: abs(times[i] - (start + offset)))
-        picks.append((pngs[best], label, times[best]))
-    fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
-    for a, (f, label, ms) in zip(ax, picks):
-        a.imshow(Image.open(f))
-        a.set_title("%s, t = %.2f s" % (label, ms / 1000.0))
-        a.axis("off")
-    fig.tight_layout()
-    fig.savefig(os.path.join(folder, "rollout.png"), dpi=100)
+        # Eight frames evenly spread over the flight.
+        chosen = [round(i * (len(frames) - 1) / 7) for i in range(8)] if len(frames) > 1 else [0]
+        picks = [(pngs[i], "t = %.1f s" % (times[i] / 1000.0)) for i in chosen]
+        sheet(picks, (2, 4), (16, 6.4), os.path.join(folder, "flight.png"), 90)
+    else:
+        # The frame window is t_g - 1 s .. t_g + 1 s: pick 0.5 s, 1.0 s and 1.5 s into it.
+        picks = []
+        for offset, label in [(500, "approach"), (1000, "touch (t_g)"), (1500, "lift")]:
+            best = min(range(len(times)), key=lambda i: abs(times[i] - (times[0] + offset)))
+            picks.append((pngs[best], "%s, t = %.2f s" % (label, times[best] / 1000.0)))
+        sheet(picks, (1, 3), (15, 4.2), os.path.join(folder, "rollout.png"), 100)
     if not keep:
         for f in frames:
             os.remove(f)
 
+
+def sheet(picks, shape, size, path, dpi):
+    """The (png, title) picks in a grid of @p shape, written to @p path."""
+    fig, ax = plt.subplots(*shape, figsize=size)
+    for a, (f, title) in zip(ax.flat, picks):
+        a.imshow(Image.open(f))
+        a.set_title(title)
+    for a in ax.flat:
+        a.axis("off")
+    fig.tight_layout()
+    fig.savefig(path, dpi=dpi)
 
 if __name__ == "__main__":
     main()

@@ -68,6 +68,15 @@ Vec3 placeTarget(const Mission& mission, int leg) {
   return restingOn(mission.tables[t], l.offset_m, mission.objects[o].spec.size_m.z());
 }
 
+scene::Scene withWorld(const Mission& mission, scene::Scene base) {
+  base.name = mission.name;
+  base.source = mission.source;
+  base.ground_z_m = mission.ground_z_m;
+  base.tables = mission.tables;
+  base.obstacles = mission.obstacles;
+  return base;
+}
+
 scene::Scene legScene(const Mission& mission, int leg, const scene::Scene& grasp,
                       const scene::Scene& place) {
   return legScene(mission, leg, grasp, place, restingCentres(mission, leg));
@@ -77,12 +86,8 @@ scene::Scene legScene(const Mission& mission, int leg, const scene::Scene& grasp
                       const scene::Scene& place, const std::vector<Vec3>& centres) {
   const Leg& l = mission.legs.at(leg);
   TALON_DEMAND(centres.size() == mission.objects.size(), "legScene: one centre per object");
-  scene::Scene s = l.kind == LegKind::kGrasp ? grasp : place;
+  scene::Scene s = withWorld(mission, l.kind == LegKind::kGrasp ? grasp : place);
   s.name = fmt::format("{} leg {} ({} {})", mission.name, leg + 1, enumName(l.kind), l.object);
-  s.source = mission.source;
-  s.ground_z_m = mission.ground_z_m;
-  s.tables = mission.tables;
-  s.obstacles = mission.obstacles;
   const int self = findObject(mission, l.object);
   for (std::size_t i = 0; i < mission.objects.size(); ++i)
     if (static_cast<int>(i) != self)
@@ -320,9 +325,7 @@ Mission loadMission(const std::string& path) {
     }
   }
   // The start: the platform clear of the world.
-  scene::Scene world = grasp;
-  world.tables = m.tables;
-  world.obstacles = m.obstacles;
+  const scene::Scene world = withWorld(m);
   constexpr double kStartClearanceM = 0.3;  // the platform's sphere (0.25 m) and a margin
   if (world.clearance(m.start_W_m) < kStartClearanceM ||
       m.start_W_m.z() < m.ground_z_m + kStartClearanceM)

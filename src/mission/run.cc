@@ -8,6 +8,7 @@
 
 #include "talon/core/error.h"
 #include "talon/core/rng.h"
+#include "talon/planner/trajectory_file.h"
 #include "talon/robot/robot_params.h"
 #include "talon/sim/settings.h"
 
@@ -62,12 +63,7 @@ MissionReport flyMission(const Mission& mission, const MissionFiles& files, std:
   const sim::SimSettings settings = sim::loadSimSettings(files.grasp.sim);
 
   // The flight: the world (tables, trees) and every object where it rests at the start.
-  scene::Scene world = grasp;
-  world.name = mission.name;
-  world.source = mission.source;
-  world.ground_z_m = mission.ground_z_m;
-  world.tables = mission.tables;
-  world.obstacles = mission.obstacles;
+  const scene::Scene world = withWorld(mission);
   std::vector<sim::NamedObject> objects;
   for (const MissionObject& o : mission.objects)
     objects.push_back({o.name, o.spec});
@@ -78,8 +74,7 @@ MissionReport flyMission(const Mission& mission, const MissionFiles& files, std:
   report.source = mission.source;
   report.seed = seed;
   report.legs_total = static_cast<int>(mission.legs.size());
-  report.tables = mission.tables;
-  report.obstacles = mission.obstacles;
+  report.world = world;
   for (const MissionObject& o : mission.objects) {
     report.objects.push_back(o.name);
     report.objects_start_W.push_back(o.spec.center_W_m);
@@ -223,17 +218,8 @@ nlohmann::ordered_json missionJson(const MissionReport& r) {
   for (std::size_t i = 0; i < r.objects.size() && i < r.objects_end_W.size(); ++i)
     objects[r.objects[i]] = {{"start_W_m", v3(r.objects_start_W[i])},
                              {"end_W_m", v3(r.objects_end_W[i])}};
-  const auto solids = [&](const std::vector<scene::Primitive>& list) {
-    nlohmann::ordered_json out = nlohmann::ordered_json::array();
-    for (const scene::Primitive& p : list)
-      out.push_back({{"name", p.name},
-                     {"type", p.shape == scene::Shape::kBox        ? "box"
-                              : p.shape == scene::Shape::kCylinder ? "cylinder"
-                                                                   : "sphere"},
-                     {"center_W_m", v3(p.center_W_m)},
-                     {"half_extents_m", v3(p.half_extents_m)}});
-    return out;
-  };
+  // The world as a trajectory file writes a scene's solids (planner::sceneJson).
+  const nlohmann::ordered_json scene = planner::sceneJson(r.world);
   return {{"format", "talon-mission"},
           {"mission", r.name},
           {"source", r.source},
@@ -247,7 +233,7 @@ nlohmann::ordered_json missionJson(const MissionReport& r) {
           {"flight_s", r.flight_s},
           {"planning_ms", r.planning_ms},
           {"objects", objects},
-          {"world", {{"tables", solids(r.tables)}, {"obstacles", solids(r.obstacles)}}}};
+          {"world", {{"tables", scene["tables"]}, {"obstacles", scene["obstacles"]}}}};
 }
 
 std::string missionSummary(const MissionReport& r) {

@@ -19,11 +19,7 @@ Json missionViewData(const robot::RobotParams& robot, const Mission& mission,
                      const MissionReport& report, const std::vector<sim::LogRow>& log,
                      const ObjectPaths& paths, const std::string& title) {
   // The world as a scene (its "object" is not drawn: the mission's objects are).
-  scene::Scene world;
-  world.name = mission.name;
-  world.ground_z_m = mission.ground_z_m;
-  world.tables = mission.tables;
-  world.obstacles = mission.obstacles;
+  const scene::Scene world = withWorld(mission);
   Json scene = planner::sceneJson(world);
   scene.erase("object");
   const scene::ObjectSpec& first = mission.objects.front().spec;
@@ -37,13 +33,7 @@ Json missionViewData(const robot::RobotParams& robot, const Mission& mission,
   j["events"] = Json::array({"success"});
   j["task_boxes"] = Json::array();
   j["key_time_name"] = "";
-  j["robot"] = {{"arm_length_m", robot.rotors.arm_length_m},
-                {"rotor_radius_m", 0.5 * robot.rotors.arm_length_m},
-                {"body_radius_m", robot.delta.base_radius_m},
-                {"plate_radius_m", robot.delta.effector_radius_m},
-                {"finger_length_m", robot.delta.fingertip_below_grasp_m + 0.02},
-                {"finger_open_m", robot.gripper.open_m},
-                {"finger_closed_m", 0.5 * first.size_m.x()}};
+  j["robot"] = view::robotJson(robot, 0.5 * first.size_m.x());
   // The reference as the planned path; the flown robot as the rollout (no single object).
   Json t = Json::array(), platform = Json::array(), ee = Json::array();
   for (const sim::LogRow& row : log) {

@@ -368,20 +368,26 @@ std::string conditionRangeProblem(const ConditionRanges& r, const Condition& c) 
   // As drawCondition: the start's azimuth from -x, the end's from +x.
   const Vec3& s = c.start_local_m;
   const Vec3& e = c.end_local_m;
-  const double ds = s.head<2>().norm(), de = e.head<2>().norm();
-  const double as = rad2deg(std::atan2(s.y(), -s.x())), ae = rad2deg(std::atan2(e.y(), e.x()));
-  if (outside(ds, r.start_distance_min_m, r.start_distance_max_m))
-    return fmt::format("its start is {:.2f} m from the key point (range {}-{} m)", ds,
-                       r.start_distance_min_m, r.start_distance_max_m);
-  if (outside(std::abs(as), 0.0, r.start_azimuth_deg))
-    return fmt::format("its start is {:.0f} deg off the approach direction (within {} deg)", as,
-                       r.start_azimuth_deg);
-  if (outside(de, r.end_distance_min_m, r.end_distance_max_m))
-    return fmt::format("its end is {:.2f} m from the key point (range {}-{} m)", de,
-                       r.end_distance_min_m, r.end_distance_max_m);
-  if (outside(std::abs(ae), 0.0, r.end_azimuth_deg))
-    return fmt::format("its end is {:.0f} deg off straight ahead (within {} deg)", ae,
-                       r.end_azimuth_deg);
+  const auto side = [&](const char* name, const char* from, double distance, double azimuth,
+                        double distance_min, double distance_max, double azimuth_max) {
+    if (outside(distance, distance_min, distance_max))
+      return fmt::format("its {} is {:.2f} m from the key point (range {}-{} m)", name, distance,
+                         distance_min, distance_max);
+    if (outside(std::abs(azimuth), 0.0, azimuth_max))
+      return fmt::format("its {} is {:.0f} deg off {} (within {} deg)", name, azimuth, from,
+                         azimuth_max);
+    return std::string();
+  };
+  if (std::string why = side("start", "the approach direction", s.head<2>().norm(),
+                             rad2deg(std::atan2(s.y(), -s.x())), r.start_distance_min_m,
+                             r.start_distance_max_m, r.start_azimuth_deg);
+      !why.empty())
+    return why;
+  if (std::string why =
+          side("end", "straight ahead", e.head<2>().norm(), rad2deg(std::atan2(e.y(), e.x())),
+               r.end_distance_min_m, r.end_distance_max_m, r.end_azimuth_deg);
+      !why.empty())
+    return why;
   for (const auto& [name, z] : {std::pair{"start", s.z()}, std::pair{"end", e.z()}})
     if (outside(z, r.height_min_m, r.height_max_m))
       return fmt::format("its {} is {:.2f} m above the key point (range {} to {} m)", name, z,

@@ -138,6 +138,16 @@ Json trackJson(const robot::RobotParams& robot, const std::vector<RobotPose>& po
   return j;
 }
 
+Json robotJson(const robot::RobotParams& robot, double finger_closed_m) {
+  return {{"arm_length_m", robot.rotors.arm_length_m},
+          {"rotor_radius_m", 0.5 * robot.rotors.arm_length_m},
+          {"body_radius_m", robot.delta.base_radius_m},
+          {"plate_radius_m", robot.delta.effector_radius_m},
+          {"finger_length_m", robot.delta.fingertip_below_grasp_m + 0.02},
+          {"finger_open_m", robot.gripper.open_m},
+          {"finger_closed_m", finger_closed_m}};
+}
+
 Json viewData(const planner::Pipeline& pipeline, const sim::SimSettings& sim,
               const ViewInput& input) {
   TALON_DEMAND(input.trajectory != nullptr, "viewData: no trajectory");
@@ -167,15 +177,9 @@ Json viewData(const planner::Pipeline& pipeline, const sim::SimSettings& sim,
   if (scene.task == scene::TaskKind::kThrow) j["ball_radius_m"] = scene.basket.ball_radius_m;
   // What happens at t_g (the time button's label).
   j["key_time_name"] = scene::keyTimeName(scene.task);
-  j["robot"] = {
-      {"arm_length_m", robot.rotors.arm_length_m},
-      {"rotor_radius_m", 0.5 * robot.rotors.arm_length_m},
-      {"body_radius_m", robot.delta.base_radius_m},
-      {"plate_radius_m", robot.delta.effector_radius_m},
-      {"finger_length_m", robot.delta.fingertip_below_grasp_m + 0.02},
-      {"finger_open_m", robot.gripper.open_m},
-      {"finger_closed_m", scene.task == scene::TaskKind::kThrow ? scene.basket.ball_radius_m
-                                                                : 0.5 * scene.object.size_m.x()}};
+  j["robot"] =
+      robotJson(robot, scene.task == scene::TaskKind::kThrow ? scene.basket.ball_radius_m
+                                                             : 0.5 * scene.object.size_m.x());
   j["planned"] = trackJson(robot, plannedPoses(pipeline, *input.trajectory, sim));
   j["flown"] = input.rollout != nullptr
                    ? trackJson(robot, flownPoses(pipeline.scene(), *input.rollout, robot))

@@ -63,6 +63,10 @@ struct Mission {
 /// the file, and the leg when it is a leg's.
 Mission loadMission(const std::string& path);
 
+/// @p base with the mission's world: its ground, tables (the collection box among them) and
+/// obstacles, named after the mission and its file (its object and specs are @p base's).
+scene::Scene withWorld(const Mission& mission, scene::Scene base = {});
+
 /// Where every object rests before leg @p leg (the earlier legs' places moved theirs).
 std::vector<Vec3> restingCentres(const Mission& mission, int leg);
 

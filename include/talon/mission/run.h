@@ -59,15 +59,15 @@ struct LegReport {
 struct MissionReport {
   std::string name, source;
   std::uint64_t seed = 0;
-  std::vector<LegReport> legs;  ///< every leg planned, up to and with the failing one
-  int legs_total = 0;           ///< the mission's legs
-  int failed_leg = -1;          ///< the leg that stopped the mission (-1: none)
-  double flight_s = 0.0;        ///< first leg's t = 0 to the last flown reference's end [s]
-  double planning_ms = 0.0;     ///< all legs' planning [ms]
-  std::vector<scene::Primitive> tables, obstacles;  ///< the world (for pictures)
-  std::vector<std::string> objects;                 ///< the objects' names
-  std::vector<Vec3> objects_start_W;                ///< where each object rested at the start [m]
-  std::vector<Vec3> objects_end_W;  ///< where each object is at the end of the flight [m]
+  std::vector<LegReport> legs;        ///< every leg planned, up to and with the failing one
+  int legs_total = 0;                 ///< the mission's legs
+  int failed_leg = -1;                ///< the leg that stopped the mission (-1: none)
+  double flight_s = 0.0;              ///< first leg's t = 0 to the last flown reference's end [s]
+  double planning_ms = 0.0;           ///< all legs' planning [ms]
+  scene::Scene world;                 ///< the world (withWorld; for pictures)
+  std::vector<std::string> objects;   ///< the objects' names
+  std::vector<Vec3> objects_start_W;  ///< where each object rested at the start [m]
+  std::vector<Vec3> objects_end_W;    ///< where each object is at the end of the flight [m]
   /// Every leg planned and flown to its success.
   bool success() const { return failed_leg < 0 && static_cast<int>(legs.size()) == legs_total; }
   int legsSucceeded() const;

@@ -44,6 +44,10 @@ std::vector<RobotPose> flownPoses(const scene::Scene& scene, const std::vector<s
 nlohmann::ordered_json trackJson(const robot::RobotParams& robot,
                                  const std::vector<RobotPose>& poses);
 
+/// The page's robot: rotor arms and radii, the delta's body and plate, the fingers' length and
+/// their opening, and their closure on the payload (@p finger_closed_m, half its width) [m].
+nlohmann::ordered_json robotJson(const robot::RobotParams& robot, double finger_closed_m);
+
 /// Everything the page shows (`"format": "talon-view"`).
 struct ViewInput {
   std::string title;
