@@ -55,14 +55,26 @@ Endpoints ProblemModel::endpoints(const scene::Condition& condition) const {
   return {scene_.localToWorld(condition.start_local_m), scene_.localToWorld(condition.end_local_m)};
 }
 
-void ProblemModel::prepare(const scene::Condition& condition, Workspace& ws) const {
+void ProblemModel::boundary(const scene::Condition& condition, Mat63* head, Mat63* tail) const {
   const Endpoints e = endpoints(condition);
-  if (ws.ready_ && e.start_W == ws.prepared_.start_W && e.end_W == ws.prepared_.end_W) return;
-  Mat63 head = Mat63::Zero(), tail = Mat63::Zero();
-  head.col(0) << e.start_W, robot_.delta.home_D_m;
-  tail.col(0) << e.end_W, robot_.delta.home_D_m;
+  head->setZero();
+  tail->setZero();
+  if (condition.start_motion) {
+    const scene::Condition::Motion& m = *condition.start_motion;
+    head->col(0) << e.start_W, m.p_D;
+    head->col(1) = m.v;
+    head->col(2) = m.a;
+  } else {
+    head->col(0) << e.start_W, robot_.delta.home_D_m;
+  }
+  tail->col(0) << e.end_W, robot_.delta.home_D_m;
+}
+
+void ProblemModel::prepare(const scene::Condition& condition, Workspace& ws) const {
+  Mat63 head, tail;
+  boundary(condition, &head, &tail);
+  if (ws.ready_ && head == ws.minco_.head() && tail == ws.minco_.tail()) return;
   ws.minco_.reset(head, tail, settings_.pieces);
-  ws.prepared_ = e;
   ws.ready_ = true;
 }
 
@@ -87,10 +99,8 @@ VecX ProblemModel::zFromVariables(const VecX& x) const {
 void ProblemModel::buildTrajectory(const scene::Condition& condition, const VecX& z,
                                    traj::MincoS3* minco) const {
   const int m = settings_.pieces;
-  const Endpoints e = endpoints(condition);
-  Mat63 head = Mat63::Zero(), tail = Mat63::Zero();
-  head.col(0) << e.start_W, robot_.delta.home_D_m;
-  tail.col(0) << e.end_W, robot_.delta.home_D_m;
+  Mat63 head, tail;
+  boundary(condition, &head, &tail);
   minco->reset(head, tail, m);
   minco->generate(Eigen::Map<const Mat6X>(z.data(), 6, m - 1), z.tail(m));
 }
@@ -193,6 +203,7 @@ double ProblemModel::evaluate(const scene::Condition& condition, const VecX& x, 
 
   // Sampled terms.
   const int n_samples = settings_.samples_per_piece;
+  double piece_start_s = 0.0;  // trajectory time at the start of piece i
   for (int i = 0; i < m; ++i) {
     const double T = durations[i];
     const double dt = T / n_samples;
@@ -214,7 +225,8 @@ double ProblemModel::evaluate(const scene::Condition& condition, const VecX& x, 
           (c1 + 2 * c2 * tp[1] + 3 * c3 * tp[2] + 4 * c4 * tp[3] + 5 * c5 * tp[4]).transpose();
       const Vec6 acc = (2 * c2 + 6 * c3 * tp[1] + 12 * c4 * tp[2] + 20 * c5 * tp[3]).transpose();
       const Vec6 jer = (6 * c3 + 24 * c4 * tp[1] + 60 * c5 * tp[2]).transpose();
-      const SampleState state = sampleState(pos, vel, acc, jer, t, after_key_time, condition);
+      const SampleState state =
+          sampleState(pos, vel, acc, jer, piece_start_s + t, after_key_time, condition);
       Penalty penalty(w, settings_.hinge_smoothing, &terms);
       SampleGradient g;
       for (const auto& term : sampled_)
@@ -252,7 +264,15 @@ double ProblemModel::evaluate(const scene::Condition& condition, const VecX& x, 
       // d/dT_i: the weight scales with T_i, the sample time is (s / N) T_i.
       grad_T[i] += sample_cost / T + (static_cast<double>(s) / n_samples) *
                                          (gp.dot(vel) + gv.dot(acc) + ga.dot(jer) + gj.dot(snap));
+      // A term that depends on the sample's time (a moving object): t = T_1 + .. + T_{i-1} +
+      // (s / N) T_i.
+      if (g.t != 0.0) {
+        for (int j = 0; j < i; ++j)
+          grad_T[j] += g.t;
+        grad_T[i] += (static_cast<double>(s) / n_samples) * g.t;
+      }
     }
+    piece_start_s += T;
   }
 
   // Grasp: a learned grasp cost, or the grasp terms of the objective level at t_g (the end of
@@ -305,6 +325,9 @@ double ProblemModel::evaluate(const scene::Condition& condition, const VecX& x, 
     const Vec6 v = minco.pieceDerivative(piece, t, 1), a = minco.pieceDerivative(piece, t, 2);
     const Vec6 jj = minco.pieceDerivative(piece, t, 3), sn = minco.pieceDerivative(piece, t, 4);
     grad_T[piece] += gp.dot(v) + gv.dot(a) + gacc.dot(jj) + gjerk.dot(sn);
+    // A moving target: t_g = T_1 + .. + T_g.
+    for (int j = 0; j <= piece; ++j)
+      grad_T[j] += gg.t_g;
   }
 
   if (grad != nullptr) {

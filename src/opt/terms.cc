@@ -22,7 +22,8 @@ SampledTerms defaultSampledTerms(const TermContext& context) {
 GraspTerms defaultGraspTerms(const TermContext& context) {
   switch (context.scene.task) {
     case scene::TaskKind::kGrasp:
-    case scene::TaskKind::kPlace:  // the release point, velocity and attitude
+    case scene::TaskKind::kMoving:  // the grasp point and velocity follow the object
+    case scene::TaskKind::kPlace:   // the release point, velocity and attitude
       return graspTerms(context);
     case scene::TaskKind::kGate:
       return gateKeyTerms(context);

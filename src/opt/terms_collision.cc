@@ -134,6 +134,17 @@ class PadClearance final : public SampledTerm {
   double margin_, lambda_, reach_ = 0.0;
 };
 
+/// How far the object's motion has moved it at sample @p s (the condition's shift and velocity;
+/// none for a static object or a state evaluated without a condition) [m], and its velocity.
+Vec3 objectDisplacement(const scene::Scene& scene, const SampleState& s) {
+  return s.condition == nullptr
+             ? Vec3::Zero()
+             : Vec3(s.condition->object_shift_m + s.t_s * scene.objectVelocity(*s.condition));
+}
+Vec3 objectVelocity(const scene::Scene& scene, const SampleState& s) {
+  return s.condition == nullptr ? Vec3::Zero() : scene.objectVelocity(*s.condition);
+}
+
 /// While carried (the grasp: after t_g; the place: until t_g), the object's bottom face (its
 /// centre and four corners, where the object is held: scene::carriedBottom) above the table
 /// tops by the lift-off margin, ramped in
@@ -144,12 +155,15 @@ class PadClearance final : public SampledTerm {
 class CarriedClearance final : public SampledTerm {
  public:
   /// @p bottom_B: the points of the object's bottom face from the grasp point (its centre and
-  /// corners, where the object is held).
-  CarriedClearance(Primitives tables, std::vector<Vec3> bottom, const Vec3& grasp_point_W,
+  /// corners, where the object is held). The ramp's distance is measured from where the grasp
+  /// point of @p scene is at the sample's time (scene::Scene::graspPointAt: a moving object's
+  /// support moves on; the static grasp point otherwise).
+  CarriedClearance(Primitives tables, std::vector<Vec3> bottom, const scene::Scene& scene,
                    double margin, double distance, double lambda)
       : tables_(std::move(tables)),
         bottom_(std::move(bottom)),
-        grasp_point_W_(grasp_point_W),
+        scene_(scene),
+        grasp_point_W_(scene.graspPoint()),
         margin_(margin),
         distance_(distance),
         lambda_(lambda) {}
@@ -160,10 +174,11 @@ class CarriedClearance final : public SampledTerm {
   }
   void penalize(const SampleState& s, Penalty& penalty, SampleGradient* g) const override {
     if (!s.carrying) return;
-    const Vec2 dxy = (s.p_ee_W - grasp_point_W_).head<2>();
+    const Vec2 dxy = (s.p_ee_W - grasp_point_W_ - objectDisplacement(scene_, s)).head<2>();
     const double h = dxy.norm();
     const bool ramping = h < distance_;
     const double required = margin_ * (ramping ? h / distance_ : 1.0);
+    const Vec2 v_xy = objectVelocity(scene_, s).head<2>();
     Vec3 n;
     for (const Vec3& point : bottom_) {
       const Vec3 bottom = s.p_ee_W + point;
@@ -171,14 +186,17 @@ class CarriedClearance final : public SampledTerm {
         if (const double v = penalty(Term::kEePenetration, lambda_,
                                      required - table.signedDistance(bottom, &n))) {
           g->ee_W -= v * n;
-          if (ramping && h > 1e-12) g->ee_W.head<2>() += v * margin_ / distance_ * dxy / h;
+          if (ramping && h > 1e-12) {
+            g->ee_W.head<2>() += v * margin_ / distance_ * dxy / h;
+            g->t -= v * margin_ / distance_ * dxy.dot(v_xy) / h;
+          }
         }
     }
   }
   void measure(const SampleState& s, const UsableCriteria& criteria,
                double* values) const override {
     if (!s.carrying) return;
-    const double h = (s.p_ee_W - grasp_point_W_).head<2>().norm();
+    const double h = (s.p_ee_W - grasp_point_W_ - objectDisplacement(scene_, s)).head<2>().norm();
     const double required = margin_ * std::min(1.0, h / distance_) - criteria.carried_tolerance_m;
     for (const Vec3& point : bottom_)
       for (const scene::Primitive& table : tables_)
@@ -188,6 +206,7 @@ class CarriedClearance final : public SampledTerm {
  private:
   Primitives tables_;
   std::vector<Vec3> bottom_;
+  scene::Scene scene_;  // the object's motion
   Vec3 grasp_point_W_;
   double margin_, distance_, lambda_;
 };
@@ -196,27 +215,35 @@ class CarriedClearance final : public SampledTerm {
 /// fingers straddle the box from above).
 class ObjectPenetration final : public SampledTerm {
  public:
-  ObjectPenetration(scene::Primitive object, double allowed_depth, double lambda)
-      : object_(std::move(object)), allowed_depth_(allowed_depth), lambda_(lambda) {}
+  /// @p scene: its object, which moves with the condition's shift and velocity (the moving task).
+  ObjectPenetration(const scene::Scene& scene, double allowed_depth, double lambda)
+      : object_(scene.objectPrimitive()),
+        scene_(scene),
+        allowed_depth_(allowed_depth),
+        lambda_(lambda) {}
   Term category() const override { return Term::kEePenetration; }
   std::vector<CheckSpec> checks(const UsableCriteria&) const override {
     return {
         {"ee_object_clearance_m", CheckKind::kClearance, 110, "end effector through the object"}};
   }
   void penalize(const SampleState& s, Penalty& penalty, SampleGradient* g) const override {
-    if (double d = penalty(Term::kEePenetration, lambda_,
-                           -allowed_depth_ - object_.signedDistance(s.p_ee_W))) {
+    const Vec3 v = objectVelocity(scene_, s);
+    const Vec3 q = s.p_ee_W - objectDisplacement(scene_, s);
+    if (double d = penalty(Term::kEePenetration, lambda_, -allowed_depth_ - object_.signedDistance(q))) {
       Vec3 n;
-      object_.signedDistance(s.p_ee_W, &n);
+      object_.signedDistance(q, &n);
       g->ee_W -= d * n;
+      g->t += d * n.dot(v);
     }
   }
   void measure(const SampleState& s, const UsableCriteria&, double* values) const override {
-    values[0] = std::min(values[0], object_.signedDistance(s.p_ee_W) + allowed_depth_);
+    const Vec3 q = s.p_ee_W - objectDisplacement(scene_, s);
+    values[0] = std::min(values[0], object_.signedDistance(q) + allowed_depth_);
   }
 
  private:
   scene::Primitive object_;
+  scene::Scene scene_;  // the object's motion
   double allowed_depth_, lambda_;
 };
 
@@ -264,10 +291,10 @@ SampledTerms collisionTerms(const TermContext& c) {
   // its resting (target) pose not pierced.
   if (scene.hasObject()) {
     terms.push_back(std::make_shared<CarriedClearance>(
-        scene.tables, scene::carriedBottom(scene), scene.graspPoint(), c.settings.liftoff_margin_m,
+        scene.tables, scene::carriedBottom(scene), scene, c.settings.liftoff_margin_m,
         c.settings.liftoff_distance_m, w.ee_penetration));
     terms.push_back(std::make_shared<ObjectPenetration>(
-        scene.objectPrimitive(), scene.grasp.depth_m + c.settings.object_tolerance_m,
+        scene, scene.grasp.depth_m + c.settings.object_tolerance_m,
         w.ee_penetration));
   }
   terms.push_back(std::make_shared<GroundClearance>(

@@ -122,7 +122,7 @@ std::string Pipeline::conditionProblem(const scene::Condition& c) const {
 }
 
 scene::Condition Pipeline::condition(const Vec3& start_W, const Vec3& end_W) const {
-  return {scene().worldToLocal(start_W), scene().worldToLocal(end_W)};
+  return scene::Condition::of(scene().worldToLocal(start_W), scene().worldToLocal(end_W));
 }
 
 scene::ConditionSampler Pipeline::conditionSampler() const {

@@ -23,6 +23,19 @@ Vec3 Scene::graspPoint() const {
          Vec3(0.0, 0.0, 0.5 * object.size_m.z() - grasp.depth_m + drop);
 }
 
+Vec3 Scene::objectVelocity(const Condition& c) const {
+  if (task != TaskKind::kMoving || c.task.size() != 2) return Vec3::Zero();
+  return Vec3(c.task[0], c.task[1], 0.0);
+}
+
+Vec3 Scene::graspPointAt(const Condition& c, double t_s) const {
+  return graspPoint() + c.object_shift_m + t_s * objectVelocity(c);
+}
+
+double Scene::supportAbove(double table_top_z) const {
+  return table_top_z + (task == TaskKind::kMoving ? motion.cart_size_m.z() : 0.0);
+}
+
 Vec3 Scene::keyPoint() const {
   switch (task) {
     case TaskKind::kGate:
@@ -31,6 +44,7 @@ Vec3 Scene::keyPoint() const {
       return basket.center_W_m;
     case TaskKind::kGrasp:
     case TaskKind::kPlace:
+    case TaskKind::kMoving:
       break;
   }
   return graspPoint();
@@ -56,6 +70,7 @@ std::pair<Vec3, double> Scene::taskBoxesBound() const {
     }
     case TaskKind::kGrasp:
     case TaskKind::kPlace:
+    case TaskKind::kMoving:
       break;
   }
   return {keyPoint(), 0.0};
@@ -73,6 +88,7 @@ std::vector<OrientedBox> Scene::taskBoxes(const Condition& c) const {
     }
     case TaskKind::kGrasp:
     case TaskKind::kPlace:  // the collection box's walls are the scene's tables
+    case TaskKind::kMoving:
       break;
   }
   return {};
@@ -105,6 +121,12 @@ std::string Scene::taskConditionProblem(const Condition& c, double clearance_m) 
             "the gate {} {:.4g} rad ({:.4g} deg) is outside the scene's [{}, {}] deg", a.name,
             a.rad, deg, a.min_deg, a.max_deg);
     }
+  } else if (task == TaskKind::kMoving) {
+    constexpr double kSlackM_S = 1e-9;
+    const double speed = std::hypot(c.task[0], c.task[1]);
+    if (speed > motion.speed_max_m_s + kSlackM_S)
+      return fmt::format("the object's speed {:.4g} m/s is beyond the scene's {} m/s", speed,
+                         motion.speed_max_m_s);
   } else if (task == TaskKind::kThrow) {
     constexpr double kSlackM = 1e-9;
     for (int k = 0; k < 2; ++k)
@@ -167,6 +189,12 @@ void Scene::validate() const {
               "the basket is below the ground");
   }
   if (task == TaskKind::kPlace) PlaceSpec::schema().check(root.nested("place"), place);
+  if (task == TaskKind::kMoving) {
+    const FieldCheck m = root.nested("motion");
+    MotionSpec::schema().check(m, motion);
+    m.require((motion.cart_size_m.head<2>().array() < object.size_m.head<2>().array()).all(),
+              "cart_size_m", "the cart must fit under the object (inside its footprint)");
+  }
   if (!hasObject()) return;
   ObjectSpec::schema().check(root.nested("object"), object);
   GraspSpec::schema().check(root.nested("grasp"), grasp);
@@ -193,13 +221,14 @@ void Scene::validate() const {
     const bool over = ((object.center_W_m - t.center_W_m).head<2>().cwiseAbs().array() <=
                        t.half_extents_m.head<2>().array())
                           .all();
-    if (over && std::abs(bottom - t.topZ()) <= kRestToleranceM) supported = true;
+    if (over && std::abs(bottom - supportAbove(t.topZ())) <= kRestToleranceM) supported = true;
   }
   root.require(supported, "object",
-               fmt::format("the object does not rest on the ground or a table top (its bottom "
+               fmt::format("the object does not rest on the ground or a table top{} (its bottom "
                            "face is at z = {:.3f} m; a table under its centre or the ground must "
                            "be there, within {:.0f} mm)",
-                           bottom, 1e3 * kRestToleranceM));
+                           task == TaskKind::kMoving ? " raised by the cart" : "", bottom,
+                           1e3 * kRestToleranceM));
 }
 
 namespace {
@@ -287,6 +316,10 @@ Scene loadScene(const std::string& path) {
     YamlReader place = reader.child("place");
     PlaceSpec::schema().read(place, s.place);
   }
+  if (s.task == TaskKind::kMoving) {
+    YamlReader motion = reader.child("motion");
+    MotionSpec::schema().read(motion, s.motion);
+  }
   YamlReader c = reader.child("conditions");
   ConditionRanges::schema().read(c, s.conditions);
   reader.finish();
@@ -304,9 +337,17 @@ VecX Condition::vector() const {
   return c;
 }
 
+Condition Condition::of(const Vec3& start, const Vec3& end, VecX task) {
+  Condition out;
+  out.start_local_m = start;
+  out.end_local_m = end;
+  out.task = std::move(task);
+  return out;
+}
+
 Condition Condition::fromVector(const VecX& c) {
   TALON_DEMAND(c.size() >= 6, "Condition::fromVector: fewer than 6 entries");
-  return {c.head<3>(), c.segment<3>(3), c.tail(c.size() - 6)};
+  return of(c.head<3>(), c.segment<3>(3), c.tail(c.size() - 6));
 }
 
 Condition drawCondition(const ConditionRanges& r, Rng& rng) {
@@ -406,6 +447,11 @@ Condition drawCondition(const Scene& scene, Rng& rng) {
     const double m = scene.basket.offset_max_m;
     c.task = VecX(2);
     c.task << rng.uniform(-m, m), rng.uniform(-m, m);
+  } else if (scene.task == TaskKind::kMoving) {
+    const double speed = rng.uniform(0.0, scene.motion.speed_max_m_s);
+    const double heading = deg2rad(rng.uniform(-180.0, 180.0));
+    c.task = VecX(2);
+    c.task << speed * std::cos(heading), speed * std::sin(heading);
   }
   return c;
 }

@@ -7,6 +7,12 @@ namespace talon::scene {
 TALON_DEFINE_SCHEMA(GateSpec, TALON_GATE_FIELDS)
 TALON_DEFINE_SCHEMA(BasketSpec, TALON_BASKET_FIELDS)
 TALON_DEFINE_SCHEMA(PlaceSpec, TALON_PLACE_FIELDS)
+namespace {
+void checkMotion(const FieldCheck& c, const MotionSpec& m) {
+  c.less("change_after_min_s", m.change_after_min_s, "change_after_max_s", m.change_after_max_s);
+}
+}  // namespace
+TALON_DEFINE_SCHEMA_WITH_RELATIONS(MotionSpec, TALON_MOTION_FIELDS, checkMotion)
 
 std::vector<std::string> taskConditionNames(TaskKind task) {
   switch (task) {
@@ -18,6 +24,8 @@ std::vector<std::string> taskConditionNames(TaskKind task) {
       return {"basket.x_m", "basket.y_m"};
     case TaskKind::kPlace:
       return {};
+    case TaskKind::kMoving:
+      return {"object.vx_m_s", "object.vy_m_s"};
   }
   return {};
 }
@@ -25,6 +33,7 @@ std::vector<std::string> taskConditionNames(TaskKind task) {
 std::array<const char*, kTaskEvents> taskEventNames(TaskKind task) {
   switch (task) {
     case TaskKind::kGrasp:
+    case TaskKind::kMoving:
       return {"contact", "lift", "complete"};
     case TaskKind::kGate:
       return {"crossed", "clear", "complete"};
@@ -39,6 +48,7 @@ std::array<const char*, kTaskEvents> taskEventNames(TaskKind task) {
 const char* keyTimeName(TaskKind task) {
   switch (task) {
     case TaskKind::kGrasp:
+    case TaskKind::kMoving:
       return "grasp";
     case TaskKind::kGate:
       return "crossing";

@@ -98,7 +98,7 @@ TrajectoryReport straightCrossing(double roll_deg, double lift_m) {
   const ProblemModel model(robot, scene, loadOptimizerSettings(defaultOptimizerPath()));
   const traj::ZLayout layout = model.layout();
   const double up = -robot::foldedProfileMidZ(robot) + lift_m;
-  scene::Condition c{Vec3(-2.0, 0.0, up), Vec3(2.0, 0.0, up), VecX(2)};
+  scene::Condition c = scene::Condition::of(Vec3(-2.0, 0.0, up), Vec3(2.0, 0.0, up), VecX(2));
   c.task << deg2rad(roll_deg), 0.0;
   // Waypoints evenly along x; the grasp waypoint g at the crossing (x = 0).
   VecX z(layout.size());

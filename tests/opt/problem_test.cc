@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 #include "finite_difference.h"
 #include "talon/core/paths.h"
@@ -157,7 +158,8 @@ INSTANTIATE_TEST_SUITE_P(Terms, ProblemGradient, ::testing::Range(0, kNumPrescri
 // near the heuristic (seed @p seed; platform waypoints moved by 0.1 m, durations by 30 %
 // log-normal). Returns in how many trials the term @p watched was active.
 int checkTotalGradient(const scene::Scene& scene, const OptimizerSettings& settings, int trials,
-                       std::uint64_t seed, Term watched = Term::kEePenetration) {
+                       std::uint64_t seed, Term watched = Term::kEePenetration,
+                       const std::function<void(scene::Condition&, Rng&)>& edit = {}) {
   const robot::RobotParams robot;
   const ProblemModel problem(robot, scene, settings);
   Workspace ws(problem);
@@ -166,9 +168,10 @@ int checkTotalGradient(const scene::Scene& scene, const OptimizerSettings& setti
   Rng rng(seed);
   int watched_active = 0;
   for (int trial = 0; trial < trials; ++trial) {
-    const scene::Condition c = sampledCondition(scene, 9, trial);
+    scene::Condition c = sampledCondition(scene, 9, trial);
     const Endpoints ends = problem.endpoints(c);
-    const init::HeuristicResult h = heuristic.initialize(ends.start_W, ends.end_W);
+    const init::HeuristicResult h = heuristic.initialize(ends.start_W, ends.end_W, c.task);
+    if (edit) edit(c, rng);
     EXPECT_TRUE(h.ok) << h.message;
     if (!h.ok) continue;
     VecX z = h.z;
@@ -218,6 +221,53 @@ TEST(Problem, PlaceCarriesTheObjectUntilTheReleaseAndItsGradientIsExact) {
       << "no effector clearance (carried box, pads) was ever active";
 }
 
+// The moving task: the grasp point and velocity follow the object (its shift and velocity at
+// t_g, a function of the durations), the object's keep-out and the carried box's ramp move with
+// it (functions of each sample's time), and a replan starts in motion (the end effector off
+// home, velocity and acceleration at the start). The objective's gradient stays exact.
+TEST(Problem, AMovingTargetAndAStartInMotionKeepTheGradientExact) {
+  const scene::Scene moving = scene::loadScene(dataPath("config/scenes/moving.yaml"));
+  ASSERT_EQ(moving.task, scene::TaskKind::kMoving);
+  const OptimizerSettings settings = loadOptimizerSettings(dataPath("config/moving/optimizer.yaml"));
+  const auto inMotion = [](scene::Condition& c, Rng& rng) {
+    ASSERT_EQ(c.task.size(), 2);
+    scene::Condition::Motion m;
+    m.p_D = robot::RobotParams().delta.home_D_m + Vec3(0.01, -0.02, -0.03);
+    for (int k = 0; k < 6; ++k) {
+      m.v[k] = 0.5 * rng.normal();
+      m.a[k] = rng.normal();
+    }
+    c.start_motion = m;
+    c.object_shift_m = Vec3(0.05 * rng.normal(), 0.05 * rng.normal(), 0.0);
+  };
+  EXPECT_GE(checkTotalGradient(moving, settings, 10, 79, Term::kEePenetration, inMotion), 1)
+      << "no effector clearance (object keep-out, carried box, pads) was ever active";
+  // The grasp position's target is where the object is at t_g.
+  const robot::RobotParams robot;
+  const ProblemModel problem(robot, moving, settings);
+  scene::Condition c = sampledCondition(moving, 9, 0);
+  c.task << 0.3, -0.2;
+  c.object_shift_m = Vec3(0.02, 0.01, 0.0);
+  const init::HeuristicInitializer heuristic(robot, moving, init::HeuristicSettings{},
+                                             settings.layout());
+  const Endpoints ends = problem.endpoints(c);
+  const init::HeuristicResult h = heuristic.initialize(ends.start_W, ends.end_W, c.task);
+  ASSERT_TRUE(h.ok) << h.message;
+  traj::MincoS3 minco;
+  problem.buildTrajectory(c, h.z, &minco);
+  const GraspState g = problem.graspState(minco, c);
+  const double t_g = problem.graspTime(h.z);
+  const Vec3 target = moving.graspPoint() + c.object_shift_m + t_g * Vec3(0.3, -0.2, 0.0);
+  for (const auto& term : problem.graspTerms()) {
+    if (term->category() == Term::kGraspPosition) {
+      EXPECT_NEAR(term->measure(g), (g.ee.p_W - target).norm(), 1e-12);
+    } else if (term->category() == Term::kGraspVelocity) {
+      EXPECT_NEAR(term->measure(g),
+                  (g.ee.v_W - moving.grasp.v_des_W_m_s - Vec3(0.3, -0.2, 0.0)).norm(), 1e-12);
+    }
+  }
+}
+
 TEST(Problem, UnconstrainedCaseIsTheClosedFormMinimumJerk) {
   // J^(0) with no penalties: energy + rho T of a rest-to-rest flight. The optimum is the single
   // minimum-jerk quintic with T* = (3600 d^2 / rho)^(1/6) and J* = 1.2 rho T*, whatever the
@@ -237,7 +287,7 @@ TEST(Problem, UnconstrainedCaseIsTheClosedFormMinimumJerk) {
   const ProblemModel problem(robot, empty, s);
   Workspace ws(problem);
   const Vec3 start(0.0, 0.0, 1.5), end(3.0, 1.0, 2.0);
-  const scene::Condition c{empty.worldToLocal(start), empty.worldToLocal(end)};
+  const scene::Condition c = scene::Condition::of(empty.worldToLocal(start), empty.worldToLocal(end));
   const double d = (end - start).norm();
   const double t_star = std::pow(3600.0 * d * d / s.time_weight, 1.0 / 6.0);
   const double j_star = 1.2 * s.time_weight * t_star;
@@ -275,7 +325,7 @@ TEST(Problem, NonFiniteInputIsAStatusNotACrash) {
   const ProblemModel problem(robot, scene::Scene::defaultScene(),
                              loadOptimizerSettings(defaultOptimizerPath()));
   Workspace ws(problem);
-  const scene::Condition c{Vec3(-1.5, 0.0, 0.5), Vec3(1.5, 0.0, 0.5)};
+  const scene::Condition c = scene::Condition::of(Vec3(-1.5, 0.0, 0.5), Vec3(1.5, 0.0, 0.5));
   VecX z = VecX::Ones(36);
   z[4] = NAN;
   EXPECT_EQ(optimize(problem, c, z, ws).status, SolveStatus::kInvalidInput);

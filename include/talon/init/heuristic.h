@@ -77,7 +77,8 @@ class HeuristicInitializer {
   /// The same for a task whose condition has @p task_entries after the start and end (the
   /// gate's roll and pitch). The grasp: the path passes the platform's grasp position with the
   /// arm extended; the gate: it runs straight through the crossing point along the gate's
-  /// normal (gate_approach_m before and after it), the arm at home.
+  /// normal (gate_approach_m before and after it), the arm at home; the moving object: the
+  /// grasp's passage where the object will be at the allocated grasp time.
   HeuristicResult initialize(const Vec3& start_W, const Vec3& end_W,
                              const VecX& task_entries) const;
 
@@ -90,6 +91,11 @@ class HeuristicInitializer {
   bool platformBlocked(const Vec3& p_W) const;
 
  private:
+  /// Substitutions of the grasp time into a moving object's grasp point.
+  static constexpr int kMovingSubstitutions = 3;
+  /// initialize() with the grasp passage moved by @p grasp_shift [m].
+  HeuristicResult build(const Vec3& start_W, const Vec3& end_W, const VecX& task_entries,
+                        const Vec3& grasp_shift) const;
   bool search(const Vec3& from, const Vec3& to, const Vec3& lower, std::vector<Vec3>* path,
               std::string* message) const;
   bool segmentFree(const Vec3& a, const Vec3& b) const;

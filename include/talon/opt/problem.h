@@ -76,7 +76,6 @@ class Workspace {
  private:
   friend class ProblemModel;
   traj::MincoS3 minco_;
-  Endpoints prepared_;
   bool ready_ = false;
   Mat6X waypoints_;
   VecX durations_;
@@ -156,6 +155,9 @@ class ProblemModel {
   const GraspTerms& graspTerms() const { return grasp_; }
 
  private:
+  /// The MINCO boundary of @p condition: the start at rest with the end effector at home, or in
+  /// the condition's start motion; the end at rest with the end effector at home.
+  void boundary(const scene::Condition& condition, Mat63* head, Mat63* tail) const;
   /// Resets @p ws's MINCO boundary for @p condition when it is not prepared for it.
   void prepare(const scene::Condition& condition, Workspace& ws) const;
 

@@ -102,7 +102,7 @@ struct CheckSpec {
 /// The whole-body state at one sample time, with what several terms share computed once.
 struct SampleState {
   const scene::Condition* condition = nullptr;  ///< the plan's condition (the task's entries)
-  double t_s = 0.0;                             ///< trajectory time [s]
+  double t_s = 0.0;                             ///< trajectory time (from the start) [s]
   bool carrying = false;  ///< the gripper holds the object (grasp: after t_g; place: before)
   Vec3 p_b = Vec3::Zero(), v_b = Vec3::Zero();  ///< platform position [m] and velocity [m/s]
   Vec3 a_b = Vec3::Zero(), j_b = Vec3::Zero();  ///< acceleration [m/s^2] and jerk [m/s^3]
@@ -123,6 +123,7 @@ struct SampleGradient {
   Vec3 mid_W = Vec3::Zero();  ///< d / d p_mid_W
   Vec3 ee_W = Vec3::Zero();   ///< d / d p_ee_W
   robot::FlatGradient flat;   ///< d / d flatness outputs
+  double t = 0.0;             ///< d / d trajectory time (a moving object's terms)
   bool active = false;        ///< a direct part was added
   bool flat_active = false;   ///< flat was added to
 };
@@ -179,6 +180,7 @@ struct GraspGradient {
   Vec3 v_e_W = Vec3::Zero();  ///< d / d world end-effector velocity at t_g
   Vec3 a_b = Vec3::Zero();    ///< d / d platform acceleration, direct part
   Vec3 p_b = Vec3::Zero();    ///< d / d platform position, direct part
+  double t_g = 0.0;           ///< d / d grasp time, direct part (a moving target)
 };
 
 /// A requirement at the grasp time. Immutable and thread-safe.

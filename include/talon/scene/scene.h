@@ -5,6 +5,7 @@
 /// the approach is the world +x axis).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -113,6 +114,7 @@ struct Scene {
   GateSpec gate;                      ///< the gate (task gate only)
   BasketSpec basket;                  ///< the basket and the ball (task throw only)
   PlaceSpec place;                    ///< the release and its judgement (task place only)
+  MotionSpec motion;                  ///< the cart and its motion (task moving only)
   std::string source = "<defaults>";  ///< file it was loaded from
 
   /// The default grasp scene: a 0.6 x 0.6 x 0.75 m table at the origin and the 6 x 6 x 8 cm box.
@@ -128,7 +130,17 @@ struct Scene {
   /// (place).
   Vec3 keyPoint() const;
   /// True when the scene has a free object (the grasp's on its table, the place's carried).
-  bool hasObject() const { return task == TaskKind::kGrasp || task == TaskKind::kPlace; }
+  bool hasObject() const { return picksUp(task) || task == TaskKind::kPlace; }
+  /// The object's velocity of condition @p c (task moving: its entries, horizontal; zero for
+  /// the others) [m/s].
+  Vec3 objectVelocity(const Condition& c) const;
+  /// Where the desired grasp point is at trajectory time @p t_s for condition @p c: graspPoint()
+  /// moved by the condition's object shift and, for the moving task, by the object's velocity
+  /// times @p t_s (the constant-velocity prediction the planner plans to) [m].
+  Vec3 graspPointAt(const Condition& c, double t_s) const;
+  /// The height the object's bottom rests at when it stands on a table top: that top, raised by
+  /// the cart for the moving task [m].
+  double supportAbove(double table_top_z) const;
   /// True when the gripper holds the object before t_g (place) rather than after (grasp).
   bool carriedBeforeKeyTime() const { return task == TaskKind::kPlace; }
   /// Number of entries of a condition vector, 6 + the task's entries.
@@ -188,15 +200,30 @@ std::string defaultScenePath();
 /// A task condition: start and end platform positions in the local frame [m], followed by the
 /// task's own entries (scene::taskConditionNames; none for the grasp, the gate's roll and pitch).
 struct Condition {
+  /// Where a plan starts when it is not at rest: a replan from a reference in flight (issue 25).
+  /// The end effector's position in F_D and the velocity and acceleration of [p_b; ^D p_e].
+  struct Motion {
+    Vec3 p_D = Vec3::Zero();  ///< end effector in F_D [m]
+    Vec6 v = Vec6::Zero();    ///< [m/s]
+    Vec6 a = Vec6::Zero();    ///< [m/s^2]
+  };
   Vec3 start_local_m = Vec3::Zero();  ///< start platform position (local) [m]
   Vec3 end_local_m = Vec3::Zero();    ///< end platform position (local) [m]
   VecX task = VecX();                 ///< the task's entries (empty for the grasp)
+  /// Not part of the vector c (the prior's input); a replan's own:
+  /// the start's motion (none: at rest with the end effector at home, every other plan);
+  std::optional<Motion> start_motion;
+  /// and where the object is at trajectory time 0 relative to the scene's object pose [m] (a
+  /// replan of a moving object: the local frame stays the scene's).
+  Vec3 object_shift_m = Vec3::Zero();
   /// As the vector c = [start; end; task] (the prior's input).
   VecX vector() const;
   /// Number of entries of vector().
   int size() const { return 6 + static_cast<int>(task.size()); }
   /// From the vector c (at least 6 entries; the rest are the task's).
   static Condition fromVector(const VecX& c);
+  /// The condition of @p start and @p end (local) and the task's entries @p task, at rest.
+  static Condition of(const Vec3& start, const Vec3& end, VecX task = VecX());
 };
 
 /// Draws one condition of @p ranges from @p rng (no collision check); the task's entries of

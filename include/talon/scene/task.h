@@ -14,7 +14,10 @@
 ///    the ground whose position comes from the condition (the paper's Throw, Discussion);
 ///  - place: carry the object in the gripper and release it at t_g just above its target pose
 ///    (on a table, or inside the collection box), the legs of a mission that are not grasps
-///    (the paper's real-world validation).
+///    (the paper's real-world validation);
+///  - moving: grasp the object at t_g while a cart carries it across a long table at the
+///    velocity the condition gives (beyond the paper: issue 25); the grasp point is the object's
+///    predicted at t_g and the grasp velocity is the object's plus the scene's relative one.
 #pragma once
 
 #include <array>
@@ -33,7 +36,12 @@ enum class TaskKind {
   kGate,   ///< cross the gate at t_g
   kThrow,  ///< release the ball at t_g into the basket
   kPlace,  ///< release the carried object at t_g onto its target
+  kMoving, ///< grasp the object off its moving cart at t_g
 };
+
+/// True for the tasks that pick the object up at t_g (grasp, moving): the same gripper, events
+/// and judgement.
+inline bool picksUp(TaskKind task) { return task == TaskKind::kGrasp || task == TaskKind::kMoving; }
 
 /// The names of the task's condition entries after [start; end] ("gate.roll_rad", ...).
 std::vector<std::string> taskConditionNames(TaskKind task);
@@ -50,6 +58,7 @@ inline constexpr int kTaskEvents = 3;
 ///    robot again), entry (released, and the ball was wholly inside the basket), retention
 ///    (entered, and still inside BasketSpec::retention_after_s after the release, the flight
 ///    ended with nothing else touched, no crash or divergence);
+///  - moving: the grasp's;
 ///  - place: release (as the throw's, for the object), placed (released, and at the end of the
 ///    flight, at least PlaceSpec::settle_s after the release, at rest, upright and within
 ///    PlaceSpec::tolerance_m of its target),
@@ -129,6 +138,42 @@ struct PlaceSpec {
   static const Schema<PlaceSpec>& schema();
 };
 
+/// The moving task's cart and its motion. The object rests on a cart (a plate smaller than its
+/// footprint, so the fingers cannot reach it) that slides on the table top, driven by a velocity
+/// servo; the condition's entries are the object's horizontal velocity at trajectory time 0
+/// (object.vx_m_s, object.vy_m_s: a speed uniform in [0, speed_max_m_s] at a heading uniform in
+/// [-180, 180) deg), at which moment the object is at the scene's object pose. A flight may add
+/// one unknown change during the approach (MotionChange): at a time uniform in
+/// [change_after_min_s, change_after_max_s] the cart's speed is scaled by 1 + u (|u| <= change_
+/// speed_fraction) and its heading turned by up to +- change_heading_deg, reached at
+/// cart_accel_max_m_s2. The robot observes the object's position at observation_rate_hz with the
+/// perception profile's fixed error plus a per-sample noise uniform within +- observation_noise_m.
+#define TALON_MOTION_FIELDS(X)                                                                   \
+  X(double, speed_max_m_s, 0.5, "m/s", Range::nonNegative(),                                     \
+    "the condition's object speed lies in [0, this]")                                            \
+  X(double, change_speed_fraction, 0.3, "", Range::closed(0.0, 1.0),                             \
+    "a change scales the speed by 1 + u, |u| <= this")                                           \
+  X(double, change_heading_deg, 20.0, "deg", Range::closed(0.0, 180.0),                          \
+    "and turns the heading by up to +- this")                                                    \
+  X(double, change_after_min_s, 0.3, "s", Range::nonNegative(),                                  \
+    "a change happens this long after the trajectory starts, at the earliest")                   \
+  X(double, change_after_max_s, 1.2, "s", Range::nonNegative(), "at the latest")                 \
+  X(Vec3, cart_size_m, (Vec3(0.04, 0.04, 0.02)), "m", Range::positive(),                         \
+    "the cart's full size (inside the object's footprint; the object rests on its top)")         \
+  X(double, cart_mass_kg, 1.0, "kg", Range::positive(), "the cart's mass")                       \
+  X(double, cart_accel_max_m_s2, 2.0, "m/s^2", Range::positive(),                                \
+    "the cart's speed changes at most this fast (friction carries the box up to mu g)")         \
+  X(double, observation_rate_hz, 100.0, "Hz", Range::closed(1.0, 1000.0),                        \
+    "the robot observes the object's position this often")                                       \
+  X(double, observation_noise_m, 0.001, "m", Range::nonNegative(),                               \
+    "per-sample position noise, uniform within +- this (on top of the profile's fixed error)")   \
+  X(double, estimate_window_s, 0.2, "s", Range::positive(),                                      \
+    "the object's velocity is the least-squares slope of the observations of this window")
+struct MotionSpec {
+  TALON_DECLARE_FIELDS(TALON_MOTION_FIELDS)
+  static const Schema<MotionSpec>& schema();
+};
+
 /// A box of half sizes @p half_m in its frame (centre @p center_W_m, axes the columns of
 /// @p R_W): the gate's bars.
 struct OrientedBox {
@@ -191,5 +236,5 @@ GatePose gatePose(const GateSpec& spec, double roll_rad, double pitch_rad);
 
 template <>
 struct talon::EnumNames<talon::scene::TaskKind> {
-  static constexpr const char* names[] = {"grasp", "gate", "throw", "place"};
+  static constexpr const char* names[] = {"grasp", "gate", "throw", "place", "moving"};
 };
