@@ -117,13 +117,15 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
     x += primitiveGeom(scene.obstacles[i], fmt::format("obstacle{}", i), "0.5 0.55 0.6 1");
 
   // The object (a mission's objects: one free box each, body, joint and geom named alike).
+  // The moving task's object also touches its cart (contype 4).
+  const int object_affinity = scene.task == scene::TaskKind::kMoving ? 7 : 3;
   const auto box = [&](const std::string& name, const scene::ObjectSpec& o, const char* rgba) {
     x += fmt::format("    <body name=\"{0}\" pos=\"{1}\">\n      <freejoint name=\"{0}\"/>\n", name,
                      v3(o.center_W_m));
     x += fmt::format(
         "      <geom name=\"{}\" type=\"box\" size=\"{}\" mass=\"{:.9g}\" friction=\"{:.9g} "
-        "0.005 0.0001\" conaffinity=\"3\" rgba=\"{}\"/>\n    </body>\n",
-        name, v3(0.5 * o.size_m), o.mass_kg, o.friction, rgba);
+        "0.005 0.0001\" conaffinity=\"{}\" rgba=\"{}\"/>\n    </body>\n",
+        name, v3(0.5 * o.size_m), o.mass_kg, o.friction, object_affinity, rgba);
   };
   if (!objects.empty()) {
     const char* colours[] = {"0.85 0.2 0.2 1", "0.2 0.45 0.85 1", "0.2 0.7 0.3 1",
@@ -132,6 +134,32 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
       box(kMissionObjectPrefix + objects[i].name, objects[i].spec, colours[i % 6]);
   } else if (scene.hasObject()) {
     box("object", scene.object, "0.85 0.2 0.2 1");
+  }
+  // The moving task's cart: a plate under the object on two slides along the table top, driven
+  // by velocity servos. It touches the object (which it carries by friction) and the robot
+  // (contype 4, conaffinity 2), not the table it glides over (no z freedom: the slides hold
+  // its height); its slides end at the edges of the table under it (the cart stops there).
+  if (scene.task == scene::TaskKind::kMoving) {
+    const scene::MotionSpec& mo = scene.motion;
+    const Vec3 half = 0.5 * mo.cart_size_m;
+    const Vec3 c = scene.object.center_W_m - Vec3(0.0, 0.0, 0.5 * scene.object.size_m.z() + half.z());
+    Vec2 lo = Vec2::Zero(), hi = Vec2::Zero();
+    for (const scene::Primitive& t : scene.tables)
+      if (((c - t.center_W_m).head<2>().cwiseAbs().array() <= t.half_extents_m.head<2>().array())
+              .all()) {
+        lo = (t.center_W_m - t.half_extents_m - c).head<2>() + half.head<2>();
+        hi = (t.center_W_m + t.half_extents_m - c).head<2>() - half.head<2>();
+      }
+    x += fmt::format("    <body name=\"cart\" pos=\"{}\">\n", v3(c));
+    x += fmt::format(
+        "      <joint name=\"cart_x\" type=\"slide\" axis=\"1 0 0\" limited=\"true\" "
+        "range=\"{:.9g} {:.9g}\"/>\n      <joint name=\"cart_y\" type=\"slide\" axis=\"0 1 0\" "
+        "limited=\"true\" range=\"{:.9g} {:.9g}\"/>\n",
+        lo.x(), hi.x(), lo.y(), hi.y());
+    x += fmt::format(
+        "      <geom name=\"cart\" type=\"box\" size=\"{}\" mass=\"{:.9g}\" contype=\"4\" "
+        "conaffinity=\"2\" friction=\"1 0.005 0.0001\" rgba=\"0.35 0.35 0.4 1\"/>\n    </body>\n",
+        v3(half), mo.cart_mass_kg);
   }
   // The gate: a mocap body at the gate's centre whose attitude each rollout sets from its
   // condition; its bars are the planner's (scene::gatePose), here in the gate's frame. Their
@@ -299,6 +327,10 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
         "-1000 -10\" "
         "forcelimited=\"true\" forcerange=\"{:.9g} {:.9g}\"/>\n",
         name, name, -settings.gripperForceN(), settings.gripperForceN());
+  if (scene.task == scene::TaskKind::kMoving)
+    for (const char* axis : {"x", "y"})
+      x += fmt::format("    <velocity name=\"cart_{0}\" joint=\"cart_{0}\" kv=\"{1:.9g}\"/>\n", axis,
+                       kCartServoGain * scene.motion.cart_mass_kg);
   x += "  </actuator>\n</mujoco>\n";
   return x;
 }

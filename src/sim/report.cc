@@ -27,18 +27,18 @@ nlohmann::ordered_json outcomeJson(const Outcome& o, const std::string& trajecto
     j[names[e]] = o.events[e];
   j["failure"] = failureName(o.failure);
   j["detail"] = o.detail;
-  if (o.task == scene::TaskKind::kGrasp)
+  if (scene::picksUp(o.task))
     j["scene"] = {{"perception", enumName(o.scene.perception)},
                   {"object_mass_kg", o.scene.object_mass_kg},
                   {"friction", o.scene.friction},
                   {"offset_m", {o.scene.offset_m.x(), o.scene.offset_m.y()}}};
-  const char* event_time = o.task == scene::TaskKind::kGrasp  ? "touch_time_s"
+  const char* event_time = scene::picksUp(o.task)            ? "touch_time_s"
                            : o.task == scene::TaskKind::kGate ? "crossing_time_s"
                                                               : "separation_time_s";
   j["metrics"] = {{event_time, o.touch_time_s},         {"tracking_rms_m", o.tracking_rms_m},
                   {"tracking_max_m", o.tracking_max_m}, {"ee_tracking_max_m", o.ee_tracking_max_m},
                   {"peak_thrust_n", o.peak_thrust_n},   {"simulated_s", o.simulated_s}};
-  if (o.task == scene::TaskKind::kGrasp) {
+  if (scene::picksUp(o.task)) {
     j["metrics"]["ee_offset_at_touch_m"] = o.ee_offset_at_touch_m;
     j["metrics"]["object_lift_max_m"] = o.object_lift_max_m;
   } else if (o.task == scene::TaskKind::kGate) {
@@ -125,7 +125,7 @@ bool failureOfTask(scene::TaskKind task, Failure failure) {
     case Failure::kNotLifted:
     case Failure::kDropped:
     case Failure::kPressedIntoTable:
-      return task == scene::TaskKind::kGrasp;
+      return scene::picksUp(task);
     case Failure::kMissedGate:
     case Failure::kHitGate:
       return task == scene::TaskKind::kGate;
@@ -155,7 +155,7 @@ std::string outcomeContradiction(scene::TaskKind task,
     return fmt::format("failure {} in the {} task", failureName(failure), enumName(task));
   if (failure == Failure::kNotFlown && events[0])
     return fmt::format("failure not_flown with {}", names[0]);
-  if (task == scene::TaskKind::kGrasp) {
+  if (scene::picksUp(task)) {
     const bool contact = events[kContactEvent], lift = events[kLiftEvent];
     if (failure == Failure::kDropped && !lift) return "failure dropped without lift";
     if (failure == Failure::kNotLifted && (!contact || lift))

@@ -39,6 +39,26 @@ SceneSample SceneSample::draw(const SimSettings& s, std::uint64_t seed) {
   return out;
 }
 
+MotionChange MotionChange::draw(const scene::MotionSpec& spec, std::uint64_t seed) {
+  Rng rng = Rng::forStream(seed, 0xC4A7);
+  MotionChange c;
+  c.at_s = rng.uniform(spec.change_after_min_s, spec.change_after_max_s);
+  c.speed_factor = 1.0 + rng.uniform(-spec.change_speed_fraction, spec.change_speed_fraction);
+  c.turn_rad = deg2rad(rng.uniform(-spec.change_heading_deg, spec.change_heading_deg));
+  return c;
+}
+
+Vec3 cartVelocity(const scene::MotionSpec& spec, const Vec3& v0_W,
+                  const std::optional<MotionChange>& change, double t_s) {
+  if (!change || t_s <= change->at_s) return v0_W;
+  const Vec3 v1 = change->speed_factor *
+                  (Eigen::AngleAxisd(change->turn_rad, Vec3::UnitZ()) * v0_W);
+  const double gap = (v1 - v0_W).norm();
+  if (gap < 1e-12) return v1;
+  const double f = std::min(1.0, (t_s - change->at_s) * spec.cart_accel_max_m_s2 / gap);
+  return v0_W + f * (v1 - v0_W);
+}
+
 namespace {
 constexpr double kBuildHeight = 2.0;  // the model is compiled with the platform here, then moved
 
@@ -61,7 +81,7 @@ Mat3 quatToRotation(const double* q) {
 }  // namespace
 
 bool ModelIds::isScenery(int body) const {
-  return body == 0 || body == task_body ||
+  return body == 0 || body == task_body || (cart_body >= 0 && body == cart_body) ||
          std::find(scenery_bodies.begin(), scenery_bodies.end(), body) != scenery_bodies.end();
 }
 
@@ -85,6 +105,16 @@ ModelIds ModelIds::resolve(const mjModel* m, const std::string& object) {
       ids.task_mocap = m->body_mocapid[ids.task_body];
       TALON_DEMAND(ids.task_mocap >= 0, std::string("MJCF's ") + posed + " is not a mocap body");
     }
+  if (mj_name2id(m, mjOBJ_BODY, "cart") >= 0) {
+    ids.cart_body = id(m, mjOBJ_BODY, "cart");
+    const char* axes[2] = {"cart_x", "cart_y"};
+    for (int k = 0; k < 2; ++k) {
+      const int j = id(m, mjOBJ_JOINT, axes[k]);
+      ids.cart_q[k] = m->jnt_qposadr[j];
+      ids.cart_v[k] = m->jnt_dofadr[j];
+      ids.cart_act[k] = id(m, mjOBJ_ACTUATOR, axes[k]);
+    }
+  }
   ids.platform_body = id(m, mjOBJ_BODY, "platform");
   ids.plate_body = id(m, mjOBJ_BODY, "plate");
   ids.platform_q = m->jnt_qposadr[id(m, mjOBJ_JOINT, "platform")];
@@ -344,9 +374,11 @@ class Rollout {
         fresh_(flight.m == nullptr),
         first_(!flight.started),
         last_(last),
-        place_(scene.task == scene::TaskKind::kPlace) {
+        place_(scene.task == scene::TaskKind::kPlace),
+        moving_(scene.task == scene::TaskKind::kMoving) {
     out_.task = scene.task;
     out_.scene = sample;
+    if (moving_) v0_W_ = Vec3(task_entries[0], task_entries[1], 0.0);
     if (scene.task == scene::TaskKind::kGate)
       gate_ = scene::gatePose(scene.gate, task_entries[0], task_entries[1]);
     if (scene.task == scene::TaskKind::kThrow) {
@@ -366,11 +398,18 @@ class Rollout {
     prepare(base);
   }
 
+  /// The moving task's per-sample observation noise (its own stream of the seed).
+  void observeWith(Rng rng) { observation_rng_ = rng; }
+
   /// Runs to the end (or to a crash or divergence) and labels the outcome.
   Outcome run(std::vector<LogRow>* log, const StepObserver& observer) {
-    // The throw flies on until its retention is judged, the place until placed is.
-    const double t_end = std::max(ref_.duration() + (last_ ? settings_.hover_after_s : 0.0),
-                                  releases() ? ref_.grasp_time_s + judgedAfterS() + dt_ : 0.0);
+    // The throw flies on until its retention is judged, the place until placed is (a replanned
+    // reference may change the end).
+    const auto endOfRun = [&] {
+      return std::max(ref_.duration() + (last_ ? settings_.hover_after_s : 0.0),
+                      releases() ? ref_.grasp_time_s + judgedAfterS() + dt_ : 0.0);
+    };
+    double t_end = endOfRun();
     const auto deadline = std::chrono::steady_clock::now() +
                           std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                               std::chrono::duration<double>(settings_.max_wall_s));
@@ -396,6 +435,7 @@ class Rollout {
       }
       const Contacts contacts = observeContacts(t);
       record(t, phase, step, contacts, log, observer);
+      if (moving_ && observeObject(t + dt_)) t_end = endOfRun();
       if (crashed_ || collided_ || task_hit_) break;
       if (options_.stop_when_decided && decided(t, contacts)) {
         out_.stopped_early = true;
@@ -435,6 +475,7 @@ class Rollout {
                      Eigen::Map<const Vec3>(f_.d->qpos + ids_.object_q) +
                          Vec3(out_.scene.offset_m.x(), out_.scene.offset_m.y(), 0.0),
                      out_.scene.yaw_rad);
+      if (moving_) startCart();
     }
     if (first_) {
       const Vec3 shift = ref_.p_b.front() - Vec3(0.0, 0.0, kBuildHeight);
@@ -457,14 +498,12 @@ class Rollout {
     // A leg's payload is where the grasp leg left it; a single rollout's starts in the gripper.
     if (releases() && fresh_) holdObject();
     if (object) object0_ = bodyPosition(f_.d.get(), ids_.object_body);
+    if (moving_) cart0_ = bodyPosition(f_.d.get(), ids_.cart_body);
     dt_ = f_.m->opt.timestep;
     start_s_ = f_.t_sim + (first_ ? settings_.settle_s : 0.0);
     // The gripper closes before t_g to grasp; it opens at t_g to throw or place; it stays open
     // else.
-    t_close_ = object && !place_
-                   ? ref_.grasp_time_s -
-                         settings_.gripperLeadS(robot_.gripper.open_m, scene_.object.size_m.y())
-                   : std::numeric_limits<double>::infinity();
+    t_close_ = closingTime();
     if (releases() && fresh_) f_.pad_target = robot_.gripper.open_m;  // closed on it already
     servo_step_ = robot_.delta.servo_speed_max_rad_s * dt_;
     pad_step_ = settings_.gripperPadSpeed() * dt_;
@@ -476,14 +515,67 @@ class Rollout {
       for (int i = 0; i < 3; ++i)
         f_.servo_target[i] = f_.d->qpos[ids_.shoulder_q[i]];
     }
-    // Every robot part lies within reach_ of the platform centre: the rotors (collision
-    // radius) or the arm down to the plate, fingers and rods (tool offset + kBelowPlateM).
+    reach_ = reach();
+    object_last_ = object0_;
+    if (gate_) side_ = gate_->normal().dot(ref_.p_b.front() - gate_->center_W_m);
+  }
+
+  // When the gripper starts closing before t_g to grasp (never for the throw, the place and a
+  // task without an object) [s].
+  double closingTime() const {
+    return scene_.hasObject() && !place_
+               ? ref_.grasp_time_s -
+                     settings_.gripperLeadS(robot_.gripper.open_m, scene_.object.size_m.y())
+               : std::numeric_limits<double>::infinity();
+  }
+
+  // Every robot part lies within this of the platform centre: the rotors (collision radius) or
+  // the arm down to the plate, fingers and rods (tool offset + kBelowPlateM) [m].
+  double reach() const {
     double arm = 0.0;
     for (const Vec3& p_D : ref_.p_D)
       arm = std::max(arm, (robot_.platform.p_B_D_m + p_D).norm());
-    reach_ = std::max(robot_.platform.collision_radius_m, arm + kBelowPlateM);
-    object_last_ = object0_;
-    if (gate_) side_ = gate_->normal().dot(ref_.p_b.front() - gate_->center_W_m);
+    return std::max(robot_.platform.collision_radius_m, arm + kBelowPlateM);
+  }
+
+  // The moving task: the cart and the object on it already travel at the condition's velocity
+  // when the settle phase begins, from where they reach the scene's pose (the placement offset
+  // included) at t = 0.
+  void startCart() {
+    const double lead = first_ ? settings_.settle_s : 0.0;
+    const Vec3 back = -lead * v0_W_;
+    for (int k = 0; k < 2; ++k) {
+      f_.d->qpos[ids_.cart_q[k]] = out_.scene.offset_m[k] + back[k];
+      f_.d->qvel[ids_.cart_v[k]] = v0_W_[k];
+      f_.d->qpos[ids_.object_q + k] += back[k];
+      f_.d->qvel[ids_.object_v + k] = v0_W_[k];
+    }
+    next_observation_s_ = -lead;
+  }
+
+  // The moving task after a physics step that ended at trajectory time @p t: an observation
+  // when one is due (the object's centre, less the profile's fixed error, plus the per-sample
+  // noise) and, with a replanner, its verdict. Returns true when the reference changed.
+  bool observeObject(double t) {
+    if (t + 1e-9 < next_observation_s_) return false;
+    next_observation_s_ += 1.0 / scene_.motion.observation_rate_hz;
+    const double noise = scene_.motion.observation_noise_m;
+    const Vec3 error(out_.scene.offset_m.x(), out_.scene.offset_m.y(), 0.0);
+    Vec3 jitter;
+    for (int k = 0; k < 3; ++k)
+      jitter[k] = observation_rng_.uniform(-noise, noise);
+    observations_.push_back({t, bodyPosition(f_.d.get(), ids_.object_body) - error + jitter});
+    if (options_.observations != nullptr) options_.observations->push_back(observations_.back());
+    if (options_.replanner == nullptr) return false;
+    std::optional<Reference> next = options_.replanner->update(t, observations_, ref_);
+    if (!next) return false;
+    if (const std::string bad = referenceProblem(*next, settings_); !bad.empty())
+      throw InternalError("the replanner handed a reference that cannot be flown: " + bad);
+    ref_ = std::move(*next);
+    if (!f_.closing) t_close_ = closingTime();
+    reach_ = reach();
+    if (options_.switches != nullptr) options_.switches->emplace_back(t, ref_);
+    return true;
   }
 
   // Flight control, servos and gripper for trajectory time t.
@@ -530,6 +622,11 @@ class Rollout {
     f_.pad_target += std::clamp(pad_goal - f_.pad_target, -pad_step_, pad_step_);
     for (int f = 0; f < 2; ++f)
       f_.d->ctrl[ids_.finger_act[f]] = f_.pad_target;
+    if (moving_) {
+      const Vec3 v = cartVelocity(scene_.motion, v0_W_, options_.motion_change, t);
+      for (int k = 0; k < 2; ++k)
+        f_.d->ctrl[ids_.cart_act[k]] = v[k];
+    }
     return s;
   }
 
@@ -975,7 +1072,10 @@ class Rollout {
     const bool complete = lift && held_end && !crashed_ && !diverged_ && !collided_ && !pad_hit_ &&
                           !pressed_ && !timed_out_;
     out_.events = {contact, lift, complete};
-    const double displaced = (object_end - object0_).norm();
+    // A moving object's displacement is from its cart (which carries it on).
+    const double displaced =
+        moving_ ? (object_end - object0_ - (bodyPosition(f_.d.get(), ids_.cart_body) - cart0_)).norm()
+                : (object_end - object0_).norm();
     if (const Failure any = anyTaskFailure(); any != Failure::kNone)
       out_.failure = any;
     else if (collided_)
@@ -1005,7 +1105,7 @@ class Rollout {
   const robot::RobotParams& robot_;
   const scene::Scene& scene_;
   const SimSettings& settings_;
-  const Reference& ref_;
+  Reference ref_;  // the reference flown (a replanner may switch it)
   const robot::DeltaArm arm_;
   const robot::FlatnessMap flat_;
   Flight& f_;
@@ -1031,6 +1131,12 @@ class Rollout {
   bool held_at_release_ = false, separated_ = false, recontact_ = false, entered_ = false;
   bool judged_ = false, retained_ = false;
   bool place_ = false;            // the place task (its target is the scene's object pose)
+  bool moving_ = false;           // the moving task (the object rides its cart)
+  Vec3 v0_W_ = Vec3::Zero();      // the moving task's cart velocity at t = 0 [m/s]
+  Vec3 cart0_ = Vec3::Zero();     // the cart's position at the start [m]
+  double next_observation_s_ = 0.0;  // when the next observation is due (trajectory time) [s]
+  Rng observation_rng_{0};           // the observations' per-sample noise
+  std::vector<ObjectObservation> observations_;
   bool placed_ = false;           // the place's judgement
   double t_last_ = -1.0;          // the last trajectory time observed after the release [s]
   double free_since_ = -1.0;      // since when the payload has been off the robot (-1: on it)
@@ -1080,6 +1186,7 @@ Outcome Simulator::run(const Reference& ref, const VecX& task_entries, std::uint
   Flight flight(robot_, settings_);
   Rollout rollout(flight, model_, *ids_, robot_, scene_, settings_, ref, task_entries,
                   SceneSample::draw(settings_, seed), true, options);
+  rollout.observeWith(Rng::forStream(seed, 0x0B5E));
   return rollout.run(options.log, options.observer);
 }
 

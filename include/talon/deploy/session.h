@@ -81,7 +81,11 @@ struct Deployment {
 /// How a plan is flown (stopped once decided, a log, a frame observer).
 using FlyOptions = sim::RunOptions;
 /// How label collection and the evaluations fly a candidate: stopped once its labels are decided.
-inline const FlyOptions kDecided{true, nullptr, {}};
+inline const FlyOptions kDecided = [] {
+  FlyOptions o;
+  o.stop_when_decided = true;
+  return o;
+}();
 
 /// The session.
 class Session {

@@ -1,7 +1,7 @@
 /// @file
 /// Settings of the deployed planner (`subsec:deployment_generation`), loaded from
 /// config/deploy.yaml: how many optimizer calls a plan may use and the fixed perturbations of
-/// the prior's prediction that the retries start from.
+/// the prior's prediction that the retries start from; the moving task's receding horizon.
 #pragma once
 
 #include <cstdint>
@@ -19,7 +19,16 @@ namespace talon::deploy {
     "std of the fixed perturbations (normalized prior units) added to the prediction")      \
   X(std::uint64_t, perturbation_seed, 11, "", Range::nonNegative(),                         \
     "the fixed perturbations delta_k ~ N(0, sigma^2 I) are drawn once from this seed, the " \
-    "same for every condition")
+    "same for every condition")                                                             \
+  X(double, replan_rate_hz, 50.0, "Hz", Range::closed(1.0, 500.0),                         \
+    "the moving task's receding horizon: replans per second")                               \
+  X(double, replan_deadline_s, 0.02, "s", Range::closed(1e-6, 1.0),                         \
+    "a replan switches in this long after its observation; one whose solve takes longer "   \
+    "is late and dropped (the previous reference flies on)")                                \
+  X(double, replan_stop_before_s, 0.3, "s", Range::nonNegative(),                           \
+    "no replan switches in later than this before the grasp time")                          \
+  X(int, replan_max_iterations, 30, "", Range::closed(1, 10000),                            \
+    "L-BFGS iteration limit of a replan (warm-started from the previous solution)")
 struct DeploySettings {
   TALON_DECLARE_FIELDS(TALON_DEPLOY_FIELDS)
   static const Schema<DeploySettings>& schema();

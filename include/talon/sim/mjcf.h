@@ -5,7 +5,7 @@
 /// a separate free body closed by `connect` equalities, as MuJoCo 2.2 needs free joints at the
 /// top level); a two-finger gripper on the end plate; ground, tables and obstacles; the object
 /// as a free box. The chain is built at joint angles 0 (closed form FK) and the servos bring
-/// the arm home during the settle phase.
+/// the arm home during the settle phase. The moving task adds the object's cart on two slides.
 #pragma once
 
 #include <string>
@@ -26,6 +26,10 @@ struct ArmMasses {
   /// Total simulated arm and gripper mass.
   double total() const { return 3 * upper_arm + 6 * rod + plate + 2 * finger; }
 };
+
+/// The moving task's cart servo: its velocity gain per kilogram of cart [1/s] (a time constant
+/// of 5 ms for the bare cart; the carried box adds a third to it).
+constexpr double kCartServoGain = 200.0;
 
 /// Half spacing of the two rods of a forearm parallelogram, along the arm's tangent [m].
 constexpr double kRodHalfSpacing = 0.015;

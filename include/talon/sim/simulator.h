@@ -10,7 +10,9 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "talon/robot/robot_params.h"
@@ -155,6 +157,9 @@ struct ModelIds {
   int platform_q = -1, platform_v = -1;     ///< qpos / qvel address of the platform's free joint
   int plate_q = -1, object_q = -1;          ///< qpos address of the plate's and object's joints
   int object_v = -1;                        ///< qvel address of the object's free joint
+  /// The moving task's cart: its body, the qpos / qvel addresses of its x and y slides and
+  /// their velocity actuators (-1: none).
+  int cart_body = -1, cart_q[2] = {-1, -1}, cart_v[2] = {-1, -1}, cart_act[2] = {-1, -1};
   int shoulder_q[3] = {-1, -1, -1};         ///< qpos address of each servo hinge
   int servo_act[3] = {-1, -1, -1};          ///< servo actuators
   int finger_act[2] = {-1, -1};             ///< finger actuators (left, right)
@@ -174,6 +179,43 @@ struct ModelIds {
 /// Called at the reference rate with the model and data (e.g. to render frames).
 using StepObserver = std::function<void(const mjModel_*, const mjData_*, double t)>;
 
+/// The moving task's one unknown change of the cart's motion during the approach
+/// (scene::MotionSpec): at at_s its velocity command turns by turn_rad and scales by
+/// speed_factor, reached at the spec's cart_accel_max_m_s2.
+struct MotionChange {
+  double at_s = 0.0;          ///< trajectory time of the change [s]
+  double speed_factor = 1.0;  ///< the speed is multiplied by this
+  double turn_rad = 0.0;      ///< the heading turns by this [rad]
+  /// Drawn from @p seed within @p spec's bounds (its own stream: the scene sample is unchanged).
+  static MotionChange draw(const scene::MotionSpec& spec, std::uint64_t seed);
+};
+
+/// The cart's commanded velocity at trajectory time @p t_s for the condition's velocity
+/// @p v0_W and an optional @p change (the one rule of simulator and tests) [m/s].
+Vec3 cartVelocity(const scene::MotionSpec& spec, const Vec3& v0_W,
+                  const std::optional<MotionChange>& change, double t_s);
+
+/// What the robot sees of the object: its centre at trajectory time t_s (the perception
+/// profile's fixed error and the per-sample noise included).
+struct ObjectObservation {
+  double t_s = 0.0;          ///< [s]
+  Vec3 p_W = Vec3::Zero();   ///< [m]
+};
+
+/// A closed-loop replanner a rollout consults (the moving task's receding horizon: issue 25;
+/// deploy::RecedingHorizon is the one the robot runs). Not thread-safe: one per rollout.
+class Replanner {
+ public:
+  virtual ~Replanner() = default;
+  /// Called after each observation, at trajectory time @p t_s, with every observation so far
+  /// (newest last, some taken before t = 0 in the settle phase) and the reference being flown.
+  /// Returns the reference to fly from now on, in the same time base and equal to @p flying up
+  /// to its switch time, or nothing to fly on as before.
+  virtual std::optional<Reference> update(double t_s,
+                                          const std::vector<ObjectObservation>& observations,
+                                          const Reference& flying) = 0;
+};
+
 /// How a rollout runs.
 struct RunOptions {
   /// End the rollout as soon as its labels cannot change any more (label collection): the
@@ -184,6 +226,15 @@ struct RunOptions {
   bool stop_when_decided = false;
   std::vector<LogRow>* log = nullptr;  ///< receives one row per reference sample (may be null)
   StepObserver observer;               ///< called at the reference rate (may be empty)
+  /// The moving task: the cart's change during the approach (none: constant velocity).
+  std::optional<MotionChange> motion_change;
+  /// The moving task: consulted after each observation (may be null: the reference is flown
+  /// as given, open loop).
+  Replanner* replanner = nullptr;
+  /// The moving task: receives every observation (may be null).
+  std::vector<ObjectObservation>* observations = nullptr;
+  /// Receives each reference the rollout switched to, with its switch time (may be null).
+  std::vector<std::pair<double, Reference>>* switches = nullptr;
 };
 
 /// The simulator of one robot in one scene. The model is compiled once; every run works on

@@ -38,6 +38,15 @@ struct SampledTrajectory {
   /// Samples @p minco at @p rate_hz (> 0).
   static SampledTrajectory fromMinco(const MincoS3& minco, double grasp_time_s,
                                      double rate_hz = 100.0);
+  /// A replan switched in at sample @p k_switch (0 < k_switch < before.size(), time
+  /// k_switch / rate): @p before's samples 0 .. k_switch - 1, then @p after's (its time 0 at the
+  /// switch) at the same rate; its grasp time is the switch time plus @p after_grasp_time_s.
+  static SampledTrajectory spliced(const SampledTrajectory& before, int k_switch,
+                                   const MincoS3& after, double after_grasp_time_s);
+
+ private:
+  /// Appends @p minco's state at time @p t.
+  void append(const MincoS3& minco, double t);
 };
 
 }  // namespace talon::traj
