@@ -14,15 +14,23 @@
 # offset at touch, planning time, calls, failure), mission.png (the flight from above and the
 # offsets), view.html (the 3-D page: the legs coloured, the boxes moving), log.csv and
 # frames/flight.png (eight rendered frames of the flight).
-# Usage: scripts/demo.sh [--mission NAME]   (from anywhere)
+# With --moving it grasps a box riding a cart at 0.3 m/s that changes speed and heading once
+# during the approach (config/scenes/moving.yaml), replanned at 50 Hz in the closed loop, and
+# once more open loop for comparison: out/demo-moving/ (replanned) and out/demo-moving/open-loop/
+# hold moving.json (outcome, every plan: latency, result, predicted grasp point), log.csv and
+# view.html (the box moving, each replanned path fading).
+# Usage: scripts/demo.sh [--mission NAME | --moving]   (from anywhere)
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 mission=""
+moving=""
 if [[ $# -gt 0 ]]; then
   if [[ $1 == --mission && $# -eq 2 && -n $2 ]]; then
     mission=$2
+  elif [[ $1 == --moving && $# -eq 1 ]]; then
+    moving=1
   else
-    echo "usage: scripts/demo.sh [--mission NAME]   (NAME: collect-the-boxes or cycle-grasp)" >&2
+    echo "usage: scripts/demo.sh [--mission NAME | --moving]   (NAME: collect-the-boxes or cycle-grasp)" >&2
     exit 2
   fi
 fi
@@ -48,6 +56,21 @@ Written to $out/:
   view.html         open in a browser: the whole flight in 3-D, legs coloured, boxes moving
   log.csv           the whole flight at the reference rate
   frames/flight.png eight rendered frames of the flight
+DONE
+  exit 0
+fi
+if [[ -n $moving ]]; then
+  out="$repo/out/demo-moving"
+  echo "== moving: a box at 0.3 m/s with a mid-approach change, replanned at 50 Hz (seed 1)"
+  "$talon" moving --condition 2 --seed 1 --speed 0.3 --change --out "$out"
+  echo "== the same flight with one plan at the start (open loop)"
+  "$talon" moving --condition 2 --seed 1 --speed 0.3 --change --open-loop --out "$out/open-loop"
+  cat <<DONE
+
+Written to $out/ (replanned) and $out/open-loop/ (one plan):
+  moving.json   the outcome and every plan: latency, result, predicted grasp point
+  log.csv       the flight at the reference rate
+  view.html     open in a browser: the box moving, each replanned path fading
 DONE
   exit 0
 fi

@@ -61,6 +61,7 @@ talon_test(apps apps/reproduce_cli_test.cc LIBS talon::core)
 add_dependencies(apps_reproduce_cli_test talon)
 talon_test(deploy deploy/deployed_planner_test.cc LIBS talon::deploy)
 talon_test(deploy deploy/session_test.cc LIBS talon::deploy)
+talon_test(deploy deploy/replanner_test.cc LIBS talon::deploy)
 talon_test(mission mission/mission_test.cc LIBS talon::mission)
 talon_test(mission mission/mission_flight_test.cc LIBS talon::mission)
 

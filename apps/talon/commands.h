@@ -17,5 +17,7 @@ void registerStudyCommands(CLI::App& app);
 void registerSettingsCommands(CLI::App& app);
 /// `talon mission`, `eval mission` (mission_commands.cc; after registerStudyCommands).
 void registerMissionCommands(CLI::App& app);
+/// `talon moving`, `eval moving` (moving_commands.cc; after registerStudyCommands).
+void registerMovingCommands(CLI::App& app);
 
 }  // namespace talon::cli

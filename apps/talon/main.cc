@@ -214,6 +214,7 @@ int main(int argc, char** argv) {
   talon::cli::registerStudyCommands(app);
   talon::cli::registerSettingsCommands(app);
   talon::cli::registerMissionCommands(app);
+  talon::cli::registerMovingCommands(app);
   makeNumbersStrict(&app);
   checkCommonOptions(&app);
   // Runs after every option is parsed and validated, before any command's callback.

@@ -1,7 +1,8 @@
-# The moving task (issue 25): the 6 x 6 x 8 cm box rides a cart across a long table and is
+# The moving task (issue 25): the 6 x 6 x 8 cm box rides a cart along a conveyor table and is
 # grasped on the move. The cart (a 4 x 4 x 2 cm plate under the box, inside its footprint)
-# slides on the table top at the condition's velocity (speed 0-0.5 m/s, any heading); the box
-# is carried by friction. The table top is 2 cm lower than the grasp scene's so that the box
+# slides on the table top at the condition's velocity (speed 0-0.5 m/s, along the table either
+# way, within +-15 deg); the box is carried by friction. The robot approaches across the table
+# (from -x) and carries the box off it (no end above the table). The table top is 2 cm lower than the grasp scene's so that the box
 # stands where the grasp scene's does (its centre at 0.79 m). World frame: z up, metres; the
 # local frame of the conditions is the world translated to the grasp point at trajectory time 0.
 name: moving
@@ -9,10 +10,10 @@ task: moving
 ground_z_m: 0.0
 
 tables:
-  - name: long_table        # 3.6 x 3.6 m: the box travels at most 0.65 m/s x 2.5 s from the centre
+  - name: conveyor          # 1.0 x 4.0 m: the box travels at most 0.65 m/s x 2.5 s along it
     type: box
     center_W_m: [0.0, 0.0, 0.365]
-    size_m: [3.6, 3.6, 0.73]
+    size_m: [1.0, 4.0, 0.73]
 
 object:                      # a free box resting on the cart
   center_W_m: [0.0, 0.0, 0.79]
@@ -28,7 +29,10 @@ grasp:
   o_des_W: [0.0, 0.0, 1.0]   # desired thrust direction at the grasp (level)
 
 motion:                      # the cart (scene/task.h, MotionSpec)
-  speed_max_m_s: 0.5         # the condition's speed: uniform in [0, this], heading uniform
+  speed_max_m_s: 0.5         # the condition's speed: uniform in [0, this] ...
+  heading_deg: 90.0          # ... along the table (+y) ...
+  heading_spread_deg: 15.0   # ... within +-15 deg ...
+  reversible: true           # ... either way
   change_speed_fraction: 0.3 # a mid-approach change: speed x (1 + u), |u| <= 0.3 ...
   change_heading_deg: 20.0   # ... heading turned by up to +-20 deg ...
   change_after_min_s: 0.3    # ... at a time uniform in [0.3, 1.2] s after the start

@@ -6,6 +6,7 @@
 
 #include "talon/core/error.h"
 #include "talon/opt/optimizer.h"
+#include "talon/sim/report.h"
 
 namespace talon::deploy {
 
@@ -250,6 +251,68 @@ sim::Reference RecedingHorizon::splice(const sim::Reference& flying, const Plan&
   }
   const double t_g = pipeline_.layout().graspTime(plan.z);
   return traj::SampledTrajectory::spliced(before, k, plan.minco, t_g);
+}
+
+scene::Condition movingCondition(const planner::Pipeline& pipeline, std::uint64_t seed,
+                                 std::uint64_t index, double speed_m_s) {
+  if (pipeline.scene().task != scene::TaskKind::kMoving)
+    throw InputError("a moving condition needs the moving task's scene");
+  scene::Condition c = pipeline.sampleCondition(seed, index);
+  const double heading = std::atan2(c.task[1], c.task[0]);
+  c.task << speed_m_s * std::cos(heading), speed_m_s * std::sin(heading);
+  return c;
+}
+
+MovingFlight flyMoving(const Session& session, const scene::Condition& condition,
+                       std::uint64_t seed, bool change, bool replan, sim::RunOptions options) {
+  const planner::Pipeline& pipeline = session.pipeline();
+  if (pipeline.scene().task != scene::TaskKind::kMoving)
+    throw InputError("a moving flight needs the moving task's scene (--task moving), not the " +
+                     std::string(enumName(pipeline.scene().task)) + " task's");
+  if (const std::string why = pipeline.conditionProblem(condition); !why.empty())
+    throw InputError("cannot fly this condition: " + why);
+  const DeployedPlanner& deployed = session.deployed();
+  const opt::Endpoints ends = pipeline.model().endpoints(condition);
+  RecedingHorizon planner(pipeline, deployed.candidates(), deployed.settings(), ends.start_W,
+                          ends.end_W, session.referenceRateHz(), replan);
+  MovingFlight f;
+  if (change) f.change = sim::MotionChange::draw(pipeline.scene().motion, seed);
+  options.replanner = &planner;
+  options.motion_change = f.change;
+  options.observations = &f.observations;
+  options.switches = &f.references;
+  f.outcome = session.simulator().run(planner.hover(), condition.task, seed, options);
+  f.records = planner.records();
+  return f;
+}
+
+nlohmann::ordered_json movingJson(const MovingFlight& f, const scene::Condition& condition,
+                                  std::uint64_t seed, bool replan) {
+  using Json = nlohmann::ordered_json;
+  const auto vec = [](const Vec3& p) { return Json::array({p.x(), p.y(), p.z()}); };
+  Json plans = Json::array();
+  for (const ReplanRecord& r : f.records)
+    plans.push_back({{"t_s", r.t_s},
+                     {"switch_s", r.switch_s},
+                     {"solve_ms", r.solve_ms},
+                     {"iterations", r.iterations},
+                     {"first", r.first},
+                     {"fallback", r.fallback},
+                     {"result", r.result},
+                     {"jump", {{"p_m", r.jump_p}, {"v_m_s", r.jump_v}, {"a_m_s2", r.jump_a}}},
+                     {"grasp_point_W_m", vec(r.grasp_point_W)},
+                     {"grasp_time_s", r.grasp_time_s}});
+  return {{"format", "talon-moving"},
+          {"condition", condition.vector()},
+          {"speed_m_s", condition.task.head<2>().norm()},
+          {"seed", seed},
+          {"method", replan ? "replanned" : "open_loop"},
+          {"change", f.change ? Json{{"at_s", f.change->at_s},
+                                     {"speed_factor", f.change->speed_factor},
+                                     {"turn_deg", rad2deg(f.change->turn_rad)}}
+                              : Json(nullptr)},
+          {"outcome", sim::outcomeJson(f.outcome, "(replanned in flight)", seed, "")},
+          {"plans", plans}};
 }
 
 }  // namespace talon::deploy

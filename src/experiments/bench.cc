@@ -1,5 +1,10 @@
 #include "talon/experiments/bench.h"
 
+#include <algorithm>
+#include <cmath>
+
+#include "talon/deploy/replanner.h"
+
 #include "talon/core/error.h"
 #include "talon/core/statistics.h"
 #include "talon/planner/batch.h"
@@ -54,6 +59,57 @@ nlohmann::ordered_json benchDeployJson(const deploy::Session& session, int condi
           {"solve_ms", stats(solve)},
           {"critic_ms", stats(critic_ms)},
           {"prior_ms", stats(prior)}};
+}
+
+nlohmann::ordered_json benchReplanJson(const deploy::Session& session, int flights,
+                                       std::uint64_t seed, double speed_m_s, bool change,
+                                       const std::function<void(int, int)>& progress) {
+  const planner::Pipeline& pipeline = session.pipeline();
+  std::vector<double> replan_ms, first_ms, iterations;
+  int late = 0, failed = 0, fallback = 0, completed = 0;
+  for (int k = 0; k < flights; ++k) {
+    const scene::Condition c =
+        deploy::movingCondition(pipeline, seed, static_cast<std::uint64_t>(k), speed_m_s);
+    const deploy::MovingFlight f =
+        deploy::flyMoving(session, c, seed + static_cast<std::uint64_t>(k), change, true);
+    completed += f.outcome.complete();
+    for (const deploy::ReplanRecord& r : f.records) {
+      if (r.first) {
+        first_ms.push_back(r.solve_ms);
+        continue;
+      }
+      replan_ms.push_back(r.solve_ms);
+      iterations.push_back(r.iterations);
+      late += r.result == "late";
+      failed += r.result == "failed";
+      fallback += r.fallback;
+    }
+    if (progress) progress(k + 1, flights);
+  }
+  const auto spread = [](const std::vector<double>& v) {
+    if (v.empty()) return nlohmann::ordered_json(nullptr);
+    return nlohmann::ordered_json{{"median", percentile(v, 0.5)},
+                                  {"p90", percentile(v, 0.9)},
+                                  {"p99", percentile(v, 0.99)},
+                                  {"max", *std::max_element(v.begin(), v.end())}};
+  };
+  const deploy::DeploySettings& d = session.deployed().settings();
+  return {{"flights", flights},
+          {"seed", seed},
+          {"speed_m_s", speed_m_s},
+          {"change", change},
+          {"threads", 1},
+          {"rate_hz", d.replan_rate_hz},
+          {"deadline_ms", 1e3 * d.replan_deadline_s},
+          {"max_iterations", d.replan_max_iterations},
+          {"replans", replan_ms.size()},
+          {"replan_ms", spread(replan_ms)},
+          {"first_plan_ms", spread(first_ms)},
+          {"iterations", spread(iterations)},
+          {"late", late},
+          {"failed", failed},
+          {"fallback", fallback},
+          {"completed", completed}};
 }
 
 }  // namespace talon::experiments

@@ -127,6 +127,11 @@ std::string Scene::taskConditionProblem(const Condition& c, double clearance_m) 
     if (speed > motion.speed_max_m_s + kSlackM_S)
       return fmt::format("the object's speed {:.4g} m/s is beyond the scene's {} m/s", speed,
                          motion.speed_max_m_s);
+    const Vec3 end = localToWorld(c.end_local_m);
+    for (const Primitive& t : tables)
+      if (((end - t.center_W_m).head<2>().cwiseAbs().array() <= t.half_extents_m.head<2>().array())
+              .all())
+        return "the end is above a table (the robot carries the object off the table)";
   } else if (task == TaskKind::kThrow) {
     constexpr double kSlackM = 1e-9;
     for (int k = 0; k < 2; ++k)
@@ -448,8 +453,11 @@ Condition drawCondition(const Scene& scene, Rng& rng) {
     c.task = VecX(2);
     c.task << rng.uniform(-m, m), rng.uniform(-m, m);
   } else if (scene.task == TaskKind::kMoving) {
-    const double speed = rng.uniform(0.0, scene.motion.speed_max_m_s);
-    const double heading = deg2rad(rng.uniform(-180.0, 180.0));
+    const MotionSpec& m = scene.motion;
+    const double speed = rng.uniform(0.0, m.speed_max_m_s);
+    const double reverse = m.reversible && rng.uniform() < 0.5 ? 180.0 : 0.0;
+    const double heading = deg2rad(
+        m.heading_deg + reverse + rng.uniform(-m.heading_spread_deg, m.heading_spread_deg));
     c.task = VecX(2);
     c.task << speed * std::cos(heading), speed * std::sin(heading);
   }

@@ -357,4 +357,53 @@ std::string pageOf(const planner::Pipeline& pipeline, const sim::SimSettings& si
                   viewData(pipeline, sim, input));
 }
 
+nlohmann::ordered_json movingViewData(
+    const planner::Pipeline& pipeline, const std::vector<sim::LogRow>& log,
+    const std::vector<std::pair<double, sim::Reference>>& switches, const std::string& title,
+    const sim::Outcome& outcome) {
+  using Json = nlohmann::ordered_json;
+  const auto vec = [](const Vec3& p) { return Json::array({p.x(), p.y(), p.z()}); };
+  const scene::Scene& scene = pipeline.scene();
+  const robot::RobotParams& robot = pipeline.robot();
+  Json j;
+  j["format"] = "talon-view";
+  j["version"] = 1;
+  j["title"] = title;
+  const double grasp_time = switches.empty() ? 0.0 : switches.back().second.grasp_time_s;
+  j["grasp_time"] = grasp_time;
+  j["scene"] = planner::sceneJson(scene);
+  j["task"] = enumName(scene.task);
+  const auto names = scene::taskEventNames(scene.task);
+  j["events"] = Json::array({names[0], names[1], names[2]});
+  j["task_boxes"] = Json::array();
+  j["key_time_name"] = scene::keyTimeName(scene.task);
+  j["robot"] = robotJson(robot, 0.5 * scene.object.size_m.y());
+  Json t = Json::array(), platform = Json::array(), ee = Json::array();
+  for (const sim::LogRow& row : log) {
+    t.push_back(row.t);
+    platform.push_back(vec(row.p_ref_W));
+    ee.push_back(vec(row.ee_ref_W));
+  }
+  j["planned"] = {{"t", t}, {"platform", platform}, {"ee", ee}};
+  j["flown"] = trackJson(robot, flownPoses(scene, log, robot));
+  constexpr int kEvery = 3;          // every third sample (30 ms at 100 Hz)
+  constexpr double kAfterGraspS = 0.3;  // drawn this long past each plan's grasp
+  j["replans"] = Json::array();
+  for (const auto& [handed, ref] : switches) {
+    const std::vector<Vec3> points = pipeline.model().endEffectorPositions(ref);
+    const int from = std::min(ref.size() - 1, static_cast<int>(std::ceil(handed * ref.rate_hz)));
+    const int to = std::min(ref.size() - 1,
+                            static_cast<int>((ref.grasp_time_s + kAfterGraspS) * ref.rate_hz));
+    Json path = Json::array();
+    for (int k = from; k <= to; k += kEvery)
+      path.push_back(vec(points[k]));
+    j["replans"].push_back({{"t", handed}, {"ee", path}});
+  }
+  j["outcome"] = {{names[0], outcome.events[0]},
+                  {names[1], outcome.events[1]},
+                  {names[2], outcome.events[2]},
+                  {"failure", sim::failureName(outcome.failure)}};
+  return j;
+}
+
 }  // namespace talon::view

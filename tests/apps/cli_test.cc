@@ -307,6 +307,55 @@ TEST(CliMission, AMissionIsFlownAndItsBadInputRefused) {
   EXPECT_EQ(readFile(mission), readFile(dataPath("config/missions/cycle-grasp.yaml")));
 }
 
+// Issue 25: `talon moving` flies one replanned grasp of a moving box and writes its document,
+// log and viewer page (every replanned path among the page's data); `eval moving` fills every
+// cell; `bench replan` reports the latency; bad input is refused naming the problem.
+TEST(CliMoving, AMovingGraspIsFlownEvaluatedAndItsBadInputRefused) {
+  using talon::dataPath;
+  using talon::readFile;
+  const TempDir tmp;
+  const CliRun r = run("moving --condition 0 --speed 0.3 --change --out " + tmp.file("m"));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  std::ifstream in(tmp.file("m/moving.json"));
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["format"], "talon-moving");
+  EXPECT_EQ(j["method"], "replanned");
+  EXPECT_TRUE(j["change"].is_object());
+  EXPECT_GT(j["plans"].size(), 20u);
+  EXPECT_TRUE(j["plans"][0]["first"].get<bool>());
+  const std::string page = readFile(tmp.file("m/view.html"));
+  EXPECT_NE(page.find("\"replans\""), std::string::npos);
+  EXPECT_GT(std::filesystem::file_size(tmp.file("m/log.csv")), 1000u);
+  const CliRun e = run("eval moving --conditions 1 --jobs 2 --out " + tmp.file("e.json"));
+  ASSERT_EQ(e.exit_code, 0) << e.out;
+  std::ifstream ein(tmp.file("e.json"));
+  const auto ej = nlohmann::json::parse(ein);
+  EXPECT_EQ(ej["cells"].size(), 20u);  // 5 speeds x change x method
+  EXPECT_EQ(ej["runs"].size(), 20u);
+  EXPECT_GT(ej["replanning"]["replans"].get<int>(), 0);
+  EXPECT_TRUE(std::filesystem::exists(tmp.file("e.md")));
+  EXPECT_TRUE(std::filesystem::exists(tmp.file("e.png")));
+  const CliRun b = run("bench replan --flights 1 --speed 0.2");
+  ASSERT_EQ(b.exit_code, 0) << b.out;
+  EXPECT_NE(b.out.find("\"p99\""), std::string::npos) << b.out;
+  const struct {
+    std::string args, error;
+  } bad[] = {
+      {"moving --speed -1 --out " + tmp.file("x"), "--speed must be"},
+      {"moving --speed nan --out " + tmp.file("x"), "--speed"},
+      {"moving --speed 0.9 --out " + tmp.file("x"), "beyond the scene's 0.5 m/s"},
+      {"eval moving --conditions 0", "--conditions"},
+      {"eval moving --conditions 1 --out " + dataPath("config/scenes/moving.yaml"),
+       "an output never replaces an input"},
+      {"bench replan --flights 1 --speed 0.9", "beyond the scene's"},
+  };
+  for (const auto& x : bad) {
+    const CliRun o = run(x.args);
+    EXPECT_NE(o.exit_code, 0) << x.args;
+    EXPECT_NE(o.out.find(x.error), std::string::npos) << x.args << ": " << o.out;
+  }
+}
+
 // Issue 23: --task gate plans the gate task (its scene, optimizer settings and priors); its
 // condition has the gate's roll and pitch after the start and end; the plan is flown through
 // the gate its condition poses.

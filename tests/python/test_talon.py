@@ -427,3 +427,18 @@ def test_a_mission_is_planned_and_flown_leg_by_leg():
     assert doc["flight_s"] > 0.0
     with pytest.raises(talon.InputError):
         talon.mission(os.path.join(REPO, "config", "missions", "absent.yaml"))
+
+
+def test_a_moving_box_is_grasped_with_replanning():
+    # Issue 25: a box at 0.3 m/s that changes once; replanned at 50 Hz the grasp completes and
+    # every replan switched in continuously (no jump); open loop is one plan.
+    doc = talon.moving(condition=0, speed=0.3, seed=0, change=True)
+    assert doc["format"] == "talon-moving" and doc["method"] == "replanned"
+    assert doc["outcome"]["complete"], doc["outcome"]
+    switched = [p for p in doc["plans"] if p["result"] == "switched"]
+    assert len(switched) > 20
+    assert all(p["jump"]["p_m"] < 1e-9 and p["jump"]["a_m_s2"] < 1e-8 for p in switched)
+    once = talon.moving(condition=0, speed=0.3, seed=0, change=True, replan=False)
+    assert len(once["plans"]) == 1 and once["method"] == "open_loop"
+    with pytest.raises(talon.InputError):
+        talon.moving(speed=-1.0)

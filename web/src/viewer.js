@@ -743,6 +743,7 @@ function main() {
   frame.min.z = Math.min(frame.min.z, groundZ);
 
   let ghost = null;
+  const replanLines = [];  // {t: switch time, line}
   if (!mask) {
     const add = (line) => line && scene.add(line);
     add(pathLine(planned.platform, COLORS.plannedPath, 3, lineMaterials));
@@ -760,6 +761,17 @@ function main() {
         });
       } else {
         add(pathLine(flown.ee, COLORS.flownEe, 2, lineMaterials));
+      }
+      // A moving object's replanning: each switched-in end-effector path, shown from its
+      // switch on and fading as newer plans replace it (setTime).
+      if (Array.isArray(data.replans)) {
+        for (const r of data.replans) {
+          const line = pathLine(r.ee, COLORS.plannedEe, 1.5, lineMaterials);
+          if (!line) continue;
+          line.visible = false;
+          scene.add(line);
+          replanLines.push({ t: r.t, line });
+        }
       }
       // Ghost of the planned platform and end effector at the current time.
       const ghostMat = new THREE.MeshBasicMaterial({
@@ -886,6 +898,12 @@ function main() {
       else objectMesh.position.copy(objectHome);
     }
     placeObjects(time);
+    // Replanned paths: hidden before their switch, fading over the next half second.
+    for (const r of replanLines) {
+      const age = time - r.t;
+      r.line.visible = age >= 0;
+      if (age >= 0) r.line.material.opacity = 0.9 * Math.exp(-age / 0.15);
+    }
     if (ghost) {
       const loc = planned.locate(time);
       planned.vec(planned.platform, loc, ghost.platform.position);

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "talon/deploy/session.h"
 #include "talon/deploy/settings.h"
 #include "talon/planner/initializer.h"
 #include "talon/planner/pipeline.h"
@@ -117,5 +118,37 @@ class RecedingHorizon final : public sim::Replanner {
   double next_replan_s_ = 0.0;
   std::vector<ReplanRecord> records_;
 };
+
+/// One flight of the moving task and what it planned.
+struct MovingFlight {
+  sim::Outcome outcome;
+  std::optional<sim::MotionChange> change;        ///< the cart's change (none: constant)
+  std::vector<ReplanRecord> records;              ///< every plan, the first included
+  std::vector<sim::ObjectObservation> observations;
+  /// Each reference switched in, with the time it was handed over.
+  std::vector<std::pair<double, sim::Reference>> references;
+};
+
+/// Condition @p index of @p seed of @p pipeline's moving scene with the object's speed set to
+/// @p speed_m_s along the drawn heading (the evaluation's cells share start, end and heading).
+scene::Condition movingCondition(const planner::Pipeline& pipeline, std::uint64_t seed,
+                                 std::uint64_t index, double speed_m_s);
+
+/// Flies @p condition (its task entries: the object's velocity at t = 0) of @p session's moving
+/// scene with the randomization of @p seed: the robot hovers at the start, the first plan is made
+/// from the observations at t = 0 and, with @p replan, replanned at the deploy settings' rate;
+/// with @p change the cart changes once (sim::MotionChange::draw of @p seed). @p options' log
+/// and observer are used; its replanner, change and outputs are this function's. The one
+/// moving flight of the CLI, the evaluation, Python and the demo.
+MovingFlight flyMoving(const Session& session, const scene::Condition& condition,
+                       std::uint64_t seed, bool change, bool replan,
+                       sim::RunOptions options = {});
+
+/// The document of a moving flight ("format": "talon-moving"): the condition, seed, method,
+/// the cart's change, the outcome and every plan (times, latency, iterations, result, the jumps
+/// at its switch, its predicted grasp point and time). `talon moving` writes it, Python returns
+/// it.
+nlohmann::ordered_json movingJson(const MovingFlight& flight, const scene::Condition& condition,
+                                  std::uint64_t seed, bool replan);
 
 }  // namespace talon::deploy

@@ -23,4 +23,13 @@ nlohmann::ordered_json benchDeployJson(const deploy::Session& session, int condi
                                        std::uint64_t seed,
                                        const std::function<void(int, int)>& progress = {});
 
+/// Receding-horizon replanning on one thread (issue 25): @p flights moving flights (conditions
+/// 0 .. flights - 1 of @p seed at @p speed_m_s, with the mid-approach change when @p change),
+/// replanned at the deploy settings' rate; the latency of every replan (wall time from the
+/// observation to the spliced reference; median, p90, p99, max), the first plans', the
+/// iterations, the late, failed and fallback replans and the flights completed.
+nlohmann::ordered_json benchReplanJson(const deploy::Session& session, int flights,
+                                       std::uint64_t seed, double speed_m_s, bool change,
+                                       const std::function<void(int, int)>& progress = {});
+
 }  // namespace talon::experiments

@@ -141,8 +141,10 @@ struct PlaceSpec {
 /// The moving task's cart and its motion. The object rests on a cart (a plate smaller than its
 /// footprint, so the fingers cannot reach it) that slides on the table top, driven by a velocity
 /// servo; the condition's entries are the object's horizontal velocity at trajectory time 0
-/// (object.vx_m_s, object.vy_m_s: a speed uniform in [0, speed_max_m_s] at a heading uniform in
-/// [-180, 180) deg), at which moment the object is at the scene's object pose. A flight may add
+/// (object.vx_m_s, object.vy_m_s: a speed uniform in [0, speed_max_m_s] at a heading uniform
+/// within heading_spread_deg of heading_deg, either way when reversible), at which moment the
+/// object is at the scene's object pose. A moving condition's end is never above a table: the
+/// robot carries the object off it and flies on. A flight may add
 /// one unknown change during the approach (MotionChange): at a time uniform in
 /// [change_after_min_s, change_after_max_s] the cart's speed is scaled by 1 + u (|u| <= change_
 /// speed_fraction) and its heading turned by up to +- change_heading_deg, reached at
@@ -151,6 +153,12 @@ struct PlaceSpec {
 #define TALON_MOTION_FIELDS(X)                                                                   \
   X(double, speed_max_m_s, 0.5, "m/s", Range::nonNegative(),                                     \
     "the condition's object speed lies in [0, this]")                                            \
+  X(double, heading_deg, 90.0, "deg", Range::closed(-180.0, 180.0),                              \
+    "the condition's heading lies within heading_spread_deg of this (world, from +x)")          \
+  X(double, heading_spread_deg, 15.0, "deg", Range::closed(0.0, 180.0),                          \
+    "the heading's spread about heading_deg")                                                   \
+  X(bool, reversible, true, "", Range::unchecked(),                                              \
+    "the cart runs either way (the heading turned by 180 deg for half the conditions)")         \
   X(double, change_speed_fraction, 0.3, "", Range::closed(0.0, 1.0),                             \
     "a change scales the speed by 1 + u, |u| <= this")                                           \
   X(double, change_heading_deg, 20.0, "deg", Range::closed(0.0, 180.0),                          \

@@ -58,6 +58,16 @@ struct ViewInput {
 nlohmann::ordered_json viewData(const planner::Pipeline& pipeline, const sim::SimSettings& sim,
                                 const ViewInput& input);
 
+/// The page of a moving-object flight (issue 25; "format": "talon-view"): the reference flown
+/// (its last form) as the planned path, the rollout @p log with the object moving as flown, and
+/// under "replans" each reference switched in (@p switches: handed over at time t) as its
+/// end-effector path from the switch to shortly after its grasp, which the page shows from its
+/// switch on, fading as the next ones replace it.
+nlohmann::ordered_json movingViewData(
+    const planner::Pipeline& pipeline, const std::vector<sim::LogRow>& log,
+    const std::vector<std::pair<double, sim::Reference>>& switches, const std::string& title,
+    const sim::Outcome& outcome);
+
 /// The bounds of rolloutMismatch: the rows' spacing [s] (the simulator's reference rate is
 /// 1..1000 Hz), the CSV's rounding of times [s] and positions [m], the settle phase before the
 /// trajectory and the hover after it [s] (sim settings settle_s, hover_after_s: at most 10 s
