@@ -27,6 +27,7 @@
 #include "talon/critic/features.h"
 #include "talon/critic/grasp_cost.h"
 #include "talon/critic/settings.h"
+#include "talon/deploy/replanner.h"
 #include "talon/deploy/session.h"
 #include "talon/learn/prior.h"
 #include "talon/mission/mission.h"
@@ -774,6 +775,36 @@ planner of its task and all legs are flown in one continuous MuJoCo rollout; see
 object's yaw and each leg's perception error. Returns the mission.json document as a dict:
 "legs" (kind, object, success, offset_m, planning_ms, calls, failure, detail, ...), "success",
 "flight_s", "planning_ms", "objects" (start and end of each). The GIL is released.)doc");
+
+  m.def(
+      "moving",
+      [](int condition, double speed, const py::object& seed_value, bool change, bool replan) {
+        const std::uint64_t seed = seedOf(seed_value, "seed");
+        if (condition < 0) throw InputError("moving: condition must be >= 0");
+        if (!std::isfinite(speed) || speed < 0.0)
+          throw InputError("moving: speed must be a finite speed >= 0 m/s");
+        nlohmann::ordered_json doc;
+        {
+          py::gil_scoped_release release;  // planned and replanned while it flies
+          const deploy::Session session(deploy::SessionFiles::forTask(scene::TaskKind::kMoving));
+          const scene::Condition c = deploy::movingCondition(
+              session.pipeline(), seed, static_cast<std::uint64_t>(condition), speed);
+          doc = deploy::movingJson(
+              deploy::flyMoving(session, c, seed + static_cast<std::uint64_t>(condition), change,
+                                replan),
+              c, seed, replan);
+        }
+        return toPython(doc);
+      },
+      py::arg("condition") = 0, py::arg("speed") = 0.3, py::arg("seed") = 0,
+      py::arg("change") = false, py::arg("replan") = true, R"doc(
+Grasps a moving box (talon moving; config/scenes/moving.yaml): condition index `condition` of
+the scene's sampler with seed `seed`, the box's speed set to `speed` m/s along the drawn
+heading; with change=True the cart changes speed and heading once during the approach. The
+robot plans from the observed box at t = 0 and, with replan=True, replans at 50 Hz while it
+flies (replan=False: one plan, open loop). Returns the moving.json document as a dict:
+"outcome", "plans" (each plan's time, solve_ms, iterations, result, jumps at its switch,
+predicted grasp point), "change", "method". The GIL is released.)doc");
 
   py::class_<learn::TrajectoryPrior>(m, "Prior", "The trajectory prior f_theta (an MLP c -> z0).")
       .def(py::init([](const std::string& path) { return learn::TrajectoryPrior::load(path); }),
