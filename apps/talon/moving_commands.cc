@@ -35,7 +35,9 @@ struct MovingCommand {
   std::string eval_out = "out/eval-moving.json";
 };
 
-deploy::SessionFiles movingFiles() { return deploy::SessionFiles::forTask(scene::TaskKind::kMoving); }
+deploy::SessionFiles movingFiles() {
+  return deploy::SessionFiles::forTask(scene::TaskKind::kMoving);
+}
 
 void runMoving(const MovingCommand& o) {
   if (!(std::isfinite(o.speed_m_s) && o.speed_m_s >= 0.0))
@@ -48,15 +50,17 @@ void runMoving(const MovingCommand& o) {
   if (o.condition < 0) throw InputError("--condition must be >= 0");
   const std::string json = o.out + "/moving.json", log_csv = o.out + "/log.csv",
                     html = o.out + "/view.html";
-  for (const std::string& path : {json, log_csv, html}) session.refuseOutputOverInput(path, "--out");
+  for (const std::string& path : {json, log_csv, html})
+    session.refuseOutputOverInput(path, "--out");
   checkOutputs({json, log_csv, html}, true);
   const scene::Condition c = deploy::movingCondition(
       pipeline, o.seed, static_cast<std::uint64_t>(o.condition), o.speed_m_s);
   std::vector<sim::LogRow> log;
   sim::RunOptions options;
   options.log = &log;
-  const deploy::MovingFlight f = deploy::flyMoving(
-      session, c, o.seed + static_cast<std::uint64_t>(o.condition), o.change, !o.open_loop, options);
+  const deploy::MovingFlight f =
+      deploy::flyMoving(session, c, o.seed + static_cast<std::uint64_t>(o.condition), o.change,
+                        !o.open_loop, options);
   nlohmann::ordered_json doc = deploy::movingJson(f, c, o.seed, !o.open_loop);
   doc["condition_index"] = o.condition;
   const std::string title =
@@ -66,10 +70,9 @@ void runMoving(const MovingCommand& o) {
   StagedOutputs files;
   files.write(json, doc.dump(1) + "\n");
   files.write(log_csv, sim::logCsv(log));
-  files.write(html, view::viewPage(readFile(view::viewerTemplatePath()),
-                                   readFile(view::viewerBundlePath()),
-                                   view::movingViewData(pipeline, log, f.references, title,
-                                                        f.outcome)));
+  files.write(
+      html, view::viewPage(readFile(view::viewerTemplatePath()), readFile(view::viewerBundlePath()),
+                           view::movingViewData(pipeline, log, f.references, title, f.outcome)));
   files.commit();
   int switched = 0, late = 0;
   for (const deploy::ReplanRecord& r : f.records) {
@@ -83,15 +86,16 @@ void runMoving(const MovingCommand& o) {
 
 void runEvalMoving(const MovingCommand& o) {
   if (o.conditions < 1) throw InputError("--conditions must be at least 1");
-  if (o.seed > std::numeric_limits<std::uint64_t>::max() -
-                   static_cast<std::uint64_t>(o.conditions - 1))
+  if (o.seed >
+      std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(o.conditions - 1))
     throw InputError("--seed: the conditions' seeds (seed, seed + 1, ...) would pass 2^64 - 1");
   const deploy::Session session(movingFiles());
   const std::string& out = o.eval_out;
   const std::string stem =
       out.substr(0, out.size() - (out.size() > 5 && out.substr(out.size() - 5) == ".json" ? 5 : 0));
   const std::string md = stem + ".md", png = stem + ".png";
-  for (const std::string& path : {out, md, png}) session.refuseOutputOverInput(path, "--out");
+  for (const std::string& path : {out, md, png})
+    session.refuseOutputOverInput(path, "--out");
   checkOutputs({out, md, png}, true);
   const experiments::MovingEval e =
       experiments::evalMoving(session, o.conditions, o.seed, experiments::kMovingSpeeds,
@@ -116,7 +120,8 @@ void registerMovingCommands(CLI::App& app) {
   moving->add_option("--condition", o->condition, "Condition index of the scene's sampler")
       ->check(CLI::Range(0, 1000000));
   moving->add_option("--seed", o->seed, "Sampler and simulator seed");
-  moving->add_option("--speed", o->speed_m_s, "Object speed [m/s] (its heading is the condition's)");
+  moving->add_option("--speed", o->speed_m_s,
+                     "Object speed [m/s] (its heading is the condition's)");
   moving->add_flag("--change", o->change,
                    "The cart changes speed and heading once during the approach");
   moving->add_flag("--open-loop", o->open_loop, "One plan at the start, no replanning");

@@ -190,7 +190,8 @@ std::optional<sim::Reference> RecedingHorizon::replan(double t_s, const ObjectEs
   motion.v = p.minco.velocity(tau);
   motion.a = p.minco.acceleration(tau);
   const scene::Condition c = conditionAt(t_s, switch_s, object, q.head<3>(), motion);
-  opt::OptimizationResult r = opt::optimize(replan_model_, c, shiftedGuess(switch_s, c), workspace_);
+  opt::OptimizationResult r =
+      opt::optimize(replan_model_, c, shiftedGuess(switch_s, c), workspace_);
   rec.iterations = r.iterations;
   if (!r.passed) {
     const planner::InitResult guess = priorGuess(candidates_.front(), c);

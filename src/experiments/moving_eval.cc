@@ -66,7 +66,9 @@ MovingEval evalMoving(const deploy::Session& session, int conditions, std::uint6
 
 namespace {
 
-const char* methodName(bool replan) { return replan ? "replanned" : "open_loop"; }
+const char* methodName(bool replan) {
+  return replan ? "replanned" : "open_loop";
+}
 
 // The runs of one cell (speed, change, method).
 std::vector<const MovingRun*> cell(const MovingEval& e, double speed, bool change, bool replan) {
@@ -176,11 +178,11 @@ nlohmann::ordered_json movingEvalJson(const MovingEval& e) {
             {"deadline_s", e.deadline_s},
             {"histogram_ms", histogram(l.ms)},
             {"latency_ms",
-             l.ms.empty() ? nlohmann::ordered_json(nullptr)
-                          : nlohmann::ordered_json{{"p50", percentile(l.ms, 0.5)},
-                                                   {"p99", percentile(l.ms, 0.99)},
-                                                   {"max", *std::max_element(l.ms.begin(),
-                                                                             l.ms.end())}}},
+             l.ms.empty()
+                 ? nlohmann::ordered_json(nullptr)
+                 : nlohmann::ordered_json{{"p50", percentile(l.ms, 0.5)},
+                                          {"p99", percentile(l.ms, 0.99)},
+                                          {"max", *std::max_element(l.ms.begin(), l.ms.end())}}},
             {"late", l.late},
             {"failed", l.failed},
             {"fallback", l.fallback},
@@ -193,15 +195,16 @@ std::string movingEvalMarkdown(const MovingEval& e) {
       "Moving object, {} conditions per cell (seed {}); success = complete, 95 % Wilson "
       "intervals:\n\n",
       e.conditions, e.seed);
-  md += "| speed [m/s] | open loop | replanned | open loop, with change | replanned, with change |\n";
+  md +=
+      "| speed [m/s] | open loop | replanned | open loop, with change | replanned, with change |\n";
   md += "|---|---|---|---|---|\n";
   for (double speed : e.speeds) {
     md += fmt::format("| {:.1f} |", speed);
     for (bool change : {false, true})
       for (bool replan : {false, true}) {
         const std::vector<const MovingRun*> runs = cell(e, speed, change, replan);
-        const int ok = static_cast<int>(
-            std::count_if(runs.begin(), runs.end(), [](const MovingRun* r) { return r->complete; }));
+        const int ok = static_cast<int>(std::count_if(
+            runs.begin(), runs.end(), [](const MovingRun* r) { return r->complete; }));
         md += " " + rateText(ok, static_cast<int>(runs.size())) + " |";
       }
     md += "\n";

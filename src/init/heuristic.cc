@@ -180,7 +180,8 @@ HeuristicResult HeuristicInitializer::initialize(const Vec3& start_W, const Vec3
 
 HeuristicResult HeuristicInitializer::initialize(const Vec3& start_W, const Vec3& end_W,
                                                  const VecX& task_entries) const {
-  if (scene_.task != scene::TaskKind::kMoving) return build(start_W, end_W, task_entries, Vec3::Zero());
+  if (scene_.task != scene::TaskKind::kMoving)
+    return build(start_W, end_W, task_entries, Vec3::Zero());
   // A moving object: plan to where it will be at the allocated grasp time, a fixed point found
   // by a few substitutions (the time allocation changes little with the shift).
   const auto t0 = std::chrono::steady_clock::now();
@@ -193,8 +194,8 @@ HeuristicResult HeuristicInitializer::initialize(const Vec3& start_W, const Vec3
   }
   HeuristicResult r = build(start_W, end_W, task_entries, Vec3::Zero());
   for (int k = 0; k < kMovingSubstitutions && r.ok; ++k)
-    r = build(start_W, end_W, task_entries, scene_.graspPointAt(c, layout_.graspTime(r.z)) -
-                                                scene_.graspPoint());
+    r = build(start_W, end_W, task_entries,
+              scene_.graspPointAt(c, layout_.graspTime(r.z)) - scene_.graspPoint());
   r.init_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return r;
@@ -222,7 +223,8 @@ HeuristicResult HeuristicInitializer::build(const Vec3& start_W, const Vec3& end
   // and start after it.
   Vec3 key_b, key_D, entry, exit;
   if (scene_.task == scene::TaskKind::kGate) {
-    scene::Condition c = scene::Condition::of(scene_.worldToLocal(start_W), scene_.worldToLocal(end_W), task_entries);
+    scene::Condition c = scene::Condition::of(scene_.worldToLocal(start_W),
+                                              scene_.worldToLocal(end_W), task_entries);
     if (const std::string why = scene_.taskConditionProblem(c, 0.0); !why.empty()) return fail(why);
     const scene::GatePose pose = scene_.gatePose(c);
     key_b = pose.crossingPoint(robot::foldedProfileMidZ(robot_));
@@ -232,7 +234,8 @@ HeuristicResult HeuristicInitializer::build(const Vec3& start_W, const Vec3& end
   } else if (scene_.task == scene::TaskKind::kThrow) {
     // Release above and before the basket, flying from the start towards it with the arm at
     // home; the optimizer then shapes the release so that the ball lands in it.
-    scene::Condition c = scene::Condition::of(scene_.worldToLocal(start_W), scene_.worldToLocal(end_W), task_entries);
+    scene::Condition c = scene::Condition::of(scene_.worldToLocal(start_W),
+                                              scene_.worldToLocal(end_W), task_entries);
     if (const std::string why = scene_.taskConditionProblem(c, 0.0); !why.empty()) return fail(why);
     const Vec3 aim = scene_.basketPose(c).aim(scene_.basket.ball_radius_m);
     Vec3 u = aim - start_W;
@@ -247,8 +250,8 @@ HeuristicResult HeuristicInitializer::build(const Vec3& start_W, const Vec3& end
     // The grasp, and the place (the same passage: down to the release point and up again);
     // a moving object's where it will be.
     if (task_entries.size() != (scene_.task == scene::TaskKind::kMoving ? 2 : 0))
-      return fail(fmt::format("the {} task's condition has {} task entries",
-                              enumName(scene_.task), task_entries.size()));
+      return fail(fmt::format("the {} task's condition has {} task entries", enumName(scene_.task),
+                              task_entries.size()));
     key_b = entry = exit = graspPlatformPosition() + grasp_shift;
     key_D = Vec3(0.0, 0.0, robot_.delta.grasp_extension_m);
   }

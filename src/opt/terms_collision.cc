@@ -229,7 +229,8 @@ class ObjectPenetration final : public SampledTerm {
   void penalize(const SampleState& s, Penalty& penalty, SampleGradient* g) const override {
     const Vec3 v = objectVelocity(scene_, s);
     const Vec3 q = s.p_ee_W - objectDisplacement(scene_, s);
-    if (double d = penalty(Term::kEePenetration, lambda_, -allowed_depth_ - object_.signedDistance(q))) {
+    if (double d =
+            penalty(Term::kEePenetration, lambda_, -allowed_depth_ - object_.signedDistance(q))) {
       Vec3 n;
       object_.signedDistance(q, &n);
       g->ee_W -= d * n;
@@ -294,8 +295,7 @@ SampledTerms collisionTerms(const TermContext& c) {
         scene.tables, scene::carriedBottom(scene), scene, c.settings.liftoff_margin_m,
         c.settings.liftoff_distance_m, w.ee_penetration));
     terms.push_back(std::make_shared<ObjectPenetration>(
-        scene, scene.grasp.depth_m + c.settings.object_tolerance_m,
-        w.ee_penetration));
+        scene, scene.grasp.depth_m + c.settings.object_tolerance_m, w.ee_penetration));
   }
   terms.push_back(std::make_shared<GroundClearance>(
       scene.ground_z_m, c.robot.platform.collision_radius_m, margin, w.ground));

@@ -120,18 +120,18 @@ class GraspOrientation final : public GraspTerm {
 
 GraspTerms graspTerms(const TermContext& c) {
   const OptimizerSettings& s = c.settings;
-  return {std::make_shared<GraspMatch>(
-              Term::kGraspPosition, 1, &robot::EndEffectorState::p_W, &GraspGradient::p_e_W,
-              c.scene.graspPoint(), GraspMatch::Follows::kPosition, c.scene,
-              s.grasp_position_weight, "grasp_position_m",
-              "grasp position error {:.4f} m", &UsableCriteria::position_m),
-          std::make_shared<GraspMatch>(
-              Term::kGraspVelocity, 2, &robot::EndEffectorState::v_W, &GraspGradient::v_e_W,
-              c.scene.grasp.v_des_W_m_s, GraspMatch::Follows::kVelocity, c.scene,
-              s.grasp_velocity_weight, "grasp_velocity_m_s",
-              "grasp velocity error {:.3f} m/s", &UsableCriteria::velocity_m_s),
-          std::make_shared<GraspOrientation>(c.scene.grasp.o_des_W, c.robot.platform.gravity_m_s2,
-                                             s.grasp_orientation_weight)};
+  return {
+      std::make_shared<GraspMatch>(
+          Term::kGraspPosition, 1, &robot::EndEffectorState::p_W, &GraspGradient::p_e_W,
+          c.scene.graspPoint(), GraspMatch::Follows::kPosition, c.scene, s.grasp_position_weight,
+          "grasp_position_m", "grasp position error {:.4f} m", &UsableCriteria::position_m),
+      std::make_shared<GraspMatch>(Term::kGraspVelocity, 2, &robot::EndEffectorState::v_W,
+                                   &GraspGradient::v_e_W, c.scene.grasp.v_des_W_m_s,
+                                   GraspMatch::Follows::kVelocity, c.scene, s.grasp_velocity_weight,
+                                   "grasp_velocity_m_s", "grasp velocity error {:.3f} m/s",
+                                   &UsableCriteria::velocity_m_s),
+      std::make_shared<GraspOrientation>(c.scene.grasp.o_des_W, c.robot.platform.gravity_m_s2,
+                                         s.grasp_orientation_weight)};
 }
 
 }  // namespace talon::opt

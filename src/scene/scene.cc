@@ -456,8 +456,8 @@ Condition drawCondition(const Scene& scene, Rng& rng) {
     const MotionSpec& m = scene.motion;
     const double speed = rng.uniform(0.0, m.speed_max_m_s);
     const double reverse = m.reversible && rng.uniform() < 0.5 ? 180.0 : 0.0;
-    const double heading = deg2rad(
-        m.heading_deg + reverse + rng.uniform(-m.heading_spread_deg, m.heading_spread_deg));
+    const double heading =
+        deg2rad(m.heading_deg + reverse + rng.uniform(-m.heading_spread_deg, m.heading_spread_deg));
     c.task = VecX(2);
     c.task << speed * std::cos(heading), speed * std::sin(heading);
   }

@@ -142,7 +142,8 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
   if (scene.task == scene::TaskKind::kMoving) {
     const scene::MotionSpec& mo = scene.motion;
     const Vec3 half = 0.5 * mo.cart_size_m;
-    const Vec3 c = scene.object.center_W_m - Vec3(0.0, 0.0, 0.5 * scene.object.size_m.z() + half.z());
+    const Vec3 c =
+        scene.object.center_W_m - Vec3(0.0, 0.0, 0.5 * scene.object.size_m.z() + half.z());
     Vec2 lo = Vec2::Zero(), hi = Vec2::Zero();
     for (const scene::Primitive& t : scene.tables)
       if (((c - t.center_W_m).head<2>().cwiseAbs().array() <= t.half_extents_m.head<2>().array())
@@ -329,8 +330,8 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
         name, name, -settings.gripperForceN(), settings.gripperForceN());
   if (scene.task == scene::TaskKind::kMoving)
     for (const char* axis : {"x", "y"})
-      x += fmt::format("    <velocity name=\"cart_{0}\" joint=\"cart_{0}\" kv=\"{1:.9g}\"/>\n", axis,
-                       kCartServoGain * scene.motion.cart_mass_kg);
+      x += fmt::format("    <velocity name=\"cart_{0}\" joint=\"cart_{0}\" kv=\"{1:.9g}\"/>\n",
+                       axis, kCartServoGain * scene.motion.cart_mass_kg);
   x += "  </actuator>\n</mujoco>\n";
   return x;
 }

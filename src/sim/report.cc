@@ -32,7 +32,7 @@ nlohmann::ordered_json outcomeJson(const Outcome& o, const std::string& trajecto
                   {"object_mass_kg", o.scene.object_mass_kg},
                   {"friction", o.scene.friction},
                   {"offset_m", {o.scene.offset_m.x(), o.scene.offset_m.y()}}};
-  const char* event_time = scene::picksUp(o.task)            ? "touch_time_s"
+  const char* event_time = scene::picksUp(o.task)             ? "touch_time_s"
                            : o.task == scene::TaskKind::kGate ? "crossing_time_s"
                                                               : "separation_time_s";
   j["metrics"] = {{event_time, o.touch_time_s},         {"tracking_rms_m", o.tracking_rms_m},

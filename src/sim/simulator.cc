@@ -51,8 +51,8 @@ MotionChange MotionChange::draw(const scene::MotionSpec& spec, std::uint64_t see
 Vec3 cartVelocity(const scene::MotionSpec& spec, const Vec3& v0_W,
                   const std::optional<MotionChange>& change, double t_s) {
   if (!change || t_s <= change->at_s) return v0_W;
-  const Vec3 v1 = change->speed_factor *
-                  (Eigen::AngleAxisd(change->turn_rad, Vec3::UnitZ()) * v0_W);
+  const Vec3 v1 =
+      change->speed_factor * (Eigen::AngleAxisd(change->turn_rad, Vec3::UnitZ()) * v0_W);
   const double gap = (v1 - v0_W).norm();
   if (gap < 1e-12) return v1;
   const double f = std::min(1.0, (t_s - change->at_s) * spec.cart_accel_max_m_s2 / gap);
@@ -1074,8 +1074,9 @@ class Rollout {
     out_.events = {contact, lift, complete};
     // A moving object's displacement is from its cart (which carries it on).
     const double displaced =
-        moving_ ? (object_end - object0_ - (bodyPosition(f_.d.get(), ids_.cart_body) - cart0_)).norm()
-                : (object_end - object0_).norm();
+        moving_
+            ? (object_end - object0_ - (bodyPosition(f_.d.get(), ids_.cart_body) - cart0_)).norm()
+            : (object_end - object0_).norm();
     if (const Failure any = anyTaskFailure(); any != Failure::kNone)
       out_.failure = any;
     else if (collided_)
@@ -1130,10 +1131,10 @@ class Rollout {
   std::optional<scene::BasketPose> basket_;  // the throw task's basket, posed by the condition
   bool held_at_release_ = false, separated_ = false, recontact_ = false, entered_ = false;
   bool judged_ = false, retained_ = false;
-  bool place_ = false;            // the place task (its target is the scene's object pose)
-  bool moving_ = false;           // the moving task (the object rides its cart)
-  Vec3 v0_W_ = Vec3::Zero();      // the moving task's cart velocity at t = 0 [m/s]
-  Vec3 cart0_ = Vec3::Zero();     // the cart's position at the start [m]
+  bool place_ = false;               // the place task (its target is the scene's object pose)
+  bool moving_ = false;              // the moving task (the object rides its cart)
+  Vec3 v0_W_ = Vec3::Zero();         // the moving task's cart velocity at t = 0 [m/s]
+  Vec3 cart0_ = Vec3::Zero();        // the cart's position at the start [m]
   double next_observation_s_ = 0.0;  // when the next observation is due (trajectory time) [s]
   Rng observation_rng_{0};           // the observations' per-sample noise
   std::vector<ObjectObservation> observations_;

@@ -386,14 +386,14 @@ nlohmann::ordered_json movingViewData(
   }
   j["planned"] = {{"t", t}, {"platform", platform}, {"ee", ee}};
   j["flown"] = trackJson(robot, flownPoses(scene, log, robot));
-  constexpr int kEvery = 3;          // every third sample (30 ms at 100 Hz)
+  constexpr int kEvery = 3;             // every third sample (30 ms at 100 Hz)
   constexpr double kAfterGraspS = 0.3;  // drawn this long past each plan's grasp
   j["replans"] = Json::array();
   for (const auto& [handed, ref] : switches) {
     const std::vector<Vec3> points = pipeline.model().endEffectorPositions(ref);
     const int from = std::min(ref.size() - 1, static_cast<int>(std::ceil(handed * ref.rate_hz)));
-    const int to = std::min(ref.size() - 1,
-                            static_cast<int>((ref.grasp_time_s + kAfterGraspS) * ref.rate_hz));
+    const int to =
+        std::min(ref.size() - 1, static_cast<int>((ref.grasp_time_s + kAfterGraspS) * ref.rate_hz));
     Json path = Json::array();
     for (int k = from; k <= to; k += kEvery)
       path.push_back(vec(points[k]));

@@ -84,8 +84,9 @@ TEST_F(MovingTest, TheEstimateRecoversAConstantVelocity) {
   std::vector<sim::ObjectObservation> seen;
   for (int k = 0; k <= 100; ++k) {
     const double t = -0.3 + 0.01 * k;
-    seen.push_back({t, p0 + t * v + Vec3(rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3),
-                                         rng.uniform(-1e-3, 1e-3))});
+    seen.push_back({t, p0 + t * v +
+                           Vec3(rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3),
+                                rng.uniform(-1e-3, 1e-3))});
   }
   const ObjectEstimate e = estimateObject(seen, 0.5, 0.2);
   ASSERT_TRUE(e.ok);
@@ -110,7 +111,8 @@ TEST_F(MovingTest, ReplanningIsContinuousAndPredictsTheGraspPoint) {
     const sim::Reference& before = f.references[i - 1].second;
     const sim::Reference& after = f.references[i].second;
     int k = 0;  // the first sample where they differ is the switch
-    while (k < before.size() && k < after.size() && before.p_b[k] == after.p_b[k]) ++k;
+    while (k < before.size() && k < after.size() && before.p_b[k] == after.p_b[k])
+      ++k;
     ASSERT_LT(k, std::min(before.size(), after.size())) << "switch " << i;
     EXPECT_GT(k / after.rate_hz, f.references[i].first) << "switched in the past";
     EXPECT_LT((after.p_b[k] - before.p_b[k]).norm(), 1e-9) << i;

@@ -70,7 +70,7 @@ TEST(Inspection, FlagsATrajectoryThroughTheTable) {
   const ProblemModel problem(robot, scene, loadOptimizerSettings(defaultOptimizerPath()));
   // Straight through the table.
   const scene::Condition c = scene::Condition::of(scene.worldToLocal(Vec3(-1.5, 0, 0.5)),
-                           scene.worldToLocal(Vec3(1.5, 0, 0.5)));
+                                                  scene.worldToLocal(Vec3(1.5, 0, 0.5)));
   VecX z(36);
   for (int i = 0; i < 5; ++i)
     z.segment<6>(6 * i) << Vec3(-1.5 + 0.5 * (i + 1), 0, 0.5), robot.delta.home_D_m;

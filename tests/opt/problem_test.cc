@@ -228,7 +228,8 @@ TEST(Problem, PlaceCarriesTheObjectUntilTheReleaseAndItsGradientIsExact) {
 TEST(Problem, AMovingTargetAndAStartInMotionKeepTheGradientExact) {
   const scene::Scene moving = scene::loadScene(dataPath("config/scenes/moving.yaml"));
   ASSERT_EQ(moving.task, scene::TaskKind::kMoving);
-  const OptimizerSettings settings = loadOptimizerSettings(dataPath("config/moving/optimizer.yaml"));
+  const OptimizerSettings settings =
+      loadOptimizerSettings(dataPath("config/moving/optimizer.yaml"));
   const auto inMotion = [](scene::Condition& c, Rng& rng) {
     ASSERT_EQ(c.task.size(), 2);
     scene::Condition::Motion m;
@@ -287,7 +288,8 @@ TEST(Problem, UnconstrainedCaseIsTheClosedFormMinimumJerk) {
   const ProblemModel problem(robot, empty, s);
   Workspace ws(problem);
   const Vec3 start(0.0, 0.0, 1.5), end(3.0, 1.0, 2.0);
-  const scene::Condition c = scene::Condition::of(empty.worldToLocal(start), empty.worldToLocal(end));
+  const scene::Condition c =
+      scene::Condition::of(empty.worldToLocal(start), empty.worldToLocal(end));
   const double d = (end - start).norm();
   const double t_star = std::pow(3600.0 * d * d / s.time_weight, 1.0 / 6.0);
   const double j_star = 1.2 * s.time_weight * t_star;

@@ -83,7 +83,8 @@ TEST_F(PipelineTest, PerturbationsAreReproducible) {
 
 // A failed initialization is a result with its reason, not an exception.
 TEST_F(PipelineTest, InitializationFailureIsAResult) {
-  const scene::Condition c = scene::Condition::of(Vec3(-1.5, 0.0, -5.0), Vec3(1.5, 0.0, 0.5));  // start underground
+  const scene::Condition c =
+      scene::Condition::of(Vec3(-1.5, 0.0, -5.0), Vec3(1.5, 0.0, 0.5));  // start underground
   const PlanResult r = pipeline_->plan(c, *pipeline_->heuristic());
   EXPECT_FALSE(r.planned());
   EXPECT_FALSE(r.passed());

@@ -27,9 +27,9 @@ namespace talon::deploy {
 
 /// The object's state from observations: position at the time asked and velocity (horizontal).
 struct ObjectEstimate {
-  bool ok = false;           ///< at least two observations in the window
-  Vec3 p_W = Vec3::Zero();   ///< centre at the time asked [m]
-  Vec3 v_W = Vec3::Zero();   ///< velocity, z 0 (the object rides a horizontal cart) [m/s]
+  bool ok = false;          ///< at least two observations in the window
+  Vec3 p_W = Vec3::Zero();  ///< centre at the time asked [m]
+  Vec3 v_W = Vec3::Zero();  ///< velocity, z 0 (the object rides a horizontal cart) [m/s]
 };
 /// The least-squares line through the observations of @p seen within @p window_s before
 /// @p t_s (at most the newest up to t_s), evaluated at @p t_s.
@@ -38,12 +38,12 @@ ObjectEstimate estimateObject(const std::vector<sim::ObjectObservation>& seen, d
 
 /// One replan (or the first plan) and what became of it.
 struct ReplanRecord {
-  double t_s = 0.0;          ///< observation time it planned from [s]
-  double switch_s = 0.0;     ///< when it switches in (trajectory time) [s]
-  double solve_ms = 0.0;     ///< wall time from the observation to the reference [ms]
-  int iterations = 0;        ///< L-BFGS iterations (all calls)
-  bool first = false;        ///< the plan at t = 0
-  bool fallback = false;     ///< the warm start failed; the prior's guess was optimized
+  double t_s = 0.0;       ///< observation time it planned from [s]
+  double switch_s = 0.0;  ///< when it switches in (trajectory time) [s]
+  double solve_ms = 0.0;  ///< wall time from the observation to the reference [ms]
+  int iterations = 0;     ///< L-BFGS iterations (all calls)
+  bool first = false;     ///< the plan at t = 0
+  bool fallback = false;  ///< the warm start failed; the prior's guess was optimized
   /// "switched", "late" (solve beyond the deadline), "failed" (no guess passed).
   std::string result;
   /// The largest difference at the switch between the reference flown and the new one, of
@@ -122,8 +122,8 @@ class RecedingHorizon final : public sim::Replanner {
 /// One flight of the moving task and what it planned.
 struct MovingFlight {
   sim::Outcome outcome;
-  std::optional<sim::MotionChange> change;        ///< the cart's change (none: constant)
-  std::vector<ReplanRecord> records;              ///< every plan, the first included
+  std::optional<sim::MotionChange> change;  ///< the cart's change (none: constant)
+  std::vector<ReplanRecord> records;        ///< every plan, the first included
   std::vector<sim::ObjectObservation> observations;
   /// Each reference switched in, with the time it was handed over.
   std::vector<std::pair<double, sim::Reference>> references;
@@ -141,8 +141,7 @@ scene::Condition movingCondition(const planner::Pipeline& pipeline, std::uint64_
 /// and observer are used; its replanner, change and outputs are this function's. The one
 /// moving flight of the CLI, the evaluation, Python and the demo.
 MovingFlight flyMoving(const Session& session, const scene::Condition& condition,
-                       std::uint64_t seed, bool change, bool replan,
-                       sim::RunOptions options = {});
+                       std::uint64_t seed, bool change, bool replan, sim::RunOptions options = {});
 
 /// The document of a moving flight ("format": "talon-moving"): the condition, seed, method,
 /// the cart's change, the outcome and every plan (times, latency, iterations, result, the jumps

@@ -20,7 +20,7 @@ namespace talon::deploy {
   X(std::uint64_t, perturbation_seed, 11, "", Range::nonNegative(),                         \
     "the fixed perturbations delta_k ~ N(0, sigma^2 I) are drawn once from this seed, the " \
     "same for every condition")                                                             \
-  X(double, replan_rate_hz, 50.0, "Hz", Range::closed(1.0, 500.0),                         \
+  X(double, replan_rate_hz, 50.0, "Hz", Range::closed(1.0, 500.0),                          \
     "the moving task's receding horizon: replans per second")                               \
   X(double, replan_deadline_s, 0.02, "s", Range::closed(1e-6, 1.0),                         \
     "a replan switches in this long after its observation; one whose solve takes longer "   \

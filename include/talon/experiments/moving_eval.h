@@ -29,10 +29,10 @@ struct MovingRun {
   int condition = 0;
   bool complete = false;
   std::string failure;
-  double offset_m = -1.0;                 ///< end effector from the object at touch [m]
+  double offset_m = -1.0;  ///< end effector from the object at touch [m]
   int plans = 0, switched = 0, late = 0, failed = 0, fallback = 0;
-  std::vector<double> replan_ms;          ///< every replan's latency (the first plan excluded)
-  double first_ms = 0.0;                  ///< the first plan's [ms]
+  std::vector<double> replan_ms;  ///< every replan's latency (the first plan excluded)
+  double first_ms = 0.0;          ///< the first plan's [ms]
   double jump_p = 0.0, jump_v = 0.0, jump_a = 0.0;  ///< the largest jumps at the switches
 };
 

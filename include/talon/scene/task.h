@@ -32,16 +32,18 @@ namespace talon::scene {
 
 /// The task of a scene (the scene file's `task:`).
 enum class TaskKind {
-  kGrasp,  ///< grasp the object at t_g
-  kGate,   ///< cross the gate at t_g
-  kThrow,  ///< release the ball at t_g into the basket
-  kPlace,  ///< release the carried object at t_g onto its target
-  kMoving, ///< grasp the object off its moving cart at t_g
+  kGrasp,   ///< grasp the object at t_g
+  kGate,    ///< cross the gate at t_g
+  kThrow,   ///< release the ball at t_g into the basket
+  kPlace,   ///< release the carried object at t_g onto its target
+  kMoving,  ///< grasp the object off its moving cart at t_g
 };
 
 /// True for the tasks that pick the object up at t_g (grasp, moving): the same gripper, events
 /// and judgement.
-inline bool picksUp(TaskKind task) { return task == TaskKind::kGrasp || task == TaskKind::kMoving; }
+inline bool picksUp(TaskKind task) {
+  return task == TaskKind::kGrasp || task == TaskKind::kMoving;
+}
 
 /// The names of the task's condition entries after [start; end] ("gate.roll_rad", ...).
 std::vector<std::string> taskConditionNames(TaskKind task);
@@ -150,32 +152,32 @@ struct PlaceSpec {
 /// speed_fraction) and its heading turned by up to +- change_heading_deg, reached at
 /// cart_accel_max_m_s2. The robot observes the object's position at observation_rate_hz with the
 /// perception profile's fixed error plus a per-sample noise uniform within +- observation_noise_m.
-#define TALON_MOTION_FIELDS(X)                                                                   \
-  X(double, speed_max_m_s, 0.5, "m/s", Range::nonNegative(),                                     \
-    "the condition's object speed lies in [0, this]")                                            \
-  X(double, heading_deg, 90.0, "deg", Range::closed(-180.0, 180.0),                              \
-    "the condition's heading lies within heading_spread_deg of this (world, from +x)")          \
-  X(double, heading_spread_deg, 15.0, "deg", Range::closed(0.0, 180.0),                          \
-    "the heading's spread about heading_deg")                                                   \
-  X(bool, reversible, true, "", Range::unchecked(),                                              \
-    "the cart runs either way (the heading turned by 180 deg for half the conditions)")         \
-  X(double, change_speed_fraction, 0.3, "", Range::closed(0.0, 1.0),                             \
-    "a change scales the speed by 1 + u, |u| <= this")                                           \
-  X(double, change_heading_deg, 20.0, "deg", Range::closed(0.0, 180.0),                          \
-    "and turns the heading by up to +- this")                                                    \
-  X(double, change_after_min_s, 0.3, "s", Range::nonNegative(),                                  \
-    "a change happens this long after the trajectory starts, at the earliest")                   \
-  X(double, change_after_max_s, 1.2, "s", Range::nonNegative(), "at the latest")                 \
-  X(Vec3, cart_size_m, (Vec3(0.04, 0.04, 0.02)), "m", Range::positive(),                         \
-    "the cart's full size (inside the object's footprint; the object rests on its top)")         \
-  X(double, cart_mass_kg, 1.0, "kg", Range::positive(), "the cart's mass")                       \
-  X(double, cart_accel_max_m_s2, 2.0, "m/s^2", Range::positive(),                                \
-    "the cart's speed changes at most this fast (friction carries the box up to mu g)")         \
-  X(double, observation_rate_hz, 100.0, "Hz", Range::closed(1.0, 1000.0),                        \
-    "the robot observes the object's position this often")                                       \
-  X(double, observation_noise_m, 0.001, "m", Range::nonNegative(),                               \
-    "per-sample position noise, uniform within +- this (on top of the profile's fixed error)")   \
-  X(double, estimate_window_s, 0.2, "s", Range::positive(),                                      \
+#define TALON_MOTION_FIELDS(X)                                                                 \
+  X(double, speed_max_m_s, 0.5, "m/s", Range::nonNegative(),                                   \
+    "the condition's object speed lies in [0, this]")                                          \
+  X(double, heading_deg, 90.0, "deg", Range::closed(-180.0, 180.0),                            \
+    "the condition's heading lies within heading_spread_deg of this (world, from +x)")         \
+  X(double, heading_spread_deg, 15.0, "deg", Range::closed(0.0, 180.0),                        \
+    "the heading's spread about heading_deg")                                                  \
+  X(bool, reversible, true, "", Range::unchecked(),                                            \
+    "the cart runs either way (the heading turned by 180 deg for half the conditions)")        \
+  X(double, change_speed_fraction, 0.3, "", Range::closed(0.0, 1.0),                           \
+    "a change scales the speed by 1 + u, |u| <= this")                                         \
+  X(double, change_heading_deg, 20.0, "deg", Range::closed(0.0, 180.0),                        \
+    "and turns the heading by up to +- this")                                                  \
+  X(double, change_after_min_s, 0.3, "s", Range::nonNegative(),                                \
+    "a change happens this long after the trajectory starts, at the earliest")                 \
+  X(double, change_after_max_s, 1.2, "s", Range::nonNegative(), "at the latest")               \
+  X(Vec3, cart_size_m, (Vec3(0.04, 0.04, 0.02)), "m", Range::positive(),                       \
+    "the cart's full size (inside the object's footprint; the object rests on its top)")       \
+  X(double, cart_mass_kg, 1.0, "kg", Range::positive(), "the cart's mass")                     \
+  X(double, cart_accel_max_m_s2, 2.0, "m/s^2", Range::positive(),                              \
+    "the cart's speed changes at most this fast (friction carries the box up to mu g)")        \
+  X(double, observation_rate_hz, 100.0, "Hz", Range::closed(1.0, 1000.0),                      \
+    "the robot observes the object's position this often")                                     \
+  X(double, observation_noise_m, 0.001, "m", Range::nonNegative(),                             \
+    "per-sample position noise, uniform within +- this (on top of the profile's fixed error)") \
+  X(double, estimate_window_s, 0.2, "s", Range::positive(),                                    \
     "the object's velocity is the least-squares slope of the observations of this window")
 struct MotionSpec {
   TALON_DECLARE_FIELDS(TALON_MOTION_FIELDS)

@@ -160,11 +160,11 @@ struct ModelIds {
   /// The moving task's cart: its body, the qpos / qvel addresses of its x and y slides and
   /// their velocity actuators (-1: none).
   int cart_body = -1, cart_q[2] = {-1, -1}, cart_v[2] = {-1, -1}, cart_act[2] = {-1, -1};
-  int shoulder_q[3] = {-1, -1, -1};         ///< qpos address of each servo hinge
-  int servo_act[3] = {-1, -1, -1};          ///< servo actuators
-  int finger_act[2] = {-1, -1};             ///< finger actuators (left, right)
-  int finger_geom[2] = {-1, -1};            ///< finger pad geoms
-  int finger_q[2] = {-1, -1};               ///< qpos address of the finger slides
+  int shoulder_q[3] = {-1, -1, -1};  ///< qpos address of each servo hinge
+  int servo_act[3] = {-1, -1, -1};   ///< servo actuators
+  int finger_act[2] = {-1, -1};      ///< finger actuators (left, right)
+  int finger_geom[2] = {-1, -1};     ///< finger pad geoms
+  int finger_q[2] = {-1, -1};        ///< qpos address of the finger slides
   /// Free bodies that are part of the scene: a mission's objects other than the leg's.
   std::vector<int> scenery_bodies;
   /// @p body is the scene's: the world, the task's posed body or a scenery body.
@@ -198,8 +198,8 @@ Vec3 cartVelocity(const scene::MotionSpec& spec, const Vec3& v0_W,
 /// What the robot sees of the object: its centre at trajectory time t_s (the perception
 /// profile's fixed error and the per-sample noise included).
 struct ObjectObservation {
-  double t_s = 0.0;          ///< [s]
-  Vec3 p_W = Vec3::Zero();   ///< [m]
+  double t_s = 0.0;         ///< [s]
+  Vec3 p_W = Vec3::Zero();  ///< [m]
 };
 
 /// A closed-loop replanner a rollout consults (the moving task's receding horizon: issue 25;
