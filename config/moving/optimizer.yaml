@@ -52,9 +52,9 @@ lbfgs:  # solver parameters
   max_solve_s: 20  # [s] wall-time budget of one solve; when it runs out the best point is returned (status time_budget); (0, 3600]
 calibration:  # the pass test
   test: "penalties"  # what tau_J bounds: objective (J) or penalties (J minus jerk energy and rho T)
-  tau_J: 25.7  # a trajectory passes when its tested quantity <= tau_J; > 0, required
+  tau_J: 24.5  # a trajectory passes when its tested quantity <= tau_J; > 0, required
   method: "tau_J maximizes the agreement of (J minus jerk energy and rho T <= tau_J) with the 1 ms usable check over 900 runs: heuristic-initialized runs on 300 conditions (seed 1000) and 2 perturbed heuristic runs per condition (sigma 0.15 m on platform waypoints, 0.2 sigma on the arm, 30 % log-normal on durations)."  # how tau_J was chosen
-  agreement_all_runs: 0.9344  # agreement of (J <= tau_J) with the usable check over all calibration runs; [0, 1]
-  agreement_heuristic_runs: 0.9467  # the same over the unperturbed heuristic runs; [0, 1]
+  agreement_all_runs: 0.9111  # agreement of (J <= tau_J) with the usable check over all calibration runs; [0, 1]
+  agreement_heuristic_runs: 0.9033  # the same over the unperturbed heuristic runs; [0, 1]
   command: "talon calibrate --task moving --conditions 300 --seed 1000 --perturbed 2 --sigma 0.15 --test penalties --write"  # the command that produced it
   date: "2026-12-18"  # when (UTC)
