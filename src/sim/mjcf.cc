@@ -138,7 +138,9 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
   // The moving task's cart: a plate under the object on two slides along the table top, driven
   // by velocity servos. It touches the object (which it carries by friction) and the robot
   // (contype 4, conaffinity 2), not the table it glides over (no z freedom: the slides hold
-  // its height); its slides end at the edges of the table under it (the cart stops there).
+  // its height); its slides end at the edges of the table under it (the cart stops there). Its
+  // own friction is low (kCartFriction): MuJoCo's contact takes the larger of the two, so the
+  // box's (the rollout's randomized one) is the contact's.
   if (scene.task == scene::TaskKind::kMoving) {
     const scene::MotionSpec& mo = scene.motion;
     const Vec3 half = 0.5 * mo.cart_size_m;
@@ -159,8 +161,8 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
         lo.x(), hi.x(), lo.y(), hi.y());
     x += fmt::format(
         "      <geom name=\"cart\" type=\"box\" size=\"{}\" mass=\"{:.9g}\" contype=\"4\" "
-        "conaffinity=\"2\" friction=\"1 0.005 0.0001\" rgba=\"0.35 0.35 0.4 1\"/>\n    </body>\n",
-        v3(half), mo.cart_mass_kg);
+        "conaffinity=\"2\" friction=\"{:.9g} 0.005 0.0001\" rgba=\"0.35 0.35 0.4 1\"/>\n    </body>\n",
+        v3(half), mo.cart_mass_kg, kCartFriction);
   }
   // The gate: a mocap body at the gate's centre whose attitude each rollout sets from its
   // condition; its bars are the planner's (scene::gatePose), here in the gate's frame. Their

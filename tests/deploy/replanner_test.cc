@@ -107,14 +107,18 @@ TEST_F(MovingTest, ReplanningIsContinuousAndPredictsTheGraspPoint) {
   const MovingFlight f = flyMoving(*session_, c, 3, false, true, o);
   EXPECT_TRUE(f.outcome.complete()) << sim::outcomeLine(f.outcome);
   ASSERT_GE(f.references.size(), 10u);
+  std::vector<const ReplanRecord*> switched;  // one per reference handed over, in order
+  for (const ReplanRecord& r : f.records)
+    if (r.result == "switched") switched.push_back(&r);
+  ASSERT_EQ(switched.size(), f.references.size());
   for (std::size_t i = 1; i < f.references.size(); ++i) {
     const sim::Reference& before = f.references[i - 1].second;
     const sim::Reference& after = f.references[i].second;
-    int k = 0;  // the first sample where they differ is the switch
-    while (k < before.size() && k < after.size() && before.p_b[k] == after.p_b[k])
-      ++k;
+    const int k = static_cast<int>(std::lround(switched[i]->switch_s * after.rate_hz));
     ASSERT_LT(k, std::min(before.size(), after.size())) << "switch " << i;
-    EXPECT_GT(k / after.rate_hz, f.references[i].first) << "switched in the past";
+    EXPECT_GT(switched[i]->switch_s, f.references[i].first) << "switched in the past";
+    for (int j = 0; j < k; ++j)
+      ASSERT_EQ(after.p_b[j], before.p_b[j]) << "switch " << i << " changed the past at " << j;
     EXPECT_LT((after.p_b[k] - before.p_b[k]).norm(), 1e-9) << i;
     EXPECT_LT((after.v_b[k] - before.v_b[k]).norm(), 1e-9) << i;
     EXPECT_LT((after.a_b[k] - before.a_b[k]).norm(), 1e-8) << i;

@@ -30,6 +30,9 @@ struct ArmMasses {
 /// The moving task's cart servo: its velocity gain per kilogram of cart [1/s] (a time constant
 /// of 5 ms for the bare cart; the carried box adds a third to it).
 constexpr double kCartServoGain = 200.0;
+/// The cart's own friction, below any box's: MuJoCo's contact friction is the larger of the two
+/// geoms', so the box's randomized friction is the box-cart contact's.
+constexpr double kCartFriction = 0.05;
 
 /// Half spacing of the two rods of a forearm parallelogram, along the arm's tangent [m].
 constexpr double kRodHalfSpacing = 0.015;
