@@ -50,7 +50,7 @@ def main(argv):
         edges, counts = rep["histogram_ms"]["edges"], rep["histogram_ms"]["counts"]
         lat.bar(edges[:-1], counts, width=np.diff(edges), align="edge", color="#9ecae1")
         lat.set_yscale("log")
-        lat.legend(fontsize=8)
+        lat.legend(fontsize=8, loc="center right")
         lat.set_xlabel("wall time per replan [ms]")
         lat.text(0.02, 0.95, f"{rep['replans']} replans, {rep['late']} late, {rep['failed']} failed",
                  transform=lat.transAxes, va="top", fontsize=8)
