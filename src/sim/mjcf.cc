@@ -161,7 +161,8 @@ std::string buildMjcf(const robot::RobotParams& robot, const scene::Scene& scene
         lo.x(), hi.x(), lo.y(), hi.y());
     x += fmt::format(
         "      <geom name=\"cart\" type=\"box\" size=\"{}\" mass=\"{:.9g}\" contype=\"4\" "
-        "conaffinity=\"2\" friction=\"{:.9g} 0.005 0.0001\" rgba=\"0.35 0.35 0.4 1\"/>\n    </body>\n",
+        "conaffinity=\"2\" friction=\"{:.9g} 0.005 0.0001\" rgba=\"0.35 0.35 0.4 1\"/>\n    "
+        "</body>\n",
         v3(half), mo.cart_mass_kg, kCartFriction);
   }
   // The gate: a mocap body at the gate's centre whose attitude each rollout sets from its
