@@ -781,6 +781,9 @@ object's yaw and each leg's perception error. Returns the mission.json document 
       [](int condition, double speed, const py::object& seed_value, bool change, bool replan) {
         const std::uint64_t seed = seedOf(seed_value, "seed");
         if (condition < 0) throw InputError("moving: condition must be >= 0");
+        if (seed >
+            std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(condition))
+          throw InputError("moving: seed + condition (the simulator's seed) would pass 2^64 - 1");
         if (!std::isfinite(speed) || speed < 0.0)
           throw InputError("moving: speed must be a finite speed >= 0 m/s");
         nlohmann::ordered_json doc;

@@ -48,6 +48,7 @@ void runMoving(const MovingCommand& o) {
     throw InputError(fmt::format("--speed {} m/s is beyond the scene's {} m/s", o.speed_m_s,
                                  pipeline.scene().motion.speed_max_m_s));
   if (o.condition < 0) throw InputError("--condition must be >= 0");
+  if (o.out.empty()) throw InputError("--out: give an output folder");
   if (o.seed > std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(o.condition))
     throw InputError("--seed: the flight's simulator seed (seed + condition) would pass 2^64 - 1");
   const std::string json = o.out + "/moving.json", log_csv = o.out + "/log.csv",
@@ -154,6 +155,7 @@ void registerMovingCommands(CLI::App& app) {
   br->add_option("--speed", b->speed_m_s, "Object speed [m/s]")->check(CLI::Range(0.0, 10.0));
   br->add_flag("--change", b->change, "With the mid-approach change");
   br->callback([b] {
+    if (!std::isfinite(b->speed_m_s)) throw InputError("--speed must be a finite speed");
     if (b->seed >
         std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(b->conditions - 1))
       throw InputError("--seed: the flights' seeds (seed, seed + 1, ...) would pass 2^64 - 1");

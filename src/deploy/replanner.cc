@@ -277,6 +277,7 @@ MovingFlight flyMoving(const Session& session, const scene::Condition& condition
   RecedingHorizon planner(pipeline, deployed.candidates(), deployed.settings(), ends.start_W,
                           ends.end_W, session.referenceRateHz(), replan);
   MovingFlight f;
+  f.seed = seed;
   if (change) f.change = sim::MotionChange::draw(pipeline.scene().motion, seed);
   options.replanner = &planner;
   options.motion_change = f.change;
@@ -307,12 +308,13 @@ nlohmann::ordered_json movingJson(const MovingFlight& f, const scene::Condition&
           {"condition", condition.vector()},
           {"speed_m_s", condition.task.head<2>().norm()},
           {"seed", seed},
+          {"simulator_seed", f.seed},
           {"method", replan ? "replanned" : "open_loop"},
           {"change", f.change ? Json{{"at_s", f.change->at_s},
                                      {"speed_factor", f.change->speed_factor},
                                      {"turn_deg", rad2deg(f.change->turn_rad)}}
                               : Json(nullptr)},
-          {"outcome", sim::outcomeJson(f.outcome, "(replanned in flight)", seed, "")},
+          {"outcome", sim::outcomeJson(f.outcome, "(replanned in flight)", f.seed, "")},
           {"plans", plans}};
 }
 

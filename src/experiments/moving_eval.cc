@@ -44,11 +44,12 @@ MovingEval evalMoving(const deploy::Session& session, int conditions, std::uint6
         r.offset_m = f.outcome.ee_offset_at_touch_m;
         r.plans = static_cast<int>(f.records.size());
         for (const deploy::ReplanRecord& p : f.records) {
-          if (p.first) {
+          if (p.first) {  // the first plan (retried at each observation until one passes)
             r.first_ms = p.solve_ms;
-          } else {
-            r.replan_ms.push_back(p.solve_ms);
+            r.first_failed += p.result == "failed";
+            continue;
           }
+          r.replan_ms.push_back(p.solve_ms);
           r.switched += p.result == "switched";
           r.late += p.result == "late";
           r.failed += p.result == "failed";
@@ -167,6 +168,7 @@ nlohmann::ordered_json movingEvalJson(const MovingEval& e) {
                     {"late", r.late},
                     {"failed", r.failed},
                     {"fallback", r.fallback},
+                    {"first_failed", r.first_failed},
                     {"first_plan_ms", r.first_ms}});
   return {{"format", "talon-eval-moving"},
           {"seed", e.seed},

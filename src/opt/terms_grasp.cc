@@ -66,7 +66,7 @@ class GraspMatch final : public GraspTerm {
   double penalize(const GraspState& g, GraspGradient* grad) const override {
     const Vec3 d = g.ee.*quantity_ - target(g);
     grad->*slot_ += 2.0 * lambda_ * d;
-    if (follows_ == Follows::kPosition)
+    if (follows_ == Follows::kPosition && g.condition != nullptr)
       grad->t_g -= 2.0 * lambda_ * d.dot(scene_.objectVelocity(*g.condition));
     return lambda_ * d.squaredNorm();
   }

@@ -199,6 +199,8 @@ void Scene::validate() const {
     MotionSpec::schema().check(m, motion);
     m.require((motion.cart_size_m.head<2>().array() < object.size_m.head<2>().array()).all(),
               "cart_size_m", "the cart must fit under the object (inside its footprint)");
+    m.require(motion.estimate_window_s * motion.observation_rate_hz >= 2.0 - 1e-9,
+              "estimate_window_s", "must hold at least two observations (window x rate >= 2)");
   }
   if (!hasObject()) return;
   ObjectSpec::schema().check(root.nested("object"), object);
@@ -216,7 +218,8 @@ void Scene::validate() const {
   // simulator would drop it or throw it out of the table before the flight starts.
   const Vec3 half = 0.5 * object.size_m;
   const double bottom = object.center_W_m.z() - half.z();
-  bool supported = std::abs(bottom - ground_z_m) <= kRestToleranceM;
+  // The moving task's cart rides a table top, never the ground.
+  bool supported = task != TaskKind::kMoving && std::abs(bottom - ground_z_m) <= kRestToleranceM;
   for (std::size_t i = 0; i < tables.size(); ++i) {
     const Primitive& t = tables[i];
     const Vec3 gap = (object.center_W_m - t.center_W_m).cwiseAbs() - half - t.half_extents_m;

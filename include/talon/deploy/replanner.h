@@ -121,6 +121,7 @@ class RecedingHorizon final : public sim::Replanner {
 
 /// One flight of the moving task and what it planned.
 struct MovingFlight {
+  std::uint64_t seed = 0;  ///< the simulator's seed it flew with
   sim::Outcome outcome;
   std::optional<sim::MotionChange> change;  ///< the cart's change (none: constant)
   std::vector<ReplanRecord> records;        ///< every plan, the first included
@@ -143,7 +144,8 @@ scene::Condition movingCondition(const planner::Pipeline& pipeline, std::uint64_
 MovingFlight flyMoving(const Session& session, const scene::Condition& condition,
                        std::uint64_t seed, bool change, bool replan, sim::RunOptions options = {});
 
-/// The document of a moving flight ("format": "talon-moving"): the condition, seed, method,
+/// The document of a moving flight ("format": "talon-moving"): the condition, the sampler's
+/// @p seed and the flight's simulator seed, method,
 /// the cart's change, the outcome and every plan (times, latency, iterations, result, the jumps
 /// at its switch, its predicted grasp point and time). `talon moving` writes it, Python returns
 /// it.

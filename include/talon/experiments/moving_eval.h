@@ -30,7 +30,8 @@ struct MovingRun {
   bool complete = false;
   std::string failure;
   double offset_m = -1.0;  ///< end effector from the object at touch [m]
-  int plans = 0, switched = 0, late = 0, failed = 0, fallback = 0;
+  int plans = 0, switched = 0, late = 0, failed = 0, fallback = 0;  ///< replans (first excluded)
+  int first_failed = 0;  ///< first-plan attempts that failed (retried at the next observation)
   std::vector<double> replan_ms;  ///< every replan's latency (the first plan excluded)
   double first_ms = 0.0;          ///< the first plan's [ms]
   double jump_p = 0.0, jump_v = 0.0, jump_a = 0.0;  ///< the largest jumps at the switches
