@@ -62,9 +62,9 @@ fi
 if [[ -n $moving ]]; then
   out="$repo/out/demo-moving"
   echo "== moving: a box at 0.3 m/s with a mid-approach change, replanned at 50 Hz (seed 1)"
-  "$talon" moving --condition 2 --seed 1 --speed 0.3 --change --out "$out"
-  echo "== the same flight with one plan at the start (open loop)"
-  "$talon" moving --condition 2 --seed 1 --speed 0.3 --change --open-loop --out "$out/open-loop"
+  "$talon" moving --condition 1 --seed 1 --speed 0.3 --change --out "$out"
+  echo "== the same flight with one plan at the start (open loop: it misses the box)"
+  "$talon" moving --condition 1 --seed 1 --speed 0.3 --change --open-loop --out "$out/open-loop"
   cat <<DONE
 
 Written to $out/ (replanned) and $out/open-loop/ (one plan):
