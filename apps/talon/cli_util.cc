@@ -128,6 +128,12 @@ bool quietInvocation() {
   return quietFlag();
 }
 
+EvalOutputs EvalOutputs::of(const std::string& json) {
+  const bool suffix = json.size() > 5 && json.substr(json.size() - 5) == ".json";
+  const std::string stem = json.substr(0, json.size() - (suffix ? 5 : 0));
+  return {json, stem + ".md", stem + ".png"};
+}
+
 void checkOutputs(const std::vector<std::string>& paths, bool create_directories) {
   for (const std::string& p : paths)
     if (!p.empty()) checkWritable(p, create_directories);

@@ -85,6 +85,13 @@ class NotPassed : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// An evaluation's outputs: @p json and, beside it, the same name with .md (the table) and .png
+/// (the figure) in place of a ".json" ending.
+struct EvalOutputs {
+  std::string json, md, png;
+  static EvalOutputs of(const std::string& json);
+};
+
 /// Checks, before any work, that each non-empty path in @p paths can be written (see
 /// talon::checkWritable); @p create_directories creates their folders first.
 void checkOutputs(const std::vector<std::string>& paths, bool create_directories = false);

@@ -108,9 +108,8 @@ void runEvalMission(const MissionCommand& o) {
   if (o.seed > std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(o.runs - 1))
     throw InputError("--seed: the runs' seeds (seed, seed + 1, ...) would pass 2^64 - 1");
   const std::string out = o.eval_out.empty() ? "out/eval-mission-" + m.name + ".json" : o.eval_out;
-  const std::string stem =
-      out.substr(0, out.size() - (out.size() > 5 && out.substr(out.size() - 5) == ".json" ? 5 : 0));
-  const std::string md = stem + ".md", png = stem + ".png";
+  const EvalOutputs files_out = EvalOutputs::of(out);
+  const std::string &md = files_out.md, &png = files_out.png;
   refuseOverInputs({out, md, png}, m);
   checkOutputs({out, md, png}, true);
   const experiments::MissionEval e = experiments::evalMission(

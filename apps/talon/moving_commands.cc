@@ -94,9 +94,8 @@ void runEvalMoving(const MovingCommand& o) {
     throw InputError("--seed: the conditions' seeds (seed, seed + 1, ...) would pass 2^64 - 1");
   const deploy::Session session(movingFiles());
   const std::string& out = o.eval_out;
-  const std::string stem =
-      out.substr(0, out.size() - (out.size() > 5 && out.substr(out.size() - 5) == ".json" ? 5 : 0));
-  const std::string md = stem + ".md", png = stem + ".png";
+  const EvalOutputs files_out = EvalOutputs::of(out);
+  const std::string &md = files_out.md, &png = files_out.png;
   for (const std::string& path : {out, md, png})
     session.refuseOutputOverInput(path, "--out");
   checkOutputs({out, md, png}, true);

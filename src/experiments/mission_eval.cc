@@ -8,6 +8,7 @@
 
 #include "talon/core/parallel.h"
 #include "talon/core/statistics.h"
+#include "talon/experiments/rates.h"
 
 namespace talon::experiments {
 
@@ -66,11 +67,6 @@ Summary summarize(const MissionEval& e) {
     }
   }
   return s;
-}
-
-nlohmann::ordered_json rateJson(int k, int n) {
-  const Interval ci = wilson(k, n);
-  return {{"count", k}, {"of", n}, {"rate", n > 0 ? double(k) / n : 0.0}, {"ci95", {ci.lo, ci.hi}}};
 }
 
 nlohmann::ordered_json spreadJson(const std::vector<double>& v) {

@@ -8,6 +8,7 @@
 
 #include "talon/core/parallel.h"
 #include "talon/core/statistics.h"
+#include "talon/experiments/rates.h"
 
 namespace talon::experiments {
 
@@ -77,11 +78,6 @@ std::vector<const MovingRun*> cell(const MovingEval& e, double speed, bool chang
   for (const MovingRun& r : e.runs)
     if (r.speed_m_s == speed && r.change == change && r.replan == replan) out.push_back(&r);
   return out;
-}
-
-nlohmann::ordered_json rateJson(int k, int n) {
-  const Interval ci = wilson(k, n);
-  return {{"count", k}, {"of", n}, {"rate", n > 0 ? double(k) / n : 0.0}, {"ci95", {ci.lo, ci.hi}}};
 }
 
 std::string rateText(int k, int n) {

@@ -35,13 +35,7 @@ Json missionViewData(const robot::RobotParams& robot, const Mission& mission,
   j["key_time_name"] = "";
   j["robot"] = view::robotJson(robot, 0.5 * first.size_m.x());
   // The reference as the planned path; the flown robot as the rollout (no single object).
-  Json t = Json::array(), platform = Json::array(), ee = Json::array();
-  for (const sim::LogRow& row : log) {
-    t.push_back(row.t);
-    platform.push_back(vec(row.p_ref_W));
-    ee.push_back(vec(row.ee_ref_W));
-  }
-  j["planned"] = {{"t", t}, {"platform", platform}, {"ee", ee}};
+  j["planned"] = view::referenceTrackJson(log);
   scene::Scene carried = world;
   carried.object = first;
   std::vector<view::RobotPose> poses = view::flownPoses(carried, log, robot);

@@ -357,6 +357,18 @@ std::string pageOf(const planner::Pipeline& pipeline, const sim::SimSettings& si
                   viewData(pipeline, sim, input));
 }
 
+nlohmann::ordered_json referenceTrackJson(const std::vector<sim::LogRow>& log) {
+  using Json = nlohmann::ordered_json;
+  const auto vec = [](const Vec3& p) { return Json::array({p.x(), p.y(), p.z()}); };
+  Json t = Json::array(), platform = Json::array(), ee = Json::array();
+  for (const sim::LogRow& row : log) {
+    t.push_back(row.t);
+    platform.push_back(vec(row.p_ref_W));
+    ee.push_back(vec(row.ee_ref_W));
+  }
+  return {{"t", t}, {"platform", platform}, {"ee", ee}};
+}
+
 nlohmann::ordered_json movingViewData(
     const planner::Pipeline& pipeline, const std::vector<sim::LogRow>& log,
     const std::vector<std::pair<double, sim::Reference>>& switches, const std::string& title,
@@ -378,13 +390,7 @@ nlohmann::ordered_json movingViewData(
   j["task_boxes"] = Json::array();
   j["key_time_name"] = scene::keyTimeName(scene.task);
   j["robot"] = robotJson(robot, 0.5 * scene.object.size_m.y());
-  Json t = Json::array(), platform = Json::array(), ee = Json::array();
-  for (const sim::LogRow& row : log) {
-    t.push_back(row.t);
-    platform.push_back(vec(row.p_ref_W));
-    ee.push_back(vec(row.ee_ref_W));
-  }
-  j["planned"] = {{"t", t}, {"platform", platform}, {"ee", ee}};
+  j["planned"] = referenceTrackJson(log);
   j["flown"] = trackJson(robot, flownPoses(scene, log, robot));
   constexpr int kEvery = 3;             // every third sample (30 ms at 100 Hz)
   constexpr double kAfterGraspS = 0.3;  // drawn this long past each plan's grasp

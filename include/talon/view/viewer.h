@@ -58,6 +58,10 @@ struct ViewInput {
 nlohmann::ordered_json viewData(const planner::Pipeline& pipeline, const sim::SimSettings& sim,
                                 const ViewInput& input);
 
+/// The reference a rollout log records (its p_ref and ee_ref per row) as the page's "planned"
+/// track: t, platform and end effector (a mission's legs, a replanned flight).
+nlohmann::ordered_json referenceTrackJson(const std::vector<sim::LogRow>& log);
+
 /// The page of a moving-object flight (issue 25; "format": "talon-view"): the reference flown
 /// (its last form) as the planned path, the rollout @p log with the object moving as flown, and
 /// under "replans" each reference switched in (@p switches: handed over at time t) as its
